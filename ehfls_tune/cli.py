@@ -1,0 +1,146 @@
+"""Command line interface: thin commands that parse, call the package, set the exit status.
+
+Every user error ends in one line on stderr and exit status 2 (no traceback).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import click
+
+from .control import GainError, get_controller
+from .model.scenarios import DISTURBANCES, SENSORS, Scenario, ScenarioError
+
+
+class UserError(click.ClickException):
+    """One-line error, exit status 2."""
+
+    exit_code = 2
+
+    def show(self, file=None) -> None:  # noqa: D102 - one line, no "Error:" banner noise
+        click.echo(f"ehfls-tune: error: {self.format_message()}", err=True)
+
+
+def _parse_assignments(items: tuple[str, ...], what: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in items:
+        if "=" not in item:
+            raise UserError(f"--{what} {item!r}: expected NAME=VALUE")
+        name, value = item.split("=", 1)
+        out[name.strip()] = value.strip()
+    return out
+
+
+def _parse_gains(controller: str, items: tuple[str, ...]) -> dict[str, float]:
+    spec = get_controller(controller)
+    gains: dict[str, float] = {}
+    for name, text in _parse_assignments(items, "gain").items():
+        spec.gain(name)
+        try:
+            value = float(text)
+        except ValueError:
+            raise UserError(f"--gain {name}={text!r} is not a number; allowed: finite values >= 0") from None
+        if not math.isfinite(value) or value < 0:
+            raise UserError(f"--gain {name}={text!r} is out of domain; allowed: finite values >= 0")
+        gains[name] = value
+    return gains
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="ehfls_tune")
+def main() -> None:
+    """Gain tuning and optimisation for electro-hydraulic force loading systems."""
+
+
+@main.command()
+@click.option("--controller", required=False, help="pi, abc or rasmc")
+@click.option("--preset", default=None, help="gain preset, e.g. 'paper'")
+@click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE", help="override one gain")
+@click.option("--gains", "gains_file", default=None, metavar="FILE.yaml", help="exported gain file")
+@click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE",
+              help="controller option, e.g. scaling=paper (ABC)")
+@click.option("--reference", default="sine", help="sine, multisine or file")
+@click.option("--reference-file", default=None, help="CSV with columns t, F_ref")
+@click.option("--disturbance", default="none", help=f"{', '.join(DISTURBANCES)}")
+@click.option("--disturbance-file", default=None, help="CSV with columns t, x_d")
+@click.option("--sensors", default="ideal", help=f"{', '.join(SENSORS)}")
+@click.option("--duration", default="2", help="simulated time [s]")
+@click.option("--n-sub", "n_sub", default="10", help="RK4 substeps per 1 ms sample")
+@click.option("--seed", default="0", help="seed of the scenario's random parts")
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object")
+@click.option("--plot", default=None, metavar="FILE.png", help="draw force, error and valve voltage")
+@click.option("--trace", default=None, metavar="FILE.csv", help="write the time traces")
+def simulate(controller, preset, gain_items, gains_file, option_items, reference, reference_file,
+             disturbance, disturbance_file, sensors, duration, n_sub, seed, as_json, plot, trace):
+    """Simulate one controller on one scenario and print its metrics."""
+    from .sim.simulate import simulate as run_simulation
+
+    try:
+        options = _parse_assignments(option_items, "option")
+        if gains_file is not None:
+            from .rig.gainfile import load_gain_file
+            loaded = load_gain_file(gains_file)
+            if controller is not None and controller != loaded.controller:
+                raise UserError(f"{gains_file}: holds gains for {loaded.controller!r}, "
+                                f"not --controller {controller!r}")
+            controller = loaded.controller
+            base = dict(loaded.gains)
+            options = {**loaded.options, **options}
+        elif controller is None:
+            raise UserError("--controller is required; allowed: pi, abc, rasmc")
+        else:
+            base = {}
+        spec = get_controller(controller)
+        gains = spec.resolve(preset, {**base, **_parse_gains(controller, gain_items)})
+        opts = spec.resolve_options(preset, options)
+        duration_s = _number("--duration", duration, 0.01, 3600.0)
+        n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
+        seed_i = int(_number("--seed", seed, 0, 2**31 - 1, integer=True))
+        scenario = Scenario(reference=reference, disturbance=disturbance, sensors=sensors,
+                            duration_s=duration_s, seed=seed_i, reference_file=reference_file,
+                            disturbance_file=disturbance_file)
+        result = run_simulation(spec, gains, scenario, options=opts, n_sub=n_sub_i,
+                                traces=bool(plot or trace))
+    except (GainError, ScenarioError) as exc:
+        raise UserError(str(exc)) from None
+    summary = result.run_summary()
+    if trace:
+        result.trace_frame().to_csv(trace, index=False)
+    if plot:
+        from .report.figures import plot_traces
+        plot_traces({f"{controller} ({preset or 'custom'})": result.trace_frame()}, plot,
+                    title=f"{controller} on {scenario.label}")
+    if as_json:
+        payload = {**summary, "controller": controller, "scenario": scenario.label,
+                   "gains": gains, "options": opts, "n_sub": n_sub_i, "duration_s": duration_s}
+        click.echo(json.dumps(payload))
+        return
+    click.echo(f"controller  {controller}  gains: "
+               + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
+    click.echo(f"scenario    {scenario.label}, {duration_s:g} s, n_sub={n_sub_i}")
+    rows = [("RMSE", f"{summary['rmse_N']:.2f} N"),
+            ("peak error", f"{summary['peak_error_N']:.2f} N"),
+            ("chattering energy", f"{summary['chattering_energy_V2']:.4g} V²"),
+            ("saturation fraction", f"{summary['saturation_fraction']:.3f}"),
+            ("diverged", "yes, at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else "no")]
+    for k, v in rows:
+        click.echo(f"  {k:<20} {v}")
+
+
+def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UserError(f"{flag} {text!r} is not a number; allowed: {lo:g}..{hi:g}") from None
+    if not math.isfinite(value) or not lo <= value <= hi or (integer and value != int(value)):
+        kind = "integers" if integer else "values"
+        raise UserError(f"{flag} {text!r} is out of range; allowed: {kind} {lo:g}..{hi:g}")
+    return value
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Plant parameters, plant and valve equations, scenarios (MODEL.md §1–3)."""

@@ -1,0 +1,235 @@
+"""Canonical scenarios (MODEL.md §3): references, disturbances, sensors, uncertainty.
+
+A :class:`Scenario` is a declarative description; :func:`build_instances` turns a list
+of them into the arrays the engine reads at the sample instants t_k = k·T_s — one
+*instance* per (scenario, sampled plant).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .parameters import PAPER_PARAMETERS, PlantParameters
+
+REFERENCES = ("sine", "multisine", "file")
+DISTURBANCES = ("none", "step", "random", "file")
+SENSORS = ("ideal", "rig")
+
+#: rig sensor model (§3.3)
+NOISE_FORCE_N = 20.0
+NOISE_PRESSURE_PA = 20e3
+NOISE_VELOCITY_M_S = 1e-3
+NOISE_ACCEL_M_S2 = 0.05
+FORCE_ADC_RANGE_N = 50e3
+FORCE_ADC_BITS = 16
+
+#: default parameter-uncertainty ranges: multiplicative factor bounds (§3.4)
+DEFAULT_UNCERTAINTY = {
+    "viscous_damping_Ns_per_m": (0.5, 2.0),
+    "leakage_m3_per_s_Pa": (0.5, 5.0),
+    "bulk_modulus_Pa": (0.7, 1.3),
+    "moving_mass_kg": (0.9, 1.1),
+}
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be built (unknown name, unreadable file, bad range)."""
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """Sampled true plants: ``n_plants`` draws, log-uniform factors in ``ranges``."""
+
+    n_plants: int = 32
+    seed: int = 0
+    ranges: tuple[tuple[str, float, float], ...] = tuple(
+        (k, lo, hi) for k, (lo, hi) in DEFAULT_UNCERTAINTY.items())
+    include_nominal: bool = False
+
+    def sample(self, nominal: PlantParameters) -> list[PlantParameters]:
+        rng = np.random.default_rng(self.seed)
+        plants = [nominal] if self.include_nominal else []
+        for _ in range(self.n_plants - len(plants)):
+            factors = {name: float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+                       for name, lo, hi in self.ranges}
+            plants.append(nominal.scaled(**factors))
+        return plants
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One operating scenario of §3 (durations in s, seeds for every random part)."""
+
+    reference: str = "sine"
+    disturbance: str = "none"
+    sensors: str = "ideal"
+    duration_s: float = 2.0
+    seed: int = 0
+    reference_file: str | None = None
+    disturbance_file: str | None = None
+    uncertainty: Uncertainty | None = None
+    name: str | None = None
+
+    def __post_init__(self) -> None:
+        for key, value, allowed in (("reference", self.reference, REFERENCES),
+                                    ("disturbance", self.disturbance, DISTURBANCES),
+                                    ("sensors", self.sensors, SENSORS)):
+            if value not in allowed:
+                raise ScenarioError(f"{key}={value!r}; allowed: {', '.join(allowed)}")
+        if not (math.isfinite(self.duration_s) and 0.01 <= self.duration_s <= 3600):
+            raise ScenarioError(f"duration={self.duration_s!r} s; allowed: 0.01..3600")
+        if self.reference == "file" and not self.reference_file:
+            raise ScenarioError("reference 'file' needs reference_file (CSV with columns t, F_ref)")
+        if self.disturbance == "file" and not self.disturbance_file:
+            raise ScenarioError("disturbance 'file' needs disturbance_file (CSV with columns t, x_d)")
+
+    @property
+    def label(self) -> str:
+        if self.name:
+            return self.name
+        return f"{self.reference}/{self.disturbance}/{self.sensors}"
+
+
+# ------------------------------------------------------------------ signals
+
+
+def sample_times(duration_s: float, ts: float) -> np.ndarray:
+    """Sample instants t_k = k·T_s, k = 0 … N−1, N = round(T/T_s)."""
+    return np.arange(int(round(duration_s / ts))) * ts
+
+
+def _sum_of_sines(t, freqs, amps, phases):
+    """Σ a sin(ωt+φ) and its first three derivatives, each of shape (len(t),)."""
+    w = 2 * np.pi * np.asarray(freqs)[:, None]
+    arg = w * t[None, :] + np.asarray(phases)[:, None]
+    a = np.asarray(amps)[:, None]
+    s, c = np.sin(arg), np.cos(arg)
+    return np.stack([(a * s).sum(0), (a * w * c).sum(0), (-a * w**2 * s).sum(0), (-a * w**3 * c).sum(0)])
+
+
+def reference_signal(scenario: Scenario, t: np.ndarray) -> np.ndarray:
+    """F_r and its first three derivatives at t: array (4, len(t)) [N, N/s, N/s², N/s³]."""
+    if scenario.reference == "file":
+        return _file_signal(scenario.reference_file, "F_ref", t)
+    if scenario.reference == "sine":
+        out = 5e3 * _sum_of_sines(t, [2.0], [1.0], [0.0])
+    else:  # multisine
+        rng = np.random.default_rng(scenario.seed + 1_000)
+        freqs = np.linspace(0.2, 2.0, 10)
+        amps = rng.uniform(0.5, 1.0, 10)
+        phases = rng.uniform(0, 2 * np.pi, 10)
+        fine = np.linspace(0, t[-1] if len(t) else 0.0, 20 * max(len(t), 1))
+        peak = np.abs(_sum_of_sines(fine, freqs, amps, phases)[0]).max()
+        out = 5e3 / peak * _sum_of_sines(t, freqs, amps, phases)
+    out[0] += 5e3
+    return out
+
+
+def disturbance_command(scenario: Scenario, t: np.ndarray) -> np.ndarray:
+    """Disturbance-cylinder position command x_c at t [m] (held between samples)."""
+    if scenario.disturbance == "none":
+        return np.zeros_like(t)
+    if scenario.disturbance == "step":
+        return 0.5e-3 * (1 + np.sign(np.sin(2 * np.pi * 2.0 * t))) / 2
+    if scenario.disturbance == "random":
+        rng = np.random.default_rng(scenario.seed + 2_000)
+        freqs = np.linspace(0.5, 10.0, 20)
+        phases = rng.uniform(0, 2 * np.pi, 20)
+        fine = np.linspace(0, t[-1] if len(t) else 0.0, 20 * max(len(t), 1))
+        peak = np.abs(_sum_of_sines(fine, freqs, np.ones(20), phases)[0]).max()
+        return 1e-3 / peak * _sum_of_sines(t, freqs, np.ones(20), phases)[0]
+    return _file_signal(scenario.disturbance_file, "x_d", t)[0]
+
+
+def _file_signal(path: str | None, column: str, t: np.ndarray) -> np.ndarray:
+    """A recorded signal resampled at t, with derivatives by a Savitzky–Golay
+    differentiator (cubic, 21-sample window) — array (4, len(t))."""
+    from scipy.signal import savgol_filter
+    import pandas as pd
+
+    p = Path(str(path))
+    try:
+        df = pd.read_csv(p)
+    except (OSError, ValueError) as exc:
+        raise ScenarioError(f"{p}: cannot read CSV ({exc})") from None
+    if "t" not in df or column not in df:
+        raise ScenarioError(f"{p}: needs columns 't' [s] and {column!r}; found {', '.join(df.columns)}")
+    tt, yy = df["t"].to_numpy(float), df[column].to_numpy(float)
+    if not (np.all(np.isfinite(tt)) and np.all(np.isfinite(yy)) and np.all(np.diff(tt) > 0)):
+        raise ScenarioError(f"{p}: 't' must be finite and strictly increasing, values finite")
+    if len(t) and (t[-1] > tt[-1] + 1e-12 or t[0] < tt[0] - 1e-12):
+        raise ScenarioError(f"{p}: covers t = {tt[0]:g}..{tt[-1]:g} s; the scenario needs 0..{t[-1]:g} s")
+    y = np.interp(t, tt, yy)
+    dt = t[1] - t[0] if len(t) > 1 else 1.0
+    win = min(21, len(t) - (1 - len(t) % 2))
+    if win < 5:
+        return np.stack([y, 0 * y, 0 * y, 0 * y])
+    return np.stack([y] + [savgol_filter(y, win, 3, deriv=d, delta=dt) for d in (1, 2, 3)])
+
+
+# ---------------------------------------------------------------- instances
+
+
+@dataclass
+class Instances:
+    """Engine inputs for a list of scenario instances (one per scenario × plant)."""
+
+    labels: list[str]
+    scenario_index: np.ndarray          # (n_inst,) which input scenario
+    plant_index: np.ndarray             # (n_inst,) which sampled plant of that scenario
+    true_params: np.ndarray             # (n_inst, N_PARAMS)
+    reference: np.ndarray               # (n_inst, 4, N)
+    disturbance: np.ndarray             # (n_inst, N)  x_c
+    noise: np.ndarray                   # (n_inst, 5, N)  F, P_L, ẋ_p, ẋ_d, ẍ_d
+    quant_step: np.ndarray              # (n_inst,) force quantisation step [N], 0 = none
+    delay: np.ndarray                   # (n_inst,) 1 = one sample of computation delay
+    plants: list[PlantParameters] = field(default_factory=list)
+
+    @property
+    def n_samples(self) -> int:
+        return self.reference.shape[2]
+
+
+def build_instances(scenarios: list[Scenario], nominal: PlantParameters = PAPER_PARAMETERS
+                    ) -> Instances:
+    """Expand scenarios (× sampled plants) into engine arrays.  All scenarios must share
+    one duration (one time grid per simulator call)."""
+    if not scenarios:
+        raise ScenarioError("no scenarios given")
+    durations = {s.duration_s for s in scenarios}
+    if len(durations) > 1:
+        raise ScenarioError(f"scenarios in one call must share a duration; got {sorted(durations)}")
+    ts = nominal.sample_period_s
+    t = sample_times(scenarios[0].duration_s, ts)
+    labels, sidx, pidx, params, refs, dists, noises, quant, delay, plants = ([] for _ in range(10))
+    for i, sc in enumerate(scenarios):
+        ref = reference_signal(sc, t)
+        xc = disturbance_command(sc, t)
+        sampled = sc.uncertainty.sample(nominal) if sc.uncertainty else [nominal]
+        for j, plant in enumerate(sampled):
+            labels.append(sc.label if len(sampled) == 1 else f"{sc.label}#{j}")
+            sidx.append(i)
+            pidx.append(j)
+            params.append(plant.vector())
+            refs.append(ref)
+            dists.append(xc)
+            plants.append(plant)
+            if sc.sensors == "rig":
+                rng = np.random.default_rng([sc.seed, 3_000, j])
+                sig = np.array([NOISE_FORCE_N, NOISE_PRESSURE_PA, NOISE_VELOCITY_M_S,
+                                NOISE_VELOCITY_M_S, NOISE_ACCEL_M_S2])
+                noises.append(sig[:, None] * rng.standard_normal((5, len(t))))
+                quant.append(2 * FORCE_ADC_RANGE_N / 2**FORCE_ADC_BITS)
+                delay.append(1)
+            else:
+                noises.append(np.zeros((5, len(t))))
+                quant.append(0.0)
+                delay.append(0)
+    return Instances(labels, np.array(sidx), np.array(pidx), np.array(params),
+                     np.ascontiguousarray(refs), np.ascontiguousarray(dists),
+                     np.ascontiguousarray(noises), np.array(quant), np.array(delay, dtype=np.int64),
+                     plants)

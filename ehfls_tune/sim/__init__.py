@@ -1,0 +1,1 @@
+"""Batched simulation: the compiled engine, the public :func:`simulate`, metrics."""

@@ -1,0 +1,152 @@
+"""Public batched simulator: ``simulate(controller, gains, scenarios)``.
+
+One call evaluates every candidate gain set on every scenario instance (scenario ×
+sampled plant) in one compiled computation; diverged runs are flagged, never raised.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from ..control import ControllerSpec, get_controller
+from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from ..model.scenarios import Instances, Scenario, build_instances
+from . import engine
+
+METRIC_NAMES = ("rmse_N", "peak_error_N", "chattering_energy_V2", "saturation_fraction")
+
+
+@dataclass
+class SimulationResult:
+    """Metrics of n_candidates × n_instances runs (arrays shaped (n_cand, n_inst)).
+
+    A diverged run keeps the metrics accumulated up to its divergence (finite) and is
+    flagged in ``diverged``; ``diverged_at_s`` is its divergence time (NaN if none).
+    """
+
+    controller: str
+    instances: Instances
+    rmse_N: np.ndarray
+    peak_error_N: np.ndarray
+    chattering_energy_V2: np.ndarray
+    saturation_fraction: np.ndarray
+    diverged: np.ndarray
+    diverged_at_s: np.ndarray
+    traces: np.ndarray | None = None       # (n_cand, n_inst, N_TRACE, N)
+    sample_period_s: float = 1e-3
+
+    @property
+    def n_candidates(self) -> int:
+        return self.rmse_N.shape[0]
+
+    def metric(self, name: str) -> np.ndarray:
+        return getattr(self, name)
+
+    def run_summary(self, candidate: int = 0, instance: int = 0) -> dict[str, object]:
+        """Metrics of one run as plain Python values (the CLI's JSON object)."""
+        out: dict[str, object] = {m: float(self.metric(m)[candidate, instance]) for m in METRIC_NAMES}
+        out["diverged"] = bool(self.diverged[candidate, instance])
+        t = self.diverged_at_s[candidate, instance]
+        out["diverged_at_s"] = None if np.isnan(t) else float(t)
+        return out
+
+    def to_frame(self) -> pd.DataFrame:
+        """Long table: one row per (candidate, instance)."""
+        n_c, n_i = self.rmse_N.shape
+        df = pd.DataFrame({
+            "candidate": np.repeat(np.arange(n_c), n_i),
+            "instance": np.tile(np.arange(n_i), n_c),
+            "scenario": np.tile(np.asarray(self.instances.labels, dtype=object), n_c),
+        })
+        for m in METRIC_NAMES + ("diverged", "diverged_at_s"):
+            df[m] = self.metric(m).ravel()
+        return df
+
+    def trace_frame(self, candidate: int = 0, instance: int = 0) -> pd.DataFrame:
+        """Time traces of one run at the sample instants.
+
+        Columns: t_s, force_N, reference_N, error_N, valve_V (applied), valve_command_V,
+        aux (σ for RASMC, z3 for ABC, Σe for PI), the plant state (velocity_m_s,
+        pressure_Pa, xd_m, vd_m_s) and the controller memory the law used at t_k
+        (memory0..2: Υ̂1..3, θ̂2/θ̂4/θ̂5 or Σe).
+        """
+        if self.traces is None:
+            raise ValueError("simulate(..., traces=True) is needed for time traces")
+        tr = self.traces[candidate, instance]
+        n = tr.shape[1]
+        return pd.DataFrame({
+            "t_s": np.arange(n) * self.sample_period_s,
+            "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
+            "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
+            "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
+            "aux": tr[engine.T_AUX],
+            "velocity_m_s": tr[engine.T_VEL], "pressure_Pa": tr[engine.T_PRES],
+            "xd_m": tr[engine.T_XD], "vd_m_s": tr[engine.T_VD],
+            "memory0": tr[engine.T_C0], "memory1": tr[engine.T_C1], "memory2": tr[engine.T_C2],
+        })
+
+
+def simulate(controller: str | ControllerSpec,
+             gains: Mapping[str, float] | Sequence[Mapping[str, float]] | np.ndarray,
+             scenarios: Scenario | Sequence[Scenario] | Instances = Scenario(),
+             *,
+             options: Mapping[str, str] | None = None,
+             nominal: PlantParameters = PAPER_PARAMETERS,
+             n_sub: int = 10,
+             traces: bool = False) -> SimulationResult:
+    """Simulate candidates × scenario instances in one batched call.
+
+    Parameters
+    ----------
+    controller : name (``pi``, ``abc``, ``rasmc``) or spec.
+    gains : one gain dict, a list of them, or an (n_cand, n_gains) array in the
+        controller's gain order.
+    scenarios : one scenario, a list (same duration), or prebuilt :class:`Instances`.
+    options : controller options (e.g. ``{"scaling": "paper"}`` for ABC).
+    nominal : the controller's nominal plant (and the plant when a scenario has no
+        uncertainty).
+    n_sub : RK4 substeps per 1 ms sample.
+    traces : also return time traces (memory n_runs × 5 × N doubles).
+    """
+    spec = get_controller(controller) if isinstance(controller, str) else controller
+    if isinstance(gains, Mapping):
+        gains = [gains]
+    if not isinstance(gains, np.ndarray):
+        gains = [spec.resolve(None, g) for g in gains]
+    gmat = np.ascontiguousarray(spec.matrix(gains, options), dtype=float)
+    if not np.all(np.isfinite(gmat)) or np.any(gmat < 0):
+        bad = np.argwhere(~np.isfinite(gmat) | (gmat < 0))[0]
+        raise ValueError(f"gain {spec.gain_names[bad[1]] if bad[1] < len(spec.gains) else 'option'} "
+                         f"of candidate {bad[0]} is {gmat[tuple(bad)]!r}; allowed: finite values >= 0")
+    if int(n_sub) < 1:
+        raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
+    if isinstance(scenarios, Scenario):
+        scenarios = [scenarios]
+    inst = scenarios if isinstance(scenarios, Instances) else build_instances(list(scenarios), nominal)
+    n_c, n_i, n_t = gmat.shape[0], len(inst.labels), inst.n_samples
+    run_cand = np.repeat(np.arange(n_c), n_i).astype(np.int64)
+    run_inst = np.tile(np.arange(n_i), n_c).astype(np.int64)
+    thresh = 10.0 * np.abs(inst.reference[:, 0, :]).max(axis=1)
+    metrics = np.zeros((n_c * n_i, engine.N_METRICS))
+    trace = np.zeros((n_c * n_i if traces else 0, engine.N_TRACE, n_t))
+    engine.run_kernel(spec.kind, gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
+                      inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
+                      thresh, int(n_sub), bool(traces), metrics, trace)
+    m = metrics.reshape(n_c, n_i, engine.N_METRICS)
+    ts = nominal.sample_period_s
+    divk = m[..., engine.M_DIVERGED_K]
+    return SimulationResult(
+        controller=spec.name, instances=inst,
+        rmse_N=np.sqrt(m[..., engine.M_SSE] / n_t),
+        peak_error_N=m[..., engine.M_PEAK].copy(),
+        chattering_energy_V2=m[..., engine.M_CHATTER].copy(),
+        saturation_fraction=m[..., engine.M_SAT] / n_t,
+        diverged=m[..., engine.M_DIVERGED] > 0.5,
+        diverged_at_s=np.where(divk >= 0, divk * ts, np.nan),
+        traces=trace.reshape(n_c, n_i, engine.N_TRACE, n_t) if traces else None,
+        sample_period_s=ts,
+    )
