@@ -131,6 +131,18 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         click.echo(f"  {k:<20} {v}")
 
 
+@main.command("paper-comparison")
+@click.option("-o", "--out", default="results/paper_gains", show_default=True, help="output folder")
+@click.option("--n-sub", "n_sub", default=10, type=click.IntRange(1, 1000), help="RK4 substeps per sample")
+def paper_comparison_cmd(out, n_sub):
+    """PI, ABC and RASMC with the paper's gains (Tables 2–3, Figs 5–10 analogue)."""
+    from .report.paper import paper_comparison
+
+    table = paper_comparison(out, n_sub=n_sub)
+    click.echo((Path(out) / "table.md").read_text())
+    click.echo(f"wrote {out}/table.csv, table.md, traces_step.png, traces_random.png ({len(table)} runs)")
+
+
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
     try:
         value = float(text)

@@ -177,7 +177,12 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
                 chat[l] += (u - uprev[l]) ** 2
             uprev[l] = u
             ua[l] = u
-            if want_trace:
+            if want_trace and div[l] != 0.0:   # a diverged lane only idles: no trace
+                r = b * L + l
+                if r < n_runs:
+                    for c in range(N_TRACE):
+                        trace[r, c, k] = np.nan
+            elif want_trace:
                 r = b * L + l
                 if r < n_runs:
                     trace[r, T_FORCE, k] = x1[l]
