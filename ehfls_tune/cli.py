@@ -143,6 +143,56 @@ def paper_comparison_cmd(out, n_sub):
     click.echo(f"wrote {out}/table.csv, table.md, traces_step.png, traces_random.png ({len(table)} runs)")
 
 
+@main.command()
+@click.argument("study_file", metavar="STUDY.yaml")
+@click.option("--n-trials", type=click.IntRange(1, 10_000_000), default=None,
+              help="total complete trials (default: the study file's)")
+@click.option("--storage", default=None, help="Optuna storage URL (default: SQLite in results/<study>/)")
+@click.option("--study-name", default=None, help="store under another name (a new study)")
+@click.option("--results-dir", default="results", show_default=True, help="root of results folders")
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def run(study_file, n_trials, storage, study_name, results_dir, quiet):
+    """Run or resume a tuning study and write results/<study>/."""
+    from .tuning.runner import run_study
+    from .tuning.spec import StudyError
+    from .tuning.study import StudyMismatch
+
+    try:
+        r = run_study(study_file, n_trials=n_trials, storage=storage, study_name=study_name,
+                      results_root=results_dir, progress=not quiet)
+    except (StudyError, StudyMismatch, GainError, ScenarioError) as exc:
+        raise UserError(str(exc)) from None
+    info = r.info
+    click.echo(f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {info['n_complete']} complete, "
+               f"{info['n_feasible']} feasible; best trial {info['best_trial']}"
+               + (f" {info['best']}" if info.get("best") else ""))
+    click.echo(f"results in {r.results_dir}/")
+
+
+@main.command()
+@click.argument("results_folder", metavar="results/<study>")
+@click.option("--top", default=10, type=click.IntRange(1, 10_000), help="rows to show")
+def show(results_folder, top):
+    """Print the best trials of a results folder as a table."""
+    import pandas as pd
+
+    path = Path(results_folder) / "trials.csv"
+    if not path.is_file():
+        raise UserError(f"{results_folder}: no trials.csv (run the study first: ehfls-tune run STUDY.yaml)")
+    df = pd.read_csv(path)
+    objs = [c for c in df.columns if c.endswith(("_mean", "_worst")) or "_cvar" in c]
+    objs = [c for c in objs if "@" not in c and not c.startswith("g_")]
+    gains = [c for c in df.columns[3:] if c not in objs and not c.startswith("g_") and "@" not in c
+             and c not in ("feasible", "diverged", "duration_s", "datetime_complete", "error")]
+    feas = df[df.feasible].sort_values(objs[0]) if objs else df
+    click.echo(f"{results_folder}: {len(df)} trials, {int(df.feasible.sum())} feasible")
+    if feas.empty:
+        click.echo("no feasible trial")
+        return
+    with pd.option_context("display.width", 200, "display.max_columns", 40):
+        click.echo(feas[["number"] + objs + gains].head(top).to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+
+
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
     try:
         value = float(text)

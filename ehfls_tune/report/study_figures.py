@@ -1,0 +1,67 @@
+"""Study figures: Pareto front, convergence, best trial's traces."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from .figures import plot_traces  # noqa: E402
+
+
+def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None) -> Path:
+    """First two objectives of every complete trial; feasible / infeasible / front marked."""
+    from ..tuning.results import pareto_mask
+
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    done = df[df.state == "COMPLETE"]
+    feas, infeas = done[done.feasible], done[~done.feasible]
+    ax.scatter(infeas[names[0]], infeas[names[1]], s=10, c="0.75", marker="x", label="infeasible")
+    ax.scatter(feas[names[0]], feas[names[1]], s=12, c="tab:blue", alpha=0.6, label="feasible")
+    if len(feas):
+        front = feas[pareto_mask(feas[names].to_numpy(float))].sort_values(names[0])
+        ax.plot(front[names[0]], front[names[1]], "o-", c="tab:red", ms=4, label="Pareto front")
+    if paper is not None:
+        ax.scatter([paper[0]], [paper[1]], marker="*", s=150, c="k", label="paper gains")
+    ax.set_xscale("log")
+    ax.set_yscale("symlog" if (done[names[1]] <= 0).any() else "log")
+    ax.set_xlabel(names[0])
+    ax.set_ylabel(names[1])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
+    """Best feasible value so far against the trial number."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    d = df.sort_values("number")
+    vals = np.where(d.feasible, d[name].astype(float), np.nan)
+    best = pd.Series(vals).cummin().to_numpy()
+    ax.scatter(d.number, d[name], s=6, c=np.where(d.feasible, "tab:blue", "0.7"), label="trials")
+    ax.step(d.number, best, where="post", c="tab:red", label="best feasible so far")
+    if np.all(d[name].dropna() > 0):
+        ax.set_yscale("log")
+    ax.set_xlabel("trial")
+    ax.set_ylabel(name)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def trace_figure(result, path: Path, title: str = "", max_instances: int = 4) -> Path:
+    """Traces of candidate 0 on its first instances (one line per scenario)."""
+    labels = result.instances.labels
+    traces = {labels[j]: result.trace_frame(0, j) for j in range(min(len(labels), max_instances))}
+    return plot_traces(traces, path, title=title)

@@ -1,0 +1,1 @@
+"""Tuning: study files, the batched problem (objectives, constraints), searches, results."""

@@ -1,0 +1,126 @@
+"""The batched tuning problem: ``evaluate(X[n, k]) -> F[n, m], G[n, c]`` (G ≤ 0 feasible).
+
+One call of :meth:`TuningProblem.evaluate` runs the whole batch of candidate gain sets
+over every scenario instance in one simulator call.  Tuners only ever see this.
+
+Diverged runs enter the aggregates at the worst-case bound of each metric (peak and RMSE
+at the divergence threshold 10·max|F_r|, chattering at (2 u_max)² per sample, saturation
+1), and make the candidate infeasible through the always-present ``diverged`` constraint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..control import get_controller
+from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from ..model.scenarios import build_instances
+from ..sim.simulate import SimulationResult, simulate
+from .spec import ConstraintSpec, ObjectiveSpec, StudySpec
+
+METRIC_FIELDS = {"rmse": "rmse_N", "peak_error": "peak_error_N",
+                 "chattering_energy": "chattering_energy_V2", "saturation_fraction": "saturation_fraction"}
+
+
+def aggregate(values: np.ndarray, how: str, alpha: float = 0.9) -> np.ndarray:
+    """Aggregate (n_cand, n_inst) values over instances: mean, worst (max) or CVaR_alpha
+    (mean of the worst ⌈(1−alpha)·n⌉ instances)."""
+    if how == "mean":
+        return values.mean(axis=1)
+    if how == "worst":
+        return values.max(axis=1)
+    n_tail = max(1, int(np.ceil((1 - alpha) * values.shape[1] - 1e-9)))
+    return np.sort(values, axis=1)[:, -n_tail:].mean(axis=1)
+
+
+@dataclass
+class Evaluation:
+    """Result of one batch: objectives F (n, m), constraints G (n, c), the simulation."""
+
+    F: np.ndarray
+    G: np.ndarray
+    result: SimulationResult
+    gains: list[dict[str, float]]
+    scored: dict[str, np.ndarray]         # metric field → (n, n_inst) with worst-case for diverged
+
+    @property
+    def feasible(self) -> np.ndarray:
+        return np.all(self.G <= 0, axis=1)
+
+    def per_scenario(self, i: int) -> dict[str, float]:
+        """Candidate i's metrics per instance, keys 'metric@label'."""
+        out = {}
+        labels = self.result.instances.labels
+        for field, arr in self.scored.items():
+            for j, lab in enumerate(labels):
+                out[f"{field}@{lab}"] = float(arr[i, j])
+        for j, lab in enumerate(labels):
+            out[f"diverged@{lab}"] = float(self.result.diverged[i, j])
+        return out
+
+
+class TuningProblem:
+    """A study's problem: tuned gains → objectives and constraints over all scenarios."""
+
+    def __init__(self, spec: StudySpec, base_dir: Path = Path("."),
+                 nominal: PlantParameters = PAPER_PARAMETERS) -> None:
+        self.spec = spec
+        self.controller = get_controller(spec.controller)
+        self.options = self.controller.resolve_options(None, spec.options)
+        self.names = list(spec.tune)
+        self.bounds = [spec.bounds(n) for n in self.names]
+        self.nominal = nominal
+        self.instances = build_instances(spec.build_scenarios(base_dir), nominal)
+        ref_peak = np.abs(self.instances.reference[:, 0, :]).max(axis=1)
+        n_t = self.instances.n_samples
+        umax = nominal.valve_max_input_V
+        self.worst = {"rmse_N": 10 * ref_peak, "peak_error_N": 10 * ref_peak,
+                      "chattering_energy_V2": np.full_like(ref_peak, (2 * umax) ** 2 * n_t),
+                      "saturation_fraction": np.ones_like(ref_peak)}
+        self.objectives: list[ObjectiveSpec] = list(spec.objectives)
+        self.constraints: list[ConstraintSpec] = list(spec.constraints)
+
+    @property
+    def objective_names(self) -> list[str]:
+        return [o.label for o in self.objectives]
+
+    @property
+    def constraint_names(self) -> list[str]:
+        return ["diverged"] + [c.type for c in self.constraints]
+
+    def gains_of(self, x: np.ndarray | dict) -> dict[str, float]:
+        tuned = dict(zip(self.names, map(float, x))) if not isinstance(x, dict) else dict(x)
+        return self.controller.resolve(None, {**self.spec.fixed, **tuned})
+
+    def evaluate(self, X: np.ndarray | list[dict], traces: bool = False) -> Evaluation:
+        """Evaluate candidates (rows of tuned-gain values, or dicts) in one simulator call."""
+        return self.evaluate_gains([self.gains_of(x) for x in X], traces=traces)
+
+    def evaluate_gains(self, gains: list[dict[str, float]], options: dict[str, str] | None = None,
+                       traces: bool = False) -> Evaluation:
+        """Evaluate complete gain sets (e.g. a preset) on the study's scenarios."""
+        res = simulate(self.controller, gains, self.instances, options=options or self.options,
+                       nominal=self.nominal, n_sub=self.spec.n_sub, traces=traces)
+        scored = {}
+        for field in METRIC_FIELDS.values():
+            v = res.metric(field).copy()
+            v[res.diverged] = np.broadcast_to(self.worst[field], v.shape)[res.diverged]
+            scored[field] = v
+        F = np.column_stack([aggregate(scored[METRIC_FIELDS[o.metric]], o.aggregate, o.alpha)
+                             for o in self.objectives])
+        G = np.column_stack([res.diverged.any(axis=1).astype(float) - 0.5]
+                            + [self._constraint(c, gains, scored) for c in self.constraints])
+        return Evaluation(F=F, G=G, result=res, gains=gains, scored=scored)
+
+    def _constraint(self, c: ConstraintSpec, gains: list[dict], scored: dict) -> np.ndarray:
+        if c.type == "q_margin":
+            from ..stability.q_matrix import q_margin
+            g = {k: np.array([d[k] for d in gains]) for k in ("h", "c1", "c2", "k1_bar", "k2_bar")}
+            return c.min - q_margin(g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
+        if c.type == "sampled_data":
+            from ..stability.sampled_data import certificate_constraint
+            return certificate_constraint(self.controller.name, gains, self.options, self.nominal)
+        return scored[METRIC_FIELDS[c.type]].max(axis=1) - c.max

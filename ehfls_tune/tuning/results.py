@@ -1,0 +1,167 @@
+"""The results folder ``results/<study>/``: trials.csv, pareto.csv, best.yaml, summary.md, figures.
+
+Everything is regenerated from the study storage, so an interrupted or resumed study
+always writes complete, consistent files.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import optuna
+import pandas as pd
+import yaml
+
+from .problem import TuningProblem
+from .study import constraints_of
+
+STATE_NAMES = {s: s.name for s in optuna.trial.TrialState}
+
+
+def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
+    """One row per trial: number, state, origin, gains, objectives, constraints,
+    feasibility, per-scenario metrics, duration."""
+    rows = []
+    for t in study.get_trials(deepcopy=False):
+        row = {"number": t.number, "state": STATE_NAMES[t.state], "origin": t.user_attrs.get("origin", "")}
+        for n in problem.names:
+            row[n] = t.params.get(n, np.nan)
+        objs = t.user_attrs.get("objectives", [np.nan] * len(problem.objectives))
+        for name, v in zip(problem.objective_names, objs):
+            row[name] = v
+        cons = t.user_attrs.get("constraints", [np.nan] * len(problem.constraint_names))
+        for name, v in zip(problem.constraint_names, cons):
+            row[f"g_{name}"] = v
+        row["feasible"] = bool(t.state == optuna.trial.TrialState.COMPLETE
+                               and all(g <= 0 for g in constraints_of(t)))
+        row["diverged"] = bool(cons and cons[0] > 0)
+        row.update(t.user_attrs.get("per_scenario", {}))
+        row["duration_s"] = t.user_attrs.get("eval_s", np.nan)
+        row["datetime_complete"] = t.datetime_complete.isoformat() if t.datetime_complete else ""
+        if "error" in t.user_attrs:
+            row["error"] = t.user_attrs["error"]
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def pareto_mask(F: np.ndarray) -> np.ndarray:
+    """Non-dominated rows of F (minimisation)."""
+    n = len(F)
+    mask = np.ones(n, bool)
+    for i in range(n):
+        if mask[i]:
+            dominated = np.all(F[i] <= F, axis=1) & np.any(F[i] < F, axis=1)
+            mask &= ~dominated
+    return mask
+
+
+def knee_index(F: np.ndarray) -> int:
+    """Knee of a front: the point closest to the utopia point after normalising each
+    objective to [0, 1] over the front (log-scaled for positive objectives spanning decades)."""
+    G = np.log10(np.maximum(F, 1e-300)) if np.all(F > 0) else F.copy()
+    lo, hi = G.min(axis=0), G.max(axis=0)
+    Z = (G - lo) / np.where(hi > lo, hi - lo, 1.0)
+    return int(np.argmin(np.linalg.norm(Z, axis=1)))
+
+
+def best_trial_number(df: pd.DataFrame, objective_names: list[str]) -> int | None:
+    """Single objective: the best feasible trial; several: the knee of the feasible front."""
+    feas = df[df.feasible]
+    if feas.empty:
+        return None
+    F = feas[objective_names].to_numpy(float)
+    if len(objective_names) == 1:
+        return int(feas.number.iloc[int(np.argmin(F[:, 0]))])
+    front = feas[pareto_mask(F)]
+    return int(front.number.iloc[knee_index(front[objective_names].to_numpy(float))])
+
+
+def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
+                  study_name: str, storage: str) -> dict:
+    """Write every output file; returns a small summary dict."""
+    from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
+
+    out.mkdir(parents=True, exist_ok=True)
+    df = trials_frame(study, problem)
+    df.to_csv(out / "trials.csv", index=False)
+    names = problem.objective_names
+    info: dict = {"n_trials": int(len(df)), "n_complete": int((df.state == "COMPLETE").sum()),
+                  "n_feasible": int(df.feasible.sum())}
+    if len(names) > 1:
+        feas = df[df.feasible]
+        front = feas[pareto_mask(feas[names].to_numpy(float))] if len(feas) else feas
+        front.sort_values(names[0]).to_csv(out / "pareto.csv", index=False)
+        pareto_figure(df, names, out / "pareto.png", paper=_paper_point(problem))
+        info["n_pareto"] = int(len(front))
+    best = best_trial_number(df, names)
+    info["best_trial"] = best
+    convergence_figure(df, names[0], out / "convergence.png")
+    paper = _paper_evaluation(problem)
+    if best is not None:
+        row = df[df.number == best].iloc[0]
+        gains = problem.gains_of({n: float(row[n]) for n in problem.names})
+        ev = problem.evaluate_gains([gains], traces=True)
+        trace_figure(ev.result, out / "best_traces.png", title=f"{study_name}: trial {best}")
+        write_best_yaml(out / "best.yaml", problem, study_name, int(best), gains, row)
+        info["best"] = {n: float(row[n]) for n in names}
+    (out / "summary.md").write_text(_summary(problem, df, info, paper, study_name, storage))
+    return info
+
+
+def write_best_yaml(path: Path, problem: TuningProblem, study_name: str, trial: int,
+                    gains: dict, row: pd.Series) -> None:
+    """best.yaml in the rig export format (see docs/export-files.md)."""
+    try:
+        from ..rig.gainfile import export_trial_file
+    except ImportError:  # export module not available: documented interim format
+        export_trial_file = None
+    if export_trial_file is not None:
+        export_trial_file(path, problem, study_name, trial, gains, row)
+        return
+    doc = {"controller": problem.controller.name, "options": problem.options,
+           "gains": gains, "study": study_name, "trial": trial,
+           "objectives": {n: float(row[n]) for n in problem.objective_names}}
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+
+
+def _paper_evaluation(problem: TuningProblem):
+    spec = problem.controller
+    if "paper" not in spec.presets:
+        return None
+    return problem.evaluate_gains([spec.resolve("paper")], options=spec.resolve_options("paper"))
+
+
+def _paper_point(problem: TuningProblem):
+    ev = _paper_evaluation(problem)
+    return None if ev is None else ev.F[0]
+
+
+def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_name: str,
+             storage: str) -> str:
+    spec = problem.spec
+    names = problem.objective_names
+    lines = [f"# Study `{study_name}`", "", spec.description or "", "",
+             f"* controller: **{spec.controller}** {problem.options or ''}",
+             f"* tuned gains: {', '.join(problem.names)}; fixed: "
+             + (", ".join(f"{k}={v:g}" for k, v in spec.fixed.items()) or "none"),
+             f"* scenarios: {len(spec.scenarios)} ({len(problem.instances.labels)} instances with sampled plants), "
+             f"{spec.duration_s:g} s, n_sub={spec.n_sub}",
+             f"* objectives: {', '.join(names)}; constraints: {', '.join(problem.constraint_names)}",
+             f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}",
+             f"* storage: `{storage}`; problem hash `{spec.problem_hash()}`",
+             f"* trials: {info['n_trials']} ({info['n_complete']} complete, {info['n_feasible']} feasible)", ""]
+    if info.get("best_trial") is None:
+        lines += ["**No feasible trial.**", ""]
+    else:
+        best = df[df.number == info["best_trial"]].iloc[0]
+        lines += [f"## Best trial: {info['best_trial']}" + (" (knee of the Pareto front)" if len(names) > 1 else ""),
+                  "", "| objective | best trial | paper gains |", "|---|---|---|"]
+        for i, n in enumerate(names):
+            pv = "—" if paper is None else (f"{paper.F[0, i]:.4g}" + (" (diverged)" if paper.G[0, 0] > 0 else ""))
+            lines.append(f"| {n} | {best[n]:.4g} | {pv} |")
+        lines += ["", "| gain | value |", "|---|---|"]
+        lines += [f"| {n} | {best[n]:.6g} |" for n in problem.names]
+        lines += ["", "Files: `trials.csv`, `best.yaml`, `convergence.png`, `best_traces.png`"
+                  + (", `pareto.csv`, `pareto.png`" if len(names) > 1 else "") + "."]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,229 @@
+"""Study files (``studies/*.yaml``): validated on load, hashed for resume identity.
+
+Every error names the file, the key and the allowed values or range; see
+``docs/study-files.md`` for the format.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from pathlib import Path
+from typing import Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from ..control import get_controller
+from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SENSORS, Scenario, Uncertainty
+
+METRICS = ("rmse", "peak_error", "chattering_energy", "saturation_fraction")
+AGGREGATES = ("mean", "worst", "cvar")
+SAMPLERS = ("tpe", "motpe", "cmaes", "nsga2", "random")
+CONSTRAINTS = ("q_margin", "sampled_data", "saturation_fraction", "peak_error", "rmse",
+               "chattering_energy")
+
+
+class StudyError(ValueError):
+    """A study file that cannot be used (one line: file, key, allowed)."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class GainRange(_Strict):
+    """Search range of one tuned gain (defaults: the controller's gain space)."""
+
+    low: float | None = Field(None, gt=0)
+    high: float | None = Field(None, gt=0)
+    log: bool | None = None
+
+
+class UncertaintySpec(_Strict):
+    n_plants: int = Field(32, ge=1, le=4096)
+    seed: int = Field(0, ge=0)
+    include_nominal: bool = False
+    ranges: dict[str, tuple[float, float]] | None = None
+
+    @field_validator("ranges")
+    @classmethod
+    def _known(cls, v):
+        if v is None:
+            return v
+        for name, (lo, hi) in v.items():
+            if name not in DEFAULT_UNCERTAINTY:
+                raise ValueError(f"unknown parameter {name!r}; allowed: {', '.join(DEFAULT_UNCERTAINTY)}")
+            if not (0 < lo <= hi and math.isfinite(hi)):
+                raise ValueError(f"range of {name} must satisfy 0 < low <= high, got [{lo}, {hi}]")
+        return v
+
+
+class ScenarioSpec(_Strict):
+    name: str | None = None
+    reference: Literal[REFERENCES] = "sine"  # type: ignore[valid-type]
+    disturbance: Literal[DISTURBANCES] = "none"  # type: ignore[valid-type]
+    sensors: Literal[SENSORS] = "ideal"  # type: ignore[valid-type]
+    seed: int = Field(0, ge=0)
+    reference_file: str | None = None
+    disturbance_file: str | None = None
+    uncertainty: UncertaintySpec | None = None
+
+    def build(self, duration_s: float, base: Path) -> Scenario:
+        unc = None
+        if self.uncertainty is not None:
+            u = self.uncertainty
+            ranges = u.ranges if u.ranges is not None else DEFAULT_UNCERTAINTY
+            unc = Uncertainty(n_plants=u.n_plants, seed=u.seed, include_nominal=u.include_nominal,
+                              ranges=tuple((k, float(a), float(b)) for k, (a, b) in ranges.items()))
+
+        def resolve(p):
+            return None if p is None else str((base / p).resolve())
+        return Scenario(reference=self.reference, disturbance=self.disturbance, sensors=self.sensors,
+                        duration_s=duration_s, seed=self.seed, reference_file=resolve(self.reference_file),
+                        disturbance_file=resolve(self.disturbance_file), uncertainty=unc, name=self.name)
+
+
+class ObjectiveSpec(_Strict):
+    """An objective: a metric aggregated over scenarios and plants (minimised)."""
+
+    metric: Literal[METRICS]  # type: ignore[valid-type]
+    aggregate: Literal[AGGREGATES] = "mean"  # type: ignore[valid-type]
+    alpha: float = Field(0.9, gt=0, lt=1, description="CVaR level: mean of the worst (1-alpha) share")
+
+    @property
+    def label(self) -> str:
+        return f"{self.metric}_{self.aggregate}" + (f"{self.alpha:g}" if self.aggregate == "cvar" else "")
+
+
+class ConstraintSpec(_Strict):
+    """A constraint, reported as g ≤ 0 feasible.
+
+    ``q_margin``: λ_min(Q) ≥ min (RASMC); ``sampled_data``: the sampled-data certificate;
+    metric constraints: the metric's worst case over scenarios ≤ max.
+    """
+
+    type: Literal[CONSTRAINTS]  # type: ignore[valid-type]
+    min: float | None = None
+    max: float | None = None
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        if self.type == "q_margin" and self.min is None:
+            object.__setattr__(self, "min", 0.0)
+        if self.type in ("saturation_fraction", "peak_error", "rmse", "chattering_energy") and self.max is None:
+            raise ValueError(f"constraint {self.type} needs 'max'")
+        return self
+
+
+class OptimizerSpec(_Strict):
+    sampler: Literal[SAMPLERS] = "tpe"  # type: ignore[valid-type]
+    n_trials: int = Field(100, ge=1, le=1_000_000)
+    batch_size: int = Field(32, ge=1, le=65_536)
+    seed: int = Field(0, ge=0)
+    penalty: float = Field(1e3, ge=0, description="CMA-ES: objective += penalty × Σ max(g, 0)")
+    n_startup_trials: int | None = Field(None, ge=0)
+
+
+class StudySpec(_Strict):
+    """A tuning study (see docs/study-files.md)."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    description: str = ""
+    controller: Literal["pi", "abc", "rasmc"]
+    options: dict[str, str] = {}
+    tune: dict[str, GainRange | None]
+    fixed: dict[str, float] = {}
+    scenarios: list[ScenarioSpec] = Field(min_length=1)
+    duration_s: float = Field(2.0, ge=0.01, le=3600)
+    n_sub: int = Field(10, ge=1, le=1000)
+    objectives: list[ObjectiveSpec] = Field(min_length=1, max_length=4)
+    constraints: list[ConstraintSpec] = []
+    optimizer: OptimizerSpec = OptimizerSpec()
+    storage: str | None = None
+
+    @field_validator("tune", mode="before")
+    @classmethod
+    def _list_to_map(cls, v):
+        if isinstance(v, list):
+            return {name: None for name in v}
+        return v
+
+    @model_validator(mode="after")
+    def _gains(self):
+        spec = get_controller(self.controller)
+        spec.resolve_options(None, self.options)
+        for name in list(self.tune) + list(self.fixed):
+            spec.gain(name)
+        both = set(self.tune) & set(self.fixed)
+        if both:
+            raise ValueError(f"gains both tuned and fixed: {', '.join(sorted(both))}")
+        if not self.tune:
+            raise ValueError("tune: at least one gain to tune")
+        missing = [g.name for g in spec.gains if g.name not in self.tune and g.name not in self.fixed
+                   and g.optional_default is None]
+        if missing:
+            raise ValueError(f"gains neither tuned nor fixed: {', '.join(missing)} (add them to tune or fixed)")
+        for name, value in self.fixed.items():
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"fixed.{name}={value}; allowed: finite values >= 0")
+        for name in self.tune:
+            lo, hi, _ = self.bounds(name)
+            if not lo < hi:
+                raise ValueError(f"tune.{name}: low={lo:g} must be < high={hi:g}")
+        if self.optimizer.sampler == "cmaes" and len(self.objectives) > 1:
+            raise ValueError("optimizer.sampler cmaes is single-objective; use nsga2 or motpe")
+        if self.optimizer.sampler in ("motpe",) and len(self.objectives) < 2:
+            raise ValueError("optimizer.sampler motpe needs at least two objectives")
+        if any(c.type in ("q_margin",) for c in self.constraints) and self.controller != "rasmc":
+            raise ValueError("constraint q_margin applies to controller rasmc only")
+        return self
+
+    # -------------------------------------------------------------- helpers
+    def bounds(self, name: str) -> tuple[float, float, bool]:
+        g = get_controller(self.controller).gain(name)
+        r = self.tune.get(name) or GainRange()
+        return (r.low if r.low is not None else g.low, r.high if r.high is not None else g.high,
+                r.log if r.log is not None else g.log)
+
+    def build_scenarios(self, base: Path) -> list[Scenario]:
+        return [s.build(self.duration_s, base) for s in self.scenarios]
+
+    def problem_hash(self) -> str:
+        """Hash of everything that defines the problem (not the budget, storage or seed)."""
+        d = self.model_dump(mode="json")
+        d.pop("description", None)
+        d.pop("storage", None)
+        d["optimizer"] = {k: v for k, v in d["optimizer"].items() if k in ("sampler", "penalty")}
+        blob = json.dumps(d, sort_keys=True).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def load_study(path: str | Path) -> tuple[StudySpec, Path]:
+    """Load and validate a study file; returns the spec and the file's folder."""
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as exc:
+        raise StudyError(f"{p}: cannot read ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise StudyError(f"{p}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(data, dict):
+        raise StudyError(f"{p}: expected a mapping of study keys at the top level")
+    try:
+        return StudySpec.model_validate(data), p.parent
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = ".".join(str(x) for x in err["loc"]) or "(top level)"
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key"
+        elif err["type"] == "literal_error":
+            msg = f"got {err.get('input')!r}; allowed: {err['ctx']['expected']}"
+        return_msg = f"{p}: {loc}: {msg}"
+        raise StudyError(return_msg) from None
+    except ValueError as exc:  # GainError / ScenarioError raised inside validators
+        raise StudyError(f"{p}: {exc}") from None
