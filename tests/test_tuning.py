@@ -12,7 +12,7 @@ from click.testing import CliRunner
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.problem import TuningProblem, aggregate
 from ehfls_tune.tuning.runner import run_study
-from ehfls_tune.tuning.spec import StudyError, load_study
+from ehfls_tune.tuning.spec import StudyError, load_study, load_study_file
 
 TINY = {
     "name": "tiny",
@@ -137,5 +137,22 @@ def test_bad_study_files_name_file_and_key(tmp_path, patch, needle):
 
 def test_committed_studies_load():
     for f in sorted(Path(__file__).resolve().parents[1].joinpath("studies").glob("*.yaml")):
-        spec, _ = load_study(f)
+        spec, _ = load_study_file(f)
         assert spec.name == f.stem
+
+
+def test_comparison_study_tunes_each_controller(tmp_path):
+    doc = {"name": "cmp", "controllers": {
+               "pi": {"tune": ["kp", "ki"]},
+               "rasmc": {"tune": {"h": {"low": 1, "high": 100}}, "fixed": TINY["fixed"] | {"c1": 300.0, "k1_bar": 9e4}}},
+           "scenarios": [{"disturbance": "step"}], "duration_s": 0.3,
+           "objectives": [{"metric": "rmse"}], "optimizer": {"n_trials": 4, "batch_size": 4}}
+    r = run_study(write(tmp_path, doc), results_root=tmp_path / "res", progress=False)
+    table = pd.read_csv(tmp_path / "res" / "cmp" / "comparison.csv")
+    assert set(table.controller) == {"pi", "rasmc"}
+    assert {"tuned", "paper"} <= set(table.gains)
+    for sub in r.info["runs"]:
+        tuned = table[(table.controller == sub.spec.controller) & (table.gains == "tuned")]
+        trials = pd.read_csv(sub.results_dir / "trials.csv")
+        best = trials[trials.number == sub.info["best_trial"]].iloc[0]
+        assert tuned.rmse_N.iloc[0] == pytest.approx(best["rmse_mean"], rel=1e-12)

@@ -5,9 +5,10 @@ lanes so LLVM can vectorise them) and blocks are spread over threads with ``pran
 Compilation is cached on disk (numba ``cache=True``), so only the first run on a
 machine pays for it.
 
-Per sample k (t_k = k·T_s): check divergence, measure, score, run the controller law,
-saturate and hold u (ZOH), then integrate plant + disturbance actuator with ``n_sub``
-RK4 substeps to t_{k+1}.
+Per sample k (t_k = k·T_s): check divergence and gather the lane's inputs (scalar
+loop), then measure, score, run the controller law, saturate and hold u (ZOH), then
+integrate plant + disturbance actuator with ``n_sub`` RK4 substeps to t_{k+1} (both
+branch-free lane loops, vectorised).
 """
 
 from __future__ import annotations
@@ -35,10 +36,19 @@ N_TRACE = 12
 
 
 # Rows of the flat work block W[row * LANES + lane].  One flat array with compile-time
-# row offsets lets LLVM prove the lanes independent and vectorise the RK4 loop.
+# row offsets lets LLVM prove the lanes independent and vectorise the lane loops.
+# Plant rows (read and written by _integrate_lanes): state, held u and x_c, true parameters.
 R_X1, R_X2, R_X3, R_XD, R_VD, R_U, R_XC = range(7)
-R_P = 7
-N_WORK = R_P + N_PARAMS
+R_P = 7                                   # N_PARAMS rows
+# Controller rows: memory, gains, this sample's reference and sensor noise.
+R_CS = R_P + N_PARAMS                     # N_CSTATE rows
+R_G = R_CS + N_CSTATE                     # N_GAINS_MAX rows
+R_FR = R_G + N_GAINS_MAX                  # 4 rows: F_r and its first three derivatives
+R_NOISE = R_FR + 4                        # 5 rows, channels as in Instances.noise
+# Per-lane scalars: sensor set-up, pending/previous valve input, law output, metrics.
+(R_QUANT, R_DELAY, R_UPEND, R_UPREV, R_UCMD, R_AUX,
+ R_SSE, R_PEAK, R_CHAT, R_NSAT, R_DIV, R_DIVK) = range(R_NOISE + 5, R_NOISE + 17)
+N_WORK = R_NOISE + 17
 
 
 @njit(cache=True, error_model="numpy")
@@ -61,16 +71,109 @@ def _integrate_lanes(W, n_sub, dt):
             W[R_VD * L + l] = vd
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _measure(W, l):
+    """Measured signals of lane l (§3.3): F (quantised if the ADC step is > 0), P_L,
+    ẋ_p, ẋ_d and ẍ_d, each plus its noise sample."""
+    L = LANES
+    adm = disturbance_accel(W[R_XD * L + l], W[R_VD * L + l], W[R_XC * L + l],
+                            W[(R_P + OMEGA_D) * L + l]) + W[(R_NOISE + 4) * L + l]
+    f_m = W[R_X1 * L + l] + W[R_NOISE * L + l]
+    q = W[R_QUANT * L + l]
+    if q > 0.0:
+        f_m = clip(math.floor(f_m / q + 0.5) * q, -q * 32768.0, q * 32767.0)
+    p_m = W[R_X3 * L + l] + W[(R_NOISE + 1) * L + l]
+    v_m = W[R_X2 * L + l] + W[(R_NOISE + 2) * L + l]
+    vd_m = W[R_VD * L + l] + W[(R_NOISE + 3) * L + l]
+    return f_m, p_m, v_m, vd_m, adm
+
+
 @njit(cache=True, error_model="numpy")
-def _initial_cstate(kind, nominal, cs, l):
-    if kind == 1:  # ABC: parameter estimates start at their nominal values
-        cs[0, l] = nominal[TH2]
-        cs[1, l] = nominal[TH4]
-        cs[2, l] = nominal[TH5]
+def _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr, ts):
+    """Sample k for every lane of the block: measure, controller law, score, saturate
+    and hold u.  The lane loops have no control flow that LLVM cannot turn into
+    selects, so they vectorise like the RK4 loop."""
+    L = LANES
+    C0, C1, C2 = R_CS * L, (R_CS + 1) * L, (R_CS + 2) * L
+    if kind == 0:
+        for l in range(L):
+            f_m, p_m, v_m, vd_m, adm = _measure(W, l)
+            ucmd, W[C0 + l] = pi_law(f_m, W[R_FR * L + l], W[C0 + l],
+                                     W[R_G * L + l], W[(R_G + 1) * L + l])
+            W[R_UCMD * L + l] = ucmd
+            W[R_AUX * L + l] = W[C0 + l]
+    elif kind == 1:
+        for l in range(L):
+            f_m, p_m, v_m, vd_m, adm = _measure(W, l)
+            ql, W[C0 + l], W[C1 + l], W[C2 + l], z1, z2, z3 = abc_law(
+                f_m, v_m, p_m, vd_m, adm, W[R_FR * L + l], W[(R_FR + 1) * L + l],
+                W[(R_FR + 2) * L + l], W[(R_FR + 3) * L + l], W[C0 + l], W[C1 + l], W[C2 + l],
+                W[R_G * L + l], W[(R_G + 1) * L + l], W[(R_G + 2) * L + l],
+                W[(R_G + 3) * L + l], W[(R_G + 4) * L + l], W[(R_G + 5) * L + l],
+                W[(R_G + 6) * L + l], W[(R_G + 7) * L + l], W[(R_G + 8) * L + l],
+                W[(R_G + 9) * L + l], W[(R_G + 10) * L + l], kf, th1, th3, th6, ts)
+            W[R_UCMD * L + l] = flow_to_voltage(ql, p_m, qr, umax, ps, dpr)
+            W[R_AUX * L + l] = z3
     else:
-        cs[0, l] = 0.0
-        cs[1, l] = 0.0
-        cs[2, l] = 0.0
+        for l in range(L):
+            f_m, p_m, v_m, vd_m, adm = _measure(W, l)
+            ql, W[C0 + l], W[C1 + l], W[C2 + l], sigma = rasmc_law(
+                f_m, v_m, p_m, vd_m, adm, W[R_FR * L + l], W[(R_FR + 1) * L + l],
+                W[(R_FR + 2) * L + l], W[(R_FR + 3) * L + l], W[C0 + l], W[C1 + l], W[C2 + l],
+                W[R_G * L + l], W[(R_G + 1) * L + l], W[(R_G + 2) * L + l],
+                W[(R_G + 3) * L + l], W[(R_G + 4) * L + l], W[(R_G + 5) * L + l],
+                W[(R_G + 6) * L + l], W[(R_G + 7) * L + l], W[(R_G + 8) * L + l],
+                W[(R_G + 9) * L + l], kf, th1, th2, th3, th4, th5, th6, ts)
+            W[R_UCMD * L + l] = flow_to_voltage(ql, p_m, qr, umax, ps, dpr)
+            W[R_AUX * L + l] = sigma
+    for l in range(L):
+        alive = W[R_DIV * L + l] == 0.0
+        # --- score (true force at t_k)
+        e = W[R_FR * L + l] - W[R_X1 * L + l]
+        sse, peak = W[R_SSE * L + l], W[R_PEAK * L + l]
+        W[R_SSE * L + l] = sse + e * e if alive else sse
+        W[R_PEAK * L + l] = max(peak, abs(e)) if alive else peak
+        # --- a non-finite command diverges the run (x − x == 0 only for finite x)
+        ucmd = W[R_UCMD * L + l]
+        bad = not (ucmd - ucmd == 0.0)
+        ucmd = 0.0 if bad else ucmd
+        W[R_UCMD * L + l] = ucmd
+        W[R_DIVK * L + l] = float(k) if (bad and alive) else W[R_DIVK * L + l]
+        alive = alive and not bad
+        W[R_DIV * L + l] = 0.0 if alive else 1.0
+        nsat = W[R_NSAT * L + l]
+        W[R_NSAT * L + l] = nsat + 1.0 if (alive and abs(ucmd) >= umax) else nsat
+        # --- saturate, optional one-sample computation delay, chattering energy
+        u = clip(ucmd, -umax, umax)
+        pending = W[R_UPEND * L + l]
+        delayed = W[R_DELAY * L + l] == 1.0
+        W[R_UPEND * L + l] = u if delayed else pending
+        u = pending if delayed else u
+        du = u - W[R_UPREV * L + l]
+        chat = W[R_CHAT * L + l]
+        W[R_CHAT * L + l] = chat + du ** 2 if (k > 0 and alive) else chat
+        W[R_UPREV * L + l] = u
+        W[R_U * L + l] = u
+
+
+@njit(cache=True, error_model="numpy")
+def _reset_lane(kind, nominal, W, l, f0):
+    """Initial state of lane l (force f0 at rest, the pressure that balances it) and
+    initial controller memory."""
+    L = LANES
+    W[R_X1 * L + l] = f0
+    W[R_X2 * L + l] = 0.0
+    W[R_X3 * L + l] = f0 / W[(R_P + TH1) * L + l] * W[(R_P + TH3) * L + l]
+    W[R_XD * L + l] = 0.0
+    W[R_VD * L + l] = 0.0
+    if kind == 1:  # ABC: parameter estimates start at their nominal values
+        W[R_CS * L + l] = nominal[TH2]
+        W[(R_CS + 1) * L + l] = nominal[TH4]
+        W[(R_CS + 2) * L + l] = nominal[TH5]
+    else:
+        W[R_CS * L + l] = 0.0
+        W[(R_CS + 1) * L + l] = 0.0
+        W[(R_CS + 2) * L + l] = 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -79,28 +182,21 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
     L = LANES
     n_runs = run_cand.size
     N = ref.shape[2]
-    P = np.empty((N_PARAMS, L))
-    G = np.zeros((N_GAINS_MAX, L))
     inst = np.empty(L, np.int64)
-    x1 = np.empty(L); x2 = np.empty(L); x3 = np.empty(L); xd = np.empty(L); vd = np.empty(L)
-    ua = np.zeros(L); upend = np.zeros(L); uprev = np.zeros(L); xck = np.zeros(L)
-    cs = np.zeros((N_CSTATE, L))
-    sse = np.zeros(L); peak = np.zeros(L); chat = np.zeros(L); nsat = np.zeros(L)
-    div = np.zeros(L); divk = np.full(L, -1.0)
     ng = gains.shape[1]
-    W = np.zeros(N_WORK * L)      # flat lane block: states, u, x_c, true parameters
+    W = np.zeros(N_WORK * L)      # the lane block, rows R_* above
     for l in range(L):
-        r = min(b * L + l, n_runs - 1)
+        r = min(b * L + l, n_runs - 1)   # a partial block repeats its last run
         i = run_inst[r]
         inst[l] = i
         for j in range(N_PARAMS):
-            P[j, l] = true_params[i, j]
             W[(R_P + j) * L + l] = true_params[i, j]
         for j in range(ng):
-            G[j, l] = gains[run_cand[r], j]
-        x1[l] = ref[i, 0, 0]; x2[l] = 0.0; x3[l] = ref[i, 0, 0] / true_params[i, TH1] * true_params[i, TH3]
-        xd[l] = 0.0; vd[l] = 0.0
-        _initial_cstate(kind, nominal, cs, l)
+            W[(R_G + j) * L + l] = gains[run_cand[r], j]
+        W[R_QUANT * L + l] = quant[i]
+        W[R_DELAY * L + l] = float(delay[i])
+        W[R_DIVK * L + l] = -1.0
+        _reset_lane(kind, nominal, W, l, ref[i, 0, 0])
     kf, th1, th2, th3 = nominal[KF], nominal[TH1], nominal[TH2], nominal[TH3]
     th4, th5, th6 = nominal[TH4], nominal[TH5], nominal[TH6]
     qr, umax, ps, dpr, ts = nominal[QR], nominal[UMAX], nominal[PS], nominal[DPR], nominal[TS]
@@ -109,105 +205,61 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
         for l in range(L):
             i = inst[l]
             # --- divergence (§4): non-finite state or |F| > 10× reference peak
-            bad = not (math.isfinite(x1[l]) and math.isfinite(x2[l]) and math.isfinite(x3[l])
-                       and math.isfinite(cs[0, l]) and math.isfinite(cs[1, l]) and math.isfinite(cs[2, l]))
-            if bad or abs(x1[l]) > thresh[i]:
-                if div[l] == 0.0:
-                    div[l] = 1.0
-                    divk[l] = k
-                x1[l] = ref[i, 0, 0]; x2[l] = 0.0; x3[l] = ref[i, 0, 0] / P[TH1, l] * P[TH3, l]
-                xd[l] = 0.0; vd[l] = 0.0; upend[l] = 0.0; uprev[l] = 0.0
-                _initial_cstate(kind, nominal, cs, l)
-            fr = ref[i, 0, k]; dfr = ref[i, 1, k]; ddfr = ref[i, 2, k]; dddfr = ref[i, 3, k]
-            xck[l] = xc[i, k]
-            # --- measurement (§3.3)
-            adm = disturbance_accel(xd[l], vd[l], xck[l], P[OMEGA_D, l]) + noise[i, 4, k]
-            f_m = x1[l] + noise[i, 0, k]
-            q = quant[i]
-            if q > 0.0:
-                f_m = clip(math.floor(f_m / q + 0.5) * q, -q * 32768.0, q * 32767.0)
-            p_m = x3[l] + noise[i, 1, k]
-            v_m = x2[l] + noise[i, 2, k]
-            vd_m = vd[l] + noise[i, 3, k]
-            # --- score (true force)
-            e = fr - x1[l]
-            if div[l] == 0.0:
-                sse[l] += e * e
-                peak[l] = max(peak[l], abs(e))
-            # --- controller law
+            x1 = W[R_X1 * L + l]
+            bad = not (math.isfinite(x1) and math.isfinite(W[R_X2 * L + l])
+                       and math.isfinite(W[R_X3 * L + l]) and math.isfinite(W[R_CS * L + l])
+                       and math.isfinite(W[(R_CS + 1) * L + l])
+                       and math.isfinite(W[(R_CS + 2) * L + l]))
+            if bad or abs(x1) > thresh[i]:
+                if W[R_DIV * L + l] == 0.0:
+                    W[R_DIV * L + l] = 1.0
+                    W[R_DIVK * L + l] = k
+                _reset_lane(kind, nominal, W, l, ref[i, 0, 0])
+                W[R_UPEND * L + l] = 0.0
+                W[R_UPREV * L + l] = 0.0
+            # --- this sample's inputs from the lane's scenario instance
+            for j in range(4):
+                W[(R_FR + j) * L + l] = ref[i, j, k]
+            W[R_XC * L + l] = xc[i, k]
+            for j in range(5):
+                W[(R_NOISE + j) * L + l] = noise[i, j, k]
             if want_trace:
                 r = b * L + l
                 if r < n_runs:   # state and controller memory the law sees at t_k
-                    trace[r, T_VEL, k] = x2[l]
-                    trace[r, T_PRES, k] = x3[l]
-                    trace[r, T_XD, k] = xd[l]
-                    trace[r, T_VD, k] = vd[l]
-                    trace[r, T_C0, k] = cs[0, l]
-                    trace[r, T_C1, k] = cs[1, l]
-                    trace[r, T_C2, k] = cs[2, l]
-            aux = 0.0
-            if kind == 0:
-                ucmd, cs[0, l] = pi_law(f_m, fr, cs[0, l], G[0, l], G[1, l])
-                aux = cs[0, l]
-            elif kind == 1:
-                ql, cs[0, l], cs[1, l], cs[2, l], z1, z2, z3 = abc_law(
-                    f_m, v_m, p_m, vd_m, adm, fr, dfr, ddfr, dddfr, cs[0, l], cs[1, l], cs[2, l],
-                    G[0, l], G[1, l], G[2, l], G[3, l], G[4, l], G[5, l], G[6, l], G[7, l], G[8, l],
-                    G[9, l], G[10, l], kf, th1, th3, th6, ts)
-                ucmd = flow_to_voltage(ql, p_m, qr, umax, ps, dpr)
-                aux = z3
-            else:
-                ql, cs[0, l], cs[1, l], cs[2, l], sigma = rasmc_law(
-                    f_m, v_m, p_m, vd_m, adm, fr, dfr, ddfr, dddfr, cs[0, l], cs[1, l], cs[2, l],
-                    G[0, l], G[1, l], G[2, l], G[3, l], G[4, l], G[5, l], G[6, l], G[7, l], G[8, l],
-                    G[9, l], kf, th1, th2, th3, th4, th5, th6, ts)
-                ucmd = flow_to_voltage(ql, p_m, qr, umax, ps, dpr)
-                aux = sigma
-            if not math.isfinite(ucmd):
-                ucmd = 0.0
-                if div[l] == 0.0:
-                    div[l] = 1.0
-                    divk[l] = k
-            if div[l] == 0.0 and abs(ucmd) >= umax:
-                nsat[l] += 1.0
-            u = clip(ucmd, -umax, umax)
-            if delay[i] == 1:           # one sample of computation delay
-                u, upend[l] = upend[l], u
-            if k > 0 and div[l] == 0.0:
-                chat[l] += (u - uprev[l]) ** 2
-            uprev[l] = u
-            ua[l] = u
-            if want_trace and div[l] != 0.0:   # a diverged lane only idles: no trace
+                    trace[r, T_VEL, k] = W[R_X2 * L + l]
+                    trace[r, T_PRES, k] = W[R_X3 * L + l]
+                    trace[r, T_XD, k] = W[R_XD * L + l]
+                    trace[r, T_VD, k] = W[R_VD * L + l]
+                    trace[r, T_C0, k] = W[R_CS * L + l]
+                    trace[r, T_C1, k] = W[(R_CS + 1) * L + l]
+                    trace[r, T_C2, k] = W[(R_CS + 2) * L + l]
+        # --- measure, score, controller law, saturate and hold u
+        _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr, ts)
+        if want_trace:
+            for l in range(L):
                 r = b * L + l
-                if r < n_runs:
+                if r >= n_runs:
+                    continue
+                if W[R_DIV * L + l] != 0.0:   # a diverged lane only idles: no trace
                     for c in range(N_TRACE):
                         trace[r, c, k] = np.nan
-            elif want_trace:
-                r = b * L + l
-                if r < n_runs:
-                    trace[r, T_FORCE, k] = x1[l]
-                    trace[r, T_REF, k] = fr
-                    trace[r, T_U, k] = u
-                    trace[r, T_UCMD, k] = ucmd
-                    trace[r, T_AUX, k] = aux
+                else:
+                    trace[r, T_FORCE, k] = W[R_X1 * L + l]
+                    trace[r, T_REF, k] = W[R_FR * L + l]
+                    trace[r, T_U, k] = W[R_U * L + l]
+                    trace[r, T_UCMD, k] = W[R_UCMD * L + l]
+                    trace[r, T_AUX, k] = W[R_AUX * L + l]
         # --- plant: n_sub RK4 substeps with u and x_c held (zero-order hold)
-        for l in range(L):
-            W[R_X1 * L + l] = x1[l]; W[R_X2 * L + l] = x2[l]; W[R_X3 * L + l] = x3[l]
-            W[R_XD * L + l] = xd[l]; W[R_VD * L + l] = vd[l]
-            W[R_U * L + l] = ua[l]; W[R_XC * L + l] = xck[l]
         _integrate_lanes(W, n_sub, dt)
-        for l in range(L):
-            x1[l] = W[R_X1 * L + l]; x2[l] = W[R_X2 * L + l]; x3[l] = W[R_X3 * L + l]
-            xd[l] = W[R_XD * L + l]; vd[l] = W[R_VD * L + l]
     for l in range(L):
         r = b * L + l
         if r < n_runs:
-            metrics[r, M_SSE] = sse[l]
-            metrics[r, M_PEAK] = peak[l]
-            metrics[r, M_CHATTER] = chat[l]
-            metrics[r, M_SAT] = nsat[l]
-            metrics[r, M_DIVERGED] = div[l]
-            metrics[r, M_DIVERGED_K] = divk[l]
+            metrics[r, M_SSE] = W[R_SSE * L + l]
+            metrics[r, M_PEAK] = W[R_PEAK * L + l]
+            metrics[r, M_CHATTER] = W[R_CHAT * L + l]
+            metrics[r, M_SAT] = W[R_NSAT * L + l]
+            metrics[r, M_DIVERGED] = W[R_DIV * L + l]
+            metrics[r, M_DIVERGED_K] = W[R_DIVK * L + l]
 
 
 @njit(parallel=True, cache=True, error_model="numpy")

@@ -200,8 +200,49 @@ class StudySpec(_Strict):
         return hashlib.sha256(blob).hexdigest()[:16]
 
 
+class ControllerEntry(_Strict):
+    """One controller of a comparison study: what to tune and hold fixed."""
+
+    options: dict[str, str] = {}
+    tune: dict[str, GainRange | None] | list[str]
+    fixed: dict[str, float] = {}
+    constraints: list[ConstraintSpec] = []
+
+
+class ComparisonSpec(_Strict):
+    """Several controllers each tuned on the same scenarios and objectives (one sub-study
+    per controller, named ``<name>-<controller>``)."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    description: str = ""
+    controllers: dict[Literal["pi", "abc", "rasmc"], ControllerEntry] = Field(min_length=1)
+    scenarios: list[ScenarioSpec] = Field(min_length=1)
+    duration_s: float = Field(2.0, ge=0.01, le=3600)
+    n_sub: int = Field(10, ge=1, le=1000)
+    objectives: list[ObjectiveSpec] = Field(min_length=1, max_length=4)
+    optimizer: OptimizerSpec = OptimizerSpec()
+    storage: str | None = None
+
+    def studies(self) -> list[StudySpec]:
+        shared = self.model_dump(mode="python", exclude={"controllers", "name", "description"})
+        out = []
+        for ctrl, entry in self.controllers.items():
+            d = {**shared, **entry.model_dump(mode="python"), "controller": ctrl,
+                 "name": f"{self.name}-{ctrl}", "description": f"{self.description} ({ctrl})"}
+            out.append(StudySpec.model_validate(d))
+        return out
+
+
 def load_study(path: str | Path) -> tuple[StudySpec, Path]:
-    """Load and validate a study file; returns the spec and the file's folder."""
+    """Load and validate a single-controller study file; returns the spec and its folder."""
+    spec, base = load_study_file(path)
+    if isinstance(spec, ComparisonSpec):
+        raise StudyError(f"{path}: is a comparison study (key 'controllers'); use load_study_file")
+    return spec, base
+
+
+def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]:
+    """Load and validate a study file (single-controller or comparison)."""
     p = Path(path)
     try:
         text = p.read_text()
@@ -213,8 +254,12 @@ def load_study(path: str | Path) -> tuple[StudySpec, Path]:
         raise StudyError(f"{p}: not valid YAML ({str(exc).splitlines()[0]})") from None
     if not isinstance(data, dict):
         raise StudyError(f"{p}: expected a mapping of study keys at the top level")
+    model = ComparisonSpec if "controllers" in data else StudySpec
     try:
-        return StudySpec.model_validate(data), p.parent
+        spec = model.model_validate(data)
+        if isinstance(spec, ComparisonSpec):
+            spec.studies()
+        return spec, p.parent
     except ValidationError as exc:
         err = exc.errors()[0]
         loc = ".".join(str(x) for x in err["loc"]) or "(top level)"

@@ -54,10 +54,29 @@ def default_storage(results_dir: Path) -> str:
     return f"sqlite:///{results_dir / 'study.db'}"
 
 
+def make_storage(url: str) -> optuna.storages.BaseStorage:
+    """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
+    ``synchronous=NORMAL``: durable across a killed process (not across power loss) and
+    several times faster per trial than the default rollback journal."""
+    storage = optuna.storages.RDBStorage(url, heartbeat_interval=None)
+    if url.startswith("sqlite"):
+        from sqlalchemy import event
+
+        def _pragmas(dbapi_conn, _record):
+            cur = dbapi_conn.cursor()
+            cur.execute("PRAGMA journal_mode=WAL")
+            cur.execute("PRAGMA synchronous=NORMAL")
+            cur.close()
+
+        event.listen(storage.engine, "connect", _pragmas)
+        storage.engine.dispose()
+    return storage
+
+
 def open_study(spec: StudySpec, storage: str, study_name: str) -> optuna.Study:
     """Create or load the study; refuse one stored with another problem hash."""
     directions = ["minimize"] * len(spec.objectives)
-    study = optuna.create_study(storage=storage, study_name=study_name, directions=directions,
+    study = optuna.create_study(storage=make_storage(storage), study_name=study_name, directions=directions,
                                 sampler=make_sampler(spec), load_if_exists=True)
     stored = study.user_attrs.get(HASH_ATTR)
     h = spec.problem_hash()

@@ -1,0 +1,26 @@
+# Robust tuning: CVaR(0.9) of the RMSE over 32 sampled true plants per disturbance
+# (B_p, C_ip, beta_e, m_p from MODEL.md §3.4), with rig sensors (noise, 16-bit force
+# quantisation, one sample of computation delay).  The controller keeps the nominal model.
+name: rasmc_robust
+description: RASMC robust to the parameter box, rig sensors, CVaR over 2 x 32 plants.
+controller: rasmc
+tune:
+  h: {low: 0.1, high: 1000}
+  beta: {low: 0.01, high: 1.0e6}
+  c1: {low: 10, high: 3000}
+  c2: {low: 10, high: 3000}
+  k1_bar: {low: 1, high: 1.0e5}
+  k2_bar: {low: 10, high: 3000}
+  eps1: {low: 1.0e-24, high: 1.0e-12}
+  eps2: {low: 1.0e-30, high: 1.0e-18}
+  eps3: {low: 1.0e-10, high: 1.0}
+  phi: {low: 1.0, high: 1.0e7}
+scenarios:
+  - {reference: multisine, disturbance: step, sensors: rig, seed: 1, uncertainty: {n_plants: 32, seed: 11, include_nominal: true}}
+  - {reference: multisine, disturbance: random, sensors: rig, seed: 2, uncertainty: {n_plants: 32, seed: 12, include_nominal: true}}
+objectives:
+  - {metric: rmse, aggregate: cvar, alpha: 0.9}
+constraints:
+  - {type: saturation_fraction, max: 0.02}
+  - {type: q_margin, min: 0}
+optimizer: {sampler: cmaes, n_trials: 400, batch_size: 40, seed: 3, penalty: 10}

@@ -1,0 +1,23 @@
+# RASMC, all gains including the three adaptation rates (log-scaled over decades, as the
+# kappa-consistent law needs), tuned for RMSE under the paper's step disturbance.
+name: rasmc_step
+description: RASMC tuned for RMSE on the multisine reference with the 0.5 mm / 2 Hz step disturbance.
+controller: rasmc
+tune:
+  h: {low: 0.1, high: 1000}
+  beta: {low: 0.01, high: 1.0e6}
+  c1: {low: 10, high: 3000}
+  c2: {low: 10, high: 3000}
+  k1_bar: {low: 1, high: 1.0e5}
+  k2_bar: {low: 10, high: 3000}
+  eps1: {low: 1.0e-24, high: 1.0e-12}
+  eps2: {low: 1.0e-30, high: 1.0e-18}
+  eps3: {low: 1.0e-10, high: 1.0}
+scenarios:
+  - {reference: multisine, disturbance: step}
+objectives:
+  - {metric: rmse, aggregate: mean}
+constraints:
+  - {type: saturation_fraction, max: 0.01}
+  - {type: q_margin, min: 0}
+optimizer: {sampler: tpe, n_trials: 600, batch_size: 50, seed: 1}
