@@ -14,6 +14,7 @@ import click
 
 from .control import GainError, get_controller
 from .model.scenarios import DISTURBANCES, SENSORS, Scenario, ScenarioError
+from .rig.gainfile import GainFileError, load_gain_file
 
 
 class UserError(click.ClickException):
@@ -82,7 +83,6 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
     try:
         options = _parse_assignments(option_items, "option")
         if gains_file is not None:
-            from .rig.gainfile import load_gain_file
             loaded = load_gain_file(gains_file)
             if controller is not None and controller != loaded.controller:
                 raise UserError(f"{gains_file}: holds gains for {loaded.controller!r}, "
@@ -105,7 +105,7 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
                             disturbance_file=disturbance_file)
         result = run_simulation(spec, gains, scenario, options=opts, n_sub=n_sub_i,
                                 traces=bool(plot or trace))
-    except (GainError, ScenarioError) as exc:
+    except (GainError, ScenarioError, GainFileError) as exc:
         raise UserError(str(exc)) from None
     summary = result.run_summary()
     if trace:
@@ -151,22 +151,52 @@ def paper_comparison_cmd(out, n_sub):
 @click.option("--study-name", default=None, help="store under another name (a new study)")
 @click.option("--results-dir", default="results", show_default=True, help="root of results folders")
 @click.option("--quiet", is_flag=True, help="no progress bar")
-def run(study_file, n_trials, storage, study_name, results_dir, quiet):
+@click.option("--workers", type=click.IntRange(1, 256), default=1,
+              help="local worker processes on the same storage (needs PostgreSQL for > 1)")
+def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers):
     """Run or resume a tuning study and write results/<study>/."""
-    from .tuning.runner import run_study
+    from .tuning.runner import WorkerError, run_study
     from .tuning.spec import StudyError
-    from .tuning.study import StudyMismatch
+    from .tuning.study import StorageLost, StudyMismatch
 
     try:
         r = run_study(study_file, n_trials=n_trials, storage=storage, study_name=study_name,
-                      results_root=results_dir, progress=not quiet)
-    except (StudyError, StudyMismatch, GainError, ScenarioError) as exc:
+                      results_root=results_dir, progress=not quiet, workers=workers)
+    except (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost) as exc:
         raise UserError(str(exc)) from None
     info = r.info
     click.echo(f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {info['n_complete']} complete, "
                f"{info['n_feasible']} feasible; best trial {info['best_trial']}"
                + (f" {info['best']}" if info.get("best") else ""))
     click.echo(f"results in {r.results_dir}/")
+
+
+@main.command()
+@click.argument("study_file", metavar="STUDY.yaml")
+@click.option("--storage", required=True, help="Optuna storage URL shared by all workers (PostgreSQL)")
+@click.option("--study-name", default=None, help="study to join (default: the file's name)")
+@click.option("--n-trials", type=click.IntRange(1, 10_000_000), default=None, help="total complete trials")
+@click.option("--rank", type=click.IntRange(0, 1_000_000), default=None,
+              help="worker index: its own sampler seed stream (default: from the process id)")
+@click.option("--quiet", is_flag=True, help="no progress bar")
+def worker(study_file, storage, study_name, n_trials, rank, quiet):
+    """Join a study on a shared storage and evaluate batches until its total is reached."""
+    import os
+
+    from .tuning.runner import WorkerError, run_worker
+    from .tuning.spec import StudyError
+    from .tuning.study import StorageLost, StudyMismatch
+
+    try:
+        rep = run_worker(study_file, storage=storage, study_name=study_name, n_trials=n_trials,
+                         rank=rank if rank is not None else os.getpid() % 100_000 + 1, progress=not quiet)
+    except (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost) as exc:
+        raise UserError(str(exc)) from None
+    if rep.interrupted:
+        click.echo(f"interrupted after finishing the current batch: {rep.n_new} trials told", err=True)
+        sys.exit(130)
+    if not quiet:
+        click.echo(f"worker done: {rep.n_new} trials in {rep.wall_s:.1f} s")
 
 
 @main.command()
@@ -191,6 +221,86 @@ def show(results_folder, top):
         return
     with pd.option_context("display.width", 200, "display.max_columns", 40):
         click.echo(feas[["number"] + objs + gains].head(top).to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+
+
+@main.command()
+@click.argument("results_folder", metavar="results/<study>")
+@click.option("--trial", type=int, default=None, help="trial number to export")
+@click.option("--best", "pick_best", is_flag=True, help="the best feasible trial (default)")
+@click.option("--knee", is_flag=True, help="the knee of the Pareto front (multi-objective)")
+@click.option("-o", "--output", required=True, metavar="FILE", help="file to write")
+@click.option("--format", "fmt", default="yaml", show_default=True, help="yaml, matlab or c-header")
+@click.option("--force", is_flag=True, help="export despite violations (written into the file)")
+def export(results_folder, trial, pick_best, knee, output, fmt, force):
+    """Export a trial's gains for the rig controller (YAML, MATLAB script or C header)."""
+    from .rig.export import ExportError, export as do_export
+
+    if sum([trial is not None, pick_best, knee]) > 1:
+        raise UserError("give at most one of --trial N, --best, --knee")
+    try:
+        doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
+    except (ExportError, GainError, ScenarioError) as exc:
+        raise UserError(str(exc)) from None
+    viol = doc["certificates"]["violations"]
+    click.echo(f"wrote {output} ({fmt}): {doc['controller']} trial {doc['provenance']['trial']} of "
+               f"{doc['provenance']['study']}, {doc['checksum'][:19]}…"
+               + (f"; FORCED with {len(viol)} violation(s)" if viol else ""))
+
+
+@main.command()
+@click.argument("gain_file", required=False, metavar="[FILE.yaml]")
+@click.option("--controller", default=None, help="pi, abc or rasmc (without FILE)")
+@click.option("--preset", default=None, help="gain preset, e.g. 'paper'")
+@click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE")
+@click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE")
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object")
+def check(gain_file, controller, preset, gain_items, option_items, as_json):
+    """Stability certificates of a gain set, or validate + re-check an exported FILE.yaml.
+
+    Exit status: 0 all checks pass, 1 a check fails (drift, certificate), 2 bad input.
+    """
+    if gain_file is not None:
+        from .rig.export import check_file
+        from .rig.gainfile import GainFileError
+
+        if controller or preset or gain_items:
+            raise UserError("give either FILE.yaml or --controller/--preset/--gain, not both")
+        try:
+            rep = check_file(gain_file)
+        except GainFileError as exc:
+            raise UserError(str(exc)) from None
+        if as_json:
+            click.echo(json.dumps({k: v for k, v in rep.items() if k != "simulated"}, default=str))
+        else:
+            click.echo(f"{gain_file}: schema and checksum ok ({rep['controller']})")
+            click.echo("  recorded objective values: " + ("reproduce" if rep["reproduces"] else "DRIFT"))
+            for d in rep["drift"]:
+                click.echo(f"    {d['metric']} on {d['scenario']}: recorded {d['recorded']:.6g}, now {d['now']}")
+            click.echo("  certificates: " + ("hold" if not rep["certificate_problems"]
+                                             else "FAIL — " + "; ".join(rep["certificate_problems"])))
+        sys.exit(0 if rep["ok"] else 1)
+    if controller is None:
+        raise UserError("give FILE.yaml or --controller; allowed controllers: pi, abc, rasmc")
+    from .stability.check import check_gains
+
+    try:
+        spec = get_controller(controller)
+        gains = spec.resolve(preset, _parse_gains(controller, gain_items))
+        opts = spec.resolve_options(preset, _parse_assignments(option_items, "option"))
+    except GainError as exc:
+        raise UserError(str(exc)) from None
+    rep = check_gains(controller, gains, opts)
+    if as_json:
+        click.echo(json.dumps(rep, default=str))
+        return
+    click.echo(f"controller {controller}: " + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
+    if rep.get("q_margin") is not None:
+        click.echo(f"  Q margin  eig {rep['q_margin']:.6g}   LMI {rep['q_margin_lmi']:.6g}   "
+                   f"positive definite: {'yes' if rep['q_positive_definite'] else 'NO'}")
+    click.echo(f"  sampled-data (1 kHz, ZOH) spectral radius max {rep['spectral_radius_max']:.6g} — "
+               + ("certified" if rep["sampled_data_certified"] else f"NOT certified (worst {rep.get('worst_vertex')})"))
+    if rep.get("neutral_modes"):
+        click.echo(f"  neutral modes (adaptive integrators outside the loop): {rep['neutral_modes']}")
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

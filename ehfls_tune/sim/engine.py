@@ -46,9 +46,9 @@ R_G = R_CS + N_CSTATE                     # N_GAINS_MAX rows
 R_FR = R_G + N_GAINS_MAX                  # 4 rows: F_r and its first three derivatives
 R_NOISE = R_FR + 4                        # 5 rows, channels as in Instances.noise
 # Per-lane scalars: sensor set-up, pending/previous valve input, law output, metrics.
-(R_QUANT, R_DELAY, R_UPEND, R_UPREV, R_UCMD, R_AUX,
- R_SSE, R_PEAK, R_CHAT, R_NSAT, R_DIV, R_DIVK) = range(R_NOISE + 5, R_NOISE + 17)
-N_WORK = R_NOISE + 17
+(R_QUANT, R_DELAY, R_UPEND, R_UPREV, R_QL, R_PM, R_UCMD, R_AUX,
+ R_SSE, R_PEAK, R_CHAT, R_NSAT, R_DIV, R_DIVK) = range(R_NOISE + 5, R_NOISE + 19)
+N_WORK = R_NOISE + 19
 
 
 @njit(cache=True, error_model="numpy")
@@ -80,8 +80,14 @@ def _measure(W, l):
                             W[(R_P + OMEGA_D) * L + l]) + W[(R_NOISE + 4) * L + l]
     f_m = W[R_X1 * L + l] + W[R_NOISE * L + l]
     q = W[R_QUANT * L + l]
-    if q > 0.0:
-        f_m = clip(math.floor(f_m / q + 0.5) * q, -q * 32768.0, q * 32767.0)
+    # 16-bit ADC: computed for every lane and selected, so the lane loop stays
+    # branch-free; the clip is written out because min()/max() of two lane values
+    # are calls that only get inlined after LLVM has given up vectorising the loop.
+    f_q = math.floor(f_m / q + 0.5) * q
+    lo, hi = -q * 32768.0, q * 32767.0
+    f_q = lo if lo > f_q else f_q        # == clip(f_q, lo, hi)
+    f_q = hi if hi < f_q else f_q
+    f_m = f_q if q > 0.0 else f_m
     p_m = W[R_X3 * L + l] + W[(R_NOISE + 1) * L + l]
     v_m = W[R_X2 * L + l] + W[(R_NOISE + 2) * L + l]
     vd_m = W[R_VD * L + l] + W[(R_NOISE + 3) * L + l]
@@ -112,7 +118,8 @@ def _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, d
                 W[(R_G + 3) * L + l], W[(R_G + 4) * L + l], W[(R_G + 5) * L + l],
                 W[(R_G + 6) * L + l], W[(R_G + 7) * L + l], W[(R_G + 8) * L + l],
                 W[(R_G + 9) * L + l], W[(R_G + 10) * L + l], kf, th1, th3, th6, ts)
-            W[R_UCMD * L + l] = flow_to_voltage(ql, p_m, qr, umax, ps, dpr)
+            W[R_QL * L + l] = ql
+            W[R_PM * L + l] = p_m
             W[R_AUX * L + l] = z3
     else:
         for l in range(L):
@@ -124,8 +131,15 @@ def _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, d
                 W[(R_G + 3) * L + l], W[(R_G + 4) * L + l], W[(R_G + 5) * L + l],
                 W[(R_G + 6) * L + l], W[(R_G + 7) * L + l], W[(R_G + 8) * L + l],
                 W[(R_G + 9) * L + l], kf, th1, th2, th3, th4, th5, th6, ts)
-            W[R_UCMD * L + l] = flow_to_voltage(ql, p_m, qr, umax, ps, dpr)
+            W[R_QL * L + l] = ql
+            W[R_PM * L + l] = p_m
             W[R_AUX * L + l] = sigma
+    if kind != 0:
+        # Valve inversion in its own loop: its sqrt(max(x, floor)) stays a libm call
+        # (errno) that LLVM cannot vectorise, and would stop the law loop vectorising.
+        for l in range(L):
+            W[R_UCMD * L + l] = flow_to_voltage(W[R_QL * L + l], W[R_PM * L + l],
+                                                qr, umax, ps, dpr)
     for l in range(L):
         alive = W[R_DIV * L + l] == 0.0
         # --- score (true force at t_k)
@@ -151,7 +165,7 @@ def _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, d
         u = pending if delayed else u
         du = u - W[R_UPREV * L + l]
         chat = W[R_CHAT * L + l]
-        W[R_CHAT * L + l] = chat + du ** 2 if (k > 0 and alive) else chat
+        W[R_CHAT * L + l] = chat + du * du if (k > 0 and alive) else chat
         W[R_UPREV * L + l] = u
         W[R_U * L + l] = u
 

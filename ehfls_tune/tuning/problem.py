@@ -73,15 +73,21 @@ class TuningProblem:
         self.names = list(spec.tune)
         self.bounds = [spec.bounds(n) for n in self.names]
         self.nominal = nominal
+        self.base_dir = base_dir
         self.instances = build_instances(spec.build_scenarios(base_dir), nominal)
-        ref_peak = np.abs(self.instances.reference[:, 0, :]).max(axis=1)
-        n_t = self.instances.n_samples
-        umax = nominal.valve_max_input_V
-        self.worst = {"rmse_N": 10 * ref_peak, "peak_error_N": 10 * ref_peak,
-                      "chattering_energy_V2": np.full_like(ref_peak, (2 * umax) ** 2 * n_t),
-                      "saturation_fraction": np.ones_like(ref_peak)}
+        self.worst = self.worst_case_bounds(self.instances, nominal)
         self.objectives: list[ObjectiveSpec] = list(spec.objectives)
         self.constraints: list[ConstraintSpec] = list(spec.constraints)
+
+    @staticmethod
+    def worst_case_bounds(instances, nominal: PlantParameters) -> dict[str, np.ndarray]:
+        """Per-instance value a diverged run is scored with, per metric field."""
+        ref_peak = np.abs(instances.reference[:, 0, :]).max(axis=1)
+        n_t = instances.n_samples
+        umax = nominal.valve_max_input_V
+        return {"rmse_N": 10 * ref_peak, "peak_error_N": 10 * ref_peak,
+                "chattering_energy_V2": np.full_like(ref_peak, (2 * umax) ** 2 * n_t),
+                "saturation_fraction": np.ones_like(ref_peak)}
 
     @property
     def objective_names(self) -> list[str]:

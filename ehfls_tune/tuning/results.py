@@ -6,12 +6,12 @@ always writes complete, consistent files.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import optuna
 import pandas as pd
-import yaml
 
 from .problem import TuningProblem
 from .study import constraints_of
@@ -83,6 +83,9 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 
     out.mkdir(parents=True, exist_ok=True)
+    (out / "study.json").write_text(json.dumps(
+        {"spec": problem.spec.model_dump(mode="json"), "base_dir": str(Path(problem.base_dir).resolve()),
+         "study_name": study_name}, indent=1))
     df = trials_frame(study, problem)
     df.to_csv(out / "trials.csv", index=False)
     names = problem.objective_names
@@ -111,18 +114,10 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
 
 def write_best_yaml(path: Path, problem: TuningProblem, study_name: str, trial: int,
                     gains: dict, row: pd.Series) -> None:
-    """best.yaml in the rig export format (see docs/export-files.md)."""
-    try:
-        from ..rig.gainfile import export_trial_file
-    except ImportError:  # export module not available: documented interim format
-        export_trial_file = None
-    if export_trial_file is not None:
-        export_trial_file(path, problem, study_name, trial, gains, row)
-        return
-    doc = {"controller": problem.controller.name, "options": problem.options,
-           "gains": gains, "study": study_name, "trial": trial,
-           "objectives": {n: float(row[n]) for n in problem.objective_names}}
-    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    """best.yaml in the rig export format (docs/export-files.md), violations written in."""
+    from ..rig.export import export_trial_file
+
+    export_trial_file(path, problem, study_name, trial, gains, row)
 
 
 def _paper_evaluation(problem: TuningProblem):

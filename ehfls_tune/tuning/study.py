@@ -11,17 +11,29 @@ objective is kept in the user attributes).
 from __future__ import annotations
 
 import json
+import os
+import signal
+import threading
 import time
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import optuna
+from optuna.trial import TrialState
 
 from .problem import TuningProblem
 from .spec import StudySpec
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
+# we record heartbeats ourselves around each ask/tell batch (see _Heartbeat)
+warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used with Study.optimize")
+warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
+
+#: heartbeat of running trials and the silence after which they count as dead [s]
+HEARTBEAT_S = int(os.environ.get("EHFLS_HEARTBEAT_S", "5"))
+GRACE_S = int(os.environ.get("EHFLS_GRACE_S", "20"))
 
 HASH_ATTR = "ehfls_problem_hash"
 SPEC_ATTR = "ehfls_spec"
@@ -36,9 +48,12 @@ def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
     return list(trial.user_attrs.get("constraints", [1.0]))
 
 
-def make_sampler(spec: StudySpec) -> optuna.samplers.BaseSampler:
+def make_sampler(spec: StudySpec, rank: int = 0, n_existing: int = 0) -> optuna.samplers.BaseSampler:
+    """The study's sampler.  Its seed is the study seed shifted by the worker ``rank`` and by
+    the number of trials already stored, so that parallel workers and resumed runs never
+    replay an earlier random stream (reproducible: it depends only on seed, rank, history)."""
     o = spec.optimizer
-    seed = o.seed
+    seed = o.seed + 7919 * rank + 104729 * n_existing
     startup = o.n_startup_trials if o.n_startup_trials is not None else max(10, o.batch_size)
     if o.sampler in ("tpe", "motpe"):
         return optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup,
@@ -46,7 +61,8 @@ def make_sampler(spec: StudySpec) -> optuna.samplers.BaseSampler:
     if o.sampler == "nsga2":
         return optuna.samplers.NSGAIISampler(seed=seed, population_size=max(o.batch_size, 4))
     if o.sampler == "cmaes":
-        return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=0, popsize=max(o.batch_size, 4))
+        return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=0, popsize=max(o.batch_size, 4),
+                                            warn_independent_sampling=False)
     return optuna.samplers.RandomSampler(seed=seed)
 
 
@@ -58,7 +74,9 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
     """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
     ``synchronous=NORMAL``: durable across a killed process (not across power loss) and
     several times faster per trial than the default rollback journal."""
-    storage = optuna.storages.RDBStorage(url, heartbeat_interval=None)
+    storage = optuna.storages.RDBStorage(
+        url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+        engine_kwargs={} if url.startswith("sqlite") else {"pool_pre_ping": True})
     if url.startswith("sqlite"):
         from sqlalchemy import event
 
@@ -73,11 +91,15 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
     return storage
 
 
-def open_study(spec: StudySpec, storage: str, study_name: str) -> optuna.Study:
+def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) -> optuna.Study:
     """Create or load the study; refuse one stored with another problem hash."""
     directions = ["minimize"] * len(spec.objectives)
-    study = optuna.create_study(storage=make_storage(storage), study_name=study_name, directions=directions,
-                                sampler=make_sampler(spec), load_if_exists=True)
+    study = with_retries(lambda: optuna.create_study(
+        storage=make_storage(storage), study_name=study_name, directions=directions,
+        sampler=make_sampler(spec, rank), load_if_exists=True), "open the study")
+    n_existing = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
+    if n_existing or rank:
+        study.sampler = make_sampler(spec, rank, n_existing)
     stored = study.user_attrs.get(HASH_ATTR)
     h = spec.problem_hash()
     if stored is None:
@@ -96,10 +118,15 @@ class RunReport:
     study: optuna.Study
     n_new: int
     wall_s: float
+    interrupted: bool = False
+
+
+class StorageLost(RuntimeError):
+    """The storage stayed unreachable through every retry."""
 
 
 def n_complete(study: optuna.Study) -> int:
-    return len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
+    return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
 
 
 def suggest(trial: optuna.Trial, problem: TuningProblem) -> np.ndarray:
@@ -107,56 +134,181 @@ def suggest(trial: optuna.Trial, problem: TuningProblem) -> np.ndarray:
                      for n, (lo, hi, log) in zip(problem.names, problem.bounds)])
 
 
+def with_retries(fn, what: str, retries: int | None = None, first_wait_s: float = 0.5):
+    """Call ``fn``; on a database connection error retry with exponential back-off, then
+    raise :class:`StorageLost` (one clear message; nothing half-written: every Optuna
+    storage call is one transaction)."""
+    from sqlalchemy.exc import DBAPIError, OperationalError
+
+    n = retries if retries is not None else int(os.environ.get("EHFLS_DB_RETRIES", "6"))
+    wait = first_wait_s
+    for attempt in range(n + 1):
+        try:
+            return fn()
+        except (OperationalError, DBAPIError) as exc:
+            if attempt == n:
+                msg = str(exc).strip().splitlines()[0]
+                raise StorageLost(f"lost the study storage while trying to {what} ({msg}); gave up after "
+                                  f"{n} retries — finished trials are safe, this batch's trials will be "
+                                  "failed by the heartbeat; rerun to continue") from None
+            time.sleep(wait)
+            wait = min(2 * wait, 30.0)
+
+
+class _Heartbeat:
+    """Record heartbeats for a batch of running trials from a background thread."""
+
+    def __init__(self, study: optuna.Study, trial_ids: list[int]):
+        self.storage = study._storage
+        self.ids = trial_ids
+        interval = getattr(self.storage, "get_heartbeat_interval", lambda: None)()
+        self.interval = interval
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._beat, daemon=True) if interval else None
+
+    def _beat(self):
+        while not self.stop.is_set():
+            for tid in self.ids:
+                try:
+                    self.storage.record_heartbeat(tid)
+                except Exception:  # noqa: BLE001 - a missed beat is retried next interval
+                    pass
+            self.stop.wait(self.interval)
+
+    def __enter__(self):
+        if self.thread:
+            self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        if self.thread:
+            self.thread.join()
+
+
+class _StopFlag:
+    """First SIGINT: finish the current batch, then stop.  Second: abandon the batch."""
+
+    def __init__(self):
+        self.requested = False
+        self._old = None
+
+    def _handler(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+
+
+def _claim(study: optuna.Study, asked: list[optuna.Trial], n_trials: int) -> list[optuna.Trial]:
+    """Keep the asked trials that fit in the budget; fail the surplus.
+
+    Trial numbers are assigned atomically and increase, and an earlier trial can only
+    leave the RUNNING/COMPLETE set (by failing), never join it.  So a trial whose earlier
+    COMPLETE or RUNNING trials already fill the budget can never be needed: several
+    workers racing for the last slots can never overshoot the total.
+    """
+    trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
+    live = sorted(t.number for t in trials if t.state in (TrialState.COMPLETE, TrialState.RUNNING))
+    keep = []
+    for t in asked:
+        before = sum(1 for n in live if n < t.number)
+        if before >= n_trials:
+            with_retries(lambda t=t: t.set_user_attr("surplus", "budget filled by other workers"), "tell")
+            with_retries(lambda t=t: study.tell(t, state=TrialState.FAIL), "tell")
+        else:
+            keep.append(t)
+    return keep
+
+
 def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, progress: bool = True,
-                origin: str = "optuna") -> RunReport:
-    """Ask/evaluate/tell batches until the study holds ``n_trials`` complete trials."""
+                origin: str = "optuna", poll_s: float = 1.0) -> RunReport:
+    """Ask/evaluate/tell batches until the study holds ``n_trials`` complete trials.
+
+    Safe with several workers on one storage (see :func:`_claim`); trials of dead workers
+    are failed through Optuna's heartbeat (``fail_stale_trials``) and replaced.  SIGINT
+    finishes the current batch and returns (``interrupted``); a second SIGINT abandons
+    the batch (its trials are told FAIL) and re-raises.
+    """
     spec = problem.spec
     start = time.perf_counter()
-    todo = max(0, n_trials - n_complete(study))
+    todo = max(0, n_trials - with_retries(lambda: n_complete(study), "read the trials"))
     bar = None
     if progress and todo:
         from tqdm import tqdm
         bar = tqdm(total=todo, unit="trial", desc=spec.name, dynamic_ncols=True)
     done = 0
     penalise = spec.optimizer.sampler == "cmaes"
-    try:
-        while done < todo:
-            n = min(spec.optimizer.batch_size, todo - done)
-            trials = [study.ask() for _ in range(n)]
-            t0 = time.perf_counter()
-            try:
-                X = np.vstack([suggest(t, problem) for t in trials])
-                ev = problem.evaluate(X)
-            except Exception as exc:  # a failing batch never loses the study
-                for t in trials:
-                    t.set_user_attr("error", f"{type(exc).__name__}: {exc}")
-                    study.tell(t, state=optuna.trial.TrialState.FAIL)
-                raise
-            dt = (time.perf_counter() - t0) / n
-            for i, t in enumerate(trials):
-                g = [float(v) for v in ev.G[i]]
-                f = [float(v) for v in ev.F[i]]
-                t.set_user_attr("constraints", g)
-                if not penalise:   # CMA-ES ignores constraints: the penalty below stands in
-                    for name, v in zip(problem.constraint_names, g):
-                        t.set_constraint(name, v)
-                t.set_user_attr("objectives", f)
-                t.set_user_attr("per_scenario", ev.per_scenario(i))
-                t.set_user_attr("origin", origin)
-                t.set_user_attr("eval_s", dt)
-                if penalise:
-                    f = [f[0] + spec.optimizer.penalty * sum(max(v, 0.0) for v in g) * (1 + abs(f[0]))]
-                study.tell(t, f if len(f) > 1 else f[0])
-            done += n
+    interrupted = False
+    with _StopFlag() as stop:
+        try:
+            while True:
+                with_retries(lambda: optuna.storages.fail_stale_trials(study), "check heartbeats")
+                trials_now = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
+                complete = sum(t.state == TrialState.COMPLETE for t in trials_now)
+                running = sum(t.state == TrialState.RUNNING for t in trials_now)
+                if complete >= n_trials:
+                    break
+                if stop.requested:
+                    interrupted = True
+                    break
+                free = n_trials - complete - running
+                if free <= 0:            # other workers hold the remaining slots
+                    time.sleep(poll_s)
+                    continue
+                n = min(spec.optimizer.batch_size, free)
+                asked = [with_retries(study.ask, "ask for a trial") for _ in range(n)]
+                trials = _claim(study, asked, n_trials)
+                if not trials:
+                    continue
+                done += _evaluate_and_tell(problem, study, trials, origin, penalise)
+                if bar is not None:
+                    bar.update(min(len(trials), bar.total - bar.n))
+                    best = best_feasible_value(study)
+                    if best is not None:
+                        bar.set_postfix_str(f"best {problem.objective_names[0]}={best:.4g}")
+        finally:
             if bar is not None:
-                bar.update(n)
-                best = best_feasible_value(study)
-                if best is not None:
-                    bar.set_postfix_str(f"best {problem.objective_names[0]}={best:.4g}")
-    finally:
-        if bar is not None:
-            bar.close()
-    return RunReport(study, done, time.perf_counter() - start)
+                bar.close()
+    return RunReport(study, done, time.perf_counter() - start, interrupted)
+
+
+def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list, origin: str,
+                       penalise: bool) -> int:
+    spec = problem.spec
+    t0 = time.perf_counter()
+    try:
+        with _Heartbeat(study, [t._trial_id for t in trials]):
+            X = np.vstack([suggest(t, problem) for t in trials])
+            ev = problem.evaluate(X)
+    except BaseException as exc:  # a failing or abandoned batch never corrupts the study
+        for t in trials:
+            with_retries(lambda t=t: t.set_user_attr("error", f"{type(exc).__name__}: {exc}"), "tell")
+            with_retries(lambda t=t: study.tell(t, state=TrialState.FAIL), "tell")
+        raise
+    dt = (time.perf_counter() - t0) / len(trials)
+    for i, t in enumerate(trials):
+        g = [float(v) for v in ev.G[i]]
+        f = [float(v) for v in ev.F[i]]
+        attrs = {"constraints": g, "objectives": f, "per_scenario": ev.per_scenario(i),
+                 "origin": origin, "eval_s": dt}
+        for k, v in attrs.items():
+            with_retries(lambda k=k, v=v: t.set_user_attr(k, v), "tell")
+        if not penalise:   # CMA-ES ignores constraints: the penalty below stands in
+            for name, v in zip(problem.constraint_names, g):
+                with_retries(lambda name=name, v=v: t.set_constraint(name, v), "tell")
+        if penalise:
+            f = [f[0] + spec.optimizer.penalty * sum(max(v, 0.0) for v in g) * (1 + abs(f[0]))]
+        with_retries(lambda t=t, f=f: study.tell(t, f if len(f) > 1 else f[0]), "tell")
+    return len(trials)
 
 
 def best_feasible_value(study: optuna.Study) -> float | None:

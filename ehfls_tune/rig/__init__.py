@@ -1,0 +1,1 @@
+"""Rig export: the versioned gain file (YAML, MATLAB, C header) and its check."""

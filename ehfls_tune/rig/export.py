@@ -1,0 +1,188 @@
+"""Export a trial of a results folder to a rig gain file, and check a gain file."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..model.parameters import PAPER_PARAMETERS
+from ..sim.simulate import METRIC_NAMES, simulate
+from ..tuning.problem import TuningProblem
+from ..tuning.results import knee_index, pareto_mask
+from ..tuning.spec import ScenarioSpec, StudySpec
+from .gainfile import WRITERS, GainFileError, build_document, load_gain_file
+
+#: relative tolerance for "the recorded objective values still reproduce"
+REPRODUCE_RTOL = 1e-6
+
+
+class ExportError(ValueError):
+    """An export that is refused (one line)."""
+
+
+def certificates_for(controller: str, gains: dict, options: dict, nominal=PAPER_PARAMETERS
+                     ) -> tuple[dict, list[str]]:
+    """Certificates (Q-margin LMI, sampled-data) and the list of what they fail."""
+    from ..stability.check import check_gains
+
+    rep = check_gains(controller, gains, options, nominal)
+    certs: dict = {"sampled_data": {k: rep.get(k) for k in ("sampled_data_certified", "spectral_radius_max",
+                                                            "worst_vertex", "neutral_modes", "lmi_status")}}
+    problems = []
+    if controller == "rasmc":
+        certs["q_margin_lmi"] = {"margin": rep.get("q_margin_lmi"), "margin_eig": rep.get("q_margin"),
+                                 "positive_definite": rep.get("q_positive_definite"),
+                                 "solver": rep.get("q_solver", "CLARABEL"), "status": rep.get("q_status")}
+        if not rep.get("q_positive_definite"):
+            problems.append(f"Q not positive definite (margin {rep.get('q_margin_lmi')})")
+    if not rep.get("sampled_data_certified"):
+        problems.append(f"sampled-data loop not certified (spectral radius {rep.get('spectral_radius_max')}, "
+                        f"worst {rep.get('worst_vertex')})")
+    return json.loads(json.dumps(certs, default=_plain)), problems
+
+
+def _plain(v):
+    if isinstance(v, (np.floating, np.integer)):
+        return v.item()
+    if isinstance(v, np.bool_):
+        return bool(v)
+    return str(v)
+
+
+def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame]:
+    d = Path(results_dir)
+    if not (d / "study.json").is_file() or not (d / "trials.csv").is_file():
+        raise ExportError(f"{d}: not a results folder of a single-controller study "
+                          "(needs study.json and trials.csv; run the study first)")
+    meta = json.loads((d / "study.json").read_text())
+    trials = pd.read_csv(d / "trials.csv", float_precision="round_trip")  # exact gains
+    return StudySpec.model_validate(meta["spec"]), Path(meta.get("base_dir", ".")), trials
+
+
+def pick_trial(df: pd.DataFrame, spec: StudySpec, trial: int | None, knee: bool) -> pd.Series:
+    names = [o.label for o in spec.objectives]
+    if trial is not None:
+        rows = df[df.number == trial]
+        if rows.empty:
+            raise ExportError(f"trial {trial} not found; allowed: 0..{int(df.number.max())}")
+        return rows.iloc[0]
+    feas = df[df.feasible]
+    if feas.empty:
+        raise ExportError("no feasible trial to export (use --trial N --force to export an infeasible one)")
+    F = feas[names].to_numpy(float)
+    if knee:
+        if len(names) < 2:
+            raise ExportError("--knee needs a multi-objective study; use --best")
+        front = feas[pareto_mask(F)]
+        return front.iloc[knee_index(front[names].to_numpy(float))]
+    if len(names) > 1:
+        front = feas[pareto_mask(F)]
+        return front.iloc[knee_index(front[names].to_numpy(float))]
+    return feas.iloc[int(np.argmin(F[:, 0]))]
+
+
+def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, force: bool) -> dict:
+    """Gain-file document for a trials.csv row; refuses violations unless ``force``."""
+    spec = problem.spec
+    gains = problem.gains_of({n: float(row[n]) for n in problem.names})
+    violations = [f"constraint {c} violated (g = {row[f'g_{c}']:.4g})" for c in problem.constraint_names
+                  if f"g_{c}" in row and not row[f"g_{c}"] <= 0]
+    certs, problems = certificates_for(problem.controller.name, gains, problem.options, problem.nominal)
+    violations += problems
+    if violations and not force:
+        raise ExportError(f"trial {int(row['number'])} of {study_name}: " + "; ".join(violations)
+                          + " — refused (use --force to export with the violations written into the file)")
+    certs["violations"] = violations
+    per_scenario = {k: float(v) for k, v in row.items() if "@" in str(k) and _finite(v)}
+    provenance = {"study": study_name, "study_hash": spec.problem_hash(), "trial": int(row["number"]),
+                  "origin": str(row.get("origin", "")) or None, "optimizer": spec.optimizer.sampler,
+                  "seed": spec.optimizer.seed,
+                  "objectives": {n: float(row[n]) for n in problem.objective_names},
+                  "per_scenario": per_scenario,
+                  "scenarios": [_scenario_record(s, problem.base_dir) for s in spec.scenarios],
+                  "duration_s": spec.duration_s, "n_sub": spec.n_sub}
+    return build_document(problem.controller.name, gains, problem.options, problem.nominal, provenance, certs)
+
+
+def _finite(v) -> bool:
+    try:
+        return math.isfinite(float(v))
+    except (TypeError, ValueError):
+        return False
+
+
+def _scenario_record(s: ScenarioSpec, base: Path) -> dict:
+    d = s.model_dump(mode="json", exclude_none=True)
+    for key in ("reference_file", "disturbance_file"):
+        if key in d:
+            d[key] = str((base / d[key]).resolve())
+    return d
+
+
+def export_trial_file(path: Path, problem: TuningProblem, study_name: str, trial: int, gains: dict,
+                      row: pd.Series) -> None:
+    """best.yaml of a results folder: the rig format, violations (if any) written in."""
+    WRITERS["yaml"](trial_document(problem, study_name, row, force=True), path)
+
+
+def export(results_dir: str | Path, out: str | Path, *, trial: int | None = None, knee: bool = False,
+           fmt: str = "yaml", force: bool = False) -> dict:
+    """Export one trial of ``results_dir`` to ``out`` in ``fmt``; returns the document."""
+    if fmt not in WRITERS:
+        raise ExportError(f"--format {fmt!r}; allowed: {', '.join(WRITERS)}")
+    spec, base, df = load_results(results_dir)
+    problem = TuningProblem(spec, base)
+    row = pick_trial(df, spec, trial, knee)
+    doc = trial_document(problem, Path(results_dir).name, row, force)
+    WRITERS[fmt](doc, out)
+    return doc
+
+
+def check_file(path: str | Path) -> dict:
+    """Validate a gain file, re-simulate its recorded scenarios, re-run its certificates.
+
+    Returns a JSON-able report; ``ok`` is True when the file is valid, every recorded
+    per-scenario value reproduces within ``REPRODUCE_RTOL`` and the certificates hold.
+    Invalid files raise :class:`GainFileError`.
+    """
+    g = load_gain_file(path)
+    prov = g.doc.provenance
+    report: dict = {"file": str(path), "controller": g.controller, "schema_ok": True, "checksum_ok": True,
+                    "gains": g.gains}
+    drift = []
+    if prov.scenarios:
+        scenarios = [ScenarioSpec.model_validate(s).build(prov.duration_s or 2.0, Path("."))
+                     for s in prov.scenarios]
+        res = simulate(g.controller, g.gains, scenarios, options=g.options, nominal=g.nominal,
+                       n_sub=prov.n_sub or 10)
+        worst = TuningProblem.worst_case_bounds(res.instances, g.nominal)
+        now = {}
+        for m in METRIC_NAMES:
+            v = res.metric(m)[0].copy()
+            v[res.diverged[0]] = worst[m][res.diverged[0]]
+            for j, lab in enumerate(res.instances.labels):
+                now[f"{m}@{lab}"] = float(v[j])
+        for j, lab in enumerate(res.instances.labels):
+            now[f"diverged@{lab}"] = float(res.diverged[0, j])
+        for key, recorded in prov.per_scenario.items():
+            if key not in now:
+                drift.append({"scenario": key.split("@", 1)[-1], "metric": key.split("@")[0],
+                              "recorded": recorded, "now": None, "reason": "scenario not reproduced"})
+                continue
+            if not math.isclose(now[key], recorded, rel_tol=REPRODUCE_RTOL, abs_tol=1e-12):
+                drift.append({"scenario": key.split("@", 1)[1], "metric": key.split("@")[0],
+                              "recorded": recorded, "now": now[key],
+                              "rel_diff": abs(now[key] - recorded) / max(abs(recorded), 1e-300)})
+        report["simulated"] = now
+    report["reproduces"] = not drift
+    report["drift"] = drift
+    certs, problems = certificates_for(g.controller, g.gains, g.options, g.nominal)
+    report["certificates"] = certs
+    report["certificate_problems"] = problems
+    report["recorded_violations"] = list(g.doc.certificates.violations)
+    report["ok"] = not drift and not problems
+    return report

@@ -1,0 +1,89 @@
+"""All stability checks of one gain set in one JSON-ready dict (``ehfls-tune check``).
+
+* RASMC only: the continuous-time Q-matrix margin (MODEL.md §5.4, paper eq. 49–51) by
+  eigenvalues and by the LMI (:mod:`ehfls_tune.stability.q_matrix`).
+* Every controller: the sampled-data certificate of the 1 kHz loop
+  (:mod:`ehfls_tune.stability.sampled_data`): spectral radii of the linearised
+  one-sample map over the parameter-box vertices × operating forces, and a common
+  quadratic Lyapunov function (LMI).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+from ..control import get_controller
+from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from .q_matrix import q_margin, q_margin_lmi
+from .sampled_data import sampled_data_certificate
+
+__all__ = ["check_gains"]
+
+
+def _num(x: float | None) -> float | None:
+    """Plain float, or None when absent or non-finite (strict JSON)."""
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def check_gains(controller: str, gains: Mapping[str, float],
+                options: Mapping[str, str] | None = None,
+                nominal: PlantParameters = PAPER_PARAMETERS, *, lmi: bool = True,
+                **certificate_kwargs) -> dict:
+    """Stability report of one gain set.
+
+    Parameters
+    ----------
+    controller : ``pi``, ``abc`` or ``rasmc``.
+    gains : gain dict (validated; optional gains may be absent).
+    options : controller options.
+    nominal : the controller's nominal plant (the uncertainty box is taken around it).
+    lmi : also search the common quadratic Lyapunov function (≈ 0.1–0.5 s).
+    certificate_kwargs : passed to :func:`~ehfls_tune.stability.sampled_data.sampled_data_certificate`
+        (``operating_forces``, ``uncertainty``, ``n_sub``, ``rho``, …).
+
+    Returns
+    -------
+    dict (JSON-serialisable; numbers are floats, non-finite ones None except
+    ``spectral_radius_max``, which is always a float and may be ``inf``):
+
+    ``controller``, ``gains``, ``options``;
+    ``q_margin`` (λ_min(Q), eigvalsh), ``q_margin_lmi`` (the LMI's, polished),
+    ``q_positive_definite``, ``q_solver``, ``q_status`` — None for PI and ABC;
+    ``sampled_data_certified`` (every vertex × force linearisation has spectral radius
+    < 1, unsaturated), ``spectral_radius_max``, ``spectral_radii`` (list of
+    ``{vertex, force_N, rho}``), ``worst_vertex`` (``"<label> at F0=<N> N"``),
+    ``worst_force_N``, ``neutral_modes`` (removed memory modes, max per point),
+    ``lmi_certified``, ``rho_lmi``, ``lmi_status``, ``lmi_solve_time_s``, ``notes``.
+    """
+    spec = get_controller(controller)
+    g = spec.resolve(None, gains)
+    opts = spec.resolve_options(None, options)
+    rep: dict = {"controller": spec.name, "gains": dict(g), "options": dict(opts),
+                 "q_margin": None, "q_margin_lmi": None, "q_positive_definite": None,
+                 "q_solver": None, "q_status": None}
+    if spec.name == "rasmc":
+        qg = (g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
+        qc = q_margin_lmi(*qg)
+        rep.update(q_margin=_num(q_margin(*qg)), q_margin_lmi=_num(qc.margin),
+                   q_positive_definite=bool(qc.positive_definite), q_solver=qc.solver,
+                   q_status=qc.status)
+    cert = sampled_data_certificate(spec, g, opts, nominal, lmi=lmi, **certificate_kwargs)
+    rep.update(
+        sampled_data_certified=bool(cert.certified),
+        spectral_radius_max=float(cert.spectral_radius_max),
+        spectral_radii=[{"vertex": v, "force_N": float(f), "rho": _num(r)}
+                        for v, f, r in cert.spectral_radii],
+        worst_vertex=f"{cert.worst[0]} at F0={cert.worst[1]:g} N",
+        worst_force_N=float(cert.worst[1]),
+        neutral_modes=int(cert.neutral_modes),
+        lmi_certified=None if cert.lmi_certified is None else bool(cert.lmi_certified),
+        rho_lmi=_num(cert.rho_lmi),
+        lmi_status=cert.lmi_status,
+        lmi_solve_time_s=float(cert.solve_time_s),
+        notes=cert.notes,
+    )
+    return rep
