@@ -303,6 +303,18 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
         click.echo(f"  neutral modes (adaptive integrators outside the loop): {rep['neutral_modes']}")
 
 
+@main.command()
+@click.argument("results_folder", metavar="results/<study>")
+@click.option("-o", "--output", default=None, metavar="FILE.html", help="default: results/<study>/report.html")
+def report(results_folder, output):
+    """One self-contained HTML report of a study (for a rig change request)."""
+    from .report.html import write_report
+
+    if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
+        raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
+    click.echo(f"wrote {write_report(results_folder, output)}")
+
+
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
     try:
         value = float(text)

@@ -32,7 +32,8 @@ Exact (``smooth_width`` absent for the calling function):
 
 Smoothed (``smooth_width = w`` for the calling function), for gradient-based tuning:
 
-* ``sgn(x)`` → ``tanh(x / w)``, ``absval(x)`` → ``x · tanh(x / w)``; ``switch(x, 0)``
+* ``sgn(x)`` → ``tanh(x / w)``, ``absval(x)`` → ``x · tanh(x / w)``,
+  ``sqrt_pos(x)`` → ``sqrt(max(x, 0) + 1e-12)`` (finite derivative at 0); ``switch(x, 0)``
   uses the smoothed ``sgn``; the boundary layer ``sat(x/width)`` and the ``fmin``/``fmax``
   of ``clip``/``sqrt_pos``/``sqrt_floor`` stay exact (they are Lipschitz).
 
@@ -61,6 +62,9 @@ from . import ops
 __all__ = ["SmoothWidth", "symbolic", "registered_name"]
 
 SmoothWidth = Union[None, float, Mapping[str, float]]
+
+#: offset of the smoothed √max(x, 0) (argument units: the dimensionless pressure ratio)
+SQRT_EPS = 1e-6
 
 _PRIMITIVES = ("sgn", "clip", "sqrt_pos", "sqrt_floor", "switch", "absval")
 
@@ -130,8 +134,14 @@ def _primitive_table(width: float | None) -> dict[str, Callable]:
     def clip(x, lo, hi):
         return casadi.fmin(casadi.fmax(x, lo), hi)
 
-    def sqrt_pos(x):
-        return casadi.sqrt(casadi.fmax(x, 0.0))
+    if width is None:
+        def sqrt_pos(x):
+            return casadi.sqrt(casadi.fmax(x, 0.0))
+    else:
+        def sqrt_pos(x):
+            # safe form: finite derivative where the argument reaches 0 (the exact form's
+            # 1/(2√0)·0 is NaN); the offset changes the value by at most 1e-6
+            return casadi.sqrt(casadi.fmax(x, 0.0) + SQRT_EPS ** 2)
 
     def sqrt_floor(x, floor):
         return casadi.sqrt(casadi.fmax(x, floor))

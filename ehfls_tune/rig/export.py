@@ -59,7 +59,7 @@ def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame
         raise ExportError(f"{d}: not a results folder of a single-controller study "
                           "(needs study.json and trials.csv; run the study first)")
     meta = json.loads((d / "study.json").read_text())
-    trials = pd.read_csv(d / "trials.csv", float_precision="round_trip")  # exact gains
+    trials = pd.read_csv(d / "trials.csv")   # pandas >= 2 parses floats round-trip exactly
     return StudySpec.model_validate(meta["spec"]), Path(meta.get("base_dir", ".")), trials
 
 

@@ -106,8 +106,8 @@ import numpy as np
 from ..control import ControllerSpec, get_controller
 from ..control import laws
 from ..model import ops, plant as plant_eqs
-from ..model.parameters import (DPR, KF, OMEGA_D, PAPER_PARAMETERS, PS, QR, TH1, TH2, TH3, TH4,
-                                TH5, TH6, TS, UMAX, PlantParameters)
+from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PAPER_PARAMETERS, PS, QR, TH1, TH2,
+                                TH3, TH4, TH5, TH6, TS, UMAX, PlantParameters)
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario, reference_signal, sample_times
 
 __all__ = [
@@ -283,7 +283,7 @@ def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, fl
 
 @functools.lru_cache(maxsize=None)
 def _casadi_map(kind: int, n_gains: int, tail: tuple[float, ...], n_sub: int):
-    """CasADi Function (ξ, ref[4], gains[n_gains], nominal[13], true[13]) → (ξ⁺, ∂ξ⁺/∂ξ, u_cmd).
+    """CasADi Function (ξ, ref[4], gains[n_gains], nominal[N_PARAMS], true[N_PARAMS]) → (ξ⁺, ∂ξ⁺/∂ξ, u_cmd).
 
     Gains and parameters are symbolic inputs (one Function per controller, option values
     ``tail`` and ``n_sub``); option codes stay numbers (the laws branch on them)."""
@@ -293,12 +293,12 @@ def _casadi_map(kind: int, n_gains: int, tail: tuple[float, ...], n_sub: int):
     xi = ca.SX.sym("xi", n)
     ref = ca.SX.sym("ref", 4)
     gs = ca.SX.sym("g", n_gains)
-    nom = ca.SX.sym("nom", 13)
-    true = ca.SX.sym("true", 13)
+    nom = ca.SX.sym("nom", N_PARAMS)
+    true = ca.SX.sym("true", N_PARAMS)
     g = [gs[i] for i in range(n_gains)] + list(tail)
     out, ucmd = _sample(kind, _symbolic_table(), [xi[i] for i in range(n)],
-                        [ref[i] for i in range(4)], g, [nom[i] for i in range(13)],
-                        [true[i] for i in range(13)], n_sub, numeric=False)
+                        [ref[i] for i in range(4)], g, [nom[i] for i in range(N_PARAMS)],
+                        [true[i] for i in range(N_PARAMS)], n_sub, numeric=False)
     nxt = ca.vertcat(*out)
     return ca.Function("one_sample_map", [xi, ref, gs, nom, true],
                        [nxt, ca.jacobian(nxt, xi), ucmd],

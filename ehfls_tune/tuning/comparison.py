@@ -26,9 +26,9 @@ def write_comparison(spec: ComparisonSpec, base: Path, runs: list, root: Path) -
             r = df[df.number == best].iloc[0]
             evals.append(("tuned", problem.evaluate_gains([problem.gains_of({n: float(r[n]) for n in problem.names})],
                                                           traces=True)))
-        if "paper" in ctrl.presets:
-            evals.append(("paper", problem.evaluate_gains([ctrl.resolve("paper")],
-                                                          options=ctrl.resolve_options("paper"))))
+        paper = problem.evaluate_preset("paper")
+        if paper is not None:
+            evals.append(("paper", paper))
         for label, ev in evals:
             res = ev.result
             for j, inst in enumerate(res.instances.labels):

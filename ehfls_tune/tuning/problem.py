@@ -121,6 +121,14 @@ class TuningProblem:
                             + [self._constraint(c, gains, scored) for c in self.constraints])
         return Evaluation(F=F, G=G, result=res, gains=gains, scored=scored)
 
+    def evaluate_preset(self, preset: str = "paper", traces: bool = False) -> Evaluation | None:
+        """A gain preset (with its options) on the study's scenarios; None if the
+        controller has no such preset."""
+        ctrl = self.controller
+        if preset not in ctrl.presets:
+            return None
+        return self.evaluate_gains([ctrl.resolve(preset)], options=ctrl.resolve_options(preset), traces=traces)
+
     def _constraint(self, c: ConstraintSpec, gains: list[dict], scored: dict) -> np.ndarray:
         if c.type == "q_margin":
             from ..stability.q_matrix import q_margin

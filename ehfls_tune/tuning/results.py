@@ -91,16 +91,16 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     names = problem.objective_names
     info: dict = {"n_trials": int(len(df)), "n_complete": int((df.state == "COMPLETE").sum()),
                   "n_feasible": int(df.feasible.sum())}
+    paper = problem.evaluate_preset("paper")
     if len(names) > 1:
         feas = df[df.feasible]
         front = feas[pareto_mask(feas[names].to_numpy(float))] if len(feas) else feas
         front.sort_values(names[0]).to_csv(out / "pareto.csv", index=False)
-        pareto_figure(df, names, out / "pareto.png", paper=_paper_point(problem))
+        pareto_figure(df, names, out / "pareto.png", paper=None if paper is None else paper.F[0])
         info["n_pareto"] = int(len(front))
     best = best_trial_number(df, names)
     info["best_trial"] = best
     convergence_figure(df, names[0], out / "convergence.png")
-    paper = _paper_evaluation(problem)
     if best is not None:
         row = df[df.number == best].iloc[0]
         gains = problem.gains_of({n: float(row[n]) for n in problem.names})
@@ -108,7 +108,10 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
         trace_figure(ev.result, out / "best_traces.png", title=f"{study_name}: trial {best}")
         write_best_yaml(out / "best.yaml", problem, study_name, int(best), gains, row)
         info["best"] = {n: float(row[n]) for n in names}
-    (out / "summary.md").write_text(_summary(problem, df, info, paper, study_name, storage))
+    from .local import LOCAL_RUNS_ATTR
+    local_runs = study.user_attrs.get(LOCAL_RUNS_ATTR, [])
+    (out / "summary.md").write_text(_summary(problem, df, info, paper, study_name, storage)
+                                    + _local_summary(local_runs, problem.objective_names[0]))
     return info
 
 
@@ -118,18 +121,6 @@ def write_best_yaml(path: Path, problem: TuningProblem, study_name: str, trial: 
     from ..rig.export import export_trial_file
 
     export_trial_file(path, problem, study_name, trial, gains, row)
-
-
-def _paper_evaluation(problem: TuningProblem):
-    spec = problem.controller
-    if "paper" not in spec.presets:
-        return None
-    return problem.evaluate_gains([spec.resolve("paper")], options=spec.resolve_options("paper"))
-
-
-def _paper_point(problem: TuningProblem):
-    ev = _paper_evaluation(problem)
-    return None if ev is None else ev.F[0]
 
 
 def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_name: str,
@@ -159,4 +150,22 @@ def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_
         lines += [f"| {n} | {best[n]:.6g} |" for n in problem.names]
         lines += ["", "Files: `trials.csv`, `best.yaml`, `convergence.png`, `best_traces.png`"
                   + (", `pareto.csv`, `pareto.png`" if len(names) > 1 else "") + "."]
+    return "\n".join(lines) + "\n"
+
+
+def _local_summary(runs: list[dict], objective: str) -> str:
+    """Local refinements: start → end on the exact simulator, flagged when worse."""
+    if not runs:
+        return ""
+    lines = ["", "## Local refinement (exact simulator)", "",
+             f"| start trial | method | {objective} start | {objective} end | iterations | "
+             "first-order optimality | wall [s] | note |", "|---|---|---|---|---|---|---|---|"]
+    for r in runs:
+        note = "WORSE than its warm start (kept the start as best)" if r.get("worse_than_start") else "improved"
+        if not r.get("feasible_end", True):
+            note += "; end point infeasible"
+        opt = r.get("first_order_optimality")
+        lines.append(f"| {r['start_trial']} | {r.get('method', 'ipopt')} | {r['exact_start']:.6g} | "
+                     f"{r['exact_end']:.6g} | {r.get('iterations')} | "
+                     f"{'—' if opt is None else f'{opt:.3g}'} | {r['wall_s']:.1f} | {note} |")
     return "\n".join(lines) + "\n"

@@ -59,14 +59,22 @@ def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, o
     problem = TuningProblem(spec, base)
     study = open_study(spec, url, name)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
-    if workers > 1:
-        t0 = time.perf_counter()
-        n0 = n_complete(study)
+    t0 = time.perf_counter()
+    n0 = n_complete(study)
+    if spec.optimizer.type == "scipy-de":
+        from .local import run_scipy_de
+        run_scipy_de(problem, study, total, out)
+    elif workers > 1:
         run_local_workers(study_file, url, name, total, workers, quiet=not progress)
-        n_new, wall = n_complete(study) - n0, time.perf_counter() - t0
     else:
         rep = run_batches(problem, study, total, progress=progress)
-        n_new, wall = rep.n_new, rep.wall_s
+        if rep.interrupted:       # SIGINT: keep what is done, skip the local phase
+            info = write_results(study, problem, out, name, url)
+            return StudyRun(spec, name, out, url, info, rep.n_new, rep.wall_s)
+    if spec.optimizer.local is not None:
+        from .local import run_local_phase
+        run_local_phase(problem, study, out)
+    n_new, wall = n_complete(study) - n0, time.perf_counter() - t0
     info = write_results(study, problem, out, name, url)
     return StudyRun(spec, name, out, url, info, n_new, wall)
 

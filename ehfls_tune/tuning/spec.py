@@ -117,13 +117,41 @@ class ConstraintSpec(_Strict):
         return self
 
 
+LOCAL_METHODS = ("ipopt", "nelder-mead", "powell")
+
+
 class OptimizerSpec(_Strict):
+    """How to search: Optuna batches (``type: optuna``), Optuna then local refinement of
+    the best trials (``type: hybrid``, ``global`` = the sampler, ``local`` = ipopt |
+    nelder-mead | powell), or SciPy's vectorised differential evolution (``type: scipy-de``,
+    optionally followed by ``local``)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+    type: Literal["optuna", "hybrid", "scipy-de"] = "optuna"
     sampler: Literal[SAMPLERS] = "tpe"  # type: ignore[valid-type]
+    global_sampler: Literal[SAMPLERS] | None = Field(None, alias="global")  # type: ignore[valid-type]
+    local: Literal[LOCAL_METHODS] | None = None  # type: ignore[valid-type]
+    n_local: int = Field(1, ge=1, le=100, description="best feasible trials refined locally")
+    local_iterations: int = Field(60, ge=1, le=10_000)
+    smoothing: dict[str, float] = Field(default_factory=dict,
+                                        description="surrogate widths per call site (gradient path)")
     n_trials: int = Field(100, ge=1, le=1_000_000)
     batch_size: int = Field(32, ge=1, le=65_536)
     seed: int = Field(0, ge=0)
     penalty: float = Field(1e3, ge=0, description="CMA-ES: objective += penalty × Σ max(g, 0)")
     n_startup_trials: int | None = Field(None, ge=0)
+
+    @model_validator(mode="after")
+    def _global(self):
+        if self.global_sampler is not None:
+            object.__setattr__(self, "sampler", self.global_sampler)
+        if self.type == "hybrid" and self.local is None:
+            raise ValueError("type hybrid needs 'local' (ipopt, nelder-mead or powell)")
+        for k, w in self.smoothing.items():
+            if not (math.isfinite(w) and w > 0):
+                raise ValueError(f"smoothing.{k}={w}; allowed: finite widths > 0")
+        return self
 
 
 class StudySpec(_Strict):

@@ -319,22 +319,20 @@ def best_feasible_value(study: optuna.Study) -> float | None:
 
 
 def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, origin: str,
-                  extra: list[dict] | None = None) -> list[int]:
-    """Record externally found candidates (e.g. local refinements) as trials of the study."""
-    ev = problem.evaluate(X)
-    numbers = []
+                  extra: list[dict] | None = None, evaluation=None) -> list[int]:
+    """Record externally found candidates (local refinements, SciPy) as COMPLETE trials,
+    scored on the exact simulator (``evaluation`` if already computed for X)."""
+    ev = evaluation if evaluation is not None else problem.evaluate(X)
     dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
              for n, (lo, hi, log) in zip(problem.names, problem.bounds)}
+    first = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
     for i in range(len(X)):
         params = {n: float(min(max(v, dists[n].low), dists[n].high)) for n, v in zip(problem.names, X[i])}
         attrs = {"constraints": [float(v) for v in ev.G[i]], "objectives": [float(v) for v in ev.F[i]],
-                 "per_scenario": ev.per_scenario(i), "origin": origin, **((extra or [{}])[i] if extra else {})}
-        vals = [float(v) for v in ev.F[i]]
+                 "per_scenario": ev.per_scenario(i), "origin": origin, **(extra[i] if extra else {})}
         t = optuna.trial.create_trial(
-            params=params, distributions=dists, values=vals,
+            params=params, distributions=dists, values=[float(v) for v in ev.F[i]],
             user_attrs=json.loads(json.dumps(attrs, default=float)),
             system_attrs={f"constraints:{n}": float(v) for n, v in zip(problem.constraint_names, ev.G[i])})
-        study.add_trial(t)
-        numbers.append(len(study.get_trials(deepcopy=False)) - 1)
-    return numbers
-
+        with_retries(lambda t=t: study.add_trial(t), "store a trial")
+    return list(range(first, first + len(X)))    # the run process is the only writer here

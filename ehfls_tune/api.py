@@ -1,0 +1,221 @@
+"""The small public API for notebooks and scripts: open a results folder, look at it, replay it.
+
+    from ehfls_tune.api import open_results, open_comparison
+    r = open_results("results/rasmc_pareto")
+    r.pareto()                      # feasible Pareto front (DataFrame)
+    knee = r.knee()                 # a trials.csv row
+    res = r.replay(knee.number)     # SimulationResult with traces on the study's scenarios
+    res.trace_frame(0, 0)           # force, reference, error, valve voltage, …
+    r.export(knee.number, "rasmc.yaml")
+
+Everything here delegates to the toolkit's own functions (``rig.export.load_results`` /
+``pick_trial`` / ``export``, ``tuning.results.pareto_mask``, ``TuningProblem``): the
+selection rules (best, knee) and the numbers are exactly those of ``ehfls-tune``.
+See ``docs/api.md``.
+"""
+
+from __future__ import annotations
+
+import json
+from functools import cached_property
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+from .report.paper import PAPER_TABLES
+from .rig import export as _export
+from .sim.simulate import SimulationResult
+from .tuning.problem import Evaluation, TuningProblem
+from .tuning.results import pareto_mask
+from .tuning.spec import StudySpec
+
+__all__ = ["StudyResults", "ComparisonResults", "open_results", "open_comparison", "trace_frames"]
+
+
+class StudyResults:
+    """A single-controller results folder ``results/<study>/`` (study.json + trials.csv)."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        spec, base, trials = _export.load_results(self.path)
+        self.spec: StudySpec = spec
+        self.base_dir: Path = base
+        #: every trial, one row each (trials.csv read with exact round-trip floats)
+        self.trials: pd.DataFrame = trials
+        meta = json.loads((self.path / "study.json").read_text())
+        #: the study name as stored (e.g. ``compare_controllers-pi``); falls back to the folder name
+        self.name: str = meta.get("study_name") or self.path.name
+
+    def __repr__(self) -> str:
+        return (f"StudyResults({str(self.path)!r}: {self.spec.controller}, {len(self.trials)} trials, "
+                f"objectives {', '.join(self.objective_names)})")
+
+    # ------------------------------------------------------------------ trials
+    @property
+    def controller(self) -> str:
+        return self.spec.controller
+
+    @property
+    def objective_names(self) -> list[str]:
+        """Objective columns of trials.csv, in the study's order (e.g. ``rmse_mean``)."""
+        return [o.label for o in self.spec.objectives]
+
+    @property
+    def constraint_names(self) -> list[str]:
+        """Constraint names (columns ``g_<name>``; ``diverged`` is always first)."""
+        return [c[2:] for c in self.trials.columns if c.startswith("g_")]
+
+    @property
+    def gain_names(self) -> list[str]:
+        """The tuned gains (columns of trials.csv)."""
+        return list(self.spec.tune)
+
+    @property
+    def is_multi_objective(self) -> bool:
+        return len(self.objective_names) > 1
+
+    def feasible(self) -> pd.DataFrame:
+        """Complete trials that meet every constraint."""
+        return self.trials[self.trials.feasible]
+
+    def pareto(self) -> pd.DataFrame:
+        """The feasible Pareto front (non-dominated feasible trials), sorted by the first
+        objective.  For a single objective: the feasible trial(s) with the lowest value."""
+        feas = self.feasible()
+        if feas.empty:
+            return feas
+        front = feas[pareto_mask(feas[self.objective_names].to_numpy(float))]
+        return front.sort_values(self.objective_names[0])
+
+    def knee(self) -> pd.Series:
+        """The knee of the feasible front (multi-objective studies only)."""
+        return _export.pick_trial(self.trials, self.spec, None, knee=True)
+
+    def best(self) -> pd.Series:
+        """The best feasible trial: lowest objective, or the knee for several objectives
+        (what ``best.yaml`` and ``ehfls-tune export --best`` hold)."""
+        return _export.pick_trial(self.trials, self.spec, None, knee=False)
+
+    def trial(self, number: int) -> pd.Series:
+        """One trial's row of trials.csv."""
+        return _export.pick_trial(self.trials, self.spec, int(number), knee=False)
+
+    def _number(self, trial_number: int | None) -> int:
+        return int(self.best()["number"] if trial_number is None else trial_number)
+
+    def gains(self, trial_number: int | None = None) -> dict[str, float]:
+        """Complete gain set of a trial (tuned + fixed + defaults); None = the best trial."""
+        row = self.trial(self._number(trial_number))
+        return self.problem().gains_of({n: float(row[n]) for n in self.gain_names})
+
+    # ------------------------------------------------------------------ simulation
+    def problem(self) -> TuningProblem:
+        """The study's :class:`TuningProblem` (scenarios built once, cached)."""
+        return self._problem
+
+    @cached_property
+    def _problem(self) -> TuningProblem:
+        return TuningProblem(self.spec, self.base_dir)
+
+    @property
+    def scenario_labels(self) -> list[str]:
+        """Labels of the scenario instances (``reference/disturbance/sensors`` …)."""
+        return list(self.problem().instances.labels)
+
+    def evaluate(self, trial_number: int | None = None, traces: bool = True) -> Evaluation:
+        """Re-evaluate a trial on the study's scenarios (objectives F, constraints G, result)."""
+        return self.problem().evaluate_gains([self.gains(trial_number)], traces=traces)
+
+    def replay(self, trial_number: int | None = None) -> SimulationResult:
+        """Re-simulate a trial (None = the best) on every scenario instance of the study,
+        with time traces: ``replay(n).trace_frame(0, j)`` is instance ``j``."""
+        return self.evaluate(trial_number, traces=True).result
+
+    def paper(self, traces: bool = False) -> Evaluation | None:
+        """The controller's paper preset on the same scenarios (None if it has none)."""
+        return self.problem().evaluate_preset("paper", traces=traces)
+
+    # ------------------------------------------------------------------ files
+    def best_yaml(self) -> dict | None:
+        """best.yaml as a dict (the rig gain-file document), or None if absent."""
+        p = self.path / "best.yaml"
+        return yaml.safe_load(p.read_text()) if p.is_file() else None
+
+    def certificates(self) -> dict | None:
+        """The ``certificates`` block of best.yaml (None if absent or in an older format)."""
+        doc = self.best_yaml()
+        return doc.get("certificates") if isinstance(doc, dict) else None
+
+    def export(self, trial_number: int | None, path: str | Path, fmt: str = "yaml", force: bool = False) -> dict:
+        """Write a trial (None = the best) to a rig gain file, exactly as ``ehfls-tune export``
+        (refused with :class:`~ehfls_tune.rig.export.ExportError` on violations unless ``force``)."""
+        return _export.export(self.path, path, trial=None if trial_number is None else int(trial_number),
+                              fmt=fmt, force=force)
+
+
+def open_results(path: str | Path) -> StudyResults:
+    """Open a results folder (``results/<study>/`` or a comparison's ``<controller>/`` folder)."""
+    return StudyResults(path)
+
+
+def trace_frames(result: SimulationResult, candidate: int = 0) -> dict[str, pd.DataFrame]:
+    """Traces of one candidate on every instance, keyed by instance label."""
+    return {lab: result.trace_frame(candidate, j) for j, lab in enumerate(result.instances.labels)}
+
+
+class ComparisonResults:
+    """A comparison results folder (``results/<name>/``: comparison.csv + one folder per controller)."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        csv = self.path / "comparison.csv"
+        if not csv.is_file():
+            raise _export.ExportError(f"{self.path}: not a comparison results folder (needs comparison.csv; "
+                                      "run a study file with 'controllers:' first)")
+        #: one row per controller × gains (tuned | paper) × scenario instance
+        self.table: pd.DataFrame = pd.read_csv(csv)
+        names = list(dict.fromkeys(self.table.controller))
+        #: controller name → its sub-study
+        self.studies: dict[str, StudyResults] = {c: StudyResults(self.path / c) for c in names}
+
+    def __repr__(self) -> str:
+        return f"ComparisonResults({str(self.path)!r}: {', '.join(self.studies)})"
+
+    @property
+    def controllers(self) -> list[str]:
+        return list(self.studies)
+
+    def tables_2_3(self) -> pd.DataFrame:
+        """The paper's Tables 2–3 analogue: peak and RMSE error per controller, gains and
+        disturbance (columns ``peak_error_N``, ``rmse_N``, the experimental ``paper_peak_N``,
+        ``paper_rmse_N``, plus chattering, saturation and divergence)."""
+        t = self.table.copy()
+        t["disturbance"] = [s.split("/")[1] if "/" in s else s for s in t.scenario]
+        paper = [PAPER_TABLES.get((c, d), (float("nan"), float("nan"))) for c, d in zip(t.controller, t.disturbance)]
+        t["paper_peak_N"] = [p[0] for p in paper]
+        t["paper_rmse_N"] = [p[1] for p in paper]
+        cols = ["controller", "gains", "disturbance", "scenario", "peak_error_N", "rmse_N", "paper_peak_N",
+                "paper_rmse_N", "chattering_energy_V2", "saturation_fraction", "diverged"]
+        return t[cols].reset_index(drop=True)
+
+    def replay(self, paper: bool = True) -> dict[str, dict[str, pd.DataFrame]]:
+        """Traces of every controller's best tuned trial (and, if ``paper``, its paper
+        gains) on every scenario: ``{scenario label: {"<ctrl> (tuned|paper)": frame}}``."""
+        out: dict[str, dict[str, pd.DataFrame]] = {}
+        for name, st in self.studies.items():
+            runs = []
+            if st.feasible().shape[0]:
+                runs.append(("tuned", st.replay()))
+            ev = st.paper(traces=True) if paper else None
+            if ev is not None:
+                runs.append(("paper", ev.result))
+            for label, res in runs:
+                for lab, frame in trace_frames(res).items():
+                    out.setdefault(lab, {})[f"{name} ({label})"] = frame
+        return out
+
+
+def open_comparison(path: str | Path) -> ComparisonResults:
+    """Open a comparison results folder (``results/compare_controllers``)."""
+    return ComparisonResults(path)

@@ -1,0 +1,240 @@
+"""Gradient-based tuning: CasADi + IPOPT through a smoothed rollout of the same model.
+
+The rollout is built from the registered equation functions themselves, re-bound to
+CasADi symbols by :func:`ehfls_tune.model.symbolic.symbolic` (no second copy of the
+equations).  Non-smooth primitives get documented surrogates whose widths the study sets
+(``optimizer.smoothing``): sgn(x) → tanh(x/w) with a width per call site (valve input,
+commanded flow, sliding variable σ / z3), |x| → x·tanh(x/w).  Saturation, √max(·, 0) and
+the flow floor stay as CasADi ``fmin``/``fmax`` (Lipschitz; their one-sided derivatives are
+finite, which is all IPOPT needs).  One sample (law + ZOH + n_sub RK4 substeps) is one
+CasADi function; ``Function.mapaccum`` chains it over the samples, so the graph stays
+compact for thousands of samples, and every scenario instance is one call of it.
+
+Sensors: noise and the computation delay of ``rig`` scenarios are reproduced; the 16-bit
+quantisation is not (it has zero derivative almost everywhere) — the exact re-scoring
+includes it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..control.laws import abc_law, pi_law, rasmc_law
+from ..model.parameters import DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
+from ..model.plant import disturbance_accel, flow_to_voltage, rk4_substep
+from ..model.symbolic import symbolic
+from .problem import TuningProblem
+
+#: default smoothing widths, per calling function (units of the primitive's argument)
+DEFAULT_WIDTHS = {"valve_flow": 1e-3,          # valve input [V]
+                  "flow_to_voltage": 1e-8,     # commanded flow [m³/s]
+                  "rasmc_law": 1e3,            # σ [N/s²]
+                  "abc_law": 1e3}              # z3 [N/s²] (scaled design)
+
+N_STATE = 10   # x1, x2, x3, xd, vd, memory0..2, u_prev, u_pending
+
+
+@dataclass
+class LocalResult:
+    """One local refinement: start and end gains, smoothed and exact objectives."""
+
+    start_trial: int | None
+    start_gains: dict
+    end_gains: dict
+    smoothed_start: float
+    smoothed_end: float
+    exact_start: float
+    exact_end: float
+    iterations: int
+    first_order_optimality: float | None
+    status: str
+    wall_s: float
+    worse_than_start: bool
+    feasible_end: bool = True
+
+    def as_row(self) -> dict:
+        d = {"method": "ipopt", **asdict(self)}
+        for k in ("start_gains", "end_gains"):
+            d.update({f"{k[:-6]}_{n}": v for n, v in d.pop(k).items()})
+        return d
+
+
+class SmoothedRollout:
+    """Smoothed rollout of a tuning problem's scenarios as CasADi functions of the gains."""
+
+    def __init__(self, problem: TuningProblem, widths: dict | None = None):
+        self.problem = problem
+        self.widths = {**DEFAULT_WIDTHS, **(widths or {})}
+        spec = problem.controller
+        self.kind = spec.kind
+        self.n_gains = len(spec.gains)
+        tail = spec.vector(spec.resolve(None, {n: 1.0 for n in spec.gain_names}), problem.options)[self.n_gains:]
+        self.option_values = [float(v) for v in tail]
+        self.nominal = problem.nominal.vector()
+        self.inst = problem.instances
+        self.n_samples = self.inst.n_samples
+        self._step = self._build_step(problem.spec.n_sub)
+        self._roll = self._step.mapaccum("rollout", self.n_samples)
+
+    # ---------------------------------------------------------------- one sample
+    def _build_step(self, n_sub: int) -> ca.Function:
+        w = self.widths
+        rk4 = symbolic(rk4_substep, w)
+        f2v = symbolic(flow_to_voltage, w)
+        acc = symbolic(disturbance_accel, w)
+        x = ca.SX.sym("x", N_STATE)
+        inp = ca.SX.sym("inp", 10)          # fr, dfr, ddfr, dddfr, xc, noise F, P, v, vd, ad
+        g = ca.SX.sym("g", self.n_gains)
+        p = ca.SX.sym("p", len(self.nominal))
+        delay = ca.SX.sym("delay")
+        nm = self.nominal
+        x1, x2, x3, xd, vd, c0, c1, c2, uprev, upend = [x[i] for i in range(N_STATE)]
+        fr, dfr, ddfr, dddfr, xc = [inp[i] for i in range(5)]
+        ad_m = acc(xd, vd, xc, p[OMEGA_D]) + inp[9]
+        f_m, p_m, v_m, vd_m = x1 + inp[5], x3 + inp[6], x2 + inp[7], vd + inp[8]
+        G = [g[i] for i in range(self.n_gains)] + self.option_values
+        if self.kind == 0:
+            ucmd, n0 = symbolic(pi_law, w)(f_m, fr, c0, G[0], G[1])
+            mem = (n0, c1, c2)
+        elif self.kind == 1:
+            ql, n0, n1, n2, _, _, _ = symbolic(abc_law, w)(
+                f_m, v_m, p_m, vd_m, ad_m, fr, dfr, ddfr, dddfr, c0, c1, c2, *G[:11],
+                nm[KF], nm[TH1], nm[TH3], nm[TH6], nm[TS])
+            ucmd = f2v(ql, p_m, nm[QR], nm[UMAX], nm[PS], nm[DPR])
+            mem = (n0, n1, n2)
+        else:
+            ql, n0, n1, n2, _ = symbolic(rasmc_law, w)(
+                f_m, v_m, p_m, vd_m, ad_m, fr, dfr, ddfr, dddfr, c0, c1, c2, *G[:10],
+                nm[KF], nm[TH1], nm[TH2], nm[TH3], nm[TH4], nm[TH5], nm[TH6], nm[TS])
+            ucmd = f2v(ql, p_m, nm[QR], nm[UMAX], nm[PS], nm[DPR])
+            mem = (n0, n1, n2)
+        umax = nm[UMAX]
+        u_now = ca.fmin(ca.fmax(ucmd, -umax), umax)
+        u = delay * upend + (1 - delay) * u_now
+        upend_next = delay * u_now
+        e = fr - x1
+        s = (x1, x2, x3, xd, vd)
+        dt = nm[TS] / n_sub
+        for _ in range(n_sub):
+            s = rk4(*s, u, xc, dt, p[KF], p[TH1], p[TH2], p[TH3], p[TH4], p[TH5], p[TH6],
+                    p[QR], p[UMAX], p[PS], p[DPR], p[OMEGA_D])
+        x_next = ca.vertcat(*s, *mem, u, upend_next)
+        y = ca.vertcat(e * e, (u - uprev) ** 2)
+        return ca.Function("sample", [x, inp, g, p, delay], [x_next, y])
+
+    # ---------------------------------------------------------------- rollouts
+    def initial_state(self, j: int) -> np.ndarray:
+        i = self.inst
+        f0 = i.reference[j, 0, 0]
+        x0 = np.zeros(N_STATE)
+        x0[0] = f0
+        x0[2] = f0 / i.true_params[j, TH1] * i.true_params[j, TH3]
+        if self.kind == 1:
+            x0[5:8] = self.nominal[[TH2, TH4, TH5]]
+        return x0
+
+    def inputs(self, j: int) -> np.ndarray:
+        i = self.inst
+        return np.vstack([i.reference[j], i.disturbance[j][None, :], i.noise[j]])
+
+    def trajectory(self, j: int, g):
+        """States after each sample (N_STATE × N) and per-sample costs (2 × N) of instance j."""
+        return self._roll(self.initial_state(j), self.inputs(j), g, self.inst.true_params[j],
+                          float(self.inst.delay[j]))
+
+    def metrics(self, g: ca.MX | ca.SX | np.ndarray):
+        """(rmse per instance, chattering per instance) as CasADi expressions of g."""
+        rmse, chat = [], []
+        for j in range(len(self.inst.labels)):
+            _, Y = self.trajectory(j, g)
+            rmse.append(ca.sqrt(ca.sum2(Y[0, :]) / self.n_samples + 1e-12))
+            chat.append(ca.sum2(Y[1, 1:]))
+        return rmse, chat
+
+    def evaluate(self, gains: dict) -> dict:
+        """Numeric smoothed metrics of a complete gain dict."""
+        gains = self.problem.controller.resolve(None, gains)
+        g = np.array([gains[n] for n in self.problem.controller.gain_names])
+        rmse, chat = self.metrics(ca.DM(g))
+        return {"rmse_N": np.array([float(r) for r in rmse]),
+                "chattering_energy_V2": np.array([float(c) for c in chat])}
+
+
+def _aggregate(values: list, how: str, alpha: float):
+    """Smooth stand-ins of the study's aggregates: mean exactly; worst and CVaR by a
+    p-norm (p = 16 and p = 4), which upper-bounds the mean and tends to the max."""
+    v = ca.vertcat(*values)
+    if how == "mean":
+        return ca.sum1(v) / v.shape[0]
+    p = 16.0 if how == "worst" else 4.0
+    return (ca.sum1(v ** p) / v.shape[0]) ** (1.0 / p)
+
+
+def _q_pd_constraints(gains: dict) -> list:
+    """Q ≻ 0 for RASMC by Sylvester's criterion on the unimodular congruence of Q
+    (ehfls_tune.stability.q_matrix.positive_definite_sylvester): both must be > 0."""
+    h, c1, c2, k1, k2 = (gains[n] for n in ("h", "c1", "c2", "k1_bar", "k2_bar"))
+    m2 = c1 * (c2 + k2) - (k1 - 1) ** 2 / 4
+    return [m2 / (c1 * (c2 + k2)), (h * m2 - c1 / 4) / (h * c1 * (c2 + k2))]
+
+
+def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = None, max_iter: int = 60,
+                 start_trial: int | None = None, tol: float = 1e-6, trust_decades: float = 0.5) -> LocalResult:
+    """IPOPT on the smoothed rollout from ``start`` (tuned gains), over log-parametrised
+    gains within the study bounds and a trust box of ±``trust_decades`` around the start
+    (a local method: far steps leave the region where the smoothed loop is stable and
+    the rollout overflows); objective = the study's first objective (smoothed);
+    constraints: Q ≻ 0 when the study asks for q_margin.  Re-scored on the exact simulator."""
+    t0 = time.perf_counter()
+    roll = SmoothedRollout(problem, widths)
+    spec = problem.spec
+    names = problem.names
+    z = ca.MX.sym("z", len(names))
+    lo, hi, z0 = [], [], []
+    tuned = {}
+    for k, (n, (a, b, log)) in enumerate(zip(names, problem.bounds)):
+        s0 = min(max(float(start[n]), a), b)
+        if log:
+            l0 = math.log10(s0)
+            lo.append(max(math.log10(a), l0 - trust_decades))
+            hi.append(min(math.log10(b), l0 + trust_decades))
+            z0.append(l0)
+            tuned[n] = 10 ** z[k]
+        else:
+            span = (b - a) * trust_decades / 4
+            lo.append(max(a, s0 - span)); hi.append(min(b, s0 + span)); z0.append(s0)
+            tuned[n] = z[k]
+    full = problem.gains_of({n: float(start[n]) for n in names})
+    gsym = {n: (tuned[n] if n in tuned else full[n]) for n in problem.controller.gain_names}
+    gvec = ca.vertcat(*[gsym[n] for n in problem.controller.gain_names])
+    rmse, chat = roll.metrics(gvec)
+    obj = spec.objectives[0]
+    per = {"rmse": rmse, "chattering_energy": chat}
+    if obj.metric not in per:
+        raise ValueError(f"local refinement supports objectives rmse and chattering_energy, not {obj.metric}")
+    f = _aggregate(per[obj.metric], obj.aggregate, obj.alpha)
+    cons = _q_pd_constraints(gsym) if any(c.type == "q_margin" for c in spec.constraints) else []
+    f_start = float(ca.Function("f", [z], [f])(z0))
+    nlp = {"x": z, "f": f / max(abs(f_start), 1e-12), "g": ca.vertcat(*cons) if cons else ca.MX(0, 1)}
+    solver = ca.nlpsol("local", "ipopt", nlp, {
+        "ipopt.max_iter": max_iter, "ipopt.tol": tol, "ipopt.print_level": 0, "print_time": False,
+        "ipopt.sb": "yes", "ipopt.hessian_approximation": "limited-memory"})
+    sol = solver(x0=z0, lbx=lo, ubx=hi, lbg=[1e-9] * len(cons), ubg=[ca.inf] * len(cons))
+    stats = solver.stats()
+    z_end = np.array(sol["x"]).ravel()
+    end = {n: float(10 ** v if log else v) for n, v, (_, _, log) in zip(names, z_end, problem.bounds)}
+    end = {n: min(max(v, a), b) for (n, v), (a, b, _) in zip(end.items(), problem.bounds)}
+    exact = problem.evaluate(np.array([[start[n] for n in names], [end[n] for n in names]]))
+    iters = stats.get("iterations", {})
+    inf_du = iters.get("inf_du", [None])[-1] if isinstance(iters, dict) and iters.get("inf_du") else None
+    e0, e1 = float(exact.F[0, 0]), float(exact.F[1, 0])
+    return LocalResult(start_trial, {n: float(start[n]) for n in names}, end, f_start,
+                       float(sol["f"]) * max(abs(f_start), 1e-12), e0, e1, int(stats.get("iter_count", 0)),
+                       None if inf_du is None else float(inf_du), str(stats.get("return_status")),
+                       time.perf_counter() - t0, worse_than_start=e1 > e0,
+                       feasible_end=bool(exact.feasible[1]))

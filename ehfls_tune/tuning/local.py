@@ -1,0 +1,88 @@
+"""Local refinement of the best black-box trials (hybrid pipeline) and the SciPy DE engine.
+
+Every local result is re-scored on the exact (unsmoothed) simulator and stored as a trial
+of the same study, tagged with its origin (``ipopt``, ``nelder-mead``, ``powell``,
+``scipy-de``); the per-run report (start and end gains, objective on the smoothed and exact
+models, iterations, first-order optimality, wall time) goes to the study's user attributes
+and to ``results/<study>/local_runs.csv``.  A local result worse on the exact simulator
+than its warm start is flagged ``worse_than_start`` (the best-trial choice always takes
+the best feasible trial, so the warm start stays the answer).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import optuna
+import pandas as pd
+
+from .problem import TuningProblem
+from .study import n_complete, tell_external
+
+LOCAL_RUNS_ATTR = "ehfls_local_runs"
+
+
+def _plain(d: dict) -> dict:
+    return json.loads(json.dumps(d, default=lambda v: v.item() if hasattr(v, "item") else str(v)))
+
+
+def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> list[dict]:
+    """Refine the ``n_local`` best feasible black-box trials not refined before."""
+    from .gradient import refine_ipopt
+    from .results import trials_frame
+    from .scipy_search import refine_derivative_free
+
+    o = problem.spec.optimizer
+    runs = list(study.user_attrs.get(LOCAL_RUNS_ATTR, []))
+    done = {r["start_trial"] for r in runs}
+    df = trials_frame(study, problem)
+    obj = problem.objective_names[0]
+    starts = df[df.feasible & ~df.origin.isin(["ipopt", "nelder-mead", "powell"])].sort_values(obj).head(o.n_local)
+    for row in starts.itertuples():
+        n = int(row.number)
+        if n in done:
+            continue
+        start = {name: float(getattr(row, name)) for name in problem.names}
+        if o.local == "ipopt":
+            r = refine_ipopt(problem, start, widths=o.smoothing, max_iter=o.local_iterations, start_trial=n)
+            rec, end = r.as_row(), r.end_gains
+        else:
+            method = {"nelder-mead": "Nelder-Mead", "powell": "Powell"}[o.local]
+            d = refine_derivative_free(problem, start, method=method, max_evals=o.local_iterations * 10,
+                                       penalty=o.penalty)
+            end = d["end"]
+            ex = problem.evaluate(np.array([[start[k] for k in problem.names], [end[k] for k in problem.names]]))
+            rec = {"start_trial": n, "method": method, "exact_start": float(ex.F[0, 0]),
+                   "exact_end": float(ex.F[1, 0]), "iterations": d["evaluations"],
+                   "first_order_optimality": None, "status": d["message"], "wall_s": d["wall_s"],
+                   "worse_than_start": bool(ex.F[1, 0] > ex.F[0, 0]), "feasible_end": bool(ex.feasible[1]),
+                   **{f"start_{k}": v for k, v in start.items()}, **{f"end_{k}": v for k, v in end.items()}}
+        numbers = tell_external(study, problem, np.array([[end[k] for k in problem.names]]), origin=o.local,
+                                extra=[{"local_start_trial": n}])
+        rec["trial"] = numbers[0]
+        runs.append(_plain(rec))
+        study.set_user_attr(LOCAL_RUNS_ATTR, runs)
+    if runs:
+        pd.DataFrame(runs).to_csv(out / "local_runs.csv", index=False)
+    return runs
+
+
+def run_scipy_de(problem: TuningProblem, study: optuna.Study, total: int, out: Path) -> dict | None:
+    """Differential evolution as the global engine; every generation is recorded as trials."""
+    from .scipy_search import run_differential_evolution
+
+    remaining = total - n_complete(study)
+    if remaining <= 0:
+        return None
+    o = problem.spec.optimizer
+
+    def record(X, ev):
+        tell_external(study, problem, X, origin="scipy-de", evaluation=ev)
+
+    summary = run_differential_evolution(problem, remaining, popsize=o.batch_size, seed=o.seed,
+                                         penalty=o.penalty, record=record)
+    study.set_user_attr("ehfls_scipy_de", _plain(summary))
+    (out / "scipy_de.json").write_text(json.dumps(_plain(summary), indent=1))
+    return summary

@@ -1,0 +1,103 @@
+# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
+# covers controller, options, sample rate, gains, nominal model and valve.
+schema_version: 1
+controller: pi
+options: {}
+sample_rate_hz: 1000.0
+gains:
+  kp:
+    value: 1.6644897023153722e-05
+    unit: V/N
+  ki:
+    value: 7.946476426760295e-06
+    unit: V/N per sample
+nominal_model:
+  bulk_modulus:
+    value: 1000000000.0
+    unit: Pa
+  total_volume:
+    value: 0.00038
+    unit: m^3
+  piston_area:
+    value: 0.00188
+    unit: m^2
+  moving_mass:
+    value: 530.0
+    unit: kg
+  viscous_damping:
+    value: 7000.0
+    unit: N*s/m
+  sensor_stiffness:
+    value: 19000000.0
+    unit: N/m
+  leakage:
+    value: 6.9e-13
+    unit: m^3/(s*Pa)
+  disturbance_bandwidth:
+    value: 100.0
+    unit: rad/s
+  theta1:
+    value: 3.5471698113207544e-06
+    unit: m^2/kg
+  theta2:
+    value: 13.20754716981132
+    unit: 1/s
+  theta3:
+    value: 0.0018867924528301887
+    unit: 1/kg
+  theta4:
+    value: 19789473684.210526
+    unit: N/(m^3)
+  theta5:
+    value: 7.263157894736842
+    unit: 1/s
+  theta6:
+    value: 10526315789473.684
+    unit: Pa/m^3
+valve:
+  u_max:
+    value: 10.0
+    unit: V
+  rated_flow:
+    value: 0.0006333333333333333
+    unit: m^3/s
+  rated_pressure_drop:
+    value: 7000000.0
+    unit: Pa
+  supply_pressure:
+    value: 9000000.0
+    unit: Pa
+provenance:
+  toolkit_version: 0.1.0
+  source_revision: 1feed9254a8079c180c4869be72e8ef25c46a288+dirty
+  created_utc: '2026-12-13T00:46:00Z'
+  study: tiny_step
+  study_hash: 61c0d7cbdc82fad0
+  trial: 28
+  origin: optuna
+  optimizer: tpe
+  seed: 1
+  objectives:
+    rmse_mean: 1718.7293076669077
+  per_scenario:
+    rmse_N@multisine/step/ideal: 1718.7293076669077
+    peak_error_N@multisine/step/ideal: 3540.8312260366
+    chattering_energy_V2@multisine/step/ideal: 0.09588618590793173
+    saturation_fraction@multisine/step/ideal: 0.0
+    diverged@multisine/step/ideal: 0.0
+  scenarios:
+  - reference: multisine
+    disturbance: step
+    sensors: ideal
+    seed: 0
+  duration_s: 0.5
+  n_sub: 4
+certificates:
+  violations: []
+  sampled_data:
+    sampled_data_certified: true
+    spectral_radius_max: 0.9999128010330989
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=0 N
+    neutral_modes: 0
+    lmi_status: infeasible
+checksum: sha256:de915bfcf239ab961d9875a9a020976924c7eb4f69f60589b38a8a8438aec0f3

@@ -1,0 +1,44 @@
+# Tiny comparison study for the controller-comparison notebook test (regenerate with
+# `python tests/data/make_results.py`).
+name: tiny_compare
+description: Tiny PI / ABC / RASMC comparison (test data).
+controllers:
+  pi:
+    tune:
+      kp: {low: 1.0e-7, high: 1.0e-2}
+      ki: {low: 1.0e-9, high: 1.0e-2}
+    constraints:
+      - {type: saturation_fraction, max: 0.01}
+  abc:
+    tune:
+      k1: {low: 1, high: 3000}
+      k2: {low: 1, high: 3000}
+      k3: {low: 1, high: 3000}
+      gamma2: {low: 1.0e-30, high: 1.0e-16}
+      gamma4: {low: 1.0e-14, high: 1.0e-2}
+      gamma5: {low: 1.0e-36, high: 1.0e-22}
+      F3: {low: 1.0e-2, high: 1.0e8}
+    fixed: {F1: 0, F2: 0}
+    constraints:
+      - {type: saturation_fraction, max: 0.01}
+  rasmc:
+    tune:
+      h: {low: 0.1, high: 1000}
+      beta: {low: 0.01, high: 1.0e6}
+      c1: {low: 10, high: 3000}
+      c2: {low: 10, high: 3000}
+      k1_bar: {low: 1, high: 1.0e5}
+      k2_bar: {low: 10, high: 3000}
+      eps3: {low: 1.0e-10, high: 1.0}
+    fixed: {eps1: 0, eps2: 0}
+    constraints:
+      - {type: saturation_fraction, max: 0.01}
+      - {type: q_margin, min: 0}
+scenarios:
+  - {reference: multisine, disturbance: step}
+  - {reference: multisine, disturbance: random}
+duration_s: 0.5
+n_sub: 4
+objectives:
+  - {metric: rmse, aggregate: mean}
+optimizer: {sampler: tpe, n_trials: 20, batch_size: 10, seed: 5}
