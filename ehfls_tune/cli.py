@@ -257,7 +257,8 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
 def check(gain_file, controller, preset, gain_items, option_items, as_json):
     """Stability certificates of a gain set, or validate + re-check an exported FILE.yaml.
 
-    Exit status: 0 all checks pass, 1 a check fails (drift, certificate), 2 bad input.
+    Exit status: 0 all checks pass, 1 a check fails (drift, Q not positive definite,
+    sampled-data loop not certified), 2 bad input.
     """
     if gain_file is not None:
         from .rig.export import check_file
@@ -292,7 +293,7 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
     rep = check_gains(controller, gains, opts)
     if as_json:
         click.echo(json.dumps(rep, default=str))
-        return
+        sys.exit(0 if rep["sampled_data_certified"] and rep.get("q_positive_definite") is not False else 1)
     click.echo(f"controller {controller}: " + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
     if rep.get("q_margin") is not None:
         click.echo(f"  Q margin  eig {rep['q_margin']:.6g}   LMI {rep['q_margin_lmi']:.6g}   "
@@ -301,6 +302,11 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
                + ("certified" if rep["sampled_data_certified"] else f"NOT certified (worst {rep.get('worst_vertex')})"))
     if rep.get("neutral_modes"):
         click.echo(f"  neutral modes (adaptive integrators outside the loop): {rep['neutral_modes']}")
+    if rep.get("lmi_certified") is not None:
+        click.echo(f"  common quadratic Lyapunov function over the vertices: "
+                   + (f"found (rate {rep.get('rho_lmi'):.6g})" if rep["lmi_certified"] else "not found"))
+    ok = rep["sampled_data_certified"] and (rep.get("q_positive_definite") is not False)
+    sys.exit(0 if ok else 1)
 
 
 @main.command()
