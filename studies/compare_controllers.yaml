@@ -9,6 +9,7 @@ controllers:
       ki: {low: 1.0e-9, high: 1.0e-2}
     constraints:
       - {type: saturation_fraction, max: 0.01}
+      - {type: sampled_data}
   abc:
     tune:
       k1: {low: 1, high: 3000}
@@ -21,6 +22,7 @@ controllers:
     fixed: {F1: 0, F2: 0}
     constraints:
       - {type: saturation_fraction, max: 0.01}
+      - {type: sampled_data}
   rasmc:
     tune:
       h: {low: 0.1, high: 1000}
@@ -33,6 +35,7 @@ controllers:
     fixed: {eps1: 0, eps2: 0}
     constraints:
       - {type: saturation_fraction, max: 0.01}
+      - {type: sampled_data}
       - {type: q_margin, min: 0}
 scenarios:
   - {reference: multisine, disturbance: step}

@@ -22,4 +22,5 @@ objectives:
 constraints:
   - {type: saturation_fraction, max: 0.01}
   - {type: q_margin, min: 0}
+  - {type: sampled_data}            # linearised 1 kHz loop stable over the uncertainty box
 optimizer: {sampler: nsga2, n_trials: 800, batch_size: 80, seed: 4}

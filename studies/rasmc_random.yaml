@@ -20,4 +20,5 @@ objectives:
 constraints:
   - {type: saturation_fraction, max: 0.01}
   - {type: q_margin, min: 0}
+  - {type: sampled_data}            # linearised 1 kHz loop stable over the uncertainty box
 optimizer: {sampler: tpe, n_trials: 600, batch_size: 50, seed: 2}

@@ -898,7 +898,13 @@ def certificate_constraint(controller: str | ControllerSpec, gains: Sequence[Map
         gains = [gains]
     out = np.empty(len(gains))
     for i, g in enumerate(gains):
-        cert = sampled_data_certificate(controller, g, options, nominal, lmi=lmi, **kwargs)
+        try:
+            with np.errstate(all="ignore"):
+                cert = sampled_data_certificate(controller, g, options, nominal, lmi=lmi, **kwargs)
+        except (np.linalg.LinAlgError, ArithmeticError, ValueError):
+            # gains so extreme that the linearisation overflows: not certifiable, never a crash
+            out[i] = 1.0
+            continue
         value = cert.spectral_radius_max - 1.0 + margin
         if not math.isfinite(value):
             value = 1.0
