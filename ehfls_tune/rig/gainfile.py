@@ -182,11 +182,16 @@ def write_yaml(doc: dict, path: str | Path) -> Path:
     return path
 
 
+def _header_lines(doc: dict) -> list[str]:
+    """The two provenance lines every exported format starts with (as comments)."""
+    prov = doc["provenance"]
+    return [f"ehfls_tune gain file, schema {doc['schema_version']}, {doc['checksum']}",
+            f"study {prov.get('study')} trial {prov.get('trial')}, created {prov['created_utc']}"]
+
+
 def write_matlab(doc: dict, path: str | Path) -> Path:
     """A MATLAB script defining struct ``ehfls`` (for Simulink / xPC target)."""
-    lines = [f"% ehfls_tune gain file, schema {doc['schema_version']}, {doc['checksum']}",
-             f"% study {doc['provenance'].get('study')} trial {doc['provenance'].get('trial')}, "
-             f"created {doc['provenance']['created_utc']}",
+    lines = [f"% {line}" for line in _header_lines(doc)] + [
              "ehfls = struct();",
              f"ehfls.controller = '{doc['controller']}';",
              f"ehfls.sample_rate_hz = {doc['sample_rate_hz']!r};",
@@ -205,9 +210,7 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
     """A C header with one ``static const`` struct per group (gains, model, valve)."""
     ctrl = doc["controller"]
     guard = f"EHFLS_GAINS_{ctrl.upper()}_H"
-    out = [f"/* ehfls_tune gain file, schema {doc['schema_version']}, {doc['checksum']} */",
-           f"/* study {doc['provenance'].get('study')} trial {doc['provenance'].get('trial')}, "
-           f"created {doc['provenance']['created_utc']} */",
+    out = [f"/* {line} */" for line in _header_lines(doc)] + [
            f"#ifndef {guard}", f"#define {guard}", "",
            f"#define EHFLS_CONTROLLER \"{ctrl}\"",
            f"#define EHFLS_SAMPLE_RATE_HZ {doc['sample_rate_hz']!r}",
