@@ -124,3 +124,15 @@ def test_differential_evolution_evaluates_whole_generations_in_one_call():
                                      record=lambda X, ev: calls.append(len(X)))
     assert out["evaluations"] == sum(calls) and max(calls) >= 15
     assert len(calls) <= out["generations"] + 2
+
+
+def test_infeasible_local_end_is_walked_back_to_a_feasible_point():
+    from ehfls_tune.tuning.local import feasible_along_segment
+    pr = problem()
+    end = {"h": 1000.0, "c1": 3000.0, "k1_bar": 300.0}        # saturates the valve
+    ev = pr.evaluate(np.array([[START[n] for n in pr.names], [end[n] for n in pr.names]]))
+    assert ev.feasible[0] and not ev.feasible[1]
+    gains, t, f = feasible_along_segment(pr, START, end)
+    assert 0 < t < 1
+    check = pr.evaluate(np.array([[gains[n] for n in pr.names]]))
+    assert check.feasible[0] and check.F[0, 0] == pytest.approx(f, rel=1e-12)

@@ -48,6 +48,13 @@ def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> l
         if o.local == "ipopt":
             r = refine_ipopt(problem, start, widths=o.smoothing, max_iter=o.local_iterations, start_trial=n)
             rec, end = r.as_row(), r.end_gains
+            if not r.feasible_end:
+                # IPOPT sees only the smooth constraints (Q ≻ 0, bounds): walk back towards
+                # the feasible start until the exact constraints hold again
+                end, t, f_end = feasible_along_segment(problem, start, end)
+                rec.update({"backtracked_to": t, "exact_end": f_end, "feasible_end": t > 0,
+                            "worse_than_start": f_end > rec["exact_start"],
+                            **{f"end_{k}": v for k, v in end.items()}})
         else:
             method = {"nelder-mead": "Nelder-Mead", "powell": "Powell"}[o.local]
             d = refine_derivative_free(problem, start, method=method, max_evals=o.local_iterations * 10,
@@ -67,6 +74,25 @@ def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> l
     if runs:
         pd.DataFrame(runs).to_csv(out / "local_runs.csv", index=False)
     return runs
+
+
+def feasible_along_segment(problem: TuningProblem, start: dict, end: dict, n_bisect: int = 8
+                           ) -> tuple[dict, float, float]:
+    """Largest t in [0, 1] (bisection in search coordinates) whose point on the segment
+    start → end is feasible on the exact simulator; returns (gains, t, objective)."""
+    from .scipy_search import SearchSpace
+
+    space = SearchSpace(problem)
+    z0 = space.to_search(np.array([[start[k] for k in problem.names]]))[0]
+    z1 = space.to_search(np.array([[end[k] for k in problem.names]]))[0]
+    lo, hi = 0.0, 1.0
+    for _ in range(n_bisect):
+        mid = 0.5 * (lo + hi)
+        ev = problem.evaluate(space.to_gains(z0 + mid * (z1 - z0)))
+        lo, hi = (mid, hi) if ev.feasible[0] else (lo, mid)
+    x = space.to_gains(z0 + lo * (z1 - z0))[0]
+    f = float(problem.evaluate(x[None, :]).F[0, 0])
+    return dict(zip(problem.names, map(float, x))), lo, f
 
 
 def run_scipy_de(problem: TuningProblem, study: optuna.Study, total: int, out: Path) -> dict | None:
