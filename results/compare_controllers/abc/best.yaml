@@ -1,0 +1,134 @@
+# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
+# covers controller, options, sample rate, gains, nominal model and valve.
+schema_version: 1
+controller: abc
+options:
+  scaling: scaled
+sample_rate_hz: 1000.0
+gains:
+  k1:
+    value: 442.9390154377862
+    unit: 1/s
+  k2:
+    value: 545.3730348065233
+    unit: 1/s
+  k3:
+    value: 546.3536624521826
+    unit: 1/s
+  gamma2:
+    value: 2.961265092069456e-21
+    unit: adaptation gain
+  gamma4:
+    value: 0.006367315122543556
+    unit: adaptation gain
+  gamma5:
+    value: 2.407751131565987e-33
+    unit: adaptation gain
+  F1:
+    value: 0.0
+    unit: robust gain (z1-rate unit)
+  F2:
+    value: 0.0
+    unit: robust gain (z2-rate unit)
+  F3:
+    value: 0.11285605579905811
+    unit: robust gain (z3-rate unit)
+nominal_model:
+  bulk_modulus:
+    value: 1000000000.0
+    unit: Pa
+  total_volume:
+    value: 0.00038
+    unit: m^3
+  piston_area:
+    value: 0.00188
+    unit: m^2
+  moving_mass:
+    value: 530.0
+    unit: kg
+  viscous_damping:
+    value: 7000.0
+    unit: N*s/m
+  sensor_stiffness:
+    value: 19000000.0
+    unit: N/m
+  leakage:
+    value: 6.9e-13
+    unit: m^3/(s*Pa)
+  disturbance_bandwidth:
+    value: 100.0
+    unit: rad/s
+  theta1:
+    value: 3.5471698113207544e-06
+    unit: m^2/kg
+  theta2:
+    value: 13.20754716981132
+    unit: 1/s
+  theta3:
+    value: 0.0018867924528301887
+    unit: 1/kg
+  theta4:
+    value: 19789473684.210526
+    unit: N/(m^3)
+  theta5:
+    value: 7.263157894736842
+    unit: 1/s
+  theta6:
+    value: 10526315789473.684
+    unit: Pa/m^3
+valve:
+  u_max:
+    value: 10.0
+    unit: V
+  rated_flow:
+    value: 0.0006333333333333333
+    unit: m^3/s
+  rated_pressure_drop:
+    value: 7000000.0
+    unit: Pa
+  supply_pressure:
+    value: 9000000.0
+    unit: Pa
+provenance:
+  toolkit_version: 0.1.0
+  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
+  created_utc: '2026-12-13T01:07:52Z'
+  study: compare_controllers-abc
+  study_hash: 91c502560efb9b63
+  trial: 259
+  origin: optuna
+  optimizer: tpe
+  seed: 5
+  objectives:
+    rmse_mean: 11.832133192156581
+  per_scenario:
+    rmse_N@multisine/step/ideal: 9.045643025037036
+    rmse_N@multisine/random/ideal: 14.618623359276127
+    peak_error_N@multisine/step/ideal: 48.85464241469981
+    peak_error_N@multisine/random/ideal: 35.94905063598799
+    chattering_energy_V2@multisine/step/ideal: 210.50948036008361
+    chattering_energy_V2@multisine/random/ideal: 2.218438015235041
+    saturation_fraction@multisine/step/ideal: 0.0
+    saturation_fraction@multisine/random/ideal: 0.0
+    diverged@multisine/step/ideal: 0.0
+    diverged@multisine/random/ideal: 0.0
+  scenarios:
+  - reference: multisine
+    disturbance: step
+    sensors: ideal
+    seed: 0
+  - reference: multisine
+    disturbance: random
+    sensors: ideal
+    seed: 0
+  duration_s: 2.0
+  n_sub: 10
+certificates:
+  violations: []
+  sampled_data:
+    sampled_data_certified: true
+    spectral_radius_max: 0.9768635707964899
+    worst_vertex: B_p*2,C_ip*0.5,beta_e*1.3,m_p*0.9 at F0=5000 N
+    neutral_modes: 3
+    lmi_status: optimal
+checksum: sha256:8ae20f225c41f7ab6fbf857ecce3c3b836f5a679369f073da436255be1aacfe0

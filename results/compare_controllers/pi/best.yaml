@@ -1,0 +1,112 @@
+# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
+# covers controller, options, sample rate, gains, nominal model and valve.
+schema_version: 1
+controller: pi
+options: {}
+sample_rate_hz: 1000.0
+gains:
+  kp:
+    value: 1.1758298931324421e-05
+    unit: V/N
+  ki:
+    value: 2.91876328031708e-05
+    unit: V/N per sample
+nominal_model:
+  bulk_modulus:
+    value: 1000000000.0
+    unit: Pa
+  total_volume:
+    value: 0.00038
+    unit: m^3
+  piston_area:
+    value: 0.00188
+    unit: m^2
+  moving_mass:
+    value: 530.0
+    unit: kg
+  viscous_damping:
+    value: 7000.0
+    unit: N*s/m
+  sensor_stiffness:
+    value: 19000000.0
+    unit: N/m
+  leakage:
+    value: 6.9e-13
+    unit: m^3/(s*Pa)
+  disturbance_bandwidth:
+    value: 100.0
+    unit: rad/s
+  theta1:
+    value: 3.5471698113207544e-06
+    unit: m^2/kg
+  theta2:
+    value: 13.20754716981132
+    unit: 1/s
+  theta3:
+    value: 0.0018867924528301887
+    unit: 1/kg
+  theta4:
+    value: 19789473684.210526
+    unit: N/(m^3)
+  theta5:
+    value: 7.263157894736842
+    unit: 1/s
+  theta6:
+    value: 10526315789473.684
+    unit: Pa/m^3
+valve:
+  u_max:
+    value: 10.0
+    unit: V
+  rated_flow:
+    value: 0.0006333333333333333
+    unit: m^3/s
+  rated_pressure_drop:
+    value: 7000000.0
+    unit: Pa
+  supply_pressure:
+    value: 9000000.0
+    unit: Pa
+provenance:
+  toolkit_version: 0.1.0
+  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
+  created_utc: '2026-12-13T01:07:28Z'
+  study: compare_controllers-pi
+  study_hash: 8cd73ce47bd6d036
+  trial: 256
+  origin: optuna
+  optimizer: tpe
+  seed: 5
+  objectives:
+    rmse_mean: 857.1088328627366
+  per_scenario:
+    rmse_N@multisine/step/ideal: 981.3707805506272
+    rmse_N@multisine/random/ideal: 732.846885174846
+    peak_error_N@multisine/step/ideal: 2534.235636807487
+    peak_error_N@multisine/random/ideal: 2384.2833104604115
+    chattering_energy_V2@multisine/step/ideal: 1.6560270713952776
+    chattering_energy_V2@multisine/random/ideal: 0.919255529605284
+    saturation_fraction@multisine/step/ideal: 0.0
+    saturation_fraction@multisine/random/ideal: 0.0
+    diverged@multisine/step/ideal: 0.0
+    diverged@multisine/random/ideal: 0.0
+  scenarios:
+  - reference: multisine
+    disturbance: step
+    sensors: ideal
+    seed: 0
+  - reference: multisine
+    disturbance: random
+    sensors: ideal
+    seed: 0
+  duration_s: 2.0
+  n_sub: 10
+certificates:
+  violations: []
+  sampled_data:
+    sampled_data_certified: true
+    spectral_radius_max: 0.9993937323022852
+    worst_vertex: B_p*2,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=0 N
+    neutral_modes: 0
+    lmi_status: infeasible
+checksum: sha256:f1bb705f1bc7346a3f92ea4ad8115a707be13472a23eddf97a762f42104c0fbe

@@ -1,0 +1,143 @@
+# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
+# covers controller, options, sample rate, gains, nominal model and valve.
+schema_version: 1
+controller: rasmc
+options: {}
+sample_rate_hz: 1000.0
+gains:
+  h:
+    value: 221.56768736047792
+    unit: 1/s
+  beta:
+    value: 0.2013774817153639
+    unit: N/s^2
+  c1:
+    value: 232.22893685758078
+    unit: 1/s
+  c2:
+    value: 27.302921097014814
+    unit: 1/s
+  k1_bar:
+    value: 2.6705757705986644
+    unit: 1/s^2
+  k2_bar:
+    value: 165.35972092022809
+    unit: 1/s
+  eps1:
+    value: 0.0
+    unit: adaptation gain
+  eps2:
+    value: 0.0
+    unit: adaptation gain
+  eps3:
+    value: 0.0007199227565413142
+    unit: adaptation gain
+  phi:
+    value: 3024545.908924039
+    unit: N/s^2
+nominal_model:
+  bulk_modulus:
+    value: 1000000000.0
+    unit: Pa
+  total_volume:
+    value: 0.00038
+    unit: m^3
+  piston_area:
+    value: 0.00188
+    unit: m^2
+  moving_mass:
+    value: 530.0
+    unit: kg
+  viscous_damping:
+    value: 7000.0
+    unit: N*s/m
+  sensor_stiffness:
+    value: 19000000.0
+    unit: N/m
+  leakage:
+    value: 6.9e-13
+    unit: m^3/(s*Pa)
+  disturbance_bandwidth:
+    value: 100.0
+    unit: rad/s
+  theta1:
+    value: 3.5471698113207544e-06
+    unit: m^2/kg
+  theta2:
+    value: 13.20754716981132
+    unit: 1/s
+  theta3:
+    value: 0.0018867924528301887
+    unit: 1/kg
+  theta4:
+    value: 19789473684.210526
+    unit: N/(m^3)
+  theta5:
+    value: 7.263157894736842
+    unit: 1/s
+  theta6:
+    value: 10526315789473.684
+    unit: Pa/m^3
+valve:
+  u_max:
+    value: 10.0
+    unit: V
+  rated_flow:
+    value: 0.0006333333333333333
+    unit: m^3/s
+  rated_pressure_drop:
+    value: 7000000.0
+    unit: Pa
+  supply_pressure:
+    value: 9000000.0
+    unit: Pa
+provenance:
+  toolkit_version: 0.1.0
+  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
+  created_utc: '2026-12-13T01:07:07Z'
+  study: rasmc_pareto
+  study_hash: 7a10f65ed7c19c32
+  trial: 754
+  origin: optuna
+  optimizer: nsga2
+  seed: 4
+  objectives:
+    rmse_mean: 77.67497771808951
+    chattering_energy_worst: 18.546602735937135
+  per_scenario:
+    rmse_N@multisine/step/ideal: 59.35769676039018
+    rmse_N@multisine/random/ideal: 95.99225867578885
+    peak_error_N@multisine/step/ideal: 236.46887515492108
+    peak_error_N@multisine/random/ideal: 235.55322970596717
+    chattering_energy_V2@multisine/step/ideal: 18.546602735937135
+    chattering_energy_V2@multisine/random/ideal: 0.4465892433487748
+    saturation_fraction@multisine/step/ideal: 0.0
+    saturation_fraction@multisine/random/ideal: 0.0
+    diverged@multisine/step/ideal: 0.0
+    diverged@multisine/random/ideal: 0.0
+  scenarios:
+  - reference: multisine
+    disturbance: step
+    sensors: ideal
+    seed: 0
+  - reference: multisine
+    disturbance: random
+    sensors: ideal
+    seed: 0
+  duration_s: 2.0
+  n_sub: 10
+certificates:
+  violations: []
+  sampled_data:
+    sampled_data_certified: true
+    spectral_radius_max: 0.9999866438950661
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
+    neutral_modes: 2
+    lmi_status: optimal
+  q_margin_lmi:
+    margin: 0.0070447791227117714
+    margin_eig: 0.007044779122726195
+    positive_definite: true
+    solver: CLARABEL
+    status: optimal
+checksum: sha256:9a63a0900580572e7f251032d30ec4797e8e5436afd057f30b55967e49a5da32
