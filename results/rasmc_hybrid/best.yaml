@@ -1,0 +1,133 @@
+# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
+# covers controller, options, sample rate, gains, nominal model and valve.
+schema_version: 1
+controller: rasmc
+options: {}
+sample_rate_hz: 1000.0
+gains:
+  h:
+    value: 693.0964655864825
+    unit: 1/s
+  beta:
+    value: 3.451192534713786
+    unit: N/s^2
+  c1:
+    value: 121.78491775285619
+    unit: 1/s
+  c2:
+    value: 11.433799714518585
+    unit: 1/s
+  k1_bar:
+    value: 1.8608383384570986
+    unit: 1/s^2
+  k2_bar:
+    value: 714.4414042388914
+    unit: 1/s
+  eps1:
+    value: 1.745965783277155e-20
+    unit: adaptation gain
+  eps2:
+    value: 2.6091561204159757e-20
+    unit: adaptation gain
+  eps3:
+    value: 0.0001568787658039958
+    unit: adaptation gain
+  phi:
+    value: 0.0
+    unit: N/s^2
+nominal_model:
+  bulk_modulus:
+    value: 1000000000.0
+    unit: Pa
+  total_volume:
+    value: 0.00038
+    unit: m^3
+  piston_area:
+    value: 0.00188
+    unit: m^2
+  moving_mass:
+    value: 530.0
+    unit: kg
+  viscous_damping:
+    value: 7000.0
+    unit: N*s/m
+  sensor_stiffness:
+    value: 19000000.0
+    unit: N/m
+  leakage:
+    value: 6.9e-13
+    unit: m^3/(s*Pa)
+  disturbance_bandwidth:
+    value: 100.0
+    unit: rad/s
+  theta1:
+    value: 3.5471698113207544e-06
+    unit: m^2/kg
+  theta2:
+    value: 13.20754716981132
+    unit: 1/s
+  theta3:
+    value: 0.0018867924528301887
+    unit: 1/kg
+  theta4:
+    value: 19789473684.210526
+    unit: N/(m^3)
+  theta5:
+    value: 7.263157894736842
+    unit: 1/s
+  theta6:
+    value: 10526315789473.684
+    unit: Pa/m^3
+valve:
+  u_max:
+    value: 10.0
+    unit: V
+  rated_flow:
+    value: 0.0006333333333333333
+    unit: m^3/s
+  rated_pressure_drop:
+    value: 7000000.0
+    unit: Pa
+  supply_pressure:
+    value: 9000000.0
+    unit: Pa
+provenance:
+  toolkit_version: 0.1.0
+  source_revision: e0b9b1c242dd7449de63126fd0a2736ae3a0748d
+  created_utc: '2026-12-13T01:11:48Z'
+  study: rasmc_hybrid
+  study_hash: 9261b3f4c7285069
+  trial: 600
+  origin: ipopt
+  optimizer: tpe
+  seed: 1
+  objectives:
+    rmse_mean: 14.994064000901927
+  per_scenario:
+    rmse_N@multisine/step/ideal: 14.994064000901927
+    peak_error_N@multisine/step/ideal: 69.27693010909661
+    chattering_energy_V2@multisine/step/ideal: 221.9951611460836
+    saturation_fraction@multisine/step/ideal: 0.0
+    diverged@multisine/step/ideal: 0.0
+  scenarios:
+  - reference: multisine
+    disturbance: step
+    sensors: ideal
+    seed: 0
+  duration_s: 2.0
+  n_sub: 10
+certificates:
+  violations: []
+  sampled_data:
+    sampled_data_certified: true
+    spectral_radius_max: 0.9999896843793934
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
+    neutral_modes: 2
+    lmi_status: optimal
+  q_margin_lmi:
+    margin: 0.0014220575571106567
+    margin_eig: 0.0014220575573074862
+    positive_definite: true
+    solver: CLARABEL
+    status: optimal
+checksum: sha256:8b4ca57393e06ae491aea73ed076bd53e9616624b41282e8c3ebf0d9f41ff71c
