@@ -44,14 +44,13 @@ def workers_run(study: Path, url: str, n_trials: int, workers: int) -> float:
 
 def storage_overhead(url: str, n: int = 200) -> float:
     """Seconds of storage work per trial for the writes a batch trial makes
-    (ask, 5 user attributes, 3 constraints, tell) without any simulation."""
+    (ask, one suggest, the record attribute, 3 constraints, tell) without any simulation."""
     study = optuna.create_study(storage=make_storage(url), study_name=f"ovh_{uuid.uuid4().hex[:8]}")
     t0 = time.perf_counter()
     for _ in range(n):
         t = study.ask()
         t.suggest_float("h", 1, 10)
-        for k in ("constraints", "objectives", "per_scenario", "origin", "eval_s"):
-            t.set_user_attr(k, [0.0])
+        t.set_user_attr("ehfls", {"constraints": [-1.0] * 3, "objectives": [1.0], "origin": "optuna"})
         for k in ("diverged", "saturation_fraction", "q_margin"):
             t.set_constraint(k, -1.0)
         study.tell(t, 1.0)
@@ -83,6 +82,8 @@ def main() -> None:
     print(f"  2 workers: {two:8.1f} trials/s   speed-up {two / one:.2f}x")
     print(f"  storage time per trial (ask + attrs + constraints + tell): "
           f"SQLite {1e3 * sq:.1f} ms, PostgreSQL {1e3 * pg:.1f} ms")
+    print("  (1 worker spends per trial: storage above + one share of the batch's simulation and "
+          "sampled-data certificate)")
 
 
 if __name__ == "__main__":

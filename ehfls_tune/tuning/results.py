@@ -14,7 +14,7 @@ import optuna
 import pandas as pd
 
 from .problem import TuningProblem
-from .study import constraints_of
+from .study import constraints_of, trial_record
 
 STATE_NAMES = {s: s.name for s in optuna.trial.TrialState}
 
@@ -24,20 +24,21 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
     feasibility, per-scenario metrics, duration."""
     rows = []
     for t in study.get_trials(deepcopy=False):
-        row = {"number": t.number, "state": STATE_NAMES[t.state], "origin": t.user_attrs.get("origin", "")}
+        rec = trial_record(t)
+        row = {"number": t.number, "state": STATE_NAMES[t.state], "origin": rec.get("origin", "")}
         for n in problem.names:
             row[n] = t.params.get(n, np.nan)
-        objs = t.user_attrs.get("objectives", [np.nan] * len(problem.objectives))
+        objs = rec.get("objectives", [np.nan] * len(problem.objectives))
         for name, v in zip(problem.objective_names, objs):
             row[name] = v
-        cons = t.user_attrs.get("constraints", [np.nan] * len(problem.constraint_names))
+        cons = rec.get("constraints", [np.nan] * len(problem.constraint_names))
         for name, v in zip(problem.constraint_names, cons):
             row[f"g_{name}"] = v
         row["feasible"] = bool(t.state == optuna.trial.TrialState.COMPLETE
                                and all(g <= 0 for g in constraints_of(t)))
         row["diverged"] = bool(cons and cons[0] > 0)
-        row.update(t.user_attrs.get("per_scenario", {}))
-        row["duration_s"] = t.user_attrs.get("eval_s", np.nan)
+        row.update(rec.get("per_scenario", {}))
+        row["duration_s"] = rec.get("eval_s", np.nan)
         row["datetime_complete"] = t.datetime_complete.isoformat() if t.datetime_complete else ""
         if "error" in t.user_attrs:
             row["error"] = t.user_attrs["error"]

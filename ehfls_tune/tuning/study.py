@@ -3,7 +3,7 @@
 Each batch of ``optimizer.batch_size`` trials is asked from the sampler, evaluated by one
 :meth:`TuningProblem.evaluate` call and told back.  Constraints go through Optuna's
 constraint mechanism (``Trial.set_constraint``, one key per constraint; the list is also
-kept in ``trial.user_attrs["constraints"]``); CMA-ES does
+kept in the trial's record, :func:`trial_record`); CMA-ES does
 not take constraints, so it minimises objective + penalty × Σ max(g, 0) instead (the raw
 objective is kept in the user attributes).
 """
@@ -43,9 +43,20 @@ class StudyMismatch(RuntimeError):
     """The stored study was made for another problem definition."""
 
 
+#: one user attribute per trial holds everything the toolkit records (one storage write)
+RECORD_ATTR = "ehfls"
+
+
+def trial_record(trial: optuna.trial.FrozenTrial) -> dict:
+    """What the toolkit recorded on a trial: constraints, objectives, per_scenario, origin,
+    eval_s (empty for a trial that never finished an evaluation)."""
+    rec = trial.user_attrs.get(RECORD_ATTR)
+    return rec if rec is not None else trial.user_attrs   # studies written before 0.1.0 final
+
+
 def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
     """Constraint values (g ≤ 0 feasible) recorded on a trial."""
-    return list(trial.user_attrs.get("constraints", [1.0]))
+    return list(trial_record(trial).get("constraints", [1.0]))
 
 
 def make_sampler(spec: StudySpec, rank: int = 0, n_existing: int = 0) -> optuna.samplers.BaseSampler:
@@ -300,8 +311,7 @@ def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list
         f = [float(v) for v in ev.F[i]]
         attrs = {"constraints": g, "objectives": f, "per_scenario": ev.per_scenario(i),
                  "origin": origin, "eval_s": dt}
-        for k, v in attrs.items():
-            with_retries(lambda k=k, v=v: t.set_user_attr(k, v), "tell")
+        with_retries(lambda: t.set_user_attr(RECORD_ATTR, attrs), "tell")
         if not penalise:   # CMA-ES ignores constraints: the penalty below stands in
             for name, v in zip(problem.constraint_names, g):
                 with_retries(lambda name=name, v=v: t.set_constraint(name, v), "tell")
@@ -312,8 +322,8 @@ def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list
 
 
 def best_feasible_value(study: optuna.Study) -> float | None:
-    vals = [t.user_attrs["objectives"][0] for t in study.get_trials(deepcopy=False)
-            if t.state == optuna.trial.TrialState.COMPLETE and "objectives" in t.user_attrs
+    vals = [trial_record(t)["objectives"][0] for t in study.get_trials(deepcopy=False)
+            if t.state == optuna.trial.TrialState.COMPLETE and "objectives" in trial_record(t)
             and all(g <= 0 for g in constraints_of(t))]
     return min(vals) if vals else None
 
@@ -332,7 +342,7 @@ def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, or
                  "per_scenario": ev.per_scenario(i), "origin": origin, **(extra[i] if extra else {})}
         t = optuna.trial.create_trial(
             params=params, distributions=dists, values=[float(v) for v in ev.F[i]],
-            user_attrs=json.loads(json.dumps(attrs, default=float)),
+            user_attrs={RECORD_ATTR: json.loads(json.dumps(attrs, default=float))},
             system_attrs={f"constraints:{n}": float(v) for n, v in zip(problem.constraint_names, ev.G[i])})
         with_retries(lambda t=t: study.add_trial(t), "store a trial")
     return list(range(first, first + len(X)))    # the run process is the only writer here
