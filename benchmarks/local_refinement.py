@@ -20,6 +20,7 @@ sys.path.insert(0, str(ROOT))
 
 from ehfls_tune.api import open_results  # noqa: E402
 from ehfls_tune.tuning.gradient import refine_ipopt  # noqa: E402
+from ehfls_tune.tuning.local import feasible_along_segment  # noqa: E402
 from ehfls_tune.tuning.scipy_search import refine_derivative_free, run_differential_evolution  # noqa: E402
 
 
@@ -40,6 +41,11 @@ def main() -> None:
     out["ipopt"] = {"exact_start": r.exact_start, "exact_end": r.exact_end, "smoothed_end": r.smoothed_end,
                     "iterations": r.iterations, "first_order_optimality": r.first_order_optimality,
                     "status": r.status, "wall_s": r.wall_s, "feasible_end": r.feasible_end}
+    if not r.feasible_end:     # what the hybrid pipeline records: walked back to feasibility
+        t0 = time.perf_counter()
+        _, t, f = feasible_along_segment(problem, start, r.end_gains)
+        out["ipopt"].update({"walked_back_to": t, "exact_end_feasible": f,
+                             "wall_s": r.wall_s + time.perf_counter() - t0})
     nm = refine_derivative_free(problem, start, method="Nelder-Mead", max_evals=10 * a.iterations,
                                 penalty=problem.spec.optimizer.penalty)
     ex = problem.evaluate(np.array([[nm["end"][n] for n in problem.names]]))
@@ -60,6 +66,8 @@ def main() -> None:
     print(f"  IPOPT (smoothed rollout): {i['exact_start']:.6g} -> {i['exact_end']:.6g} exact "
           f"({i['smoothed_end']:.6g} smoothed), {i['iterations']} it, status {i['status']}, "
           f"feasible {i['feasible_end']}, {i['wall_s']:.1f} s")
+    if "walked_back_to" in i:
+        print(f"      walked back to t = {i['walked_back_to']:.3f} of the step: {i['exact_end_feasible']:.6g} feasible")
     n = out["nelder_mead"]
     print(f"  Nelder-Mead (exact):      {i['exact_start']:.6g} -> {n['exact_end']:.6g}, {n['evaluations']} evals, "
           f"feasible {n['feasible_end']}, {n['wall_s']:.1f} s")
