@@ -51,7 +51,26 @@ def _parse_gains(controller: str, items: tuple[str, ...]) -> dict[str, float]:
     return gains
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class _OneLineErrors(click.Group):
+    """Click's usage errors (unknown flag, missing argument, bad type) as one line, exit 2."""
+
+    def main(self, *args, **kwargs):
+        kwargs["standalone_mode"] = False
+        try:
+            return super().main(*args, **kwargs)
+        except click.UsageError as exc:
+            where = f" ({exc.ctx.command_path})" if exc.ctx is not None else ""
+            click.echo(f"ehfls-tune: error{where}: {exc.format_message()}", err=True)
+            sys.exit(2)
+        except click.ClickException as exc:
+            exc.show()
+            sys.exit(exc.exit_code)
+        except click.Abort:
+            click.echo("ehfls-tune: interrupted", err=True)
+            sys.exit(130)
+
+
+@click.group(cls=_OneLineErrors, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="ehfls_tune")
 def main() -> None:
     """Gain tuning and optimisation for electro-hydraulic force loading systems."""

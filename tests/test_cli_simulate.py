@@ -65,3 +65,13 @@ def test_bad_input_is_one_line_exit_2(args, needle):
     assert len(lines) == 1, r.output
     assert needle in lines[0]
     assert "Traceback" not in r.output
+
+
+def test_click_usage_errors_are_one_line_too():
+    import subprocess
+    import sys
+    for args in (["simulate", "--controler", "pi"], ["run"], ["export", "results/x"], ["nosuchcommand"]):
+        r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", *args], capture_output=True, text=True)
+        assert r.returncode == 2, args
+        assert len(r.stderr.strip().splitlines()) == 1 and "error" in r.stderr, (args, r.stderr)
+        assert "Traceback" not in r.stderr
