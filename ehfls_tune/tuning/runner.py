@@ -43,6 +43,8 @@ def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | N
                                results_root=results_root, progress=progress)
     out = Path(results_root) / (study_name or spec.name)
     check_concurrent_storage(storage or spec.storage or default_storage(out), workers)
+    if workers > 1 and spec.optimizer.type == "scipy-de":
+        raise WorkerError("--workers needs an Optuna optimizer; scipy-de runs in one process")
     return _run_single(spec, base, n_trials=n_trials, storage=storage, study_name=study_name,
                        out=out, progress=progress, workers=workers, study_file=path)
 
@@ -112,6 +114,9 @@ def run_worker(path: str | Path, *, storage: str, study_name: str | None = None,
     spec, base = load_study_file(path)
     if isinstance(spec, ComparisonSpec):
         raise WorkerError(f"{path}: comparison studies run with `ehfls-tune run`, not workers")
+    if spec.optimizer.type == "scipy-de":
+        raise WorkerError(f"{path}: optimizer.type scipy-de runs in one process (`ehfls-tune run`); "
+                          "workers drive Optuna samplers")
     problem = TuningProblem(spec, base)
     study = open_study(spec, storage, study_name or spec.name, rank=rank)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
