@@ -93,8 +93,8 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
-  created_utc: '2026-12-13T01:08:54Z'
+  source_revision: 408b414d5c8a869ad43169dbb018cfd1607a5c61+dirty
+  created_utc: '2026-12-13T01:28:42Z'
   study: rasmc_robust
   study_hash: d63d1bb6564523f4
   trial: 371
