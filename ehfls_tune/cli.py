@@ -322,7 +322,7 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
     if rep.get("neutral_modes"):
         click.echo(f"  neutral modes (adaptive integrators outside the loop): {rep['neutral_modes']}")
     if rep.get("lmi_certified") is not None:
-        click.echo(f"  common quadratic Lyapunov function over the vertices: "
+        click.echo("  common quadratic Lyapunov function over the vertices: "
                    + (f"found (rate {rep.get('rho_lmi'):.6g})" if rep["lmi_certified"] else "not found"))
     ok = rep["sampled_data_certified"] and (rep.get("q_positive_definite") is not False)
     sys.exit(0 if ok else 1)

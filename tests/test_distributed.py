@@ -8,7 +8,6 @@ import time
 import uuid
 
 import optuna
-import pytest
 import yaml
 from click.testing import CliRunner
 

@@ -6,7 +6,6 @@ import pandas as pd
 import pytest
 import yaml
 
-from ehfls_tune.model.scenarios import Scenario
 from ehfls_tune.tuning.gradient import SmoothedRollout, refine_ipopt
 from ehfls_tune.tuning.problem import TuningProblem
 from ehfls_tune.tuning.runner import run_study

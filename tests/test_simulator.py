@@ -6,7 +6,7 @@ import pytest
 from ehfls_tune.control import get_controller
 from ehfls_tune.control.laws import abc_virtual_controls, rasmc_surface
 from ehfls_tune.model.parameters import PAPER_PARAMETERS as P
-from ehfls_tune.model.plant import disturbance_accel, plant_rhs, valve_flow
+from ehfls_tune.model.plant import plant_rhs
 from ehfls_tune.model.scenarios import Scenario, reference_signal
 from ehfls_tune.sim.simulate import METRIC_NAMES, simulate
 
@@ -18,7 +18,6 @@ ARGS = (KF, *TH, P.rated_flow_m3_per_s, P.valve_max_input_V, P.supply_pressure_P
 
 def random_rasmc(n, seed=1):
     rng = np.random.default_rng(seed)
-    spec = get_controller("rasmc")
     g = np.exp(rng.uniform(np.log([1, 1e-2, 30, 30, 1e3, 30, 1e-22, 1e-28, 1e-8, 1e-2]),
                            np.log([300, 1e5, 3e3, 3e3, 1e6, 3e3, 1e-16, 1e-22, 1e-2, 1e5]), size=(n, 10)))
     g[:, -1] *= rng.integers(0, 2, n)  # half with pure sgn

@@ -1,6 +1,5 @@
 """Tuning studies: end-to-end outputs, re-simulation, resume, reproducibility, bad files."""
 
-import shutil
 from pathlib import Path
 
 import numpy as np

@@ -14,7 +14,7 @@ from ..sim.simulate import METRIC_NAMES, simulate
 from ..tuning.problem import TuningProblem
 from ..tuning.results import knee_index, pareto_mask
 from ..tuning.spec import ScenarioSpec, StudySpec
-from .gainfile import WRITERS, GainFileError, build_document, load_gain_file
+from .gainfile import WRITERS, build_document, load_gain_file
 
 #: relative tolerance for "the recorded objective values still reproduce"
 REPRODUCE_RTOL = 1e-6

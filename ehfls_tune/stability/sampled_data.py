@@ -105,6 +105,7 @@ import numpy as np
 
 from ..control import ControllerSpec, get_controller
 from ..control import laws
+from ..control.command import valve_command
 from ..model import ops, plant as plant_eqs
 from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PAPER_PARAMETERS, PS, QR, TH1, TH2,
                                 TH3, TH4, TH5, TH6, TS, UMAX, PlantParameters)
@@ -152,28 +153,9 @@ def _sample(kind: int, fns: SimpleNamespace, xi, ref, g, nom, true, n_sub: int,
     """
     x1, x2, x3 = xi[0], xi[1], xi[2]
     xd, vd, xc = dist
-    fr, dfr, ddfr, dddfr = ref
-    kf, th1, th2, th3, th4, th5, th6 = (nom[KF], nom[TH1], nom[TH2], nom[TH3], nom[TH4],
-                                         nom[TH5], nom[TH6])
-    qr, umax, ps, dpr, ts = nom[QR], nom[UMAX], nom[PS], nom[DPR], nom[TS]
+    umax, ts = nom[UMAX], nom[TS]
     adm = fns.disturbance_accel(xd, vd, xc, true[OMEGA_D])
-    if kind == 0:
-        ucmd, s_new = fns.pi_law(x1, fr, xi[3], g[0], g[1])
-        mem = (s_new,)
-    elif kind == 1:
-        ql, m0, m1, m2, _, _, _ = fns.abc_law(
-            x1, x2, x3, vd, adm, fr, dfr, ddfr, dddfr, xi[3], xi[4], xi[5],
-            g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10],
-            kf, th1, th3, th6, ts)
-        ucmd = fns.flow_to_voltage(ql, x3, qr, umax, ps, dpr)
-        mem = (m0, m1, m2)
-    else:
-        ql, m0, m1, m2, _ = fns.rasmc_law(
-            x1, x2, x3, vd, adm, fr, dfr, ddfr, dddfr, xi[3], xi[4], xi[5],
-            g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9],
-            kf, th1, th2, th3, th4, th5, th6, ts)
-        ucmd = fns.flow_to_voltage(ql, x3, qr, umax, ps, dpr)
-        mem = (m0, m1, m2)
+    ucmd, mem = valve_command(kind, fns, x1, x2, x3, vd, adm, ref, tuple(xi[3:]), g, nom)
     if numeric and not math.isfinite(ucmd):
         ucmd = 0.0
     u = fns.clip(ucmd, -umax, umax)

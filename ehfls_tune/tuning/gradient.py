@@ -20,10 +20,12 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict, dataclass
+from types import SimpleNamespace
 
 import casadi as ca
 import numpy as np
 
+from ..control.command import valve_command
 from ..control.laws import abc_law, pi_law, rasmc_law
 from ..model.parameters import DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
 from ..model.plant import disturbance_accel, flow_to_voltage, rk4_substep
@@ -85,7 +87,6 @@ class SmoothedRollout:
     def _build_step(self, n_sub: int) -> ca.Function:
         w = self.widths
         rk4 = symbolic(rk4_substep, w)
-        f2v = symbolic(flow_to_voltage, w)
         acc = symbolic(disturbance_accel, w)
         x = ca.SX.sym("x", N_STATE)
         inp = ca.SX.sym("inp", 10)          # fr, dfr, ddfr, dddfr, xc, noise F, P, v, vd, ad
@@ -98,21 +99,10 @@ class SmoothedRollout:
         ad_m = acc(xd, vd, xc, p[OMEGA_D]) + inp[9]
         f_m, p_m, v_m, vd_m = x1 + inp[5], x3 + inp[6], x2 + inp[7], vd + inp[8]
         G = [g[i] for i in range(self.n_gains)] + self.option_values
-        if self.kind == 0:
-            ucmd, n0 = symbolic(pi_law, w)(f_m, fr, c0, G[0], G[1])
-            mem = (n0, c1, c2)
-        elif self.kind == 1:
-            ql, n0, n1, n2, _, _, _ = symbolic(abc_law, w)(
-                f_m, v_m, p_m, vd_m, ad_m, fr, dfr, ddfr, dddfr, c0, c1, c2, *G[:11],
-                nm[KF], nm[TH1], nm[TH3], nm[TH6], nm[TS])
-            ucmd = f2v(ql, p_m, nm[QR], nm[UMAX], nm[PS], nm[DPR])
-            mem = (n0, n1, n2)
-        else:
-            ql, n0, n1, n2, _ = symbolic(rasmc_law, w)(
-                f_m, v_m, p_m, vd_m, ad_m, fr, dfr, ddfr, dddfr, c0, c1, c2, *G[:10],
-                nm[KF], nm[TH1], nm[TH2], nm[TH3], nm[TH4], nm[TH5], nm[TH6], nm[TS])
-            ucmd = f2v(ql, p_m, nm[QR], nm[UMAX], nm[PS], nm[DPR])
-            mem = (n0, n1, n2)
+        fns = SimpleNamespace(**{f.__name__: symbolic(f, w)
+                                 for f in (pi_law, abc_law, rasmc_law, flow_to_voltage)})
+        ucmd, mem = valve_command(self.kind, fns, f_m, v_m, p_m, vd_m, ad_m, (fr, dfr, ddfr, dddfr),
+                                  (c0, c1, c2), G, nm)
         umax = nm[UMAX]
         u_now = ca.fmin(ca.fmax(ucmd, -umax), umax)
         u = delay * upend + (1 - delay) * u_now

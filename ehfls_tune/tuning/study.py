@@ -301,8 +301,9 @@ def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list
             X = np.vstack([suggest(t, problem) for t in trials])
             ev = problem.evaluate(X)
     except BaseException as exc:  # a failing or abandoned batch never corrupts the study
+        reason = f"{type(exc).__name__}: {exc}"
         for t in trials:
-            with_retries(lambda t=t: t.set_user_attr("error", f"{type(exc).__name__}: {exc}"), "tell")
+            with_retries(lambda t=t: t.set_user_attr("error", reason), "tell")
             with_retries(lambda t=t: study.tell(t, state=TrialState.FAIL), "tell")
         raise
     dt = (time.perf_counter() - t0) / len(trials)
