@@ -225,15 +225,15 @@ def show(results_folder, top):
     """Print the best trials of a results folder as a table."""
     import pandas as pd
 
-    path = Path(results_folder) / "trials.csv"
-    if not path.is_file():
-        raise UserError(f"{results_folder}: no trials.csv (run the study first: ehfls-tune run STUDY.yaml)")
-    df = pd.read_csv(path)
-    objs = [c for c in df.columns if c.endswith(("_mean", "_worst")) or "_cvar" in c]
-    objs = [c for c in objs if "@" not in c and not c.startswith("g_")]
-    gains = [c for c in df.columns[3:] if c not in objs and not c.startswith("g_") and "@" not in c
-             and c not in ("feasible", "diverged", "duration_s", "datetime_complete", "error")]
-    feas = df[df.feasible].sort_values(objs[0]) if objs else df
+    from .rig.export import ExportError, load_results
+
+    try:
+        spec, _, df = load_results(results_folder)
+    except ExportError as exc:
+        raise UserError(str(exc)) from None
+    objs = [o.label for o in spec.objectives]
+    gains = list(spec.tune)
+    feas = df[df.feasible].sort_values(objs[0])
     click.echo(f"{results_folder}: {len(df)} trials, {int(df.feasible.sum())} feasible")
     if feas.empty:
         click.echo("no feasible trial")

@@ -10,9 +10,9 @@ import numpy as np
 import pandas as pd
 
 from ..model.parameters import PAPER_PARAMETERS
-from ..sim.simulate import METRIC_NAMES, simulate
-from ..tuning.problem import TuningProblem
-from ..tuning.results import knee_index, pareto_mask
+from ..sim.simulate import simulate
+from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
+from ..tuning.results import best_trial_number
 from ..tuning.spec import ScenarioSpec, StudySpec
 from .gainfile import WRITERS, build_document, load_gain_file
 
@@ -70,19 +70,12 @@ def pick_trial(df: pd.DataFrame, spec: StudySpec, trial: int | None, knee: bool)
         if rows.empty:
             raise ExportError(f"trial {trial} not found; allowed: 0..{int(df.number.max())}")
         return rows.iloc[0]
-    feas = df[df.feasible]
-    if feas.empty:
+    if knee and len(names) < 2:
+        raise ExportError("--knee needs a multi-objective study; use --best")
+    best = best_trial_number(df, names)      # the knee already, for several objectives
+    if best is None:
         raise ExportError("no feasible trial to export (use --trial N --force to export an infeasible one)")
-    F = feas[names].to_numpy(float)
-    if knee:
-        if len(names) < 2:
-            raise ExportError("--knee needs a multi-objective study; use --best")
-        front = feas[pareto_mask(F)]
-        return front.iloc[knee_index(front[names].to_numpy(float))]
-    if len(names) > 1:
-        front = feas[pareto_mask(F)]
-        return front.iloc[knee_index(front[names].to_numpy(float))]
-    return feas.iloc[int(np.argmin(F[:, 0]))]
+    return df[df.number == best].iloc[0]
 
 
 def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, force: bool) -> dict:
@@ -160,14 +153,7 @@ def check_file(path: str | Path) -> dict:
         res = simulate(g.controller, g.gains, scenarios, options=g.options, nominal=g.nominal,
                        n_sub=prov.n_sub or 10)
         worst = TuningProblem.worst_case_bounds(res.instances, g.nominal)
-        now = {}
-        for m in METRIC_NAMES:
-            v = res.metric(m)[0].copy()
-            v[res.diverged[0]] = worst[m][res.diverged[0]]
-            for j, lab in enumerate(res.instances.labels):
-                now[f"{m}@{lab}"] = float(v[j])
-        for j, lab in enumerate(res.instances.labels):
-            now[f"diverged@{lab}"] = float(res.diverged[0, j])
+        now = per_scenario_values(res, score_diverged(res, worst), 0)
         for key, recorded in prov.per_scenario.items():
             if key not in now:
                 drift.append({"scenario": key.split("@", 1)[-1], "metric": key.split("@")[0],

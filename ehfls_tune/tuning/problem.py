@@ -36,6 +36,24 @@ def aggregate(values: np.ndarray, how: str, alpha: float = 0.9) -> np.ndarray:
     return np.sort(values, axis=1)[:, -n_tail:].mean(axis=1)
 
 
+def score_diverged(res: SimulationResult, worst: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Metric field → (n_cand, n_inst) values with diverged runs at their worst-case bound."""
+    scored = {}
+    for field in METRIC_FIELDS.values():
+        v = res.metric(field).copy()
+        v[res.diverged] = np.broadcast_to(worst[field], v.shape)[res.diverged]
+        scored[field] = v
+    return scored
+
+
+def per_scenario_values(res: SimulationResult, scored: dict[str, np.ndarray], i: int) -> dict[str, float]:
+    """Candidate i's scored metrics and diverged flags per instance, keys 'metric@label'."""
+    labels = res.instances.labels
+    out = {f"{field}@{lab}": float(arr[i, j]) for field, arr in scored.items() for j, lab in enumerate(labels)}
+    out.update({f"diverged@{lab}": float(res.diverged[i, j]) for j, lab in enumerate(labels)})
+    return out
+
+
 @dataclass
 class Evaluation:
     """Result of one batch: objectives F (n, m), constraints G (n, c), the simulation."""
@@ -52,14 +70,7 @@ class Evaluation:
 
     def per_scenario(self, i: int) -> dict[str, float]:
         """Candidate i's metrics per instance, keys 'metric@label'."""
-        out = {}
-        labels = self.result.instances.labels
-        for field, arr in self.scored.items():
-            for j, lab in enumerate(labels):
-                out[f"{field}@{lab}"] = float(arr[i, j])
-        for j, lab in enumerate(labels):
-            out[f"diverged@{lab}"] = float(self.result.diverged[i, j])
-        return out
+        return per_scenario_values(self.result, self.scored, i)
 
 
 class TuningProblem:
@@ -110,11 +121,7 @@ class TuningProblem:
         """Evaluate complete gain sets (e.g. a preset) on the study's scenarios."""
         res = simulate(self.controller, gains, self.instances, options=options or self.options,
                        nominal=self.nominal, n_sub=self.spec.n_sub, traces=traces)
-        scored = {}
-        for field in METRIC_FIELDS.values():
-            v = res.metric(field).copy()
-            v[res.diverged] = np.broadcast_to(self.worst[field], v.shape)[res.diverged]
-            scored[field] = v
+        scored = score_diverged(res, self.worst)
         F = np.column_stack([aggregate(scored[METRIC_FIELDS[o.metric]], o.aggregate, o.alpha)
                              for o in self.objectives])
         G = np.column_stack([res.diverged.any(axis=1).astype(float) - 0.5]
