@@ -99,3 +99,92 @@ def atomic_write_with(path: str | Path, writer: Callable[[Path], None], what: st
     with atomic_path(path, what) as tmp:
         writer(tmp)
     return Path(path)
+
+
+# ----------------------------------------------------------------------------- input
+
+MAX_INPUT_BYTES = 16 * 1024 * 1024  # study, gain and plant files are small; refuse anything huge
+
+
+class InputError(ValueError):
+    """An input file could not be read; the message is one line naming the file and the cause."""
+
+
+def read_text_file(path: str | Path, what: str = "file", max_bytes: int = MAX_INPUT_BYTES) -> str:
+    """Read a UTF-8 text file with a size bound; binary, missing or huge files → :class:`InputError`."""
+    p = Path(path)
+    try:
+        if p.is_dir():
+            raise InputError(f"{what} {str(p)!r} is a folder, not a file")
+        size = p.stat().st_size
+        if size > max_bytes:
+            raise InputError(f"{what} {str(p)!r} is {size} bytes; allowed: at most {max_bytes}")
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{what} {str(p)!r} does not exist") from None
+    except OSError as exc:
+        raise InputError(f"cannot read {what} {str(p)!r}: {_cause(exc)}") from None
+    if b"\x00" in data:
+        raise InputError(f"{what} {str(p)!r} is binary, not a text file")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{what} {str(p)!r} is not UTF-8 text (byte {exc.start})") from None
+
+
+def _strict_loader():
+    import yaml
+
+    class StrictLoader(yaml.SafeLoader):
+        """SafeLoader that refuses aliases/anchors (no alias bombs) and duplicate mapping keys."""
+
+        def compose_node(self, parent, index):  # noqa: D102
+            if self.check_event(yaml.AliasEvent):
+                event = self.peek_event()
+                raise yaml.composer.ComposerError(
+                    None, None, "YAML aliases (*name) are not allowed", event.start_mark)
+            event = self.peek_event()
+            anchor = getattr(event, "anchor", None)
+            if anchor is not None:
+                raise yaml.composer.ComposerError(
+                    None, None, f"YAML anchors (&{anchor}) are not allowed", event.start_mark)
+            return super().compose_node(parent, index)
+
+        def construct_mapping(self, node, deep=False):  # noqa: D102
+            seen = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=True)
+                try:
+                    dup = key in seen
+                except TypeError:
+                    dup = False
+                if dup:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"duplicate key {key!r}", key_node.start_mark)
+                try:
+                    seen.add(key)
+                except TypeError:
+                    pass
+            return super().construct_mapping(node, deep=deep)
+
+    return StrictLoader
+
+
+def load_yaml_text(text: str, where: str):
+    """Parse YAML strictly (no aliases, no duplicate keys); errors → one-line :class:`InputError`."""
+    import yaml
+
+    try:
+        return yaml.load(text, Loader=_strict_loader())  # noqa: S506 - SafeLoader subclass
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise InputError(f"{where}: not valid YAML{at}: {problem}") from None
+    except RecursionError:
+        raise InputError(f"{where}: YAML nested too deeply") from None
+
+
+def load_yaml_file(path: str | Path, what: str = "file"):
+    """Read and strictly parse a YAML file (see :func:`read_text_file`, :func:`load_yaml_text`)."""
+    return load_yaml_text(read_text_file(path, what), str(path))
