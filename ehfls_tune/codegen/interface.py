@@ -1,0 +1,138 @@
+"""The C interface of the generated rig controller: struct fields, units, initial memory.
+
+One description serves the code generator (:mod:`.generate`), the gain-file C header
+(:func:`ehfls_tune.rig.gainfile.write_c_header` initialises the same gain and model
+structs) and the tests (ctypes mirrors of the structs).  The field lists enter the law
+hash (:mod:`.source`), so a header and a gain file built for different layouts cannot be
+compiled together (the headers cross-check the hash with ``#error``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..control import get_controller
+from ..model.parameters import DPR, KF, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX, PlantParameters
+
+
+@dataclass(frozen=True)
+class Field:
+    """One ``double`` member of a generated struct."""
+
+    name: str
+    unit: str
+    description: str = ""
+
+
+#: the nominal model the law reads: (field, unit, engine parameter index, gain-file group)
+#: — the θ's, k_f and the valve, under their gain-file keys; plus the sample rate.
+MODEL = (
+    (Field("sensor_stiffness", "N/m", "k_f"), KF, "nominal_model"),
+    (Field("theta1", "m^2/kg", "A_p/m_p"), TH1, "nominal_model"),
+    (Field("theta2", "1/s", "B_p/m_p"), TH2, "nominal_model"),
+    (Field("theta3", "1/kg", "1/m_p"), TH3, "nominal_model"),
+    (Field("theta4", "N/(m^3)", "4 beta_e A_p/V_t"), TH4, "nominal_model"),
+    (Field("theta5", "1/s", "4 beta_e C_ip/V_t"), TH5, "nominal_model"),
+    (Field("theta6", "Pa/m^3", "4 beta_e/V_t"), TH6, "nominal_model"),
+    (Field("u_max", "V", "valve input saturation"), UMAX, "valve"),
+    (Field("rated_flow", "m^3/s", "valve rated flow Q_r"), QR, "valve"),
+    (Field("rated_pressure_drop", "Pa", "pressure drop of the rating"), DPR, "valve"),
+    (Field("supply_pressure", "Pa", "P_s"), PS, "valve"),
+    (Field("sample_rate_hz", "Hz", "controller rate 1/T_s"), None, None),
+)
+MODEL_FIELDS = tuple(f for f, _, _ in MODEL)
+
+#: this sample's measurements and reference (same for every controller)
+INPUT_FIELDS = (
+    Field("force", "N", "measured force F"),
+    Field("velocity", "m/s", "measured piston velocity"),
+    Field("pressure", "Pa", "measured load pressure P_L"),
+    Field("dist_velocity", "m/s", "measured disturbance-cylinder velocity"),
+    Field("dist_accel", "m/s^2", "measured disturbance-cylinder acceleration"),
+    Field("ref", "N", "reference force F_r(t_k)"),
+    Field("ref_d1", "N/s", "first derivative of F_r"),
+    Field("ref_d2", "N/s^2", "second derivative of F_r"),
+    Field("ref_d3", "N/s^3", "third derivative of F_r"),
+)
+
+OUTPUT_FIELDS = (
+    Field("valve_command", "V", "u_cmd before saturation (|u_cmd| >= u_max: saturated)"),
+    Field("valve", "V", "clip(u_cmd, -u_max, u_max): write this to the valve (0 on a fault)"),
+)
+
+#: controller memory (the engine's three memory rows, in order) and its initial value:
+#: a model field name (the nominal θ) or 0.0 — as the simulator starts a run
+MEMORY = {
+    "pi": ((Field("error_sum", "N", "per-sample sum of F_r - F"), 0.0),),
+    "abc": ((Field("theta2_hat", "1/s", "estimate of theta2"), "theta2"),
+            (Field("theta4_hat", "N/(m^3)", "estimate of theta4"), "theta4"),
+            (Field("theta5_hat", "1/s", "estimate of theta5"), "theta5")),
+    "rasmc": ((Field("upsilon1_hat", "lumped", "estimate of Upsilon1"), 0.0),
+              (Field("upsilon2_hat", "lumped", "estimate of Upsilon2"), 0.0),
+              (Field("upsilon3_hat", "lumped", "estimate of Upsilon3"), 0.0)),
+}
+
+
+def gain_fields(controller: str) -> tuple[Field, ...]:
+    """The gain struct: every gain of the controller, in the gain file's order."""
+    spec = get_controller(controller)
+    return tuple(Field(g.name, g.unit, g.description) for g in spec.gains)
+
+
+def memory_fields(controller: str) -> tuple[Field, ...]:
+    return tuple(f for f, _ in MEMORY[get_controller(controller).name])
+
+
+def initial_memory(controller: str, model: dict[str, float]) -> tuple[float, ...]:
+    """The memory a run starts with, from model struct values (``model_values``)."""
+    return tuple(model[v] if isinstance(v, str) else float(v) for _, v in MEMORY[controller])
+
+
+def model_values(nominal: PlantParameters) -> dict[str, float]:
+    """Model struct values of a nominal plant (exactly the engine's parameter vector)."""
+    vec = nominal.vector()
+    out = {f.name: float(vec[i]) for f, i, _ in MODEL if i is not None}
+    out["sample_rate_hz"] = 1.0 / nominal.sample_period_s
+    return out
+
+
+def model_values_from_document(doc: dict) -> dict[str, float]:
+    """Model struct values of a gain-file document (its nominal_model, valve, sample rate)."""
+    out = {f.name: float(doc[group][f.name]["value"]) for f, _, group in MODEL if group is not None}
+    out["sample_rate_hz"] = float(doc["sample_rate_hz"])
+    return out
+
+
+def type_name(controller: str, struct: str) -> str:
+    return f"ehfls_{controller}_{struct}_t"
+
+
+def struct_typedef(controller: str, struct: str, fields: tuple[Field, ...], guard: bool) -> list[str]:
+    """C lines of ``typedef struct {...} ehfls_<controller>_<struct>_t;``.
+
+    With ``guard`` the typedef sits in ``#ifndef EHFLS_<C>_<S>_T_DEFINED`` so that the
+    generated header and the gain-file header (both written from this function) can be
+    included together.
+    """
+    name = type_name(controller, struct)
+    width = max(len(f.name) for f in fields) + 1
+    body = ["typedef struct {"]
+    for f in fields:
+        doc = f"{f.description} " if f.description else ""
+        body.append(f"    double {(f.name + ';').ljust(width)}  /* {doc}[{f.unit}] */")
+    body.append(f"}} {name};")
+    if not guard:
+        return body
+    macro = f"{name.upper()}_DEFINED"
+    return [f"#ifndef {macro}", f"#define {macro}"] + body + [f"#endif /* {macro} */"]
+
+
+def interface_description(controller: str) -> str:
+    """Text of the whole C interface of one controller (enters the law hash)."""
+    lines = []
+    for struct, fields in (("gains", gain_fields(controller)), ("model", MODEL_FIELDS),
+                           ("memory", memory_fields(controller)), ("input", INPUT_FIELDS),
+                           ("output", OUTPUT_FIELDS)):
+        lines.append(struct + ": " + ", ".join(f"{f.name}[{f.unit}]" for f in fields))
+    lines.append("initial memory: " + ", ".join(repr(v) for _, v in MEMORY[controller]))
+    return "\n".join(lines)

@@ -1,0 +1,79 @@
+"""The law source of a controller and its hash (stamped into generated code and gain files).
+
+The hash covers exactly what the rig controller executes: the Python source of the
+per-sample dispatch (:func:`ehfls_tune.control.command.valve_command`), of the
+controller's law and of every registered model function it calls (transitively:
+primitives, the valve inversion of eq. 67, the saturation), the engine gain-vector layout
+(gain names, option codes, numeric options) and the C interface
+(:func:`.interface.interface_description`).  An edit of any of these changes the hash; an
+edit elsewhere (the plant's RK4, the scenarios, the tuners) does not.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+import types
+
+from ..control import command, get_controller, laws
+from ..model import ops, plant
+from .interface import interface_description
+
+#: the law function of each controller
+LAW_FUNCTIONS = {"pi": laws.pi_law, "abc": laws.abc_law, "rasmc": laws.rasmc_law}
+#: registered functions every controller's step calls besides its law
+STEP_FUNCTIONS = {"pi": (ops.clip,), "abc": (plant.flow_to_voltage, ops.clip),
+                  "rasmc": (plant.flow_to_voltage, ops.clip)}
+
+
+def _py(func) -> types.FunctionType:
+    return getattr(func, "py_func", func)
+
+
+def _names(code: types.CodeType) -> set[str]:
+    out = set(code.co_names)
+    for c in code.co_consts:
+        if isinstance(c, types.CodeType):
+            out |= _names(c)
+    return out
+
+
+def law_functions(controller: str) -> list[types.FunctionType]:
+    """Every registered model function the controller's step executes, callers first."""
+    registered = {id(f) for f in ops.MODEL_FUNCTIONS.values()}
+    name = get_controller(controller).name
+    todo = [_py(LAW_FUNCTIONS[name])] + [_py(f) for f in STEP_FUNCTIONS[name]]
+    seen: list[types.FunctionType] = []
+    while todo:
+        f = todo.pop(0)
+        if f in seen:
+            continue
+        seen.append(f)
+        for n in sorted(_names(f.__code__)):
+            g = _py(f.__globals__.get(n))
+            if isinstance(g, types.FunctionType) and id(g) in registered and g not in seen:
+                todo.append(g)
+    return seen
+
+
+def law_source(controller: str) -> str:
+    """The text the law hash is taken over (sources, gain layout, C interface)."""
+    spec = get_controller(controller)
+    parts = [f"ehfls_tune law source, controller {spec.name}",
+             inspect.getsource(command.valve_command)]
+    parts += [f"# {f.__module__}.{f.__name__}\n{inspect.getsource(f)}" for f in law_functions(spec.name)]
+    parts.append("gains: " + ", ".join(spec.gain_names))
+    parts.append("options: " + "; ".join(f"{o.name}={dict(o.choices)!r}" for o in spec.options))
+    parts.append(f"numeric options: {dict(spec.numeric_options)!r}")
+    parts.append(interface_description(spec.name))
+    return "\n".join(parts)
+
+
+def law_hash(controller: str) -> str:
+    """``sha256:<hex>`` of :func:`law_source`."""
+    return "sha256:" + hashlib.sha256(law_source(controller).encode()).hexdigest()
+
+
+def law_hash32(full_hash: str) -> int:
+    """The first 32 bits of a law hash (the ``#error`` cross-check between C headers)."""
+    return int(full_hash.split(":", 1)[1][:8], 16)
