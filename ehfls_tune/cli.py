@@ -273,21 +273,24 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
 @click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE")
 @click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
-def check(gain_file, controller, preset, gain_items, option_items, as_json):
+@click.option("--code", "code_dir", default=None, metavar="DIR",
+              help="with FILE: also compare the law hash and options of generated code in DIR")
+def check(gain_file, controller, preset, gain_items, option_items, as_json, code_dir):
     """Stability certificates of a gain set, or validate + re-check an exported FILE.yaml.
 
     Exit status: 0 all checks pass, 1 a check fails (drift, Q not positive definite,
     sampled-data loop not certified), 2 bad input.
     """
     if gain_file is not None:
+        from .codegen.verify import CodeStampError
         from .rig.export import check_file
         from .rig.gainfile import GainFileError
 
         if controller or preset or gain_items:
             raise UserError("give either FILE.yaml or --controller/--preset/--gain, not both")
         try:
-            rep = check_file(gain_file)
-        except GainFileError as exc:
+            rep = check_file(gain_file, code_dir)
+        except (GainFileError, CodeStampError) as exc:
             raise UserError(str(exc)) from None
         if as_json:
             click.echo(json.dumps({k: v for k, v in rep.items() if k != "simulated"}, default=str))
@@ -298,9 +301,15 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
                 click.echo(f"    {d['metric']} on {d['scenario']}: recorded {d['recorded']:.6g}, now {d['now']}")
             click.echo("  certificates: " + ("hold" if not rep["certificate_problems"]
                                              else "FAIL — " + "; ".join(rep["certificate_problems"])))
+            if "code" in rep:
+                click.echo(f"  generated code {rep['code']['header']}: "
+                           + ("law hash and options match" if rep["code"]["matches"]
+                              else "MISMATCH — " + "; ".join(rep["code"]["problems"])))
         sys.exit(0 if rep["ok"] else 1)
     if controller is None:
         raise UserError("give FILE.yaml or --controller; allowed controllers: pi, abc, rasmc")
+    if code_dir is not None:
+        raise UserError("--code DIR needs a gain FILE.yaml to compare the code with")
     from .stability.check import check_gains
 
     try:
@@ -326,6 +335,25 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
                    + (f"found (rate {rep.get('rho_lmi'):.6g})" if rep["lmi_certified"] else "not found"))
     ok = rep["sampled_data_certified"] and (rep.get("q_positive_definite") is not False)
     sys.exit(0 if ok else 1)
+
+
+@main.command()
+@click.option("--controller", required=True, help="pi, abc or rasmc")
+@click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE",
+              help="controller option, e.g. scaling=paper (ABC)")
+@click.option("-o", "--output", "out_dir", required=True, metavar="DIR", help="folder for the .h and .c")
+def codegen(controller, option_items, out_dir):
+    """Write the controller law as C99 (ehfls_NAME.h, ehfls_NAME.c) for the rig's real-time loop."""
+    from .codegen import CodegenError, write_code
+    from .safe_io import OutputError
+
+    try:
+        code, paths = write_code(controller, _parse_assignments(option_items, "option"), out_dir)
+    except (GainError, CodegenError, OutputError) as exc:
+        raise UserError(str(exc)) from None
+    opts = ", ".join(f"{k}={v}" for k, v in code.options.items())
+    click.echo(f"wrote {paths[0]} and {paths[1]}: {code.controller}" + (f" ({opts})" if opts else "")
+               + f", {code.n_instructions} instructions, law {code.law_hash[:19]}…")
 
 
 @main.command()

@@ -280,6 +280,8 @@ def write_code(controller: str, options: Mapping[str, str] | None, out_dir: str 
     """Write ``ehfls_<controller>.h`` and ``.c`` into ``out_dir`` (created if missing)."""
     code = generate_code(controller, options)
     d = Path(out_dir)
+    if d.exists() and not d.is_dir():
+        raise OutputError(f"output folder {str(d)!r} is a file; give a folder")
     try:
         d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

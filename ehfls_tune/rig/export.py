@@ -135,14 +135,21 @@ def export(results_dir: str | Path, out: str | Path, *, trial: int | None = None
     return doc
 
 
-def check_file(path: str | Path) -> dict:
+def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
     """Validate a gain file, re-simulate its recorded scenarios, re-run its certificates.
 
     Returns a JSON-able report; ``ok`` is True when the file is valid, every recorded
-    per-scenario value reproduces within ``REPRODUCE_RTOL`` and the certificates hold.
-    Invalid files raise :class:`GainFileError`.
+    per-scenario value reproduces within ``REPRODUCE_RTOL`` and the certificates hold
+    (and, with ``code_dir``, the generated code there has the file's law hash and options:
+    report key ``code``).  Invalid files raise :class:`GainFileError`, unreadable code
+    :class:`~ehfls_tune.codegen.verify.CodeStampError`.
     """
     g = load_gain_file(path)
+    code = None
+    if code_dir is not None:
+        from ..codegen.verify import compare_code
+
+        code = compare_code(g.controller, g.options, g.doc.provenance.law_hash, code_dir)
     prov = g.doc.provenance
     report: dict = {"file": str(path), "controller": g.controller, "schema_ok": True, "checksum_ok": True,
                     "gains": g.gains}
@@ -171,4 +178,7 @@ def check_file(path: str | Path) -> dict:
     report["certificate_problems"] = problems
     report["recorded_violations"] = list(g.doc.certificates.violations)
     report["ok"] = not drift and not problems
+    if code is not None:
+        report["code"] = code
+        report["ok"] = report["ok"] and code["matches"]
     return report

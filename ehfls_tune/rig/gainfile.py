@@ -84,6 +84,7 @@ class Provenance(_Strict):
     toolkit_version: str
     source_revision: str
     created_utc: str
+    law_hash: str | None = None      # the law source the gains were tuned with (absent in old files)
 
 
 class Certificates(_Strict):
@@ -149,6 +150,8 @@ def compute_checksum(doc: dict) -> str:
 def build_document(controller: str, gains: dict[str, float], options: dict[str, str],
                    nominal: PlantParameters, provenance: dict, certificates: dict) -> dict:
     """The gain-file document as plain data (checksum filled in)."""
+    from ..codegen.source import law_hash
+
     spec = get_controller(controller)
     gains = spec.resolve(None, gains)
     opts = spec.resolve_options(None, options)
@@ -165,7 +168,7 @@ def build_document(controller: str, gains: dict[str, float], options: dict[str, 
         "valve": {key: {"value": float(getattr(nominal, f)), "unit": unit} for f, (key, unit) in VALVE_FIELDS.items()},
         "provenance": {"toolkit_version": __version__, "source_revision": source_revision(),
                        "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
-                       **provenance},
+                       "law_hash": law_hash(spec.name), **provenance},
         "certificates": {"violations": [], **certificates},
     }
     doc["checksum"] = compute_checksum(doc)
@@ -207,9 +210,19 @@ def write_matlab(doc: dict, path: str | Path) -> Path:
 
 
 def write_c_header(doc: dict, path: str | Path) -> Path:
-    """A C header with one ``static const`` struct per group (gains, model, valve)."""
+    """A C header with one ``static const`` struct per group (gains, model, valve).
+
+    ``EHFLS_GAINS`` and ``EHFLS_MODEL`` initialise the gain and model structs of the
+    generated controller code (``ehfls-tune codegen``, same typedefs), so they can be
+    passed to ``ehfls_<controller>_step`` directly; the law hash and options are
+    cross-checked with that code at compile time (``#error``).
+    """
+    from ..codegen import interface as itf
+    from ..codegen.source import law_hash32
+
     ctrl = doc["controller"]
-    guard = f"EHFLS_GAINS_{ctrl.upper()}_H"
+    C = ctrl.upper()
+    guard = f"EHFLS_GAINS_{C}_H"
     out = [f"/* {line} */" for line in _header_lines(doc)] + [
            f"#ifndef {guard}", f"#define {guard}", "",
            f"#define EHFLS_CONTROLLER \"{ctrl}\"",
@@ -217,7 +230,28 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
            f"#define EHFLS_CHECKSUM \"{doc['checksum']}\""]
     for k, v in doc["options"].items():
         out.append(f"#define EHFLS_OPTION_{k.upper()} \"{v}\"")
-    for group in ("gains", "nominal_model", "valve"):
+    law = doc["provenance"].get("law_hash")
+    if law:
+        out += [f"#define EHFLS_LAW_HASH \"{law}\"",
+                f"#define EHFLS_{C}_GAINS_LAW_HASH32 0x{law_hash32(law):08x}UL",
+                f"#if defined(EHFLS_{C}_LAW_HASH32) && (EHFLS_{C}_LAW_HASH32 != EHFLS_{C}_GAINS_LAW_HASH32)",
+                f"#error \"ehfls_{ctrl}.h was generated from another law source than these gains were tuned with\"",
+                "#endif"]
+    for opt in get_controller(ctrl).options:
+        O = opt.name.upper()
+        out += [f"#define EHFLS_{C}_GAINS_OPTION_{O} {list(opt.choices).index(doc['options'][opt.name])}",
+                f"#if defined(EHFLS_{C}_OPTION_{O}) && (EHFLS_{C}_OPTION_{O} != EHFLS_{C}_GAINS_OPTION_{O})",
+                f"#error \"ehfls_{ctrl}.h was generated for another {opt.name} option than these gains\"",
+                "#endif"]
+    values = {"gains": {k: q["value"] for k, q in doc["gains"].items()},
+              "model": itf.model_values_from_document(doc)}
+    for group, fields in (("gains", itf.gain_fields(ctrl)), ("model", itf.MODEL_FIELDS)):
+        tname = itf.type_name(ctrl, group)
+        out += [""] + itf.struct_typedef(ctrl, group, fields, guard=True)
+        out += [f"static const {tname} EHFLS_{group.upper()} = {{"]
+        out += [f"    .{f.name} = {values[group][f.name]!r}," for f in fields]
+        out += ["};"]
+    for group in ("nominal_model", "valve"):
         tname = f"ehfls_{ctrl}_{group}_t"
         out += ["", "typedef struct {"]
         out += [f"    double {k};  /* [{q['unit']}] */" for k, q in doc[group].items()]
