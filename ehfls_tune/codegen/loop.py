@@ -204,6 +204,20 @@ def run_closed_loop(ctrl: CController, gains: Mapping[str, float], nominal: Plan
     return out
 
 
+def trace_measurements(inst: Instances, trace: np.ndarray, i: int = 0) -> np.ndarray:
+    """(N, 5) measurements (F, ẋ_p, P_L, ẋ_d, ẍ_d) the engine's controller saw in a run
+    (one ``simulate(..., traces=True)`` trace of instance ``i``); NaN after divergence."""
+    W = _work_block(inst, i)
+    out = np.full((trace.shape[1], 5), np.nan)
+    for k in range(trace.shape[1]):
+        col = trace[:, k]
+        if not np.isfinite(col[engine.T_FORCE]):
+            break
+        state = (col[engine.T_FORCE], col[engine.T_VEL], col[engine.T_PRES], col[engine.T_XD], col[engine.T_VD])
+        out[k] = _measure(W, state, inst.disturbance[i, k], inst.noise[i, :, k])
+    return out
+
+
 def replay_measurements(ctrl: CController, gains: Mapping[str, float], nominal: PlantParameters,
                         inst: Instances, trace: np.ndarray, i: int = 0) -> LoopTraces:
     """Open loop: the C step fed with the measurements and memory of a simulator run.
@@ -214,7 +228,7 @@ def replay_measurements(ctrl: CController, gains: Mapping[str, float], nominal: 
     run's divergence (NaN trace) are skipped.
     """
     N = trace.shape[1]
-    W = _work_block(inst, i)
+    measured = trace_measurements(inst, trace, i)
     g, m = ctrl.gains(gains), ctrl.model(nominal)
     n_mem = len(itf.memory_fields(ctrl.code.controller))
     out = LoopTraces.empty(N, n_mem)
@@ -224,10 +238,8 @@ def replay_measurements(ctrl: CController, gains: Mapping[str, float], nominal: 
         if not np.isfinite(col[engine.T_FORCE]):
             out.diverged_at = k
             break
-        state = (col[engine.T_FORCE], col[engine.T_VEL], col[engine.T_PRES], col[engine.T_XD], col[engine.T_VD])
         mem = tuple(col[[engine.T_C0, engine.T_C1, engine.T_C2][:n_mem]])
-        r = ctrl.step(g, m, mem, _measure(W, state, inst.disturbance[i, k], inst.noise[i, :, k]),
-                      inst.reference[i, :, k])
+        r = ctrl.step(g, m, mem, measured[k], inst.reference[i, :, k])
         out.force[k] = col[engine.T_FORCE]
         out.valve_command[k] = r.valve_command if r.status == 0 else np.nan
         u = r.valve if r.status == 0 else np.nan
