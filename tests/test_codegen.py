@@ -274,3 +274,49 @@ def test_step_faults_on_non_finite_input_and_holds_memory(tmp_path):
     ok = ctrl.step(g, m, mem, (5000.0, 0.0, 5000.0 / 1.88e-3, 0.0, 0.0), (5000.0, 0.0, 0.0, 0.0))
     assert ok.status == 0 and abs(ok.valve) <= 10.0
 
+
+
+@needs_gcc
+def test_documented_1khz_loop_compiles_and_runs(tmp_path):
+    """The real-time loop of docs/rig-code.md, with stub I/O, against generated code and an
+    exported header: it compiles strictly and writes each command one tick later."""
+    text = open("docs/rig-code.md", encoding="utf-8").read()
+    loop = next(b for b in re.findall(r"```c\n(.*?)```", text, re.S) if "controller_tick" in b)
+    stubs = r"""
+#include <stdio.h>
+static double written[4]; static int n_written = 0, tripped = 0;
+static void dac_write_valve(double u) { if (n_written < 4) written[n_written++] = u; }
+static double adc_force_N(void) { return 5200.0; }
+static double adc_load_pressure_Pa(void) { return 5200.0 / 1.88e-3; }
+static double piston_velocity_m_s(void) { return 0.0; }
+static double platform_velocity_m_s(void) { return 0.0; }
+static double platform_accel_m_s2(void) { return 0.0; }
+static void reference_at_tick(double *r, double *r1, double *r2, double *r3) { *r = 5000.0; *r1 = *r2 = *r3 = 0.0; }
+static void trip_interlock(void) { tripped = 1; }
+static void log_sample(const ehfls_rasmc_input_t *i, const ehfls_rasmc_output_t *o, const ehfls_rasmc_memory_t *m)
+{ (void)i; (void)o; (void)m; }
+"""
+    main_fn = r"""
+int main(void) {
+    int k;
+    controller_start();
+    for (k = 0; k < 3; ++k) controller_tick();
+    printf("%d %.17g %.17g %.17g\n", tripped, written[0], written[1], written[2]);
+    return 0;
+}
+"""
+    head, rest = loop.split("static ehfls_rasmc_memory_t mem;", 1)
+    (tmp_path / "loop.c").write_text(head + stubs + "static ehfls_rasmc_memory_t mem;" + rest + main_fn)
+    write_c_header(_doc("rasmc"), tmp_path / "gains.h")
+    write_code("rasmc", {}, tmp_path)
+    subprocess.run([GCC, *STRICT_C, "-I", str(tmp_path), str(tmp_path / "loop.c"),
+                    str(tmp_path / "ehfls_rasmc.c"), "-o", str(tmp_path / "loop"), "-lm"], check=True)
+    tripped, w0, w1, w2 = subprocess.run([str(tmp_path / "loop")], capture_output=True, text=True,
+                                         check=True).stdout.split()
+    assert tripped == "0" and float(w0) == 0.0          # nothing computed before the first tick
+    ctrl = build_library("rasmc", {}, tmp_path / "lib")
+    m = ctrl.model(PAPER_PARAMETERS)
+    first = ctrl.step(ctrl.gains(get_controller("rasmc").resolve(None, STABLE_GAINS["rasmc"])), m, ctrl.init(m),
+                      (5200.0, 0.0, 5200.0 / 1.88e-3, 0.0, 0.0), (5000.0, 0.0, 0.0, 0.0))
+    assert float(w1) == first.valve != 0.0               # tick 0's command, written at tick 1
+    assert float(w2) == float(w1)                        # constant signals, no adaptation (eps = 0)
