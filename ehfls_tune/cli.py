@@ -279,7 +279,8 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
     """Stability certificates of a gain set, or validate + re-check an exported FILE.yaml.
 
     Exit status: 0 all checks pass, 1 a check fails (drift, Q not positive definite,
-    sampled-data loop not certified), 2 bad input.
+    sampled-data loop not certified, --code DIR generated from another law or options),
+    2 bad input.
     """
     if gain_file is not None:
         from .codegen.verify import CodeStampError

@@ -27,6 +27,7 @@ from ..model.parameters import (DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH
                                 PlantParameters)
 from ..model.plant import rk4_substep
 from ..model.scenarios import Instances
+from ..safe_io import atomic_write_text
 from ..sim import engine
 from . import interface as itf
 from .generate import GeneratedCode, generate_code
@@ -106,8 +107,8 @@ def build_library(controller: str, options: Mapping[str, str] | None = None,
     code = generate_code(controller, options)
     d = Path(out_dir) if out_dir is not None else Path(tempfile.mkdtemp(prefix="ehfls_codegen_"))
     d.mkdir(parents=True, exist_ok=True)
-    (d / code.header_name).write_text(code.header)
-    (d / code.source_name).write_text(code.source)
+    atomic_write_text(d / code.header_name, code.header)
+    atomic_write_text(d / code.source_name, code.source)
     lib = d / f"libehfls_{code.controller}.so"
     proc = subprocess.run([cc, *CFLAGS, *extra_flags, str(d / code.source_name), "-o", str(lib), "-lm"],
                           capture_output=True, text=True)
