@@ -114,7 +114,7 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         else:
             base = {}
         spec = get_controller(controller)
-        gains = spec.resolve(preset, {**base, **_parse_gains(controller, gain_items)})
+        gains = spec.resolve(preset, spec.merge(base, _parse_gains(controller, gain_items)))
         opts = spec.resolve_options(preset, options)
         duration_s = _number("--duration", duration, 0.01, 3600.0)
         n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
@@ -148,6 +148,20 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
             ("diverged", "yes, at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else "no")]
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
+
+
+@main.command("gains")
+@click.option("--controller", default=None, help="pi, abc or rasmc (default: all)")
+@click.option("--json", "as_json", is_flag=True, help="print one JSON list of gain records")
+def gains_cmd(controller, as_json):
+    """List every gain: unit, meaning, search bounds, scale, paper value, what 0 means."""
+    from .control.listing import format_gain_table, gain_records
+
+    try:
+        records = gain_records(controller)
+    except GainError as exc:
+        raise UserError(str(exc)) from None
+    click.echo(json.dumps(records) if as_json else format_gain_table(records))
 
 
 @main.command("paper-comparison")

@@ -262,7 +262,7 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         spec = get_controller(doc.controller)
         for name, q in doc.gains.items():
             g = spec.gain(name)
-            if q.unit != g.unit:
+            if q.unit != g.unit and q.unit not in g.legacy_units:
                 raise GainFileError(f"{p}: gains.{name}.unit {q.unit!r}; expected {g.unit!r}")
         missing = [g.name for g in spec.gains if g.name not in doc.gains and g.optional_default is None]
         if missing:

@@ -110,7 +110,7 @@ class TuningProblem:
 
     def gains_of(self, x: np.ndarray | dict) -> dict[str, float]:
         tuned = dict(zip(self.names, map(float, x))) if not isinstance(x, dict) else dict(x)
-        return self.controller.resolve(None, {**self.spec.fixed, **tuned})
+        return self.controller.resolve(None, {**self.spec.fixed, **tuned}, nominal=self.nominal)
 
     def evaluate(self, X: np.ndarray | list[dict], traces: bool = False) -> Evaluation:
         """Evaluate candidates (rows of tuned-gain values, or dicts) in one simulator call."""

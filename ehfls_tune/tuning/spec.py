@@ -189,8 +189,7 @@ class StudySpec(_Strict):
             raise ValueError(f"gains both tuned and fixed: {', '.join(sorted(both))}")
         if not self.tune:
             raise ValueError("tune: at least one gain to tune")
-        missing = [g.name for g in spec.gains if g.name not in self.tune and g.name not in self.fixed
-                   and g.optional_default is None]
+        missing = spec.missing(set(self.tune) | set(self.fixed))   # raw or normalised (eps1_n) names
         if missing:
             raise ValueError(f"gains neither tuned nor fixed: {', '.join(missing)} (add them to tune or fixed)")
         for name, value in self.fixed.items():
@@ -200,6 +199,9 @@ class StudySpec(_Strict):
             lo, hi, _ = self.bounds(name)
             if not lo < hi:
                 raise ValueError(f"tune.{name}: low={lo:g} must be < high={hi:g}")
+        if self.optimizer.local == "ipopt" and any(spec.gain(n).normalises for n in self.tune):
+            raise ValueError("optimizer.local ipopt differentiates raw gains; tune eps1..eps3 "
+                             "instead of their normalised forms, or use nelder-mead / powell")
         if self.optimizer.sampler == "cmaes" and len(self.objectives) > 1:
             raise ValueError("optimizer.sampler cmaes is single-objective; use nsga2 or motpe")
         if self.optimizer.sampler in ("motpe",) and len(self.objectives) < 2:

@@ -1,0 +1,6 @@
+"""``python -m ehfls_tune`` — the same command line as ``ehfls-tune``."""
+
+from .cli import main
+
+if __name__ == "__main__":  # pragma: no cover
+    main(prog_name="ehfls-tune")
