@@ -236,24 +236,15 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
 @click.argument("results_folder", metavar="results/<study>")
 @click.option("--top", default=10, type=click.IntRange(1, 10_000), help="rows to show")
 def show(results_folder, top):
-    """Print the best trials of a results folder as a table."""
-    import pandas as pd
-
+    """Print the best trials of a results folder as a table (units, chosen trial marked)."""
     from .rig.export import ExportError, load_results
+    from .tuning.show import show_text
 
     try:
         spec, _, df = load_results(results_folder)
     except ExportError as exc:
         raise UserError(str(exc)) from None
-    objs = [o.label for o in spec.objectives]
-    gains = list(spec.tune)
-    feas = df[df.feasible].sort_values(objs[0])
-    click.echo(f"{results_folder}: {len(df)} trials, {int(df.feasible.sum())} feasible")
-    if feas.empty:
-        click.echo("no feasible trial")
-        return
-    with pd.option_context("display.width", 200, "display.max_columns", 40):
-        click.echo(feas[["number"] + objs + gains].head(top).to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    click.echo(show_text(spec, df, results_folder, top))
 
 
 @main.command()
@@ -345,13 +336,18 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
 @main.command()
 @click.argument("results_folder", metavar="results/<study>")
 @click.option("-o", "--output", default=None, metavar="FILE.html", help="default: results/<study>/report.html")
-def report(results_folder, output):
+@click.option("--gain-file", "gain_files", multiple=True, metavar="FILE.yaml",
+              help="gain file exported from the study: its checksum goes into the report (repeatable)")
+def report(results_folder, output, gain_files):
     """One self-contained HTML report of a study (for a rig change request)."""
     from .report.html import write_report
 
     if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
-    click.echo(f"wrote {write_report(results_folder, output)}")
+    missing = [g for g in gain_files if not Path(g).is_file()]
+    if missing:
+        raise UserError(f"--gain-file {missing[0]}: no such file")
+    click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files)}")
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

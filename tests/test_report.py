@@ -112,6 +112,7 @@ def test_best_trials_table_equals_trials_csv(reports, name):
     for row in rows:
         number = int(row[0]["text"])
         for col, cell in zip(header[1:], row[1:]):
+            col = col.split(" [")[0]                       # header "rmse_mean [N]" = column + unit
             expected = float(trials.loc[number, col])
             assert float(cell["value"]) == expected, (number, col)                    # exact, from trials.csv
             assert float(cell["text"]) == pytest.approx(expected, rel=5e-6), (number, col)  # shown, 6 digits
@@ -120,7 +121,7 @@ def test_best_trials_table_equals_trials_csv(reports, name):
     chosen = [n for n, cls in zip(numbers, table["classes"]) if cls == "chosen"]
     assert chosen == [best]
     feasible = trials[trials.feasible]
-    objective = header[1]
+    objective = header[1].split(" [")[0]
     if name == "tiny_step":   # single objective: the TOP_N lowest feasible values, in order
         assert numbers == list(feasible.sort_values(objective).index[:TOP_N])
     else:                     # multi-objective: spread along the front (pareto.csv), both ends, sorted

@@ -14,7 +14,7 @@ from ehfls_tune.model import plant as plant_eqs
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.model.scenarios import Scenario, Uncertainty, build_instances
 from ehfls_tune.model.symbolic import symbolic
-from ehfls_tune.sim.simulate import simulate
+from ehfls_tune.sim.simulate import memory_columns, simulate
 from ehfls_tune.stability import sampled_data as sd
 from ehfls_tune.stability.check import check_gains
 from ehfls_tune.stability.q_matrix import positive_definite_sylvester, q_margin
@@ -63,8 +63,8 @@ def test_one_sample_map_reproduces_engine_trace():
         res = simulate(controller, ACTIVE[controller], sc, traces=True)
         inst = build_instances([sc], PAPER_PARAMETERS)
         tr = res.trace_frame()
-        xi = np.column_stack([tr.force_N, tr.velocity_m_s, tr.pressure_Pa,
-                              tr.memory0, tr.memory1, tr.memory2])[:, :3 + (1 if controller == "pi" else 3)]
+        xi = np.column_stack([tr.force_N, tr.velocity_m_s, tr.pressure_Pa]
+                             + [tr[c] for c in memory_columns(controller)])
         m = sd.one_sample_map(controller, ACTIVE[controller])
         ref, xc = inst.reference[0], inst.disturbance[0]
         scale = sd.state_scales(controller, ACTIVE[controller])

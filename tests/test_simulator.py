@@ -8,7 +8,7 @@ from ehfls_tune.control.laws import abc_virtual_controls, rasmc_surface
 from ehfls_tune.model.parameters import PAPER_PARAMETERS as P
 from ehfls_tune.model.plant import plant_rhs
 from ehfls_tune.model.scenarios import Scenario, reference_signal
-from ehfls_tune.sim.simulate import METRIC_NAMES, simulate
+from ehfls_tune.sim.simulate import METRIC_NAMES, memory_columns, simulate
 
 TH = P.theta
 KF = P.sensor_stiffness_N_per_m
@@ -84,7 +84,7 @@ def test_rasmc_reaching_law_identity_along_trajectory(stable_gains):
         xdot = np.array(plant_rhs(*x, 0.0, row.valve_V, *ARGS))
         d = 1e-7
         sdot = (sigma_at(x + d * xdot, t + d)[0] - sigma_at(x - d * xdot, t - d)[0]) / (2 * d)
-        y = np.array([row.memory0, row.memory1, row.memory2])
+        y = np.array([row[c] for c in memory_columns("rasmc")])
         expected = -g["h"] * (sigma + g["beta"] * np.sign(sigma)) - (k1 * y[0] + k2 * y[1] + k3 * y[2])
         scale = abs(g["h"] * sigma) + g["h"] * g["beta"] + abs(f) * 1e-6 + abs(k2 * y[1]) + 1.0
         assert sdot == pytest.approx(expected, abs=2e-4 * scale), k
@@ -113,8 +113,8 @@ def test_abc_lyapunov_derivative_obeys_eq31(stable_gains):
     for k in range(5, len(tr) - 1, 113):
         row, nxt = tr.iloc[k], tr.iloc[k + 1]
         x = np.array([row.force_N, row.velocity_m_s, row.pressure_Pa])
-        th_hat = np.array([row.memory0, row.memory1, row.memory2])
-        th_dot = (np.array([nxt.memory0, nxt.memory1, nxt.memory2]) - th_hat) / P.sample_period_s
+        th_hat = np.array([row[c] for c in memory_columns("abc")])
+        th_dot = (np.array([nxt[c] for c in memory_columns("abc")]) - th_hat) / P.sample_period_s
         xdot = np.array(plant_rhs(*x, 0.0, row.valve_V, *ARGS))
         t, d = row.t_s, 1e-7
 

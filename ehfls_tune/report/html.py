@@ -26,8 +26,10 @@ import yaml
 
 from .. import __version__
 from ..api import ComparisonResults, StudyResults
+from ..control import get_controller
 from ..rig.export import ExportError
 from ..sim.simulate import METRIC_NAMES
+from ..tuning.labels import objective_title, with_unit
 from .study_figures import convergence_figure, pareto_figure, trace_figure
 
 #: rows of the best-trials table
@@ -108,7 +110,35 @@ def _spread(front: pd.DataFrame, knee: int | None, n: int = TOP_N) -> pd.DataFra
 
 
 # ---------------------------------------------------------------------- sections
-def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = "") -> list[str]:
+def _evidence(r: StudyResults, gain_files: list[Path]) -> list[str]:
+    """What ties this report to a gain file: toolkit version, source revision, the study's
+    problem hash, best.yaml's checksum and that of every gain file given (``--gain-file``)."""
+    from ..rig.gainfile import GainFileError, load_gain_file, source_revision
+
+    h = r.spec.problem_hash()
+    items = [f"toolkit: ehfls_tune {html.escape(__version__)}, source revision "
+             f"<code>{html.escape(source_revision())}</code>",
+             f"study <code>{html.escape(r.name)}</code>, problem hash <code>{h}</code>"]
+    files = ([("best.yaml", r.path / "best.yaml")] if (r.path / "best.yaml").is_file() else [])
+    files += [(Path(g).name, Path(g)) for g in gain_files]
+    for shown, path in files:
+        try:
+            doc = load_gain_file(path).doc
+        except GainFileError as exc:
+            items.append(f'gain file <code>{html.escape(shown)}</code>: <span class="bad">not usable '
+                         f"({html.escape(str(exc).split(': ', 1)[-1])})</span>")
+            continue
+        prov = doc.provenance
+        same = prov.study_hash == h
+        items.append(f"gain file <code>{html.escape(shown)}</code>: checksum <code>{html.escape(doc.checksum)}</code>, "
+                     f"trial {prov.trial}, "
+                     + ('<span class="ok">exported from this study</span>' if same else
+                        f'<span class="bad">NOT from this study (problem hash {html.escape(str(prov.study_hash))})</span>'))
+    return ['<ul class="facts" id="evidence-list">'] + [f"<li>{i}</li>" for i in items] + ["</ul>"]
+
+
+def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = "",
+                    gain_files: list[Path] = ()) -> list[str]:
     h = f"h{level}"
     names = r.objective_names
     df = r.trials
@@ -121,11 +151,12 @@ def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = ""
     paper = r.paper()
     n_complete = int((df.state == "COMPLETE").sum())
     kind = "knee of the feasible Pareto front" if r.is_multi_objective else "lowest feasible objective"
-    parts = [f'<{h} id="{anchor}overview">Overview</{h}>', '<ul class="facts">',
+    parts = [f'<{h} id="{anchor}evidence">Evidence</{h}>'] + _evidence(r, list(gain_files))
+    parts += [f'<{h} id="{anchor}overview">Overview</{h}>', '<ul class="facts">',
              f"<li>controller: <b>{html.escape(r.controller)}</b>"
              + (f" {html.escape(str(r.spec.options))}" if r.spec.options else "") + "</li>",
              f"<li>trials: {len(df)} ({n_complete} complete, {len(feas)} feasible)</li>",
-             f"<li>objectives: {html.escape(', '.join(names))} (minimised); constraints: "
+             f"<li>objectives (minimised): {html.escape('; '.join(f'{n} = {objective_title(n)}' for n in names))}; constraints: "
              f"{html.escape(', '.join(r.constraint_names))}</li>",
              f"<li>scenario instances: {html.escape(', '.join(r.scenario_labels))}; "
              f"{r.spec.duration_s:g} s, n_sub = {r.spec.n_sub}</li>",
@@ -150,7 +181,8 @@ def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = ""
         else:
             top = feas.sort_values(names[0]).head(TOP_N)
             note = f"The {min(TOP_N, len(feas))} feasible trials with the lowest {names[0]}."
-        header = ["trial"] + names + r.gain_names
+        units = {g: get_controller(r.controller).gain(g).unit for g in r.gain_names}
+        header = ["trial"] + [with_unit(n) for n in names] + [f"{g} [{units[g]}]" for g in r.gain_names]
         rows = [[int(x["number"])] + [_value(x, c) for c in names + r.gain_names] for _, x in top.iterrows()]
         parts += [f"<p>{html.escape(note)}</p>",
                   _table(header, rows, table_id=f"{anchor}best-trials-table",
@@ -161,7 +193,7 @@ def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = ""
         rows = []
         for i, n in enumerate(names):
             pv = None if paper is None else float(paper.F[0, i])
-            rows.append([n, _value(best, n), pv])
+            rows.append([objective_title(n), _value(best, n), pv])
         parts.append(_table(["objective", f"trial {best_n}", "paper gains"], rows))
         if paper is not None and paper.G[0, 0] > 0:
             parts.append('<p class="bad">The paper gains diverge on at least one scenario of this study.</p>')
@@ -176,10 +208,12 @@ def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = ""
 
     # figures
     if r.is_multi_objective:
-        p = pareto_figure(df, names, tmp / f"{anchor}pareto.png", paper=None if paper is None else paper.F[0])
+        p = pareto_figure(df, names, tmp / f"{anchor}pareto.png", paper=None if paper is None else paper.F[0],
+                          chosen=best_n)
         parts += [f'<{h} id="{anchor}pareto">Pareto front</{h}>',
                   f"<p>{html.escape(names[0])} against {html.escape(names[1])}: every complete trial, "
-                  "feasible and infeasible, the feasible front and the paper gains (star).</p>",
+                  "feasible and infeasible, the feasible front, the knee (diamond: the chosen trial) and the "
+                  "paper gains (star).</p>",
                   _img(p, "Pareto front")]
     p = convergence_figure(df, names[0], tmp / f"{anchor}convergence.png")
     parts += [f'<{h} id="{anchor}convergence">Convergence</{h}>', _img(p, "convergence")]
@@ -243,9 +277,10 @@ def _page(title: str, body: list[str]) -> str:
                       "</body></html>", ""])
 
 
-def write_report(results_dir: str | Path, out: str | Path | None = None) -> Path:
+def write_report(results_dir: str | Path, out: str | Path | None = None, gain_files=()) -> Path:
     """Write one self-contained HTML report of ``results_dir``; returns its path
-    (default ``results_dir/report.html``)."""
+    (default ``results_dir/report.html``).  ``gain_files``: YAML gain files exported from
+    the study, whose checksums the report records (and checks against the study)."""
     d = Path(results_dir)
     out = Path(out) if out is not None else d / "report.html"
     with tempfile.TemporaryDirectory(prefix="ehfls_report_") as tmpdir:
@@ -263,7 +298,7 @@ def write_report(results_dir: str | Path, out: str | Path | None = None) -> Path
             body = [f"<h1>{html.escape(title)}</h1>"]
             if r.spec.description:
                 body.append(f"<p>{html.escape(r.spec.description)}</p>")
-            body += _study_sections(r, tmp)
+            body += _study_sections(r, tmp, gain_files=list(gain_files))
         text = _page(title, body)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")

@@ -14,9 +14,11 @@ import pandas as pd  # noqa: E402
 from .figures import plot_traces  # noqa: E402
 
 
-def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None) -> Path:
-    """First two objectives of every complete trial; feasible / infeasible / front marked."""
-    from ..tuning.results import pareto_mask
+def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None, chosen: int | None = None) -> Path:
+    """First two objectives of every complete trial; feasible / infeasible / front marked,
+    and the chosen trial (default: the knee of the feasible front, what best.yaml holds)."""
+    from ..tuning.labels import objective_title
+    from ..tuning.results import best_trial_number, pareto_mask
 
     fig, ax = plt.subplots(figsize=(6.5, 5))
     done = df[df.state == "COMPLETE"]
@@ -26,12 +28,17 @@ def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None) ->
     if len(feas):
         front = feas[pareto_mask(feas[names].to_numpy(float))].sort_values(names[0])
         ax.plot(front[names[0]], front[names[1]], "o-", c="tab:red", ms=4, label="Pareto front")
+        knee = best_trial_number(df, names) if chosen is None else chosen
+        row = df[df.number == knee]
+        if len(row):
+            ax.scatter(row[names[0]], row[names[1]], marker="D", s=80, facecolors="none", edgecolors="k",
+                       linewidths=1.5, zorder=5, label=f"knee (trial {int(knee)}, best.yaml)")
     if paper is not None:
         ax.scatter([paper[0]], [paper[1]], marker="*", s=150, c="k", label="paper gains")
     ax.set_xscale("log")
     ax.set_yscale("symlog" if (done[names[1]] <= 0).any() else "log")
-    ax.set_xlabel(names[0])
-    ax.set_ylabel(names[1])
+    ax.set_xlabel(objective_title(names[0]))
+    ax.set_ylabel(objective_title(names[1]))
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -41,17 +48,23 @@ def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None) ->
 
 
 def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
-    """Best feasible value so far against the trial number."""
+    """Every trial's value (feasible / infeasible) and the best feasible value so far,
+    drawn on top, against the trial number."""
+    from ..tuning.labels import objective_title
+
     fig, ax = plt.subplots(figsize=(6.5, 4))
     d = df.sort_values("number")
-    vals = np.where(d.feasible, d[name].astype(float), np.nan)
-    best = pd.Series(vals).cummin().to_numpy()
-    ax.scatter(d.number, d[name], s=6, c=np.where(d.feasible, "tab:blue", "0.7"), label="trials")
-    ax.step(d.number, best, where="post", c="tab:red", label="best feasible so far")
+    feas = d.feasible.to_numpy(bool)
+    vals = np.where(feas, d[name].astype(float), np.nan)
+    best = np.minimum.accumulate(np.where(np.isnan(vals), np.inf, vals))   # carried over infeasible trials
+    best[np.isinf(best)] = np.nan
+    ax.scatter(d.number[~feas], d[name][~feas], s=5, c="0.72", alpha=0.6, lw=0, label="infeasible trial")
+    ax.scatter(d.number[feas], d[name][feas], s=6, c="tab:blue", alpha=0.45, lw=0, label="feasible trial")
+    ax.step(d.number, best, where="post", c="tab:red", lw=2.2, zorder=4, label="best feasible so far")
     if np.all(d[name].dropna() > 0):
         ax.set_yscale("log")
     ax.set_xlabel("trial")
-    ax.set_ylabel(name)
+    ax.set_ylabel(objective_title(name))
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

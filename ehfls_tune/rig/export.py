@@ -12,7 +12,7 @@ import pandas as pd
 from ..model.parameters import PAPER_PARAMETERS
 from ..sim.simulate import simulate
 from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
-from ..tuning.results import best_trial_number
+from ..tuning.results import best_trial_number, resolve_base_dir
 from ..tuning.spec import ScenarioSpec, StudySpec
 from .gainfile import WRITERS, build_document, load_gain_file
 
@@ -60,7 +60,7 @@ def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame
                           "(needs study.json and trials.csv; run the study first)")
     meta = json.loads((d / "study.json").read_text())
     trials = pd.read_csv(d / "trials.csv")   # pandas >= 2 parses floats round-trip exactly
-    return StudySpec.model_validate(meta["spec"]), Path(meta.get("base_dir", ".")), trials
+    return StudySpec.model_validate(meta["spec"]), resolve_base_dir(meta.get("base_dir", "."), d), trials
 
 
 def pick_trial(df: pd.DataFrame, spec: StudySpec, trial: int | None, knee: bool) -> pd.Series:

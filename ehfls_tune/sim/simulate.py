@@ -19,6 +19,22 @@ from . import engine
 
 METRIC_NAMES = ("rmse_N", "peak_error_N", "chattering_energy_V2", "saturation_fraction")
 
+#: the controller-specific trace columns, named by what they hold (docs/model.md, "Time traces"):
+#: engine slot → column.  aux is a value of the law at t_k; memory0..2 the memory the law used at t_k.
+CONTROLLER_TRACE_COLUMNS: dict[str, dict[str, str]] = {
+    "pi": {"aux": "error_sum_N", "memory0": "error_sum_before_N"},
+    "abc": {"aux": "z3", "memory0": "theta2_hat_1_s", "memory1": "theta4_hat_N_m3",
+            "memory2": "theta5_hat_1_s"},
+    "rasmc": {"aux": "sigma_N_s2", "memory0": "upsilon1_hat_N_s", "memory1": "upsilon2_hat_m_s2",
+              "memory2": "upsilon3_hat_Pa_s"},
+}
+
+
+def memory_columns(controller: str) -> list[str]:
+    """Trace columns of the controller memory (the sampled-data state), in engine order."""
+    cols = CONTROLLER_TRACE_COLUMNS[controller]
+    return [cols[k] for k in ("memory0", "memory1", "memory2") if k in cols]
+
 
 @dataclass
 class SimulationResult:
@@ -69,24 +85,27 @@ class SimulationResult:
     def trace_frame(self, candidate: int = 0, instance: int = 0) -> pd.DataFrame:
         """Time traces of one run at the sample instants.
 
-        Columns: t_s, force_N, reference_N, error_N, valve_V (applied), valve_command_V,
-        aux (σ for RASMC, z3 for ABC, Σe for PI), the plant state (velocity_m_s,
-        pressure_Pa, xd_m, vd_m_s) and the controller memory the law used at t_k
-        (memory0..2: Υ̂1..3, θ̂2/θ̂4/θ̂5 or Σe).
+        Columns: t_s, force_N, reference_N, error_N, valve_V (applied), valve_command_V, the
+        plant state the law saw (velocity_m_s, pressure_Pa, xd_m, vd_m_s), then the
+        controller's own columns (:data:`CONTROLLER_TRACE_COLUMNS`): PI error_sum_N (Σe
+        including e_k) and error_sum_before_N; ABC z3 (N/s², or Pa with ``scaling: paper``),
+        theta2_hat_1_s, theta4_hat_N_m3, theta5_hat_1_s; RASMC sigma_N_s2, upsilon1_hat_N_s,
+        upsilon2_hat_m_s2, upsilon3_hat_Pa_s.
         """
         if self.traces is None:
             raise ValueError("simulate(..., traces=True) is needed for time traces")
         tr = self.traces[candidate, instance]
         n = tr.shape[1]
+        slots = {"aux": engine.T_AUX, "memory0": engine.T_C0, "memory1": engine.T_C1, "memory2": engine.T_C2}
+        own = {col: tr[slots[slot]] for slot, col in CONTROLLER_TRACE_COLUMNS[self.controller].items()}
         return pd.DataFrame({
             "t_s": np.arange(n) * self.sample_period_s,
             "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
             "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
             "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
-            "aux": tr[engine.T_AUX],
             "velocity_m_s": tr[engine.T_VEL], "pressure_Pa": tr[engine.T_PRES],
             "xd_m": tr[engine.T_XD], "vd_m_s": tr[engine.T_VD],
-            "memory0": tr[engine.T_C0], "memory1": tr[engine.T_C1], "memory2": tr[engine.T_C2],
+            **own,
         })
 
 

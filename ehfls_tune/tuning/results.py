@@ -14,6 +14,7 @@ import optuna
 import pandas as pd
 
 from .problem import TuningProblem
+from .labels import objective_title
 from .study import constraints_of, trial_record
 
 STATE_NAMES = {s: s.name for s in optuna.trial.TrialState}
@@ -85,7 +86,7 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
 
     out.mkdir(parents=True, exist_ok=True)
     (out / "study.json").write_text(json.dumps(
-        {"spec": problem.spec.model_dump(mode="json"), "base_dir": str(Path(problem.base_dir).resolve()),
+        {"spec": problem.spec.model_dump(mode="json"), "base_dir": portable_base_dir(problem.base_dir, out),
          "study_name": study_name}, indent=1))
     df = trials_frame(study, problem)
     df.to_csv(out / "trials.csv", index=False)
@@ -132,13 +133,13 @@ def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_
              f"* controller: **{spec.controller}** {problem.options or ''}",
              f"* tuned gains: {', '.join(problem.names)}; fixed: "
              + (", ".join(f"{k}={v:g}" for k, v in spec.fixed.items()) or "none"),
-             f"* scenarios: {len(spec.scenarios)} ({len(problem.instances.labels)} instances with sampled plants), "
-             f"{spec.duration_s:g} s, n_sub={spec.n_sub}",
-             f"* objectives: {', '.join(names)}; constraints: {', '.join(problem.constraint_names)}",
+             f"* scenarios: {_scenario_count(spec, problem)}, {spec.duration_s:g} s, n_sub={spec.n_sub}",
+             f"* objectives: {'; '.join(f'`{n}` = {objective_title(n)}' for n in names)}; "
+             f"constraints: {', '.join(problem.constraint_names)}",
              f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}"
              + (f" — CMA-ES cannot take constraints: it minimised f + {spec.optimizer.penalty:g}·Σmax(g, 0)·(1 + |f|); "
                 "the values below are unpenalised" if spec.optimizer.sampler == "cmaes" else ""),
-             f"* storage: `{storage}`; problem hash `{spec.problem_hash()}`",
+             f"* storage: `{masked_storage(storage)}`; problem hash `{spec.problem_hash()}`",
              f"* trials: {info['n_trials']} ({info['n_complete']} complete, {info['n_feasible']} feasible)", ""]
     if info.get("best_trial") is None:
         lines += ["**No feasible trial.**", ""]
@@ -148,12 +149,45 @@ def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_
                   "", "| objective | best trial | paper gains |", "|---|---|---|"]
         for i, n in enumerate(names):
             pv = "—" if paper is None else (f"{paper.F[0, i]:.4g}" + (" (diverged)" if paper.G[0, 0] > 0 else ""))
-            lines.append(f"| {n} | {best[n]:.4g} | {pv} |")
-        lines += ["", "| gain | value |", "|---|---|"]
-        lines += [f"| {n} | {best[n]:.6g} |" for n in problem.names]
+            lines.append(f"| {objective_title(n)} | {best[n]:.4g} | {pv} |")
+        lines += ["", "| gain | value | unit |", "|---|---|---|"]
+        lines += [f"| {n} | {best[n]:.6g} | {problem.controller.gain(n).unit} |" for n in problem.names]
         lines += ["", "Files: `trials.csv`, `best.yaml`, `convergence.png`, `best_traces.png`"
                   + (", `pareto.csv`, `pareto.png`" if len(names) > 1 else "") + "."]
     return "\n".join(lines) + "\n"
+
+
+def _scenario_count(spec, problem: TuningProblem) -> str:
+    """'2' or '2 (130 instances: scenario × sampled plant)' when plants are sampled."""
+    n_inst = len(problem.instances.labels)
+    if n_inst == len(spec.scenarios):
+        return str(len(spec.scenarios))
+    return f"{len(spec.scenarios)} ({n_inst} instances: scenario × sampled plant)"
+
+
+def masked_storage(url: str) -> str:
+    """A storage URL fit for a report: any password replaced by ***."""
+    try:
+        from sqlalchemy.engine import make_url
+        return make_url(url).render_as_string(hide_password=True)
+    except Exception:   # not an SQLAlchemy URL: mask what looks like user:password@
+        import re
+        return re.sub(r"(//[^/:@]*:)[^@/]*@", r"\1***@", url)
+
+
+def portable_base_dir(base: Path, out: Path) -> str:
+    """The study file's folder relative to the results folder (no machine path in study.json)."""
+    import os
+    try:
+        return Path(os.path.relpath(Path(base).resolve(), Path(out).resolve())).as_posix()
+    except ValueError:    # another drive (Windows): nothing relative exists
+        return str(Path(base).resolve())
+
+
+def resolve_base_dir(recorded: str, results_dir: Path) -> Path:
+    """The study file's folder from study.json (relative to the results folder, or absolute)."""
+    p = Path(recorded)
+    return p if p.is_absolute() else (Path(results_dir) / p).resolve()
 
 
 def _local_summary(runs: list[dict], objective: str) -> str:

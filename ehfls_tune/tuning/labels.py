@@ -1,0 +1,57 @@
+"""Human-readable names with units for objective and metric columns.
+
+An objective's column in trials.csv is its label (``rmse_mean``, ``peak_error_worst``,
+``chattering_energy_cvar0.9``); every table and figure shows it as e.g.
+``RMSE, mean over scenarios [N]``.
+"""
+
+from __future__ import annotations
+
+import re
+
+#: metric → (name, unit)
+METRICS: dict[str, tuple[str, str]] = {
+    "rmse": ("RMSE", "N"),
+    "peak_error": ("peak error", "N"),
+    "chattering_energy": ("chattering energy", "V²"),
+    "saturation_fraction": ("saturation fraction", "share of samples"),
+}
+#: simulator metric field → metric
+FIELDS = {"rmse_N": "rmse", "peak_error_N": "peak_error", "chattering_energy_V2": "chattering_energy",
+          "saturation_fraction": "saturation_fraction"}
+
+_LABEL = re.compile(r"^(?P<metric>" + "|".join(METRICS) + r")_(?P<agg>mean|worst|cvar(?P<alpha>[0-9.]+))$")
+
+
+def unit_of(column: str) -> str:
+    """Unit of an objective label or metric field ('' if unknown)."""
+    m = _LABEL.match(column)
+    metric = m.group("metric") if m else FIELDS.get(column.split("@")[0])
+    return METRICS[metric][1] if metric else ""
+
+
+def objective_title(label: str) -> str:
+    """``rmse_mean`` → ``RMSE, mean over scenarios [N]``; unknown labels are returned as is."""
+    m = _LABEL.match(label)
+    if not m:
+        return label
+    name, unit = METRICS[m.group("metric")]
+    agg = m.group("agg")
+    how = ("mean over scenarios" if agg == "mean" else "worst scenario" if agg == "worst"
+           else f"CVaR{m.group('alpha')} over scenarios (mean of the worst {1 - float(m.group('alpha')):.0%})")
+    return f"{name}, {how} [{unit}]"
+
+
+def metric_title(field: str) -> str:
+    """``rmse_N`` → ``RMSE [N]`` (a per-scenario metric field)."""
+    metric = FIELDS.get(field)
+    if metric is None:
+        return field
+    name, unit = METRICS[metric]
+    return f"{name} [{unit}]"
+
+
+def with_unit(column: str) -> str:
+    """A short column header: ``rmse_mean [N]``."""
+    u = unit_of(column)
+    return f"{column} [{u}]" if u else column
