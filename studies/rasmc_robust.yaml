@@ -1,5 +1,5 @@
 # Robust tuning: CVaR(0.9) of the RMSE over 32 sampled true plants per disturbance
-# (B_p, C_ip, beta_e, m_p from MODEL.md §3.4), with rig sensors (noise, 16-bit force
+# (B_p, C_ip, beta_e, m_p from docs/model.md §2.4), with rig sensors (noise, 16-bit force
 # quantisation, one sample of computation delay).  The controller keeps the nominal model.
 name: rasmc_robust
 description: RASMC robust to the parameter box, rig sensors, CVaR over 2 x 32 plants.

@@ -15,7 +15,7 @@ ARGS = (P.sensor_stiffness_N_per_m, *TH, P.rated_flow_m3_per_s, P.valve_max_inpu
 
 
 def model_md_rhs(t, x, u_of_t):
-    """MODEL.md §2 written out independently of the package (disturbance at rest)."""
+    """docs/model.md §1 written out independently of the package (disturbance at rest)."""
     F, v, pl = x
     u = np.clip(u_of_t(t), -10, 10)
     ql = P.rated_flow_m3_per_s / 10 * u * np.sqrt(max(P.supply_pressure_Pa - np.sign(u) * pl, 0)

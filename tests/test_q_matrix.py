@@ -1,4 +1,4 @@
-"""Tests for the RASMC stability matrix Q (MODEL.md §5.4) and its margin."""
+"""Tests for the RASMC stability matrix Q (docs/model.md §5) and its margin."""
 
 from __future__ import annotations
 

@@ -19,7 +19,7 @@ from ehfls_tune.stability import sampled_data as sd
 from ehfls_tune.stability.check import check_gains
 from ehfls_tune.stability.q_matrix import positive_definite_sylvester, q_margin
 
-#: certified examples (MODEL.md §5 gain names).  The PI example of the issue
+#: certified examples (docs/model.md §3 gain names).  The PI example of the issue
 #: (kp=1e-4, ki=1e-5) is NOT certified — see test_issue_pi_example_is_a_50hz_limit_cycle.
 CERTIFIED = {
     "pi": dict(kp=1e-5, ki=1e-5),

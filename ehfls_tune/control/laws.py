@@ -1,4 +1,4 @@
-"""Controller laws of MODEL.md §5 as scalar equation functions.
+"""Controller laws of docs/model.md §3 as scalar equation functions.
 
 Compiled for the engine by :func:`~ehfls_tune.model.ops.model_function` and re-bound
 to CasADi symbols by the gradient path.  Arguments are the *measured* signals, the
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from ..model.ops import absval, model_function, switch
 
-# ---------------------------------------------------------------- PI (§5.1)
+# ---------------------------------------------------------------- PI (docs/model.md §3.1)
 
 
 @model_function
@@ -80,7 +80,7 @@ def abc_virtual_controls(x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr, th2h, th2h_do
 def abc_law(x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr, th2h, th4h, th5h,
             k1, k2, k3, g2, g4, g5, f1, f2, f3, paper_scaling, delta,
             kf, th1, th3, th6, ts):
-    """Adaptive backstepping (§5.2).  Returns (Q_L [m³/s], θ̂2, θ̂4, θ̂5 after one
+    """Adaptive backstepping (docs/model.md §3.2).  Returns (Q_L [m³/s], θ̂2, θ̂4, θ̂5 after one
     forward-Euler step of T_s, z1, z2, z3).
 
     ``paper_scaling`` = 1 gives the printed design (errors in N, m/s, Pa); 0 the
@@ -105,7 +105,7 @@ def abc_law(x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr, th2h, th4h, th5h,
     return (ql, th2h + ts * th2h_dot, th4h + ts * th4h_dot, th5h + ts * th5h_dot, z1, z2, z3)
 
 
-# ------------------------------------------------------------ RASMC (§5.3)
+# ------------------------------------------------------------ RASMC (docs/model.md §3.3)
 
 
 @model_function

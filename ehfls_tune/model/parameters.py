@@ -1,4 +1,4 @@
-"""Physical parameters of the EHFLS (MODEL.md §1, paper Table 1).
+"""Physical parameters of the EHFLS (docs/model.md §1, paper Table 1).
 
 The compiled engine consumes parameters as one flat float vector; the index
 constants below name its entries so that every backend reads the same layout.
@@ -49,7 +49,7 @@ class PlantParameters:
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"plant parameter {f.name} must be a finite number > 0, got {value!r}")
 
-    # θ of MODEL.md §1
+    # θ of docs/model.md §1
     @property
     def theta(self) -> tuple[float, float, float, float, float, float]:
         """(θ1..θ6): A_p/m_p, B_p/m_p, 1/m_p, 4β_eA_p/V_t, 4β_eC_ip/V_t, 4β_e/V_t."""

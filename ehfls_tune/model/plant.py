@@ -1,4 +1,4 @@
-"""Plant vector field, servo-valve and disturbance actuator (MODEL.md §2, §3.2).
+"""Plant vector field, servo-valve and disturbance actuator (docs/model.md §1).
 
 Scalar functions, compiled by :func:`~ehfls_tune.model.ops.model_function`.  Symbols
 follow the paper: x1 = sensor force F [N], x2 = piston velocity [m/s], x3 = load
@@ -34,7 +34,7 @@ def plant_rhs(x1, x2, x3, vd, u, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps,
 
 @model_function
 def disturbance_accel(xd, vd, xc, omega):
-    """Disturbance-cylinder acceleration [m/s²]: critically damped servo to xc (§3.2)."""
+    """Disturbance-cylinder acceleration [m/s²]: critically damped servo to xc (docs/model.md §1)."""
     return omega * omega * (xc - xd) - 2.0 * omega * vd
 
 

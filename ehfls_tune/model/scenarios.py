@@ -1,4 +1,4 @@
-"""Canonical scenarios (MODEL.md §3): references, disturbances, sensors, uncertainty.
+"""Canonical scenarios (docs/model.md §2): references, disturbances, sensors, uncertainty.
 
 A :class:`Scenario` is a declarative description; :func:`build_instances` turns a list
 of them into the arrays the engine reads at the sample instants t_k = k·T_s — one
@@ -19,7 +19,7 @@ REFERENCES = ("sine", "multisine", "file")
 DISTURBANCES = ("none", "step", "random", "file")
 SENSORS = ("ideal", "rig")
 
-#: rig sensor model (§3.3)
+#: rig sensor model (docs/model.md §2.3)
 NOISE_FORCE_N = 20.0
 NOISE_PRESSURE_PA = 20e3
 NOISE_VELOCITY_M_S = 1e-3
@@ -27,7 +27,7 @@ NOISE_ACCEL_M_S2 = 0.05
 FORCE_ADC_RANGE_N = 50e3
 FORCE_ADC_BITS = 16
 
-#: default parameter-uncertainty ranges: multiplicative factor bounds (§3.4)
+#: default parameter-uncertainty ranges: multiplicative factor bounds (docs/model.md §2.4)
 DEFAULT_UNCERTAINTY = {
     "viscous_damping_Ns_per_m": (0.5, 2.0),
     "leakage_m3_per_s_Pa": (0.5, 5.0),
@@ -62,7 +62,7 @@ class Uncertainty:
 
 @dataclass(frozen=True)
 class Scenario:
-    """One operating scenario of §3 (durations in s, seeds for every random part)."""
+    """One operating scenario of docs/model.md §2 (durations in s, seeds for every random part)."""
 
     reference: str = "sine"
     disturbance: str = "none"

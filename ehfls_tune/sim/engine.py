@@ -73,7 +73,7 @@ def _integrate_lanes(W, n_sub, dt):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _measure(W, l):
-    """Measured signals of lane l (§3.3): F (quantised if the ADC step is > 0), P_L,
+    """Measured signals of lane l (docs/model.md §2.3): F (quantised if the ADC step is > 0), P_L,
     ẋ_p, ẋ_d and ẍ_d, each plus its noise sample."""
     L = LANES
     adm = disturbance_accel(W[R_XD * L + l], W[R_VD * L + l], W[R_XC * L + l],
@@ -218,7 +218,7 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
     for k in range(N):
         for l in range(L):
             i = inst[l]
-            # --- divergence (§4): non-finite state or |F| > 10× reference peak
+            # --- divergence (docs/model.md §4): non-finite state or |F| > 10× reference peak
             x1 = W[R_X1 * L + l]
             bad = not (math.isfinite(x1) and math.isfinite(W[R_X2 * L + l])
                        and math.isfinite(W[R_X3 * L + l]) and math.isfinite(W[R_CS * L + l])
@@ -285,3 +285,14 @@ def run_kernel(kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, n
     for b in prange(n_blocks):
         _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
                    quant, delay, thresh, n_sub, want_trace, metrics, trace)
+
+
+def needs_compiling() -> bool:
+    """True when neither this process nor the on-disk cache holds machine code for
+    :func:`run_kernel` (first run after an install or a model edit: about a minute)."""
+    if run_kernel.signatures:
+        return False
+    from pathlib import Path
+
+    import numba
+    return not any(Path(numba.config.CACHE_DIR).rglob("engine.run_kernel-*.nbi"))

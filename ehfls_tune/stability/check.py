@@ -1,6 +1,6 @@
 """All stability checks of one gain set in one JSON-ready dict (``ehfls-tune check``).
 
-* RASMC only: the continuous-time Q-matrix margin (MODEL.md §5.4, paper eq. 49–51) by
+* RASMC only: the continuous-time Q-matrix margin (docs/model.md §5, paper eq. 49–51) by
   eigenvalues and by the LMI (:mod:`ehfls_tune.stability.q_matrix`).
 * Every controller: the sampled-data certificate of the 1 kHz loop
   (:mod:`ehfls_tune.stability.sampled_data`): spectral radii of the linearised

@@ -1,4 +1,4 @@
-"""RASMC stability matrix Q (MODEL.md §5.4, paper eq. 49) and its margin.
+"""RASMC stability matrix Q (docs/model.md §5, paper eq. 49) and its margin.
 
 For the RASMC gains h, c1, c2, k̄1, k̄2 (all ≥ 0)::
 
@@ -11,7 +11,7 @@ The design is admissible only where Q ≻ 0 (paper eq. 51); the margin is λ_min
 Units
 -----
 Gains are in the paper's units (SI: N, s), the same as the controller
-(MODEL.md §5.3): h, c1, c2, k̄2 in 1/s and k̄1 in 1/s². Q mixes them with the
+(docs/model.md §3.3): h, c1, c2, k̄2 in 1/s and k̄1 in 1/s². Q mixes them with the
 dimensionless 1/2 of the paper's derivation, so Q — and therefore the margin —
 is expressed in the units of the paper's Lyapunov function (eq. 53–59) and is
 only meaningful for gains given in those units. The margin is *not* invariant
@@ -78,7 +78,7 @@ def _validated(values: tuple[ArrayLike, ...]) -> list[NDArray[np.float64]]:
 
 def q_matrix(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
              k1_bar: ArrayLike, k2_bar: ArrayLike) -> NDArray[np.float64]:
-    """RASMC stability matrix Q (MODEL.md §5.4), broadcast over batches.
+    """RASMC stability matrix Q (docs/model.md §5), broadcast over batches.
 
     Parameters
     ----------

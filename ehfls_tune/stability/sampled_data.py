@@ -1,4 +1,4 @@
-"""Sampled-data stability certificate: the 1 kHz closed loop linearised (MODEL.md §5.4).
+"""Sampled-data stability certificate: the 1 kHz closed loop linearised (docs/model.md §5).
 
 The Q-matrix argument of the paper (eq. 49–51) is continuous-time.  Here the loop is
 checked as it is actually run by the engine (:mod:`ehfls_tune.sim.engine`): per sample,

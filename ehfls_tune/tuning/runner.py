@@ -67,7 +67,7 @@ def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, o
         from .local import run_scipy_de
         run_scipy_de(problem, study, total, out)
     elif workers > 1:
-        run_local_workers(study_file, url, name, total, workers, quiet=not progress)
+        run_local_workers(study_file, url, name, total, workers, quiet=not progress, study=study)
     else:
         rep = run_batches(problem, study, total, progress=progress)
         if rep.interrupted:       # SIGINT: keep what is done, skip the local phase
@@ -89,8 +89,9 @@ def check_concurrent_storage(url: str, workers: int) -> None:
 
 
 def run_local_workers(study_file, url: str, study_name: str, total: int, workers: int,
-                      quiet: bool = True) -> None:
-    """Start ``workers`` worker processes on ``url`` and wait for them."""
+                      quiet: bool = True, study=None) -> None:
+    """Start ``workers`` worker processes on ``url`` and wait for them; unless ``quiet``,
+    one progress bar over all workers (complete trials read from ``study``'s storage)."""
     check_concurrent_storage(url, workers)
     if study_file is None:
         raise WorkerError("local workers need the study file")
@@ -98,6 +99,8 @@ def run_local_workers(study_file, url: str, study_name: str, total: int, workers
            "--study-name", study_name, "--n-trials", str(total), "--quiet"]
     procs = [subprocess.Popen(cmd + ["--rank", str(i)]) for i in range(workers)]
     try:
+        if not quiet and study is not None:
+            _workers_progress(procs, study, study_name, total, workers)
         codes = [p.wait() for p in procs]
     except KeyboardInterrupt:
         for p in procs:
@@ -106,6 +109,27 @@ def run_local_workers(study_file, url: str, study_name: str, total: int, workers
     bad = [c for c in codes if c != 0]
     if bad:
         raise WorkerError(f"{len(bad)} of {workers} workers exited with status {bad}; the study is intact — rerun to continue")
+
+
+def _workers_progress(procs, study, study_name: str, total: int, workers: int, poll_s: float = 1.0) -> None:
+    """One tqdm bar over every worker until they all exit: complete trials in the storage."""
+    from tqdm import tqdm
+
+    from ..sim.engine import needs_compiling
+    from .study import n_complete, with_retries
+
+    done0 = with_retries(lambda: n_complete(study), "read the trials")
+    with tqdm(total=max(total - done0, 0), unit="trial", desc=f"{study_name} ({workers} workers)",
+              dynamic_ncols=True) as bar:
+        if needs_compiling():
+            bar.set_postfix_str("compiling, first run only (about a minute)")
+            bar.refresh()
+        while any(p.poll() is None for p in procs):
+            time.sleep(poll_s)
+            now = min(with_retries(lambda: n_complete(study), "read the trials") - done0, bar.total)
+            if now > bar.n:
+                bar.set_postfix_str("")
+                bar.update(now - bar.n)
 
 
 def run_worker(path: str | Path, *, storage: str, study_name: str | None = None, n_trials: int | None = None,
