@@ -32,6 +32,18 @@ from .tuning.spec import StudySpec
 
 __all__ = ["StudyResults", "ComparisonResults", "open_results", "open_comparison", "trace_frames"]
 
+#: the toolkit's messages name CLI flags; raised from the API they name its own arguments
+_API_WORDS = (("--trial N --force", "trial_number=N, force=True"), ("--knee", "knee()"), ("--best", "best()"),
+              ("--force", "force=True"), ("--format", "fmt"), ("--trial", "trial_number"))
+
+
+def _api_error(exc: Exception) -> Exception:
+    """The same exception type with CLI flag names replaced by this API's arguments."""
+    msg = str(exc)
+    for flag, arg in _API_WORDS:
+        msg = msg.replace(flag, arg)
+    return type(exc)(msg)
+
 
 class StudyResults:
     """A single-controller results folder ``results/<study>/`` (study.json + trials.csv)."""
@@ -90,16 +102,22 @@ class StudyResults:
 
     def knee(self) -> pd.Series:
         """The knee of the feasible front (multi-objective studies only)."""
-        return _export.pick_trial(self.trials, self.spec, None, knee=True)
+        return self._pick(None, knee=True)
 
     def best(self) -> pd.Series:
         """The best feasible trial: lowest objective, or the knee for several objectives
         (what ``best.yaml`` and ``ehfls-tune export --best`` hold)."""
-        return _export.pick_trial(self.trials, self.spec, None, knee=False)
+        return self._pick(None, knee=False)
 
     def trial(self, number: int) -> pd.Series:
         """One trial's row of trials.csv."""
-        return _export.pick_trial(self.trials, self.spec, int(number), knee=False)
+        return self._pick(int(number), knee=False)
+
+    def _pick(self, number: int | None, knee: bool) -> pd.Series:
+        try:
+            return _export.pick_trial(self.trials, self.spec, number, knee=knee)
+        except _export.ExportError as exc:
+            raise _api_error(exc) from None
 
     def _number(self, trial_number: int | None) -> int:
         return int(self.best()["number"] if trial_number is None else trial_number)
@@ -150,8 +168,11 @@ class StudyResults:
     def export(self, trial_number: int | None, path: str | Path, fmt: str = "yaml", force: bool = False) -> dict:
         """Write a trial (None = the best) to a rig gain file, exactly as ``ehfls-tune export``
         (refused with :class:`~ehfls_tune.rig.export.ExportError` on violations unless ``force``)."""
-        return _export.export(self.path, path, trial=None if trial_number is None else int(trial_number),
-                              fmt=fmt, force=force)
+        try:
+            return _export.export(self.path, path, trial=None if trial_number is None else int(trial_number),
+                                  fmt=fmt, force=force)
+        except _export.ExportError as exc:
+            raise _api_error(exc) from None
 
 
 def open_results(path: str | Path) -> StudyResults:

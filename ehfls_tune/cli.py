@@ -149,6 +149,8 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         return
     click.echo(f"controller  {controller}  gains: "
                + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
+    if spec.normalised:
+        click.echo("            normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items()))
     click.echo(f"scenario    {scenario.label}, {duration_s:g} s, n_sub={n_sub_i}")
     rows = [("RMSE", f"{summary['rmse_N']:.2f} N"),
             ("peak error", f"{summary['peak_error_N']:.2f} N"),

@@ -119,3 +119,32 @@ def test_gain_files_with_earlier_units_still_load():
     from ehfls_tune.rig.gainfile import load_gain_file
     g = load_gain_file("results/rasmc_step/best.yaml")
     assert g.controller == "rasmc" and g.gains["eps3"] > 0
+
+
+def test_results_api_errors_name_api_arguments(tmp_path):
+    from ehfls_tune.api import open_results
+    from ehfls_tune.rig.export import ExportError
+
+    r = open_results("tests/data/results/tiny_step")
+    with pytest.raises(ExportError) as exc:
+        r.knee()
+    assert "--" not in str(exc.value) and "best()" in str(exc.value)
+    infeasible = int(r.trials[~r.trials.feasible].number.iloc[0])
+    with pytest.raises(ExportError) as exc:
+        r.export(infeasible, tmp_path / "x.yaml")
+    assert "--" not in str(exc.value) and "force=True" in str(exc.value)
+    # the command line keeps its flags
+    out = CliRunner().invoke(main, ["export", "tests/data/results/tiny_step", "--knee", "-o", str(tmp_path / "y.yaml")])
+    assert out.exit_code == 2 and "--best" in out.output
+
+
+def test_gain_file_holds_raw_rates_only(tmp_path):
+    from ehfls_tune.rig.gainfile import GainFileError, load_gain_file
+
+    doc = yaml.safe_load(open("results/rasmc_step/best.yaml"))
+    doc["gains"]["eps1_n"] = {"value": 1.0, "unit": "1/s^2"}
+    del doc["gains"]["eps1"]
+    p = tmp_path / "n.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    with pytest.raises(GainFileError, match="raw gains; write eps1"):
+        load_gain_file(p)

@@ -262,6 +262,9 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         spec = get_controller(doc.controller)
         for name, q in doc.gains.items():
             g = spec.gain(name)
+            if g.normalises is not None:
+                raise GainFileError(f"{p}: gains.{name}: a gain file holds raw gains; "
+                                    f"write {g.normalises} (the normalised form is derived)")
             if q.unit != g.unit and q.unit not in g.legacy_units:
                 raise GainFileError(f"{p}: gains.{name}.unit {q.unit!r}; expected {g.unit!r}")
         missing = [g.name for g in spec.gains if g.name not in doc.gains and g.optional_default is None]
