@@ -9,6 +9,7 @@ import shutil
 import uuid
 from pathlib import Path
 
+import click
 import pytest
 import yaml
 from click.testing import CliRunner
@@ -110,3 +111,29 @@ def test_summary_and_study_json_hold_no_secret_or_machine_path(tmp_path):
     # the relative base folder still resolves (scenario files are found from it)
     from ehfls_tune.rig.export import load_results
     assert load_results(out)[1] == studies.resolve()
+
+
+def test_help_shows_defaults_and_full_command_summaries():
+    top = CliRunner().invoke(main, ["--help"])
+    assert top.exit_code == 0
+    flat = " ".join(top.output.split())
+    for name, cmd in main.commands.items():
+        assert " ".join(cmd.get_short_help_str(10_000).split()) in flat, name    # never cut with "..."
+        r = CliRunner().invoke(main, [name, "--help"])
+        assert r.exit_code == 0, name
+        text = " ".join(r.output.split())
+        for p in cmd.params:
+            if (not isinstance(p, click.Option) or p.required or p.is_flag or p.multiple
+                    or not isinstance(p.default, (str, int, float))):
+                continue                                  # no default to show
+            assert f"[default: {p.default}" in text, (name, p.name)
+    commands = top.output.split("Commands:")[1]
+    assert not any(line.rstrip().endswith("...") for line in commands.splitlines())
+
+
+def test_python_dash_m_runs_the_cli():
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-m", "ehfls_tune", "gains", "--controller", "pi"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and "kp" in r.stdout

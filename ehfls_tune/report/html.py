@@ -45,7 +45,7 @@ td.text,th.text{text-align:left}tr.chosen{background:#fff6d6;font-weight:600}
 pre{background:#f5f6f8;border:1px solid #dde;padding:.8em;overflow:auto;font-size:.85em}
 img{max-width:100%;height:auto;border:1px solid #eee;margin:.4em 0}
 .ok{color:#176a2c;font-weight:600}.bad{color:#a51d1d;font-weight:600}.muted{color:#666}
-ul.facts li{margin:.15em 0}
+ul.facts li{margin:.15em 0}div.scroll{overflow-x:auto}
 """
 
 
@@ -77,12 +77,12 @@ def _cell(v, tag: str = "td") -> str:
 def _table(header: list[str], rows: list[list], table_id: str | None = None,
            chosen: list[bool] | None = None) -> str:
     tid = f' id="{table_id}"' if table_id else ""
-    out = [f"<table{tid}>", "<thead><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    out = [f'<div class="scroll"><table{tid}>', "<thead><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header)
            + "</tr></thead>", "<tbody>"]
     for i, r in enumerate(rows):
         cls = ' class="chosen"' if chosen and chosen[i] else ""
         out.append(f"<tr{cls}>" + "".join(_cell(v) for v in r) + "</tr>")
-    out.append("</tbody></table>")
+    out.append("</tbody></table></div>")
     return "\n".join(out)
 
 
@@ -120,7 +120,7 @@ def _evidence(r: StudyResults, gain_files: list[Path]) -> list[str]:
              f"<code>{html.escape(source_revision())}</code>",
              f"study <code>{html.escape(r.name)}</code>, problem hash <code>{h}</code>"]
     files = ([("best.yaml", r.path / "best.yaml")] if (r.path / "best.yaml").is_file() else [])
-    files += [(Path(g).name, Path(g)) for g in gain_files]
+    files += [(Path(g).name if Path(g).is_absolute() else Path(g).as_posix(), Path(g)) for g in gain_files]
     for shown, path in files:
         try:
             doc = load_gain_file(path).doc
