@@ -43,7 +43,12 @@ def format_gain_table(records: list[dict]) -> str:
                 lines.append("      " + r["meaning"]
                              + (f" (optional, default {r['optional_default']:g})" if r["optional_default"] is not None
                                 else ""))
+        popts = spec.preset_options.get("paper")
+        if popts:
+            lines.append("  paper values: preset 'paper', which selects "
+                         + ", ".join(f"{k}: {v}" for k, v in popts.items()) + " (units of that design differ)")
         lines.append("")
-    lines.append("Normalised forms (eps<i>_n) are accepted wherever the raw gain is (study files, "
-                 "--gain, gain files hold the raw value); see docs/model.md.")
-    return "\n".join(lines)
+    if any(r["normalises"] for r in records):
+        lines.append("eps<i>_n: normalised forms, accepted wherever the raw gain is (study files, --gain); "
+                     "gain files hold the raw value.  docs/model.md §3.3.")
+    return "\n".join(lines).rstrip()
