@@ -122,7 +122,7 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
     with tqdm(total=max(total - done0, 0), unit="trial", desc=f"{study_name} ({workers} workers)",
               dynamic_ncols=True) as bar:
         if needs_compiling():
-            bar.set_postfix_str("compiling, first run only (about a minute)")
+            bar.set_postfix_str("compiling, first run only")
             bar.refresh()
         while any(p.poll() is None for p in procs):
             time.sleep(poll_s)

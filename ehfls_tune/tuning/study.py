@@ -258,7 +258,7 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
         bar = tqdm(total=todo, unit="trial", desc=spec.name, dynamic_ncols=True)
         from ..sim.engine import needs_compiling
         if needs_compiling():
-            bar.set_postfix_str("compiling, first run only (about a minute)")
+            bar.set_postfix_str("compiling, first run only")
             bar.refresh()
     done = 0
     penalise = spec.optimizer.sampler == "cmaes"
