@@ -330,6 +330,8 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
         click.echo(json.dumps(rep, default=str))
         sys.exit(0 if rep["sampled_data_certified"] and rep.get("q_positive_definite") is not False else 1)
     click.echo(f"controller {controller}: " + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
+    if spec.normalised:
+        click.echo("  normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items()))
     if rep.get("q_margin") is not None:
         click.echo(f"  Q margin  eig {rep['q_margin']:.6g}   LMI {rep['q_margin_lmi']:.6g}   "
                    f"positive definite: {'yes' if rep['q_positive_definite'] else 'NO'}")
