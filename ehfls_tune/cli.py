@@ -69,8 +69,17 @@ class _OneLineErrors(click.Group):
             click.echo("ehfls-tune: interrupted", err=True)
             sys.exit(130)
 
+    def format_commands(self, ctx, formatter):
+        """The command list with each command's full first sentence (wrapped, never cut off)."""
+        rows = [(name, cmd.get_short_help_str(limit=10_000)) for name in self.list_commands(ctx)
+                if (cmd := self.get_command(ctx, name)) is not None and not cmd.hidden]
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
 
-@click.group(cls=_OneLineErrors, context_settings={"help_option_names": ["-h", "--help"]})
+
+@click.group(cls=_OneLineErrors, context_settings={"help_option_names": ["-h", "--help"], "show_default": True,
+                                                   "max_content_width": 100})
 @click.version_option(package_name="ehfls_tune")
 def main() -> None:
     """Gain tuning and optimisation for electro-hydraulic force loading systems."""
@@ -114,7 +123,7 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         else:
             base = {}
         spec = get_controller(controller)
-        gains = spec.resolve(preset, {**base, **_parse_gains(controller, gain_items)})
+        gains = spec.resolve(preset, spec.merge(base, _parse_gains(controller, gain_items)))
         opts = spec.resolve_options(preset, options)
         duration_s = _number("--duration", duration, 0.01, 3600.0)
         n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
@@ -140,6 +149,8 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         return
     click.echo(f"controller  {controller}  gains: "
                + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
+    if spec.normalised:
+        click.echo("            normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items()))
     click.echo(f"scenario    {scenario.label}, {duration_s:g} s, n_sub={n_sub_i}")
     rows = [("RMSE", f"{summary['rmse_N']:.2f} N"),
             ("peak error", f"{summary['peak_error_N']:.2f} N"),
@@ -148,6 +159,20 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
             ("diverged", "yes, at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else "no")]
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
+
+
+@main.command("gains")
+@click.option("--controller", default=None, help="pi, abc or rasmc (default: all)")
+@click.option("--json", "as_json", is_flag=True, help="print one JSON list of gain records")
+def gains_cmd(controller, as_json):
+    """List every gain: unit, meaning, search bounds, scale, paper value, what 0 means."""
+    from .control.listing import format_gain_table, gain_records
+
+    try:
+        records = gain_records(controller)
+    except GainError as exc:
+        raise UserError(str(exc)) from None
+    click.echo(json.dumps(records) if as_json else format_gain_table(records))
 
 
 @main.command("paper-comparison")
@@ -222,24 +247,15 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
 @click.argument("results_folder", metavar="results/<study>")
 @click.option("--top", default=10, type=click.IntRange(1, 10_000), help="rows to show")
 def show(results_folder, top):
-    """Print the best trials of a results folder as a table."""
-    import pandas as pd
-
+    """Print the best trials of a results folder as a table (units, chosen trial marked)."""
     from .rig.export import ExportError, load_results
+    from .tuning.show import show_text
 
     try:
         spec, _, df = load_results(results_folder)
     except ExportError as exc:
         raise UserError(str(exc)) from None
-    objs = [o.label for o in spec.objectives]
-    gains = list(spec.tune)
-    feas = df[df.feasible].sort_values(objs[0])
-    click.echo(f"{results_folder}: {len(df)} trials, {int(df.feasible.sum())} feasible")
-    if feas.empty:
-        click.echo("no feasible trial")
-        return
-    with pd.option_context("display.width", 200, "display.max_columns", 40):
-        click.echo(feas[["number"] + objs + gains].head(top).to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    click.echo(show_text(spec, df, results_folder, top))
 
 
 @main.command()
@@ -324,6 +340,8 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
         click.echo(json.dumps(rep, default=str))
         sys.exit(0 if rep["sampled_data_certified"] and rep.get("q_positive_definite") is not False else 1)
     click.echo(f"controller {controller}: " + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
+    if spec.normalised:
+        click.echo("  normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items()))
     if rep.get("q_margin") is not None:
         click.echo(f"  Q margin  eig {rep['q_margin']:.6g}   LMI {rep['q_margin_lmi']:.6g}   "
                    f"positive definite: {'yes' if rep['q_positive_definite'] else 'NO'}")
@@ -360,13 +378,18 @@ def codegen(controller, option_items, out_dir):
 @main.command()
 @click.argument("results_folder", metavar="results/<study>")
 @click.option("-o", "--output", default=None, metavar="FILE.html", help="default: results/<study>/report.html")
-def report(results_folder, output):
+@click.option("--gain-file", "gain_files", multiple=True, metavar="FILE.yaml",
+              help="gain file exported from the study: its checksum goes into the report (repeatable)")
+def report(results_folder, output, gain_files):
     """One self-contained HTML report of a study (for a rig change request)."""
     from .report.html import write_report
 
     if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
-    click.echo(f"wrote {write_report(results_folder, output)}")
+    missing = [g for g in gain_files if not Path(g).is_file()]
+    if missing:
+        raise UserError(f"--gain-file {missing[0]}: no such file")
+    click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files)}")
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
