@@ -15,6 +15,7 @@ import click
 from .control import GainError, get_controller
 from .model.scenarios import DISTURBANCES, SENSORS, Scenario, ScenarioError
 from .rig.gainfile import GainFileError, load_gain_file
+from .safe_io import InputError, OutputError, check_writable_target
 
 
 class UserError(click.ClickException):
@@ -65,9 +66,16 @@ class _OneLineErrors(click.Group):
         except click.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
+        except (OutputError, InputError) as exc:   # safe_io: unwritable output, unreadable input
+            UserError(str(exc)).show()
+            sys.exit(UserError.exit_code)
         except click.Abort:
             click.echo("ehfls-tune: interrupted", err=True)
             sys.exit(130)
+
+
+#: outputs larger than this announce their size on stderr before they are written
+LARGE_OUTPUT_BYTES = 50_000_000
 
 
 @click.group(cls=_OneLineErrors, context_settings={"help_option_names": ["-h", "--help"]})
@@ -96,9 +104,19 @@ def main() -> None:
 @click.option("--trace", default=None, metavar="FILE.csv", help="write the time traces")
 def simulate(controller, preset, gain_items, gains_file, option_items, reference, reference_file,
              disturbance, disturbance_file, sensors, duration, n_sub, seed, as_json, plot, trace):
-    """Simulate one controller on one scenario and print its metrics."""
+    """Simulate one controller on one scenario and print its metrics.
+
+    Exit status: 0 the run stayed bounded, 1 it diverged (text, JSON and plot title say
+    when), 2 bad input or an unwritable --plot/--trace (checked before simulating).
+    """
     from .sim.simulate import simulate as run_simulation
 
+    if trace:
+        check_writable_target(trace, "trace")
+    if plot:
+        from .report.figures import figure_format
+        check_writable_target(plot, "figure")
+        figure_format(plot)
     try:
         options = _parse_assignments(option_items, "option")
         if gains_file is not None:
@@ -127,27 +145,33 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
     except (GainError, ScenarioError, GainFileError) as exc:
         raise UserError(str(exc)) from None
     summary = result.run_summary()
+    diverged = "DIVERGED at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else ""
     if trace:
-        result.trace_frame().to_csv(trace, index=False)
+        size = result.trace_csv_size()
+        if size > LARGE_OUTPUT_BYTES:
+            click.echo(f"writing trace {trace}: {result.traces.shape[-1]} rows, about {size / 1e6:.0f} MB", err=True)
+        result.write_trace_csv(trace)
     if plot:
         from .report.figures import plot_traces
         plot_traces({f"{controller} ({preset or 'custom'})": result.trace_frame()}, plot,
-                    title=f"{controller} on {scenario.label}")
+                    title=f"{controller} on {scenario.label}" + (f" — {diverged}" if diverged else ""))
     if as_json:
         payload = {**summary, "controller": controller, "scenario": scenario.label,
                    "gains": gains, "options": opts, "n_sub": n_sub_i, "duration_s": duration_s}
         click.echo(json.dumps(payload))
-        return
+        sys.exit(1 if summary["diverged"] else 0)
     click.echo(f"controller  {controller}  gains: "
                + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
     click.echo(f"scenario    {scenario.label}, {duration_s:g} s, n_sub={n_sub_i}")
-    rows = [("RMSE", f"{summary['rmse_N']:.2f} N"),
-            ("peak error", f"{summary['peak_error_N']:.2f} N"),
+    upto = " (up to the divergence)" if diverged else ""
+    rows = [("diverged", f"YES, at t = {summary['diverged_at_s']:.3f} s of {duration_s:g} s" if diverged else "no"),
+            ("RMSE" + upto, f"{summary['rmse_N']:.2f} N"),
+            ("peak error" + upto, f"{summary['peak_error_N']:.2f} N"),
             ("chattering energy", f"{summary['chattering_energy_V2']:.4g} V²"),
-            ("saturation fraction", f"{summary['saturation_fraction']:.3f}"),
-            ("diverged", "yes, at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else "no")]
+            ("saturation fraction", f"{summary['saturation_fraction']:.3f}")]
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
+    sys.exit(1 if summary["diverged"] else 0)
 
 
 @main.command("paper-comparison")
@@ -155,8 +179,9 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
 @click.option("--n-sub", "n_sub", default=10, type=click.IntRange(1, 1000), help="RK4 substeps per sample")
 def paper_comparison_cmd(out, n_sub):
     """PI, ABC and RASMC with the paper's gains (Tables 2–3, Figs 5–10 analogue)."""
-    from .report.paper import paper_comparison
+    from .report.paper import output_folder, paper_comparison
 
+    output_folder(out)
     table = paper_comparison(out, n_sub=n_sub)
     click.echo((Path(out) / "table.md").read_text())
     click.echo(f"wrote {out}/table.csv, table.md, traces_step.png, traces_random.png ({len(table)} runs)")
@@ -256,6 +281,7 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
 
     if sum([trial is not None, pick_best, knee]) > 1:
         raise UserError("give at most one of --trial N, --best, --knee")
+    check_writable_target(output, "export")    # before the certificates are computed
     try:
         doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
     except (ExportError, GainError, ScenarioError) as exc:
@@ -283,8 +309,11 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
         from .rig.export import check_file
         from .rig.gainfile import GainFileError
 
-        if controller or preset or gain_items:
-            raise UserError("give either FILE.yaml or --controller/--preset/--gain, not both")
+        if controller or preset or gain_items or option_items:
+            given = [f for f, v in (("--controller", controller), ("--preset", preset), ("--gain", gain_items),
+                                    ("--option", option_items)) if v]
+            raise UserError(f"{gain_file}: give either FILE.yaml or --controller/--preset/--gain/--option, "
+                            f"not both (got {', '.join(given)}); the file holds its own gains and options")
         try:
             rep = check_file(gain_file)
         except GainFileError as exc:
@@ -337,6 +366,8 @@ def report(results_folder, output):
 
     if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
+    if output is not None:
+        check_writable_target(output, "report")
     click.echo(f"wrote {write_report(results_folder, output)}")
 
 

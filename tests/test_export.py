@@ -62,7 +62,10 @@ def test_matlab_and_c_header_values_equal_yaml(results, tmp_path, fmt):
             m = re.search(pat, text, re.S)
             assert m, (group, key)
             assert float(m.group(1)) == q["value"], (group, key)
-    assert doc["checksum"] == y["checksum"]
+    # the whole-file checksum (schema 2) differs between two exports (created_utc); the .m/.h
+    # carries the checksum of the YAML gain file of its own document
+    from ehfls_tune.rig.gainfile import file_checksum, render_yaml
+    assert doc["checksum"] in text and file_checksum(render_yaml(dict(doc))) == doc["checksum"]
     if fmt == "c-header":
         import shutil
         import subprocess
@@ -112,6 +115,10 @@ def test_check_passes_fresh_and_detects_drift_naming_the_scenario(results, tmp_p
     assert r.exit_code == 0 and json.loads(r.output)["reproduces"] is True
     key = "rmse_N@multisine/random/ideal"
     _edit(p, lambda d: d["provenance"]["per_scenario"].__setitem__(key, d["provenance"]["per_scenario"][key] * 1.001))
+    assert CliRunner().invoke(main, ["check", str(p)]).exit_code == 2   # the checksum covers the provenance
+    from ehfls_tune.rig.gainfile import file_checksum                 # re-seal: a recorded value that drifted
+    text = re.sub(r"(?m)^checksum: .*$", "", p.read_text()).rstrip("\n") + "\n"
+    p.write_text(text + f"checksum: {file_checksum(text)}\n")
     rep = check_file(p)
     assert not rep["ok"] and rep["drift"][0]["scenario"] == "multisine/random/ideal"
     r = CliRunner().invoke(main, ["check", str(p)])

@@ -86,6 +86,12 @@ class Scenario:
             raise ScenarioError("reference 'file' needs reference_file (CSV with columns t, F_ref)")
         if self.disturbance == "file" and not self.disturbance_file:
             raise ScenarioError("disturbance 'file' needs disturbance_file (CSV with columns t, x_d)")
+        if self.reference_file and self.reference != "file":
+            raise ScenarioError(f"reference_file is read only with reference 'file', not {self.reference!r}; "
+                                "use reference file or drop the file")
+        if self.disturbance_file and self.disturbance != "file":
+            raise ScenarioError(f"disturbance_file is read only with disturbance 'file', not "
+                                f"{self.disturbance!r}; use disturbance file or drop the file")
 
     @property
     def label(self) -> str:
@@ -111,6 +117,23 @@ def _sum_of_sines(t, freqs, amps, phases):
     return np.stack([(a * s).sum(0), (a * w * c).sum(0), (-a * w**2 * s).sum(0), (-a * w**3 * c).sum(0)])
 
 
+def _fine_peak(t, freqs, amps, phases, chunk: int = 1 << 18) -> float:
+    """max |Σ a sin(ωt+φ)| on the 20× oversampled grid ``linspace(0, t[-1], 20·len(t))``,
+    evaluated in chunks (bounded memory; the same grid points as ``np.linspace``)."""
+    n = 20 * max(len(t), 1)
+    stop = float(t[-1]) if len(t) else 0.0
+    step = stop / (n - 1) if n > 1 else 0.0
+    w = 2 * np.pi * np.asarray(freqs)[:, None]
+    a, ph = np.asarray(amps)[:, None], np.asarray(phases)[:, None]
+    peak = 0.0
+    for i0 in range(0, n, chunk):
+        x = np.arange(i0, min(i0 + chunk, n), dtype=float) * step
+        if i0 + chunk >= n and n > 1:
+            x[-1] = stop                      # np.linspace sets the end point exactly
+        peak = max(peak, float(np.abs((a * np.sin(w * x[None, :] + ph)).sum(0)).max()))
+    return peak
+
+
 def reference_signal(scenario: Scenario, t: np.ndarray) -> np.ndarray:
     """F_r and its first three derivatives at t: array (4, len(t)) [N, N/s, N/s², N/s³]."""
     if scenario.reference == "file":
@@ -122,8 +145,7 @@ def reference_signal(scenario: Scenario, t: np.ndarray) -> np.ndarray:
         freqs = np.linspace(0.2, 2.0, 10)
         amps = rng.uniform(0.5, 1.0, 10)
         phases = rng.uniform(0, 2 * np.pi, 10)
-        fine = np.linspace(0, t[-1] if len(t) else 0.0, 20 * max(len(t), 1))
-        peak = np.abs(_sum_of_sines(fine, freqs, amps, phases)[0]).max()
+        peak = _fine_peak(t, freqs, amps, phases)
         out = 5e3 / peak * _sum_of_sines(t, freqs, amps, phases)
     out[0] += 5e3
     return out
@@ -139,28 +161,87 @@ def disturbance_command(scenario: Scenario, t: np.ndarray) -> np.ndarray:
         rng = np.random.default_rng(scenario.seed + 2_000)
         freqs = np.linspace(0.5, 10.0, 20)
         phases = rng.uniform(0, 2 * np.pi, 20)
-        fine = np.linspace(0, t[-1] if len(t) else 0.0, 20 * max(len(t), 1))
-        peak = np.abs(_sum_of_sines(fine, freqs, np.ones(20), phases)[0]).max()
+        peak = _fine_peak(t, freqs, np.ones(20), phases)
         return 1e-3 / peak * _sum_of_sines(t, freqs, np.ones(20), phases)[0]
     return _file_signal(scenario.disturbance_file, "x_d", t)[0]
+
+
+#: allowed ranges of a recorded signal file: column → (low, high, unit)
+FILE_RANGES = {"t": (-1e6, 1e6, "s"), "F_ref": (-1e7, 1e7, "N"), "x_d": (-1.0, 1.0, "m")}
+#: a signal file holds at most this many rows (1 h at 1 kHz is 3.6e6)
+MAX_FILE_ROWS = 4_000_000
+
+
+def read_signal_csv(path: str | Path, column: str) -> tuple[np.ndarray, np.ndarray]:
+    """Columns ``t`` [s] and ``column`` of a signal CSV, validated.
+
+    Every refusal is one :class:`ScenarioError` line naming the file, the line / column
+    and the allowed range; no content of the file is echoed (it may not be a CSV at all).
+    """
+    import io
+    import re
+    import warnings
+
+    import pandas as pd
+
+    from ..safe_io import InputError, read_text_file
+
+    p = Path(str(path))
+    try:
+        text = read_text_file(p, "signal file", max_bytes=256 * 1024 * 1024)
+    except InputError as exc:
+        raise ScenarioError(f"cannot read {exc}") from None
+    need = f"a header line with columns 't' [s] and {column!r} [{FILE_RANGES[column][2]}], then one row per sample"
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", pd.errors.ParserWarning)   # a row longer than the header
+            df = pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False, skipinitialspace=True,
+                             index_col=False)
+    except pd.errors.ParserWarning:
+        raise ScenarioError(f"{p}: a row has more fields than the header; needs {need}") from None
+    except pd.errors.EmptyDataError:
+        raise ScenarioError(f"{p}: empty; needs {need}") from None
+    except (pd.errors.ParserError, ValueError) as exc:
+        m = re.search(r"line (\d+)", str(exc))
+        raise ScenarioError(f"{p}: not a CSV table{f' (at line {m.group(1)})' if m else ''}; needs {need}") from None
+    cols = [str(c).strip() for c in df.columns]
+    if "t" not in cols or column not in cols:
+        raise ScenarioError(f"{p}: needs columns 't' [s] and {column!r} [{FILE_RANGES[column][2]}] in its header "
+                            f"line; its header has {len(cols)} column(s) without them")
+    if len(df) == 0:
+        raise ScenarioError(f"{p}: only a header, no data rows; needs {need}")
+    if len(df) > MAX_FILE_ROWS:
+        raise ScenarioError(f"{p}: {len(df)} rows; allowed: at most {MAX_FILE_ROWS}")
+    out = []
+    for name in ("t", column):
+        raw = df.iloc[:, cols.index(name)].astype(str).str.strip()
+        vals = pd.to_numeric(raw.where(raw != "", None), errors="coerce").to_numpy(float)
+        lo, hi, unit = FILE_RANGES[name]
+        bad = ~(np.isfinite(vals) & (vals >= lo) & (vals <= hi))
+        if bad.any():
+            i = int(np.argmax(bad))
+            cell = raw.iloc[i].lower()
+            what = ("empty" if cell == "" else "NaN" if cell.lstrip("+-") == "nan"
+                    else "not a number" if np.isnan(vals[i]) else "out of range")
+            raise ScenarioError(f"{p}: data row {i + 1}, column {name!r}: {what}; allowed: finite numbers "
+                                f"{lo:g}..{hi:g} {unit}")
+        out.append(vals)
+    tt, yy = out
+    step = np.diff(tt)
+    if (step <= 0).any():
+        i = int(np.argmax(step <= 0))
+        raise ScenarioError(f"{p}: data row {i + 2}, column 't': time does not increase (row {i + 1} is "
+                            "later or equal); allowed: strictly increasing t")
+    return tt, yy
 
 
 def _file_signal(path: str | None, column: str, t: np.ndarray) -> np.ndarray:
     """A recorded signal resampled at t, with derivatives by a Savitzky–Golay
     differentiator (cubic, 21-sample window) — array (4, len(t))."""
     from scipy.signal import savgol_filter
-    import pandas as pd
 
     p = Path(str(path))
-    try:
-        df = pd.read_csv(p)
-    except (OSError, ValueError) as exc:
-        raise ScenarioError(f"{p}: cannot read CSV ({exc})") from None
-    if "t" not in df or column not in df:
-        raise ScenarioError(f"{p}: needs columns 't' [s] and {column!r}; found {', '.join(df.columns)}")
-    tt, yy = df["t"].to_numpy(float), df[column].to_numpy(float)
-    if not (np.all(np.isfinite(tt)) and np.all(np.isfinite(yy)) and np.all(np.diff(tt) > 0)):
-        raise ScenarioError(f"{p}: 't' must be finite and strictly increasing, values finite")
+    tt, yy = read_signal_csv(p, column)
     if len(t) and (t[-1] > tt[-1] + 1e-12 or t[0] < tt[0] - 1e-12):
         raise ScenarioError(f"{p}: covers t = {tt[0]:g}..{tt[-1]:g} s; the scenario needs 0..{t[-1]:g} s")
     y = np.interp(t, tt, yy)

@@ -33,8 +33,31 @@ def plot_traces(traces: dict[str, pd.DataFrame], path: str | Path, title: str = 
     if title:
         axes[0].set_title(title)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
+
+
+def figure_format(path: str | Path) -> str:
+    """The image format of ``path`` from its suffix (png without one); an unknown one →
+    :class:`~ehfls_tune.safe_io.OutputError` (checked before anything is computed)."""
+    from ..safe_io import OutputError
+
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    allowed = FigureCanvasBase.get_supported_filetypes()
+    if fmt not in allowed:
+        raise OutputError(f"figure {str(path)!r}: format {fmt!r} not supported; allowed: {', '.join(sorted(allowed))}")
+    return fmt
+
+
+def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
+    """``fig.savefig`` through an atomic write (one-line OutputError; old file kept on
+    failure); closes the figure."""
+    from ..safe_io import atomic_write_with
+
+    try:
+        fmt = figure_format(path)
+        atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt), "figure")
+    finally:
+        plt.close(fig)
+    return Path(path)

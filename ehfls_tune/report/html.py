@@ -27,6 +27,7 @@ import yaml
 from .. import __version__
 from ..api import ComparisonResults, StudyResults
 from ..rig.export import ExportError
+from ..safe_io import atomic_write_text, check_writable_target
 from ..sim.simulate import METRIC_NAMES
 from .study_figures import convergence_figure, pareto_figure, trace_figure
 
@@ -248,6 +249,7 @@ def write_report(results_dir: str | Path, out: str | Path | None = None) -> Path
     (default ``results_dir/report.html``)."""
     d = Path(results_dir)
     out = Path(out) if out is not None else d / "report.html"
+    check_writable_target(out, "report")     # before the figures are drawn
     with tempfile.TemporaryDirectory(prefix="ehfls_report_") as tmpdir:
         tmp = Path(tmpdir)
         if not (d / "study.json").is_file() and (d / "comparison.csv").is_file():
@@ -265,6 +267,4 @@ def write_report(results_dir: str | Path, out: str | Path | None = None) -> Path
                 body.append(f"<p>{html.escape(r.spec.description)}</p>")
             body += _study_sections(r, tmp)
         text = _page(title, body)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text, encoding="utf-8")
-    return out
+    return atomic_write_text(out, text, "report")

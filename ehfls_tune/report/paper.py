@@ -11,6 +11,7 @@ import pandas as pd
 
 from ..control import get_controller
 from ..model.scenarios import Scenario
+from ..safe_io import OutputError, atomic_write_text, atomic_write_with
 from ..sim.simulate import simulate
 from .figures import plot_traces
 
@@ -29,8 +30,7 @@ PAPER_SCENARIOS = {d: Scenario(reference="multisine", disturbance=d, name=f"mult
 def paper_comparison(out_dir: str | Path = "results/paper_gains", n_sub: int = 10) -> pd.DataFrame:
     """Simulate PI, ABC and RASMC with the paper's gains on the paper's two scenarios;
     write ``table.csv``, ``table.md`` and one trace figure per disturbance."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out_dir)
     scenarios = list(PAPER_SCENARIOS.values())
     rows, traces = [], {d: {} for d in PAPER_SCENARIOS}
     variants = [("pi", "pi", {}), ("abc", "abc", {}), ("rasmc", "rasmc", {}),
@@ -51,12 +51,29 @@ def paper_comparison(out_dir: str | Path = "results/paper_gains", n_sub: int = 1
                          "paper_peak_N": peak, "paper_rmse_N": rmse})
             traces[dist][f"{label}, paper gains"] = res.trace_frame(0, j)
     table = pd.DataFrame(rows)
-    table.to_csv(out / "table.csv", index=False)
-    (out / "table.md").write_text(_markdown(table))
+    atomic_write_with(out / "table.csv", lambda tmp: table.to_csv(tmp, index=False), "table")
+    atomic_write_text(out / "table.md", _markdown(table), "table")
     for dist, tr in traces.items():
         plot_traces(tr, out / f"traces_{dist}.png",
                     title=f"paper gains, multisine reference, {dist} disturbance")
     return table
+
+
+def output_folder(path: str | Path) -> Path:
+    """Create (with parents) or reuse an output folder that can be written; else a
+    one-line :class:`OutputError` — checked before anything is simulated."""
+    import os
+
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"output folder {str(out)!r} is a file, not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create output folder {str(out)!r}: {exc.strerror or type(exc).__name__}") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise OutputError(f"cannot write into output folder {str(out)!r}: permission denied")
+    return out
 
 
 def _markdown(table: pd.DataFrame) -> str:

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from .figures import plot_traces  # noqa: E402
+from .figures import plot_traces, save_figure  # noqa: E402
 
 
 def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None) -> Path:
@@ -35,9 +35,7 @@ def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None) ->
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
@@ -55,9 +53,7 @@ def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def trace_figure(result, path: Path, title: str = "", max_instances: int = 4) -> Path:

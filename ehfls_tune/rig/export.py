@@ -14,7 +14,8 @@ from ..sim.simulate import simulate
 from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
 from ..tuning.results import best_trial_number
 from ..tuning.spec import ScenarioSpec, StudySpec
-from .gainfile import WRITERS, build_document, load_gain_file
+from ..model.scenarios import ScenarioError, build_instances
+from .gainfile import DEFAULT_DURATION_S, WRITERS, GainFileError, build_document, load_gain_file
 
 #: relative tolerance for "the recorded objective values still reproduce"
 REPRODUCE_RTOL = 1e-6
@@ -145,13 +146,11 @@ def check_file(path: str | Path) -> dict:
     g = load_gain_file(path)
     prov = g.doc.provenance
     report: dict = {"file": str(path), "controller": g.controller, "schema_ok": True, "checksum_ok": True,
-                    "gains": g.gains}
+                    "provenance_checksummed": g.doc.schema_version >= 2, "gains": g.gains}
     drift = []
     if prov.scenarios:
-        scenarios = [ScenarioSpec.model_validate(s).build(prov.duration_s or 2.0, Path("."))
-                     for s in prov.scenarios]
-        res = simulate(g.controller, g.gains, scenarios, options=g.options, nominal=g.nominal,
-                       n_sub=prov.n_sub or 10)
+        instances, n_sub = _recorded_instances(g)
+        res = simulate(g.controller, g.gains, instances, options=g.options, nominal=g.nominal, n_sub=n_sub)
         worst = TuningProblem.worst_case_bounds(res.instances, g.nominal)
         now = per_scenario_values(res, score_diverged(res, worst), 0)
         for key, recorded in prov.per_scenario.items():
@@ -172,3 +171,24 @@ def check_file(path: str | Path) -> dict:
     report["recorded_violations"] = list(g.doc.certificates.violations)
     report["ok"] = not drift and not problems
     return report
+
+
+def _recorded_instances(g):
+    """The provenance scenarios as engine instances (relative files from the gain file's
+    folder) and n_sub, after checking the re-simulation fits the budget; refusals →
+    one-line GainFileError before anything is simulated."""
+    prov = g.doc.provenance
+    try:
+        _, _, n_sub = prov.check_run_size(g.doc.sample_rate_hz)
+    except ValueError as exc:
+        raise GainFileError(f"{g.path}: {exc}") from None
+    out = []
+    for i, s in enumerate(prov.scenarios):
+        try:
+            out.append(s.build(prov.duration_s or DEFAULT_DURATION_S, g.path.parent))
+        except ScenarioError as exc:
+            raise GainFileError(f"{g.path}: provenance.scenarios.{i}: {exc}") from None
+    try:
+        return build_instances(out, g.nominal), n_sub   # reads and checks the recorded signal files
+    except ScenarioError as exc:
+        raise GainFileError(f"{g.path}: provenance.scenarios: {exc}") from None

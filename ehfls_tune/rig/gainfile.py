@@ -3,8 +3,13 @@
 A gain file carries the controller, its gains with units, the nominal plant model the
 controller was tuned for (the θ's the rig code needs), the valve limits, provenance
 (study, trial, optimiser, recorded objective values, scenarios, toolkit version, source
-revision, UTC time), stability certificates, and a SHA-256 checksum over everything the
-rig controller executes (controller, options, sample rate, gains, model, valve).
+revision, UTC time), stability certificates, and a SHA-256 checksum over the whole file
+(schema 2: every byte except the ``checksum:`` line itself; schema 1 files, whose checksum
+covers only what the rig controller executes, are still read).
+
+Nothing in a gain file is trusted blindly: it is read bounded and strictly (no YAML
+aliases, no duplicate keys), the provenance is validated with the study-file scenario
+models, and the re-simulation that ``check`` runs from it is bounded in size.
 """
 
 from __future__ import annotations
@@ -13,19 +18,33 @@ import datetime as _dt
 import hashlib
 import json
 import math
+import re
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError, field_validator
 
 from .. import __version__
 from ..control import GainError, get_controller
 from ..model.parameters import PlantParameters
+from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
+from ..tuning.spec import ScenarioSpec
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+#: schema versions this toolkit reads (1: checksum over the executed part only)
+READABLE_VERSIONS = (1, 2)
+#: a gain file is a few kB (a robust study's provenance ~ 30 kB); refuse anything larger
+MAX_GAIN_FILE_BYTES = 1024 * 1024
+#: budget of the re-simulation ``check`` runs from the provenance (duration and n_sub
+#: have the study-file limits; this bounds the whole run: memory and time)
+MAX_SCENARIOS = 64
+MAX_CHECK_SAMPLES = 4_000_000        # Σ instances × samples: ~ 320 MB of engine inputs
+MAX_CHECK_SUBSTEPS = 200_000_000     # Σ instances × samples × n_sub: ~ 10–20 s of engine time
+DEFAULT_DURATION_S = 2.0
+DEFAULT_N_SUB = 10
 SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / f"gainfile-v{SCHEMA_VERSION}.json"
 
 #: nominal-model and valve entries: field of PlantParameters → (file key, unit)
@@ -57,9 +76,13 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
+#: a short single-line text (names, keys, revisions): printable, no line breaks
+Text = Annotated[str, StringConstraints(max_length=200, pattern=r"^[^\x00-\x1f\x7f]*$")]
+
+
 class Quantity(_Strict):
     value: float
-    unit: str
+    unit: Text
 
     @field_validator("value")
     @classmethod
@@ -70,20 +93,40 @@ class Quantity(_Strict):
 
 
 class Provenance(_Strict):
-    study: str | None = None
-    study_hash: str | None = None
-    trial: int | None = None
-    origin: str | None = None
-    optimizer: str | None = None
-    seed: int | None = None
-    objectives: dict[str, float] = {}
-    per_scenario: dict[str, float] = {}
-    scenarios: list[dict[str, Any]] = []
-    duration_s: float | None = None
-    n_sub: int | None = None
-    toolkit_version: str
-    source_revision: str
-    created_utc: str
+    """Where the gains come from; ``scenarios``, ``duration_s`` and ``n_sub`` drive the
+    re-simulation of ``check`` and are validated like a study file's (docs/study-files.md)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    study: Text | None = None
+    study_hash: Text | None = None
+    trial: int | None = Field(None, ge=0, le=2**63 - 1)
+    origin: Text | None = None
+    optimizer: Text | None = None
+    seed: int | None = Field(None, ge=0, le=2**63 - 1)
+    objectives: dict[Text, float] = Field({}, max_length=64)
+    per_scenario: dict[Text, float] = Field({}, max_length=65_536)
+    scenarios: list[ScenarioSpec] = Field([], max_length=MAX_SCENARIOS)
+    duration_s: float | None = Field(None, ge=0.01, le=3600)
+    n_sub: int | None = Field(None, ge=1, le=1000)
+    toolkit_version: Text
+    source_revision: Text
+    created_utc: Text
+
+    def check_run_size(self, sample_rate_hz: float) -> tuple[int, int, int]:
+        """(instances, samples per run, n_sub) of the re-simulation; over the budget of
+        ``check`` → ValueError (one line, with the allowed maximum)."""
+        n_samples = round((self.duration_s or DEFAULT_DURATION_S) * sample_rate_hz)
+        n_inst = sum(s.uncertainty.n_plants if s.uncertainty else 1 for s in self.scenarios)
+        n_sub = self.n_sub or DEFAULT_N_SUB
+        work = n_inst * n_samples
+        if work > MAX_CHECK_SAMPLES:
+            raise ValueError(f"provenance.scenarios: re-simulating {n_inst} instance(s) × {n_samples} samples "
+                             f"= {work}; allowed: at most {MAX_CHECK_SAMPLES} instance-samples")
+        if work * n_sub > MAX_CHECK_SUBSTEPS:
+            raise ValueError(f"provenance.n_sub: re-simulating {work} instance-samples × n_sub {n_sub} = "
+                             f"{work * n_sub} RK4 substeps; allowed: at most {MAX_CHECK_SUBSTEPS}")
+        return n_inst, n_samples, n_sub
 
 
 class Certificates(_Strict):
@@ -93,18 +136,18 @@ class Certificates(_Strict):
 
 
 class GainFile(_Strict):
-    """The gain-file document (schema version 1)."""
+    """The gain-file document (schema versions 1 and 2)."""
 
-    schema_version: int = Field(ge=1)
-    controller: str
-    options: dict[str, str] = {}
-    sample_rate_hz: float = Field(gt=0)
-    gains: dict[str, Quantity]
-    nominal_model: dict[str, Quantity]
-    valve: dict[str, Quantity]
+    schema_version: int = Field(ge=1, le=SCHEMA_VERSION)
+    controller: Text
+    options: dict[Text, Text] = {}
+    sample_rate_hz: float = Field(ge=1, le=100_000)
+    gains: dict[Text, Quantity] = Field(max_length=64)
+    nominal_model: dict[Text, Quantity] = Field(max_length=64)
+    valve: dict[Text, Quantity] = Field(max_length=64)
     provenance: Provenance
     certificates: Certificates
-    checksum: str
+    checksum: Text
 
 
 @dataclass
@@ -141,14 +184,33 @@ def _checksummed_part(doc: dict) -> dict:
 
 
 def compute_checksum(doc: dict) -> str:
-    """sha256 over the canonical JSON (sorted keys, repr floats) of the executed part."""
+    """Schema 1: sha256 over the canonical JSON (sorted keys, repr floats) of the executed part."""
     blob = json.dumps(_checksummed_part(doc), sort_keys=True, separators=(",", ":")).encode()
     return "sha256:" + hashlib.sha256(blob).hexdigest()
 
 
+_CHECKSUM_LINE = re.compile(r"^checksum:[^\n]*(\n|$)", re.M)
+YAML_HEADER = ("# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum\n"
+               "# covers every byte of this file except the checksum line.\n")
+
+
+def file_checksum(text: str) -> str:
+    """Schema 2: sha256 of the file's text without its ``checksum:`` line (line ends as LF)."""
+    body = _CHECKSUM_LINE.sub("", text.replace("\r\n", "\n"), count=1)
+    return "sha256:" + hashlib.sha256(body.encode("utf-8")).hexdigest()
+
+
+def render_yaml(doc: dict) -> str:
+    """The YAML text of a document; sets ``doc["checksum"]`` to the checksum of that text."""
+    body = {k: v for k, v in doc.items() if k != "checksum"}
+    text = YAML_HEADER + yaml.safe_dump(body, sort_keys=False, allow_unicode=True)
+    doc["checksum"] = file_checksum(text)
+    return text + f"checksum: {doc['checksum']}\n"
+
+
 def build_document(controller: str, gains: dict[str, float], options: dict[str, str],
                    nominal: PlantParameters, provenance: dict, certificates: dict) -> dict:
-    """The gain-file document as plain data (checksum filled in)."""
+    """The gain-file document as plain data (checksum of its YAML text filled in)."""
     spec = get_controller(controller)
     gains = spec.resolve(None, gains)
     opts = spec.resolve_options(None, options)
@@ -168,24 +230,21 @@ def build_document(controller: str, gains: dict[str, float], options: dict[str, 
                        **provenance},
         "certificates": {"violations": [], **certificates},
     }
-    doc["checksum"] = compute_checksum(doc)
+    render_yaml(doc)
     GainFile.model_validate(doc)
     return doc
 
 
 def write_yaml(doc: dict, path: str | Path) -> Path:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    header = ("# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum\n"
-              "# covers controller, options, sample rate, gains, nominal model and valve.\n")
-    path.write_text(header + yaml.safe_dump(doc, sort_keys=False, allow_unicode=True))
-    return path
+    """The YAML gain file (atomic write; an unwritable path is a one-line OutputError)."""
+    return atomic_write_text(path, render_yaml(doc), "gain file")
 
 
 def _header_lines(doc: dict) -> list[str]:
     """The two provenance lines every exported format starts with (as comments)."""
     prov = doc["provenance"]
-    return [f"ehfls_tune gain file, schema {doc['schema_version']}, {doc['checksum']}",
+    return [f"generated from the ehfls_tune YAML gain file (schema {doc['schema_version']}, {doc['checksum']});"
+            " ehfls-tune check reads that YAML file",
             f"study {prov.get('study')} trial {prov.get('trial')}, created {prov['created_utc']}"]
 
 
@@ -201,9 +260,7 @@ def write_matlab(doc: dict, path: str | Path) -> Path:
     for group in ("gains", "nominal_model", "valve"):
         for k, q in doc[group].items():
             lines.append(f"ehfls.{group}.{k} = {q['value']!r};  % [{q['unit']}]")
-    path = Path(path)
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return atomic_write_text(path, "\n".join(lines) + "\n", "MATLAB gain script")
 
 
 def write_c_header(doc: dict, path: str | Path) -> Path:
@@ -225,9 +282,7 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
         out += [f"    .{k} = {q['value']!r}," for k, q in doc[group].items()]
         out += ["};"]
     out += ["", f"#endif /* {guard} */", ""]
-    path = Path(path)
-    path.write_text("\n".join(out))
-    return path
+    return atomic_write_text(path, "\n".join(out), "C gain header")
 
 
 WRITERS = {"yaml": write_yaml, "matlab": write_matlab, "c-header": write_c_header}
@@ -236,19 +291,42 @@ WRITERS = {"yaml": write_yaml, "matlab": write_matlab, "c-header": write_c_heade
 # ----------------------------------------------------------------- loading
 
 
+#: what ``check`` and ``simulate --gains`` read is the YAML file; these are generated from it
+_GENERATED = {".m": "a MATLAB script", ".h": "a C header", ".c": "a C file", ".hpp": "a C++ header"}
+
+
+def _printable(text: str, limit: int = 200) -> str:
+    """One line of at most ``limit`` characters (control characters escaped)."""
+    out = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    return out if len(out) <= limit else out[:limit] + "…"
+
+
 def load_gain_file(path: str | Path) -> LoadedGains:
-    """Load and validate a YAML gain file; every refusal is a one-line :class:`GainFileError`."""
+    """Load and validate a YAML gain file; every refusal is a one-line :class:`GainFileError`.
+
+    Order: bounded strict read (binary, huge, aliases, duplicate keys refused) → schema
+    (keys, types, ranges, provenance scenarios as in study files) → checksum (schema 2:
+    the whole file) → units, gains, θ consistency.
+    """
     p = Path(path)
+    kind = _GENERATED.get(p.suffix.lower())
+    if kind is not None:
+        raise GainFileError(f"{p}: is {kind} ({p.suffix}); check and simulate --gains read the YAML gain "
+                            "file — .m and .h files are generated from it by export --format matlab/c-header")
     try:
-        data = yaml.safe_load(p.read_text())
-    except OSError as exc:
-        raise GainFileError(f"{p}: cannot read ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        raise GainFileError(f"{p}: not valid YAML ({str(exc).splitlines()[0]})") from None
+        text = read_text_file(p, "gain file", max_bytes=MAX_GAIN_FILE_BYTES)
+        if text.lstrip().startswith(("% generated from the ehfls_tune", "/* generated from the ehfls_tune")):
+            raise GainFileError(f"{p}: is a MATLAB/C file generated from a gain file; check and simulate "
+                                "--gains read the YAML gain file it was generated from")
+        data = load_yaml_text(text, str(p))
+    except InputError as exc:
+        raise GainFileError(str(exc)) from None
+    except (ValueError, OverflowError):  # e.g. an integer of > 4300 digits, a date out of range
+        raise GainFileError(f"{p}: not valid YAML (a number or date out of range)") from None
     if not isinstance(data, dict):
         raise GainFileError(f"{p}: expected a gain-file mapping")
     version = data.get("schema_version")
-    if isinstance(version, int) and version > SCHEMA_VERSION:
+    if isinstance(version, int) and not isinstance(version, bool) and version > SCHEMA_VERSION:
         raise GainFileError(f"{p}: schema_version {version} is newer than this toolkit reads "
                             f"(<= {SCHEMA_VERSION}); upgrade ehfls_tune")
     try:
@@ -257,7 +335,9 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         err = exc.errors()[0]
         loc = ".".join(str(x) for x in err["loc"])
         msg = "unknown key" if err["type"] == "extra_forbidden" else err["msg"].removeprefix("Value error, ")
-        raise GainFileError(f"{p}: {loc}: {msg}") from None
+        if err["type"] == "literal_error":
+            msg += f"; got {_printable(repr(err.get('input')), 60)}"
+        raise GainFileError(_printable(f"{p}: {loc}: {msg}", 400)) from None
     try:
         spec = get_controller(doc.controller)
         for name, q in doc.gains.items():
@@ -282,9 +362,11 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         extra = set(have) - set(expected)
         if extra:
             raise GainFileError(f"{p}: {group}: unknown key(s) {', '.join(sorted(extra))}")
-    if compute_checksum(data) != doc.checksum:
-        raise GainFileError(f"{p}: checksum mismatch — the file was edited after export "
-                            "(gains, model or valve changed); re-export it")
+    expected_checksum = file_checksum(text) if doc.schema_version >= 2 else compute_checksum(data)
+    if expected_checksum != doc.checksum:
+        what = ("the file was edited after export" if doc.schema_version >= 2 else
+                "the file was edited after export (gains, model or valve changed)")
+        raise GainFileError(f"{p}: checksum mismatch — {what}; re-export it")
     fields = {f: doc.nominal_model[key].value for f, (key, _) in MODEL_FIELDS.items()}
     fields |= {f: doc.valve[key].value for f, (key, _) in VALVE_FIELDS.items()}
     try:
@@ -298,7 +380,7 @@ def load_gain_file(path: str | Path) -> LoadedGains:
 
 
 def json_schema() -> dict:
-    """JSON Schema of the gain file (committed as ``ehfls_tune/schemas/gainfile-v1.json``)."""
+    """JSON Schema of the gain file (committed as ``ehfls_tune/schemas/gainfile-v2.json``)."""
     schema = GainFile.model_json_schema()
     schema["$id"] = f"https://ehfls-tune.invalid/schemas/gainfile-v{SCHEMA_VERSION}.json"
     schema["title"] = "ehfls_tune rig gain file"

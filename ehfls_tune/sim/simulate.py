@@ -74,12 +74,42 @@ class SimulationResult:
         pressure_Pa, xd_m, vd_m_s) and the controller memory the law used at t_k
         (memory0..2: Υ̂1..3, θ̂2/θ̂4/θ̂5 or Σe).
         """
+        n = self.traces.shape[-1] if self.traces is not None else 0
+        return self._trace_chunk(candidate, instance, 0, n)
+
+    def trace_csv_size(self, candidate: int = 0, instance: int = 0) -> int:
+        """Estimated size [bytes] of :meth:`write_trace_csv` (formats 20 × 100 rows spread
+        over the run)."""
+        n = self.traces.shape[-1] if self.traces is not None else 0
+        header = len(",".join(self._trace_chunk(candidate, instance, 0, 0).columns)) + 1
+        starts = sorted({int(k) for k in np.linspace(0, max(n - 100, 0), 20)})
+        rows = [self._trace_chunk(candidate, instance, k, min(k + 100, n)) for k in starts]
+        n_probe = sum(len(r) for r in rows)
+        body = sum(len(r.to_csv(index=False, header=False).encode()) for r in rows)
+        return int(header + body / max(n_probe, 1) * n)
+
+    def write_trace_csv(self, path, candidate: int = 0, instance: int = 0,
+                        chunk_rows: int = 65_536) -> None:
+        """Write :meth:`trace_frame` as CSV chunk by chunk (memory bounded by the chunk,
+        not by the run length), atomically: an unwritable path is a one-line OutputError
+        and a failed write leaves any previous file intact."""
+        from ..safe_io import atomic_write_with
+
+        n = self.traces.shape[-1] if self.traces is not None else 0
+
+        def write(tmp):
+            with open(tmp, "w", newline="") as fh:
+                for k0 in range(0, max(n, 1), chunk_rows):
+                    chunk = self._trace_chunk(candidate, instance, k0, min(k0 + chunk_rows, n))
+                    chunk.to_csv(fh, index=False, header=k0 == 0)
+        atomic_write_with(path, write, "trace")
+
+    def _trace_chunk(self, candidate: int, instance: int, k0: int, k1: int) -> pd.DataFrame:
         if self.traces is None:
             raise ValueError("simulate(..., traces=True) is needed for time traces")
-        tr = self.traces[candidate, instance]
-        n = tr.shape[1]
+        tr = self.traces[candidate, instance, :, k0:k1]
         return pd.DataFrame({
-            "t_s": np.arange(n) * self.sample_period_s,
+            "t_s": np.arange(k0, k1) * self.sample_period_s,
             "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
             "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
             "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
