@@ -165,8 +165,8 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
     click.echo(f"scenario    {scenario.label}, {duration_s:g} s, n_sub={n_sub_i}")
     upto = " (up to the divergence)" if diverged else ""
     rows = [("diverged", f"YES, at t = {summary['diverged_at_s']:.3f} s of {duration_s:g} s" if diverged else "no"),
-            ("RMSE" + upto, f"{summary['rmse_N']:.2f} N"),
-            ("peak error" + upto, f"{summary['peak_error_N']:.2f} N"),
+            ("RMSE", f"{summary['rmse_N']:.2f} N{upto}"),
+            ("peak error", f"{summary['peak_error_N']:.2f} N{upto}"),
             ("chattering energy", f"{summary['chattering_energy_V2']:.4g} V²"),
             ("saturation fraction", f"{summary['saturation_fraction']:.3f}")]
     for k, v in rows:
@@ -322,6 +322,9 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
             click.echo(json.dumps({k: v for k, v in rep.items() if k != "simulated"}, default=str))
         else:
             click.echo(f"{gain_file}: schema and checksum ok ({rep['controller']})")
+            if not rep["provenance_checksummed"]:
+                click.echo("  note: schema 1 file — its provenance is not covered by the checksum; "
+                           "re-export it for a schema 2 file")
             click.echo("  recorded objective values: " + ("reproduce" if rep["reproduces"] else "DRIFT"))
             for d in rep["drift"]:
                 click.echo(f"    {d['metric']} on {d['scenario']}: recorded {d['recorded']:.6g}, now {d['now']}")

@@ -87,11 +87,11 @@ class Scenario:
         if self.disturbance == "file" and not self.disturbance_file:
             raise ScenarioError("disturbance 'file' needs disturbance_file (CSV with columns t, x_d)")
         if self.reference_file and self.reference != "file":
-            raise ScenarioError(f"reference_file is read only with reference 'file', not {self.reference!r}; "
-                                "use reference file or drop the file")
+            raise ScenarioError(f"reference_file is read only with reference 'file' (got {self.reference!r}); "
+                                "set reference (--reference) to file or drop the file")
         if self.disturbance_file and self.disturbance != "file":
-            raise ScenarioError(f"disturbance_file is read only with disturbance 'file', not "
-                                f"{self.disturbance!r}; use disturbance file or drop the file")
+            raise ScenarioError(f"disturbance_file is read only with disturbance 'file' (got {self.disturbance!r}); "
+                                "set disturbance (--disturbance) to file or drop the file")
 
     @property
     def label(self) -> str:
@@ -187,10 +187,12 @@ def read_signal_csv(path: str | Path, column: str) -> tuple[np.ndarray, np.ndarr
     from ..safe_io import InputError, read_text_file
 
     p = Path(str(path))
+    if not p.exists():
+        raise ScenarioError(f"{p}: cannot read (no such file)")
     try:
         text = read_text_file(p, "signal file", max_bytes=256 * 1024 * 1024)
     except InputError as exc:
-        raise ScenarioError(f"cannot read {exc}") from None
+        raise ScenarioError(str(exc)) from None
     need = f"a header line with columns 't' [s] and {column!r} [{FILE_RANGES[column][2]}], then one row per sample"
     try:
         with warnings.catch_warnings():

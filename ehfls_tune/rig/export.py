@@ -15,7 +15,7 @@ from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
 from ..tuning.results import best_trial_number
 from ..tuning.spec import ScenarioSpec, StudySpec
 from ..model.scenarios import ScenarioError, build_instances
-from .gainfile import DEFAULT_DURATION_S, WRITERS, GainFileError, build_document, load_gain_file
+from .gainfile import DEFAULT_DURATION_S, WRITERS, GainFileError, LoadedGains, build_document, load_gain_file
 
 #: relative tolerance for "the recorded objective values still reproduce"
 REPRODUCE_RTOL = 1e-6
@@ -173,7 +173,7 @@ def check_file(path: str | Path) -> dict:
     return report
 
 
-def _recorded_instances(g):
+def _recorded_instances(g: LoadedGains):
     """The provenance scenarios as engine instances (relative files from the gain file's
     folder) and n_sub, after checking the re-simulation fits the budget; refusals →
     one-line GainFileError before anything is simulated."""
@@ -182,12 +182,7 @@ def _recorded_instances(g):
         _, _, n_sub = prov.check_run_size(g.doc.sample_rate_hz)
     except ValueError as exc:
         raise GainFileError(f"{g.path}: {exc}") from None
-    out = []
-    for i, s in enumerate(prov.scenarios):
-        try:
-            out.append(s.build(prov.duration_s or DEFAULT_DURATION_S, g.path.parent))
-        except ScenarioError as exc:
-            raise GainFileError(f"{g.path}: provenance.scenarios.{i}: {exc}") from None
+    out = [s.build(prov.duration_s or DEFAULT_DURATION_S, g.path.parent) for s in prov.scenarios]
     try:
         return build_instances(out, g.nominal), n_sub   # reads and checks the recorded signal files
     except ScenarioError as exc:

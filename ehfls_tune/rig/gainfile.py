@@ -315,9 +315,12 @@ def load_gain_file(path: str | Path) -> LoadedGains:
                             "file — .m and .h files are generated from it by export --format matlab/c-header")
     try:
         text = read_text_file(p, "gain file", max_bytes=MAX_GAIN_FILE_BYTES)
-        if text.lstrip().startswith(("% generated from the ehfls_tune", "/* generated from the ehfls_tune")):
-            raise GainFileError(f"{p}: is a MATLAB/C file generated from a gain file; check and simulate "
-                                "--gains read the YAML gain file it was generated from")
+    except InputError as exc:
+        raise GainFileError(str(exc)) from None
+    if text.lstrip().startswith(("% generated from the ehfls_tune", "/* generated from the ehfls_tune")):
+        raise GainFileError(f"{p}: is a MATLAB/C file generated from a gain file; check and simulate "
+                            "--gains read the YAML gain file it was generated from")
+    try:
         data = load_yaml_text(text, str(p))
     except InputError as exc:
         raise GainFileError(str(exc)) from None
@@ -335,6 +338,8 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         err = exc.errors()[0]
         loc = ".".join(str(x) for x in err["loc"])
         msg = "unknown key" if err["type"] == "extra_forbidden" else err["msg"].removeprefix("Value error, ")
+        if err["type"] in ("string_pattern_mismatch", "string_too_long"):
+            msg = "must be printable text on one line, at most 200 characters"
         if err["type"] == "literal_error":
             msg += f"; got {_printable(repr(err.get('input')), 60)}"
         raise GainFileError(_printable(f"{p}: {loc}: {msg}", 400)) from None
@@ -362,6 +367,11 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         extra = set(have) - set(expected)
         if extra:
             raise GainFileError(f"{p}: {group}: unknown key(s) {', '.join(sorted(extra))}")
+    for i, sc in enumerate(doc.provenance.scenarios):      # consistent (files are read by check only)
+        try:
+            sc.build(doc.provenance.duration_s or DEFAULT_DURATION_S, p.parent)
+        except ValueError as exc:
+            raise GainFileError(_printable(f"{p}: provenance.scenarios.{i}: {exc}", 400)) from None
     expected_checksum = file_checksum(text) if doc.schema_version >= 2 else compute_checksum(data)
     if expected_checksum != doc.checksum:
         what = ("the file was edited after export" if doc.schema_version >= 2 else
