@@ -140,16 +140,18 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         scenario = Scenario(reference=reference, disturbance=disturbance, sensors=sensors,
                             duration_s=duration_s, seed=seed_i, reference_file=reference_file,
                             disturbance_file=disturbance_file)
-        result = run_simulation(spec, gains, scenario, options=opts, n_sub=n_sub_i,
-                                traces=bool(plot or trace))
+        kwargs = dict(options=opts, n_sub=n_sub_i)
+        if trace and not plot:   # streamed in time chunks: memory independent of the duration
+            from .sim.simulate import simulate_to_csv
+            result = simulate_to_csv(trace, spec, gains, scenario, on_size=_announce(trace), **kwargs)
+        else:
+            result = run_simulation(spec, gains, scenario, traces=bool(plot or trace), **kwargs)
     except (GainError, ScenarioError, GainFileError) as exc:
         raise UserError(str(exc)) from None
     summary = result.run_summary()
     diverged = "DIVERGED at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else ""
-    if trace:
-        size = result.trace_csv_size()
-        if size > LARGE_OUTPUT_BYTES:
-            click.echo(f"writing trace {trace}: {result.traces.shape[-1]} rows, about {size / 1e6:.0f} MB", err=True)
+    if trace and plot:
+        _announce(trace)(result.trace_csv_size())
         result.write_trace_csv(trace)
     if plot:
         from .report.figures import plot_traces
@@ -372,6 +374,14 @@ def report(results_folder, output):
     if output is not None:
         check_writable_target(output, "report")
     click.echo(f"wrote {write_report(results_folder, output)}")
+
+
+def _announce(path):
+    """Callback printing an output's estimated size on stderr when it is large."""
+    def say(size: int) -> None:
+        if size > LARGE_OUTPUT_BYTES:
+            click.echo(f"writing {path}: about {size / 1e6:.0f} MB", err=True)
+    return say
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

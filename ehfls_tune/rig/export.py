@@ -10,11 +10,11 @@ import numpy as np
 import pandas as pd
 
 from ..model.parameters import PAPER_PARAMETERS
+from ..model.scenarios import ScenarioError, build_instances
 from ..sim.simulate import simulate
 from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
 from ..tuning.results import best_trial_number
 from ..tuning.spec import ScenarioSpec, StudySpec
-from ..model.scenarios import ScenarioError, build_instances
 from .gainfile import DEFAULT_DURATION_S, WRITERS, GainFileError, LoadedGains, build_document, load_gain_file
 
 #: relative tolerance for "the recorded objective values still reproduce"

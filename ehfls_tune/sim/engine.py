@@ -192,10 +192,9 @@ def _reset_lane(kind, nominal, W, l, f0):
 
 @njit(cache=True, error_model="numpy")
 def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
-               quant, delay, thresh, n_sub, want_trace, metrics, trace):
+               quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
     L = LANES
     n_runs = run_cand.size
-    N = ref.shape[2]
     inst = np.empty(L, np.int64)
     ng = gains.shape[1]
     W = np.zeros(N_WORK * L)      # the lane block, rows R_* above
@@ -203,6 +202,8 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
         r = min(b * L + l, n_runs - 1)   # a partial block repeats its last run
         i = run_inst[r]
         inst[l] = i
+        if k0 > 0:                       # resumed: the block's state is restored below
+            continue
         for j in range(N_PARAMS):
             W[(R_P + j) * L + l] = true_params[i, j]
         for j in range(ng):
@@ -211,11 +212,15 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
         W[R_DELAY * L + l] = float(delay[i])
         W[R_DIVK * L + l] = -1.0
         _reset_lane(kind, nominal, W, l, ref[i, 0, 0])
+    if k0 > 0:
+        for j in range(N_WORK * L):
+            W[j] = state[b, j]
     kf, th1, th2, th3 = nominal[KF], nominal[TH1], nominal[TH2], nominal[TH3]
     th4, th5, th6 = nominal[TH4], nominal[TH5], nominal[TH6]
     qr, umax, ps, dpr, ts = nominal[QR], nominal[UMAX], nominal[PS], nominal[DPR], nominal[TS]
     dt = ts / n_sub
-    for k in range(N):
+    for k in range(k0, k1):
+        kt = k - k0               # column of this sample in the trace chunk
         for l in range(L):
             i = inst[l]
             # --- divergence (§4): non-finite state or |F| > 10× reference peak
@@ -240,13 +245,13 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
             if want_trace:
                 r = b * L + l
                 if r < n_runs:   # state and controller memory the law sees at t_k
-                    trace[r, T_VEL, k] = W[R_X2 * L + l]
-                    trace[r, T_PRES, k] = W[R_X3 * L + l]
-                    trace[r, T_XD, k] = W[R_XD * L + l]
-                    trace[r, T_VD, k] = W[R_VD * L + l]
-                    trace[r, T_C0, k] = W[R_CS * L + l]
-                    trace[r, T_C1, k] = W[(R_CS + 1) * L + l]
-                    trace[r, T_C2, k] = W[(R_CS + 2) * L + l]
+                    trace[r, T_VEL, kt] = W[R_X2 * L + l]
+                    trace[r, T_PRES, kt] = W[R_X3 * L + l]
+                    trace[r, T_XD, kt] = W[R_XD * L + l]
+                    trace[r, T_VD, kt] = W[R_VD * L + l]
+                    trace[r, T_C0, kt] = W[R_CS * L + l]
+                    trace[r, T_C1, kt] = W[(R_CS + 1) * L + l]
+                    trace[r, T_C2, kt] = W[(R_CS + 2) * L + l]
         # --- measure, score, controller law, saturate and hold u
         _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr, ts)
         if want_trace:
@@ -256,15 +261,17 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
                     continue
                 if W[R_DIV * L + l] != 0.0:   # a diverged lane only idles: no trace
                     for c in range(N_TRACE):
-                        trace[r, c, k] = np.nan
+                        trace[r, c, kt] = np.nan
                 else:
-                    trace[r, T_FORCE, k] = W[R_X1 * L + l]
-                    trace[r, T_REF, k] = W[R_FR * L + l]
-                    trace[r, T_U, k] = W[R_U * L + l]
-                    trace[r, T_UCMD, k] = W[R_UCMD * L + l]
-                    trace[r, T_AUX, k] = W[R_AUX * L + l]
+                    trace[r, T_FORCE, kt] = W[R_X1 * L + l]
+                    trace[r, T_REF, kt] = W[R_FR * L + l]
+                    trace[r, T_U, kt] = W[R_U * L + l]
+                    trace[r, T_UCMD, kt] = W[R_UCMD * L + l]
+                    trace[r, T_AUX, kt] = W[R_AUX * L + l]
         # --- plant: n_sub RK4 substeps with u and x_c held (zero-order hold)
         _integrate_lanes(W, n_sub, dt)
+    for j in range(N_WORK * L):
+        state[b, j] = W[j]
     for l in range(L):
         r = b * L + l
         if r < n_runs:
@@ -278,10 +285,12 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def run_kernel(kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise, quant,
-               delay, thresh, n_sub, want_trace, metrics, trace):
-    """Simulate every run r = (candidate run_cand[r], instance run_inst[r]); fills
-    ``metrics`` (n_runs, N_METRICS) and, if ``want_trace``, ``trace`` (n_runs, N_TRACE, N)."""
+               delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
+    """Simulate every run r = (candidate run_cand[r], instance run_inst[r]) over the samples
+    k0 ≤ k < k1; fills ``metrics`` (n_runs, N_METRICS) and, if ``want_trace``, ``trace``
+    (n_runs, N_TRACE, k1 − k0).  ``state`` (n_blocks, N_WORK·LANES) carries the lane blocks
+    from one call to the next: k0 = 0 starts the runs, k0 > 0 resumes them (time chunks)."""
     n_blocks = (run_cand.size + LANES - 1) // LANES
     for b in prange(n_blocks):
         _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
-                   quant, delay, thresh, n_sub, want_trace, metrics, trace)
+                   quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1)

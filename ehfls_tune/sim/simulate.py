@@ -7,7 +7,7 @@ sampled plant) in one compiled computation; diverged runs are flagged, never rai
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -107,17 +107,48 @@ class SimulationResult:
     def _trace_chunk(self, candidate: int, instance: int, k0: int, k1: int) -> pd.DataFrame:
         if self.traces is None:
             raise ValueError("simulate(..., traces=True) is needed for time traces")
-        tr = self.traces[candidate, instance, :, k0:k1]
-        return pd.DataFrame({
-            "t_s": np.arange(k0, k1) * self.sample_period_s,
-            "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
-            "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
-            "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
-            "aux": tr[engine.T_AUX],
-            "velocity_m_s": tr[engine.T_VEL], "pressure_Pa": tr[engine.T_PRES],
-            "xd_m": tr[engine.T_XD], "vd_m_s": tr[engine.T_VD],
-            "memory0": tr[engine.T_C0], "memory1": tr[engine.T_C1], "memory2": tr[engine.T_C2],
-        })
+        return trace_table(self.traces[candidate, instance, :, k0:k1], k0, self.sample_period_s)
+
+
+def trace_table(tr: np.ndarray, k0: int, sample_period_s: float) -> pd.DataFrame:
+    """The trace columns (see :meth:`SimulationResult.trace_frame`) of one run's trace
+    array ``tr`` (N_TRACE, n) holding the samples k0 … k0 + n − 1."""
+    return pd.DataFrame({
+        "t_s": np.arange(k0, k0 + tr.shape[1]) * sample_period_s,
+        "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
+        "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
+        "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
+        "aux": tr[engine.T_AUX],
+        "velocity_m_s": tr[engine.T_VEL], "pressure_Pa": tr[engine.T_PRES],
+        "xd_m": tr[engine.T_XD], "vd_m_s": tr[engine.T_VD],
+        "memory0": tr[engine.T_C0], "memory1": tr[engine.T_C1], "memory2": tr[engine.T_C2],
+    })
+
+
+def simulate_to_csv(path, controller, gains, scenario: Scenario, *, on_size: Callable[[int], None] | None = None,
+                    chunk_samples: int = 65_536, **kwargs) -> SimulationResult:
+    """Simulate one run and stream its traces to the CSV ``path`` (columns of
+    :meth:`SimulationResult.trace_frame`) in time chunks: memory bounded by the chunk,
+    not the run length.  ``on_size(bytes)`` gets the estimated file size (from the first
+    chunk) before anything is written.  Atomic: a failed write is a one-line OutputError
+    and leaves any previous file intact."""
+    from ..safe_io import atomic_write_with
+
+    out: dict = {}
+
+    def write(tmp):
+        with open(tmp, "w", newline="") as fh:
+            def sink(k0, tr):
+                text = trace_table(tr[0, 0], k0, nominal.sample_period_s).to_csv(index=False, header=k0 == 0)
+                if k0 == 0 and on_size is not None:
+                    n_t = round(scenario.duration_s / nominal.sample_period_s)
+                    on_size(int(len(text.encode()) * n_t / max(tr.shape[-1], 1)))
+                fh.write(text)
+            out["result"] = simulate(controller, gains, scenario, trace_sink=sink,
+                                     chunk_samples=chunk_samples, **kwargs)
+    nominal = kwargs.get("nominal", PAPER_PARAMETERS)
+    atomic_write_with(path, write, "trace")
+    return out["result"]
 
 
 def simulate(controller: str | ControllerSpec,
@@ -127,7 +158,9 @@ def simulate(controller: str | ControllerSpec,
              options: Mapping[str, str] | None = None,
              nominal: PlantParameters = PAPER_PARAMETERS,
              n_sub: int = 10,
-             traces: bool = False) -> SimulationResult:
+             traces: bool = False,
+             trace_sink: Callable[[int, np.ndarray], None] | None = None,
+             chunk_samples: int = 65_536) -> SimulationResult:
     """Simulate candidates × scenario instances in one batched call.
 
     Parameters
@@ -140,7 +173,11 @@ def simulate(controller: str | ControllerSpec,
     nominal : the controller's nominal plant (and the plant when a scenario has no
         uncertainty).
     n_sub : RK4 substeps per 1 ms sample.
-    traces : also return time traces (memory n_runs × 5 × N doubles).
+    traces : also return time traces (memory n_runs × N_TRACE × N doubles).
+    trace_sink : stream the traces instead: the runs are simulated in time chunks of
+        ``chunk_samples`` and ``trace_sink(k0, chunk)`` receives each chunk, an array
+        (n_cand, n_inst, N_TRACE, k1 − k0) of the samples k0 ≤ k < k1 (memory bounded by
+        the chunk); the result then holds no traces.  Metrics are identical either way.
     """
     spec = get_controller(controller) if isinstance(controller, str) else controller
     if isinstance(gains, Mapping):
@@ -162,10 +199,19 @@ def simulate(controller: str | ControllerSpec,
     run_inst = np.tile(np.arange(n_i), n_c).astype(np.int64)
     thresh = 10.0 * np.abs(inst.reference[:, 0, :]).max(axis=1)
     metrics = np.zeros((n_c * n_i, engine.N_METRICS))
-    trace = np.zeros((n_c * n_i if traces else 0, engine.N_TRACE, n_t))
-    engine.run_kernel(spec.kind, gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
-                      inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
-                      thresh, int(n_sub), bool(traces), metrics, trace)
+    state = np.zeros(((n_c * n_i + engine.LANES - 1) // engine.LANES, engine.N_WORK * engine.LANES))
+    chunk = max(int(chunk_samples), 1) if trace_sink is not None else max(n_t, 1)
+    for k0 in range(0, max(n_t, 1), chunk):
+        k1 = min(k0 + chunk, n_t)
+        want = bool(traces) or trace_sink is not None
+        trace = np.zeros((n_c * n_i if want else 0, engine.N_TRACE, k1 - k0))
+        engine.run_kernel(spec.kind, gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
+                          inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
+                          thresh, int(n_sub), want, metrics, trace, state, k0, k1)
+        if trace_sink is not None:
+            trace_sink(k0, trace.reshape(n_c, n_i, engine.N_TRACE, k1 - k0))
+            trace = None
+    traces = traces and trace_sink is None
     m = metrics.reshape(n_c, n_i, engine.N_METRICS)
     ts = nominal.sample_period_s
     divk = m[..., engine.M_DIVERGED_K]
