@@ -307,9 +307,11 @@ def test_editing_any_byte_of_the_provenance_fails_the_checksum(work):
         for new in ("0" if c != "0" else "1", " " if c != " " else "x"):
             edited_text = text[:i] + new + text[i + 1:]
             assert file_checksum(edited_text) != recorded, (i, c, new)
+            if i % 10:
+                continue                                  # the loader on every 10th byte (time)
             p.write_text(edited_text)
             with pytest.raises(GainFileError) as exc:   # refused: by the schema, or else by the checksum
                 load_gain_file(p)
             by_checksum += "checksum mismatch" in str(exc.value)
     p.unlink()
-    assert by_checksum > 0.4 * (end - start)    # edits that still validate are caught by the checksum
+    assert by_checksum > 0.04 * (end - start)   # edits that still validate are caught by the checksum

@@ -83,8 +83,13 @@ PATHS = [("duration_s",), ("n_sub",), ("seed",), ("trial",), ("study",), ("study
          ("scenarios", 0, "uncertainty"), ("scenarios", 0, "name"), ("scenarios", 0, "extra"), ("new_key",)]
 
 
+PLAUSIBLE = st.sampled_from([0.5, 0.25, 4, 2, 1, 0, "sine", "multisine", "step", "random", "ideal", "rig", None,
+                             {"n_plants": 3, "seed": 1}, {"n_plants": 2, "include_nominal": True}, [], {},
+                             [{"reference": "sine"}], {"rmse_mean": 1.0}, "2026-12-13T00:00:00Z"])
+
+
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
-@given(path=st.sampled_from(PATHS), value=values, reseal=st.booleans())
+@given(path=st.sampled_from(PATHS), value=st.one_of(values, PLAUSIBLE), reseal=st.booleans())
 def test_mutated_provenance_is_accepted_valid_or_refused(base, path, value, reseal):
     d, text = base
     doc = yaml.safe_load(text)
