@@ -6,14 +6,19 @@ For each duration, three child processes side by side, each reporting its peak r
 set size (ru_maxrss): the simulation alone, the streamed trace (`simulate --trace`, time
 chunks of 65 536 samples) and the previous in-memory path (whole trace array, a
 DataFrame of it, one `to_csv`).  The streamed trace should stay near the simulation
-alone, whatever the duration.  Measured on the 2-core dev box (2400 s, PI paper gains):
-simulation 443 MB, streamed trace 452 MB, in-memory path 913 MB; CSV 437 MB.
+alone, whatever the duration.  Measured on the shared 2-core dev box (PI paper gains):
+
+    120 s: simulation 211 MB   streamed trace 261 MB   in-memory trace 247 MB   (CSV  22 MB)
+    600 s: simulation 249 MB   streamed trace 310 MB   in-memory trace 382 MB   (CSV 109 MB)
+   2400 s: simulation 443 MB   streamed trace 452 MB   in-memory trace 913 MB   (CSV 437 MB)
+
+(the 2400 s row by /usr/bin/time -v; the streamed trace's own cost is one chunk of
+65 536 samples and its CSV text, ~50 MB, independent of the duration).
 """
 
 from __future__ import annotations
 
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -31,20 +36,20 @@ r.trace_frame().to_csv(sys.argv[2], index=False)
 
 
 def peak_mb(args: list[str]) -> float:
-    """Peak RSS [MB] of one child process."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    subprocess.run(args, check=True, stdout=subprocess.DEVNULL, env={**os.environ, "MPLBACKEND": "Agg"})
-    after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    if after <= before:
-        print("  (peak not above an earlier child's; run one duration per call for exact figures)")
-    return after / 1e3
+    """Peak RSS [MB] of one child process (its own rusage, from wait4)."""
+    child = subprocess.Popen(args, stdout=subprocess.DEVNULL, env={**os.environ, "MPLBACKEND": "Agg"})
+    _, status, usage = os.wait4(child.pid, 0)
+    child.returncode = os.waitstatus_to_exitcode(status)
+    if child.returncode != 0:
+        raise RuntimeError(f"{args[:4]} … exited {child.returncode}")
+    return usage.ru_maxrss / 1e3
 
 
 def main(durations: list[float]) -> None:
     cli = [sys.executable, "-m", "ehfls_tune.cli", "simulate", "--controller", "pi", "--preset", "paper"]
     with tempfile.TemporaryDirectory() as tmp:
         csv = os.path.join(tmp, "t.csv")
-        for d in sorted(durations):       # ru_maxrss of children is a running maximum
+        for d in durations:
             sim = peak_mb(cli + ["--duration", str(d)])
             streamed = peak_mb(cli + ["--duration", str(d), "--trace", csv])
             size = os.path.getsize(csv) / 1e6
