@@ -15,6 +15,7 @@ import click
 from .control import GainError, get_controller
 from .model.scenarios import DISTURBANCES, SENSORS, Scenario, ScenarioError
 from .rig.gainfile import GainFileError, load_gain_file
+from .safe_io import InputError, OutputError, check_writable_target
 
 
 class UserError(click.ClickException):
@@ -65,6 +66,9 @@ class _OneLineErrors(click.Group):
         except click.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
+        except (OutputError, InputError) as exc:   # safe_io: unwritable output, unreadable input
+            UserError(str(exc)).show()
+            sys.exit(UserError.exit_code)
         except click.Abort:
             click.echo("ehfls-tune: interrupted", err=True)
             sys.exit(130)
@@ -76,6 +80,10 @@ class _OneLineErrors(click.Group):
         if rows:
             with formatter.section("Commands"):
                 formatter.write_dl(rows)
+
+
+#: outputs larger than this announce their size on stderr before they are written
+LARGE_OUTPUT_BYTES = 50_000_000
 
 
 @click.group(cls=_OneLineErrors, context_settings={"help_option_names": ["-h", "--help"], "show_default": True,
@@ -105,9 +113,19 @@ def main() -> None:
 @click.option("--trace", default=None, metavar="FILE.csv", help="write the time traces")
 def simulate(controller, preset, gain_items, gains_file, option_items, reference, reference_file,
              disturbance, disturbance_file, sensors, duration, n_sub, seed, as_json, plot, trace):
-    """Simulate one controller on one scenario and print its metrics."""
+    """Simulate one controller on one scenario and print its metrics.
+
+    Exit status: 0 the run stayed bounded, 1 it diverged (text, JSON and plot title say
+    when), 2 bad input or an unwritable --plot/--trace (checked before simulating).
+    """
     from .sim.simulate import simulate as run_simulation
 
+    if trace:
+        check_writable_target(trace, "trace")
+    if plot:
+        from .report.figures import figure_format
+        check_writable_target(plot, "figure")
+        figure_format(plot)
     try:
         options = _parse_assignments(option_items, "option")
         if gains_file is not None:
@@ -131,34 +149,42 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         scenario = Scenario(reference=reference, disturbance=disturbance, sensors=sensors,
                             duration_s=duration_s, seed=seed_i, reference_file=reference_file,
                             disturbance_file=disturbance_file)
-        result = run_simulation(spec, gains, scenario, options=opts, n_sub=n_sub_i,
-                                traces=bool(plot or trace))
+        kwargs = dict(options=opts, n_sub=n_sub_i)
+        if trace and not plot:   # streamed in time chunks: memory independent of the duration
+            from .sim.simulate import simulate_to_csv
+            result = simulate_to_csv(trace, spec, gains, scenario, on_size=_announce(trace), **kwargs)
+        else:
+            result = run_simulation(spec, gains, scenario, traces=bool(plot or trace), **kwargs)
     except (GainError, ScenarioError, GainFileError) as exc:
         raise UserError(str(exc)) from None
     summary = result.run_summary()
-    if trace:
-        result.trace_frame().to_csv(trace, index=False)
+    diverged = "DIVERGED at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else ""
+    if trace and plot:
+        _announce(trace)(result.trace_csv_size())
+        result.write_trace_csv(trace)
     if plot:
         from .report.figures import plot_traces
         plot_traces({f"{controller} ({preset or 'custom'})": result.trace_frame()}, plot,
-                    title=f"{controller} on {scenario.label}")
+                    title=f"{controller} on {scenario.label}" + (f" — {diverged}" if diverged else ""))
     if as_json:
         payload = {**summary, "controller": controller, "scenario": scenario.label,
                    "gains": gains, "options": opts, "n_sub": n_sub_i, "duration_s": duration_s}
         click.echo(json.dumps(payload))
-        return
+        sys.exit(1 if summary["diverged"] else 0)
     click.echo(f"controller  {controller}  gains: "
                + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
     if spec.normalised:
         click.echo("            normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items()))
     click.echo(f"scenario    {scenario.label}, {duration_s:g} s, n_sub={n_sub_i}")
-    rows = [("RMSE", f"{summary['rmse_N']:.2f} N"),
-            ("peak error", f"{summary['peak_error_N']:.2f} N"),
+    upto = " (up to the divergence)" if diverged else ""
+    rows = [("diverged", f"YES, at t = {summary['diverged_at_s']:.3f} s of {duration_s:g} s" if diverged else "no"),
+            ("RMSE", f"{summary['rmse_N']:.2f} N{upto}"),
+            ("peak error", f"{summary['peak_error_N']:.2f} N{upto}"),
             ("chattering energy", f"{summary['chattering_energy_V2']:.4g} V²"),
-            ("saturation fraction", f"{summary['saturation_fraction']:.3f}"),
-            ("diverged", "yes, at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else "no")]
+            ("saturation fraction", f"{summary['saturation_fraction']:.3f}")]
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
+    sys.exit(1 if summary["diverged"] else 0)
 
 
 @main.command("gains")
@@ -180,8 +206,9 @@ def gains_cmd(controller, as_json):
 @click.option("--n-sub", "n_sub", default=10, type=click.IntRange(1, 1000), help="RK4 substeps per sample")
 def paper_comparison_cmd(out, n_sub):
     """PI, ABC and RASMC with the paper's gains (Tables 2–3, Figs 5–10 analogue)."""
-    from .report.paper import paper_comparison
+    from .report.paper import output_folder, paper_comparison
 
+    output_folder(out)
     table = paper_comparison(out, n_sub=n_sub)
     click.echo((Path(out) / "table.md").read_text())
     click.echo(f"wrote {out}/table.csv, table.md, traces_step.png, traces_random.png ({len(table)} runs)")
@@ -272,6 +299,7 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
 
     if sum([trial is not None, pick_best, knee]) > 1:
         raise UserError("give at most one of --trial N, --best, --knee")
+    check_writable_target(output, "export")    # before the certificates are computed
     try:
         doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
     except (ExportError, GainError, ScenarioError) as exc:
@@ -303,8 +331,11 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
         from .rig.export import check_file
         from .rig.gainfile import GainFileError
 
-        if controller or preset or gain_items:
-            raise UserError("give either FILE.yaml or --controller/--preset/--gain, not both")
+        if controller or preset or gain_items or option_items:
+            given = [f for f, v in (("--controller", controller), ("--preset", preset), ("--gain", gain_items),
+                                    ("--option", option_items)) if v]
+            raise UserError(f"{gain_file}: give either FILE.yaml or --controller/--preset/--gain/--option, "
+                            f"not both (got {', '.join(given)}); the file holds its own gains and options")
         try:
             rep = check_file(gain_file, code_dir)
         except (GainFileError, CodeStampError) as exc:
@@ -313,6 +344,9 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
             click.echo(json.dumps({k: v for k, v in rep.items() if k != "simulated"}, default=str))
         else:
             click.echo(f"{gain_file}: schema and checksum ok ({rep['controller']})")
+            if not rep["provenance_checksummed"]:
+                click.echo("  note: schema 1 file — its provenance is not covered by the checksum; "
+                           "re-export it for a schema 2 file")
             click.echo("  recorded objective values: " + ("reproduce" if rep["reproduces"] else "DRIFT"))
             for d in rep["drift"]:
                 click.echo(f"    {d['metric']} on {d['scenario']}: recorded {d['recorded']:.6g}, now {d['now']}")
@@ -389,7 +423,17 @@ def report(results_folder, output, gain_files):
     missing = [g for g in gain_files if not Path(g).is_file()]
     if missing:
         raise UserError(f"--gain-file {missing[0]}: no such file")
+    if output is not None:
+        check_writable_target(output, "report")
     click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files)}")
+
+
+def _announce(path):
+    """Callback printing an output's estimated size on stderr when it is large."""
+    def say(size: int) -> None:
+        if size > LARGE_OUTPUT_BYTES:
+            click.echo(f"writing {path}: about {size / 1e6:.0f} MB", err=True)
+    return say
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

@@ -7,7 +7,7 @@ sampled plant) in one compiled computation; diverged runs are flagged, never rai
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -92,21 +92,83 @@ class SimulationResult:
         theta2_hat_1_s, theta4_hat_N_m3, theta5_hat_1_s; RASMC sigma_N_s2, upsilon1_hat_N_s,
         upsilon2_hat_m_s2, upsilon3_hat_Pa_s.
         """
+        n = self.traces.shape[-1] if self.traces is not None else 0
+        return self._trace_chunk(candidate, instance, 0, n)
+
+    def trace_csv_size(self, candidate: int = 0, instance: int = 0) -> int:
+        """Estimated size [bytes] of :meth:`write_trace_csv` (formats 20 × 100 rows spread
+        over the run)."""
+        n = self.traces.shape[-1] if self.traces is not None else 0
+        header = len(",".join(self._trace_chunk(candidate, instance, 0, 0).columns)) + 1
+        starts = sorted({int(k) for k in np.linspace(0, max(n - 100, 0), 20)})
+        rows = [self._trace_chunk(candidate, instance, k, min(k + 100, n)) for k in starts]
+        n_probe = sum(len(r) for r in rows)
+        body = sum(len(r.to_csv(index=False, header=False).encode()) for r in rows)
+        return int(header + body / max(n_probe, 1) * n)
+
+    def write_trace_csv(self, path, candidate: int = 0, instance: int = 0,
+                        chunk_rows: int = 65_536) -> None:
+        """Write :meth:`trace_frame` as CSV chunk by chunk (memory bounded by the chunk,
+        not by the run length), atomically: an unwritable path is a one-line OutputError
+        and a failed write leaves any previous file intact."""
+        from ..safe_io import atomic_write_with
+
+        n = self.traces.shape[-1] if self.traces is not None else 0
+
+        def write(tmp):
+            with open(tmp, "w", newline="") as fh:
+                for k0 in range(0, max(n, 1), chunk_rows):
+                    chunk = self._trace_chunk(candidate, instance, k0, min(k0 + chunk_rows, n))
+                    chunk.to_csv(fh, index=False, header=k0 == 0)
+        atomic_write_with(path, write, "trace")
+
+    def _trace_chunk(self, candidate: int, instance: int, k0: int, k1: int) -> pd.DataFrame:
         if self.traces is None:
             raise ValueError("simulate(..., traces=True) is needed for time traces")
-        tr = self.traces[candidate, instance]
-        n = tr.shape[1]
-        slots = {"aux": engine.T_AUX, "memory0": engine.T_C0, "memory1": engine.T_C1, "memory2": engine.T_C2}
-        own = {col: tr[slots[slot]] for slot, col in CONTROLLER_TRACE_COLUMNS[self.controller].items()}
-        return pd.DataFrame({
-            "t_s": np.arange(n) * self.sample_period_s,
-            "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
-            "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
-            "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
-            "velocity_m_s": tr[engine.T_VEL], "pressure_Pa": tr[engine.T_PRES],
-            "xd_m": tr[engine.T_XD], "vd_m_s": tr[engine.T_VD],
-            **own,
-        })
+        return trace_table(self.traces[candidate, instance, :, k0:k1], k0, self.sample_period_s, self.controller)
+
+
+def trace_table(tr: np.ndarray, k0: int, sample_period_s: float, controller: str) -> pd.DataFrame:
+    """The trace columns (see :meth:`SimulationResult.trace_frame`) of one run's trace
+    array ``tr`` (N_TRACE, n) holding the samples k0 … k0 + n − 1 of ``controller``."""
+    slots = {"aux": engine.T_AUX, "memory0": engine.T_C0, "memory1": engine.T_C1, "memory2": engine.T_C2}
+    own = {col: tr[slots[slot]] for slot, col in CONTROLLER_TRACE_COLUMNS[controller].items()}
+    return pd.DataFrame({
+        "t_s": np.arange(k0, k0 + tr.shape[1]) * sample_period_s,
+        "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
+        "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
+        "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
+        "velocity_m_s": tr[engine.T_VEL], "pressure_Pa": tr[engine.T_PRES],
+        "xd_m": tr[engine.T_XD], "vd_m_s": tr[engine.T_VD],
+        **own,
+    })
+
+
+def simulate_to_csv(path, controller, gains, scenario: Scenario, *, on_size: Callable[[int], None] | None = None,
+                    chunk_samples: int = 65_536, **kwargs) -> SimulationResult:
+    """Simulate one run and stream its traces to the CSV ``path`` (columns of
+    :meth:`SimulationResult.trace_frame`) in time chunks: memory bounded by the chunk,
+    not the run length.  ``on_size(bytes)`` gets the estimated file size (from the first
+    chunk) before anything is written.  Atomic: a failed write is a one-line OutputError
+    and leaves any previous file intact."""
+    from ..safe_io import atomic_write_with
+
+    out: dict = {}
+
+    def write(tmp):
+        with open(tmp, "w", newline="") as fh:
+            def sink(k0, tr):
+                text = trace_table(tr[0, 0], k0, nominal.sample_period_s, name).to_csv(index=False, header=k0 == 0)
+                if k0 == 0 and on_size is not None:
+                    n_t = round(scenario.duration_s / nominal.sample_period_s)
+                    on_size(int(len(text.encode()) * n_t / max(tr.shape[-1], 1)))
+                fh.write(text)
+            out["result"] = simulate(controller, gains, scenario, trace_sink=sink,
+                                     chunk_samples=chunk_samples, **kwargs)
+    nominal = kwargs.get("nominal", PAPER_PARAMETERS)
+    name = controller if isinstance(controller, str) else controller.name
+    atomic_write_with(path, write, "trace")
+    return out["result"]
 
 
 def simulate(controller: str | ControllerSpec,
@@ -116,7 +178,9 @@ def simulate(controller: str | ControllerSpec,
              options: Mapping[str, str] | None = None,
              nominal: PlantParameters = PAPER_PARAMETERS,
              n_sub: int = 10,
-             traces: bool = False) -> SimulationResult:
+             traces: bool = False,
+             trace_sink: Callable[[int, np.ndarray], None] | None = None,
+             chunk_samples: int = 65_536) -> SimulationResult:
     """Simulate candidates × scenario instances in one batched call.
 
     Parameters
@@ -129,7 +193,11 @@ def simulate(controller: str | ControllerSpec,
     nominal : the controller's nominal plant (and the plant when a scenario has no
         uncertainty).
     n_sub : RK4 substeps per 1 ms sample.
-    traces : also return time traces (memory n_runs × 5 × N doubles).
+    traces : also return time traces (memory n_runs × N_TRACE × N doubles).
+    trace_sink : stream the traces instead: the runs are simulated in time chunks of
+        ``chunk_samples`` and ``trace_sink(k0, chunk)`` receives each chunk, an array
+        (n_cand, n_inst, N_TRACE, k1 − k0) of the samples k0 ≤ k < k1 (memory bounded by
+        the chunk); the result then holds no traces.  Metrics are identical either way.
     """
     spec = get_controller(controller) if isinstance(controller, str) else controller
     if isinstance(gains, Mapping):
@@ -151,10 +219,19 @@ def simulate(controller: str | ControllerSpec,
     run_inst = np.tile(np.arange(n_i), n_c).astype(np.int64)
     thresh = 10.0 * np.abs(inst.reference[:, 0, :]).max(axis=1)
     metrics = np.zeros((n_c * n_i, engine.N_METRICS))
-    trace = np.zeros((n_c * n_i if traces else 0, engine.N_TRACE, n_t))
-    engine.run_kernel(spec.kind, gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
-                      inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
-                      thresh, int(n_sub), bool(traces), metrics, trace)
+    state = np.zeros(((n_c * n_i + engine.LANES - 1) // engine.LANES, engine.N_WORK * engine.LANES))
+    chunk = max(int(chunk_samples), 1) if trace_sink is not None else max(n_t, 1)
+    for k0 in range(0, max(n_t, 1), chunk):
+        k1 = min(k0 + chunk, n_t)
+        want = bool(traces) or trace_sink is not None
+        trace = np.zeros((n_c * n_i if want else 0, engine.N_TRACE, k1 - k0))
+        engine.run_kernel(spec.kind, gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
+                          inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
+                          thresh, int(n_sub), want, metrics, trace, state, k0, k1)
+        if trace_sink is not None:
+            trace_sink(k0, trace.reshape(n_c, n_i, engine.N_TRACE, k1 - k0))
+            trace = None
+    traces = traces and trace_sink is None
     m = metrics.reshape(n_c, n_i, engine.N_METRICS)
     ts = nominal.sample_period_s
     divk = m[..., engine.M_DIVERGED_K]
