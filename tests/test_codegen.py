@@ -11,6 +11,8 @@ import subprocess
 
 import pytest
 import yaml
+
+from ehfls_tune.rig.gainfile import render_yaml
 from click.testing import CliRunner
 
 from ehfls_tune.cli import main
@@ -150,8 +152,8 @@ def test_cli_check_code_exit_status(tmp_path):
     assert r.exit_code == 0, r.output
     assert "law hash and options match" in r.output
     data = yaml.safe_load(p.read_text())
-    data["provenance"]["law_hash"] = "sha256:" + "0" * 64       # provenance is outside the checksum
-    p.write_text(yaml.safe_dump(data, sort_keys=False))
+    data["provenance"]["law_hash"] = "sha256:" + "0" * 64       # re-exported with another law source
+    p.write_text(render_yaml(data))                                 # (checksum over the whole file)
     r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "code"), "--json"])
     assert r.exit_code == 1
     rep = json.loads(r.output)

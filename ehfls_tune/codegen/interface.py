@@ -73,10 +73,23 @@ MEMORY = {
 }
 
 
+#: the generated files are ASCII: the gain meanings' symbols spelled out
+_ASCII = {"²": "^2", "³": "^3", "⁴": "^4", "⁵": "^5", "⁶": "^6", "−": "-", "·": "*", "Σ": "sum ",
+          "θ": "theta", "̂": "_hat", "β": "beta", "δ": "delta", "ε": "eps", "κ": "kappa", "σ": "sigma",
+          "Υ": "Upsilon", "γ": "gamma", "ż": "dz", "ẋ": "dx", "≥": ">=", "≤": "<=", "→": "->", "×": "x",
+          "…": "...", "ē": "e_bar", "̄": "_bar", "φ": "phi", "ė": "de", "–": "-", "—": "-", "’": "'", "“": '"', "”": '"', "≈": "~", "°": " deg", "µ": "u"}
+
+
+def ascii_text(text: str) -> str:
+    """``text`` with the symbols above spelled out and anything else non-ASCII as ``?``."""
+    out = "".join(_ASCII.get(ch, ch) for ch in text)
+    return out.encode("ascii", "replace").decode("ascii")
+
+
 def gain_fields(controller: str) -> tuple[Field, ...]:
     """The gain struct: every gain of the controller, in the gain file's order."""
     spec = get_controller(controller)
-    return tuple(Field(g.name, g.unit, g.description) for g in spec.gains)
+    return tuple(Field(g.name, ascii_text(g.unit), ascii_text(g.description)) for g in spec.gains)
 
 
 def memory_fields(controller: str) -> tuple[Field, ...]:
