@@ -93,12 +93,17 @@ def main() -> None:
 @click.option("--seed", default="0", help="seed of the scenario's random parts")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
 @click.option("--plot", default=None, metavar="FILE.png", help="draw force, error and valve voltage")
-@click.option("--trace", default=None, metavar="FILE.csv", help="write the time traces")
+@click.option("--trace", default=None, metavar="FILE.csv", help="write the time traces (a valid rig log)")
+@click.option("--plant", "plant_file", default=None, metavar="PLANT.yaml",
+              help="simulated plant from a plant file (calibrate --plant-out)")
 def simulate(controller, preset, gain_items, gains_file, option_items, reference, reference_file,
-             disturbance, disturbance_file, sensors, duration, n_sub, seed, as_json, plot, trace):
+             disturbance, disturbance_file, sensors, duration, n_sub, seed, as_json, plot, trace, plant_file):
     """Simulate one controller on one scenario and print its metrics."""
+    from .calibration.plantfile import PlantFileError, load_plant_file
+    from .model.scenarios import build_instances
     from .sim.simulate import simulate as run_simulation
 
+    loaded = None
     try:
         options = _parse_assignments(option_items, "option")
         if gains_file is not None:
@@ -122,25 +127,37 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         scenario = Scenario(reference=reference, disturbance=disturbance, sensors=sensors,
                             duration_s=duration_s, seed=seed_i, reference_file=reference_file,
                             disturbance_file=disturbance_file)
+        if plant_file is not None:   # plant from the file; controller model: gain file's, else the plant
+            plant = load_plant_file(plant_file).plant
+            nominal = loaded.nominal if loaded is not None else plant
+            scenario = build_instances([scenario], plant)
         result = run_simulation(spec, gains, scenario, options=opts, n_sub=n_sub_i,
-                                traces=bool(plot or trace))
-    except (GainError, ScenarioError, GainFileError) as exc:
+                                traces=bool(plot or trace), **({"nominal": nominal} if plant_file else {}))
+    except (GainError, ScenarioError, GainFileError, PlantFileError) as exc:
         raise UserError(str(exc)) from None
     summary = result.run_summary()
+    label = result.instances.labels[0]
     if trace:
-        result.trace_frame().to_csv(trace, index=False)
+        from .calibration.log import log_frame
+        from .safe_io import OutputError, atomic_write_with
+        try:
+            atomic_write_with(trace, lambda p: log_frame(result).to_csv(p, index=False), "trace")
+        except OutputError as exc:
+            raise UserError(str(exc)) from None
     if plot:
         from .report.figures import plot_traces
         plot_traces({f"{controller} ({preset or 'custom'})": result.trace_frame()}, plot,
-                    title=f"{controller} on {scenario.label}")
+                    title=f"{controller} on {label}")
     if as_json:
-        payload = {**summary, "controller": controller, "scenario": scenario.label,
-                   "gains": gains, "options": opts, "n_sub": n_sub_i, "duration_s": duration_s}
+        payload = {**summary, "controller": controller, "scenario": label,
+                   "gains": gains, "options": opts, "n_sub": n_sub_i, "duration_s": duration_s,
+                   **({"plant": plant_file} if plant_file else {})}
         click.echo(json.dumps(payload))
         return
     click.echo(f"controller  {controller}  gains: "
                + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
-    click.echo(f"scenario    {scenario.label}, {duration_s:g} s, n_sub={n_sub_i}")
+    click.echo(f"scenario    {label}, {duration_s:g} s, n_sub={n_sub_i}"
+               + (f", plant {plant_file}" if plant_file else ""))
     rows = [("RMSE", f"{summary['rmse_N']:.2f} N"),
             ("peak error", f"{summary['peak_error_N']:.2f} N"),
             ("chattering energy", f"{summary['chattering_energy_V2']:.4g} V²"),
@@ -148,6 +165,36 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
             ("diverged", "yes, at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else "no")]
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
+
+
+@main.command()
+@click.argument("log_file", metavar="LOG.csv")
+@click.option("--params", default=None, metavar="NAME,…",
+              help="parameters to estimate (default: the four uncertain ones)")
+@click.option("--validate", "validate_file", default=None, metavar="LOG2.csv", help="held-out log: fit % on it")
+@click.option("--plant-out", default=None, metavar="PLANT.yaml", help="write the identified plant file")
+@click.option("--plot", default=None, metavar="FIG.png", help="measured vs simulated channels and residuals")
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object")
+def calibrate(log_file, params, validate_file, plant_out, plot, as_json):
+    """Estimate plant parameters from a rig log (replay of the logged valve input)."""
+    from .calibration.fit import CalibrationError
+    from .calibration.log import LogError
+    from .calibration.workflow import format_text, run_calibration
+    from .safe_io import OutputError
+
+    try:
+        result, log = run_calibration(log_file, params, validate_file, plant_out, plot)
+    except (LogError, CalibrationError, OutputError) as exc:
+        raise UserError(str(exc)) from None
+    if as_json:
+        click.echo(json.dumps({**result.to_json(), "log": str(log.path), "log_sha256": log.sha256,
+                               "time_range_s": list(log.time_range_s),
+                               "sample_rate_hz": 1.0 / log.sample_period_s,
+                               **({"plant_out": plant_out} if plant_out else {})}))
+        return
+    click.echo(format_text(result, log))
+    if plant_out:
+        click.echo(f"wrote {plant_out}")
 
 
 @main.command("paper-comparison")

@@ -91,13 +91,16 @@ def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, forc
                           + " — refused (use --force to export with the violations written into the file)")
     certs["violations"] = violations
     per_scenario = {k: float(v) for k, v in row.items() if "@" in str(k) and _finite(v)}
+    plant = spec.plant_model(problem.base_dir)
     provenance = {"study": study_name, "study_hash": spec.problem_hash(), "trial": int(row["number"]),
                   "origin": str(row.get("origin", "")) or None, "optimizer": spec.optimizer.sampler,
                   "seed": spec.optimizer.seed,
                   "objectives": {n: float(row[n]) for n in problem.objective_names},
                   "per_scenario": per_scenario,
-                  "scenarios": [_scenario_record(s, problem.base_dir) for s in spec.scenarios],
-                  "duration_s": spec.duration_s, "n_sub": spec.n_sub}
+                  "scenarios": [_scenario_record(s, problem.base_dir, plant) for s in spec.scenarios],
+                  "duration_s": spec.duration_s, "n_sub": spec.n_sub,
+                  "nominal_model_origin": (plant.origin() if plant is not None
+                                           else {"source": "MODEL.md §1 (paper Table 1)"})}
     return build_document(problem.controller.name, gains, problem.options, problem.nominal, provenance, certs)
 
 
@@ -108,8 +111,12 @@ def _finite(v) -> bool:
         return False
 
 
-def _scenario_record(s: ScenarioSpec, base: Path) -> dict:
+def _scenario_record(s: ScenarioSpec, base: Path, plant=None) -> dict:
     d = s.model_dump(mode="json", exclude_none=True)
+    unc = d.get("uncertainty")
+    if unc is not None:      # from_plant: the plant file's ranges, written out
+        if unc.pop("from_plant", False) and plant is not None:
+            unc["ranges"] = {k: [a, b] for k, a, b in plant.uncertainty_ranges()}
     for key in ("reference_file", "disturbance_file"):
         if key in d:
             d[key] = str((base / d[key]).resolve())

@@ -81,6 +81,7 @@ class Provenance(_Strict):
     scenarios: list[dict[str, Any]] = []
     duration_s: float | None = None
     n_sub: int | None = None
+    nominal_model_origin: dict[str, Any] | None = None
     toolkit_version: str
     source_revision: str
     created_utc: str

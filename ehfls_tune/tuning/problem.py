@@ -77,7 +77,9 @@ class TuningProblem:
     """A study's problem: tuned gains → objectives and constraints over all scenarios."""
 
     def __init__(self, spec: StudySpec, base_dir: Path = Path("."),
-                 nominal: PlantParameters = PAPER_PARAMETERS) -> None:
+                 nominal: PlantParameters | None = None) -> None:
+        if nominal is None:     # the study's plant file, else MODEL.md §1
+            nominal = spec.nominal_plant(base_dir) if spec.plant else PAPER_PARAMETERS
         self.spec = spec
         self.controller = get_controller(spec.controller)
         self.options = self.controller.resolve_options(None, spec.options)

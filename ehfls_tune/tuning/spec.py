@@ -41,11 +41,16 @@ class GainRange(_Strict):
     log: bool | None = None
 
 
+#: parameters a range may name: the four uncertain ones and the valve's rated flow
+UNCERTAIN_PARAMETERS = tuple(DEFAULT_UNCERTAINTY) + ("rated_flow_m3_per_s",)
+
+
 class UncertaintySpec(_Strict):
     n_plants: int = Field(32, ge=1, le=4096)
     seed: int = Field(0, ge=0)
     include_nominal: bool = False
     ranges: dict[str, tuple[float, float]] | None = None
+    from_plant: bool = Field(False, description="ranges from the study's plant file (95 % intervals)")
 
     @field_validator("ranges")
     @classmethod
@@ -53,8 +58,8 @@ class UncertaintySpec(_Strict):
         if v is None:
             return v
         for name, (lo, hi) in v.items():
-            if name not in DEFAULT_UNCERTAINTY:
-                raise ValueError(f"unknown parameter {name!r}; allowed: {', '.join(DEFAULT_UNCERTAINTY)}")
+            if name not in UNCERTAIN_PARAMETERS:
+                raise ValueError(f"unknown parameter {name!r}; allowed: {', '.join(UNCERTAIN_PARAMETERS)}")
             if not (0 < lo <= hi and math.isfinite(hi)):
                 raise ValueError(f"range of {name} must satisfy 0 < low <= high, got [{lo}, {hi}]")
         return v
@@ -70,11 +75,15 @@ class ScenarioSpec(_Strict):
     disturbance_file: str | None = None
     uncertainty: UncertaintySpec | None = None
 
-    def build(self, duration_s: float, base: Path) -> Scenario:
+    def build(self, duration_s: float, base: Path, plant_ranges: tuple | None = None) -> Scenario:
+        """The scenario; ``plant_ranges`` (name, low, high factors) serve ``from_plant``."""
         unc = None
         if self.uncertainty is not None:
             u = self.uncertainty
-            ranges = u.ranges if u.ranges is not None else DEFAULT_UNCERTAINTY
+            if u.from_plant and plant_ranges is None:
+                raise ValueError("uncertainty.from_plant needs the study's plant: PLANT.yaml")
+            ranges = ({k: (a, b) for k, a, b in plant_ranges} if u.from_plant
+                      else u.ranges if u.ranges is not None else DEFAULT_UNCERTAINTY)
             unc = Uncertainty(n_plants=u.n_plants, seed=u.seed, include_nominal=u.include_nominal,
                               ranges=tuple((k, float(a), float(b)) for k, (a, b) in ranges.items()))
 
@@ -170,6 +179,7 @@ class StudySpec(_Strict):
     constraints: list[ConstraintSpec] = []
     optimizer: OptimizerSpec = OptimizerSpec()
     storage: str | None = None
+    plant: str | None = Field(None, description="plant file (calibrate --plant-out): the nominal model")
 
     @field_validator("tune", mode="before")
     @classmethod
@@ -206,6 +216,7 @@ class StudySpec(_Strict):
             raise ValueError("optimizer.sampler motpe needs at least two objectives")
         if any(c.type in ("q_margin",) for c in self.constraints) and self.controller != "rasmc":
             raise ValueError("constraint q_margin applies to controller rasmc only")
+        _check_from_plant(self)
         return self
 
     # -------------------------------------------------------------- helpers
@@ -216,13 +227,32 @@ class StudySpec(_Strict):
                 r.log if r.log is not None else g.log)
 
     def build_scenarios(self, base: Path) -> list[Scenario]:
-        return [s.build(self.duration_s, base) for s in self.scenarios]
+        plant = self.plant_model(base)
+        ranges = plant.uncertainty_ranges() if plant is not None else None
+        return [s.build(self.duration_s, base, ranges) for s in self.scenarios]
+
+    def plant_model(self, base: Path = Path(".")):
+        """The study's plant file (LoadedPlant), or None for the paper's model."""
+        return load_study_plant(self.plant, base)
+
+    def nominal_plant(self, base: Path = Path(".")):
+        """The nominal model: the plant file's, else MODEL.md §1."""
+        from ..model.parameters import PAPER_PARAMETERS
+        plant = self.plant_model(base)
+        return plant.plant if plant is not None else PAPER_PARAMETERS
 
     def problem_hash(self) -> str:
-        """Hash of everything that defines the problem (not the budget, storage or seed)."""
+        """Hash of everything that defines the problem (not the budget, storage or seed);
+        a plant file enters by the sha256 of its contents, not its path."""
         d = self.model_dump(mode="json")
         d.pop("description", None)
         d.pop("storage", None)
+        plant = d.pop("plant", None)
+        if plant is not None:
+            d["plant_sha256"] = load_study_plant(plant, Path(".")).sha256
+        for sc in d["scenarios"]:
+            if sc.get("uncertainty") and not sc["uncertainty"].get("from_plant"):
+                sc["uncertainty"].pop("from_plant", None)
         d["optimizer"] = {k: v for k, v in d["optimizer"].items() if k in ("sampler", "penalty")}
         blob = json.dumps(d, sort_keys=True).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
@@ -250,6 +280,7 @@ class ComparisonSpec(_Strict):
     objectives: list[ObjectiveSpec] = Field(min_length=1, max_length=4)
     optimizer: OptimizerSpec = OptimizerSpec()
     storage: str | None = None
+    plant: str | None = None
 
     def studies(self) -> list[StudySpec]:
         shared = self.model_dump(mode="python", exclude={"controllers", "name", "description"})
@@ -259,6 +290,24 @@ class ComparisonSpec(_Strict):
                  "name": f"{self.name}-{ctrl}", "description": f"{self.description} ({ctrl})"}
             out.append(StudySpec.model_validate(d))
         return out
+
+
+def _check_from_plant(spec) -> None:
+    for i, sc in enumerate(spec.scenarios):
+        u = sc.uncertainty
+        if u is not None and u.from_plant:
+            if spec.plant is None:
+                raise ValueError(f"scenarios.{i}.uncertainty.from_plant needs a study-level plant: PLANT.yaml")
+            if u.ranges is not None:
+                raise ValueError(f"scenarios.{i}.uncertainty: give either from_plant or ranges, not both")
+
+
+def load_study_plant(plant: str | None, base: Path):
+    """Load a study's plant file (path relative to the study file's folder)."""
+    if plant is None:
+        return None
+    from ..calibration.plantfile import load_plant_file
+    return load_plant_file(base / plant)
 
 
 def load_study(path: str | Path) -> tuple[StudySpec, Path]:
@@ -285,6 +334,13 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
     model = ComparisonSpec if "controllers" in data else StudySpec
     try:
         spec = model.model_validate(data)
+        if spec.plant is not None:      # resolve against the study's folder and validate it now
+            from ..calibration.plantfile import PlantFileError
+            try:
+                load_study_plant(spec.plant, p.parent)
+            except PlantFileError as exc:
+                raise StudyError(f"{p}: plant: {exc}") from None
+            spec = spec.model_copy(update={"plant": str((p.parent / spec.plant).resolve())})
         if isinstance(spec, ComparisonSpec):
             spec.studies()
         return spec, p.parent

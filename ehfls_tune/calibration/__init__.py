@@ -1,0 +1,1 @@
+"""Model calibration from rig logs: log format, parameter fit, plant files (docs/calibration.md)."""

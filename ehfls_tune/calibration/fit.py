@@ -1,0 +1,358 @@
+"""Estimation of plant parameters from a rig log by simulation error (docs/calibration.md).
+
+The logged valve input is replayed through the plant (:mod:`.replay`, the equations of
+:mod:`ehfls_tune.model.plant`) and the parameters are fitted to the logged channels by
+weighted least squares (``scipy.optimize.least_squares``, trust-region reflective, bounds
+from physics).  Positive parameters are fitted as log(value / nominal), the force-sensor
+offset linearly; the initial plant state (F, ẋ_p, P_L at the first sample) is estimated
+with them as a nuisance.  Several starts; the best is kept.  The Jacobian is a forward
+difference computed in one batched replay.
+
+Uncertainty: cov = s² (JᵀJ)⁻¹ at the optimum (J of the weighted residuals, s² their
+variance) — the Fisher information scaled by the residual variance.  A parameter whose
+95 % interval would exceed a factor of 2 either way (log-scaled) or ±1 kN (offset), or
+which another start fits as well (likelihood ratio) at a value outside its interval, is
+*unidentifiable* from this log (judged on the marginal intervals of the joint fit, so a
+parameter hidden behind a correlated one is caught as well): it gets no interval and is
+reported, and written to the plant file, at its nominal value.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.stats import chi2
+
+from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from ..model.scenarios import DEFAULT_UNCERTAINTY
+from .log import OUTPUT_CHANNELS, RigLog
+from .replay import replay
+
+Z95 = 1.959963984540054
+
+
+@dataclass(frozen=True)
+class CalibrationParameter:
+    """A parameter the calibration can estimate: SI unit, physical bounds, scaling."""
+
+    name: str
+    unit: str
+    low: float
+    high: float
+    log: bool = True
+    scale: float = 1.0          # linear parameters: fitted as value / scale
+    plant_field: bool = True    # a PlantParameters field (else a sensor parameter)
+
+
+#: The estimable parameters, by the toolkit's plant parameter names (PlantParameters fields)
+#: plus the force-sensor offset (measured force = F + offset).  Bounds: physically possible
+#: values for servo-hydraulic rigs, wide on purpose.
+PARAMETERS: dict[str, CalibrationParameter] = {p.name: p for p in (
+    CalibrationParameter("viscous_damping_Ns_per_m", "N*s/m", 1.0, 1e7),
+    CalibrationParameter("leakage_m3_per_s_Pa", "m^3/(s*Pa)", 1e-17, 1e-9),
+    CalibrationParameter("bulk_modulus_Pa", "Pa", 1e7, 1e11),
+    CalibrationParameter("moving_mass_kg", "kg", 0.1, 1e6),
+    CalibrationParameter("rated_flow_m3_per_s", "m^3/s", 1e-7, 1e-1),
+    CalibrationParameter("force_offset_N", "N", -1e5, 1e5, log=False, scale=100.0, plant_field=False),
+)}
+FORCE_OFFSET = "force_offset_N"
+#: default: the four uncertain parameters of MODEL.md §3.4
+DEFAULT_PARAMETERS = tuple(DEFAULT_UNCERTAINTY)
+
+#: unidentifiable when the 95 % interval is wider than a factor 2 either way (log) …
+MAX_LOG_HALF_WIDTH = math.log(2.0)
+#: … or wider than ± this [N] (force offset)
+MAX_OFFSET_HALF_WIDTH_N = 1000.0
+#: initial-state nuisance scaling: F [N], ẋ_p [m/s], P_L [Pa]
+STATE_SCALE = np.array([100.0, 1e-3, 1e5])
+FD_STEP = 1e-6
+
+
+class CalibrationError(ValueError):
+    """A calibration request that cannot be served (one line)."""
+
+
+def parse_parameter_names(text: str | None) -> tuple[str, ...]:
+    """``--params NAME,…`` → names (default: the four uncertain ones); unknown → error."""
+    if text is None:
+        return DEFAULT_PARAMETERS
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    if not names:
+        raise CalibrationError(f"--params {text!r}: no parameter; allowed: {', '.join(PARAMETERS)}")
+    for n in names:
+        if n not in PARAMETERS:
+            raise CalibrationError(f"--params: unknown parameter {n!r}; allowed: {', '.join(PARAMETERS)}")
+    if len(set(names)) != len(names):
+        raise CalibrationError(f"--params {text!r}: a parameter is listed twice")
+    return names
+
+
+def nominal_value(nominal: PlantParameters, name: str) -> float:
+    return 0.0 if name == FORCE_OFFSET else float(getattr(nominal, name))
+
+
+def apply_estimates(nominal: PlantParameters, values: dict[str, float]) -> PlantParameters:
+    """The nominal plant with the estimated plant parameters substituted (the sensor
+    offset is not a plant parameter and is left out)."""
+    return dataclasses.replace(nominal, **{k: float(v) for k, v in values.items()
+                                           if PARAMETERS[k].plant_field})
+
+
+@dataclass
+class CalibrationResult:
+    """Estimates, intervals and fit quality of one calibration."""
+
+    names: tuple[str, ...]
+    estimates: dict[str, float]
+    ci95: dict[str, list[float] | None]
+    std_scaled: dict[str, float]                  # σ of log(value) or of value/scale
+    correlation: dict[str, dict[str, float]]
+    unidentifiable: list[str]
+    fit_percent: dict[str, float]
+    residual_std: dict[str, float]
+    initial_state: dict[str, float]
+    plant: PlantParameters
+    force_offset_N: float
+    channels: tuple[str, ...]
+    simulated: dict[str, np.ndarray]              # fitted model's channels (offset included)
+    disturbance_source: str
+    n_starts: int
+    cost: float
+    wall_s: float
+    nominal: PlantParameters = PAPER_PARAMETERS
+    validation: dict | None = None
+    method: str = "simulation-error least squares (scipy trf), log-scaled, finite-difference Jacobian"
+    n_sub: int = 10
+    starts: list[dict] = field(default_factory=list)
+
+    def to_json(self) -> dict:
+        out = {"estimates": self.estimates, "ci95": self.ci95, "correlation": self.correlation,
+               "unidentifiable": self.unidentifiable, "fit_percent": self.fit_percent,
+               "parameters": list(self.names), "units": {n: PARAMETERS[n].unit for n in self.names},
+               "nominal": {n: nominal_value(self.nominal, n) for n in self.names},
+               "std_log": {n: v for n, v in self.std_scaled.items() if PARAMETERS[n].log},
+               "channels": list(self.channels), "residual_std": self.residual_std,
+               "initial_state": self.initial_state, "disturbance_input": self.disturbance_source,
+               "method": self.method, "n_sub": self.n_sub, "n_starts": self.n_starts,
+               "cost": self.cost, "wall_s": self.wall_s}
+        if self.validation is not None:
+            out["validation"] = self.validation
+        return out
+
+
+class _Problem:
+    """Weighted simulation-error residuals of one log for a subset of free parameters."""
+
+    def __init__(self, log: RigLog, nominal: PlantParameters, free: list[str], held: dict[str, float],
+                 weights: dict[str, float], n_sub: int) -> None:
+        self.log, self.nominal, self.free, self.held, self.n_sub = log, nominal, free, held, n_sub
+        self.channels = log.outputs
+        self.idx = [OUTPUT_CHANNELS.index(c) for c in self.channels]
+        self.y = np.stack([log.columns[c] for c in self.channels])
+        self.w = np.array([weights[c] for c in self.channels])[:, None]
+        self.vd, self.vd_source = log.disturbance_velocity()
+        self.u = log.valve_input_V
+        f0 = float(log.columns["force_N"][0])
+        v0 = float(log.columns.get("piston_velocity_m_s", [0.0])[0])
+        p0 = float(log.columns["load_pressure_Pa"][0]) if "load_pressure_Pa" in log.columns \
+            else f0 / nominal.piston_area_m2
+        self.state_guess = np.array([f0, v0, p0])
+
+    @property
+    def n_free(self) -> int:
+        return len(self.free)
+
+    def values(self, x: np.ndarray) -> dict[str, float]:
+        out = dict(self.held)
+        for name, xi in zip(self.free, x[:self.n_free]):
+            p = PARAMETERS[name]
+            out[name] = nominal_value(self.nominal, name) * math.exp(xi) if p.log else xi * p.scale
+        return out
+
+    def scaled(self, values: dict[str, float]) -> np.ndarray:
+        out = []
+        for name in self.free:
+            p = PARAMETERS[name]
+            v = values[name]
+            out.append(math.log(v / nominal_value(self.nominal, name)) if p.log else v / p.scale)
+        return np.array(out)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        lo, hi = [], []
+        for name in self.free:
+            p = PARAMETERS[name]
+            if p.log:
+                nv = nominal_value(self.nominal, name)
+                lo.append(math.log(p.low / nv))
+                hi.append(math.log(p.high / nv))
+            else:
+                lo.append(p.low / p.scale)
+                hi.append(p.high / p.scale)
+        return (np.array(lo + [-np.inf] * 3), np.array(hi + [np.inf] * 3))
+
+    def state(self, x: np.ndarray) -> np.ndarray:
+        return self.state_guess + STATE_SCALE * x[self.n_free:]
+
+    def simulate(self, X: np.ndarray) -> np.ndarray:
+        """Rows of X (scaled) → simulated measured channels (m, n_channels, N)."""
+        X = np.atleast_2d(X)
+        vecs, x0s, offs = [], [], []
+        for x in X:
+            vals = self.values(x)
+            vecs.append(apply_estimates(self.nominal, vals).vector())
+            x0s.append(self.state(x))
+            offs.append(vals.get(FORCE_OFFSET, 0.0))
+        y = replay(np.array(vecs), self.u, np.array(x0s), self.log.sample_period_s, self.vd,
+                   self.n_sub)[:, self.idx, :]
+        if "force_N" in self.channels:
+            y[:, self.channels.index("force_N"), :] += np.array(offs)[:, None]
+        return y
+
+    def residuals_of(self, y: np.ndarray) -> np.ndarray:
+        r = (y - self.y[None]) * self.w[None]
+        r = r.reshape(y.shape[0], -1)
+        return np.where(np.isfinite(r), r, 1e12)
+
+    def fun(self, x: np.ndarray) -> np.ndarray:
+        return self.residuals_of(self.simulate(x))[0]
+
+    def jac(self, x: np.ndarray) -> np.ndarray:
+        X = np.vstack([x, x + FD_STEP * np.eye(x.size)])
+        R = self.residuals_of(self.simulate(X))
+        return ((R[1:] - R[0]) / FD_STEP).T
+
+
+def fit_percent(y: np.ndarray, yhat: np.ndarray) -> float:
+    """100·(1 − ‖y − ŷ‖/‖y − ȳ‖) [%] (NRMSE fit; 100 = perfect, 0 = no better than the mean)."""
+    den = float(np.linalg.norm(y - y.mean()))
+    if den == 0.0:
+        return float("nan")
+    return 100.0 * (1.0 - float(np.linalg.norm(y - yhat)) / den)
+
+
+def _solve(prob: _Problem, x0: np.ndarray, max_nfev: int) -> least_squares:
+    lo, hi = prob.bounds()
+    x0 = np.clip(x0, lo + 1e-9, hi - 1e-9)
+    return least_squares(prob.fun, x0, jac=prob.jac, bounds=(lo, hi), method="trf", x_scale=1.0,
+                         max_nfev=max_nfev, xtol=1e-10, ftol=1e-12, gtol=1e-10)
+
+
+def _covariance(prob: _Problem, sol) -> tuple[np.ndarray, float]:
+    J = sol.jac
+    dof = max(J.shape[0] - J.shape[1], 1)
+    s2 = float(2.0 * sol.cost / dof)
+    # eigen-inverse of the information with its tiny eigenvalues floored, so that a
+    # direction the log does not inform gets a huge variance (a pseudo-inverse would give 0)
+    lam, V = np.linalg.eigh(J.T @ J)
+    lam = np.maximum(lam, max(float(lam.max()), 1e-300) * 1e-16)
+    cov = s2 * (V / lam) @ V.T
+    return cov, s2
+
+
+def _too_uncertain(name: str, std_scaled: float) -> bool:
+    p = PARAMETERS[name]
+    if not math.isfinite(std_scaled):
+        return True
+    if p.log:
+        return Z95 * std_scaled > MAX_LOG_HALF_WIDTH
+    return Z95 * std_scaled * p.scale > MAX_OFFSET_HALF_WIDTH_N
+
+
+def calibrate(log: RigLog, names: tuple[str, ...] = DEFAULT_PARAMETERS, *,
+              nominal: PlantParameters = PAPER_PARAMETERS, n_starts: int = 3, seed: int = 0,
+              n_sub: int = 10, max_nfev: int = 60) -> CalibrationResult:
+    """Estimate ``names`` from ``log`` (see the module docstring)."""
+    t0 = time.perf_counter()
+    names = tuple(names)
+    for n in names:
+        if n not in PARAMETERS:
+            raise CalibrationError(f"unknown parameter {n!r}; allowed: {', '.join(PARAMETERS)}")
+    # channel weights: first the signal spread, then each channel's residual RMS
+    weights = {c: 1.0 / max(float(np.std(log.columns[c])), 1e-300) for c in log.outputs}
+    prob = _Problem(log, nominal, list(names), {}, weights, n_sub)
+    rng = np.random.default_rng(seed)
+    starts = [np.zeros(prob.n_free)]
+    for _ in range(max(n_starts, 1) - 1):     # factors log-uniform in ×[1/2, 2]
+        starts.append(np.array([rng.uniform(-math.log(2), math.log(2)) if PARAMETERS[n].log
+                                else 0.0 for n in names]))
+    best, tried, ends = None, [], []
+    for s in starts:
+        sol = _solve(prob, np.concatenate([s, np.zeros(3)]), max_nfev)
+        tried.append({"start": prob.values(np.concatenate([s, np.zeros(3)])), "cost": float(sol.cost),
+                      "nfev": int(sol.nfev)})
+        ends.append(sol.x)
+        if best is None or sol.cost < best.cost:
+            best = sol
+    # re-weight by the residual RMS per channel and polish
+    if len(prob.channels) > 1:
+        r = (prob.simulate(best.x)[0] - prob.y)
+        weights = {c: 1.0 / max(float(np.sqrt(np.mean(r[i] ** 2))), 1e-300) for i, c in enumerate(prob.channels)}
+        prob = _Problem(log, nominal, list(names), {}, weights, n_sub)
+        best = _solve(prob, best.x, max_nfev)
+    # identifiability from the marginal intervals of the joint fit (correlations included)
+    cov, _ = _covariance(prob, best)
+    std = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    unident = [n for i, n in enumerate(prob.free) if _too_uncertain(n, std[i])]
+    # … and from the starts: an end point that fits as well (likelihood ratio within the
+    # 95 % χ² bound) but lies outside a parameter's interval makes that interval a lie
+    dof = max(best.fun.size - best.x.size, 1)
+    s2 = 2.0 * best.cost / dof
+    as_good = best.cost + 0.5 * s2 * chi2.ppf(0.95, best.x.size)
+    for x in ends:
+        if 0.5 * float(np.sum(prob.fun(x) ** 2)) <= as_good:
+            for i, n in enumerate(prob.free):
+                if n not in unident and abs(x[i] - best.x[i]) > Z95 * std[i]:
+                    unident.append(n)
+    fitted = prob.values(best.x)
+    values = {n: (nominal_value(nominal, n) if n in unident else fitted[n]) for n in names}
+    estimates = {n: float(values[n]) for n in names}
+    ci95: dict[str, list[float] | None] = {n: None for n in names}
+    std_scaled: dict[str, float] = {}
+    ident = [i for i, n in enumerate(prob.free) if n not in unident]
+    for i in ident:
+        n = prob.free[i]
+        p = PARAMETERS[n]
+        std_scaled[n] = float(std[i])
+        v = estimates[n]
+        ci95[n] = ([v * math.exp(-Z95 * std[i]), v * math.exp(Z95 * std[i])] if p.log
+                   else [v - Z95 * std[i] * p.scale, v + Z95 * std[i] * p.scale])
+    d = np.sqrt(np.maximum(np.diag(cov), 1e-300))
+    corr = cov / np.outer(d, d)
+    correlation = {prob.free[i]: {prob.free[j]: float(np.clip(corr[i, j], -1, 1)) for j in ident}
+                   for i in ident}
+    # the plant as reported: unidentifiable parameters at their nominal values
+    held = _Problem(log, nominal, [n for n in prob.free if n not in unident],
+                    {n: values[n] for n in unident}, weights, n_sub)
+    prob, best_x = held, np.concatenate([held.scaled(values), best.x[prob.n_free:]])
+    y = prob.simulate(best_x)[0]
+    fits = {c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)}
+    resid = {c: float(np.sqrt(np.mean((prob.y[i] - y[i]) ** 2))) for i, c in enumerate(prob.channels)}
+    x0 = prob.state(best_x)
+    return CalibrationResult(
+        names=names, estimates=estimates, ci95=ci95, std_scaled=std_scaled, correlation=correlation,
+        unidentifiable=list(unident), fit_percent=fits, residual_std=resid,
+        initial_state={"force_N": float(x0[0]), "piston_velocity_m_s": float(x0[1]),
+                       "load_pressure_Pa": float(x0[2])},
+        plant=apply_estimates(nominal, values), force_offset_N=float(values.get(FORCE_OFFSET, 0.0)),
+        channels=tuple(prob.channels), simulated={c: y[i] for i, c in enumerate(prob.channels)},
+        disturbance_source=prob.vd_source, n_starts=len(starts), cost=float(best.cost),
+        wall_s=time.perf_counter() - t0, nominal=nominal, n_sub=n_sub, starts=tried)
+
+
+def validate(log: RigLog, plant: PlantParameters, force_offset_N: float = 0.0, n_sub: int = 10
+             ) -> tuple[dict[str, float], dict[str, np.ndarray]]:
+    """Fit % per channel of ``plant`` on a held-out log (only its initial state is
+    estimated, parameters fixed) and the simulated channels."""
+    held = {n: float(getattr(plant, n)) for n, p in PARAMETERS.items() if p.plant_field}
+    held[FORCE_OFFSET] = force_offset_N
+    weights = {c: 1.0 / max(float(np.std(log.columns[c])), 1e-300) for c in log.outputs}
+    prob = _Problem(log, plant, [], held, weights, n_sub)
+    sol = least_squares(prob.fun, np.zeros(3), jac=prob.jac, method="trf", max_nfev=30)
+    y = prob.simulate(sol.x)[0]
+    return ({c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)},
+            {c: y[i] for i, c in enumerate(prob.channels)})

@@ -1,0 +1,206 @@
+"""Rig logs (docs/calibration.md): the CSV format, its validation, and the log columns of
+a simulated run.
+
+A log is a CSV file with a header.  Required columns: ``time_s`` [s], ``valve_input_V``
+(the valve input applied from this sample to the next) [V], ``force_N`` (measured) [N];
+optional: ``load_pressure_Pa``, ``piston_velocity_m_s``, ``disturbance_position_m``,
+``disturbance_velocity_m_s``.  Other columns are ignored.  Every refusal is one
+:class:`LogError` line naming the file, the column (and row) and what is allowed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..safe_io import InputError, read_text_file
+
+REQUIRED = ("time_s", "valve_input_V", "force_N")
+OPTIONAL = ("load_pressure_Pa", "piston_velocity_m_s", "disturbance_position_m",
+            "disturbance_velocity_m_s")
+#: measured plant outputs a fit can use, in the replay's channel order
+OUTPUT_CHANNELS = ("force_N", "piston_velocity_m_s", "load_pressure_Pa")
+
+#: plausibility bounds (max |value|) that catch wrong units (kN, mV, bar, mm/s, ms)
+MAGNITUDE_LIMITS = {
+    "valve_input_V": 20.0,                 # rig servo-valve inputs are ±10 V
+    "force_N": 1e7,
+    "load_pressure_Pa": 1e8,               # 1000 bar
+    "piston_velocity_m_s": 10.0,
+    "disturbance_position_m": 1.0,
+    "disturbance_velocity_m_s": 10.0,
+}
+#: the force must vary by at least this much [N] (a log in kN would not)
+MIN_FORCE_SPAN_N = 100.0
+#: a pressure log must reach this much somewhere [Pa] (a log in bar or MPa would not)
+MIN_PRESSURE_PEAK_PA = 1e4
+MIN_DURATION_S = 1.0
+MIN_SAMPLES = 100
+SAMPLE_RATE_RANGE_HZ = (50.0, 1e6)
+#: allowed relative deviation of a sample interval from the median (uniform sampling)
+SAMPLING_JITTER = 0.01
+MAX_LOG_BYTES = 512 * 1024 * 1024
+
+
+class LogError(ValueError):
+    """A log that cannot be used (one line: file, column, row, allowed)."""
+
+
+@dataclass
+class RigLog:
+    """A validated rig log (SI units, uniform sampling)."""
+
+    path: str
+    sha256: str
+    time_s: np.ndarray
+    sample_period_s: float
+    columns: dict[str, np.ndarray]
+
+    @property
+    def n_samples(self) -> int:
+        return self.time_s.size
+
+    @property
+    def valve_input_V(self) -> np.ndarray:
+        return self.columns["valve_input_V"]
+
+    @property
+    def outputs(self) -> list[str]:
+        """Measured outputs present, in :data:`OUTPUT_CHANNELS` order."""
+        return [c for c in OUTPUT_CHANNELS if c in self.columns]
+
+    @property
+    def time_range_s(self) -> tuple[float, float]:
+        return float(self.time_s[0]), float(self.time_s[-1])
+
+    def disturbance_velocity(self) -> tuple[np.ndarray | None, str]:
+        """ẋ_d [m/s] at the samples and where it came from.  The logged position is
+        preferred (a displacement sensor is far less noisy than a velocity signal; it is
+        differentiated by a Savitzky–Golay filter, cubic, 11 samples), then the logged
+        velocity; without either ẋ_d = 0.  A position that is zero throughout means no
+        disturbance."""
+        if "disturbance_position_m" in self.columns:
+            x = self.columns["disturbance_position_m"]
+            if not np.any(x):
+                return None, "none (disturbance_position_m is zero)"
+            from scipy.signal import savgol_filter
+            return (savgol_filter(x, 11, 3, deriv=1, delta=self.sample_period_s),
+                    "disturbance_position_m (differentiated)")
+        if "disturbance_velocity_m_s" in self.columns:
+            return self.columns["disturbance_velocity_m_s"], "disturbance_velocity_m_s"
+        return None, "none (not logged; zero disturbance velocity assumed)"
+
+
+def load_log(path: str | Path) -> RigLog:
+    """Read and validate a rig log CSV; refusals are one-line :class:`LogError`."""
+    import pandas as pd
+
+    p = str(path)
+    try:
+        text = read_text_file(path, "log", max_bytes=MAX_LOG_BYTES)
+    except InputError as exc:
+        raise LogError(str(exc)) from None
+    try:
+        df = pd.read_csv(io.StringIO(text), skipinitialspace=True)
+    except (ValueError, pd.errors.ParserError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise LogError(f"{p}: not a CSV table ({first})") from None
+    df.columns = [str(c).strip() for c in df.columns]
+    missing = [c for c in REQUIRED if c not in df.columns]
+    if missing:
+        raise LogError(f"{p}: missing column(s) {', '.join(missing)}; required: {', '.join(REQUIRED)} "
+                       f"(optional: {', '.join(OPTIONAL)}); found: {', '.join(df.columns) or 'none'}")
+    dup = sorted({c for c in df.columns if list(df.columns).count(c) > 1 and c in REQUIRED + OPTIONAL})
+    if dup:
+        raise LogError(f"{p}: column {dup[0]!r} appears twice")
+    columns: dict[str, np.ndarray] = {}
+    for name in REQUIRED + OPTIONAL:
+        if name not in df.columns:
+            continue
+        raw = df[name]
+        values = pd.to_numeric(raw, errors="coerce").to_numpy(float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            r = int(bad[0])
+            what = "not a number" if pd.isna(pd.to_numeric(raw.iloc[r], errors="coerce")) and \
+                not _is_nan_text(raw.iloc[r]) else "not finite"
+            raise LogError(f"{p}: {name} row {r + 2}: {raw.iloc[r]!r} is {what}; allowed: finite numbers")
+        columns[name] = values
+    t = columns.pop("time_s")
+    n = t.size
+    if n < MIN_SAMPLES:
+        raise LogError(f"{p}: {n} samples; allowed: at least {MIN_SAMPLES} samples and {MIN_DURATION_S:g} s")
+    dt = np.diff(t)
+    if np.any(dt == 0):
+        r = int(np.flatnonzero(dt == 0)[0]) + 1
+        raise LogError(f"{p}: time_s row {r + 2}: duplicated time {t[r]!r}; time_s must be strictly increasing")
+    if np.any(dt < 0):
+        r = int(np.flatnonzero(dt < 0)[0]) + 1
+        raise LogError(f"{p}: time_s row {r + 2}: {t[r]!r} after {t[r - 1]!r}; time_s must be strictly increasing")
+    ts = float(np.median(dt))
+    rate = 1.0 / ts
+    if not SAMPLE_RATE_RANGE_HZ[0] <= rate <= SAMPLE_RATE_RANGE_HZ[1]:
+        raise LogError(f"{p}: time_s sampled at {rate:.6g} Hz; allowed: {SAMPLE_RATE_RANGE_HZ[0]:g} Hz .. "
+                       f"{SAMPLE_RATE_RANGE_HZ[1]:g} Hz (time in seconds)")
+    jitter = np.abs(dt - ts) / ts
+    if np.any(jitter > SAMPLING_JITTER):
+        r = int(np.argmax(jitter > SAMPLING_JITTER)) + 1
+        raise LogError(f"{p}: time_s row {r + 2}: interval {dt[r - 1]:.6g} s vs median {ts:.6g} s; "
+                       f"allowed: uniform sampling within {SAMPLING_JITTER:.0%} (resample the log first)")
+    duration = float(t[-1] - t[0])
+    if duration < MIN_DURATION_S:
+        raise LogError(f"{p}: covers {duration:.6g} s; allowed: at least {MIN_DURATION_S:g} s")
+    for name, values in columns.items():
+        peak = float(np.max(np.abs(values)))
+        if peak > MAGNITUDE_LIMITS[name]:
+            r = int(np.argmax(np.abs(values)))
+            raise LogError(f"{p}: {name} row {r + 2}: |{values[r]:.6g}| exceeds {MAGNITUDE_LIMITS[name]:g}; "
+                           f"check the units (column names give them: {name.rsplit('_', 1)[-1]})")
+    span = float(np.ptp(columns["force_N"]))
+    if span < MIN_FORCE_SPAN_N:
+        raise LogError(f"{p}: force_N varies by {span:.6g} N only; allowed: at least {MIN_FORCE_SPAN_N:g} N "
+                       "(is the force in kN? the column must be in N)")
+    if "load_pressure_Pa" in columns:
+        peak = float(np.max(np.abs(columns["load_pressure_Pa"])))
+        if peak < MIN_PRESSURE_PEAK_PA:
+            raise LogError(f"{p}: load_pressure_Pa peaks at {peak:.6g}; allowed: a pressure log in Pa "
+                           f"(reaching at least {MIN_PRESSURE_PEAK_PA:g} Pa; bar or MPa?)")
+    digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    return RigLog(path=p, sha256=digest, time_s=t, sample_period_s=ts, columns=columns)
+
+
+def _is_nan_text(v) -> bool:
+    return isinstance(v, float) or str(v).strip().lower() in ("nan", "inf", "-inf", "+inf", "infinity")
+
+
+def log_frame(result, candidate: int = 0, instance: int = 0):
+    """The trace of one simulated run as a rig log: the log columns first (what the
+    rig's sensors read: with ``rig`` sensors force, pressure and velocities carry the
+    scenario's noise and the force its 16-bit quantisation; ``valve_input_V`` is the
+    applied input), then the simulator's own trace columns (``force_N`` of the trace,
+    the true force, becomes ``true_force_N``)."""
+    from ..model.scenarios import FORCE_ADC_RANGE_N  # noqa: F401 - documents the ADC range
+
+    tr = result.trace_frame(candidate, instance)
+    inst = result.instances
+    noise = inst.noise[instance]
+    q = float(inst.quant_step[instance])
+    force = tr.force_N.to_numpy() + noise[0]
+    if q > 0:
+        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)
+    import pandas as pd
+    log = pd.DataFrame({
+        "time_s": tr.t_s.to_numpy(),
+        "valve_input_V": tr.valve_V.to_numpy(),
+        "force_N": force,
+        "load_pressure_Pa": tr.pressure_Pa.to_numpy() + noise[1],
+        "piston_velocity_m_s": tr.velocity_m_s.to_numpy() + noise[2],
+        "disturbance_position_m": tr.xd_m.to_numpy(),
+        "disturbance_velocity_m_s": tr.vd_m_s.to_numpy() + noise[3],
+    })
+    own = tr.rename(columns={"force_N": "true_force_N"})
+    return pd.concat([log, own], axis=1)

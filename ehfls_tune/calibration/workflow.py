@@ -1,0 +1,98 @@
+"""``ehfls-tune calibrate``: log(s) in → estimates, report, plant file, figure."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+from ..model.parameters import PAPER_PARAMETERS
+from .fit import PARAMETERS, CalibrationResult, calibrate, parse_parameter_names, validate
+from .log import RigLog, load_log
+
+
+def run_calibration(log_path: str | Path, params: str | None = None, validate_path: str | Path | None = None,
+                    plant_out: str | Path | None = None, plot: str | Path | None = None
+                    ) -> tuple[CalibrationResult, RigLog]:
+    """Calibrate on ``log_path``; optionally validate on a held-out log, write the plant
+    file and the figure.  Errors are one-line ValueErrors (LogError, CalibrationError, …)."""
+    from ..safe_io import check_writable_target
+
+    names = parse_parameter_names(params)
+    for target, what in ((plant_out, "plant file"), (plot, "figure")):
+        if target is not None:
+            check_writable_target(target, what)      # fail before minutes of fitting
+    log = load_log(log_path)
+    vlog = load_log(validate_path) if validate_path is not None else None
+    result = calibrate(log, names, nominal=PAPER_PARAMETERS)
+    vsim = None
+    if vlog is not None:
+        vfit, vsim = validate(vlog, result.plant, result.force_offset_N, n_sub=result.n_sub)
+        result.validation = {"log": str(vlog.path), "log_sha256": vlog.sha256, "fit_percent": vfit}
+    if plant_out is not None:
+        from .plantfile import plant_document, write_plant_file
+        write_plant_file(plant_document(result, log, vlog), plant_out)
+    if plot is not None:
+        plot_fit(result, log, plot, vlog, vsim)
+    return result, log
+
+
+def format_text(result: CalibrationResult, log: RigLog) -> str:
+    """The human-readable calibration report."""
+    t0, t1 = log.time_range_s
+    lines = [f"log         {log.path}: {log.n_samples} samples, {t0:g}..{t1:g} s at "
+             f"{1 / log.sample_period_s:.6g} Hz, sha256 {log.sha256[:16]}…",
+             f"channels    {', '.join(result.channels)}; disturbance input: {result.disturbance_source}",
+             f"method      {result.method}, {result.n_starts} starts, {result.wall_s:.1f} s",
+             "",
+             f"  {'parameter':<28} {'nominal':>12} {'estimate':>12} {'95 % interval':>28}  unit"]
+    for n in result.names:
+        ci = result.ci95[n]
+        nominal = 0.0 if not PARAMETERS[n].plant_field else getattr(result.nominal, n)
+        ci_txt = "unidentifiable (nominal)" if ci is None else f"[{ci[0]:.5g}, {ci[1]:.5g}]"
+        lines.append(f"  {n:<28} {nominal:>12.5g} {result.estimates[n]:>12.5g} {ci_txt:>28}  {PARAMETERS[n].unit}")
+    lines.append("")
+    lines.append("fit %       " + ", ".join(f"{c} {v:.2f}" for c, v in result.fit_percent.items())
+                 + "  (residual RMS " + ", ".join(f"{c} {v:.4g}" for c, v in result.residual_std.items()) + ")")
+    if result.validation is not None:
+        lines.append("validation  " + ", ".join(f"{c} {v:.2f}" for c, v in result.validation["fit_percent"].items())
+                     + f"  on {result.validation['log']}")
+    if result.unidentifiable:
+        lines.append(f"unidentifiable from this log: {', '.join(result.unidentifiable)} "
+                     "(held at the nominal value; excite them or fix them)")
+    strong = [(a, b, r) for a, row in result.correlation.items() for b, r in row.items() if a < b and abs(r) > 0.9]
+    for a, b, r in strong:
+        lines.append(f"correlated  {a} ~ {b}: {r:+.3f}")
+    return "\n".join(lines)
+
+
+def plot_fit(result: CalibrationResult, log: RigLog, path, vlog: RigLog | None = None,
+             vsim: dict | None = None) -> None:
+    """Measured vs simulated channels and residuals (fitting log; held-out log if given)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..safe_io import atomic_write_with
+
+    logs = [(log, result.simulated, "fit")] + ([(vlog, vsim, "validation")] if vlog is not None else [])
+    chans = list(result.channels)
+    fig, axes = plt.subplots(2 * len(chans), len(logs), figsize=(7 * len(logs), 3.2 * len(chans)),
+                             squeeze=False, sharex="col")
+    for j, (lg, sim, title) in enumerate(logs):
+        t = lg.time_s
+        for i, c in enumerate(chans):
+            ax, axr = axes[2 * i, j], axes[2 * i + 1, j]
+            ax.plot(t, lg.columns[c], lw=0.6, label="measured")
+            ax.plot(t, sim[c], lw=0.8, label="simulated")
+            ax.set_ylabel(c)
+            ax.set_title(f"{title}: {Path(lg.path).name}" if i == 0 else "")
+            ax.legend(loc="upper right", fontsize=8)
+            axr.plot(t, lg.columns[c] - sim[c], lw=0.5, color="C3")
+            axr.set_ylabel(f"residual {c}")
+        axes[-1, j].set_xlabel("time [s]")
+    fig.tight_layout()
+    atomic_write_with(path, lambda p: fig.savefig(p, dpi=110, format="png"), "figure")
+    plt.close(fig)
+
+
+__all__ = ["run_calibration", "format_text", "plot_fit"]
