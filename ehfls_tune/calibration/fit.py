@@ -5,13 +5,13 @@ The logged valve input is replayed through the plant (:mod:`.replay`, the equati
 weighted least squares (``scipy.optimize.least_squares``, trust-region reflective, bounds
 from physics).  Positive parameters are fitted as log(value / nominal), the force-sensor
 offset linearly; the initial plant state (F, ẋ_p, P_L at the first sample) is estimated
-with them as a nuisance.  Several starts; the best is kept.  The Jacobian is a forward
+with them as a nuisance.  Several starts; the best is kept.  The Jacobian is a central
 difference computed in one batched replay.
 
 Uncertainty: cov = s² (JᵀJ)⁻¹ at the optimum (J of the weighted residuals, s² their
 variance) — the Fisher information scaled by the residual variance.  A parameter whose
-95 % interval would exceed a factor of 2 either way (log-scaled) or ±1 kN (offset), or
-which another start fits as well (likelihood ratio) at a value outside its interval, is
+95 % interval would exceed a factor of 2 either way (log-scaled) or ±1 kN (offset), which
+ends on a physical bound, or which another start fits as well (likelihood ratio) at a value outside its interval, is
 *unidentifiable* from this log (judged on the marginal intervals of the joint fit, so a
 parameter hidden behind a correlated one is caught as well): it gets no interval and is
 reported, and written to the plant file, at its nominal value.
@@ -70,7 +70,10 @@ MAX_LOG_HALF_WIDTH = math.log(2.0)
 MAX_OFFSET_HALF_WIDTH_N = 1000.0
 #: initial-state nuisance scaling: F [N], ẋ_p [m/s], P_L [Pa]
 STATE_SCALE = np.array([100.0, 1e-3, 1e5])
-FD_STEP = 1e-6
+#: finite-difference step in the scaled coordinates (0.01 % for log-scaled parameters): the
+#: valve's √(P_s − sgn(u)·P_L) has a kink where P_L reaches the supply pressure, so much
+#: smaller steps see roughness instead of the slope
+FD_STEP = 1e-4
 
 
 class CalibrationError(ValueError):
@@ -222,9 +225,10 @@ class _Problem:
         return self.residuals_of(self.simulate(x))[0]
 
     def jac(self, x: np.ndarray) -> np.ndarray:
-        X = np.vstack([x, x + FD_STEP * np.eye(x.size)])
-        R = self.residuals_of(self.simulate(X))
-        return ((R[1:] - R[0]) / FD_STEP).T
+        """Central differences (all 2·n columns in one batched replay)."""
+        E = FD_STEP * np.eye(x.size)
+        R = self.residuals_of(self.simulate(np.vstack([x + E, x - E])))
+        return ((R[:x.size] - R[x.size:]) / (2 * FD_STEP)).T
 
 
 def fit_percent(y: np.ndarray, yhat: np.ndarray) -> float:
@@ -297,7 +301,9 @@ def calibrate(log: RigLog, names: tuple[str, ...] = DEFAULT_PARAMETERS, *,
     # identifiability from the marginal intervals of the joint fit (correlations included)
     cov, _ = _covariance(prob, best)
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    unident = [n for i, n in enumerate(prob.free) if _too_uncertain(n, std[i])]
+    lo, hi = prob.bounds()
+    at_bound = (np.abs(best.x - lo) < 1e-3) | (np.abs(best.x - hi) < 1e-3)
+    unident = [n for i, n in enumerate(prob.free) if _too_uncertain(n, std[i]) or at_bound[i]]
     # … and from the starts: an end point that fits as well (likelihood ratio within the
     # 95 % χ² bound) but lies outside a parameter's interval makes that interval a lie
     dof = max(best.fun.size - best.x.size, 1)
