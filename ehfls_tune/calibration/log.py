@@ -183,7 +183,7 @@ def log_frame(result, candidate: int = 0, instance: int = 0):
     scenario's noise and the force its 16-bit quantisation; ``valve_input_V`` is the
     applied input), then the simulator's own trace columns (``force_N`` of the trace,
     the true force, becomes ``true_force_N``)."""
-    from ..model.scenarios import FORCE_ADC_RANGE_N  # noqa: F401 - documents the ADC range
+    import pandas as pd
 
     tr = result.trace_frame(candidate, instance)
     inst = result.instances
@@ -191,8 +191,7 @@ def log_frame(result, candidate: int = 0, instance: int = 0):
     q = float(inst.quant_step[instance])
     force = tr.force_N.to_numpy() + noise[0]
     if q > 0:
-        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)
-    import pandas as pd
+        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)   # as engine._measure
     log = pd.DataFrame({
         "time_s": tr.t_s.to_numpy(),
         "valve_input_V": tr.valve_V.to_numpy(),

@@ -1,0 +1,26 @@
+# Calibration example (docs/calibration.md): studies/quickstart.yaml tuned on the plant
+# identified from a rig log instead of the nominal model.  Quick start: RASMC with the adaptation switched off, tuned for RMSE on a sine
+# reference under the step and random disturbances.  A couple of minutes on 2 cores.
+name: quickstart_calibrated
+description: On the calibrated plant (studies/calibration/calibrated_plant.yaml), RASMC sliding-surface and reaching-law gains for mean RMSE over step and random disturbances.
+controller: rasmc
+tune:
+  h: {low: 0.1, high: 1000}
+  beta: {low: 0.01, high: 1.0e6}
+  c1: {low: 10, high: 3000}
+  c2: {low: 10, high: 3000}
+  k1_bar: {low: 100, high: 1.0e7}
+  k2_bar: {low: 10, high: 3000}
+fixed: {eps1: 0, eps2: 0, eps3: 0}
+scenarios:
+  - {reference: sine, disturbance: step}
+  - {reference: sine, disturbance: random}
+duration_s: 2.0
+plant: calibrated_plant.yaml      # the nominal model: identified by `ehfls-tune calibrate`
+objectives:
+  - {metric: rmse, aggregate: mean}
+constraints:
+  - {type: saturation_fraction, max: 0.01}
+  - {type: q_margin, min: 0}
+  - {type: sampled_data}            # linearised 1 kHz loop stable over the uncertainty box
+optimizer: {sampler: tpe, n_trials: 512, batch_size: 64, seed: 0}
