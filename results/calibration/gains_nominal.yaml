@@ -1,0 +1,144 @@
+# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
+# covers controller, options, sample rate, gains, nominal model and valve.
+schema_version: 1
+controller: rasmc
+options: {}
+sample_rate_hz: 1000.0
+gains:
+  h:
+    value: 193.74477639376997
+    unit: 1/s
+  beta:
+    value: 209951.58231612036
+    unit: N/s^2
+  c1:
+    value: 772.7435580017342
+    unit: 1/s
+  c2:
+    value: 12.44758668936708
+    unit: 1/s
+  k1_bar:
+    value: 117.31555268270252
+    unit: 1/s^2
+  k2_bar:
+    value: 565.9218493724197
+    unit: 1/s
+  eps1:
+    value: 0.0
+    unit: adaptation gain
+  eps2:
+    value: 0.0
+    unit: adaptation gain
+  eps3:
+    value: 0.0
+    unit: adaptation gain
+  phi:
+    value: 0.0
+    unit: N/s^2
+nominal_model:
+  bulk_modulus:
+    value: 1000000000.0
+    unit: Pa
+  total_volume:
+    value: 0.00038
+    unit: m^3
+  piston_area:
+    value: 0.00188
+    unit: m^2
+  moving_mass:
+    value: 530.0
+    unit: kg
+  viscous_damping:
+    value: 7000.0
+    unit: N*s/m
+  sensor_stiffness:
+    value: 19000000.0
+    unit: N/m
+  leakage:
+    value: 6.9e-13
+    unit: m^3/(s*Pa)
+  disturbance_bandwidth:
+    value: 100.0
+    unit: rad/s
+  theta1:
+    value: 3.5471698113207544e-06
+    unit: m^2/kg
+  theta2:
+    value: 13.20754716981132
+    unit: 1/s
+  theta3:
+    value: 0.0018867924528301887
+    unit: 1/kg
+  theta4:
+    value: 19789473684.210526
+    unit: N/(m^3)
+  theta5:
+    value: 7.263157894736842
+    unit: 1/s
+  theta6:
+    value: 10526315789473.684
+    unit: Pa/m^3
+valve:
+  u_max:
+    value: 10.0
+    unit: V
+  rated_flow:
+    value: 0.0006333333333333333
+    unit: m^3/s
+  rated_pressure_drop:
+    value: 7000000.0
+    unit: Pa
+  supply_pressure:
+    value: 9000000.0
+    unit: Pa
+provenance:
+  toolkit_version: 0.1.0
+  source_revision: f0494ea70bc38e2682768b1de4f2b709b2b8917d
+  created_utc: '2026-12-13T12:06:07Z'
+  study: quickstart
+  study_hash: c7358b9d2caaef01
+  trial: 507
+  origin: optuna
+  optimizer: tpe
+  seed: 0
+  objectives:
+    rmse_mean: 18.233916731157212
+  per_scenario:
+    rmse_N@sine/step/ideal: 14.00603221948875
+    rmse_N@sine/random/ideal: 22.461801242825672
+    peak_error_N@sine/step/ideal: 109.97770840707199
+    peak_error_N@sine/random/ideal: 93.19452381540577
+    chattering_energy_V2@sine/step/ideal: 216.30833661090915
+    chattering_energy_V2@sine/random/ideal: 0.4041329959225642
+    saturation_fraction@sine/step/ideal: 0.0
+    saturation_fraction@sine/random/ideal: 0.0
+    diverged@sine/step/ideal: 0.0
+    diverged@sine/random/ideal: 0.0
+  scenarios:
+  - reference: sine
+    disturbance: step
+    sensors: ideal
+    seed: 0
+  - reference: sine
+    disturbance: random
+    sensors: ideal
+    seed: 0
+  duration_s: 2.0
+  n_sub: 10
+  nominal_model_origin:
+    source: MODEL.md §1 (paper Table 1)
+certificates:
+  violations: []
+  sampled_data:
+    sampled_data_certified: true
+    spectral_radius_max: 0.9999267495470332
+    worst_vertex: B_p*2,C_ip*5,beta_e*1.3,m_p*0.9 at F0=0 N
+    neutral_modes: 3
+    lmi_status: optimal
+  q_margin_lmi:
+    margin: 0.0017904982420368005
+    margin_eig: 0.0017904982420294268
+    positive_definite: true
+    solver: CLARABEL
+    status: optimal
+checksum: sha256:320cb0be00af9e1d697d2aa570ae017aea14a2bc5915daedba926b23bacab2cd
