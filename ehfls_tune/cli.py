@@ -100,6 +100,7 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
              disturbance, disturbance_file, sensors, duration, n_sub, seed, as_json, plot, trace, plant_file):
     """Simulate one controller on one scenario and print its metrics."""
     from .calibration.plantfile import PlantFileError, load_plant_file
+    from .model.parameters import PAPER_PARAMETERS
     from .model.scenarios import build_instances
     from .sim.simulate import simulate as run_simulation
 
@@ -127,12 +128,13 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         scenario = Scenario(reference=reference, disturbance=disturbance, sensors=sensors,
                             duration_s=duration_s, seed=seed_i, reference_file=reference_file,
                             disturbance_file=disturbance_file)
-        if plant_file is not None:   # plant from the file; controller model: gain file's, else the plant
-            plant = load_plant_file(plant_file).plant
-            nominal = loaded.nominal if loaded is not None else plant
-            scenario = build_instances([scenario], plant)
+        # the controller's model: the gain file's nominal model, else the plant file's, else
+        # MODEL.md §1; the simulated plant: the plant file's, else that same model
+        plant = load_plant_file(plant_file).plant if plant_file is not None else None
+        nominal = loaded.nominal if loaded is not None else plant if plant is not None else PAPER_PARAMETERS
+        scenario = build_instances([scenario], plant if plant is not None else nominal)
         result = run_simulation(spec, gains, scenario, options=opts, n_sub=n_sub_i,
-                                traces=bool(plot or trace), **({"nominal": nominal} if plant_file else {}))
+                                traces=bool(plot or trace), nominal=nominal)
     except (GainError, ScenarioError, GainFileError, PlantFileError) as exc:
         raise UserError(str(exc)) from None
     summary = result.run_summary()

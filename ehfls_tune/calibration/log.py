@@ -151,8 +151,8 @@ def load_log(path: str | Path) -> RigLog:
         r = int(np.argmax(jitter > SAMPLING_JITTER)) + 1
         raise LogError(f"{p}: time_s row {r + 2}: interval {dt[r - 1]:.6g} s vs median {ts:.6g} s; "
                        f"allowed: uniform sampling within {SAMPLING_JITTER:.0%} (resample the log first)")
-    duration = float(t[-1] - t[0])
-    if duration < MIN_DURATION_S:
+    duration = n * ts                 # n samples of one period each
+    if duration < MIN_DURATION_S * (1 - 1e-9):
         raise LogError(f"{p}: covers {duration:.6g} s; allowed: at least {MIN_DURATION_S:g} s")
     for name, values in columns.items():
         peak = float(np.max(np.abs(values)))
