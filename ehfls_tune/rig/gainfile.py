@@ -112,6 +112,7 @@ class Provenance(_Strict):
     toolkit_version: Text
     source_revision: Text
     created_utc: Text
+    nominal_model_origin: dict[Text, Any] | None = None   # where nominal_model came from (plant file)
     law_hash: Text | None = None     # the law source the gains were tuned with (absent in old files)
 
     def check_run_size(self, sample_rate_hz: float) -> tuple[int, int, int]:

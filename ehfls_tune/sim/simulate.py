@@ -95,19 +95,23 @@ class SimulationResult:
         n = self.traces.shape[-1] if self.traces is not None else 0
         return self._trace_chunk(candidate, instance, 0, n)
 
-    def trace_csv_size(self, candidate: int = 0, instance: int = 0) -> int:
+    def trace_csv_size(self, candidate: int = 0, instance: int = 0, table=None) -> int:
         """Estimated size [bytes] of :meth:`write_trace_csv` (formats 20 × 100 rows spread
         over the run)."""
         n = self.traces.shape[-1] if self.traces is not None else 0
-        header = len(",".join(self._trace_chunk(candidate, instance, 0, 0).columns)) + 1
+
+        def chunk(k0, k1):
+            frame = self._trace_chunk(candidate, instance, k0, k1)
+            return frame if table is None else table(frame, self.instances, instance, k0)
+        header = len(",".join(chunk(0, 0).columns)) + 1
         starts = sorted({int(k) for k in np.linspace(0, max(n - 100, 0), 20)})
-        rows = [self._trace_chunk(candidate, instance, k, min(k + 100, n)) for k in starts]
+        rows = [chunk(k, min(k + 100, n)) for k in starts]
         n_probe = sum(len(r) for r in rows)
         body = sum(len(r.to_csv(index=False, header=False).encode()) for r in rows)
         return int(header + body / max(n_probe, 1) * n)
 
     def write_trace_csv(self, path, candidate: int = 0, instance: int = 0,
-                        chunk_rows: int = 65_536) -> None:
+                        chunk_rows: int = 65_536, table=None) -> None:
         """Write :meth:`trace_frame` as CSV chunk by chunk (memory bounded by the chunk,
         not by the run length), atomically: an unwritable path is a one-line OutputError
         and a failed write leaves any previous file intact."""
@@ -119,6 +123,8 @@ class SimulationResult:
             with open(tmp, "w", newline="") as fh:
                 for k0 in range(0, max(n, 1), chunk_rows):
                     chunk = self._trace_chunk(candidate, instance, k0, min(k0 + chunk_rows, n))
+                    if table is not None:        # e.g. the rig-log columns (calibration/log.py)
+                        chunk = table(chunk, self.instances, instance, k0)
                     chunk.to_csv(fh, index=False, header=k0 == 0)
         atomic_write_with(path, write, "trace")
 
@@ -144,29 +150,34 @@ def trace_table(tr: np.ndarray, k0: int, sample_period_s: float, controller: str
     })
 
 
-def simulate_to_csv(path, controller, gains, scenario: Scenario, *, on_size: Callable[[int], None] | None = None,
-                    chunk_samples: int = 65_536, **kwargs) -> SimulationResult:
+def simulate_to_csv(path, controller, gains, scenario: Scenario | Instances, *,
+                    on_size: Callable[[int], None] | None = None, chunk_samples: int = 65_536,
+                    table: Callable[[pd.DataFrame, Instances, int, int], pd.DataFrame] | None = None,
+                    **kwargs) -> SimulationResult:
     """Simulate one run and stream its traces to the CSV ``path`` (columns of
-    :meth:`SimulationResult.trace_frame`) in time chunks: memory bounded by the chunk,
-    not the run length.  ``on_size(bytes)`` gets the estimated file size (from the first
-    chunk) before anything is written.  Atomic: a failed write is a one-line OutputError
-    and leaves any previous file intact."""
+    :meth:`SimulationResult.trace_frame`, or ``table(frame, instances, 0, k0)`` of each chunk)
+    in time chunks: memory bounded by the chunk, not the run length.  ``on_size(bytes)``
+    gets the estimated file size (from the first chunk) before anything is written.
+    Atomic: a failed write is a one-line OutputError and leaves any previous file intact."""
     from ..safe_io import atomic_write_with
 
     out: dict = {}
+    nominal = kwargs.get("nominal", PAPER_PARAMETERS)
+    name = controller if isinstance(controller, str) else controller.name
+    inst = scenario if isinstance(scenario, Instances) else build_instances([scenario], nominal)
 
     def write(tmp):
         with open(tmp, "w", newline="") as fh:
             def sink(k0, tr):
-                text = trace_table(tr[0, 0], k0, nominal.sample_period_s, name).to_csv(index=False, header=k0 == 0)
+                frame = trace_table(tr[0, 0], k0, nominal.sample_period_s, name)
+                if table is not None:
+                    frame = table(frame, inst, 0, k0)
+                text = frame.to_csv(index=False, header=k0 == 0)
                 if k0 == 0 and on_size is not None:
-                    n_t = round(scenario.duration_s / nominal.sample_period_s)
-                    on_size(int(len(text.encode()) * n_t / max(tr.shape[-1], 1)))
+                    on_size(int(len(text.encode()) * inst.n_samples / max(tr.shape[-1], 1)))
                 fh.write(text)
-            out["result"] = simulate(controller, gains, scenario, trace_sink=sink,
+            out["result"] = simulate(controller, gains, inst, trace_sink=sink,
                                      chunk_samples=chunk_samples, **kwargs)
-    nominal = kwargs.get("nominal", PAPER_PARAMETERS)
-    name = controller if isinstance(controller, str) else controller.name
     atomic_write_with(path, write, "trace")
     return out["result"]
 
