@@ -45,4 +45,9 @@ def test_streamed_csv_equals_the_trace_frame(tmp_path):
                                   "--gain", "eps2=0", "--gain", "eps3=0", "--disturbance", "step", "--duration",
                                   "0.5", "--trace", str(tmp_path / "cli.csv")])
     assert r.exit_code == 0, r.output
-    assert pd.read_csv(tmp_path / "cli.csv").equals(pd.read_csv(tmp_path / "t.csv"))
+    # the CLI writes a rig log (calibration/log.py): the log columns, then the trace columns
+    from ehfls_tune.calibration.log import log_frame, log_table
+
+    simulate_to_csv(tmp_path / "log.csv", s, g, sc, chunk_samples=64, options=o, table=log_table)
+    assert (tmp_path / "log.csv").read_text() == log_frame(ref).to_csv(index=False)
+    assert (tmp_path / "cli.csv").read_text() == (tmp_path / "log.csv").read_text()
