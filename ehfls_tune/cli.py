@@ -172,18 +172,24 @@ def paper_comparison_cmd(out, n_sub):
 @click.option("--quiet", is_flag=True, help="no progress bar")
 @click.option("--workers", type=click.IntRange(1, 256), default=1,
               help="local worker processes on the same storage (needs PostgreSQL for > 1)")
-def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers):
+@click.option("--overwrite", is_flag=True,
+              help="replace a results folder that holds results this run does not continue")
+def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite):
     """Run or resume a tuning study and write results/<study>/."""
-    from .tuning.runner import WorkerError, run_study
-    from .tuning.spec import StudyError
-    from .tuning.study import StorageLost, StudyMismatch
+    from .tuning.runner import run_study
 
     try:
         r = run_study(study_file, n_trials=n_trials, storage=storage, study_name=study_name,
-                      results_root=results_dir, progress=not quiet, workers=workers)
-    except (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost) as exc:
+                      results_root=results_dir, progress=not quiet, workers=workers, overwrite=overwrite)
+    except _study_errors() as exc:
         raise UserError(str(exc)) from None
     info = r.info
+    if r.interrupted:
+        click.echo(f"{r.study_name}: interrupted after finishing the current batch: {r.n_new} new trials kept; "
+                   f"{info['n_complete']} complete — results in {r.results_dir}/ (rerun to continue)", err=True)
+        sys.exit(130)
+    if r.up_to_date:
+        click.echo(f"{r.results_dir}/ is up to date: nothing new to compute, files left as they are")
     click.echo(f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {info['n_complete']} complete, "
                f"{info['n_feasible']} feasible; best trial {info['best_trial']}"
                + (f" {info['best']}" if info.get("best") else ""))
@@ -202,14 +208,12 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
     """Join a study on a shared storage and evaluate batches until its total is reached."""
     import os
 
-    from .tuning.runner import WorkerError, run_worker
-    from .tuning.spec import StudyError
-    from .tuning.study import StorageLost, StudyMismatch
+    from .tuning.runner import run_worker
 
     try:
         rep = run_worker(study_file, storage=storage, study_name=study_name, n_trials=n_trials,
                          rank=rank if rank is not None else os.getpid() % 100_000 + 1, progress=not quiet)
-    except (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost) as exc:
+    except _study_errors() as exc:
         raise UserError(str(exc)) from None
     if rep.interrupted:
         click.echo(f"interrupted after finishing the current batch: {rep.n_new} trials told", err=True)
@@ -335,9 +339,25 @@ def report(results_folder, output):
     """One self-contained HTML report of a study (for a rig change request)."""
     from .report.html import write_report
 
+    from .rig.export import ExportError
+
     if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
-    click.echo(f"wrote {write_report(results_folder, output)}")
+    try:
+        click.echo(f"wrote {write_report(results_folder, output)}")
+    except (ExportError, GainError, ScenarioError) as exc:
+        raise UserError(str(exc)) from None
+
+
+def _study_errors() -> tuple[type[Exception], ...]:
+    """Errors of run / worker that are the user's to fix: one line, exit 2."""
+    from .tuning.folder import FolderError
+    from .tuning.runner import WorkerError
+    from .tuning.spec import StudyError
+    from .tuning.storage import StorageError
+    from .tuning.study import StorageLost, StudyMismatch
+
+    return (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost, StorageError, FolderError)
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

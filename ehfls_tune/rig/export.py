@@ -54,13 +54,17 @@ def _plain(v):
 
 
 def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame]:
+    """study.json and trials.csv of a results folder; a damaged file → one-line ExportError."""
+    from ..tuning.folder import load_folder
+
     d = Path(results_dir)
     if not (d / "study.json").is_file() or not (d / "trials.csv").is_file():
         raise ExportError(f"{d}: not a results folder of a single-controller study "
                           "(needs study.json and trials.csv; run the study first)")
-    meta = json.loads((d / "study.json").read_text())
-    trials = pd.read_csv(d / "trials.csv")   # pandas >= 2 parses floats round-trip exactly
-    return StudySpec.model_validate(meta["spec"]), Path(meta.get("base_dir", ".")), trials
+    try:
+        return load_folder(d)     # pandas >= 2 parses floats round-trip exactly
+    except ValueError as exc:
+        raise ExportError(str(exc)) from None
 
 
 def pick_trial(df: pd.DataFrame, spec: StudySpec, trial: int | None, knee: bool) -> pd.Series:
@@ -119,7 +123,10 @@ def _scenario_record(s: ScenarioSpec, base: Path) -> dict:
 def export_trial_file(path: Path, problem: TuningProblem, study_name: str, trial: int, gains: dict,
                       row: pd.Series) -> None:
     """best.yaml of a results folder: the rig format, violations (if any) written in."""
-    WRITERS["yaml"](trial_document(problem, study_name, row, force=True), path)
+    from ..safe_io import atomic_write_with
+
+    doc = trial_document(problem, study_name, row, force=True)
+    atomic_write_with(path, lambda tmp: WRITERS["yaml"](doc, tmp), "best.yaml")
 
 
 def export(results_dir: str | Path, out: str | Path, *, trial: int | None = None, knee: bool = False,
@@ -128,11 +135,40 @@ def export(results_dir: str | Path, out: str | Path, *, trial: int | None = None
     if fmt not in WRITERS:
         raise ExportError(f"--format {fmt!r}; allowed: {', '.join(WRITERS)}")
     spec, base, df = load_results(results_dir)
+    check_export_target(out)
     problem = TuningProblem(spec, base)
     row = pick_trial(df, spec, trial, knee)
     doc = trial_document(problem, Path(results_dir).name, row, force)
     WRITERS[fmt](doc, out)
     return doc
+
+
+#: first-line markers of the files ``export`` writes (YAML, MATLAB, C header)
+EXPORT_MARKERS = ("ehfls_tune rig gain file", "ehfls_tune gain file")
+
+
+def is_previous_export(path: Path) -> bool:
+    """Whether ``path`` starts like a file written by ``export`` (its first line's marker)."""
+    try:
+        with open(path, "rb") as fh:
+            first = fh.read(200).split(b"\n", 1)[0].decode("utf-8", "replace")
+    except OSError:
+        return False
+    return any(m in first for m in EXPORT_MARKERS)
+
+
+def check_export_target(out: str | Path) -> None:
+    """Export writes only new files or its own previous exports — never a study's own files
+    (trials.csv, best.yaml, … of a results folder) nor any other existing file, even with --force."""
+    from ..tuning.folder import is_result_file
+
+    p = Path(out)
+    if is_result_file(p):
+        raise ExportError(f"-o {str(p)!r} is a file of the results folder {str(p.parent)!r}; export never "
+                          "replaces a study's own files — choose another -o")
+    if p.is_file() and not is_previous_export(p):
+        raise ExportError(f"-o {str(p)!r} exists and is not a gain file written by export; not replaced "
+                          "(also not with --force) — choose another -o or remove it yourself")
 
 
 def check_file(path: str | Path) -> dict:

@@ -276,7 +276,7 @@ def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc
             metrics[r, M_DIVERGED_K] = W[R_DIVK * L + l]
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(parallel=True, cache=True, error_model="numpy", nogil=True)  # nogil: Ctrl-C stays responsive
 def run_kernel(kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise, quant,
                delay, thresh, n_sub, want_trace, metrics, trace):
     """Simulate every run r = (candidate run_cand[r], instance run_inst[r]); fills

@@ -7,6 +7,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..report.figures import plot_traces
+from ..safe_io import atomic_write_text, atomic_write_with
 from ..report.paper import PAPER_TABLES
 from .problem import TuningProblem
 from .spec import ComparisonSpec
@@ -40,10 +41,11 @@ def write_comparison(spec: ComparisonSpec, base: Path, runs: list, root: Path) -
                 if label == "tuned":
                     traces.setdefault(inst, {})[f"{ctrl.name} (tuned)"] = res.trace_frame(0, j)
     table = pd.DataFrame(rows)
-    table.to_csv(root / "comparison.csv", index=False)
+    atomic_write_with(root / "comparison.csv", lambda tmp: table.to_csv(tmp, index=False))
     for inst, tr in traces.items():
-        plot_traces(tr, root / f"traces_{inst.replace('/', '_')}.png", title=f"tuned gains on {inst}")
-    (root / "comparison.md").write_text(_markdown(spec, table))
+        atomic_write_with(root / f"traces_{inst.replace('/', '_')}.png",
+                          lambda tmp, tr=tr, inst=inst: plot_traces(tr, tmp, title=f"tuned gains on {inst}"))
+    atomic_write_text(root / "comparison.md", _markdown(spec, table))
     return table
 
 

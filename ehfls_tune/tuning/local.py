@@ -72,7 +72,8 @@ def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> l
         runs.append(_plain(rec))
         study.set_user_attr(LOCAL_RUNS_ATTR, runs)
     if runs:
-        pd.DataFrame(runs).to_csv(out / "local_runs.csv", index=False)
+        from ..safe_io import atomic_write_with
+        atomic_write_with(out / "local_runs.csv", lambda tmp: pd.DataFrame(runs).to_csv(tmp, index=False))
     return runs
 
 
@@ -110,5 +111,6 @@ def run_scipy_de(problem: TuningProblem, study: optuna.Study, total: int, out: P
     summary = run_differential_evolution(problem, remaining, popsize=o.batch_size, seed=o.seed,
                                          penalty=o.penalty, record=record)
     study.set_user_attr("ehfls_scipy_de", _plain(summary))
-    (out / "scipy_de.json").write_text(json.dumps(_plain(summary), indent=1))
+    from ..safe_io import atomic_write_text
+    atomic_write_text(out / "scipy_de.json", json.dumps(_plain(summary), indent=1))
     return summary

@@ -13,6 +13,7 @@ import numpy as np
 import optuna
 import pandas as pd
 
+from ..safe_io import atomic_write_text, atomic_write_with
 from .problem import TuningProblem
 from .study import constraints_of, trial_record
 
@@ -84,11 +85,11 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 
     out.mkdir(parents=True, exist_ok=True)
-    (out / "study.json").write_text(json.dumps(
+    atomic_write_text(out / "study.json", json.dumps(
         {"spec": problem.spec.model_dump(mode="json"), "base_dir": str(Path(problem.base_dir).resolve()),
          "study_name": study_name}, indent=1))
     df = trials_frame(study, problem)
-    df.to_csv(out / "trials.csv", index=False)
+    atomic_write_with(out / "trials.csv", lambda tmp: df.to_csv(tmp, index=False))
     names = problem.objective_names
     info: dict = {"n_trials": int(len(df)), "n_complete": int((df.state == "COMPLETE").sum()),
                   "n_feasible": int(df.feasible.sum())}
@@ -96,23 +97,25 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     if len(names) > 1:
         feas = df[df.feasible]
         front = feas[pareto_mask(feas[names].to_numpy(float))] if len(feas) else feas
-        front.sort_values(names[0]).to_csv(out / "pareto.csv", index=False)
-        pareto_figure(df, names, out / "pareto.png", paper=None if paper is None else paper.F[0])
+        atomic_write_with(out / "pareto.csv", lambda tmp: front.sort_values(names[0]).to_csv(tmp, index=False))
+        atomic_write_with(out / "pareto.png", lambda tmp: pareto_figure(
+            df, names, tmp, paper=None if paper is None else paper.F[0]))
         info["n_pareto"] = int(len(front))
     best = best_trial_number(df, names)
     info["best_trial"] = best
-    convergence_figure(df, names[0], out / "convergence.png")
+    atomic_write_with(out / "convergence.png", lambda tmp: convergence_figure(df, names[0], tmp))
     if best is not None:
         row = df[df.number == best].iloc[0]
         gains = problem.gains_of({n: float(row[n]) for n in problem.names})
         ev = problem.evaluate_gains([gains], traces=True)
-        trace_figure(ev.result, out / "best_traces.png", title=f"{study_name}: trial {best}")
+        atomic_write_with(out / "best_traces.png",
+                          lambda tmp: trace_figure(ev.result, tmp, title=f"{study_name}: trial {best}"))
         write_best_yaml(out / "best.yaml", problem, study_name, int(best), gains, row)
         info["best"] = {n: float(row[n]) for n in names}
     from .local import LOCAL_RUNS_ATTR
     local_runs = study.user_attrs.get(LOCAL_RUNS_ATTR, [])
-    (out / "summary.md").write_text(_summary(problem, df, info, paper, study_name, storage)
-                                    + _local_summary(local_runs, problem.objective_names[0]))
+    atomic_write_text(out / "summary.md", _summary(problem, df, info, paper, study_name, storage)
+                      + _local_summary(local_runs, problem.objective_names[0]))
     return info
 
 

@@ -9,9 +9,12 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from .folder import (check_folder_owner, check_study_name, folder_state, folder_summary, results_path, safe_url,
+                     seed_storage_from_folder)
 from .problem import TuningProblem
 from .results import write_results
 from .spec import ComparisonSpec, StudySpec, load_study_file
+from .storage import check_storage_url
 from .study import default_storage, n_complete, open_study, run_batches
 
 
@@ -24,11 +27,13 @@ class StudyRun:
     info: dict
     n_new: int
     wall_s: float
+    interrupted: bool = False
+    up_to_date: bool = False      # nothing new: the folder already held exactly these results
 
 
 def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | None = None,
               study_name: str | None = None, results_root: str | Path = "results",
-              progress: bool = True, workers: int = 1) -> StudyRun:
+              progress: bool = True, workers: int = 1, overwrite: bool = False) -> StudyRun:
     """Run (or resume) the study in ``path`` up to its total trial count and write results.
 
     A comparison study runs one sub-study per controller (results/<name>/<controller>/)
@@ -40,13 +45,13 @@ def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | N
         if workers > 1:
             raise WorkerError("--workers applies to single-controller studies")
         return _run_comparison(spec, base, n_trials=n_trials, storage=storage, study_name=study_name,
-                               results_root=results_root, progress=progress)
-    out = Path(results_root) / (study_name or spec.name)
+                               results_root=results_root, progress=progress, overwrite=overwrite)
+    out = results_path(results_root, study_name or spec.name)
     check_concurrent_storage(storage or spec.storage or default_storage(out), workers)
     if workers > 1 and spec.optimizer.type == "scipy-de":
         raise WorkerError("--workers needs an Optuna optimizer; scipy-de runs in one process")
     return _run_single(spec, base, n_trials=n_trials, storage=storage, study_name=study_name,
-                       out=out, progress=progress, workers=workers, study_file=path)
+                       out=out, progress=progress, workers=workers, study_file=path, overwrite=overwrite)
 
 
 class WorkerError(RuntimeError):
@@ -54,15 +59,24 @@ class WorkerError(RuntimeError):
 
 
 def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, out: Path,
-                progress: bool, workers: int = 1, study_file: str | Path | None = None) -> StudyRun:
+                progress: bool, workers: int = 1, study_file: str | Path | None = None,
+                overwrite: bool = False) -> StudyRun:
     name = study_name or spec.name
+    check_study_name(name, "--study-name")
     out.mkdir(parents=True, exist_ok=True)
-    url = storage or spec.storage or default_storage(out)
+    url = storage if storage is not None else spec.storage or default_storage(out)
+    check_storage_url(url)
+    state = check_folder_owner(out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite)
     problem = TuningProblem(spec, base)
     study = open_study(spec, url, name)
+    if not overwrite and state.n_trials > 0 and not study.get_trials(deepcopy=False):
+        n = seed_storage_from_folder(study, out, problem)
+        print(f"{out}: no storage held its trials; rebuilt study {name!r} in {safe_url(url)} from "
+              f"{out / 'trials.csv'} ({n} trials)", file=sys.stderr)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
     t0 = time.perf_counter()
     n0 = n_complete(study)
+    rep = None
     if spec.optimizer.type == "scipy-de":
         from .local import run_scipy_de
         run_scipy_de(problem, study, total, out)
@@ -72,13 +86,45 @@ def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, o
         rep = run_batches(problem, study, total, progress=progress)
         if rep.interrupted:       # SIGINT: keep what is done, skip the local phase
             info = write_results(study, problem, out, name, url)
-            return StudyRun(spec, name, out, url, info, rep.n_new, rep.wall_s)
+            return StudyRun(spec, name, out, url, info, rep.n_new, rep.wall_s, interrupted=True)
+    n1 = n_complete(study)
     if spec.optimizer.local is not None:
         from .local import run_local_phase
         run_local_phase(problem, study, out)
-    n_new, wall = n_complete(study) - n0, time.perf_counter() - t0
+    # trials THIS process made (another run on the same storage may have added its own)
+    n_new = (rep.n_new if rep is not None else n1 - n0) + n_complete(study) - n1
+    wall = time.perf_counter() - t0
+    if not overwrite and n_new == 0 and up_to_date(out, name, spec.problem_hash(base), study):
+        info = folder_summary(out, problem.objective_names)
+        return StudyRun(spec, name, out, url, info, 0, wall, up_to_date=True)
     info = write_results(study, problem, out, name, url)
     return StudyRun(spec, name, out, url, info, n_new, wall)
+
+
+def stored_trials(url: str, study_name: str) -> list | None:
+    """The trials of ``study_name`` in ``url`` without creating anything (None: no such study)."""
+    from sqlalchemy.engine import make_url
+
+    if url.startswith("sqlite"):
+        db = make_url(url).database
+        if not db or not Path(db).is_file():
+            return None
+    from .study import make_storage, with_retries
+
+    st = make_storage(url)
+    try:
+        sid = with_retries(lambda: st.get_study_id_from_name(study_name), "open the study", retries=0)
+    except KeyError:
+        return None
+    return with_retries(lambda: st.get_all_trials(sid, deepcopy=False), "read the trials", retries=0)
+
+
+def up_to_date(out: Path, name: str, problem_hash: str, study) -> bool:
+    """The folder already holds this study's results for exactly the stored trials."""
+    state = folder_state(out)
+    return (state.study_name == name and state.problem_hash == problem_hash
+            and state.n_trials == len(study.get_trials(deepcopy=False))
+            and all((out / f).is_file() for f in ("summary.md", "convergence.png")))
 
 
 def check_concurrent_storage(url: str, workers: int) -> None:
@@ -117,6 +163,8 @@ def run_worker(path: str | Path, *, storage: str, study_name: str | None = None,
     if spec.optimizer.type == "scipy-de":
         raise WorkerError(f"{path}: optimizer.type scipy-de runs in one process (`ehfls-tune run`); "
                           "workers drive Optuna samplers")
+    check_study_name(study_name or spec.name, "--study-name")
+    check_storage_url(storage)
     problem = TuningProblem(spec, base)
     study = open_study(spec, storage, study_name or spec.name, rank=rank)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
@@ -124,17 +172,27 @@ def run_worker(path: str | Path, *, storage: str, study_name: str | None = None,
 
 
 def _run_comparison(spec: ComparisonSpec, base: Path, *, n_trials, storage, study_name, results_root,
-                    progress: bool) -> StudyRun:
+                    progress: bool, overwrite: bool = False) -> StudyRun:
     from .comparison import write_comparison
 
     name = study_name or spec.name
-    root = Path(results_root) / name
+    root = results_path(results_root, name)
     runs = []
     for sub in spec.studies():
         ctrl = sub.controller
         runs.append(_run_single(sub, base, n_trials=n_trials, storage=storage,
-                                study_name=f"{name}-{ctrl}", out=root / ctrl, progress=progress))
-    table = write_comparison(spec, base, runs, root)
+                                study_name=f"{name}-{ctrl}", out=root / ctrl, progress=progress,
+                                overwrite=overwrite))
+        if runs[-1].interrupted:
+            break
+    if any(r.interrupted for r in runs):
+        return StudyRun(spec, name, root, runs[0].storage, runs[-1].info, sum(r.n_new for r in runs),
+                        sum(r.wall_s for r in runs), interrupted=True)
+    if all(r.up_to_date for r in runs) and (root / "comparison.csv").is_file():
+        import pandas as pd
+        table = pd.read_csv(root / "comparison.csv")      # nothing new: the committed table stands
+    else:
+        table = write_comparison(spec, base, runs, root)
     info = {"n_complete": sum(r.info["n_complete"] for r in runs),
             "n_feasible": sum(r.info["n_feasible"] for r in runs),
             "best_trial": {r.spec.controller: r.info["best_trial"] for r in runs},

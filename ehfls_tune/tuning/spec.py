@@ -12,8 +12,7 @@ import math
 from pathlib import Path
 from typing import Literal
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from ..control import get_controller
 from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SENSORS, Scenario, Uncertainty
@@ -32,6 +31,13 @@ class StudyError(ValueError):
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bool_numbers(cls, data):   # strict types: YAML true/false is not a number
+        from .spec_checks import bool_where_number
+
+        return bool_where_number(cls, data)
+
 
 class GainRange(_Strict):
     """Search range of one tuned gain (defaults: the controller's gain space)."""
@@ -43,7 +49,7 @@ class GainRange(_Strict):
 
 class UncertaintySpec(_Strict):
     n_plants: int = Field(32, ge=1, le=4096)
-    seed: int = Field(0, ge=0)
+    seed: int = Field(0, ge=0, le=2**31 - 1)
     include_nominal: bool = False
     ranges: dict[str, tuple[float, float]] | None = None
 
@@ -65,7 +71,7 @@ class ScenarioSpec(_Strict):
     reference: Literal[REFERENCES] = "sine"  # type: ignore[valid-type]
     disturbance: Literal[DISTURBANCES] = "none"  # type: ignore[valid-type]
     sensors: Literal[SENSORS] = "ideal"  # type: ignore[valid-type]
-    seed: int = Field(0, ge=0)
+    seed: int = Field(0, ge=0, le=2**31 - 1)
     reference_file: str | None = None
     disturbance_file: str | None = None
     uncertainty: UncertaintySpec | None = None
@@ -114,6 +120,9 @@ class ConstraintSpec(_Strict):
             object.__setattr__(self, "min", 0.0)
         if self.type in ("saturation_fraction", "peak_error", "rmse", "chattering_energy") and self.max is None:
             raise ValueError(f"constraint {self.type} needs 'max'")
+        from .spec_checks import check_constraint_bounds
+
+        check_constraint_bounds(self)
         return self
 
 
@@ -138,7 +147,7 @@ class OptimizerSpec(_Strict):
                                         description="surrogate widths per call site (gradient path)")
     n_trials: int = Field(100, ge=1, le=1_000_000)
     batch_size: int = Field(32, ge=1, le=65_536)
-    seed: int = Field(0, ge=0)
+    seed: int = Field(0, ge=0, le=2**32 - 1)
     penalty: float = Field(1e3, ge=0, description="CMA-ES: objective += penalty × Σ max(g, 0)")
     n_startup_trials: int | None = Field(None, ge=0)
 
@@ -206,6 +215,9 @@ class StudySpec(_Strict):
             raise ValueError("optimizer.sampler motpe needs at least two objectives")
         if any(c.type in ("q_margin",) for c in self.constraints) and self.controller != "rasmc":
             raise ValueError("constraint q_margin applies to controller rasmc only")
+        from .spec_checks import check_names
+
+        check_names(self)
         return self
 
     # -------------------------------------------------------------- helpers
@@ -218,12 +230,25 @@ class StudySpec(_Strict):
     def build_scenarios(self, base: Path) -> list[Scenario]:
         return [s.build(self.duration_s, base) for s in self.scenarios]
 
-    def problem_hash(self) -> str:
-        """Hash of everything that defines the problem (not the budget, storage or seed)."""
+    _base_dir: Path | None = PrivateAttr(None)
+
+    def with_base(self, base: str | Path) -> StudySpec:
+        """This spec with the folder its relative file paths resolve under (for the hash)."""
+        self._base_dir = Path(base)
+        return self
+
+    def problem_hash(self, base: str | Path | None = None) -> str:
+        """Hash of everything that defines the problem (not the budget, storage or seed),
+        including the sha256 of every recorded ``file`` signal's contents."""
+        from .spec_checks import file_digests
+
         d = self.model_dump(mode="json")
         d.pop("description", None)
         d.pop("storage", None)
         d["optimizer"] = {k: v for k, v in d["optimizer"].items() if k in ("sampler", "penalty")}
+        digests = file_digests(self, Path(base) if base is not None else self._base_dir or Path("."))
+        if digests:
+            d["file_sha256"] = digests
         blob = json.dumps(d, sort_keys=True).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
 
@@ -250,6 +275,18 @@ class ComparisonSpec(_Strict):
     objectives: list[ObjectiveSpec] = Field(min_length=1, max_length=4)
     optimizer: OptimizerSpec = OptimizerSpec()
     storage: str | None = None
+    _base_dir: Path | None = PrivateAttr(None)
+
+    @model_validator(mode="after")
+    def _names(self):
+        from .spec_checks import check_names
+
+        check_names(self)
+        return self
+
+    def with_base(self, base: str | Path) -> ComparisonSpec:
+        self._base_dir = Path(base)
+        return self
 
     def studies(self) -> list[StudySpec]:
         shared = self.model_dump(mode="python", exclude={"controllers", "name", "description"})
@@ -257,7 +294,8 @@ class ComparisonSpec(_Strict):
         for ctrl, entry in self.controllers.items():
             d = {**shared, **entry.model_dump(mode="python"), "controller": ctrl,
                  "name": f"{self.name}-{ctrl}", "description": f"{self.description} ({ctrl})"}
-            out.append(StudySpec.model_validate(d))
+            sub = StudySpec.model_validate(d)
+            out.append(sub.with_base(self._base_dir) if self._base_dir is not None else sub)
         return out
 
 
@@ -271,22 +309,27 @@ def load_study(path: str | Path) -> tuple[StudySpec, Path]:
 
 def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]:
     """Load and validate a study file (single-controller or comparison)."""
+    from ..safe_io import InputError, load_yaml_file
+    from .spec_checks import check_file_paths, check_finite
+
     p = Path(path)
     try:
-        text = p.read_text()
-    except OSError as exc:
-        raise StudyError(f"{p}: cannot read ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise StudyError(f"{p}: not valid YAML ({str(exc).splitlines()[0]})") from None
+        data = load_yaml_file(p, "study file")
+    except InputError as exc:
+        raise StudyError(str(exc)) from None
     if not isinstance(data, dict):
         raise StudyError(f"{p}: expected a mapping of study keys at the top level")
     model = ComparisonSpec if "controllers" in data else StudySpec
+    bad = check_finite(model, data)
+    if bad:
+        raise StudyError(f"{p}: {bad}")
     try:
-        spec = model.model_validate(data)
+        spec = model.model_validate(data).with_base(p.parent)
         if isinstance(spec, ComparisonSpec):
             spec.studies()
+        bad = check_file_paths(spec, p.parent)
+        if bad:
+            raise ValueError(bad)
         return spec, p.parent
     except ValidationError as exc:
         err = exc.errors()[0]
@@ -296,7 +339,10 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             msg = "unknown key"
         elif err["type"] == "literal_error":
             msg = f"got {err.get('input')!r}; allowed: {err['ctx']['expected']}"
-        return_msg = f"{p}: {loc}: {msg}"
+        if err["type"] in ("int_parsing", "int_type", "int_from_float", "float_parsing", "float_type",
+                           "greater_than", "greater_than_equal", "less_than", "less_than_equal"):
+            msg = f"got {err.get('input')!r}; " + msg[0].lower() + msg[1:]
+        return_msg = f"{p}: {loc}: {msg}" if loc != "(top level)" or err["type"] != "value_error" else f"{p}: {msg}"
         raise StudyError(return_msg) from None
     except ValueError as exc:  # GainError / ScenarioError raised inside validators
         raise StudyError(f"{p}: {exc}") from None

@@ -59,12 +59,20 @@ def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
     return list(trial_record(trial).get("constraints", [1.0]))
 
 
+def sampler_seed(seed: int, rank: int = 0, n_existing: int = 0) -> int:
+    """The study seed itself for a fresh single run; otherwise a 32-bit seed derived from
+    (seed, rank, n_existing) by numpy's SeedSequence: always in [0, 2**32)."""
+    if rank == 0 and n_existing == 0:
+        return int(seed) % 2**32
+    return int(np.random.SeedSequence([int(seed), int(rank), int(n_existing)]).generate_state(1)[0])
+
+
 def make_sampler(spec: StudySpec, rank: int = 0, n_existing: int = 0) -> optuna.samplers.BaseSampler:
     """The study's sampler.  Its seed is the study seed shifted by the worker ``rank`` and by
     the number of trials already stored, so that parallel workers and resumed runs never
     replay an earlier random stream (reproducible: it depends only on seed, rank, history)."""
     o = spec.optimizer
-    seed = o.seed + 7919 * rank + 104729 * n_existing
+    seed = sampler_seed(o.seed, rank, n_existing)
     startup = o.n_startup_trials if o.n_startup_trials is not None else max(10, o.batch_size)
     if o.sampler in ("tpe", "motpe"):
         return optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup,
@@ -85,9 +93,11 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
     """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
     ``synchronous=NORMAL``: durable across a killed process (not across power loss) and
     several times faster per trial than the default rollback journal."""
+    from .storage import check_storage_url, engine_kwargs
+
     storage = optuna.storages.RDBStorage(
-        url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-        engine_kwargs={} if url.startswith("sqlite") else {"pool_pre_ping": True})
+        check_storage_url(url), heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+        engine_kwargs=engine_kwargs(url))
     if url.startswith("sqlite"):
         from sqlalchemy import event
 
@@ -105,9 +115,9 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
 def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) -> optuna.Study:
     """Create or load the study; refuse one stored with another problem hash."""
     directions = ["minimize"] * len(spec.objectives)
-    study = with_retries(lambda: optuna.create_study(
+    study = with_retries(lambda: optuna.create_study(   # nothing to recover yet: no retries
         storage=make_storage(storage), study_name=study_name, directions=directions,
-        sampler=make_sampler(spec, rank), load_if_exists=True), "open the study")
+        sampler=make_sampler(spec, rank), load_if_exists=True), "open the study", retries=0)
     n_existing = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
     if n_existing or rank:
         study.sampler = make_sampler(spec, rank, n_existing)
@@ -156,9 +166,16 @@ def with_retries(fn, what: str, retries: int | None = None, first_wait_s: float 
     for attempt in range(n + 1):
         try:
             return fn()
-        except (OperationalError, DBAPIError) as exc:
+        except (OperationalError, DBAPIError, optuna.exceptions.StorageInternalError) as exc:
+            from .storage import cause_of, is_permanent
+
+            exc = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
+
+            if is_permanent(exc):
+                raise StorageLost(f"study storage failed while trying to {what}: {cause_of(exc)} — not retried "
+                                  "(waiting cannot fix this); finished trials are safe") from None
             if attempt == n:
-                msg = str(exc).strip().splitlines()[0]
+                msg = cause_of(exc)
                 raise StorageLost(f"lost the study storage while trying to {what} ({msg}); gave up after "
                                   f"{n} retries — finished trials are safe, this batch's trials will be "
                                   "failed by the heartbeat; rerun to continue") from None
@@ -276,11 +293,18 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
                     time.sleep(poll_s)
                     continue
                 n = min(spec.optimizer.batch_size, free)
-                asked = [with_retries(study.ask, "ask for a trial") for _ in range(n)]
-                trials = _claim(study, asked, n_trials)
+                asked: list = []
+                try:
+                    for _ in range(n):
+                        asked.append(with_retries(study.ask, "ask for a trial"))
+                    trials = _claim(study, asked, n_trials)
+                    if trials:
+                        done += _evaluate_and_tell(problem, study, trials, origin, penalise, stop)
+                except BaseException as exc:   # never leave RUNNING trials behind
+                    _fail_unfinished(study, asked, exc)
+                    raise
                 if not trials:
                     continue
-                done += _evaluate_and_tell(problem, study, trials, origin, penalise)
                 if bar is not None:
                     bar.update(min(len(trials), bar.total - bar.n))
                     best = best_feasible_value(study)
@@ -292,20 +316,49 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
     return RunReport(study, done, time.perf_counter() - start, interrupted)
 
 
+def _fail_unfinished(study: optuna.Study, trials: list, exc: BaseException) -> None:
+    """Tell FAIL every trial of ``trials`` still RUNNING (best effort: the original error wins)."""
+    reason = f"{type(exc).__name__}: {exc}".strip().splitlines()[0][:500] if str(exc) else type(exc).__name__
+    for t in trials:
+        try:
+            if study._storage.get_trial(t._trial_id).state != TrialState.RUNNING:
+                continue
+            t.set_user_attr("error", reason)
+            study.tell(t, state=TrialState.FAIL)
+        except Exception:  # noqa: BLE001 - storage gone: the heartbeat fails them later
+            pass
+
+
+def _evaluate_abandonable(problem: TuningProblem, X: np.ndarray, stop=None):
+    """``problem.evaluate(X)`` in a helper thread while the main thread waits, so that a
+    second Ctrl-C (raised by :class:`_StopFlag` in the main thread) abandons the batch at
+    once instead of after the compiled call returns."""
+    if stop is None or threading.current_thread() is not threading.main_thread():
+        return problem.evaluate(X)
+    box: dict = {}
+
+    def work():
+        try:
+            box["ev"] = problem.evaluate(X)
+        except BaseException as exc:  # noqa: BLE001 - handed to the main thread
+            box["exc"] = exc
+
+    th = threading.Thread(target=work, name="ehfls-evaluate", daemon=True)
+    th.start()
+    while th.is_alive():
+        th.join(0.05)
+    if "exc" in box:
+        raise box["exc"]
+    return box["ev"]
+
+
 def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list, origin: str,
-                       penalise: bool) -> int:
+                       penalise: bool, stop=None) -> int:
     spec = problem.spec
     t0 = time.perf_counter()
-    try:
-        with _Heartbeat(study, [t._trial_id for t in trials]):
-            X = np.vstack([suggest(t, problem) for t in trials])
-            ev = problem.evaluate(X)
-    except BaseException as exc:  # a failing or abandoned batch never corrupts the study
-        reason = f"{type(exc).__name__}: {exc}"
-        for t in trials:
-            with_retries(lambda t=t: t.set_user_attr("error", reason), "tell")
-            with_retries(lambda t=t: study.tell(t, state=TrialState.FAIL), "tell")
-        raise
+    with _Heartbeat(study, [t._trial_id for t in trials]):
+        X = np.vstack([suggest(t, problem) for t in trials])
+        ev = _evaluate_abandonable(problem, X, stop)
     dt = (time.perf_counter() - t0) / len(trials)
     for i, t in enumerate(trials):
         g = [float(v) for v in ev.G[i]]

@@ -1,0 +1,189 @@
+"""Study-file checks that pydantic's field types do not make by themselves.
+
+* strict numbers: YAML ``true``/``false`` is refused where a number is expected;
+* every number finite (``.inf``, ``.nan`` refused at load time, with the key and range);
+* a constraint takes only the bound it uses (``min`` for ``q_margin``, none for
+  ``sampled_data``, ``max`` for metric constraints);
+* safe study names, distinct objectives;
+* ``file`` signals: paths resolve inside the study file's folder, contents hashed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import types
+import typing
+from pathlib import Path
+
+from pydantic import BaseModel
+
+FILE_KEYS = ("reference_file", "disturbance_file")
+
+
+# ---------------------------------------------------------------- strict numbers
+
+def _args(ann) -> tuple:
+    origin = typing.get_origin(ann)
+    if origin in (typing.Union, types.UnionType):
+        return typing.get_args(ann)
+    return (ann,)
+
+
+def _wants_number(ann) -> bool:
+    args = _args(ann)
+    return any(a in (int, float) for a in args) and bool not in args
+
+
+def _find_bool(ann, value, path: str) -> str | None:
+    if isinstance(value, bool):
+        return path if _wants_number(ann) else None
+    for a in _args(ann):
+        origin, sub = typing.get_origin(a), typing.get_args(a)
+        if origin is dict and isinstance(value, dict) and len(sub) == 2:
+            for k, v in value.items():
+                hit = _find_bool(sub[1], v, f"{path}.{k}")
+                if hit:
+                    return hit
+        elif origin in (tuple, list) and isinstance(value, (list, tuple)) and sub:
+            for i, v in enumerate(value):
+                hit = _find_bool(sub[0] if origin is list or len(sub) == 1 or sub[-1] is Ellipsis
+                                 else sub[min(i, len(sub) - 1)], v, f"{path}.{i}")
+                if hit:
+                    return hit
+    return None
+
+
+def bool_where_number(model: type[BaseModel], data):
+    """Refuse ``true``/``false`` given for a numeric field (pydantic would read 1/0)."""
+    if not isinstance(data, dict):
+        return data
+    for name, field in model.model_fields.items():
+        key = field.alias or name
+        for k in (key, name):
+            if k in data:
+                hit = _find_bool(field.annotation, data[k], k)
+                if hit:
+                    raise ValueError(f"{hit}: got a boolean (true/false); allowed: a number")
+                break
+    return data
+
+
+# ---------------------------------------------------------------- finite numbers
+
+def _model_of(ann):
+    for a in _args(ann):
+        if isinstance(a, type) and issubclass(a, BaseModel):
+            return a
+        origin, sub = typing.get_origin(a), typing.get_args(a)
+        if origin in (dict, list, tuple) and sub:
+            inner = _model_of(sub[-1] if origin is dict else sub[0])
+            if inner is not None:
+                return inner
+    return None
+
+
+def _range_of(model, key: str) -> str:
+    """'> 0, <= 3600' from the field's pydantic constraints (empty when unknown)."""
+    if model is None:
+        return ""
+    field = model.model_fields.get(key) or next(
+        (f for f in model.model_fields.values() if f.alias == key), None)
+    if field is None:
+        return ""
+    parts = []
+    for m in field.metadata:
+        for attr, op in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")):
+            v = getattr(m, attr, None)
+            if v is not None:
+                parts.append(f"{op} {v:g}")
+    return ", ".join(parts)
+
+
+def check_finite(model: type[BaseModel], data, path: str = "") -> str | None:
+    """First non-finite number in ``data`` as 'key=value; allowed: …' (None: all finite)."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            field = model.model_fields.get(k) if model is not None else None
+            if field is None and model is not None:
+                field = next((f for f in model.model_fields.values() if f.alias == k), None)
+            if isinstance(v, float) and not math.isfinite(v):
+                rng = _range_of(model, str(k))
+                return f"{path}{k}={v}; allowed: finite numbers" + (f" {rng}" if rng else "")
+            inner = _model_of(field.annotation) if field is not None else model
+            hit = check_finite(inner, v, f"{path}{k}.")
+            if hit:
+                return hit
+    elif isinstance(data, (list, tuple)):
+        for i, v in enumerate(data):
+            if isinstance(v, float) and not math.isfinite(v):
+                return f"{path}{i}={v}; allowed: finite numbers"
+            hit = check_finite(model, v, f"{path}{i}.")
+            if hit:
+                return hit
+    return None
+
+
+# ---------------------------------------------------------------- constraints, names
+
+def check_constraint_bounds(c) -> None:
+    """A constraint takes only the bound it uses."""
+    if c.type == "sampled_data" and (c.min is not None or c.max is not None):
+        raise ValueError("constraint sampled_data takes no 'min' or 'max' (it is the certificate itself)")
+    if c.type == "q_margin" and c.max is not None:
+        raise ValueError("constraint q_margin takes 'min' only (λ_min(Q) >= min)")
+    if c.type not in ("q_margin", "sampled_data") and c.min is not None:
+        raise ValueError(f"constraint {c.type} takes 'max' only (worst case <= max)")
+
+
+def check_names(spec) -> None:
+    """Safe study name (one path component) and distinct objectives."""
+    from .folder import FolderError, check_study_name
+
+    try:
+        check_study_name(spec.name, "name")
+    except FolderError as exc:
+        raise ValueError(str(exc)) from None
+    labels = [o.label for o in spec.objectives]
+    dup = sorted({x for x in labels if labels.count(x) > 1})
+    if dup:
+        raise ValueError(f"objectives: {', '.join(dup)} given twice; allowed: distinct objectives")
+
+
+# ---------------------------------------------------------------- recorded signal files
+
+def _scenario_files(spec):
+    for i, s in enumerate(spec.scenarios):
+        for key in FILE_KEYS:
+            v = getattr(s, key)
+            if v is not None:
+                yield i, key, v
+
+
+def check_file_paths(spec, base: Path) -> str | None:
+    """A scenario file must resolve inside the study file's folder (None: all do)."""
+    root = Path(base).resolve()
+    for i, key, v in _scenario_files(spec):
+        if "\x00" in v:
+            return f"scenarios.{i}.{key}: contains a NUL character"
+        target = (root / v).resolve()
+        if not target.is_relative_to(root):
+            return (f"scenarios.{i}.{key} {v!r} leaves the study file's folder {str(root)!r}; allowed: "
+                    "a path inside that folder (put the recording beside the study file)")
+    return None
+
+
+def file_digests(spec, base: Path) -> dict[str, str]:
+    """sha256 of each recorded signal file, keyed 'scenario.key' ('missing' when unreadable)."""
+    out = {}
+    for i, key, v in _scenario_files(spec):
+        p = Path(base) / v
+        try:
+            h = hashlib.sha256()
+            with open(p, "rb") as fh:
+                for chunk in iter(lambda: fh.read(1 << 20), b""):
+                    h.update(chunk)
+            out[f"{i}.{key}"] = h.hexdigest()
+        except OSError:
+            out[f"{i}.{key}"] = "missing"
+    return out
