@@ -183,6 +183,8 @@ def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, 
                       results_root=results_dir, progress=not quiet, workers=workers, overwrite=overwrite)
     except _study_errors() as exc:
         raise UserError(str(exc)) from None
+    except KeyboardInterrupt:
+        _abandoned()
     info = r.info
     if r.interrupted:
         click.echo(f"{r.study_name}: interrupted after finishing the current batch: {r.n_new} new trials kept; "
@@ -215,6 +217,8 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
                          rank=rank if rank is not None else os.getpid() % 100_000 + 1, progress=not quiet)
     except _study_errors() as exc:
         raise UserError(str(exc)) from None
+    except KeyboardInterrupt:
+        _abandoned()
     if rep.interrupted:
         click.echo(f"interrupted after finishing the current batch: {rep.n_new} trials told", err=True)
         sys.exit(130)
@@ -347,6 +351,12 @@ def report(results_folder, output):
         click.echo(f"wrote {write_report(results_folder, output)}")
     except (ExportError, GainError, ScenarioError) as exc:
         raise UserError(str(exc)) from None
+
+
+def _abandoned() -> None:
+    click.echo("ehfls-tune: interrupted twice: abandoned the batch in progress (its trials are marked FAIL); "
+               "finished trials are kept in the storage — rerun to continue", err=True)
+    sys.exit(130)
 
 
 def _study_errors() -> tuple[type[Exception], ...]:

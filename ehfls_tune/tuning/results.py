@@ -41,8 +41,8 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
         row.update(rec.get("per_scenario", {}))
         row["duration_s"] = rec.get("eval_s", np.nan)
         row["datetime_complete"] = t.datetime_complete.isoformat() if t.datetime_complete else ""
-        if "error" in t.user_attrs:
-            row["error"] = t.user_attrs["error"]
+        if "error" in t.user_attrs or "ehfls_error" in t.system_attrs:
+            row["error"] = t.user_attrs.get("error", t.system_attrs.get("ehfls_error"))
         rows.append(row)
     return pd.DataFrame(rows)
 

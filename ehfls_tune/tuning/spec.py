@@ -339,9 +339,6 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             msg = "unknown key"
         elif err["type"] == "literal_error":
             msg = f"got {err.get('input')!r}; allowed: {err['ctx']['expected']}"
-        if err["type"] in ("int_parsing", "int_type", "int_from_float", "float_parsing", "float_type",
-                           "greater_than", "greater_than_equal", "less_than", "less_than_equal"):
-            msg = f"got {err.get('input')!r}; " + msg[0].lower() + msg[1:]
         return_msg = f"{p}: {loc}: {msg}" if loc != "(top level)" or err["type"] != "value_error" else f"{p}: {msg}"
         raise StudyError(return_msg) from None
     except ValueError as exc:  # GainError / ScenarioError raised inside validators

@@ -219,12 +219,22 @@ class _StopFlag:
 
     def __init__(self):
         self.requested = False
+        self.abandon = False      # second SIGINT seen
+        self.waiting = False      # main thread only waits for the evaluation: safe to raise at once
         self._old = None
 
     def _handler(self, signum, frame):
         if self.requested:
-            raise KeyboardInterrupt
+            self.abandon = True
+            if self.waiting:      # never inside a storage call: no trial half-created
+                raise KeyboardInterrupt
+            return
         self.requested = True
+
+    def check(self):
+        """Raise KeyboardInterrupt if a second SIGINT arrived (called between storage calls)."""
+        if self.abandon:
+            raise KeyboardInterrupt
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
@@ -297,6 +307,9 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
                 try:
                     for _ in range(n):
                         asked.append(with_retries(study.ask, "ask for a trial"))
+                        stop.check()
+                        if stop.requested:   # Ctrl-C while asking: this batch is what was asked
+                            break
                     trials = _claim(study, asked, n_trials)
                     if trials:
                         done += _evaluate_and_tell(problem, study, trials, origin, penalise, stop)
@@ -319,13 +332,12 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
 def _fail_unfinished(study: optuna.Study, trials: list, exc: BaseException) -> None:
     """Tell FAIL every trial of ``trials`` still RUNNING (best effort: the original error wins)."""
     reason = f"{type(exc).__name__}: {exc}".strip().splitlines()[0][:500] if str(exc) else type(exc).__name__
+    storage = study._storage
     for t in trials:
-        try:
-            if study._storage.get_trial(t._trial_id).state != TrialState.RUNNING:
-                continue
-            t.set_user_attr("error", reason)
-            study.tell(t, state=TrialState.FAIL)
-        except Exception:  # noqa: BLE001 - storage gone: the heartbeat fails them later
+        try:   # one transaction per trial; a trial already told raises and is skipped
+            if storage.set_trial_state_values(t._trial_id, TrialState.FAIL):
+                storage.set_trial_system_attr(t._trial_id, "ehfls_error", reason)
+        except Exception:  # noqa: BLE001 - finished already, or storage gone (heartbeat fails them)
             pass
 
 
@@ -344,9 +356,15 @@ def _evaluate_abandonable(problem: TuningProblem, X: np.ndarray, stop=None):
             box["exc"] = exc
 
     th = threading.Thread(target=work, name="ehfls-evaluate", daemon=True)
+    stop.check()
     th.start()
-    while th.is_alive():
-        th.join(0.05)
+    stop.waiting = True
+    try:
+        while th.is_alive():
+            th.join(0.05)
+    finally:
+        stop.waiting = False
+    stop.check()
     if "exc" in box:
         raise box["exc"]
     return box["ev"]
