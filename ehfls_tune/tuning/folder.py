@@ -69,6 +69,7 @@ class FolderState:
     problem_hash: str | None
     n_trials: int
     first_params: dict | None
+    file_sha256: dict | None = None
 
     @property
     def empty(self) -> bool:
@@ -87,7 +88,7 @@ def folder_state(out: Path) -> FolderState:
         meta = json.loads(read_text_file(meta_p, "study.json"))
         spec = StudySpec.model_validate(meta["spec"])
         name = str(meta.get("study_name") or out.name)
-        h = spec.problem_hash(Path(meta.get("base_dir", ".")))
+        h = meta.get("problem_hash") or spec.problem_hash(Path(meta.get("base_dir", ".")))  # as recorded
     except (InputError, ValueError, KeyError, TypeError):
         return FolderState("(unreadable study.json)", None, 0, None)
     try:
@@ -98,7 +99,7 @@ def folder_state(out: Path) -> FolderState:
     first = None
     if len(df) and all(g in df.columns for g in gains):
         first = {g: float(df[g].iloc[0]) for g in gains}
-    return FolderState(name, h, len(df), first)
+    return FolderState(name, h, len(df), first, meta.get("file_sha256"))
 
 
 def read_trials_csv(path: Path):
@@ -178,7 +179,7 @@ def _same_params(a: dict, b: dict) -> bool:
 
 
 def check_folder_owner(out: Path, study_name: str, problem_hash: str, storage_trials: list | None,
-                       storage: str, overwrite: bool = False) -> FolderState:
+                       storage: str, overwrite: bool = False, spec=None) -> FolderState:
     """Refuse to write ``out`` when it holds results this run would not continue.
 
     ``storage_trials``: the study's trials in the storage (None: the storage has no such study).
@@ -189,6 +190,13 @@ def check_folder_owner(out: Path, study_name: str, problem_hash: str, storage_tr
         return state
     way_out = "nothing written — use --results-dir DIR (or --study-name NEW) for a new folder, or --overwrite to replace them"
     if state.study_name == study_name and state.problem_hash != problem_hash:
+        if spec is not None and state.file_sha256:
+            from .spec_checks import changed_files, file_digests
+
+            changed = changed_files(spec, state.file_sha256, file_digests(spec, spec._base_dir or Path(".")))
+            if changed:
+                raise FolderError(f"{out} holds results of study {study_name!r} scored before {changed} changed; "
+                                  f"{way_out}")
         raise FolderError(f"{out} holds results of study {study_name!r} made for another problem definition "
                           f"(hash {state.problem_hash}; this file {problem_hash}); {way_out}")
     if state.study_name != study_name:

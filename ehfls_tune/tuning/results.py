@@ -87,7 +87,8 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out / "study.json", json.dumps(
         {"spec": problem.spec.model_dump(mode="json"), "base_dir": str(Path(problem.base_dir).resolve()),
-         "study_name": study_name}, indent=1))
+         "study_name": study_name, "problem_hash": problem.spec.problem_hash(problem.base_dir),
+         **_file_record(problem)}, indent=1))
     df = trials_frame(study, problem)
     atomic_write_with(out / "trials.csv", lambda tmp: df.to_csv(tmp, index=False))
     names = problem.objective_names
@@ -117,6 +118,14 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     atomic_write_text(out / "summary.md", _summary(problem, df, info, paper, study_name, storage)
                       + _local_summary(local_runs, problem.objective_names[0]))
     return info
+
+
+def _file_record(problem: TuningProblem) -> dict:
+    """sha256 of the study's recorded signal files (none: no key, study.json unchanged)."""
+    from .spec_checks import file_digests
+
+    d = file_digests(problem.spec, Path(problem.base_dir))
+    return {"file_sha256": d} if d else {}
 
 
 def write_best_yaml(path: Path, problem: TuningProblem, study_name: str, trial: int,

@@ -66,7 +66,8 @@ def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, o
     out.mkdir(parents=True, exist_ok=True)
     url = storage if storage is not None else spec.storage or default_storage(out)
     check_storage_url(url)
-    state = check_folder_owner(out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite)
+    state = check_folder_owner(out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite,
+                               spec=spec)
     problem = TuningProblem(spec, base)
     study = open_study(spec, url, name)
     if not overwrite and state.n_trials > 0 and not study.get_trials(deepcopy=False):

@@ -187,3 +187,12 @@ def file_digests(spec, base: Path) -> dict[str, str]:
         except OSError:
             out[f"{i}.{key}"] = "missing"
     return out
+
+
+def changed_files(spec, recorded: dict[str, str], now: dict[str, str]) -> str | None:
+    """'scenarios.0.reference_file 'x.csv'' of the first file whose sha256 differs (None: none)."""
+    for key, digest in now.items():
+        if key in recorded and recorded[key] != digest:
+            i, field = key.split(".", 1)
+            return f"scenarios.{i}.{field} {getattr(spec.scenarios[int(i)], field)!r}"
+    return None

@@ -37,6 +37,7 @@ GRACE_S = int(os.environ.get("EHFLS_GRACE_S", "20"))
 
 HASH_ATTR = "ehfls_problem_hash"
 SPEC_ATTR = "ehfls_spec"
+FILES_ATTR = "ehfls_file_sha256"   # sha256 of each recorded signal file, when the study was created
 
 
 class StudyMismatch(RuntimeError):
@@ -93,11 +94,17 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
     """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
     ``synchronous=NORMAL``: durable across a killed process (not across power loss) and
     several times faster per trial than the default rollback journal."""
-    from .storage import check_storage_url, engine_kwargs
+    from sqlalchemy.exc import SQLAlchemyError
 
-    storage = optuna.storages.RDBStorage(
-        check_storage_url(url), heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-        engine_kwargs=engine_kwargs(url))
+    from .storage import StorageError, cause_of, check_storage_url, engine_kwargs, safe_url
+
+    try:
+        storage = optuna.storages.RDBStorage(
+            check_storage_url(url), heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+            engine_kwargs=engine_kwargs(url))
+    except (SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
+        cause = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
+        raise StorageError(f"cannot open the study storage {safe_url(url)}: {cause_of(cause)}") from None
     if url.startswith("sqlite"):
         from sqlalchemy import event
 
@@ -123,10 +130,20 @@ def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) ->
         study.sampler = make_sampler(spec, rank, n_existing)
     stored = study.user_attrs.get(HASH_ATTR)
     h = spec.problem_hash()
+    from .spec_checks import changed_files, file_digests
+
+    digests = file_digests(spec, spec._base_dir or Path("."))
     if stored is None:
         study.set_user_attr(HASH_ATTR, h)
         study.set_user_attr(SPEC_ATTR, spec.model_dump(mode="json"))
+        if digests:
+            study.set_user_attr(FILES_ATTR, digests)
     elif stored != h:
+        changed = changed_files(spec, study.user_attrs.get(FILES_ATTR, {}), digests)
+        if changed:
+            raise StudyMismatch(f"study {study_name!r}: {changed} changed since the study was created; its trials "
+                                "were scored on the old contents — restore the file, or use --study-name NEW_NAME "
+                                "(and --results-dir) for a new study")
         raise StudyMismatch(
             f"study {study_name!r} in {storage} was created for another problem definition "
             f"(hash {stored}, this file {h}); its trials are not comparable — "
