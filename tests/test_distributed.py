@@ -113,7 +113,7 @@ def test_sigint_then_rerun_on_sqlite_loses_and_duplicates_nothing(tmp_path):
             pass
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=60) == 0
+    assert proc.wait(timeout=60) == 130          # "interrupted" (issue #11)
     first = {t.number: t.params for t in states(url, name) if t.state == optuna.trial.TrialState.COMPLETE}
     assert 0 < len(first) < 64
     assert (res / name / "trials.csv").is_file()           # results written on interrupt

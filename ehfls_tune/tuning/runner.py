@@ -40,6 +40,8 @@ def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | N
     and writes ``comparison.csv`` / ``comparison.md`` beside them; the returned
     :class:`StudyRun` then carries the sub-runs in ``info["runs"]``.
     """
+    if study_name is not None:
+        check_study_name(study_name, "--study-name")
     spec, base = load_study_file(path)
     if isinstance(spec, ComparisonSpec):
         if workers > 1:
@@ -158,6 +160,8 @@ def run_local_workers(study_file, url: str, study_name: str, total: int, workers
 def run_worker(path: str | Path, *, storage: str, study_name: str | None = None, n_trials: int | None = None,
                rank: int = 0, progress: bool = False):
     """Join the study on ``storage`` and evaluate batches until its total is reached."""
+    if study_name is not None:
+        check_study_name(study_name, "--study-name")
     spec, base = load_study_file(path)
     if isinstance(spec, ComparisonSpec):
         raise WorkerError(f"{path}: comparison studies run with `ehfls-tune run`, not workers")
