@@ -149,4 +149,4 @@ def test_lost_database_gives_a_clear_message(tmp_path):
     r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", "worker", str(p), "--storage", bad, "--quiet"],
                        capture_output=True, text=True, env=env, timeout=60)
     assert r.returncode == 2
-    assert "lost the study storage" in r.stderr and "Traceback" not in r.stderr
+    assert "cannot open the study storage" in r.stderr and "Connection refused" in r.stderr and "Traceback" not in r.stderr

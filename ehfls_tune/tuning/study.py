@@ -98,13 +98,20 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
 
     from .storage import StorageError, cause_of, check_storage_url, engine_kwargs, safe_url
 
-    try:
-        storage = optuna.storages.RDBStorage(
-            check_storage_url(url), heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-            engine_kwargs=engine_kwargs(url))
-    except (SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
-        cause = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
-        raise StorageError(f"cannot open the study storage {safe_url(url)}: {cause_of(cause)}") from None
+    check_storage_url(url)
+    for attempt in range(4):
+        try:
+            storage = optuna.storages.RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+                                                 engine_kwargs=engine_kwargs(url))
+            break
+        except (SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
+            cause = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
+            text = str(cause).lower()
+            racing = ("already exists", "database is locked", "unique constraint")
+            if attempt < 3 and any(m in text for m in racing):
+                time.sleep(0.2 * (attempt + 1))      # two processes creating the same new database
+                continue
+            raise StorageError(f"cannot open the study storage {safe_url(url)}: {cause_of(cause)}") from None
     if url.startswith("sqlite"):
         from sqlalchemy import event
 
