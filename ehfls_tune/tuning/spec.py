@@ -184,6 +184,8 @@ class StudySpec(_Strict):
     @classmethod
     def _list_to_map(cls, v):
         if isinstance(v, list):
+            if not all(isinstance(name, str) for name in v):
+                raise ValueError("tune: expected a list of gain names or a mapping name → {low, high, log}")
             return {name: None for name in v}
         return v
 
