@@ -23,7 +23,9 @@ class UserError(click.ClickException):
     exit_code = 2
 
     def show(self, file=None) -> None:  # noqa: D102 - one line, no "Error:" banner noise
-        click.echo(f"ehfls-tune: error: {self.format_message()}", err=True)
+        line = "".join(repr(c)[1:-1] if len(c.splitlines()) != 1 or c.splitlines()[0] != c else c
+                       for c in self.format_message())   # line breaks inside keys or values escaped
+        click.echo(f"ehfls-tune: error: {line}", err=True)
 
 
 def _parse_assignments(items: tuple[str, ...], what: str) -> dict[str, str]:

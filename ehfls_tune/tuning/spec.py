@@ -335,7 +335,7 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
         return spec, p.parent
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = ".".join(str(x) for x in err["loc"]) or "(top level)"
+        loc = ".".join(str(x) if str(x).isprintable() else repr(x) for x in err["loc"]) or "(top level)"
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             msg = "unknown key"
