@@ -396,3 +396,12 @@ def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
     made = [int(re.search(r"(\d+) new trials", o).group(1)) for o, _ in outs]
     url = f"sqlite:///{tmp_path / 'res' / 'dlcc' / 'study.db'}"
     assert sum(made) == sum(t.state == TrialState.COMPLETE for t in trials_of(url, "dlcc")) == 40
+
+
+def test_postgres_sessions_run_under_the_statement_timeout(monkeypatch):
+    from sqlalchemy import text
+
+    monkeypatch.setenv("EHFLS_DB_STATEMENT_TIMEOUT_S", "3")
+    url = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
+    with make_storage(url).engine.connect() as c:
+        assert c.execute(text("SHOW statement_timeout")).scalar() == "3s"
