@@ -363,13 +363,15 @@ def _abandoned() -> None:
 
 def _study_errors() -> tuple[type[Exception], ...]:
     """Errors of run / worker that are the user's to fix: one line, exit 2."""
+    from .safe_io import InputError, OutputError
     from .tuning.folder import FolderError
     from .tuning.runner import WorkerError
     from .tuning.spec import StudyError
     from .tuning.storage import StorageError
     from .tuning.study import StorageLost, StudyMismatch
 
-    return (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost, StorageError, FolderError)
+    return (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost, StorageError, FolderError,
+            InputError, OutputError)
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

@@ -9,8 +9,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .folder import (check_folder_owner, check_study_name, folder_state, folder_summary, results_path, safe_url,
-                     seed_storage_from_folder)
+from .folder import (FolderError, check_folder_owner, check_study_name, folder_state, folder_summary,
+                     results_path, safe_url, seed_storage_from_folder)
 from .problem import TuningProblem
 from .results import write_results
 from .spec import ComparisonSpec, StudySpec, load_study_file
@@ -65,7 +65,12 @@ def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, o
                 overwrite: bool = False) -> StudyRun:
     name = study_name or spec.name
     check_study_name(name, "--study-name")
-    out.mkdir(parents=True, exist_ok=True)
+    if storage is not None or spec.storage:
+        check_storage_url(storage if storage is not None else spec.storage)   # before creating anything
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise FolderError(f"cannot create the results folder {str(out)!r}: {exc.strerror or exc}") from None
     url = storage if storage is not None else spec.storage or default_storage(out)
     check_storage_url(url)
     state = check_folder_owner(out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite,
