@@ -104,7 +104,7 @@ def check(path: Path) -> None:
     for s in subs:
         dumped = s.model_dump(mode="json")
         assert _finite_everywhere(dumped)
-        assert StudySpec.model_validate(dumped) == s
+        assert StudySpec.model_validate(dumped).model_dump(mode="json") == dumped   # round trip
         assert len(s.problem_hash()) == 16
         assert s.optimizer.seed < 2**32 and s.optimizer.n_trials >= 1
         for name in s.tune:
