@@ -24,7 +24,9 @@ class UserError(click.ClickException):
     exit_code = 2
 
     def show(self, file=None) -> None:  # noqa: D102 - one line, no "Error:" banner noise
-        click.echo(f"ehfls-tune: error: {self.format_message()}", err=True)
+        line = "".join(repr(c)[1:-1] if len(c.splitlines()) != 1 or c.splitlines()[0] != c else c
+                       for c in self.format_message())   # line breaks inside keys or values escaped
+        click.echo(f"ehfls-tune: error: {line}", err=True)
 
 
 def _parse_assignments(items: tuple[str, ...], what: str) -> dict[str, str]:
@@ -270,18 +272,26 @@ def paper_comparison_cmd(out, n_sub):
 @click.option("--quiet", is_flag=True, help="no progress bar")
 @click.option("--workers", type=click.IntRange(1, 256), default=1,
               help="local worker processes on the same storage (needs PostgreSQL for > 1)")
-def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers):
+@click.option("--overwrite", is_flag=True,
+              help="replace a results folder that holds results this run does not continue")
+def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite):
     """Run or resume a tuning study and write results/<study>/."""
-    from .tuning.runner import WorkerError, run_study
-    from .tuning.spec import StudyError
-    from .tuning.study import StorageLost, StudyMismatch
+    from .tuning.runner import run_study
 
     try:
         r = run_study(study_file, n_trials=n_trials, storage=storage, study_name=study_name,
-                      results_root=results_dir, progress=not quiet, workers=workers)
-    except (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost) as exc:
+                      results_root=results_dir, progress=not quiet, workers=workers, overwrite=overwrite)
+    except _study_errors() as exc:
         raise UserError(str(exc)) from None
+    except KeyboardInterrupt:
+        _abandoned()
     info = r.info
+    if r.interrupted:
+        click.echo(f"{r.study_name}: interrupted after finishing the current batch: {r.n_new} new trials kept; "
+                   f"{info['n_complete']} complete — results in {r.results_dir}/ (rerun to continue)", err=True)
+        sys.exit(130)
+    if r.up_to_date:
+        click.echo(f"{r.results_dir}/ is up to date: nothing new to compute, files left as they are")
     click.echo(f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {info['n_complete']} complete, "
                f"{info['n_feasible']} feasible; best trial {info['best_trial']}"
                + (f" {info['best']}" if info.get("best") else ""))
@@ -300,15 +310,15 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
     """Join a study on a shared storage and evaluate batches until its total is reached."""
     import os
 
-    from .tuning.runner import WorkerError, run_worker
-    from .tuning.spec import StudyError
-    from .tuning.study import StorageLost, StudyMismatch
+    from .tuning.runner import run_worker
 
     try:
         rep = run_worker(study_file, storage=storage, study_name=study_name, n_trials=n_trials,
                          rank=rank if rank is not None else os.getpid() % 100_000 + 1, progress=not quiet)
-    except (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost) as exc:
+    except _study_errors() as exc:
         raise UserError(str(exc)) from None
+    except KeyboardInterrupt:
+        _abandoned()
     if rep.interrupted:
         click.echo(f"interrupted after finishing the current batch: {rep.n_new} trials told", err=True)
         sys.exit(130)
@@ -464,6 +474,8 @@ def report(results_folder, output, gain_files):
     """One self-contained HTML report of a study (for a rig change request)."""
     from .report.html import write_report
 
+    from .rig.export import ExportError
+
     if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
     missing = [g for g in gain_files if not Path(g).is_file()]
@@ -471,7 +483,10 @@ def report(results_folder, output, gain_files):
         raise UserError(f"--gain-file {missing[0]}: no such file")
     if output is not None:
         check_writable_target(output, "report")
-    click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files)}")
+    try:
+        click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files)}")
+    except (ExportError, GainError, ScenarioError) as exc:
+        raise UserError(str(exc)) from None
 
 
 def _announce(path):
@@ -480,6 +495,25 @@ def _announce(path):
         if size > LARGE_OUTPUT_BYTES:
             click.echo(f"writing {path}: about {size / 1e6:.0f} MB", err=True)
     return say
+
+
+def _abandoned() -> None:
+    click.echo("ehfls-tune: interrupted twice: abandoned the batch in progress (its trials are marked FAIL); "
+               "finished trials are kept in the storage — rerun to continue", err=True)
+    sys.exit(130)
+
+
+def _study_errors() -> tuple[type[Exception], ...]:
+    """Errors of run / worker that are the user's to fix: one line, exit 2."""
+    from .safe_io import InputError, OutputError
+    from .tuning.folder import FolderError
+    from .tuning.runner import WorkerError
+    from .tuning.spec import StudyError
+    from .tuning.storage import StorageError
+    from .tuning.study import StorageLost, StudyMismatch
+
+    return (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost, StorageError, FolderError,
+            InputError, OutputError)
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

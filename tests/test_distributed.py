@@ -113,7 +113,7 @@ def test_sigint_then_rerun_on_sqlite_loses_and_duplicates_nothing(tmp_path):
             pass
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=60) == 0
+    assert proc.wait(timeout=60) == 130          # "interrupted" (issue #11)
     first = {t.number: t.params for t in states(url, name) if t.state == optuna.trial.TrialState.COMPLETE}
     assert 0 < len(first) < 64
     assert (res / name / "trials.csv").is_file()           # results written on interrupt
@@ -149,4 +149,4 @@ def test_lost_database_gives_a_clear_message(tmp_path):
     r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", "worker", str(p), "--storage", bad, "--quiet"],
                        capture_output=True, text=True, env=env, timeout=60)
     assert r.returncode == 2
-    assert "lost the study storage" in r.stderr and "Traceback" not in r.stderr
+    assert "cannot open the study storage" in r.stderr and "Connection refused" in r.stderr and "Traceback" not in r.stderr

@@ -13,6 +13,7 @@ import numpy as np
 import optuna
 import pandas as pd
 
+from ..safe_io import atomic_write_text, atomic_write_with
 from .problem import TuningProblem
 from .labels import objective_title
 from .study import constraints_of, trial_record
@@ -41,8 +42,8 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
         row.update(rec.get("per_scenario", {}))
         row["duration_s"] = rec.get("eval_s", np.nan)
         row["datetime_complete"] = t.datetime_complete.isoformat() if t.datetime_complete else ""
-        if "error" in t.user_attrs:
-            row["error"] = t.user_attrs["error"]
+        if "error" in t.user_attrs or "ehfls_error" in t.system_attrs:
+            row["error"] = t.user_attrs.get("error", t.system_attrs.get("ehfls_error"))
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -85,11 +86,12 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 
     out.mkdir(parents=True, exist_ok=True)
-    (out / "study.json").write_text(json.dumps(
+    atomic_write_text(out / "study.json", json.dumps(
         {"spec": problem.spec.model_dump(mode="json"), "base_dir": portable_base_dir(problem.base_dir, out),
-         "study_name": study_name}, indent=1))
+         "study_name": study_name, "problem_hash": problem.spec.problem_hash(problem.base_dir),
+         **_file_record(problem)}, indent=1))
     df = trials_frame(study, problem)
-    df.to_csv(out / "trials.csv", index=False)
+    atomic_write_with(out / "trials.csv", lambda tmp: df.to_csv(tmp, index=False))
     names = problem.objective_names
     info: dict = {"n_trials": int(len(df)), "n_complete": int((df.state == "COMPLETE").sum()),
                   "n_feasible": int(df.feasible.sum())}
@@ -97,24 +99,34 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
     if len(names) > 1:
         feas = df[df.feasible]
         front = feas[pareto_mask(feas[names].to_numpy(float))] if len(feas) else feas
-        front.sort_values(names[0]).to_csv(out / "pareto.csv", index=False)
-        pareto_figure(df, names, out / "pareto.png", paper=None if paper is None else paper.F[0])
+        atomic_write_with(out / "pareto.csv", lambda tmp: front.sort_values(names[0]).to_csv(tmp, index=False))
+        atomic_write_with(out / "pareto.png", lambda tmp: pareto_figure(
+            df, names, tmp, paper=None if paper is None else paper.F[0]))
         info["n_pareto"] = int(len(front))
     best = best_trial_number(df, names)
     info["best_trial"] = best
-    convergence_figure(df, names[0], out / "convergence.png")
+    atomic_write_with(out / "convergence.png", lambda tmp: convergence_figure(df, names[0], tmp))
     if best is not None:
         row = df[df.number == best].iloc[0]
         gains = problem.gains_of({n: float(row[n]) for n in problem.names})
         ev = problem.evaluate_gains([gains], traces=True)
-        trace_figure(ev.result, out / "best_traces.png", title=f"{study_name}: trial {best}")
+        atomic_write_with(out / "best_traces.png",
+                          lambda tmp: trace_figure(ev.result, tmp, title=f"{study_name}: trial {best}"))
         write_best_yaml(out / "best.yaml", problem, study_name, int(best), gains, row)
         info["best"] = {n: float(row[n]) for n in names}
     from .local import LOCAL_RUNS_ATTR
     local_runs = study.user_attrs.get(LOCAL_RUNS_ATTR, [])
-    (out / "summary.md").write_text(_summary(problem, df, info, paper, study_name, storage)
-                                    + _local_summary(local_runs, problem.objective_names[0]))
+    atomic_write_text(out / "summary.md", _summary(problem, df, info, paper, study_name, storage)
+                      + _local_summary(local_runs, problem.objective_names[0]))
     return info
+
+
+def _file_record(problem: TuningProblem) -> dict:
+    """sha256 of the study's recorded signal files (none: no key, study.json unchanged)."""
+    from .spec_checks import file_digests
+
+    d = file_digests(problem.spec, Path(problem.base_dir))
+    return {"file_sha256": d} if d else {}
 
 
 def write_best_yaml(path: Path, problem: TuningProblem, study_name: str, trial: int,

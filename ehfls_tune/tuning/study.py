@@ -37,6 +37,7 @@ GRACE_S = int(os.environ.get("EHFLS_GRACE_S", "20"))
 
 HASH_ATTR = "ehfls_problem_hash"
 SPEC_ATTR = "ehfls_spec"
+FILES_ATTR = "ehfls_file_sha256"   # sha256 of each recorded signal file, when the study was created
 
 
 class StudyMismatch(RuntimeError):
@@ -59,12 +60,20 @@ def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
     return list(trial_record(trial).get("constraints", [1.0]))
 
 
+def sampler_seed(seed: int, rank: int = 0, n_existing: int = 0) -> int:
+    """The study seed itself for a fresh single run; otherwise a 32-bit seed derived from
+    (seed, rank, n_existing) by numpy's SeedSequence: always in [0, 2**32)."""
+    if rank == 0 and n_existing == 0:
+        return int(seed) % 2**32
+    return int(np.random.SeedSequence([int(seed), int(rank), int(n_existing)]).generate_state(1)[0])
+
+
 def make_sampler(spec: StudySpec, rank: int = 0, n_existing: int = 0) -> optuna.samplers.BaseSampler:
     """The study's sampler.  Its seed is the study seed shifted by the worker ``rank`` and by
     the number of trials already stored, so that parallel workers and resumed runs never
     replay an earlier random stream (reproducible: it depends only on seed, rank, history)."""
     o = spec.optimizer
-    seed = o.seed + 7919 * rank + 104729 * n_existing
+    seed = sampler_seed(o.seed, rank, n_existing)
     startup = o.n_startup_trials if o.n_startup_trials is not None else max(10, o.batch_size)
     if o.sampler in ("tpe", "motpe"):
         return optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup,
@@ -85,9 +94,24 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
     """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
     ``synchronous=NORMAL``: durable across a killed process (not across power loss) and
     several times faster per trial than the default rollback journal."""
-    storage = optuna.storages.RDBStorage(
-        url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-        engine_kwargs={} if url.startswith("sqlite") else {"pool_pre_ping": True})
+    from sqlalchemy.exc import SQLAlchemyError
+
+    from .storage import StorageError, cause_of, check_storage_url, engine_kwargs, safe_url
+
+    check_storage_url(url)
+    for attempt in range(4):
+        try:
+            storage = optuna.storages.RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
+                                                 engine_kwargs=engine_kwargs(url))
+            break
+        except (SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
+            cause = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
+            text = str(cause).lower()
+            racing = ("already exists", "database is locked", "unique constraint")
+            if attempt < 3 and any(m in text for m in racing):
+                time.sleep(0.2 * (attempt + 1))      # two processes creating the same new database
+                continue
+            raise StorageError(f"cannot open the study storage {safe_url(url)}: {cause_of(cause)}") from None
     if url.startswith("sqlite"):
         from sqlalchemy import event
 
@@ -105,18 +129,28 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
 def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) -> optuna.Study:
     """Create or load the study; refuse one stored with another problem hash."""
     directions = ["minimize"] * len(spec.objectives)
-    study = with_retries(lambda: optuna.create_study(
+    study = with_retries(lambda: optuna.create_study(   # nothing to recover yet: no retries
         storage=make_storage(storage), study_name=study_name, directions=directions,
-        sampler=make_sampler(spec, rank), load_if_exists=True), "open the study")
+        sampler=make_sampler(spec, rank), load_if_exists=True), "open the study", retries=0)
     n_existing = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
     if n_existing or rank:
         study.sampler = make_sampler(spec, rank, n_existing)
     stored = study.user_attrs.get(HASH_ATTR)
     h = spec.problem_hash()
+    from .spec_checks import changed_files, file_digests
+
+    digests = file_digests(spec, spec._base_dir or Path("."))
     if stored is None:
         study.set_user_attr(HASH_ATTR, h)
         study.set_user_attr(SPEC_ATTR, spec.model_dump(mode="json"))
+        if digests:
+            study.set_user_attr(FILES_ATTR, digests)
     elif stored != h:
+        changed = changed_files(spec, study.user_attrs.get(FILES_ATTR, {}), digests)
+        if changed:
+            raise StudyMismatch(f"study {study_name!r}: {changed} changed since the study was created; its trials "
+                                "were scored on the old contents — restore the file, or use --study-name NEW_NAME "
+                                "(and --results-dir) for a new study")
         raise StudyMismatch(
             f"study {study_name!r} in {storage} was created for another problem definition "
             f"(hash {stored}, this file {h}); its trials are not comparable — "
@@ -156,9 +190,16 @@ def with_retries(fn, what: str, retries: int | None = None, first_wait_s: float 
     for attempt in range(n + 1):
         try:
             return fn()
-        except (OperationalError, DBAPIError) as exc:
+        except (OperationalError, DBAPIError, optuna.exceptions.StorageInternalError) as exc:
+            from .storage import cause_of, is_permanent
+
+            exc = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
+
+            if is_permanent(exc):
+                raise StorageLost(f"study storage failed while trying to {what}: {cause_of(exc)} — not retried "
+                                  "(waiting cannot fix this); finished trials are safe") from None
             if attempt == n:
-                msg = str(exc).strip().splitlines()[0]
+                msg = cause_of(exc)
                 raise StorageLost(f"lost the study storage while trying to {what} ({msg}); gave up after "
                                   f"{n} retries — finished trials are safe, this batch's trials will be "
                                   "failed by the heartbeat; rerun to continue") from None
@@ -202,12 +243,22 @@ class _StopFlag:
 
     def __init__(self):
         self.requested = False
+        self.abandon = False      # second SIGINT seen
+        self.waiting = False      # main thread only waits for the evaluation: safe to raise at once
         self._old = None
 
     def _handler(self, signum, frame):
         if self.requested:
-            raise KeyboardInterrupt
+            self.abandon = True
+            if self.waiting:      # never inside a storage call: no trial half-created
+                raise KeyboardInterrupt
+            return
         self.requested = True
+
+    def check(self):
+        """Raise KeyboardInterrupt if a second SIGINT arrived (called between storage calls)."""
+        if self.abandon:
+            raise KeyboardInterrupt
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
@@ -280,11 +331,21 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
                     time.sleep(poll_s)
                     continue
                 n = min(spec.optimizer.batch_size, free)
-                asked = [with_retries(study.ask, "ask for a trial") for _ in range(n)]
-                trials = _claim(study, asked, n_trials)
+                asked: list = []
+                try:
+                    for _ in range(n):
+                        asked.append(with_retries(study.ask, "ask for a trial"))
+                        stop.check()
+                        if stop.requested:   # Ctrl-C while asking: this batch is what was asked
+                            break
+                    trials = _claim(study, asked, n_trials)
+                    if trials:
+                        done += _evaluate_and_tell(problem, study, trials, origin, penalise, stop)
+                except BaseException as exc:   # never leave RUNNING trials behind
+                    _fail_unfinished(study, asked, exc)
+                    raise
                 if not trials:
                     continue
-                done += _evaluate_and_tell(problem, study, trials, origin, penalise)
                 if bar is not None:
                     bar.update(min(len(trials), bar.total - bar.n))
                     best = best_feasible_value(study)
@@ -296,20 +357,54 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
     return RunReport(study, done, time.perf_counter() - start, interrupted)
 
 
+def _fail_unfinished(study: optuna.Study, trials: list, exc: BaseException) -> None:
+    """Tell FAIL every trial of ``trials`` still RUNNING (best effort: the original error wins)."""
+    reason = f"{type(exc).__name__}: {exc}".strip().splitlines()[0][:500] if str(exc) else type(exc).__name__
+    storage = study._storage
+    for t in trials:
+        try:   # one transaction per trial; a trial already told raises and is skipped
+            if storage.set_trial_state_values(t._trial_id, TrialState.FAIL):
+                storage.set_trial_system_attr(t._trial_id, "ehfls_error", reason)
+        except Exception:  # noqa: BLE001 - finished already, or storage gone (heartbeat fails them)
+            pass
+
+
+def _evaluate_abandonable(problem: TuningProblem, X: np.ndarray, stop=None):
+    """``problem.evaluate(X)`` in a helper thread while the main thread waits, so that a
+    second Ctrl-C (raised by :class:`_StopFlag` in the main thread) abandons the batch at
+    once instead of after the compiled call returns."""
+    if stop is None or threading.current_thread() is not threading.main_thread():
+        return problem.evaluate(X)
+    box: dict = {}
+
+    def work():
+        try:
+            box["ev"] = problem.evaluate(X)
+        except BaseException as exc:  # noqa: BLE001 - handed to the main thread
+            box["exc"] = exc
+
+    th = threading.Thread(target=work, name="ehfls-evaluate", daemon=True)
+    stop.check()
+    th.start()
+    stop.waiting = True
+    try:
+        while th.is_alive():
+            th.join(0.05)
+    finally:
+        stop.waiting = False
+    stop.check()
+    if "exc" in box:
+        raise box["exc"]
+    return box["ev"]
+
+
 def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list, origin: str,
-                       penalise: bool) -> int:
+                       penalise: bool, stop=None) -> int:
     spec = problem.spec
     t0 = time.perf_counter()
-    try:
-        with _Heartbeat(study, [t._trial_id for t in trials]):
-            X = np.vstack([suggest(t, problem) for t in trials])
-            ev = problem.evaluate(X)
-    except BaseException as exc:  # a failing or abandoned batch never corrupts the study
-        reason = f"{type(exc).__name__}: {exc}"
-        for t in trials:
-            with_retries(lambda t=t: t.set_user_attr("error", reason), "tell")
-            with_retries(lambda t=t: study.tell(t, state=TrialState.FAIL), "tell")
-        raise
+    with _Heartbeat(study, [t._trial_id for t in trials]):
+        X = np.vstack([suggest(t, problem) for t in trials])
+        ev = _evaluate_abandonable(problem, X, stop)
     dt = (time.perf_counter() - t0) / len(trials)
     for i, t in enumerate(trials):
         g = [float(v) for v in ev.G[i]]
