@@ -152,7 +152,7 @@ def export(results_dir: str | Path, out: str | Path, *, trial: int | None = None
 
 
 #: first-line markers of the files ``export`` writes (YAML, MATLAB, C header)
-EXPORT_MARKERS = ("ehfls_tune rig gain file", "ehfls_tune gain file")
+EXPORT_MARKERS = ("ehfls_tune rig gain file", "ehfls_tune gain file", "generated from the ehfls_tune YAML gain file")
 
 
 def is_previous_export(path: Path) -> bool:
