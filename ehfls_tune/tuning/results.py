@@ -14,7 +14,7 @@ import optuna
 import pandas as pd
 
 from .problem import TuningProblem
-from .study import constraints_of, trial_record
+from .study import CONSTRAINT_NAMES_ATTR, constraints_of, trial_record
 
 STATE_NAMES = {s: s.name for s in optuna.trial.TrialState}
 
@@ -23,6 +23,7 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
     """One row per trial: number, state, origin, gains, objectives, constraints,
     feasibility, per-scenario metrics, duration."""
     rows = []
+    cnames = study.user_attrs.get(CONSTRAINT_NAMES_ATTR) or problem.constraint_names
     for t in study.get_trials(deepcopy=False):
         rec = trial_record(t)
         row = {"number": t.number, "state": STATE_NAMES[t.state], "origin": rec.get("origin", "")}
@@ -31,8 +32,9 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
         objs = rec.get("objectives", [np.nan] * len(problem.objectives))
         for name, v in zip(problem.objective_names, objs):
             row[name] = v
-        cons = rec.get("constraints", [np.nan] * len(problem.constraint_names))
-        for name, v in zip(problem.constraint_names, cons):
+        done = "objectives" in rec
+        cons = constraints_of(t) if done else [np.nan] * len(cnames)
+        for name, v in zip(cnames, cons):
             row[f"g_{name}"] = v
         row["feasible"] = bool(t.state == optuna.trial.TrialState.COMPLETE
                                and all(g <= 0 for g in constraints_of(t)))

@@ -45,6 +45,9 @@ def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | N
     check_concurrent_storage(storage or spec.storage or default_storage(out), workers)
     if workers > 1 and spec.optimizer.type == "scipy-de":
         raise WorkerError("--workers needs an Optuna optimizer; scipy-de runs in one process")
+    if workers > 1 and spec.optimizer.sampler == "ipop-cmaes":
+        raise WorkerError(f"{path}: --workers needs an Optuna sampler (e.g. optimizer.sampler: tpe); "
+                          "ipop-cmaes runs in one process")
     return _run_single(spec, base, n_trials=n_trials, storage=storage, study_name=study_name,
                        out=out, progress=progress, workers=workers, study_file=path)
 
@@ -68,6 +71,11 @@ def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, o
         run_scipy_de(problem, study, total, out)
     elif workers > 1:
         run_local_workers(study_file, url, name, total, workers, quiet=not progress)
+    elif spec.optimizer.sampler == "ipop-cmaes":
+        from .cmaes_search import run_cma_search
+        if run_cma_search(problem, study, total, progress=progress)["interrupted"]:
+            info = write_results(study, problem, out, name, url)
+            return StudyRun(spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0)
     else:
         rep = run_batches(problem, study, total, progress=progress)
         if rep.interrupted:       # SIGINT: keep what is done, skip the local phase
@@ -117,6 +125,9 @@ def run_worker(path: str | Path, *, storage: str, study_name: str | None = None,
     if spec.optimizer.type == "scipy-de":
         raise WorkerError(f"{path}: optimizer.type scipy-de runs in one process (`ehfls-tune run`); "
                           "workers drive Optuna samplers")
+    if spec.optimizer.sampler == "ipop-cmaes":
+        raise WorkerError(f"{path}: optimizer.sampler ipop-cmaes (the single-objective default) runs in one "
+                          "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe")
     problem = TuningProblem(spec, base)
     study = open_study(spec, storage, study_name or spec.name, rank=rank)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials

@@ -20,7 +20,9 @@ from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SEN
 
 METRICS = ("rmse", "peak_error", "chattering_energy", "saturation_fraction")
 AGGREGATES = ("mean", "worst", "cvar")
-SAMPLERS = ("tpe", "motpe", "cmaes", "nsga2", "random")
+SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "random")
+#: what a study file that names no sampler gets: single objective, several objectives
+DEFAULT_SAMPLERS = ("ipop-cmaes", "nsga2")
 CONSTRAINTS = ("q_margin", "sampled_data", "saturation_fraction", "peak_error", "rmse",
                "chattering_energy")
 
@@ -129,7 +131,7 @@ class OptimizerSpec(_Strict):
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
     type: Literal["optuna", "hybrid", "scipy-de"] = "optuna"
-    sampler: Literal[SAMPLERS] = "tpe"  # type: ignore[valid-type]
+    sampler: Literal[SAMPLERS] | None = None  # type: ignore[valid-type]  # None: DEFAULT_SAMPLERS
     global_sampler: Literal[SAMPLERS] | None = Field(None, alias="global")  # type: ignore[valid-type]
     local: Literal[LOCAL_METHODS] | None = None  # type: ignore[valid-type]
     n_local: int = Field(1, ge=1, le=100, description="best feasible trials refined locally")
@@ -200,8 +202,10 @@ class StudySpec(_Strict):
             lo, hi, _ = self.bounds(name)
             if not lo < hi:
                 raise ValueError(f"tune.{name}: low={lo:g} must be < high={hi:g}")
-        if self.optimizer.sampler == "cmaes" and len(self.objectives) > 1:
-            raise ValueError("optimizer.sampler cmaes is single-objective; use nsga2 or motpe")
+        if self.optimizer.sampler is None:
+            object.__setattr__(self.optimizer, "sampler", DEFAULT_SAMPLERS[len(self.objectives) > 1])
+        if self.optimizer.sampler in ("cmaes", "ipop-cmaes") and len(self.objectives) > 1:
+            raise ValueError(f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe")
         if self.optimizer.sampler in ("motpe",) and len(self.objectives) < 2:
             raise ValueError("optimizer.sampler motpe needs at least two objectives")
         if any(c.type in ("q_margin",) for c in self.constraints) and self.controller != "rasmc":

@@ -2,10 +2,12 @@
 
 Each batch of ``optimizer.batch_size`` trials is asked from the sampler, evaluated by one
 :meth:`TuningProblem.evaluate` call and told back.  Constraints go through Optuna's
-constraint mechanism (``Trial.set_constraint``, one key per constraint; the list is also
-kept in the trial's record, :func:`trial_record`); CMA-ES does
-not take constraints, so it minimises objective + penalty × Σ max(g, 0) instead (the raw
-objective is kept in the user attributes).
+constraint mechanism once per trial: the list under Optuna's ``constraints`` system
+attribute (what Optuna's samplers and optuna-dashboard read), the names once per study
+(:data:`CONSTRAINT_NAMES_ATTR`); a batch's records and constraints go to the storage in one
+transaction (:mod:`.trial_store`).  Optuna's CMA-ES does not take constraints, so it
+minimises objective + penalty × Σ max(g, 0) instead (the raw objective is kept in the
+trial's record).
 """
 
 from __future__ import annotations
@@ -25,11 +27,14 @@ from optuna.trial import TrialState
 
 from .problem import TuningProblem
 from .spec import StudySpec
+from .trial_store import CONSTRAINTS_KEY, add_finished_trials, set_trial_attrs
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 # we record heartbeats ourselves around each ask/tell batch (see _Heartbeat)
 warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used with Study.optimize")
 warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
+# constraints are stored for every sampler (results, dashboards); Optuna's CMA-ES sees the penalty
+warnings.filterwarnings("ignore", message="Constraints have been set, but CmaEsSampler will not use them")
 
 #: heartbeat of running trials and the silence after which they count as dead [s]
 HEARTBEAT_S = int(os.environ.get("EHFLS_HEARTBEAT_S", "5"))
@@ -37,6 +42,8 @@ GRACE_S = int(os.environ.get("EHFLS_GRACE_S", "20"))
 
 HASH_ATTR = "ehfls_problem_hash"
 SPEC_ATTR = "ehfls_spec"
+#: study attribute: names of the entries of every trial's constraint list
+CONSTRAINT_NAMES_ATTR = "ehfls_constraint_names"
 
 
 class StudyMismatch(RuntimeError):
@@ -48,15 +55,17 @@ RECORD_ATTR = "ehfls"
 
 
 def trial_record(trial: optuna.trial.FrozenTrial) -> dict:
-    """What the toolkit recorded on a trial: constraints, objectives, per_scenario, origin,
-    eval_s (empty for a trial that never finished an evaluation)."""
+    """What the toolkit recorded on a trial: objectives, per_scenario, origin, eval_s
+    (empty for a trial that never finished an evaluation; constraints: :func:`constraints_of`)."""
     rec = trial.user_attrs.get(RECORD_ATTR)
     return rec if rec is not None else trial.user_attrs   # studies written before 0.1.0 final
 
 
 def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
-    """Constraint values (g ≤ 0 feasible) recorded on a trial."""
-    return list(trial_record(trial).get("constraints", [1.0]))
+    """Constraint values (g ≤ 0 feasible) recorded on a trial (studies before 0.2 kept
+    them in the record)."""
+    g = trial.system_attrs.get(CONSTRAINTS_KEY)
+    return list(g) if g is not None else list(trial_record(trial).get("constraints", [1.0]))
 
 
 def make_sampler(spec: StudySpec, rank: int = 0, n_existing: int = 0) -> optuna.samplers.BaseSampler:
@@ -116,6 +125,8 @@ def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) ->
     if stored is None:
         study.set_user_attr(HASH_ATTR, h)
         study.set_user_attr(SPEC_ATTR, spec.model_dump(mode="json"))
+    if CONSTRAINT_NAMES_ATTR not in study.user_attrs:
+        study.set_user_attr(CONSTRAINT_NAMES_ATTR, ["diverged"] + [c.type for c in spec.constraints])
     elif stored != h:
         raise StudyMismatch(
             f"study {study_name!r} in {storage} was created for another problem definition "
@@ -307,16 +318,14 @@ def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list
             with_retries(lambda t=t: study.tell(t, state=TrialState.FAIL), "tell")
         raise
     dt = (time.perf_counter() - t0) / len(trials)
+    items = [(t._trial_id, {RECORD_ATTR: {"objectives": [float(v) for v in ev.F[i]],
+                                          "per_scenario": ev.per_scenario(i), "origin": origin, "eval_s": dt}},
+              {CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}) for i, t in enumerate(trials)]
+    with_retries(lambda: set_trial_attrs(study, items), "tell")
     for i, t in enumerate(trials):
         g = [float(v) for v in ev.G[i]]
         f = [float(v) for v in ev.F[i]]
-        attrs = {"constraints": g, "objectives": f, "per_scenario": ev.per_scenario(i),
-                 "origin": origin, "eval_s": dt}
-        with_retries(lambda: t.set_user_attr(RECORD_ATTR, attrs), "tell")
-        if not penalise:   # CMA-ES ignores constraints: the penalty below stands in
-            for name, v in zip(problem.constraint_names, g):
-                with_retries(lambda name=name, v=v: t.set_constraint(name, v), "tell")
-        if penalise:
+        if penalise:   # Optuna's CMA-ES ignores constraints: the penalty stands in
             f = [f[0] + spec.optimizer.penalty * sum(max(v, 0.0) for v in g) * (1 + abs(f[0]))]
         with_retries(lambda t=t, f=f: study.tell(t, f if len(f) > 1 else f[0]), "tell")
     return len(trials)
@@ -337,13 +346,14 @@ def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, or
     dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
              for n, (lo, hi, log) in zip(problem.names, problem.bounds)}
     first = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
+    new = []
     for i in range(len(X)):
         params = {n: float(min(max(v, dists[n].low), dists[n].high)) for n, v in zip(problem.names, X[i])}
-        attrs = {"constraints": [float(v) for v in ev.G[i]], "objectives": [float(v) for v in ev.F[i]],
-                 "per_scenario": ev.per_scenario(i), "origin": origin, **(extra[i] if extra else {})}
-        t = optuna.trial.create_trial(
+        attrs = {"objectives": [float(v) for v in ev.F[i]], "per_scenario": ev.per_scenario(i),
+                 "origin": origin, **(extra[i] if extra else {})}
+        new.append(optuna.trial.create_trial(
             params=params, distributions=dists, values=[float(v) for v in ev.F[i]],
             user_attrs={RECORD_ATTR: json.loads(json.dumps(attrs, default=float))},
-            system_attrs={f"constraints:{n}": float(v) for n, v in zip(problem.constraint_names, ev.G[i])})
-        with_retries(lambda t=t: study.add_trial(t), "store a trial")
+            system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}))
+    with_retries(lambda: add_finished_trials(study, new), "store the trials")
     return list(range(first, first + len(X)))    # the run process is the only writer here

@@ -1,0 +1,260 @@
+"""The default single-objective search (``sampler: ipop-cmaes``): CMA-ES ranked
+feasible-before-infeasible, IPOP restarts, then a Nelder–Mead polish of the best feasible trial.
+
+* **Ranking.**  A generation is ordered by the key ``(violation > 0, violation, objective)``
+  with ``violation = Σ max(g, 0)`` (g ≤ 0 feasible), :func:`feasibility_order`: every
+  feasible candidate precedes every infeasible one, whatever the sizes.  CMA-ES only uses
+  the order within a generation, so it is told the ranks.
+* **Restarts (IPOP).**  A run that stalls — its best key unchanged for ``patience``
+  generations, its step size below 1e-6 of the box, or ``cmaes``' own stopping tests —
+  restarts from a random mean with twice the population and its own seed.
+* **Polish.**  The last :data:`POLISH_SHARE` of the budget runs bounded Nelder–Mead from the
+  best feasible trial, on the same key (an infeasible point scores ``BIG + violation``,
+  above every feasible one); rounds restart the simplex at the best point, smaller each
+  time a round does not improve.
+* **Storage and resume.**  Every evaluation is a COMPLETE trial of the study, written one
+  transaction per batch, with ``origin`` ``ipop-cmaes`` / ``nelder-mead`` and its place in
+  the search (``search``: restart, generation, member; ``u``: unit-box coordinates).  The
+  search state is a function of the seed and the stored trials only: a rerun replays
+  stored generations (same seeds, stored values told) and re-evaluates nothing, then
+  carries on up to the new ``n_trials``.  One process drives the search, so distributed
+  workers are refused (``runner``).
+
+Search coordinates: the unit box, affine in log10 of log-scaled gains
+(:class:`~.scipy_search.SearchSpace`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import optuna
+from cmaes import CMA
+
+from .problem import TuningProblem
+from .scipy_search import SearchSpace
+from .study import RECORD_ATTR, _StopFlag, constraints_of, tell_external, with_retries
+
+ORIGIN = "ipop-cmaes"
+POLISH_ORIGIN = "nelder-mead"
+#: share of the trial budget spent polishing the best feasible trial
+POLISH_SHARE = 0.15
+#: score of an infeasible point in the polish: above every feasible objective
+BIG = 1e30
+SIGMA0 = 0.25          # initial step size, share of the unit box
+MAX_RESTARTS = 12
+
+
+def violation(G: np.ndarray) -> np.ndarray:
+    """Σ max(g, 0) per row (0 ⇔ feasible); NaN counts as violated."""
+    G = np.atleast_2d(np.asarray(G, float))
+    return np.where(np.isnan(G), np.inf, np.maximum(G, 0.0)).sum(axis=1)
+
+
+def feasibility_order(f: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """Indices sorting candidates by (violation > 0, violation, f): best first.
+    NaN objectives sort last within their group."""
+    v = violation(G)
+    f = np.where(np.isnan(f), np.inf, np.asarray(f, float))
+    return np.lexsort((f, v, v > 0))
+
+
+def ranks(f: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """Rank of each candidate under :func:`feasibility_order` (0 = best)."""
+    r = np.empty(len(f), int)
+    r[feasibility_order(f, G)] = np.arange(len(f))
+    return r
+
+
+def scalar_key(f: float, g) -> float:
+    """One number ordering points like :func:`feasibility_order` (for Nelder–Mead) as long
+    as feasible objectives stay below :data:`BIG`."""
+    v = float(violation(np.asarray(g, float)[None, :])[0])
+    return float(f) if v == 0 else BIG * (1.0 + min(v, 1e12))
+
+
+class UnitSpace:
+    """Unit box u ∈ [0, 1]^d ↔ search coordinates ↔ gain values."""
+
+    def __init__(self, problem: TuningProblem):
+        self.space = SearchSpace(problem)
+        self.d = len(self.space.names)
+
+    def to_gains(self, U: np.ndarray) -> np.ndarray:
+        U = np.clip(np.atleast_2d(U), 0.0, 1.0)
+        return self.space.to_gains(self.space.lo + U * (self.space.hi - self.space.lo))
+
+
+def default_population(d: int) -> int:
+    return 4 + int(3 * math.log(d))
+
+
+class _Evaluations:
+    """Stored search trials by position, and the writer of new ones."""
+
+    def __init__(self, problem: TuningProblem, study: optuna.Study, space: UnitSpace, progress: bool):
+        self.problem, self.study, self.space = problem, study, space
+        self.by_position: dict[tuple, tuple[float, list[float], list[float]]] = {}
+        self.by_point: dict[tuple, tuple[float, list[float]]] = {}
+        self.n_search = self.n_polish = 0
+        self.best: tuple | None = None        # (key tuple, u) of the best feasible point
+        trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
+        self.n_total = sum(t.state == optuna.trial.TrialState.COMPLETE for t in trials)
+        for t in trials:
+            rec = t.user_attrs.get(RECORD_ATTR) or {}
+            if t.state != optuna.trial.TrialState.COMPLETE or "u" not in rec:
+                continue
+            self._remember(rec, rec["objectives"][0], constraints_of(t))
+        self.bar = None
+        if progress:
+            from tqdm import tqdm
+            self.bar = tqdm(unit="trial", desc=problem.spec.name, dynamic_ncols=True)
+
+    def _remember(self, rec: dict, f: float, g: list[float]) -> None:
+        u = tuple(rec["u"])
+        self.by_point[u] = (f, g)
+        if rec.get("origin") == POLISH_ORIGIN:
+            self.n_polish += 1
+        elif "search" in rec:
+            self.by_position[tuple(rec["search"])] = (f, g, list(u))
+            self.n_search += 1
+        if violation(np.array([g]))[0] == 0 and (self.best is None or f < self.best[0]):
+            self.best = (f, np.array(u))
+
+    def evaluate(self, U: np.ndarray, origin: str, positions: list[tuple] | None = None) -> None:
+        """Evaluate unit-box points in one simulator call and store them as trials."""
+        t0 = time.perf_counter()
+        ev = self.problem.evaluate(self.space.to_gains(U))
+        dt = (time.perf_counter() - t0) / len(U)
+        extra = []
+        for i, u in enumerate(U):
+            e = {"u": [float(x) for x in u], "eval_s": dt}
+            if positions is not None:
+                e["search"] = list(positions[i])
+            extra.append(e)
+        tell_external(self.study, self.problem, self.space.to_gains(U), origin=origin, extra=extra,
+                      evaluation=ev)
+        for i in range(len(U)):
+            self._remember({**extra[i], "origin": origin}, float(ev.F[i, 0]), [float(v) for v in ev.G[i]])
+        self.n_total += len(U)
+        if self.bar is not None:
+            self.bar.update(len(U))
+            if self.best is not None:
+                self.bar.set_postfix_str(f"best {self.problem.objective_names[0]}={self.best[0]:.4g}")
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *,
+                   progress: bool = True) -> dict:
+    """Run (or resume) the search until the study holds ``n_trials`` complete trials.
+    Returns a summary (restarts, populations, trials per phase, interrupted)."""
+    space = UnitSpace(problem)
+    memo = _Evaluations(problem, study, space, progress)
+    n_polish_budget = int(round(POLISH_SHARE * n_trials)) if n_trials >= 40 else 0
+    n_search_budget = n_trials - n_polish_budget
+    summary = {"restarts": 0, "populations": [], "interrupted": False}
+    try:
+        with _StopFlag() as stop:
+            _cma_phase(memo, problem.spec.optimizer.seed, space.d, n_search_budget, n_trials, stop, summary)
+            if not summary["interrupted"]:
+                _polish_phase(memo, n_trials, stop, summary)
+            if not (summary["interrupted"] or stop.requested) and memo.n_total < n_trials:
+                # no feasible point to polish, or the polish converged: back to the restarts
+                _cma_phase(memo, problem.spec.optimizer.seed, space.d, n_trials - memo.n_polish, n_trials,
+                           stop, summary)
+    finally:
+        memo.close()
+    summary.update({"trials_search": memo.n_search, "trials_polish": memo.n_polish})
+    return summary
+
+
+def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, stop, summary) -> None:
+    lam0 = default_population(d)
+    for restart in range(MAX_RESTARTS):
+        lam = lam0 * 2 ** restart
+        rng = np.random.default_rng([seed, restart])
+        mean = np.full(d, 0.5) if restart == 0 else rng.uniform(0.15, 0.85, d)
+        cma = CMA(mean=mean, sigma=SIGMA0, bounds=np.array([[0.0, 1.0]] * d), seed=int(rng.integers(2**31)),
+                  population_size=lam)
+        summary["restarts"], summary["populations"] = restart, summary["populations"] + [lam]
+        patience = 10 + int(math.ceil(30 * d / lam))
+        best_key, since = None, 0
+        gen = 0
+        while True:
+            U = np.array([cma.ask() for _ in range(lam)])
+            pos = [(restart, gen, i) for i in range(lam)]
+            missing = [i for i in range(lam) if pos[i] not in memo.by_position]
+            room = min(budget - memo.n_search, total - memo.n_total)
+            if missing:
+                if stop.requested:
+                    summary["interrupted"] = True
+                    return
+                if room <= 0:
+                    return
+                todo = missing[:room]
+                memo.evaluate(U[todo], ORIGIN, [pos[i] for i in todo])
+                if len(todo) < len(missing):
+                    return               # the budget ends inside this generation
+            stored = [memo.by_position[p] for p in pos]
+            f = np.array([s[0] for s in stored])
+            G = np.array([s[1] for s in stored])
+            Us = np.array([s[2] for s in stored])
+            r = ranks(f, G)
+            cma.tell([(Us[i], float(r[i])) for i in range(lam)])
+            gen += 1
+            k = feasibility_order(f, G)[0]
+            key = (bool(violation(G[k:k + 1])[0] > 0), float(violation(G[k:k + 1])[0]), float(f[k]))
+            if best_key is None or key < best_key and not _same(key, best_key):
+                best_key, since = key, 0
+            else:
+                since += 1
+            spread = cma._sigma * math.sqrt(float(np.max(np.diag(cma._C))))
+            if since >= patience or spread < 1e-6 or cma.should_stop():
+                break
+
+
+def _same(a: tuple, b: tuple, rtol: float = 1e-4) -> bool:
+    """Two keys equal up to a relative improvement of rtol (a stall, not progress)."""
+    return a[0] == b[0] and abs(a[1] - b[1]) <= rtol * abs(b[1]) and abs(a[2] - b[2]) <= rtol * abs(b[2])
+
+
+class _BudgetSpent(Exception):
+    pass
+
+
+def _polish_phase(memo: _Evaluations, total: int, stop, summary) -> None:
+    from scipy.optimize import minimize
+
+    if memo.best is None:
+        return
+    step, rounds = 0.05, 0
+    while step >= 1e-4 and memo.n_total < total and rounds < 50:
+        f_start, u0 = memo.best
+        rounds += 1
+
+        def fun(u):
+            u = np.clip(u, 0.0, 1.0)
+            key = tuple(float(x) for x in u)
+            if key not in memo.by_point:
+                if stop.requested or memo.n_total >= total:
+                    raise _BudgetSpent
+                memo.evaluate(np.array([key]), POLISH_ORIGIN)
+            f, g = memo.by_point[key]
+            return scalar_key(f, g)
+
+        simplex = [u0] + [np.clip(u0 + step * e * (1 if u0 @ e <= 0.5 else -1), 0, 1) for e in np.eye(len(u0))]
+        try:
+            minimize(fun, u0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * len(u0),
+                     options={"initial_simplex": np.array(simplex), "xatol": 1e-5, "fatol": 1e-6,
+                              "maxfev": 10_000})
+        except _BudgetSpent:
+            break
+        if memo.best[0] >= f_start * (1 - 1e-4):
+            step /= 5
+    summary["polish_rounds"] = rounds
+    summary["interrupted"] = summary["interrupted"] or stop.requested
