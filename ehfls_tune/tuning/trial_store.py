@@ -1,9 +1,10 @@
 """Batched trial writes: one storage transaction per batch instead of one per attribute.
 
 Optuna's RDB storage commits every ``set_trial_*`` call and every ``add_trial`` on its own
-(≈ 2–5 ms each on SQLite WAL, more under load).  A batch of trials is written here inside
-one session with the storage's own per-row helpers, so the rows are exactly those Optuna
-writes itself.  Storages without that interface (in-memory, journal) fall back to the
+and builds every row through the ORM (≈ 15–40 ms per trial on SQLite WAL on this shared
+machine).  Here a batch is written in one transaction: finished trials as bulk inserts of
+the rows ``Study.add_trial`` writes, attributes of running trials with the storage's own
+per-row helper.  Storages without that interface (in-memory, journal) fall back to the
 public API, trial by trial.
 """
 
@@ -26,22 +27,52 @@ def _rdb_backend(study: optuna.Study):
 
 
 def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> None:
-    """Store finished trials (``optuna.trial.create_trial``) in one transaction."""
+    """Store finished trials (``optuna.trial.create_trial``) in one transaction: the rows
+    ``Study.add_trial`` writes (trial, values, params, user and system attributes), inserted
+    in bulk; numbers follow the stored trials (the study row is locked, as Optuna does)."""
     for t in trials:
         t._validate()
     backend = _rdb_backend(study)
-    if backend is None:
+    if backend is None or not trials:
         for t in trials:
             study.add_trial(t)
         return
+    import json
+
+    from optuna.distributions import check_distribution_compatibility, distribution_to_json, json_to_distribution
     from optuna.storages._rdb import models
     from optuna.storages._rdb.storage import _create_scoped_session
+    from sqlalchemy import func, insert
 
+    sid = study._study_id
     with _create_scoped_session(backend.scoped_session) as session:
-        # the study row lock serialises trial numbering against other workers, as add_trial does
-        models.StudyModel.find_or_raise_by_id(study._study_id, session, for_update=True)
-        for t in trials:
-            backend._get_prepared_new_trial(study._study_id, t, session)
+        models.StudyModel.find_or_raise_by_id(sid, session, for_update=True)
+        for name, dist in trials[0].distributions.items():     # as _set_trial_param_without_commit
+            prev = (session.query(models.TrialParamModel).join(models.TrialModel)
+                    .filter(models.TrialModel.study_id == sid, models.TrialParamModel.param_name == name).first())
+            if prev is not None:
+                check_distribution_compatibility(json_to_distribution(prev.distribution_json), dist)
+        n0 = session.query(func.count(models.TrialModel.trial_id)).filter(models.TrialModel.study_id == sid).scalar()
+        rows = [models.TrialModel(number=n0 + i, study_id=sid, state=t.state, datetime_start=t.datetime_start,
+                                  datetime_complete=t.datetime_complete) for i, t in enumerate(trials)]
+        session.add_all(rows)
+        session.flush()
+        values, params, user, system = [], [], [], []
+        for row, t in zip(rows, trials):
+            tid = row.trial_id
+            for k, v in enumerate(t.values or []):
+                stored, vtype = models.TrialValueModel.value_to_stored_repr(v)
+                values.append({"trial_id": tid, "objective": k, "value": stored, "value_type": vtype})
+            for name, v in t.params.items():
+                dist = t.distributions[name]
+                params.append({"trial_id": tid, "param_name": name, "param_value": dist.to_internal_repr(v),
+                               "distribution_json": distribution_to_json(dist)})
+            user += [{"trial_id": tid, "key": k, "value_json": json.dumps(v)} for k, v in t.user_attrs.items()]
+            system += [{"trial_id": tid, "key": k, "value_json": json.dumps(v)} for k, v in t.system_attrs.items()]
+        for model, batch in ((models.TrialValueModel, values), (models.TrialParamModel, params),
+                             (models.TrialUserAttributeModel, user), (models.TrialSystemAttributeModel, system)):
+            if batch:
+                session.execute(insert(model), batch)
 
 
 def set_trial_attrs(study: optuna.Study, items: list[tuple[int, dict[str, Any], dict[str, Any]]]) -> None:
