@@ -8,10 +8,11 @@ feasible-before-infeasible, IPOP restarts, then a Nelder–Mead polish of the be
 * **Restarts (IPOP).**  A run that stalls — its best key unchanged for ``patience``
   generations, its step size below 1e-6 of the box, or ``cmaes``' own stopping tests —
   restarts from a random mean with twice the population and its own seed.
-* **Polish.**  The last :data:`POLISH_SHARE` of the budget runs bounded Nelder–Mead from the
-  best feasible trial, on the same key (an infeasible point scores ``BIG + violation``,
-  above every feasible one); rounds restart the simplex at the best point, smaller each
-  time a round does not improve.
+* **Polish.**  The last :data:`POLISH_SHARE` of the budget runs Nelder–Mead in the unit box
+  from the best feasible trial, on the same key (an infeasible point scores
+  ``BIG·(1 + violation)``, above every feasible one), its four trial points per iteration in
+  one simulator call (:func:`batched_nelder_mead`); rounds restart the simplex at the best
+  point, smaller each time a round does not improve.
 * **Storage and resume.**  Every evaluation is a COMPLETE trial of the study, written one
   transaction per batch, with ``origin`` ``ipop-cmaes`` / ``nelder-mead`` and its place in
   the search (``search``: restart, generation, member; ``u``: unit-box coordinates).  The
@@ -87,8 +88,12 @@ class UnitSpace:
         return self.space.to_gains(self.space.lo + U * (self.space.hi - self.space.lo))
 
 
-def default_population(d: int) -> int:
-    return 4 + int(3 * math.log(d))
+def default_population(d: int, n_instances: int = 1, lanes: int = 16) -> int:
+    """CMA-ES' default 4 + ⌊3 ln d⌋, raised to fill the engine's SIMD blocks of ``lanes``
+    runs (a block of 16 runs costs what one run costs)."""
+    lam = 4 + int(3 * math.log(d))
+    blocks = -(-lam * n_instances // lanes)
+    return max(lam, blocks * lanes // n_instances)
 
 
 class _Evaluations:
@@ -174,7 +179,9 @@ def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *
 
 
 def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, stop, summary) -> None:
-    lam0 = default_population(d)
+    from ..sim.engine import LANES
+
+    lam0 = default_population(d, len(memo.problem.instances.labels), LANES)
     for restart in range(MAX_RESTARTS):
         lam = lam0 * 2 ** restart
         rng = np.random.default_rng([seed, restart])
@@ -228,8 +235,7 @@ class _BudgetSpent(Exception):
 
 
 def _polish_phase(memo: _Evaluations, total: int, stop, summary) -> None:
-    from scipy.optimize import minimize
-
+    """Nelder–Mead rounds from the best feasible point until the budget is spent."""
     if memo.best is None:
         return
     step, rounds = 0.05, 0
@@ -237,24 +243,56 @@ def _polish_phase(memo: _Evaluations, total: int, stop, summary) -> None:
         f_start, u0 = memo.best
         rounds += 1
 
-        def fun(u):
-            u = np.clip(u, 0.0, 1.0)
-            key = tuple(float(x) for x in u)
-            if key not in memo.by_point:
-                if stop.requested or memo.n_total >= total:
+        def fun(U: np.ndarray) -> np.ndarray:
+            keys = [tuple(float(x) for x in u) for u in np.clip(U, 0.0, 1.0)]
+            new = list(dict.fromkeys(k for k in keys if k not in memo.by_point))
+            if new:
+                room = total - memo.n_total
+                if stop.requested or room <= 0:
                     raise _BudgetSpent
-                memo.evaluate(np.array([key]), POLISH_ORIGIN)
-            f, g = memo.by_point[key]
-            return scalar_key(f, g)
+                memo.evaluate(np.array(new[:room]), POLISH_ORIGIN)
+                if len(new) > room:        # the budget ends inside this iteration
+                    raise _BudgetSpent
+            return np.array([scalar_key(*memo.by_point[k]) for k in keys])
 
         simplex = [u0] + [np.clip(u0 + step * e * (1 if u0 @ e <= 0.5 else -1), 0, 1) for e in np.eye(len(u0))]
         try:
-            minimize(fun, u0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * len(u0),
-                     options={"initial_simplex": np.array(simplex), "xatol": 1e-5, "fatol": 1e-6,
-                              "maxfev": 10_000})
+            batched_nelder_mead(fun, np.array(simplex))
         except _BudgetSpent:
             break
         if memo.best[0] >= f_start * (1 - 1e-4):
             step /= 5
     summary["polish_rounds"] = rounds
     summary["interrupted"] = summary["interrupted"] or stop.requested
+
+
+def batched_nelder_mead(fun, simplex: np.ndarray, *, xatol: float = 1e-5, fatol: float = 1e-6,
+                        max_iter: int = 100_000) -> tuple[np.ndarray, float]:
+    """Nelder–Mead (coefficients 1, 2, ½, ½) in the unit box, its four trial points of an
+    iteration (reflection, expansion, outside and inside contraction) evaluated in one
+    call of ``fun(U) -> values``: the same path as the sequential method, one simulator
+    call per iteration.  Returns the best point and value."""
+    X = np.clip(simplex, 0.0, 1.0)
+    F = fun(X)
+    for _ in range(max_iter):
+        o = np.argsort(F, kind="stable")
+        X, F = X[o], F[o]
+        if np.max(np.abs(X[1:] - X[0])) <= xatol and np.max(np.abs(F[1:] - F[0])) <= fatol:
+            break
+        c = X[:-1].mean(axis=0)
+        d = c - X[-1]
+        P = np.clip(np.array([c + d, c + 2 * d, c + 0.5 * d, c - 0.5 * d]), 0.0, 1.0)
+        fr, fe, foc, fic = fun(P)
+        if fr < F[0]:
+            X[-1], F[-1] = (P[1], fe) if fe < fr else (P[0], fr)
+        elif fr < F[-2]:
+            X[-1], F[-1] = P[0], fr
+        elif fr < F[-1] and foc <= fr:
+            X[-1], F[-1] = P[2], foc
+        elif fr >= F[-1] and fic < F[-1]:
+            X[-1], F[-1] = P[3], fic
+        else:                                  # shrink towards the best point
+            X[1:] = X[0] + 0.5 * (X[1:] - X[0])
+            F[1:] = fun(X[1:])
+    i = int(np.argmin(F))
+    return X[i], float(F[i])

@@ -345,7 +345,6 @@ def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, or
     ev = evaluation if evaluation is not None else problem.evaluate(X)
     dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
              for n, (lo, hi, log) in zip(problem.names, problem.bounds)}
-    first = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
     new = []
     for i in range(len(X)):
         params = {n: float(min(max(v, dists[n].low), dists[n].high)) for n, v in zip(problem.names, X[i])}
@@ -355,5 +354,4 @@ def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, or
             params=params, distributions=dists, values=[float(v) for v in ev.F[i]],
             user_attrs={RECORD_ATTR: json.loads(json.dumps(attrs, default=float))},
             system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}))
-    with_retries(lambda: add_finished_trials(study, new), "store the trials")
-    return list(range(first, first + len(X)))    # the run process is the only writer here
+    return with_retries(lambda: add_finished_trials(study, new), "store the trials")

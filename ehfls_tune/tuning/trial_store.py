@@ -26,17 +26,24 @@ def _rdb_backend(study: optuna.Study):
     return backend if ok else None
 
 
-def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> None:
+#: (storage url, study id, parameter names) whose distributions were checked in this process
+_CHECKED: set[tuple] = set()
+
+
+def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[int]:
     """Store finished trials (``optuna.trial.create_trial``) in one transaction: the rows
     ``Study.add_trial`` writes (trial, values, params, user and system attributes), inserted
-    in bulk; numbers follow the stored trials (the study row is locked, as Optuna does)."""
+    in bulk; numbers follow the stored trials (the study row is locked, as Optuna does).
+    Returns the trial numbers."""
     for t in trials:
         t._validate()
     backend = _rdb_backend(study)
     if backend is None or not trials:
+        numbers = []
         for t in trials:
             study.add_trial(t)
-        return
+            numbers.append(study.get_trials(deepcopy=False)[-1].number)
+        return numbers
     import json
 
     from optuna.distributions import check_distribution_compatibility, distribution_to_json, json_to_distribution
@@ -47,7 +54,9 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> None:
     sid = study._study_id
     with _create_scoped_session(backend.scoped_session) as session:
         models.StudyModel.find_or_raise_by_id(sid, session, for_update=True)
-        for name, dist in trials[0].distributions.items():     # as _set_trial_param_without_commit
+        dists = trials[0].distributions
+        checked = (str(backend.engine.url), sid, tuple(sorted(dists.items(), key=lambda kv: kv[0])).__repr__())
+        for name, dist in ({} if checked in _CHECKED else dists).items():   # as _set_trial_param_without_commit
             prev = (session.query(models.TrialParamModel).join(models.TrialModel)
                     .filter(models.TrialModel.study_id == sid, models.TrialParamModel.param_name == name).first())
             if prev is not None:
@@ -73,6 +82,9 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> None:
                              (models.TrialUserAttributeModel, user), (models.TrialSystemAttributeModel, system)):
             if batch:
                 session.execute(insert(model), batch)
+    if all(t.distributions == dists for t in trials):
+        _CHECKED.add(checked)
+    return [n0 + i for i in range(len(trials))]
 
 
 def set_trial_attrs(study: optuna.Study, items: list[tuple[int, dict[str, Any], dict[str, Any]]]) -> None:
