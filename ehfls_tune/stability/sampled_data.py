@@ -110,11 +110,13 @@ from ..model import ops, plant as plant_eqs
 from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PAPER_PARAMETERS, PS, QR, TH1, TH2,
                                 TH3, TH4, TH5, TH6, TS, UMAX, PlantParameters)
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario, reference_signal, sample_times
+from .batch import A_LIMIT, initial_guess, jacobian_in_range
 
 __all__ = [
     "OneSampleMap", "one_sample_map", "Linearisation", "linearise", "operating_forces_of",
     "uncertainty_vertices", "MinimalPart", "minimal_part", "OperatingPointResult",
-    "SampledDataCertificate", "sampled_data_certificate", "certificate_constraint",
+    "SampledDataCertificate", "sampled_data_certificate", "sampled_data_certificates",
+    "certificate_points", "certificate_constraint",
     "state_scales", "linearisation_gains",
 ]
 
@@ -122,6 +124,8 @@ __all__ = [
 MEMORY_NAMES = {0: ("sum_e_N",), 1: ("theta2_hat", "theta4_hat", "theta5_hat"),
                 2: ("upsilon1_hat", "upsilon2_hat", "upsilon3_hat")}
 PLANT_NAMES = ("force_N", "piston_velocity_m_s", "load_pressure_Pa")
+#: hard cap on Newton iterations per operating point (bounded work for any gains)
+MAX_NEWTON = 30
 N_PLANT = 3
 
 #: short labels of the uncertain parameters (vertex labels)
@@ -356,27 +360,10 @@ class Linearisation:
 
 
 def _initial_guess(m: OneSampleMap, spec: ControllerSpec, f0: float) -> np.ndarray:
-    """F = F0, ẋ_p = 0, P_L = F0/A_p, memory supplying the true plant's leakage flow."""
-    t, nm, g = m.true, m.nominal, m.gains
-    x3 = f0 * t[TH3] / t[TH1]
-    q_leak = t[TH5] * x3 / t[TH6]                             # true leakage flow at rest
-    if spec.kind == 0:
-        sgn = (q_leak > 0) - (q_leak < 0)
-        drop = max(t[PS] - sgn * x3, 0.0)                     # valve pressure drop
-        u_star = t[UMAX] * q_leak / (t[QR] * math.sqrt(drop / t[DPR])) if drop > 0 else 0.0
-        mem = [u_star / g[1] if g[1] > 0 else 0.0]
-    elif spec.kind == 1:
-        th5 = nm[TH6] * q_leak / x3 if (g[5] > 0 and x3 != 0.0) else nm[TH5]
-        mem = [nm[TH2], nm[TH4], th5]
-    else:
-        sigma, f, k0, k1, k2, k3 = laws.rasmc_surface(
-            f0, 0.0, x3, 0.0, 0.0, f0, 0.0, 0.0, 0.0, g[2], g[3], g[4], g[5],
-            nm[KF], nm[TH1], nm[TH2], nm[TH3], nm[TH4], nm[TH5], nm[TH6])
-        w = -f - k0 * q_leak - g[0] * sigma                   # Σ κi Υ̂i that holds P_L
-        b = np.array([g[6] * k1, g[7] * k2, g[8] * k3])
-        kb = float(np.dot([k1, k2, k3], b))
-        mem = list(b * (w / kb)) if kb != 0.0 else [0.0, 0.0, 0.0]
-    return np.array([f0, 0.0, x3] + mem, dtype=float)
+    """F = F0, ẋ_p = 0, P_L = F0/A_p, memory supplying the true plant's leakage flow
+    (:func:`ehfls_tune.stability.batch.initial_guess`, one point)."""
+    return initial_guess(spec.kind, np.array([float(f0)]), np.asarray(m.true)[None, :],
+                         np.asarray(m.nominal), np.asarray(m.gains)[None, :])[0]
 
 
 def _orth(mat: np.ndarray, thr: float) -> tuple[np.ndarray, np.ndarray]:
@@ -428,7 +415,7 @@ def _controllable_memory(at: np.ndarray, tol: float) -> np.ndarray:
 
 
 def linearise(m: OneSampleMap, force_N: float, scale: np.ndarray | None = None, *,
-              tol: float = 1e-9, max_iter: int = 30) -> Linearisation:
+              tol: float = 1e-9, max_iter: int = MAX_NEWTON) -> Linearisation:
     """Operating point (fixed point of the map, module docstring) and A at it.
 
     ``m`` should be built with :func:`linearisation_gains` (relays dropped); the valve
@@ -451,6 +438,8 @@ def linearise(m: OneSampleMap, force_N: float, scale: np.ndarray | None = None, 
         _, a = jac(xi, force_N)
         at = a / scale[:, None] * scale[None, :]
         r = (nxt - xi) / scale
+        if not jacobian_in_range(at):
+            break                         # non-finite or > A_LIMIT: no LAPACK on it
         jm = at - np.eye(n)
         cols = np.eye(n)
         if m_mem:
@@ -579,6 +568,7 @@ class OperatingPointResult:
     equilibrium_residual: float
     converged: bool
     group: int                        # LMI group (shared minimal memory subspace)
+    jacobian_in_range: bool = True    # scaled A finite and <= A_LIMIT (else not linearisable)
 
 
 @dataclass(frozen=True)
@@ -738,9 +728,29 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
     controller/option builds the CasADi map, ≈ 0.5–1 s, and numba compiles the Python
     entry points once per machine); the LMI ≈ 0.1–0.5 s more.
     """
+    spec, full, forces, vertices, scale = _certificate_setup(
+        controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants)
+    lin_gains = linearisation_gains(spec, full)
+    results: list[tuple[str, float, Linearisation, MinimalPart, float]] = []
+    with np.errstate(all="ignore"):
+        for label, true_plant in vertices:
+            m_lin = one_sample_map(spec, lin_gains, options, true_plant, nominal, n_sub)
+            m_real = one_sample_map(spec, full, options, true_plant, nominal, n_sub)
+            for f0 in forces:
+                lin = linearise(m_lin, f0, scale, tol=tol)
+                ucmd = m_real.command(lin.state, f0)
+                lin = Linearisation(lin.A, lin.state, lin.scale, lin.force_N, ucmd,
+                                    bool(not math.isfinite(ucmd) or abs(ucmd) >= nominal.valve_max_input_V),
+                                    lin.residual, lin.converged, lin.state_names)
+                results.append((label, f0, lin) + _minimal(lin.scaled_A, tol))
+    return _assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol)
+
+
+def _certificate_setup(controller, gains, nominal, scenario, operating_forces, uncertainty,
+                       include_nominal, plants):
+    """(spec, resolved gains, operating forces, (label, plant) list, state scales)."""
     spec = _spec(controller)
     full = spec.resolve(None, gains)
-    lin_gains = linearisation_gains(spec, full)
     forces = (tuple(float(f) for f in operating_forces) if operating_forces is not None
               else operating_forces_of(scenario, nominal))
     if not forces:
@@ -748,31 +758,27 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
     vertices = list(plants) if plants is not None else uncertainty_vertices(nominal, uncertainty,
                                                                             include_nominal)
     scale = state_scales(spec, full, nominal, max(1e3, max(abs(f) for f in forces)))
+    return spec, full, forces, vertices, scale
+
+
+def _minimal(at: np.ndarray, tol: float) -> tuple[MinimalPart, float]:
+    """Minimal part and full spectral radius of one scaled A; a Jacobian that is
+    non-finite or beyond ``A_LIMIT`` never reaches LAPACK (ρ = inf)."""
+    if not jacobian_in_range(at):
+        return MinimalPart(at, np.eye(at.shape[0] - N_PLANT), np.zeros(0, dtype=complex)), math.inf
+    return minimal_part(at, tol), float(np.max(np.abs(np.linalg.eigvals(at))))
+
+
+def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
+              results: list[tuple[str, float, Linearisation, MinimalPart, float]], *,
+              lmi: bool, rho: float | None, tol: float) -> SampledDataCertificate:
+    """The certificate of one gain set from its linearised points (groups, notes, LMI)."""
     notes: list[str] = []
     if spec.name == "rasmc" and full.get("phi", 0.0) == 0.0 and full["beta"] > 0:
         notes.append(f"relay h*beta*sgn(sigma) (beta={full['beta']:g}) dropped at sigma=0 "
                      "(zero derivative off the surface); its chattering is not covered")
     if spec.name == "abc" and full["F3"] > 0:
         notes.append(f"relay F3*sgn(z3) (F3={full['F3']:g}) dropped at z3=0")
-
-    results: list[tuple[str, float, Linearisation, MinimalPart, float]] = []
-    for label, true_plant in vertices:
-        m_lin = one_sample_map(spec, lin_gains, options, true_plant, nominal, n_sub)
-        m_real = one_sample_map(spec, full, options, true_plant, nominal, n_sub)
-        for f0 in forces:
-            lin = linearise(m_lin, f0, scale, tol=tol)
-            ucmd = m_real.command(lin.state, f0)
-            lin = Linearisation(lin.A, lin.state, lin.scale, lin.force_N, ucmd,
-                                bool(not math.isfinite(ucmd) or abs(ucmd) >= nominal.valve_max_input_V),
-                                lin.residual, lin.converged, lin.state_names)
-            at = lin.scaled_A
-            if not np.all(np.isfinite(at)):
-                mp = MinimalPart(at, np.eye(at.shape[0] - N_PLANT), np.zeros(0, dtype=complex))
-                rho_full = math.inf
-            else:
-                mp = minimal_part(at, tol)
-                rho_full = float(np.max(np.abs(np.linalg.eigvals(at))))
-            results.append((label, f0, lin, mp, rho_full))
 
     # groups: points sharing the minimal memory subspace get one common P
     groups: list[tuple[np.ndarray, list[int]]] = []
@@ -789,13 +795,14 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
 
     points = []
     for i, (label, f0, lin, mp, rho_full) in enumerate(results):
-        ev = np.linalg.eigvals(mp.A_min) if np.all(np.isfinite(mp.A_min)) else np.array([np.inf])
+        ev = np.linalg.eigvals(mp.A_min) if jacobian_in_range(mp.A_min) else np.array([np.inf])
         rho_min = float(np.max(np.abs(ev))) if ev.size else 0.0
         points.append(OperatingPointResult(
             vertex=label, force_N=f0, spectral_radius=rho_min, spectral_radius_full=rho_full,
             neutral_modes=tuple((float(z.real), float(z.imag)) for z in mp.neutral),
             minimal_order=int(mp.A_min.shape[0]), u_cmd_V=lin.u_cmd_V, saturated=lin.saturated,
-            equilibrium_residual=lin.residual, converged=lin.converged, group=gid[i]))
+            equilibrium_residual=lin.residual, converged=lin.converged, group=gid[i],
+            jacobian_in_range=bool(jacobian_in_range(lin.scaled_A))))
     radii = tuple((p.vertex, p.force_N, p.spectral_radius) for p in points)
     iworst = int(np.argmax([p.spectral_radius for p in points]))
     rho_max = points[iworst].spectral_radius
@@ -808,10 +815,16 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
         certified = False
         notes.append(f"command saturated at {len(sat)} operating point(s), e.g. {sat[0].vertex}, "
                      f"F0={sat[0].force_N:g} N (u_cmd={sat[0].u_cmd_V:.4g} V): not linearisable")
-    bad = [p for p in points if not p.converged]
+    wild = [p for p in points if not p.jacobian_in_range]
+    if wild:
+        certified = False
+        notes.append(f"non-finite or out-of-range Jacobian (scaled entry > {A_LIMIT:g} or not a "
+                     f"number) at {len(wild)} point(s), e.g. {wild[0].vertex}, F0={wild[0].force_N:g} N")
+    bad = [p for p in points if not p.converged and p.jacobian_in_range]
     if bad:
         certified = False
-        notes.append(f"no equilibrium found at {len(bad)} point(s), e.g. {bad[0].vertex}, "
+        notes.append(f"no equilibrium found in {MAX_NEWTON} Newton iterations at {len(bad)} "
+                     f"point(s), e.g. {bad[0].vertex}, "
                      f"F0={bad[0].force_N:g} N (scaled residual {bad[0].equilibrium_residual:.3g})")
     off = max(abs(p.u_cmd_V) for p in points)
     neutral = max(len(p.neutral_modes) for p in points)
@@ -864,35 +877,156 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
         points=tuple(points))
 
 
+def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping[str, float]],
+                       options: Mapping[str, str] | None = None,
+                       nominal: PlantParameters = PAPER_PARAMETERS, *,
+                       scenario: Scenario = Scenario(),
+                       operating_forces: Sequence[float] | None = None,
+                       uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
+                       include_nominal: bool = True,
+                       plants: Sequence[tuple[str, PlantParameters]] | None = None,
+                       n_sub: int = 10, tol: float = 1e-9) -> dict:
+    """Every gain set × true plant × operating force linearised in one batched pass
+    (:mod:`ehfls_tune.stability.batch`).
+
+    Returns a dict: ``vertices`` (labels), ``forces`` [N]; arrays of shape (S, V, F):
+    ``rho`` (minimal part), ``rho_full``, ``neutral`` (removed modes), ``u_cmd`` [V] (real
+    gains), ``saturated``, ``converged``, ``in_range`` (Jacobian finite and ≤ A_LIMIT),
+    ``residual``, ``iterations``; (S, V, F, n): ``state``, ``scale``; (S, V, F, n, n):
+    ``A`` (SI units).
+    """
+    from .batch import linearise_points, map_and_jacobian, minimal_radii
+
+    if isinstance(gains, Mapping):
+        gains = [gains]
+    spec = _spec(controller)
+    if int(n_sub) < 1:
+        raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
+    if not gains:
+        raise ValueError("no gain sets")
+    _, _, forces, vertices, _ = _certificate_setup(spec, gains[0], nominal, scenario,
+                                                   operating_forces, uncertainty, include_nominal,
+                                                   plants)
+    resolved = [spec.resolve(None, g) for g in gains]
+    f_scale = max(1e3, max(abs(f) for f in forces))
+    S, V, F = len(resolved), len(vertices), len(forces)
+    n = N_PLANT + len(MEMORY_NAMES[spec.kind])
+    full = spec.matrix(resolved, options)
+    lin = spec.matrix([linearisation_gains(spec, g) for g in resolved], options)
+    true = np.stack([p.vector() for _, p in vertices])
+    g_full, g_lin = np.repeat(full, V * F, axis=0), np.repeat(lin, V * F, axis=0)
+    scale = np.repeat(np.stack([state_scales(spec, g, nominal, f_scale) for g in resolved]),
+                      V * F, axis=0)
+    t = np.tile(np.repeat(true, F, axis=0), (S, 1))
+    f0 = np.tile(np.asarray(forces, dtype=float), S * V)
+    nom = nominal.vector()
+    with np.errstate(all="ignore"):
+        pts = linearise_points(spec.kind, g_lin, nom, t, f0, scale, int(n_sub), tol, MAX_NEWTON)
+        _, _, ucmd = map_and_jacobian(spec.kind, pts["state"], f0, g_full, nom, t, int(n_sub),
+                                      scale, np.zeros(f0.size, dtype=bool))
+        at = pts["A"] / scale[:, :, None] * scale[:, None, :]
+    ok = pts["in_range"]
+    m = n - N_PLANT
+    rho, rho_full = np.full(f0.size, np.inf), np.full(f0.size, np.inf)
+    neutral = np.zeros(f0.size, dtype=int)
+    proj = np.full((f0.size, m, m), np.nan)
+    mr = minimal_radii(at[ok], tol)
+    rho[ok], rho_full[ok], neutral[ok], proj[ok] = mr["rho"], mr["rho_full"], mr["neutral"], mr["projector"]
+    shape = (S, V, F)
+    out = dict(vertices=[v for v, _ in vertices], forces=tuple(forces),
+               rho=rho.reshape(shape), rho_full=rho_full.reshape(shape),
+               neutral=neutral.reshape(shape), u_cmd=ucmd.reshape(shape),
+               saturated=(~np.isfinite(ucmd) | (np.abs(ucmd) >= nominal.valve_max_input_V)).reshape(shape),
+               converged=pts["converged"].reshape(shape), in_range=ok.reshape(shape),
+               residual=pts["residual"].reshape(shape), iterations=pts["iterations"].reshape(shape),
+               state=pts["state"].reshape(shape + (n,)), scale=scale.reshape(shape + (n,)),
+               A=pts["A"].reshape(shape + (n, n)), projector=proj.reshape(shape + (m, m)))
+    return out
+
+
+def sampled_data_certificates(controller: str | ControllerSpec,
+                              gains: Sequence[Mapping[str, float]],
+                              options: Mapping[str, str] | None = None,
+                              nominal: PlantParameters = PAPER_PARAMETERS, *,
+                              lmi: bool = True, rho: float | None = None, tol: float = 1e-9,
+                              **kwargs) -> list[SampledDataCertificate]:
+    """:func:`sampled_data_certificate` of many gain sets, the equilibria and Jacobians of
+    all points computed in one batched pass (:func:`certificate_points`; ``kwargs``:
+    ``scenario``, ``operating_forces``, ``uncertainty``, ``include_nominal``, ``plants``,
+    ``n_sub``).  The minimal parts (with their bases, for notes and the LMI) are then
+    taken per point."""
+    if isinstance(gains, Mapping):
+        gains = [gains]
+    spec = _spec(controller)
+    pts = certificate_points(spec, gains, options, nominal, tol=tol, **kwargs)
+    vertices = pts["vertices"]
+    names = PLANT_NAMES + MEMORY_NAMES[spec.kind]
+    out = []
+    for s, g in enumerate(gains):
+        full = spec.resolve(None, g)
+        results = []
+        for v, label in enumerate(vertices):
+            for k, f0 in enumerate(pts["forces"]):
+                lin = Linearisation(pts["A"][s, v, k], pts["state"][s, v, k], pts["scale"][s, v, k],
+                                    float(f0), float(pts["u_cmd"][s, v, k]),
+                                    bool(pts["saturated"][s, v, k]), float(pts["residual"][s, v, k]),
+                                    bool(pts["converged"][s, v, k]), names)
+                with np.errstate(all="ignore"):
+                    results.append((label, float(f0), lin) + _minimal(lin.scaled_A, tol))
+        out.append(_assemble(spec, full, vertices, pts["forces"], results, lmi=lmi, rho=rho, tol=tol))
+    return out
+
+
 def certificate_constraint(controller: str | ControllerSpec, gains: Sequence[Mapping[str, float]],
                            options: Mapping[str, str] | None = None,
                            nominal: PlantParameters = PAPER_PARAMETERS, *,
-                           margin: float = 1e-9, lmi: bool = False, **kwargs) -> np.ndarray:
+                           margin: float = 1e-9, lmi: bool = False, reference: bool = False,
+                           **kwargs) -> np.ndarray:
     """Constraint values g (n,) for a list of gain sets, g ≤ 0 feasible.
 
-    g = spectral_radius_max − 1 + ``margin`` (worst point of
-    :func:`sampled_data_certificate`); g = +1 if an operating point is saturated or has no
-    equilibrium, or (``lmi=True``) no common Lyapunov function is found.  Loops over the
-    gain sets: ≈ 50 ms each without the LMI (spectral radii of 17 plants × 3 forces),
-    +0.1–0.5 s with it.
+    g = spectral_radius_max − 1 + ``margin`` (worst point of the certificate); g = +1 if
+    an operating point is saturated, has no equilibrium or no finite Jacobian, or
+    (``lmi=True``) no common Lyapunov function is found.  All gain sets × 17 plants ×
+    3 forces are linearised in one batched pass (:func:`certificate_points`, ≈ 1–2 ms
+    per gain set at batch 64; the LMI, if asked for, is solved per gain set);
+    ``reference=True`` loops over :func:`sampled_data_certificate` instead (CasADi, ≈ 0.1 s
+    per gain set).  Keyword arguments go to the certificate (operating forces, plants, …).
     """
     if isinstance(gains, Mapping):
         gains = [gains]
-    out = np.empty(len(gains))
-    for i, g in enumerate(gains):
-        try:
-            with np.errstate(all="ignore"):
-                cert = sampled_data_certificate(controller, g, options, nominal, lmi=lmi, **kwargs)
-        except (np.linalg.LinAlgError, ArithmeticError, ValueError):
-            # gains so extreme that the linearisation overflows: not certifiable, never a crash
-            out[i] = 1.0
-            continue
-        value = cert.spectral_radius_max - 1.0 + margin
-        if not math.isfinite(value):
-            value = 1.0
-        if any(p.saturated or not p.converged for p in cert.points):
-            value = max(value, 1.0)
-        if lmi and not cert.lmi_certified:
-            value = max(value, 1.0)
-        out[i] = value
-    return out
+    if len(gains) == 0:
+        return np.empty(0)
+    if reference:
+        return np.array([_constraint_value(_reference_or_none(controller, g, options, nominal,
+                                                              lmi, kwargs), margin, lmi)
+                         for g in gains])
+    if lmi:
+        certs = sampled_data_certificates(controller, gains, options, nominal, lmi=True, **kwargs)
+        return np.array([_constraint_value(c, margin, lmi) for c in certs])
+    pts = certificate_points(controller, gains, options, nominal, **kwargs)
+    with np.errstate(all="ignore"):
+        value = np.max(pts["rho"], axis=(1, 2)) - 1.0 + margin
+    bad = np.any(pts["saturated"] | ~pts["converged"] | ~pts["in_range"], axis=(1, 2))
+    value = np.where(np.isfinite(value), value, 1.0)
+    return np.where(bad, np.maximum(value, 1.0), value)
+
+
+def _reference_or_none(controller, g, options, nominal, lmi, kwargs):
+    try:
+        with np.errstate(all="ignore"):
+            return sampled_data_certificate(controller, g, options, nominal, lmi=lmi, **kwargs)
+    except (np.linalg.LinAlgError, ArithmeticError, ValueError):
+        return None          # not certifiable, never a crash
+
+
+def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: bool) -> float:
+    if cert is None:
+        return 1.0
+    value = cert.spectral_radius_max - 1.0 + margin
+    if not math.isfinite(value):
+        value = 1.0
+    if any(p.saturated or not p.converged or not p.jacobian_in_range for p in cert.points):
+        value = max(value, 1.0)
+    if lmi and not cert.lmi_certified:
+        value = max(value, 1.0)
+    return float(value)

@@ -1,0 +1,319 @@
+"""Batched sampled-data certificate: every gain set × plant × operating force in one pass.
+
+The per-gain path of :mod:`ehfls_tune.stability.sampled_data` (CasADi Jacobians, one
+point at a time) is the reference; this module computes the same quantities for a whole
+batch of points:
+
+* **map and Jacobian** — one numba kernel (``prange`` over points) runs the engine's
+  sample (law → flow-to-voltage → non-finite → 0 → clip → ``n_sub`` RK4 substeps) with
+  the :func:`~ehfls_tune.model.complex_step.complex_version` of the same equation
+  functions; column j of A is Im Φ(ξ + i·h·e_j)/h (complex step, exact to round-off);
+* **equilibrium** — the reference's Newton iteration (same initial guess, same
+  projections of residual rows and step columns, same convergence test) on stacked
+  arrays, at most ``max_iter`` iterations, only on the points not yet converged;
+* **minimal part** — the same Kalman decomposition with subspaces held as orthogonal
+  projectors (m × m, m ≤ 3), so ranks may differ between points in one stacked SVD;
+  the spectral radius of A_min is that of the compressed n × n matrix
+  [[A_PP, A_PM Π], [Π A_MP, Π A_MM Π]] (Π the kept projector: the removed directions
+  only add zero eigenvalues);
+* **spectral radii** — stacked ``numpy.linalg.eigvals``.
+
+Bounded work: a point whose scaled Jacobian is non-finite or has an entry above
+:data:`A_LIMIT` never reaches LAPACK (no endless SVD on 1e300 entries); it is reported as
+not converged with ρ = inf.  The reference path applies the same rule.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ..control import laws
+from ..model import ops, plant as plant_eqs
+from ..model.complex_step import complex_version
+from ..model.parameters import (DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS,
+                                UMAX)
+
+__all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "linearise_points", "minimal_radii",
+           "jacobian_in_range"]
+
+N_PLANT = 3
+#: largest |entry| of a scaled Jacobian handed to LAPACK; beyond it (or non-finite) the
+#: point is not linearisable (the loop amplifies a full-scale state by > 1e100 per sample)
+A_LIMIT = 1e100
+#: complex-step size relative to the state scale
+STEP = 1e-20
+
+_pi_law = complex_version(laws.pi_law)
+_abc_law = complex_version(laws.abc_law)
+_rasmc_law = complex_version(laws.rasmc_law)
+_flow_to_voltage = complex_version(plant_eqs.flow_to_voltage)
+_rk4_substep = complex_version(plant_eqs.rk4_substep)
+_clip = complex_version(ops.clip)
+
+
+@njit(error_model="numpy")
+def _sample(kind, x1, x2, x3, m0, m1, m2, fr, g, nom, true, n_sub):
+    """One engine sample at rest (ideal sensors, x_d = ẋ_d = ẍ_d = x_c = 0, reference held
+    at fr) on real or complex states: the dispatch of
+    :func:`ehfls_tune.control.command.valve_command` followed by the RK4 substeps.
+    Returns (F, ẋ_p, P_L, memory 0..2, u_cmd)."""
+    zero = 0.0 * x1
+    if kind == 0:
+        ucmd, m0 = _pi_law(x1, fr, m0, g[0], g[1])
+    else:
+        if kind == 1:
+            ql, m0, m1, m2, _, _, _ = _abc_law(
+                x1, x2, x3, zero, zero, fr, 0.0, 0.0, 0.0, m0, m1, m2, g[0], g[1], g[2], g[3],
+                g[4], g[5], g[6], g[7], g[8], g[9], g[10], nom[KF], nom[TH1], nom[TH3],
+                nom[TH6], nom[TS])
+        else:
+            ql, m0, m1, m2, _ = _rasmc_law(
+                x1, x2, x3, zero, zero, fr, 0.0, 0.0, 0.0, m0, m1, m2, g[0], g[1], g[2], g[3],
+                g[4], g[5], g[6], g[7], g[8], g[9], nom[KF], nom[TH1], nom[TH2], nom[TH3],
+                nom[TH4], nom[TH5], nom[TH6], nom[TS])
+        ucmd = _flow_to_voltage(ql, x3, nom[QR], nom[UMAX], nom[PS], nom[DPR])
+    if not (math.isfinite(ucmd.real) and math.isfinite(ucmd.imag)):
+        ucmd = zero
+    u = _clip(ucmd, -nom[UMAX], nom[UMAX])
+    dt = nom[TS] / n_sub
+    xd = zero
+    vd = zero
+    for _ in range(n_sub):
+        x1, x2, x3, xd, vd = _rk4_substep(
+            x1, x2, x3, xd, vd, u, 0.0, dt, true[KF], true[TH1], true[TH2], true[TH3],
+            true[TH4], true[TH5], true[TH6], true[QR], true[UMAX], true[PS], true[DPR],
+            true[OMEGA_D])
+    return x1, x2, x3, m0, m1, m2, ucmd
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def _map_jacobian_kernel(kind, xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd):
+    n_pts, n = xi.shape
+    for p in prange(n_pts):
+        z = np.zeros(6, dtype=np.complex128)
+        for j in range(n if want_jac[p] else 1):
+            z[:n] = xi[p]
+            if want_jac[p]:
+                z[j] += 1j * h[p, j]
+            out = _sample(kind, z[0], z[1], z[2], z[3], z[4], z[5], fr[p], g[p], nom, true[p],
+                          n_sub)
+            if j == 0:                    # real part: Φ(ξ) itself (the step is 1e-20)
+                for i in range(n):
+                    nxt[p, i] = out[i].real
+                ucmd[p] = out[6].real
+            if want_jac[p]:
+                for i in range(n):
+                    A[p, i, j] = out[i].imag / h[p, j]
+
+
+def map_and_jacobian(kind: int, xi: np.ndarray, fr: np.ndarray, gains: np.ndarray,
+                     nominal: np.ndarray, true: np.ndarray, n_sub: int, scale: np.ndarray,
+                     want_jac: np.ndarray | None = None
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Φ(ξ), A = ∂Φ/∂ξ (SI units) and u_cmd [V] at P points.
+
+    ``xi`` (P, n) states, ``fr`` (P,) held reference [N], ``gains`` (P, n_engine) engine
+    gain vectors, ``nominal`` (N_PARAMS,) the controller's parameters, ``true``
+    (P, N_PARAMS) the true plants, ``scale`` (P, n) state scales (complex-step size
+    ``STEP·scale``).  ``want_jac`` (P,) bool: skip A where False (left NaN).
+    """
+    xi = np.ascontiguousarray(xi, dtype=float)
+    n_pts, n = xi.shape
+    want = np.ones(n_pts, dtype=np.bool_) if want_jac is None else np.asarray(want_jac, np.bool_)
+    nxt = np.empty((n_pts, n))
+    A = np.full((n_pts, n, n), np.nan)
+    ucmd = np.empty(n_pts)
+    _map_jacobian_kernel(int(kind), xi, np.ascontiguousarray(fr, dtype=float),
+                         np.ascontiguousarray(gains, dtype=float),
+                         np.ascontiguousarray(nominal, dtype=float),
+                         np.ascontiguousarray(true, dtype=float), int(n_sub),
+                         np.ascontiguousarray(STEP * scale, dtype=float), want, nxt, A, ucmd)
+    return nxt, A, ucmd
+
+
+# ------------------------------------------------------------ initial guess
+
+
+def initial_guess(kind: int, f0: np.ndarray, true: np.ndarray, nominal: np.ndarray,
+                  gains: np.ndarray) -> np.ndarray:
+    """Newton's starting points (P, n): F = F0, ẋ_p = 0, P_L = F0·θ3/θ1 (true plant), and
+    the memory that supplies the true plant's leakage flow at rest (PI: Σe = u*/K_I;
+    ABC: θ̂5 from the leakage balance when γ5 > 0, θ̂2, θ̂4 nominal; RASMC: Υ̂ along
+    (εiκi) with Σκi Υ̂i holding P_L).  Used by the per-gain path too."""
+    t, nm = np.atleast_2d(true), np.asarray(nominal, dtype=float)
+    g = np.atleast_2d(gains)
+    f0 = np.asarray(f0, dtype=float)
+    zero = np.zeros_like(f0)
+    with np.errstate(all="ignore"):
+        x3 = f0 * t[:, TH3] / t[:, TH1]
+        q_leak = t[:, TH5] * x3 / t[:, TH6]                     # true leakage flow at rest
+        if kind == 0:
+            drop = np.maximum(t[:, PS] - np.sign(q_leak) * x3, 0.0)   # valve pressure drop
+            u_star = np.where(drop > 0, t[:, UMAX] * q_leak / (t[:, QR] * np.sqrt(drop / t[:, DPR])),
+                              0.0)
+            mem = [np.where(g[:, 1] > 0, u_star / g[:, 1], 0.0)]
+        elif kind == 1:
+            th5 = np.where((g[:, 5] > 0) & (x3 != 0.0), nm[TH6] * q_leak / x3, nm[TH5])
+            mem = [zero + nm[TH2], zero + nm[TH4], th5]
+        else:
+            sigma, f, k0, k1, k2, k3 = laws.rasmc_surface.py_func(
+                f0, zero, x3, zero, zero, f0, zero, zero, zero, g[:, 2], g[:, 3], g[:, 4], g[:, 5],
+                nm[KF], nm[TH1], nm[TH2], nm[TH3], nm[TH4], nm[TH5], nm[TH6])
+            w = -f - k0 * q_leak - g[:, 0] * sigma               # Σ κi Υ̂i that holds P_L
+            b = [g[:, 6] * k1, g[:, 7] * k2, g[:, 8] * k3]
+            kb = (k1 * b[0] + k2 * b[1]) + k3 * b[2]
+            mem = [np.where(kb != 0.0, bi * (w / kb), 0.0) for bi in b]
+    return np.column_stack([f0, zero, x3] + mem)
+
+
+# ------------------------------------------------------------ subspaces as projectors
+
+
+def jacobian_in_range(at: np.ndarray) -> np.ndarray:
+    """(…) bool: every entry of the scaled Jacobian(s) finite and ≤ :data:`A_LIMIT`."""
+    with np.errstate(invalid="ignore"):
+        return np.all(np.abs(at) <= A_LIMIT, axis=(-2, -1))
+
+
+def _outer(u: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Σ_k mask_k u_k u_kᵀ over the columns u_k of u (stacked)."""
+    return np.einsum("pik,pk,pjk->pij", u, mask.astype(float), u)
+
+
+def _norm2(m: np.ndarray) -> np.ndarray:
+    return np.linalg.svd(m, compute_uv=False)[:, 0]
+
+
+def unobservable_projector(at: np.ndarray, tol: float) -> np.ndarray:
+    """(P, m, m) projector onto the unobservable memory subspace of each scaled A (the
+    largest A_MM-invariant subspace of ker A_PM; ranks and tolerances as
+    :func:`ehfls_tune.stability.sampled_data._unobservable_memory`)."""
+    apm, amm = at[:, :N_PLANT, N_PLANT:], at[:, N_PLANT:, N_PLANT:]
+    m = amm.shape[1]
+    eye = np.eye(m)
+    u, s, _ = np.linalg.svd(np.swapaxes(apm, 1, 2))
+    k = s.shape[1]
+    pn = eye - _outer(u[:, :, :k], s > tol)
+    thr = tol * np.maximum(1.0, _norm2(amm))
+    for _ in range(m):
+        leak = (eye - pn) @ amm @ pn
+        _, s, vt = np.linalg.svd(leak)
+        pn = pn - _outer(np.swapaxes(vt, 1, 2), s > thr[:, None])
+    return pn
+
+
+def controllable_projector(at: np.ndarray, tol: float) -> np.ndarray:
+    """(P, m, m) projector onto the controllable memory subspace (smallest A_MM-invariant
+    subspace containing range A_MP; as ``_controllable_memory``)."""
+    amp, amm = at[:, N_PLANT:, :N_PLANT], at[:, N_PLANT:, N_PLANT:]
+    m = amm.shape[1]
+    eye = np.eye(m)
+    u, s, _ = np.linalg.svd(amp)
+    k = s.shape[1]
+    pr = _outer(u[:, :, :k], s > tol)
+    thr = tol * np.maximum(1.0, _norm2(amm))
+    for _ in range(m):
+        new = (eye - pr) @ amm @ pr
+        u, s, _ = np.linalg.svd(new)
+        pr = pr + _outer(u, s > thr[:, None])
+    return pr
+
+
+def compress(at: np.ndarray, proj: np.ndarray) -> np.ndarray:
+    """[[A_PP, A_PM Π], [Π A_MP, Π A_MM Π]]: A restricted to (plant, range Π), padded with
+    zeros (its eigenvalues: those of the reduced matrix and rank-deficiency zeros)."""
+    out = at.copy()
+    p = N_PLANT
+    out[:, :p, p:] = at[:, :p, p:] @ proj
+    out[:, p:, :p] = proj @ at[:, p:, :p]
+    out[:, p:, p:] = proj @ at[:, p:, p:] @ proj
+    return out
+
+
+def rank_of(proj: np.ndarray) -> np.ndarray:
+    return np.rint(np.trace(proj, axis1=1, axis2=2)).astype(int)
+
+
+# ------------------------------------------------------------ equilibria
+
+
+def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np.ndarray,
+                     f0: np.ndarray, scale: np.ndarray, n_sub: int, tol: float = 1e-9,
+                     max_iter: int = 30) -> dict[str, np.ndarray]:
+    """Operating points and Jacobians of P points (the per-gain ``linearise``, stacked).
+
+    ``gains`` (P, n_engine) with the relays dropped.  Returns arrays ``state`` (P, n),
+    ``A`` (P, n, n, SI units), ``residual``, ``converged``, ``in_range`` (scaled A finite
+    and ≤ A_LIMIT), ``iterations``.  At most ``max_iter`` Newton steps per point.
+    """
+    n_pts, n = scale.shape
+    m = n - N_PLANT
+    xi = initial_guess(kind, f0, true, nominal, gains)
+    A = np.full((n_pts, n, n), np.nan)
+    residual = np.full(n_pts, np.inf)
+    converged = np.zeros(n_pts, dtype=bool)
+    in_range = np.zeros(n_pts, dtype=bool)
+    iterations = np.zeros(n_pts, dtype=int)
+    active = np.arange(n_pts)
+    eye = np.eye(n)
+    for _ in range(max_iter):
+        if active.size == 0:
+            break
+        sc = scale[active]
+        nxt, a, _ = map_and_jacobian(kind, xi[active], f0[active], gains[active], nominal,
+                                     true[active], n_sub, sc)
+        A[active] = a
+        iterations[active] += 1
+        with np.errstate(all="ignore"):
+            at = a / sc[:, :, None] * sc[:, None, :]
+            r = (nxt - xi[active]) / sc
+        ok = jacobian_in_range(at)
+        in_range[active] = ok
+        go = active[ok]                    # the others stop: residual inf, not converged
+        at, r, sc = at[ok], r[ok], sc[ok]
+        jm = at - eye
+        cols = np.broadcast_to(eye, at.shape).copy()
+        if m:
+            pn = unobservable_projector(at, tol)
+            r[:, N_PLANT:] -= np.einsum("pij,pj->pi", pn, r[:, N_PLANT:])
+            jm[:, N_PLANT:] -= pn @ jm[:, N_PLANT:]
+            cols[:, N_PLANT:, N_PLANT:] = controllable_projector(at, tol)
+        with np.errstate(invalid="ignore"):
+            res = np.where(np.all(np.isfinite(r), axis=1), np.max(np.abs(r), axis=1), np.inf)
+        residual[go] = res
+        done = res <= 1e-10 * np.maximum(1.0, _norm2(at))
+        converged[go[done]] = True
+        step_rows = ~done & np.isfinite(res)
+        if np.any(step_rows):
+            j = np.flatnonzero(step_rows)
+            step = -np.einsum("pij,pj->pi", np.linalg.pinv(jm[j] @ cols[j], rcond=1e-12), r[j])
+            xi[go[j]] += sc[j] * step
+        active = go[step_rows]
+    if active.size:                        # iteration cap reached: A at the last iterate
+        sc = scale[active]
+        _, a, _ = map_and_jacobian(kind, xi[active], f0[active], gains[active], nominal,
+                                   true[active], n_sub, sc)
+        A[active] = a
+        with np.errstate(all="ignore"):
+            in_range[active] = jacobian_in_range(a / sc[:, :, None] * sc[:, None, :])
+    return dict(state=xi, A=A, residual=residual, converged=converged, in_range=in_range,
+                iterations=iterations)
+
+
+def minimal_radii(at: np.ndarray, tol: float = 1e-9) -> dict[str, np.ndarray]:
+    """Spectral radii of the minimal part and of the whole scaled A (P points, all in
+    range), the number of removed neutral modes and the kept memory projector."""
+    n_pts, n, _ = at.shape
+    m = n - N_PLANT
+    rho_full = np.max(np.abs(np.linalg.eigvals(at)), axis=1) if n_pts else np.zeros(0)
+    if m == 0 or n_pts == 0:
+        return dict(rho=rho_full.copy(), rho_full=rho_full, neutral=np.zeros(n_pts, int),
+                    projector=np.zeros((n_pts, m, m)))
+    pn1 = unobservable_projector(at, tol)
+    a1 = compress(at, np.eye(m) - pn1)
+    pq = controllable_projector(a1, tol)
+    rho = np.max(np.abs(np.linalg.eigvals(compress(at, pq))), axis=1)
+    return dict(rho=rho, rho_full=rho_full, neutral=m - rank_of(pq), projector=pq)
