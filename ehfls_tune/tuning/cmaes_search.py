@@ -39,6 +39,7 @@ from .scipy_search import SearchSpace
 from .study import RECORD_ATTR, _StopFlag, constraints_of, tell_external, with_retries
 
 ORIGIN = "ipop-cmaes"
+SEARCH_ATTR = "ehfls_ipop_cmaes"
 POLISH_ORIGIN = "nelder-mead"
 #: share of the trial budget spent polishing the best feasible trial
 POLISH_SHARE = 0.15
@@ -46,6 +47,15 @@ POLISH_SHARE = 0.15
 BIG = 1e30
 SIGMA0 = 0.25          # initial step size, share of the unit box
 MAX_RESTARTS = 12
+#: a restart stalls when its best key improved by less than STALL_RTOL (relative) over
+#: PATIENCE + PATIENCE_PER_DIM·d/λ generations
+STALL_RTOL = 1e-3
+PATIENCE = 8
+PATIENCE_PER_DIM = 10
+#: the first population, in multiples of CMA-ES' default (then filled up to whole SIMD
+#: blocks): as large as leaves the first run FIRST_RUN_GENERATIONS generations, at most POP_FACTOR
+POP_FACTOR = 4
+FIRST_RUN_GENERATIONS = 60
 
 
 def violation(G: np.ndarray) -> np.ndarray:
@@ -88,10 +98,10 @@ class UnitSpace:
         return self.space.to_gains(self.space.lo + U * (self.space.hi - self.space.lo))
 
 
-def default_population(d: int, n_instances: int = 1, lanes: int = 16) -> int:
-    """CMA-ES' default 4 + ⌊3 ln d⌋, raised to fill the engine's SIMD blocks of ``lanes``
-    runs (a block of 16 runs costs what one run costs)."""
-    lam = 4 + int(3 * math.log(d))
+def default_population(d: int, n_instances: int = 1, lanes: int = 16, factor: int = 1) -> int:
+    """``factor`` × CMA-ES' default 4 + ⌊3 ln d⌋, raised to fill the engine's SIMD blocks
+    of ``lanes`` runs (a block of 16 runs costs what one run costs)."""
+    lam = factor * (4 + int(3 * math.log(d)))
     blocks = -(-lam * n_instances // lanes)
     return max(lam, blocks * lanes // n_instances)
 
@@ -178,10 +188,21 @@ def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *
     return summary
 
 
-def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, stop, summary) -> None:
+def first_population(study: optuna.Study, problem: TuningProblem, d: int, budget: int) -> int:
+    """The first run's population, chosen once (from the first run's budget) and kept in
+    the study (:data:`SEARCH_ATTR`) so that a resumed run replays the same search."""
     from ..sim.engine import LANES
 
-    lam0 = default_population(d, len(memo.problem.instances.labels), LANES)
+    state = study.user_attrs.get(SEARCH_ATTR)
+    if state is None:
+        factor = int(np.clip(budget // (FIRST_RUN_GENERATIONS * default_population(d)), 1, POP_FACTOR))
+        state = {"first_population": default_population(d, len(problem.instances.labels), LANES, factor)}
+        with_retries(lambda: study.set_user_attr(SEARCH_ATTR, state), "store the search settings")
+    return int(state["first_population"])
+
+
+def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, stop, summary) -> None:
+    lam0 = first_population(memo.study, memo.problem, d, budget)
     for restart in range(MAX_RESTARTS):
         lam = lam0 * 2 ** restart
         rng = np.random.default_rng([seed, restart])
@@ -189,7 +210,7 @@ def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, s
         cma = CMA(mean=mean, sigma=SIGMA0, bounds=np.array([[0.0, 1.0]] * d), seed=int(rng.integers(2**31)),
                   population_size=lam)
         summary["restarts"], summary["populations"] = restart, summary["populations"] + [lam]
-        patience = 10 + int(math.ceil(30 * d / lam))
+        patience = PATIENCE + int(math.ceil(PATIENCE_PER_DIM * d / lam))
         best_key, since = None, 0
         gen = 0
         while True:
@@ -216,7 +237,7 @@ def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, s
             gen += 1
             k = feasibility_order(f, G)[0]
             key = (bool(violation(G[k:k + 1])[0] > 0), float(violation(G[k:k + 1])[0]), float(f[k]))
-            if best_key is None or key < best_key and not _same(key, best_key):
+            if best_key is None or key < best_key and not _same(key, best_key, STALL_RTOL):
                 best_key, since = key, 0
             else:
                 since += 1
