@@ -42,4 +42,4 @@ scenarios:
   - {reference: multisine, disturbance: random}
 objectives:
   - {metric: rmse, aggregate: mean}
-optimizer: {sampler: tpe, n_trials: 300, batch_size: 50, seed: 5}
+optimizer: {n_trials: 1000, seed: 5}       # per controller; no sampler named: the default ipop-cmaes

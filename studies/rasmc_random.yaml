@@ -21,4 +21,4 @@ constraints:
   - {type: saturation_fraction, max: 0.01}
   - {type: q_margin, min: 0}
   - {type: sampled_data}            # linearised 1 kHz loop stable over the uncertainty box
-optimizer: {sampler: tpe, n_trials: 600, batch_size: 50, seed: 2}
+optimizer: {n_trials: 2000, seed: 2}       # no sampler named: the default ipop-cmaes

@@ -81,8 +81,8 @@ def test_resume_replays_the_search_and_matches_one_run(tmp_path):
     b = pd.read_csv(two.results_dir / "trials.csv")
     cols = ["number", "origin", "h", "c1", "k1_bar", "rmse_mean", "g_saturation_fraction", "feasible"]
     pd.testing.assert_frame_equal(a[cols], b[cols])
-    assert set(a.origin) == {"ipop-cmaes", "nelder-mead"}        # the polish ran on the last 15 %
-    assert (a.origin == "nelder-mead").sum() == 9
+    assert set(a.origin) == {"ipop-cmaes", "nelder-mead"}        # the polish ran on the last 30 %
+    assert (a.origin == "nelder-mead").sum() == 18
     assert run_study(p, results_root=tmp_path / "two", progress=False).n_new == 0
 
 

@@ -42,7 +42,7 @@ ORIGIN = "ipop-cmaes"
 SEARCH_ATTR = "ehfls_ipop_cmaes"
 POLISH_ORIGIN = "nelder-mead"
 #: share of the trial budget spent polishing the best feasible trial
-POLISH_SHARE = 0.15
+POLISH_SHARE = 0.3
 #: score of an infeasible point in the polish: above every feasible objective
 BIG = 1e30
 SIGMA0 = 0.25          # initial step size, share of the unit box
@@ -55,7 +55,7 @@ PATIENCE_PER_DIM = 10
 #: the first population, in multiples of CMA-ES' default (then filled up to whole SIMD
 #: blocks): as large as leaves the first run FIRST_RUN_GENERATIONS generations, at most POP_FACTOR
 POP_FACTOR = 4
-FIRST_RUN_GENERATIONS = 60
+FIRST_RUN_GENERATIONS = 30
 
 
 def violation(G: np.ndarray) -> np.ndarray:
