@@ -195,7 +195,7 @@ def first_population(study: optuna.Study, problem: TuningProblem, d: int, budget
 
     state = study.user_attrs.get(SEARCH_ATTR)
     if state is None:
-        factor = int(np.clip(budget // (FIRST_RUN_GENERATIONS * default_population(d)), 1, POP_FACTOR))
+        factor = int(np.clip(budget // (FIRST_RUN_GENERATIONS * default_population(d, lanes=1)), 1, POP_FACTOR))
         state = {"first_population": default_population(d, len(problem.instances.labels), LANES, factor)}
         with_retries(lambda: study.set_user_attr(SEARCH_ATTR, state), "store the search settings")
     return int(state["first_population"])

@@ -137,7 +137,9 @@ def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_
              f"* scenarios: {len(spec.scenarios)} ({len(problem.instances.labels)} instances with sampled plants), "
              f"{spec.duration_s:g} s, n_sub={spec.n_sub}",
              f"* objectives: {', '.join(names)}; constraints: {', '.join(problem.constraint_names)}",
-             f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}"
+             (f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, Nelder–Mead polish), "
+              f"seed {spec.optimizer.seed}" if spec.optimizer.sampler == "ipop-cmaes" else
+              f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}")
              + (f" — CMA-ES cannot take constraints: it minimised f + {spec.optimizer.penalty:g}·Σmax(g, 0)·(1 + |f|); "
                 "the values below are unpenalised" if spec.optimizer.sampler == "cmaes" else ""),
              f"* storage: `{storage}`; problem hash `{spec.problem_hash()}`",
