@@ -1,5 +1,5 @@
 # Quick start: RASMC with the adaptation switched off, tuned for RMSE on a sine
-# reference under the step and random disturbances.  A couple of minutes on 2 cores.
+# reference under the step and random disturbances (3000 evaluations, see README).
 name: quickstart
 description: RASMC sliding-surface and reaching-law gains for mean RMSE over step and random disturbances.
 controller: rasmc
@@ -21,4 +21,4 @@ constraints:
   - {type: saturation_fraction, max: 0.01}
   - {type: q_margin, min: 0}
   - {type: sampled_data}            # linearised 1 kHz loop stable over the uncertainty box
-optimizer: {sampler: tpe, n_trials: 512, batch_size: 64, seed: 0}
+optimizer: {n_trials: 3000, seed: 0}       # no sampler named: the default ipop-cmaes

@@ -52,10 +52,9 @@ MAX_RESTARTS = 12
 STALL_RTOL = 1e-3
 PATIENCE = 8
 PATIENCE_PER_DIM = 10
-#: the first population, in multiples of CMA-ES' default (then filled up to whole SIMD
-#: blocks): as large as leaves the first run FIRST_RUN_GENERATIONS generations, at most POP_FACTOR
-POP_FACTOR = 4
-FIRST_RUN_GENERATIONS = 30
+#: the first population fills this many of the simulator's 16-run SIMD blocks per
+#: generation (at least CMA-ES' default 4 + ⌊3 ln d⌋); a block costs what one run costs
+FIRST_BLOCKS = 3
 
 
 def violation(G: np.ndarray) -> np.ndarray:
@@ -98,12 +97,12 @@ class UnitSpace:
         return self.space.to_gains(self.space.lo + U * (self.space.hi - self.space.lo))
 
 
-def default_population(d: int, n_instances: int = 1, lanes: int = 16, factor: int = 1) -> int:
-    """``factor`` × CMA-ES' default 4 + ⌊3 ln d⌋, raised to fill the engine's SIMD blocks
-    of ``lanes`` runs (a block of 16 runs costs what one run costs)."""
-    lam = factor * (4 + int(3 * math.log(d)))
-    blocks = -(-lam * n_instances // lanes)
-    return max(lam, blocks * lanes // n_instances)
+def default_population(d: int, n_instances: int = 1, lanes: int = 16, blocks: int = 1) -> int:
+    """CMA-ES' default 4 + ⌊3 ln d⌋ raised to fill at least ``blocks`` of the engine's SIMD
+    blocks of ``lanes`` runs (``n_instances`` runs per candidate) and whole blocks."""
+    lam = max(4 + int(3 * math.log(d)), blocks * lanes // n_instances)
+    n_blocks = -(-lam * n_instances // lanes)
+    return max(lam, n_blocks * lanes // n_instances)
 
 
 class _Evaluations:
@@ -188,21 +187,20 @@ def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *
     return summary
 
 
-def first_population(study: optuna.Study, problem: TuningProblem, d: int, budget: int) -> int:
-    """The first run's population, chosen once (from the first run's budget) and kept in
-    the study (:data:`SEARCH_ATTR`) so that a resumed run replays the same search."""
+def first_population(study: optuna.Study, problem: TuningProblem, d: int) -> int:
+    """The first run's population, chosen once and kept in the study
+    (:data:`SEARCH_ATTR`) so that a resumed run replays the same search."""
     from ..sim.engine import LANES
 
     state = study.user_attrs.get(SEARCH_ATTR)
     if state is None:
-        factor = int(np.clip(budget // (FIRST_RUN_GENERATIONS * default_population(d, lanes=1)), 1, POP_FACTOR))
-        state = {"first_population": default_population(d, len(problem.instances.labels), LANES, factor)}
+        state = {"first_population": default_population(d, len(problem.instances.labels), LANES, FIRST_BLOCKS)}
         with_retries(lambda: study.set_user_attr(SEARCH_ATTR, state), "store the search settings")
     return int(state["first_population"])
 
 
 def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, stop, summary) -> None:
-    lam0 = first_population(memo.study, memo.problem, d, budget)
+    lam0 = first_population(memo.study, memo.problem, d)
     for restart in range(MAX_RESTARTS):
         lam = lam0 * 2 ** restart
         rng = np.random.default_rng([seed, restart])
