@@ -93,8 +93,8 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
-  created_utc: '2026-12-13T01:07:07Z'
+  source_revision: 51605e968cb2622d29afd4648b61143c19d2c8c2
+  created_utc: '2026-12-13T12:28:26Z'
   study: rasmc_pareto
   study_hash: 7a10f65ed7c19c32
   trial: 754
@@ -130,13 +130,13 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999866438950661
+    spectral_radius_max: 0.9999866438950659
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
   q_margin_lmi:
-    margin: 0.0070447791227117714
-    margin_eig: 0.007044779122726195
+    margin: 0.007044779122711771
+    margin_eig: 0.0070447791227280215
     positive_definite: true
     solver: CLARABEL
     status: optimal
