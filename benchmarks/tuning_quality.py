@@ -13,8 +13,9 @@ of two panels per study) and ``curves.csv``.
     python benchmarks/tuning_quality.py [--studies quickstart rasmc_step] [--searches ...]
         [--trials N] [--reference [--reference-trials 5000]] [--out benchmarks/out/tuning_quality]
 
-The default (quickstart and rasmc_step, the study files' budgets, six searches) takes a
-few minutes on 2 cores; ``--studies all`` adds rasmc_random, rasmc_robust, rasmc_hybrid
+The default (quickstart and rasmc_step, 600 trials per run, six searches) takes tens of
+minutes on 2 shared cores (the ask/tell samplers pay Optuna's per-trial storage);
+``--trials 0`` uses each study file's budget; ``--studies all`` adds rasmc_random, rasmc_robust, rasmc_hybrid
 and the three compare_controllers sub-studies.
 """
 
@@ -95,7 +96,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--studies", nargs="+", default=DEFAULT_STUDIES, help="study names, or 'all'")
     ap.add_argument("--searches", nargs="+", default=list(SEARCHES), choices=list(SEARCHES))
-    ap.add_argument("--trials", type=int, default=None, help="trial budget (default: each study file's)")
+    ap.add_argument("--trials", type=int, default=600, help="trial budget per run (0: each study file's)")
     ap.add_argument("--reference", action="store_true", help="(re)compute the long reference runs")
     ap.add_argument("--reference-trials", type=int, default=5000)
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "out" / "tuning_quality"))
