@@ -6,34 +6,34 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 34.05046667620514
+    value: 238.84707216882745
     unit: 1/s
   beta:
-    value: 117.89854926818772
+    value: 2.499558435137848
     unit: N/s^2
   c1:
-    value: 332.76738236764714
+    value: 255.6311745373781
     unit: 1/s
   c2:
-    value: 151.4278791289187
+    value: 17.289419444247766
     unit: 1/s
   k1_bar:
-    value: 468.7605023492822
+    value: 175.76475421268745
     unit: 1/s^2
   k2_bar:
-    value: 256.1953108666496
+    value: 283.89891152542396
     unit: 1/s
   eps1:
-    value: 3.4125205897851316e-18
+    value: 7.683880111198684e-23
     unit: adaptation gain
   eps2:
-    value: 1.4623950479274452e-24
+    value: 1.8193305387783107e-29
     unit: adaptation gain
   eps3:
-    value: 0.16247554793796107
+    value: 0.9980160209108179
     unit: adaptation gain
   phi:
-    value: 34715.93001278004
+    value: 5923.8193318891
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -93,209 +93,209 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 408b414d5c8a869ad43169dbb018cfd1607a5c61+dirty
-  created_utc: '2026-12-13T01:28:42Z'
+  source_revision: 14fcbe5cd1ca155bfd2ed24e06779691b9cf7bac
+  created_utc: '2026-12-13T12:31:33Z'
   study: rasmc_robust
-  study_hash: d63d1bb6564523f4
-  trial: 371
-  origin: optuna
-  optimizer: cmaes
+  study_hash: e19e548152aa8ea3
+  trial: 766
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 3
   objectives:
-    rmse_cvar0.9: 377.64415477486915
+    rmse_cvar0.9: 142.63106120682158
   per_scenario:
-    rmse_N@multisine/step/rig#0: 100.30562372759445
-    rmse_N@multisine/step/rig#1: 143.9317775039329
-    rmse_N@multisine/step/rig#2: 292.5553366896871
-    rmse_N@multisine/step/rig#3: 109.66926880460754
-    rmse_N@multisine/step/rig#4: 92.74439619406705
-    rmse_N@multisine/step/rig#5: 104.8118983228505
-    rmse_N@multisine/step/rig#6: 107.36529064911385
-    rmse_N@multisine/step/rig#7: 172.19534280795148
-    rmse_N@multisine/step/rig#8: 85.01954599564313
-    rmse_N@multisine/step/rig#9: 259.46379420028586
-    rmse_N@multisine/step/rig#10: 90.70308168864189
-    rmse_N@multisine/step/rig#11: 165.59088287510093
-    rmse_N@multisine/step/rig#12: 128.9929035263308
-    rmse_N@multisine/step/rig#13: 326.29210286387996
-    rmse_N@multisine/step/rig#14: 129.96292756558339
-    rmse_N@multisine/step/rig#15: 130.3350944085482
-    rmse_N@multisine/step/rig#16: 227.95695053444916
-    rmse_N@multisine/step/rig#17: 102.04898314693779
-    rmse_N@multisine/step/rig#18: 120.52324531920026
-    rmse_N@multisine/step/rig#19: 162.95116056207078
-    rmse_N@multisine/step/rig#20: 223.78744887585495
-    rmse_N@multisine/step/rig#21: 333.7942104468701
-    rmse_N@multisine/step/rig#22: 107.0898113489333
-    rmse_N@multisine/step/rig#23: 166.9070982703242
-    rmse_N@multisine/step/rig#24: 116.41736302084148
-    rmse_N@multisine/step/rig#25: 257.1127055287721
-    rmse_N@multisine/step/rig#26: 148.02689623247565
-    rmse_N@multisine/step/rig#27: 90.2891865847205
-    rmse_N@multisine/step/rig#28: 111.69013253350535
-    rmse_N@multisine/step/rig#29: 240.82073406163465
-    rmse_N@multisine/step/rig#30: 101.60062891029078
-    rmse_N@multisine/step/rig#31: 154.431973500943
-    rmse_N@multisine/random/rig#0: 180.9171743104616
-    rmse_N@multisine/random/rig#1: 339.75496642677695
-    rmse_N@multisine/random/rig#2: 240.41495995158323
-    rmse_N@multisine/random/rig#3: 218.1333413652992
-    rmse_N@multisine/random/rig#4: 331.5175880250606
-    rmse_N@multisine/random/rig#5: 276.61336480607696
-    rmse_N@multisine/random/rig#6: 287.3455222798581
-    rmse_N@multisine/random/rig#7: 424.3134015412082
-    rmse_N@multisine/random/rig#8: 239.2235914135077
-    rmse_N@multisine/random/rig#9: 133.4199414344676
-    rmse_N@multisine/random/rig#10: 408.5040465213667
-    rmse_N@multisine/random/rig#11: 244.1554091602354
-    rmse_N@multisine/random/rig#12: 190.66670691087512
-    rmse_N@multisine/random/rig#13: 143.88840131627376
-    rmse_N@multisine/random/rig#14: 348.8440520675967
-    rmse_N@multisine/random/rig#15: 209.30463846829804
-    rmse_N@multisine/random/rig#16: 128.39705772134207
-    rmse_N@multisine/random/rig#17: 195.62424521186696
-    rmse_N@multisine/random/rig#18: 113.85644214652932
-    rmse_N@multisine/random/rig#19: 320.1001202349079
-    rmse_N@multisine/random/rig#20: 126.2554194250865
-    rmse_N@multisine/random/rig#21: 367.0613750810013
-    rmse_N@multisine/random/rig#22: 371.79788826535275
-    rmse_N@multisine/random/rig#23: 222.27747153811066
-    rmse_N@multisine/random/rig#24: 330.86684887668173
-    rmse_N@multisine/random/rig#25: 275.70900737895806
-    rmse_N@multisine/random/rig#26: 108.15756608855406
-    rmse_N@multisine/random/rig#27: 322.52953298738015
-    rmse_N@multisine/random/rig#28: 270.1724689494644
-    rmse_N@multisine/random/rig#29: 146.33723485636682
-    rmse_N@multisine/random/rig#30: 116.8870790257361
-    rmse_N@multisine/random/rig#31: 383.2333535207813
-    peak_error_N@multisine/step/rig#0: 441.4305264942159
-    peak_error_N@multisine/step/rig#1: 745.732780099328
-    peak_error_N@multisine/step/rig#2: 1354.1475373234953
-    peak_error_N@multisine/step/rig#3: 360.31806530757785
-    peak_error_N@multisine/step/rig#4: 461.43037519522113
-    peak_error_N@multisine/step/rig#5: 394.4293857326502
-    peak_error_N@multisine/step/rig#6: 333.4717860777637
-    peak_error_N@multisine/step/rig#7: 657.2901631175009
-    peak_error_N@multisine/step/rig#8: 349.2876427184501
-    peak_error_N@multisine/step/rig#9: 1190.5797968290626
-    peak_error_N@multisine/step/rig#10: 292.4954174743689
-    peak_error_N@multisine/step/rig#11: 493.86032793725917
-    peak_error_N@multisine/step/rig#12: 467.6259942825127
-    peak_error_N@multisine/step/rig#13: 1515.2471920919088
-    peak_error_N@multisine/step/rig#14: 473.9821110851112
-    peak_error_N@multisine/step/rig#15: 407.11013416968945
-    peak_error_N@multisine/step/rig#16: 1038.2531055074778
-    peak_error_N@multisine/step/rig#17: 479.30676021671457
-    peak_error_N@multisine/step/rig#18: 481.5121330590846
-    peak_error_N@multisine/step/rig#19: 462.1402420415625
-    peak_error_N@multisine/step/rig#20: 916.6975854225038
-    peak_error_N@multisine/step/rig#21: 1682.7363418860496
-    peak_error_N@multisine/step/rig#22: 510.78130157428495
-    peak_error_N@multisine/step/rig#23: 527.306050390167
-    peak_error_N@multisine/step/rig#24: 382.3680936920482
-    peak_error_N@multisine/step/rig#25: 1095.4732470685485
-    peak_error_N@multisine/step/rig#26: 500.51807601687324
-    peak_error_N@multisine/step/rig#27: 371.8595198422754
-    peak_error_N@multisine/step/rig#28: 486.58265155910885
-    peak_error_N@multisine/step/rig#29: 1056.792888487631
-    peak_error_N@multisine/step/rig#30: 519.7960919718344
-    peak_error_N@multisine/step/rig#31: 554.1293422512385
-    peak_error_N@multisine/random/rig#0: 517.1113222441127
-    peak_error_N@multisine/random/rig#1: 1222.0643882476097
-    peak_error_N@multisine/random/rig#2: 822.670791185984
-    peak_error_N@multisine/random/rig#3: 871.0250112762296
-    peak_error_N@multisine/random/rig#4: 1148.5101682227414
-    peak_error_N@multisine/random/rig#5: 1015.5563113604348
-    peak_error_N@multisine/random/rig#6: 1202.6415372193896
-    peak_error_N@multisine/random/rig#7: 1354.2107541230853
-    peak_error_N@multisine/random/rig#8: 962.1240717116725
-    peak_error_N@multisine/random/rig#9: 379.38056812407694
-    peak_error_N@multisine/random/rig#10: 1352.1224191106194
-    peak_error_N@multisine/random/rig#11: 799.5594996546179
-    peak_error_N@multisine/random/rig#12: 631.2698391989416
-    peak_error_N@multisine/random/rig#13: 578.4944536751318
-    peak_error_N@multisine/random/rig#14: 1426.4631099822664
-    peak_error_N@multisine/random/rig#15: 765.9490987616209
-    peak_error_N@multisine/random/rig#16: 453.6294204207388
-    peak_error_N@multisine/random/rig#17: 620.3150316220122
-    peak_error_N@multisine/random/rig#18: 375.1605432495153
-    peak_error_N@multisine/random/rig#19: 1293.9301295009045
-    peak_error_N@multisine/random/rig#20: 397.31687148571564
-    peak_error_N@multisine/random/rig#21: 1200.5572670115653
-    peak_error_N@multisine/random/rig#22: 1087.5143774176904
-    peak_error_N@multisine/random/rig#23: 622.1123937293437
-    peak_error_N@multisine/random/rig#24: 1137.1588774771835
-    peak_error_N@multisine/random/rig#25: 1009.9825195738376
-    peak_error_N@multisine/random/rig#26: 348.98702608824533
-    peak_error_N@multisine/random/rig#27: 976.807020772867
-    peak_error_N@multisine/random/rig#28: 1214.2209588139394
-    peak_error_N@multisine/random/rig#29: 571.1609836631396
-    peak_error_N@multisine/random/rig#30: 361.4086199513081
-    peak_error_N@multisine/random/rig#31: 1214.219896632325
-    chattering_energy_V2@multisine/step/rig#0: 107.3176757746124
-    chattering_energy_V2@multisine/step/rig#1: 122.54665932030767
-    chattering_energy_V2@multisine/step/rig#2: 60.45438757414201
-    chattering_energy_V2@multisine/step/rig#3: 78.26308489436819
-    chattering_energy_V2@multisine/step/rig#4: 58.2058518153136
-    chattering_energy_V2@multisine/step/rig#5: 253.41746832410834
-    chattering_energy_V2@multisine/step/rig#6: 99.16009847180104
-    chattering_energy_V2@multisine/step/rig#7: 65.27815319301399
-    chattering_energy_V2@multisine/step/rig#8: 88.86227490846176
-    chattering_energy_V2@multisine/step/rig#9: 81.26473242325022
-    chattering_energy_V2@multisine/step/rig#10: 990.0847471975262
-    chattering_energy_V2@multisine/step/rig#11: 72.91753219284534
-    chattering_energy_V2@multisine/step/rig#12: 77.14777851580853
-    chattering_energy_V2@multisine/step/rig#13: 86.61033032559533
-    chattering_energy_V2@multisine/step/rig#14: 440.47709045565125
-    chattering_energy_V2@multisine/step/rig#15: 61.80444138638547
-    chattering_energy_V2@multisine/step/rig#16: 92.59530255936558
-    chattering_energy_V2@multisine/step/rig#17: 54.31332913081477
-    chattering_energy_V2@multisine/step/rig#18: 371.3067883283292
-    chattering_energy_V2@multisine/step/rig#19: 66.96664465329141
-    chattering_energy_V2@multisine/step/rig#20: 69.41706926617924
-    chattering_energy_V2@multisine/step/rig#21: 929.0343642927463
-    chattering_energy_V2@multisine/step/rig#22: 219.81881452380233
-    chattering_energy_V2@multisine/step/rig#23: 65.20484043532807
-    chattering_energy_V2@multisine/step/rig#24: 131.4189898611363
-    chattering_energy_V2@multisine/step/rig#25: 69.83578048176736
-    chattering_energy_V2@multisine/step/rig#26: 197.81639496574115
-    chattering_energy_V2@multisine/step/rig#27: 75.12744342439431
-    chattering_energy_V2@multisine/step/rig#28: 65.80485374550581
-    chattering_energy_V2@multisine/step/rig#29: 128.79544175658228
-    chattering_energy_V2@multisine/step/rig#30: 133.14593402252487
-    chattering_energy_V2@multisine/step/rig#31: 101.96814008007607
-    chattering_energy_V2@multisine/random/rig#0: 38.6184486722055
-    chattering_energy_V2@multisine/random/rig#1: 26.384968310582597
-    chattering_energy_V2@multisine/random/rig#2: 67.4902526065383
-    chattering_energy_V2@multisine/random/rig#3: 23.50676276520995
-    chattering_energy_V2@multisine/random/rig#4: 27.920386363151156
-    chattering_energy_V2@multisine/random/rig#5: 27.962843697187015
-    chattering_energy_V2@multisine/random/rig#6: 289.1818812331565
-    chattering_energy_V2@multisine/random/rig#7: 38.44299672080561
-    chattering_energy_V2@multisine/random/rig#8: 105.24766072593388
-    chattering_energy_V2@multisine/random/rig#9: 21.868145150129802
-    chattering_energy_V2@multisine/random/rig#10: 23.770607188577777
-    chattering_energy_V2@multisine/random/rig#11: 23.803652124369023
-    chattering_energy_V2@multisine/random/rig#12: 38.53774882642438
-    chattering_energy_V2@multisine/random/rig#13: 856.9681403566885
-    chattering_energy_V2@multisine/random/rig#14: 823.6122639692131
-    chattering_energy_V2@multisine/random/rig#15: 1599.870232481633
-    chattering_energy_V2@multisine/random/rig#16: 32.07330748508221
-    chattering_energy_V2@multisine/random/rig#17: 25.686154391590367
-    chattering_energy_V2@multisine/random/rig#18: 27.730478844381526
-    chattering_energy_V2@multisine/random/rig#19: 24.753929260450818
-    chattering_energy_V2@multisine/random/rig#20: 23.504423771474187
-    chattering_energy_V2@multisine/random/rig#21: 24.86596832226472
-    chattering_energy_V2@multisine/random/rig#22: 52.28727055559177
-    chattering_energy_V2@multisine/random/rig#23: 23.28742652157035
-    chattering_energy_V2@multisine/random/rig#24: 23.799573782967617
-    chattering_energy_V2@multisine/random/rig#25: 28.823916815613295
-    chattering_energy_V2@multisine/random/rig#26: 90.51598289899174
-    chattering_energy_V2@multisine/random/rig#27: 20.345013359616992
-    chattering_energy_V2@multisine/random/rig#28: 22.181071062936475
-    chattering_energy_V2@multisine/random/rig#29: 34.91183738793493
-    chattering_energy_V2@multisine/random/rig#30: 97.23602849204487
-    chattering_energy_V2@multisine/random/rig#31: 22.775998752820236
+    rmse_N@multisine/step/rig#0: 69.93648783827102
+    rmse_N@multisine/step/rig#1: 77.95865067444683
+    rmse_N@multisine/step/rig#2: 116.9298080769763
+    rmse_N@multisine/step/rig#3: 64.06963974127272
+    rmse_N@multisine/step/rig#4: 63.12677432579236
+    rmse_N@multisine/step/rig#5: 77.58302118256833
+    rmse_N@multisine/step/rig#6: 61.791363676067576
+    rmse_N@multisine/step/rig#7: 92.55359187714095
+    rmse_N@multisine/step/rig#8: 59.8673151756533
+    rmse_N@multisine/step/rig#9: 101.73000622920547
+    rmse_N@multisine/step/rig#10: 109.11311592750974
+    rmse_N@multisine/step/rig#11: 86.69394194546173
+    rmse_N@multisine/step/rig#12: 70.96908095127337
+    rmse_N@multisine/step/rig#13: 120.62938612614418
+    rmse_N@multisine/step/rig#14: 90.61680605942287
+    rmse_N@multisine/step/rig#15: 84.26736534720982
+    rmse_N@multisine/step/rig#16: 95.89835143289693
+    rmse_N@multisine/step/rig#17: 71.00594519153124
+    rmse_N@multisine/step/rig#18: 79.20528533658879
+    rmse_N@multisine/step/rig#19: 85.16427900967915
+    rmse_N@multisine/step/rig#20: 90.68428962506667
+    rmse_N@multisine/step/rig#21: 138.08551403285477
+    rmse_N@multisine/step/rig#22: 81.22478121086958
+    rmse_N@multisine/step/rig#23: 90.65897007660743
+    rmse_N@multisine/step/rig#24: 71.29176841868671
+    rmse_N@multisine/step/rig#25: 98.56780768663002
+    rmse_N@multisine/step/rig#26: 80.87641061655856
+    rmse_N@multisine/step/rig#27: 63.21219707166279
+    rmse_N@multisine/step/rig#28: 69.22721919244049
+    rmse_N@multisine/step/rig#29: 95.15040850257654
+    rmse_N@multisine/step/rig#30: 69.18674069163397
+    rmse_N@multisine/step/rig#31: 82.7341503362099
+    rmse_N@multisine/random/rig#0: 77.86138773515431
+    rmse_N@multisine/random/rig#1: 125.94824247031318
+    rmse_N@multisine/random/rig#2: 96.24422268180557
+    rmse_N@multisine/random/rig#3: 77.00906209509482
+    rmse_N@multisine/random/rig#4: 120.31870856185404
+    rmse_N@multisine/random/rig#5: 99.69565069839769
+    rmse_N@multisine/random/rig#6: 112.97735788047656
+    rmse_N@multisine/random/rig#7: 151.68887512723137
+    rmse_N@multisine/random/rig#8: 101.7066673855352
+    rmse_N@multisine/random/rig#9: 63.0332017029237
+    rmse_N@multisine/random/rig#10: 151.6384907604431
+    rmse_N@multisine/random/rig#11: 100.30849675096408
+    rmse_N@multisine/random/rig#12: 72.24102510932939
+    rmse_N@multisine/random/rig#13: 105.83131148150156
+    rmse_N@multisine/random/rig#14: 134.39945155747694
+    rmse_N@multisine/random/rig#15: 138.29032947565716
+    rmse_N@multisine/random/rig#16: 55.88452394583728
+    rmse_N@multisine/random/rig#17: 84.69215123189625
+    rmse_N@multisine/random/rig#18: 58.66494071143028
+    rmse_N@multisine/random/rig#19: 111.20805180968182
+    rmse_N@multisine/random/rig#20: 69.06944955554015
+    rmse_N@multisine/random/rig#21: 140.5462485266424
+    rmse_N@multisine/random/rig#22: 129.89112715906876
+    rmse_N@multisine/random/rig#23: 93.12030065862807
+    rmse_N@multisine/random/rig#24: 132.1327222031927
+    rmse_N@multisine/random/rig#25: 96.88808909053176
+    rmse_N@multisine/random/rig#26: 64.68132307442733
+    rmse_N@multisine/random/rig#27: 128.15695977498507
+    rmse_N@multisine/random/rig#28: 95.55651125733264
+    rmse_N@multisine/random/rig#29: 64.39082787339655
+    rmse_N@multisine/random/rig#30: 68.04246291980863
+    rmse_N@multisine/random/rig#31: 143.76851896744523
+    peak_error_N@multisine/step/rig#0: 362.952374816733
+    peak_error_N@multisine/step/rig#1: 479.49339274887825
+    peak_error_N@multisine/step/rig#2: 696.4549024462431
+    peak_error_N@multisine/step/rig#3: 337.9412805308002
+    peak_error_N@multisine/step/rig#4: 369.8063743986918
+    peak_error_N@multisine/step/rig#5: 364.0684137766675
+    peak_error_N@multisine/step/rig#6: 330.3318470912891
+    peak_error_N@multisine/step/rig#7: 440.1094889016658
+    peak_error_N@multisine/step/rig#8: 311.75895150823635
+    peak_error_N@multisine/step/rig#9: 584.5748971969679
+    peak_error_N@multisine/step/rig#10: 455.7660189964831
+    peak_error_N@multisine/step/rig#11: 361.35128885134736
+    peak_error_N@multisine/step/rig#12: 372.74553061082406
+    peak_error_N@multisine/step/rig#13: 729.862759868467
+    peak_error_N@multisine/step/rig#14: 389.81255698320547
+    peak_error_N@multisine/step/rig#15: 364.78099531177486
+    peak_error_N@multisine/step/rig#16: 589.0799075414543
+    peak_error_N@multisine/step/rig#17: 420.48833914420493
+    peak_error_N@multisine/step/rig#18: 293.6675143329194
+    peak_error_N@multisine/step/rig#19: 362.03800893504194
+    peak_error_N@multisine/step/rig#20: 502.5360359270744
+    peak_error_N@multisine/step/rig#21: 793.5509078959276
+    peak_error_N@multisine/step/rig#22: 364.2695121288107
+    peak_error_N@multisine/step/rig#23: 399.37160259085067
+    peak_error_N@multisine/step/rig#24: 325.3013934994269
+    peak_error_N@multisine/step/rig#25: 462.4595918397408
+    peak_error_N@multisine/step/rig#26: 346.7267659334184
+    peak_error_N@multisine/step/rig#27: 364.49787722390283
+    peak_error_N@multisine/step/rig#28: 406.80073108502984
+    peak_error_N@multisine/step/rig#29: 507.9116110662253
+    peak_error_N@multisine/step/rig#30: 387.2470543227814
+    peak_error_N@multisine/step/rig#31: 377.3157304432266
+    peak_error_N@multisine/random/rig#0: 281.3559029474982
+    peak_error_N@multisine/random/rig#1: 521.7137238978066
+    peak_error_N@multisine/random/rig#2: 383.68607611439256
+    peak_error_N@multisine/random/rig#3: 341.486677079487
+    peak_error_N@multisine/random/rig#4: 421.0565613160452
+    peak_error_N@multisine/random/rig#5: 411.94689764709074
+    peak_error_N@multisine/random/rig#6: 503.0983278304757
+    peak_error_N@multisine/random/rig#7: 518.8251075019343
+    peak_error_N@multisine/random/rig#8: 375.3581472291753
+    peak_error_N@multisine/random/rig#9: 238.71189658286767
+    peak_error_N@multisine/random/rig#10: 557.6681589778982
+    peak_error_N@multisine/random/rig#11: 309.6625363721323
+    peak_error_N@multisine/random/rig#12: 266.8961886267771
+    peak_error_N@multisine/random/rig#13: 327.1370804569124
+    peak_error_N@multisine/random/rig#14: 567.2878333920198
+    peak_error_N@multisine/random/rig#15: 416.78234234171214
+    peak_error_N@multisine/random/rig#16: 192.48580998831403
+    peak_error_N@multisine/random/rig#17: 243.1990558744783
+    peak_error_N@multisine/random/rig#18: 179.0761654799071
+    peak_error_N@multisine/random/rig#19: 488.1195402594967
+    peak_error_N@multisine/random/rig#20: 221.08203097414662
+    peak_error_N@multisine/random/rig#21: 449.00351932292324
+    peak_error_N@multisine/random/rig#22: 397.66392346009343
+    peak_error_N@multisine/random/rig#23: 276.7323157887722
+    peak_error_N@multisine/random/rig#24: 441.9109795462364
+    peak_error_N@multisine/random/rig#25: 380.3773541684859
+    peak_error_N@multisine/random/rig#26: 273.7303106293384
+    peak_error_N@multisine/random/rig#27: 385.34070138535026
+    peak_error_N@multisine/random/rig#28: 532.3763424087556
+    peak_error_N@multisine/random/rig#29: 268.0546382025441
+    peak_error_N@multisine/random/rig#30: 241.2719189499644
+    peak_error_N@multisine/random/rig#31: 541.5054481606385
+    chattering_energy_V2@multisine/step/rig#0: 182.46722758836617
+    chattering_energy_V2@multisine/step/rig#1: 232.29143621900354
+    chattering_energy_V2@multisine/step/rig#2: 86.35988972548552
+    chattering_energy_V2@multisine/step/rig#3: 115.69001394522513
+    chattering_energy_V2@multisine/step/rig#4: 83.78520856793473
+    chattering_energy_V2@multisine/step/rig#5: 1030.2461909035833
+    chattering_energy_V2@multisine/step/rig#6: 166.77329569419376
+    chattering_energy_V2@multisine/step/rig#7: 91.570312763741
+    chattering_energy_V2@multisine/step/rig#8: 141.6035633501397
+    chattering_energy_V2@multisine/step/rig#9: 124.93636978053388
+    chattering_energy_V2@multisine/step/rig#10: 3295.1339395199966
+    chattering_energy_V2@multisine/step/rig#11: 109.51685201462733
+    chattering_energy_V2@multisine/step/rig#12: 116.46135704800786
+    chattering_energy_V2@multisine/step/rig#13: 131.29788108907306
+    chattering_energy_V2@multisine/step/rig#14: 1537.8170466914314
+    chattering_energy_V2@multisine/step/rig#15: 89.30815700048404
+    chattering_energy_V2@multisine/step/rig#16: 143.7620514854999
+    chattering_energy_V2@multisine/step/rig#17: 76.0673658266993
+    chattering_energy_V2@multisine/step/rig#18: 1185.8252411005947
+    chattering_energy_V2@multisine/step/rig#19: 96.39428366867902
+    chattering_energy_V2@multisine/step/rig#20: 101.44308931090798
+    chattering_energy_V2@multisine/step/rig#21: 2697.868905567645
+    chattering_energy_V2@multisine/step/rig#22: 604.2060060419619
+    chattering_energy_V2@multisine/step/rig#23: 95.35038936900743
+    chattering_energy_V2@multisine/step/rig#24: 246.87468575757384
+    chattering_energy_V2@multisine/step/rig#25: 101.94259610588522
+    chattering_energy_V2@multisine/step/rig#26: 461.85797597459344
+    chattering_energy_V2@multisine/step/rig#27: 116.23414603631204
+    chattering_energy_V2@multisine/step/rig#28: 95.3462367219297
+    chattering_energy_V2@multisine/step/rig#29: 244.4978577577739
+    chattering_energy_V2@multisine/step/rig#30: 252.44481892985704
+    chattering_energy_V2@multisine/step/rig#31: 168.35091802049143
+    chattering_energy_V2@multisine/random/rig#0: 92.10272299755741
+    chattering_energy_V2@multisine/random/rig#1: 53.86261175289094
+    chattering_energy_V2@multisine/random/rig#2: 228.74773731003313
+    chattering_energy_V2@multisine/random/rig#3: 45.76333167385386
+    chattering_energy_V2@multisine/random/rig#4: 60.7898213547266
+    chattering_energy_V2@multisine/random/rig#5: 56.60820960829672
+    chattering_energy_V2@multisine/random/rig#6: 1584.338934407607
+    chattering_energy_V2@multisine/random/rig#7: 92.41042195916569
+    chattering_energy_V2@multisine/random/rig#8: 539.9563708925531
+    chattering_energy_V2@multisine/random/rig#9: 43.268828696057646
+    chattering_energy_V2@multisine/random/rig#10: 46.97931317359292
+    chattering_energy_V2@multisine/random/rig#11: 45.68323832570945
+    chattering_energy_V2@multisine/random/rig#12: 89.41503422818634
+    chattering_energy_V2@multisine/random/rig#13: 3078.872668841625
+    chattering_energy_V2@multisine/random/rig#14: 2796.2314261015276
+    chattering_energy_V2@multisine/random/rig#15: 4220.062541661057
+    chattering_energy_V2@multisine/random/rig#16: 69.75328112636844
+    chattering_energy_V2@multisine/random/rig#17: 51.177480650768594
+    chattering_energy_V2@multisine/random/rig#18: 58.570958353338966
+    chattering_energy_V2@multisine/random/rig#19: 48.43060601837653
+    chattering_energy_V2@multisine/random/rig#20: 47.587630510562484
+    chattering_energy_V2@multisine/random/rig#21: 50.71354477347613
+    chattering_energy_V2@multisine/random/rig#22: 141.47821613980847
+    chattering_energy_V2@multisine/random/rig#23: 45.103030661624324
+    chattering_energy_V2@multisine/random/rig#24: 45.94132852789574
+    chattering_energy_V2@multisine/random/rig#25: 60.85991794461066
+    chattering_energy_V2@multisine/random/rig#26: 469.2548522504183
+    chattering_energy_V2@multisine/random/rig#27: 39.513894322648206
+    chattering_energy_V2@multisine/random/rig#28: 43.797407580705354
+    chattering_energy_V2@multisine/random/rig#29: 78.08413974986375
+    chattering_energy_V2@multisine/random/rig#30: 549.9070230988967
+    chattering_energy_V2@multisine/random/rig#31: 45.23886488009281
     saturation_fraction@multisine/step/rig#0: 0.0
     saturation_fraction@multisine/step/rig#1: 0.0
     saturation_fraction@multisine/step/rig#2: 0.0
@@ -447,14 +447,14 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9863070802351154
-    worst_vertex: B_p*2,C_ip*0.5,beta_e*0.7,m_p*0.9 at F0=10000 N
+    spectral_radius_max: 0.9810516627151753
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
   q_margin_lmi:
-    margin: 0.001465328291943049
-    margin_eig: 0.0014653282919362602
+    margin: 0.0032734567474918845
+    margin_eig: 0.003273456747511534
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:2dbc03dc41e72114bdabfbd7536695f6ecf085a2cf5ce084b9f6a262355472b0
+checksum: sha256:5b8f74187e5512821fdb763165631bed09777b5f36d6c9488061a88c17a85290
