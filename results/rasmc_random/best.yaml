@@ -6,31 +6,31 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 515.0878913452351
+    value: 485.9861958540479
     unit: 1/s
   beta:
-    value: 200123.67471055724
+    value: 42.108316931267176
     unit: N/s^2
   c1:
-    value: 495.2846178073188
+    value: 539.1259436916962
     unit: 1/s
   c2:
-    value: 502.27017711053145
+    value: 139.94672701576872
     unit: 1/s
   k1_bar:
-    value: 1.9699681799851718
+    value: 171.31556626781105
     unit: 1/s^2
   k2_bar:
-    value: 15.78799239686398
+    value: 383.8566042046011
     unit: 1/s
   eps1:
-    value: 4.694671010412892e-18
+    value: 3.1720057052535626e-13
     unit: adaptation gain
   eps2:
-    value: 1.389266519697523e-26
+    value: 4.589776660125634e-24
     unit: adaptation gain
   eps3:
-    value: 0.12519658688772578
+    value: 3.6666270464975516e-06
     unit: adaptation gain
   phi:
     value: 0.0
@@ -93,20 +93,20 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: a7ef72d7f72d5530014cb241a9e17664713b5c30
-  created_utc: '2026-12-13T01:05:38Z'
+  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
+  created_utc: '2026-12-13T12:34:08Z'
   study: rasmc_random
-  study_hash: a88850d2e4d163ee
-  trial: 581
-  origin: optuna
-  optimizer: tpe
+  study_hash: bcd483e1e5d13f64
+  trial: 1998
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 2
   objectives:
-    rmse_mean: 14.013164837783142
+    rmse_mean: 14.161632773179367
   per_scenario:
-    rmse_N@multisine/random/ideal: 14.013164837783142
-    peak_error_N@multisine/random/ideal: 34.949713746191264
-    chattering_energy_V2@multisine/random/ideal: 2.224359879711722
+    rmse_N@multisine/random/ideal: 14.161632773179367
+    peak_error_N@multisine/random/ideal: 34.826700784138666
+    chattering_energy_V2@multisine/random/ideal: 2.3210227227319438
     saturation_fraction@multisine/random/ideal: 0.0
     diverged@multisine/random/ideal: 0.0
   scenarios:
@@ -120,14 +120,14 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9989024443975526
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
+    spectral_radius_max: 0.9999999228290019
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*0.9 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
   q_margin_lmi:
-    margin: 2.029760817997582
-    margin_eig: 2.0297608179976603
+    margin: 0.0032907340871722213
+    margin_eig: 0.0032907340872781942
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:55e0672597bc8d0171b74f068641f774868aa275394ce9cc6aecddacd6b79348
+checksum: sha256:708cbaeeebe3b7470c00af3022a7c82e24bf97e4342b6024aea79fd06942d412

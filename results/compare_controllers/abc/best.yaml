@@ -7,22 +7,22 @@ options:
 sample_rate_hz: 1000.0
 gains:
   k1:
-    value: 442.9390154377862
+    value: 536.9084757174785
     unit: 1/s
   k2:
-    value: 545.3730348065233
+    value: 504.6781863473959
     unit: 1/s
   k3:
-    value: 546.3536624521826
+    value: 506.8444851704883
     unit: 1/s
   gamma2:
-    value: 2.961265092069456e-21
+    value: 2.0189952264148673e-21
     unit: adaptation gain
   gamma4:
-    value: 0.006367315122543556
+    value: 2.2754943578714595e-06
     unit: adaptation gain
   gamma5:
-    value: 2.407751131565987e-33
+    value: 1.7502654122697294e-28
     unit: adaptation gain
   F1:
     value: 0.0
@@ -31,7 +31,7 @@ gains:
     value: 0.0
     unit: robust gain (z2-rate unit)
   F3:
-    value: 0.11285605579905811
+    value: 270.37031593783587
     unit: robust gain (z3-rate unit)
 nominal_model:
   bulk_modulus:
@@ -91,23 +91,23 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
-  created_utc: '2026-12-13T01:07:52Z'
+  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
+  created_utc: '2026-12-13T12:36:57Z'
   study: compare_controllers-abc
-  study_hash: 91c502560efb9b63
-  trial: 259
-  origin: optuna
-  optimizer: tpe
+  study_hash: 08b026b6c4b8cdb1
+  trial: 966
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 11.832133192156581
+    rmse_mean: 11.470834541087175
   per_scenario:
-    rmse_N@multisine/step/ideal: 9.045643025037036
-    rmse_N@multisine/random/ideal: 14.618623359276127
-    peak_error_N@multisine/step/ideal: 48.85464241469981
-    peak_error_N@multisine/random/ideal: 35.94905063598799
-    chattering_energy_V2@multisine/step/ideal: 210.50948036008361
-    chattering_energy_V2@multisine/random/ideal: 2.218438015235041
+    rmse_N@multisine/step/ideal: 8.785109673284976
+    rmse_N@multisine/random/ideal: 14.156559408889375
+    peak_error_N@multisine/step/ideal: 47.76998305710458
+    peak_error_N@multisine/random/ideal: 34.8140531508252
+    chattering_energy_V2@multisine/step/ideal: 217.7276994573636
+    chattering_energy_V2@multisine/random/ideal: 2.317002623092973
     saturation_fraction@multisine/step/ideal: 0.0
     saturation_fraction@multisine/random/ideal: 0.0
     diverged@multisine/step/ideal: 0.0
@@ -127,8 +127,8 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9768635707964899
+    spectral_radius_max: 0.9999982641427192
     worst_vertex: B_p*2,C_ip*0.5,beta_e*1.3,m_p*0.9 at F0=5000 N
     neutral_modes: 3
     lmi_status: optimal
-checksum: sha256:8ae20f225c41f7ab6fbf857ecce3c3b836f5a679369f073da436255be1aacfe0
+checksum: sha256:d6365fd4b34dfb94e851edeca5a0dabbcc73d9abf9d4b973c8eee8a7c05084bc

@@ -6,10 +6,10 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   kp:
-    value: 1.1758298931324421e-05
+    value: 1.3624052933876126e-05
     unit: V/N
   ki:
-    value: 2.91876328031708e-05
+    value: 3.0403590186678737e-05
     unit: V/N per sample
 nominal_model:
   bulk_modulus:
@@ -69,23 +69,23 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
-  created_utc: '2026-12-13T01:07:28Z'
+  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
+  created_utc: '2026-12-13T12:35:50Z'
   study: compare_controllers-pi
-  study_hash: 8cd73ce47bd6d036
-  trial: 256
-  origin: optuna
-  optimizer: tpe
+  study_hash: 6f77346d0a66fb00
+  trial: 999
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 857.1088328627366
+    rmse_mean: 809.6807732420368
   per_scenario:
-    rmse_N@multisine/step/ideal: 981.3707805506272
-    rmse_N@multisine/random/ideal: 732.846885174846
-    peak_error_N@multisine/step/ideal: 2534.235636807487
-    peak_error_N@multisine/random/ideal: 2384.2833104604115
-    chattering_energy_V2@multisine/step/ideal: 1.6560270713952776
-    chattering_energy_V2@multisine/random/ideal: 0.919255529605284
+    rmse_N@multisine/step/ideal: 948.0007070320463
+    rmse_N@multisine/random/ideal: 671.3608394520273
+    peak_error_N@multisine/step/ideal: 2447.3161744262743
+    peak_error_N@multisine/random/ideal: 2103.923252720643
+    chattering_energy_V2@multisine/step/ideal: 1.6808551996789451
+    chattering_energy_V2@multisine/random/ideal: 0.8374481953654718
     saturation_fraction@multisine/step/ideal: 0.0
     saturation_fraction@multisine/random/ideal: 0.0
     diverged@multisine/step/ideal: 0.0
@@ -105,8 +105,8 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9993937323022852
-    worst_vertex: B_p*2,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=0 N
+    spectral_radius_max: 0.9999999989965463
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=0 N
     neutral_modes: 0
     lmi_status: infeasible
-checksum: sha256:f1bb705f1bc7346a3f92ea4ad8115a707be13472a23eddf97a762f42104c0fbe
+checksum: sha256:a5211ecb7b78cc56dd57373e803724fa9d135335b79e8f8e89f82519590d62fe

@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 835.4086390544367
+    value: 592.4515267160093
     unit: 1/s
   beta:
-    value: 770686.7064702517
+    value: 997683.5891502821
     unit: N/s^2
   c1:
-    value: 184.51553115362674
+    value: 550.4761139415746
     unit: 1/s
   c2:
-    value: 132.39975623482235
+    value: 273.13729066824027
     unit: 1/s
   k1_bar:
-    value: 2.631730047376185
+    value: 40.60688286980855
     unit: 1/s^2
   k2_bar:
-    value: 370.56948546987775
+    value: 131.5138639521418
     unit: 1/s
   eps1:
     value: 0.0
@@ -30,7 +30,7 @@ gains:
     value: 0.0
     unit: adaptation gain
   eps3:
-    value: 0.011909209265456114
+    value: 1.1630851705530449e-05
     unit: adaptation gain
   phi:
     value: 0.0
@@ -93,23 +93,23 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: bb20ef77149c618a01d1582a015eb665cb534d5c
-  created_utc: '2026-12-13T01:08:17Z'
+  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
+  created_utc: '2026-12-13T12:38:00Z'
   study: compare_controllers-rasmc
-  study_hash: a563d939571029e7
-  trial: 289
-  origin: optuna
-  optimizer: tpe
+  study_hash: 8bd00a09541d1ca7
+  trial: 996
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 16.062434615444488
+    rmse_mean: 10.016844513677896
   per_scenario:
-    rmse_N@multisine/step/ideal: 11.662264355106391
-    rmse_N@multisine/random/ideal: 20.462604875782585
-    peak_error_N@multisine/step/ideal: 60.30507078589471
-    peak_error_N@multisine/random/ideal: 51.67527315060306
-    chattering_energy_V2@multisine/step/ideal: 235.06664478072494
-    chattering_energy_V2@multisine/random/ideal: 16.500702031358255
+    rmse_N@multisine/step/ideal: 8.160070493040381
+    rmse_N@multisine/random/ideal: 11.873618534315408
+    peak_error_N@multisine/step/ideal: 46.06183263413368
+    peak_error_N@multisine/random/ideal: 31.717773802725787
+    chattering_energy_V2@multisine/step/ideal: 248.65611229367607
+    chattering_energy_V2@multisine/random/ideal: 11.12144572085216
     saturation_fraction@multisine/step/ideal: 0.0
     saturation_fraction@multisine/random/ideal: 0.0
     diverged@multisine/step/ideal: 0.0
@@ -129,14 +129,14 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999361022054847
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
+    spectral_radius_max: 0.9999999115258285
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*0.9 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
   q_margin_lmi:
-    margin: 0.0036623736382275967
-    margin_eig: 0.0036623736379311858
+    margin: 0.022286013121236365
+    margin_eig: 0.022286013121327112
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:937c94c929857eb347aa8cc18a04dcb8bb4eeaaa17b74e78652ce127384e94f5
+checksum: sha256:9fea9834e639438674078862b3ed19e5932cb02925d174c67b3224087767b488
