@@ -82,7 +82,7 @@ def run_one(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> tuple[pd.D
     df = trials_frame(study, TuningProblem(spec, base))
     df = df[df.state == "COMPLETE"].sort_values("number").reset_index(drop=True)
     obj = spec.objectives[0].label
-    df["best_feasible"] = df[obj].where(df.feasible).cummin()
+    df["best_feasible"] = df[obj].where(df.feasible).cummin().ffill()
     df["seconds"] = [(dt.datetime.fromisoformat(s) - t0).total_seconds() for s in df.datetime_complete]
     return df, wall
 
