@@ -1,7 +1,7 @@
 """The registered equation functions compiled for complex arguments (complex-step derivatives).
 
 Complex step: for a real-analytic f, Im f(x + i·h) / h = f'(x) + O(h²) with no
-subtractive cancellation, so h can be tiny (here 1e-20 of the variable's scale) and the
+subtractive cancellation, so h can be tiny (here 1e-120 of the variable's scale) and the
 derivative is exact to round-off.  This is the batched certificate's Jacobian
 (:mod:`ehfls_tune.stability.batch`): the *same* Python equation functions as the engine,
 re-bound like :mod:`ehfls_tune.model.symbolic` does for CasADi, with the primitives of

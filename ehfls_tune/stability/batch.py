@@ -26,6 +26,7 @@ not converged with ρ = inf.  The reference path applies the same rule.
 from __future__ import annotations
 
 import math
+import types
 
 import numpy as np
 from numba import njit, prange
@@ -44,7 +45,7 @@ N_PLANT = 3
 #: point is not linearisable (the loop amplifies a full-scale state by > 1e100 per sample)
 A_LIMIT = 1e100
 #: complex-step size relative to the state scale
-STEP = 1e-20
+STEP = 1e-120
 
 _pi_law = complex_version(laws.pi_law)
 _abc_law = complex_version(laws.abc_law)
@@ -54,12 +55,11 @@ _rk4_substep = complex_version(plant_eqs.rk4_substep)
 _clip = complex_version(ops.clip)
 
 
-@njit(error_model="numpy")
-def _sample(kind, x1, x2, x3, m0, m1, m2, fr, g, nom, true, n_sub):
-    """One engine sample at rest (ideal sensors, x_d = ẋ_d = ẍ_d = x_c = 0, reference held
-    at fr) on real or complex states: the dispatch of
-    :func:`ehfls_tune.control.command.valve_command` followed by the RK4 substeps.
-    Returns (F, ẋ_p, P_L, memory 0..2, u_cmd)."""
+def _law(kind, x1, x2, x3, m0, m1, m2, fr, g, nom):
+    """The controller's part of one engine sample at rest (ideal sensors, x_d = ẋ_d =
+    ẍ_d = 0, reference held at fr): the dispatch of
+    :func:`ehfls_tune.control.command.valve_command`, non-finite command → 0, clip.
+    Returns (applied u, memory 0..2 after the sample, u_cmd before the clip)."""
     zero = 0.0 * x1
     if kind == 0:
         ucmd, m0 = _pi_law(x1, fr, m0, g[0], g[1])
@@ -77,36 +77,77 @@ def _sample(kind, x1, x2, x3, m0, m1, m2, fr, g, nom, true, n_sub):
         ucmd = _flow_to_voltage(ql, x3, nom[QR], nom[UMAX], nom[PS], nom[DPR])
     if not (math.isfinite(ucmd.real) and math.isfinite(ucmd.imag)):
         ucmd = zero
-    u = _clip(ucmd, -nom[UMAX], nom[UMAX])
-    dt = nom[TS] / n_sub
-    xd = zero
-    vd = zero
+    return _clip(ucmd, -nom[UMAX], nom[UMAX]), m0, m1, m2, ucmd
+
+
+def _substeps(x1, x2, x3, u, true, n_sub, dt):
+    """The plant's part: ``n_sub`` RK4 substeps with u held, disturbance actuator at rest."""
+    xd = 0.0 * x1
+    vd = 0.0 * x1
     for _ in range(n_sub):
         x1, x2, x3, xd, vd = _rk4_substep(
             x1, x2, x3, xd, vd, u, 0.0, dt, true[KF], true[TH1], true[TH2], true[TH3],
             true[TH4], true[TH5], true[TH6], true[QR], true[UMAX], true[PS], true[DPR],
             true[OMEGA_D])
-    return x1, x2, x3, m0, m1, m2, ucmd
+    return x1, x2, x3
+
+
+def _bind(func, **table):
+    """``func`` compiled with its globals re-bound to ``table`` (one orchestration of the
+    sample, two backends: the engine's real functions and their complex versions)."""
+    g = dict(func.__globals__, **table)
+    return njit(error_model="numpy")(types.FunctionType(func.__code__, g, func.__name__))
+
+
+_REAL = dict(_pi_law=laws.pi_law, _abc_law=laws.abc_law, _rasmc_law=laws.rasmc_law,
+             _flow_to_voltage=plant_eqs.flow_to_voltage, _clip=ops.clip,
+             _rk4_substep=plant_eqs.rk4_substep)
+_law_real, _substeps_real = _bind(_law, **_REAL), _bind(_substeps, **_REAL)
+_law_cx, _substeps_cx = _bind(_law), _bind(_substeps)
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
 def _map_jacobian_kernel(kind, xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd):
+    """Φ(ξ) and (want_jac) A by complex steps: the law in every direction, the substeps
+    in the plant directions (x and u moving together) and once in u alone, whose
+    column, times ∂u/∂memory, gives the plant rows of the memory columns."""
     n_pts, n = xi.shape
+    dt = nom[TS] / n_sub
     for p in prange(n_pts):
+        x = np.zeros(6)
+        x[:n] = xi[p]
+        # Φ(ξ) with the engine's own (real) functions: bit-identical to the real map
+        u0, m0, m1, m2, uc = _law_real(kind, x[0], x[1], x[2], x[3], x[4], x[5], fr[p], g[p], nom)
+        mem = (m0, m1, m2)
+        ucmd[p] = uc
+        for i in range(N_PLANT, n):
+            nxt[p, i] = mem[i - N_PLANT]
+        nxt[p, 0], nxt[p, 1], nxt[p, 2] = _substeps_real(x[0], x[1], x[2], u0, true[p], n_sub, dt)
+        if not want_jac[p]:
+            continue
         z = np.zeros(6, dtype=np.complex128)
-        for j in range(n if want_jac[p] else 1):
-            z[:n] = xi[p]
-            if want_jac[p]:
-                z[j] += 1j * h[p, j]
-            out = _sample(kind, z[0], z[1], z[2], z[3], z[4], z[5], fr[p], g[p], nom, true[p],
-                          n_sub)
-            if j == 0:                    # real part: Φ(ξ) itself (the step is 1e-20)
-                for i in range(n):
-                    nxt[p, i] = out[i].real
-                ucmd[p] = out[6].real
-            if want_jac[p]:
-                for i in range(n):
-                    A[p, i, j] = out[i].imag / h[p, j]
+        du = np.zeros(6)
+        for j in range(n):
+            z[:] = x
+            z[j] += 1j * h[p, j]
+            u, m0, m1, m2, uc = _law_cx(kind, z[0], z[1], z[2], z[3], z[4], z[5], fr[p], g[p], nom)
+            mem_c = (m0, m1, m2)
+            du[j] = u.imag / h[p, j]
+            for i in range(N_PLANT, n):
+                A[p, i, j] = mem_c[i - N_PLANT].imag / h[p, j]
+            if j < N_PLANT:
+                x1, x2, x3 = _substeps_cx(z[0], z[1], z[2], u, true[p], n_sub, dt)
+                A[p, 0, j] = x1.imag / h[p, j]
+                A[p, 1, j] = x2.imag / h[p, j]
+                A[p, 2, j] = x3.imag / h[p, j]
+        if n > N_PLANT:
+            hu = STEP * nom[UMAX]
+            x1, x2, x3 = _substeps_cx(x[0] + 0j, x[1] + 0j, x[2] + 0j, u0 + 1j * hu,
+                                      true[p], n_sub, dt)
+            for j in range(N_PLANT, n):
+                A[p, 0, j] = x1.imag / hu * du[j]
+                A[p, 1, j] = x2.imag / hu * du[j]
+                A[p, 2, j] = x3.imag / hu * du[j]
 
 
 def map_and_jacobian(kind: int, xi: np.ndarray, fr: np.ndarray, gains: np.ndarray,
@@ -178,59 +219,162 @@ def jacobian_in_range(at: np.ndarray) -> np.ndarray:
         return np.all(np.abs(at) <= A_LIMIT, axis=(-2, -1))
 
 
-def _outer(u: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """Σ_k mask_k u_k u_kᵀ over the columns u_k of u (stacked)."""
-    return np.einsum("pik,pk,pjk->pij", u, mask.astype(float), u)
+@njit(cache=True, error_model="numpy")
+def _mm(a, b):
+    """Small matrix product in plain loops (BLAS calls cost more than 3 × 3 work)."""
+    r, k = a.shape
+    c = b.shape[1]
+    out = np.zeros((r, c))
+    for i in range(r):
+        for j in range(c):
+            acc = 0.0
+            for t in range(k):
+                acc += a[i, t] * b[t, j]
+            out[i, j] = acc
+    return out
 
 
-def _norm2(m: np.ndarray) -> np.ndarray:
-    return np.linalg.svd(m, compute_uv=False)[:, 0]
+@njit(cache=True, error_model="numpy")
+def _jacobi_svd(M):
+    """One-sided (Hestenes) Jacobi SVD of a small matrix M (r × c): returns W = U·diag(s)
+    (r × c, orthogonal columns), s (c,) unsorted and V (c × c) with M = W Vᵀ.  Entries must
+    be finite and ≤ A_LIMIT (column norms squared stay finite)."""
+    r, c = M.shape
+    W = M.copy()
+    V = np.eye(c)
+    for _ in range(60):
+        rotated = False
+        for i in range(c - 1):
+            for j in range(i + 1, c):
+                a = 0.0
+                b = 0.0
+                g = 0.0
+                for k in range(r):
+                    a += W[k, i] * W[k, i]
+                    b += W[k, j] * W[k, j]
+                    g += W[k, i] * W[k, j]
+                if g == 0.0 or abs(g) <= 4.4e-16 * math.sqrt(a) * math.sqrt(b):
+                    continue
+                rotated = True
+                zeta = (b - a) / (2.0 * g)
+                t = (1.0 if zeta >= 0.0 else -1.0) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                cs = 1.0 / math.sqrt(1.0 + t * t)
+                sn = cs * t
+                for k in range(r):
+                    wi, wj = W[k, i], W[k, j]
+                    W[k, i] = cs * wi - sn * wj
+                    W[k, j] = sn * wi + cs * wj
+                for k in range(c):
+                    vi, vj = V[k, i], V[k, j]
+                    V[k, i] = cs * vi - sn * vj
+                    V[k, j] = sn * vi + cs * vj
+        if not rotated:
+            break
+    s = np.empty(c)
+    for j in range(c):
+        acc = 0.0
+        for k in range(r):
+            acc += W[k, j] * W[k, j]
+        s[j] = math.sqrt(acc)
+    return W, s, V
 
 
-def unobservable_projector(at: np.ndarray, tol: float) -> np.ndarray:
-    """(P, m, m) projector onto the unobservable memory subspace of each scaled A (the
-    largest A_MM-invariant subspace of ker A_PM; ranks and tolerances as
-    :func:`ehfls_tune.stability.sampled_data._unobservable_memory`)."""
-    apm, amm = at[:, :N_PLANT, N_PLANT:], at[:, N_PLANT:, N_PLANT:]
-    m = amm.shape[1]
-    eye = np.eye(m)
-    u, s, _ = np.linalg.svd(np.swapaxes(apm, 1, 2))
-    k = s.shape[1]
-    pn = eye - _outer(u[:, :, :k], s > tol)
-    thr = tol * np.maximum(1.0, _norm2(amm))
+@njit(cache=True, error_model="numpy")
+def _norm2_one(M):
+    return np.max(_jacobi_svd(M)[1]) if M.size else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _range_projector(M, thr):
+    """Σ u uᵀ over the left singular vectors of M with σ > thr, and their number."""
+    W, s, _ = _jacobi_svd(M)
+    out = np.zeros((M.shape[0], M.shape[0]))
+    k = 0
+    for j in range(s.size):
+        if s[j] > thr:
+            k += 1
+            u = W[:, j] / s[j]
+            out += np.outer(u, u)
+    return out, k
+
+
+@njit(cache=True, error_model="numpy")
+def _unobservable_one(at, tol, nmm):
+    """Projector onto the largest A_MM-invariant subspace of ker A_PM (one point)."""
+    p = N_PLANT
+    m = at.shape[0] - p
+    apm_t = np.ascontiguousarray(at[:p, p:].T)
+    rng, rank = _range_projector(apm_t, tol)
+    pn = np.eye(m) - rng
+    if rank == 0 or rank == m:
+        return pn
+    thr = tol * max(1.0, nmm)
+    amm = np.ascontiguousarray(at[p:, p:])
     for _ in range(m):
-        leak = (eye - pn) @ amm @ pn
-        _, s, vt = np.linalg.svd(leak)
-        pn = pn - _outer(np.swapaxes(vt, 1, 2), s > thr[:, None])
+        leak = _mm(_mm(np.eye(m) - pn, amm), pn)
+        _, s, V = _jacobi_svd(leak)
+        cut = 0
+        for j in range(m):
+            if s[j] > thr:
+                cut += 1
+                pn -= np.outer(V[:, j], V[:, j])
+        if cut == 0:
+            break
     return pn
 
 
-def controllable_projector(at: np.ndarray, tol: float) -> np.ndarray:
-    """(P, m, m) projector onto the controllable memory subspace (smallest A_MM-invariant
-    subspace containing range A_MP; as ``_controllable_memory``)."""
-    amp, amm = at[:, N_PLANT:, :N_PLANT], at[:, N_PLANT:, N_PLANT:]
-    m = amm.shape[1]
-    eye = np.eye(m)
-    u, s, _ = np.linalg.svd(amp)
-    k = s.shape[1]
-    pr = _outer(u[:, :, :k], s > tol)
-    thr = tol * np.maximum(1.0, _norm2(amm))
+@njit(cache=True, error_model="numpy")
+def _controllable_one(at, tol, nmm):
+    """Projector onto the smallest A_MM-invariant subspace containing range A_MP."""
+    p = N_PLANT
+    m = at.shape[0] - p
+    pr, rank = _range_projector(np.ascontiguousarray(at[p:, :p]), tol)
+    if rank == 0 or rank == m:
+        return pr
+    thr = tol * max(1.0, nmm)
+    amm = np.ascontiguousarray(at[p:, p:])
     for _ in range(m):
-        new = (eye - pr) @ amm @ pr
-        u, s, _ = np.linalg.svd(new)
-        pr = pr + _outer(u, s > thr[:, None])
+        add, k = _range_projector(_mm(_mm(np.eye(m) - pr, amm), pr), thr)
+        if k == 0:
+            break
+        pr += add
     return pr
 
 
-def compress(at: np.ndarray, proj: np.ndarray) -> np.ndarray:
-    """[[A_PP, A_PM Π], [Π A_MP, Π A_MM Π]]: A restricted to (plant, range Π), padded with
-    zeros (its eigenvalues: those of the reduced matrix and rank-deficiency zeros)."""
+@njit(cache=True, error_model="numpy")
+def _compress_one(at, proj):
     out = at.copy()
     p = N_PLANT
-    out[:, :p, p:] = at[:, :p, p:] @ proj
-    out[:, p:, :p] = proj @ at[:, p:, :p]
-    out[:, p:, p:] = proj @ at[:, p:, p:] @ proj
+    out[:p, p:] = _mm(at[:p, p:], proj)
+    out[p:, :p] = _mm(proj, at[p:, :p])
+    out[p:, p:] = _mm(_mm(proj, at[p:, p:]), proj)
     return out
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def _newton_subspaces(at, tol, pn, pc, norm_at):
+    for q in prange(at.shape[0]):
+        a = np.ascontiguousarray(at[q])
+        norm_at[q] = _norm2_one(a)
+        if pn.shape[1]:
+            nmm = _norm2_one(np.ascontiguousarray(a[N_PLANT:, N_PLANT:]))
+            pn[q] = _unobservable_one(a, tol, nmm)
+            pc[q] = _controllable_one(a, tol, nmm)
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def _minimal_kernel(at, tol, pq, compressed):
+    m = pq.shape[1]
+    for q in prange(at.shape[0]):
+        a = np.ascontiguousarray(at[q])
+        if m == 0:
+            compressed[q] = a
+            continue
+        pn1 = _unobservable_one(a, tol, _norm2_one(np.ascontiguousarray(a[N_PLANT:, N_PLANT:])))
+        a1 = _compress_one(a, np.eye(m) - pn1)
+        pr = _controllable_one(a1, tol, _norm2_one(np.ascontiguousarray(a1[N_PLANT:, N_PLANT:])))
+        pq[q] = pr
+        compressed[q] = _compress_one(a, pr)
 
 
 def rank_of(proj: np.ndarray) -> np.ndarray:
@@ -276,15 +420,17 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
         at, r, sc = at[ok], r[ok], sc[ok]
         jm = at - eye
         cols = np.broadcast_to(eye, at.shape).copy()
+        pn, pc = np.empty((len(at), m, m)), np.empty((len(at), m, m))
+        norm_at = np.empty(len(at))
+        _newton_subspaces(np.ascontiguousarray(at), tol, pn, pc, norm_at)
         if m:
-            pn = unobservable_projector(at, tol)
             r[:, N_PLANT:] -= np.einsum("pij,pj->pi", pn, r[:, N_PLANT:])
             jm[:, N_PLANT:] -= pn @ jm[:, N_PLANT:]
-            cols[:, N_PLANT:, N_PLANT:] = controllable_projector(at, tol)
+            cols[:, N_PLANT:, N_PLANT:] = pc
         with np.errstate(invalid="ignore"):
             res = np.where(np.all(np.isfinite(r), axis=1), np.max(np.abs(r), axis=1), np.inf)
         residual[go] = res
-        done = res <= 1e-10 * np.maximum(1.0, _norm2(at))
+        done = res <= 1e-10 * np.maximum(1.0, norm_at)
         converged[go[done]] = True
         step_rows = ~done & np.isfinite(res)
         if np.any(step_rows):
@@ -303,17 +449,16 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
                 iterations=iterations)
 
 
-def minimal_radii(at: np.ndarray, tol: float = 1e-9) -> dict[str, np.ndarray]:
-    """Spectral radii of the minimal part and of the whole scaled A (P points, all in
-    range), the number of removed neutral modes and the kept memory projector."""
+def minimal_radii(at: np.ndarray, tol: float = 1e-9, full: bool = True) -> dict[str, np.ndarray]:
+    """Spectral radii of the minimal part and (``full``) of the whole scaled A (P points,
+    all in range), the number of removed neutral modes and the kept memory projector."""
     n_pts, n, _ = at.shape
     m = n - N_PLANT
-    rho_full = np.max(np.abs(np.linalg.eigvals(at)), axis=1) if n_pts else np.zeros(0)
-    if m == 0 or n_pts == 0:
-        return dict(rho=rho_full.copy(), rho_full=rho_full, neutral=np.zeros(n_pts, int),
-                    projector=np.zeros((n_pts, m, m)))
-    pn1 = unobservable_projector(at, tol)
-    a1 = compress(at, np.eye(m) - pn1)
-    pq = controllable_projector(a1, tol)
-    rho = np.max(np.abs(np.linalg.eigvals(compress(at, pq))), axis=1)
+    at = np.ascontiguousarray(at)
+    rho_full = (np.max(np.abs(np.linalg.eigvals(at)), axis=1) if full and n_pts
+                else np.full(n_pts, np.nan))
+    pq = np.zeros((n_pts, m, m))
+    compressed = np.empty_like(at)
+    _minimal_kernel(at, tol, pq, compressed)
+    rho = np.max(np.abs(np.linalg.eigvals(compressed)), axis=1) if n_pts else np.zeros(0)
     return dict(rho=rho, rho_full=rho_full, neutral=m - rank_of(pq), projector=pq)

@@ -879,7 +879,7 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
 
 def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping[str, float]],
                        options: Mapping[str, str] | None = None,
-                       nominal: PlantParameters = PAPER_PARAMETERS, *,
+                       nominal: PlantParameters = PAPER_PARAMETERS, *, full_radius: bool = True,
                        scenario: Scenario = Scenario(),
                        operating_forces: Sequence[float] | None = None,
                        uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
@@ -890,7 +890,7 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     (:mod:`ehfls_tune.stability.batch`).
 
     Returns a dict: ``vertices`` (labels), ``forces`` [N]; arrays of shape (S, V, F):
-    ``rho`` (minimal part), ``rho_full``, ``neutral`` (removed modes), ``u_cmd`` [V] (real
+    ``rho`` (minimal part), ``rho_full`` (whole A; NaN unless ``full_radius``), ``neutral`` (removed modes), ``u_cmd`` [V] (real
     gains), ``saturated``, ``converged``, ``in_range`` (Jacobian finite and ≤ A_LIMIT),
     ``residual``, ``iterations``; (S, V, F, n): ``state``, ``scale``; (S, V, F, n, n):
     ``A`` (SI units).
@@ -930,7 +930,7 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     rho, rho_full = np.full(f0.size, np.inf), np.full(f0.size, np.inf)
     neutral = np.zeros(f0.size, dtype=int)
     proj = np.full((f0.size, m, m), np.nan)
-    mr = minimal_radii(at[ok], tol)
+    mr = minimal_radii(at[ok], tol, full_radius)
     rho[ok], rho_full[ok], neutral[ok], proj[ok] = mr["rho"], mr["rho_full"], mr["neutral"], mr["projector"]
     shape = (S, V, F)
     out = dict(vertices=[v for v, _ in vertices], forces=tuple(forces),
@@ -1003,7 +1003,7 @@ def certificate_constraint(controller: str | ControllerSpec, gains: Sequence[Map
     if lmi:
         certs = sampled_data_certificates(controller, gains, options, nominal, lmi=True, **kwargs)
         return np.array([_constraint_value(c, margin, lmi) for c in certs])
-    pts = certificate_points(controller, gains, options, nominal, **kwargs)
+    pts = certificate_points(controller, gains, options, nominal, full_radius=False, **kwargs)
     with np.errstate(all="ignore"):
         value = np.max(pts["rho"], axis=(1, 2)) - 1.0 + margin
     bad = np.any(pts["saturated"] | ~pts["converged"] | ~pts["in_range"], axis=(1, 2))
