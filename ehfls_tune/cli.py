@@ -318,7 +318,8 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json):
         click.echo(f"  Q margin  eig {rep['q_margin']:.6g}   LMI {rep['q_margin_lmi']:.6g}   "
                    f"positive definite: {'yes' if rep['q_positive_definite'] else 'NO'}")
     click.echo(f"  sampled-data (1 kHz, ZOH) spectral radius max {rep['spectral_radius_max']:.6g} — "
-               + ("certified" if rep["sampled_data_certified"] else f"NOT certified (worst {rep.get('worst_vertex')})"))
+               + ("certified" if rep["sampled_data_certified"]
+                  else f"NOT certified ({rep.get('reason') or 'worst ' + str(rep.get('worst_vertex'))})"))
     if rep.get("neutral_modes"):
         click.echo(f"  neutral modes (adaptive integrators outside the loop): {rep['neutral_modes']}")
     if rep.get("lmi_certified") is not None:

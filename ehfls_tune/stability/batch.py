@@ -352,10 +352,11 @@ def _compress_one(at, proj):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _newton_subspaces(at, tol, pn, pc, norm_at):
+def _newton_subspaces(at, tol, pn, pc, fro):
+    """Per point: unobservable and controllable memory projectors, ‖A‖_F (≥ ‖A‖₂)."""
     for q in prange(at.shape[0]):
         a = np.ascontiguousarray(at[q])
-        norm_at[q] = _norm2_one(a)
+        fro[q] = math.sqrt(np.sum(a * a))
         if pn.shape[1]:
             nmm = _norm2_one(np.ascontiguousarray(a[N_PLANT:, N_PLANT:]))
             pn[q] = _unobservable_one(a, tol, nmm)
@@ -363,18 +364,32 @@ def _newton_subspaces(at, tol, pn, pc, norm_at):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _minimal_kernel(at, tol, pq, compressed):
+def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, compressed):
+    """Per point: kept memory projector Π and the compressed matrix of the minimal part.
+    ``have``: ``pn_in``/``pc_in`` are this A's projectors already (Newton's last step)."""
     m = pq.shape[1]
     for q in prange(at.shape[0]):
         a = np.ascontiguousarray(at[q])
         if m == 0:
             compressed[q] = a
             continue
-        pn1 = _unobservable_one(a, tol, _norm2_one(np.ascontiguousarray(a[N_PLANT:, N_PLANT:])))
-        a1 = _compress_one(a, np.eye(m) - pn1)
-        pr = _controllable_one(a1, tol, _norm2_one(np.ascontiguousarray(a1[N_PLANT:, N_PLANT:])))
+        if have[q]:
+            pn1 = pn_in[q].copy()
+        else:
+            pn1 = _unobservable_one(a, tol, _norm2_one(np.ascontiguousarray(a[N_PLANT:, N_PLANT:])))
+        if have[q] and np.trace(pn1) < 0.5:           # nothing removed: A itself, Π = pc
+            pr = pc_in[q].copy()
+        else:
+            a1 = _compress_one(a, np.eye(m) - pn1)
+            pr = _controllable_one(a1, tol,
+                                   _norm2_one(np.ascontiguousarray(a1[N_PLANT:, N_PLANT:])))
         pq[q] = pr
         compressed[q] = _compress_one(a, pr)
+
+
+def _norm2(m: np.ndarray) -> np.ndarray:
+    """‖·‖₂ of stacked matrices (LAPACK; only for the few points that need it)."""
+    return np.linalg.svd(m, compute_uv=False)[:, 0]
 
 
 def rank_of(proj: np.ndarray) -> np.ndarray:
@@ -403,6 +418,8 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
     iterations = np.zeros(n_pts, dtype=int)
     active = np.arange(n_pts)
     eye = np.eye(n)
+    pn_last, pc_last = np.full((n_pts, m, m), np.nan), np.full((n_pts, m, m), np.nan)
+    have = np.zeros(n_pts, dtype=bool)    # projectors of the returned A known
     for _ in range(max_iter):
         if active.size == 0:
             break
@@ -421,8 +438,9 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
         jm = at - eye
         cols = np.broadcast_to(eye, at.shape).copy()
         pn, pc = np.empty((len(at), m, m)), np.empty((len(at), m, m))
-        norm_at = np.empty(len(at))
-        _newton_subspaces(np.ascontiguousarray(at), tol, pn, pc, norm_at)
+        fro = np.empty(len(at))
+        _newton_subspaces(np.ascontiguousarray(at), tol, pn, pc, fro)
+        pn_last[go], pc_last[go], have[go] = pn, pc, True
         if m:
             r[:, N_PLANT:] -= np.einsum("pij,pj->pi", pn, r[:, N_PLANT:])
             jm[:, N_PLANT:] -= pn @ jm[:, N_PLANT:]
@@ -430,7 +448,11 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
         with np.errstate(invalid="ignore"):
             res = np.where(np.all(np.isfinite(r), axis=1), np.max(np.abs(r), axis=1), np.inf)
         residual[go] = res
-        done = res <= 1e-10 * np.maximum(1.0, norm_at)
+        # residual ≤ 1e-10·max(1, ‖Ã‖₂); ‖Ã‖₂ ≤ ‖Ã‖_F decides most points without an SVD
+        done = res <= 1e-10
+        unsure = np.flatnonzero(~done & (res <= 1e-10 * fro))
+        if unsure.size:
+            done[unsure] = res[unsure] <= 1e-10 * _norm2(at[unsure])
         converged[go[done]] = True
         step_rows = ~done & np.isfinite(res)
         if np.any(step_rows):
@@ -443,15 +465,19 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
         _, a, _ = map_and_jacobian(kind, xi[active], f0[active], gains[active], nominal,
                                    true[active], n_sub, sc)
         A[active] = a
+        have[active] = False
         with np.errstate(all="ignore"):
             in_range[active] = jacobian_in_range(a / sc[:, :, None] * sc[:, None, :])
     return dict(state=xi, A=A, residual=residual, converged=converged, in_range=in_range,
-                iterations=iterations)
+                iterations=iterations, unobservable=pn_last, controllable=pc_last, have=have)
 
 
-def minimal_radii(at: np.ndarray, tol: float = 1e-9, full: bool = True) -> dict[str, np.ndarray]:
+def minimal_radii(at: np.ndarray, tol: float = 1e-9, full: bool = True,
+                  known: dict | None = None) -> dict[str, np.ndarray]:
     """Spectral radii of the minimal part and (``full``) of the whole scaled A (P points,
-    all in range), the number of removed neutral modes and the kept memory projector."""
+    all in range), the number of removed neutral modes and the kept memory projector.
+    ``known``: ``unobservable``, ``controllable`` projectors and ``have`` flags of these
+    A from :func:`linearise_points` (reused where ``have``)."""
     n_pts, n, _ = at.shape
     m = n - N_PLANT
     at = np.ascontiguousarray(at)
@@ -459,6 +485,10 @@ def minimal_radii(at: np.ndarray, tol: float = 1e-9, full: bool = True) -> dict[
                 else np.full(n_pts, np.nan))
     pq = np.zeros((n_pts, m, m))
     compressed = np.empty_like(at)
-    _minimal_kernel(at, tol, pq, compressed)
+    if known is None:
+        known = dict(unobservable=pq, controllable=pq, have=np.zeros(n_pts, dtype=bool))
+    _minimal_kernel(at, tol, np.ascontiguousarray(known["unobservable"]),
+                    np.ascontiguousarray(known["controllable"]),
+                    np.ascontiguousarray(known["have"]), pq, compressed)
     rho = np.max(np.abs(np.linalg.eigvals(compressed)), axis=1) if n_pts else np.zeros(0)
     return dict(rho=rho, rho_full=rho_full, neutral=m - rank_of(pq), projector=pq)

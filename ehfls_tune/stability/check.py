@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from typing import Mapping
 
+import numpy as np
+
 from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from .q_matrix import q_margin, q_margin_lmi
@@ -57,7 +59,9 @@ def check_gains(controller: str, gains: Mapping[str, float],
     < 1, unsaturated), ``spectral_radius_max``, ``spectral_radii`` (list of
     ``{vertex, force_N, rho}``), ``worst_vertex`` (``"<label> at F0=<N> N"``),
     ``worst_force_N``, ``neutral_modes`` (removed memory modes, max per point),
-    ``lmi_certified``, ``rho_lmi``, ``lmi_status``, ``lmi_solve_time_s``, ``notes``.
+    ``lmi_certified``, ``rho_lmi``, ``lmi_status``, ``lmi_solve_time_s``, ``notes``,
+    ``reason`` (why not certified, e.g. "non-finite Jacobian at 51 of 51 points"; None if
+    certified).
     """
     spec = get_controller(controller)
     g = spec.resolve(None, gains)
@@ -67,8 +71,10 @@ def check_gains(controller: str, gains: Mapping[str, float],
                  "q_solver": None, "q_status": None}
     if spec.name == "rasmc":
         qg = (g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
-        qc = q_margin_lmi(*qg)
-        rep.update(q_margin=_num(q_margin(*qg)), q_margin_lmi=_num(qc.margin),
+        with np.errstate(all="ignore"):           # extreme gains: overflow → a verdict, quietly
+            qc = q_margin_lmi(*qg)
+            margin = q_margin(*qg)
+        rep.update(q_margin=_num(margin), q_margin_lmi=_num(qc.margin),
                    q_positive_definite=bool(qc.positive_definite), q_solver=qc.solver,
                    q_status=qc.status)
     cert = sampled_data_certificate(spec, g, opts, nominal, lmi=lmi, **certificate_kwargs)
@@ -85,5 +91,6 @@ def check_gains(controller: str, gains: Mapping[str, float],
         lmi_status=cert.lmi_status,
         lmi_solve_time_s=float(cert.solve_time_s),
         notes=cert.notes,
+        reason=cert.reason or None,
     )
     return rep

@@ -356,7 +356,8 @@ class Linearisation:
 
     @property
     def scaled_A(self) -> np.ndarray:
-        return self.A * (1.0 / self.scale)[:, None] * self.scale[None, :]
+        with np.errstate(all="ignore"):
+            return self.A * (1.0 / self.scale)[:, None] * self.scale[None, :]
 
 
 def _initial_guess(m: OneSampleMap, spec: ControllerSpec, f0: float) -> np.ndarray:
@@ -602,6 +603,9 @@ class SampledDataCertificate:
     notes: str
     lmi_certified: bool | None = None
     points: tuple[OperatingPointResult, ...] = field(default=(), repr=False)
+    #: why not certified, the most basic failure first (non-finite Jacobian, no
+    #: equilibrium, saturated command, spectral radius); "" when certified
+    reason: str = ""
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -826,6 +830,14 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
         notes.append(f"no equilibrium found in {MAX_NEWTON} Newton iterations at {len(bad)} "
                      f"point(s), e.g. {bad[0].vertex}, "
                      f"F0={bad[0].force_N:g} N (scaled residual {bad[0].equilibrium_residual:.3g})")
+    n_pts = len(points)
+    reason = ("" if certified else
+              f"non-finite Jacobian (or scaled entry > {A_LIMIT:g}) at {len(wild)} of {n_pts} "
+              "points" if wild else
+              f"equilibrium not found in {MAX_NEWTON} Newton iterations at {len(bad)} of {n_pts} "
+              "points" if bad else
+              f"command saturated at {len(sat)} of {n_pts} points" if sat else
+              f"spectral radius {rho_max:.6g} >= 1 at {worst[0]}, F0={worst[1]:g} N")
     off = max(abs(p.u_cmd_V) for p in points)
     neutral = max(len(p.neutral_modes) for p in points)
     if neutral:
@@ -874,7 +886,7 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
         certified=bool(certified), spectral_radius_max=float(rho_max), spectral_radii=radii,
         worst=worst, rho_lmi=rho_lmi, neutral_modes=int(neutral), lmi_status=status,
         solve_time_s=float(solve_time), notes="; ".join(notes), lmi_certified=lmi_ok,
-        points=tuple(points))
+        points=tuple(points), reason=reason)
 
 
 def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping[str, float]],
@@ -930,7 +942,8 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     rho, rho_full = np.full(f0.size, np.inf), np.full(f0.size, np.inf)
     neutral = np.zeros(f0.size, dtype=int)
     proj = np.full((f0.size, m, m), np.nan)
-    mr = minimal_radii(at[ok], tol, full_radius)
+    mr = minimal_radii(at[ok], tol, full_radius,
+                       {k: pts[k][ok] for k in ("unobservable", "controllable", "have")})
     rho[ok], rho_full[ok], neutral[ok], proj[ok] = mr["rho"], mr["rho_full"], mr["neutral"], mr["projector"]
     shape = (S, V, F)
     out = dict(vertices=[v for v, _ in vertices], forces=tuple(forces),
