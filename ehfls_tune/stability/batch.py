@@ -5,17 +5,21 @@ point at a time) is the reference; this module computes the same quantities for 
 batch of points:
 
 * **map and Jacobian** — one numba kernel (``prange`` over points) runs the engine's
-  sample (law → flow-to-voltage → non-finite → 0 → clip → ``n_sub`` RK4 substeps) with
-  the :func:`~ehfls_tune.model.complex_step.complex_version` of the same equation
-  functions; column j of A is Im Φ(ξ + i·h·e_j)/h (complex step, exact to round-off);
+  sample (law → flow-to-voltage → non-finite → 0 → clip → ``n_sub`` RK4 substeps).  Φ(ξ)
+  comes from the engine's own compiled functions (bit-identical to the per-gain map); A
+  from the same orchestration bound to the
+  :func:`~ehfls_tune.model.complex_step.complex_version` of those functions: column j is
+  Im Φ(ξ + i·h·e_j)/h (complex step, exact to round-off), with the law run in every
+  direction, the RK4 substeps in the three plant directions (x and u moving together)
+  and once in u alone for the memory columns (chain rule through the held u);
 * **equilibrium** — the reference's Newton iteration (same initial guess, same
   projections of residual rows and step columns, same convergence test) on stacked
   arrays, at most ``max_iter`` iterations, only on the points not yet converged;
 * **minimal part** — the same Kalman decomposition with subspaces held as orthogonal
-  projectors (m × m, m ≤ 3), so ranks may differ between points in one stacked SVD;
-  the spectral radius of A_min is that of the compressed n × n matrix
-  [[A_PP, A_PM Π], [Π A_MP, Π A_MM Π]] (Π the kept projector: the removed directions
-  only add zero eigenvalues);
+  projectors (m × m, m ≤ 3), computed per point in numba with a one-sided Jacobi SVD
+  (LAPACK's per-call overhead dominates on 3 × 3 matrices); the spectral radius of A_min
+  is that of the compressed n × n matrix [[A_PP, A_PM Π], [Π A_MP, Π A_MM Π]] (Π the kept
+  projector: the removed directions only add zero eigenvalues);
 * **spectral radii** — stacked ``numpy.linalg.eigvals``.
 
 Bounded work: a point whose scaled Jacobian is non-finite or has an entry above
@@ -37,8 +41,8 @@ from ..model.complex_step import complex_version
 from ..model.parameters import (DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS,
                                 UMAX)
 
-__all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "linearise_points", "minimal_radii",
-           "jacobian_in_range"]
+__all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "initial_guess", "linearise_points",
+           "minimal_radii", "jacobian_in_range"]
 
 N_PLANT = 3
 #: largest |entry| of a scaled Jacobian handed to LAPACK; beyond it (or non-finite) the

@@ -85,6 +85,14 @@ and operating points at every sample, and lightly damped loops (a PI that leaves
 vertex without having a common P.  The LMI is solved in the physically scaled
 coordinates after an additional diagonal (Osborne) balancing of Σ|A_i|.
 
+Batched path
+------------
+:func:`certificate_points` / :func:`sampled_data_certificates` / :func:`certificate_constraint`
+compute the same equilibria, Jacobians (complex step instead of CasADi) and minimal parts for
+many gain sets at once (:mod:`ehfls_tune.stability.batch`); this module's per-point code is
+their reference.  Both paths stop at :data:`MAX_NEWTON` iterations and never hand a
+non-finite or > ``A_LIMIT`` Jacobian to LAPACK, so every finite gain set gets a verdict.
+
 Scope: local (small-signal) stability of the held-reference equilibria; A depends
 nonlinearly on the plant parameters, so the vertex test is a check, not a proof, for
 interior plants (pass ``plants=`` to add more).
