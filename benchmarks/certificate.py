@@ -87,7 +87,8 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     """Both paths on ``gain_sets``: verdict agreement and per-point radius differences.
 
     Returns a dict: ``n``, ``verdicts_equal`` (all), ``verdict_mismatches`` (indices),
-    ``max_rel_radius_diff`` (points converged in both paths, finite radii),
+    ``max_rel_radius_diff`` (points converged in both paths, finite radii, gains within
+    ``GAIN_RANGE_FACTOR`` × their bounds: beyond, round-off decides and the verdict is no),
     ``points_compared``, ``convergence_mismatches`` (points), ``certified`` (count),
     ``reference_s``, ``batched_s``."""
     t0 = time.perf_counter()
@@ -106,13 +107,15 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     conv_r = np.zeros(conv_b.shape, dtype=bool)
     for i, g in enumerate(gain_sets):         # what certificate_constraint(reference=True) does
         cert = sd._reference_or_none(controller, g, None, sd.PAPER_PARAMETERS, False, {})
-        g_r[i] = sd._constraint_value(cert, 1e-9, False)
+        g_r[i] = sd._constraint_value(cert, 1e-9, False,
+                                      bool(sd.gains_beyond_numeric_range(controller, g)))
         if cert is None:
             continue
         rho_r[i] = [p.spectral_radius for p in cert.points]
         conv_r[i] = [p.converged and p.jacobian_in_range for p in cert.points]
     reference_s = time.perf_counter() - t0
-    both = conv_b & conv_r & np.isfinite(rho_b) & np.isfinite(rho_r)
+    meaningful = np.array([not sd.gains_beyond_numeric_range(controller, g) for g in gain_sets])
+    both = conv_b & conv_r & np.isfinite(rho_b) & np.isfinite(rho_r) & meaningful[:, None]
     with np.errstate(all="ignore"):
         rel = np.abs(rho_b - rho_r) / np.maximum(np.abs(rho_r), 1e-300)
     mism = np.flatnonzero((g_b <= 0) != (g_r <= 0))

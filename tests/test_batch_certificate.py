@@ -122,11 +122,22 @@ def test_check_extreme_gains_gives_a_verdict(args, kind):
     assert len(lines) == 1
     rep = json.loads(lines[0])
     assert rep["sampled_data_certified"] is False
-    assert rep["reason"].startswith("non-finite Jacobian")
+    assert rep["reason"].startswith(("non-finite Jacobian", "gain "))
     text = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=ROOT)
     assert text.returncode == 1 and "Traceback" not in text.stderr
     verdict = [ln for ln in text.stdout.splitlines() if "sampled-data" in ln]
-    assert len(verdict) == 1 and "NOT certified (non-finite Jacobian" in verdict[0]
+    assert len(verdict) == 1 and "NOT certified (" + rep["reason"] in verdict[0]
+
+
+def test_gains_beyond_the_numeric_range_are_not_certified():
+    """ABC with γ4 = 1e75: γ4·ẋ_p·z3 turns the equilibrium's round-off into O(1) Jacobian
+    entries (CasADi and the complex step then disagree); both paths say no, with the reason."""
+    g = dict(k1=1.26e3, k2=8.15, k3=185.0, gamma2=5e-19, gamma4=1.65e75, gamma5=4.8e-17,
+             F1=4.2e4, F2=1e7, F3=23.3)
+    assert sd.certificate_constraint("abc", [g])[0] == 1.0
+    assert sd.certificate_constraint("abc", [g], reference=True)[0] >= 1.0
+    cert = sd.sampled_data_certificate("abc", g, lmi=False)
+    assert not cert.certified and cert.reason.startswith("gain gamma4=")
 
 
 def test_constraint_of_extreme_and_empty_batches():

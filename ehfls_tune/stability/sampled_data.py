@@ -758,6 +758,24 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
     return _assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol)
 
 
+#: gains above this multiple of their default search bound are outside the numerically
+#: meaningful range: products such as γ4·ẋ_p·z3 turn the round-off of the equilibrium
+#: (ẋ_p, z3 ≈ 1e-16 of their scale) into O(1) Jacobian entries, so two exact methods disagree
+GAIN_RANGE_FACTOR = 1e12
+
+
+def gains_beyond_numeric_range(controller: str | ControllerSpec, gains: Mapping[str, float]) -> str:
+    """'' or the reason why a gain set is not certifiable on numerical grounds (a gain
+    above ``GAIN_RANGE_FACTOR`` × its default search bound)."""
+    spec = _spec(controller)
+    for gs in spec.gains:
+        v = float(gains.get(gs.name, 0.0) or 0.0)
+        if v > GAIN_RANGE_FACTOR * gs.high:
+            return (f"gain {gs.name}={v:g} beyond the numerically meaningful range "
+                    f"(> {GAIN_RANGE_FACTOR:g} x its search bound {gs.high:g})")
+    return ""
+
+
 def _certificate_setup(controller, gains, nominal, scenario, operating_forces, uncertainty,
                        include_nominal, plants):
     """(spec, resolved gains, operating forces, (label, plant) list, state scales)."""
@@ -839,7 +857,12 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
                      f"point(s), e.g. {bad[0].vertex}, "
                      f"F0={bad[0].force_N:g} N (scaled residual {bad[0].equilibrium_residual:.3g})")
     n_pts = len(points)
+    huge = gains_beyond_numeric_range(spec, full)
+    if huge:
+        certified = False
+        notes.append(huge)
     reason = ("" if certified else
+              huge if huge else
               f"non-finite Jacobian (or scaled entry > {A_LIMIT:g}) at {len(wild)} of {n_pts} "
               "points" if wild else
               f"equilibrium not found in {MAX_NEWTON} Newton iterations at {len(bad)} of {n_pts} "
@@ -1019,15 +1042,19 @@ def certificate_constraint(controller: str | ControllerSpec, gains: Sequence[Map
         return np.empty(0)
     if reference:
         return np.array([_constraint_value(_reference_or_none(controller, g, options, nominal,
-                                                              lmi, kwargs), margin, lmi)
+                                                              lmi, kwargs), margin, lmi,
+                                           bool(gains_beyond_numeric_range(controller, g)))
                          for g in gains])
     if lmi:
         certs = sampled_data_certificates(controller, gains, options, nominal, lmi=True, **kwargs)
-        return np.array([_constraint_value(c, margin, lmi) for c in certs])
+        return np.array([_constraint_value(c, margin, lmi,
+                                           bool(gains_beyond_numeric_range(controller, g)))
+                         for c, g in zip(certs, gains)])
     pts = certificate_points(controller, gains, options, nominal, full_radius=False, **kwargs)
     with np.errstate(all="ignore"):
         value = np.max(pts["rho"], axis=(1, 2)) - 1.0 + margin
     bad = np.any(pts["saturated"] | ~pts["converged"] | ~pts["in_range"], axis=(1, 2))
+    bad |= np.array([bool(gains_beyond_numeric_range(controller, g)) for g in gains])
     value = np.where(np.isfinite(value), value, 1.0)
     return np.where(bad, np.maximum(value, 1.0), value)
 
@@ -1040,7 +1067,8 @@ def _reference_or_none(controller, g, options, nominal, lmi, kwargs):
         return None          # not certifiable, never a crash
 
 
-def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: bool) -> float:
+def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: bool,
+                      huge: bool = False) -> float:
     if cert is None:
         return 1.0
     value = cert.spectral_radius_max - 1.0 + margin
@@ -1049,5 +1077,7 @@ def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: b
     if any(p.saturated or not p.converged or not p.jacobian_in_range for p in cert.points):
         value = max(value, 1.0)
     if lmi and not cert.lmi_certified:
+        value = max(value, 1.0)
+    if huge:                              # a gain beyond the numerical range
         value = max(value, 1.0)
     return float(value)
