@@ -85,6 +85,14 @@ and operating points at every sample, and lightly damped loops (a PI that leaves
 vertex without having a common P.  The LMI is solved in the physically scaled
 coordinates after an additional diagonal (Osborne) balancing of Σ|A_i|.
 
+Batched path
+------------
+:func:`certificate_points` / :func:`sampled_data_certificates` / :func:`certificate_constraint`
+compute the same equilibria, Jacobians (complex step instead of CasADi) and minimal parts for
+many gain sets at once (:mod:`ehfls_tune.stability.batch`); this module's per-point code is
+their reference.  Both paths stop at :data:`MAX_NEWTON` iterations and never hand a
+non-finite or > ``A_LIMIT`` Jacobian to LAPACK, so every finite gain set gets a verdict.
+
 Scope: local (small-signal) stability of the held-reference equilibria; A depends
 nonlinearly on the plant parameters, so the vertex test is a check, not a proof, for
 interior plants (pass ``plants=`` to add more).
@@ -356,7 +364,8 @@ class Linearisation:
 
     @property
     def scaled_A(self) -> np.ndarray:
-        return self.A * (1.0 / self.scale)[:, None] * self.scale[None, :]
+        with np.errstate(all="ignore"):
+            return self.A * (1.0 / self.scale)[:, None] * self.scale[None, :]
 
 
 def _initial_guess(m: OneSampleMap, spec: ControllerSpec, f0: float) -> np.ndarray:
@@ -602,6 +611,9 @@ class SampledDataCertificate:
     notes: str
     lmi_certified: bool | None = None
     points: tuple[OperatingPointResult, ...] = field(default=(), repr=False)
+    #: why not certified, the most basic failure first (non-finite Jacobian, no
+    #: equilibrium, saturated command, spectral radius); "" when certified
+    reason: str = ""
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -746,6 +758,24 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
     return _assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol)
 
 
+#: gains above this multiple of their default search bound are outside the numerically
+#: meaningful range: products such as γ4·ẋ_p·z3 turn the round-off of the equilibrium
+#: (ẋ_p, z3 ≈ 1e-16 of their scale) into O(1) Jacobian entries, so two exact methods disagree
+GAIN_RANGE_FACTOR = 1e12
+
+
+def gains_beyond_numeric_range(controller: str | ControllerSpec, gains: Mapping[str, float]) -> str:
+    """'' or the reason why a gain set is not certifiable on numerical grounds (a gain
+    above ``GAIN_RANGE_FACTOR`` × its default search bound)."""
+    spec = _spec(controller)
+    for gs in spec.gains:
+        v = float(gains.get(gs.name, 0.0) or 0.0)
+        if v > GAIN_RANGE_FACTOR * gs.high:
+            return (f"gain {gs.name}={v:g} beyond the numerically meaningful range "
+                    f"(> {GAIN_RANGE_FACTOR:g} x its search bound {gs.high:g})")
+    return ""
+
+
 def _certificate_setup(controller, gains, nominal, scenario, operating_forces, uncertainty,
                        include_nominal, plants):
     """(spec, resolved gains, operating forces, (label, plant) list, state scales)."""
@@ -826,6 +856,19 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
         notes.append(f"no equilibrium found in {MAX_NEWTON} Newton iterations at {len(bad)} "
                      f"point(s), e.g. {bad[0].vertex}, "
                      f"F0={bad[0].force_N:g} N (scaled residual {bad[0].equilibrium_residual:.3g})")
+    n_pts = len(points)
+    huge = gains_beyond_numeric_range(spec, full)
+    if huge:
+        certified = False
+        notes.append(huge)
+    reason = ("" if certified else
+              huge if huge else
+              f"non-finite Jacobian (or scaled entry > {A_LIMIT:g}) at {len(wild)} of {n_pts} "
+              "points" if wild else
+              f"equilibrium not found in {MAX_NEWTON} Newton iterations at {len(bad)} of {n_pts} "
+              "points" if bad else
+              f"command saturated at {len(sat)} of {n_pts} points" if sat else
+              f"spectral radius {rho_max:.6g} >= 1 at {worst[0]}, F0={worst[1]:g} N")
     off = max(abs(p.u_cmd_V) for p in points)
     neutral = max(len(p.neutral_modes) for p in points)
     if neutral:
@@ -874,12 +917,12 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
         certified=bool(certified), spectral_radius_max=float(rho_max), spectral_radii=radii,
         worst=worst, rho_lmi=rho_lmi, neutral_modes=int(neutral), lmi_status=status,
         solve_time_s=float(solve_time), notes="; ".join(notes), lmi_certified=lmi_ok,
-        points=tuple(points))
+        points=tuple(points), reason=reason)
 
 
 def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping[str, float]],
                        options: Mapping[str, str] | None = None,
-                       nominal: PlantParameters = PAPER_PARAMETERS, *,
+                       nominal: PlantParameters = PAPER_PARAMETERS, *, full_radius: bool = True,
                        scenario: Scenario = Scenario(),
                        operating_forces: Sequence[float] | None = None,
                        uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
@@ -890,7 +933,7 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     (:mod:`ehfls_tune.stability.batch`).
 
     Returns a dict: ``vertices`` (labels), ``forces`` [N]; arrays of shape (S, V, F):
-    ``rho`` (minimal part), ``rho_full``, ``neutral`` (removed modes), ``u_cmd`` [V] (real
+    ``rho`` (minimal part), ``rho_full`` (whole A; NaN unless ``full_radius``), ``neutral`` (removed modes), ``u_cmd`` [V] (real
     gains), ``saturated``, ``converged``, ``in_range`` (Jacobian finite and ≤ A_LIMIT),
     ``residual``, ``iterations``; (S, V, F, n): ``state``, ``scale``; (S, V, F, n, n):
     ``A`` (SI units).
@@ -930,7 +973,8 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     rho, rho_full = np.full(f0.size, np.inf), np.full(f0.size, np.inf)
     neutral = np.zeros(f0.size, dtype=int)
     proj = np.full((f0.size, m, m), np.nan)
-    mr = minimal_radii(at[ok], tol)
+    mr = minimal_radii(at[ok], tol, full_radius,
+                       {k: pts[k][ok] for k in ("unobservable", "controllable", "have")})
     rho[ok], rho_full[ok], neutral[ok], proj[ok] = mr["rho"], mr["rho_full"], mr["neutral"], mr["projector"]
     shape = (S, V, F)
     out = dict(vertices=[v for v, _ in vertices], forces=tuple(forces),
@@ -998,15 +1042,19 @@ def certificate_constraint(controller: str | ControllerSpec, gains: Sequence[Map
         return np.empty(0)
     if reference:
         return np.array([_constraint_value(_reference_or_none(controller, g, options, nominal,
-                                                              lmi, kwargs), margin, lmi)
+                                                              lmi, kwargs), margin, lmi,
+                                           bool(gains_beyond_numeric_range(controller, g)))
                          for g in gains])
     if lmi:
         certs = sampled_data_certificates(controller, gains, options, nominal, lmi=True, **kwargs)
-        return np.array([_constraint_value(c, margin, lmi) for c in certs])
-    pts = certificate_points(controller, gains, options, nominal, **kwargs)
+        return np.array([_constraint_value(c, margin, lmi,
+                                           bool(gains_beyond_numeric_range(controller, g)))
+                         for c, g in zip(certs, gains)])
+    pts = certificate_points(controller, gains, options, nominal, full_radius=False, **kwargs)
     with np.errstate(all="ignore"):
         value = np.max(pts["rho"], axis=(1, 2)) - 1.0 + margin
     bad = np.any(pts["saturated"] | ~pts["converged"] | ~pts["in_range"], axis=(1, 2))
+    bad |= np.array([bool(gains_beyond_numeric_range(controller, g)) for g in gains])
     value = np.where(np.isfinite(value), value, 1.0)
     return np.where(bad, np.maximum(value, 1.0), value)
 
@@ -1019,7 +1067,8 @@ def _reference_or_none(controller, g, options, nominal, lmi, kwargs):
         return None          # not certifiable, never a crash
 
 
-def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: bool) -> float:
+def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: bool,
+                      huge: bool = False) -> float:
     if cert is None:
         return 1.0
     value = cert.spectral_radius_max - 1.0 + margin
@@ -1028,5 +1077,7 @@ def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: b
     if any(p.saturated or not p.converged or not p.jacobian_in_range for p in cert.points):
         value = max(value, 1.0)
     if lmi and not cert.lmi_certified:
+        value = max(value, 1.0)
+    if huge:                              # a gain beyond the numerical range
         value = max(value, 1.0)
     return float(value)
