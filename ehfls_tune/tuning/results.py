@@ -16,7 +16,7 @@ import pandas as pd
 from ..safe_io import atomic_write_text, atomic_write_with
 from .problem import TuningProblem
 from .labels import objective_title
-from .study import constraints_of, trial_record
+from .study import CONSTRAINT_NAMES_ATTR, constraints_of, trial_record
 
 STATE_NAMES = {s: s.name for s in optuna.trial.TrialState}
 
@@ -25,6 +25,7 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
     """One row per trial: number, state, origin, gains, objectives, constraints,
     feasibility, per-scenario metrics, duration."""
     rows = []
+    cnames = study.user_attrs.get(CONSTRAINT_NAMES_ATTR) or problem.constraint_names
     for t in study.get_trials(deepcopy=False):
         rec = trial_record(t)
         row = {"number": t.number, "state": STATE_NAMES[t.state], "origin": rec.get("origin", "")}
@@ -33,8 +34,9 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
         objs = rec.get("objectives", [np.nan] * len(problem.objectives))
         for name, v in zip(problem.objective_names, objs):
             row[name] = v
-        cons = rec.get("constraints", [np.nan] * len(problem.constraint_names))
-        for name, v in zip(problem.constraint_names, cons):
+        done = "objectives" in rec
+        cons = constraints_of(t) if done else [np.nan] * len(cnames)
+        for name, v in zip(cnames, cons):
             row[f"g_{name}"] = v
         row["feasible"] = bool(t.state == optuna.trial.TrialState.COMPLETE
                                and all(g <= 0 for g in constraints_of(t)))
@@ -148,7 +150,9 @@ def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_
              f"* scenarios: {_scenario_count(spec, problem)}, {spec.duration_s:g} s, n_sub={spec.n_sub}",
              f"* objectives: {'; '.join(f'`{n}` = {objective_title(n)}' for n in names)}; "
              f"constraints: {', '.join(problem.constraint_names)}",
-             f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}"
+             (f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, Nelder–Mead polish), "
+              f"seed {spec.optimizer.seed}" if spec.optimizer.sampler == "ipop-cmaes" else
+              f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}")
              + (f" — CMA-ES cannot take constraints: it minimised f + {spec.optimizer.penalty:g}·Σmax(g, 0)·(1 + |f|); "
                 "the values below are unpenalised" if spec.optimizer.sampler == "cmaes" else ""),
              f"* storage: `{masked_storage(storage)}`; problem hash `{spec.problem_hash()}`",

@@ -6,31 +6,31 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 630.6164742809925
+    value: 551.7662546668676
     unit: 1/s
   beta:
-    value: 4.813502412098121
+    value: 999890.1350545755
     unit: N/s^2
   c1:
-    value: 87.30965057541287
+    value: 492.6965182325193
     unit: 1/s
   c2:
-    value: 10.226136607168515
+    value: 404.3045255697498
     unit: 1/s
   k1_bar:
-    value: 1.334068043125135
+    value: 50.7392276253444
     unit: 1/s^2
   k2_bar:
-    value: 662.7662577145627
+    value: 100.17730877771028
     unit: 1/s
   eps1:
-    value: 1.7459487055641854e-20
+    value: 5.403157509075668e-19
     unit: adaptation gain
   eps2:
-    value: 3.639369179072221e-20
+    value: 8.160681564600247e-24
     unit: adaptation gain
   eps3:
-    value: 0.00021877996943963968
+    value: 1.3255608886630885e-05
     unit: adaptation gain
   phi:
     value: 0.0
@@ -93,20 +93,20 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: a7ef72d7f72d5530014cb241a9e17664713b5c30
-  created_utc: '2026-12-13T01:04:45Z'
+  source_revision: 69ca44d529941228cb5c77414428c2dd06637561
+  created_utc: '2026-12-13T12:17:37Z'
   study: rasmc_step
-  study_hash: 3f11ac0e0a078864
-  trial: 588
-  origin: optuna
-  optimizer: tpe
+  study_hash: 86c7623264114e6c
+  trial: 1997
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 1
   objectives:
-    rmse_mean: 20.454801118486163
+    rmse_mean: 7.992518409299704
   per_scenario:
-    rmse_N@multisine/step/ideal: 20.454801118486163
-    peak_error_N@multisine/step/ideal: 87.867894171628
-    chattering_energy_V2@multisine/step/ideal: 153.57972483487853
+    rmse_N@multisine/step/ideal: 7.992518409299704
+    peak_error_N@multisine/step/ideal: 45.32923716942241
+    chattering_energy_V2@multisine/step/ideal: 247.80087053689405
     saturation_fraction@multisine/step/ideal: 0.0
     diverged@multisine/step/ideal: 0.0
   scenarios:
@@ -120,14 +120,14 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999871566221801
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
+    spectral_radius_max: 0.9999998865688942
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=5000 N
     neutral_modes: 2
     lmi_status: optimal
   q_margin_lmi:
-    margin: 0.0015320667638156452
-    margin_eig: 0.001532066763734953
+    margin: 0.04138336462007284
+    margin_eig: 0.041383364620068086
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:1709b208544717dd0e66ecf085a6cd9372240e64cfcda4e9204b6c19c7ef65e6
+checksum: sha256:bb485a7f25a99bf22c133efc4e471e4de13e0058745bf57e6e0faf63c5a11f47
