@@ -105,7 +105,8 @@ def test_dashboard_view_shows_constraints_and_the_same_best_trial(tmp_path):
     best = min(feasible, key=lambda t: t.value)
     out = CliRunner().invoke(main, ["show", str(r.results_dir), "--top", "1"])
     assert out.exit_code == 0, out.output
-    assert int(out.output.splitlines()[2].split()[0]) == best.number == r.info["best_trial"]
+    marked = [ln.split() for ln in out.output.splitlines() if ln.strip().startswith("* ") and "=" not in ln]
+    assert len(marked) == 1 and int(marked[0][1]) == best.number == r.info["best_trial"]   # the chosen row
     df = pd.read_csv(r.results_dir / "trials.csv")
     assert df.feasible.sum() == len(feasible)
     row = df[df.number == best.number].iloc[0]

@@ -222,6 +222,23 @@ def safe_url(url: str) -> str:
     return re.sub(r"(://[^:/@]+):[^@/]*@", r"\1:***@", url)
 
 
+def _keep_times(trials: list, df) -> None:
+    """Give the rebuilt trials the completion times recorded in trials.csv (so convergence
+    against wall time and the folder's trials.csv stay what they were)."""
+    import datetime as _dt
+
+    if "datetime_complete" not in df.columns:
+        return
+    evals = df["duration_s"] if "duration_s" in df.columns else [0.0] * len(df)
+    for t, stamp, eval_s in zip(trials, df["datetime_complete"], evals):
+        try:
+            when = _dt.datetime.fromisoformat(str(stamp))
+            start = when - _dt.timedelta(seconds=float(eval_s) if math.isfinite(float(eval_s)) else 0.0)
+        except (TypeError, ValueError):
+            continue
+        t.datetime_start, t.datetime_complete = start, when
+
+
 def seed_storage_from_folder(study, out: Path, problem) -> int:
     """Rebuild a study's storage from the folder's ``trials.csv`` (same numbering, values,
     constraints, per-scenario records); returns the number of trials stored."""
@@ -230,6 +247,7 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
     from optuna.trial import TrialState
 
     from .study import RECORD_ATTR
+    from .trial_store import CONSTRAINTS_KEY
 
     df = read_trials_csv(out / "trials.csv").sort_values("number")
     dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
@@ -252,12 +270,13 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
             trials.append(optuna.trial.create_trial(
                 params=params, distributions={n: dists[n] for n in params},
                 values=[float(row[o]) for o in objectives], user_attrs={RECORD_ATTR: rec},
-                system_attrs={f"constraints:{c}": v for c, v in zip(constraints, g)}))
+                system_attrs={CONSTRAINTS_KEY: g}))     # Optuna's (and optuna-dashboard's) list
         else:
             trials.append(optuna.trial.create_trial(
                 params=params, distributions={n: dists[n] for n in params}, state=TrialState.FAIL,
                 user_attrs={"error": str(row.get("error", "failed before the import")),
                             "imported_from": "trials.csv"}))
+    _keep_times(trials, df)
     study.add_trials(trials)
     runs_csv = out / "local_runs.csv"
     if runs_csv.is_file():   # the local refinements already made (so they are not repeated)
