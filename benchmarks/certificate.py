@@ -89,7 +89,10 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     Returns a dict: ``n``, ``verdicts_equal`` (all), ``verdict_mismatches`` (indices),
     ``max_rel_radius_diff`` (points converged in both paths, finite radii, gains within
     ``GAIN_RANGE_FACTOR`` × their bounds: beyond, round-off decides and the verdict is no),
-    ``points_compared``, ``convergence_mismatches`` (points), ``certified`` (count),
+    ``points_compared``, ``max_rel_radius_diff_rho_le_10`` / ``points_rho_le_10`` (the same
+    where the reference ρ ≤ 10: strongly unstable, non-normal maps (ρ ~ 1e5) have radii
+    that round-off moves by up to ~50 % between two exact derivative methods),
+    ``convergence_mismatches`` (points), ``certified`` (count),
     ``reference_s``, ``batched_s``."""
     t0 = time.perf_counter()
     g_b, rho_b, conv_b = [], [], []
@@ -118,11 +121,14 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     both = conv_b & conv_r & np.isfinite(rho_b) & np.isfinite(rho_r) & meaningful[:, None]
     with np.errstate(all="ignore"):
         rel = np.abs(rho_b - rho_r) / np.maximum(np.abs(rho_r), 1e-300)
+    near = both & (np.abs(rho_r) <= 10.0)     # where the radius decides the verdict
     mism = np.flatnonzero((g_b <= 0) != (g_r <= 0))
     return dict(n=len(gain_sets), verdicts_equal=bool(mism.size == 0),
                 verdict_mismatches=mism.tolist(),
                 max_rel_radius_diff=float(rel[both].max()) if both.any() else 0.0,
                 points_compared=int(both.sum()),
+                max_rel_radius_diff_rho_le_10=float(rel[near].max()) if near.any() else 0.0,
+                points_rho_le_10=int(near.sum()),
                 convergence_mismatches=int(np.sum(conv_b != conv_r)),
                 certified=int(np.sum(g_r <= 0)), reference_s=reference_s, batched_s=batched_s)
 
@@ -175,7 +181,8 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{c:6s} {r['n']} sets ({r['certified']} certified): verdicts "
                       f"{'equal' if r['verdicts_equal'] else 'DIFFER at ' + str(r['verdict_mismatches'][:10])}"
                       f", max rel radius diff {r['max_rel_radius_diff']:.2e} over "
-                      f"{r['points_compared']} points, {r['convergence_mismatches']} convergence "
+                      f"{r['points_compared']} points ({r['max_rel_radius_diff_rho_le_10']:.2e} over the "
+                      f"{r['points_rho_le_10']} with rho <= 10), {r['convergence_mismatches']} convergence "
                       f"mismatches; batched {r['batched_s']:.1f} s, reference {r['reference_s']:.1f} s")
         ok = all(r["verdicts_equal"] and r["max_rel_radius_diff"] <= 1e-6 for r in out.values())
         return 0 if ok else 1
