@@ -262,12 +262,21 @@ def one_sample_map(controller: str | ControllerSpec, gains: Mapping[str, float],
 # ------------------------------------------------------------ linearisation
 
 
+def _resolved(spec: ControllerSpec, gains: Mapping[str, float]) -> Mapping[str, float]:
+    """``gains`` if already a resolved dict of this spec (its names in order, finite floats
+    ≥ 0), else ``spec.resolve`` (validation) — batches resolve each gain set once."""
+    if (type(gains) is dict and tuple(gains) == spec.gain_names
+            and all(type(v) is float and 0.0 <= v < math.inf for v in gains.values())):
+        return gains
+    return spec.resolve(None, gains)
+
+
 def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, float]
                         ) -> dict[str, float]:
     """Gains with the relay terms dropped (module docstring): RASMC β = 0 when φ = 0,
     ABC F3 = 0.  They change neither A nor (away from the switching surface) the map."""
     spec = _spec(controller)
-    g = spec.resolve(None, gains)
+    g = dict(_resolved(spec, gains))
     if spec.name == "rasmc" and g.get("phi", 0.0) == 0.0:
         g["beta"] = 0.0
     if spec.name == "abc":
@@ -322,7 +331,7 @@ def state_scales(controller: str | ControllerSpec, gains: Mapping[str, float],
     θ̂i: their nominal values; Υ̂i: κ0·Q_r/|κi| (a full-scale valve flow in σ' units).
     """
     spec = _spec(controller)
-    g = spec.resolve(None, gains)
+    g = _resolved(spec, gains)
     ap = nominal.piston_area_m2
     s = [force_scale_N, nominal.rated_flow_m3_per_s / ap, force_scale_N / ap]
     th = nominal.theta
@@ -954,8 +963,9 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     f_scale = max(1e3, max(abs(f) for f in forces))
     S, V, F = len(resolved), len(vertices), len(forces)
     n = N_PLANT + len(MEMORY_NAMES[spec.kind])
-    full = spec.matrix(resolved, options)
-    lin = spec.matrix([linearisation_gains(spec, g) for g in resolved], options)
+    lin_sets = [linearisation_gains(spec, g) for g in resolved]
+    full = spec.matrix(np.array([list(g.values()) for g in resolved]), options)
+    lin = spec.matrix(np.array([list(g.values()) for g in lin_sets]), options)
     true = np.stack([p.vector() for _, p in vertices])
     g_full, g_lin = np.repeat(full, V * F, axis=0), np.repeat(lin, V * F, axis=0)
     scale = np.repeat(np.stack([state_scales(spec, g, nominal, f_scale) for g in resolved]),
