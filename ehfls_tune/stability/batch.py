@@ -341,7 +341,9 @@ def _controllable_one(at, tol, nmm):
         add, k = _range_projector(_mm(_mm(np.eye(m) - pr, amm), pr), thr)
         if k == 0:
             break
-        pr += add
+        # orthonormalise [basis, extra] (σ > 0.5 ⇔ eigenvalue of the sum > 0.25), as the
+        # reference does: round-off never makes the projector's rank exceed m
+        pr = _range_projector(pr + add, 0.25)[0]
     return pr
 
 
