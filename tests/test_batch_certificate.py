@@ -72,6 +72,8 @@ def test_batched_verdicts_and_radii_agree_with_reference(controller):
                                                              ACTIVE[controller]]
     if controller != "abc":                      # ABC's paper gains need the paper scaling option
         sets.append(spec.resolve("paper"))
+    else:       # round-off once grew the controllable projector beyond rank m (radius 3.4 vs 9)
+        sets.append(bench.mixed_gain_sets("abc", 1000, 0)[607])
     r = bench.compare(controller, sets)
     assert r["verdicts_equal"], r["verdict_mismatches"]
     assert r["max_rel_radius_diff"] <= 1e-6
