@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
@@ -25,13 +25,13 @@ gains:
     unit: 1/s
   eps1:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 0.0
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 0.0
     unit: N/s^2
@@ -93,8 +93,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 51605e968cb2622d29afd4648b61143c19d2c8c2
-  created_utc: '2026-12-13T12:27:10Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:05:19Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: quickstart
   study_hash: 91acd6b0c0fb2293
   trial: 2973
@@ -125,6 +126,8 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -139,4 +142,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:a8c336d55cb202f34663987cd022ca62d8ae6b86f13d47afd40b92ec808febde
+checksum: sha256:5908852ba96c6b1f7bd4526de9a0b904bfd0964e3ed5a433a7bc5ca734e524d8

@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
@@ -25,13 +25,13 @@ gains:
     unit: 1/s
   eps1:
     value: 1.745965783277155e-20
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 2.6091561204159757e-20
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 0.0001568787658039958
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 0.0
     unit: N/s^2
@@ -93,8 +93,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: e0b9b1c242dd7449de63126fd0a2736ae3a0748d
-  created_utc: '2026-12-13T01:11:48Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184+dirty
+  created_utc: '2026-12-13T13:11:56Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: rasmc_hybrid
   study_hash: 9261b3f4c7285069
   trial: 600
@@ -116,18 +117,20 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999896843793934
+    spectral_radius_max: 0.9999896843793943
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
   q_margin_lmi:
     margin: 0.0014220575571106567
-    margin_eig: 0.0014220575573074862
+    margin_eig: 0.0014220575573312413
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:8b4ca57393e06ae491aea73ed076bd53e9616624b41282e8c3ebf0d9f41ff71c
+checksum: sha256:a66463ef72993b9a601f6a193533601b48992c700f004023dc4b364f337204fb

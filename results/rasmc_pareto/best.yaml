@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
@@ -25,13 +25,13 @@ gains:
     unit: 1/s
   eps1:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 0.0
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 0.0007199227565413142
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 3024545.908924039
     unit: N/s^2
@@ -93,8 +93,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 51605e968cb2622d29afd4648b61143c19d2c8c2
-  created_utc: '2026-12-13T12:28:26Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:06:42Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: rasmc_pareto
   study_hash: 7a10f65ed7c19c32
   trial: 754
@@ -126,6 +127,8 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -140,4 +143,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:9a63a0900580572e7f251032d30ec4797e8e5436afd057f30b55967e49a5da32
+checksum: sha256:c8e41db79bf2dce069e6cf94b1f16636294ff451139b06c30983c2261698f6c3

@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
@@ -25,13 +25,13 @@ gains:
     unit: 1/s
   eps1:
     value: 3.1720057052535626e-13
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 4.589776660125634e-24
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 3.6666270464975516e-06
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 0.0
     unit: N/s^2
@@ -93,8 +93,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
-  created_utc: '2026-12-13T12:34:08Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:05:56Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: rasmc_random
   study_hash: bcd483e1e5d13f64
   trial: 1998
@@ -116,6 +117,8 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -130,4 +133,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:708cbaeeebe3b7470c00af3022a7c82e24bf97e4342b6024aea79fd06942d412
+checksum: sha256:69b0f318b6641fadf40e702d58fee2f18241c9c0945b3de9c95a319ee166fab1

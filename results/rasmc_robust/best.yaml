@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
@@ -25,13 +25,13 @@ gains:
     unit: 1/s
   eps1:
     value: 7.683880111198684e-23
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 1.8193305387783107e-29
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 0.9980160209108179
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 5923.8193318891
     unit: N/s^2
@@ -93,8 +93,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 14fcbe5cd1ca155bfd2ed24e06779691b9cf7bac
-  created_utc: '2026-12-13T12:31:33Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:06:20Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: rasmc_robust
   study_hash: e19e548152aa8ea3
   trial: 766
@@ -443,6 +444,8 @@ provenance:
       include_nominal: true
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -457,4 +460,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:5b8f74187e5512821fdb763165631bed09777b5f36d6c9488061a88c17a85290
+checksum: sha256:736308ba0e21a262ae275e94411898d56f495f7d8a46feb1b856a7114d2b4860

@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
@@ -25,13 +25,13 @@ gains:
     unit: 1/s
   eps1:
     value: 5.403157509075668e-19
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 8.160681564600247e-24
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 1.3255608886630885e-05
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 0.0
     unit: N/s^2
@@ -93,8 +93,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 69ca44d529941228cb5c77414428c2dd06637561
-  created_utc: '2026-12-13T12:17:37Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:05:37Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: rasmc_step
   study_hash: 86c7623264114e6c
   trial: 1997
@@ -116,6 +117,8 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -130,4 +133,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:bb485a7f25a99bf22c133efc4e471e4de13e0058745bf57e6e0faf63c5a11f47
+checksum: sha256:22e590c789e0745bee6d13c415b6d15e24f414ea233925053237f803bc3a3e65

@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: abc
 options:
   scaling: scaled
@@ -17,22 +17,22 @@ gains:
     unit: 1/s
   gamma2:
     value: 2.0189952264148673e-21
-    unit: adaptation gain
+    unit: 1/N^2
   gamma4:
     value: 2.2754943578714595e-06
-    unit: adaptation gain
+    unit: s^4/m^6
   gamma5:
     value: 1.7502654122697294e-28
-    unit: adaptation gain
+    unit: s^2/N^2
   F1:
     value: 0.0
-    unit: robust gain (z1-rate unit)
+    unit: N/s^5
   F2:
     value: 0.0
-    unit: robust gain (z2-rate unit)
+    unit: N/s^4
   F3:
     value: 270.37031593783587
-    unit: robust gain (z3-rate unit)
+    unit: N/s^3
 nominal_model:
   bulk_modulus:
     value: 1000000000.0
@@ -91,8 +91,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
-  created_utc: '2026-12-13T12:36:57Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:07:06Z'
+  law_hash: sha256:e6b545f24001b72dc88bca3bd4693ce6f5d8f137d30e19edf1d09bff5e8782f8
   study: compare_controllers-abc
   study_hash: 08b026b6c4b8cdb1
   trial: 966
@@ -123,6 +124,8 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -131,4 +134,4 @@ certificates:
     worst_vertex: B_p*2,C_ip*0.5,beta_e*1.3,m_p*0.9 at F0=5000 N
     neutral_modes: 3
     lmi_status: optimal
-checksum: sha256:d6365fd4b34dfb94e851edeca5a0dabbcc73d9abf9d4b973c8eee8a7c05084bc
+checksum: sha256:26edc8373d8cdccbf5dbcb196d5f5a126b6b837ba1cea7e9a4de8d22fc27d9dc

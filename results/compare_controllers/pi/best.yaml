@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: pi
 options: {}
 sample_rate_hz: 1000.0
@@ -69,8 +69,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
-  created_utc: '2026-12-13T12:35:50Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:06:57Z'
+  law_hash: sha256:102cfe71123c872fabe05525cb77abcf7f19e490e247d848887faeb490940a68
   study: compare_controllers-pi
   study_hash: 6f77346d0a66fb00
   trial: 999
@@ -101,6 +102,8 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -109,4 +112,4 @@ certificates:
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=0 N
     neutral_modes: 0
     lmi_status: infeasible
-checksum: sha256:a5211ecb7b78cc56dd57373e803724fa9d135335b79e8f8e89f82519590d62fe
+checksum: sha256:b908540232391b73acaa8f8c450d7e936ab8f2799bf3661dd1068e2c4aa32ab0

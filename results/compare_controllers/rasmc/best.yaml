@@ -1,6 +1,6 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
@@ -25,13 +25,13 @@ gains:
     unit: 1/s
   eps1:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 0.0
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 1.1630851705530449e-05
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 0.0
     unit: N/s^2
@@ -93,8 +93,9 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 6d313bfb1e4bc2665f8d9f7b3db5c81ba7f49af1
-  created_utc: '2026-12-13T12:38:00Z'
+  source_revision: 10859ed095e3209e9859a6991577726809477184
+  created_utc: '2026-12-13T13:07:14Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: compare_controllers-rasmc
   study_hash: 8bd00a09541d1ca7
   trial: 996
@@ -125,6 +126,8 @@ provenance:
     seed: 0
   duration_s: 2.0
   n_sub: 10
+  nominal_model_origin:
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
@@ -139,4 +142,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:9fea9834e639438674078862b3ed19e5932cb02925d174c67b3224087767b488
+checksum: sha256:2318badb439506296378ca6d64f2dd710d93f8845da49470f905d6457ac50252
