@@ -1,37 +1,37 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 193.74477639376997
+    value: 550.2069739838976
     unit: 1/s
   beta:
-    value: 209951.58231612036
+    value: 999833.0845376938
     unit: N/s^2
   c1:
-    value: 772.7435580017342
+    value: 494.5090690145892
     unit: 1/s
   c2:
-    value: 12.44758668936708
+    value: 432.1253206879617
     unit: 1/s
   k1_bar:
-    value: 117.31555268270252
+    value: 999.7285022830547
     unit: 1/s^2
   k2_bar:
-    value: 565.9218493724197
+    value: 72.15225943502098
     unit: 1/s
   eps1:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 0.0
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 0.0
     unit: N/s^2
@@ -93,23 +93,24 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: f0494ea70bc38e2682768b1de4f2b709b2b8917d
-  created_utc: '2026-12-13T12:06:07Z'
+  source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
+  created_utc: '2026-12-13T13:20:46Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: quickstart
-  study_hash: c7358b9d2caaef01
-  trial: 507
-  origin: optuna
-  optimizer: tpe
+  study_hash: 91acd6b0c0fb2293
+  trial: 2973
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 0
   objectives:
-    rmse_mean: 18.233916731157212
+    rmse_mean: 10.72118245662833
   per_scenario:
-    rmse_N@sine/step/ideal: 14.00603221948875
-    rmse_N@sine/random/ideal: 22.461801242825672
-    peak_error_N@sine/step/ideal: 109.97770840707199
-    peak_error_N@sine/random/ideal: 93.19452381540577
-    chattering_energy_V2@sine/step/ideal: 216.30833661090915
-    chattering_energy_V2@sine/random/ideal: 0.4041329959225642
+    rmse_N@sine/step/ideal: 9.280289929621583
+    rmse_N@sine/random/ideal: 12.162074983635078
+    peak_error_N@sine/step/ideal: 81.86565753163632
+    peak_error_N@sine/random/ideal: 76.7301580382873
+    chattering_energy_V2@sine/step/ideal: 242.2868347246536
+    chattering_energy_V2@sine/random/ideal: 7.0270338954144185
     saturation_fraction@sine/step/ideal: 0.0
     saturation_fraction@sine/random/ideal: 0.0
     diverged@sine/step/ideal: 0.0
@@ -126,19 +127,19 @@ provenance:
   duration_s: 2.0
   n_sub: 10
   nominal_model_origin:
-    source: MODEL.md §1 (paper Table 1)
+    source: docs/model.md §1 (paper Table 1)
 certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999267495470332
+    spectral_radius_max: 0.9999999489785282
     worst_vertex: B_p*2,C_ip*5,beta_e*1.3,m_p*0.9 at F0=0 N
     neutral_modes: 3
     lmi_status: optimal
   q_margin_lmi:
-    margin: 0.0017904982420368005
-    margin_eig: 0.0017904982420294268
+    margin: 1.1406721741418822e-08
+    margin_eig: 1.1407030863633425e-08
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:320cb0be00af9e1d697d2aa570ae017aea14a2bc5915daedba926b23bacab2cd
+checksum: sha256:fbda83f88da502594669441b39f0e4c28e250450a9d5e7705280b91625aa0a4f

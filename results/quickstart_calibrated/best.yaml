@@ -1,43 +1,43 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
-# covers controller, options, sample rate, gains, nominal model and valve.
-schema_version: 1
+# covers every byte of this file except the checksum line.
+schema_version: 2
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 505.5098034095967
+    value: 560.0518705734477
     unit: 1/s
   beta:
-    value: 0.13718065674786542
+    value: 1000000.0
     unit: N/s^2
   c1:
-    value: 599.7990463148723
+    value: 508.9058647217841
     unit: 1/s
   c2:
-    value: 441.05897407309226
+    value: 95.3708872468865
     unit: 1/s
   k1_bar:
-    value: 415.4311435480955
+    value: 816.403152814087
     unit: 1/s^2
   k2_bar:
-    value: 18.748278978026704
+    value: 413.0366125909335
     unit: 1/s
   eps1:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2
   eps2:
     value: 0.0
-    unit: adaptation gain
+    unit: m^2/N^2
   eps3:
     value: 0.0
-    unit: adaptation gain
+    unit: s^2/m^4
   phi:
     value: 0.0
     unit: N/s^2
 nominal_model:
   bulk_modulus:
-    value: 699962519.2813288
+    value: 700074745.8413981
     unit: Pa
   total_volume:
     value: 0.00038
@@ -46,37 +46,37 @@ nominal_model:
     value: 0.00188
     unit: m^2
   moving_mass:
-    value: 583.1603139579798
+    value: 583.1697029923874
     unit: kg
   viscous_damping:
-    value: 13927.922769433286
+    value: 14054.433749928561
     unit: N*s/m
   sensor_stiffness:
     value: 19000000.0
     unit: N/m
   leakage:
-    value: 3.4502998212233606e-12
+    value: 3.4476626514733094e-12
     unit: m^3/(s*Pa)
   disturbance_bandwidth:
     value: 100.0
     unit: rad/s
   theta1:
-    value: 3.2238133408637013e-06
+    value: 3.22376143745681e-06
     unit: m^2/kg
   theta2:
-    value: 23.883522997137415
+    value: 24.100075291654896
     unit: 1/s
   theta3:
-    value: 0.0017147943302466496
+    value: 0.0017147667220514947
     unit: 1/kg
   theta4:
-    value: 13851889855.251558
+    value: 13854110759.80872
     unit: N/(m^3)
   theta5:
-    value: 25.421900580414967
+    value: 25.406542678705872
     unit: 1/s
   theta6:
-    value: 7368026518750.829
+    value: 7369207850962.085
     unit: Pa/m^3
 valve:
   u_max:
@@ -93,23 +93,24 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 950692baf2b357c7369c819845df21a2358b7909
-  created_utc: '2026-12-13T12:16:40Z'
+  source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
+  created_utc: '2026-12-13T13:22:21Z'
+  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: quickstart_calibrated
-  study_hash: ddcb9e435f5252a7
-  trial: 382
-  origin: optuna
-  optimizer: tpe
+  study_hash: 66b99862f068c640
+  trial: 2997
+  origin: nelder-mead
+  optimizer: ipop-cmaes
   seed: 0
   objectives:
-    rmse_mean: 12.625600852445945
+    rmse_mean: 10.644433839089128
   per_scenario:
-    rmse_N@sine/step/ideal: 10.229146546787169
-    rmse_N@sine/random/ideal: 15.02205515810472
-    peak_error_N@sine/step/ideal: 84.44129886525297
-    peak_error_N@sine/random/ideal: 77.41025017131142
-    chattering_energy_V2@sine/step/ideal: 518.1730680647263
-    chattering_energy_V2@sine/random/ideal: 0.8180040708890399
+    rmse_N@sine/step/ideal: 9.26776770974262
+    rmse_N@sine/random/ideal: 12.021099968435635
+    peak_error_N@sine/step/ideal: 81.17870065607167
+    peak_error_N@sine/random/ideal: 75.09748497570763
+    chattering_energy_V2@sine/step/ideal: 585.7354387668065
+    chattering_energy_V2@sine/random/ideal: 20.109173663010523
     saturation_fraction@sine/step/ideal: 0.0
     saturation_fraction@sine/random/ideal: 0.0
     diverged@sine/step/ideal: 0.0
@@ -126,23 +127,23 @@ provenance:
   duration_s: 2.0
   n_sub: 10
   nominal_model_origin:
-    plant_file: /work/wt/calib/studies/calibration/calibrated_plant.yaml
-    plant_sha256: 98c94137e488fd4d20002c1b767301c55ebfea983d4ecc4d68701fddad49791e
-    log_sha256: 76a02bcfa6597d9f4b5bacfdcf247b47e695c39b8a8e12fab12be0c9513f2215
+    plant_file: /work/main/studies/calibration/calibrated_plant.yaml
+    plant_sha256: 9cae3300aefdb5d8c4bd2e6234611e3c57412d3d8fb9334a0c8239bb983e5bff
+    log_sha256: 09acbb9f14b123c2b000cec46c8e3a5c66c9b0f4faf4a7fa42bf6632587f6e50
     method: simulation-error least squares (scipy trf), log-scaled, finite-difference
       Jacobian
 certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9811589291481493
+    spectral_radius_max: 0.9999999956512593
     worst_vertex: B_p*2,C_ip*5,beta_e*1.3,m_p*0.9 at F0=0 N
     neutral_modes: 3
     lmi_status: optimal
   q_margin_lmi:
-    margin: 0.0030502555435773454
-    margin_eig: 0.0030502555432361123
+    margin: 0.0006137808000163825
+    margin_eig: 0.0006137808003640634
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:691a1e56a63ba5eca9b668c7613c7f87e4102d3987238655b2418001e1597f70
+checksum: sha256:8992a616d33b86dcb5ed958fad27f40b7a466e650046427b0e1d415dd9772702

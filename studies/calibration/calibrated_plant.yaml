@@ -5,7 +5,7 @@ schema_version: 1
 kind: ehfls_plant
 parameters:
   bulk_modulus_Pa:
-    value: 699962519.2813288
+    value: 700074745.8413981
     unit: Pa
   total_volume_m3:
     value: 0.00038
@@ -14,10 +14,10 @@ parameters:
     value: 0.00188
     unit: m^2
   moving_mass_kg:
-    value: 583.1603139579798
+    value: 583.1697029923874
     unit: kg
   viscous_damping_Ns_per_m:
-    value: 13927.922769433286
+    value: 14054.433749928561
     unit: N*s/m
   sensor_stiffness_N_per_m:
     value: 19000000.0
@@ -32,7 +32,7 @@ parameters:
     value: 7000000.0
     unit: Pa
   leakage_m3_per_s_Pa:
-    value: 3.4502998212233606e-12
+    value: 3.4476626514733094e-12
     unit: m^3/(s*Pa)
   supply_pressure_Pa:
     value: 9000000.0
@@ -45,72 +45,72 @@ parameters:
     unit: rad/s
 estimates:
   viscous_damping_Ns_per_m:
-    value: 13927.922769433286
+    value: 14054.433749928561
     unit: N*s/m
     ci95:
-    - 13634.073785053222
-    - 14228.104947177453
+    - 13804.859889246116
+    - 14308.51958048507
     identifiable: true
   leakage_m3_per_s_Pa:
-    value: 3.4502998212233606e-12
+    value: 3.4476626514733094e-12
     unit: m^3/(s*Pa)
     ci95:
-    - 3.4478163035487983e-12
-    - 3.452785127815747e-12
+    - 3.444744135310338e-12
+    - 3.4505836403124097e-12
     identifiable: true
   bulk_modulus_Pa:
-    value: 699962519.2813288
+    value: 700074745.8413981
     unit: Pa
     ci95:
-    - 699877920.043441
-    - 700047128.7453301
+    - 699995459.657623
+    - 700154041.0056585
     identifiable: true
   moving_mass_kg:
-    value: 583.1603139579798
+    value: 583.1697029923874
     unit: kg
     ci95:
-    - 582.6230924537266
-    - 583.6980308201213
+    - 582.7225747559295
+    - 583.617174314335
     identifiable: true
 unidentifiable: []
 fit:
   fit_percent:
-    force_N: 98.9481665878909
-    piston_velocity_m_s: 92.7607928807837
-    load_pressure_Pa: 99.51017601621713
+    force_N: 98.96915766971529
+    piston_velocity_m_s: 93.75545057250079
+    load_pressure_Pa: 99.54673120604359
   residual_std:
-    force_N: 20.003635596252973
-    piston_velocity_m_s: 0.001005309550936008
-    load_pressure_Pa: 20002.107038588856
+    force_N: 20.0002704267287
+    piston_velocity_m_s: 0.001005316058055496
+    load_pressure_Pa: 20000.75083293554
   correlation:
     viscous_damping_Ns_per_m:
-      viscous_damping_Ns_per_m: 1.0
-      leakage_m3_per_s_Pa: -0.21774085745817595
-      bulk_modulus_Pa: 0.06649121100499711
-      moving_mass_kg: 0.014390703292718245
+      viscous_damping_Ns_per_m: 0.9999999999999999
+      leakage_m3_per_s_Pa: -0.21794223003124946
+      bulk_modulus_Pa: 0.07444016998163747
+      moving_mass_kg: 0.014703197105295652
     leakage_m3_per_s_Pa:
-      viscous_damping_Ns_per_m: -0.21774085745817595
+      viscous_damping_Ns_per_m: -0.21794223003124946
       leakage_m3_per_s_Pa: 1.0
-      bulk_modulus_Pa: -0.3765345616208307
-      moving_mass_kg: -0.005057168111210223
+      bulk_modulus_Pa: -0.47051046535550706
+      moving_mass_kg: -0.010062662360147778
     bulk_modulus_Pa:
-      viscous_damping_Ns_per_m: 0.06649121100499711
-      leakage_m3_per_s_Pa: -0.3765345616208307
+      viscous_damping_Ns_per_m: 0.07444016998163747
+      leakage_m3_per_s_Pa: -0.47051046535550706
       bulk_modulus_Pa: 1.0
-      moving_mass_kg: 0.5049112229403382
+      moving_mass_kg: 0.5110538733761197
     moving_mass_kg:
-      viscous_damping_Ns_per_m: 0.014390703292718243
-      leakage_m3_per_s_Pa: -0.00505716811121022
-      bulk_modulus_Pa: 0.5049112229403381
+      viscous_damping_Ns_per_m: 0.014703197105295652
+      leakage_m3_per_s_Pa: -0.010062662360147766
+      bulk_modulus_Pa: 0.5110538733761197
       moving_mass_kg: 1.0
   force_offset_N: 0.0
   validation_fit_percent:
-    force_N: 99.04530282388328
-    piston_velocity_m_s: 94.31698829327911
-    load_pressure_Pa: 99.52137841324065
+    force_N: 99.0630601915402
+    piston_velocity_m_s: 94.8389248042376
+    load_pressure_Pa: 99.55767983627952
 provenance:
   log: results/calibration/logs/log_fit.csv
-  log_sha256: 76a02bcfa6597d9f4b5bacfdcf247b47e695c39b8a8e12fab12be0c9513f2215
+  log_sha256: 09acbb9f14b123c2b000cec46c8e3a5c66c9b0f4faf4a7fa42bf6632587f6e50
   time_range_s:
   - 0.0
   - 9.999
@@ -126,7 +126,7 @@ provenance:
   n_starts: 3
   n_sub: 10
   validation_log: results/calibration/logs/log_heldout.csv
-  validation_log_sha256: ea1cb3251efe9e2f213abaef4e8c47c70bd73e123d3fbf6f0f0cb42b71de5147
+  validation_log_sha256: 9e098b46d767808f54f2c14ec5d7f11b76f7a25e6ce82aecf079bc6fd6d620de
   toolkit_version: 0.1.0
-  source_revision: f0494ea70bc38e2682768b1de4f2b709b2b8917d
-  created_utc: '2026-12-13T12:07:04Z'
+  source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
+  created_utc: '2026-12-13T13:21:01Z'

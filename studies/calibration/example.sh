@@ -26,7 +26,7 @@ $R calibrate "$LOGS/log_fit.csv" --validate "$LOGS/log_heldout.csv" \
     > "$OUT/calibration.json"
 
 # 3. tune on the calibrated plant (same study as results/quickstart otherwise)
-$R run studies/calibration/quickstart_calibrated.yaml --results-dir results --quiet
+$R run studies/calibration/quickstart_calibrated.yaml --results-dir results --quiet --overwrite   # its plant file is new
 $R export results/quickstart_calibrated --best -o "$OUT/gains_calibrated.yaml"
 
 # 4. both gain sets on the true plant (their own nominal models in the controller)

@@ -23,4 +23,4 @@ constraints:
   - {type: saturation_fraction, max: 0.01}
   - {type: q_margin, min: 0}
   - {type: sampled_data}            # linearised 1 kHz loop stable over the uncertainty box
-optimizer: {sampler: tpe, n_trials: 512, batch_size: 64, seed: 0}
+optimizer: {n_trials: 3000, seed: 0}       # as studies/quickstart.yaml: the default ipop-cmaes
