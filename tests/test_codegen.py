@@ -122,7 +122,7 @@ def test_gain_file_states_the_law_hash_and_old_files_still_load(tmp_path):
     assert doc["provenance"]["law_hash"] == law_hash("rasmc")
     p = write_yaml(doc, tmp_path / "g.yaml")
     assert load_gain_file(p).doc.provenance.law_hash == law_hash("rasmc")
-    old = load_gain_file("results/rasmc_step/best.yaml")          # committed before law hashes
+    old = load_gain_file("tests/data/results/tiny_pareto/best.yaml")   # schema 1, before law hashes
     assert old.doc.provenance.law_hash is None and old.controller == "rasmc"
 
 
