@@ -17,9 +17,12 @@ batch of points:
   arrays, at most ``max_iter`` iterations, only on the points not yet converged;
 * **minimal part** — the same Kalman decomposition with subspaces held as orthogonal
   projectors (m × m, m ≤ 3), computed per point in numba with a one-sided Jacobi SVD
-  (LAPACK's per-call overhead dominates on 3 × 3 matrices); the spectral radius of A_min
-  is that of the compressed n × n matrix [[A_PP, A_PM Π], [Π A_MP, Π A_MM Π]] (Π the kept
-  projector: the removed directions only add zero eigenvalues);
+  (LAPACK's per-call overhead dominates on 3 × 3 matrices); as in the reference, the
+  controllable part is searched in the reduction by the kept basis Q1 and A_min is formed
+  in reduced coordinates [[A_PP, A_PM Q], [Qᵀ A_MP, Qᵀ A_MM Q]], zero-padded to n × n
+  (padding only adds zero eigenvalues).  Not the compressed n × n matrix with Π = Q Qᵀ:
+  when A_MP is huge (~1e26 in scaled units at gains far beyond their bounds), round-off
+  of Π in the removed directions times A_MP adds spurious ranks and moves ρ by ~50 %;
 * **spectral radii** — stacked ``numpy.linalg.eigvals``.
 
 Bounded work: a point whose scaled Jacobian is non-finite or has an entry above
@@ -290,16 +293,43 @@ def _norm2_one(M):
 
 @njit(cache=True, error_model="numpy")
 def _range_projector(M, thr):
-    """Σ u uᵀ over the left singular vectors of M with σ > thr, and their number."""
-    W, s, _ = _jacobi_svd(M)
-    out = np.zeros((M.shape[0], M.shape[0]))
+    """Σ u uᵀ over the left singular vectors of M with σ > thr, and their number.  A wide
+    M (fewer rows than columns) is decomposed as Mᵀ: min(r, c) singular values only, so
+    round-off never adds a spurious one above ``thr``."""
+    r = M.shape[0]
+    out = np.zeros((r, r))
     k = 0
+    if r < M.shape[1]:
+        W, s, V = _jacobi_svd(np.ascontiguousarray(M.T))     # M = V diag(s) Uᵀ
+        for j in range(s.size):
+            if s[j] > thr:
+                k += 1
+                out += np.outer(V[:, j], V[:, j])
+        return out, k
+    W, s, _ = _jacobi_svd(M)
     for j in range(s.size):
         if s[j] > thr:
             k += 1
             u = W[:, j] / s[j]
             out += np.outer(u, u)
     return out, k
+
+
+@njit(cache=True, error_model="numpy")
+def _basis_of(proj):
+    """Orthonormal basis (m × rank) of the range of an orthogonal projector."""
+    W, s, _ = _jacobi_svd(proj)
+    k = 0
+    for j in range(s.size):
+        if s[j] > 0.5:
+            k += 1
+    out = np.zeros((proj.shape[0], k))
+    c = 0
+    for j in range(s.size):
+        if s[j] > 0.5:
+            out[:, c] = W[:, j] / s[j]
+            c += 1
+    return out
 
 
 @njit(cache=True, error_model="numpy")
@@ -348,12 +378,17 @@ def _controllable_one(at, tol, nmm):
 
 
 @njit(cache=True, error_model="numpy")
-def _compress_one(at, proj):
-    out = at.copy()
+def _reduce_one(at, q):
+    """[[A_PP, A_PM Q], [Qᵀ A_MP, Qᵀ A_MM Q]] for an orthonormal Q (m × k): the
+    reference's reduction, (3 + k) × (3 + k)."""
     p = N_PLANT
-    out[:p, p:] = _mm(at[:p, p:], proj)
-    out[p:, :p] = _mm(proj, at[p:, :p])
-    out[p:, p:] = _mm(_mm(proj, at[p:, p:]), proj)
+    k = q.shape[1]
+    qt = np.ascontiguousarray(q.T)
+    out = np.zeros((p + k, p + k))
+    out[:p, :p] = at[:p, :p]
+    out[:p, p:] = _mm(np.ascontiguousarray(at[:p, p:]), q)
+    out[p:, :p] = _mm(qt, np.ascontiguousarray(at[p:, :p]))
+    out[p:, p:] = _mm(_mm(qt, np.ascontiguousarray(at[p:, p:])), q)
     return out
 
 
@@ -370,27 +405,40 @@ def _newton_subspaces(at, tol, pn, pc, fro):
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, compressed):
-    """Per point: kept memory projector Π and the compressed matrix of the minimal part.
+def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, reduced):
+    """Per point: kept memory projector Π = Q Qᵀ and the minimal part in the reference's
+    reduced coordinates (plant, Qᵀ·memory), zero-padded to n × n (the padding only adds
+    zero eigenvalues).  The controllable part is searched in the (3 + k)-dimensional
+    reduction by the kept basis Q1, as the reference does: on m × m projectors, round-off
+    in the removed directions times a huge A_MP would add spurious ranks and spoil ρ.
     ``have``: ``pn_in``/``pc_in`` are this A's projectors already (Newton's last step)."""
     m = pq.shape[1]
     for q in prange(at.shape[0]):
         a = np.ascontiguousarray(at[q])
         if m == 0:
-            compressed[q] = a
+            reduced[q] = a
             continue
         if have[q]:
             pn1 = pn_in[q].copy()
         else:
             pn1 = _unobservable_one(a, tol, _norm2_one(np.ascontiguousarray(a[N_PLANT:, N_PLANT:])))
-        if have[q] and np.trace(pn1) < 0.5:           # nothing removed: A itself, Π = pc
-            pr = pc_in[q].copy()
+        if np.trace(pn1) < 0.5:                       # nothing unobservable: Q1 = I
+            q1 = np.eye(m)
         else:
-            a1 = _compress_one(a, np.eye(m) - pn1)
+            q1 = _basis_of(np.eye(m) - pn1)
+        if have[q] and np.trace(pn1) < 0.5:           # A itself: its controllable projector
+            qk = _basis_of(pc_in[q])
+        elif q1.shape[1] == 0:
+            qk = q1
+        else:
+            a1 = _reduce_one(a, q1)
             pr = _controllable_one(a1, tol,
                                    _norm2_one(np.ascontiguousarray(a1[N_PLANT:, N_PLANT:])))
-        pq[q] = pr
-        compressed[q] = _compress_one(a, pr)
+            qk = _mm(q1, _basis_of(pr))
+        pq[q] = _mm(qk, np.ascontiguousarray(qk.T))
+        red = _reduce_one(a, qk)
+        reduced[q] = 0.0
+        reduced[q, :red.shape[0], :red.shape[0]] = red
 
 
 def _norm2(m: np.ndarray) -> np.ndarray:
@@ -490,11 +538,11 @@ def minimal_radii(at: np.ndarray, tol: float = 1e-9, full: bool = True,
     rho_full = (np.max(np.abs(np.linalg.eigvals(at)), axis=1) if full and n_pts
                 else np.full(n_pts, np.nan))
     pq = np.zeros((n_pts, m, m))
-    compressed = np.empty_like(at)
+    reduced = np.empty_like(at)
     if known is None:
         known = dict(unobservable=pq, controllable=pq, have=np.zeros(n_pts, dtype=bool))
     _minimal_kernel(at, tol, np.ascontiguousarray(known["unobservable"]),
                     np.ascontiguousarray(known["controllable"]),
-                    np.ascontiguousarray(known["have"]), pq, compressed)
-    rho = np.max(np.abs(np.linalg.eigvals(compressed)), axis=1) if n_pts else np.zeros(0)
+                    np.ascontiguousarray(known["have"]), pq, reduced)
+    rho = np.max(np.abs(np.linalg.eigvals(reduced)), axis=1) if n_pts else np.zeros(0)
     return dict(rho=rho, rho_full=rho_full, neutral=m - rank_of(pq), projector=pq)
