@@ -90,8 +90,7 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     ``max_rel_radius_diff`` (points converged in both paths, finite radii, gains within
     ``GAIN_RANGE_FACTOR`` × their bounds: beyond, round-off decides and the verdict is no),
     ``points_compared``, ``max_rel_radius_diff_rho_le_10`` / ``points_rho_le_10`` (the same
-    where the reference ρ ≤ 10: strongly unstable, non-normal maps (ρ ~ 1e5) have radii
-    that round-off moves by up to ~50 % between two exact derivative methods),
+    where the reference ρ ≤ 10, the radii that decide verdicts),
     ``convergence_mismatches`` (points), ``certified`` (count),
     ``reference_s``, ``batched_s``."""
     t0 = time.perf_counter()
