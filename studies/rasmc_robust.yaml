@@ -24,4 +24,4 @@ constraints:
   - {type: saturation_fraction, max: 0.02}
   - {type: q_margin, min: 0}
   - {type: sampled_data}            # linearised 1 kHz loop stable over the uncertainty box
-optimizer: {n_trials: 800, seed: 3}        # no sampler named: the default ipop-cmaes
+optimizer: {n_trials: 400, seed: 3}        # no sampler named: the default ipop-cmaes

@@ -6,34 +6,34 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 238.84707216882745
+    value: 216.84467207473273
     unit: 1/s
   beta:
-    value: 2.499558435137848
+    value: 0.4256313118103244
     unit: N/s^2
   c1:
-    value: 255.6311745373781
+    value: 362.94628941021523
     unit: 1/s
   c2:
-    value: 17.289419444247766
+    value: 23.505899929562347
     unit: 1/s
   k1_bar:
-    value: 175.76475421268745
+    value: 274.37027348498896
     unit: 1/s^2
   k2_bar:
-    value: 283.89891152542396
+    value: 212.0848489225786
     unit: 1/s
   eps1:
-    value: 7.683880111198684e-23
+    value: 8.631429573636276e-21
     unit: s^2
   eps2:
-    value: 1.8193305387783107e-29
+    value: 8.907236117024796e-28
     unit: m^2/N^2
   eps3:
-    value: 0.9980160209108179
+    value: 0.9155995686871093
     unit: s^2/m^4
   phi:
-    value: 5923.8193318891
+    value: 3207.8199090444923
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -93,210 +93,210 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10859ed095e3209e9859a6991577726809477184
-  created_utc: '2026-12-13T13:06:20Z'
+  source_revision: aff48b3dc8fe70b8b343fff8c9fe55638c5c977a
+  created_utc: '2026-12-13T14:09:24Z'
   law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
   study: rasmc_robust
   study_hash: e19e548152aa8ea3
-  trial: 766
+  trial: 366
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 3
   objectives:
-    rmse_cvar0.9: 142.63106120682158
+    rmse_cvar0.9: 148.8718057770498
   per_scenario:
-    rmse_N@multisine/step/rig#0: 69.93648783827102
-    rmse_N@multisine/step/rig#1: 77.95865067444683
-    rmse_N@multisine/step/rig#2: 116.9298080769763
-    rmse_N@multisine/step/rig#3: 64.06963974127272
-    rmse_N@multisine/step/rig#4: 63.12677432579236
-    rmse_N@multisine/step/rig#5: 77.58302118256833
-    rmse_N@multisine/step/rig#6: 61.791363676067576
-    rmse_N@multisine/step/rig#7: 92.55359187714095
-    rmse_N@multisine/step/rig#8: 59.8673151756533
-    rmse_N@multisine/step/rig#9: 101.73000622920547
-    rmse_N@multisine/step/rig#10: 109.11311592750974
-    rmse_N@multisine/step/rig#11: 86.69394194546173
-    rmse_N@multisine/step/rig#12: 70.96908095127337
-    rmse_N@multisine/step/rig#13: 120.62938612614418
-    rmse_N@multisine/step/rig#14: 90.61680605942287
-    rmse_N@multisine/step/rig#15: 84.26736534720982
-    rmse_N@multisine/step/rig#16: 95.89835143289693
-    rmse_N@multisine/step/rig#17: 71.00594519153124
-    rmse_N@multisine/step/rig#18: 79.20528533658879
-    rmse_N@multisine/step/rig#19: 85.16427900967915
-    rmse_N@multisine/step/rig#20: 90.68428962506667
-    rmse_N@multisine/step/rig#21: 138.08551403285477
-    rmse_N@multisine/step/rig#22: 81.22478121086958
-    rmse_N@multisine/step/rig#23: 90.65897007660743
-    rmse_N@multisine/step/rig#24: 71.29176841868671
-    rmse_N@multisine/step/rig#25: 98.56780768663002
-    rmse_N@multisine/step/rig#26: 80.87641061655856
-    rmse_N@multisine/step/rig#27: 63.21219707166279
-    rmse_N@multisine/step/rig#28: 69.22721919244049
-    rmse_N@multisine/step/rig#29: 95.15040850257654
-    rmse_N@multisine/step/rig#30: 69.18674069163397
-    rmse_N@multisine/step/rig#31: 82.7341503362099
-    rmse_N@multisine/random/rig#0: 77.86138773515431
-    rmse_N@multisine/random/rig#1: 125.94824247031318
-    rmse_N@multisine/random/rig#2: 96.24422268180557
-    rmse_N@multisine/random/rig#3: 77.00906209509482
-    rmse_N@multisine/random/rig#4: 120.31870856185404
-    rmse_N@multisine/random/rig#5: 99.69565069839769
-    rmse_N@multisine/random/rig#6: 112.97735788047656
-    rmse_N@multisine/random/rig#7: 151.68887512723137
-    rmse_N@multisine/random/rig#8: 101.7066673855352
-    rmse_N@multisine/random/rig#9: 63.0332017029237
-    rmse_N@multisine/random/rig#10: 151.6384907604431
-    rmse_N@multisine/random/rig#11: 100.30849675096408
-    rmse_N@multisine/random/rig#12: 72.24102510932939
-    rmse_N@multisine/random/rig#13: 105.83131148150156
-    rmse_N@multisine/random/rig#14: 134.39945155747694
-    rmse_N@multisine/random/rig#15: 138.29032947565716
-    rmse_N@multisine/random/rig#16: 55.88452394583728
-    rmse_N@multisine/random/rig#17: 84.69215123189625
-    rmse_N@multisine/random/rig#18: 58.66494071143028
-    rmse_N@multisine/random/rig#19: 111.20805180968182
-    rmse_N@multisine/random/rig#20: 69.06944955554015
-    rmse_N@multisine/random/rig#21: 140.5462485266424
-    rmse_N@multisine/random/rig#22: 129.89112715906876
-    rmse_N@multisine/random/rig#23: 93.12030065862807
-    rmse_N@multisine/random/rig#24: 132.1327222031927
-    rmse_N@multisine/random/rig#25: 96.88808909053176
-    rmse_N@multisine/random/rig#26: 64.68132307442733
-    rmse_N@multisine/random/rig#27: 128.15695977498507
-    rmse_N@multisine/random/rig#28: 95.55651125733264
-    rmse_N@multisine/random/rig#29: 64.39082787339655
-    rmse_N@multisine/random/rig#30: 68.04246291980863
-    rmse_N@multisine/random/rig#31: 143.76851896744523
-    peak_error_N@multisine/step/rig#0: 362.952374816733
-    peak_error_N@multisine/step/rig#1: 479.49339274887825
-    peak_error_N@multisine/step/rig#2: 696.4549024462431
-    peak_error_N@multisine/step/rig#3: 337.9412805308002
-    peak_error_N@multisine/step/rig#4: 369.8063743986918
-    peak_error_N@multisine/step/rig#5: 364.0684137766675
-    peak_error_N@multisine/step/rig#6: 330.3318470912891
-    peak_error_N@multisine/step/rig#7: 440.1094889016658
-    peak_error_N@multisine/step/rig#8: 311.75895150823635
-    peak_error_N@multisine/step/rig#9: 584.5748971969679
-    peak_error_N@multisine/step/rig#10: 455.7660189964831
-    peak_error_N@multisine/step/rig#11: 361.35128885134736
-    peak_error_N@multisine/step/rig#12: 372.74553061082406
-    peak_error_N@multisine/step/rig#13: 729.862759868467
-    peak_error_N@multisine/step/rig#14: 389.81255698320547
-    peak_error_N@multisine/step/rig#15: 364.78099531177486
-    peak_error_N@multisine/step/rig#16: 589.0799075414543
-    peak_error_N@multisine/step/rig#17: 420.48833914420493
-    peak_error_N@multisine/step/rig#18: 293.6675143329194
-    peak_error_N@multisine/step/rig#19: 362.03800893504194
-    peak_error_N@multisine/step/rig#20: 502.5360359270744
-    peak_error_N@multisine/step/rig#21: 793.5509078959276
-    peak_error_N@multisine/step/rig#22: 364.2695121288107
-    peak_error_N@multisine/step/rig#23: 399.37160259085067
-    peak_error_N@multisine/step/rig#24: 325.3013934994269
-    peak_error_N@multisine/step/rig#25: 462.4595918397408
-    peak_error_N@multisine/step/rig#26: 346.7267659334184
-    peak_error_N@multisine/step/rig#27: 364.49787722390283
-    peak_error_N@multisine/step/rig#28: 406.80073108502984
-    peak_error_N@multisine/step/rig#29: 507.9116110662253
-    peak_error_N@multisine/step/rig#30: 387.2470543227814
-    peak_error_N@multisine/step/rig#31: 377.3157304432266
-    peak_error_N@multisine/random/rig#0: 281.3559029474982
-    peak_error_N@multisine/random/rig#1: 521.7137238978066
-    peak_error_N@multisine/random/rig#2: 383.68607611439256
-    peak_error_N@multisine/random/rig#3: 341.486677079487
-    peak_error_N@multisine/random/rig#4: 421.0565613160452
-    peak_error_N@multisine/random/rig#5: 411.94689764709074
-    peak_error_N@multisine/random/rig#6: 503.0983278304757
-    peak_error_N@multisine/random/rig#7: 518.8251075019343
-    peak_error_N@multisine/random/rig#8: 375.3581472291753
-    peak_error_N@multisine/random/rig#9: 238.71189658286767
-    peak_error_N@multisine/random/rig#10: 557.6681589778982
-    peak_error_N@multisine/random/rig#11: 309.6625363721323
-    peak_error_N@multisine/random/rig#12: 266.8961886267771
-    peak_error_N@multisine/random/rig#13: 327.1370804569124
-    peak_error_N@multisine/random/rig#14: 567.2878333920198
-    peak_error_N@multisine/random/rig#15: 416.78234234171214
-    peak_error_N@multisine/random/rig#16: 192.48580998831403
-    peak_error_N@multisine/random/rig#17: 243.1990558744783
-    peak_error_N@multisine/random/rig#18: 179.0761654799071
-    peak_error_N@multisine/random/rig#19: 488.1195402594967
-    peak_error_N@multisine/random/rig#20: 221.08203097414662
-    peak_error_N@multisine/random/rig#21: 449.00351932292324
-    peak_error_N@multisine/random/rig#22: 397.66392346009343
-    peak_error_N@multisine/random/rig#23: 276.7323157887722
-    peak_error_N@multisine/random/rig#24: 441.9109795462364
-    peak_error_N@multisine/random/rig#25: 380.3773541684859
-    peak_error_N@multisine/random/rig#26: 273.7303106293384
-    peak_error_N@multisine/random/rig#27: 385.34070138535026
-    peak_error_N@multisine/random/rig#28: 532.3763424087556
-    peak_error_N@multisine/random/rig#29: 268.0546382025441
-    peak_error_N@multisine/random/rig#30: 241.2719189499644
-    peak_error_N@multisine/random/rig#31: 541.5054481606385
-    chattering_energy_V2@multisine/step/rig#0: 182.46722758836617
-    chattering_energy_V2@multisine/step/rig#1: 232.29143621900354
-    chattering_energy_V2@multisine/step/rig#2: 86.35988972548552
-    chattering_energy_V2@multisine/step/rig#3: 115.69001394522513
-    chattering_energy_V2@multisine/step/rig#4: 83.78520856793473
-    chattering_energy_V2@multisine/step/rig#5: 1030.2461909035833
-    chattering_energy_V2@multisine/step/rig#6: 166.77329569419376
-    chattering_energy_V2@multisine/step/rig#7: 91.570312763741
-    chattering_energy_V2@multisine/step/rig#8: 141.6035633501397
-    chattering_energy_V2@multisine/step/rig#9: 124.93636978053388
-    chattering_energy_V2@multisine/step/rig#10: 3295.1339395199966
-    chattering_energy_V2@multisine/step/rig#11: 109.51685201462733
-    chattering_energy_V2@multisine/step/rig#12: 116.46135704800786
-    chattering_energy_V2@multisine/step/rig#13: 131.29788108907306
-    chattering_energy_V2@multisine/step/rig#14: 1537.8170466914314
-    chattering_energy_V2@multisine/step/rig#15: 89.30815700048404
-    chattering_energy_V2@multisine/step/rig#16: 143.7620514854999
-    chattering_energy_V2@multisine/step/rig#17: 76.0673658266993
-    chattering_energy_V2@multisine/step/rig#18: 1185.8252411005947
-    chattering_energy_V2@multisine/step/rig#19: 96.39428366867902
-    chattering_energy_V2@multisine/step/rig#20: 101.44308931090798
-    chattering_energy_V2@multisine/step/rig#21: 2697.868905567645
-    chattering_energy_V2@multisine/step/rig#22: 604.2060060419619
-    chattering_energy_V2@multisine/step/rig#23: 95.35038936900743
-    chattering_energy_V2@multisine/step/rig#24: 246.87468575757384
-    chattering_energy_V2@multisine/step/rig#25: 101.94259610588522
-    chattering_energy_V2@multisine/step/rig#26: 461.85797597459344
-    chattering_energy_V2@multisine/step/rig#27: 116.23414603631204
-    chattering_energy_V2@multisine/step/rig#28: 95.3462367219297
-    chattering_energy_V2@multisine/step/rig#29: 244.4978577577739
-    chattering_energy_V2@multisine/step/rig#30: 252.44481892985704
-    chattering_energy_V2@multisine/step/rig#31: 168.35091802049143
-    chattering_energy_V2@multisine/random/rig#0: 92.10272299755741
-    chattering_energy_V2@multisine/random/rig#1: 53.86261175289094
-    chattering_energy_V2@multisine/random/rig#2: 228.74773731003313
-    chattering_energy_V2@multisine/random/rig#3: 45.76333167385386
-    chattering_energy_V2@multisine/random/rig#4: 60.7898213547266
-    chattering_energy_V2@multisine/random/rig#5: 56.60820960829672
-    chattering_energy_V2@multisine/random/rig#6: 1584.338934407607
-    chattering_energy_V2@multisine/random/rig#7: 92.41042195916569
-    chattering_energy_V2@multisine/random/rig#8: 539.9563708925531
-    chattering_energy_V2@multisine/random/rig#9: 43.268828696057646
-    chattering_energy_V2@multisine/random/rig#10: 46.97931317359292
-    chattering_energy_V2@multisine/random/rig#11: 45.68323832570945
-    chattering_energy_V2@multisine/random/rig#12: 89.41503422818634
-    chattering_energy_V2@multisine/random/rig#13: 3078.872668841625
-    chattering_energy_V2@multisine/random/rig#14: 2796.2314261015276
-    chattering_energy_V2@multisine/random/rig#15: 4220.062541661057
-    chattering_energy_V2@multisine/random/rig#16: 69.75328112636844
-    chattering_energy_V2@multisine/random/rig#17: 51.177480650768594
-    chattering_energy_V2@multisine/random/rig#18: 58.570958353338966
-    chattering_energy_V2@multisine/random/rig#19: 48.43060601837653
-    chattering_energy_V2@multisine/random/rig#20: 47.587630510562484
-    chattering_energy_V2@multisine/random/rig#21: 50.71354477347613
-    chattering_energy_V2@multisine/random/rig#22: 141.47821613980847
-    chattering_energy_V2@multisine/random/rig#23: 45.103030661624324
-    chattering_energy_V2@multisine/random/rig#24: 45.94132852789574
-    chattering_energy_V2@multisine/random/rig#25: 60.85991794461066
-    chattering_energy_V2@multisine/random/rig#26: 469.2548522504183
-    chattering_energy_V2@multisine/random/rig#27: 39.513894322648206
-    chattering_energy_V2@multisine/random/rig#28: 43.797407580705354
-    chattering_energy_V2@multisine/random/rig#29: 78.08413974986375
-    chattering_energy_V2@multisine/random/rig#30: 549.9070230988967
-    chattering_energy_V2@multisine/random/rig#31: 45.23886488009281
+    rmse_N@multisine/step/rig#0: 70.41999297217785
+    rmse_N@multisine/step/rig#1: 78.74539221426632
+    rmse_N@multisine/step/rig#2: 115.95845775200246
+    rmse_N@multisine/step/rig#3: 64.13446938590218
+    rmse_N@multisine/step/rig#4: 62.13224538567377
+    rmse_N@multisine/step/rig#5: 90.00527616063259
+    rmse_N@multisine/step/rig#6: 62.79063430943867
+    rmse_N@multisine/step/rig#7: 91.94652584452237
+    rmse_N@multisine/step/rig#8: 60.417146001737144
+    rmse_N@multisine/step/rig#9: 101.15954405121283
+    rmse_N@multisine/step/rig#10: 126.51495385362693
+    rmse_N@multisine/step/rig#11: 86.47242510801811
+    rmse_N@multisine/step/rig#12: 71.07237245285494
+    rmse_N@multisine/step/rig#13: 119.57386294348146
+    rmse_N@multisine/step/rig#14: 99.87142661190427
+    rmse_N@multisine/step/rig#15: 83.73320809880045
+    rmse_N@multisine/step/rig#16: 95.61744821118226
+    rmse_N@multisine/step/rig#17: 70.41938068108963
+    rmse_N@multisine/step/rig#18: 93.4845946898306
+    rmse_N@multisine/step/rig#19: 84.71303697965612
+    rmse_N@multisine/step/rig#20: 89.81372202305867
+    rmse_N@multisine/step/rig#21: 151.8055588705206
+    rmse_N@multisine/step/rig#22: 89.1071410354094
+    rmse_N@multisine/step/rig#23: 90.06767918185038
+    rmse_N@multisine/step/rig#24: 72.65599745722564
+    rmse_N@multisine/step/rig#25: 97.57043506191735
+    rmse_N@multisine/step/rig#26: 84.51190383014178
+    rmse_N@multisine/step/rig#27: 63.22633887634633
+    rmse_N@multisine/step/rig#28: 69.36219224768841
+    rmse_N@multisine/step/rig#29: 95.39814508354705
+    rmse_N@multisine/step/rig#30: 70.77885431469036
+    rmse_N@multisine/step/rig#31: 82.66985501384723
+    rmse_N@multisine/random/rig#0: 77.56277134195089
+    rmse_N@multisine/random/rig#1: 125.7578026422689
+    rmse_N@multisine/random/rig#2: 97.26194131452705
+    rmse_N@multisine/random/rig#3: 76.53234304748659
+    rmse_N@multisine/random/rig#4: 120.80412760559396
+    rmse_N@multisine/random/rig#5: 99.2474855692816
+    rmse_N@multisine/random/rig#6: 128.2178981966962
+    rmse_N@multisine/random/rig#7: 152.13615178075474
+    rmse_N@multisine/random/rig#8: 104.22573612516229
+    rmse_N@multisine/random/rig#9: 62.81491047710929
+    rmse_N@multisine/random/rig#10: 151.77840112509483
+    rmse_N@multisine/random/rig#11: 100.26852392379082
+    rmse_N@multisine/random/rig#12: 73.40331433215907
+    rmse_N@multisine/random/rig#13: 123.95209253265566
+    rmse_N@multisine/random/rig#14: 142.2733173642059
+    rmse_N@multisine/random/rig#15: 159.11074381562503
+    rmse_N@multisine/random/rig#16: 57.12535387233514
+    rmse_N@multisine/random/rig#17: 84.51163407487661
+    rmse_N@multisine/random/rig#18: 58.72763891548393
+    rmse_N@multisine/random/rig#19: 110.91413082821653
+    rmse_N@multisine/random/rig#20: 69.35314651631798
+    rmse_N@multisine/random/rig#21: 141.0088146435576
+    rmse_N@multisine/random/rig#22: 129.46982448863938
+    rmse_N@multisine/random/rig#23: 93.09351491638509
+    rmse_N@multisine/random/rig#24: 132.86731444873905
+    rmse_N@multisine/random/rig#25: 96.33210631126377
+    rmse_N@multisine/random/rig#26: 75.35917656297173
+    rmse_N@multisine/random/rig#27: 128.82283867860522
+    rmse_N@multisine/random/rig#28: 94.84716396122212
+    rmse_N@multisine/random/rig#29: 64.23858216615974
+    rmse_N@multisine/random/rig#30: 75.94104173182343
+    rmse_N@multisine/random/rig#31: 143.98965283958978
+    peak_error_N@multisine/step/rig#0: 360.30521584509825
+    peak_error_N@multisine/step/rig#1: 480.8135562906373
+    peak_error_N@multisine/step/rig#2: 689.4495307125144
+    peak_error_N@multisine/step/rig#3: 332.03448818065954
+    peak_error_N@multisine/step/rig#4: 361.2108267223198
+    peak_error_N@multisine/step/rig#5: 398.6973401065825
+    peak_error_N@multisine/step/rig#6: 331.0058117220815
+    peak_error_N@multisine/step/rig#7: 436.2487867263335
+    peak_error_N@multisine/step/rig#8: 305.0662322005496
+    peak_error_N@multisine/step/rig#9: 582.3646668148886
+    peak_error_N@multisine/step/rig#10: 426.7281359926237
+    peak_error_N@multisine/step/rig#11: 353.6622187196608
+    peak_error_N@multisine/step/rig#12: 369.44752009966396
+    peak_error_N@multisine/step/rig#13: 725.4593583115056
+    peak_error_N@multisine/step/rig#14: 360.09074612459153
+    peak_error_N@multisine/step/rig#15: 360.97466282680034
+    peak_error_N@multisine/step/rig#16: 588.2012682313816
+    peak_error_N@multisine/step/rig#17: 410.77483264357306
+    peak_error_N@multisine/step/rig#18: 367.65148614141526
+    peak_error_N@multisine/step/rig#19: 355.30796024616484
+    peak_error_N@multisine/step/rig#20: 498.35719531549694
+    peak_error_N@multisine/step/rig#21: 830.1613592779722
+    peak_error_N@multisine/step/rig#22: 373.9580144712363
+    peak_error_N@multisine/step/rig#23: 394.46954554480544
+    peak_error_N@multisine/step/rig#24: 330.13069836676914
+    peak_error_N@multisine/step/rig#25: 453.45318447059435
+    peak_error_N@multisine/step/rig#26: 376.4796800808781
+    peak_error_N@multisine/step/rig#27: 361.8062200234526
+    peak_error_N@multisine/step/rig#28: 403.463915368824
+    peak_error_N@multisine/step/rig#29: 511.2971879848719
+    peak_error_N@multisine/step/rig#30: 387.2984490534636
+    peak_error_N@multisine/step/rig#31: 369.697704578708
+    peak_error_N@multisine/random/rig#0: 278.6934387153906
+    peak_error_N@multisine/random/rig#1: 517.2093581231584
+    peak_error_N@multisine/random/rig#2: 400.9704690848457
+    peak_error_N@multisine/random/rig#3: 339.07717512151794
+    peak_error_N@multisine/random/rig#4: 422.0920507003866
+    peak_error_N@multisine/random/rig#5: 408.1088459513212
+    peak_error_N@multisine/random/rig#6: 523.3972581925027
+    peak_error_N@multisine/random/rig#7: 518.11725123416
+    peak_error_N@multisine/random/rig#8: 383.2819796925587
+    peak_error_N@multisine/random/rig#9: 237.90504468903782
+    peak_error_N@multisine/random/rig#10: 552.3943065750154
+    peak_error_N@multisine/random/rig#11: 309.2620633523811
+    peak_error_N@multisine/random/rig#12: 269.1332131440522
+    peak_error_N@multisine/random/rig#13: 356.71779776560834
+    peak_error_N@multisine/random/rig#14: 594.0456148780995
+    peak_error_N@multisine/random/rig#15: 470.86938322418064
+    peak_error_N@multisine/random/rig#16: 200.40713337745092
+    peak_error_N@multisine/random/rig#17: 245.0270535997056
+    peak_error_N@multisine/random/rig#18: 178.92193189125874
+    peak_error_N@multisine/random/rig#19: 482.7173923593182
+    peak_error_N@multisine/random/rig#20: 224.65367094956355
+    peak_error_N@multisine/random/rig#21: 451.687060319754
+    peak_error_N@multisine/random/rig#22: 398.7688398989776
+    peak_error_N@multisine/random/rig#23: 275.92846437773824
+    peak_error_N@multisine/random/rig#24: 448.32803569747557
+    peak_error_N@multisine/random/rig#25: 374.9805758017792
+    peak_error_N@multisine/random/rig#26: 281.88049246259106
+    peak_error_N@multisine/random/rig#27: 389.5243617308488
+    peak_error_N@multisine/random/rig#28: 530.4628980738053
+    peak_error_N@multisine/random/rig#29: 266.72167272337174
+    peak_error_N@multisine/random/rig#30: 256.9123647548108
+    peak_error_N@multisine/random/rig#31: 535.6496674980644
+    chattering_energy_V2@multisine/step/rig#0: 230.35057527708398
+    chattering_energy_V2@multisine/step/rig#1: 303.535418505961
+    chattering_energy_V2@multisine/step/rig#2: 94.67017484632534
+    chattering_energy_V2@multisine/step/rig#3: 131.649109565286
+    chattering_energy_V2@multisine/step/rig#4: 92.14082235503626
+    chattering_energy_V2@multisine/step/rig#5: 1822.9841177023088
+    chattering_energy_V2@multisine/step/rig#6: 205.92445967574866
+    chattering_energy_V2@multisine/step/rig#7: 101.0423052643392
+    chattering_energy_V2@multisine/step/rig#8: 167.40692667546156
+    chattering_energy_V2@multisine/step/rig#9: 144.63238169489247
+    chattering_energy_V2@multisine/step/rig#10: 5083.736536680846
+    chattering_energy_V2@multisine/step/rig#11: 124.53740112094897
+    chattering_energy_V2@multisine/step/rig#12: 132.52385063016587
+    chattering_energy_V2@multisine/step/rig#13: 151.28180867391757
+    chattering_energy_V2@multisine/step/rig#14: 2492.275781922252
+    chattering_energy_V2@multisine/step/rig#15: 98.53667438504287
+    chattering_energy_V2@multisine/step/rig#16: 166.8800184906095
+    chattering_energy_V2@multisine/step/rig#17: 83.37747394883299
+    chattering_energy_V2@multisine/step/rig#18: 2160.8727054517954
+    chattering_energy_V2@multisine/step/rig#19: 108.14842463084321
+    chattering_energy_V2@multisine/step/rig#20: 112.46091491668467
+    chattering_energy_V2@multisine/step/rig#21: 4135.6110410271285
+    chattering_energy_V2@multisine/step/rig#22: 1121.9545656826647
+    chattering_energy_V2@multisine/step/rig#23: 106.21901863793003
+    chattering_energy_V2@multisine/step/rig#24: 335.78563951480317
+    chattering_energy_V2@multisine/step/rig#25: 112.32129947990211
+    chattering_energy_V2@multisine/step/rig#26: 810.4922382649893
+    chattering_energy_V2@multisine/step/rig#27: 133.76904135381565
+    chattering_energy_V2@multisine/step/rig#28: 106.2986194202158
+    chattering_energy_V2@multisine/step/rig#29: 318.54277126855084
+    chattering_energy_V2@multisine/step/rig#30: 335.47493724429876
+    chattering_energy_V2@multisine/step/rig#31: 205.5720731566258
+    chattering_energy_V2@multisine/random/rig#0: 117.07653279929809
+    chattering_energy_V2@multisine/random/rig#1: 60.316166699555694
+    chattering_energy_V2@multisine/random/rig#2: 390.17671062522453
+    chattering_energy_V2@multisine/random/rig#3: 50.318668934391575
+    chattering_energy_V2@multisine/random/rig#4: 71.18121734235454
+    chattering_energy_V2@multisine/random/rig#5: 63.780688547313275
+    chattering_energy_V2@multisine/random/rig#6: 2873.407496283745
+    chattering_energy_V2@multisine/random/rig#7: 119.89461456375523
+    chattering_energy_V2@multisine/random/rig#8: 1051.6146056314756
+    chattering_energy_V2@multisine/random/rig#9: 48.089338641705005
+    chattering_energy_V2@multisine/random/rig#10: 51.87946950951843
+    chattering_energy_V2@multisine/random/rig#11: 50.52966609279282
+    chattering_energy_V2@multisine/random/rig#12: 115.19344299553468
+    chattering_energy_V2@multisine/random/rig#13: 4597.998054436446
+    chattering_energy_V2@multisine/random/rig#14: 4009.165742227525
+    chattering_energy_V2@multisine/random/rig#15: 6362.025918987562
+    chattering_energy_V2@multisine/random/rig#16: 82.3863229089585
+    chattering_energy_V2@multisine/random/rig#17: 57.43332503075925
+    chattering_energy_V2@multisine/random/rig#18: 67.94639645962508
+    chattering_energy_V2@multisine/random/rig#19: 53.92212407479386
+    chattering_energy_V2@multisine/random/rig#20: 53.59600459549035
+    chattering_energy_V2@multisine/random/rig#21: 57.34228691624013
+    chattering_energy_V2@multisine/random/rig#22: 207.05739806905925
+    chattering_energy_V2@multisine/random/rig#23: 49.97497600089176
+    chattering_energy_V2@multisine/random/rig#24: 50.986217091811895
+    chattering_energy_V2@multisine/random/rig#25: 70.6537901143513
+    chattering_energy_V2@multisine/random/rig#26: 897.8450049021775
+    chattering_energy_V2@multisine/random/rig#27: 43.477435700250446
+    chattering_energy_V2@multisine/random/rig#28: 48.134116076950164
+    chattering_energy_V2@multisine/random/rig#29: 93.16076514666881
+    chattering_energy_V2@multisine/random/rig#30: 1113.5119212696118
+    chattering_energy_V2@multisine/random/rig#31: 49.893483697062756
     saturation_fraction@multisine/step/rig#0: 0.0
     saturation_fraction@multisine/step/rig#1: 0.0
     saturation_fraction@multisine/step/rig#2: 0.0
@@ -450,14 +450,14 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9810516627151753
+    spectral_radius_max: 0.9806534326924256
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
   q_margin_lmi:
-    margin: 0.0032734567474918845
-    margin_eig: 0.003273456747511534
+    margin: 0.0036810879524943885
+    margin_eig: 0.0036810879525015373
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:736308ba0e21a262ae275e94411898d56f495f7d8a46feb1b856a7114d2b4860
+checksum: sha256:08892928a3cfea363b9a1857a82d5ec9373057df51f4734c11933630aedabad9
