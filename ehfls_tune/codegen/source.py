@@ -17,6 +17,7 @@ import types
 
 from ..control import command, get_controller, laws
 from ..model import ops, plant
+from ..model.symbolic import _names   # the global names a function's code reads (as complex_step.py)
 from .interface import interface_description
 
 #: the law function of each controller
@@ -28,14 +29,6 @@ STEP_FUNCTIONS = {"pi": (ops.clip,), "abc": (plant.flow_to_voltage, ops.clip),
 
 def _py(func) -> types.FunctionType:
     return getattr(func, "py_func", func)
-
-
-def _names(code: types.CodeType) -> set[str]:
-    out = set(code.co_names)
-    for c in code.co_consts:
-        if isinstance(c, types.CodeType):
-            out |= _names(c)
-    return out
 
 
 def law_functions(controller: str) -> list[types.FunctionType]:
