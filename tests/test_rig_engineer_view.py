@@ -17,7 +17,7 @@ from click.testing import CliRunner
 from ehfls_tune import __version__
 from ehfls_tune.cli import main
 from ehfls_tune.model.scenarios import Scenario
-from ehfls_tune.rig.gainfile import source_revision
+from ehfls_tune.schema import source_revision
 from ehfls_tune.sim.simulate import CONTROLLER_TRACE_COLUMNS, simulate
 from ehfls_tune.tuning.labels import objective_title
 from ehfls_tune.tuning.results import masked_storage

@@ -20,12 +20,13 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import Field, ValidationError
 
 from .. import __version__
 from ..model.parameters import PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
+from ..schema import Quantity, _Strict, source_revision
 from .fit import FORCE_OFFSET, PARAMETERS, CalibrationResult
 
 SCHEMA_VERSION = 1
@@ -43,22 +44,6 @@ PLANT_UNITS = {
 
 class PlantFileError(ValueError):
     """A plant file that must not be used (one line: file, key, reason)."""
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class Quantity(_Strict):
-    value: float
-    unit: str
-
-    @field_validator("value")
-    @classmethod
-    def _finite(cls, v: float) -> float:
-        if not math.isfinite(v):
-            raise ValueError("value must be finite")
-        return v
 
 
 class Estimate(_Strict):
@@ -141,8 +126,6 @@ class LoadedPlant:
 
 def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
     """The plant-file document of a calibration."""
-    from ..rig.gainfile import source_revision
-
     estimates = {}
     for n in result.names:
         ci = result.ci95[n]

@@ -19,18 +19,18 @@ import hashlib
 import json
 import math
 import re
-import subprocess
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError, field_validator
+from pydantic import ConfigDict, Field, ValidationError
 
 from .. import __version__
 from ..control import GainError, get_controller
 from ..model.parameters import PlantParameters
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
+from ..schema import Quantity as _FiniteQuantity, Text, _Strict, source_revision
 from ..tuning.spec import ScenarioSpec
 
 SCHEMA_VERSION = 2
@@ -72,24 +72,8 @@ class GainFileError(ValueError):
     """A gain file that must not be used (one line: file, key, reason)."""
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-#: a short single-line text (names, keys, revisions): printable, no line breaks
-Text = Annotated[str, StringConstraints(max_length=200, pattern=r"^[^\x00-\x1f\x7f]*$")]
-
-
-class Quantity(_Strict):
-    value: float
-    unit: Text
-
-    @field_validator("value")
-    @classmethod
-    def _finite(cls, v: float) -> float:
-        if not math.isfinite(v):
-            raise ValueError("value must be finite")
-        return v
+class Quantity(_FiniteQuantity):
+    unit: Text     # printable, one line: a gain file's units are written into C and MATLAB comments
 
 
 class Provenance(_Strict):
@@ -165,19 +149,6 @@ class LoadedGains:
 
 
 # ----------------------------------------------------------------- writing
-
-
-def source_revision() -> str:
-    """git revision of the toolkit source (``unknown`` outside a checkout), ``+dirty`` if edited."""
-    root = Path(__file__).resolve().parents[2]
-    try:
-        rev = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
-                             text=True, timeout=5, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "ehfls_tune"],
-                               capture_output=True, text=True, timeout=5).stdout.strip()
-        return rev + ("+dirty" if dirty else "")
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def _checksummed_part(doc: dict) -> dict:

@@ -1,0 +1,47 @@
+"""Building blocks shared by the file documents (rig gain files, plant files): strict
+pydantic models, a finite value with its unit, and the source revision stamped into
+their provenance."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+from pathlib import Path
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, StringConstraints, field_validator
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+#: a short single-line text (names, keys, revisions): printable, no line breaks
+Text = Annotated[str, StringConstraints(max_length=200, pattern=r"^[^\x00-\x1f\x7f]*$")]
+
+
+class Quantity(_Strict):
+    # a finite value and its unit ({"value": 1.7e9, "unit": "Pa"}); no docstring: it would
+    # enter the committed JSON Schemas as a description
+    value: float
+    unit: str
+
+    @field_validator("value")
+    @classmethod
+    def _finite(cls, v: float) -> float:
+        if not math.isfinite(v):
+            raise ValueError("value must be finite")
+        return v
+
+
+def source_revision() -> str:
+    """git revision of the toolkit source (``unknown`` outside a checkout), ``+dirty`` if edited."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        rev = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
+                             text=True, timeout=5, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "ehfls_tune"],
+                               capture_output=True, text=True, timeout=5).stdout.strip()
+        return rev + ("+dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
