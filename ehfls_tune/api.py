@@ -23,7 +23,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from .report.paper import PAPER_TABLES
+from .model.paper_tables import PAPER_TABLES
 from .rig import export as _export
 from .sim.simulate import SimulationResult
 from .tuning.problem import Evaluation, TuningProblem

@@ -10,17 +10,11 @@ from pathlib import Path
 import pandas as pd
 
 from ..control import get_controller
+from ..model.paper_tables import PAPER_TABLES
 from ..model.scenarios import Scenario
 from ..safe_io import OutputError, atomic_write_text, atomic_write_with
 from ..sim.simulate import simulate
 from .figures import plot_traces
-
-#: paper Tables 2–3 (experimental): (peak, RMSE) in N per controller and disturbance
-PAPER_TABLES = {
-    ("pi", "step"): (2372.5, 852.83), ("pi", "random"): (2452.6, 956.67),
-    ("abc", "step"): (1934.6, 637.60), ("abc", "random"): (2031.6, 757.62),
-    ("rasmc", "step"): (1623.5, 468.53), ("rasmc", "random"): (1816.5, 508.93),
-}
 
 #: the paper's scenarios: random (multisine) force reference, step / random disturbance
 PAPER_SCENARIOS = {d: Scenario(reference="multisine", disturbance=d, name=f"multisine/{d}")
