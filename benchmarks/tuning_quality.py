@@ -35,8 +35,8 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from ehfls_tune.app.run import _run_single  # noqa: E402
 from ehfls_tune.tuning.results import trials_frame  # noqa: E402
-from ehfls_tune.tuning.runner import _run_single  # noqa: E402
 from ehfls_tune.tuning.spec import ComparisonSpec, StudySpec, load_study_file  # noqa: E402
 
 SEARCHES = {

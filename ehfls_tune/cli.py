@@ -276,7 +276,7 @@ def paper_comparison_cmd(out, n_sub):
               help="replace a results folder that holds results this run does not continue")
 def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite):
     """Run or resume a tuning study and write results/<study>/."""
-    from .tuning.runner import run_study
+    from .app.run import run_study
 
     try:
         r = run_study(study_file, n_trials=n_trials, storage=storage, study_name=study_name,
@@ -473,7 +473,7 @@ def codegen(controller, option_items, out_dir):
               help="gain file exported from the study: its checksum goes into the report (repeatable)")
 def report(results_folder, output, gain_files):
     """One self-contained HTML report of a study (for a rig change request)."""
-    from .report.html import write_report
+    from .app.html_report import write_report
 
     from .rig.export import ExportError
 

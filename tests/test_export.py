@@ -8,10 +8,10 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
+from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
 from ehfls_tune.rig.export import ExportError, check_file, export
 from ehfls_tune.rig.gainfile import SCHEMA_FILE, GainFileError, json_schema, load_gain_file
-from ehfls_tune.tuning.runner import run_study
 
 STUDY = {
     "name": "exp",

@@ -6,9 +6,9 @@ import pandas as pd
 import pytest
 import yaml
 
+from ehfls_tune.app.run import run_study
 from ehfls_tune.tuning.gradient import SmoothedRollout, refine_ipopt
 from ehfls_tune.tuning.problem import TuningProblem
-from ehfls_tune.tuning.runner import run_study
 from ehfls_tune.tuning.scipy_search import run_differential_evolution
 from ehfls_tune.tuning.spec import StudySpec
 

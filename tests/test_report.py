@@ -1,4 +1,4 @@
-"""The HTML report (ehfls_tune.report.html): self-contained, figures embedded, tables equal
+"""The HTML report (ehfls_tune.app.html_report): self-contained, figures embedded, tables equal
 to trials.csv, and (when Chromium is installed) renders in a headless browser.
 
 Data: the small committed results folders of tests/data/results (regenerate with
@@ -19,7 +19,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from ehfls_tune.report.html import TOP_N, write_report
+from ehfls_tune.app.html_report import TOP_N, write_report
 
 DATA = Path(__file__).parent / "data" / "results"
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"

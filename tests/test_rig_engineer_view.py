@@ -15,12 +15,12 @@ import yaml
 from click.testing import CliRunner
 
 from ehfls_tune import __version__
+from ehfls_tune.app.results_writer import masked_storage
 from ehfls_tune.cli import main
 from ehfls_tune.model.scenarios import Scenario
 from ehfls_tune.schema import source_revision
 from ehfls_tune.sim.simulate import CONTROLLER_TRACE_COLUMNS, simulate
 from ehfls_tune.tuning.labels import objective_title
-from ehfls_tune.tuning.results import masked_storage
 from ehfls_tune.tuning.spec import load_study
 
 DATA = Path(__file__).parent / "data"
@@ -43,7 +43,7 @@ def test_show_marks_the_knee_and_labels_units():
 
 
 def test_report_names_version_revision_hash_units_and_gain_file(tmp_path):
-    from ehfls_tune.report.html import write_report
+    from ehfls_tune.app.html_report import write_report
 
     folder = DATA / "results" / "tiny_pareto"
     exported = tmp_path / "rig.yaml"
@@ -93,7 +93,7 @@ def _pg_available() -> bool:
 
 @pytest.mark.skipif(not _pg_available(), reason="PostgreSQL on 127.0.0.1:5432 not reachable")
 def test_summary_and_study_json_hold_no_secret_or_machine_path(tmp_path):
-    from ehfls_tune.tuning.runner import run_study
+    from ehfls_tune.app.run import run_study
 
     studies = tmp_path / "studies"
     studies.mkdir()

@@ -8,9 +8,10 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
+from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.cmaes_search import BIG, feasibility_order, ranks, scalar_key, violation
-from ehfls_tune.tuning.runner import WorkerError, run_study, run_worker
+from ehfls_tune.tuning.runner import WorkerError, run_worker
 from ehfls_tune.tuning.spec import StudySpec
 from ehfls_tune.tuning.trial_store import add_finished_trials
 

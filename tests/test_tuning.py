@@ -8,9 +8,9 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
+from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.problem import TuningProblem, aggregate
-from ehfls_tune.tuning.runner import run_study
 from ehfls_tune.tuning.spec import StudyError, load_study, load_study_file
 
 TINY = {

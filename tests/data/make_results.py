@@ -13,7 +13,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from ehfls_tune.tuning.runner import run_study
+from ehfls_tune.app.run import run_study
 
 HERE = Path(__file__).resolve().parent
 STUDIES = ("tiny_pareto", "tiny_step", "tiny_compare")

@@ -6,11 +6,11 @@ from pathlib import Path
 
 import pandas as pd
 
+from ..model.paper_tables import PAPER_TABLES
 from ..report.figures import plot_traces
 from ..safe_io import atomic_write_text, atomic_write_with
-from ..report.paper import PAPER_TABLES
-from .problem import TuningProblem
-from .spec import ComparisonSpec
+from ..tuning.problem import TuningProblem
+from ..tuning.spec import ComparisonSpec
 
 
 def write_comparison(spec: ComparisonSpec, base: Path, runs: list, root: Path) -> pd.DataFrame:

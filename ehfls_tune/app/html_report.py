@@ -30,8 +30,8 @@ from ..control import get_controller
 from ..rig.export import ExportError
 from ..safe_io import atomic_write_text, check_writable_target
 from ..sim.simulate import METRIC_NAMES
+from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 from ..tuning.labels import objective_title, with_unit
-from .study_figures import convergence_figure, pareto_figure, trace_figure
 
 #: rows of the best-trials table
 TOP_N = 10
@@ -114,7 +114,8 @@ def _spread(front: pd.DataFrame, knee: int | None, n: int = TOP_N) -> pd.DataFra
 def _evidence(r: StudyResults, gain_files: list[Path]) -> list[str]:
     """What ties this report to a gain file: toolkit version, source revision, the study's
     problem hash, best.yaml's checksum and that of every gain file given (``--gain-file``)."""
-    from ..rig.gainfile import GainFileError, load_gain_file, source_revision
+    from ..rig.gainfile import GainFileError, load_gain_file
+    from ..schema import source_revision
 
     h = r.spec.problem_hash()
     items = [f"toolkit: ehfls_tune {html.escape(__version__)}, source revision "

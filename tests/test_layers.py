@@ -1,0 +1,135 @@
+"""The import layers of ehfls_tune (docs/design.md, "Layers"): a module imports only from its
+own layer or lower ones, never upward; peers of one layer never import each other in a circle.
+
+Every module is read with ``ast`` (nothing is imported): module-level and function-level
+imports, relative and absolute.  A new top-level module or subpackage must be placed in
+:data:`LAYERS` first.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+PACKAGE = "ehfls_tune"
+ROOT = Path(__file__).resolve().parents[1] / PACKAGE
+
+#: low → high; the units of one layer are peers.  A unit is a top-level module or
+#: subpackage of ehfls_tune ("__init__": the package itself, i.e. ``__version__``)
+LAYERS: list[tuple[str, ...]] = [
+    ("__init__", "safe_io", "schema"),       # base utilities usable by everyone
+    ("model",),                              # parameters, plant equations, scenarios, paper data
+    ("control",),                            # gain spaces and controller laws
+    ("sim",),                                # the batched engine, simulate()
+    ("stability", "calibration", "codegen"),  # certificates; plant identification; C code of a law
+    ("tuning",),                             # study files, problem, searches, reading results, choosing a trial
+    ("rig", "report"),                       # gain files, export, check; figures, paper comparison
+    ("api", "app", "cli", "__main__"),       # public API; writing results, HTML report, commands
+]
+RANK = {unit: i for i, layer in enumerate(LAYERS) for unit in layer}
+
+
+def module_name(path: Path) -> str:
+    """Dotted name of a source file of the package (``ehfls_tune.tuning.results``)."""
+    parts = path.relative_to(ROOT.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def unit_of(module: str) -> str:
+    """The layer unit of a dotted module name of the package."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def imported_modules(path: Path) -> list[tuple[int, str, str]]:
+    """(line, imported ehfls_tune module, import statement) of every import in ``path``."""
+    source = path.read_text(encoding="utf-8")
+    tree = ast.parse(source, str(path))
+    here = module_name(path).split(".")
+    package = here if path.name == "__init__.py" else here[:-1]
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[:len(package) - (node.level - 1)]
+                base_name = ".".join(base + ([node.module] if node.module else []))
+            else:
+                base_name = node.module or ""
+            # ``from . import x`` / ``from .. import api``: x may itself be a module
+            targets = [base_name] if node.module else [f"{base_name}.{a.name}" for a in node.names]
+        else:
+            continue
+        text = ast.get_source_segment(source, node) or ast.dump(node)
+        out += [(node.lineno, t, " ".join(text.split())) for t in targets
+                if t == PACKAGE or t.startswith(PACKAGE + ".")]
+    return out
+
+
+def top_level_units() -> set[str]:
+    """Top-level modules and subpackages (folders holding Python files) of the package."""
+    units = {p.stem for p in ROOT.glob("*.py")}
+    units |= {p.name for p in ROOT.iterdir() if p.is_dir() and any(p.rglob("*.py"))}
+    return units
+
+
+def resolve_unit(target: str) -> str:
+    """The unit an imported name belongs to; ``ehfls_tune.__version__`` is the package itself."""
+    unit = unit_of(target)
+    return unit if unit in top_level_units() else "__init__"
+
+
+def package_imports() -> list[tuple[Path, int, str, str, str, str]]:
+    """(file, line, statement, importing unit, imported unit, imported module) over the package."""
+    rows = []
+    for path in sorted(ROOT.rglob("*.py")):
+        src = unit_of(module_name(path))
+        for line, target, text in imported_modules(path):
+            rows.append((path, line, text, src, resolve_unit(target), target))
+    return rows
+
+
+def upward_imports() -> list[str]:
+    """One line per import from a higher layer: file:line, the statement, the two layers."""
+    bad = []
+    for path, line, text, src, dst, target in package_imports():
+        if src in RANK and dst in RANK and RANK[dst] > RANK[src]:
+            bad.append(f"{path.relative_to(ROOT.parent)}:{line}: `{text}` — {src} (layer {RANK[src]}) "
+                       f"imports {target} ({dst}, layer {RANK[dst]})")
+    return bad
+
+
+def test_every_top_level_unit_has_a_layer():
+    unknown = sorted(top_level_units() - set(RANK))
+    assert not unknown, (f"ehfls_tune/{', ehfls_tune/'.join(unknown)}: not in the layer table; place it in "
+                         "LAYERS of tests/test_layers.py and in docs/design.md (Layers)")
+    stale = sorted(set(RANK) - top_level_units() - {"__init__"})
+    assert not stale, f"LAYERS names {', '.join(stale)}, which ehfls_tune no longer has"
+
+
+def test_no_upward_import():
+    bad = upward_imports()
+    assert not bad, f"{len(bad)} upward import(s):\n" + "\n".join(bad)
+
+
+def test_no_circle_between_peers():
+    """Peers of one layer may import each other, but never both ways round (directly or
+    through other peers)."""
+    edges: dict[str, set[str]] = {}
+    for _, _, _, src, dst, _ in package_imports():
+        if src != dst and RANK.get(src) == RANK.get(dst) is not None:
+            edges.setdefault(src, set()).add(dst)
+
+    def reaches(a: str, b: str, seen: set[str]) -> bool:
+        return any(n == b or (n not in seen and reaches(n, b, seen | {n})) for n in edges.get(a, ()))
+
+    circles = sorted(f"{a} → {b} → … → {a}" for a in edges for b in edges[a] if reaches(b, a, {b}))
+    assert not circles, "peers importing each other in a circle: " + "; ".join(circles)
+
+
+def test_the_walk_sees_function_level_and_relative_imports():
+    """The scanner itself: a relative import inside a function resolves to its module."""
+    rows = {t for _, t, _ in imported_modules(ROOT / "tuning" / "local.py")}
+    assert "ehfls_tune.tuning.gradient" in rows       # ``from .gradient import …`` inside a function
+    assert "ehfls_tune.safe_io" in rows               # ``from ..safe_io import …`` inside a function
