@@ -1,0 +1,90 @@
+"""What the commands of ``ehfls-tune`` share: the one-line user error (exit status 2), the
+parsing of NAME=VALUE flags and numbers, and the messages of large outputs and interrupts."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import click
+
+from ..control import GainError, get_controller
+from ..model.scenarios import ScenarioError
+
+
+class UserError(click.ClickException):
+    """One-line error, exit status 2."""
+
+    exit_code = 2
+
+    def show(self, file=None) -> None:  # noqa: D102 - one line, no "Error:" banner noise
+        line = "".join(repr(c)[1:-1] if len(c.splitlines()) != 1 or c.splitlines()[0] != c else c
+                       for c in self.format_message())   # line breaks inside keys or values escaped
+        click.echo(f"ehfls-tune: error: {line}", err=True)
+
+
+def _parse_assignments(items: tuple[str, ...], what: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in items:
+        if "=" not in item:
+            raise UserError(f"--{what} {item!r}: expected NAME=VALUE")
+        name, value = item.split("=", 1)
+        out[name.strip()] = value.strip()
+    return out
+
+
+def _parse_gains(controller: str, items: tuple[str, ...]) -> dict[str, float]:
+    spec = get_controller(controller)
+    gains: dict[str, float] = {}
+    for name, text in _parse_assignments(items, "gain").items():
+        spec.gain(name)
+        try:
+            value = float(text)
+        except ValueError:
+            raise UserError(f"--gain {name}={text!r} is not a number; allowed: finite values >= 0") from None
+        if not math.isfinite(value) or value < 0:
+            raise UserError(f"--gain {name}={text!r} is out of domain; allowed: finite values >= 0")
+        gains[name] = value
+    return gains
+
+
+#: outputs larger than this announce their size on stderr before they are written
+LARGE_OUTPUT_BYTES = 50_000_000
+
+
+def _announce(path):
+    """Callback printing an output's estimated size on stderr when it is large."""
+    def say(size: int) -> None:
+        if size > LARGE_OUTPUT_BYTES:
+            click.echo(f"writing {path}: about {size / 1e6:.0f} MB", err=True)
+    return say
+
+
+def _abandoned() -> None:
+    click.echo("ehfls-tune: interrupted twice: abandoned the batch in progress (its trials are marked FAIL); "
+               "finished trials are kept in the storage — rerun to continue", err=True)
+    sys.exit(130)
+
+
+def _study_errors() -> tuple[type[Exception], ...]:
+    """Errors of run / worker that are the user's to fix: one line, exit 2."""
+    from ..safe_io import InputError, OutputError
+    from ..tuning.folder import FolderError
+    from ..tuning.runner import WorkerError
+    from ..tuning.spec import StudyError
+    from ..tuning.storage import StorageError
+    from ..tuning.study import StorageLost, StudyMismatch
+
+    return (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost, StorageError, FolderError,
+            InputError, OutputError)
+
+
+def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UserError(f"{flag} {text!r} is not a number; allowed: {lo:g}..{hi:g}") from None
+    if not math.isfinite(value) or not lo <= value <= hi or (integer and value != int(value)):
+        kind = "integers" if integer else "values"
+        raise UserError(f"{flag} {text!r} is out of range; allowed: {kind} {lo:g}..{hi:g}")
+    return value
