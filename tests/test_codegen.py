@@ -23,7 +23,8 @@ from ehfls_tune.codegen.verify import CodeStampError, compare_code
 from ehfls_tune.control import get_controller
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.rig.export import check_file
-from ehfls_tune.rig.gainfile import build_document, load_gain_file, write_c_header, write_yaml
+from ehfls_tune.rig.formats import write_c_header
+from ehfls_tune.rig.gainfile import build_document, load_gain_file, write_yaml
 
 from conftest import STABLE_GAINS
 

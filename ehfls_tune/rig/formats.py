@@ -1,0 +1,86 @@
+"""The MATLAB script and the C header generated from a gain-file document
+(``export --format matlab / c-header``); ``check`` reads only the YAML file they come from."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..control import get_controller
+from ..safe_io import atomic_write_text
+
+
+def _header_lines(doc: dict) -> list[str]:
+    """The two provenance lines every exported format starts with (as comments)."""
+    prov = doc["provenance"]
+    return [f"generated from the ehfls_tune YAML gain file (schema {doc['schema_version']}, {doc['checksum']});"
+            " ehfls-tune check reads that YAML file",
+            f"study {prov.get('study')} trial {prov.get('trial')}, created {prov['created_utc']}"]
+
+
+def write_matlab(doc: dict, path: str | Path) -> Path:
+    """A MATLAB script defining struct ``ehfls`` (for Simulink / xPC target)."""
+    lines = [f"% {line}" for line in _header_lines(doc)] + [
+             "ehfls = struct();",
+             f"ehfls.controller = '{doc['controller']}';",
+             f"ehfls.sample_rate_hz = {doc['sample_rate_hz']!r};",
+             f"ehfls.checksum = '{doc['checksum']}';"]
+    for k, v in doc["options"].items():
+        lines.append(f"ehfls.options.{k} = '{v}';")
+    for group in ("gains", "nominal_model", "valve"):
+        for k, q in doc[group].items():
+            lines.append(f"ehfls.{group}.{k} = {q['value']!r};  % [{q['unit']}]")
+    return atomic_write_text(path, "\n".join(lines) + "\n", "MATLAB gain script")
+
+
+def write_c_header(doc: dict, path: str | Path) -> Path:
+    """A C header with one ``static const`` struct per group (gains, model, valve).
+
+    ``EHFLS_GAINS`` and ``EHFLS_MODEL`` initialise the gain and model structs of the
+    generated controller code (``ehfls-tune codegen``, same typedefs), so they can be
+    passed to ``ehfls_<controller>_step`` directly; the law hash and options are
+    cross-checked with that code at compile time (``#error``).
+    """
+    from ..codegen import interface as itf
+    from ..codegen.source import law_hash32
+
+    ctrl = doc["controller"]
+    C = ctrl.upper()
+    guard = f"EHFLS_GAINS_{C}_H"
+    out = [f"/* {line} */" for line in _header_lines(doc)] + [
+           f"#ifndef {guard}", f"#define {guard}", "",
+           f"#define EHFLS_CONTROLLER \"{ctrl}\"",
+           f"#define EHFLS_SAMPLE_RATE_HZ {doc['sample_rate_hz']!r}",
+           f"#define EHFLS_CHECKSUM \"{doc['checksum']}\""]
+    for k, v in doc["options"].items():
+        out.append(f"#define EHFLS_OPTION_{k.upper()} \"{v}\"")
+    law = doc["provenance"].get("law_hash")
+    if law:
+        out += [f"#define EHFLS_LAW_HASH \"{law}\"",
+                f"#define EHFLS_{C}_GAINS_LAW_HASH32 0x{law_hash32(law):08x}UL",
+                f"#if defined(EHFLS_{C}_LAW_HASH32) && (EHFLS_{C}_LAW_HASH32 != EHFLS_{C}_GAINS_LAW_HASH32)",
+                f"#error \"ehfls_{ctrl}.h was generated from another law source than these gains were tuned with\"",
+                "#endif"]
+    for opt in get_controller(ctrl).options:
+        O = opt.name.upper()
+        out += [f"#define EHFLS_{C}_GAINS_OPTION_{O} {list(opt.choices).index(doc['options'][opt.name])}",
+                f"#if defined(EHFLS_{C}_OPTION_{O}) && (EHFLS_{C}_OPTION_{O} != EHFLS_{C}_GAINS_OPTION_{O})",
+                f"#error \"ehfls_{ctrl}.h was generated for another {opt.name} option than these gains\"",
+                "#endif"]
+    values = {"gains": {k: q["value"] for k, q in doc["gains"].items()},
+              "model": itf.model_values_from_document(doc)}
+    for group, fields in (("gains", itf.gain_fields(ctrl)), ("model", itf.MODEL_FIELDS)):
+        tname = itf.type_name(ctrl, group)
+        out += [""] + itf.struct_typedef(ctrl, group, fields, guard=True)
+        out += [f"static const {tname} EHFLS_{group.upper()} = {{"]
+        out += [f"    .{f.name} = {values[group][f.name]!r}," for f in fields]
+        out += ["};"]
+    for group in ("nominal_model", "valve"):
+        tname = f"ehfls_{ctrl}_{group}_t"
+        out += ["", "typedef struct {"]
+        out += [f"    double {k};  /* [{q['unit']}] */" for k, q in doc[group].items()]
+        out += [f"}} {tname};", f"static const {tname} EHFLS_{group.upper()} = {{"]
+        out += [f"    .{k} = {q['value']!r}," for k, q in doc[group].items()]
+        out += ["};"]
+    out += ["", f"#endif /* {guard} */", ""]
+    return atomic_write_text(path, "\n".join(out), "C gain header")
+
