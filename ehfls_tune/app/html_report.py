@@ -27,10 +27,10 @@ import yaml
 from .. import __version__
 from ..api import ComparisonResults, StudyResults
 from ..control import get_controller
+from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 from ..rig.export import ExportError
 from ..safe_io import atomic_write_text, check_writable_target
 from ..sim.simulate import METRIC_NAMES
-from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 from ..tuning.labels import objective_title, with_unit
 
 #: rows of the best-trials table
