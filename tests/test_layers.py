@@ -9,6 +9,7 @@ imports, relative and absolute.  A new top-level module or subpackage must be pl
 from __future__ import annotations
 
 import ast
+from functools import cache
 from pathlib import Path
 
 PACKAGE = "ehfls_tune"
@@ -41,11 +42,12 @@ def unit_of(module: str) -> str:
     return parts[1] if len(parts) > 1 else "__init__"
 
 
-def imported_modules(path: Path) -> list[tuple[int, str, str]]:
-    """(line, imported ehfls_tune module, import statement) of every import in ``path``."""
+def imported_modules(path: Path, module: str | None = None) -> list[tuple[int, str, str]]:
+    """(line, imported ehfls_tune module, import statement) of every import in ``path``
+    (``module``: its dotted name, by default from its place in the package)."""
     source = path.read_text(encoding="utf-8")
     tree = ast.parse(source, str(path))
-    here = module_name(path).split(".")
+    here = (module or module_name(path)).split(".")
     package = here if path.name == "__init__.py" else here[:-1]
     out = []
     for node in ast.walk(tree):
@@ -67,11 +69,12 @@ def imported_modules(path: Path) -> list[tuple[int, str, str]]:
     return out
 
 
-def top_level_units() -> set[str]:
+@cache
+def top_level_units() -> frozenset[str]:
     """Top-level modules and subpackages (folders holding Python files) of the package."""
     units = {p.stem for p in ROOT.glob("*.py")}
     units |= {p.name for p in ROOT.iterdir() if p.is_dir() and any(p.rglob("*.py"))}
-    return units
+    return frozenset(units)
 
 
 def resolve_unit(target: str) -> str:
@@ -128,8 +131,16 @@ def test_no_circle_between_peers():
     assert not circles, "peers importing each other in a circle: " + "; ".join(circles)
 
 
-def test_the_walk_sees_function_level_and_relative_imports():
-    """The scanner itself: a relative import inside a function resolves to its module."""
-    rows = {t for _, t, _ in imported_modules(ROOT / "tuning" / "local.py")}
-    assert "ehfls_tune.tuning.gradient" in rows       # ``from .gradient import …`` inside a function
-    assert "ehfls_tune.safe_io" in rows               # ``from ..safe_io import …`` inside a function
+def test_the_walk_sees_every_kind_of_import(tmp_path):
+    """The scanner itself: module- and function-level, relative and absolute imports resolve."""
+    probe = tmp_path / "probe.py"
+    probe.write_text("from ..safe_io import atomic_write_text\n"
+                     "import ehfls_tune.sim.engine as engine\n"
+                     "def f():\n"
+                     "    from .gradient import refine_ipopt\n"
+                     "    from .. import api, __version__\n"
+                     "    from ehfls_tune.rig.export import export\n", encoding="utf-8")
+    found = {(line, target) for line, target, _ in imported_modules(probe, "ehfls_tune.tuning.probe")}
+    assert found == {(1, "ehfls_tune.safe_io"), (2, "ehfls_tune.sim.engine"), (4, "ehfls_tune.tuning.gradient"),
+                     (5, "ehfls_tune.api"), (5, "ehfls_tune.__version__"), (6, "ehfls_tune.rig.export")}
+    assert [resolve_unit(t) for t in ("ehfls_tune.api", "ehfls_tune.__version__")] == ["api", "__init__"]
