@@ -3,7 +3,7 @@
 Complex step: for a real-analytic f, Im f(x + i·h) / h = f'(x) + O(h²) with no
 subtractive cancellation, so h can be tiny (here 1e-120 of the variable's scale) and the
 derivative is exact to round-off.  This is the batched certificate's Jacobian
-(:mod:`ehfls_tune.stability.batch`): the *same* Python equation functions as the engine,
+(:mod:`ehfls_tune.stability.batch_map`): the *same* Python equation functions as the engine,
 re-bound like :mod:`ehfls_tune.model.symbolic` does for CasADi, with the primitives of
 :mod:`ehfls_tune.model.ops` replaced by versions that branch on the real part:
 

@@ -3,7 +3,7 @@
 * RASMC only: the continuous-time Q-matrix margin (docs/model.md §5, paper eq. 49–51) by
   eigenvalues and by the LMI (:mod:`ehfls_tune.stability.q_matrix`).
 * Every controller: the sampled-data certificate of the 1 kHz loop
-  (:mod:`ehfls_tune.stability.sampled_data`): spectral radii of the linearised
+  (:mod:`ehfls_tune.stability.certificate`): spectral radii of the linearised
   one-sample map over the parameter-box vertices × operating forces, and a common
   quadratic Lyapunov function (LMI).
 """
@@ -17,8 +17,8 @@ import numpy as np
 
 from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from .certificate import sampled_data_certificate
 from .q_matrix import q_margin, q_margin_lmi
-from .sampled_data import sampled_data_certificate
 
 __all__ = ["check_gains"]
 
@@ -44,7 +44,7 @@ def check_gains(controller: str, gains: Mapping[str, float],
     options : controller options.
     nominal : the controller's nominal plant (the uncertainty box is taken around it).
     lmi : also search the common quadratic Lyapunov function (≈ 0.1–0.5 s).
-    certificate_kwargs : passed to :func:`~ehfls_tune.stability.sampled_data.sampled_data_certificate`
+    certificate_kwargs : passed to :func:`~ehfls_tune.stability.certificate.sampled_data_certificate`
         (``operating_forces``, ``uncertainty``, ``n_sub``, ``rho``, …).
 
     Returns

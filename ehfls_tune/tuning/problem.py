@@ -144,6 +144,6 @@ class TuningProblem:
             g = {k: np.array([d[k] for d in gains]) for k in ("h", "c1", "c2", "k1_bar", "k2_bar")}
             return c.min - q_margin(g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
         if c.type == "sampled_data":
-            from ..stability.sampled_data import certificate_constraint
+            from ..stability.batch_certificate import certificate_constraint
             return certificate_constraint(self.controller.name, gains, self.options, self.nominal)
         return scored[METRIC_FIELDS[c.type]].max(axis=1) - c.max

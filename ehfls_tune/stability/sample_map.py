@@ -1,0 +1,204 @@
+"""The engine's one-sample closed-loop map ξ_k ↦ ξ_{k+1} and its CasADi Jacobian (docs/model.md §5).
+
+The Q-matrix argument of the paper (eq. 49–51) is continuous-time.  Here the loop is
+checked as it is actually run by the engine (:mod:`ehfls_tune.sim.engine`): per sample,
+measure (ideal sensors, no delay) → control law → flow-to-voltage → (non-finite → 0) →
+clip → ``n_sub`` RK4 substeps with u and x_c held.  ``tests/test_sampled_data.py``
+checks that the map reproduces the engine's traces sample by sample.
+
+The closed-loop state is ξ = (F [N], ẋ_p [m/s], P_L [Pa], controller memory) with
+memory = Σe [N] (PI), (θ̂2, θ̂4, θ̂5) (ABC) or (Υ̂1, Υ̂2, Υ̂3) (RASMC).
+:func:`one_sample_map` returns ξ_k ↦ ξ_{k+1} built from the *compiled* equation
+functions (the engine's), so it is the real map.  The same code (:func:`_sample`) is
+re-run with the :func:`ehfls_tune.model.symbolic.symbolic` versions of those functions on
+CasADi symbols to obtain the Jacobian A = ∂ξ_{k+1}/∂ξ_k by algorithmic differentiation —
+an independent method from the finite differences the tests compare it with.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+from types import SimpleNamespace
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+
+from ..control import ControllerSpec, get_controller
+from ..control import laws
+from ..control.command import valve_command
+from ..model import ops, plant as plant_eqs
+from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PAPER_PARAMETERS, PS, QR, TH1, TH2,
+                                TH3, TH4, TH5, TH6, TS, UMAX, PlantParameters)
+
+__all__ = ["OneSampleMap", "one_sample_map", "MEMORY_NAMES", "PLANT_NAMES", "N_PLANT"]
+
+
+#: names of the memory states per controller kind
+MEMORY_NAMES = {0: ("sum_e_N",), 1: ("theta2_hat", "theta4_hat", "theta5_hat"),
+                2: ("upsilon1_hat", "upsilon2_hat", "upsilon3_hat")}
+PLANT_NAMES = ("force_N", "piston_velocity_m_s", "load_pressure_Pa")
+N_PLANT = 3
+
+_NUMBA = SimpleNamespace(pi_law=laws.pi_law, abc_law=laws.abc_law, rasmc_law=laws.rasmc_law,
+                         flow_to_voltage=plant_eqs.flow_to_voltage, clip=ops.clip,
+                         rk4_substep=plant_eqs.rk4_substep,
+                         disturbance_accel=plant_eqs.disturbance_accel)
+
+
+@functools.lru_cache(maxsize=None)
+def _symbolic_table() -> SimpleNamespace:
+    from ..model.symbolic import symbolic
+    return SimpleNamespace(**{k: symbolic(v) for k, v in vars(_NUMBA).items()})
+
+
+def _sample(kind: int, fns: SimpleNamespace, xi, ref, g, nom, true, n_sub: int,
+            dist=(0.0, 0.0, 0.0), numeric: bool = True):
+    """One engine sample (ideal sensors, no delay) on backend ``fns``.
+
+    Mirrors the engine's per-sample sequence: measure → law → flow_to_voltage →
+    (non-finite command → 0) → clip → ``n_sub`` RK4 substeps with u and x_c held.
+    Returns (ξ_{k+1} as a tuple, u_cmd).
+    """
+    x1, x2, x3 = xi[0], xi[1], xi[2]
+    xd, vd, xc = dist
+    umax, ts = nom[UMAX], nom[TS]
+    adm = fns.disturbance_accel(xd, vd, xc, true[OMEGA_D])
+    ucmd, mem = valve_command(kind, fns, x1, x2, x3, vd, adm, ref, tuple(xi[3:]), g, nom)
+    if numeric and not math.isfinite(ucmd):
+        ucmd = 0.0
+    u = fns.clip(ucmd, -umax, umax)
+    dt = ts / n_sub
+    for _ in range(n_sub):
+        x1, x2, x3, xd, vd = fns.rk4_substep(
+            x1, x2, x3, xd, vd, u, xc, dt, true[KF], true[TH1], true[TH2], true[TH3],
+            true[TH4], true[TH5], true[TH6], true[QR], true[UMAX], true[PS], true[DPR],
+            true[OMEGA_D])
+    return (x1, x2, x3) + tuple(mem), ucmd
+
+
+def _spec(controller: str | ControllerSpec) -> ControllerSpec:
+    return get_controller(controller) if isinstance(controller, str) else controller
+
+
+def _resolved(spec: ControllerSpec, gains: Mapping[str, float]) -> Mapping[str, float]:
+    """``gains`` if already a resolved dict of this spec (its names in order, finite floats
+    ≥ 0), else ``spec.resolve`` (validation) — batches resolve each gain set once."""
+    if (type(gains) is dict and tuple(gains) == spec.gain_names
+            and all(type(v) is float and 0.0 <= v < math.inf for v in gains.values())):
+        return gains
+    return spec.resolve(None, gains)
+
+
+@dataclass(frozen=True)
+class OneSampleMap:
+    """ξ_k ↦ ξ_{k+1} of the engine's closed loop for one gain set and one true plant.
+
+    Call ``m(xi, fr, dfr=0, ddfr=0, dddfr=0, xd=0, vd=0, xc=0)`` with ξ = (F, ẋ_p, P_L,
+    memory...) [SI]; reference F_r and derivatives and the disturbance actuator state/command
+    at t_k.  Returns ξ_{k+1} (the disturbance actuator is integrated but not returned).
+    Runs the compiled (numba) equation functions.
+    """
+
+    controller: str
+    kind: int
+    gains: tuple[float, ...]          # engine gain vector (gains, option codes, numeric options)
+    nominal_params: PlantParameters   # the controller's parameters
+    plant: PlantParameters            # the true plant
+    n_sub: int = 10
+    nominal: tuple[float, ...] = field(init=False, repr=False)   # parameter vectors
+    true: tuple[float, ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "nominal", tuple(map(float, self.nominal_params.vector())))
+        object.__setattr__(self, "true", tuple(map(float, self.plant.vector())))
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        return PLANT_NAMES + MEMORY_NAMES[self.kind]
+
+    @property
+    def n_states(self) -> int:
+        return N_PLANT + len(MEMORY_NAMES[self.kind])
+
+    def step(self, xi: Sequence[float], fr: float, dfr: float = 0.0, ddfr: float = 0.0,
+             dddfr: float = 0.0, xd: float = 0.0, vd: float = 0.0, xc: float = 0.0
+             ) -> tuple[np.ndarray, float]:
+        """(ξ_{k+1}, u_cmd [V] before the clip)."""
+        xi = [float(v) for v in xi]
+        if len(xi) != self.n_states:
+            raise ValueError(f"state has {len(xi)} entries; {self.controller} needs "
+                             f"{self.n_states}: {', '.join(self.state_names)}")
+        out, ucmd = _sample(self.kind, _NUMBA, xi, (float(fr), float(dfr), float(ddfr), float(dddfr)),
+                            self.gains, self.nominal, self.true, self.n_sub,
+                            (float(xd), float(vd), float(xc)))
+        return np.array([float(v) for v in out]), float(ucmd)
+
+    def __call__(self, xi: Sequence[float], fr: float, dfr: float = 0.0, ddfr: float = 0.0,
+                 dddfr: float = 0.0, xd: float = 0.0, vd: float = 0.0, xc: float = 0.0
+                 ) -> np.ndarray:
+        return self.step(xi, fr, dfr, ddfr, dddfr, xd, vd, xc)[0]
+
+    def command(self, xi: Sequence[float], fr: float, **kw: float) -> float:
+        """Valve command u_cmd [V] at t_k (before saturation)."""
+        return self.step(xi, fr, **kw)[1]
+
+
+def one_sample_map(controller: str | ControllerSpec, gains: Mapping[str, float],
+                   options: Mapping[str, str] | None = None,
+                   plant: PlantParameters = PAPER_PARAMETERS,
+                   nominal: PlantParameters = PAPER_PARAMETERS, n_sub: int = 10) -> OneSampleMap:
+    """The engine's one-sample closed-loop map for ``gains`` on the true ``plant``.
+
+    Parameters
+    ----------
+    controller : ``pi``, ``abc``, ``rasmc`` or a spec.
+    gains : complete gain dict (validated by the spec; optional gains may be absent).
+    options : controller options (e.g. ``{"scaling": "paper"}`` for ABC).
+    plant : the true plant; nominal : the controller's parameters.
+    n_sub : RK4 substeps per sample (the engine's default 10).
+    """
+    spec = _spec(controller)
+    gvec = spec.vector(spec.resolve(None, gains), options)
+    if int(n_sub) < 1:
+        raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
+    return OneSampleMap(spec.name, spec.kind, tuple(map(float, gvec)), nominal, plant, int(n_sub))
+
+
+@functools.lru_cache(maxsize=None)
+def _casadi_map(kind: int, n_gains: int, tail: tuple[float, ...], n_sub: int):
+    """CasADi Function (ξ, ref[4], gains[n_gains], nominal[N_PARAMS], true[N_PARAMS]) → (ξ⁺, ∂ξ⁺/∂ξ, u_cmd).
+
+    Gains and parameters are symbolic inputs (one Function per controller, option values
+    ``tail`` and ``n_sub``); option codes stay numbers (the laws branch on them)."""
+    import casadi as ca
+
+    n = N_PLANT + len(MEMORY_NAMES[kind])
+    xi = ca.SX.sym("xi", n)
+    ref = ca.SX.sym("ref", 4)
+    gs = ca.SX.sym("g", n_gains)
+    nom = ca.SX.sym("nom", N_PARAMS)
+    true = ca.SX.sym("true", N_PARAMS)
+    g = [gs[i] for i in range(n_gains)] + list(tail)
+    out, ucmd = _sample(kind, _symbolic_table(), [xi[i] for i in range(n)],
+                        [ref[i] for i in range(4)], g, [nom[i] for i in range(N_PARAMS)],
+                        [true[i] for i in range(N_PARAMS)], n_sub, numeric=False)
+    nxt = ca.vertcat(*out)
+    return ca.Function("one_sample_map", [xi, ref, gs, nom, true],
+                       [nxt, ca.jacobian(nxt, xi), ucmd],
+                       ["xi", "ref", "gains", "nominal", "true"], ["xi_next", "A", "u_cmd"])
+
+
+def _jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
+    spec = _spec(m.controller)
+    ng = len(spec.gains)
+    fn = _casadi_map(m.kind, ng, tuple(m.gains[ng:]), m.n_sub)
+    g = np.asarray(m.gains[:ng])
+    nom, true = np.asarray(m.nominal), np.asarray(m.true)
+
+    def jac(xi: np.ndarray, fr: float) -> tuple[np.ndarray, np.ndarray]:
+        nxt, a, _ = fn(xi, [fr, 0.0, 0.0, 0.0], g, nom, true)
+        return np.asarray(nxt).ravel(), np.asarray(a)
+    return jac
+
