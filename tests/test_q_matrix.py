@@ -303,7 +303,7 @@ def test_non_optimal_status_is_not_pd(monkeypatch):
 
 
 def test_inconsistent_polish_is_flagged(monkeypatch):
-    import ehfls_tune.stability.q_matrix as qm
+    import ehfls_tune.stability.q_lmi as qm
 
     monkeypatch.setattr(qm, "_rayleigh_congruent", lambda *args: 1.0e3)
     cert = qm.q_margin_lmi(2.0, 2.0, 2.0, 0.0, 0.0)

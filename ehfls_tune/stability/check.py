@@ -1,7 +1,8 @@
 """All stability checks of one gain set in one JSON-ready dict (``ehfls-tune check``).
 
 * RASMC only: the continuous-time Q-matrix margin (docs/model.md §5, paper eq. 49–51) by
-  eigenvalues and by the LMI (:mod:`ehfls_tune.stability.q_matrix`).
+  eigenvalues (:mod:`ehfls_tune.stability.q_matrix`) and by the LMI
+  (:mod:`ehfls_tune.stability.q_lmi`).
 * Every controller: the sampled-data certificate of the 1 kHz loop
   (:mod:`ehfls_tune.stability.certificate`): spectral radii of the linearised
   one-sample map over the parameter-box vertices × operating forces, and a common
@@ -18,7 +19,8 @@ import numpy as np
 from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from .certificate import sampled_data_certificate
-from .q_matrix import q_margin, q_margin_lmi
+from .q_lmi import q_margin_lmi
+from .q_matrix import q_margin
 
 __all__ = ["check_gains"]
 
