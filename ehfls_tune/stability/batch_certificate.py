@@ -3,8 +3,9 @@
 :func:`certificate_points` / :func:`sampled_data_certificates` / :func:`certificate_constraint`
 compute the same equilibria, Jacobians (complex step instead of CasADi) and minimal parts for
 many gain sets at once (:mod:`ehfls_tune.stability.batch`); the per-point code of
-:mod:`~ehfls_tune.stability.certificate` is their reference.  Both paths stop at :data:`MAX_NEWTON` iterations and never hand a
-non-finite or > ``A_LIMIT`` Jacobian to LAPACK, so every finite gain set gets a verdict.
+:mod:`~ehfls_tune.stability.certificate` is their reference.  Both paths stop at
+:data:`MAX_NEWTON` iterations and never hand a non-finite or > ``A_LIMIT`` Jacobian to
+LAPACK, so every finite gain set gets a verdict.
 """
 
 from __future__ import annotations

@@ -1,16 +1,16 @@
 """Common quadratic Lyapunov function of a set of scaled Jacobians (LMI, cvxpy + Clarabel).
 
-P with I ⪯ P ⪯ t·I (t ≤ 1e9, minimised) and A_iᵀ P A_i ⪯ ρ² P for all points (cvxpy + Clarabel, one P per group of
-points that share the same minimal memory subspace — usually one group; ABC with γ5 > 0
-has two, because θ̂5 decouples at F0 = 0), with 1 − ρ bisected on a log scale from the
-spectral bound.  ``rho_lmi`` is the ρ *verified* in numpy for the returned P
-(max_i √λ_max(L⁻¹ A_iᵀPA_i L⁻ᵀ), P = LLᵀ), not the solver's value; ``lmi_certified`` ⇔
-verified ρ < 1 for every group.  It is reported separately from ``certified`` because it
-is much more conservative: it would also hold if the plant jumped between the vertices
-and operating points at every sample, and lightly damped loops (a PI that leaves the
-≈ 50 Hz hydraulic–mechanical resonance to the plant's own damping) are stable at every
-vertex without having a common P.  The LMI is solved in the physically scaled
-coordinates after an additional diagonal (Osborne) balancing of Σ|A_i|.
+P with I ⪯ P ⪯ t·I (t ≤ 1e9, minimised) and A_iᵀ P A_i ⪯ ρ² P for all points (cvxpy +
+Clarabel, one P per group of points that share the same minimal memory subspace — usually
+one group; ABC with γ5 > 0 has two, because θ̂5 decouples at F0 = 0), with 1 − ρ bisected on
+a log scale from the spectral bound.  ``rho_lmi`` is the ρ *verified* in numpy for the
+returned P (max_i √λ_max(L⁻¹ A_iᵀPA_i L⁻ᵀ), P = LLᵀ), not the solver's value;
+``lmi_certified`` ⇔ verified ρ < 1 for every group.  It is reported separately from
+``certified`` because it is much more conservative: it would also hold if the plant jumped
+between the vertices and operating points at every sample, and lightly damped loops (a PI
+that leaves the ≈ 50 Hz hydraulic–mechanical resonance to the plant's own damping) are
+stable at every vertex without having a common P.  The LMI is solved in the physically
+scaled coordinates after an additional diagonal (Osborne) balancing of Σ|A_i|.
 """
 
 from __future__ import annotations

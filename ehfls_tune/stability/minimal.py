@@ -9,9 +9,10 @@ products ẋ_p·z (0 at rest): neither observable nor controllable; θ̂5 is dec
 when P_L = 0 (F0 = 0) or γ5 = 0.  Such modes lie in invariant subspaces and cannot be
 stabilised by the loop; they are removed by a Kalman decomposition of the *memory
 subsystem* (A_MM, B = A_MP, C = A_PM) in physically scaled coordinates
-(:func:`~ehfls_tune.stability.linearise.state_scales`): first the unobservable subspace (largest A_MM-invariant subspace
-of ker A_PM), then the uncontrollable part of the remainder (complement of the smallest
-A_MM-invariant subspace containing range A_MP).  Ranks: singular values > ``tol``
+(:func:`~ehfls_tune.stability.linearise.state_scales`): first the unobservable
+subspace (largest A_MM-invariant subspace of ker A_PM), then the uncontrollable part
+of the remainder (complement of the smallest A_MM-invariant subspace containing
+range A_MP).  Ranks: singular values > ``tol``
 (absolute, in scaled units: "a full-scale memory moves the plant by less than 1e-9 of
 its scale per sample", resp. the converse) and invariance defects > tol·max(1, ‖A_MM‖₂).
 Both structures are exact invariant (block-triangular) ones, so eig(A) = eig(A_min) ∪

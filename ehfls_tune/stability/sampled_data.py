@@ -21,8 +21,8 @@ from .certificate import (GAIN_RANGE_FACTOR, _SHORT, OperatingPointResult,  # no
                           SampledDataCertificate, _assemble, _certificate_setup, _minimal,
                           gains_beyond_numeric_range, operating_forces_of,
                           sampled_data_certificate, uncertainty_vertices)
-from .linearise import (MAX_NEWTON, Linearisation, _initial_guess, linearisation_gains,  # noqa: F401
-                        linearise, state_scales)
+from .linearise import (MAX_NEWTON, Linearisation, _initial_guess,  # noqa: F401
+                        linearisation_gains, linearise, state_scales)
 from .lyapunov import _balance, _solve_common_lyapunov, _verified_rho  # noqa: F401
 from .minimal import (MinimalPart, _controllable_memory, _orth, _reduce,  # noqa: F401
                       _unobservable_memory, minimal_part)
