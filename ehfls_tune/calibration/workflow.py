@@ -68,16 +68,16 @@ def format_text(result: CalibrationResult, log: RigLog) -> str:
 def plot_fit(result: CalibrationResult, log: RigLog, path, vlog: RigLog | None = None,
              vsim: dict | None = None) -> None:
     """Measured vs simulated channels and residuals (fitting log; held-out log if given)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.backends.backend_agg import FigureCanvasAgg   # object API: no backend switch
+    from matplotlib.figure import Figure
 
     from ..safe_io import atomic_write_with
 
     logs = [(log, result.simulated, "fit")] + ([(vlog, vsim, "validation")] if vlog is not None else [])
     chans = list(result.channels)
-    fig, axes = plt.subplots(2 * len(chans), len(logs), figsize=(7 * len(logs), 3.2 * len(chans)),
-                             squeeze=False, sharex="col")
+    fig = Figure(figsize=(7 * len(logs), 3.2 * len(chans)))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2 * len(chans), len(logs), squeeze=False, sharex="col")
     for j, (lg, sim, title) in enumerate(logs):
         t = lg.time_s
         for i, c in enumerate(chans):
@@ -92,7 +92,6 @@ def plot_fit(result: CalibrationResult, log: RigLog, path, vlog: RigLog | None =
         axes[-1, j].set_xlabel("time [s]")
     fig.tight_layout()
     atomic_write_with(path, lambda p: fig.savefig(p, dpi=110, format="png"), "figure")
-    plt.close(fig)
 
 
 __all__ = ["run_calibration", "format_text", "plot_fit"]

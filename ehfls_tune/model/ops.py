@@ -9,32 +9,11 @@ smooth surrogates of these primitives.  One model definition serves every backen
 
 from __future__ import annotations
 
-import hashlib
 import math
-import os
-from pathlib import Path
 
-import numba
 from numba import njit
 
-
-def _cache_dir() -> str:
-    """Per-source-hash numba cache directory.
-
-    numba's on-disk cache is keyed by the file of the *calling* function only, so an
-    edit of an equation in another module would silently reuse stale machine code.
-    Hashing every compiled module's source into the directory name rules that out.
-    """
-    root = Path(__file__).resolve().parents[1]
-    digest = hashlib.sha256()
-    for sub in ("model", "control", "sim"):
-        for f in sorted((root / sub).glob("*.py")):
-            digest.update(f.read_bytes())
-    base = os.environ.get("EHFLS_TUNE_CACHE_DIR", str(Path.home() / ".cache" / "ehfls_tune"))
-    return str(Path(base) / "numba" / digest.hexdigest()[:16])
-
-
-numba.config.CACHE_DIR = _cache_dir()
+from . import numba_cache  # noqa: F401  (registers the toolkit's cache locator before any njit)
 
 #: Registry of every equation function, by qualified name, as plain Python.
 MODEL_FUNCTIONS: dict[str, object] = {}

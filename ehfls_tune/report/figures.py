@@ -4,15 +4,24 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import sys
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 #: traces whose error peaks differ by more than this factor get one error axis each
 SPLIT_RATIO = 10.0
+
+
+def new_figure(figsize: tuple[float, float]) -> Figure:
+    """A figure on its own Agg canvas [figsize in inches]: no pyplot, no backend switch,
+    so importing or plotting leaves matplotlib's global backend as the caller set it."""
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def _peak(df: pd.DataFrame) -> float:
@@ -32,9 +41,9 @@ def plot_traces(traces: dict[str, pd.DataFrame], path: str | Path, title: str = 
     peaks = [_peak(df) for df in traces.values()]
     split = len(traces) > 1 and max(peaks) > SPLIT_RATIO * max(min(peaks), 1e-12)
     n_err = len(traces) if split else 1
-    fig, axes = plt.subplots(2 + n_err, 1, figsize=(8, 5.2 + 2.3 * n_err), sharex=True,
-                             gridspec_kw={"height_ratios": [1.3] + [1] * (n_err + 1)})
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig = new_figure((8, 5.2 + 2.3 * n_err))
+    axes = fig.subplots(2 + n_err, 1, sharex=True, gridspec_kw={"height_ratios": [1.3] + [1] * (n_err + 1)})
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, (label, df) in enumerate(traces.items()):
         c = colours[i % len(colours)]
         if i == 0:
@@ -82,12 +91,14 @@ def figure_format(path: str | Path) -> str:
 
 def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
     """``fig.savefig`` through an atomic write (one-line OutputError; old file kept on
-    failure); closes the figure."""
+    failure); closes the figure if pyplot manages it."""
     from ..safe_io import atomic_write_with
 
     try:
         fmt = figure_format(path)
         atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt), "figure")
     finally:
-        plt.close(fig)
+        pyplot = sys.modules.get("matplotlib.pyplot")   # loaded by the caller, if at all
+        if pyplot is not None:
+            pyplot.close(fig)
     return Path(path)

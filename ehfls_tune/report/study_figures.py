@@ -4,14 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from .figures import plot_traces, save_figure  # noqa: E402
+from .figures import new_figure, plot_traces, save_figure
 
 
 def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None, chosen: int | None = None) -> Path:
@@ -20,7 +16,8 @@ def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None, ch
     from ..tuning.labels import objective_title
     from ..tuning.results import best_trial_number, pareto_mask
 
-    fig, ax = plt.subplots(figsize=(6.5, 5))
+    fig = new_figure((6.5, 5))
+    ax = fig.subplots()
     done = df[df.state == "COMPLETE"]
     feas, infeas = done[done.feasible], done[~done.feasible]
     ax.scatter(infeas[names[0]], infeas[names[1]], s=10, c="0.75", marker="x", label="infeasible")
@@ -50,7 +47,8 @@ def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
     drawn on top, against the trial number."""
     from ..tuning.labels import objective_title
 
-    fig, ax = plt.subplots(figsize=(6.5, 4))
+    fig = new_figure((6.5, 4))
+    ax = fig.subplots()
     d = df.sort_values("number")
     feas = d.feasible.to_numpy(bool)
     vals = np.where(feas, d[name].astype(float), np.nan)

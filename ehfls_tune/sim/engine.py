@@ -303,5 +303,5 @@ def needs_compiling() -> bool:
         return False
     from pathlib import Path
 
-    import numba
-    return not any(Path(numba.config.CACHE_DIR).rglob("engine.run_kernel-*.nbi"))
+    from ..model.numba_cache import cache_dir
+    return not any(Path(cache_dir()).rglob("engine.run_kernel-*.nbi"))

@@ -12,6 +12,7 @@ from pathlib import Path
 from .folder import (FolderError, check_folder_owner, check_study_name, folder_state, folder_summary,
                      results_path, safe_url, seed_storage_from_folder)
 from .problem import TuningProblem
+from .quiet import quiet_optuna
 from .results import write_results
 from .spec import ComparisonSpec, StudySpec, load_study_file
 from .storage import check_storage_url
@@ -31,6 +32,7 @@ class StudyRun:
     up_to_date: bool = False      # nothing new: the folder already held exactly these results
 
 
+@quiet_optuna()
 def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | None = None,
               study_name: str | None = None, results_root: str | Path = "results",
               progress: bool = True, workers: int = 1, overwrite: bool = False) -> StudyRun:
@@ -195,6 +197,7 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
                 bar.update(now - bar.n)
 
 
+@quiet_optuna()
 def run_worker(path: str | Path, *, storage: str, study_name: str | None = None, n_trials: int | None = None,
                rank: int = 0, progress: bool = False):
     """Join the study on ``storage`` and evaluate batches until its total is reached."""

@@ -17,7 +17,6 @@ import os
 import signal
 import threading
 import time
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,15 +25,12 @@ import optuna
 from optuna.trial import TrialState
 
 from .problem import TuningProblem
+from .quiet import quiet_optuna
 from .spec import StudySpec
 from .trial_store import CONSTRAINTS_KEY, add_finished_trials, set_trial_attrs
 
-optuna.logging.set_verbosity(optuna.logging.WARNING)
-# we record heartbeats ourselves around each ask/tell batch (see _Heartbeat)
-warnings.filterwarnings("ignore", message="Heartbeat of storage is supposed to be used with Study.optimize")
-warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
-# constraints are stored for every sampler (results, dashboards); Optuna's CMA-ES sees the penalty
-warnings.filterwarnings("ignore", message="Constraints have been set, but CmaEsSampler will not use them")
+# Optuna's log level and the warnings the toolkit handles itself: set per call, never at
+# import (quiet.py): storage, study and batch entry points run inside quiet_optuna()
 
 #: heartbeat of running trials and the silence after which they count as dead [s]
 HEARTBEAT_S = int(os.environ.get("EHFLS_HEARTBEAT_S", "5"))
@@ -99,6 +95,7 @@ def default_storage(results_dir: Path) -> str:
     return f"sqlite:///{results_dir / 'study.db'}"
 
 
+@quiet_optuna()
 def make_storage(url: str) -> optuna.storages.BaseStorage:
     """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
     ``synchronous=NORMAL``: durable across a killed process (not across power loss) and
@@ -135,6 +132,7 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
     return storage
 
 
+@quiet_optuna()
 def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) -> optuna.Study:
     """Create or load the study; refuse one stored with another problem hash."""
     directions = ["minimize"] * len(spec.objectives)
@@ -302,6 +300,7 @@ def _claim(study: optuna.Study, asked: list[optuna.Trial], n_trials: int) -> lis
     return keep
 
 
+@quiet_optuna()
 def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, progress: bool = True,
                 origin: str = "optuna", poll_s: float = 1.0) -> RunReport:
     """Ask/evaluate/tell batches until the study holds ``n_trials`` complete trials.
