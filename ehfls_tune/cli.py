@@ -174,7 +174,7 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         raise UserError(str(exc)) from None
     summary = result.run_summary()
     label = result.instances.labels[0]
-    diverged = "DIVERGED at t = %.3f s" % summary["diverged_at_s"] if summary["diverged"] else ""
+    diverged = f"DIVERGED at t = {summary['diverged_at_s']:.3f} s" if summary["diverged"] else ""
     if trace and plot:
         _announce(trace)(result.trace_csv_size(table=log_table))
         result.write_trace_csv(trace, table=log_table)

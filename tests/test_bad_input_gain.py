@@ -46,7 +46,7 @@ def run(work, args, needles):
     line = assert_one_line_error(r, *[n.replace("{W}", str(work)) for n in needles])
     assert SECRET not in r.output                 # never echo a foreign file's content
     assert _snapshot(work, DATA / "tiny_step") == before
-    assert not [p for p in work.rglob(".*.tmp*")]   # no temp file left behind
+    assert not list(work.rglob(".*.tmp*"))   # no temp file left behind
     return line
 
 

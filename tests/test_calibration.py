@@ -119,7 +119,7 @@ def calibrated(tmp_path_factory):
 
 
 def test_calibrate_json_keys_and_values(calibrated):
-    d, out, true = calibrated
+    d, out, _true = calibrated
     assert {"estimates", "ci95", "correlation", "unidentifiable", "fit_percent"} <= set(out)
     assert set(out["estimates"]) == set(DEFAULT_PARAMETERS)
     for name in DEFAULT_PARAMETERS:
@@ -135,7 +135,7 @@ def test_calibrate_json_keys_and_values(calibrated):
 def test_plant_file_round_trip_through_simulate(calibrated, tmp_path):
     """plant file → `simulate --plant` → its trace replayed through the calibration's
     model with the loaded plant reproduces the simulated channels exactly."""
-    d, out, true = calibrated
+    d, out, _true = calibrated
     plant = load_plant_file(d / "plant.yaml")
     assert plant.doc.provenance.log_sha256 == out["log_sha256"]
     assert plant.doc.provenance.time_range_s == (0.0, 2.999)
@@ -190,7 +190,7 @@ def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
     from ehfls_tune.tuning.runner import run_study
     from ehfls_tune.tuning.spec import load_study
 
-    d, out, true = calibrated
+    d, out, _true = calibrated
     text = (d / "plant.yaml").read_text()
     (tmp_path / "plant.yaml").write_text(text)
     spec, base = load_study(_study(tmp_path))

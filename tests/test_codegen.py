@@ -137,7 +137,7 @@ def test_compare_code_reports_each_mismatch(tmp_path):
     assert not other["matches"] and "law source mismatch" in other["problems"][0]
     unknown = compare_code("abc", {"scaling": "scaled"}, None, tmp_path / "scaled")
     assert not unknown["matches"] and "states no law hash" in unknown["problems"][0]
-    with pytest.raises(CodeStampError, match="no ehfls_rasmc.h"):
+    with pytest.raises(CodeStampError, match=r"no ehfls_rasmc\.h"):
         compare_code("rasmc", {}, law_hash("rasmc"), tmp_path / "scaled")
     src = tmp_path / "scaled" / "ehfls_abc.c"
     src.write_text(src.read_text().replace(law_hash("abc"), "sha256:" + "1" * 64))
@@ -235,8 +235,8 @@ def test_c_header_initialises_the_generated_structs(tmp_path, controller):
     assert (u_cmd, u) == (r.valve_command, r.valve)
     assert u == max(-10.0, min(10.0, u_cmd))
     (tmp_path / "rig2.c").write_text(_rig_program(controller).replace(
-        '#include "gains.h"\n#include "ehfls_{0}.h"'.format(controller),
-        '#include "ehfls_{0}.h"\n#include "gains.h"'.format(controller)))
+        f'#include "gains.h"\n#include "ehfls_{controller}.h"',
+        f'#include "ehfls_{controller}.h"\n#include "gains.h"'))
     subprocess.run([GCC, *STRICT_C, "-I", str(tmp_path), "-c", str(tmp_path / "rig2.c"), "-o",
                     str(tmp_path / "rig2.o")], check=True)
 

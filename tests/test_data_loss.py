@@ -114,7 +114,7 @@ def test_committed_results_without_storage_are_resumed_not_replaced(committed):
 
 
 def test_another_problem_in_the_same_folder_is_refused_with_a_way_out(committed, tmp_path):
-    p, folder = committed
+    _p, folder = committed
     before = snapshot(folder)
     other = write(tmp_path, study_doc(duration_s=0.06), "other.yaml")
     r = run("run", other, "--results-dir", folder.parent, "--quiet")
@@ -308,7 +308,7 @@ def test_retries_only_what_can_recover():
         raise OperationalError("INSERT", {}, Exception("attempt to write a readonly database"))
 
     t0 = time.perf_counter()
-    with pytest.raises(StorageLost, match="readonly database.*not retried"):
+    with pytest.raises(StorageLost, match=r"readonly database.*not retried"):
         with_retries(permanent, "tell", retries=5, first_wait_s=0.01)
     assert calls["n"] == 1 and time.perf_counter() - t0 < 1
 

@@ -105,7 +105,7 @@ def test_gain_array_without_optional_phi_is_accepted_like_dicts():
     b = simulate("rasmc", [TUNED], sc)
     c = simulate("rasmc", np.array([[full[n] for n in spec.gain_names]]), sc)
     assert a.rmse_N[0, 0] == b.rmse_N[0, 0] == c.rmse_N[0, 0]
-    with pytest.raises(GainError, match="takes 9..10"):
+    with pytest.raises(GainError, match=r"takes 9\.\.10"):
         simulate("rasmc", arr9[:, :5], sc)
 
 

@@ -34,7 +34,7 @@ def test_bad_recorded_files_are_one_line_errors(tmp_path):
     with pytest.raises(ScenarioError, match="needs columns 't'"):
         reference_signal(Scenario(reference="file", reference_file=str(tmp_path / "bad.csv")), np.arange(5) * 1e-3)
     (tmp_path / "short.csv").write_text("t,F_ref\n0,1\n0.5,2\n")
-    with pytest.raises(ScenarioError, match="covers t = 0..0.5 s"):
+    with pytest.raises(ScenarioError, match=r"covers t = 0\.\.0\.5 s"):
         reference_signal(Scenario(reference="file", reference_file=str(tmp_path / "short.csv")), sample_times(2, 1e-3))
     with pytest.raises(ScenarioError, match="cannot read"):
         reference_signal(Scenario(reference="file", reference_file=str(tmp_path / "none.csv")), np.arange(5) * 1e-3)

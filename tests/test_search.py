@@ -115,7 +115,7 @@ def test_dashboard_view_shows_constraints_and_the_same_best_trial(tmp_path):
 
 def test_workers_are_refused_for_the_default_search(tmp_path):
     p = write(tmp_path, TINY)
-    with pytest.raises(WorkerError, match="ipop-cmaes.*one process"):
+    with pytest.raises(WorkerError, match=r"ipop-cmaes.*one process"):
         run_worker(p, storage=f"sqlite:///{tmp_path / 'w.db'}")
     with pytest.raises(WorkerError, match="ipop-cmaes runs in one process"):
         run_study(p, storage="postgresql://nobody@127.0.0.1:1/none", workers=2, progress=False)

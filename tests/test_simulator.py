@@ -80,7 +80,7 @@ def test_rasmc_reaching_law_identity_along_trajectory(stable_gains):
         row = tr.iloc[k]
         x = np.array([row.force_N, row.velocity_m_s, row.pressure_Pa])
         t = row.t_s
-        sigma, f, k0, k1, k2, k3 = sigma_at(x, t)
+        sigma, f, _k0, k1, k2, k3 = sigma_at(x, t)
         xdot = np.array(plant_rhs(*x, 0.0, row.valve_V, *ARGS))
         d = 1e-7
         sdot = (sigma_at(x + d * xdot, t + d)[0] - sigma_at(x - d * xdot, t - d)[0]) / (2 * d)

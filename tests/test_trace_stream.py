@@ -1,7 +1,6 @@
 """Streamed traces (time chunks of the engine) are the in-memory traces, bit for bit."""
 
 import numpy as np
-import pandas as pd
 import pytest
 from click.testing import CliRunner
 

@@ -211,11 +211,19 @@ def _run_numpy(gains, ref, xc, n_sub):
     lim = 10.0 * np.max(np.abs(ref[0]))
 
     x1_0, x3_0 = ref[0, 0], ref[0, 0] / AP
-    x1 = np.full(n, x1_0); x2 = np.zeros(n); x3 = np.full(n, x3_0)
-    xd = np.zeros(n); vd = np.zeros(n)
-    Y1 = np.zeros(n); Y2 = np.zeros(n); Y3 = np.zeros(n)
+    x1 = np.full(n, x1_0)
+    x2 = np.zeros(n)
+    x3 = np.full(n, x3_0)
+    xd = np.zeros(n)
+    vd = np.zeros(n)
+    Y1 = np.zeros(n)
+    Y2 = np.zeros(n)
+    Y3 = np.zeros(n)
     up = np.zeros(n)
-    se = np.zeros(n); pk = np.zeros(n); ch = np.zeros(n); sat = np.zeros(n)
+    se = np.zeros(n)
+    pk = np.zeros(n)
+    ch = np.zeros(n)
+    sat = np.zeros(n)
     dead = np.zeros(n, dtype=bool)
 
     for k in range(N):
@@ -223,10 +231,13 @@ def _run_numpy(gains, ref, xc, n_sub):
         xck = xc[k]
         dead |= ~_finite_ok(x1, x2, x3, xd, vd, Y1, Y2, Y3, lim)
         alive = ~dead
-        x1 = np.where(alive, x1, x1_0); x2 = np.where(alive, x2, 0.0)
-        x3 = np.where(alive, x3, x3_0); xd = np.where(alive, xd, 0.0)
+        x1 = np.where(alive, x1, x1_0)
+        x2 = np.where(alive, x2, 0.0)
+        x3 = np.where(alive, x3, x3_0)
+        xd = np.where(alive, xd, 0.0)
         vd = np.where(alive, vd, 0.0)
-        Y1 = np.where(alive, Y1, 0.0); Y2 = np.where(alive, Y2, 0.0)
+        Y1 = np.where(alive, Y1, 0.0)
+        Y2 = np.where(alive, Y2, 0.0)
         Y3 = np.where(alive, Y3, 0.0)
 
         e = Fr - x1
@@ -362,7 +373,7 @@ def _main() -> None:
     run(big[:64], ref, xc)  # warm-up (library load, thread pool)
     for n in (1, 64, 1024, 8192):
         reps = 3 if n >= 1024 else 10
-        dt = _best_time(lambda: run(big[:n], ref, xc, n_threads=2), reps)
+        dt = _best_time(lambda: run(big[:n], ref, xc, n_threads=2), reps)  # noqa: B023 - called at once
         print(f"  C     batch {n:5d}: {n * T_sim / dt:10.4g} sim-s/s "
               f"({dt * 1e3:9.2f} ms per batch)")
     dt = _best_time(lambda: run_numpy(big[:1024], ref, xc), 1)

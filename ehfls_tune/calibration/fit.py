@@ -317,7 +317,7 @@ def calibrate(log: RigLog, names: tuple[str, ...] = DEFAULT_PARAMETERS, *,
     fitted = prob.values(best.x)
     values = {n: (nominal_value(nominal, n) if n in unident else fitted[n]) for n in names}
     estimates = {n: float(values[n]) for n in names}
-    ci95: dict[str, list[float] | None] = {n: None for n in names}
+    ci95: dict[str, list[float] | None] = dict.fromkeys(names)
     std_scaled: dict[str, float] = {}
     ident = [i for i, n in enumerate(prob.free) if n not in unident]
     for i in ident:

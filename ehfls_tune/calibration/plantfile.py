@@ -11,7 +11,6 @@ sha256, its time range, the method and the toolkit version.
 
 from __future__ import annotations
 
-import dataclasses
 import datetime as _dt
 import hashlib
 import math
@@ -169,7 +168,7 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
             "validation_log": None if validation_log is None else str(validation_log.path),
             "validation_log_sha256": None if validation_log is None else validation_log.sha256,
             "toolkit_version": __version__, "source_revision": source_revision(),
-            "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         },
     }
     PlantFile.model_validate(doc)

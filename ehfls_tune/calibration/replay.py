@@ -72,7 +72,7 @@ def _replay_kernel(params, u, vd, use_vd, x0, dt_sample, n_sub, out):
                     x1, x2, x3 = rk4_plant_substep(x1, x2, x3, uk, a, b, dt, kf, th1, th2, th3,
                                                    th4, th5, th6, qr, umax, ps, dpr)
             else:
-                for s in range(n_sub):
+                for _ in range(n_sub):
                     x1, x2, x3, _, _ = rk4_substep(x1, x2, x3, 0.0, 0.0, uk, 0.0, dt, kf, th1, th2,
                                                    th3, th4, th5, th6, qr, umax, ps, dpr, om)
 

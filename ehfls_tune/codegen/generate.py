@@ -23,7 +23,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Mapping
+from collections.abc import Mapping
 
 import casadi
 
@@ -89,7 +89,7 @@ def _build_step(spec, opts: dict) -> casadi.Function:
     g += [float(v) for v in spec.numeric_options.values()]
     # the engine's nominal parameter vector; entries the law does not read stay NaN
     nom: list = [math.nan] * N_PARAMS
-    for j, (f, index, _) in enumerate(itf.MODEL):
+    for j, (_, index, _) in enumerate(itf.MODEL):
         if index is not None:
             nom[index] = msym[j]
     nom[TS] = 1.0 / msym[len(itf.MODEL_FIELDS) - 1]

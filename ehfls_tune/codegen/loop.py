@@ -19,7 +19,7 @@ import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -157,7 +157,7 @@ class LoopTraces:
     diverged_at: int | None = None
 
     @classmethod
-    def empty(cls, n: int, n_memory: int) -> "LoopTraces":
+    def empty(cls, n: int, n_memory: int) -> LoopTraces:
         return cls(np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan),
                    np.full((n, n_memory), np.nan), np.full((n, n_memory), np.nan))
 

@@ -7,7 +7,7 @@ m/s and Pa, so the same names carry other units there (docs/model.md).
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from .gains import ControllerSpec, GainError, GainSpec, OptionSpec
 

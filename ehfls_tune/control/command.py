@@ -7,7 +7,7 @@ dispatch (the compiled engine runs the same laws in its own lane loops).
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from ..model.parameters import DPR, KF, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
 

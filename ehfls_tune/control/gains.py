@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
@@ -186,7 +186,7 @@ class ControllerSpec:
         g += list(self.numeric_options.values())
         return np.asarray(g, dtype=float)
 
-    def matrix(self, gain_sets: "list[Mapping[str, float]] | np.ndarray",
+    def matrix(self, gain_sets: list[Mapping[str, float]] | np.ndarray,
                options: Mapping[str, str] | None = None) -> np.ndarray:
         """(n, n_engine) gain matrix from dicts or from an (n, n_gains) array."""
         if isinstance(gain_sets, np.ndarray):

@@ -106,7 +106,7 @@ def complex_version(func: object):
         return out
     new_globals = dict(f.__globals__)
     for name in _names(f.__code__):
-        if name in _UNSAFE and name not in f.__globals__ or (
+        if (name in _UNSAFE and name not in f.__globals__) or (
                 name == "math" and isinstance(f.__globals__.get(name), types.ModuleType)):
             raise ValueError(f"{qualname} uses {name!r} directly; write it with the primitives "
                              "of ehfls_tune.model.ops so that every backend can re-bind it")

@@ -76,7 +76,7 @@ class PlantParameters:
         out[TS] = self.sample_period_s
         return out
 
-    def scaled(self, **factors: float) -> "PlantParameters":
+    def scaled(self, **factors: float) -> PlantParameters:
         """A copy with named parameters multiplied by the given factors."""
         return dataclasses.replace(self, **{k: getattr(self, k) * v for k, v in factors.items()})
 

@@ -53,7 +53,7 @@ from __future__ import annotations
 
 import builtins
 import types
-from typing import Callable, Mapping, Union
+from collections.abc import Callable, Mapping
 
 import casadi
 
@@ -61,7 +61,7 @@ from . import ops
 
 __all__ = ["SmoothWidth", "symbolic", "registered_name"]
 
-SmoothWidth = Union[None, float, Mapping[str, float]]
+SmoothWidth = float | Mapping[str, float] | None
 
 #: offset of the smoothed √max(x, 0) (argument units: the dimensionless pressure ratio)
 SQRT_EPS = 1e-6
@@ -240,7 +240,7 @@ def symbolic(func: object, smooth_width: SmoothWidth = None) -> types.FunctionTy
         value = f.__globals__.get(name, getattr(builtins, name, None))
         if value is None:
             continue
-        if name in _BUILTINS and value is getattr(builtins, name, object()) or (
+        if (name in _BUILTINS and value is getattr(builtins, name, object())) or (
                 name == "math" and isinstance(value, types.ModuleType)):
             new_globals[name] = _BUILTINS[name]
             continue

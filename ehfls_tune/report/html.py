@@ -269,7 +269,7 @@ def _comparison_sections(c: ComparisonResults) -> list[str]:
 
 
 def _page(title: str, body: list[str]) -> str:
-    now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     return "\n".join(["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
                       '<meta name="viewport" content="width=device-width, initial-scale=1">',
                       f"<title>{html.escape(title)}</title>", f"<style>{_CSS}</style></head><body>",

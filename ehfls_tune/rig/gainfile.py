@@ -230,7 +230,7 @@ def build_document(controller: str, gains: dict[str, float], options: dict[str, 
         "nominal_model": model,
         "valve": {key: {"value": float(getattr(nominal, f)), "unit": unit} for f, (key, unit) in VALVE_FIELDS.items()},
         "provenance": {"toolkit_version": __version__, "source_revision": source_revision(),
-                       "created_utc": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                       "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
                        "law_hash": law_hash(spec.name), **provenance},
         "certificates": {"violations": [], **certificates},
     }
@@ -394,7 +394,7 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         options = spec.resolve_options(None, doc.options)
     except GainError as exc:
         raise GainFileError(f"{p}: {exc}") from None
-    expected_units = {key: unit for key, unit in MODEL_FIELDS.values()} | THETA_UNITS
+    expected_units = dict(MODEL_FIELDS.values()) | THETA_UNITS
     for group, expected in (("nominal_model", expected_units), ("valve", dict(VALVE_FIELDS.values()))):
         have = getattr(doc, group)
         for key, unit in expected.items():

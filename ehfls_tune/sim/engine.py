@@ -55,7 +55,7 @@ N_WORK = R_NOISE + 19
 def _integrate_lanes(W, n_sub, dt):
     """Advance every lane of the block by n_sub RK4 substeps of dt [s]."""
     L = LANES
-    for s in range(n_sub):
+    for _ in range(n_sub):
         for l in range(L):
             x1, x2, x3, xd, vd = rk4_substep(
                 W[R_X1 * L + l], W[R_X2 * L + l], W[R_X3 * L + l], W[R_XD * L + l],
@@ -111,7 +111,7 @@ def _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, d
     elif kind == 1:
         for l in range(L):
             f_m, p_m, v_m, vd_m, adm = _measure(W, l)
-            ql, W[C0 + l], W[C1 + l], W[C2 + l], z1, z2, z3 = abc_law(
+            ql, W[C0 + l], W[C1 + l], W[C2 + l], _z1, _z2, z3 = abc_law(
                 f_m, v_m, p_m, vd_m, adm, W[R_FR * L + l], W[(R_FR + 1) * L + l],
                 W[(R_FR + 2) * L + l], W[(R_FR + 3) * L + l], W[C0 + l], W[C1 + l], W[C2 + l],
                 W[R_G * L + l], W[(R_G + 1) * L + l], W[(R_G + 2) * L + l],

@@ -7,7 +7,7 @@ sampled plant) in one compiled computation; diverged runs are flagged, never rai
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd

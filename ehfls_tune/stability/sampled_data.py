@@ -107,7 +107,7 @@ import time
 import warnings
 from dataclasses import asdict, dataclass, field
 from types import SimpleNamespace
-from typing import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -146,7 +146,7 @@ _NUMBA = SimpleNamespace(pi_law=laws.pi_law, abc_law=laws.abc_law, rasmc_law=law
                          disturbance_accel=plant_eqs.disturbance_accel)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _symbolic_table() -> SimpleNamespace:
     from ..model.symbolic import symbolic
     return SimpleNamespace(**{k: symbolic(v) for k, v in vars(_NUMBA).items()})
@@ -284,7 +284,7 @@ def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, fl
     return g
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _casadi_map(kind: int, n_gains: int, tail: tuple[float, ...], n_sub: int):
     """CasADi Function (ξ, ref[4], gains[n_gains], nominal[N_PARAMS], true[N_PARAMS]) → (ξ⁺, ∂ξ⁺/∂ξ, u_cmd).
 

@@ -235,7 +235,7 @@ def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, s
             gen += 1
             k = feasibility_order(f, G)[0]
             key = (bool(violation(G[k:k + 1])[0] > 0), float(violation(G[k:k + 1])[0]), float(f[k]))
-            if best_key is None or key < best_key and not _same(key, best_key, STALL_RTOL):
+            if best_key is None or (key < best_key and not _same(key, best_key, STALL_RTOL)):
                 best_key, since = key, 0
             else:
                 since += 1

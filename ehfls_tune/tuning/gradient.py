@@ -75,7 +75,7 @@ class SmoothedRollout:
         spec = problem.controller
         self.kind = spec.kind
         self.n_gains = len(spec.gains)
-        tail = spec.vector(spec.resolve(None, {n: 1.0 for n in spec.gain_names}), problem.options)[self.n_gains:]
+        tail = spec.vector(spec.resolve(None, dict.fromkeys(spec.gain_names, 1.0)), problem.options)[self.n_gains:]
         self.option_values = [float(v) for v in tail]
         self.nominal = problem.nominal.vector()
         self.inst = problem.instances
@@ -197,7 +197,9 @@ def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = N
             tuned[n] = 10 ** z[k]
         else:
             span = (b - a) * trust_decades / 4
-            lo.append(max(a, s0 - span)); hi.append(min(b, s0 + span)); z0.append(s0)
+            lo.append(max(a, s0 - span))
+            hi.append(min(b, s0 + span))
+            z0.append(s0)
             tuned[n] = z[k]
     full = problem.gains_of({n: float(start[n]) for n in names})
     gsym = {n: (tuned[n] if n in tuned else full[n]) for n in problem.controller.gain_names}

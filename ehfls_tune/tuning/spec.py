@@ -198,7 +198,7 @@ class StudySpec(_Strict):
         if isinstance(v, list):
             if not all(isinstance(name, str) for name in v):
                 raise ValueError("tune: expected a list of gain names or a mapping name → {low, high, log}")
-            return {name: None for name in v}
+            return dict.fromkeys(v)
         return v
 
     @model_validator(mode="after")
