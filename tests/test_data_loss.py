@@ -398,6 +398,7 @@ def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
     assert sum(made) == sum(t.state == TrialState.COMPLETE for t in trials_of(url, "dlcc")) == 40
 
 
+@pytest.mark.postgres
 def test_postgres_sessions_run_under_the_statement_timeout(monkeypatch):
     from sqlalchemy import text
 

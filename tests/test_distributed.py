@@ -1,4 +1,8 @@
-"""Scale-out on the real local PostgreSQL server: workers, kill -9, SIGINT (no skips)."""
+"""Scale-out on the real local PostgreSQL server: workers, kill -9, SIGINT.
+
+The ``postgres`` tests skip with a reason when no server answers, except under CI
+(``CI=true`` or ``EHFLS_REQUIRE_POSTGRES=1``), where that is a failure (tests/conftest.py).
+"""
 
 import os
 import signal
@@ -8,6 +12,7 @@ import time
 import uuid
 
 import optuna
+import pytest
 import yaml
 from click.testing import CliRunner
 
@@ -48,6 +53,7 @@ def states(url, name):
     return study.get_trials(deepcopy=False)
 
 
+@pytest.mark.postgres
 def test_two_workers_reach_exactly_the_target_without_duplicates(tmp_path):
     name = f"t2w_{uuid.uuid4().hex[:8]}"
     p = write(tmp_path, study_doc(name, n_trials=30, batch=4))
@@ -61,6 +67,7 @@ def test_two_workers_reach_exactly_the_target_without_duplicates(tmp_path):
     assert not [t for t in trials if t.state == optuna.trial.TrialState.RUNNING]
 
 
+@pytest.mark.postgres
 def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path):
     name = f"tkill_{uuid.uuid4().hex[:8]}"
     p = write(tmp_path, study_doc(name, n_trials=96, batch=16, plants=96, duration=1.0))
@@ -132,6 +139,7 @@ def test_several_workers_on_sqlite_are_refused_with_advice(tmp_path):
     assert r.exit_code == 2 and "postgresql" in r.output and len(r.output.strip().splitlines()) == 1
 
 
+@pytest.mark.postgres
 def test_run_with_local_workers_on_postgres(tmp_path):
     name = f"tlw_{uuid.uuid4().hex[:8]}"
     p = write(tmp_path, study_doc(name, n_trials=12, batch=3))

@@ -82,16 +82,7 @@ def test_storage_password_is_masked():
     assert masked_storage("sqlite:///results/x/study.db") == "sqlite:///results/x/study.db"
 
 
-def _pg_available() -> bool:
-    try:
-        import psycopg
-        psycopg.connect(PG_URL.replace("postgresql://", "postgresql://", 1), connect_timeout=2).close()
-        return True
-    except Exception:
-        return False
-
-
-@pytest.mark.skipif(not _pg_available(), reason="PostgreSQL on 127.0.0.1:5432 not reachable")
+@pytest.mark.postgres
 def test_summary_and_study_json_hold_no_secret_or_machine_path(tmp_path):
     from ehfls_tune.tuning.runner import run_study
 
