@@ -41,6 +41,7 @@ CORNER = PAPER_PARAMETERS.scaled(viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_
                                  bulk_modulus_Pa=0.7, moving_mass_kg=1.1)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("controller", ["pi", "abc", "rasmc"])
 def test_compiled_map_is_the_real_map_and_jacobian_matches_casadi(controller):
     """Φ(ξ) of the kernel is bit-identical to the per-gain (engine) map; the complex-step
@@ -63,6 +64,7 @@ def test_compiled_map_is_the_real_map_and_jacobian_matches_casadi(controller):
         assert err < 1e-12, f"{controller} F0={f0}: {err:.3g}"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("controller", ["pi", "abc", "rasmc"])
 def test_batched_verdicts_and_radii_agree_with_reference(controller):
     """~30 random sets (in bounds, far beyond, memories switched off, one gain 1e30…1e300)
@@ -114,6 +116,7 @@ def test_newton_iterates_when_the_adaptation_cannot_cancel_a_mismatch():
     (["--controller", "rasmc", "--preset", "paper", "--gain", "c1=1e100"], "rasmc"),
     (["--controller", "pi", "--gain", "kp=1e300", "--gain", "ki=1e300"], "pi"),
 ])
+@pytest.mark.slow
 def test_check_extreme_gains_gives_a_verdict(args, kind):
     """No LinAlgError, no endless SVD: not certified, with the reason, exit 1."""
     cmd = [sys.executable, "-m", "ehfls_tune.cli", "check", *args]

@@ -42,6 +42,7 @@ def rig_log(path, true, seed, duration_s, columns=LOG_COLUMNS, gains=SMOOTH):
     return load_log(path)
 
 
+@pytest.mark.slow
 def test_intervals_cover_the_truth_in_9_of_10_seeds(tmp_path):
     hits = dict.fromkeys(DEFAULT_PARAMETERS, 0)
     for seed in range(10):
@@ -54,6 +55,7 @@ def test_intervals_cover_the_truth_in_9_of_10_seeds(tmp_path):
     assert all(h >= 9 for h in hits.values()), hits
 
 
+@pytest.mark.slow
 def test_10s_multisine_log_estimates_within_5_percent(tmp_path):
     true = PAPER_PARAMETERS.scaled(**MISMATCHED[0])
     r = calibrate(rig_log(tmp_path / "log.csv", true, 7, 10.0,
@@ -66,6 +68,7 @@ def test_10s_multisine_log_estimates_within_5_percent(tmp_path):
     assert r.fit_percent["force_N"] > 95
 
 
+@pytest.mark.slow
 def test_parameter_the_log_cannot_excite_is_unidentifiable(tmp_path):
     """A slow open-loop valve input barely moves the piston (B·v of a few N, under the 20 N
     force noise): damping is not excited, leakage (the slow pole) is."""

@@ -140,6 +140,7 @@ def test_a_storage_holding_another_history_is_refused(committed, tmp_path):
     assert snapshot(folder) == before
 
 
+@pytest.mark.slow
 def test_readme_commands_leave_committed_results_untouched(tmp_path):
     """`run studies/rasmc_pareto.yaml` and `run studies/quickstart.yaml` on a fresh copy."""
     for name in ("quickstart", "rasmc_pareto"):
@@ -386,6 +387,7 @@ def test_postgres_engine_gets_both_timeouts(monkeypatch):
 
 # ----------------------------------------------------------------- concurrent runs count their own trials
 
+@pytest.mark.slow
 def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
     p = write(tmp_path, study_doc(name="dlcc", n_trials=40, batch=4))
     cmd = [sys.executable, "-m", "ehfls_tune.cli", "run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"]

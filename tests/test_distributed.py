@@ -53,6 +53,7 @@ def states(url, name):
     return study.get_trials(deepcopy=False)
 
 
+@pytest.mark.slow
 @pytest.mark.postgres
 def test_two_workers_reach_exactly_the_target_without_duplicates(tmp_path):
     name = f"t2w_{uuid.uuid4().hex[:8]}"
@@ -67,6 +68,7 @@ def test_two_workers_reach_exactly_the_target_without_duplicates(tmp_path):
     assert not [t for t in trials if t.state == optuna.trial.TrialState.RUNNING]
 
 
+@pytest.mark.slow
 @pytest.mark.postgres
 def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path):
     name = f"tkill_{uuid.uuid4().hex[:8]}"
@@ -103,6 +105,7 @@ def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path):
     assert sum(t.state == optuna.trial.TrialState.COMPLETE for t in ts) == 112
 
 
+@pytest.mark.slow
 def test_sigint_then_rerun_on_sqlite_loses_and_duplicates_nothing(tmp_path):
     name = "tsig"
     p = write(tmp_path, study_doc(name, n_trials=64, batch=16, plants=64, duration=1.0))
@@ -139,6 +142,7 @@ def test_several_workers_on_sqlite_are_refused_with_advice(tmp_path):
     assert r.exit_code == 2 and "postgresql" in r.output and len(r.output.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 @pytest.mark.postgres
 def test_run_with_local_workers_on_postgres(tmp_path):
     name = f"tlw_{uuid.uuid4().hex[:8]}"

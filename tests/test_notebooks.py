@@ -57,6 +57,7 @@ def _text(nb) -> str:
     return "\n".join(out)
 
 
+@pytest.mark.slow
 def test_pareto_explorer_runs(tmp_path, monkeypatch):
     export = tmp_path / "choice.yaml"
     monkeypatch.setenv("EHFLS_RESULTS", str(DATA / "tiny_pareto"))
@@ -71,6 +72,7 @@ def test_pareto_explorer_runs(tmp_path, monkeypatch):
     assert g.doc.provenance.study == "tiny_pareto"
 
 
+@pytest.mark.slow
 def test_controller_comparison_runs(monkeypatch):
     monkeypatch.setenv("EHFLS_COMPARISON", str(DATA / "tiny_compare"))
     nb = _execute("controller_comparison")

@@ -203,6 +203,7 @@ def _eig_reference(gains):
     return w[:, 0], np.abs(w[:, -1]) / np.abs(w[:, 0])
 
 
+@pytest.mark.slow
 def test_random_eig_vs_lmi_agreement():
     gains = _random_gains(N_RANDOM)
     m_eig = q_margin(*gains)
