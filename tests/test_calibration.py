@@ -42,6 +42,7 @@ def rig_log(path, true, seed, duration_s, columns=LOG_COLUMNS, gains=SMOOTH):
     return load_log(path)
 
 
+@pytest.mark.slow
 def test_intervals_cover_the_truth_in_9_of_10_seeds(tmp_path):
     hits = dict.fromkeys(DEFAULT_PARAMETERS, 0)
     for seed in range(10):
@@ -54,6 +55,7 @@ def test_intervals_cover_the_truth_in_9_of_10_seeds(tmp_path):
     assert all(h >= 9 for h in hits.values()), hits
 
 
+@pytest.mark.slow
 def test_10s_multisine_log_estimates_within_5_percent(tmp_path):
     true = PAPER_PARAMETERS.scaled(**MISMATCHED[0])
     r = calibrate(rig_log(tmp_path / "log.csv", true, 7, 10.0,
@@ -66,6 +68,7 @@ def test_10s_multisine_log_estimates_within_5_percent(tmp_path):
     assert r.fit_percent["force_N"] > 95
 
 
+@pytest.mark.slow
 def test_parameter_the_log_cannot_excite_is_unidentifiable(tmp_path):
     """A slow open-loop valve input barely moves the piston (B·v of a few N, under the 20 N
     force noise): damping is not excited, leakage (the slow pole) is."""
@@ -119,7 +122,7 @@ def calibrated(tmp_path_factory):
 
 
 def test_calibrate_json_keys_and_values(calibrated):
-    d, out, true = calibrated
+    d, out, _true = calibrated
     assert {"estimates", "ci95", "correlation", "unidentifiable", "fit_percent"} <= set(out)
     assert set(out["estimates"]) == set(DEFAULT_PARAMETERS)
     for name in DEFAULT_PARAMETERS:
@@ -135,7 +138,7 @@ def test_calibrate_json_keys_and_values(calibrated):
 def test_plant_file_round_trip_through_simulate(calibrated, tmp_path):
     """plant file → `simulate --plant` → its trace replayed through the calibration's
     model with the loaded plant reproduces the simulated channels exactly."""
-    d, out, true = calibrated
+    d, out, _true = calibrated
     plant = load_plant_file(d / "plant.yaml")
     assert plant.doc.provenance.log_sha256 == out["log_sha256"]
     assert plant.doc.provenance.time_range_s == (0.0, 2.999)
@@ -190,7 +193,7 @@ def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
     from ehfls_tune.tuning.runner import run_study
     from ehfls_tune.tuning.spec import load_study
 
-    d, out, true = calibrated
+    d, out, _true = calibrated
     text = (d / "plant.yaml").read_text()
     (tmp_path / "plant.yaml").write_text(text)
     spec, base = load_study(_study(tmp_path))
