@@ -114,7 +114,7 @@ def test_committed_results_without_storage_are_resumed_not_replaced(committed):
 
 
 def test_another_problem_in_the_same_folder_is_refused_with_a_way_out(committed, tmp_path):
-    p, folder = committed
+    _p, folder = committed
     before = snapshot(folder)
     other = write(tmp_path, study_doc(duration_s=0.06), "other.yaml")
     r = run("run", other, "--results-dir", folder.parent, "--quiet")
@@ -140,6 +140,7 @@ def test_a_storage_holding_another_history_is_refused(committed, tmp_path):
     assert snapshot(folder) == before
 
 
+@pytest.mark.slow
 def test_readme_commands_leave_committed_results_untouched(tmp_path):
     """`run studies/rasmc_pareto.yaml` and `run studies/quickstart.yaml` on a fresh copy."""
     for name in ("quickstart", "rasmc_pareto"):
@@ -308,7 +309,7 @@ def test_retries_only_what_can_recover():
         raise OperationalError("INSERT", {}, Exception("attempt to write a readonly database"))
 
     t0 = time.perf_counter()
-    with pytest.raises(StorageLost, match="readonly database.*not retried"):
+    with pytest.raises(StorageLost, match=r"readonly database.*not retried"):
         with_retries(permanent, "tell", retries=5, first_wait_s=0.01)
     assert calls["n"] == 1 and time.perf_counter() - t0 < 1
 
@@ -386,6 +387,7 @@ def test_postgres_engine_gets_both_timeouts(monkeypatch):
 
 # ----------------------------------------------------------------- concurrent runs count their own trials
 
+@pytest.mark.slow
 def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
     p = write(tmp_path, study_doc(name="dlcc", n_trials=40, batch=4))
     cmd = [sys.executable, "-m", "ehfls_tune.cli", "run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"]
@@ -398,6 +400,7 @@ def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
     assert sum(made) == sum(t.state == TrialState.COMPLETE for t in trials_of(url, "dlcc")) == 40
 
 
+@pytest.mark.postgres
 def test_postgres_sessions_run_under_the_statement_timeout(monkeypatch):
     from sqlalchemy import text
 

@@ -203,6 +203,7 @@ def _eig_reference(gains):
     return w[:, 0], np.abs(w[:, -1]) / np.abs(w[:, 0])
 
 
+@pytest.mark.slow
 def test_random_eig_vs_lmi_agreement():
     gains = _random_gains(N_RANDOM)
     m_eig = q_margin(*gains)
@@ -303,7 +304,7 @@ def test_non_optimal_status_is_not_pd(monkeypatch):
 
 
 def test_inconsistent_polish_is_flagged(monkeypatch):
-    import ehfls_tune.stability.q_matrix as qm
+    import ehfls_tune.stability.q_lmi as qm
 
     monkeypatch.setattr(qm, "_rayleigh_congruent", lambda *args: 1.0e3)
     cert = qm.q_margin_lmi(2.0, 2.0, 2.0, 0.0, 0.0)

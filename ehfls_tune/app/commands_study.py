@@ -100,9 +100,8 @@ def show(results_folder, top):
               help="gain file exported from the study: its checksum goes into the report (repeatable)")
 def report(results_folder, output, gain_files):
     """One self-contained HTML report of a study (for a rig change request)."""
-    from .html_report import write_report
-
     from ..rig.export import ExportError
+    from .html_report import write_report
 
     if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")

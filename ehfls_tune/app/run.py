@@ -12,6 +12,7 @@ from pathlib import Path
 from ..tuning.folder import (FolderError, check_folder_owner, check_study_name, folder_summary, results_path,
                              safe_url, seed_storage_from_folder)
 from ..tuning.problem import TuningProblem
+from ..tuning.quiet import quiet_optuna
 from ..tuning.runner import WorkerError, check_concurrent_storage, run_local_workers, stored_trials, up_to_date
 from ..tuning.spec import ComparisonSpec, StudySpec, load_study_file
 from ..tuning.storage import check_storage_url
@@ -32,6 +33,7 @@ class StudyRun:
     up_to_date: bool = False      # nothing new: the folder already held exactly these results
 
 
+@quiet_optuna()
 def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | None = None,
               study_name: str | None = None, results_root: str | Path = "results",
               progress: bool = True, workers: int = 1, overwrite: bool = False) -> StudyRun:

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from .folder import check_study_name, folder_state
 from .problem import TuningProblem
+from .quiet import quiet_optuna
 from .spec import ComparisonSpec, load_study_file
 from .storage import check_storage_url
 from .study import open_study, run_batches
@@ -98,6 +99,7 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
                 bar.update(now - bar.n)
 
 
+@quiet_optuna()
 def run_worker(path: str | Path, *, storage: str, study_name: str | None = None, n_trials: int | None = None,
                rank: int = 0, progress: bool = False):
     """Join the study on ``storage`` and evaluate batches until its total is reached."""
