@@ -22,7 +22,8 @@ feasible-before-infeasible, IPOP restarts, then a Nelder–Mead polish of the be
   workers are refused (``runner``).
 
 Search coordinates: the unit box, affine in log10 of log-scaled gains
-(:class:`~.scipy_search.SearchSpace`).
+(:meth:`~.search_space.SearchSpace.from_unit`); constraints: the study's constraint
+objects' values, ranked by their violation (:func:`~.constraints.violation`).
 """
 
 from __future__ import annotations
@@ -34,8 +35,9 @@ import numpy as np
 import optuna
 from cmaes import CMA
 
+from .constraints import violation
 from .problem import TuningProblem
-from .scipy_search import SearchSpace
+from .search_space import SearchSpace
 from .study import RECORD_ATTR, _StopFlag, constraints_of, tell_external, with_retries
 
 ORIGIN = "ipop-cmaes"
@@ -55,12 +57,6 @@ PATIENCE_PER_DIM = 10
 #: the first population fills this many of the simulator's 16-run SIMD blocks per
 #: generation (at least CMA-ES' default 4 + ⌊3 ln d⌋); a block costs what one run costs
 FIRST_BLOCKS = 3
-
-
-def violation(G: np.ndarray) -> np.ndarray:
-    """Σ max(g, 0) per row (0 ⇔ feasible); NaN counts as violated."""
-    G = np.atleast_2d(np.asarray(G, float))
-    return np.where(np.isnan(G), np.inf, np.maximum(G, 0.0)).sum(axis=1)
 
 
 def feasibility_order(f: np.ndarray, G: np.ndarray) -> np.ndarray:
@@ -85,18 +81,6 @@ def scalar_key(f: float, g) -> float:
     return float(f) if v == 0 else BIG * (1.0 + min(v, 1e12))
 
 
-class UnitSpace:
-    """Unit box u ∈ [0, 1]^d ↔ search coordinates ↔ gain values."""
-
-    def __init__(self, problem: TuningProblem):
-        self.space = SearchSpace(problem)
-        self.d = len(self.space.names)
-
-    def to_gains(self, U: np.ndarray) -> np.ndarray:
-        U = np.clip(np.atleast_2d(U), 0.0, 1.0)
-        return self.space.to_gains(self.space.lo + U * (self.space.hi - self.space.lo))
-
-
 def default_population(d: int, n_instances: int = 1, lanes: int = 16, blocks: int = 1) -> int:
     """CMA-ES' default 4 + ⌊3 ln d⌋ raised to fill at least ``blocks`` of the engine's SIMD
     blocks of ``lanes`` runs (``n_instances`` runs per candidate) and whole blocks."""
@@ -108,7 +92,7 @@ def default_population(d: int, n_instances: int = 1, lanes: int = 16, blocks: in
 class _Evaluations:
     """Stored search trials by position, and the writer of new ones."""
 
-    def __init__(self, problem: TuningProblem, study: optuna.Study, space: UnitSpace, progress: bool):
+    def __init__(self, problem: TuningProblem, study: optuna.Study, space: SearchSpace, progress: bool):
         self.problem, self.study, self.space = problem, study, space
         self.by_position: dict[tuple, tuple[float, list[float], list[float]]] = {}
         self.by_point: dict[tuple, tuple[float, list[float]]] = {}
@@ -140,7 +124,7 @@ class _Evaluations:
     def evaluate(self, U: np.ndarray, origin: str, positions: list[tuple] | None = None) -> None:
         """Evaluate unit-box points in one simulator call and store them as trials."""
         t0 = time.perf_counter()
-        ev = self.problem.evaluate(self.space.to_gains(U))
+        ev = self.problem.evaluate(self.space.from_unit(U))
         dt = (time.perf_counter() - t0) / len(U)
         extra = []
         for i, u in enumerate(U):
@@ -148,7 +132,7 @@ class _Evaluations:
             if positions is not None:
                 e["search"] = list(positions[i])
             extra.append(e)
-        tell_external(self.study, self.problem, self.space.to_gains(U), origin=origin, extra=extra,
+        tell_external(self.study, self.problem, self.space.from_unit(U), origin=origin, extra=extra,
                       evaluation=ev)
         for i in range(len(U)):
             self._remember({**extra[i], "origin": origin}, float(ev.F[i, 0]), [float(v) for v in ev.G[i]])
@@ -167,7 +151,7 @@ def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *
                    progress: bool = True) -> dict:
     """Run (or resume) the search until the study holds ``n_trials`` complete trials.
     Returns a summary (restarts, populations, trials per phase, interrupted)."""
-    space = UnitSpace(problem)
+    space = problem.space
     memo = _Evaluations(problem, study, space, progress)
     n_polish_budget = int(round(POLISH_SHARE * n_trials)) if n_trials >= 40 else 0
     n_search_budget = n_trials - n_polish_budget

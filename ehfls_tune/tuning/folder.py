@@ -250,8 +250,7 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
     from .trial_store import CONSTRAINTS_KEY
 
     df = read_trials_csv(out / "trials.csv").sort_values("number")
-    dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
-             for n, (lo, hi, log) in zip(problem.names, problem.bounds)}
+    dists = problem.space.distributions()
     objectives, constraints = problem.objective_names, problem.constraint_names
     per_cols = [c for c in df.columns if "@" in str(c)]
     trials = []

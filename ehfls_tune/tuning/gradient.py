@@ -17,7 +17,6 @@ includes it.
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import asdict, dataclass
 from types import SimpleNamespace
@@ -185,20 +184,8 @@ def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = N
     spec = problem.spec
     names = problem.names
     z = ca.MX.sym("z", len(names))
-    lo, hi, z0 = [], [], []
-    tuned = {}
-    for k, (n, (a, b, log)) in enumerate(zip(names, problem.bounds)):
-        s0 = min(max(float(start[n]), a), b)
-        if log:
-            l0 = math.log10(s0)
-            lo.append(max(math.log10(a), l0 - trust_decades))
-            hi.append(min(math.log10(b), l0 + trust_decades))
-            z0.append(l0)
-            tuned[n] = 10 ** z[k]
-        else:
-            span = (b - a) * trust_decades / 4
-            lo.append(max(a, s0 - span)); hi.append(min(b, s0 + span)); z0.append(s0)
-            tuned[n] = z[k]
+    lo, hi, z0 = problem.space.trust_box(start, trust_decades)
+    tuned = problem.space.casadi_gains(z)
     full = problem.gains_of({n: float(start[n]) for n in names})
     gsym = {n: (tuned[n] if n in tuned else full[n]) for n in problem.controller.gain_names}
     gvec = ca.vertcat(*[gsym[n] for n in problem.controller.gain_names])
@@ -217,8 +204,7 @@ def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = N
     sol = solver(x0=z0, lbx=lo, ubx=hi, lbg=[1e-9] * len(cons), ubg=[ca.inf] * len(cons))
     stats = solver.stats()
     z_end = np.array(sol["x"]).ravel()
-    end = {n: float(10 ** v if log else v) for n, v, (_, _, log) in zip(names, z_end, problem.bounds)}
-    end = {n: min(max(v, a), b) for (n, v), (a, b, _) in zip(end.items(), problem.bounds)}
+    end = problem.space.gains_of_point(z_end)
     exact = problem.evaluate(np.array([[start[n] for n in names], [end[n] for n in names]]))
     iters = stats.get("iterations", {})
     inf_du = iters.get("inf_du", [None])[-1] if isinstance(iters, dict) and iters.get("inf_du") else None

@@ -8,17 +8,28 @@ An objective's column in trials.csv is its label (``rmse_mean``, ``peak_error_wo
 from __future__ import annotations
 
 import re
+from typing import NamedTuple
 
-#: metric → (name, unit)
-METRICS: dict[str, tuple[str, str]] = {
-    "rmse": ("RMSE", "N"),
-    "peak_error": ("peak error", "N"),
-    "chattering_energy": ("chattering energy", "V²"),
-    "saturation_fraction": ("saturation fraction", "share of samples"),
+
+class Metric(NamedTuple):
+    """A metric a study can name: its simulator field, name and unit."""
+
+    field: str
+    name: str
+    unit: str
+
+
+#: the metrics of study files (objectives, metric constraints): metric → field, name, unit
+METRICS: dict[str, Metric] = {
+    "rmse": Metric("rmse_N", "RMSE", "N"),
+    "peak_error": Metric("peak_error_N", "peak error", "N"),
+    "chattering_energy": Metric("chattering_energy_V2", "chattering energy", "V²"),
+    "saturation_fraction": Metric("saturation_fraction", "saturation fraction", "share of samples"),
 }
+#: metric → simulator metric field (:class:`~ehfls_tune.sim.simulate.SimulationResult`)
+METRIC_FIELDS = {m: v.field for m, v in METRICS.items()}
 #: simulator metric field → metric
-FIELDS = {"rmse_N": "rmse", "peak_error_N": "peak_error", "chattering_energy_V2": "chattering_energy",
-          "saturation_fraction": "saturation_fraction"}
+FIELDS = {v.field: m for m, v in METRICS.items()}
 
 _LABEL = re.compile(r"^(?P<metric>" + "|".join(METRICS) + r")_(?P<agg>mean|worst|cvar(?P<alpha>[0-9.]+))$")
 
@@ -27,7 +38,7 @@ def unit_of(column: str) -> str:
     """Unit of an objective label or metric field ('' if unknown)."""
     m = _LABEL.match(column)
     metric = m.group("metric") if m else FIELDS.get(column.split("@")[0])
-    return METRICS[metric][1] if metric else ""
+    return METRICS[metric].unit if metric else ""
 
 
 def objective_title(label: str) -> str:
@@ -35,7 +46,7 @@ def objective_title(label: str) -> str:
     m = _LABEL.match(label)
     if not m:
         return label
-    name, unit = METRICS[m.group("metric")]
+    _, name, unit = METRICS[m.group("metric")]
     agg = m.group("agg")
     how = ("mean over scenarios" if agg == "mean" else "worst scenario" if agg == "worst"
            else f"CVaR{m.group('alpha')} over scenarios (mean of the worst {1 - float(m.group('alpha')):.0%})")
@@ -47,7 +58,7 @@ def metric_title(field: str) -> str:
     metric = FIELDS.get(field)
     if metric is None:
         return field
-    name, unit = METRICS[metric]
+    _, name, unit = METRICS[metric]
     return f"{name} [{unit}]"
 
 

@@ -81,9 +81,7 @@ def feasible_along_segment(problem: TuningProblem, start: dict, end: dict, n_bis
                            ) -> tuple[dict, float, float]:
     """Largest t in [0, 1] (bisection in search coordinates) whose point on the segment
     start → end is feasible on the exact simulator; returns (gains, t, objective)."""
-    from .scipy_search import SearchSpace
-
-    space = SearchSpace(problem)
+    space = problem.space
     z0 = space.to_search(np.array([[start[k] for k in problem.names]]))[0]
     z1 = space.to_search(np.array([[end[k] for k in problem.names]]))[0]
     lo, hi = 0.0, 1.0

@@ -19,10 +19,10 @@ from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import build_instances
 from ..sim.simulate import SimulationResult, simulate
-from .spec import ConstraintSpec, ObjectiveSpec, StudySpec
-
-METRIC_FIELDS = {"rmse": "rmse_N", "peak_error": "peak_error_N",
-                 "chattering_energy": "chattering_energy_V2", "saturation_fraction": "saturation_fraction"}
+from .constraints import Batch, Constraint, study_constraints
+from .labels import METRIC_FIELDS
+from .search_space import SearchSpace
+from .spec import ObjectiveSpec, StudySpec
 
 
 def aggregate(values: np.ndarray, how: str, alpha: float = 0.9) -> np.ndarray:
@@ -83,14 +83,15 @@ class TuningProblem:
         self.spec = spec
         self.controller = get_controller(spec.controller)
         self.options = self.controller.resolve_options(None, spec.options)
-        self.names = list(spec.tune)
-        self.bounds = [spec.bounds(n) for n in self.names]
+        self.space = SearchSpace.from_spec(spec)
+        self.names = self.space.names
+        self.bounds = self.space.bounds
         self.nominal = nominal
         self.base_dir = base_dir
         self.instances = build_instances(spec.build_scenarios(base_dir), nominal)
         self.worst = self.worst_case_bounds(self.instances, nominal)
         self.objectives: list[ObjectiveSpec] = list(spec.objectives)
-        self.constraints: list[ConstraintSpec] = list(spec.constraints)
+        self.constraints: list[Constraint] = study_constraints(spec)   # diverged first
 
     @staticmethod
     def worst_case_bounds(instances, nominal: PlantParameters) -> dict[str, np.ndarray]:
@@ -108,11 +109,11 @@ class TuningProblem:
 
     @property
     def constraint_names(self) -> list[str]:
-        return ["diverged"] + [c.type for c in self.constraints]
+        return [c.name for c in self.constraints]
 
     def gains_of(self, x: np.ndarray | dict) -> dict[str, float]:
         tuned = dict(zip(self.names, map(float, x))) if not isinstance(x, dict) else dict(x)
-        return self.controller.resolve(None, {**self.spec.fixed, **tuned}, nominal=self.nominal)
+        return self.controller.resolve(None, {**self.space.fixed, **tuned}, nominal=self.nominal)
 
     def evaluate(self, X: np.ndarray | list[dict], traces: bool = False) -> Evaluation:
         """Evaluate candidates (rows of tuned-gain values, or dicts) in one simulator call."""
@@ -126,8 +127,8 @@ class TuningProblem:
         scored = score_diverged(res, self.worst)
         F = np.column_stack([aggregate(scored[METRIC_FIELDS[o.metric]], o.aggregate, o.alpha)
                              for o in self.objectives])
-        G = np.column_stack([res.diverged.any(axis=1).astype(float) - 0.5]
-                            + [self._constraint(c, gains, scored) for c in self.constraints])
+        batch = Batch(gains, res.diverged, scored, self.controller.name, self.options, self.nominal)
+        G = np.column_stack([c.evaluate(batch) for c in self.constraints])
         return Evaluation(F=F, G=G, result=res, gains=gains, scored=scored)
 
     def evaluate_preset(self, preset: str = "paper", traces: bool = False) -> Evaluation | None:
@@ -137,13 +138,3 @@ class TuningProblem:
         if preset not in ctrl.presets:
             return None
         return self.evaluate_gains([ctrl.resolve(preset)], options=ctrl.resolve_options(preset), traces=traces)
-
-    def _constraint(self, c: ConstraintSpec, gains: list[dict], scored: dict) -> np.ndarray:
-        if c.type == "q_margin":
-            from ..stability.q_matrix import q_margin
-            g = {k: np.array([d[k] for d in gains]) for k in ("h", "c1", "c2", "k1_bar", "k2_bar")}
-            return c.min - q_margin(g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
-        if c.type == "sampled_data":
-            from ..stability.sampled_data import certificate_constraint
-            return certificate_constraint(self.controller.name, gains, self.options, self.nominal)
-        return scored[METRIC_FIELDS[c.type]].max(axis=1) - c.max

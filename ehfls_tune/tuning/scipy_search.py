@@ -1,9 +1,10 @@
 """SciPy engines: vectorised differential evolution over the batched simulator, and
 derivative-free local refinement (Nelder–Mead / Powell) on the exact simulator.
 
-Both work in the study's search coordinates (log10 for log-scaled gains) and minimise
-the first objective plus a penalty on constraint violation:
-``f + penalty · Σ max(g, 0) · (1 + |f|)`` (the CMA-ES convention of the Optuna path).
+Both work in the study's search coordinates (log10 for log-scaled gains,
+:class:`~.search_space.SearchSpace`) and minimise the first objective plus a penalty on
+constraint violation, ``f + penalty · Σ max(g, 0) · (1 + |f|)``
+(:func:`~.constraints.penalised`, also what Optuna's CMA-ES minimises).
 """
 
 from __future__ import annotations
@@ -13,40 +14,21 @@ import time
 import numpy as np
 from scipy.optimize import differential_evolution, minimize
 
+from .constraints import penalised as penalised_objective
 from .problem import TuningProblem
-
-
-class SearchSpace:
-    """Map between search coordinates (log10 for log gains) and gain values."""
-
-    def __init__(self, problem: TuningProblem):
-        self.names = problem.names
-        self.log = np.array([lg for _, _, lg in problem.bounds])
-        lo = np.array([a for a, _, _ in problem.bounds], float)
-        hi = np.array([b for _, b, _ in problem.bounds], float)
-        self.lo = np.where(self.log, np.log10(lo), lo)
-        self.hi = np.where(self.log, np.log10(hi), hi)
-
-    def to_gains(self, Z: np.ndarray) -> np.ndarray:
-        Z = np.clip(np.atleast_2d(Z), self.lo, self.hi)
-        return np.where(self.log, 10.0 ** Z, Z)
-
-    def to_search(self, X: np.ndarray) -> np.ndarray:
-        X = np.atleast_2d(X)
-        return np.where(self.log, np.log10(X), X)
+from .search_space import SearchSpace  # noqa: F401  (its former home)
 
 
 def penalised(ev, penalty: float) -> np.ndarray:
-    f = ev.F[:, 0]
-    viol = np.maximum(ev.G, 0.0).sum(axis=1)
-    return f + penalty * viol * (1 + np.abs(f))
+    """The penalised first objective of an evaluation (:func:`.constraints.penalised`)."""
+    return penalised_objective(ev.F[:, 0], ev.G, penalty)
 
 
 def run_differential_evolution(problem: TuningProblem, n_evals: int, *, popsize: int, seed: int,
                                penalty: float, record=None) -> dict:
     """Vectorised DE: each generation is one simulator call.  ``record(X, ev)`` is called
     with every evaluated batch (e.g. to store trials).  Returns a summary dict."""
-    space = SearchSpace(problem)
+    space = problem.space
     d = len(space.names)
     pop_mult = max(1, int(np.ceil(popsize / d)))
     generations = max(1, n_evals // (pop_mult * d) - 1)
@@ -61,7 +43,7 @@ def run_differential_evolution(problem: TuningProblem, n_evals: int, *, popsize:
             record(X, ev)
         return penalised(ev, penalty)
 
-    res = differential_evolution(f, list(zip(space.lo, space.hi)), vectorized=True, updating="deferred",
+    res = differential_evolution(f, space.scipy_bounds(), vectorized=True, updating="deferred",
                                  popsize=pop_mult, maxiter=generations, seed=seed, polish=False, tol=0)
     best = space.to_gains(res.x)[0]
     return {"method": "differential_evolution", "best": dict(zip(space.names, map(float, best))),
@@ -72,7 +54,7 @@ def run_differential_evolution(problem: TuningProblem, n_evals: int, *, popsize:
 def refine_derivative_free(problem: TuningProblem, start: dict, *, method: str = "Nelder-Mead",
                            max_evals: int = 300, penalty: float = 1e3) -> dict:
     """Nelder–Mead or Powell from ``start`` on the exact simulator (one run per call)."""
-    space = SearchSpace(problem)
+    space = problem.space
     z0 = space.to_search(np.array([[start[n] for n in space.names]]))[0]
     t0 = time.perf_counter()
 
@@ -80,7 +62,7 @@ def refine_derivative_free(problem: TuningProblem, start: dict, *, method: str =
         return float(penalised(problem.evaluate(space.to_gains(z)), penalty)[0])
 
     f0 = f(z0)
-    res = minimize(f, z0, method=method, bounds=list(zip(space.lo, space.hi)),
+    res = minimize(f, z0, method=method, bounds=space.scipy_bounds(),
                    options={"maxfev": max_evals, "xatol": 1e-4, "fatol": 1e-6} if method == "Nelder-Mead"
                    else {"maxfev": max_evals})
     end = space.to_gains(res.x)[0]

@@ -16,8 +16,9 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError,
 
 from ..control import get_controller
 from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SENSORS, Scenario, Uncertainty
+from .labels import METRICS as METRIC_TABLE
 
-METRICS = ("rmse", "peak_error", "chattering_energy", "saturation_fraction")
+METRICS = tuple(METRIC_TABLE)
 AGGREGATES = ("mean", "worst", "cvar")
 SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "random")
 #: what a study file that names no sampler gets: single objective, several objectives
@@ -129,7 +130,7 @@ class ConstraintSpec(_Strict):
     def _bounds(self):
         if self.type == "q_margin" and self.min is None:
             object.__setattr__(self, "min", 0.0)
-        if self.type in ("saturation_fraction", "peak_error", "rmse", "chattering_energy") and self.max is None:
+        if self.type in METRICS and self.max is None:
             raise ValueError(f"constraint {self.type} needs 'max'")
         from .spec_checks import check_constraint_bounds
 

@@ -25,6 +25,7 @@ import numpy as np
 import optuna
 from optuna.trial import TrialState
 
+from .constraints import constraint_names, penalised
 from .problem import TuningProblem
 from .spec import StudySpec
 from .trial_store import CONSTRAINTS_KEY, add_finished_trials, set_trial_attrs
@@ -165,7 +166,7 @@ def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) ->
             f"(hash {stored}, this file {h}); its trials are not comparable — "
             f"use --study-name NEW_NAME for a new study")
     if CONSTRAINT_NAMES_ATTR not in study.user_attrs:
-        study.set_user_attr(CONSTRAINT_NAMES_ATTR, ["diverged"] + [c.type for c in spec.constraints])
+        study.set_user_attr(CONSTRAINT_NAMES_ATTR, constraint_names(spec))
     return study
 
 
@@ -186,8 +187,7 @@ def n_complete(study: optuna.Study) -> int:
 
 
 def suggest(trial: optuna.Trial, problem: TuningProblem) -> np.ndarray:
-    return np.array([trial.suggest_float(n, lo, hi, log=log)
-                     for n, (lo, hi, log) in zip(problem.names, problem.bounds)])
+    return problem.space.suggest(trial)
 
 
 def with_retries(fn, what: str, retries: int | None = None, first_wait_s: float = 0.5):
@@ -421,11 +421,12 @@ def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list
                                           "per_scenario": ev.per_scenario(i), "origin": origin, "eval_s": dt}},
               {CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}) for i, t in enumerate(trials)]
     with_retries(lambda: set_trial_attrs(study, items), "tell")
+    # Optuna's CMA-ES ignores constraints: the penalty stands in
+    penalised_f = penalised(ev.F[:, 0], ev.G, spec.optimizer.penalty) if penalise else None
     for i, t in enumerate(trials):
-        g = [float(v) for v in ev.G[i]]
         f = [float(v) for v in ev.F[i]]
-        if penalise:   # Optuna's CMA-ES ignores constraints: the penalty stands in
-            f = [f[0] + spec.optimizer.penalty * sum(max(v, 0.0) for v in g) * (1 + abs(f[0]))]
+        if penalise:
+            f = [float(penalised_f[i])]
         with_retries(lambda t=t, f=f: study.tell(t, f if len(f) > 1 else f[0]), "tell")
     return len(trials)
 
@@ -442,11 +443,10 @@ def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, or
     """Record externally found candidates (local refinements, SciPy) as COMPLETE trials,
     scored on the exact simulator (``evaluation`` if already computed for X)."""
     ev = evaluation if evaluation is not None else problem.evaluate(X)
-    dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
-             for n, (lo, hi, log) in zip(problem.names, problem.bounds)}
+    dists = problem.space.distributions()
     new = []
     for i in range(len(X)):
-        params = {n: float(min(max(v, dists[n].low), dists[n].high)) for n, v in zip(problem.names, X[i])}
+        params = problem.space.clip_params(X[i], dists)
         attrs = {"objectives": [float(v) for v in ev.F[i]], "per_scenario": ev.per_scenario(i),
                  "origin": origin, **(extra[i] if extra else {})}
         new.append(optuna.trial.create_trial(
