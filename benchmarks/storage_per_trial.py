@@ -28,6 +28,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from ehfls_tune.tuning import ask_tell  # noqa: E402
 from ehfls_tune.tuning import study as st  # noqa: E402
 from ehfls_tune.tuning.problem import TuningProblem  # noqa: E402
 from ehfls_tune.tuning.spec import load_study  # noqa: E402
@@ -95,7 +96,7 @@ def measure(url: str, spec, problem, n_trials: int, batch: int, legacy: bool = F
                 st.suggest(t, problem)
             _legacy_tell(stub, study, trials)
         else:
-            st._evaluate_and_tell(stub, study, trials, "optuna", False)
+            ask_tell._evaluate_and_tell(stub, study, trials, "optuna", False)
         t3 = time.perf_counter()
         t_ask, t_sug, t_tell, done = t_ask + t1 - t0, t_sug + t2 - t1, t_tell + t3 - t2, done + batch
     X = np.array([[d[n] for n in problem.names] for d in stub._ev.gains])

@@ -38,7 +38,9 @@ from cmaes import CMA
 from .constraints import violation
 from .problem import TuningProblem
 from .search_space import SearchSpace
-from .study import RECORD_ATTR, _StopFlag, constraints_of, tell_external, with_retries
+from .interrupt import StopFlag
+from .storage import with_retries
+from .trial_store import RECORD_ATTR, constraints_of, tell_external
 
 ORIGIN = "ipop-cmaes"
 SEARCH_ATTR = "ehfls_ipop_cmaes"
@@ -157,7 +159,7 @@ def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *
     n_search_budget = n_trials - n_polish_budget
     summary = {"restarts": 0, "populations": [], "interrupted": False}
     try:
-        with _StopFlag() as stop:
+        with StopFlag() as stop:
             _cma_phase(memo, problem.spec.optimizer.seed, space.d, n_search_budget, n_trials, stop, summary)
             if not summary["interrupted"]:
                 _polish_phase(memo, n_trials, stop, summary)

@@ -246,8 +246,7 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
     import optuna
     from optuna.trial import TrialState
 
-    from .study import RECORD_ATTR
-    from .trial_store import CONSTRAINTS_KEY
+    from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR
 
     df = read_trials_csv(out / "trials.csv").sort_values("number")
     dists = problem.space.distributions()

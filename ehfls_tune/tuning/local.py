@@ -19,7 +19,8 @@ import optuna
 import pandas as pd
 
 from .problem import TuningProblem
-from .study import n_complete, tell_external
+from .budget import n_complete
+from .trial_store import tell_external
 
 LOCAL_RUNS_ATTR = "ehfls_local_runs"
 

@@ -14,8 +14,10 @@ from .folder import (FolderError, check_folder_owner, check_study_name, folder_s
 from .problem import TuningProblem
 from .results import write_results
 from .spec import ComparisonSpec, StudySpec, load_study_file
-from .storage import check_storage_url
-from .study import default_storage, n_complete, open_study, run_batches
+from .ask_tell import run_batches
+from .budget import n_complete
+from .storage import check_storage_url, default_storage
+from .study import open_study
 
 
 @dataclass
@@ -126,7 +128,7 @@ def stored_trials(url: str, study_name: str) -> list | None:
         db = make_url(url).database
         if not db or not Path(db).is_file():
             return None
-    from .study import make_storage, with_retries
+    from .storage import make_storage, with_retries
 
     st = make_storage(url)
     try:
@@ -179,7 +181,7 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
     from tqdm import tqdm
 
     from ..sim.engine import needs_compiling
-    from .study import n_complete, with_retries
+    from .storage import with_retries
 
     done0 = with_retries(lambda: n_complete(study), "read the trials")
     with tqdm(total=max(total - done0, 0), unit="trial", desc=f"{study_name} ({workers} workers)",

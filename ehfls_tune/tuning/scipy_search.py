@@ -16,7 +16,9 @@ from scipy.optimize import differential_evolution, minimize
 
 from .constraints import penalised as penalised_objective
 from .problem import TuningProblem
-from .search_space import SearchSpace  # noqa: F401  (its former home)
+from .search_space import SearchSpace
+
+__all__ = ["SearchSpace", "penalised", "refine_derivative_free", "run_differential_evolution"]   # SearchSpace: its former home
 
 
 def penalised(ev, penalty: float) -> np.ndarray:

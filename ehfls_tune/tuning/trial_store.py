@@ -1,4 +1,9 @@
-"""Batched trial writes: one storage transaction per batch instead of one per attribute.
+"""What a trial records, and batched trial writes: one storage transaction per batch
+instead of one per attribute.
+
+A trial's record (objectives, per-scenario metrics, origin, evaluation time) is one user
+attribute (:data:`RECORD_ATTR`), its constraint values Optuna's constraint list
+(:data:`CONSTRAINTS_KEY`, in the order of the study's constraint objects).
 
 Optuna's RDB storage commits every ``set_trial_*`` call and every ``add_trial`` on its own
 and builds every row through the ORM (≈ 15–40 ms per trial on SQLite WAL on this shared
@@ -10,13 +15,37 @@ public API, trial by trial.
 
 from __future__ import annotations
 
-from typing import Any
+import json
+from typing import TYPE_CHECKING, Any
 
+import numpy as np
 import optuna
 from optuna.trial import FrozenTrial
 
+from .storage import with_retries
+
+if TYPE_CHECKING:
+    from .problem import TuningProblem
+
 #: Optuna's (and optuna-dashboard's) system attribute holding a trial's constraint list
 CONSTRAINTS_KEY = "constraints"
+
+#: one user attribute per trial holds everything the toolkit records (one storage write)
+RECORD_ATTR = "ehfls"
+
+
+def trial_record(trial: optuna.trial.FrozenTrial) -> dict:
+    """What the toolkit recorded on a trial: objectives, per_scenario, origin, eval_s
+    (empty for a trial that never finished an evaluation; constraints: :func:`constraints_of`)."""
+    rec = trial.user_attrs.get(RECORD_ATTR)
+    return rec if rec is not None else trial.user_attrs   # studies written before 0.1.0 final
+
+
+def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
+    """Constraint values (g ≤ 0 feasible) recorded on a trial (studies before 0.2 kept
+    them in the record)."""
+    g = trial.system_attrs.get(CONSTRAINTS_KEY)
+    return list(g) if g is not None else list(trial_record(trial).get("constraints", [1.0]))
 
 
 def _rdb_backend(study: optuna.Study):
@@ -44,8 +73,6 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
             study.add_trial(t)
             numbers.append(study.get_trials(deepcopy=False)[-1].number)
         return numbers
-    import json
-
     from optuna.distributions import check_distribution_compatibility, distribution_to_json, json_to_distribution
     from optuna.storages._rdb import models
     from optuna.storages._rdb.storage import _create_scoped_session
@@ -106,3 +133,21 @@ def set_trial_attrs(study: optuna.Study, items: list[tuple[int, dict[str, Any], 
                 backend._set_trial_attr_without_commit(session, models.TrialUserAttributeModel, tid, k, v)
             for k, v in system.items():
                 backend._set_trial_attr_without_commit(session, models.TrialSystemAttributeModel, tid, k, v)
+
+
+def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, origin: str,
+                  extra: list[dict] | None = None, evaluation=None) -> list[int]:
+    """Record externally found candidates (local refinements, SciPy) as COMPLETE trials,
+    scored on the exact simulator (``evaluation`` if already computed for X)."""
+    ev = evaluation if evaluation is not None else problem.evaluate(X)
+    dists = problem.space.distributions()
+    new = []
+    for i in range(len(X)):
+        params = problem.space.clip_params(X[i], dists)
+        attrs = {"objectives": [float(v) for v in ev.F[i]], "per_scenario": ev.per_scenario(i),
+                 "origin": origin, **(extra[i] if extra else {})}
+        new.append(optuna.trial.create_trial(
+            params=params, distributions=dists, values=[float(v) for v in ev.F[i]],
+            user_attrs={RECORD_ATTR: json.loads(json.dumps(attrs, default=float))},
+            system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}))
+    return with_retries(lambda: add_finished_trials(study, new), "store the trials")

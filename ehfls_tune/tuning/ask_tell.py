@@ -1,0 +1,144 @@
+"""The batched Optuna search loop: ask a batch, evaluate it in one simulator call, tell it.
+
+Each batch of ``optimizer.batch_size`` trials is asked from the sampler, claimed against
+the budget (:mod:`.budget`), evaluated by one :meth:`TuningProblem.evaluate` call under a
+heartbeat (:mod:`.storage`) and told back; its records and constraints go to the storage
+in one transaction (:mod:`.trial_store`).  Optuna's CMA-ES does not take constraints, so
+it minimises the penalised objective instead (:func:`.constraints.penalised`; the raw
+objective is kept in the trial's record).  Ctrl-C: :mod:`.interrupt`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import optuna
+from optuna.trial import TrialState
+
+from .budget import claim_budget, n_complete
+from .constraints import penalised
+from .interrupt import StopFlag, evaluate_abandonable
+from .problem import TuningProblem
+from .storage import Heartbeat, with_retries
+from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR, constraints_of, set_trial_attrs, trial_record
+
+
+@dataclass
+class RunReport:
+    study: optuna.Study
+    n_new: int
+    wall_s: float
+    interrupted: bool = False
+
+
+def suggest(trial: optuna.Trial, problem: TuningProblem) -> np.ndarray:
+    return problem.space.suggest(trial)
+
+
+def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, progress: bool = True,
+                origin: str = "optuna", poll_s: float = 1.0) -> RunReport:
+    """Ask/evaluate/tell batches until the study holds ``n_trials`` complete trials.
+
+    Safe with several workers on one storage (see :func:`.budget.claim_budget`); trials of dead workers
+    are failed through Optuna's heartbeat (``fail_stale_trials``) and replaced.  SIGINT
+    finishes the current batch and returns (``interrupted``); a second SIGINT abandons
+    the batch (its trials are told FAIL) and re-raises.
+    """
+    spec = problem.spec
+    start = time.perf_counter()
+    todo = max(0, n_trials - with_retries(lambda: n_complete(study), "read the trials"))
+    bar = None
+    if progress and todo:
+        from tqdm import tqdm
+        bar = tqdm(total=todo, unit="trial", desc=spec.name, dynamic_ncols=True)
+        from ..sim.engine import needs_compiling
+        if needs_compiling():
+            bar.set_postfix_str("compiling, first run only")
+            bar.refresh()
+    done = 0
+    penalise = spec.optimizer.sampler == "cmaes"
+    interrupted = False
+    with StopFlag() as stop:
+        try:
+            while True:
+                with_retries(lambda: optuna.storages.fail_stale_trials(study), "check heartbeats")
+                trials_now = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
+                complete = sum(t.state == TrialState.COMPLETE for t in trials_now)
+                running = sum(t.state == TrialState.RUNNING for t in trials_now)
+                if complete >= n_trials:
+                    break
+                if stop.requested:
+                    interrupted = True
+                    break
+                free = n_trials - complete - running
+                if free <= 0:            # other workers hold the remaining slots
+                    time.sleep(poll_s)
+                    continue
+                n = min(spec.optimizer.batch_size, free)
+                asked: list = []
+                try:
+                    for _ in range(n):
+                        asked.append(with_retries(study.ask, "ask for a trial"))
+                        stop.check()
+                        if stop.requested:   # Ctrl-C while asking: this batch is what was asked
+                            break
+                    trials = claim_budget(study, asked, n_trials)
+                    if trials:
+                        done += _evaluate_and_tell(problem, study, trials, origin, penalise, stop)
+                except BaseException as exc:   # never leave RUNNING trials behind
+                    _fail_unfinished(study, asked, exc)
+                    raise
+                if not trials:
+                    continue
+                if bar is not None:
+                    bar.update(min(len(trials), bar.total - bar.n))
+                    best = best_feasible_value(study)
+                    if best is not None:
+                        bar.set_postfix_str(f"best {problem.objective_names[0]}={best:.4g}")
+        finally:
+            if bar is not None:
+                bar.close()
+    return RunReport(study, done, time.perf_counter() - start, interrupted)
+
+
+def _fail_unfinished(study: optuna.Study, trials: list, exc: BaseException) -> None:
+    """Tell FAIL every trial of ``trials`` still RUNNING (best effort: the original error wins)."""
+    reason = f"{type(exc).__name__}: {exc}".strip().splitlines()[0][:500] if str(exc) else type(exc).__name__
+    storage = study._storage
+    for t in trials:
+        try:   # one transaction per trial; a trial already told raises and is skipped
+            if storage.set_trial_state_values(t._trial_id, TrialState.FAIL):
+                storage.set_trial_system_attr(t._trial_id, "ehfls_error", reason)
+        except Exception:  # noqa: BLE001 - finished already, or storage gone (heartbeat fails them)
+            pass
+
+
+def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list, origin: str,
+                       penalise: bool, stop=None) -> int:
+    spec = problem.spec
+    t0 = time.perf_counter()
+    with Heartbeat(study, [t._trial_id for t in trials]):
+        X = np.vstack([suggest(t, problem) for t in trials])
+        ev = evaluate_abandonable(problem, X, stop)
+    dt = (time.perf_counter() - t0) / len(trials)
+    items = [(t._trial_id, {RECORD_ATTR: {"objectives": [float(v) for v in ev.F[i]],
+                                          "per_scenario": ev.per_scenario(i), "origin": origin, "eval_s": dt}},
+              {CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}) for i, t in enumerate(trials)]
+    with_retries(lambda: set_trial_attrs(study, items), "tell")
+    # Optuna's CMA-ES ignores constraints: the penalty stands in
+    penalised_f = penalised(ev.F[:, 0], ev.G, spec.optimizer.penalty) if penalise else None
+    for i, t in enumerate(trials):
+        f = [float(v) for v in ev.F[i]]
+        if penalise:
+            f = [float(penalised_f[i])]
+        with_retries(lambda t=t, f=f: study.tell(t, f if len(f) > 1 else f[0]), "tell")
+    return len(trials)
+
+
+def best_feasible_value(study: optuna.Study) -> float | None:
+    vals = [trial_record(t)["objectives"][0] for t in study.get_trials(deepcopy=False)
+            if t.state == optuna.trial.TrialState.COMPLETE and "objectives" in trial_record(t)
+            and all(g <= 0 for g in constraints_of(t))]
+    return min(vals) if vals else None

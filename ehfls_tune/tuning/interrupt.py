@@ -1,0 +1,75 @@
+"""Ctrl-C during a search: the first SIGINT finishes the current batch, the second abandons it.
+
+:class:`StopFlag` is the SIGINT handler the search loops poll; :func:`evaluate_abandonable`
+runs a batch's evaluation in a helper thread so that the second SIGINT stops it at once.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+
+import numpy as np
+
+from .problem import TuningProblem
+
+
+class StopFlag:
+    """First SIGINT: finish the current batch, then stop.  Second: abandon the batch."""
+
+    def __init__(self):
+        self.requested = False
+        self.abandon = False      # second SIGINT seen
+        self.waiting = False      # main thread only waits for the evaluation: safe to raise at once
+        self._old = None
+
+    def _handler(self, signum, frame):
+        if self.requested:
+            self.abandon = True
+            if self.waiting:      # never inside a storage call: no trial half-created
+                raise KeyboardInterrupt
+            return
+        self.requested = True
+
+    def check(self):
+        """Raise KeyboardInterrupt if a second SIGINT arrived (called between storage calls)."""
+        if self.abandon:
+            raise KeyboardInterrupt
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+
+
+def evaluate_abandonable(problem: TuningProblem, X: np.ndarray, stop=None):
+    """``problem.evaluate(X)`` in a helper thread while the main thread waits, so that a
+    second Ctrl-C (raised by :class:`StopFlag` in the main thread) abandons the batch at
+    once instead of after the compiled call returns."""
+    if stop is None or threading.current_thread() is not threading.main_thread():
+        return problem.evaluate(X)
+    box: dict = {}
+
+    def work():
+        try:
+            box["ev"] = problem.evaluate(X)
+        except BaseException as exc:  # noqa: BLE001 - handed to the main thread
+            box["exc"] = exc
+
+    th = threading.Thread(target=work, name="ehfls-evaluate", daemon=True)
+    stop.check()
+    th.start()
+    stop.waiting = True
+    try:
+        while th.is_alive():
+            th.join(0.05)
+    finally:
+        stop.waiting = False
+    stop.check()
+    if "exc" in box:
+        raise box["exc"]
+    return box["ev"]
