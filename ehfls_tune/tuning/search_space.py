@@ -56,7 +56,8 @@ class SearchSpace:
     def to_gains(self, Z: np.ndarray) -> np.ndarray:
         """Search coordinates (n, d) → gain values (n, d), clipped to the box."""
         Z = np.clip(np.atleast_2d(Z), self.lo, self.hi)
-        return np.where(self.log, 10.0 ** Z, Z)
+        with np.errstate(over="ignore"):      # 10 ** z of linear gains, not taken
+            return np.where(self.log, 10.0 ** Z, Z)
 
     def to_search(self, X: np.ndarray) -> np.ndarray:
         """Gain values (n, d) → search coordinates (n, d)."""
