@@ -12,11 +12,13 @@ import math
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
+from pydantic import ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from ..control import get_controller
-from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SENSORS, Scenario, Uncertainty
+from ..model.scenarios import Scenario
 from .labels import METRICS as METRIC_TABLE
+from .scenario_spec import UNCERTAIN_PARAMETERS, ScenarioSpec, UncertaintySpec  # noqa: F401  (their former home)
+from .spec_checks import StrictModel as _Strict
 
 METRICS = tuple(METRIC_TABLE)
 AGGREGATES = ("mean", "worst", "cvar")
@@ -31,76 +33,12 @@ class StudyError(ValueError):
     """A study file that cannot be used (one line: file, key, allowed)."""
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _no_bool_numbers(cls, data):   # strict types: YAML true/false is not a number
-        from .spec_checks import bool_where_number
-
-        return bool_where_number(cls, data)
-
-
 class GainRange(_Strict):
     """Search range of one tuned gain (defaults: the controller's gain space)."""
 
     low: float | None = Field(None, gt=0)
     high: float | None = Field(None, gt=0)
     log: bool | None = None
-
-
-#: parameters a range may name: the four uncertain ones and the valve's rated flow
-UNCERTAIN_PARAMETERS = tuple(DEFAULT_UNCERTAINTY) + ("rated_flow_m3_per_s",)
-
-
-class UncertaintySpec(_Strict):
-    n_plants: int = Field(32, ge=1, le=4096)
-    seed: int = Field(0, ge=0, le=2**31 - 1)
-    include_nominal: bool = False
-    ranges: dict[str, tuple[float, float]] | None = None
-    from_plant: bool = Field(False, description="ranges from the study's plant file (95 % intervals)")
-
-    @field_validator("ranges")
-    @classmethod
-    def _known(cls, v):
-        if v is None:
-            return v
-        for name, (lo, hi) in v.items():
-            if name not in UNCERTAIN_PARAMETERS:
-                raise ValueError(f"unknown parameter {name!r}; allowed: {', '.join(UNCERTAIN_PARAMETERS)}")
-            if not (0 < lo <= hi and math.isfinite(hi)):
-                raise ValueError(f"range of {name} must satisfy 0 < low <= high, got [{lo}, {hi}]")
-        return v
-
-
-class ScenarioSpec(_Strict):
-    name: str | None = None
-    reference: Literal[REFERENCES] = "sine"  # type: ignore[valid-type]
-    disturbance: Literal[DISTURBANCES] = "none"  # type: ignore[valid-type]
-    sensors: Literal[SENSORS] = "ideal"  # type: ignore[valid-type]
-    seed: int = Field(0, ge=0, le=2**31 - 1)
-    reference_file: str | None = None
-    disturbance_file: str | None = None
-    uncertainty: UncertaintySpec | None = None
-
-    def build(self, duration_s: float, base: Path, plant_ranges: tuple | None = None) -> Scenario:
-        """The scenario; ``plant_ranges`` (name, low, high factors) serve ``from_plant``."""
-        unc = None
-        if self.uncertainty is not None:
-            u = self.uncertainty
-            if u.from_plant and plant_ranges is None:
-                raise ValueError("uncertainty.from_plant needs the study's plant: PLANT.yaml")
-            ranges = ({k: (a, b) for k, a, b in plant_ranges} if u.from_plant
-                      else u.ranges if u.ranges is not None else DEFAULT_UNCERTAINTY)
-            unc = Uncertainty(n_plants=u.n_plants, seed=u.seed, include_nominal=u.include_nominal,
-                              ranges=tuple((k, float(a), float(b)) for k, (a, b) in ranges.items()))
-
-        def resolve(p):
-            return None if p is None else str((base / p).resolve())
-        return Scenario(reference=self.reference, disturbance=self.disturbance, sensors=self.sensors,
-                        duration_s=duration_s, seed=self.seed, reference_file=resolve(self.reference_file),
-                        disturbance_file=resolve(self.disturbance_file), uncertainty=unc, name=self.name)
 
 
 class ObjectiveSpec(_Strict):

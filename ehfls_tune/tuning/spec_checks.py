@@ -16,7 +16,7 @@ import types
 import typing
 from pathlib import Path
 
-from pydantic import BaseModel
+from pydantic import BaseModel, ConfigDict, model_validator
 
 FILE_KEYS = ("reference_file", "disturbance_file")
 
@@ -67,6 +67,17 @@ def bool_where_number(model: type[BaseModel], data):
                     raise ValueError(f"{hit}: got a boolean (true/false); allowed: a number")
                 break
     return data
+
+
+class StrictModel(BaseModel):
+    """Base of the study-file models: unknown keys refused, frozen, no booleans for numbers."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bool_numbers(cls, data):   # strict types: YAML true/false is not a number
+        return bool_where_number(cls, data)
 
 
 # ---------------------------------------------------------------- finite numbers
