@@ -6,11 +6,13 @@ import casadi as ca
 import numpy as np
 import optuna
 
+from ehfls_tune.sim.simulate import METRIC_NAMES
 from ehfls_tune.tuning.constraints import (Diverged, MetricBound, QMargin, SampledData, constraint_names, penalised,
                                            study_constraints, violation)
+from ehfls_tune.tuning.labels import FIELDS, METRIC_FIELDS
 from ehfls_tune.tuning.problem import TuningProblem
 from ehfls_tune.tuning.search_space import SearchSpace
-from ehfls_tune.tuning.spec import StudySpec
+from ehfls_tune.tuning.spec import CONSTRAINTS, METRICS, StudySpec
 
 SPEC = {
     "name": "space",
@@ -107,3 +109,9 @@ def test_one_penalty_equals_the_scalar_formula():
     assert np.isnan(penalised(np.array([1.0, 2.0]), G, 10.0)[0])
     assert penalised(np.array([1.0, 2.0]), G, 10.0)[1] == 2.0
     assert list(violation(G)) == [np.inf, 0.0]
+
+
+def test_one_table_of_metrics():
+    assert tuple(METRIC_FIELDS.values()) == METRIC_NAMES          # the simulator's metric fields, in order
+    assert METRICS == tuple(METRIC_FIELDS) and {FIELDS[f] for f in METRIC_NAMES} == set(METRICS)
+    assert set(CONSTRAINTS) == {"q_margin", "sampled_data", *METRICS}
