@@ -1,9 +1,10 @@
 """All stability checks of one gain set in one JSON-ready dict (``ehfls-tune check``).
 
 * RASMC only: the continuous-time Q-matrix margin (docs/model.md §5, paper eq. 49–51) by
-  eigenvalues and by the LMI (:mod:`ehfls_tune.stability.q_matrix`).
+  eigenvalues (:mod:`ehfls_tune.stability.q_matrix`) and by the LMI
+  (:mod:`ehfls_tune.stability.q_lmi`).
 * Every controller: the sampled-data certificate of the 1 kHz loop
-  (:mod:`ehfls_tune.stability.sampled_data`): spectral radii of the linearised
+  (:mod:`ehfls_tune.stability.certificate`): spectral radii of the linearised
   one-sample map over the parameter-box vertices × operating forces, and a common
   quadratic Lyapunov function (LMI).
 """
@@ -17,8 +18,9 @@ import numpy as np
 
 from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
-from .q_matrix import q_margin, q_margin_lmi
-from .sampled_data import sampled_data_certificate
+from .certificate import sampled_data_certificate
+from .q_lmi import q_margin_lmi
+from .q_matrix import q_margin
 
 __all__ = ["check_gains"]
 
@@ -44,7 +46,7 @@ def check_gains(controller: str, gains: Mapping[str, float],
     options : controller options.
     nominal : the controller's nominal plant (the uncertainty box is taken around it).
     lmi : also search the common quadratic Lyapunov function (≈ 0.1–0.5 s).
-    certificate_kwargs : passed to :func:`~ehfls_tune.stability.sampled_data.sampled_data_certificate`
+    certificate_kwargs : passed to :func:`~ehfls_tune.stability.certificate.sampled_data_certificate`
         (``operating_forces``, ``uncertainty``, ``n_sub``, ``rho``, …).
 
     Returns

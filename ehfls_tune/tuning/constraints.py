@@ -79,7 +79,7 @@ class SampledData(Constraint):
     description = "sampled-data certificate: spectral radius < 1"
 
     def evaluate(self, batch: Batch) -> np.ndarray:
-        from ..stability.sampled_data import certificate_constraint
+        from ..stability.batch_certificate import certificate_constraint
         return certificate_constraint(batch.controller, batch.gains, batch.options, batch.nominal)
 
 
