@@ -7,8 +7,8 @@ import numpy as np
 import optuna
 
 from ehfls_tune.sim.simulate import METRIC_NAMES
-from ehfls_tune.tuning.constraints import (Diverged, MetricBound, QMargin, SampledData, constraint_names, penalised,
-                                           study_constraints, violation)
+from ehfls_tune.tuning.constraints import (Diverged, MetricBound, QMargin, SampledData, constraint_names,
+                                           penalised, study_constraints, violation)
 from ehfls_tune.tuning.labels import FIELDS, METRIC_FIELDS
 from ehfls_tune.tuning.problem import TuningProblem
 from ehfls_tune.tuning.search_space import SearchSpace

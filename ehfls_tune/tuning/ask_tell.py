@@ -27,6 +27,8 @@ from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR, constraints_of, set_trial
 
 @dataclass
 class RunReport:
+    """What :func:`run_batches` did: trials this process completed, wall time [s], SIGINT."""
+
     study: optuna.Study
     n_new: int
     wall_s: float
@@ -34,6 +36,7 @@ class RunReport:
 
 
 def suggest(trial: optuna.Trial, problem: TuningProblem) -> np.ndarray:
+    """The tuned gain values the trial suggests (:meth:`.search_space.SearchSpace.suggest`)."""
     return problem.space.suggest(trial)
 
 

@@ -10,6 +10,7 @@ from .storage import with_retries
 
 
 def n_complete(study: optuna.Study) -> int:
+    """Number of COMPLETE trials in the study (every worker's)."""
     return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
 
 

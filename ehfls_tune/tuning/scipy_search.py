@@ -18,7 +18,8 @@ from .constraints import penalised as penalised_objective
 from .problem import TuningProblem
 from .search_space import SearchSpace
 
-__all__ = ["SearchSpace", "penalised", "refine_derivative_free", "run_differential_evolution"]   # SearchSpace: its former home
+#: SearchSpace: re-exported from its former home
+__all__ = ["SearchSpace", "penalised", "refine_derivative_free", "run_differential_evolution"]
 
 
 def penalised(ev, penalty: float) -> np.ndarray:

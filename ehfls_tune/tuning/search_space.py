@@ -114,7 +114,8 @@ class SearchSpace:
 
     def casadi_gains(self, z) -> dict:
         """Tuned gain name → expression of the CasADi search coordinates ``z``."""
-        return {n: (10 ** z[k] if log else z[k]) for k, (n, (_, _, log)) in enumerate(zip(self.names, self.bounds))}
+        return {n: (10 ** z[k] if log else z[k])
+                for k, (n, (_, _, log)) in enumerate(zip(self.names, self.bounds))}
 
     def gains_of_point(self, z) -> dict[str, float]:
         """Tuned gain name → value of one point of search coordinates, clipped to the bounds."""

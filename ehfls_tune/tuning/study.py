@@ -22,10 +22,10 @@ from .spec import StudySpec
 from .storage import GRACE_S, HEARTBEAT_S, StorageLost, default_storage, make_storage, with_retries
 from .trial_store import RECORD_ATTR, constraints_of, tell_external, trial_record
 
-__all__ = ["CONSTRAINT_NAMES_ATTR", "FILES_ATTR", "GRACE_S", "HASH_ATTR", "HEARTBEAT_S", "RECORD_ATTR", "SPEC_ATTR",
-           "RunReport", "StorageLost", "StudyMismatch", "best_feasible_value", "constraints_of", "default_storage",
-           "make_sampler", "make_storage", "n_complete", "open_study", "run_batches", "sampler_seed", "suggest",
-           "tell_external", "trial_record", "with_retries"]
+__all__ = ["CONSTRAINT_NAMES_ATTR", "FILES_ATTR", "GRACE_S", "HASH_ATTR", "HEARTBEAT_S", "RECORD_ATTR",
+           "SPEC_ATTR", "RunReport", "StorageLost", "StudyMismatch", "best_feasible_value", "constraints_of",
+           "default_storage", "make_sampler", "make_storage", "n_complete", "open_study", "run_batches",
+           "sampler_seed", "suggest", "tell_external", "trial_record", "with_retries"]
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 # we record heartbeats ourselves around each ask/tell batch (see _Heartbeat)
