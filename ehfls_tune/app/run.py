@@ -9,14 +9,16 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..tuning.ask_tell import run_batches
+from ..tuning.budget import n_complete
 from ..tuning.folder import (FolderError, check_folder_owner, check_study_name, folder_summary, results_path,
                              safe_url, seed_storage_from_folder)
 from ..tuning.problem import TuningProblem
 from ..tuning.quiet import quiet_optuna
 from ..tuning.runner import WorkerError, check_concurrent_storage, run_local_workers, stored_trials, up_to_date
 from ..tuning.spec import ComparisonSpec, StudySpec, load_study_file
-from ..tuning.storage import check_storage_url
-from ..tuning.study import default_storage, n_complete, open_study, run_batches
+from ..tuning.storage import check_storage_url, default_storage
+from ..tuning.study import open_study
 from .results_writer import write_results
 
 

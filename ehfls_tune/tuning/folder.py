@@ -246,12 +246,10 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
     import optuna
     from optuna.trial import TrialState
 
-    from .study import RECORD_ATTR
-    from .trial_store import CONSTRAINTS_KEY
+    from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR
 
     df = read_trials_csv(out / "trials.csv").sort_values("number")
-    dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
-             for n, (lo, hi, log) in zip(problem.names, problem.bounds)}
+    dists = problem.space.distributions()
     objectives, constraints = problem.objective_names, problem.constraint_names
     per_cols = [c for c in df.columns if "@" in str(c)]
     trials = []

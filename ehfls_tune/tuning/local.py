@@ -19,7 +19,8 @@ import optuna
 import pandas as pd
 
 from .problem import TuningProblem
-from .study import n_complete, tell_external
+from .budget import n_complete
+from .trial_store import tell_external
 
 LOCAL_RUNS_ATTR = "ehfls_local_runs"
 
@@ -81,9 +82,7 @@ def feasible_along_segment(problem: TuningProblem, start: dict, end: dict, n_bis
                            ) -> tuple[dict, float, float]:
     """Largest t in [0, 1] (bisection in search coordinates) whose point on the segment
     start → end is feasible on the exact simulator; returns (gains, t, objective)."""
-    from .scipy_search import SearchSpace
-
-    space = SearchSpace(problem)
+    space = problem.space
     z0 = space.to_search(np.array([[start[k] for k in problem.names]]))[0]
     z1 = space.to_search(np.array([[end[k] for k in problem.names]]))[0]
     lo, hi = 0.0, 1.0
