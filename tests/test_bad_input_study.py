@@ -7,6 +7,7 @@ leave the files already stored (a results folder made once per module) byte-iden
 from __future__ import annotations
 
 import copy
+import gc
 import hashlib
 import shutil
 from pathlib import Path
@@ -36,6 +37,7 @@ def world(tmp_path_factory):
     study.write_text(yaml.safe_dump(BASE))
     r = CliRunner().invoke(main, ["run", str(study), "--results-dir", str(root / "res"), "--quiet"])
     assert r.exit_code == 0, r.output
+    gc.collect()    # close the run's SQLite connection now (WAL checkpoint), not inside a later case
     return root
 
 
