@@ -276,7 +276,9 @@ def _wait_running(url, name, timeout=120):
 
 
 def test_second_ctrl_c_abandons_the_batch_at_once(tmp_path):
-    d = study_doc(name="dlc", n_trials=64, batch=64, duration_s=30.0,
+    # one batch of 128 × 2 × 600 s (several seconds of engine time even on an idle machine,
+    # so both signals arrive inside it)
+    d = study_doc(name="dlc", n_trials=128, batch=128, duration_s=600.0,
                   scenarios=[{"reference": "sine"}, {"reference": "sine", "disturbance": "step"}])
     p = write(tmp_path, d)
     res = tmp_path / "res"
@@ -293,7 +295,7 @@ def test_second_ctrl_c_abandons_the_batch_at_once(tmp_path):
     dt = time.perf_counter() - t0
     err = proc.stderr.read()
     assert rc == 130 and "interrupted" in err and "Traceback" not in err, err
-    assert dt < 15, dt                               # the 64 × 2 × 30 s batch itself takes far longer
+    assert dt < 15, dt                               # the batch itself takes far longer
     assert all(t.state != TrialState.RUNNING for t in trials_of(url, "dlc"))
 
 
