@@ -1,39 +1,52 @@
 """The controller's valve command at one sample, for any backend.
 
-The sampled-data linearisation (numba and CasADi backends) and the smoothed CasADi
-rollout both run one closed-loop sample in Python; this is their one copy of the law
-dispatch (the compiled engine runs the same laws in its own lane loops).
+The sampled-data linearisation (numba and CasADi backends), the smoothed CasADi rollout
+and the C code generator run one closed-loop sample in Python; this is their one copy of
+law → valve inversion (the compiled engine runs the same functions in its lane loops).
 """
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Callable, Sequence
 
-from ..model.parameters import DPR, KF, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
+from ..model.parameters import DPR, PS, QR, UMAX
+from ..model.plant import flow_to_voltage
+from .controller import N_MEMORY
 
 
-def valve_command(kind: int, fns, x1, x2, x3, vd, ad, ref: Sequence, memory: Sequence,
+def valve_command(controller, bind: Callable, x1, x2, x3, vd, ad, ref: Sequence, memory: Sequence,
                   g: Sequence, nom: Sequence):
     """Valve command u_cmd [V] and the controller memory after this sample.
 
-    ``fns`` provides ``pi_law``, ``abc_law``, ``rasmc_law`` and ``flow_to_voltage`` (the
-    compiled functions or their :func:`~ehfls_tune.model.symbolic.symbolic` versions);
-    x1, x2, x3, vd, ad are the measured F, ẋ_p, P_L, ẋ_d, ẍ_d; ``ref`` = (F_r, Ḟ_r, F̈_r,
-    F_r'''); ``memory`` the controller memory (PI: Σe first; ABC: θ̂2, θ̂4, θ̂5; RASMC:
-    Υ̂1..3), returned with the same length; ``g`` the engine gain vector; ``nom`` the
-    nominal parameter vector.
+    ``controller`` a :class:`~ehfls_tune.control.controller.Controller`; ``bind`` maps a
+    registered model function to its backend version (identity for the compiled functions,
+    :func:`~ehfls_tune.model.symbolic.symbolic` for CasADi); x1, x2, x3, vd, ad are the
+    measured F, ẋ_p, P_L, ẋ_d, ẍ_d; ``ref`` = (F_r, Ḟ_r, F̈_r, F_r'''); ``memory`` the
+    controller memory (its ``n_memory`` states, or all :data:`N_MEMORY` slots), returned
+    with the same length; ``g`` the
+    engine gain vector; ``nom`` the nominal parameter vector.
     """
+    if isinstance(controller, int):      # TEMPORARY (until stability/ dispatches through the object)
+        return _valve_command_by_kind(controller, bind, x1, x2, x3, vd, ad, ref, memory, g, nom)
     fr, dfr, ddfr, dddfr = ref
-    if kind == 0:
-        ucmd, integral = fns.pi_law(x1, fr, memory[0], g[0], g[1])
-        return ucmd, (integral,) + tuple(memory[1:])
-    if kind == 1:
-        ql, m0, m1, m2, _, _, _ = fns.abc_law(
-            x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr, memory[0], memory[1], memory[2], *g[:11],
-            nom[KF], nom[TH1], nom[TH3], nom[TH6], nom[TS])
+    n = len(memory)
+    m = tuple(memory) + (0.0,) * (N_MEMORY - n)
+    out, m0, m1, m2, _ = bind(controller.law)(x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr,
+                                              m[0], m[1], m[2], g, nom)
+    if controller.inverts_valve:
+        out = bind(flow_to_voltage)(out, x3, nom[QR], nom[UMAX], nom[PS], nom[DPR])
+    return out, (m0, m1, m2)[:n]
+
+
+
+def _valve_command_by_kind(kind, fns, x1, x2, x3, vd, ad, ref, memory, g, nom):
+    """TEMPORARY: the old (kind, function table) call of stability/, until it is moved over."""
+    from .registry import get_controller
+
+    if hasattr(fns.flow_to_voltage, "py_func"):        # the compiled functions
+        def bind(f):
+            return f
     else:
-        ql, m0, m1, m2, _ = fns.rasmc_law(
-            x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr, memory[0], memory[1], memory[2], *g[:10],
-            nom[KF], nom[TH1], nom[TH2], nom[TH3], nom[TH4], nom[TH5], nom[TH6], nom[TS])
-    ucmd = fns.flow_to_voltage(ql, x3, nom[QR], nom[UMAX], nom[PS], nom[DPR])
-    return ucmd, (m0, m1, m2)
+        from ..model.symbolic import symbolic as bind
+    return valve_command(get_controller(("pi", "abc", "rasmc")[kind]), bind, x1, x2, x3, vd, ad,
+                         ref, memory, g, nom)

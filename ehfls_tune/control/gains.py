@@ -52,10 +52,10 @@ class OptionSpec:
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """A controller's name, engine kind, gain space, options and presets."""
+    """A controller's name, gain space, options and presets (the law and its treatment:
+    :class:`~ehfls_tune.control.controller.Controller`)."""
 
     name: str
-    kind: int
     title: str
     gains: tuple[GainSpec, ...]
     options: tuple[OptionSpec, ...] = ()

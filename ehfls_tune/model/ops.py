@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+import uuid
 from pathlib import Path
 
 import numba
@@ -40,14 +41,28 @@ numba.config.CACHE_DIR = _cache_dir()
 MODEL_FUNCTIONS: dict[str, object] = {}
 
 
+def stable_dispatcher(dispatcher, name: str):
+    """Give a fresh numba dispatcher a uuid derived from ``name`` (returns it).
+
+    A kernel built as a closure over controller functions (:func:`ehfls_tune.sim.engine.kernel_for`)
+    is cached on disk under a hash of its pickled closure variables; a dispatcher pickles
+    with its uuid, random per process unless set here, so without it every process would
+    recompile.  ``name`` must be unique per function (qualified name, plus what a
+    factory closes over).
+    """
+    dispatcher._set_uuid(str(uuid.uuid5(uuid.NAMESPACE_URL, "ehfls_tune:" + name)))
+    return dispatcher
+
+
 def model_function(func):
     """Compile an equation function for the engine and register its Python source.
 
     The returned numba dispatcher is callable from Python (floats) and from other
     compiled code; ``dispatcher.py_func`` is the original function.
     """
-    MODEL_FUNCTIONS[f"{func.__module__}.{func.__name__}"] = func
-    return njit(cache=True, error_model="numpy", inline="always")(func)
+    name = f"{func.__module__}.{func.__name__}"
+    MODEL_FUNCTIONS[name] = func
+    return stable_dispatcher(njit(cache=True, error_model="numpy", inline="always")(func), name)
 
 
 @model_function

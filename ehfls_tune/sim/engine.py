@@ -8,7 +8,15 @@ machine pays for it.
 Per sample k (t_k = k·T_s): check divergence and gather the lane's inputs (scalar
 loop), then measure, score, run the controller law, saturate and hold u (ZOH), then
 integrate plant + disturbance actuator with ``n_sub`` RK4 substeps to t_{k+1} (both
-branch-free lane loops, vectorised).
+branch-free lane loops, vectorised).  The pieces of the sample and the initial state are
+the registered functions of :mod:`.sample`, shared with every other backend.
+
+The kernel is built per controller by :func:`kernel_for`, as closures over the
+controller's law and initial memory: a controller registered at runtime runs without
+an edit here.  numba caches closures on disk under a hash of the pickled closure
+variables; every dispatcher involved has a deterministic uuid
+(:func:`~ehfls_tune.model.ops.stable_dispatcher`), so a second process loads the machine
+code instead of compiling it.
 """
 
 from __future__ import annotations
@@ -18,11 +26,12 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..control.laws import abc_law, pi_law, rasmc_law
-from ..model.ops import clip
+from ..model.ops import clip, stable_dispatcher
 from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5,
                                 TH6, TS, UMAX)
 from ..model.plant import disturbance_accel, flow_to_voltage, rk4_substep
+from ..model.symbolic import registered_name
+from .sample import computation_delay, finite_command, initial_plant_state
 
 LANES = 16
 N_GAINS_MAX = 12
@@ -51,7 +60,14 @@ R_NOISE = R_FR + 4                        # 5 rows, channels as in Instances.noi
 N_WORK = R_NOISE + 19
 
 
-@njit(cache=True, error_model="numpy")
+def _compiled(name: str, **options):
+    """numba ``njit(cache=True, error_model="numpy", **options)`` with a stable uuid."""
+    def wrap(func):
+        return stable_dispatcher(njit(cache=True, error_model="numpy", **options)(func), name)
+    return wrap
+
+
+@_compiled("ehfls_tune.sim.engine._integrate_lanes")
 def _integrate_lanes(W, n_sub, dt):
     """Advance every lane of the block by n_sub RK4 substeps of dt [s]."""
     L = LANES
@@ -71,7 +87,7 @@ def _integrate_lanes(W, n_sub, dt):
             W[R_VD * L + l] = vd
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@_compiled("ehfls_tune.sim.engine._measure", inline="always")
 def _measure(W, l):
     """Measured signals of lane l (docs/model.md §2.3): F (quantised if the ADC step is > 0), P_L,
     ẋ_p, ẋ_d and ẍ_d, each plus its noise sample."""
@@ -94,214 +110,243 @@ def _measure(W, l):
     return f_m, p_m, v_m, vd_m, adm
 
 
-@njit(cache=True, error_model="numpy")
-def _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr, ts):
-    """Sample k for every lane of the block: measure, controller law, score, saturate
-    and hold u.  The lane loops have no control flow that LLVM cannot turn into
-    selects, so they vectorise like the RK4 loop."""
+@_compiled("ehfls_tune.sim.engine._lane_gains", inline="always")
+def _lane_gains(W, l):
+    """The engine gain vector of lane l (N_GAINS_MAX entries; a law reads its own)."""
     L = LANES
-    C0, C1, C2 = R_CS * L, (R_CS + 1) * L, (R_CS + 2) * L
-    if kind == 0:
+    return (W[R_G * L + l], W[(R_G + 1) * L + l], W[(R_G + 2) * L + l], W[(R_G + 3) * L + l],
+            W[(R_G + 4) * L + l], W[(R_G + 5) * L + l], W[(R_G + 6) * L + l], W[(R_G + 7) * L + l],
+            W[(R_G + 8) * L + l], W[(R_G + 9) * L + l], W[(R_G + 10) * L + l], W[(R_G + 11) * L + l])
+
+
+@_compiled("ehfls_tune.sim.engine._parameter_tuple", inline="always")
+def _parameter_tuple(p):
+    """The nominal parameter vector as a tuple (passed by value: no aliasing with W)."""
+    return (p[KF], p[TH1], p[TH2], p[TH3], p[TH4], p[TH5], p[TH6], p[QR], p[UMAX], p[PS],
+            p[DPR], p[OMEGA_D], p[TS])
+
+
+class EngineKernel:
+    """The compiled kernel of one controller: ``kernel(gains, run_cand, …)`` is
+    :func:`run_kernel`'s signature; ``run_kernel`` the numba dispatcher."""
+
+    def __init__(self, name: str, run_kernel):
+        self.name = name
+        self.run_kernel = run_kernel
+
+    def __call__(self, *args):
+        return self.run_kernel(*args)
+
+
+_KERNELS: dict[tuple, EngineKernel] = {}
+
+
+def _kernel_tag(controller) -> str:
+    law = registered_name(controller.law) or controller.law.__qualname__
+    init = registered_name(controller.initial_memory) or controller.initial_memory.__qualname__
+    return f"{controller.name}|{law}|{init}|{controller.output}"
+
+
+def kernel_for(controller) -> EngineKernel:
+    """The engine kernel of ``controller`` (built once per process; machine code cached
+    on disk, keyed by the controller's law and initial-memory functions)."""
+    key = (controller.name, id(controller.law), id(controller.initial_memory), controller.output)
+    kernel = _KERNELS.get(key)
+    if kernel is None:
+        kernel = _KERNELS[key] = EngineKernel(controller.name, _build_kernel(
+            controller.law, controller.initial_memory, controller.inverts_valve, _kernel_tag(controller)))
+    return kernel
+
+
+def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
+    """numba closures of the lane functions over one controller's law and initial memory."""
+    def compiled(func, **options):
+        return _compiled(f"ehfls_tune.sim.engine.kernel_for[{tag}].{func.__name__}", **options)(func)
+
+    def _control_lanes(W, k, nom):
+        """Sample k for every lane of the block: measure, controller law, score, saturate
+        and hold u.  The lane loops have no control flow that LLVM cannot turn into
+        selects, so they vectorise like the RK4 loop."""
+        L = LANES
+        C0, C1, C2 = R_CS * L, (R_CS + 1) * L, (R_CS + 2) * L
+        umax = nom[UMAX]
         for l in range(L):
             f_m, p_m, v_m, vd_m, adm = _measure(W, l)
-            ucmd, W[C0 + l] = pi_law(f_m, W[R_FR * L + l], W[C0 + l],
-                                     W[R_G * L + l], W[(R_G + 1) * L + l])
-            W[R_UCMD * L + l] = ucmd
-            W[R_AUX * L + l] = W[C0 + l]
-    elif kind == 1:
-        for l in range(L):
-            f_m, p_m, v_m, vd_m, adm = _measure(W, l)
-            ql, W[C0 + l], W[C1 + l], W[C2 + l], z1, z2, z3 = abc_law(
+            out, W[C0 + l], W[C1 + l], W[C2 + l], W[R_AUX * L + l] = law(
                 f_m, v_m, p_m, vd_m, adm, W[R_FR * L + l], W[(R_FR + 1) * L + l],
                 W[(R_FR + 2) * L + l], W[(R_FR + 3) * L + l], W[C0 + l], W[C1 + l], W[C2 + l],
-                W[R_G * L + l], W[(R_G + 1) * L + l], W[(R_G + 2) * L + l],
-                W[(R_G + 3) * L + l], W[(R_G + 4) * L + l], W[(R_G + 5) * L + l],
-                W[(R_G + 6) * L + l], W[(R_G + 7) * L + l], W[(R_G + 8) * L + l],
-                W[(R_G + 9) * L + l], W[(R_G + 10) * L + l], kf, th1, th3, th6, ts)
-            W[R_QL * L + l] = ql
-            W[R_PM * L + l] = p_m
-            W[R_AUX * L + l] = z3
-    else:
-        for l in range(L):
-            f_m, p_m, v_m, vd_m, adm = _measure(W, l)
-            ql, W[C0 + l], W[C1 + l], W[C2 + l], sigma = rasmc_law(
-                f_m, v_m, p_m, vd_m, adm, W[R_FR * L + l], W[(R_FR + 1) * L + l],
-                W[(R_FR + 2) * L + l], W[(R_FR + 3) * L + l], W[C0 + l], W[C1 + l], W[C2 + l],
-                W[R_G * L + l], W[(R_G + 1) * L + l], W[(R_G + 2) * L + l],
-                W[(R_G + 3) * L + l], W[(R_G + 4) * L + l], W[(R_G + 5) * L + l],
-                W[(R_G + 6) * L + l], W[(R_G + 7) * L + l], W[(R_G + 8) * L + l],
-                W[(R_G + 9) * L + l], kf, th1, th2, th3, th4, th5, th6, ts)
-            W[R_QL * L + l] = ql
-            W[R_PM * L + l] = p_m
-            W[R_AUX * L + l] = sigma
-    if kind != 0:
-        # Valve inversion in its own loop: its sqrt(max(x, floor)) stays a libm call
-        # (errno) that LLVM cannot vectorise, and would stop the law loop vectorising.
-        for l in range(L):
-            W[R_UCMD * L + l] = flow_to_voltage(W[R_QL * L + l], W[R_PM * L + l],
-                                                qr, umax, ps, dpr)
-    for l in range(L):
-        alive = W[R_DIV * L + l] == 0.0
-        # --- score (true force at t_k)
-        e = W[R_FR * L + l] - W[R_X1 * L + l]
-        sse, peak = W[R_SSE * L + l], W[R_PEAK * L + l]
-        W[R_SSE * L + l] = sse + e * e if alive else sse
-        W[R_PEAK * L + l] = max(peak, abs(e)) if alive else peak
-        # --- a non-finite command diverges the run (x − x == 0 only for finite x)
-        ucmd = W[R_UCMD * L + l]
-        bad = not (ucmd - ucmd == 0.0)
-        ucmd = 0.0 if bad else ucmd
-        W[R_UCMD * L + l] = ucmd
-        W[R_DIVK * L + l] = float(k) if (bad and alive) else W[R_DIVK * L + l]
-        alive = alive and not bad
-        W[R_DIV * L + l] = 0.0 if alive else 1.0
-        nsat = W[R_NSAT * L + l]
-        W[R_NSAT * L + l] = nsat + 1.0 if (alive and abs(ucmd) >= umax) else nsat
-        # --- saturate, optional one-sample computation delay, chattering energy
-        u = clip(ucmd, -umax, umax)
-        pending = W[R_UPEND * L + l]
-        delayed = W[R_DELAY * L + l] == 1.0
-        W[R_UPEND * L + l] = u if delayed else pending
-        u = pending if delayed else u
-        du = u - W[R_UPREV * L + l]
-        chat = W[R_CHAT * L + l]
-        W[R_CHAT * L + l] = chat + du * du if (k > 0 and alive) else chat
-        W[R_UPREV * L + l] = u
-        W[R_U * L + l] = u
-
-
-@njit(cache=True, error_model="numpy")
-def _reset_lane(kind, nominal, W, l, f0):
-    """Initial state of lane l (force f0 at rest, the pressure that balances it) and
-    initial controller memory."""
-    L = LANES
-    W[R_X1 * L + l] = f0
-    W[R_X2 * L + l] = 0.0
-    W[R_X3 * L + l] = f0 / W[(R_P + TH1) * L + l] * W[(R_P + TH3) * L + l]
-    W[R_XD * L + l] = 0.0
-    W[R_VD * L + l] = 0.0
-    if kind == 1:  # ABC: parameter estimates start at their nominal values
-        W[R_CS * L + l] = nominal[TH2]
-        W[(R_CS + 1) * L + l] = nominal[TH4]
-        W[(R_CS + 2) * L + l] = nominal[TH5]
-    else:
-        W[R_CS * L + l] = 0.0
-        W[(R_CS + 1) * L + l] = 0.0
-        W[(R_CS + 2) * L + l] = 0.0
-
-
-@njit(cache=True, error_model="numpy")
-def _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
-               quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
-    L = LANES
-    n_runs = run_cand.size
-    inst = np.empty(L, np.int64)
-    ng = gains.shape[1]
-    W = np.zeros(N_WORK * L)      # the lane block, rows R_* above
-    for l in range(L):
-        r = min(b * L + l, n_runs - 1)   # a partial block repeats its last run
-        i = run_inst[r]
-        inst[l] = i
-        if k0 > 0:                       # resumed: the block's state is restored below
-            continue
-        for j in range(N_PARAMS):
-            W[(R_P + j) * L + l] = true_params[i, j]
-        for j in range(ng):
-            W[(R_G + j) * L + l] = gains[run_cand[r], j]
-        W[R_QUANT * L + l] = quant[i]
-        W[R_DELAY * L + l] = float(delay[i])
-        W[R_DIVK * L + l] = -1.0
-        _reset_lane(kind, nominal, W, l, ref[i, 0, 0])
-    if k0 > 0:
-        for j in range(N_WORK * L):
-            W[j] = state[b, j]
-    kf, th1, th2, th3 = nominal[KF], nominal[TH1], nominal[TH2], nominal[TH3]
-    th4, th5, th6 = nominal[TH4], nominal[TH5], nominal[TH6]
-    qr, umax, ps, dpr, ts = nominal[QR], nominal[UMAX], nominal[PS], nominal[DPR], nominal[TS]
-    dt = ts / n_sub
-    for k in range(k0, k1):
-        kt = k - k0               # column of this sample in the trace chunk
-        for l in range(L):
-            i = inst[l]
-            # --- divergence (docs/model.md §4): non-finite state or |F| > 10× reference peak
-            x1 = W[R_X1 * L + l]
-            bad = not (math.isfinite(x1) and math.isfinite(W[R_X2 * L + l])
-                       and math.isfinite(W[R_X3 * L + l]) and math.isfinite(W[R_CS * L + l])
-                       and math.isfinite(W[(R_CS + 1) * L + l])
-                       and math.isfinite(W[(R_CS + 2) * L + l]))
-            if bad or abs(x1) > thresh[i]:
-                if W[R_DIV * L + l] == 0.0:
-                    W[R_DIV * L + l] = 1.0
-                    W[R_DIVK * L + l] = k
-                _reset_lane(kind, nominal, W, l, ref[i, 0, 0])
-                W[R_UPEND * L + l] = 0.0
-                W[R_UPREV * L + l] = 0.0
-            # --- this sample's inputs from the lane's scenario instance
-            for j in range(4):
-                W[(R_FR + j) * L + l] = ref[i, j, k]
-            W[R_XC * L + l] = xc[i, k]
-            for j in range(5):
-                W[(R_NOISE + j) * L + l] = noise[i, j, k]
-            if want_trace:
-                r = b * L + l
-                if r < n_runs:   # state and controller memory the law sees at t_k
-                    trace[r, T_VEL, kt] = W[R_X2 * L + l]
-                    trace[r, T_PRES, kt] = W[R_X3 * L + l]
-                    trace[r, T_XD, kt] = W[R_XD * L + l]
-                    trace[r, T_VD, kt] = W[R_VD * L + l]
-                    trace[r, T_C0, kt] = W[R_CS * L + l]
-                    trace[r, T_C1, kt] = W[(R_CS + 1) * L + l]
-                    trace[r, T_C2, kt] = W[(R_CS + 2) * L + l]
-        # --- measure, score, controller law, saturate and hold u
-        _control_lanes(W, kind, k, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr, ts)
-        if want_trace:
+                _lane_gains(W, l), nom)
+            if flow_output:
+                W[R_QL * L + l] = out
+                W[R_PM * L + l] = p_m
+            else:
+                W[R_UCMD * L + l] = out
+        if flow_output:
+            # Valve inversion in its own loop: its sqrt(max(x, floor)) stays a libm call
+            # (errno) that LLVM cannot vectorise, and would stop the law loop vectorising.
             for l in range(L):
-                r = b * L + l
-                if r >= n_runs:
-                    continue
-                if W[R_DIV * L + l] != 0.0:   # a diverged lane only idles: no trace
-                    for c in range(N_TRACE):
-                        trace[r, c, kt] = np.nan
-                else:
-                    trace[r, T_FORCE, kt] = W[R_X1 * L + l]
-                    trace[r, T_REF, kt] = W[R_FR * L + l]
-                    trace[r, T_U, kt] = W[R_U * L + l]
-                    trace[r, T_UCMD, kt] = W[R_UCMD * L + l]
-                    trace[r, T_AUX, kt] = W[R_AUX * L + l]
-        # --- plant: n_sub RK4 substeps with u and x_c held (zero-order hold)
-        _integrate_lanes(W, n_sub, dt)
-    for j in range(N_WORK * L):
-        state[b, j] = W[j]
-    for l in range(L):
-        r = b * L + l
-        if r < n_runs:
-            metrics[r, M_SSE] = W[R_SSE * L + l]
-            metrics[r, M_PEAK] = W[R_PEAK * L + l]
-            metrics[r, M_CHATTER] = W[R_CHAT * L + l]
-            metrics[r, M_SAT] = W[R_NSAT * L + l]
-            metrics[r, M_DIVERGED] = W[R_DIV * L + l]
-            metrics[r, M_DIVERGED_K] = W[R_DIVK * L + l]
+                W[R_UCMD * L + l] = flow_to_voltage(W[R_QL * L + l], W[R_PM * L + l],
+                                                    nom[QR], umax, nom[PS], nom[DPR])
+        for l in range(L):
+            alive = W[R_DIV * L + l] == 0.0
+            # --- score (true force at t_k)
+            e = W[R_FR * L + l] - W[R_X1 * L + l]
+            sse, peak = W[R_SSE * L + l], W[R_PEAK * L + l]
+            W[R_SSE * L + l] = sse + e * e if alive else sse
+            W[R_PEAK * L + l] = max(peak, abs(e)) if alive else peak
+            # --- a non-finite command diverges the run
+            ucmd, bad = finite_command(W[R_UCMD * L + l])
+            W[R_UCMD * L + l] = ucmd
+            W[R_DIVK * L + l] = float(k) if (bad and alive) else W[R_DIVK * L + l]
+            alive = alive and not bad
+            W[R_DIV * L + l] = 0.0 if alive else 1.0
+            nsat = W[R_NSAT * L + l]
+            W[R_NSAT * L + l] = nsat + 1.0 if (alive and abs(ucmd) >= umax) else nsat
+            # --- saturate, optional one-sample computation delay, chattering energy
+            u, W[R_UPEND * L + l] = computation_delay(clip(ucmd, -umax, umax), W[R_UPEND * L + l],
+                                                      W[R_DELAY * L + l] == 1.0)
+            du = u - W[R_UPREV * L + l]
+            chat = W[R_CHAT * L + l]
+            W[R_CHAT * L + l] = chat + du * du if (k > 0 and alive) else chat
+            W[R_UPREV * L + l] = u
+            W[R_U * L + l] = u
+
+    def _reset_lane(nom, W, l, f0):
+        """Initial state of lane l (force f0 at rest, the pressure that balances it) and
+        initial controller memory."""
+        L = LANES
+        (W[R_X1 * L + l], W[R_X2 * L + l], W[R_X3 * L + l], W[R_XD * L + l],
+         W[R_VD * L + l]) = initial_plant_state(f0, W[(R_P + TH1) * L + l], W[(R_P + TH3) * L + l])
+        W[R_CS * L + l], W[(R_CS + 1) * L + l], W[(R_CS + 2) * L + l] = initial_memory(nom)
+
+    control_lanes = compiled(_control_lanes)
+    reset_lane = compiled(_reset_lane)
+
+    def _run_block(b, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
+                   quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
+        L = LANES
+        n_runs = run_cand.size
+        inst = np.empty(L, np.int64)
+        ng = gains.shape[1]
+        nom = _parameter_tuple(nominal)
+        W = np.zeros(N_WORK * L)      # the lane block, rows R_* above
+        for l in range(L):
+            r = min(b * L + l, n_runs - 1)   # a partial block repeats its last run
+            i = run_inst[r]
+            inst[l] = i
+            if k0 > 0:                       # resumed: the block's state is restored below
+                continue
+            for j in range(N_PARAMS):
+                W[(R_P + j) * L + l] = true_params[i, j]
+            for j in range(ng):
+                W[(R_G + j) * L + l] = gains[run_cand[r], j]
+            W[R_QUANT * L + l] = quant[i]
+            W[R_DELAY * L + l] = float(delay[i])
+            W[R_DIVK * L + l] = -1.0
+            reset_lane(nom, W, l, ref[i, 0, 0])
+        if k0 > 0:
+            for j in range(N_WORK * L):
+                W[j] = state[b, j]
+        dt = nom[TS] / n_sub
+        for k in range(k0, k1):
+            kt = k - k0               # column of this sample in the trace chunk
+            for l in range(L):
+                i = inst[l]
+                # --- divergence (docs/model.md §4): non-finite state or |F| > 10× reference peak
+                x1 = W[R_X1 * L + l]
+                bad = not (math.isfinite(x1) and math.isfinite(W[R_X2 * L + l])
+                           and math.isfinite(W[R_X3 * L + l]) and math.isfinite(W[R_CS * L + l])
+                           and math.isfinite(W[(R_CS + 1) * L + l])
+                           and math.isfinite(W[(R_CS + 2) * L + l]))
+                if bad or abs(x1) > thresh[i]:
+                    if W[R_DIV * L + l] == 0.0:
+                        W[R_DIV * L + l] = 1.0
+                        W[R_DIVK * L + l] = k
+                    reset_lane(nom, W, l, ref[i, 0, 0])
+                    W[R_UPEND * L + l] = 0.0
+                    W[R_UPREV * L + l] = 0.0
+                # --- this sample's inputs from the lane's scenario instance
+                for j in range(4):
+                    W[(R_FR + j) * L + l] = ref[i, j, k]
+                W[R_XC * L + l] = xc[i, k]
+                for j in range(5):
+                    W[(R_NOISE + j) * L + l] = noise[i, j, k]
+                if want_trace:
+                    r = b * L + l
+                    if r < n_runs:   # state and controller memory the law sees at t_k
+                        trace[r, T_VEL, kt] = W[R_X2 * L + l]
+                        trace[r, T_PRES, kt] = W[R_X3 * L + l]
+                        trace[r, T_XD, kt] = W[R_XD * L + l]
+                        trace[r, T_VD, kt] = W[R_VD * L + l]
+                        trace[r, T_C0, kt] = W[R_CS * L + l]
+                        trace[r, T_C1, kt] = W[(R_CS + 1) * L + l]
+                        trace[r, T_C2, kt] = W[(R_CS + 2) * L + l]
+            # --- measure, score, controller law, saturate and hold u
+            control_lanes(W, k, nom)
+            if want_trace:
+                for l in range(L):
+                    r = b * L + l
+                    if r >= n_runs:
+                        continue
+                    if W[R_DIV * L + l] != 0.0:   # a diverged lane only idles: no trace
+                        for c in range(N_TRACE):
+                            trace[r, c, kt] = np.nan
+                    else:
+                        trace[r, T_FORCE, kt] = W[R_X1 * L + l]
+                        trace[r, T_REF, kt] = W[R_FR * L + l]
+                        trace[r, T_U, kt] = W[R_U * L + l]
+                        trace[r, T_UCMD, kt] = W[R_UCMD * L + l]
+                        trace[r, T_AUX, kt] = W[R_AUX * L + l]
+            # --- plant: n_sub RK4 substeps with u and x_c held (zero-order hold)
+            _integrate_lanes(W, n_sub, dt)
+        for j in range(N_WORK * L):
+            state[b, j] = W[j]
+        for l in range(L):
+            r = b * L + l
+            if r < n_runs:
+                metrics[r, M_SSE] = W[R_SSE * L + l]
+                metrics[r, M_PEAK] = W[R_PEAK * L + l]
+                metrics[r, M_CHATTER] = W[R_CHAT * L + l]
+                metrics[r, M_SAT] = W[R_NSAT * L + l]
+                metrics[r, M_DIVERGED] = W[R_DIV * L + l]
+                metrics[r, M_DIVERGED_K] = W[R_DIVK * L + l]
+
+    run_block = compiled(_run_block)
+
+    def run_kernel(gains, run_cand, run_inst, nominal, true_params, ref, xc, noise, quant,
+                   delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
+        """Simulate every run r = (candidate run_cand[r], instance run_inst[r]) over the samples
+        k0 ≤ k < k1; fills ``metrics`` (n_runs, N_METRICS) and, if ``want_trace``, ``trace``
+        (n_runs, N_TRACE, k1 − k0).  ``state`` (n_blocks, N_WORK·LANES) carries the lane blocks
+        from one call to the next: k0 = 0 starts the runs, k0 > 0 resumes them (time chunks)."""
+        n_blocks = (run_cand.size + LANES - 1) // LANES
+        for b in prange(n_blocks):
+            run_block(b, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
+                      quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1)
+
+    # nogil: Ctrl-C stays responsive
+    return compiled(run_kernel, parallel=True, nogil=True)
 
 
-@njit(parallel=True, cache=True, error_model="numpy", nogil=True)  # nogil: Ctrl-C stays responsive
-def run_kernel(kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise, quant,
-               delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
-    """Simulate every run r = (candidate run_cand[r], instance run_inst[r]) over the samples
-    k0 ≤ k < k1; fills ``metrics`` (n_runs, N_METRICS) and, if ``want_trace``, ``trace``
-    (n_runs, N_TRACE, k1 − k0).  ``state`` (n_blocks, N_WORK·LANES) carries the lane blocks
-    from one call to the next: k0 = 0 starts the runs, k0 > 0 resumes them (time chunks)."""
-    n_blocks = (run_cand.size + LANES - 1) // LANES
-    for b in prange(n_blocks):
-        _run_block(b, kind, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
-                   quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1)
-
-
-def needs_compiling() -> bool:
-    """True when neither this process nor the on-disk cache holds machine code for
-    :func:`run_kernel` (first run after an install or a model edit: about a minute)."""
-    if run_kernel.signatures:
-        return False
+def needs_compiling(controller=None) -> bool:
+    """True when neither this process nor the on-disk cache holds machine code for the
+    engine kernel of ``controller`` (name or object; None: of any controller) — the
+    first run after an install or a model edit: about a minute."""
     from pathlib import Path
 
     import numba
-    return not any(Path(numba.config.CACHE_DIR).rglob("engine.run_kernel-*.nbi"))
+
+    index = list(Path(numba.config.CACHE_DIR).rglob("engine.kernel_for.locals.run_kernel-*.nbi"))
+    if controller is None:
+        return not (index or any(k.run_kernel.signatures for k in _KERNELS.values()))
+    from ..control import get_controller
+
+    kernel = kernel_for(get_controller(controller)).run_kernel
+    if kernel.signatures:
+        return False
+    try:        # entries of the on-disk index are keyed by the hash of the closure variables
+        cache = kernel._cache
+        mine = cache._index_key(None, kernel.targetctx.codegen())[1:]
+        return not any(key[1:] == mine for key in cache._cache_file._load_index())
+    except Exception:   # numba internals changed: fall back to "some kernel is cached"
+        return not index

@@ -7,27 +7,34 @@ sampled plant) in one compiled computation; diverged runs are flagged, never rai
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
-from ..control import ControllerSpec, get_controller
+from ..control import CONTROLLERS, ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import Instances, Scenario, build_instances
 from . import engine
 
 METRIC_NAMES = ("rmse_N", "peak_error_N", "chattering_energy_V2", "saturation_fraction")
 
+class _TraceColumns(Mapping[str, Mapping[str, str]]):
+    """Controller name → {engine slot: column} of every registered controller."""
+
+    def __getitem__(self, name: str) -> dict[str, str]:
+        return get_controller(name).trace_columns()
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(CONTROLLERS)
+
+    def __len__(self) -> int:
+        return len(CONTROLLERS)
+
+
 #: the controller-specific trace columns, named by what they hold (docs/model.md, "Time traces"):
 #: engine slot → column.  aux is a value of the law at t_k; memory0..2 the memory the law used at t_k.
-CONTROLLER_TRACE_COLUMNS: dict[str, dict[str, str]] = {
-    "pi": {"aux": "error_sum_N", "memory0": "error_sum_before_N"},
-    "abc": {"aux": "z3", "memory0": "theta2_hat_1_s", "memory1": "theta4_hat_N_m3",
-            "memory2": "theta5_hat_1_s"},
-    "rasmc": {"aux": "sigma_N_s2", "memory0": "upsilon1_hat_N_s", "memory1": "upsilon2_hat_m_s2",
-              "memory2": "upsilon3_hat_Pa_s"},
-}
+CONTROLLER_TRACE_COLUMNS: Mapping[str, Mapping[str, str]] = _TraceColumns()
 
 
 def memory_columns(controller: str) -> list[str]:
@@ -220,6 +227,9 @@ def simulate(controller: str | ControllerSpec,
         bad = np.argwhere(~np.isfinite(gmat) | (gmat < 0))[0]
         raise ValueError(f"gain {spec.gain_names[bad[1]] if bad[1] < len(spec.gains) else 'option'} "
                          f"of candidate {bad[0]} is {gmat[tuple(bad)]!r}; allowed: finite values >= 0")
+    if gmat.shape[1] > engine.N_GAINS_MAX:
+        raise ValueError(f"controller {spec.name}: engine gain vector has {gmat.shape[1]} entries; "
+                         f"the engine holds at most {engine.N_GAINS_MAX}")
     if int(n_sub) < 1:
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
     if isinstance(scenarios, Scenario):
@@ -232,13 +242,14 @@ def simulate(controller: str | ControllerSpec,
     metrics = np.zeros((n_c * n_i, engine.N_METRICS))
     state = np.zeros(((n_c * n_i + engine.LANES - 1) // engine.LANES, engine.N_WORK * engine.LANES))
     chunk = max(int(chunk_samples), 1) if trace_sink is not None else max(n_t, 1)
+    kernel = engine.kernel_for(spec)
     for k0 in range(0, max(n_t, 1), chunk):
         k1 = min(k0 + chunk, n_t)
         want = bool(traces) or trace_sink is not None
         trace = np.zeros((n_c * n_i if want else 0, engine.N_TRACE, k1 - k0))
-        engine.run_kernel(spec.kind, gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
-                          inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
-                          thresh, int(n_sub), want, metrics, trace, state, k0, k1)
+        kernel(gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
+               inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
+               thresh, int(n_sub), want, metrics, trace, state, k0, k1)
         if trace_sink is not None:
             trace_sink(k0, trace.reshape(n_c, n_i, engine.N_TRACE, k1 - k0))
             trace = None
