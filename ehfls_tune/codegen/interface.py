@@ -12,7 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..control import get_controller
-from ..model.parameters import DPR, KF, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX, PlantParameters
+from ..model.parameters import (DPR, KF, N_PARAMS, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX,
+                                PlantParameters)
 
 
 @dataclass(frozen=True)
@@ -60,17 +61,36 @@ OUTPUT_FIELDS = (
     Field("valve", "V", "clip(u_cmd, -u_max, u_max): write this to the valve (0 on a fault)"),
 )
 
-#: controller memory (the engine's three memory rows, in order) and its initial value:
-#: a model field name (the nominal θ) or 0.0 — as the simulator starts a run
-MEMORY = {
-    "pi": ((Field("error_sum", "N", "per-sample sum of F_r - F"), 0.0),),
-    "abc": ((Field("theta2_hat", "1/s", "estimate of theta2"), "theta2"),
-            (Field("theta4_hat", "N/(m^3)", "estimate of theta4"), "theta4"),
-            (Field("theta5_hat", "1/s", "estimate of theta5"), "theta5")),
-    "rasmc": ((Field("upsilon1_hat", "lumped", "estimate of Upsilon1"), 0.0),
-              (Field("upsilon2_hat", "lumped", "estimate of Upsilon2"), 0.0),
-              (Field("upsilon3_hat", "lumped", "estimate of Upsilon3"), 0.0)),
-}
+def memory_layout(controller: str) -> tuple[tuple[Field, str | float], ...]:
+    """Controller memory (the engine's memory rows, in order) and its initial value: a
+    model field name (a nominal parameter) or a number — as the simulator starts a run.
+
+    Read off the controller's ``initial_memory`` function evaluated on symbols named after
+    the model fields (a C init can only copy a model field or write a constant).
+    """
+    import casadi
+
+    spec = get_controller(controller)
+    names = {index: f.name for f, index, _ in MODEL if index is not None}
+    nom = [casadi.SX.sym(names.get(i, f"unused{i}")) for i in range(N_PARAMS)]
+    values = _py(spec.initial_memory)(nom)
+    out = []
+    for m, v in zip(spec.memory, values):
+        field = Field(m.c_name, ascii_text(m.unit), ascii_text(m.description))
+        if isinstance(v, (int, float)):
+            out.append((field, float(v)))
+        elif isinstance(v, casadi.SX) and v.is_symbolic() and v.name() in names.values():
+            out.append((field, v.name()))
+        elif isinstance(v, casadi.SX) and v.is_constant():
+            out.append((field, float(v)))
+        else:
+            raise ValueError(f"controller {spec.name}: initial memory {m.name} = {v} is neither a "
+                             "nominal model field nor a constant; the C init cannot express it")
+    return tuple(out)
+
+
+def _py(func):
+    return getattr(func, "py_func", func)
 
 
 #: the generated files are ASCII: the gain meanings' symbols spelled out
@@ -93,12 +113,12 @@ def gain_fields(controller: str) -> tuple[Field, ...]:
 
 
 def memory_fields(controller: str) -> tuple[Field, ...]:
-    return tuple(f for f, _ in MEMORY[get_controller(controller).name])
+    return tuple(f for f, _ in memory_layout(controller))
 
 
 def initial_memory(controller: str, model: dict[str, float]) -> tuple[float, ...]:
     """The memory a run starts with, from model struct values (``model_values``)."""
-    return tuple(model[v] if isinstance(v, str) else float(v) for _, v in MEMORY[controller])
+    return tuple(model[v] if isinstance(v, str) else float(v) for _, v in memory_layout(controller))
 
 
 def model_values(nominal: PlantParameters) -> dict[str, float]:
@@ -147,5 +167,5 @@ def interface_description(controller: str) -> str:
                            ("memory", memory_fields(controller)), ("input", INPUT_FIELDS),
                            ("output", OUTPUT_FIELDS)):
         lines.append(struct + ": " + ", ".join(f"{f.name}[{f.unit}]" for f in fields))
-    lines.append("initial memory: " + ", ".join(repr(v) for _, v in MEMORY[controller]))
+    lines.append("initial memory: " + ", ".join(repr(v) for _, v in memory_layout(controller)))
     return "\n".join(lines)

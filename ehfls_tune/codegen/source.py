@@ -1,8 +1,9 @@
 """The law source of a controller and its hash (stamped into generated code and gain files).
 
 The hash covers exactly what the rig controller executes: the Python source of the
-per-sample dispatch (:func:`ehfls_tune.control.command.valve_command`), of the
-controller's law and of every registered model function it calls (transitively:
+per-sample dispatch (:func:`ehfls_tune.control.command.valve_command` and the controller's
+uniform law adapter), of the controller's law and of every registered model function it
+calls (transitively:
 primitives, the valve inversion of eq. 67, the saturation), the engine gain-vector layout
 (gain names, option codes, numeric options) and the C interface
 (:func:`.interface.interface_description`).  An edit of any of these changes the hash; an
@@ -15,37 +16,44 @@ import hashlib
 import inspect
 import types
 
-from ..control import command, get_controller, laws
+from ..control import command, get_controller
 from ..model import ops, plant
 from ..model.symbolic import _names   # the global names a function's code reads (as complex_step.py)
 from .interface import interface_description
 
-#: the law function of each controller
-LAW_FUNCTIONS = {"pi": laws.pi_law, "abc": laws.abc_law, "rasmc": laws.rasmc_law}
-#: registered functions every controller's step calls besides its law
-STEP_FUNCTIONS = {"pi": (ops.clip,), "abc": (plant.flow_to_voltage, ops.clip),
-                  "rasmc": (plant.flow_to_voltage, ops.clip)}
+
+def step_functions(controller) -> tuple:
+    """Registered functions a controller's step calls besides its law: the valve inversion
+    (flow controllers) and the saturation."""
+    return (plant.flow_to_voltage, ops.clip) if controller.inverts_valve else (ops.clip,)
 
 
 def _py(func) -> types.FunctionType:
     return getattr(func, "py_func", func)
 
 
+def _callees(f: types.FunctionType, registered: set[int]) -> list[types.FunctionType]:
+    out = []
+    for n in sorted(_names(f.__code__)):
+        g = _py(f.__globals__.get(n))
+        if isinstance(g, types.FunctionType) and id(g) in registered:
+            out.append(g)
+    return out
+
+
 def law_functions(controller: str) -> list[types.FunctionType]:
-    """Every registered model function the controller's step executes, callers first."""
+    """Every registered model function the controller's step executes, callers first
+    (the law adapter itself is part of the dispatch, :func:`law_source`)."""
     registered = {id(f) for f in ops.MODEL_FUNCTIONS.values()}
-    name = get_controller(controller).name
-    todo = [_py(LAW_FUNCTIONS[name])] + [_py(f) for f in STEP_FUNCTIONS[name]]
+    spec = get_controller(controller)
+    todo = _callees(_py(spec.law), registered) + [_py(f) for f in step_functions(spec)]
     seen: list[types.FunctionType] = []
     while todo:
         f = todo.pop(0)
         if f in seen:
             continue
         seen.append(f)
-        for n in sorted(_names(f.__code__)):
-            g = _py(f.__globals__.get(n))
-            if isinstance(g, types.FunctionType) and id(g) in registered and g not in seen:
-                todo.append(g)
+        todo += [g for g in _callees(f, registered) if g not in seen]
     return seen
 
 
@@ -53,7 +61,7 @@ def law_source(controller: str) -> str:
     """The text the law hash is taken over (sources, gain layout, C interface)."""
     spec = get_controller(controller)
     parts = [f"ehfls_tune law source, controller {spec.name}",
-             inspect.getsource(command.valve_command)]
+             inspect.getsource(command.valve_command), inspect.getsource(_py(spec.law))]
     parts += [f"# {f.__module__}.{f.__name__}\n{inspect.getsource(f)}" for f in law_functions(spec.name)]
     parts.append("gains: " + ", ".join(spec.gain_names))
     parts.append("options: " + "; ".join(f"{o.name}={dict(o.choices)!r}" for o in spec.options))

@@ -28,13 +28,14 @@ class ExportError(ValueError):
 def certificates_for(controller: str, gains: dict, options: dict, nominal=PAPER_PARAMETERS
                      ) -> tuple[dict, list[str]]:
     """Certificates (Q-margin LMI, sampled-data) and the list of what they fail."""
+    from ..control import get_controller
     from ..stability.check import check_gains
 
     rep = check_gains(controller, gains, options, nominal)
     certs: dict = {"sampled_data": {k: rep.get(k) for k in ("sampled_data_certified", "spectral_radius_max",
                                                             "worst_vertex", "neutral_modes", "lmi_status")}}
     problems = []
-    if controller == "rasmc":
+    if get_controller(controller).has_q_margin:
         certs["q_margin_lmi"] = {"margin": rep.get("q_margin_lmi"), "margin_eig": rep.get("q_margin"),
                                  "positive_definite": rep.get("q_positive_definite"),
                                  "solver": rep.get("q_solver", "CLARABEL"), "status": rep.get("q_status")}

@@ -20,23 +20,21 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import asdict, dataclass
-from types import SimpleNamespace
 
 import casadi as ca
 import numpy as np
 
 from ..control.command import valve_command
-from ..control.laws import abc_law, pi_law, rasmc_law
-from ..model.parameters import DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
-from ..model.plant import disturbance_accel, flow_to_voltage, rk4_substep
+from ..model.parameters import OMEGA_D, TH1, TH3, TS, UMAX
+from ..model.plant import disturbance_accel
 from ..model.symbolic import symbolic
+from ..sim.sample import initial_plant_state, plant_substeps
 from .problem import TuningProblem
 
-#: default smoothing widths, per calling function (units of the primitive's argument)
+#: default smoothing widths of the plant, per calling function (units of the primitive's
+#: argument); each controller adds its own (``Controller.smoothing``, e.g. σ [N/s²] in rasmc_law)
 DEFAULT_WIDTHS = {"valve_flow": 1e-3,          # valve input [V]
-                  "flow_to_voltage": 1e-8,     # commanded flow [m³/s]
-                  "rasmc_law": 1e3,            # σ [N/s²]
-                  "abc_law": 1e3}              # z3 [N/s²] (scaled design)
+                  "flow_to_voltage": 1e-8}     # commanded flow [m³/s]
 
 N_STATE = 10   # x1, x2, x3, xd, vd, memory0..2, u_prev, u_pending
 
@@ -71,9 +69,9 @@ class SmoothedRollout:
 
     def __init__(self, problem: TuningProblem, widths: dict | None = None):
         self.problem = problem
-        self.widths = {**DEFAULT_WIDTHS, **(widths or {})}
         spec = problem.controller
-        self.kind = spec.kind
+        self.widths = {**DEFAULT_WIDTHS, **spec.smoothing, **(widths or {})}
+        self.controller = spec
         self.n_gains = len(spec.gains)
         tail = spec.vector(spec.resolve(None, {n: 1.0 for n in spec.gain_names}), problem.options)[self.n_gains:]
         self.option_values = [float(v) for v in tail]
@@ -86,7 +84,6 @@ class SmoothedRollout:
     # ---------------------------------------------------------------- one sample
     def _build_step(self, n_sub: int) -> ca.Function:
         w = self.widths
-        rk4 = symbolic(rk4_substep, w)
         acc = symbolic(disturbance_accel, w)
         x = ca.SX.sym("x", N_STATE)
         inp = ca.SX.sym("inp", 10)          # fr, dfr, ddfr, dddfr, xc, noise F, P, v, vd, ad
@@ -99,20 +96,14 @@ class SmoothedRollout:
         ad_m = acc(xd, vd, xc, p[OMEGA_D]) + inp[9]
         f_m, p_m, v_m, vd_m = x1 + inp[5], x3 + inp[6], x2 + inp[7], vd + inp[8]
         G = [g[i] for i in range(self.n_gains)] + self.option_values
-        fns = SimpleNamespace(**{f.__name__: symbolic(f, w)
-                                 for f in (pi_law, abc_law, rasmc_law, flow_to_voltage)})
-        ucmd, mem = valve_command(self.kind, fns, f_m, v_m, p_m, vd_m, ad_m, (fr, dfr, ddfr, dddfr),
-                                  (c0, c1, c2), G, nm)
+        ucmd, mem = valve_command(self.controller, lambda f: symbolic(f, w), f_m, v_m, p_m, vd_m,
+                                  ad_m, (fr, dfr, ddfr, dddfr), (c0, c1, c2), G, nm)
         umax = nm[UMAX]
         u_now = ca.fmin(ca.fmax(ucmd, -umax), umax)
         u = delay * upend + (1 - delay) * u_now
         upend_next = delay * u_now
         e = fr - x1
-        s = (x1, x2, x3, xd, vd)
-        dt = nm[TS] / n_sub
-        for _ in range(n_sub):
-            s = rk4(*s, u, xc, dt, p[KF], p[TH1], p[TH2], p[TH3], p[TH4], p[TH5], p[TH6],
-                    p[QR], p[UMAX], p[PS], p[DPR], p[OMEGA_D])
+        s = symbolic(plant_substeps, w)(x1, x2, x3, xd, vd, u, xc, n_sub, nm[TS] / n_sub, p)
         x_next = ca.vertcat(*s, *mem, u, upend_next)
         y = ca.vertcat(e * e, (u - uprev) ** 2)
         return ca.Function("sample", [x, inp, g, p, delay], [x_next, y])
@@ -120,12 +111,9 @@ class SmoothedRollout:
     # ---------------------------------------------------------------- rollouts
     def initial_state(self, j: int) -> np.ndarray:
         i = self.inst
-        f0 = i.reference[j, 0, 0]
         x0 = np.zeros(N_STATE)
-        x0[0] = f0
-        x0[2] = f0 / i.true_params[j, TH1] * i.true_params[j, TH3]
-        if self.kind == 1:
-            x0[5:8] = self.nominal[[TH2, TH4, TH5]]
+        x0[:5] = initial_plant_state.py_func(i.reference[j, 0, 0], i.true_params[j, TH1], i.true_params[j, TH3])
+        x0[5:8] = self.controller.initial_memory.py_func(self.nominal)
         return x0
 
     def inputs(self, j: int) -> np.ndarray:
@@ -165,10 +153,11 @@ def _aggregate(values: list, how: str, alpha: float):
     return (ca.sum1(v ** p) / v.shape[0]) ** (1.0 / p)
 
 
-def _q_pd_constraints(gains: dict) -> list:
-    """Q ≻ 0 for RASMC by Sylvester's criterion on the unimodular congruence of Q
-    (ehfls_tune.stability.q_matrix.positive_definite_sylvester): both must be > 0."""
-    h, c1, c2, k1, k2 = (gains[n] for n in ("h", "c1", "c2", "k1_bar", "k2_bar"))
+def _q_pd_constraints(controller, gains: dict) -> list:
+    """Q ≻ 0 (the controller's Q-matrix gains h, c1, c2, k̄1, k̄2) by Sylvester's criterion on
+    the unimodular congruence of Q (ehfls_tune.stability.q_matrix.positive_definite_sylvester):
+    both must be > 0."""
+    h, c1, c2, k1, k2 = controller.q_gains(gains)
     m2 = c1 * (c2 + k2) - (k1 - 1) ** 2 / 4
     return [m2 / (c1 * (c2 + k2)), (h * m2 - c1 / 4) / (h * c1 * (c2 + k2))]
 
@@ -208,7 +197,7 @@ def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = N
     if obj.metric not in per:
         raise ValueError(f"local refinement supports objectives rmse and chattering_energy, not {obj.metric}")
     f = _aggregate(per[obj.metric], obj.aggregate, obj.alpha)
-    cons = _q_pd_constraints(gsym) if any(c.type == "q_margin" for c in spec.constraints) else []
+    cons = _q_pd_constraints(problem.controller, gsym) if any(c.type == "q_margin" for c in spec.constraints) else []
     f_start = float(ca.Function("f", [z], [f])(z0))
     nlp = {"x": z, "f": f / max(abs(f_start), 1e-12), "g": ca.vertcat(*cons) if cons else ca.MX(0, 1)}
     solver = ca.nlpsol("local", "ipopt", nlp, {

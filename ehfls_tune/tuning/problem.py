@@ -141,8 +141,8 @@ class TuningProblem:
     def _constraint(self, c: ConstraintSpec, gains: list[dict], scored: dict) -> np.ndarray:
         if c.type == "q_margin":
             from ..stability.q_matrix import q_margin
-            g = {k: np.array([d[k] for d in gains]) for k in ("h", "c1", "c2", "k1_bar", "k2_bar")}
-            return c.min - q_margin(g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
+            g = {k: np.array([d[k] for d in gains]) for k in self.controller.q_margin_gains}
+            return c.min - q_margin(*self.controller.q_gains(g))
         if c.type == "sampled_data":
             from ..stability.sampled_data import certificate_constraint
             return certificate_constraint(self.controller.name, gains, self.options, self.nominal)

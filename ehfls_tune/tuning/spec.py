@@ -14,7 +14,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
-from ..control import get_controller
+from ..control import CONTROLLERS, get_controller
 from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SENSORS, Scenario, Uncertainty
 
 METRICS = ("rmse", "peak_error", "chattering_energy", "saturation_fraction")
@@ -174,12 +174,19 @@ class OptimizerSpec(_Strict):
         return self
 
 
+def _registered_controller(name: str) -> str:
+    """``name`` if it is a registered controller, else the error listing the allowed names."""
+    if name not in CONTROLLERS:
+        raise ValueError(f"got {name!r}; allowed: {', '.join(CONTROLLERS)} (registered controllers)")
+    return name
+
+
 class StudySpec(_Strict):
     """A tuning study (see docs/study-files.md)."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
     description: str = ""
-    controller: Literal["pi", "abc", "rasmc"]
+    controller: str
     options: dict[str, str] = {}
     tune: dict[str, GainRange | None]
     fixed: dict[str, float] = {}
@@ -191,6 +198,11 @@ class StudySpec(_Strict):
     optimizer: OptimizerSpec = OptimizerSpec()
     storage: str | None = None
     plant: str | None = Field(None, description="plant file (calibrate --plant-out): the nominal model")
+
+    @field_validator("controller")
+    @classmethod
+    def _registered(cls, v: str) -> str:
+        return _registered_controller(v)
 
     @field_validator("tune", mode="before")
     @classmethod
@@ -231,8 +243,9 @@ class StudySpec(_Strict):
             raise ValueError(f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe")
         if self.optimizer.sampler in ("motpe",) and len(self.objectives) < 2:
             raise ValueError("optimizer.sampler motpe needs at least two objectives")
-        if any(c.type in ("q_margin",) for c in self.constraints) and self.controller != "rasmc":
-            raise ValueError("constraint q_margin applies to controller rasmc only")
+        if any(c.type in ("q_margin",) for c in self.constraints) and not spec.has_q_margin:
+            with_q = [n for n, c in CONTROLLERS.items() if c.has_q_margin]
+            raise ValueError(f"constraint q_margin applies to controller {', '.join(with_q)} only")
         _check_from_plant(self)
         from .spec_checks import check_names
 
@@ -306,7 +319,7 @@ class ComparisonSpec(_Strict):
 
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
     description: str = ""
-    controllers: dict[Literal["pi", "abc", "rasmc"], ControllerEntry] = Field(min_length=1)
+    controllers: dict[str, ControllerEntry] = Field(min_length=1)
     scenarios: list[ScenarioSpec] = Field(min_length=1)
     duration_s: float = Field(2.0, ge=0.01, le=3600)
     n_sub: int = Field(10, ge=1, le=1000)
@@ -315,6 +328,13 @@ class ComparisonSpec(_Strict):
     storage: str | None = None
     plant: str | None = None
     _base_dir: Path | None = PrivateAttr(None)
+
+    @field_validator("controllers")
+    @classmethod
+    def _registered(cls, v: dict) -> dict:
+        for name in v:
+            _registered_controller(name)
+        return v
 
     @model_validator(mode="after")
     def _names(self):

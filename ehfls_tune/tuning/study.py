@@ -319,7 +319,7 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
         from tqdm import tqdm
         bar = tqdm(total=todo, unit="trial", desc=spec.name, dynamic_ncols=True)
         from ..sim.engine import needs_compiling
-        if needs_compiling():
+        if needs_compiling(problem.controller):
             bar.set_postfix_str("compiling, first run only")
             bar.refresh()
     done = 0
