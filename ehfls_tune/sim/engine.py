@@ -336,7 +336,7 @@ def needs_compiling(controller=None) -> bool:
 
     import numba
 
-    index = list(Path(numba.config.CACHE_DIR).rglob("engine.kernel_for.locals.run_kernel-*.nbi"))
+    index = list(Path(numba.config.CACHE_DIR).rglob(f"engine.{_build_kernel.__name__}.locals.run_kernel-*.nbi"))
     if controller is None:
         return not (index or any(k.run_kernel.signatures for k in _KERNELS.values()))
     from ..control import get_controller
