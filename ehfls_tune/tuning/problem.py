@@ -144,6 +144,6 @@ class TuningProblem:
             g = {k: np.array([d[k] for d in gains]) for k in self.controller.q_margin_gains}
             return c.min - q_margin(*self.controller.q_gains(g))
         if c.type == "sampled_data":
-            from ..stability.sampled_data import certificate_constraint
+            from ..stability.batch_certificate import certificate_constraint
             return certificate_constraint(self.controller.name, gains, self.options, self.nominal)
         return scored[METRIC_FIELDS[c.type]].max(axis=1) - c.max
