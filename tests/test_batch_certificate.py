@@ -51,7 +51,7 @@ def test_compiled_map_is_the_real_map_and_jacobian_matches_casadi(controller):
     for f0 in (0.0, 5e3, 1e4):
         lin = sd.linearise(m, f0)
         xi = lin.state + 1e-3 * lin.scale * np.linspace(-1, 1, lin.state.size)   # off-equilibrium
-        nxt, A, ucmd = batch.map_and_jacobian(spec.kind, xi[None], np.array([f0]),
+        nxt, A, ucmd = batch.map_and_jacobian(spec, xi[None], np.array([f0]),
                                               spec.vector(g)[None], PAPER_PARAMETERS.vector(),
                                               CORNER.vector()[None], 10, lin.scale[None])
         ref_next, ref_u = m.step(xi, f0)

@@ -26,8 +26,6 @@ def valve_command(controller, bind: Callable, x1, x2, x3, vd, ad, ref: Sequence,
     with the same length; ``g`` the
     engine gain vector; ``nom`` the nominal parameter vector.
     """
-    if isinstance(controller, int):      # TEMPORARY (until stability/ dispatches through the object)
-        return _valve_command_by_kind(controller, bind, x1, x2, x3, vd, ad, ref, memory, g, nom)
     fr, dfr, ddfr, dddfr = ref
     n = len(memory)
     m = tuple(memory) + (0.0,) * (N_MEMORY - n)
@@ -38,15 +36,3 @@ def valve_command(controller, bind: Callable, x1, x2, x3, vd, ad, ref: Sequence,
     return out, (m0, m1, m2)[:n]
 
 
-
-def _valve_command_by_kind(kind, fns, x1, x2, x3, vd, ad, ref, memory, g, nom):
-    """TEMPORARY: the old (kind, function table) call of stability/, until it is moved over."""
-    from .registry import get_controller
-
-    if hasattr(fns.flow_to_voltage, "py_func"):        # the compiled functions
-        def bind(f):
-            return f
-    else:
-        from ..model.symbolic import symbolic as bind
-    return valve_command(get_controller(("pi", "abc", "rasmc")[kind]), bind, x1, x2, x3, vd, ad,
-                         ref, memory, g, nom)

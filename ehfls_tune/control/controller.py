@@ -102,11 +102,6 @@ class Controller(ControllerSpec):
             raise GainError(f"controller {self.name!r} has {len(self.memory)} memory states; at most {N_MEMORY}")
 
     @property
-    def kind(self) -> int:
-        """TEMPORARY: the old engine code, until stability/ dispatches through the object."""
-        return ("pi", "abc", "rasmc").index(self.name)
-
-    @property
     def inverts_valve(self) -> bool:
         """True when the law outputs a flow that goes through the valve inversion (eq. 67)."""
         return self.output == "flow"

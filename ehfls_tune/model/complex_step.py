@@ -25,12 +25,20 @@ import types
 from numba import njit
 
 from . import ops
+from .ops import stable_dispatcher
 from .symbolic import _names, _py_func, registered_name
 
 __all__ = ["complex_version"]
 
 
-@njit(error_model="numpy")
+def _stable(name: str):
+    """njit with a uuid from the name (kernels closing over these functions stay cacheable)."""
+    def wrap(func):
+        return stable_dispatcher(njit(error_model="numpy")(func), f"ehfls_tune.model.complex_step.{name}")
+    return wrap
+
+
+@_stable("_sgn")
 def _sgn(x):
     r = x.real
     if r > 0.0:
@@ -40,7 +48,7 @@ def _sgn(x):
     return 0.0
 
 
-@njit(error_model="numpy")
+@_stable("_clip")
 def _clip(x, lo, hi):
     if x.real < lo:
         return lo + 0.0 * x.imag
@@ -49,28 +57,28 @@ def _clip(x, lo, hi):
     return x
 
 
-@njit(error_model="numpy")
+@_stable("_sqrt_pos")
 def _sqrt_pos(x):
     if x.real > 0.0:
         return cmath.sqrt(x)
     return 0.0 * x
 
 
-@njit(error_model="numpy")
+@_stable("_sqrt_floor")
 def _sqrt_floor(x, floor):
     if x.real > floor:
         return cmath.sqrt(x)
     return math.sqrt(floor) + 0.0 * x.imag
 
 
-@njit(error_model="numpy")
+@_stable("_switch")
 def _switch(x, width):
     if width > 0.0:
         return _clip(x / width, -1.0, 1.0)
     return _sgn(x) + 0.0 * x.imag
 
 
-@njit(error_model="numpy")
+@_stable("_absval")
 def _absval(x):
     if x.real > 0.0:
         return x
@@ -122,6 +130,6 @@ def complex_version(func: object):
         elif registered_name(inner) is not None:
             new_globals[name] = complex_version(inner)
     g = types.FunctionType(f.__code__, new_globals, f.__name__, f.__defaults__, f.__closure__)
-    out = njit(error_model="numpy")(g)
+    out = stable_dispatcher(njit(error_model="numpy")(g), f"complex:{qualname}")
     _CACHE[qualname] = out
     return out

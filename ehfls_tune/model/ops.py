@@ -54,6 +54,14 @@ def stable_dispatcher(dispatcher, name: str):
     return dispatcher
 
 
+def stable_njit(name: str, **options):
+    """Decorator: ``njit(cache=True, error_model="numpy", **options)`` with a uuid from
+    ``name`` (:func:`stable_dispatcher`)."""
+    def wrap(func):
+        return stable_dispatcher(njit(cache=True, error_model="numpy", **options)(func), name)
+    return wrap
+
+
 def model_function(func):
     """Compile an equation function for the engine and register its Python source.
 

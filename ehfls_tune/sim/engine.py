@@ -24,9 +24,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
-from ..model.ops import clip, stable_dispatcher
+from ..model.ops import clip, stable_njit as _compiled
 from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5,
                                 TH6, TS, UMAX)
 from ..model.plant import disturbance_accel, flow_to_voltage, rk4_substep
@@ -58,13 +58,6 @@ R_NOISE = R_FR + 4                        # 5 rows, channels as in Instances.noi
 (R_QUANT, R_DELAY, R_UPEND, R_UPREV, R_QL, R_PM, R_UCMD, R_AUX,
  R_SSE, R_PEAK, R_CHAT, R_NSAT, R_DIV, R_DIVK) = range(R_NOISE + 5, R_NOISE + 19)
 N_WORK = R_NOISE + 19
-
-
-def _compiled(name: str, **options):
-    """numba ``njit(cache=True, error_model="numpy", **options)`` with a stable uuid."""
-    def wrap(func):
-        return stable_dispatcher(njit(cache=True, error_model="numpy", **options)(func), name)
-    return wrap
 
 
 @_compiled("ehfls_tune.sim.engine._integrate_lanes")

@@ -24,8 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..control import laws
-from ..model.parameters import DPR, KF, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX
+from ..control import get_controller
+from ..model.parameters import TH1, TH3, TH5, TH6
 from .batch_map import A_LIMIT, N_PLANT, STEP, jacobian_in_range, map_and_jacobian  # noqa: F401
 from .batch_minimal import _newton_subspaces, minimal_radii, rank_of  # noqa: F401
 
@@ -33,36 +33,27 @@ __all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "initial_guess", "linearise_po
            "minimal_radii", "jacobian_in_range"]
 
 
-def initial_guess(kind: int, f0: np.ndarray, true: np.ndarray, nominal: np.ndarray,
+def initial_guess(controller, f0: np.ndarray, true: np.ndarray, nominal: np.ndarray,
                   gains: np.ndarray) -> np.ndarray:
-    """Newton's starting points (P, n): F = F0, ẋ_p = 0, P_L = F0·θ3/θ1 (true plant), and
-    the memory that supplies the true plant's leakage flow at rest (PI: Σe = u*/K_I;
-    ABC: θ̂5 from the leakage balance when γ5 > 0, θ̂2, θ̂4 nominal; RASMC: Υ̂ along
-    (εiκi) with Σκi Υ̂i holding P_L).  Used by the per-gain path too."""
+    """Newton's starting points (P, n): the rest point F = F0, ẋ_p = 0, P_L = F0·θ3/θ1 of
+    the true plant and the memory that supplies the true plant's leakage flow at rest
+    (``Controller.rest_memory``; PI: Σe = u*/K_I; ABC: θ̂5 from the leakage balance when
+    γ5 > 0, θ̂2, θ̂4 nominal; RASMC: Υ̂ along (εiκi) with Σκi Υ̂i holding P_L; none: the
+    initial memory).  Used by the per-gain path too."""
+    spec = get_controller(controller)
     t, nm = np.atleast_2d(true), np.asarray(nominal, dtype=float)
-    g = np.atleast_2d(gains)
     f0 = np.asarray(f0, dtype=float)
     zero = np.zeros_like(f0)
     with np.errstate(all="ignore"):
+        # the rest pressure as F0·θ3/θ1, not initial_plant_state's F0/θ1·θ3: a start one ulp
+        # away moves Newton's verdict for extreme gains (results/ reproduce bit for bit)
         x3 = f0 * t[:, TH3] / t[:, TH1]
         q_leak = t[:, TH5] * x3 / t[:, TH6]                     # true leakage flow at rest
-        if kind == 0:
-            drop = np.maximum(t[:, PS] - np.sign(q_leak) * x3, 0.0)   # valve pressure drop
-            u_star = np.where(drop > 0, t[:, UMAX] * q_leak / (t[:, QR] * np.sqrt(drop / t[:, DPR])),
-                              0.0)
-            mem = [np.where(g[:, 1] > 0, u_star / g[:, 1], 0.0)]
-        elif kind == 1:
-            th5 = np.where((g[:, 5] > 0) & (x3 != 0.0), nm[TH6] * q_leak / x3, nm[TH5])
-            mem = [zero + nm[TH2], zero + nm[TH4], th5]
+        if spec.rest_memory is not None:
+            mem = spec.rest_memory(f0, x3, q_leak, t, nm, spec.gain_columns(gains))
         else:
-            sigma, f, k0, k1, k2, k3 = laws.rasmc_surface.py_func(
-                f0, zero, x3, zero, zero, f0, zero, zero, zero, g[:, 2], g[:, 3], g[:, 4], g[:, 5],
-                nm[KF], nm[TH1], nm[TH2], nm[TH3], nm[TH4], nm[TH5], nm[TH6])
-            w = -f - k0 * q_leak - g[:, 0] * sigma               # Σ κi Υ̂i that holds P_L
-            b = [g[:, 6] * k1, g[:, 7] * k2, g[:, 8] * k3]
-            kb = (k1 * b[0] + k2 * b[1]) + k3 * b[2]
-            mem = [np.where(kb != 0.0, bi * (w / kb), 0.0) for bi in b]
-    return np.column_stack([f0, zero, x3] + mem)
+            mem = [zero + v for v in spec.initial_memory.py_func(nm)[:spec.n_memory]]
+    return np.column_stack([f0, zero, x3] + list(mem))
 
 
 def _norm2(m: np.ndarray) -> np.ndarray:
@@ -70,7 +61,7 @@ def _norm2(m: np.ndarray) -> np.ndarray:
     return np.linalg.svd(m, compute_uv=False)[:, 0]
 
 
-def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np.ndarray,
+def linearise_points(controller, gains: np.ndarray, nominal: np.ndarray, true: np.ndarray,
                      f0: np.ndarray, scale: np.ndarray, n_sub: int, tol: float = 1e-9,
                      max_iter: int = 30) -> dict[str, np.ndarray]:
     """Operating points and Jacobians of P points (the per-gain ``linearise``, stacked).
@@ -81,7 +72,7 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
     """
     n_pts, n = scale.shape
     m = n - N_PLANT
-    xi = initial_guess(kind, f0, true, nominal, gains)
+    xi = initial_guess(controller, f0, true, nominal, gains)
     A = np.full((n_pts, n, n), np.nan)
     residual = np.full(n_pts, np.inf)
     converged = np.zeros(n_pts, dtype=bool)
@@ -95,7 +86,7 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
         if active.size == 0:
             break
         sc = scale[active]
-        nxt, a, _ = map_and_jacobian(kind, xi[active], f0[active], gains[active], nominal,
+        nxt, a, _ = map_and_jacobian(controller, xi[active], f0[active], gains[active], nominal,
                                      true[active], n_sub, sc)
         A[active] = a
         iterations[active] += 1
@@ -133,7 +124,7 @@ def linearise_points(kind: int, gains: np.ndarray, nominal: np.ndarray, true: np
         active = go[step_rows]
     if active.size:                        # iteration cap reached: A at the last iterate
         sc = scale[active]
-        _, a, _ = map_and_jacobian(kind, xi[active], f0[active], gains[active], nominal,
+        _, a, _ = map_and_jacobian(controller, xi[active], f0[active], gains[active], nominal,
                                    true[active], n_sub, sc)
         A[active] = a
         have[active] = False

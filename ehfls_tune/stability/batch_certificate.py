@@ -21,7 +21,7 @@ from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario
 from .certificate import (SampledDataCertificate, _assemble, _certificate_setup, _minimal,
                           gains_beyond_numeric_range, sampled_data_certificate)
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, state_scales
-from .sample_map import MEMORY_NAMES, N_PLANT, PLANT_NAMES, _spec
+from .sample_map import N_PLANT, PLANT_NAMES, _spec
 
 __all__ = ["certificate_points", "sampled_data_certificates", "certificate_constraint"]
 
@@ -61,7 +61,7 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     resolved = [spec.resolve(None, g) for g in gains]
     f_scale = max(1e3, max(abs(f) for f in forces))
     S, V, F = len(resolved), len(vertices), len(forces)
-    n = N_PLANT + len(MEMORY_NAMES[spec.kind])
+    n = N_PLANT + spec.n_memory
     lin_sets = [linearisation_gains(spec, g) for g in resolved]
     full = spec.matrix(np.array([list(g.values()) for g in resolved]), options)
     lin = spec.matrix(np.array([list(g.values()) for g in lin_sets]), options)
@@ -73,8 +73,8 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     f0 = np.tile(np.asarray(forces, dtype=float), S * V)
     nom = nominal.vector()
     with np.errstate(all="ignore"):
-        pts = linearise_points(spec.kind, g_lin, nom, t, f0, scale, int(n_sub), tol, MAX_NEWTON)
-        _, _, ucmd = map_and_jacobian(spec.kind, pts["state"], f0, g_full, nom, t, int(n_sub),
+        pts = linearise_points(spec, g_lin, nom, t, f0, scale, int(n_sub), tol, MAX_NEWTON)
+        _, _, ucmd = map_and_jacobian(spec, pts["state"], f0, g_full, nom, t, int(n_sub),
                                       scale, np.zeros(f0.size, dtype=bool))
         at = pts["A"] / scale[:, :, None] * scale[:, None, :]
     ok = pts["in_range"]
@@ -113,7 +113,7 @@ def sampled_data_certificates(controller: str | ControllerSpec,
     spec = _spec(controller)
     pts = certificate_points(spec, gains, options, nominal, tol=tol, **kwargs)
     vertices = pts["vertices"]
-    names = PLANT_NAMES + MEMORY_NAMES[spec.kind]
+    names = PLANT_NAMES + spec.memory_names
     out = []
     for s, g in enumerate(gains):
         full = spec.resolve(None, g)

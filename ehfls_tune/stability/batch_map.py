@@ -16,17 +16,16 @@ not converged with ρ = inf.  The reference path applies the same rule.
 
 from __future__ import annotations
 
-import math
-import types
-
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
-from ..control import laws
-from ..model import ops, plant as plant_eqs
+from ..control import get_controller
 from ..model.complex_step import complex_version
-from ..model.parameters import (DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS,
-                                UMAX)
+from ..model.ops import clip, stable_njit
+from ..model.parameters import DPR, PS, QR, TS, UMAX
+from ..model.plant import flow_to_voltage
+from ..model.symbolic import registered_name
+from ..sim.sample import finite_command, plant_substeps
 
 __all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "jacobian_in_range"]
 
@@ -38,114 +37,102 @@ A_LIMIT = 1e100
 #: complex-step size relative to the state scale
 STEP = 1e-120
 
-_pi_law = complex_version(laws.pi_law)
-_abc_law = complex_version(laws.abc_law)
-_rasmc_law = complex_version(laws.rasmc_law)
-_flow_to_voltage = complex_version(plant_eqs.flow_to_voltage)
-_rk4_substep = complex_version(plant_eqs.rk4_substep)
-_clip = complex_version(ops.clip)
+_substeps_cx = complex_version(plant_substeps)
 
 
-def _law(kind, x1, x2, x3, m0, m1, m2, fr, g, nom):
+def _sample_law(control, to_voltage, finite, saturate, flow_output: bool):
     """The controller's part of one engine sample at rest (ideal sensors, x_d = ẋ_d =
-    ẍ_d = 0, reference held at fr): the dispatch of
+    ẍ_d = 0, reference held at fr), on one backend (the functions passed in): the law of
     :func:`ehfls_tune.control.command.valve_command`, non-finite command → 0, clip.
-    Returns (applied u, memory 0..2 after the sample, u_cmd before the clip)."""
-    zero = 0.0 * x1
-    if kind == 0:
-        ucmd, m0 = _pi_law(x1, fr, m0, g[0], g[1])
-    else:
-        if kind == 1:
-            ql, m0, m1, m2, _, _, _ = _abc_law(
-                x1, x2, x3, zero, zero, fr, 0.0, 0.0, 0.0, m0, m1, m2, g[0], g[1], g[2], g[3],
-                g[4], g[5], g[6], g[7], g[8], g[9], g[10], nom[KF], nom[TH1], nom[TH3],
-                nom[TH6], nom[TS])
+    The returned function gives (applied u, memory 0..2 after the sample, u_cmd before the clip)."""
+    def law(x1, x2, x3, m0, m1, m2, fr, g, nom):
+        zero = 0.0 * x1
+        out, m0, m1, m2, _ = control(x1, x2, x3, zero, zero, fr, 0.0, 0.0, 0.0, m0, m1, m2, g, nom)
+        if flow_output:
+            ucmd = to_voltage(out, x3, nom[QR], nom[UMAX], nom[PS], nom[DPR])
         else:
-            ql, m0, m1, m2, _ = _rasmc_law(
-                x1, x2, x3, zero, zero, fr, 0.0, 0.0, 0.0, m0, m1, m2, g[0], g[1], g[2], g[3],
-                g[4], g[5], g[6], g[7], g[8], g[9], nom[KF], nom[TH1], nom[TH2], nom[TH3],
-                nom[TH4], nom[TH5], nom[TH6], nom[TS])
-        ucmd = _flow_to_voltage(ql, x3, nom[QR], nom[UMAX], nom[PS], nom[DPR])
-    if not (math.isfinite(ucmd.real) and math.isfinite(ucmd.imag)):
-        ucmd = zero
-    return _clip(ucmd, -nom[UMAX], nom[UMAX]), m0, m1, m2, ucmd
+            ucmd = out
+        ucmd = finite(ucmd)[0]
+        return saturate(ucmd, -nom[UMAX], nom[UMAX]), m0, m1, m2, ucmd
+    return law
 
 
-def _substeps(x1, x2, x3, u, true, n_sub, dt):
-    """The plant's part: ``n_sub`` RK4 substeps with u held, disturbance actuator at rest."""
-    xd = 0.0 * x1
-    vd = 0.0 * x1
-    for _ in range(n_sub):
-        x1, x2, x3, xd, vd = _rk4_substep(
-            x1, x2, x3, xd, vd, u, 0.0, dt, true[KF], true[TH1], true[TH2], true[TH3],
-            true[TH4], true[TH5], true[TH6], true[QR], true[UMAX], true[PS], true[DPR],
-            true[OMEGA_D])
-    return x1, x2, x3
+_KERNELS: dict[tuple, object] = {}
 
 
-def _bind(func, **table):
-    """``func`` compiled with its globals re-bound to ``table`` (one orchestration of the
-    sample, two backends: the engine's real functions and their complex versions)."""
-    g = dict(func.__globals__, **table)
-    return njit(error_model="numpy")(types.FunctionType(func.__code__, g, func.__name__))
+def map_kernel_for(controller):
+    """The batched map/Jacobian kernel of ``controller`` (closures over its law and the
+    law's complex version; cached on disk like the engine's kernel)."""
+    key = (controller.name, id(controller.law), controller.output)
+    kernel = _KERNELS.get(key)
+    if kernel is None:
+        law = controller.law
+        tag = f"{controller.name}|{registered_name(law) or law.__qualname__}|{controller.output}"
+        kernel = _KERNELS[key] = _build_kernel(law, complex_version(law), controller.inverts_valve, tag)
+    return kernel
 
 
-_REAL = dict(_pi_law=laws.pi_law, _abc_law=laws.abc_law, _rasmc_law=laws.rasmc_law,
-             _flow_to_voltage=plant_eqs.flow_to_voltage, _clip=ops.clip,
-             _rk4_substep=plant_eqs.rk4_substep)
-_law_real, _substeps_real = _bind(_law, **_REAL), _bind(_substeps, **_REAL)
-_law_cx, _substeps_cx = _bind(_law), _bind(_substeps)
+def _build_kernel(control, control_cx, flow_output: bool, tag: str):
+    name = f"ehfls_tune.stability.batch_map.map_kernel_for[{tag}]"
+    law_real = stable_njit(name + ".law_real")(
+        _sample_law(control, flow_to_voltage, finite_command, clip, flow_output))
+    law_cx = stable_njit(name + ".law_cx")(
+        _sample_law(control_cx, complex_version(flow_to_voltage), complex_version(finite_command),
+                    complex_version(clip), flow_output))
 
-
-@njit(parallel=True, cache=True, error_model="numpy")
-def _map_jacobian_kernel(kind, xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd):
-    """Φ(ξ) and (want_jac) A by complex steps: the law in every direction, the substeps
-    in the plant directions (x and u moving together) and once in u alone, whose
-    column, times ∂u/∂memory, gives the plant rows of the memory columns."""
-    n_pts, n = xi.shape
-    dt = nom[TS] / n_sub
-    for p in prange(n_pts):
-        x = np.zeros(6)
-        x[:n] = xi[p]
-        # Φ(ξ) with the engine's own (real) functions: bit-identical to the real map
-        u0, m0, m1, m2, uc = _law_real(kind, x[0], x[1], x[2], x[3], x[4], x[5], fr[p], g[p], nom)
-        mem = (m0, m1, m2)
-        ucmd[p] = uc
-        for i in range(N_PLANT, n):
-            nxt[p, i] = mem[i - N_PLANT]
-        nxt[p, 0], nxt[p, 1], nxt[p, 2] = _substeps_real(x[0], x[1], x[2], u0, true[p], n_sub, dt)
-        if not want_jac[p]:
-            continue
-        z = np.zeros(6, dtype=np.complex128)
-        du = np.zeros(6)
-        for j in range(n):
-            z[:] = x
-            z[j] += 1j * h[p, j]
-            u, m0, m1, m2, uc = _law_cx(kind, z[0], z[1], z[2], z[3], z[4], z[5], fr[p], g[p], nom)
-            mem_c = (m0, m1, m2)
-            du[j] = u.imag / h[p, j]
+    def _map_jacobian_kernel(xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd):
+        """Φ(ξ) and (want_jac) A by complex steps: the law in every direction, the substeps
+        in the plant directions (x and u moving together) and once in u alone, whose
+        column, times ∂u/∂memory, gives the plant rows of the memory columns."""
+        n_pts, n = xi.shape
+        dt = nom[TS] / n_sub
+        for p in prange(n_pts):
+            x = np.zeros(6)
+            x[:n] = xi[p]
+            # Φ(ξ) with the engine's own (real) functions: bit-identical to the real map
+            u0, m0, m1, m2, uc = law_real(x[0], x[1], x[2], x[3], x[4], x[5], fr[p], g[p], nom)
+            mem = (m0, m1, m2)
+            ucmd[p] = uc
             for i in range(N_PLANT, n):
-                A[p, i, j] = mem_c[i - N_PLANT].imag / h[p, j]
-            if j < N_PLANT:
-                x1, x2, x3 = _substeps_cx(z[0], z[1], z[2], u, true[p], n_sub, dt)
-                A[p, 0, j] = x1.imag / h[p, j]
-                A[p, 1, j] = x2.imag / h[p, j]
-                A[p, 2, j] = x3.imag / h[p, j]
-        if n > N_PLANT:
-            hu = STEP * nom[UMAX]
-            x1, x2, x3 = _substeps_cx(x[0] + 0j, x[1] + 0j, x[2] + 0j, u0 + 1j * hu,
-                                      true[p], n_sub, dt)
-            for j in range(N_PLANT, n):
-                A[p, 0, j] = x1.imag / hu * du[j]
-                A[p, 1, j] = x2.imag / hu * du[j]
-                A[p, 2, j] = x3.imag / hu * du[j]
+                nxt[p, i] = mem[i - N_PLANT]
+            nxt[p, 0], nxt[p, 1], nxt[p, 2], _, _ = plant_substeps(
+                x[0], x[1], x[2], 0.0 * x[0], 0.0 * x[0], u0, 0.0, n_sub, dt, true[p])
+            if not want_jac[p]:
+                continue
+            z = np.zeros(6, dtype=np.complex128)
+            du = np.zeros(6)
+            for j in range(n):
+                z[:] = x
+                z[j] += 1j * h[p, j]
+                u, m0, m1, m2, uc = law_cx(z[0], z[1], z[2], z[3], z[4], z[5], fr[p], g[p], nom)
+                mem_c = (m0, m1, m2)
+                du[j] = u.imag / h[p, j]
+                for i in range(N_PLANT, n):
+                    A[p, i, j] = mem_c[i - N_PLANT].imag / h[p, j]
+                if j < N_PLANT:
+                    x1, x2, x3, _, _ = _substeps_cx(z[0], z[1], z[2], 0.0 * z[0], 0.0 * z[0], u, 0.0,
+                                                    n_sub, dt, true[p])
+                    A[p, 0, j] = x1.imag / h[p, j]
+                    A[p, 1, j] = x2.imag / h[p, j]
+                    A[p, 2, j] = x3.imag / h[p, j]
+            if n > N_PLANT:
+                hu = STEP * nom[UMAX]
+                z0 = x[0] + 0j
+                x1, x2, x3, _, _ = _substeps_cx(z0, x[1] + 0j, x[2] + 0j, 0.0 * z0, 0.0 * z0,
+                                                u0 + 1j * hu, 0.0, n_sub, dt, true[p])
+                for j in range(N_PLANT, n):
+                    A[p, 0, j] = x1.imag / hu * du[j]
+                    A[p, 1, j] = x2.imag / hu * du[j]
+                    A[p, 2, j] = x3.imag / hu * du[j]
+
+    return stable_njit(name + ".kernel", parallel=True)(_map_jacobian_kernel)
 
 
-def map_and_jacobian(kind: int, xi: np.ndarray, fr: np.ndarray, gains: np.ndarray,
+def map_and_jacobian(controller, xi: np.ndarray, fr: np.ndarray, gains: np.ndarray,
                      nominal: np.ndarray, true: np.ndarray, n_sub: int, scale: np.ndarray,
                      want_jac: np.ndarray | None = None
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Φ(ξ), A = ∂Φ/∂ξ (SI units) and u_cmd [V] at P points.
+    """Φ(ξ), A = ∂Φ/∂ξ (SI units) and u_cmd [V] at P points of ``controller`` (name or object).
 
     ``xi`` (P, n) states, ``fr`` (P,) held reference [N], ``gains`` (P, n_engine) engine
     gain vectors, ``nominal`` (N_PARAMS,) the controller's parameters, ``true``
@@ -158,11 +145,10 @@ def map_and_jacobian(kind: int, xi: np.ndarray, fr: np.ndarray, gains: np.ndarra
     nxt = np.empty((n_pts, n))
     A = np.full((n_pts, n, n), np.nan)
     ucmd = np.empty(n_pts)
-    _map_jacobian_kernel(int(kind), xi, np.ascontiguousarray(fr, dtype=float),
-                         np.ascontiguousarray(gains, dtype=float),
-                         np.ascontiguousarray(nominal, dtype=float),
-                         np.ascontiguousarray(true, dtype=float), int(n_sub),
-                         np.ascontiguousarray(STEP * scale, dtype=float), want, nxt, A, ucmd)
+    map_kernel_for(get_controller(controller))(
+        xi, np.ascontiguousarray(fr, dtype=float), np.ascontiguousarray(gains, dtype=float),
+        np.ascontiguousarray(nominal, dtype=float), np.ascontiguousarray(true, dtype=float),
+        int(n_sub), np.ascontiguousarray(STEP * scale, dtype=float), want, nxt, A, ucmd)
     return nxt, A, ucmd
 
 

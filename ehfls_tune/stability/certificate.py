@@ -223,12 +223,7 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
               results: list[tuple[str, float, Linearisation, MinimalPart, float]], *,
               lmi: bool, rho: float | None, tol: float) -> SampledDataCertificate:
     """The certificate of one gain set from its linearised points (groups, notes, LMI)."""
-    notes: list[str] = []
-    if spec.name == "rasmc" and full.get("phi", 0.0) == 0.0 and full["beta"] > 0:
-        notes.append(f"relay h*beta*sgn(sigma) (beta={full['beta']:g}) dropped at sigma=0 "
-                     "(zero derivative off the surface); its chattering is not covered")
-    if spec.name == "abc" and full["F3"] > 0:
-        notes.append(f"relay F3*sgn(z3) (F3={full['F3']:g}) dropped at z3=0")
+    notes: list[str] = spec.relay_notes(full)      # the relays the linearisation dropped
 
     # groups: points sharing the minimal memory subspace get one common P
     groups: list[tuple[np.ndarray, list[int]]] = []

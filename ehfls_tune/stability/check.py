@@ -1,7 +1,7 @@
 """All stability checks of one gain set in one JSON-ready dict (``ehfls-tune check``).
 
-* RASMC only: the continuous-time Q-matrix margin (docs/model.md §5, paper eq. 49–51) by
-  eigenvalues (:mod:`ehfls_tune.stability.q_matrix`) and by the LMI
+* Controllers with a Q matrix (``Controller.q_margin_gains``; RASMC): the continuous-time
+  Q-matrix margin (docs/model.md §5, paper eq. 49–51) by eigenvalues (:mod:`ehfls_tune.stability.q_matrix`) and by the LMI
   (:mod:`ehfls_tune.stability.q_lmi`).
 * Every controller: the sampled-data certificate of the 1 kHz loop
   (:mod:`ehfls_tune.stability.certificate`): spectral radii of the linearised
@@ -41,7 +41,7 @@ def check_gains(controller: str, gains: Mapping[str, float],
 
     Parameters
     ----------
-    controller : ``pi``, ``abc`` or ``rasmc``.
+    controller : a registered controller (``pi``, ``abc``, ``rasmc``, …).
     gains : gain dict (validated; optional gains may be absent).
     options : controller options.
     nominal : the controller's nominal plant (the uncertainty box is taken around it).
@@ -56,7 +56,7 @@ def check_gains(controller: str, gains: Mapping[str, float],
 
     ``controller``, ``gains``, ``options``;
     ``q_margin`` (λ_min(Q), eigvalsh), ``q_margin_lmi`` (the LMI's, polished),
-    ``q_positive_definite``, ``q_solver``, ``q_status`` — None for PI and ABC;
+    ``q_positive_definite``, ``q_solver``, ``q_status`` — None without a Q matrix (PI, ABC);
     ``sampled_data_certified`` (every vertex × force linearisation has spectral radius
     < 1, unsaturated), ``spectral_radius_max``, ``spectral_radii`` (list of
     ``{vertex, force_N, rho}``), ``worst_vertex`` (``"<label> at F0=<N> N"``),
@@ -71,8 +71,8 @@ def check_gains(controller: str, gains: Mapping[str, float],
     rep: dict = {"controller": spec.name, "gains": dict(g), "options": dict(opts),
                  "q_margin": None, "q_margin_lmi": None, "q_positive_definite": None,
                  "q_solver": None, "q_status": None}
-    if spec.name == "rasmc":
-        qg = (g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
+    if spec.has_q_margin:
+        qg = spec.q_gains(g)
         with np.errstate(all="ignore"):           # extreme gains: overflow → a verdict, quietly
             qc = q_margin_lmi(*qg)
             margin = q_margin(*qg)

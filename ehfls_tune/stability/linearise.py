@@ -51,15 +51,11 @@ MAX_NEWTON = 30
 
 def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, float]
                         ) -> dict[str, float]:
-    """Gains with the relay terms dropped (module docstring): RASMC β = 0 when φ = 0,
-    ABC F3 = 0.  They change neither A nor (away from the switching surface) the map."""
+    """Gains with the controller's relay terms dropped (``Controller.relays``; module
+    docstring): e.g. RASMC β = 0 when φ = 0, ABC F3 = 0.  They change neither A nor (away
+    from the switching surface) the map."""
     spec = _spec(controller)
-    g = dict(_resolved(spec, gains))
-    if spec.name == "rasmc" and g.get("phi", 0.0) == 0.0:
-        g["beta"] = 0.0
-    if spec.name == "abc":
-        g["F3"] = 0.0
-    return g
+    return spec.without_relays(_resolved(spec, gains))
 
 
 def state_scales(controller: str | ControllerSpec, gains: Mapping[str, float],
@@ -67,28 +63,15 @@ def state_scales(controller: str | ControllerSpec, gains: Mapping[str, float],
                  ) -> np.ndarray:
     """Typical magnitudes of ξ (diagonal state scaling).
 
-    F: ``force_scale_N``; P_L: F/A_p; ẋ_p: Q_r/A_p (no-load valve velocity);
-    Σe: u_max/K_I (the sum that gives full-scale voltage; F if K_I = 0);
-    θ̂i: their nominal values; Υ̂i: κ0·Q_r/|κi| (a full-scale valve flow in σ' units).
+    F: ``force_scale_N``; P_L: F/A_p; ẋ_p: Q_r/A_p (no-load valve velocity); the memory
+    states: the controller's ``memory_scales`` (PI Σe: u_max/K_I; ABC θ̂i: their nominal
+    values; RASMC Υ̂i: κ0·Q_r/|κi|, a full-scale valve flow in σ' units).
     """
     spec = _spec(controller)
     g = _resolved(spec, gains)
     ap = nominal.piston_area_m2
     s = [force_scale_N, nominal.rated_flow_m3_per_s / ap, force_scale_N / ap]
-    th = nominal.theta
-    if spec.kind == 0:
-        s.append(nominal.valve_max_input_V / g["ki"] if g["ki"] > 0 else force_scale_N)
-    elif spec.kind == 1:
-        s += [th[1], th[3], th[4]]
-    else:
-        kf = nominal.sensor_stiffness_N_per_m
-        c1, c2, k1b, k2b = g["c1"], g["c2"], g["k1_bar"], g["k2_bar"]
-        a1 = c1 + c2 + k2b
-        a0 = k1b + k2b * c1 + c1 * c2
-        kap = np.abs([a0 - kf * th[2], kf * (a1 - th[1]), kf * th[0]])
-        kap = np.where(kap > 1e-12 * kap.max(), kap, kap.max())
-        k0 = kf * th[0] * th[5]
-        s += list(k0 * nominal.rated_flow_m3_per_s / kap)
+    s += spec.scales(g, nominal, force_scale_N)
     return np.asarray(s, dtype=float)
 
 
@@ -121,7 +104,7 @@ class Linearisation:
 def _initial_guess(m: OneSampleMap, spec: ControllerSpec, f0: float) -> np.ndarray:
     """F = F0, ẋ_p = 0, P_L = F0/A_p, memory supplying the true plant's leakage flow
     (:func:`ehfls_tune.stability.batch.initial_guess`, one point)."""
-    return initial_guess(spec.kind, np.array([float(f0)]), np.asarray(m.true)[None, :],
+    return initial_guess(spec, np.array([float(f0)]), np.asarray(m.true)[None, :],
                          np.asarray(m.nominal), np.asarray(m.gains)[None, :])[0]
 
 

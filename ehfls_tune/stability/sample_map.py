@@ -20,62 +20,51 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
-from types import SimpleNamespace
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
 from ..control import ControllerSpec, get_controller
-from ..control import laws
-from ..control.command import valve_command
-from ..model import ops, plant as plant_eqs
-from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PAPER_PARAMETERS, PS, QR, TH1, TH2,
-                                TH3, TH4, TH5, TH6, TS, UMAX, PlantParameters)
+from ..model.parameters import N_PARAMS, PAPER_PARAMETERS, PlantParameters
+from ..sim.sample import closed_loop_sample
 
 __all__ = ["OneSampleMap", "one_sample_map", "MEMORY_NAMES", "PLANT_NAMES", "N_PLANT"]
 
 
-#: names of the memory states per controller kind
-MEMORY_NAMES = {0: ("sum_e_N",), 1: ("theta2_hat", "theta4_hat", "theta5_hat"),
-                2: ("upsilon1_hat", "upsilon2_hat", "upsilon3_hat")}
+class _MemoryNames(Mapping):
+    """Controller name → names of its memory states (from the controller objects)."""
+
+    def __getitem__(self, name):
+        return get_controller(name).memory_names
+
+    def __iter__(self):
+        from ..control import CONTROLLERS
+        return iter(CONTROLLERS)
+
+    def __len__(self):
+        from ..control import CONTROLLERS
+        return len(CONTROLLERS)
+
+
+#: names of the memory states per controller (``Controller.memory``)
+MEMORY_NAMES: Mapping[str, tuple[str, ...]] = _MemoryNames()
 PLANT_NAMES = ("force_N", "piston_velocity_m_s", "load_pressure_Pa")
 N_PLANT = 3
 
-_NUMBA = SimpleNamespace(pi_law=laws.pi_law, abc_law=laws.abc_law, rasmc_law=laws.rasmc_law,
-                         flow_to_voltage=plant_eqs.flow_to_voltage, clip=ops.clip,
-                         rk4_substep=plant_eqs.rk4_substep,
-                         disturbance_accel=plant_eqs.disturbance_accel)
+
+def _numba(func):
+    """The compiled backend: the registered functions as they are."""
+    return func
 
 
-@functools.lru_cache(maxsize=None)
-def _symbolic_table() -> SimpleNamespace:
-    from ..model.symbolic import symbolic
-    return SimpleNamespace(**{k: symbolic(v) for k, v in vars(_NUMBA).items()})
-
-
-def _sample(kind: int, fns: SimpleNamespace, xi, ref, g, nom, true, n_sub: int,
+def _sample(controller, bind: Callable, xi, ref, g, nom, true, n_sub: int,
             dist=(0.0, 0.0, 0.0), numeric: bool = True):
-    """One engine sample (ideal sensors, no delay) on backend ``fns``.
-
-    Mirrors the engine's per-sample sequence: measure → law → flow_to_voltage →
+    """One engine sample (ideal sensors, no delay) on backend ``bind``
+    (:func:`ehfls_tune.sim.sample.closed_loop_sample`): measure → law → flow_to_voltage →
     (non-finite command → 0) → clip → ``n_sub`` RK4 substeps with u and x_c held.
     Returns (ξ_{k+1} as a tuple, u_cmd).
     """
-    x1, x2, x3 = xi[0], xi[1], xi[2]
-    xd, vd, xc = dist
-    umax, ts = nom[UMAX], nom[TS]
-    adm = fns.disturbance_accel(xd, vd, xc, true[OMEGA_D])
-    ucmd, mem = valve_command(kind, fns, x1, x2, x3, vd, adm, ref, tuple(xi[3:]), g, nom)
-    if numeric and not math.isfinite(ucmd):
-        ucmd = 0.0
-    u = fns.clip(ucmd, -umax, umax)
-    dt = ts / n_sub
-    for _ in range(n_sub):
-        x1, x2, x3, xd, vd = fns.rk4_substep(
-            x1, x2, x3, xd, vd, u, xc, dt, true[KF], true[TH1], true[TH2], true[TH3],
-            true[TH4], true[TH5], true[TH6], true[QR], true[UMAX], true[PS], true[DPR],
-            true[OMEGA_D])
-    return (x1, x2, x3) + tuple(mem), ucmd
+    return closed_loop_sample(controller, bind, xi, ref, g, nom, true, n_sub, dist, numeric)
 
 
 def _spec(controller: str | ControllerSpec) -> ControllerSpec:
@@ -102,7 +91,6 @@ class OneSampleMap:
     """
 
     controller: str
-    kind: int
     gains: tuple[float, ...]          # engine gain vector (gains, option codes, numeric options)
     nominal_params: PlantParameters   # the controller's parameters
     plant: PlantParameters            # the true plant
@@ -116,11 +104,11 @@ class OneSampleMap:
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        return PLANT_NAMES + MEMORY_NAMES[self.kind]
+        return PLANT_NAMES + _spec(self.controller).memory_names
 
     @property
     def n_states(self) -> int:
-        return N_PLANT + len(MEMORY_NAMES[self.kind])
+        return N_PLANT + _spec(self.controller).n_memory
 
     def step(self, xi: Sequence[float], fr: float, dfr: float = 0.0, ddfr: float = 0.0,
              dddfr: float = 0.0, xd: float = 0.0, vd: float = 0.0, xc: float = 0.0
@@ -130,7 +118,7 @@ class OneSampleMap:
         if len(xi) != self.n_states:
             raise ValueError(f"state has {len(xi)} entries; {self.controller} needs "
                              f"{self.n_states}: {', '.join(self.state_names)}")
-        out, ucmd = _sample(self.kind, _NUMBA, xi, (float(fr), float(dfr), float(ddfr), float(dddfr)),
+        out, ucmd = _sample(_spec(self.controller), _numba, xi, (float(fr), float(dfr), float(ddfr), float(dddfr)),
                             self.gains, self.nominal, self.true, self.n_sub,
                             (float(xd), float(vd), float(xc)))
         return np.array([float(v) for v in out]), float(ucmd)
@@ -163,25 +151,28 @@ def one_sample_map(controller: str | ControllerSpec, gains: Mapping[str, float],
     gvec = spec.vector(spec.resolve(None, gains), options)
     if int(n_sub) < 1:
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
-    return OneSampleMap(spec.name, spec.kind, tuple(map(float, gvec)), nominal, plant, int(n_sub))
+    return OneSampleMap(spec.name, tuple(map(float, gvec)), nominal, plant, int(n_sub))
 
 
 @functools.lru_cache(maxsize=None)
-def _casadi_map(kind: int, n_gains: int, tail: tuple[float, ...], n_sub: int):
+def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: int):
     """CasADi Function (ξ, ref[4], gains[n_gains], nominal[N_PARAMS], true[N_PARAMS]) → (ξ⁺, ∂ξ⁺/∂ξ, u_cmd).
 
     Gains and parameters are symbolic inputs (one Function per controller, option values
     ``tail`` and ``n_sub``); option codes stay numbers (the laws branch on them)."""
     import casadi as ca
 
-    n = N_PLANT + len(MEMORY_NAMES[kind])
+    from ..model.symbolic import symbolic
+
+    spec = _spec(controller)
+    n = N_PLANT + spec.n_memory
     xi = ca.SX.sym("xi", n)
     ref = ca.SX.sym("ref", 4)
     gs = ca.SX.sym("g", n_gains)
     nom = ca.SX.sym("nom", N_PARAMS)
     true = ca.SX.sym("true", N_PARAMS)
     g = [gs[i] for i in range(n_gains)] + list(tail)
-    out, ucmd = _sample(kind, _symbolic_table(), [xi[i] for i in range(n)],
+    out, ucmd = _sample(spec, symbolic, [xi[i] for i in range(n)],
                         [ref[i] for i in range(4)], g, [nom[i] for i in range(N_PARAMS)],
                         [true[i] for i in range(N_PARAMS)], n_sub, numeric=False)
     nxt = ca.vertcat(*out)
@@ -193,7 +184,7 @@ def _casadi_map(kind: int, n_gains: int, tail: tuple[float, ...], n_sub: int):
 def _jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
     spec = _spec(m.controller)
     ng = len(spec.gains)
-    fn = _casadi_map(m.kind, ng, tuple(m.gains[ng:]), m.n_sub)
+    fn = _casadi_map(m.controller, ng, tuple(m.gains[ng:]), m.n_sub)
     g = np.asarray(m.gains[:ng])
     nom, true = np.asarray(m.nominal), np.asarray(m.true)
 

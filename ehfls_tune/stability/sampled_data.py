@@ -26,9 +26,8 @@ from .linearise import (MAX_NEWTON, Linearisation, _initial_guess,  # noqa: F401
 from .lyapunov import _balance, _solve_common_lyapunov, _verified_rho  # noqa: F401
 from .minimal import (MinimalPart, _controllable_memory, _orth, _reduce,  # noqa: F401
                       _unobservable_memory, minimal_part)
-from .sample_map import (MEMORY_NAMES, N_PLANT, PLANT_NAMES, _NUMBA, OneSampleMap,  # noqa: F401
-                         _casadi_map, _jacobian_fn, _resolved, _sample, _spec, _symbolic_table,
-                         one_sample_map)
+from .sample_map import (MEMORY_NAMES, N_PLANT, PLANT_NAMES, OneSampleMap,  # noqa: F401
+                         _casadi_map, _jacobian_fn, _resolved, _sample, _spec, one_sample_map)
 
 __all__ = [
     "OneSampleMap", "one_sample_map", "Linearisation", "linearise", "operating_forces_of",
