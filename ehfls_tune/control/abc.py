@@ -12,7 +12,7 @@ import numpy as np
 from ..model.ops import absval, model_function, switch
 from ..model.parameters import KF, TH1, TH2, TH3, TH4, TH5, TH6, TS
 from .controller import Controller, MemoryState, Relay
-from .gains import GainSpec, OptionSpec
+from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD, GainSpec, OptionSpec
 from .jets import jet_lin, jet_mul, jet_shift
 
 
@@ -101,8 +101,6 @@ def abc_memory_scales(gains, nominal, force_scale_N):
     th = nominal.theta
     return [th[1], th[3], th[4]]
 
-
-_ADAPT_OLD = ("adaptation gain",)
 
 ABC = Controller(
     name="abc", title="adaptive backstepping (paper §III.A)",

@@ -17,6 +17,10 @@ from typing import Callable, Mapping
 import numpy as np
 
 
+#: the unit earlier toolkit versions wrote for every adaptation rate (still accepted)
+ADAPTATION_LEGACY_UNITS = ("adaptation gain",)
+
+
 class GainError(ValueError):
     """A gain set that cannot be simulated (unknown, missing, non-finite, negative)."""
 

@@ -9,7 +9,7 @@ import numpy as np
 from ..model.ops import model_function, switch
 from ..model.parameters import KF, TH1, TH2, TH3, TH4, TH5, TH6, TS
 from .controller import Controller, MemoryState, Relay
-from .gains import GainSpec
+from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD, GainSpec
 
 
 @model_function
@@ -101,8 +101,6 @@ def rasmc_memory_scales(gains, nominal, force_scale_N):
     k0 = kf * th[0] * th[5]
     return list(k0 * nominal.rated_flow_m3_per_s / kap)
 
-
-_ADAPT_OLD = ("adaptation gain",)
 
 
 def _eps_n(i: int, what: str) -> GainSpec:
