@@ -1,6 +1,6 @@
 """CasADi versions of the registered model functions (one model definition, many backends).
 
-Every equation function of :mod:`ehfls_tune.model.plant` and :mod:`ehfls_tune.control.laws`
+Every equation function of :mod:`ehfls_tune.model.plant` and of the controller modules (:mod:`ehfls_tune.control`)
 is plain Python calling arithmetic, other registered model functions and the primitives
 of :mod:`ehfls_tune.model.ops`.  :func:`symbolic` re-creates such a function from its
 *own code object* (``types.FunctionType(f.__code__, new_globals)``) with a copy of its
@@ -203,7 +203,7 @@ def symbolic(func: object, smooth_width: SmoothWidth = None) -> types.FunctionTy
     ----------
     func : numba dispatcher, plain function or qualified name
         A function registered with :func:`ehfls_tune.model.ops.model_function`
-        (e.g. ``plant.rk4_substep``, ``laws.rasmc_law`` or ``"ehfls_tune.control.laws.pi_law"``).
+        (e.g. ``plant.rk4_substep``, ``rasmc.rasmc_law`` or ``"ehfls_tune.control.pi.pi_law"``).
     smooth_width : float, mapping or None
         None: exact primitives (piecewise-smooth).  A float: tanh surrogates of
         ``sgn``/``absval`` with that width in every function.  A mapping: width per
