@@ -1,8 +1,8 @@
 """CasADi versions of the registered model functions (one model definition, many backends).
 
-Every equation function of :mod:`ehfls_tune.model.plant` and of the controller modules (:mod:`ehfls_tune.control`)
-is plain Python calling arithmetic, other registered model functions and the primitives
-of :mod:`ehfls_tune.model.ops`.  :func:`symbolic` re-creates such a function from its
+Every equation function of :mod:`ehfls_tune.model.plant` and of the controller modules
+(:mod:`ehfls_tune.control`) is plain Python calling arithmetic, other registered model
+functions and the primitives of :mod:`ehfls_tune.model.ops`.  :func:`symbolic` re-creates such a function from its
 *own code object* (``types.FunctionType(f.__code__, new_globals)``) with a copy of its
 globals in which
 
