@@ -20,9 +20,9 @@ simulator's commands bit for bit (tests/test_codegen_loop.py).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
 
 import casadi
 
@@ -88,7 +88,7 @@ def _build_step(spec, opts: dict) -> casadi.Function:
     g += [float(v) for v in spec.numeric_options.values()]
     # the engine's nominal parameter vector; entries the law does not read stay NaN
     nom: list = [math.nan] * N_PARAMS
-    for j, (f, index, _) in enumerate(itf.MODEL):
+    for j, (_, index, _) in enumerate(itf.MODEL):
         if index is not None:
             nom[index] = msym[j]
     nom[TS] = 1.0 / msym[len(itf.MODEL_FIELDS) - 1]

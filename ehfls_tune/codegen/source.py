@@ -15,11 +15,29 @@ from __future__ import annotations
 import hashlib
 import inspect
 import types
+from collections.abc import Iterator, Mapping
 
-from ..control import command, get_controller
+from ..control import CONTROLLERS, command, get_controller
 from ..model import ops, plant
-from ..model.symbolic import _names   # the global names a function's code reads (as complex_step.py)
+from ..model.symbolic import _names  # the global names a function's code reads (as complex_step.py)
 from .interface import interface_description
+
+
+class _LawFunctions(Mapping):
+    """Controller name → its law (the uniform adapter) for every registered controller."""
+
+    def __getitem__(self, name: str):
+        return get_controller(name).law
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(CONTROLLERS)
+
+    def __len__(self) -> int:
+        return len(CONTROLLERS)
+
+
+#: the law function of each controller (``Controller.law``)
+LAW_FUNCTIONS: Mapping = _LawFunctions()
 
 
 def step_functions(controller) -> tuple:

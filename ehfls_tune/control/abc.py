@@ -12,7 +12,8 @@ import numpy as np
 from ..model.ops import absval, model_function, switch
 from ..model.parameters import KF, TH1, TH2, TH3, TH4, TH5, TH6, TS
 from .controller import Controller, MemoryState, Relay
-from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD, GainSpec, OptionSpec
+from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD
+from .gains import GainSpec, OptionSpec
 from .jets import jet_lin, jet_mul, jet_shift
 
 

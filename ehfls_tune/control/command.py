@@ -7,7 +7,7 @@ law → valve inversion (the compiled engine runs the same functions in its lane
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 from ..model.parameters import DPR, PS, QR, UMAX
 from ..model.plant import flow_to_voltage

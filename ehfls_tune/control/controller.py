@@ -26,8 +26,8 @@ rollout, C code) and to complex numbers (complex-step Jacobian).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
 
 import numpy as np
 

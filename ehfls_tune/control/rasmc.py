@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
 from ..model.ops import model_function, switch
 from ..model.parameters import KF, TH1, TH2, TH3, TH4, TH5, TH6, TS
 from .controller import Controller, MemoryState, Relay
-from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD, GainSpec
+from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD
+from .gains import GainSpec
 
 
 @model_function

@@ -32,7 +32,7 @@ def unregister(name: str) -> None:
     CONTROLLERS.pop(name, None)
 
 
-def get_controller(name: "str | Controller") -> Controller:
+def get_controller(name: str | Controller) -> Controller:
     """The controller by name (a controller object is returned as is), or a
     :class:`GainError` listing the allowed names."""
     if isinstance(name, Controller):

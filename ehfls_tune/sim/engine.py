@@ -26,9 +26,9 @@ import math
 import numpy as np
 from numba import prange
 
-from ..model.ops import clip, stable_njit as _compiled
-from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5,
-                                TH6, TS, UMAX)
+from ..model.ops import clip
+from ..model.ops import stable_njit as _compiled
+from ..model.parameters import DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
 from ..model.plant import disturbance_accel, flow_to_voltage, rk4_substep
 from ..model.symbolic import registered_name
 from .sample import computation_delay, finite_command, initial_plant_state
@@ -64,7 +64,7 @@ N_WORK = R_NOISE + 19
 def _integrate_lanes(W, n_sub, dt):
     """Advance every lane of the block by n_sub RK4 substeps of dt [s]."""
     L = LANES
-    for s in range(n_sub):
+    for _ in range(n_sub):
         for l in range(L):
             x1, x2, x3, xd, vd = rk4_substep(
                 W[R_X1 * L + l], W[R_X2 * L + l], W[R_X3 * L + l], W[R_XD * L + l],
@@ -327,9 +327,9 @@ def needs_compiling(controller=None) -> bool:
     first run after an install or a model edit: about a minute."""
     from pathlib import Path
 
-    import numba
+    from ..model.numba_cache import cache_dir
 
-    index = list(Path(numba.config.CACHE_DIR).rglob(f"engine.{_build_kernel.__name__}.locals.run_kernel-*.nbi"))
+    index = list(Path(cache_dir()).rglob(f"engine.{_build_kernel.__name__}.locals.run_kernel-*.nbi"))
     if controller is None:
         return not (index or any(k.run_kernel.signatures for k in _KERNELS.values()))
     from ..control import get_controller

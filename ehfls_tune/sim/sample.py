@@ -12,7 +12,7 @@ backends; the engine composes the same functions in its vectorised lane loops.
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 from ..control.command import valve_command
 from ..model.ops import clip, model_function

@@ -6,8 +6,8 @@ sampled plant) in one compiled computation; diverged runs are flagged, never rai
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 import pandas as pd

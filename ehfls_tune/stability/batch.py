@@ -26,7 +26,7 @@ import numpy as np
 
 from ..control import get_controller
 from ..model.parameters import TH1, TH3, TH5, TH6
-from .batch_map import A_LIMIT, N_PLANT, STEP, jacobian_in_range, map_and_jacobian  # noqa: F401
+from .batch_map import A_LIMIT, N_PLANT, STEP, jacobian_in_range, map_and_jacobian
 from .batch_minimal import _newton_subspaces, minimal_radii, rank_of  # noqa: F401
 
 __all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "initial_guess", "linearise_points",

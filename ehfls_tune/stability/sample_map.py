@@ -20,7 +20,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -154,7 +154,7 @@ def one_sample_map(controller: str | ControllerSpec, gains: Mapping[str, float],
     return OneSampleMap(spec.name, tuple(map(float, gvec)), nominal, plant, int(n_sub))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: int):
     """CasADi Function (ξ, ref[4], gains[n_gains], nominal[N_PARAMS], true[N_PARAMS]) → (ξ⁺, ∂ξ⁺/∂ξ, u_cmd).
 

@@ -12,10 +12,13 @@ from pathlib import Path
 from .folder import (FolderError, check_folder_owner, check_study_name, folder_state, folder_summary,
                      results_path, safe_url, seed_storage_from_folder)
 from .problem import TuningProblem
+from .quiet import quiet_optuna
 from .results import write_results
 from .spec import ComparisonSpec, StudySpec, load_study_file
-from .storage import check_storage_url
-from .study import default_storage, n_complete, open_study, run_batches
+from .ask_tell import run_batches
+from .budget import n_complete
+from .storage import check_storage_url, default_storage
+from .study import open_study
 
 
 @dataclass
@@ -31,6 +34,7 @@ class StudyRun:
     up_to_date: bool = False      # nothing new: the folder already held exactly these results
 
 
+@quiet_optuna()
 def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | None = None,
               study_name: str | None = None, results_root: str | Path = "results",
               progress: bool = True, workers: int = 1, overwrite: bool = False) -> StudyRun:
@@ -126,7 +130,7 @@ def stored_trials(url: str, study_name: str) -> list | None:
         db = make_url(url).database
         if not db or not Path(db).is_file():
             return None
-    from .study import make_storage, with_retries
+    from .storage import make_storage, with_retries
 
     st = make_storage(url)
     try:
@@ -179,7 +183,7 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
     from tqdm import tqdm
 
     from ..sim.engine import needs_compiling
-    from .study import n_complete, with_retries
+    from .storage import with_retries
 
     done0 = with_retries(lambda: n_complete(study), "read the trials")
     with tqdm(total=max(total - done0, 0), unit="trial", desc=f"{study_name} ({workers} workers)",
@@ -195,6 +199,7 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
                 bar.update(now - bar.n)
 
 
+@quiet_optuna()
 def run_worker(path: str | Path, *, storage: str, study_name: str | None = None, n_trials: int | None = None,
                rank: int = 0, progress: bool = False):
     """Join the study on ``storage`` and evaluate batches until its total is reached."""
