@@ -22,6 +22,7 @@ code instead of compiling it.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 from numba import prange
@@ -134,6 +135,11 @@ class EngineKernel:
 _KERNELS: dict[tuple, EngineKernel] = {}
 
 
+def _file_tag(tag: str) -> str:
+    """The controller part of a kernel tag, safe in a cache file name."""
+    return re.sub(r"\W", "_", tag.split("|", 1)[0])
+
+
 def _kernel_tag(controller) -> str:
     law = registered_name(controller.law) or controller.law.__qualname__
     init = registered_name(controller.initial_memory) or controller.initial_memory.__qualname__
@@ -153,7 +159,12 @@ def kernel_for(controller) -> EngineKernel:
 
 def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
     """numba closures of the lane functions over one controller's law and initial memory."""
+    file_tag = _file_tag(tag)
+
     def compiled(func, **options):
+        # one cache index per controller (qualname → file name): processes compiling different
+        # controllers at once never share an index, whose data-file numbering would race
+        func.__qualname__ = f"{func.__qualname__}__{file_tag}"
         return _compiled(f"ehfls_tune.sim.engine.kernel_for[{tag}].{func.__name__}", **options)(func)
 
     def _control_lanes(W, k, nom):
@@ -329,7 +340,7 @@ def needs_compiling(controller=None) -> bool:
 
     from ..model.numba_cache import cache_dir
 
-    index = list(Path(cache_dir()).rglob(f"engine.{_build_kernel.__name__}.locals.run_kernel-*.nbi"))
+    index = list(Path(cache_dir()).rglob(f"engine.{_build_kernel.__name__}.locals.run_kernel__*.nbi"))
     if controller is None:
         return not (index or any(k.run_kernel.signatures for k in _KERNELS.values()))
     from ..control import get_controller

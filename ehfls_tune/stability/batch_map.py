@@ -16,6 +16,8 @@ not converged with ρ = inf.  The reference path applies the same rule.
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 from numba import prange
 
@@ -72,13 +74,21 @@ def map_kernel_for(controller):
     return kernel
 
 
+def _own_file(func, suffix: str):
+    """``func`` with a per-controller qualname: one cache index per controller and backend
+    (processes compiling different controllers at once never share an index)."""
+    func.__qualname__ = f"{func.__qualname__}__{suffix}"
+    return func
+
+
 def _build_kernel(control, control_cx, flow_output: bool, tag: str):
     name = f"ehfls_tune.stability.batch_map.map_kernel_for[{tag}]"
-    law_real = stable_njit(name + ".law_real")(
-        _sample_law(control, flow_to_voltage, finite_command, clip, flow_output))
-    law_cx = stable_njit(name + ".law_cx")(
+    own = re.sub(r"\W", "_", tag.split("|", 1)[0])
+    law_real = stable_njit(name + ".law_real")(_own_file(
+        _sample_law(control, flow_to_voltage, finite_command, clip, flow_output), own + "_real"))
+    law_cx = stable_njit(name + ".law_cx")(_own_file(
         _sample_law(control_cx, complex_version(flow_to_voltage), complex_version(finite_command),
-                    complex_version(clip), flow_output))
+                    complex_version(clip), flow_output), own + "_complex"))
 
     def _map_jacobian_kernel(xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd):
         """Φ(ξ) and (want_jac) A by complex steps: the law in every direction, the substeps
@@ -125,7 +135,7 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
                     A[p, 1, j] = x2.imag / hu * du[j]
                     A[p, 2, j] = x3.imag / hu * du[j]
 
-    return stable_njit(name + ".kernel", parallel=True)(_map_jacobian_kernel)
+    return stable_njit(name + ".kernel", parallel=True)(_own_file(_map_jacobian_kernel, own))
 
 
 def map_and_jacobian(controller, xi: np.ndarray, fr: np.ndarray, gains: np.ndarray,
