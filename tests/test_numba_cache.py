@@ -32,7 +32,7 @@ def _cached_dispatchers():
 
 def test_toolkit_functions_are_cached_under_the_source_hash_folder():
     dispatchers = {d.py_func.__qualname__: d for d in _cached_dispatchers()}
-    assert {"run_kernel", "clip"} <= {name.rsplit(".", 1)[-1] for name in dispatchers}
+    assert {"run_kernel", "clip"} <= {name.rsplit(".", 1)[-1].split("__")[0] for name in dispatchers}
     for name, d in dispatchers.items():
         locator = d._cache._impl.locator
         assert isinstance(locator, ToolkitCacheLocator), name
