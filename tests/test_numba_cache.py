@@ -20,11 +20,19 @@ def _cached_dispatchers():
         for value in vars(module).values():
             if isinstance(value, Dispatcher) and not isinstance(value._cache, NullCache):
                 yield value
+    # the per-controller kernels: closures built at run time (sim.engine.kernel_for, batch_map)
+    from ehfls_tune.control import CONTROLLERS
+    from ehfls_tune.sim.engine import kernel_for
+    from ehfls_tune.stability.batch_map import map_kernel_for
+
+    for controller in CONTROLLERS.values():
+        yield kernel_for(controller).run_kernel
+        yield map_kernel_for(controller)
 
 
 def test_toolkit_functions_are_cached_under_the_source_hash_folder():
     dispatchers = {d.py_func.__qualname__: d for d in _cached_dispatchers()}
-    assert {"run_kernel", "clip"} <= set(dispatchers)
+    assert {"run_kernel", "clip"} <= {name.rsplit(".", 1)[-1].split("__")[0] for name in dispatchers}
     for name, d in dispatchers.items():
         locator = d._cache._impl.locator
         assert isinstance(locator, ToolkitCacheLocator), name

@@ -17,6 +17,10 @@ from collections.abc import Callable, Mapping
 import numpy as np
 
 
+#: the unit earlier toolkit versions wrote for every adaptation rate (still accepted)
+ADAPTATION_LEGACY_UNITS = ("adaptation gain",)
+
+
 class GainError(ValueError):
     """A gain set that cannot be simulated (unknown, missing, non-finite, negative)."""
 
@@ -52,10 +56,10 @@ class OptionSpec:
 
 @dataclass(frozen=True)
 class ControllerSpec:
-    """A controller's name, engine kind, gain space, options and presets."""
+    """A controller's name, gain space, options and presets (the law and its treatment:
+    :class:`~ehfls_tune.control.controller.Controller`)."""
 
     name: str
-    kind: int
     title: str
     gains: tuple[GainSpec, ...]
     options: tuple[OptionSpec, ...] = ()

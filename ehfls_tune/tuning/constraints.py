@@ -57,7 +57,8 @@ class Diverged(Constraint):
 
 
 class QMargin(Constraint):
-    """λ_min(Q) ≥ ``minimum`` (RASMC's Lyapunov matrix): g = minimum − λ_min(Q)."""
+    """λ_min(Q) ≥ ``minimum`` (the controller's Q matrix, ``Controller.q_margin_gains``; RASMC):
+    g = minimum − λ_min(Q)."""
 
     name = "q_margin"
 
@@ -66,10 +67,11 @@ class QMargin(Constraint):
         self.description = f"lambda_min(Q) >= {minimum:g}"
 
     def evaluate(self, batch: Batch) -> np.ndarray:
+        from ..control import get_controller
         from ..stability.q_matrix import q_margin
-        gains = batch.gains
-        g = {k: np.array([d[k] for d in gains]) for k in ("h", "c1", "c2", "k1_bar", "k2_bar")}
-        return self.minimum - q_margin(g["h"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"])
+        ctrl = get_controller(batch.controller)      # its Q-matrix gains (h, c1, c2, k̄1, k̄2)
+        g = {k: np.array([d[k] for d in batch.gains]) for k in ctrl.q_margin_gains}
+        return self.minimum - q_margin(*ctrl.q_gains(g))
 
 
 class SampledData(Constraint):
