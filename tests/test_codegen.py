@@ -95,10 +95,50 @@ def test_law_hash_covers_the_executed_functions_only():
     assert {"abc_virtual_controls", "jet_lin", "jet_mul", "jet_shift", "absval"} <= abc
     assert {f.__name__ for f in law_functions("pi")} == {"pi_law", "clip"}
     src = law_source("abc")
-    assert "def valve_command" in src and "numeric options: {'delta': 1.0}" in src and "theta2_hat" in src
+    assert "numeric options: {'delta': 1.0}" in src and "theta2_hat" in src
+    assert "options: scaling=paper" in src and "options: scaling=scaled" in src   # every option set
     hashes = {c: law_hash(c) for c in ("pi", "abc", "rasmc")}
     assert len(set(hashes.values())) == 3 and all(re.fullmatch(r"sha256:[0-9a-f]{64}", h) for h in hashes.values())
     assert law_hash("rasmc") == hashes["rasmc"]                    # deterministic
+
+
+def _pi_clone(name, law):
+    import dataclasses
+
+    from ehfls_tune.control import register
+
+    return register(dataclasses.replace(get_controller("pi"), name=name, law=law), replace=True)
+
+
+def test_law_hash_follows_the_arithmetic_not_the_source_text():
+    """The same arithmetic written differently (other names, layout, comments, module) traces
+    to the same algorithm; one reordered sum gives another one."""
+    from ehfls_tune.codegen.source import law_algorithm
+    from ehfls_tune.control import unregister
+    from ehfls_tune.model.ops import model_function
+
+    @model_function
+    def retyped(a, b, c, d, e, f, g_, h, i, s0, s1, s2, gains, nominal):
+        # the PI law of control/pi.py, typed again
+        error = f - a
+        total = s0 + error
+        return (gains[0] * error
+                + gains[1] * total), total, s1, s2, total
+
+    @model_function
+    def reordered(a, b, c, d, e, f, g_, h, i, s0, s1, s2, gains, nominal):
+        error = f - a
+        total = s0 + error
+        return gains[1] * total + gains[0] * error, total, s1, s2, total
+
+    try:
+        _pi_clone("pi_retyped", retyped)
+        _pi_clone("pi_reordered", reordered)
+        assert law_algorithm("pi_retyped") == law_algorithm("pi")
+        assert law_algorithm("pi_reordered") != law_algorithm("pi")
+    finally:
+        unregister("pi_retyped")
+        unregister("pi_reordered")
 
 
 def test_abc_options_change_the_code_not_the_hash():

@@ -46,17 +46,3 @@ def test_ruff_check_finds_nothing():
 def test_ruff_format_changes_nothing():
     r = _run("format", "--check", "--no-cache", ".")
     assert r.returncode == 0, r.stdout[-4000:] + r.stderr[-2000:]
-
-
-
-def test_sources_under_the_law_hash_are_kept_out_of_the_formatter():
-    """Formatting a file the law hash reads would change every stamped law hash."""
-    import inspect
-    import tomllib
-
-    from ehfls_tune.codegen import source
-
-    excluded = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["ruff"]["format"]["exclude"])
-    funcs = [source.command.valve_command] + [f for c in source.LAW_FUNCTIONS for f in source.law_functions(c)]
-    hashed = {Path(inspect.getfile(f)).resolve().relative_to(ROOT).as_posix() for f in funcs}
-    assert hashed <= excluded, f"add to [tool.ruff.format] exclude: {sorted(hashed - excluded)}"

@@ -6,7 +6,7 @@ the saturation (:func:`ehfls_tune.model.ops.clip`) — the same Python functions
 engine compiles, re-bound to CasADi ``SX`` symbols with the *exact* primitives by
 :func:`ehfls_tune.model.symbolic.symbolic`.  CasADi turns that into a straight-line
 algorithm (common subexpressions shared, on-the-fly simplifications off, so every
-floating-point operation is the simulator's); :func:`_emit_algorithm` writes it out as
+floating-point operation is the simulator's); :func:`emit_algorithm` writes it out as
 C99, one assignment per instruction, constants in shortest round-trip form, ``sgn`` as
 CasADi's ``x<0 ? -1 : x>0 ? 1 : x``, ``if_else`` as selects.  A hand-written wrapper adds only what
 is not law: struct access, the finiteness guard (a fault holds the memory and commands
@@ -124,7 +124,7 @@ def _c_double(value: float) -> str:
     return text if any(c in text for c in ".en") else text + ".0"
 
 
-def _emit_algorithm(f: casadi.Function, inputs: list[list[str]], outputs: list[list[str]]
+def emit_algorithm(f: casadi.Function, inputs: list[list[str]], outputs: list[list[str]]
                     ) -> list[str]:
     """C statements of an SX function: ``inputs[i][nz]`` / ``outputs[i][nz]`` are the C
     expressions of its arguments' and results' entries."""
@@ -245,7 +245,7 @@ def _source(spec, opts: dict, digest: str, f: casadi.Function) -> str:
                    f"static void law(const {t('gains')} *gains, const {t('model')} *model,",
                    f"    const {t('memory')} *memory, const {t('input')} *input,",
                    "    double *u_cmd_out, double *u_out, double *m_out)", "{"]
-    body = _emit_algorithm(f, inputs, [["*u_cmd_out"], ["*u_out"], [f"m_out[{j}]" for j in range(len(mem))]])
+    body = emit_algorithm(f, inputs, [["*u_cmd_out"], ["*u_out"], [f"m_out[{j}]" for j in range(len(mem))]])
     out += body + ["}", "",
                    f"int ehfls_{c}_step(const {t('gains')} *gains, const {t('model')} *model,",
                    f"    const {t('memory')} *memory, const {t('input')} *input,",

@@ -1,23 +1,23 @@
-"""The law source of a controller and its hash (stamped into generated code and gain files).
+"""The law of a controller as it executes, and its hash (stamped into generated code and gain files).
 
-The hash covers exactly what the rig controller executes: the Python source of the
-per-sample dispatch (:func:`ehfls_tune.control.command.valve_command` and the controller's
-uniform law adapter), of the controller's law and of every registered model function it
-calls (transitively:
-primitives, the valve inversion of eq. 67, the saturation), the engine gain-vector layout
+The hash covers exactly what the rig controller executes: the floating-point algorithm of
+one sample — the controller's law, the valve inversion of eq. 67 for flow laws and the
+saturation, traced through CasADi SX with the exact primitives (:func:`.generate.step_function`)
+for every combination of the controller's options — plus the engine gain-vector layout
 (gain names, option codes, numeric options) and the C interface
-(:func:`.interface.interface_description`).  An edit of any of these changes the hash; an
-edit elsewhere (the plant's RK4, the scenarios, the tuners) does not.
+(:func:`.interface.interface_description`).  A change of the arithmetic, the layout or the
+interface changes the hash; reformatting, renaming or moving the Python source does not,
+nor does an edit elsewhere (the plant's RK4, the scenarios, the tuners).
 """
 
 from __future__ import annotations
 
 import hashlib
-import inspect
+import itertools
 import types
 from collections.abc import Iterator, Mapping
 
-from ..control import CONTROLLERS, command, get_controller
+from ..control import CONTROLLERS, get_controller
 from ..model import ops, plant
 from ..model.symbolic import _names  # the global names a function's code reads (as complex_step.py)
 from .interface import interface_description
@@ -75,12 +75,25 @@ def law_functions(controller: str) -> list[types.FunctionType]:
     return seen
 
 
+def law_algorithm(controller: str, options: Mapping[str, str] | None = None) -> str:
+    """The sample's algorithm as C statements on neutral names: one line per SX
+    instruction (inputs ``in<i>[<k>]``, results ``out<i>[<k>]``, constants as exact reprs)."""
+    from .generate import emit_algorithm, step_function
+
+    f = step_function(controller, options)
+    inputs = [[f"in{i}[{k}]" for k in range(f.nnz_in(i))] for i in range(f.n_in())]
+    outputs = [[f"out{i}[{k}]" for k in range(f.nnz_out(i))] for i in range(f.n_out())]
+    return "\n".join(emit_algorithm(f, inputs, outputs))
+
+
 def law_source(controller: str) -> str:
-    """The text the law hash is taken over (sources, gain layout, C interface)."""
+    """The text the law hash is taken over (algorithm per option set, gain layout, C interface)."""
     spec = get_controller(controller)
-    parts = [f"ehfls_tune law source, controller {spec.name}",
-             inspect.getsource(command.valve_command), inspect.getsource(_py(spec.law))]
-    parts += [f"# {f.__module__}.{f.__name__}\n{inspect.getsource(f)}" for f in law_functions(spec.name)]
+    parts = [f"ehfls_tune law, controller {spec.name}"]
+    for combo in itertools.product(*(sorted(o.choices) for o in spec.options)):
+        opts = dict(zip((o.name for o in spec.options), combo, strict=True))
+        parts.append("options: " + (", ".join(f"{k}={v}" for k, v in opts.items()) or "(none)"))
+        parts.append(law_algorithm(spec.name, opts))
     parts.append("gains: " + ", ".join(spec.gain_names))
     parts.append("options: " + "; ".join(f"{o.name}={dict(o.choices)!r}" for o in spec.options))
     parts.append(f"numeric options: {dict(spec.numeric_options)!r}")
@@ -88,9 +101,17 @@ def law_source(controller: str) -> str:
     return "\n".join(parts)
 
 
+_HASHES: dict[int, tuple[object, str]] = {}   # id(controller) → (controller, hash)
+
+
 def law_hash(controller: str) -> str:
-    """``sha256:<hex>`` of :func:`law_source`."""
-    return "sha256:" + hashlib.sha256(law_source(controller).encode()).hexdigest()
+    """``sha256:<hex>`` of :func:`law_source` (computed once per registered controller object)."""
+    spec = get_controller(controller)
+    known = _HASHES.get(id(spec))
+    if known is None or known[0] is not spec:
+        known = (spec, "sha256:" + hashlib.sha256(law_source(spec.name).encode()).hexdigest())
+        _HASHES[id(spec)] = known
+    return known[1]
 
 
 def law_hash32(full_hash: str) -> int:
