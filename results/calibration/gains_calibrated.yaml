@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
   created_utc: '2026-12-13T13:22:26Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: quickstart_calibrated
   study_hash: 66b99862f068c640
   trial: 2997
@@ -146,4 +146,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:481f980cd5a57455e0a43e6492f86bf776b9b4153f7e520dd6f713bf4fd02454
+checksum: sha256:e4460e8b3d720b5ff98afc4e771750f87fa293a1b09bc458b06bb43148fff797

@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
   created_utc: '2026-12-13T13:20:46Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: quickstart
   study_hash: 91acd6b0c0fb2293
   trial: 2973
@@ -142,4 +142,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:fbda83f88da502594669441b39f0e4c28e250450a9d5e7705280b91625aa0a4f
+checksum: sha256:94338d78cb3f8d0df74052f1d68c3802fef5e779bb668aa5caa282a9f9f3c854

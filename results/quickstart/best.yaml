@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184
   created_utc: '2026-12-13T13:05:19Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: quickstart
   study_hash: 91acd6b0c0fb2293
   trial: 2973
@@ -142,4 +142,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:5908852ba96c6b1f7bd4526de9a0b904bfd0964e3ed5a433a7bc5ca734e524d8
+checksum: sha256:efff03ee01157b6eeeaeea455ae3ed78c7fa801278019501bb2d006c8e679146

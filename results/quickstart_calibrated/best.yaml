@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
   created_utc: '2026-12-13T13:22:21Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: quickstart_calibrated
   study_hash: 66b99862f068c640
   trial: 2997
@@ -146,4 +146,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:8992a616d33b86dcb5ed958fad27f40b7a466e650046427b0e1d415dd9772702
+checksum: sha256:8cf5b80f9fa4ede78b0bcd715db87150e31679e3a5d2b2242c360a4705481f16

@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184+dirty
   created_utc: '2026-12-13T13:11:56Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: rasmc_hybrid
   study_hash: 9261b3f4c7285069
   trial: 600
@@ -133,4 +133,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:a66463ef72993b9a601f6a193533601b48992c700f004023dc4b364f337204fb
+checksum: sha256:9216877f695e858775919398d81e9316bd81cce2d61c5529aeee1a0d7fdb9f79

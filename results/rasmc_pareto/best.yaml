@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184
   created_utc: '2026-12-13T13:06:42Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: rasmc_pareto
   study_hash: 7a10f65ed7c19c32
   trial: 754
@@ -143,4 +143,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:c8e41db79bf2dce069e6cf94b1f16636294ff451139b06c30983c2261698f6c3
+checksum: sha256:82b7d5bcc8d31d0301079009c66b58edf5ea061ff49916d633b32c8ac6265366

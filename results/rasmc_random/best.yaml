@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184
   created_utc: '2026-12-13T13:05:56Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: rasmc_random
   study_hash: bcd483e1e5d13f64
   trial: 1998
@@ -133,4 +133,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:69b0f318b6641fadf40e702d58fee2f18241c9c0945b3de9c95a319ee166fab1
+checksum: sha256:0a62af04d1286b36065f8d2e0b5669dbd318452106a4826f3a80701a1d730490

@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: aff48b3dc8fe70b8b343fff8c9fe55638c5c977a
   created_utc: '2026-12-13T14:09:24Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: rasmc_robust
   study_hash: e19e548152aa8ea3
   trial: 366
@@ -460,4 +460,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:08892928a3cfea363b9a1857a82d5ec9373057df51f4734c11933630aedabad9
+checksum: sha256:b416306732a5ab34ebf8c600b3157491b55283c937b45be99c6a54ac0524055d

@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184
   created_utc: '2026-12-13T13:05:37Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: rasmc_step
   study_hash: 86c7623264114e6c
   trial: 1997
@@ -133,4 +133,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:22e590c789e0745bee6d13c415b6d15e24f414ea233925053237f803bc3a3e65
+checksum: sha256:a93a008e39d71852cd6d4b171f311ab1137132a393454b0492cc8f0b615038d2

@@ -93,7 +93,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184
   created_utc: '2026-12-13T13:07:06Z'
-  law_hash: sha256:e6b545f24001b72dc88bca3bd4693ce6f5d8f137d30e19edf1d09bff5e8782f8
+  law_hash: sha256:9143cd6c2259add1ccbb106125c9c8bb90e82f8a2b37ab585fdb0d56ee5d742a
   study: compare_controllers-abc
   study_hash: 08b026b6c4b8cdb1
   trial: 966
@@ -134,4 +134,4 @@ certificates:
     worst_vertex: B_p*2,C_ip*0.5,beta_e*1.3,m_p*0.9 at F0=5000 N
     neutral_modes: 3
     lmi_status: optimal
-checksum: sha256:26edc8373d8cdccbf5dbcb196d5f5a126b6b837ba1cea7e9a4de8d22fc27d9dc
+checksum: sha256:10e327f2f6762fad93cddb911a18b0034667a8821401c3fa6640efbd8d1656b6

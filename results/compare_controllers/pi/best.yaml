@@ -71,7 +71,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184
   created_utc: '2026-12-13T13:06:57Z'
-  law_hash: sha256:102cfe71123c872fabe05525cb77abcf7f19e490e247d848887faeb490940a68
+  law_hash: sha256:2988c7839d07f83901ed30d87233ac4a65b7db6fa80c862668601782602bce93
   study: compare_controllers-pi
   study_hash: 6f77346d0a66fb00
   trial: 999
@@ -112,4 +112,4 @@ certificates:
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=0 N
     neutral_modes: 0
     lmi_status: infeasible
-checksum: sha256:b908540232391b73acaa8f8c450d7e936ab8f2799bf3661dd1068e2c4aa32ab0
+checksum: sha256:ca863c9012818823daf2fabbe7d02f6feafbb3050d8cb821968d7cfbfe7b78e2

@@ -95,7 +95,7 @@ provenance:
   toolkit_version: 0.1.0
   source_revision: 10859ed095e3209e9859a6991577726809477184
   created_utc: '2026-12-13T13:07:14Z'
-  law_hash: sha256:45e78131a339c6edddd7f45958425f389efbdb69cb3121293d3baae2fa798121
+  law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: compare_controllers-rasmc
   study_hash: 8bd00a09541d1ca7
   trial: 996
@@ -142,4 +142,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:2318badb439506296378ca6d64f2dd710d93f8845da49470f905d6457ac50252
+checksum: sha256:b3c9b8ec7fa0e50ff10560e76283d916e0d5ec51a969f5aa92bdf3f03a23632a
