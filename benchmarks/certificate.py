@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:            # `python benchmarks/certificate.py` from anywhere
+if str(ROOT) not in sys.path:  # `python benchmarks/certificate.py` from anywhere
     sys.path.insert(0, str(ROOT))
 
 import numba  # noqa: E402
@@ -44,13 +44,17 @@ from ehfls_tune.control import get_controller  # noqa: E402
 from ehfls_tune.stability import sampled_data as sd  # noqa: E402
 
 #: gains switched off in the "zeroed" group (memories that the loop may not drive)
-SWITCHABLE = {"pi": ("ki",), "abc": ("gamma2", "gamma4", "gamma5", "F1", "F2", "F3"),
-              "rasmc": ("eps1", "eps2", "eps3", "beta", "phi")}
+SWITCHABLE = {
+    "pi": ("ki",),
+    "abc": ("gamma2", "gamma4", "gamma5", "F1", "F2", "F3"),
+    "rasmc": ("eps1", "eps2", "eps3", "beta", "phi"),
+}
 GROUPS = ("in_bounds", "wide", "zeroed", "extreme")
 
 
-def random_gain_sets(controller: str, n: int, rng: np.random.Generator,
-                     group: str = "in_bounds") -> list[dict[str, float]]:
+def random_gain_sets(
+    controller: str, n: int, rng: np.random.Generator, group: str = "in_bounds"
+) -> list[dict[str, float]]:
     """n random gain sets of one group (module docstring)."""
     spec = get_controller(controller)
     widen = 1e4 if group == "wide" else 1.0
@@ -62,8 +66,9 @@ def random_gain_sets(controller: str, n: int, rng: np.random.Generator,
             if gs.optional_default is not None and rng.random() < 0.5:
                 g[gs.name] = gs.optional_default
                 continue
-            g[gs.name] = float(np.exp(rng.uniform(np.log(lo), np.log(hi)))) if gs.log else \
-                float(rng.uniform(lo, hi))
+            g[gs.name] = (
+                float(np.exp(rng.uniform(np.log(lo), np.log(hi)))) if gs.log else float(rng.uniform(lo, hi))
+            )
         if group == "zeroed":
             names = SWITCHABLE[controller]
             for name in names:
@@ -96,7 +101,7 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     t0 = time.perf_counter()
     g_b, rho_b, conv_b = [], [], []
     for i in range(0, len(gain_sets), chunk):
-        part = gain_sets[i:i + chunk]
+        part = gain_sets[i : i + chunk]
         g_b.append(sd.certificate_constraint(controller, part))
         pts = sd.certificate_points(controller, part, full_radius=False)
         rho_b.append(pts["rho"].reshape(len(part), -1))
@@ -107,10 +112,9 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     g_r = np.empty(len(gain_sets))
     rho_r = np.full(rho_b.shape, np.nan)
     conv_r = np.zeros(conv_b.shape, dtype=bool)
-    for i, g in enumerate(gain_sets):         # what certificate_constraint(reference=True) does
+    for i, g in enumerate(gain_sets):  # what certificate_constraint(reference=True) does
         cert = sd._reference_or_none(controller, g, None, sd.PAPER_PARAMETERS, False, {})
-        g_r[i] = sd._constraint_value(cert, 1e-9, False,
-                                      bool(sd.gains_beyond_numeric_range(controller, g)))
+        g_r[i] = sd._constraint_value(cert, 1e-9, False, bool(sd.gains_beyond_numeric_range(controller, g)))
         if cert is None:
             continue
         rho_r[i] = [p.spectral_radius for p in cert.points]
@@ -120,40 +124,50 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     both = conv_b & conv_r & np.isfinite(rho_b) & np.isfinite(rho_r) & meaningful[:, None]
     with np.errstate(all="ignore"):
         rel = np.abs(rho_b - rho_r) / np.maximum(np.abs(rho_r), 1e-300)
-    near = both & (np.abs(rho_r) <= 10.0)     # where the radius decides the verdict
+    near = both & (np.abs(rho_r) <= 10.0)  # where the radius decides the verdict
     mism = np.flatnonzero((g_b <= 0) != (g_r <= 0))
-    return dict(n=len(gain_sets), verdicts_equal=bool(mism.size == 0),
-                verdict_mismatches=mism.tolist(),
-                max_rel_radius_diff=float(rel[both].max()) if both.any() else 0.0,
-                points_compared=int(both.sum()),
-                max_rel_radius_diff_rho_le_10=float(rel[near].max()) if near.any() else 0.0,
-                points_rho_le_10=int(near.sum()),
-                convergence_mismatches=int(np.sum(conv_b != conv_r)),
-                certified=int(np.sum(g_r <= 0)), reference_s=reference_s, batched_s=batched_s)
+    return dict(
+        n=len(gain_sets),
+        verdicts_equal=bool(mism.size == 0),
+        verdict_mismatches=mism.tolist(),
+        max_rel_radius_diff=float(rel[both].max()) if both.any() else 0.0,
+        points_compared=int(both.sum()),
+        max_rel_radius_diff_rho_le_10=float(rel[near].max()) if near.any() else 0.0,
+        points_rho_le_10=int(near.sum()),
+        convergence_mismatches=int(np.sum(conv_b != conv_r)),
+        certified=int(np.sum(g_r <= 0)),
+        reference_s=reference_s,
+        batched_s=batched_s,
+    )
 
 
 def timing(controller: str, batch: int, repeats: int, n_reference: int, seed: int) -> dict:
     sets = random_gain_sets(controller, batch, np.random.default_rng(seed))
-    sd.certificate_constraint(controller, sets)                       # warm-up (compile)
+    sd.certificate_constraint(controller, sets)  # warm-up (compile)
     best = np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
         sd.certificate_constraint(controller, sets)
         best = min(best, time.perf_counter() - t0)
-    ref_sets = sets[:max(1, min(n_reference, batch))]
-    sd.certificate_constraint(controller, ref_sets[:1], reference=True)   # CasADi build
+    ref_sets = sets[: max(1, min(n_reference, batch))]
+    sd.certificate_constraint(controller, ref_sets[:1], reference=True)  # CasADi build
     t0 = time.perf_counter()
     sd.certificate_constraint(controller, ref_sets, reference=True)
     ref = (time.perf_counter() - t0) / len(ref_sets)
     agree = compare(controller, ref_sets)
     n_points = len(sd.uncertainty_vertices()) * len(sd.operating_forces_of())
-    return dict(batch=batch, ms_per_gain_set=1e3 * best / batch,
-                ms_per_gain_set_reference=1e3 * ref,
-                verdicts_equal=agree["verdicts_equal"],
-                max_rel_radius_diff=agree["max_rel_radius_diff"],
-                controller=controller, points_per_gain_set=n_points,
-                speedup=ref / (best / batch), n_reference=len(ref_sets),
-                threads=numba.get_num_threads())
+    return dict(
+        batch=batch,
+        ms_per_gain_set=1e3 * best / batch,
+        ms_per_gain_set_reference=1e3 * ref,
+        verdicts_equal=agree["verdicts_equal"],
+        max_rel_radius_diff=agree["max_rel_radius_diff"],
+        controller=controller,
+        points_per_gain_set=n_points,
+        speedup=ref / (best / batch),
+        n_reference=len(ref_sets),
+        threads=numba.get_num_threads(),
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -161,10 +175,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--batch", type=int, default=64, help="gain sets per batched call")
     ap.add_argument("--controller", default="rasmc", choices=("pi", "abc", "rasmc"))
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--reference-sets", type=int, default=64,
-                    help="gain sets timed through the per-gain path (≤ batch)")
-    ap.add_argument("--agreement", type=int, default=0, metavar="N",
-                    help="check N random sets per controller instead of timing")
+    ap.add_argument(
+        "--reference-sets", type=int, default=64, help="gain sets timed through the per-gain path (≤ batch)"
+    )
+    ap.add_argument(
+        "--agreement",
+        type=int,
+        default=0,
+        metavar="N",
+        help="check N random sets per controller instead of timing",
+    )
     ap.add_argument("--controllers", nargs="+", default=["pi", "abc", "rasmc"])
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", action="store_true", help="print one JSON object")
@@ -177,25 +197,30 @@ def main(argv: list[str] | None = None) -> int:
             print(json.dumps(out))
         else:
             for c, r in out.items():
-                print(f"{c:6s} {r['n']} sets ({r['certified']} certified): verdicts "
-                      f"{'equal' if r['verdicts_equal'] else 'DIFFER at ' + str(r['verdict_mismatches'][:10])}"
-                      f", max rel radius diff {r['max_rel_radius_diff']:.2e} over "
-                      f"{r['points_compared']} points ({r['max_rel_radius_diff_rho_le_10']:.2e} over the "
-                      f"{r['points_rho_le_10']} with rho <= 10), {r['convergence_mismatches']} convergence "
-                      f"mismatches; batched {r['batched_s']:.1f} s, reference {r['reference_s']:.1f} s")
+                print(
+                    f"{c:6s} {r['n']} sets ({r['certified']} certified): verdicts "
+                    f"{'equal' if r['verdicts_equal'] else 'DIFFER at ' + str(r['verdict_mismatches'][:10])}"
+                    f", max rel radius diff {r['max_rel_radius_diff']:.2e} over "
+                    f"{r['points_compared']} points ({r['max_rel_radius_diff_rho_le_10']:.2e} over the "
+                    f"{r['points_rho_le_10']} with rho <= 10), {r['convergence_mismatches']} convergence "
+                    f"mismatches; batched {r['batched_s']:.1f} s, reference {r['reference_s']:.1f} s"
+                )
         ok = all(r["verdicts_equal"] and r["max_rel_radius_diff"] <= 1e-6 for r in out.values())
         return 0 if ok else 1
     r = timing(a.controller, a.batch, a.repeats, a.reference_sets, a.seed)
     if a.json:
         print(json.dumps(r))
     else:
-        print(f"{r['controller']}, {r['points_per_gain_set']} points per gain set "
-              f"(17 plants x 3 forces), {r['threads']} numba threads")
+        print(
+            f"{r['controller']}, {r['points_per_gain_set']} points per gain set "
+            f"(17 plants x 3 forces), {r['threads']} numba threads"
+        )
         print(f"  batched   (batch {r['batch']:4d}): {r['ms_per_gain_set']:9.3f} ms per gain set")
-        print(f"  per-gain reference ({r['n_reference']} sets): {r['ms_per_gain_set_reference']:9.3f} "
-              f"ms per gain set  (x{r['speedup']:.0f})")
-        print(f"  verdicts equal: {r['verdicts_equal']}, max rel radius diff "
-              f"{r['max_rel_radius_diff']:.2e}")
+        print(
+            f"  per-gain reference ({r['n_reference']} sets): {r['ms_per_gain_set_reference']:9.3f} "
+            f"ms per gain set  (x{r['speedup']:.0f})"
+        )
+        print(f"  verdicts equal: {r['verdicts_equal']}, max rel radius diff {r['max_rel_radius_diff']:.2e}")
     return 0
 
 

@@ -46,8 +46,9 @@ VARIANTS = [
     ("rasmc", {}, "results/rasmc_step/best.yaml"),
 ]
 #: used where no committed gain file applies (the printed ABC design runs only briefly)
-FALLBACK = {"abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0,
-                        F1=0.0, F2=0.0, F3=0.0)}
+FALLBACK = {
+    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0, F1=0.0, F2=0.0, F3=0.0)
+}
 
 DRIVER = r"""#define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
@@ -104,22 +105,45 @@ def bench(controller: str, options: dict, gains: dict, cflags: list[str], reps: 
     res = simulate(controller, gains, inst, options=options, traces=True)
     meas = trace_measurements(inst, res.traces[0, 0])
     ref = inst.reference[0]
-    n = int((~(meas != meas).any(axis=1)).sum())       # samples before any divergence
+    n = int((~(meas != meas).any(axis=1)).sum())  # samples before any divergence
     rows = ",\n".join("{" + ", ".join(repr(float(v)) for v in (*meas[k], *ref[:, k])) + "}" for k in range(n))
     model = itf.model_values(PAPER_PARAMETERS)
-    src = (DRIVER.replace("@C@", controller).replace("@N@", str(n)).replace("@ROWS@", rows)
-           .replace("@REPS@", str(reps))
-           .replace("@GAINS@", ", ".join(repr(gains[f.name]) for f in itf.gain_fields(controller)))
-           .replace("@MODEL@", ", ".join(repr(model[f.name]) for f in itf.MODEL_FIELDS)))
+    src = (
+        DRIVER.replace("@C@", controller)
+        .replace("@N@", str(n))
+        .replace("@ROWS@", rows)
+        .replace("@REPS@", str(reps))
+        .replace("@GAINS@", ", ".join(repr(gains[f.name]) for f in itf.gain_fields(controller)))
+        .replace("@MODEL@", ", ".join(repr(model[f.name]) for f in itf.MODEL_FIELDS))
+    )
     drv = work / f"bench_{controller}.c"
     drv.write_text(src)
     exe = work / f"bench_{controller}"
-    subprocess.run([compiler(), "-std=c99", *cflags, "-I", str(work), str(drv), str(work / code.source_name),
-                    "-o", str(exe), "-lm"], check=True)
+    subprocess.run(
+        [
+            compiler(),
+            "-std=c99",
+            *cflags,
+            "-I",
+            str(work),
+            str(drv),
+            str(work / code.source_name),
+            "-o",
+            str(exe),
+            "-lm",
+        ],
+        check=True,
+    )
     ns, faults, _ = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
-    return {"controller": controller, "options": options, "instructions": code.n_instructions,
-            "samples": n, "ns_per_step": float(ns), "faults": int(faults),
-            "share_of_1ms": float(ns) / 1e6}
+    return {
+        "controller": controller,
+        "options": options,
+        "instructions": code.n_instructions,
+        "samples": n,
+        "ns_per_step": float(ns),
+        "faults": int(faults),
+        "share_of_1ms": float(ns) / 1e6,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -136,7 +160,9 @@ def main(argv: list[str] | None = None) -> int:
         for controller, options, path in VARIANTS:
             d = Path(tmp) / (controller + "".join(options.values()))
             d.mkdir()
-            rows.append(bench(controller, options, _gains(controller, path), shlex.split(a.cflags), a.reps, d))
+            rows.append(
+                bench(controller, options, _gains(controller, path), shlex.split(a.cflags), a.reps, d)
+            )
     if a.json:
         print(json.dumps(rows))
         return 0
@@ -144,8 +170,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'controller':<22} {'SX instr.':>9} {'samples':>7} {'ns/step':>9} {'of 1 ms':>9}")
     for r in rows:
         name = r["controller"] + "".join(f" {k}={v}" for k, v in r["options"].items())
-        print(f"{name:<22} {r['instructions']:>9} {r['samples']:>7} {r['ns_per_step']:>9.1f} "
-              f"{100 * r['share_of_1ms']:>8.4f}%")
+        print(
+            f"{name:<22} {r['instructions']:>9} {r['samples']:>7} {r['ns_per_step']:>9.1f} "
+            f"{100 * r['share_of_1ms']:>8.4f}%"
+        )
     return 0
 
 

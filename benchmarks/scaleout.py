@@ -29,8 +29,20 @@ from ehfls_tune.tuning.study import make_storage, n_complete  # noqa: E402
 
 def workers_run(study: Path, url: str, n_trials: int, workers: int) -> float:
     name = f"bench_{uuid.uuid4().hex[:8]}"
-    cmd = [sys.executable, "-m", "ehfls_tune.cli", "worker", str(study), "--storage", url,
-           "--study-name", name, "--n-trials", str(n_trials), "--quiet"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "ehfls_tune.cli",
+        "worker",
+        str(study),
+        "--storage",
+        url,
+        "--study-name",
+        name,
+        "--n-trials",
+        str(n_trials),
+        "--quiet",
+    ]
     # create the study first so that start-up is not timed
     subprocess.run(cmd[:-3] + ["--n-trials", "1", "--quiet"], check=True)
     t0 = time.perf_counter()
@@ -65,25 +77,35 @@ def main() -> None:
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     spec, base = load_study(a.study)
-    TuningProblem(spec, base).evaluate(np.ones((1, len(spec.tune))))   # compile / load the cache
+    TuningProblem(spec, base).evaluate(np.ones((1, len(spec.tune))))  # compile / load the cache
     one = workers_run(Path(a.study), a.pg, a.trials, 1)
     two = workers_run(Path(a.study), a.pg, a.trials, 2)
     with tempfile.TemporaryDirectory() as d:
         sq = storage_overhead(f"sqlite:///{d}/o.db")
     pg = storage_overhead(a.pg)
-    out = {"study": Path(a.study).stem, "trials": a.trials, "trials_per_s_1_worker": one,
-           "trials_per_s_2_workers": two, "speedup_2_over_1": two / one,
-           "storage_s_per_trial_sqlite": sq, "storage_s_per_trial_postgresql": pg}
+    out = {
+        "study": Path(a.study).stem,
+        "trials": a.trials,
+        "trials_per_s_1_worker": one,
+        "trials_per_s_2_workers": two,
+        "speedup_2_over_1": two / one,
+        "storage_s_per_trial_sqlite": sq,
+        "storage_s_per_trial_postgresql": pg,
+    }
     if a.json:
         print(json.dumps(out))
         return
     print(f"{out['study']}, {a.trials} trials, PostgreSQL storage")
     print(f"  1 worker : {one:8.1f} trials/s")
     print(f"  2 workers: {two:8.1f} trials/s   speed-up {two / one:.2f}x")
-    print(f"  storage time per trial (ask + attrs + constraints + tell): "
-          f"SQLite {1e3 * sq:.1f} ms, PostgreSQL {1e3 * pg:.1f} ms")
-    print("  (1 worker spends per trial: storage above + one share of the batch's simulation and "
-          "sampled-data certificate)")
+    print(
+        f"  storage time per trial (ask + attrs + constraints + tell): "
+        f"SQLite {1e3 * sq:.1f} ms, PostgreSQL {1e3 * pg:.1f} ms"
+    )
+    print(
+        "  (1 worker spends per trial: storage above + one share of the batch's simulation and "
+        "sampled-data certificate)"
+    )
 
 
 if __name__ == "__main__":

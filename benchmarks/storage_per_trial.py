@@ -55,8 +55,16 @@ def _legacy_tell(stub, study, trials) -> None:
     ev = stub.evaluate(None)
     for i, t in enumerate(trials):
         g = [float(v) for v in ev.G[i]]
-        t.set_user_attr(st.RECORD_ATTR, {"constraints": g, "objectives": [float(v) for v in ev.F[i]],
-                                         "per_scenario": ev.per_scenario(i), "origin": "optuna", "eval_s": 0.0})
+        t.set_user_attr(
+            st.RECORD_ATTR,
+            {
+                "constraints": g,
+                "objectives": [float(v) for v in ev.F[i]],
+                "per_scenario": ev.per_scenario(i),
+                "origin": "optuna",
+                "eval_s": 0.0,
+            },
+        )
         for name, v in zip(stub.constraint_names, g):
             t.set_constraint(name, v)
         study.tell(t, float(ev.F[i, 0]))
@@ -67,21 +75,37 @@ def _legacy_add(stub, study, X) -> None:
     import optuna
 
     ev = stub.evaluate(None)
-    dists = {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
-             for n, (lo, hi, log) in zip(stub.names, stub.bounds)}
+    dists = {
+        n: optuna.distributions.FloatDistribution(lo, hi, log=log)
+        for n, (lo, hi, log) in zip(stub.names, stub.bounds)
+    }
     for i in range(len(X)):
         params = {n: float(min(max(v, dists[n].low), dists[n].high)) for n, v in zip(stub.names, X[i])}
-        study.add_trial(optuna.trial.create_trial(
-            params=params, distributions=dists, values=[float(ev.F[i, 0])],
-            user_attrs={st.RECORD_ATTR: {"constraints": [float(v) for v in ev.G[i]], "objectives": [float(ev.F[i, 0])],
-                                         "per_scenario": ev.per_scenario(i), "origin": "bench"}},
-            system_attrs={f"constraints:{n}": float(v) for n, v in zip(stub.constraint_names, ev.G[i])}))
+        study.add_trial(
+            optuna.trial.create_trial(
+                params=params,
+                distributions=dists,
+                values=[float(ev.F[i, 0])],
+                user_attrs={
+                    st.RECORD_ATTR: {
+                        "constraints": [float(v) for v in ev.G[i]],
+                        "objectives": [float(ev.F[i, 0])],
+                        "per_scenario": ev.per_scenario(i),
+                        "origin": "bench",
+                    }
+                },
+                system_attrs={f"constraints:{n}": float(v) for n, v in zip(stub.constraint_names, ev.G[i])},
+            )
+        )
 
 
 def measure(url: str, spec, problem, n_trials: int, batch: int, legacy: bool = False) -> dict:
     stub = _StubProblem(problem, batch)
-    study = st.open_study(spec.model_copy(update={"optimizer": spec.optimizer.model_copy(
-        update={"sampler": "random"})}), url, f"bench_{uuid.uuid4().hex[:8]}")
+    study = st.open_study(
+        spec.model_copy(update={"optimizer": spec.optimizer.model_copy(update={"sampler": "random"})}),
+        url,
+        f"bench_{uuid.uuid4().hex[:8]}",
+    )
     t_ask = t_sug = t_tell = 0.0
     done = 0
     while done < n_trials:
@@ -110,9 +134,16 @@ def measure(url: str, spec, problem, n_trials: int, batch: int, legacy: bool = F
         n_add += len(X)
     t_add = time.perf_counter() - t0
     ms = 1e3
-    return {"ask_ms": ms * t_ask / done, "suggest_ms": ms * t_sug / done, "tell_ms": ms * t_tell / done,
-            "ask_suggest_tell_ms": ms * (t_ask + t_sug + t_tell) / done, "add_trial_ms": ms * t_add / n_add,
-            "n_trials": done, "n_params": len(problem.names), "n_constraints": len(problem.constraint_names)}
+    return {
+        "ask_ms": ms * t_ask / done,
+        "suggest_ms": ms * t_sug / done,
+        "tell_ms": ms * t_tell / done,
+        "ask_suggest_tell_ms": ms * (t_ask + t_sug + t_tell) / done,
+        "add_trial_ms": ms * t_add / n_add,
+        "n_trials": done,
+        "n_params": len(problem.names),
+        "n_constraints": len(problem.constraint_names),
+    }
 
 
 def main() -> None:
@@ -134,17 +165,30 @@ def main() -> None:
             for legacy, acc in ((True, old), (False, new)):
                 for k, v in measure(url, spec, problem, a.trials, a.batch, legacy).items():
                     acc.setdefault(k, []).append(v)
-    med = {k: {"before": float(np.median(old[k])), "after": float(np.median(new[k]))}
-           for k in old if k.endswith("_ms")}
-    r = {"storage": "sqlite" if a.storage == "sqlite" else a.storage.split("@")[-1], "n_trials": a.trials,
-         "n_params": len(problem.names), "n_constraints": len(problem.constraint_names), "repeats": a.repeats, **med}
+    med = {
+        k: {"before": float(np.median(old[k])), "after": float(np.median(new[k]))}
+        for k in old
+        if k.endswith("_ms")
+    }
+    r = {
+        "storage": "sqlite" if a.storage == "sqlite" else a.storage.split("@")[-1],
+        "n_trials": a.trials,
+        "n_params": len(problem.names),
+        "n_constraints": len(problem.constraint_names),
+        "repeats": a.repeats,
+        **med,
+    }
     if a.json:
         print(json.dumps(r))
         return
-    print(f"storage {r['storage']}, {a.trials} trials x {a.repeats} repeats, {r['n_params']} gains, "
-          f"{r['n_constraints']} constraints; median ms per trial, before (0.1 writes) -> after")
+    print(
+        f"storage {r['storage']}, {a.trials} trials x {a.repeats} repeats, {r['n_params']} gains, "
+        f"{r['n_constraints']} constraints; median ms per trial, before (0.1 writes) -> after"
+    )
     for k in med:
-        print(f"  {k:22s} {med[k]['before']:8.2f} -> {med[k]['after']:8.2f}   ({med[k]['before'] / med[k]['after']:.1f}x)")
+        print(
+            f"  {k:22s} {med[k]['before']:8.2f} -> {med[k]['after']:8.2f}   ({med[k]['before'] / med[k]['after']:.1f}x)"
+        )
 
 
 if __name__ == "__main__":

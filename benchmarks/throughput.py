@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-if str(ROOT) not in sys.path:            # `python benchmarks/throughput.py` from anywhere
+if str(ROOT) not in sys.path:  # `python benchmarks/throughput.py` from anywhere
     sys.path.insert(0, str(ROOT))
 
 import numba  # noqa: E402
@@ -83,7 +83,7 @@ def traced_peak_MB(fn) -> float:
 
 
 def maxrss_MB() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3   # Linux: kB
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3  # Linux: kB
 
 
 def c_available(no_c: bool) -> tuple[bool, str]:
@@ -98,8 +98,18 @@ def c_available(no_c: bool) -> tuple[bool, str]:
     return True, ""
 
 
-def measure(batch: int, *, inst, gains_kind: str, seed: int, n_sub: int, repeats: int,
-            use_c: bool, threads: int, with_numpy: bool) -> dict:
+def measure(
+    batch: int,
+    *,
+    inst,
+    gains_kind: str,
+    seed: int,
+    n_sub: int,
+    repeats: int,
+    use_c: bool,
+    threads: int,
+    with_numpy: bool,
+) -> dict:
     """Time numba (and optionally C / numpy) at one batch size; returns a result row."""
     sim_s = inst.n_samples * 1e-3
     G = gain_matrix(gains_kind, batch, seed)
@@ -111,25 +121,36 @@ def measure(batch: int, *, inst, gains_kind: str, seed: int, n_sub: int, repeats
     def c_call():
         return cref.run(G[:, :9], ref, xc, n_sub=n_sub, n_threads=threads)
 
-    res = numba_call()                                   # warm-up (compile / cache load)
-    c_out = c_call() if use_c else None                  # warm-up (library load)
+    res = numba_call()  # warm-up (compile / cache load)
+    c_out = c_call() if use_c else None  # warm-up (library load)
     walls = best_times([numba_call, c_call] if use_c else [numba_call], repeats)
     wall = walls[0]
-    row = {"batch": batch, "wall_s": wall, "throughput": batch * sim_s / wall,
-           "peak_memory_MB": traced_peak_MB(numba_call), "memory_method": "tracemalloc",
-           "sim_seconds_per_run": sim_s, "n_sub": n_sub, "threads": threads,
-           "gains": gains_kind, "repeats": repeats,
-           "diverged_runs": int(res.diverged.sum())}
+    row = {
+        "batch": batch,
+        "wall_s": wall,
+        "throughput": batch * sim_s / wall,
+        "peak_memory_MB": traced_peak_MB(numba_call),
+        "memory_method": "tracemalloc",
+        "sim_seconds_per_run": sim_s,
+        "n_sub": n_sub,
+        "threads": threads,
+        "gains": gains_kind,
+        "repeats": repeats,
+        "diverged_runs": int(res.diverged.sum()),
+    }
     if use_c:
         c_wall = walls[1]
         rm_nb, rm_c = res.rmse_N[:, 0], c_out["rmse"]
         rel = np.abs(rm_nb - rm_c) / np.maximum(np.abs(rm_c), 1e-300)
-        row.update(c_wall_s=c_wall, c_throughput=batch * sim_s / c_wall,
-                   ratio_vs_c=c_wall / wall,
-                   rmse_rel_diff_vs_c=float(rel.max()),
-                   diverged_flags_equal_c=bool(np.all(res.diverged[:, 0] == c_out["diverged"])))
+        row.update(
+            c_wall_s=c_wall,
+            c_throughput=batch * sim_s / c_wall,
+            ratio_vs_c=c_wall / wall,
+            rmse_rel_diff_vs_c=float(rel.max()),
+            diverged_flags_equal_c=bool(np.all(res.diverged[:, 0] == c_out["diverged"])),
+        )
     if with_numpy:
-        np_wall, = best_times([lambda: cref.run_numpy(G[:, :9], ref, xc, n_sub=n_sub)], 1)
+        (np_wall,) = best_times([lambda: cref.run_numpy(G[:, :9], ref, xc, n_sub=n_sub)], 1)
         row.update(numpy_wall_s=np_wall, numpy_throughput=batch * sim_s / np_wall)
     row["maxrss_MB"] = maxrss_MB()
     return row
@@ -139,27 +160,35 @@ def print_table(rows: list[dict], use_c: bool, c_note: str, threads: int) -> Non
     def fmt(x, spec):
         return format(x, spec) if x is not None else "-"
 
-    print(f"RASMC, scenario sine/step, {rows[0]['sim_seconds_per_run']:g} s, "
-          f"n_sub={rows[0]['n_sub']}, gains={rows[0]['gains']}, {threads} threads, "
-          f"best of {rows[0]['repeats']}")
+    print(
+        f"RASMC, scenario sine/step, {rows[0]['sim_seconds_per_run']:g} s, "
+        f"n_sub={rows[0]['n_sub']}, gains={rows[0]['gains']}, {threads} threads, "
+        f"best of {rows[0]['repeats']}"
+    )
     print("throughput = n_candidates x simulated s / wall s  [sim-s/s]")
     if not use_c:
         print(f"C reference: {c_note}")
-    head = (f"{'batch':>6} {'numba':>10} {'wall ms':>9} {'C ref':>10} {'C ms':>9} "
-            f"{'numba/C':>8} {'numpy':>9} {'peak MB':>8} {'RMSE rel diff':>13}")
+    head = (
+        f"{'batch':>6} {'numba':>10} {'wall ms':>9} {'C ref':>10} {'C ms':>9} "
+        f"{'numba/C':>8} {'numpy':>9} {'peak MB':>8} {'RMSE rel diff':>13}"
+    )
     print(head)
     print("-" * len(head))
     for r in rows:
-        print(f"{r['batch']:6d} {r['throughput']:10.4g} {r['wall_s'] * 1e3:9.2f} "
-              f"{fmt(r.get('c_throughput'), '10.4g'):>10} "
-              f"{fmt(r['c_wall_s'] * 1e3 if 'c_wall_s' in r else None, '9.2f'):>9} "
-              f"{fmt(r.get('ratio_vs_c'), '8.3f'):>8} "
-              f"{fmt(r.get('numpy_throughput'), '9.4g'):>9} "
-              f"{r['peak_memory_MB']:8.3f} "
-              f"{fmt(r.get('rmse_rel_diff_vs_c'), '13.2e'):>13}")
-    print("numba/C = throughput ratio (>1: numba faster); numpy = run_numpy at batch "
-          f"{NUMPY_BATCH} only; peak MB = tracemalloc peak of one call (Python + numpy "
-          "allocations, not numba's internal block arrays)")
+        print(
+            f"{r['batch']:6d} {r['throughput']:10.4g} {r['wall_s'] * 1e3:9.2f} "
+            f"{fmt(r.get('c_throughput'), '10.4g'):>10} "
+            f"{fmt(r['c_wall_s'] * 1e3 if 'c_wall_s' in r else None, '9.2f'):>9} "
+            f"{fmt(r.get('ratio_vs_c'), '8.3f'):>8} "
+            f"{fmt(r.get('numpy_throughput'), '9.4g'):>9} "
+            f"{r['peak_memory_MB']:8.3f} "
+            f"{fmt(r.get('rmse_rel_diff_vs_c'), '13.2e'):>13}"
+        )
+    print(
+        "numba/C = throughput ratio (>1: numba faster); numpy = run_numpy at batch "
+        f"{NUMPY_BATCH} only; peak MB = tracemalloc peak of one call (Python + numpy "
+        "allocations, not numba's internal block arrays)"
+    )
     one = next((r for r in rows if r["batch"] == 1), None)
     if one is not None:
         c_part = f", C reference {one['c_wall_s'] * 1e3:.2f} ms" if "c_wall_s" in one else ""
@@ -167,25 +196,40 @@ def print_table(rows: list[dict], use_c: bool, c_note: str, threads: int) -> Non
     if use_c:
         worst = max(r["rmse_rel_diff_vs_c"] for r in rows)
         flags = all(r["diverged_flags_equal_c"] for r in rows)
-        print(f"numba vs C agreement: max relative RMSE difference {worst:.2e} over all "
-              f"batches; diverged flags equal: {flags}")
+        print(
+            f"numba vs C agreement: max relative RMSE difference {worst:.2e} over all "
+            f"batches; diverged flags equal: {flags}"
+        )
     print(f"process maxrss: {rows[-1]['maxrss_MB']:.1f} MB")
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--batch", type=int, action="append",
-                    help=f"batch size (repeatable; default {' '.join(map(str, DEFAULT_BATCHES))}, "
-                         "with --json exactly one, default 1024)")
-    ap.add_argument("--json", action="store_true",
-                    help="print exactly one JSON object (needs a single --batch)")
+    ap = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "--batch",
+        type=int,
+        action="append",
+        help=f"batch size (repeatable; default {' '.join(map(str, DEFAULT_BATCHES))}, "
+        "with --json exactly one, default 1024)",
+    )
+    ap.add_argument(
+        "--json", action="store_true", help="print exactly one JSON object (needs a single --batch)"
+    )
     ap.add_argument("--repeats", type=int, default=3, help="best of k timed calls (default 3)")
     ap.add_argument("--no-c", action="store_true", help="skip the C reference")
-    ap.add_argument("--no-numpy", action="store_true",
-                    help=f"skip the numpy-loop reference (table mode, batch {NUMPY_BATCH})")
-    ap.add_argument("--gains", choices=("tiled", "random"), default="tiled",
-                    help="tiled stable gain set (default) or log-uniform random gains")
+    ap.add_argument(
+        "--no-numpy",
+        action="store_true",
+        help=f"skip the numpy-loop reference (table mode, batch {NUMPY_BATCH})",
+    )
+    ap.add_argument(
+        "--gains",
+        choices=("tiled", "random"),
+        default="tiled",
+        help="tiled stable gain set (default) or log-uniform random gains",
+    )
     ap.add_argument("--seed", type=int, default=0, help="seed of --gains random")
     ap.add_argument("--n-sub", type=int, default=10, help="RK4 substeps per sample (default 10)")
     args = ap.parse_args(argv)
@@ -202,10 +246,20 @@ def main(argv: list[str] | None = None) -> int:
     use_c, c_note = c_available(args.no_c)
     threads = numba.get_num_threads()
     inst = build_instances([Scenario(reference="sine", disturbance="step", duration_s=2.0)])
-    rows = [measure(b, inst=inst, gains_kind=args.gains, seed=args.seed, n_sub=args.n_sub,
-                    repeats=args.repeats, use_c=use_c, threads=threads,
-                    with_numpy=(not args.json and not args.no_numpy and b == NUMPY_BATCH))
-            for b in batches]
+    rows = [
+        measure(
+            b,
+            inst=inst,
+            gains_kind=args.gains,
+            seed=args.seed,
+            n_sub=args.n_sub,
+            repeats=args.repeats,
+            use_c=use_c,
+            threads=threads,
+            with_numpy=(not args.json and not args.no_numpy and b == NUMPY_BATCH),
+        )
+        for b in batches
+    ]
     if args.json:
         row = rows[0]
         if not use_c:

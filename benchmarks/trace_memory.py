@@ -54,8 +54,10 @@ def main(durations: list[float]) -> None:
             streamed = peak_mb(cli + ["--duration", str(d), "--trace", csv])
             size = os.path.getsize(csv) / 1e6
             whole = peak_mb([sys.executable, "-c", IN_MEMORY, str(d), csv])
-            print(f"{d:7g} s: simulation {sim:6.0f} MB   streamed trace {streamed:6.0f} MB   "
-                  f"in-memory trace {whole:6.0f} MB   (CSV {size:.0f} MB)")
+            print(
+                f"{d:7g} s: simulation {sim:6.0f} MB   streamed trace {streamed:6.0f} MB   "
+                f"in-memory trace {whole:6.0f} MB   (CSV {size:.0f} MB)"
+            )
 
 
 if __name__ == "__main__":

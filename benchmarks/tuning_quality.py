@@ -48,7 +48,14 @@ SEARCHES = {
     "hybrid": {"type": "hybrid", "sampler": "tpe", "local": "ipopt", "n_local": 1, "local_iterations": 60},
 }
 DEFAULT_STUDIES = ["quickstart", "rasmc_step"]
-ALL_STUDIES = ["quickstart", "rasmc_step", "rasmc_random", "rasmc_robust", "rasmc_hybrid", "compare_controllers"]
+ALL_STUDIES = [
+    "quickstart",
+    "rasmc_step",
+    "rasmc_random",
+    "rasmc_robust",
+    "rasmc_hybrid",
+    "compare_controllers",
+]
 
 
 def single_objective_specs(names: list[str]) -> list[tuple[str, StudySpec, Path]]:
@@ -72,11 +79,14 @@ def run_one(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> tuple[pd.D
     """Run a study from scratch; returns trials (with best-so-far and seconds since start) and wall."""
     out = tmp / f"{spec.name}_{time.monotonic_ns()}"
     t0, wall0 = dt.datetime.now(), time.perf_counter()
-    run = _run_single(spec, base, n_trials=n_trials, storage=None, study_name=spec.name, out=out, progress=False)
+    run = _run_single(
+        spec, base, n_trials=n_trials, storage=None, study_name=spec.name, out=out, progress=False
+    )
     wall = time.perf_counter() - wall0
+    import optuna
+
     from ehfls_tune.tuning.problem import TuningProblem
     from ehfls_tune.tuning.study import make_storage
-    import optuna
 
     study = optuna.load_study(study_name=spec.name, storage=make_storage(run.storage))
     df = trials_frame(study, TuningProblem(spec, base))
@@ -113,9 +123,14 @@ def main() -> None:
             if a.reference:
                 df, wall = run_one(with_search(spec, "ipop-cmaes"), base, max(a.reference_trials, 5000), tmp)
                 best = df[df.feasible].sort_values(obj).head(1)
-                ref = {"study": name, "objective": obj, "evaluations": int(len(df)), "wall_s": wall,
-                       "best": float(best[obj].iloc[0]) if len(best) else None,
-                       "gains": {n: float(best[n].iloc[0]) for n in spec.tune} if len(best) else None}
+                ref = {
+                    "study": name,
+                    "objective": obj,
+                    "evaluations": int(len(df)),
+                    "wall_s": wall,
+                    "best": float(best[obj].iloc[0]) if len(best) else None,
+                    "gains": {n: float(best[n].iloc[0]) for n in spec.tune} if len(best) else None,
+                }
                 ref_file.write_text(json.dumps(ref, indent=1))
                 print(f"reference {name}: {ref['best']} after {ref['evaluations']} evaluations, {wall:.0f} s")
             ref = json.loads(ref_file.read_text()) if ref_file.is_file() else None
@@ -123,20 +138,29 @@ def main() -> None:
             for search in a.searches:
                 df, wall = run_one(with_search(spec, search), base, n, tmp)
                 best = float(df.best_feasible.iloc[-1]) if len(df) else np.nan
-                row = {"study": name, "search": search, "trials": int(len(df)), "wall_s": round(wall, 1),
-                       "best_feasible": best, "n_feasible": int(df.feasible.sum())}
+                row = {
+                    "study": name,
+                    "search": search,
+                    "trials": int(len(df)),
+                    "wall_s": round(wall, 1),
+                    "best_feasible": best,
+                    "n_feasible": int(df.feasible.sum()),
+                }
                 if ref and ref.get("best"):
                     row["reference"] = ref["best"]
                     row["ratio_to_reference"] = best / ref["best"]
                     row["trials_to_1.05ref"], row["seconds_to_1.05ref"] = reach(df, 1.05 * ref["best"])
                 rows.append(row)
                 curves.append(df[["number", "seconds", "best_feasible"]].assign(study=name, search=search))
-                print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
-                      flush=True)
+                print(
+                    " ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()),
+                    flush=True,
+                )
     table = pd.DataFrame(rows)
     table.to_csv(out / "tuning_quality.csv", index=False)
-    (out / "tuning_quality.md").write_text(table.to_markdown(index=False, floatfmt=".4g")
-                                           if _has_tabulate() else table.to_string(index=False))
+    (out / "tuning_quality.md").write_text(
+        table.to_markdown(index=False, floatfmt=".4g") if _has_tabulate() else table.to_string(index=False)
+    )
     pd.concat(curves).to_csv(out / "curves.csv", index=False)
     _figure(pd.concat(curves), out, names)
     print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
@@ -146,6 +170,7 @@ def main() -> None:
 def _has_tabulate() -> bool:
     try:
         import tabulate  # noqa: F401
+
         return True
     except ImportError:
         return False
@@ -153,6 +178,7 @@ def _has_tabulate() -> bool:
 
 def _figure(curves: pd.DataFrame, out: Path, names: list[str]) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

@@ -33,8 +33,14 @@ from .tuning.spec import StudySpec
 __all__ = ["StudyResults", "ComparisonResults", "open_results", "open_comparison", "trace_frames"]
 
 #: the toolkit's messages name CLI flags; raised from the API they name its own arguments
-_API_WORDS = (("--trial N --force", "trial_number=N, force=True"), ("--knee", "knee()"), ("--best", "best()"),
-              ("--force", "force=True"), ("--format", "fmt"), ("--trial", "trial_number"))
+_API_WORDS = (
+    ("--trial N --force", "trial_number=N, force=True"),
+    ("--knee", "knee()"),
+    ("--best", "best()"),
+    ("--force", "force=True"),
+    ("--format", "fmt"),
+    ("--trial", "trial_number"),
+)
 
 
 def _api_error(exc: Exception) -> Exception:
@@ -60,8 +66,10 @@ class StudyResults:
         self.name: str = meta.get("study_name") or self.path.name
 
     def __repr__(self) -> str:
-        return (f"StudyResults({str(self.path)!r}: {self.spec.controller}, {len(self.trials)} trials, "
-                f"objectives {', '.join(self.objective_names)})")
+        return (
+            f"StudyResults({str(self.path)!r}: {self.spec.controller}, {len(self.trials)} trials, "
+            f"objectives {', '.join(self.objective_names)})"
+        )
 
     # ------------------------------------------------------------------ trials
     @property
@@ -165,12 +173,19 @@ class StudyResults:
         doc = self.best_yaml()
         return doc.get("certificates") if isinstance(doc, dict) else None
 
-    def export(self, trial_number: int | None, path: str | Path, fmt: str = "yaml", force: bool = False) -> dict:
+    def export(
+        self, trial_number: int | None, path: str | Path, fmt: str = "yaml", force: bool = False
+    ) -> dict:
         """Write a trial (None = the best) to a rig gain file, exactly as ``ehfls-tune export``
         (refused with :class:`~ehfls_tune.rig.export.ExportError` on violations unless ``force``)."""
         try:
-            return _export.export(self.path, path, trial=None if trial_number is None else int(trial_number),
-                                  fmt=fmt, force=force)
+            return _export.export(
+                self.path,
+                path,
+                trial=None if trial_number is None else int(trial_number),
+                fmt=fmt,
+                force=force,
+            )
         except _export.ExportError as exc:
             raise _api_error(exc) from None
 
@@ -192,8 +207,10 @@ class ComparisonResults:
         self.path = Path(path)
         csv = self.path / "comparison.csv"
         if not csv.is_file():
-            raise _export.ExportError(f"{self.path}: not a comparison results folder (needs comparison.csv; "
-                                      "run a study file with 'controllers:' first)")
+            raise _export.ExportError(
+                f"{self.path}: not a comparison results folder (needs comparison.csv; "
+                "run a study file with 'controllers:' first)"
+            )
         #: one row per controller × gains (tuned | paper) × scenario instance
         self.table: pd.DataFrame = pd.read_csv(csv)
         names = list(dict.fromkeys(self.table.controller))
@@ -213,11 +230,25 @@ class ComparisonResults:
         ``paper_rmse_N``, plus chattering, saturation and divergence)."""
         t = self.table.copy()
         t["disturbance"] = [s.split("/")[1] if "/" in s else s for s in t.scenario]
-        paper = [PAPER_TABLES.get((c, d), (float("nan"), float("nan"))) for c, d in zip(t.controller, t.disturbance)]
+        paper = [
+            PAPER_TABLES.get((c, d), (float("nan"), float("nan")))
+            for c, d in zip(t.controller, t.disturbance)
+        ]
         t["paper_peak_N"] = [p[0] for p in paper]
         t["paper_rmse_N"] = [p[1] for p in paper]
-        cols = ["controller", "gains", "disturbance", "scenario", "peak_error_N", "rmse_N", "paper_peak_N",
-                "paper_rmse_N", "chattering_energy_V2", "saturation_fraction", "diverged"]
+        cols = [
+            "controller",
+            "gains",
+            "disturbance",
+            "scenario",
+            "peak_error_N",
+            "rmse_N",
+            "paper_peak_N",
+            "paper_rmse_N",
+            "chattering_energy_V2",
+            "saturation_fraction",
+            "diverged",
+        ]
         return t[cols].reset_index(drop=True)
 
     def replay(self, paper: bool = True) -> dict[str, dict[str, pd.DataFrame]]:

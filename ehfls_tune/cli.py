@@ -31,7 +31,7 @@ class _OneLineErrors(click.Group):
         except click.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
-        except (OutputError, InputError) as exc:   # safe_io: unwritable output, unreadable input
+        except (OutputError, InputError) as exc:  # safe_io: unwritable output, unreadable input
             UserError(str(exc)).show()
             sys.exit(UserError.exit_code)
         except click.Abort:
@@ -40,15 +40,20 @@ class _OneLineErrors(click.Group):
 
     def format_commands(self, ctx, formatter):
         """The command list with each command's full first sentence (wrapped, never cut off)."""
-        rows = [(name, cmd.get_short_help_str(limit=10_000)) for name in self.list_commands(ctx)
-                if (cmd := self.get_command(ctx, name)) is not None and not cmd.hidden]
+        rows = [
+            (name, cmd.get_short_help_str(limit=10_000))
+            for name in self.list_commands(ctx)
+            if (cmd := self.get_command(ctx, name)) is not None and not cmd.hidden
+        ]
         if rows:
             with formatter.section("Commands"):
                 formatter.write_dl(rows)
 
 
-@click.group(cls=_OneLineErrors, context_settings={"help_option_names": ["-h", "--help"], "show_default": True,
-                                                   "max_content_width": 100})
+@click.group(
+    cls=_OneLineErrors,
+    context_settings={"help_option_names": ["-h", "--help"], "show_default": True, "max_content_width": 100},
+)
 @click.version_option(package_name="ehfls_tune")
 def main() -> None:
     """Gain tuning and optimisation for electro-hydraulic force loading systems."""

@@ -142,12 +142,14 @@ def _strict_loader():
             if self.check_event(yaml.AliasEvent):
                 event = self.peek_event()
                 raise yaml.composer.ComposerError(
-                    None, None, "YAML aliases (*name) are not allowed", event.start_mark)
+                    None, None, "YAML aliases (*name) are not allowed", event.start_mark
+                )
             event = self.peek_event()
             anchor = getattr(event, "anchor", None)
             if anchor is not None:
                 raise yaml.composer.ComposerError(
-                    None, None, f"YAML anchors (&{anchor}) are not allowed", event.start_mark)
+                    None, None, f"YAML anchors (&{anchor}) are not allowed", event.start_mark
+                )
             return super().compose_node(parent, index)
 
         def construct_mapping(self, node, deep=False):  # noqa: D102
@@ -160,7 +162,8 @@ def _strict_loader():
                     dup = False
                 if dup:
                     raise yaml.constructor.ConstructorError(
-                        None, None, f"duplicate key {key!r}", key_node.start_mark)
+                        None, None, f"duplicate key {key!r}", key_node.start_mark
+                    )
                 try:
                     seen.add(key)
                 except TypeError:

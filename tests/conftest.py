@@ -19,10 +19,11 @@ import pytest
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
 
 STABLE_GAINS = {
-    "pi": dict(kp=1e-5, ki=1e-5),   # kp = 1e-4 is a bounded 50 Hz limit cycle
+    "pi": dict(kp=1e-5, ki=1e-5),  # kp = 1e-4 is a bounded 50 Hz limit cycle
     "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0, F1=0.0, F2=0.0, F3=0.0),
-    "rasmc": dict(h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0,
-                  eps1=0.0, eps2=0.0, eps3=0.0),
+    "rasmc": dict(
+        h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0, eps1=0.0, eps2=0.0, eps3=0.0
+    ),
 }
 
 
@@ -45,8 +46,10 @@ def postgres_unreachable() -> str | None:
     try:
         socket.create_connection((host, port), timeout=1.0).close()
     except OSError as exc:
-        return (f"no PostgreSQL server answers on {host}:{port} ({exc.strerror or exc}); "
-                "start one or point EHFLS_TEST_PG=postgresql://… at one")
+        return (
+            f"no PostgreSQL server answers on {host}:{port} ({exc.strerror or exc}); "
+            "start one or point EHFLS_TEST_PG=postgresql://… at one"
+        )
     return None
 
 

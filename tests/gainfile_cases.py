@@ -17,8 +17,9 @@ def make_gain_file(path: Path) -> Path:
     """A schema-2 gain file with the gains, model and provenance of the committed tiny_step
     best.yaml (no certificate computation: the recorded ones are carried over)."""
     g = load_gain_file(DATA / "tiny_step" / "best.yaml")
-    prov = g.doc.provenance.model_dump(mode="json", exclude_none=True,
-                                       exclude={"toolkit_version", "source_revision", "created_utc"})
+    prov = g.doc.provenance.model_dump(
+        mode="json", exclude_none=True, exclude={"toolkit_version", "source_revision", "created_utc"}
+    )
     certs = g.doc.certificates.model_dump(mode="json", exclude_none=True)
     doc = build_document(g.controller, g.gains, g.options, g.nominal, prov, certs)
     return write_yaml(doc, path)

@@ -36,51 +36,81 @@ def work(tmp_path_factory):
 
 
 def _snapshot(*folders: Path) -> dict:
-    return {p: hashlib.sha256(p.read_bytes()).hexdigest()
-            for f in folders for p in sorted(f.rglob("*")) if p.is_file()}
+    return {
+        p: hashlib.sha256(p.read_bytes()).hexdigest()
+        for f in folders
+        for p in sorted(f.rglob("*"))
+        if p.is_file()
+    }
 
 
 def run(work, args, needles):
     before = _snapshot(work, DATA / "tiny_step")
     r = CliRunner().invoke(main, [str(a).replace("{W}", str(work)) for a in args])
     line = assert_one_line_error(r, *[n.replace("{W}", str(work)) for n in needles])
-    assert SECRET not in r.output                 # never echo a foreign file's content
+    assert SECRET not in r.output  # never echo a foreign file's content
     assert _snapshot(work, DATA / "tiny_step") == before
-    assert not list(work.rglob(".*.tmp*"))   # no temp file left behind
+    assert not list(work.rglob(".*.tmp*"))  # no temp file left behind
     return line
 
 
 # ------------------------------------------------------------------ gain files (check FILE)
+
 
 def _sc(d):
     return d["provenance"]["scenarios"][0]
 
 
 GAIN_EDITS = {
-    "reference bogus": (lambda d: _sc(d).update(reference="bogus"), ["provenance.scenarios.0.reference", "'bogus'"]),
+    "reference bogus": (
+        lambda d: _sc(d).update(reference="bogus"),
+        ["provenance.scenarios.0.reference", "'bogus'"],
+    ),
     "duration -5": (lambda d: d["provenance"].update(duration_s=-5), ["provenance.duration_s", "0.01"]),
     "duration 1e9": (lambda d: d["provenance"].update(duration_s=1e9), ["provenance.duration_s", "3600"]),
     "n_sub -3": (lambda d: d["provenance"].update(n_sub=-3), ["provenance.n_sub", "1"]),
     "n_sub 1e8": (lambda d: d["provenance"].update(n_sub=100_000_000), ["provenance.n_sub", "1000"]),
-    "n_plants 1e5": (lambda d: _sc(d).update(uncertainty={"n_plants": 100_000}),
-                     ["provenance.scenarios.0.uncertainty.n_plants", "4096"]),
-    "run over budget": (lambda d: (d["provenance"].update(duration_s=3600), _sc(d).update(uncertainty={"n_plants": 8})),
-                        ["provenance.scenarios", "allowed: at most"]),
-    "substeps over budget": (lambda d: d["provenance"].update(duration_s=3000, n_sub=1000),
-                             ["provenance.n_sub", "allowed: at most"]),
-    "100 scenarios": (lambda d: d["provenance"].update(scenarios=[{"seed": i} for i in range(100)]),
-                      ["provenance.scenarios", "at most 64"]),
-    "scenario not a mapping": (lambda d: d["provenance"].update(scenarios=["sine"]), ["provenance.scenarios.0"]),
-    "foreign reference_file": (lambda d: _sc(d).update(reference="file", reference_file="{W}/secret.txt"),
-                               ["{W}/secret.txt", "needs columns 't'"]),
-    "reference_file with multisine": (lambda d: _sc(d).update(reference_file="{W}/secret.txt"),
-                                      ["reference_file is read only with reference 'file'"]),
-    "missing reference_file": (lambda d: _sc(d).update(reference="file", reference_file="{W}/nope.csv"),
-                               ["nope.csv", "cannot read"]),
+    "n_plants 1e5": (
+        lambda d: _sc(d).update(uncertainty={"n_plants": 100_000}),
+        ["provenance.scenarios.0.uncertainty.n_plants", "4096"],
+    ),
+    "run over budget": (
+        lambda d: (d["provenance"].update(duration_s=3600), _sc(d).update(uncertainty={"n_plants": 8})),
+        ["provenance.scenarios", "allowed: at most"],
+    ),
+    "substeps over budget": (
+        lambda d: d["provenance"].update(duration_s=3000, n_sub=1000),
+        ["provenance.n_sub", "allowed: at most"],
+    ),
+    "100 scenarios": (
+        lambda d: d["provenance"].update(scenarios=[{"seed": i} for i in range(100)]),
+        ["provenance.scenarios", "at most 64"],
+    ),
+    "scenario not a mapping": (
+        lambda d: d["provenance"].update(scenarios=["sine"]),
+        ["provenance.scenarios.0"],
+    ),
+    "foreign reference_file": (
+        lambda d: _sc(d).update(reference="file", reference_file="{W}/secret.txt"),
+        ["{W}/secret.txt", "needs columns 't'"],
+    ),
+    "reference_file with multisine": (
+        lambda d: _sc(d).update(reference_file="{W}/secret.txt"),
+        ["reference_file is read only with reference 'file'"],
+    ),
+    "missing reference_file": (
+        lambda d: _sc(d).update(reference="file", reference_file="{W}/nope.csv"),
+        ["nope.csv", "cannot read"],
+    ),
     "line break in study": (lambda d: d["provenance"].update(study="a\nb"), ["provenance.study", "one line"]),
-    "unknown provenance key": (lambda d: d["provenance"].update(colour="red"), ["provenance.colour: unknown key"]),
-    "inf objective": (lambda d: d["provenance"].update(objectives={"rmse_mean": float("inf")}),
-                      ["provenance.objectives.rmse_mean", "finite"]),
+    "unknown provenance key": (
+        lambda d: d["provenance"].update(colour="red"),
+        ["provenance.colour: unknown key"],
+    ),
+    "inf objective": (
+        lambda d: d["provenance"].update(objectives={"rmse_mean": float("inf")}),
+        ["provenance.objectives.rmse_mean", "finite"],
+    ),
     "huge seed": (lambda d: d["provenance"].update(seed=10**30), ["provenance.seed"]),
     "sample rate 1e300": (lambda d: d.update(sample_rate_hz=1e300), ["sample_rate_hz", "100000"]),
     "schema_version 0": (lambda d: d.update(schema_version=0), ["schema_version"]),
@@ -115,19 +145,37 @@ def _text_case(work, text_or_bytes, name="bad.yaml"):
 
 TEXT_CASES = {
     "alias bomb in provenance.scenarios": (
-        lambda t: seal(t.replace("  scenarios:\n", "  scenarios: &a [*a]\n  old_scenarios:\n")), ["aliases", "anchors"]),
+        lambda t: seal(t.replace("  scenarios:\n", "  scenarios: &a [*a]\n  old_scenarios:\n")),
+        ["aliases", "anchors"],
+    ),
     "billion laughs": (
-        lambda t: seal("l0: &l0 [x, x, x, x, x, x, x, x, x]\n"
-                       + "".join(f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 9)}]\n" for i in range(1, 10)) + t),
-        ["anchors"]),
-    "duplicate key": (lambda t: seal(t.replace("  duration_s:", "  n_sub: 3\n  duration_s:")), ["duplicate key"]),
-    "edited provenance, not re-sealed": (lambda t: t.replace("duration_s: 0.5", "duration_s: 0.4"), ["checksum mismatch"]),
-    "edited comment, not re-sealed": (lambda t: t.replace("# ehfls_tune", "# EHFLS_tune", 1), ["checksum mismatch"]),
-    "checksum line removed": (lambda t: t[:t.index("checksum:")], ["checksum"]),
+        lambda t: seal(
+            "l0: &l0 [x, x, x, x, x, x, x, x, x]\n"
+            + "".join(f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 9)}]\n" for i in range(1, 10))
+            + t
+        ),
+        ["anchors"],
+    ),
+    "duplicate key": (
+        lambda t: seal(t.replace("  duration_s:", "  n_sub: 3\n  duration_s:")),
+        ["duplicate key"],
+    ),
+    "edited provenance, not re-sealed": (
+        lambda t: t.replace("duration_s: 0.5", "duration_s: 0.4"),
+        ["checksum mismatch"],
+    ),
+    "edited comment, not re-sealed": (
+        lambda t: t.replace("# ehfls_tune", "# EHFLS_tune", 1),
+        ["checksum mismatch"],
+    ),
+    "checksum line removed": (lambda t: t[: t.index("checksum:")], ["checksum"]),
     "binary junk": (lambda t: t.encode()[:200] + b"\x00\xff\xfe" * 50, ["binary"]),
     "latin-1 byte": (lambda t: t.encode().replace(b"tiny_step", b"tiny_\xe9step"), ["not UTF-8"]),
     "2 MB": (lambda t: t + "#" * 2_000_000, ["allowed: at most"]),
-    "5000-digit integer": (lambda t: seal(t.replace("  seed: 1\n", "  seed: " + "9" * 5000 + "\n")), ["out of range"]),
+    "5000-digit integer": (
+        lambda t: seal(t.replace("  seed: 1\n", "  seed: " + "9" * 5000 + "\n")),
+        ["out of range"],
+    ),
     "nested 100000 deep": (lambda t: "x: " + "[" * 100_000 + "]" * 100_000 + "\n", ["nested too deeply"]),
     "a list": (lambda t: "- 1\n- 2\n", ["expected a gain-file mapping"]),
     "empty": (lambda t: "", ["expected a gain-file mapping"]),
@@ -154,8 +202,10 @@ def test_check_of_generated_m_and_h_files_points_to_the_yaml(work, suffix, kind)
         p.unlink()
 
 
-@pytest.mark.parametrize("extra", [["--option", "scaling=paper"], ["--preset", "paper"], ["--gain", "kp=1"],
-                                   ["--controller", "pi"]])
+@pytest.mark.parametrize(
+    "extra",
+    [["--option", "scaling=paper"], ["--preset", "paper"], ["--gain", "kp=1"], ["--controller", "pi"]],
+)
 def test_check_file_refuses_gain_set_options(work, extra):
     run(work, ["check", work / "g.yaml", *extra], ["not both", extra[0]])
 
@@ -165,7 +215,7 @@ def test_fresh_gain_file_passes_check_and_schema_1_files_still_load(work):
     assert r.exit_code == 0, r.output
     rep = json.loads(r.output)
     assert rep["reproduces"] and rep["provenance_checksummed"] is True
-    old = load_gain_file(DATA / "tiny_step" / "best.yaml")          # committed, schema 1
+    old = load_gain_file(DATA / "tiny_step" / "best.yaml")  # committed, schema 1
     assert old.doc.schema_version == 1 and old.gains == load_gain_file(work / "g.yaml").gains
 
 
@@ -188,21 +238,56 @@ def test_bad_reference_csv_one_line(work, name):
     text, needles = CSV_CASES[name]
     p = _text_case(work, text, "sig.csv")
     try:
-        run(work, ["simulate", "--controller", "pi", "--preset", "paper", "--reference", "file",
-                   "--reference-file", p, "--duration", "1"], [str(p)] + needles)
+        run(
+            work,
+            [
+                "simulate",
+                "--controller",
+                "pi",
+                "--preset",
+                "paper",
+                "--reference",
+                "file",
+                "--reference-file",
+                p,
+                "--duration",
+                "1",
+            ],
+            [str(p)] + needles,
+        )
         p.write_text(text.replace("F_ref", "x_d"))
-        run(work, ["simulate", "--controller", "pi", "--preset", "paper", "--disturbance", "file",
-                   "--disturbance-file", p, "--duration", "1"], [str(p)] + [n.replace("F_ref", "x_d") for n in needles
-                                                                              if n != "1e+07"])
+        run(
+            work,
+            [
+                "simulate",
+                "--controller",
+                "pi",
+                "--preset",
+                "paper",
+                "--disturbance",
+                "file",
+                "--disturbance-file",
+                p,
+                "--duration",
+                "1",
+            ],
+            [str(p)] + [n.replace("F_ref", "x_d") for n in needles if n != "1e+07"],
+        )
     finally:
         p.unlink()
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--reference", "sine", "--reference-file", "{W}/old.csv"], "reference_file is read only with reference 'file'"),
-    (["--disturbance", "step", "--disturbance-file", "{W}/old.csv"], "disturbance_file is read only"),
-    (["--reference-file", "{W}/old.csv"], "(got 'sine')"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (
+            ["--reference", "sine", "--reference-file", "{W}/old.csv"],
+            "reference_file is read only with reference 'file'",
+        ),
+        (["--disturbance", "step", "--disturbance-file", "{W}/old.csv"], "disturbance_file is read only"),
+        (["--reference-file", "{W}/old.csv"], "(got 'sine')"),
+    ],
+)
 def test_signal_file_without_file_signal_refused(work, args, needle):
     run(work, ["simulate", "--controller", "pi", "--preset", "paper", *args], [needle])
 
@@ -229,7 +314,9 @@ OUTPUT_CASES = [
 ]
 
 
-@pytest.mark.parametrize("args, needles", OUTPUT_CASES, ids=[" ".join(map(str, a[-3:])) for a, _ in OUTPUT_CASES])
+@pytest.mark.parametrize(
+    "args, needles", OUTPUT_CASES, ids=[" ".join(map(str, a[-3:])) for a, _ in OUTPUT_CASES]
+)
 def test_unwritable_output_one_line_and_nothing_clobbered(work, args, needles):
     run(work, args, needles)
 
@@ -253,7 +340,7 @@ def test_read_only_folder_one_line(work):
 
 
 def _limit_file_size():
-    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)          # a write past the limit fails with EFBIG
+    signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit fails with EFBIG
     resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
 
 
@@ -262,9 +349,26 @@ def test_write_failing_midway_keeps_the_previous_file(work, flag, name):
     """A disk that fills up mid-write (file size limit): one line, exit 2, old file intact."""
     target = work / name
     before = target.read_bytes()
-    r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", "simulate", "--controller", "pi", "--preset",
-                        "paper", "--duration", "2", flag, str(target)], capture_output=True, text=True,
-                       preexec_fn=_limit_file_size, env={**os.environ, "MPLBACKEND": "Agg"})
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ehfls_tune.cli",
+            "simulate",
+            "--controller",
+            "pi",
+            "--preset",
+            "paper",
+            "--duration",
+            "2",
+            flag,
+            str(target),
+        ],
+        capture_output=True,
+        text=True,
+        preexec_fn=_limit_file_size,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )
     assert r.returncode == 2, (r.stdout, r.stderr)
     assert len(r.stderr.strip().splitlines()) == 1 and str(target) in r.stderr and "Traceback" not in r.stderr
     assert target.read_bytes() == before
@@ -272,6 +376,7 @@ def test_write_failing_midway_keeps_the_previous_file(work, flag, name):
 
 
 # ------------------------------------------------------------------ diverged simulate
+
 
 def test_diverged_simulate_says_so_and_exits_1(work):
     args = ["simulate", "--controller", "abc", "--preset", "paper", "--duration", "0.2"]
@@ -283,15 +388,30 @@ def test_diverged_simulate_says_so_and_exits_1(work):
     assert r.exit_code == 1 and f"YES, at t = {data['diverged_at_s']:.3f} s" in r.output
     assert "up to the divergence" in r.output
     from ehfls_tune.report import figures
+
     with mock.patch.object(figures, "plot_traces") as plot:
         r = CliRunner().invoke(main, args + ["--plot", str(work / "d.png")])
     assert r.exit_code == 1 and "DIVERGED at t = " in plot.call_args.kwargs["title"]
-    ok = CliRunner().invoke(main, ["simulate", "--controller", "pi", "--gain", "kp=1e-5", "--gain", "ki=1e-5",
-                                   "--duration", "0.2", "--json"])
+    ok = CliRunner().invoke(
+        main,
+        [
+            "simulate",
+            "--controller",
+            "pi",
+            "--gain",
+            "kp=1e-5",
+            "--gain",
+            "ki=1e-5",
+            "--duration",
+            "0.2",
+            "--json",
+        ],
+    )
     assert ok.exit_code == 0 and json.loads(ok.output)["diverged"] is False
 
 
 # ------------------------------------------------------------------ the checksum covers every byte
+
 
 def test_editing_any_byte_of_the_provenance_fails_the_checksum(work):
     """Schema 1 left the provenance outside the checksum; schema 2 covers every byte."""
@@ -305,13 +425,13 @@ def test_editing_any_byte_of_the_provenance_fails_the_checksum(work):
     for i in range(start, end):
         c = text[i]
         for new in ("0" if c != "0" else "1", " " if c != " " else "x"):
-            edited_text = text[:i] + new + text[i + 1:]
+            edited_text = text[:i] + new + text[i + 1 :]
             assert file_checksum(edited_text) != recorded, (i, c, new)
             if i % 10:
-                continue                                  # the loader on every 10th byte (time)
+                continue  # the loader on every 10th byte (time)
             p.write_text(edited_text)
-            with pytest.raises(GainFileError) as exc:   # refused: by the schema, or else by the checksum
+            with pytest.raises(GainFileError) as exc:  # refused: by the schema, or else by the checksum
                 load_gain_file(p)
             by_checksum += "checksum mismatch" in str(exc.value)
     p.unlink()
-    assert by_checksum > 0.04 * (end - start)   # edits that still validate are caught by the checksum
+    assert by_checksum > 0.04 * (end - start)  # edits that still validate are caught by the checksum

@@ -18,14 +18,23 @@ from click.testing import CliRunner
 
 from ehfls_tune.cli import main
 
-BASE = {"name": "hb", "controller": "pi", "tune": ["kp", "ki"], "scenarios": [{"reference": "sine"}],
-        "duration_s": 0.05, "objectives": [{"metric": "rmse"}],
-        "optimizer": {"sampler": "random", "n_trials": 4, "batch_size": 2, "seed": 0}}
+BASE = {
+    "name": "hb",
+    "controller": "pi",
+    "tune": ["kp", "ki"],
+    "scenarios": [{"reference": "sine"}],
+    "duration_s": 0.05,
+    "objectives": [{"metric": "rmse"}],
+    "optimizer": {"sampler": "random", "n_trials": 4, "batch_size": 2, "seed": 0},
+}
 
 
 def snapshot(folder: Path) -> dict[str, str]:
-    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(folder.rglob("*")) if p.is_file()}
+    return {
+        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +46,7 @@ def world(tmp_path_factory):
     study.write_text(yaml.safe_dump(BASE))
     r = CliRunner().invoke(main, ["run", str(study), "--results-dir", str(root / "res"), "--quiet"])
     assert r.exit_code == 0, r.output
-    gc.collect()    # close the run's SQLite connection now (WAL checkpoint), not inside a later case
+    gc.collect()  # close the run's SQLite connection now (WAL checkpoint), not inside a later case
     return root
 
 
@@ -60,8 +69,13 @@ STUDY_CASES = [
     ("fixed-true", doc(tune=["kp"], fixed={"ki": True}), [], "fixed.ki"),
     ("high-inf", doc(tune={"kp": {"high": float("inf")}, "ki": None}), [], "tune.kp.high=inf"),
     ("max-nan", doc(constraints=[{"type": "rmse", "max": float("nan")}]), [], "constraints.0.max=nan"),
-    ("seed-1e23", "name: hb\ncontroller: pi\ntune: [kp, ki]\nscenarios: [{reference: sine}]\n"
-                  "objectives: [{metric: rmse}]\noptimizer: {seed: 1.0e+23}\n", [], "optimizer.seed"),
+    (
+        "seed-1e23",
+        "name: hb\ncontroller: pi\ntune: [kp, ki]\nscenarios: [{reference: sine}]\n"
+        "objectives: [{metric: rmse}]\noptimizer: {seed: 1.0e+23}\n",
+        [],
+        "optimizer.seed",
+    ),
     ("seed-huge-int", doc(**{"optimizer.seed": 10**23}), [], "optimizer.seed"),
     ("max-on-sampled-data", doc(constraints=[{"type": "sampled_data", "max": 1}]), [], "sampled_data"),
     ("min-on-rmse", doc(constraints=[{"type": "rmse", "max": 1, "min": 0}]), [], "rmse"),
@@ -71,8 +85,12 @@ STUDY_CASES = [
     ("not-utf8-study-file", b"name: \xff\xfe\n", [], "UTF-8"),
     ("empty-study-file", "", [], "mapping"),
     ("alias-bomb", "a: &a [x, x]\nb: *a\n", [], "anchors"),
-    ("reference-file-escapes", doc(scenarios=[{"reference": "file", "reference_file": "../../../etc/hostname"}]),
-     [], "leaves the study file's folder"),
+    (
+        "reference-file-escapes",
+        doc(scenarios=[{"reference": "file", "reference_file": "../../../etc/hostname"}]),
+        [],
+        "leaves the study file's folder",
+    ),
     ("study-name-dotdot", BASE, ["--study-name", ".."], "'..'"),
     ("study-name-escape", BASE, ["--study-name", "../../x"], "'../../x'"),
     ("study-name-empty", BASE, ["--study-name", ""], "''"),
@@ -116,13 +134,17 @@ def test_bad_study_input_is_one_line_exit_2_and_stored_files_stay(world, case, c
     p = _write_study(studies, content)
     before = snapshot(world / "res")
     try:
-        r = CliRunner().invoke(main, [command, str(p), "--results-dir", str(world / "res"), "--quiet", *args]
-                               if command == "run" else [command, str(p), "--quiet", *args])
+        r = CliRunner().invoke(
+            main,
+            [command, str(p), "--results-dir", str(world / "res"), "--quiet", *args]
+            if command == "run"
+            else [command, str(p), "--quiet", *args],
+        )
         line = assert_one_line_refusal(r, needle)
         if name == "reference-file-escapes":
             host = Path("/etc/hostname")
             if host.is_file() and host.read_text().strip():
-                assert host.read_text().strip() not in line     # no foreign file contents
+                assert host.read_text().strip() not in line  # no foreign file contents
     finally:
         p.unlink()
     assert snapshot(world / "res") == before
@@ -130,6 +152,7 @@ def test_bad_study_input_is_one_line_exit_2_and_stored_files_stay(world, case, c
 
 
 # ----------------------------------------------------------------- damaged results folders
+
 
 def _damage(folder: Path, which: str) -> None:
     if which == "trials-empty":
@@ -158,8 +181,18 @@ def _damage(folder: Path, which: str) -> None:
         (folder / "study.json").write_text('{"spec": {"name": "x"}}')
 
 
-DAMAGE = ["trials-empty", "trials-binary", "trials-garbage", "trials-not-utf8", "trials-text-in-gain",
-          "json-empty", "json-binary", "json-garbage", "json-list", "json-bad-spec"]
+DAMAGE = [
+    "trials-empty",
+    "trials-binary",
+    "trials-garbage",
+    "trials-not-utf8",
+    "trials-text-in-gain",
+    "json-empty",
+    "json-binary",
+    "json-garbage",
+    "json-list",
+    "json-bad-spec",
+]
 
 
 @pytest.mark.parametrize("command", ["show", "export", "report"])
@@ -169,9 +202,11 @@ def test_damaged_results_folder_is_one_line_exit_2(world, damage, command, tmp_p
     shutil.copytree(world / "res" / "hb", folder)
     _damage(folder, damage)
     before = snapshot(folder)
-    args = {"show": ["show", str(folder)],
-            "export": ["export", str(folder), "-o", str(tmp_path / "g.yaml"), "--force"],
-            "report": ["report", str(folder), "-o", str(tmp_path / "r.html")]}[command]
+    args = {
+        "show": ["show", str(folder)],
+        "export": ["export", str(folder), "-o", str(tmp_path / "g.yaml"), "--force"],
+        "report": ["report", str(folder), "-o", str(tmp_path / "r.html")],
+    }[command]
     r = CliRunner().invoke(main, args)
     needle = "trials.csv" if damage.startswith("trials") else "study.json"
     assert_one_line_refusal(r, needle)
@@ -181,13 +216,17 @@ def test_damaged_results_folder_is_one_line_exit_2(world, damage, command, tmp_p
 
 # ----------------------------------------------------------------- export never replaces a study's files
 
-@pytest.mark.parametrize("target", ["trials.csv", "study.json", "summary.md", "best.yaml", "convergence.png",
-                                    "study.db"])
+
+@pytest.mark.parametrize(
+    "target", ["trials.csv", "study.json", "summary.md", "best.yaml", "convergence.png", "study.db"]
+)
 @pytest.mark.parametrize("force", [False, True])
 def test_export_onto_the_studys_own_files_is_refused(world, target, force):
     folder = world / "res" / "hb"
     before = snapshot(world / "res")
-    r = CliRunner().invoke(main, ["export", str(folder), "-o", str(folder / target)] + (["--force"] if force else []))
+    r = CliRunner().invoke(
+        main, ["export", str(folder), "-o", str(folder / target)] + (["--force"] if force else [])
+    )
     assert_one_line_refusal(r, target)
     assert snapshot(world / "res") == before
 
@@ -200,7 +239,7 @@ def test_export_replaces_only_a_previous_export(world, tmp_path):
     assert_one_line_refusal(r, "not a gain file written by export")
     assert other.read_text() == "my notes\n"
     out = tmp_path / "g.yaml"
-    for fmt in ("yaml", "matlab", "c-header", "yaml"):        # each replaces the previous export
+    for fmt in ("yaml", "matlab", "c-header", "yaml"):  # each replaces the previous export
         r = CliRunner().invoke(main, ["export", str(folder), "-o", str(out), "--force", "--format", fmt])
         assert r.exit_code == 0, r.output
     assert out.read_text().startswith("# ehfls_tune rig gain file")

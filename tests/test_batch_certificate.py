@@ -25,20 +25,32 @@ _spec.loader.exec_module(bench)
 #: every memory coupling active (as tests/test_sampled_data.py) and certified examples
 ACTIVE = {
     "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=1e-12, gamma4=1e-2, gamma5=1e-18,
-                F1=10.0, F2=10.0, F3=0.0),
-    "rasmc": dict(h=10.0, beta=1e3, phi=1e5, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0,
-                  eps1=1e-12, eps2=1e-19, eps3=1e-3),
+    "abc": dict(
+        k1=300.0, k2=300.0, k3=300.0, gamma2=1e-12, gamma4=1e-2, gamma5=1e-18, F1=10.0, F2=10.0, F3=0.0
+    ),
+    "rasmc": dict(
+        h=10.0,
+        beta=1e3,
+        phi=1e5,
+        c1=300.0,
+        c2=300.0,
+        k1_bar=9e4,
+        k2_bar=300.0,
+        eps1=1e-12,
+        eps2=1e-19,
+        eps3=1e-3,
+    ),
 }
 CERTIFIED = {
     "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0,
-                F1=0.0, F2=0.0, F3=0.0),
-    "rasmc": dict(h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0,
-                  eps1=0.0, eps2=0.0, eps3=0.0),
+    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0, F1=0.0, F2=0.0, F3=0.0),
+    "rasmc": dict(
+        h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0, eps1=0.0, eps2=0.0, eps3=0.0
+    ),
 }
-CORNER = PAPER_PARAMETERS.scaled(viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0,
-                                 bulk_modulus_Pa=0.7, moving_mass_kg=1.1)
+CORNER = PAPER_PARAMETERS.scaled(
+    viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0, bulk_modulus_Pa=0.7, moving_mass_kg=1.1
+)
 
 
 @pytest.mark.slow
@@ -51,15 +63,22 @@ def test_compiled_map_is_the_real_map_and_jacobian_matches_casadi(controller):
     m = sd.one_sample_map(controller, g, None, CORNER, PAPER_PARAMETERS)
     for f0 in (0.0, 5e3, 1e4):
         lin = sd.linearise(m, f0)
-        xi = lin.state + 1e-3 * lin.scale * np.linspace(-1, 1, lin.state.size)   # off-equilibrium
-        nxt, A, ucmd = batch.map_and_jacobian(spec, xi[None], np.array([f0]),
-                                              spec.vector(g)[None], PAPER_PARAMETERS.vector(),
-                                              CORNER.vector()[None], 10, lin.scale[None])
+        xi = lin.state + 1e-3 * lin.scale * np.linspace(-1, 1, lin.state.size)  # off-equilibrium
+        nxt, A, ucmd = batch.map_and_jacobian(
+            spec,
+            xi[None],
+            np.array([f0]),
+            spec.vector(g)[None],
+            PAPER_PARAMETERS.vector(),
+            CORNER.vector()[None],
+            10,
+            lin.scale[None],
+        )
         ref_next, ref_u = m.step(xi, f0)
         np.testing.assert_array_equal(nxt[0], ref_next)
         assert ucmd[0] == ref_u
         _, ref_A = sd._jacobian_fn(m)(xi, f0)
-        scaled = lambda a: a / lin.scale[:, None] * lin.scale[None, :]        # noqa: E731
+        scaled = lambda a: a / lin.scale[:, None] * lin.scale[None, :]  # noqa: E731
         err = np.abs(scaled(A[0]) - scaled(ref_A)).max() / np.abs(scaled(ref_A)).max()
         assert err < 1e-12, f"{controller} F0={f0}: {err:.3g}"
 
@@ -70,11 +89,10 @@ def test_batched_verdicts_and_radii_agree_with_reference(controller):
     """~30 random sets (in bounds, far beyond, memories switched off, one gain 1e30…1e300)
     plus the certified and the paper examples: equal verdicts, radii within 1e-6."""
     spec = get_controller(controller)
-    sets = bench.mixed_gain_sets(controller, 28, seed=11) + [CERTIFIED[controller],
-                                                             ACTIVE[controller]]
-    if controller != "abc":                      # ABC's paper gains need the paper scaling option
+    sets = bench.mixed_gain_sets(controller, 28, seed=11) + [CERTIFIED[controller], ACTIVE[controller]]
+    if controller != "abc":  # ABC's paper gains need the paper scaling option
         sets.append(spec.resolve("paper"))
-    else:       # round-off once grew the controllable projector beyond rank m (radius 3.4 vs 9)
+    else:  # round-off once grew the controllable projector beyond rank m (radius 3.4 vs 9)
         sets.append(bench.mixed_gain_sets("abc", 1000, 0)[607])
     r = bench.compare(controller, sets)
     assert r["verdicts_equal"], r["verdict_mismatches"]
@@ -82,19 +100,23 @@ def test_batched_verdicts_and_radii_agree_with_reference(controller):
     assert r["convergence_mismatches"] == 0
     assert r["certified"] >= 1 and r["certified"] < len(sets)
     pts = sd.certificate_points(controller, sets, full_radius=False)
-    assert (~pts["in_range"]).any() and pts["in_range"].any()     # extreme sets are in there
+    assert (~pts["in_range"]).any() and pts["in_range"].any()  # extreme sets are in there
     assert r["points_compared"] > 0.5 * len(sets) * 51
 
 
 def test_batched_certificate_objects_match_reference():
-    for controller, gains, lmi in (("rasmc", ACTIVE["rasmc"], True), ("abc", ACTIVE["abc"], False),
-                                   ("pi", get_controller("pi").resolve("paper"), False)):
+    for controller, gains, lmi in (
+        ("rasmc", ACTIVE["rasmc"], True),
+        ("abc", ACTIVE["abc"], False),
+        ("pi", get_controller("pi").resolve("paper"), False),
+    ):
         ref = sd.sampled_data_certificate(controller, gains, lmi=lmi)
         (got,) = sd.sampled_data_certificates(controller, [gains], lmi=lmi)
         assert got.certified == ref.certified and got.lmi_certified == ref.lmi_certified
         assert got.neutral_modes == ref.neutral_modes and got.worst == ref.worst
-        np.testing.assert_allclose([r for _, _, r in got.spectral_radii],
-                                   [r for _, _, r in ref.spectral_radii], rtol=1e-9)
+        np.testing.assert_allclose(
+            [r for _, _, r in got.spectral_radii], [r for _, _, r in ref.spectral_radii], rtol=1e-9
+        )
         assert got.reason == ref.reason
 
 
@@ -102,20 +124,25 @@ def test_newton_iterates_when_the_adaptation_cannot_cancel_a_mismatch():
     """ε = 0 with a leakage mismatch: the batched Newton finds the reference's equilibrium
     with a steady-state force error (several iterations), not F = F0."""
     plants = [("leaky", PAPER_PARAMETERS.scaled(leakage_m3_per_s_Pa=5.0))]
-    pts = sd.certificate_points("rasmc", [CERTIFIED["rasmc"]], plants=plants,
-                                operating_forces=[1e4])
-    ref = sd.linearise(sd.one_sample_map("rasmc", sd.linearisation_gains("rasmc", CERTIFIED["rasmc"]),
-                                         None, plants[0][1]), 1e4, pts["scale"][0, 0, 0])
+    pts = sd.certificate_points("rasmc", [CERTIFIED["rasmc"]], plants=plants, operating_forces=[1e4])
+    ref = sd.linearise(
+        sd.one_sample_map("rasmc", sd.linearisation_gains("rasmc", CERTIFIED["rasmc"]), None, plants[0][1]),
+        1e4,
+        pts["scale"][0, 0, 0],
+    )
     assert pts["converged"][0, 0, 0] and pts["iterations"][0, 0, 0] > 1
     np.testing.assert_allclose(pts["state"][0, 0, 0] / ref.scale, ref.state / ref.scale, atol=1e-9)
     assert 1e3 < 1e4 - pts["state"][0, 0, 0, 0] < 5e3
 
 
-@pytest.mark.parametrize("args, kind", [
-    (["--controller", "rasmc", "--preset", "paper", "--gain", "c1=1e150"], "rasmc"),
-    (["--controller", "rasmc", "--preset", "paper", "--gain", "c1=1e100"], "rasmc"),
-    (["--controller", "pi", "--gain", "kp=1e300", "--gain", "ki=1e300"], "pi"),
-])
+@pytest.mark.parametrize(
+    "args, kind",
+    [
+        (["--controller", "rasmc", "--preset", "paper", "--gain", "c1=1e150"], "rasmc"),
+        (["--controller", "rasmc", "--preset", "paper", "--gain", "c1=1e100"], "rasmc"),
+        (["--controller", "pi", "--gain", "kp=1e300", "--gain", "ki=1e300"], "pi"),
+    ],
+)
 @pytest.mark.slow
 def test_check_extreme_gains_gives_a_verdict(args, kind):
     """No LinAlgError, no endless SVD: not certified, with the reason, exit 1."""
@@ -137,8 +164,9 @@ def test_check_extreme_gains_gives_a_verdict(args, kind):
 def test_gains_beyond_the_numeric_range_are_not_certified():
     """ABC with γ4 = 1e75: γ4·ẋ_p·z3 turns the equilibrium's round-off into O(1) Jacobian
     entries (CasADi and the complex step then disagree); both paths say no, with the reason."""
-    g = dict(k1=1.26e3, k2=8.15, k3=185.0, gamma2=5e-19, gamma4=1.65e75, gamma5=4.8e-17,
-             F1=4.2e4, F2=1e7, F3=23.3)
+    g = dict(
+        k1=1.26e3, k2=8.15, k3=185.0, gamma2=5e-19, gamma4=1.65e75, gamma5=4.8e-17, F1=4.2e4, F2=1e7, F3=23.3
+    )
     assert sd.certificate_constraint("abc", [g])[0] == 1.0
     assert sd.certificate_constraint("abc", [g], reference=True)[0] >= 1.0
     cert = sd.sampled_data_certificate("abc", g, lmi=False)
@@ -146,7 +174,8 @@ def test_gains_beyond_the_numeric_range_are_not_certified():
 
 
 def test_constraint_of_extreme_and_empty_batches():
-    g = sd.certificate_constraint("rasmc", [dict(get_controller("rasmc").resolve("paper"), c1=1e150),
-                                            CERTIFIED["rasmc"]])
+    g = sd.certificate_constraint(
+        "rasmc", [dict(get_controller("rasmc").resolve("paper"), c1=1e150), CERTIFIED["rasmc"]]
+    )
     assert g[0] == 1.0 and g[1] < 0
     assert sd.certificate_constraint("pi", []).shape == (0,)

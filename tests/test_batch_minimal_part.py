@@ -12,10 +12,18 @@ import numpy as np
 from ehfls_tune.stability import sampled_data as sd
 
 #: a 'wide' gain set of benchmarks/certificate.py (seed 0): scaled A[Υ̂3, ·] ≈ 8e26, ρ ≈ 4.5e5
-HUGE_A_MP = {"h": 15.762559421491869, "beta": 0.0015855848453639218, "c1": 1392.897194375797,
-             "c2": 0.05922643735088393, "k1_bar": 901966.8556723291,
-             "k2_bar": 546966119.1443257, "eps1": 4.912942666682084e-18,
-             "eps2": 4.507127124552972e-31, "eps3": 68566480.78460994, "phi": 0.0}
+HUGE_A_MP = {
+    "h": 15.762559421491869,
+    "beta": 0.0015855848453639218,
+    "c1": 1392.897194375797,
+    "c2": 0.05922643735088393,
+    "k1_bar": 901966.8556723291,
+    "k2_bar": 546966119.1443257,
+    "eps1": 4.912942666682084e-18,
+    "eps2": 4.507127124552972e-31,
+    "eps3": 68566480.78460994,
+    "phi": 0.0,
+}
 
 
 def test_batched_radius_matches_reference_minimal_part_on_same_jacobians():
@@ -37,4 +45,4 @@ def test_batched_radius_matches_reference_minimal_part_on_same_jacobians():
         assert neutral[i] == mp.neutral.size
         # the minimal part keeps every mode but the removed neutral ones (eig(A) ⊇ eig(A_min))
         assert abs(np.max(np.abs(np.linalg.eigvals(at))) - max(rho_r, 1.0)) <= 1e-9 * rho_r
-    assert big > 0                                  # the regime the regression is about
+    assert big > 0  # the regime the regression is about

@@ -58,8 +58,11 @@ def test_intervals_cover_the_truth_in_9_of_10_seeds(tmp_path):
 @pytest.mark.slow
 def test_10s_multisine_log_estimates_within_5_percent(tmp_path):
     true = PAPER_PARAMETERS.scaled(**MISMATCHED[0])
-    r = calibrate(rig_log(tmp_path / "log.csv", true, 7, 10.0,
-                          LOG_COLUMNS + ["load_pressure_Pa", "piston_velocity_m_s"]))
+    r = calibrate(
+        rig_log(
+            tmp_path / "log.csv", true, 7, 10.0, LOG_COLUMNS + ["load_pressure_Pa", "piston_velocity_m_s"]
+        )
+    )
     assert r.unidentifiable == []
     for name in DEFAULT_PARAMETERS:
         assert r.estimates[name] == pytest.approx(getattr(true, name), rel=0.05), name
@@ -78,12 +81,14 @@ def test_parameter_the_log_cannot_excite_is_unidentifiable(tmp_path):
     rng = np.random.default_rng(0)
     u = sum(0.01 * np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) for f in (0.1, 0.15, 0.25))
     y = replay(true.vector(), u, np.zeros(3), 1e-3)[0, 0]
-    pd.DataFrame({"time_s": t, "valve_input_V": u, "force_N": y + 20 * rng.standard_normal(n)}
-                 ).to_csv(tmp_path / "slow.csv", index=False)
-    r = calibrate(load_log(tmp_path / "slow.csv"), ("viscous_damping_Ns_per_m", "leakage_m3_per_s_Pa"),
-                  n_starts=1)
+    pd.DataFrame({"time_s": t, "valve_input_V": u, "force_N": y + 20 * rng.standard_normal(n)}).to_csv(
+        tmp_path / "slow.csv", index=False
+    )
+    r = calibrate(
+        load_log(tmp_path / "slow.csv"), ("viscous_damping_Ns_per_m", "leakage_m3_per_s_Pa"), n_starts=1
+    )
     assert r.unidentifiable == ["viscous_damping_Ns_per_m"]
-    assert r.ci95["viscous_damping_Ns_per_m"] is None                  # no false precision
+    assert r.ci95["viscous_damping_Ns_per_m"] is None  # no false precision
     assert r.estimates["viscous_damping_Ns_per_m"] == PAPER_PARAMETERS.viscous_damping_Ns_per_m
     lo, hi = r.ci95["leakage_m3_per_s_Pa"]
     assert lo <= true.leakage_m3_per_s_Pa <= hi
@@ -92,8 +97,9 @@ def test_parameter_the_log_cannot_excite_is_unidentifiable(tmp_path):
 def test_replay_is_the_engine(tmp_path):
     """Replaying a simulated run's valve input gives the engine's states bit for bit."""
     true = PAPER_PARAMETERS.scaled(**MISMATCHED[1])
-    res = simulate("rasmc", SMOOTH, build_instances([Scenario(reference="multisine", duration_s=0.5)], true),
-                   traces=True)
+    res = simulate(
+        "rasmc", SMOOTH, build_instances([Scenario(reference="multisine", duration_s=0.5)], true), traces=True
+    )
     tr = res.trace_frame()
     x0 = [tr.force_N[0], tr.velocity_m_s[0], tr.pressure_Pa[0]]
     y = replay(true.vector(), tr.valve_V.to_numpy(), np.array(x0), 1e-3)[0]
@@ -109,14 +115,41 @@ def calibrated(tmp_path_factory):
     true = PAPER_PARAMETERS.scaled(**MISMATCHED[0])
     gains = [f"--gain={k}={v}" for k, v in SMOOTH.items()]
     from pathlib import Path
+
     true_file = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
     for name, seed, dist in (("fit.csv", 1, "none"), ("held.csv", 2, "random")):
-        r = run("simulate", "--controller", "rasmc", *gains, "--plant", str(true_file), "--reference",
-                "multisine", "--sensors", "rig", "--duration", "3", "--seed", str(seed), "--disturbance", dist,
-                "--trace", str(d / name))
+        r = run(
+            "simulate",
+            "--controller",
+            "rasmc",
+            *gains,
+            "--plant",
+            str(true_file),
+            "--reference",
+            "multisine",
+            "--sensors",
+            "rig",
+            "--duration",
+            "3",
+            "--seed",
+            str(seed),
+            "--disturbance",
+            dist,
+            "--trace",
+            str(d / name),
+        )
         assert r.exit_code == 0, r.output
-    r = run("calibrate", str(d / "fit.csv"), "--validate", str(d / "held.csv"), "--plant-out",
-            str(d / "plant.yaml"), "--plot", str(d / "fit.png"), "--json")
+    r = run(
+        "calibrate",
+        str(d / "fit.csv"),
+        "--validate",
+        str(d / "held.csv"),
+        "--plant-out",
+        str(d / "plant.yaml"),
+        "--plot",
+        str(d / "fit.png"),
+        "--json",
+    )
     assert r.exit_code == 0, r.output
     return d, json.loads(r.output), true
 
@@ -130,7 +163,7 @@ def test_calibrate_json_keys_and_values(calibrated):
         assert lo < out["estimates"][name] < hi
         assert out["correlation"][name][name] == pytest.approx(1.0)
     assert out["fit_percent"]["force_N"] > 95
-    assert out["validation"]["fit_percent"]["force_N"] > 95      # held-out log, with a disturbance
+    assert out["validation"]["fit_percent"]["force_N"] > 95  # held-out log, with a disturbance
     assert out["log_sha256"] == load_log(d / "fit.csv").sha256
     assert (d / "fit.png").stat().st_size > 10_000
 
@@ -143,32 +176,57 @@ def test_plant_file_round_trip_through_simulate(calibrated, tmp_path):
     assert plant.doc.provenance.log_sha256 == out["log_sha256"]
     assert plant.doc.provenance.time_range_s == (0.0, 2.999)
     for name in DEFAULT_PARAMETERS:
-        assert getattr(plant.plant, name) == out["estimates"][name]          # bit-exact values
+        assert getattr(plant.plant, name) == out["estimates"][name]  # bit-exact values
         assert list(plant.intervals[name]) == out["ci95"][name]
     gains = [f"--gain={k}={v}" for k, v in SMOOTH.items()]
-    r = run("simulate", "--controller", "rasmc", *gains, "--plant", str(d / "plant.yaml"), "--reference",
-            "multisine", "--duration", "1", "--trace", str(tmp_path / "t.csv"), "--json")
+    r = run(
+        "simulate",
+        "--controller",
+        "rasmc",
+        *gains,
+        "--plant",
+        str(d / "plant.yaml"),
+        "--reference",
+        "multisine",
+        "--duration",
+        "1",
+        "--trace",
+        str(tmp_path / "t.csv"),
+        "--json",
+    )
     assert r.exit_code == 0, r.output
     tr = pd.read_csv(tmp_path / "t.csv")
     x0 = [tr.true_force_N[0], tr.velocity_m_s[0], tr.pressure_Pa[0]]
     y = replay(plant.plant.vector(), tr.valve_input_V.to_numpy(), np.array(x0), 1e-3)[0]
-    np.testing.assert_allclose(y[0], tr.force_N, rtol=1e-13, atol=1e-9)   # CSV round trip of floats
+    np.testing.assert_allclose(y[0], tr.force_N, rtol=1e-13, atol=1e-9)  # CSV round trip of floats
     # the controller's nominal model is the plant file's too (no --gains file)
     api = simulate("rasmc", SMOOTH, Scenario(reference="multisine", duration_s=1.0), nominal=plant.plant)
     assert json.loads(r.output)["rmse_N"] == api.run_summary()["rmse_N"]
 
 
 def test_simulate_gain_file_keeps_its_nominal_model_on_another_plant(tmp_path):
-    from ehfls_tune.rig.gainfile import build_document, write_yaml
     from pathlib import Path
+
+    from ehfls_tune.rig.gainfile import build_document, write_yaml
+
     doc = build_document("rasmc", SMOOTH, {}, PAPER_PARAMETERS, {}, {})
     write_yaml(doc, tmp_path / "g.yaml")
     true_file = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
-    r = run("simulate", "--gains", str(tmp_path / "g.yaml"), "--plant", str(true_file), "--duration", "0.5",
-            "--json")
+    r = run(
+        "simulate",
+        "--gains",
+        str(tmp_path / "g.yaml"),
+        "--plant",
+        str(true_file),
+        "--duration",
+        "0.5",
+        "--json",
+    )
     assert r.exit_code == 0, r.output
     true = load_plant_file(true_file).plant
-    api = simulate("rasmc", SMOOTH, build_instances([Scenario(duration_s=0.5)], true), nominal=PAPER_PARAMETERS)
+    api = simulate(
+        "rasmc", SMOOTH, build_instances([Scenario(duration_s=0.5)], true), nominal=PAPER_PARAMETERS
+    )
     assert json.loads(r.output)["rmse_N"] == api.run_summary()["rmse_N"]
 
 
@@ -177,20 +235,27 @@ def test_committed_plant_schema_is_current():
 
 
 def _study(tmp_path, plant_name="plant.yaml", **extra):
-    study = {"name": "calst", "controller": "pi", "tune": {"kp": {"low": 1e-6, "high": 1e-5}},
-             "fixed": {"ki": 1e-5}, "plant": plant_name, "duration_s": 0.2,
-             "scenarios": [{"reference": "sine", "uncertainty": {"n_plants": 8, "seed": 1, "from_plant": True}}],
-             "objectives": [{"metric": "rmse"}], "optimizer": {"sampler": "random", "n_trials": 2, "batch_size": 2},
-             **extra}
+    study = {
+        "name": "calst",
+        "controller": "pi",
+        "tune": {"kp": {"low": 1e-6, "high": 1e-5}},
+        "fixed": {"ki": 1e-5},
+        "plant": plant_name,
+        "duration_s": 0.2,
+        "scenarios": [{"reference": "sine", "uncertainty": {"n_plants": 8, "seed": 1, "from_plant": True}}],
+        "objectives": [{"metric": "rmse"}],
+        "optimizer": {"sampler": "random", "n_trials": 2, "batch_size": 2},
+        **extra,
+    }
     (tmp_path / "s.yaml").write_text(yaml.safe_dump(study))
     return tmp_path / "s.yaml"
 
 
 def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
+    from ehfls_tune.app.run import run_study
     from ehfls_tune.rig.export import check_file, export
     from ehfls_tune.rig.gainfile import load_gain_file
     from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.app.run import run_study
     from ehfls_tune.tuning.spec import load_study
 
     d, out, _true = calibrated
@@ -200,14 +265,14 @@ def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
     plant = load_plant_file(tmp_path / "plant.yaml")
     problem = TuningProblem(spec, base)
     assert problem.nominal == plant.plant
-    for p in problem.instances.plants:           # true plants drawn from the 95 % intervals
+    for p in problem.instances.plants:  # true plants drawn from the 95 % intervals
         for name, (lo, hi) in plant.intervals.items():
             assert lo * (1 - 1e-12) <= getattr(p, name) <= hi * (1 + 1e-12)
     h = spec.problem_hash()
     moved = tmp_path / "other"
     moved.mkdir()
     (moved / "p2.yaml").write_text(text)
-    assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h      # contents, not path
+    assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h  # contents, not path
     (moved / "p2.yaml").write_text(text.replace("kind: ehfls_plant", "kind: ehfls_plant\n# edited"))
     assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() != h
     r = run_study(tmp_path / "s.yaml", results_root=tmp_path / "res", progress=False)
@@ -222,8 +287,9 @@ def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
 def test_study_refuses_from_plant_without_plant_and_bad_plant_file(tmp_path):
     r = run("run", str(_study(tmp_path, plant_name=None)), "--results-dir", str(tmp_path / "r"))
     assert r.exit_code == 2 and "from_plant needs a study-level plant" in r.output
-    (tmp_path / "plant.yaml").write_text("schema_version: 1\nkind: ehfls_plant\nparameters: {}\n"
-                                         "provenance: {method: x}\n")
+    (tmp_path / "plant.yaml").write_text(
+        "schema_version: 1\nkind: ehfls_plant\nparameters: {}\nprovenance: {method: x}\n"
+    )
     r = run("run", str(_study(tmp_path)), "--results-dir", str(tmp_path / "r"))
     assert r.exit_code == 2 and "plant.yaml" in r.output and "parameters.bulk_modulus_Pa missing" in r.output
     assert len(r.output.strip().splitlines()) == 1
@@ -234,8 +300,13 @@ def test_study_refuses_from_plant_without_plant_and_bad_plant_file(tmp_path):
 
 def _good_log(n=2000):
     t = np.arange(n) * 1e-3
-    return pd.DataFrame({"time_s": t, "valve_input_V": 0.01 * np.sin(2 * np.pi * t),
-                         "force_N": 5000 + 1000 * np.sin(2 * np.pi * t)})
+    return pd.DataFrame(
+        {
+            "time_s": t,
+            "valve_input_V": 0.01 * np.sin(2 * np.pi * t),
+            "force_N": 5000 + 1000 * np.sin(2 * np.pi * t),
+        }
+    )
 
 
 def _bad(kind):
@@ -266,19 +337,22 @@ def _bad(kind):
     return df
 
 
-@pytest.mark.parametrize("kind, needle", [
-    ("missing column", "missing column(s) force_N"),
-    ("non-monotone time", "strictly increasing"),
-    ("duplicated time", "duplicated time"),
-    ("NaN", "force_N row 12"),
-    ("text", "'abc' is not a number"),
-    ("valve in mV", "check the units"),
-    ("force in kN", "kN"),
-    ("time in ms", "time in seconds"),
-    ("pressure in bar", "bar or MPa"),
-    ("too short", "at least 1 s"),
-    ("non-uniform", "uniform sampling"),
-])
+@pytest.mark.parametrize(
+    "kind, needle",
+    [
+        ("missing column", "missing column(s) force_N"),
+        ("non-monotone time", "strictly increasing"),
+        ("duplicated time", "duplicated time"),
+        ("NaN", "force_N row 12"),
+        ("text", "'abc' is not a number"),
+        ("valve in mV", "check the units"),
+        ("force in kN", "kN"),
+        ("time in ms", "time in seconds"),
+        ("pressure in bar", "bar or MPa"),
+        ("too short", "at least 1 s"),
+        ("non-uniform", "uniform sampling"),
+    ],
+)
 def test_bad_logs_one_line_exit_2(tmp_path, kind, needle):
     p = tmp_path / "bad.csv"
     _bad(kind).to_csv(p, index=False)
@@ -288,10 +362,13 @@ def test_bad_logs_one_line_exit_2(tmp_path, kind, needle):
     assert len(lines) == 1 and "bad.csv" in lines[0] and needle in lines[0], r.output
 
 
-@pytest.mark.parametrize("content, needle", [
-    (b"\x00\x01binary", "binary"),
-    (b"", "not a CSV table"),
-])
+@pytest.mark.parametrize(
+    "content, needle",
+    [
+        (b"\x00\x01binary", "binary"),
+        (b"", "not a CSV table"),
+    ],
+)
 def test_unreadable_logs(tmp_path, content, needle):
     p = tmp_path / "x.csv"
     p.write_bytes(content)
@@ -312,8 +389,14 @@ def test_bad_params_and_outputs(tmp_path):
 
 def test_bad_plant_file_for_simulate(tmp_path):
     p = tmp_path / "p.yaml"
-    doc = yaml.safe_load(open(__import__("pathlib").Path(__file__).resolve().parents[1]
-                              / "studies" / "calibration" / "true_plant.yaml"))
+    doc = yaml.safe_load(
+        open(
+            __import__("pathlib").Path(__file__).resolve().parents[1]
+            / "studies"
+            / "calibration"
+            / "true_plant.yaml"
+        )
+    )
     doc["parameters"]["moving_mass_kg"]["unit"] = "g"
     p.write_text(yaml.safe_dump(doc))
     r = run("simulate", "--controller", "pi", "--gain", "kp=1e-5", "--gain", "ki=1e-5", "--plant", str(p))
@@ -326,6 +409,7 @@ def test_bad_plant_file_for_simulate(tmp_path):
 
 def test_math_helpers():
     from ehfls_tune.calibration.fit import fit_percent
+
     y = np.array([1.0, 2.0, 3.0])
     assert fit_percent(y, y) == 100.0
     assert fit_percent(y, np.full(3, 2.0)) == pytest.approx(0.0)

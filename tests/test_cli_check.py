@@ -24,8 +24,10 @@ def test_paper_rasmc_gains_q_positive_but_sampled_loop_not_certified():
 
 
 def test_certified_abc_gains_exit_0_and_table():
-    args = ["--controller", "abc"] + [f"--gain={k}={v}" for k, v in dict(
-        k1=300, k2=300, k3=300, gamma2=0, gamma4=0, gamma5=0, F1=0, F2=0, F3=0).items()]
+    args = ["--controller", "abc"] + [
+        f"--gain={k}={v}"
+        for k, v in dict(k1=300, k2=300, k3=300, gamma2=0, gamma4=0, gamma5=0, F1=0, F2=0, F3=0).items()
+    ]
     r = run(*args)
     assert r.exit_code == 0, r.output
     assert "certified" in r.output and "NOT" not in r.output
@@ -34,7 +36,11 @@ def test_certified_abc_gains_exit_0_and_table():
 
 
 def test_bad_input_one_line_exit_2():
-    for args in (["--controller", "rasmc", "--preset", "paper", "--gain", "zz=1"],
-                 ["--controller", "lqr"], [], ["--controller", "rasmc", "--gain", "h=1"]):
+    for args in (
+        ["--controller", "rasmc", "--preset", "paper", "--gain", "zz=1"],
+        ["--controller", "lqr"],
+        [],
+        ["--controller", "rasmc", "--gain", "h=1"],
+    ):
         r = run(*args)
         assert r.exit_code == 2 and len(r.output.strip().splitlines()) == 1, (args, r.output)

@@ -11,9 +11,8 @@ import subprocess
 
 import pytest
 import yaml
-
-from ehfls_tune.rig.gainfile import render_yaml
 from click.testing import CliRunner
+from conftest import STABLE_GAINS
 
 from ehfls_tune.cli import main
 from ehfls_tune.codegen import generate_code, law_hash, write_code
@@ -24,12 +23,12 @@ from ehfls_tune.control import get_controller
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.rig.export import check_file
 from ehfls_tune.rig.formats import write_c_header
-from ehfls_tune.rig.gainfile import build_document, load_gain_file, write_yaml
-
-from conftest import STABLE_GAINS
+from ehfls_tune.rig.gainfile import build_document, load_gain_file, render_yaml, write_yaml
 
 GCC, GXX = shutil.which("gcc"), shutil.which("g++")
-needs_gcc = pytest.mark.skipif(GCC is None, reason="gcc not on PATH: generated C code cannot be compiled here")
+needs_gcc = pytest.mark.skipif(
+    GCC is None, reason="gcc not on PATH: generated C code cannot be compiled here"
+)
 needs_gxx = pytest.mark.skipif(GXX is None, reason="g++ not on PATH: C++ build of the generated code skipped")
 
 VARIANTS = [("pi", {}), ("abc", {}), ("abc", {"scaling": "paper"}), ("rasmc", {})]
@@ -63,7 +62,7 @@ def test_compiles_strict_c99_and_links_only_libm(code_dirs, variant, tmp_path):
     undefined = {line.split()[-1] for line in nm.splitlines() if " U " in line}
     # the public API is init and step; nothing else is exported, no data (static state) at all
     assert defined == [f"ehfls_{c}_init", f"ehfls_{c}_step"]
-    assert undefined <= {"fmin", "fmax", "sqrt", "fabs", "floor"}, undefined   # libm only
+    assert undefined <= {"fmin", "fmax", "sqrt", "fabs", "floor"}, undefined  # libm only
     assert not re.search(r" [bBdD] ", nm), "no static or global data (re-entrant)"
 
 
@@ -79,9 +78,19 @@ def test_compiles_as_cpp(code_dirs, variant, tmp_path):
 def test_source_is_straight_line_without_allocation(variant):
     code = generate_code(*variant)
     body = re.sub(r"/\*.*?\*/", "", code.source, flags=re.S)
-    for word in ("malloc", "calloc", "free(", "for (", "for(", "while", "goto", "static double", "static int"):
+    for word in (
+        "malloc",
+        "calloc",
+        "free(",
+        "for (",
+        "for(",
+        "while",
+        "goto",
+        "static double",
+        "static int",
+    ):
         assert word not in body, word
-    assert body.count("#include") == 2 and "#include <math.h>" in body    # its header and libm
+    assert body.count("#include") == 2 and "#include <math.h>" in body  # its header and libm
     assert code.header.isascii() and code.source.isascii()
     assert f'#define EHFLS_{variant[0].upper()}_LAW_HASH "{law_hash(variant[0])}"' in code.header
     assert f"Law source hash: {law_hash(variant[0])}" in code.source
@@ -96,10 +105,12 @@ def test_law_hash_covers_the_executed_functions_only():
     assert {f.__name__ for f in law_functions("pi")} == {"pi_law", "clip"}
     src = law_source("abc")
     assert "numeric options: {'delta': 1.0}" in src and "theta2_hat" in src
-    assert "options: scaling=paper" in src and "options: scaling=scaled" in src   # every option set
+    assert "options: scaling=paper" in src and "options: scaling=scaled" in src  # every option set
     hashes = {c: law_hash(c) for c in ("pi", "abc", "rasmc")}
-    assert len(set(hashes.values())) == 3 and all(re.fullmatch(r"sha256:[0-9a-f]{64}", h) for h in hashes.values())
-    assert law_hash("rasmc") == hashes["rasmc"]                    # deterministic
+    assert len(set(hashes.values())) == 3 and all(
+        re.fullmatch(r"sha256:[0-9a-f]{64}", h) for h in hashes.values()
+    )
+    assert law_hash("rasmc") == hashes["rasmc"]  # deterministic
 
 
 def _pi_clone(name, law):
@@ -122,8 +133,7 @@ def test_law_hash_follows_the_arithmetic_not_the_source_text():
         # the PI law of control/pi.py, typed again
         error = f - a
         total = s0 + error
-        return (gains[0] * error
-                + gains[1] * total), total, s1, s2, total
+        return (gains[0] * error + gains[1] * total), total, s1, s2, total
 
     @model_function
     def reordered(a, b, c, d, e, f, g_, h, i, s0, s1, s2, gains, nominal):
@@ -154,8 +164,9 @@ def test_abc_options_change_the_code_not_the_hash():
 
 def _doc(controller, options=None, **prov):
     spec = get_controller(controller)
-    return build_document(controller, spec.resolve(None, STABLE_GAINS[controller]), options or {},
-                          PAPER_PARAMETERS, prov, {})
+    return build_document(
+        controller, spec.resolve(None, STABLE_GAINS[controller]), options or {}, PAPER_PARAMETERS, prov, {}
+    )
 
 
 def test_gain_file_states_the_law_hash_and_old_files_still_load(tmp_path):
@@ -163,7 +174,7 @@ def test_gain_file_states_the_law_hash_and_old_files_still_load(tmp_path):
     assert doc["provenance"]["law_hash"] == law_hash("rasmc")
     p = write_yaml(doc, tmp_path / "g.yaml")
     assert load_gain_file(p).doc.provenance.law_hash == law_hash("rasmc")
-    old = load_gain_file("tests/data/results/tiny_pareto/best.yaml")   # schema 1, before law hashes
+    old = load_gain_file("tests/data/results/tiny_pareto/best.yaml")  # schema 1, before law hashes
     assert old.doc.provenance.law_hash is None and old.controller == "rasmc"
 
 
@@ -193,15 +204,17 @@ def test_cli_check_code_exit_status(tmp_path):
     assert r.exit_code == 0, r.output
     assert "law hash and options match" in r.output
     data = yaml.safe_load(p.read_text())
-    data["provenance"]["law_hash"] = "sha256:" + "0" * 64       # re-exported with another law source
-    p.write_text(render_yaml(data))                                 # (checksum over the whole file)
+    data["provenance"]["law_hash"] = "sha256:" + "0" * 64  # re-exported with another law source
+    p.write_text(render_yaml(data))  # (checksum over the whole file)
     r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "code"), "--json"])
     assert r.exit_code == 1
     rep = json.loads(r.output)
     assert rep["code"]["matches"] is False and "law source mismatch" in rep["code"]["problems"][0]
     r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "nowhere")])
     assert r.exit_code == 2 and len(r.output.strip().splitlines()) == 1 and "not a folder" in r.output
-    r = CliRunner().invoke(main, ["check", "--controller", "pi", "--preset", "paper", "--code", str(tmp_path)])
+    r = CliRunner().invoke(
+        main, ["check", "--controller", "pi", "--preset", "paper", "--code", str(tmp_path)]
+    )
     assert r.exit_code == 2 and "needs a gain FILE.yaml" in r.output
 
 
@@ -214,19 +227,23 @@ def test_check_file_without_code_has_no_code_report(tmp_path):
 
 
 def test_cli_codegen_writes_both_files(tmp_path):
-    r = CliRunner().invoke(main, ["codegen", "--controller", "abc", "--option", "scaling=paper",
-                                  "-o", str(tmp_path / "out")])
+    r = CliRunner().invoke(
+        main, ["codegen", "--controller", "abc", "--option", "scaling=paper", "-o", str(tmp_path / "out")]
+    )
     assert r.exit_code == 0, r.output
     assert (tmp_path / "out" / "ehfls_abc.h").is_file() and (tmp_path / "out" / "ehfls_abc.c").is_file()
     assert "scaling=paper" in r.output and law_hash("abc")[:19] in r.output
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--controller", "lqr"], "unknown controller 'lqr'"),
-    (["--controller", "abc", "--option", "scaling=wrong"], "allowed: scaled, paper"),
-    (["--controller", "pi", "--option", "scaling=paper"], "unknown option 'scaling'"),
-    (["--controller", "pi", "--option", "scaling"], "expected NAME=VALUE"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--controller", "lqr"], "unknown controller 'lqr'"),
+        (["--controller", "abc", "--option", "scaling=wrong"], "allowed: scaled, paper"),
+        (["--controller", "pi", "--option", "scaling=paper"], "unknown option 'scaling'"),
+        (["--controller", "pi", "--option", "scaling"], "expected NAME=VALUE"),
+    ],
+)
 def test_cli_codegen_refuses_bad_input(tmp_path, args, needle):
     r = CliRunner().invoke(main, ["codegen", *args, "-o", str(tmp_path)])
     assert r.exit_code == 2 and needle in r.output and len(r.output.strip().splitlines()) == 1
@@ -266,20 +283,44 @@ def test_c_header_initialises_the_generated_structs(tmp_path, controller):
     (tmp_path / "rig.c").write_text(_rig_program(controller))
     exe = tmp_path / "rig"
     # the gain header first, then the code (and the other order below): one typedef each
-    subprocess.run([GCC, *STRICT_C, "-I", str(tmp_path), str(tmp_path / "rig.c"),
-                    str(tmp_path / f"ehfls_{controller}.c"), "-o", str(exe), "-lm"], check=True)
-    u_cmd, u = map(float, subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split())
+    subprocess.run(
+        [
+            GCC,
+            *STRICT_C,
+            "-I",
+            str(tmp_path),
+            str(tmp_path / "rig.c"),
+            str(tmp_path / f"ehfls_{controller}.c"),
+            "-o",
+            str(exe),
+            "-lm",
+        ],
+        check=True,
+    )
+    u_cmd, u = map(
+        float, subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
+    )
     ctrl = build_library(controller, doc["options"], tmp_path / "lib")
     m = ctrl.model(PAPER_PARAMETERS)
-    r = ctrl.step(ctrl.gains({k: q["value"] for k, q in doc["gains"].items()}), m, ctrl.init(m),
-                  (5100.0, 1e-4, 2.7e6, 0.0, 0.0), (5000.0, 6.0e4, 0.0, -1.0e6))
+    r = ctrl.step(
+        ctrl.gains({k: q["value"] for k, q in doc["gains"].items()}),
+        m,
+        ctrl.init(m),
+        (5100.0, 1e-4, 2.7e6, 0.0, 0.0),
+        (5000.0, 6.0e4, 0.0, -1.0e6),
+    )
     assert (u_cmd, u) == (r.valve_command, r.valve)
     assert u == max(-10.0, min(10.0, u_cmd))
-    (tmp_path / "rig2.c").write_text(_rig_program(controller).replace(
-        f'#include "gains.h"\n#include "ehfls_{controller}.h"',
-        f'#include "ehfls_{controller}.h"\n#include "gains.h"'))
-    subprocess.run([GCC, *STRICT_C, "-I", str(tmp_path), "-c", str(tmp_path / "rig2.c"), "-o",
-                    str(tmp_path / "rig2.o")], check=True)
+    (tmp_path / "rig2.c").write_text(
+        _rig_program(controller).replace(
+            f'#include "gains.h"\n#include "ehfls_{controller}.h"',
+            f'#include "ehfls_{controller}.h"\n#include "gains.h"',
+        )
+    )
+    subprocess.run(
+        [GCC, *STRICT_C, "-I", str(tmp_path), "-c", str(tmp_path / "rig2.c"), "-o", str(tmp_path / "rig2.o")],
+        check=True,
+    )
 
 
 @needs_gcc
@@ -291,8 +332,11 @@ def test_c_header_of_another_law_does_not_compile(tmp_path, order):
     write_code("rasmc", {}, tmp_path)
     incs = ['#include "gains.h"', '#include "ehfls_rasmc.h"']
     (tmp_path / "t.c").write_text("\n".join(incs if order == "gains-first" else incs[::-1]) + "\nint x;\n")
-    r = subprocess.run([GCC, *STRICT_C, "-I", str(tmp_path), "-c", str(tmp_path / "t.c"), "-o",
-                        str(tmp_path / "t.o")], capture_output=True, text=True)
+    r = subprocess.run(
+        [GCC, *STRICT_C, "-I", str(tmp_path), "-c", str(tmp_path / "t.c"), "-o", str(tmp_path / "t.o")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode != 0 and "another law source" in r.stderr
 
 
@@ -301,8 +345,11 @@ def test_c_header_of_another_abc_scaling_does_not_compile(tmp_path):
     write_c_header(_doc("abc", {"scaling": "paper"}), tmp_path / "gains.h")
     write_code("abc", {"scaling": "scaled"}, tmp_path)
     (tmp_path / "t.c").write_text('#include "gains.h"\n#include "ehfls_abc.h"\nint x;\n')
-    r = subprocess.run([GCC, *STRICT_C, "-I", str(tmp_path), "-c", str(tmp_path / "t.c"), "-o",
-                        str(tmp_path / "t.o")], capture_output=True, text=True)
+    r = subprocess.run(
+        [GCC, *STRICT_C, "-I", str(tmp_path), "-c", str(tmp_path / "t.c"), "-o", str(tmp_path / "t.o")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode != 0 and "another scaling option" in r.stderr
 
 
@@ -316,7 +363,6 @@ def test_step_faults_on_non_finite_input_and_holds_memory(tmp_path):
     assert r.status == 1 and r.valve == 0.0 and r.memory == mem
     ok = ctrl.step(g, m, mem, (5000.0, 0.0, 5000.0 / 1.88e-3, 0.0, 0.0), (5000.0, 0.0, 0.0, 0.0))
     assert ok.status == 0 and abs(ok.valve) <= 10.0
-
 
 
 @needs_gcc
@@ -352,14 +398,32 @@ int main(void) {
     (tmp_path / "loop.c").write_text(head + stubs + "static ehfls_rasmc_memory_t mem;" + rest + main_fn)
     write_c_header(_doc("rasmc"), tmp_path / "gains.h")
     write_code("rasmc", {}, tmp_path)
-    subprocess.run([GCC, *STRICT_C, "-I", str(tmp_path), str(tmp_path / "loop.c"),
-                    str(tmp_path / "ehfls_rasmc.c"), "-o", str(tmp_path / "loop"), "-lm"], check=True)
-    tripped, w0, w1, w2 = subprocess.run([str(tmp_path / "loop")], capture_output=True, text=True,
-                                         check=True).stdout.split()
-    assert tripped == "0" and float(w0) == 0.0          # nothing computed before the first tick
+    subprocess.run(
+        [
+            GCC,
+            *STRICT_C,
+            "-I",
+            str(tmp_path),
+            str(tmp_path / "loop.c"),
+            str(tmp_path / "ehfls_rasmc.c"),
+            "-o",
+            str(tmp_path / "loop"),
+            "-lm",
+        ],
+        check=True,
+    )
+    tripped, w0, w1, w2 = subprocess.run(
+        [str(tmp_path / "loop")], capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert tripped == "0" and float(w0) == 0.0  # nothing computed before the first tick
     ctrl = build_library("rasmc", {}, tmp_path / "lib")
     m = ctrl.model(PAPER_PARAMETERS)
-    first = ctrl.step(ctrl.gains(get_controller("rasmc").resolve(None, STABLE_GAINS["rasmc"])), m, ctrl.init(m),
-                      (5200.0, 0.0, 5200.0 / 1.88e-3, 0.0, 0.0), (5000.0, 0.0, 0.0, 0.0))
-    assert float(w1) == first.valve != 0.0               # tick 0's command, written at tick 1
-    assert float(w2) == float(w1)                        # constant signals, no adaptation (eps = 0)
+    first = ctrl.step(
+        ctrl.gains(get_controller("rasmc").resolve(None, STABLE_GAINS["rasmc"])),
+        m,
+        ctrl.init(m),
+        (5200.0, 0.0, 5200.0 / 1.88e-3, 0.0, 0.0),
+        (5000.0, 0.0, 0.0, 0.0),
+    )
+    assert float(w1) == first.valve != 0.0  # tick 0's command, written at tick 1
+    assert float(w2) == float(w1)  # constant signals, no adaptation (eps = 0)

@@ -19,8 +19,9 @@ saturating preset cases are compared up to the divergence.
 
 import numpy as np
 import pytest
+from conftest import STABLE_GAINS
 
-from ehfls_tune.codegen.loop import compiler, build_library, replay_measurements, run_closed_loop
+from ehfls_tune.codegen.loop import build_library, compiler, replay_measurements, run_closed_loop
 from ehfls_tune.control import get_controller
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.model.scenarios import Scenario, Uncertainty, build_instances
@@ -28,9 +29,9 @@ from ehfls_tune.rig.gainfile import load_gain_file
 from ehfls_tune.sim import engine
 from ehfls_tune.sim.simulate import simulate
 
-from conftest import STABLE_GAINS
-
-pytestmark = pytest.mark.skipif(compiler() is None, reason="no C compiler (gcc/cc): generated code cannot be run")
+pytestmark = pytest.mark.skipif(
+    compiler() is None, reason="no C compiler (gcc/cc): generated code cannot be run"
+)
 
 RTOL = 1e-9
 SCENARIOS = [
@@ -55,7 +56,11 @@ def _preset(controller):
 
 def _stable(controller, options=None, **changes):
     spec = get_controller(controller)
-    return controller, spec.resolve_options(None, options), spec.resolve(None, {**STABLE_GAINS[controller], **changes})
+    return (
+        controller,
+        spec.resolve_options(None, options),
+        spec.resolve(None, {**STABLE_GAINS[controller], **changes}),
+    )
 
 
 CASES = {
@@ -90,6 +95,7 @@ def libraries(tmp_path_factory):
         if key not in cache:
             cache[key] = build_library(controller, options, tmp_path_factory.mktemp(controller))
         return cache[key]
+
     return get
 
 
@@ -125,21 +131,27 @@ def test_generated_law_reproduces_the_simulator(case, instances, libraries):
         # --- open loop: the engine's measurements into the C step
         op = replay_measurements(ctrl, gains, PAPER_PARAMETERS, instances, tr, i)
         assert (op.diverged_at or N) == n, label
-        diffs = {"open u_cmd": rel_diff(op.valve_command[:n], tr[engine.T_UCMD, :n]),
-                 "open valve": rel_diff(op.valve[:n], tr[engine.T_U, :n]),
-                 "open memory": rel_diff(op.memory_next[:n - 1], mem_tr[1:n])}
+        diffs = {
+            "open u_cmd": rel_diff(op.valve_command[:n], tr[engine.T_UCMD, :n]),
+            "open valve": rel_diff(op.valve[:n], tr[engine.T_U, :n]),
+            "open memory": rel_diff(op.memory_next[: n - 1], mem_tr[1:n]),
+        }
         # --- closed loop: the C step drives the plant
         cl = run_closed_loop(ctrl, gains, PAPER_PARAMETERS, instances, i)
         assert (cl.diverged_at or N) == n, (label, cl.diverged_at, n)
-        diffs |= {"closed force": rel_diff(cl.force[:n], tr[engine.T_FORCE, :n]),
-                  "closed u_cmd": rel_diff(cl.valve_command[:n], tr[engine.T_UCMD, :n]),
-                  "closed valve": rel_diff(cl.valve[:n], tr[engine.T_U, :n]),
-                  "closed memory": rel_diff(cl.memory[:n], mem_tr[:n])}
+        diffs |= {
+            "closed force": rel_diff(cl.force[:n], tr[engine.T_FORCE, :n]),
+            "closed u_cmd": rel_diff(cl.valve_command[:n], tr[engine.T_UCMD, :n]),
+            "closed valve": rel_diff(cl.valve[:n], tr[engine.T_U, :n]),
+            "closed memory": rel_diff(cl.memory[:n], mem_tr[:n]),
+        }
         for key, d in diffs.items():
             assert d <= RTOL, (case, label, key, d)
             worst[key] = max(worst.get(key, 0.0), d)
-    print(f"\n{case}: max relative differences {worst}; diverged at "
-          f"{[None if np.isnan(t) else float(t) for t in res.diverged_at_s[0]]}")
+    print(
+        f"\n{case}: max relative differences {worst}; diverged at "
+        f"{[None if np.isnan(t) else float(t) for t in res.diverged_at_s[0]]}"
+    )
 
 
 def test_cases_cover_saturation_divergence_and_every_memory(instances):

@@ -31,9 +31,15 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def study_doc(name="dl", n_trials=4, batch=2, **over):
-    d = {"name": name, "controller": "pi", "tune": ["kp", "ki"], "scenarios": [{"reference": "sine"}],
-         "duration_s": 0.05, "objectives": [{"metric": "rmse"}],
-         "optimizer": {"sampler": "random", "n_trials": n_trials, "batch_size": batch, "seed": 0}}
+    d = {
+        "name": name,
+        "controller": "pi",
+        "tune": ["kp", "ki"],
+        "scenarios": [{"reference": "sine"}],
+        "duration_s": 0.05,
+        "objectives": [{"metric": "rmse"}],
+        "optimizer": {"sampler": "random", "n_trials": n_trials, "batch_size": batch, "seed": 0},
+    }
     d.update(over)
     return d
 
@@ -45,8 +51,11 @@ def write(folder: Path, d: dict, fname: str | None = None) -> Path:
 
 
 def snapshot(folder: Path, skip=("study.db",)) -> dict:
-    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(folder.rglob("*")) if p.is_file() and not p.name.startswith(skip)}
+    return {
+        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and not p.name.startswith(skip)
+    }
 
 
 def run(*args):
@@ -59,8 +68,10 @@ def trials_of(url, name):
 
 # ----------------------------------------------------------------- 1. study names stay inside
 
-@pytest.mark.parametrize("name", ["..", ".", "../../x", "a/b", "/abs", "", "a\x00b", "-rf", ".hidden", "x" * 129,
-                                  "a\nb", "ü"])
+
+@pytest.mark.parametrize(
+    "name", ["..", ".", "../../x", "a/b", "/abs", "", "a\x00b", "-rf", ".hidden", "x" * 129, "a\nb", "ü"]
+)
 def test_unsafe_study_names_are_refused(name):
     with pytest.raises(FolderError):
         check_study_name(name)
@@ -83,6 +94,7 @@ def test_study_named_dotdot_writes_nothing_above(tmp_path):
 
 # ----------------------------------------------------------------- 2 & #14.3: results folders are protected
 
+
 @pytest.fixture
 def committed(tmp_path):
     """A results folder as committed: every file but its storage."""
@@ -101,11 +113,11 @@ def test_committed_results_without_storage_are_resumed_not_replaced(committed):
     r = run("run", p, "--results-dir", folder.parent, "--quiet")
     assert r.exit_code == 0, r.output
     assert "up to date" in r.output and "0 new trials" in r.output
-    assert snapshot(folder) == before                    # byte-identical: git status stays clean
+    assert snapshot(folder) == before  # byte-identical: git status stays clean
     t = trials_of(f"sqlite:///{folder / 'study.db'}", "dl")
     assert [x.state for x in t] == [TrialState.COMPLETE] * 4
     old = __import__("pandas").read_csv(folder / "trials.csv")
-    assert [x.params["kp"] for x in t] == list(old.kp)   # the rebuilt storage is the committed history
+    assert [x.params["kp"] for x in t] == list(old.kp)  # the rebuilt storage is the committed history
     # and it continues: two more trials extend (not replace) the committed ones
     r = run("run", p, "--results-dir", folder.parent, "--quiet", "--n-trials", 6)
     assert r.exit_code == 0 and "2 new trials" in r.output, r.output
@@ -131,9 +143,18 @@ def test_a_storage_holding_another_history_is_refused(committed, tmp_path):
     before = snapshot(folder)
     url = f"sqlite:///{tmp_path / 'elsewhere.db'}"
     d = study_doc()
-    d["optimizer"]["seed"] = 5                          # same problem, another history
-    r = run("run", write(tmp_path, d, "seed5.yaml"), "--results-dir", tmp_path / "scratch", "--storage", url,
-            "--quiet", "--n-trials", 2)
+    d["optimizer"]["seed"] = 5  # same problem, another history
+    r = run(
+        "run",
+        write(tmp_path, d, "seed5.yaml"),
+        "--results-dir",
+        tmp_path / "scratch",
+        "--storage",
+        url,
+        "--quiet",
+        "--n-trials",
+        2,
+    )
     assert r.exit_code == 0, r.output
     r = run("run", p, "--results-dir", folder.parent, "--storage", url, "--quiet")
     assert r.exit_code == 2 and "does not hold" in r.output, r.output
@@ -144,19 +165,28 @@ def test_a_storage_holding_another_history_is_refused(committed, tmp_path):
 def test_readme_commands_leave_committed_results_untouched(tmp_path):
     """`run studies/rasmc_pareto.yaml` and `run studies/quickstart.yaml` on a fresh copy."""
     for name in ("quickstart", "rasmc_pareto"):
-        shutil.copytree(REPO / "results" / name, tmp_path / "results" / name,
-                        ignore=shutil.ignore_patterns("study.db*", "report.html"))
+        shutil.copytree(
+            REPO / "results" / name,
+            tmp_path / "results" / name,
+            ignore=shutil.ignore_patterns("study.db*", "report.html"),
+        )
     shutil.copytree(REPO / "studies", tmp_path / "studies")
     before = snapshot(tmp_path / "results")
     for name in ("rasmc_pareto", "quickstart"):
-        r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", "run", f"studies/{name}.yaml", "--quiet"],
-                           cwd=tmp_path, capture_output=True, text=True, timeout=900)
+        r = subprocess.run(
+            [sys.executable, "-m", "ehfls_tune.cli", "run", f"studies/{name}.yaml", "--quiet"],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=900,
+        )
         assert r.returncode == 0, r.stderr
         assert "up to date" in r.stdout and "0 new trials" in r.stdout
     assert snapshot(tmp_path / "results") == before
 
 
 # ----------------------------------------------------------------- 3. recorded signal contents are hashed
+
 
 def test_resume_after_the_recorded_signal_changed_is_refused(tmp_path):
     t = np.arange(0, 0.2, 1e-3)
@@ -170,10 +200,10 @@ def test_resume_after_the_recorded_signal_changed_is_refused(tmp_path):
     lines = csv.read_text().splitlines()
     lines[51] = "0.0500,1.0"
     csv.write_text("\n".join(lines) + "\n")
-    assert load_study(p)[0].problem_hash() != h0            # the contents are in the hash
+    assert load_study(p)[0].problem_hash() != h0  # the contents are in the hash
     r = run("run", p, "--results-dir", tmp_path / "res", "--quiet")
     assert r.exit_code == 2 and "reference_file 'ref.csv'" in r.output and len(r.output.splitlines()) == 1
-    for f in folder.glob("study.db*"):                     # also without the storage
+    for f in folder.glob("study.db*"):  # also without the storage
         f.unlink()
     r = run("run", p, "--results-dir", tmp_path / "res", "--quiet")
     assert r.exit_code == 2 and "ref.csv" in r.output
@@ -193,8 +223,17 @@ def test_hash_of_studies_without_files_is_unchanged():
 
 # ----------------------------------------------------------------- 4. sampler seeds fit in 32 bits
 
-@pytest.mark.parametrize("seed,rank,n", [(4294967000, 0, 1), (4294967295, 1_000_000, 41_012), (0, 0, 41_012),
-                                         (0, 1_000_000, 0), (2**32 - 1, 0, 0)])
+
+@pytest.mark.parametrize(
+    "seed,rank,n",
+    [
+        (4294967000, 0, 1),
+        (4294967295, 1_000_000, 41_012),
+        (0, 0, 41_012),
+        (0, 1_000_000, 0),
+        (2**32 - 1, 0, 0),
+    ],
+)
 def test_sampler_seeds_always_fit(seed, rank, n):
     s = sampler_seed(seed, rank, n)
     assert 0 <= s < 2**32
@@ -202,8 +241,9 @@ def test_sampler_seeds_always_fit(seed, rank, n):
     for sampler in ("tpe", "random", "nsga2"):
         d["optimizer"] = {"sampler": sampler, "seed": seed}
         from ehfls_tune.tuning.spec import StudySpec
-        make_sampler(StudySpec.model_validate(d), rank, n)      # numpy would raise for >= 2**32
-    assert sampler_seed(seed, rank, n) == s                     # reproducible
+
+        make_sampler(StudySpec.model_validate(d), rank, n)  # numpy would raise for >= 2**32
+    assert sampler_seed(seed, rank, n) == s  # reproducible
     assert sampler_seed(seed, rank, n + 1) != s
 
 
@@ -213,7 +253,7 @@ def test_resume_with_the_largest_seed_and_a_huge_rank(tmp_path):
     p = write(tmp_path, d)
     res = tmp_path / "res"
     assert run("run", p, "--results-dir", res, "--quiet", "--n-trials", 2).exit_code == 0
-    r = run("run", p, "--results-dir", res, "--quiet", "--n-trials", 4)          # the resume used to fail
+    r = run("run", p, "--results-dir", res, "--quiet", "--n-trials", 4)  # the resume used to fail
     assert r.exit_code == 0 and "2 new trials" in r.output, r.output
     url = f"sqlite:///{res / 'dls' / 'study.db'}"
     r = run("worker", p, "--storage", url, "--rank", 1_000_000, "--n-trials", 6, "--quiet")
@@ -222,6 +262,7 @@ def test_resume_with_the_largest_seed_and_a_huge_rank(tmp_path):
 
 
 # ----------------------------------------------------------------- 5. no RUNNING trial left behind
+
 
 def test_an_exception_in_the_batch_leaves_no_running_trial(tmp_path, monkeypatch):
     from ehfls_tune.tuning import problem as problem_mod
@@ -263,6 +304,7 @@ def test_an_exception_while_asking_leaves_no_running_trial(tmp_path, monkeypatch
 
 # ----------------------------------------------------------------- interrupts
 
+
 def _wait_running(url, name, timeout=120):
     deadline = time.time() + timeout
     while time.time() < deadline:
@@ -278,15 +320,23 @@ def _wait_running(url, name, timeout=120):
 def test_second_ctrl_c_abandons_the_batch_at_once(tmp_path):
     # one batch of 128 × 2 × 600 s (several seconds of engine time even on an idle machine,
     # so both signals arrive inside it)
-    d = study_doc(name="dlc", n_trials=128, batch=128, duration_s=600.0,
-                  scenarios=[{"reference": "sine"}, {"reference": "sine", "disturbance": "step"}])
+    d = study_doc(
+        name="dlc",
+        n_trials=128,
+        batch=128,
+        duration_s=600.0,
+        scenarios=[{"reference": "sine"}, {"reference": "sine", "disturbance": "step"}],
+    )
     p = write(tmp_path, d)
     res = tmp_path / "res"
     url = f"sqlite:///{res / 'dlc' / 'study.db'}"
-    proc = subprocess.Popen([sys.executable, "-m", "ehfls_tune.cli", "run", str(p), "--results-dir", str(res),
-                             "--quiet"], stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ehfls_tune.cli", "run", str(p), "--results-dir", str(res), "--quiet"],
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     _wait_running(url, "dlc")
-    time.sleep(1.0)                                 # inside the compiled batch call
+    time.sleep(1.0)  # inside the compiled batch call
     proc.send_signal(signal.SIGINT)
     time.sleep(0.3)
     t0 = time.perf_counter()
@@ -295,11 +345,12 @@ def test_second_ctrl_c_abandons_the_batch_at_once(tmp_path):
     dt = time.perf_counter() - t0
     err = proc.stderr.read()
     assert rc == 130 and "interrupted" in err and "Traceback" not in err, err
-    assert dt < 15, dt                               # the batch itself takes far longer
+    assert dt < 15, dt  # the batch itself takes far longer
     assert all(t.state != TrialState.RUNNING for t in trials_of(url, "dlc"))
 
 
 # ----------------------------------------------------------------- storage errors
+
 
 def test_retries_only_what_can_recover():
     from sqlalchemy.exc import OperationalError
@@ -365,8 +416,9 @@ def silent_server():
 
 
 @pytest.mark.parametrize("command", ["run", "worker"])
-def test_a_postgres_server_that_never_answers_ends_in_a_storage_error(tmp_path, silent_server, monkeypatch,
-                                                                      command):
+def test_a_postgres_server_that_never_answers_ends_in_a_storage_error(
+    tmp_path, silent_server, monkeypatch, command
+):
     monkeypatch.setenv("EHFLS_DB_CONNECT_TIMEOUT_S", "1")
     p = write(tmp_path, study_doc(name="dlp"))
     url = f"postgresql://u@127.0.0.1:{silent_server}/db"
@@ -389,12 +441,24 @@ def test_postgres_engine_gets_both_timeouts(monkeypatch):
 
 # ----------------------------------------------------------------- concurrent runs count their own trials
 
+
 @pytest.mark.slow
 def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
     p = write(tmp_path, study_doc(name="dlcc", n_trials=40, batch=4))
-    cmd = [sys.executable, "-m", "ehfls_tune.cli", "run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "ehfls_tune.cli",
+        "run",
+        str(p),
+        "--results-dir",
+        str(tmp_path / "res"),
+        "--quiet",
+    ]
     (tmp_path / "res" / "dlcc").mkdir(parents=True)
-    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    procs = [
+        subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)
+    ]
     outs = [q.communicate(timeout=300) for q in procs]
     assert [q.returncode for q in procs] == [0, 0], outs
     made = [int(re.search(r"(\d+) new trials", o).group(1)) for o, _ in outs]

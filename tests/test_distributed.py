@@ -26,11 +26,24 @@ def study_doc(name, n_trials, batch, plants=1, duration=0.3):
     sc = {"disturbance": "step"}
     if plants > 1:
         sc["uncertainty"] = {"n_plants": plants, "seed": 1}
-    return {"name": name, "controller": "rasmc",
-            "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}},
-            "fixed": {"beta": 1.0, "c2": 300.0, "k1_bar": 9e4, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
-            "scenarios": [sc], "duration_s": duration, "objectives": [{"metric": "rmse"}],
-            "optimizer": {"sampler": "random", "n_trials": n_trials, "batch_size": batch, "seed": 0}}
+    return {
+        "name": name,
+        "controller": "rasmc",
+        "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}},
+        "fixed": {
+            "beta": 1.0,
+            "c2": 300.0,
+            "k1_bar": 9e4,
+            "k2_bar": 300.0,
+            "eps1": 0.0,
+            "eps2": 0.0,
+            "eps3": 0.0,
+        },
+        "scenarios": [sc],
+        "duration_s": duration,
+        "objectives": [{"metric": "rmse"}],
+        "optimizer": {"sampler": "random", "n_trials": n_trials, "batch_size": batch, "seed": 0},
+    }
 
 
 def write(tmp_path, doc):
@@ -40,8 +53,20 @@ def write(tmp_path, doc):
 
 
 def worker_cmd(path, url, name, rank, n_trials=None):
-    cmd = [sys.executable, "-m", "ehfls_tune.cli", "worker", str(path), "--storage", url,
-           "--study-name", name, "--rank", str(rank), "--quiet"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "ehfls_tune.cli",
+        "worker",
+        str(path),
+        "--storage",
+        url,
+        "--study-name",
+        name,
+        "--rank",
+        str(rank),
+        "--quiet",
+    ]
     return cmd + (["--n-trials", str(n_trials)] if n_trials else [])
 
 
@@ -83,8 +108,9 @@ def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path):
         except KeyError:
             time.sleep(0.2)
             continue
-        if (sum(t.state == optuna.trial.TrialState.RUNNING for t in ts) >= 17
-                and any(t.state == optuna.trial.TrialState.COMPLETE for t in ts)):
+        if sum(t.state == optuna.trial.TrialState.RUNNING for t in ts) >= 17 and any(
+            t.state == optuna.trial.TrialState.COMPLETE for t in ts
+        ):
             break
         time.sleep(0.05)
     before = {t.number for t in states(PG_URL, name) if t.state == optuna.trial.TrialState.COMPLETE}
@@ -94,7 +120,7 @@ def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path):
     ts = states(PG_URL, name)
     complete = {t.number for t in ts if t.state == optuna.trial.TrialState.COMPLETE}
     assert len(complete) == 96
-    assert before <= complete                               # no COMPLETE trial lost
+    assert before <= complete  # no COMPLETE trial lost
     failed = [t for t in ts if t.state == optuna.trial.TrialState.FAIL and "surplus" not in t.user_attrs]
     assert failed, "the killed worker's running trials must end FAIL"
     assert not [t for t in ts if t.state == optuna.trial.TrialState.RUNNING]
@@ -123,10 +149,10 @@ def test_sigint_then_rerun_on_sqlite_loses_and_duplicates_nothing(tmp_path):
             pass
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=60) == 130          # "interrupted" (issue #11)
+    assert proc.wait(timeout=60) == 130  # "interrupted" (issue #11)
     first = {t.number: t.params for t in states(url, name) if t.state == optuna.trial.TrialState.COMPLETE}
     assert 0 < len(first) < 64
-    assert (res / name / "trials.csv").is_file()           # results written on interrupt
+    assert (res / name / "trials.csv").is_file()  # results written on interrupt
     assert subprocess.run(cmd, timeout=120).returncode == 0
     ts = states(url, name)
     complete = {t.number: t.params for t in ts if t.state == optuna.trial.TrialState.COMPLETE}
@@ -147,8 +173,20 @@ def test_several_workers_on_sqlite_are_refused_with_advice(tmp_path):
 def test_run_with_local_workers_on_postgres(tmp_path):
     name = f"tlw_{uuid.uuid4().hex[:8]}"
     p = write(tmp_path, study_doc(name, n_trials=12, batch=3))
-    r = CliRunner().invoke(main, ["run", str(p), "--workers", "2", "--storage", PG_URL,
-                                  "--results-dir", str(tmp_path / "res"), "--quiet"])
+    r = CliRunner().invoke(
+        main,
+        [
+            "run",
+            str(p),
+            "--workers",
+            "2",
+            "--storage",
+            PG_URL,
+            "--results-dir",
+            str(tmp_path / "res"),
+            "--quiet",
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert sum(t.state == optuna.trial.TrialState.COMPLETE for t in states(PG_URL, name)) == 12
     assert (tmp_path / "res" / name / "trials.csv").is_file()
@@ -157,8 +195,17 @@ def test_run_with_local_workers_on_postgres(tmp_path):
 def test_lost_database_gives_a_clear_message(tmp_path):
     p = write(tmp_path, study_doc("tlost", n_trials=4, batch=2))
     env = {**os.environ, "EHFLS_DB_RETRIES": "2"}
-    bad = "postgresql://postgres@127.0.0.1:1/test"     # nothing listens on port 1
-    r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", "worker", str(p), "--storage", bad, "--quiet"],
-                       capture_output=True, text=True, env=env, timeout=60)
+    bad = "postgresql://postgres@127.0.0.1:1/test"  # nothing listens on port 1
+    r = subprocess.run(
+        [sys.executable, "-m", "ehfls_tune.cli", "worker", str(p), "--storage", bad, "--quiet"],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+    )
     assert r.returncode == 2
-    assert "cannot open the study storage" in r.stderr and "Connection refused" in r.stderr and "Traceback" not in r.stderr
+    assert (
+        "cannot open the study storage" in r.stderr
+        and "Connection refused" in r.stderr
+        and "Traceback" not in r.stderr
+    )

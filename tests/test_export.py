@@ -17,13 +17,24 @@ STUDY = {
     "name": "exp",
     "controller": "rasmc",
     "tune": {"h": {"low": 5, "high": 50}, "c1": {"low": 200, "high": 400}},
-    "fixed": {"beta": 1.0, "c2": 300.0, "k1_bar": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
+    "fixed": {
+        "beta": 1.0,
+        "c2": 300.0,
+        "k1_bar": 300.0,
+        "k2_bar": 300.0,
+        "eps1": 0.0,
+        "eps2": 0.0,
+        "eps3": 0.0,
+    },
     "scenarios": [{"disturbance": "step"}, {"disturbance": "random", "reference": "multisine"}],
     "duration_s": 0.5,
     "objectives": [{"metric": "rmse"}, {"metric": "chattering_energy", "aggregate": "worst"}],
     # the rmse bound splits the six seeded trials (RMSE 155..222 N): feasible and infeasible ones
-    "constraints": [{"type": "saturation_fraction", "max": 0.05}, {"type": "q_margin", "min": 0},
-                    {"type": "rmse", "max": 190.0}],
+    "constraints": [
+        {"type": "saturation_fraction", "max": 0.05},
+        {"type": "q_margin", "min": 0},
+        {"type": "rmse", "max": 190.0},
+    ],
     "optimizer": {"sampler": "random", "n_trials": 6, "batch_size": 6, "seed": 2},
 }
 
@@ -44,7 +55,7 @@ def test_round_trip_gains_bit_identical(results, tmp_path):
     study = optuna.load_study(study_name="exp", storage=results.storage)
     params = study.trials[doc["provenance"]["trial"]].params
     for name, value in params.items():
-        assert loaded.gains[name] == value          # bit-identical to what the sampler proposed
+        assert loaded.gains[name] == value  # bit-identical to what the sampler proposed
     assert loaded.doc.certificates.violations == []
     assert doc["provenance"]["study_hash"] == results.spec.problem_hash()
 
@@ -57,18 +68,23 @@ def test_matlab_and_c_header_values_equal_yaml(results, tmp_path, fmt):
     text = path.read_text()
     for group in ("gains", "nominal_model", "valve"):
         for key, q in y[group].items():
-            pat = (rf"ehfls\.{group}\.{key} = ([^;]+);" if fmt == "matlab" else
-                   rf"EHFLS_{group.upper()} = \{{[^}}]*?\.{key} = ([^,]+),")
+            pat = (
+                rf"ehfls\.{group}\.{key} = ([^;]+);"
+                if fmt == "matlab"
+                else rf"EHFLS_{group.upper()} = \{{[^}}]*?\.{key} = ([^,]+),"
+            )
             m = re.search(pat, text, re.S)
             assert m, (group, key)
             assert float(m.group(1)) == q["value"], (group, key)
     # the whole-file checksum (schema 2) differs between two exports (created_utc); the .m/.h
     # carries the checksum of the YAML gain file of its own document
     from ehfls_tune.rig.gainfile import file_checksum, render_yaml
+
     assert doc["checksum"] in text and file_checksum(render_yaml(dict(doc))) == doc["checksum"]
     if fmt == "c-header":
         import shutil
         import subprocess
+
         if shutil.which("gcc"):
             c = tmp_path / "t.c"
             c.write_text(f'#include "{path}"\nint main(void){{return EHFLS_GAINS.h > 0 ? 0 : 1;}}\n')
@@ -82,17 +98,26 @@ def _edit(path, fn):
     path.write_text(yaml.safe_dump(data, sort_keys=False))
 
 
-@pytest.mark.parametrize("edit, needle", [
-    (lambda d: d["gains"]["h"].__setitem__("value", d["gains"]["h"]["value"] * 1.01), "checksum mismatch"),
-    (lambda d: d.__setitem__("colour", "red"), "colour: unknown key"),
-    (lambda d: d["gains"]["h"].__setitem__("unit", "Hz"), "gains.h.unit 'Hz'; expected '1/s'"),
-    (lambda d: d.__setitem__("schema_version", 99), "newer than this toolkit reads"),
-    (lambda d: d["gains"]["c1"].__setitem__("value", float("nan")), "gains.c1.value: value must be finite"),
-    (lambda d: d.__setitem__("controller", "pi"), "unknown gain 'h' for controller 'pi'"),
-    (lambda d: d["gains"].pop("beta"), "missing beta"),
-    (lambda d: d["valve"]["u_max"].__setitem__("unit", "mV"), "valve.u_max.unit"),
-    (lambda d: d["gains"]["h"].__setitem__("value", -1.0), "out of domain"),
-])
+@pytest.mark.parametrize(
+    "edit, needle",
+    [
+        (
+            lambda d: d["gains"]["h"].__setitem__("value", d["gains"]["h"]["value"] * 1.01),
+            "checksum mismatch",
+        ),
+        (lambda d: d.__setitem__("colour", "red"), "colour: unknown key"),
+        (lambda d: d["gains"]["h"].__setitem__("unit", "Hz"), "gains.h.unit 'Hz'; expected '1/s'"),
+        (lambda d: d.__setitem__("schema_version", 99), "newer than this toolkit reads"),
+        (
+            lambda d: d["gains"]["c1"].__setitem__("value", float("nan")),
+            "gains.c1.value: value must be finite",
+        ),
+        (lambda d: d.__setitem__("controller", "pi"), "unknown gain 'h' for controller 'pi'"),
+        (lambda d: d["gains"].pop("beta"), "missing beta"),
+        (lambda d: d["valve"]["u_max"].__setitem__("unit", "mV"), "valve.u_max.unit"),
+        (lambda d: d["gains"]["h"].__setitem__("value", -1.0), "out of domain"),
+    ],
+)
 def test_loading_refuses(results, tmp_path, edit, needle):
     p = tmp_path / "g.yaml"
     export(results.results_dir, p)
@@ -114,9 +139,15 @@ def test_check_passes_fresh_and_detects_drift_naming_the_scenario(results, tmp_p
     r = CliRunner().invoke(main, ["check", str(p), "--json"])
     assert r.exit_code == 0 and json.loads(r.output)["reproduces"] is True
     key = "rmse_N@multisine/random/ideal"
-    _edit(p, lambda d: d["provenance"]["per_scenario"].__setitem__(key, d["provenance"]["per_scenario"][key] * 1.001))
-    assert CliRunner().invoke(main, ["check", str(p)]).exit_code == 2   # the checksum covers the provenance
-    from ehfls_tune.rig.gainfile import file_checksum                 # re-seal: a recorded value that drifted
+    _edit(
+        p,
+        lambda d: d["provenance"]["per_scenario"].__setitem__(
+            key, d["provenance"]["per_scenario"][key] * 1.001
+        ),
+    )
+    assert CliRunner().invoke(main, ["check", str(p)]).exit_code == 2  # the checksum covers the provenance
+    from ehfls_tune.rig.gainfile import file_checksum  # re-seal: a recorded value that drifted
+
     text = re.sub(r"(?m)^checksum: .*$", "", p.read_text()).rstrip("\n") + "\n"
     p.write_text(text + f"checksum: {file_checksum(text)}\n")
     rep = check_file(p)
@@ -128,13 +159,18 @@ def test_check_passes_fresh_and_detects_drift_naming_the_scenario(results, tmp_p
 def test_simulate_accepts_the_gain_file(results, tmp_path):
     p = tmp_path / "g.yaml"
     doc = export(results.results_dir, p)
-    r = CliRunner().invoke(main, ["simulate", "--gains", str(p), "--disturbance", "step", "--duration", "0.5", "--json"])
+    r = CliRunner().invoke(
+        main, ["simulate", "--gains", str(p), "--disturbance", "step", "--duration", "0.5", "--json"]
+    )
     assert r.exit_code == 0, r.output
-    assert json.loads(r.output)["rmse_N"] == pytest.approx(doc["provenance"]["per_scenario"]["rmse_N@sine/step/ideal"], rel=1e-12)
+    assert json.loads(r.output)["rmse_N"] == pytest.approx(
+        doc["provenance"]["per_scenario"]["rmse_N@sine/step/ideal"], rel=1e-12
+    )
 
 
 def test_violating_trial_refused_unless_forced(results, tmp_path):
     import pandas as pd
+
     df = pd.read_csv(results.results_dir / "trials.csv")
     bad = df[~df.feasible]
     assert len(bad) and df.feasible.any()
@@ -143,7 +179,9 @@ def test_violating_trial_refused_unless_forced(results, tmp_path):
         export(results.results_dir, tmp_path / "x.yaml", trial=n)
     doc = export(results.results_dir, tmp_path / "x.yaml", trial=n, force=True)
     assert doc["certificates"]["violations"]
-    assert load_gain_file(tmp_path / "x.yaml").doc.certificates.violations == doc["certificates"]["violations"]
+    assert (
+        load_gain_file(tmp_path / "x.yaml").doc.certificates.violations == doc["certificates"]["violations"]
+    )
 
 
 def test_committed_json_schema_is_current():

@@ -40,16 +40,22 @@ def pid_initial_memory(nom):
 
 
 PID = Controller(
-    name="pid_test", title="PID on force (test controller)",
-    gains=(GainSpec("kp", "V/N", 1e-7, 1e-2, description="proportional gain"),
-           GainSpec("kd", "V*s/N", 1e-12, 1e-6, description="gain on the force-error rate"),
-           GainSpec("ki", "V/N per sample", 1e-9, 1e-2, description="gain on the error sum")),
+    name="pid_test",
+    title="PID on force (test controller)",
+    gains=(
+        GainSpec("kp", "V/N", 1e-7, 1e-2, description="proportional gain"),
+        GainSpec("kd", "V*s/N", 1e-12, 1e-6, description="gain on the force-error rate"),
+        GainSpec("ki", "V/N per sample", 1e-9, 1e-2, description="gain on the error sum"),
+    ),
     presets={"paper": {"kp": 0.0008, "kd": 1e-8, "ki": 0.025}},
-    law=pid_control, output="voltage",
+    law=pid_control,
+    output="voltage",
     memory=(MemoryState("sum_e_N", "N", "error_sum_before_N", "error_sum", "sum of F_r - F"),),
-    initial_memory=pid_initial_memory, aux="error_rate_N_s",
-    memory_scales=lambda gains, nominal, force: [nominal.valve_max_input_V / gains["ki"]
-                                                 if gains["ki"] > 0 else force],
+    initial_memory=pid_initial_memory,
+    aux="error_rate_N_s",
+    memory_scales=lambda gains, nominal, force: [
+        nominal.valve_max_input_V / gains["ki"] if gains["ki"] > 0 else force
+    ],
 )
 
 # ------------------------------------------------------------ its tests
@@ -74,10 +80,11 @@ def test_registered_controller_simulates_like_its_law(pid):
     assert {"error_rate_N_s", "error_sum_before_N"} <= set(frame.columns)
     # the engine ran this file's law: Σe in the trace is the running sum of the errors
     e = frame.reference_N - frame.force_N
-    np.testing.assert_allclose(frame.error_sum_before_N.iloc[1:].to_numpy(), np.cumsum(e)[:-1], rtol=1e-9,
-                               atol=1e-6)
-    assert res.rmse_N[0, 0] != res.rmse_N[1, 0]          # kd acts
-    assert not engine.needs_compiling("pid_test")          # compiled in this process now
+    np.testing.assert_allclose(
+        frame.error_sum_before_N.iloc[1:].to_numpy(), np.cumsum(e)[:-1], rtol=1e-9, atol=1e-6
+    )
+    assert res.rmse_N[0, 0] != res.rmse_N[1, 0]  # kd acts
+    assert not engine.needs_compiling("pid_test")  # compiled in this process now
     # kd = 0 is the PI controller with the same kp, ki: same runs to round-off
     pi = simulate("pi", {"kp": g["kp"], "ki": g["ki"]}, [Scenario(disturbance="step")])
     np.testing.assert_allclose(res.rmse_N[1, 0], pi.rmse_N[0, 0], rtol=1e-12)
@@ -87,13 +94,17 @@ def test_registered_controller_runs_a_study_exports_and_checks(pid, tmp_path):
     from ehfls_tune.rig.export import check_file, export
     from ehfls_tune.tuning.runner import run_study
 
-    doc = {"name": "pid_tiny", "controller": "pid_test",
-           "tune": {"kp": {"low": 1e-4, "high": 2e-3}, "ki": {"low": 1e-3, "high": 3e-2}},
-           "fixed": {"kd": 1e-8},
-           "scenarios": [{"disturbance": "step"}], "duration_s": 0.3,
-           "objectives": [{"metric": "rmse", "aggregate": "mean"}],
-           "constraints": [{"type": "sampled_data"}],
-           "optimizer": {"sampler": "tpe", "n_trials": 4, "batch_size": 4, "seed": 1}}
+    doc = {
+        "name": "pid_tiny",
+        "controller": "pid_test",
+        "tune": {"kp": {"low": 1e-4, "high": 2e-3}, "ki": {"low": 1e-3, "high": 3e-2}},
+        "fixed": {"kd": 1e-8},
+        "scenarios": [{"disturbance": "step"}],
+        "duration_s": 0.3,
+        "objectives": [{"metric": "rmse", "aggregate": "mean"}],
+        "constraints": [{"type": "sampled_data"}],
+        "optimizer": {"sampler": "tpe", "n_trials": 4, "batch_size": 4, "seed": 1},
+    }
     study = tmp_path / "pid.yaml"
     study.write_text(yaml.safe_dump(doc))
     run = run_study(study, results_root=tmp_path / "res", progress=False)
@@ -103,15 +114,21 @@ def test_registered_controller_runs_a_study_exports_and_checks(pid, tmp_path):
     assert exported["controller"] == "pid_test"
     report = check_file(out)
     assert report["controller"] == "pid_test" and report["reproduces"]
-    assert "q_margin_lmi" not in report["certificates"]     # no Q-matrix constraint declared
+    assert "q_margin_lmi" not in report["certificates"]  # no Q-matrix constraint declared
 
 
 def test_q_margin_is_refused_for_a_controller_without_one(pid, tmp_path):
     from ehfls_tune.tuning.spec import StudyError, load_study
 
-    doc = {"name": "pid_q", "controller": "pid_test", "tune": ["kp"], "fixed": {"kd": 0.0, "ki": 0.0},
-           "scenarios": [{"disturbance": "step"}], "objectives": [{"metric": "rmse"}],
-           "constraints": [{"type": "q_margin", "min": 0}]}
+    doc = {
+        "name": "pid_q",
+        "controller": "pid_test",
+        "tune": ["kp"],
+        "fixed": {"kd": 0.0, "ki": 0.0},
+        "scenarios": [{"disturbance": "step"}],
+        "objectives": [{"metric": "rmse"}],
+        "constraints": [{"type": "q_margin", "min": 0}],
+    }
     p = tmp_path / "q.yaml"
     p.write_text(yaml.safe_dump(doc))
     with pytest.raises(StudyError, match="q_margin applies to controller rasmc only"):
@@ -126,8 +143,9 @@ def test_registered_controller_certificate_batched_matches_reference(pid):
     got = sd.sampled_data_certificates("pid_test", sets, lmi=False)
     for r, b in zip(ref, got):
         assert r.certified == b.certified and r.neutral_modes == b.neutral_modes and r.worst == b.worst
-        np.testing.assert_allclose([x for _, _, x in b.spectral_radii], [x for _, _, x in r.spectral_radii],
-                                   rtol=1e-9)
+        np.testing.assert_allclose(
+            [x for _, _, x in b.spectral_radii], [x for _, _, x in r.spectral_radii], rtol=1e-9
+        )
     g_batch = sd.certificate_constraint("pid_test", sets)
     g_ref = sd.certificate_constraint("pid_test", sets, reference=True)
     np.testing.assert_allclose(g_batch, g_ref, rtol=1e-6, atol=1e-9)

@@ -40,6 +40,7 @@ def base(tmp_path_factory):
 def time_limit(seconds: int):
     def fail(*_):
         raise TimeoutError(f"case took more than {seconds} s (a hang)")
+
     old = signal.signal(signal.SIGALRM, fail)
     signal.alarm(seconds)
     try:
@@ -50,9 +51,11 @@ def time_limit(seconds: int):
 
 
 def check_property(path) -> None:
-    with mock.patch("ehfls_tune.rig.export.certificates_for", return_value=({}, [])), \
-         mock.patch.multiple("ehfls_tune.rig.gainfile", MAX_CHECK_SAMPLES=20_000, MAX_CHECK_SUBSTEPS=400_000), \
-         time_limit(CASE_TIMEOUT_S):
+    with (
+        mock.patch("ehfls_tune.rig.export.certificates_for", return_value=({}, [])),
+        mock.patch.multiple("ehfls_tune.rig.gainfile", MAX_CHECK_SAMPLES=20_000, MAX_CHECK_SUBSTEPS=400_000),
+        time_limit(CASE_TIMEOUT_S),
+    ):
         r = CliRunner().invoke(main, ["check", str(path)])
     assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
     assert "Traceback" not in r.output
@@ -62,30 +65,103 @@ def check_property(path) -> None:
     if r.exit_code == 2:
         assert len(lines) == 1 and lines[0].startswith("ehfls-tune: error"), r.output
         assert str(path) in lines[0] or repr(str(path)) in lines[0], lines[0]
-    else:                                  # accepted: it really is a valid gain file
+    else:  # accepted: it really is a valid gain file
         assert "schema and checksum ok" in lines[0], r.output
         load_gain_file(path)
 
 
 scalars = st.one_of(
-    st.none(), st.booleans(), st.integers(-2**70, 2**70), st.floats(allow_nan=True, allow_infinity=True),
-    st.text(max_size=30), st.sampled_from(["sine", "multisine", "file", "step", "random", "rig", "none",
-                                           "/etc/hostname", "../../../etc/passwd", "", "1e9", "-5"]),
-    st.integers(-5, 5000), st.floats(-10, 4000), st.integers(1, 20), st.floats(0.01, 1.0))
-values = st.recursive(scalars, lambda kids: st.lists(kids, max_size=4) | st.dictionaries(
-    st.sampled_from(["n_plants", "seed", "reference", "reference_file", "ranges", "x", "include_nominal"]),
-    kids, max_size=4), max_leaves=12)
+    st.none(),
+    st.booleans(),
+    st.integers(-(2**70), 2**70),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=30),
+    st.sampled_from(
+        [
+            "sine",
+            "multisine",
+            "file",
+            "step",
+            "random",
+            "rig",
+            "none",
+            "/etc/hostname",
+            "../../../etc/passwd",
+            "",
+            "1e9",
+            "-5",
+        ]
+    ),
+    st.integers(-5, 5000),
+    st.floats(-10, 4000),
+    st.integers(1, 20),
+    st.floats(0.01, 1.0),
+)
+values = st.recursive(
+    scalars,
+    lambda kids: (
+        st.lists(kids, max_size=4)
+        | st.dictionaries(
+            st.sampled_from(
+                ["n_plants", "seed", "reference", "reference_file", "ranges", "x", "include_nominal"]
+            ),
+            kids,
+            max_size=4,
+        )
+    ),
+    max_leaves=12,
+)
 
-PATHS = [("duration_s",), ("n_sub",), ("seed",), ("trial",), ("study",), ("study_hash",), ("origin",),
-         ("objectives",), ("per_scenario",), ("scenarios",), ("created_utc",), ("toolkit_version",),
-         ("scenarios", 0, "reference"), ("scenarios", 0, "disturbance"), ("scenarios", 0, "sensors"),
-         ("scenarios", 0, "seed"), ("scenarios", 0, "reference_file"), ("scenarios", 0, "disturbance_file"),
-         ("scenarios", 0, "uncertainty"), ("scenarios", 0, "name"), ("scenarios", 0, "extra"), ("new_key",)]
+PATHS = [
+    ("duration_s",),
+    ("n_sub",),
+    ("seed",),
+    ("trial",),
+    ("study",),
+    ("study_hash",),
+    ("origin",),
+    ("objectives",),
+    ("per_scenario",),
+    ("scenarios",),
+    ("created_utc",),
+    ("toolkit_version",),
+    ("scenarios", 0, "reference"),
+    ("scenarios", 0, "disturbance"),
+    ("scenarios", 0, "sensors"),
+    ("scenarios", 0, "seed"),
+    ("scenarios", 0, "reference_file"),
+    ("scenarios", 0, "disturbance_file"),
+    ("scenarios", 0, "uncertainty"),
+    ("scenarios", 0, "name"),
+    ("scenarios", 0, "extra"),
+    ("new_key",),
+]
 
 
-PLAUSIBLE = st.sampled_from([0.5, 0.25, 4, 2, 1, 0, "sine", "multisine", "step", "random", "ideal", "rig", None,
-                             {"n_plants": 3, "seed": 1}, {"n_plants": 2, "include_nominal": True}, [], {},
-                             [{"reference": "sine"}], {"rmse_mean": 1.0}, "2026-12-13T00:00:00Z"])
+PLAUSIBLE = st.sampled_from(
+    [
+        0.5,
+        0.25,
+        4,
+        2,
+        1,
+        0,
+        "sine",
+        "multisine",
+        "step",
+        "random",
+        "ideal",
+        "rig",
+        None,
+        {"n_plants": 3, "seed": 1},
+        {"n_plants": 2, "include_nominal": True},
+        [],
+        {},
+        [{"reference": "sine"}],
+        {"rmse_mean": 1.0},
+        "2026-12-13T00:00:00Z",
+    ]
+)
 
 
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
@@ -104,9 +180,32 @@ def test_mutated_provenance_is_accepted_valid_or_refused(base, path, value, rese
     check_property(p)
 
 
-JUNK = ["&a ", "*a ", "&x [*x]", "!!python/object/apply:os.system ['true'] ", "!!binary AAAA ", "{", "[", "- ",
-        "\t", ": ", "\n", "\n  extra: [", "\n  scenarios: &s [*s]\n", "? ", "%YAML 1.1\n", "---\n", "...\n",
-        "'", '"', "#", "1e400", ".nan", "0x7fffffffffffffffffff", "2026-13-45"]
+JUNK = [
+    "&a ",
+    "*a ",
+    "&x [*x]",
+    "!!python/object/apply:os.system ['true'] ",
+    "!!binary AAAA ",
+    "{",
+    "[",
+    "- ",
+    "\t",
+    ": ",
+    "\n",
+    "\n  extra: [",
+    "\n  scenarios: &s [*s]\n",
+    "? ",
+    "%YAML 1.1\n",
+    "---\n",
+    "...\n",
+    "'",
+    '"',
+    "#",
+    "1e400",
+    ".nan",
+    "0x7fffffffffffffffffff",
+    "2026-13-45",
+]
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
@@ -118,7 +217,7 @@ def test_mangled_text_is_accepted_valid_or_refused(base, data, reseal):
     if kind == "insert":
         out = (text[:i] + data.draw(st.sampled_from(JUNK) | st.text(max_size=8)) + text[i:]).encode()
     elif kind == "cut":
-        out = (text[:i] + text[i + data.draw(st.integers(1, 200)):]).encode()
+        out = (text[:i] + text[i + data.draw(st.integers(1, 200)) :]).encode()
     elif kind == "truncate":
         out = text[:i].encode()
     else:

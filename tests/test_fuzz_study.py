@@ -18,34 +18,103 @@ from hypothesis import strategies as st
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.spec import ComparisonSpec, StudyError, StudySpec, load_study_file
 
-BASE = {"name": "fz", "controller": "rasmc",
-        "tune": {"h": {"low": 1, "high": 300}, "c1": None},
-        "fixed": {"beta": 1.0, "c2": 300.0, "k1_bar": 9e4, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
-        "scenarios": [{"reference": "sine", "disturbance": "step", "uncertainty": {"n_plants": 4, "seed": 1}}],
-        "duration_s": 0.5, "objectives": [{"metric": "rmse"}, {"metric": "chattering_energy", "aggregate": "cvar"}],
-        "constraints": [{"type": "q_margin", "min": 0}, {"type": "saturation_fraction", "max": 0.01}],
-        "optimizer": {"sampler": "nsga2", "n_trials": 8, "batch_size": 4, "seed": 0}}
+BASE = {
+    "name": "fz",
+    "controller": "rasmc",
+    "tune": {"h": {"low": 1, "high": 300}, "c1": None},
+    "fixed": {
+        "beta": 1.0,
+        "c2": 300.0,
+        "k1_bar": 9e4,
+        "k2_bar": 300.0,
+        "eps1": 0.0,
+        "eps2": 0.0,
+        "eps3": 0.0,
+    },
+    "scenarios": [{"reference": "sine", "disturbance": "step", "uncertainty": {"n_plants": 4, "seed": 1}}],
+    "duration_s": 0.5,
+    "objectives": [{"metric": "rmse"}, {"metric": "chattering_energy", "aggregate": "cvar"}],
+    "constraints": [{"type": "q_margin", "min": 0}, {"type": "saturation_fraction", "max": 0.01}],
+    "optimizer": {"sampler": "nsga2", "n_trials": 8, "batch_size": 4, "seed": 0},
+}
 
 #: key paths worth hitting (plus random new keys)
-PATHS = [("name",), ("controller",), ("tune",), ("tune", "h"), ("tune", "h", "low"), ("tune", "h", "high"),
-         ("tune", "h", "log"), ("tune", "c1"), ("fixed",), ("fixed", "beta"), ("fixed", "eps1"), ("scenarios",),
-         ("scenarios", 0), ("scenarios", 0, "reference"), ("scenarios", 0, "seed"),
-         ("scenarios", 0, "reference_file"), ("scenarios", 0, "uncertainty", "n_plants"),
-         ("scenarios", 0, "uncertainty", "ranges"), ("duration_s",), ("n_sub",), ("objectives",),
-         ("objectives", 0, "metric"), ("objectives", 1, "alpha"), ("constraints",), ("constraints", 0, "min"),
-         ("constraints", 1, "max"), ("constraints", 1, "type"), ("optimizer",), ("optimizer", "n_trials"),
-         ("optimizer", "batch_size"), ("optimizer", "seed"), ("optimizer", "sampler"), ("optimizer", "type"),
-         ("optimizer", "smoothing"), ("storage",), ("controllers",), ("options",), ("description",)]
+PATHS = [
+    ("name",),
+    ("controller",),
+    ("tune",),
+    ("tune", "h"),
+    ("tune", "h", "low"),
+    ("tune", "h", "high"),
+    ("tune", "h", "log"),
+    ("tune", "c1"),
+    ("fixed",),
+    ("fixed", "beta"),
+    ("fixed", "eps1"),
+    ("scenarios",),
+    ("scenarios", 0),
+    ("scenarios", 0, "reference"),
+    ("scenarios", 0, "seed"),
+    ("scenarios", 0, "reference_file"),
+    ("scenarios", 0, "uncertainty", "n_plants"),
+    ("scenarios", 0, "uncertainty", "ranges"),
+    ("duration_s",),
+    ("n_sub",),
+    ("objectives",),
+    ("objectives", 0, "metric"),
+    ("objectives", 1, "alpha"),
+    ("constraints",),
+    ("constraints", 0, "min"),
+    ("constraints", 1, "max"),
+    ("constraints", 1, "type"),
+    ("optimizer",),
+    ("optimizer", "n_trials"),
+    ("optimizer", "batch_size"),
+    ("optimizer", "seed"),
+    ("optimizer", "sampler"),
+    ("optimizer", "type"),
+    ("optimizer", "smoothing"),
+    ("storage",),
+    ("controllers",),
+    ("options",),
+    ("description",),
+]
 
 scalars = st.one_of(
-    st.floats(min_value=1e-3, max_value=1e3), st.integers(min_value=0, max_value=64),   # plausible values
-    st.none(), st.booleans(), st.integers(min_value=-2**70, max_value=2**70),
-    st.floats(allow_nan=True, allow_infinity=True), st.sampled_from([0, 1, -1, 0.5, 1e308, 1e-308, 2**32, 2**31]),
-    st.text(max_size=12), st.sampled_from(["..", "../../etc/hostname", "/", "", "sine", "file", "rmse", "cvar",
-                                           "tpe", "cmaes", "pi", "abc", "mysql://x", "\x00"]))
-values = st.recursive(scalars, lambda inner: st.one_of(st.lists(inner, max_size=3),
-                                                       st.dictionaries(st.text(max_size=6), inner, max_size=3)),
-                      max_leaves=6)
+    st.floats(min_value=1e-3, max_value=1e3),
+    st.integers(min_value=0, max_value=64),  # plausible values
+    st.none(),
+    st.booleans(),
+    st.integers(min_value=-(2**70), max_value=2**70),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0, 1, -1, 0.5, 1e308, 1e-308, 2**32, 2**31]),
+    st.text(max_size=12),
+    st.sampled_from(
+        [
+            "..",
+            "../../etc/hostname",
+            "/",
+            "",
+            "sine",
+            "file",
+            "rmse",
+            "cvar",
+            "tpe",
+            "cmaes",
+            "pi",
+            "abc",
+            "mysql://x",
+            "\x00",
+        ]
+    ),
+)
+values = st.recursive(
+    scalars,
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=3), st.dictionaries(st.text(max_size=6), inner, max_size=3)
+    ),
+    max_leaves=6,
+)
 
 
 def _set(d, path, value):
@@ -104,7 +173,7 @@ def check(path: Path) -> None:
     for s in subs:
         dumped = s.model_dump(mode="json")
         assert _finite_everywhere(dumped)
-        assert StudySpec.model_validate(dumped).model_dump(mode="json") == dumped   # round trip
+        assert StudySpec.model_validate(dumped).model_dump(mode="json") == dumped  # round trip
         assert len(s.problem_hash()) == 16
         assert s.optimizer.seed < 2**32 and s.optimizer.n_trials >= 1
         for name in s.tune:
@@ -112,8 +181,11 @@ def check(path: Path) -> None:
             assert 0 < lo < hi and math.isfinite(hi)
 
 
-FUZZ = settings(max_examples=100, deadline=timedelta(seconds=3),
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+FUZZ = settings(
+    max_examples=100,
+    deadline=timedelta(seconds=3),
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
 
 
 @FUZZ

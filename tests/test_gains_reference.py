@@ -13,8 +13,9 @@ from ehfls_tune.control import CONTROLLERS, GainError, get_controller, rasmc_kap
 from ehfls_tune.model.scenarios import Scenario
 from ehfls_tune.sim.simulate import simulate
 
-TUNED = dict(h=630.6, beta=4.81, c1=87.3, c2=10.2, k1_bar=1.33, k2_bar=662.8, eps1=1.7e-20,
-             eps2=3.6e-20, eps3=2.2e-4)
+TUNED = dict(
+    h=630.6, beta=4.81, c1=87.3, c2=10.2, k1_bar=1.33, k2_bar=662.8, eps1=1.7e-20, eps2=3.6e-20, eps3=2.2e-4
+)
 
 
 def test_gains_json_lists_every_gain_with_units():
@@ -47,7 +48,7 @@ def test_normalised_rates_are_eps_times_kappa_squared():
     a0 = 1.33 + 662.8 * 87.3 + 87.3 * 10.2
     assert math.isclose(k2["eps1"], (a0 - 1.9e7 / 530) ** 2, rel_tol=1e-12)
     norm = spec.normalised_values(spec.resolve(None, TUNED))
-    assert 0.1 < norm["eps3_n"] < 10 and 1 < norm["eps2_n"] < 100       # ~1 rad/s adaptive loops
+    assert 0.1 < norm["eps3_n"] < 10 and 1 < norm["eps2_n"] < 100  # ~1 rad/s adaptive loops
     over = {k: v for k, v in TUNED.items() if not k.startswith("eps")} | norm
     back = spec.resolve(None, over)
     for k in ("eps1", "eps2", "eps3"):
@@ -67,22 +68,29 @@ def test_simulate_cli_accepts_normalised_rates():
     args += [f"--gain={k}={v}" for k, v in TUNED.items() if not k.startswith("eps")]
     norm = get_controller("rasmc").normalised_values(get_controller("rasmc").resolve(None, TUNED))
     r1 = CliRunner().invoke(main, args + [f"--gain={k}={v!r}" for k, v in norm.items()])
-    r2 = CliRunner().invoke(main, args + [f"--gain={k}={v!r}" for k, v in TUNED.items() if k.startswith("eps")])
+    r2 = CliRunner().invoke(
+        main, args + [f"--gain={k}={v!r}" for k, v in TUNED.items() if k.startswith("eps")]
+    )
     assert r1.exit_code == 0 and r2.exit_code == 0, r1.output + r2.output
     d1, d2 = json.loads(r1.output), json.loads(r2.output)
     assert math.isclose(d1["rmse_N"], d2["rmse_N"], rel_tol=1e-9)
-    assert math.isclose(d1["gains"]["eps3"], TUNED["eps3"], rel_tol=1e-12)   # the raw values are reported
+    assert math.isclose(d1["gains"]["eps3"], TUNED["eps3"], rel_tol=1e-12)  # the raw values are reported
 
 
 def test_study_file_tunes_normalised_rates(tmp_path):
     from ehfls_tune.tuning.problem import TuningProblem
     from ehfls_tune.tuning.spec import StudyError, load_study
 
-    doc = {"name": "n", "controller": "rasmc",
-           "tune": {"h": None, "eps3_n": {"low": 0.01, "high": 100}},
-           "fixed": {k: v for k, v in TUNED.items() if k not in ("h", "eps3")},
-           "scenarios": [{"disturbance": "step"}], "duration_s": 0.2,
-           "objectives": [{"metric": "rmse"}], "optimizer": {"n_trials": 4, "batch_size": 4}}
+    doc = {
+        "name": "n",
+        "controller": "rasmc",
+        "tune": {"h": None, "eps3_n": {"low": 0.01, "high": 100}},
+        "fixed": {k: v for k, v in TUNED.items() if k not in ("h", "eps3")},
+        "scenarios": [{"disturbance": "step"}],
+        "duration_s": 0.2,
+        "objectives": [{"metric": "rmse"}],
+        "optimizer": {"n_trials": 4, "batch_size": 4},
+    }
     p = tmp_path / "s.yaml"
     p.write_text(yaml.safe_dump(doc))
     spec, base = load_study(p)
@@ -117,6 +125,7 @@ def test_api_errors_do_not_mention_cli_flags():
 
 def test_gain_files_with_earlier_units_still_load():
     from ehfls_tune.rig.gainfile import load_gain_file
+
     g = load_gain_file("results/rasmc_step/best.yaml")
     assert g.controller == "rasmc" and g.gains["eps3"] > 0
 
@@ -134,7 +143,9 @@ def test_results_api_errors_name_api_arguments(tmp_path):
         r.export(infeasible, tmp_path / "x.yaml")
     assert "--" not in str(exc.value) and "force=True" in str(exc.value)
     # the command line keeps its flags
-    out = CliRunner().invoke(main, ["export", "tests/data/results/tiny_step", "--knee", "-o", str(tmp_path / "y.yaml")])
+    out = CliRunner().invoke(
+        main, ["export", "tests/data/results/tiny_step", "--knee", "-o", str(tmp_path / "y.yaml")]
+    )
     assert out.exit_code == 2 and "--best" in out.output
 
 

@@ -13,11 +13,17 @@ from ehfls_tune.tuning.scipy_search import run_differential_evolution
 from ehfls_tune.tuning.spec import StudySpec
 
 BASE = {
-    "name": "grad", "controller": "rasmc",
-    "tune": {"h": {"low": 0.1, "high": 1000}, "c1": {"low": 10, "high": 3000}, "k1_bar": {"low": 1, "high": 1e5}},
+    "name": "grad",
+    "controller": "rasmc",
+    "tune": {
+        "h": {"low": 0.1, "high": 1000},
+        "c1": {"low": 10, "high": 3000},
+        "k1_bar": {"low": 1, "high": 1e5},
+    },
     "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 1e-20, "eps2": 1e-26, "eps3": 1e-6},
     "scenarios": [{"disturbance": "step"}, {"reference": "multisine", "disturbance": "random"}],
-    "duration_s": 0.5, "objectives": [{"metric": "rmse"}],
+    "duration_s": 0.5,
+    "objectives": [{"metric": "rmse"}],
     "constraints": [{"type": "saturation_fraction", "max": 0.01}, {"type": "q_margin", "min": 0}],
 }
 START = {"h": 10.0, "c1": 300.0, "k1_bar": 300.0}
@@ -47,17 +53,44 @@ def test_ad_gradient_matches_central_differences():
     np.testing.assert_allclose(ad, fd, rtol=1e-5, atol=1e-6 * np.abs(ad).max())
 
 
-@pytest.mark.parametrize("controller, gains", [
-    ("rasmc", dict(h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0, eps1=1e-20, eps2=1e-26, eps3=1e-6)),
-    ("abc", dict(k1=300.0, k2=300.0, k3=300.0, gamma2=1e-22, gamma4=1e-6, gamma5=1e-28, F1=0.0, F2=0.0, F3=1e3)),
-    ("pi", dict(kp=1e-4, ki=1e-5)),
-])
+@pytest.mark.parametrize(
+    "controller, gains",
+    [
+        (
+            "rasmc",
+            dict(
+                h=10.0,
+                beta=1.0,
+                c1=300.0,
+                c2=300.0,
+                k1_bar=9e4,
+                k2_bar=300.0,
+                eps1=1e-20,
+                eps2=1e-26,
+                eps3=1e-6,
+            ),
+        ),
+        (
+            "abc",
+            dict(
+                k1=300.0, k2=300.0, k3=300.0, gamma2=1e-22, gamma4=1e-6, gamma5=1e-28, F1=0.0, F2=0.0, F3=1e3
+            ),
+        ),
+        ("pi", dict(kp=1e-4, ki=1e-5)),
+    ],
+)
 def test_smoothed_rollout_tends_to_the_exact_simulator(controller, gains):
     """Widths → 0: within 1e-4 relative on RMSE and chattering over the canonical scenarios."""
-    doc = {**BASE, "controller": controller, "tune": {next(iter(gains)): None},
-           "fixed": {k: v for k, v in gains.items() if k != next(iter(gains))}, "constraints": [],
-           "scenarios": [{"disturbance": d} for d in ("none", "step", "random")]
-           + [{"reference": "multisine", "disturbance": "random", "sensors": "rig"}], "duration_s": 1.0}
+    doc = {
+        **BASE,
+        "controller": controller,
+        "tune": {next(iter(gains)): None},
+        "fixed": {k: v for k, v in gains.items() if k != next(iter(gains))},
+        "constraints": [],
+        "scenarios": [{"disturbance": d} for d in ("none", "step", "random")]
+        + [{"reference": "multisine", "disturbance": "random", "sensors": "rig"}],
+        "duration_s": 1.0,
+    }
     pr = TuningProblem(StudySpec.model_validate(doc))
     exact = pr.evaluate_gains([gains]).result
     tiny = SmoothedRollout(pr, {k: 1e-9 * w for k, w in SmoothedRollout(pr).widths.items()}).evaluate(gains)
@@ -65,8 +98,10 @@ def test_smoothed_rollout_tends_to_the_exact_simulator(controller, gains):
     # rig sensors: the exact path quantises the force (±0.76 N), the smoothed one does not
     tol = np.where(rig, 5e-2, 1e-4)
     assert np.all(np.abs(tiny["rmse_N"] - exact.rmse_N[0]) <= tol * exact.rmse_N[0])
-    assert np.all(np.abs(tiny["chattering_energy_V2"] - exact.chattering_energy_V2[0])
-                  <= np.where(rig, 0.2, 1e-4) * exact.chattering_energy_V2[0] + 1e-12)
+    assert np.all(
+        np.abs(tiny["chattering_energy_V2"] - exact.chattering_energy_V2[0])
+        <= np.where(rig, 0.2, 1e-4) * exact.chattering_energy_V2[0] + 1e-12
+    )
 
 
 def test_ipopt_recovers_a_planted_optimum():
@@ -80,7 +115,9 @@ def test_ipopt_recovers_a_planted_optimum():
     X, _ = roll.trajectory(0, g)
     target = np.array(roll.trajectory(0, ca.DM([star[n] for n in names]))[0])[0]
     f = ca.sumsqr(X[0, :] - target.reshape(1, -1)) / 1e4
-    solver = ca.nlpsol("s", "ipopt", {"x": z, "f": f}, {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes"})
+    solver = ca.nlpsol(
+        "s", "ipopt", {"x": z, "f": f}, {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes"}
+    )
     sol = solver(x0=np.log10([40.0, 200.0]), lbx=[0, 1], ubx=[3, 3.5])
     np.testing.assert_allclose(10 ** np.array(sol["x"]).ravel(), [20.0, 400.0], rtol=1e-4)
 
@@ -93,8 +130,19 @@ def test_refine_ipopt_improves_on_the_exact_simulator():
 
 
 def test_hybrid_pipeline_records_local_runs_and_never_hides_a_worse_result(tmp_path):
-    doc = {**BASE, "optimizer": {"type": "hybrid", "global": "random", "local": "ipopt", "n_local": 2,
-                                 "local_iterations": 10, "n_trials": 12, "batch_size": 12, "seed": 0}}
+    doc = {
+        **BASE,
+        "optimizer": {
+            "type": "hybrid",
+            "global": "random",
+            "local": "ipopt",
+            "n_local": 2,
+            "local_iterations": 10,
+            "n_trials": 12,
+            "batch_size": 12,
+            "seed": 0,
+        },
+    }
     p = tmp_path / "h.yaml"
     p.write_text(yaml.safe_dump(doc))
     r = run_study(p, results_root=tmp_path / "res", progress=False)
@@ -119,16 +167,18 @@ def test_hybrid_pipeline_records_local_runs_and_never_hides_a_worse_result(tmp_p
 def test_differential_evolution_evaluates_whole_generations_in_one_call():
     pr = problem()
     calls = []
-    out = run_differential_evolution(pr, 60, popsize=15, seed=0, penalty=1e3,
-                                     record=lambda X, ev: calls.append(len(X)))
+    out = run_differential_evolution(
+        pr, 60, popsize=15, seed=0, penalty=1e3, record=lambda X, ev: calls.append(len(X))
+    )
     assert out["evaluations"] == sum(calls) and max(calls) >= 15
     assert len(calls) <= out["generations"] + 2
 
 
 def test_infeasible_local_end_is_walked_back_to_a_feasible_point():
     from ehfls_tune.tuning.local import feasible_along_segment
+
     pr = problem()
-    end = {"h": 1000.0, "c1": 3000.0, "k1_bar": 300.0}        # saturates the valve
+    end = {"h": 1000.0, "c1": 3000.0, "k1_bar": 300.0}  # saturates the valve
     ev = pr.evaluate(np.array([[START[n] for n in pr.names], [end[n] for n in pr.names]]))
     assert ev.feasible[0] and not ev.feasible[1]
     gains, t, f = feasible_along_segment(pr, START, end)

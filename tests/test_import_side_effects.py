@@ -58,12 +58,18 @@ print(json.dumps({"modules": names, "changed": changed}, default=str))
 
 
 def test_importing_every_module_changes_no_global_state():
-    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}   # the backend as a user has it
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}  # the backend as a user has it
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
-    proc = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,
-                          timeout=600)
+    proc = subprocess.run(
+        [sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True, timeout=600
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert {"ehfls_tune.api", "ehfls_tune.cli", "ehfls_tune.tuning.study", "ehfls_tune.report.figures",
-            "ehfls_tune.model.ops"} <= set(out["modules"])
+    assert {
+        "ehfls_tune.api",
+        "ehfls_tune.cli",
+        "ehfls_tune.tuning.study",
+        "ehfls_tune.report.figures",
+        "ehfls_tune.model.ops",
+    } <= set(out["modules"])
     assert out["changed"] == {}, json.dumps(out["changed"], indent=1)[:4000]

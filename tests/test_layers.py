@@ -18,14 +18,14 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 #: low → high; the units of one layer are peers.  A unit is a top-level module or
 #: subpackage of ehfls_tune ("__init__": the package itself, i.e. ``__version__``)
 LAYERS: list[tuple[str, ...]] = [
-    ("__init__", "safe_io", "schema"),       # base utilities usable by everyone
-    ("model",),                              # parameters, plant equations, scenarios, paper data
-    ("control",),                            # gain spaces and controller laws
-    ("sim",),                                # the batched engine, simulate()
+    ("__init__", "safe_io", "schema"),  # base utilities usable by everyone
+    ("model",),  # parameters, plant equations, scenarios, paper data
+    ("control",),  # gain spaces and controller laws
+    ("sim",),  # the batched engine, simulate()
     ("stability", "calibration", "codegen"),  # certificates; plant identification; C code of a law
-    ("tuning",),                             # study files, problem, searches, reading results, choosing a trial
-    ("rig", "report"),                       # gain files, export, check; figures, paper comparison
-    ("api", "app", "cli", "__main__"),       # public API; writing results, HTML report, commands
+    ("tuning",),  # study files, problem, searches, reading results, choosing a trial
+    ("rig", "report"),  # gain files, export, check; figures, paper comparison
+    ("api", "app", "cli", "__main__"),  # public API; writing results, HTML report, commands
 ]
 RANK = {unit: i for i, layer in enumerate(LAYERS) for unit in layer}
 
@@ -55,7 +55,7 @@ def imported_modules(path: Path, module: str | None = None) -> list[tuple[int, s
             targets = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom):
             if node.level:
-                base = package[:len(package) - (node.level - 1)]
+                base = package[: len(package) - (node.level - 1)]
                 base_name = ".".join(base + ([node.module] if node.module else []))
             else:
                 base_name = node.module or ""
@@ -64,8 +64,11 @@ def imported_modules(path: Path, module: str | None = None) -> list[tuple[int, s
         else:
             continue
         text = ast.get_source_segment(source, node) or ast.dump(node)
-        out += [(node.lineno, t, " ".join(text.split())) for t in targets
-                if t == PACKAGE or t.startswith(PACKAGE + ".")]
+        out += [
+            (node.lineno, t, " ".join(text.split()))
+            for t in targets
+            if t == PACKAGE or t.startswith(PACKAGE + ".")
+        ]
     return out
 
 
@@ -98,15 +101,19 @@ def upward_imports() -> list[str]:
     bad = []
     for path, line, text, src, dst, target in package_imports():
         if src in RANK and dst in RANK and RANK[dst] > RANK[src]:
-            bad.append(f"{path.relative_to(ROOT.parent)}:{line}: `{text}` — {src} (layer {RANK[src]}) "
-                       f"imports {target} ({dst}, layer {RANK[dst]})")
+            bad.append(
+                f"{path.relative_to(ROOT.parent)}:{line}: `{text}` — {src} (layer {RANK[src]}) "
+                f"imports {target} ({dst}, layer {RANK[dst]})"
+            )
     return bad
 
 
 def test_every_top_level_unit_has_a_layer():
     unknown = sorted(top_level_units() - set(RANK))
-    assert not unknown, (f"ehfls_tune/{', ehfls_tune/'.join(unknown)}: not in the layer table; place it in "
-                         "LAYERS of tests/test_layers.py and in docs/design.md (Layers)")
+    assert not unknown, (
+        f"ehfls_tune/{', ehfls_tune/'.join(unknown)}: not in the layer table; place it in "
+        "LAYERS of tests/test_layers.py and in docs/design.md (Layers)"
+    )
     stale = sorted(set(RANK) - top_level_units() - {"__init__"})
     assert not stale, f"LAYERS names {', '.join(stale)}, which ehfls_tune no longer has"
 
@@ -134,13 +141,22 @@ def test_no_circle_between_peers():
 def test_the_walk_sees_every_kind_of_import(tmp_path):
     """The scanner itself: module- and function-level, relative and absolute imports resolve."""
     probe = tmp_path / "probe.py"
-    probe.write_text("from ..safe_io import atomic_write_text\n"
-                     "import ehfls_tune.sim.engine as engine\n"
-                     "def f():\n"
-                     "    from .gradient import refine_ipopt\n"
-                     "    from .. import api, __version__\n"
-                     "    from ehfls_tune.rig.export import export\n", encoding="utf-8")
+    probe.write_text(
+        "from ..safe_io import atomic_write_text\n"
+        "import ehfls_tune.sim.engine as engine\n"
+        "def f():\n"
+        "    from .gradient import refine_ipopt\n"
+        "    from .. import api, __version__\n"
+        "    from ehfls_tune.rig.export import export\n",
+        encoding="utf-8",
+    )
     found = {(line, target) for line, target, _ in imported_modules(probe, "ehfls_tune.tuning.probe")}
-    assert found == {(1, "ehfls_tune.safe_io"), (2, "ehfls_tune.sim.engine"), (4, "ehfls_tune.tuning.gradient"),
-                     (5, "ehfls_tune.api"), (5, "ehfls_tune.__version__"), (6, "ehfls_tune.rig.export")}
+    assert found == {
+        (1, "ehfls_tune.safe_io"),
+        (2, "ehfls_tune.sim.engine"),
+        (4, "ehfls_tune.tuning.gradient"),
+        (5, "ehfls_tune.api"),
+        (5, "ehfls_tune.__version__"),
+        (6, "ehfls_tune.rig.export"),
+    }
     assert [resolve_unit(t) for t in ("ehfls_tune.api", "ehfls_tune.__version__")] == ["api", "__init__"]

@@ -37,8 +37,13 @@ def test_committed_without_outputs(name):
 
 def _execute(name: str) -> nbformat.NotebookNode:
     nb = _read(name)
-    NotebookClient(nb, kernel_name="python3", timeout=300, allow_errors=False,
-                   resources={"metadata": {"path": str(NOTEBOOKS)}}).execute()
+    NotebookClient(
+        nb,
+        kernel_name="python3",
+        timeout=300,
+        allow_errors=False,
+        resources={"metadata": {"path": str(NOTEBOOKS)}},
+    ).execute()
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert not errors, errors
     return nb
@@ -63,7 +68,7 @@ def test_pareto_explorer_runs(tmp_path, monkeypatch):
     monkeypatch.setenv("EHFLS_RESULTS", str(DATA / "tiny_pareto"))
     monkeypatch.setenv("EHFLS_EXPORT", str(export))
     nb = _execute("pareto_explorer")
-    assert _n_images(nb) >= 2                     # the front, the replayed traces
+    assert _n_images(nb) >= 2  # the front, the replayed traces
     text = _text(nb)
     assert "knee = trial" in text
     # the knee was exported (it is feasible and certified in the test data) and loads

@@ -37,7 +37,7 @@ def test_toolkit_functions_are_cached_under_the_source_hash_folder():
         locator = d._cache._impl.locator
         assert isinstance(locator, ToolkitCacheLocator), name
         assert locator.get_cache_path().startswith(cache_dir()), name
-    assert numba.config.CACHE_DIR != cache_dir()       # numba's own setting is left alone
+    assert numba.config.CACHE_DIR != cache_dir()  # numba's own setting is left alone
 
 
 def test_functions_outside_the_package_keep_numbas_own_cache_rules(tmp_path):

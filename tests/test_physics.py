@@ -10,20 +10,32 @@ from ehfls_tune.model.scenarios import Scenario
 from ehfls_tune.sim.simulate import simulate
 
 TH = P.theta
-ARGS = (P.sensor_stiffness_N_per_m, *TH, P.rated_flow_m3_per_s, P.valve_max_input_V,
-        P.supply_pressure_Pa, P.rated_pressure_drop_Pa)
+ARGS = (
+    P.sensor_stiffness_N_per_m,
+    *TH,
+    P.rated_flow_m3_per_s,
+    P.valve_max_input_V,
+    P.supply_pressure_Pa,
+    P.rated_pressure_drop_Pa,
+)
 
 
 def model_md_rhs(t, x, u_of_t):
     """docs/model.md §1 written out independently of the package (disturbance at rest)."""
     F, v, pl = x
     u = np.clip(u_of_t(t), -10, 10)
-    ql = P.rated_flow_m3_per_s / 10 * u * np.sqrt(max(P.supply_pressure_Pa - np.sign(u) * pl, 0)
-                                                  / P.rated_pressure_drop_Pa)
+    ql = (
+        P.rated_flow_m3_per_s
+        / 10
+        * u
+        * np.sqrt(max(P.supply_pressure_Pa - np.sign(u) * pl, 0) / P.rated_pressure_drop_Pa)
+    )
     m, A, b, V = P.moving_mass_kg, P.piston_area_m2, P.bulk_modulus_Pa, P.total_volume_m3
-    return [P.sensor_stiffness_N_per_m * v,
-            (A * pl - P.viscous_damping_Ns_per_m * v - F) / m,
-            4 * b / V * (-A * v - P.leakage_m3_per_s_Pa * pl + ql)]
+    return [
+        P.sensor_stiffness_N_per_m * v,
+        (A * pl - P.viscous_damping_Ns_per_m * v - F) / m,
+        4 * b / V * (-A * v - P.leakage_m3_per_s_Pa * pl + ql),
+    ]
 
 
 def test_zero_state_zero_input_is_an_equilibrium():
@@ -68,8 +80,15 @@ def test_open_loop_rk4_matches_solve_ivp():
     ref = [np.array([F0, 0.0, F0 / P.piston_area_m2])]
     for k in range(300):
         u = float(u_of_t(k * ts))
-        sol = solve_ivp(model_md_rhs, (k * ts, (k + 1) * ts), ref[-1], args=(lambda t, u=u: u,),
-                        method="DOP853", rtol=1e-11, atol=[1e-6, 1e-12, 1e-3])
+        sol = solve_ivp(
+            model_md_rhs,
+            (k * ts, (k + 1) * ts),
+            ref[-1],
+            args=(lambda t, u=u: u,),
+            method="DOP853",
+            rtol=1e-11,
+            atol=[1e-6, 1e-12, 1e-3],
+        )
         ref.append(sol.y[:, -1])
     ref = np.array(ref)
     assert np.max(np.abs(ours[:, 0] - ref[:, 0])) < 1e-3 * np.max(np.abs(ref[:, 0] - F0))
@@ -78,8 +97,11 @@ def test_open_loop_rk4_matches_solve_ivp():
 
 @pytest.mark.parametrize("controller", ["pi", "abc", "rasmc"])
 def test_doubling_substeps_changes_rmse_below_0p1_percent(controller, stable_gains):
-    scenarios = [Scenario(reference=r, disturbance=d) for r in ("sine", "multisine")
-                 for d in ("none", "step", "random")]
+    scenarios = [
+        Scenario(reference=r, disturbance=d)
+        for r in ("sine", "multisine")
+        for d in ("none", "step", "random")
+    ]
     a = simulate(controller, stable_gains[controller], scenarios, n_sub=10).rmse_N
     b = simulate(controller, stable_gains[controller], scenarios, n_sub=20).rmse_N
     assert np.all(np.abs(a - b) / b < 1e-3), (a, b)

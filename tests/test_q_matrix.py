@@ -26,17 +26,21 @@ def _exact_q(h, c1, c2, k1, k2):
     """Q of the (binary-exact) float gains in exact rational arithmetic."""
     h, c1, c2, k1, k2 = map(Fraction, (h, c1, c2, k1, k2))
     half = Fraction(1, 2)
-    return [[h * k1 * k1 + c1, h * k1 * k2 - half, h * k1],
-            [h * k1 * k2 - half, h * k2 * k2 + c2, h * k2 - half],
-            [h * k1, h * k2 - half, h]]
+    return [
+        [h * k1 * k1 + c1, h * k1 * k2 - half, h * k1],
+        [h * k1 * k2 - half, h * k2 * k2 + c2, h * k2 - half],
+        [h * k1, h * k2 - half, h],
+    ]
 
 
 def _exact_minors(a):
     d1 = a[0][0]
     d2 = a[0][0] * a[1][1] - a[0][1] * a[1][0]
-    d3 = (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-          - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-          + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]))
+    d3 = (
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+        - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+        + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    )
     return d1, d2, d3
 
 
@@ -49,12 +53,15 @@ def _exact_lambda_min(gains, lo, hi, iters=90) -> float:
     """Smallest root of det(Q − λI) in [lo, hi] by exact-rational bisection."""
     a = _exact_q(*gains)
     tr = a[0][0] + a[1][1] + a[2][2]
-    m2 = ((a[0][0] * a[1][1] - a[0][1] ** 2) + (a[0][0] * a[2][2] - a[0][2] ** 2)
-          + (a[1][1] * a[2][2] - a[1][2] ** 2))
+    m2 = (
+        (a[0][0] * a[1][1] - a[0][1] ** 2)
+        + (a[0][0] * a[2][2] - a[0][2] ** 2)
+        + (a[1][1] * a[2][2] - a[1][2] ** 2)
+    )
     det = _exact_minors(a)[2]
 
     def p(x):  # det(Q − x I)
-        return -x ** 3 + tr * x ** 2 - m2 * x + det
+        return -(x**3) + tr * x**2 - m2 * x + det
 
     lo, hi = Fraction(lo), Fraction(hi)
     assert p(lo) > 0 > p(hi), "bracket does not isolate the smallest root"
@@ -71,9 +78,14 @@ def _exact_lambda_min(gains, lo, hi, iters=90) -> float:
 def test_q_matrix_entries_and_symmetry():
     h, c1, c2, k1, k2 = 3.0, 7.0, 11.0, 2.0, 5.0
     q = q_matrix(h, c1, c2, k1, k2)
-    expected = np.array([[3 * 4 + 7, 3 * 2 * 5 - 0.5, 3 * 2],
-                         [3 * 2 * 5 - 0.5, 3 * 25 + 11, 3 * 5 - 0.5],
-                         [3 * 2, 3 * 5 - 0.5, 3]], dtype=float)
+    expected = np.array(
+        [
+            [3 * 4 + 7, 3 * 2 * 5 - 0.5, 3 * 2],
+            [3 * 2 * 5 - 0.5, 3 * 25 + 11, 3 * 5 - 0.5],
+            [3 * 2, 3 * 5 - 0.5, 3],
+        ],
+        dtype=float,
+    )
     assert q.shape == (3, 3)
     assert q.dtype == np.float64
     np.testing.assert_array_equal(q, expected)
@@ -84,7 +96,7 @@ def test_batch_broadcast_shapes_and_values():
     rng = np.random.default_rng(7)
     h = 10 ** rng.uniform(-2, 3, size=(4, 1))
     c1 = 10 ** rng.uniform(0, 5, size=(1, 5))
-    c2 = 2.0e3                                   # scalar broadcasts
+    c2 = 2.0e3  # scalar broadcasts
     k1 = 10 ** rng.uniform(-1, 4, size=(4, 5))
     k2 = 10 ** rng.uniform(-1, 4, size=(5,))
     q = q_matrix(h, c1, c2, k1, k2)
@@ -120,22 +132,23 @@ def test_hand_pd_tridiagonal_closed_form():
 
 def test_hand_pd_general_typed_matrix():
     # h=2, c1=3, c2=4, k̄1=0.5, k̄2=0.25, typed out by hand from the §5.4 formula
-    typed = np.array([[3.5, -0.25, 1.0],
-                      [-0.25, 4.125, 0.0],
-                      [1.0, 0.0, 2.0]])
+    typed = np.array([[3.5, -0.25, 1.0], [-0.25, 4.125, 0.0], [1.0, 0.0, 2.0]])
     np.testing.assert_array_equal(q_matrix(2.0, 3.0, 4.0, 0.5, 0.25), typed)
     expected = np.linalg.eigvalsh(typed)[0]
-    assert expected > 1.0                        # Gershgorin: ≥ 2 − 1 = 1
+    assert expected > 1.0  # Gershgorin: ≥ 2 − 1 = 1
     assert q_margin(2.0, 3.0, 4.0, 0.5, 0.25) == pytest.approx(expected, rel=1e-14)
     cert = q_margin_lmi(2.0, 3.0, 4.0, 0.5, 0.25)
     assert cert.positive_definite and cert.margin == pytest.approx(expected, rel=1e-9)
 
 
-@pytest.mark.parametrize("gains", [
-    (0.0, 1.0, 1.0, 1.0, 1.0),        # h = 0: Q33 = 0 with Q23 = −1/2 ⇒ indefinite
-    (0.0, 8000.0, 10000.0, 1000.0, 1500.0),
-    (0.1, 0.1, 0.1, 0.0, 0.0),        # tridiag(−1/2, 0.1, −1/2): λ_min = 0.1 − √2/2
-])
+@pytest.mark.parametrize(
+    "gains",
+    [
+        (0.0, 1.0, 1.0, 1.0, 1.0),  # h = 0: Q33 = 0 with Q23 = −1/2 ⇒ indefinite
+        (0.0, 8000.0, 10000.0, 1000.0, 1500.0),
+        (0.1, 0.1, 0.1, 0.0, 0.0),  # tridiag(−1/2, 0.1, −1/2): λ_min = 0.1 − √2/2
+    ],
+)
 def test_indefinite_cases(gains):
     m = float(q_margin(*gains))
     assert m < 0
@@ -161,14 +174,14 @@ def test_paper_gains_margin():
     exact = _exact_lambda_min(g, 1e-3, 1e-2)
     assert exact == pytest.approx(3.276606031709759e-3, rel=1e-12)
     m = float(q_margin(*g))
-    assert m == pytest.approx(exact, rel=1e-9)     # observed 1.2e-11
+    assert m == pytest.approx(exact, rel=1e-9)  # observed 1.2e-11
     assert positive_definite(*g) and positive_definite_sylvester(*g) and _exact_pd(*g)
     cert = q_margin_lmi(*g)
     assert isinstance(cert, QCertificate)
     assert cert.solver == "CLARABEL" and cert.status == "optimal"
     assert cert.positive_definite
     assert cert.margin == pytest.approx(exact, rel=1e-9)
-    assert cert.lmi_margin == pytest.approx(exact, rel=1e-3)   # raw congruent LMI
+    assert cert.lmi_margin == pytest.approx(exact, rel=1e-3)  # raw congruent LMI
     assert cert.solve_time_s > 0
 
 
@@ -178,7 +191,7 @@ def test_paper_gains_direct_lmi_cannot_certify():
     g = tuple(PAPER.values())
     cert = q_margin_lmi(*g, formulation="direct")
     assert cert.status == "optimal"
-    assert cert.scale == pytest.approx(450 * 1500 ** 2 + 10000, rel=1e-15)
+    assert cert.scale == pytest.approx(450 * 1500**2 + 10000, rel=1e-15)
     assert abs(cert.lmi_margin - 3.2766e-3) > 0.1 * 3.2766e-3
     assert abs(cert.lmi_margin - 3.2766e-3) <= 10 * cert.tol * cert.scale
     assert cert.margin == pytest.approx(3.276606031709759e-3, rel=1e-6)
@@ -227,16 +240,18 @@ def test_random_eig_vs_lmi_agreement():
     optimal = np.array([c.status == "optimal" for c in certs])
     pd_lmi = np.array([c.positive_definite for c in certs])
 
-    assert np.all(optimal[m_eig > 0])              # every admissible design is certified
+    assert np.all(optimal[m_eig > 0])  # every admissible design is certified
     assert np.sum(~optimal) <= 5
-    np.testing.assert_array_equal(np.sign(m_lmi), np.sign(m_eig))      # sign on all
-    np.testing.assert_array_equal(np.sign(raw), np.sign(m_eig))        # even unpolished
+    np.testing.assert_array_equal(np.sign(m_lmi), np.sign(m_eig))  # sign on all
+    np.testing.assert_array_equal(np.sign(raw), np.sign(m_eig))  # even unpolished
     np.testing.assert_array_equal(pd_lmi, m_eig > 0)
     rel = np.abs(m_lmi - m_eig) / np.abs(m_eig)
-    assert rel[well].max() <= 1e-6, rel[well].max()                   # observed ~3e-11
-    assert rel.max() <= 1e-4, rel.max()                               # observed ~3e-6
-    print(f"\n{N_RANDOM} LMI solves: {elapsed:.2f} s; max rel err cond<1e6 "
-          f"(n={well.sum()}): {rel[well].max():.2e}, all: {rel.max():.2e}")
+    assert rel[well].max() <= 1e-6, rel[well].max()  # observed ~3e-11
+    assert rel.max() <= 1e-4, rel.max()  # observed ~3e-6
+    print(
+        f"\n{N_RANDOM} LMI solves: {elapsed:.2f} s; max rel err cond<1e6 "
+        f"(n={well.sum()}): {rel[well].max():.2e}, all: {rel.max():.2e}"
+    )
 
 
 def test_random_direct_lmi_agrees_where_well_conditioned():
@@ -250,7 +265,7 @@ def test_random_direct_lmi_agrees_where_well_conditioned():
     rel = np.abs(m_lmi[well] - m_eig[well]) / np.abs(m_eig[well])
     assert rel.max() <= 1e-6
     np.testing.assert_array_equal(np.sign(m_lmi[well]), np.sign(m_eig[well]))
-    assert not np.any(pd_lmi & (m_eig <= 0))       # conservative: never a false PD
+    assert not np.any(pd_lmi & (m_eig <= 0))  # conservative: never a false PD
     assert np.all(pd_lmi[well & (m_eig > 0)])
 
 
@@ -260,8 +275,7 @@ def test_random_direct_lmi_agrees_where_well_conditioned():
 def test_bad_gain_raises_value_error_naming_it(index, name, bad):
     g = [1.0, 2.0, 3.0, 4.0, 5.0]
     g[index] = bad
-    for fn in (q_matrix, q_margin, positive_definite, positive_definite_sylvester,
-               q_margin_lmi):
+    for fn in (q_matrix, q_margin, positive_definite, positive_definite_sylvester, q_margin_lmi):
         with pytest.raises(ValueError, match=rf"\b{name}\b"):
             fn(*g)
 
@@ -293,13 +307,13 @@ def test_non_optimal_status_is_not_pd(monkeypatch):
 
     def inaccurate(self, *args, **kwargs):
         value = real_solve(self, *args, **kwargs)
-        self._status = cp.OPTIMAL_INACCURATE     # a point, but not converged to tolerance
+        self._status = cp.OPTIMAL_INACCURATE  # a point, but not converged to tolerance
         return value
 
     monkeypatch.setattr(cp.Problem, "solve", inaccurate)
     cert = q_margin_lmi(**PAPER)
     assert cert.status == "optimal_inaccurate"
-    assert cert.margin == pytest.approx(3.276606031709759e-3, rel=1e-6)   # value still reported
+    assert cert.margin == pytest.approx(3.276606031709759e-3, rel=1e-6)  # value still reported
     assert not cert.positive_definite
 
 

@@ -29,7 +29,7 @@ def test_a_run_is_quiet_and_restores_the_callers_settings(tmp_path):
     shutil.copy(DATA / "tiny_step.yaml", tmp_path / "tiny_step.yaml")
     # a first run imports what the run imports lazily (SciPy, CasADi add filters of their own)
     run_study(tmp_path / "tiny_step.yaml", n_trials=2, results_root=tmp_path / "warm", progress=False)
-    optuna_logger = logging.getLogger("optuna")            # Optuna's root logger does not propagate
+    optuna_logger = logging.getLogger("optuna")  # Optuna's root logger does not propagate
     records = _Records()
     optuna_logger.addHandler(records)
     optuna.logging.set_verbosity(optuna.logging.INFO)
@@ -43,8 +43,13 @@ def test_a_run_is_quiet_and_restores_the_callers_settings(tmp_path):
     finally:
         optuna_logger.removeHandler(records)
         optuna.logging.set_verbosity(optuna.logging.WARNING)
-    handled = [w for w in seen if isinstance(w.message, optuna.exceptions.ExperimentalWarning)
-               or "Heartbeat of storage" in str(w.message) or "CmaEsSampler will not use" in str(w.message)]
+    handled = [
+        w
+        for w in seen
+        if isinstance(w.message, optuna.exceptions.ExperimentalWarning)
+        or "Heartbeat of storage" in str(w.message)
+        or "CmaEsSampler will not use" in str(w.message)
+    ]
     assert not handled, [str(w.message) for w in handled]
     assert not [r.getMessage() for r in records.records if r.levelno < logging.WARNING]
 

@@ -37,8 +37,9 @@ class _Tables(HTMLParser):
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         if tag == "table":
-            self._table = self.tables.setdefault(a.get("id") or f"table{len(self.tables)}",
-                                                 {"header": [], "rows": [], "classes": []})
+            self._table = self.tables.setdefault(
+                a.get("id") or f"table{len(self.tables)}", {"header": [], "rows": [], "classes": []}
+            )
         elif self._table is not None and tag == "tr":
             self._row = []
             self._row_class = a.get("class")
@@ -89,14 +90,21 @@ def test_report_is_self_contained_with_embedded_figures(reports, name, n_figures
     _, html = reports[name]
     assert html.startswith("<!DOCTYPE html>")
     # pareto (multi-objective only), convergence, traces of the best trial
-    assert html.count("src=\"data:image/png;base64,") == n_figures
+    assert html.count('src="data:image/png;base64,') == n_figures
     images = _images(html)
     assert len(images) == n_figures
     assert all(img.startswith(PNG_SIGNATURE) and len(img) > 5000 for img in images)
     # no external assets, no scripts
     assert not re.search(r'(src|href)="(https?:)?//', html)
     assert "<script" not in html and "<link" not in html
-    for heading in ("Overview", "Study definition", "Best trials", "Convergence", "Traces of trial", "Certificates"):
+    for heading in (
+        "Overview",
+        "Study definition",
+        "Best trials",
+        "Convergence",
+        "Traces of trial",
+        "Certificates",
+    ):
         assert f">{heading}" in html
     assert ("Pareto front</h2>" in html) == (name == "tiny_pareto")
 
@@ -112,9 +120,9 @@ def test_best_trials_table_equals_trials_csv(reports, name):
     for row in rows:
         number = int(row[0]["text"])
         for col, cell in zip(header[1:], row[1:]):
-            col = col.split(" [")[0]                       # header "rmse_mean [N]" = column + unit
+            col = col.split(" [")[0]  # header "rmse_mean [N]" = column + unit
             expected = float(trials.loc[number, col])
-            assert float(cell["value"]) == expected, (number, col)                    # exact, from trials.csv
+            assert float(cell["value"]) == expected, (number, col)  # exact, from trials.csv
             assert float(cell["text"]) == pytest.approx(expected, rel=5e-6), (number, col)  # shown, 6 digits
     numbers = [int(r[0]["text"]) for r in rows]
     best = yaml.safe_load((DATA / name / "best.yaml").read_text())["provenance"]["trial"]
@@ -122,9 +130,9 @@ def test_best_trials_table_equals_trials_csv(reports, name):
     assert chosen == [best]
     feasible = trials[trials.feasible]
     objective = header[1].split(" [")[0]
-    if name == "tiny_step":   # single objective: the TOP_N lowest feasible values, in order
+    if name == "tiny_step":  # single objective: the TOP_N lowest feasible values, in order
         assert numbers == list(feasible.sort_values(objective).index[:TOP_N])
-    else:                     # multi-objective: spread along the front (pareto.csv), both ends, sorted
+    else:  # multi-objective: spread along the front (pareto.csv), both ends, sorted
         front = pd.read_csv(DATA / name / "pareto.csv")
         assert set(numbers) <= set(front.number)
         values = [trials.loc[n, objective] for n in numbers]
@@ -173,26 +181,45 @@ def test_report_renders_in_headless_chromium(reports, tmp_path):
     """docs/report-browser-check.md: the page loads, has its headings, logs no console
     message, and its screenshot is not blank."""
     path, _ = reports["tiny_pareto"]
-    base = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-            "--hide-scrollbars", f"--user-data-dir={tmp_path / 'profile'}", "--enable-logging=stderr", "--v=0"]
+    base = [
+        CHROMIUM,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--hide-scrollbars",
+        f"--user-data-dir={tmp_path / 'profile'}",
+        "--enable-logging=stderr",
+        "--v=0",
+    ]
     url = path.resolve().as_uri()
     dom = subprocess.run(base + ["--dump-dom", url], capture_output=True, text=True, timeout=120)
     assert dom.returncode == 0, dom.stderr[-2000:]
-    for heading in ("Study tiny_pareto", "Study definition", "Best trials", "Pareto front", "Convergence",
-                    "Certificates"):
+    for heading in (
+        "Study tiny_pareto",
+        "Study definition",
+        "Best trials",
+        "Pareto front",
+        "Convergence",
+        "Certificates",
+    ):
         assert heading in dom.stdout
     assert dom.stdout.count("data:image/png;base64,") == 3
     console = [line for line in dom.stderr.splitlines() if ":CONSOLE" in line]
     assert not console, console
 
     shot = tmp_path / "report.png"
-    run = subprocess.run(base + ["--window-size=1200,2400", f"--screenshot={shot}", url],
-                         capture_output=True, text=True, timeout=120)
+    run = subprocess.run(
+        base + ["--window-size=1200,2400", f"--screenshot={shot}", url],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert run.returncode == 0 and shot.is_file(), run.stderr[-2000:]
     import matplotlib.image as mpimg
 
     pixels = mpimg.imread(shot)[..., :3]
     assert pixels.shape[:2] == (2400, 1200)
     non_white = np.mean(pixels.min(axis=2) < 0.9)
-    assert 0.02 < non_white < 0.9     # text, tables and figures drawn; not blank, not all dark
+    assert 0.02 < non_white < 0.9  # text, tables and figures drawn; not blank, not all dark
     assert pixels.std() > 0.05

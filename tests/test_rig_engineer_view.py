@@ -39,7 +39,7 @@ def test_show_marks_the_knee_and_labels_units():
     knee = yaml.safe_load((DATA / "results" / "tiny_pareto" / "best.yaml").read_text())["provenance"]["trial"]
     assert "[N]" in r.output and "[V²]" in r.output and "knee" in r.output
     marked = [line for line in r.output.splitlines() if line.startswith("*")]
-    assert len(marked) == 1 and marked[0].split()[1] == str(knee)     # listed even if not in the top 2
+    assert len(marked) == 1 and marked[0].split()[1] == str(knee)  # listed even if not in the top 2
 
 
 def test_report_names_version_revision_hash_units_and_gain_file(tmp_path):
@@ -56,8 +56,8 @@ def test_report_names_version_revision_hash_units_and_gain_file(tmp_path):
     assert source_revision().split("+")[0] in html
     assert spec.problem_hash() in html
     assert yaml.safe_load(exported.read_text())["checksum"] in html
-    assert "NOT from this study" in html                        # tiny_step's gain file is flagged
-    assert str(tmp_path) not in html                            # names only, no machine path
+    assert "NOT from this study" in html  # tiny_step's gain file is flagged
+    assert str(tmp_path) not in html  # names only, no machine path
     assert "RMSE, mean over scenarios [N]" in html
     for o in spec.objectives:
         assert objective_title(o.label) in html
@@ -66,6 +66,7 @@ def test_report_names_version_revision_hash_units_and_gain_file(tmp_path):
 def test_trace_columns_are_named_per_controller():
     gains = {"pi": {"kp": 1e-4, "ki": 1e-5}, "rasmc": None, "abc": None}
     from ehfls_tune.control import get_controller
+
     for name, cols in CONTROLLER_TRACE_COLUMNS.items():
         g = gains[name] or get_controller(name).resolve("paper")
         df = simulate(name, g, Scenario(duration_s=0.05), traces=True).trace_frame()
@@ -89,10 +90,16 @@ def test_summary_and_study_json_hold_no_secret_or_machine_path(tmp_path):
     studies = tmp_path / "studies"
     studies.mkdir()
     shutil.copy(DATA / "studies" / "tiny_step.yaml", studies / "tiny_step.yaml")
-    url = PG_URL.replace("postgres@", "postgres:hunter2@", 1)      # trust auth ignores the password
+    url = PG_URL.replace("postgres@", "postgres:hunter2@", 1)  # trust auth ignores the password
     name = f"secret_{uuid.uuid4().hex[:8]}"
-    run_study(studies / "tiny_step.yaml", n_trials=3, storage=url, study_name=name,
-              results_root=tmp_path / "results", progress=False)
+    run_study(
+        studies / "tiny_step.yaml",
+        n_trials=3,
+        storage=url,
+        study_name=name,
+        results_root=tmp_path / "results",
+        progress=False,
+    )
     out = tmp_path / "results" / name
     summary = (out / "summary.md").read_text()
     assert "hunter2" not in summary and "postgres:***@" in summary
@@ -101,6 +108,7 @@ def test_summary_and_study_json_hold_no_secret_or_machine_path(tmp_path):
     assert not Path(meta["base_dir"]).is_absolute() and str(tmp_path) not in (out / "study.json").read_text()
     # the relative base folder still resolves (scenario files are found from it)
     from ehfls_tune.rig.export import load_results
+
     assert load_results(out)[1] == studies.resolve()
 
 
@@ -109,14 +117,19 @@ def test_help_shows_defaults_and_full_command_summaries():
     assert top.exit_code == 0
     flat = " ".join(top.output.split())
     for name, cmd in main.commands.items():
-        assert " ".join(cmd.get_short_help_str(10_000).split()) in flat, name    # never cut with "..."
+        assert " ".join(cmd.get_short_help_str(10_000).split()) in flat, name  # never cut with "..."
         r = CliRunner().invoke(main, [name, "--help"])
         assert r.exit_code == 0, name
         text = " ".join(r.output.split())
         for p in cmd.params:
-            if (not isinstance(p, click.Option) or p.required or p.is_flag or p.multiple
-                    or not isinstance(p.default, (str, int, float))):
-                continue                                  # no default to show
+            if (
+                not isinstance(p, click.Option)
+                or p.required
+                or p.is_flag
+                or p.multiple
+                or not isinstance(p.default, (str, int, float))
+            ):
+                continue  # no default to show
             assert f"[default: {p.default}" in text, (name, p.name)
     commands = top.output.split("Commands:")[1]
     assert not any(line.rstrip().endswith("...") for line in commands.splitlines())
@@ -125,6 +138,11 @@ def test_help_shows_defaults_and_full_command_summaries():
 def test_python_dash_m_runs_the_cli():
     import subprocess
     import sys
-    r = subprocess.run([sys.executable, "-m", "ehfls_tune", "gains", "--controller", "pi"],
-                       capture_output=True, text=True, timeout=120)
+
+    r = subprocess.run(
+        [sys.executable, "-m", "ehfls_tune", "gains", "--controller", "pi"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0 and "kp" in r.stdout

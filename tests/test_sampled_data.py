@@ -23,27 +23,41 @@ from ehfls_tune.stability.q_matrix import positive_definite_sylvester, q_margin
 #: (kp=1e-4, ki=1e-5) is NOT certified — see test_issue_pi_example_is_a_50hz_limit_cycle.
 CERTIFIED = {
     "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0,
-                F1=0.0, F2=0.0, F3=0.0),
-    "rasmc": dict(h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0,
-                  eps1=0.0, eps2=0.0, eps3=0.0),
+    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0, F1=0.0, F2=0.0, F3=0.0),
+    "rasmc": dict(
+        h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0, eps1=0.0, eps2=0.0, eps3=0.0
+    ),
 }
 #: gain sets with every memory coupling active (adaptation on, boundary layer, F1/F2)
 ACTIVE = {
     "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=1e-12, gamma4=1e-2, gamma5=1e-18,
-                F1=10.0, F2=10.0, F3=0.0),
-    "rasmc": dict(h=10.0, beta=1e3, phi=1e5, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0,
-                  eps1=1e-12, eps2=1e-19, eps3=1e-3),
+    "abc": dict(
+        k1=300.0, k2=300.0, k3=300.0, gamma2=1e-12, gamma4=1e-2, gamma5=1e-18, F1=10.0, F2=10.0, F3=0.0
+    ),
+    "rasmc": dict(
+        h=10.0,
+        beta=1e3,
+        phi=1e5,
+        c1=300.0,
+        c2=300.0,
+        k1_bar=9e4,
+        k2_bar=300.0,
+        eps1=1e-12,
+        eps2=1e-19,
+        eps3=1e-3,
+    ),
 }
-CORNER = PAPER_PARAMETERS.scaled(viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0,
-                                 bulk_modulus_Pa=0.7, moving_mass_kg=1.1)
+CORNER = PAPER_PARAMETERS.scaled(
+    viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0, bulk_modulus_Pa=0.7, moving_mass_kg=1.1
+)
 SCENARIOS = [Scenario(disturbance=d) for d in ("none", "step", "random")] + [
-    Scenario(disturbance="random", uncertainty=Uncertainty(n_plants=4, seed=3))]
+    Scenario(disturbance="random", uncertainty=Uncertainty(n_plants=4, seed=3))
+]
 
 
-def _central_differences(m: sd.OneSampleMap, x0: np.ndarray, f0: float, scale: np.ndarray,
-                         rel_step: float = 1e-5) -> np.ndarray:
+def _central_differences(
+    m: sd.OneSampleMap, x0: np.ndarray, f0: float, scale: np.ndarray, rel_step: float = 1e-5
+) -> np.ndarray:
     n = x0.size
     out = np.empty((n, n))
     for j in range(n):
@@ -63,41 +77,69 @@ def test_one_sample_map_reproduces_engine_trace():
         res = simulate(controller, ACTIVE[controller], sc, traces=True)
         inst = build_instances([sc], PAPER_PARAMETERS)
         tr = res.trace_frame()
-        xi = np.column_stack([tr.force_N, tr.velocity_m_s, tr.pressure_Pa]
-                             + [tr[c] for c in memory_columns(controller)])
+        xi = np.column_stack(
+            [tr.force_N, tr.velocity_m_s, tr.pressure_Pa] + [tr[c] for c in memory_columns(controller)]
+        )
         m = sd.one_sample_map(controller, ACTIVE[controller])
         ref, xc = inst.reference[0], inst.disturbance[0]
         scale = sd.state_scales(controller, ACTIVE[controller])
         for k in range(len(tr) - 1):
             nxt = m(xi[k], *ref[:, k], xd=tr.xd_m[k], vd=tr.vd_m_s[k], xc=xc[k])
-            np.testing.assert_allclose(nxt / scale, xi[k + 1] / scale, rtol=0, atol=1e-12,
-                                       err_msg=f"{controller} sample {k}")
+            np.testing.assert_allclose(
+                nxt / scale, xi[k + 1] / scale, rtol=0, atol=1e-12, err_msg=f"{controller} sample {k}"
+            )
 
 
 def test_symbolic_functions_evaluate_like_numba():
     p = PAPER_PARAMETERS.vector()
     args = (5000.0, 1e-3, 2.6e6, 1e-4, 2e-3, 1.5, 2e-4, 1e-4) + tuple(p[:12])
-    np.testing.assert_allclose(symbolic(plant_eqs.rk4_substep)(*args), plant_eqs.rk4_substep(*args),
-                               rtol=1e-15)
+    np.testing.assert_allclose(
+        symbolic(plant_eqs.rk4_substep)(*args), plant_eqs.rk4_substep(*args), rtol=1e-15
+    )
     g = ACTIVE["rasmc"]
-    largs = (5010.0, 1e-4, 2.66e6, 1e-3, 0.1, 5000.0, 100.0, 10.0, 1.0, 1.0, 2.0, 3.0,
-             g["h"], g["beta"], g["c1"], g["c2"], g["k1_bar"], g["k2_bar"], g["eps1"], g["eps2"],
-             g["eps3"], 0.0, p[0], *p[1:7], 1e-3)
+    largs = (
+        5010.0,
+        1e-4,
+        2.66e6,
+        1e-3,
+        0.1,
+        5000.0,
+        100.0,
+        10.0,
+        1.0,
+        1.0,
+        2.0,
+        3.0,
+        g["h"],
+        g["beta"],
+        g["c1"],
+        g["c2"],
+        g["k1_bar"],
+        g["k2_bar"],
+        g["eps1"],
+        g["eps2"],
+        g["eps3"],
+        0.0,
+        p[0],
+        *p[1:7],
+        1e-3,
+    )
     np.testing.assert_allclose(symbolic(laws.rasmc_law)(*largs), laws.rasmc_law(*largs), rtol=1e-13)
     # smoothed sgn (per calling function): switch(σ, 0) → tanh(σ/w) inside rasmc_law only
-    smooth = symbolic(laws.rasmc_law, {"rasmc_law": 1e300})   # w → ∞: relay vanishes
+    smooth = symbolic(laws.rasmc_law, {"rasmc_law": 1e300})  # w → ∞: relay vanishes
     no_relay = largs[:13] + (0.0,) + largs[14:]
     np.testing.assert_allclose(smooth(*largs)[0], laws.rasmc_law(*no_relay)[0], rtol=1e-12)
-    assert symbolic(laws.rasmc_law, {"rasmc_law": 1e300}) is smooth      # memoised
+    assert symbolic(laws.rasmc_law, {"rasmc_law": 1e300}) is smooth  # memoised
 
 
 @pytest.mark.parametrize("controller", ["pi", "abc", "rasmc"])
 def test_linearisation_matches_finite_differences(controller):
     """CasADi Jacobian of the re-bound equations ≡ central differences of the numba map."""
     gains = ACTIVE[controller]
-    m = sd.one_sample_map(controller, sd.linearisation_gains(controller, gains), None,
-                          CORNER, PAPER_PARAMETERS)
-    for f0, tol in ((5e3, 1e-6), (1e4, 1e-6), (0.0, 1e-4)):   # F0 = 0: sgn kinks at zero flow
+    m = sd.one_sample_map(
+        controller, sd.linearisation_gains(controller, gains), None, CORNER, PAPER_PARAMETERS
+    )
+    for f0, tol in ((5e3, 1e-6), (1e4, 1e-6), (0.0, 1e-4)):  # F0 = 0: sgn kinks at zero flow
         lin = sd.linearise(m, f0)
         assert lin.converged and not lin.saturated
         fd = _central_differences(m, lin.state, f0, lin.scale)
@@ -105,8 +147,7 @@ def test_linearisation_matches_finite_differences(controller):
         err = np.abs(lin.scaled_A - fd_scaled).max() / max(1.0, np.abs(fd_scaled).max())
         assert err < tol, f"{controller} F0={f0}: max scaled error {err:.3g}"
         # the operating point is a fixed point of the real map
-        np.testing.assert_allclose(m(lin.state, f0) / lin.scale, lin.state / lin.scale,
-                                   rtol=0, atol=1e-10)
+        np.testing.assert_allclose(m(lin.state, f0) / lin.scale, lin.state / lin.scale, rtol=0, atol=1e-10)
 
 
 def test_operating_point_keeps_uncontrollable_memory():
@@ -128,8 +169,9 @@ def test_operating_point_keeps_uncontrollable_memory():
 # ------------------------------------------------------------ neutral modes
 
 
-@pytest.mark.parametrize("eps, expected", [((1e-12, 1e-19, 1e-3), 2), ((0.0, 0.0, 1e-3), 2),
-                                           ((0.0, 0.0, 0.0), 3)])
+@pytest.mark.parametrize(
+    "eps, expected", [((1e-12, 1e-19, 1e-3), 2), ((0.0, 0.0, 1e-3), 2), ((0.0, 0.0, 0.0), 3)]
+)
 def test_rasmc_neutral_modes(eps, expected):
     g = dict(CERTIFIED["rasmc"], eps1=eps[0], eps2=eps[1], eps3=eps[2])
     m = sd.one_sample_map("rasmc", sd.linearisation_gains("rasmc", g), None, CORNER, PAPER_PARAMETERS)
@@ -149,7 +191,7 @@ def test_pi_integrator_is_in_the_loop():
     m = sd.one_sample_map("pi", CERTIFIED["pi"])
     mp = sd.minimal_part(sd.linearise(m, 5e3).scaled_A)
     assert mp.neutral.size == 0 and mp.A_min.shape == (4, 4)
-    m0 = sd.one_sample_map("pi", dict(kp=1e-5, ki=0.0))      # K_I = 0: Σe never acts
+    m0 = sd.one_sample_map("pi", dict(kp=1e-5, ki=0.0))  # K_I = 0: Σe never acts
     mp0 = sd.minimal_part(sd.linearise(m0, 5e3).scaled_A)
     assert mp0.neutral.size == 1 and mp0.A_min.shape == (3, 3)
 
@@ -212,8 +254,9 @@ def test_certificate_constraint_signs():
     g = sd.certificate_constraint("pi", gains, None, PAPER_PARAMETERS)
     assert g.shape == (2,)
     assert g[0] < 0 < g[1]
-    np.testing.assert_allclose(g[1], sd.sampled_data_certificate(
-        "pi", gains[1], lmi=False).spectral_radius_max - 1 + 1e-9)
+    np.testing.assert_allclose(
+        g[1], sd.sampled_data_certificate("pi", gains[1], lmi=False).spectral_radius_max - 1 + 1e-9
+    )
     # the PI leaves the resonance to the plant's own damping: stable at every vertex but
     # no common quadratic Lyapunov function over the box → infeasible with lmi=True
     assert sd.certificate_constraint("pi", gains[:1], lmi=True)[0] == 1.0
@@ -223,9 +266,18 @@ def test_check_gains_report():
     rep = check_gains("rasmc", CERTIFIED["rasmc"], {})
     text = json.dumps(rep, allow_nan=False)
     assert json.loads(text)["sampled_data_certified"] is True
-    for key in ("q_margin", "q_margin_lmi", "q_positive_definite", "sampled_data_certified",
-                "spectral_radius_max", "spectral_radii", "worst_vertex", "neutral_modes",
-                "lmi_status", "notes"):
+    for key in (
+        "q_margin",
+        "q_margin_lmi",
+        "q_positive_definite",
+        "sampled_data_certified",
+        "spectral_radius_max",
+        "spectral_radii",
+        "worst_vertex",
+        "neutral_modes",
+        "lmi_status",
+        "notes",
+    ):
         assert key in rep
     # this example violates the paper's (continuous-time, sufficient) Q ≻ 0 condition
     # (c1 (c2 + k̄2) < (k̄1 − 1)²/4) although its sampled loop is certified

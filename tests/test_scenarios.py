@@ -5,21 +5,36 @@ import pandas as pd
 import pytest
 
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
-from ehfls_tune.model.scenarios import (Scenario, ScenarioError, Uncertainty, build_instances,
-                                        disturbance_command, reference_signal, sample_times)
+from ehfls_tune.model.scenarios import (
+    Scenario,
+    ScenarioError,
+    Uncertainty,
+    build_instances,
+    disturbance_command,
+    reference_signal,
+    sample_times,
+)
 from ehfls_tune.sim.simulate import simulate
 
 
 def test_recorded_reference_and_disturbance_files_reproduce_the_analytic_scenario(tmp_path, stable_gains):
     t_fine = np.arange(0, 2.0005, 1e-4)
     sine = Scenario(reference="sine", disturbance="random")
-    pd.DataFrame({"t": t_fine, "F_ref": reference_signal(sine, t_fine)[0]}).to_csv(tmp_path / "f.csv", index=False)
-    pd.DataFrame({"t": t_fine, "x_d": disturbance_command(sine, t_fine)}).to_csv(tmp_path / "x.csv", index=False)
-    rec = Scenario(reference="file", reference_file=str(tmp_path / "f.csv"),
-                   disturbance="file", disturbance_file=str(tmp_path / "x.csv"))
+    pd.DataFrame({"t": t_fine, "F_ref": reference_signal(sine, t_fine)[0]}).to_csv(
+        tmp_path / "f.csv", index=False
+    )
+    pd.DataFrame({"t": t_fine, "x_d": disturbance_command(sine, t_fine)}).to_csv(
+        tmp_path / "x.csv", index=False
+    )
+    rec = Scenario(
+        reference="file",
+        reference_file=str(tmp_path / "f.csv"),
+        disturbance="file",
+        disturbance_file=str(tmp_path / "x.csv"),
+    )
     t = sample_times(2.0, 1e-3)
     a, b = reference_signal(sine, t), reference_signal(rec, t)
-    inner = slice(20, -20)                       # the differentiator's window edges
+    inner = slice(20, -20)  # the differentiator's window edges
     for d in range(3):
         scale = np.abs(a[d]).max()
         assert np.abs(a[d, inner] - b[d, inner]).max() < 2e-3 * scale, d
@@ -32,12 +47,18 @@ def test_recorded_reference_and_disturbance_files_reproduce_the_analytic_scenari
 def test_bad_recorded_files_are_one_line_errors(tmp_path):
     (tmp_path / "bad.csv").write_text("time,force\n0,1\n")
     with pytest.raises(ScenarioError, match="needs columns 't'"):
-        reference_signal(Scenario(reference="file", reference_file=str(tmp_path / "bad.csv")), np.arange(5) * 1e-3)
+        reference_signal(
+            Scenario(reference="file", reference_file=str(tmp_path / "bad.csv")), np.arange(5) * 1e-3
+        )
     (tmp_path / "short.csv").write_text("t,F_ref\n0,1\n0.5,2\n")
     with pytest.raises(ScenarioError, match=r"covers t = 0\.\.0\.5 s"):
-        reference_signal(Scenario(reference="file", reference_file=str(tmp_path / "short.csv")), sample_times(2, 1e-3))
+        reference_signal(
+            Scenario(reference="file", reference_file=str(tmp_path / "short.csv")), sample_times(2, 1e-3)
+        )
     with pytest.raises(ScenarioError, match="cannot read"):
-        reference_signal(Scenario(reference="file", reference_file=str(tmp_path / "none.csv")), np.arange(5) * 1e-3)
+        reference_signal(
+            Scenario(reference="file", reference_file=str(tmp_path / "none.csv")), np.arange(5) * 1e-3
+        )
 
 
 def test_multisine_and_random_are_seeded_and_scaled_as_specified():

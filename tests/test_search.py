@@ -18,7 +18,11 @@ from ehfls_tune.tuning.trial_store import add_finished_trials
 TINY = {
     "name": "tiny",
     "controller": "rasmc",
-    "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}, "k1_bar": {"low": 1e3, "high": 1e6}},
+    "tune": {
+        "h": {"low": 1, "high": 300},
+        "c1": {"low": 30, "high": 1000},
+        "k1_bar": {"low": 1e3, "high": 1e6},
+    },
     "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
     "scenarios": [{"disturbance": "step"}],
     "duration_s": 0.3,
@@ -41,19 +45,19 @@ def test_feasible_candidates_always_rank_above_infeasible():
         G = rng.normal(size=(n, c)) * 10.0 ** rng.integers(-14, 6, size=(n, c))
         G[rng.random((n, c)) < 0.5] *= -1
         G[rng.random((n, c)) < 0.05] = np.nan
-        G[rng.random((n, c)) < 0.1] = 0.0                    # on the boundary counts as feasible
-        f = rng.normal(size=n) * 10.0 ** rng.integers(-3, 30, size=n)   # feasible f may be huge
-        f[rng.random(n) < 0.3] = -1e300                      # infeasible ones may look excellent
-        feas = np.all(G <= 0, axis=1)                        # NaN compares False: infeasible
+        G[rng.random((n, c)) < 0.1] = 0.0  # on the boundary counts as feasible
+        f = rng.normal(size=n) * 10.0 ** rng.integers(-3, 30, size=n)  # feasible f may be huge
+        f[rng.random(n) < 0.3] = -1e300  # infeasible ones may look excellent
+        feas = np.all(G <= 0, axis=1)  # NaN compares False: infeasible
         r = ranks(f, G)
         if feas.any() and (~feas).any():
             assert r[feas].max() < r[~feas].min()
         order = feasibility_order(f, G)
         assert sorted(order) == list(range(n))
         v = violation(G)[order]
-        assert np.all(np.diff((v > 0).astype(int)) >= 0)     # feasible block first
+        assert np.all(np.diff((v > 0).astype(int)) >= 0)  # feasible block first
         fo = f[order][v == 0]
-        assert np.all(np.diff(fo) >= 0)                      # then by objective
+        assert np.all(np.diff(fo) >= 0)  # then by objective
         # the polish' scalar keeps the same order wherever feasible objectives stay below BIG
         s = np.array([scalar_key(f[i], G[i]) for i in range(n)])
         ok = feas & (f < BIG)
@@ -64,8 +68,13 @@ def test_feasible_candidates_always_rank_above_infeasible():
 def test_no_sampler_named_gets_the_default():
     single = StudySpec.model_validate(dict(TINY, optimizer={"n_trials": 5}))
     assert single.optimizer.sampler == "ipop-cmaes"
-    multi = StudySpec.model_validate(dict(TINY, objectives=TINY["objectives"] + [
-        {"metric": "chattering_energy", "aggregate": "worst"}], optimizer={"n_trials": 5}))
+    multi = StudySpec.model_validate(
+        dict(
+            TINY,
+            objectives=TINY["objectives"] + [{"metric": "chattering_energy", "aggregate": "worst"}],
+            optimizer={"n_trials": 5},
+        )
+    )
     assert multi.optimizer.sampler == "nsga2"
     assert StudySpec.model_validate(dict(TINY, optimizer={"sampler": "tpe"})).optimizer.sampler == "tpe"
     with pytest.raises(ValueError, match="single-objective"):
@@ -82,7 +91,7 @@ def test_resume_replays_the_search_and_matches_one_run(tmp_path):
     b = pd.read_csv(two.results_dir / "trials.csv")
     cols = ["number", "origin", "h", "c1", "k1_bar", "rmse_mean", "g_saturation_fraction", "feasible"]
     pd.testing.assert_frame_equal(a[cols], b[cols])
-    assert set(a.origin) == {"ipop-cmaes", "nelder-mead"}        # the polish ran on the last 30 %
+    assert set(a.origin) == {"ipop-cmaes", "nelder-mead"}  # the polish ran on the last 30 %
     assert (a.origin == "nelder-mead").sum() == 18
     assert run_study(p, results_root=tmp_path / "two", progress=False).n_new == 0
 
@@ -99,15 +108,15 @@ def test_dashboard_view_shows_constraints_and_the_same_best_trial(tmp_path):
     for t in trials:
         g = t.system_attrs["constraints"]
         assert isinstance(g, list) and len(g) == len(names)
-        assert not [k for k in t.system_attrs if k.startswith("constraints:")]   # stored once
-        assert list(t.constraints.values()) == g                                 # Optuna reads it
+        assert not [k for k in t.system_attrs if k.startswith("constraints:")]  # stored once
+        assert list(t.constraints.values()) == g  # Optuna reads it
     feasible = [t for t in trials if all(v <= 0 for v in t.system_attrs["constraints"])]
-    assert feasible and len(feasible) < len(trials)       # the test needs both kinds
+    assert feasible and len(feasible) < len(trials)  # the test needs both kinds
     best = min(feasible, key=lambda t: t.value)
     out = CliRunner().invoke(main, ["show", str(r.results_dir), "--top", "1"])
     assert out.exit_code == 0, out.output
     marked = [ln.split() for ln in out.output.splitlines() if ln.strip().startswith("* ") and "=" not in ln]
-    assert len(marked) == 1 and int(marked[0][1]) == best.number == r.info["best_trial"]   # the chosen row
+    assert len(marked) == 1 and int(marked[0][1]) == best.number == r.info["best_trial"]  # the chosen row
     df = pd.read_csv(r.results_dir / "trials.csv")
     assert df.feasible.sum() == len(feasible)
     row = df[df.number == best.number].iloc[0]
@@ -124,14 +133,22 @@ def test_workers_are_refused_for_the_default_search(tmp_path):
 
 def test_bulk_written_trials_equal_optuna_add_trial(tmp_path):
     url = f"sqlite:///{tmp_path / 'b.db'}"
-    dists = {"a": optuna.distributions.FloatDistribution(1e-3, 10, log=True),
-             "b": optuna.distributions.FloatDistribution(-1, 1)}
+    dists = {
+        "a": optuna.distributions.FloatDistribution(1e-3, 10, log=True),
+        "b": optuna.distributions.FloatDistribution(-1, 1),
+    }
 
     def trials():
-        return [optuna.trial.create_trial(params={"a": 0.1 * (i + 1), "b": -0.5 + 0.1 * i}, distributions=dists,
-                                          values=[float(i), float("inf") if i == 2 else -float(i)],
-                                          user_attrs={"rec": {"x": [i, 1.5]}}, system_attrs={"constraints": [i - 1.0]})
-                for i in range(4)]
+        return [
+            optuna.trial.create_trial(
+                params={"a": 0.1 * (i + 1), "b": -0.5 + 0.1 * i},
+                distributions=dists,
+                values=[float(i), float("inf") if i == 2 else -float(i)],
+                user_attrs={"rec": {"x": [i, 1.5]}},
+                system_attrs={"constraints": [i - 1.0]},
+            )
+            for i in range(4)
+        ]
 
     ref = optuna.create_study(storage=url, study_name="ref", directions=["minimize"] * 2)
     for t in trials():
@@ -139,13 +156,26 @@ def test_bulk_written_trials_equal_optuna_add_trial(tmp_path):
     bulk = optuna.create_study(storage=url, study_name="bulk", directions=["minimize"] * 2)
     bulk.add_trial(trials()[0])
     add_finished_trials(bulk, trials())
-    with pytest.raises(ValueError):                                   # incompatible distribution
-        add_finished_trials(bulk, [optuna.trial.create_trial(
-            params={"a": 0.5, "b": 0.0}, values=[0.0, 0.0],
-            distributions={**dists, "a": optuna.distributions.IntDistribution(0, 3)})])
+    with pytest.raises(ValueError):  # incompatible distribution
+        add_finished_trials(
+            bulk,
+            [
+                optuna.trial.create_trial(
+                    params={"a": 0.5, "b": 0.0},
+                    values=[0.0, 0.0],
+                    distributions={**dists, "a": optuna.distributions.IntDistribution(0, 3)},
+                )
+            ],
+        )
     got = optuna.load_study(study_name="bulk", storage=url).get_trials()
     want = ref.get_trials()
     assert [t.number for t in got] == [0, 1, 2, 3, 4]
     for g, w in zip(got[1:], want):
-        assert (g.state, g.values, g.params, g.distributions, g.user_attrs, g.system_attrs) == \
-               (w.state, w.values, w.params, w.distributions, w.user_attrs, w.system_attrs)
+        assert (g.state, g.values, g.params, g.distributions, g.user_attrs, g.system_attrs) == (
+            w.state,
+            w.values,
+            w.params,
+            w.distributions,
+            w.user_attrs,
+            w.system_attrs,
+        )

@@ -7,8 +7,16 @@ import numpy as np
 import optuna
 
 from ehfls_tune.sim.simulate import METRIC_NAMES
-from ehfls_tune.tuning.constraints import (Diverged, MetricBound, QMargin, SampledData, constraint_names,
-                                           penalised, study_constraints, violation)
+from ehfls_tune.tuning.constraints import (
+    Diverged,
+    MetricBound,
+    QMargin,
+    SampledData,
+    constraint_names,
+    penalised,
+    study_constraints,
+    violation,
+)
 from ehfls_tune.tuning.labels import FIELDS, METRIC_FIELDS
 from ehfls_tune.tuning.problem import TuningProblem
 from ehfls_tune.tuning.search_space import SearchSpace
@@ -17,14 +25,20 @@ from ehfls_tune.tuning.spec import CONSTRAINTS, METRICS, StudySpec
 SPEC = {
     "name": "space",
     "controller": "rasmc",
-    "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000, "log": False},
-             "k1_bar": {"low": 1e3, "high": 1e6}},
+    "tune": {
+        "h": {"low": 1, "high": 300},
+        "c1": {"low": 30, "high": 1000, "log": False},
+        "k1_bar": {"low": 1e3, "high": 1e6},
+    },
     "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
     "scenarios": [{"disturbance": "step"}],
     "duration_s": 0.05,
     "objectives": [{"metric": "rmse", "aggregate": "mean"}],
-    "constraints": [{"type": "saturation_fraction", "max": 0.05}, {"type": "q_margin"},
-                    {"type": "peak_error", "max": 400}],
+    "constraints": [
+        {"type": "saturation_fraction", "max": 0.05},
+        {"type": "q_margin"},
+        {"type": "peak_error", "max": 400},
+    ],
 }
 
 
@@ -44,7 +58,9 @@ def test_gain_values_search_coordinates_and_unit_box_round_trip():
     np.testing.assert_allclose(s.to_gains(s.to_search(X)), X, rtol=1e-12)
     np.testing.assert_allclose(s.from_unit([[0.0] * 3, [1.0] * 3]), [lo, hi], rtol=1e-12)
     assert s.scipy_bounds() == list(zip(s.lo, s.hi))
-    np.testing.assert_allclose(s.lo, [0, 30, 3]) and np.testing.assert_allclose(s.hi, [np.log10(300), 1000, 6])
+    np.testing.assert_allclose(s.lo, [0, 30, 3]) and np.testing.assert_allclose(
+        s.hi, [np.log10(300), 1000, 6]
+    )
 
 
 def test_optuna_distributions_and_suggestions_follow_the_bounds():
@@ -69,7 +85,7 @@ def test_casadi_gains_and_point_mapping_agree_with_the_batch_mapping():
     point = s.gains_of_point(np.array(z0))
     np.testing.assert_allclose(np.array(f(z0)).ravel(), list(point.values()), rtol=1e-14)
     np.testing.assert_allclose(list(point.values()), s.to_gains(np.array(z0))[0], rtol=1e-14)
-    assert s.gains_of_point([3.0, 5000.0, 7.0]) == {"h": 300.0, "c1": 1000.0, "k1_bar": 1e6}   # clipped
+    assert s.gains_of_point([3.0, 5000.0, 7.0]) == {"h": 300.0, "c1": 1000.0, "k1_bar": 1e6}  # clipped
 
 
 def test_constraints_are_built_from_the_study_file_in_its_order():
@@ -93,6 +109,7 @@ def test_the_problem_evaluates_its_constraint_objects():
     np.testing.assert_array_equal(ev.G[:, 1], sat)
     np.testing.assert_array_equal(ev.G[:, 0], ev.result.diverged.any(axis=1) - 0.5)
     from ehfls_tune.stability.q_matrix import q_margin
+
     g = ev.gains
     qm = q_margin(*(np.array([d[k] for d in g]) for k in ("h", "c1", "c2", "k1_bar", "k2_bar")))
     np.testing.assert_array_equal(ev.G[:, 2], 0.0 - qm)
@@ -104,7 +121,7 @@ def test_one_penalty_equals_the_scalar_formula():
         G = rng.normal(size=(200, c)) * 10.0 ** rng.integers(-8, 4, size=(200, c))
         f = np.abs(rng.normal(size=200)) * 10.0 ** rng.integers(-2, 4, size=200)
         want = [f[i] + 1e3 * sum(max(v, 0.0) for v in G[i]) * (1 + abs(f[i])) for i in range(200)]
-        np.testing.assert_array_equal(penalised(f, G, 1e3), want)     # bit for bit
+        np.testing.assert_array_equal(penalised(f, G, 1e3), want)  # bit for bit
     G = np.array([[np.nan, -1.0], [-1.0, -2.0]])
     assert np.isnan(penalised(np.array([1.0, 2.0]), G, 10.0)[0])
     assert penalised(np.array([1.0, 2.0]), G, 10.0)[1] == 2.0
@@ -112,6 +129,6 @@ def test_one_penalty_equals_the_scalar_formula():
 
 
 def test_one_table_of_metrics():
-    assert tuple(METRIC_FIELDS.values()) == METRIC_NAMES          # the simulator's metric fields, in order
+    assert tuple(METRIC_FIELDS.values()) == METRIC_NAMES  # the simulator's metric fields, in order
     assert METRICS == tuple(METRIC_FIELDS) and {FIELDS[f] for f in METRIC_NAMES} == set(METRICS)
     assert set(CONSTRAINTS) == {"q_margin", "sampled_data", *METRICS}

@@ -12,27 +12,34 @@ from ehfls_tune.sim.simulate import METRIC_NAMES, memory_columns, simulate
 
 TH = P.theta
 KF = P.sensor_stiffness_N_per_m
-ARGS = (KF, *TH, P.rated_flow_m3_per_s, P.valve_max_input_V, P.supply_pressure_Pa,
-        P.rated_pressure_drop_Pa)
+ARGS = (KF, *TH, P.rated_flow_m3_per_s, P.valve_max_input_V, P.supply_pressure_Pa, P.rated_pressure_drop_Pa)
 
 
 def random_rasmc(n, seed=1):
     rng = np.random.default_rng(seed)
-    g = np.exp(rng.uniform(np.log([1, 1e-2, 30, 30, 1e3, 30, 1e-22, 1e-28, 1e-8, 1e-2]),
-                           np.log([300, 1e5, 3e3, 3e3, 1e6, 3e3, 1e-16, 1e-22, 1e-2, 1e5]), size=(n, 10)))
+    g = np.exp(
+        rng.uniform(
+            np.log([1, 1e-2, 30, 30, 1e3, 30, 1e-22, 1e-28, 1e-8, 1e-2]),
+            np.log([300, 1e5, 3e3, 3e3, 1e6, 3e3, 1e-16, 1e-22, 1e-2, 1e5]),
+            size=(n, 10),
+        )
+    )
     g[:, -1] *= rng.integers(0, 2, n)  # half with pure sgn
     return g
 
 
 def test_batch_equals_loop_of_single_runs():
     gains = random_rasmc(16)
-    scenarios = [Scenario(disturbance="step"), Scenario(reference="multisine", disturbance="random"),
-                 Scenario(disturbance="none", sensors="rig", seed=3)]
+    scenarios = [
+        Scenario(disturbance="step"),
+        Scenario(reference="multisine", disturbance="random"),
+        Scenario(disturbance="none", sensors="rig", seed=3),
+    ]
     batch = simulate("rasmc", gains, scenarios)
     assert batch.rmse_N.shape == (16, 3)
     for i in range(16):
         for j, sc in enumerate(scenarios):
-            single = simulate("rasmc", gains[i:i + 1], [sc])
+            single = simulate("rasmc", gains[i : i + 1], [sc])
             for m in METRIC_NAMES + ("diverged",):
                 a, b = batch.metric(m)[i, j], single.metric(m)[0, 0]
                 assert a == pytest.approx(b, rel=1e-9, abs=1e-12), (m, i, j)
@@ -42,15 +49,18 @@ def test_batch_equals_loop_of_single_runs():
 
 def test_paper_pi_gains_reported_saturated_or_diverged():
     spec = get_controller("pi")
-    res = simulate(spec, spec.resolve("paper"), [Scenario(disturbance="step"), Scenario(disturbance="random")])
+    res = simulate(
+        spec, spec.resolve("paper"), [Scenario(disturbance="step"), Scenario(disturbance="random")]
+    )
     for m in METRIC_NAMES:
         assert np.all(np.isfinite(res.metric(m)))
     assert np.all(res.diverged | (res.saturation_fraction > 0.5))
 
 
 def test_divergence_is_flagged_not_raised():
-    g = get_controller("rasmc").resolve(None, dict(h=1e4, beta=1e7, c1=1e5, c2=1e5, k1_bar=1e8,
-                                                      k2_bar=1e5, eps1=1e-8, eps2=1e-14, eps3=1e4))
+    g = get_controller("rasmc").resolve(
+        None, dict(h=1e4, beta=1e7, c1=1e5, c2=1e5, k1_bar=1e8, k2_bar=1e5, eps1=1e-8, eps2=1e-14, eps3=1e4)
+    )
     res = simulate("rasmc", g, Scenario(disturbance="random"))
     summary = res.run_summary()
     assert all(np.isfinite(summary[m]) for m in METRIC_NAMES)
@@ -105,8 +115,9 @@ def test_abc_lyapunov_derivative_obeys_eq31(stable_gains):
 
     def z_at(x, th_hat, t):
         r = reference_signal(sc, np.array([t]))[:, 0]
-        z1, z2, _, a2 = abc_virtual_controls(x[0], x[1], x[2], 0.0, 0.0, *r, th_hat[0], 0.0,
-                                             g["k1"], g["k2"], s2, 1.0, KF, TH[0], TH[2])
+        z1, z2, _, a2 = abc_virtual_controls(
+            x[0], x[1], x[2], 0.0, 0.0, *r, th_hat[0], 0.0, g["k1"], g["k2"], s2, 1.0, KF, TH[0], TH[2]
+        )
         return np.array([z1, z2, s3 * (x[2] - a2[0])])
 
     checked = 0
@@ -124,8 +135,9 @@ def test_abc_lyapunov_derivative_obeys_eq31(stable_gains):
 
         vdot = (V(1) - V(-1)) / (2 * d)
         z = z_at(x, th_hat, t)
-        robust = (g["F3"] * abs(z[2]) + (g["F1"] * abs(z[0]) + g["F2"] * abs(z[1]))
-                  * z[2] ** 2 / (z[2] ** 2 + delta ** 2))
+        robust = g["F3"] * abs(z[2]) + (g["F1"] * abs(z[0]) + g["F2"] * abs(z[1])) * z[2] ** 2 / (
+            z[2] ** 2 + delta**2
+        )
         expected = -(g["k1"] * z[0] ** 2 + g["k2"] * z[1] ** 2 + g["k3"] * z[2] ** 2) - robust
         assert expected <= 0
         assert vdot == pytest.approx(expected, rel=1e-4, abs=1e-6 * (z @ z) * 300 + 1e-3), k

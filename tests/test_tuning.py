@@ -16,7 +16,11 @@ from ehfls_tune.tuning.spec import StudyError, load_study, load_study_file
 TINY = {
     "name": "tiny",
     "controller": "rasmc",
-    "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}, "k1_bar": {"low": 1e3, "high": 1e6}},
+    "tune": {
+        "h": {"low": 1, "high": 300},
+        "c1": {"low": 30, "high": 1000},
+        "k1_bar": {"low": 1e3, "high": 1e6},
+    },
     "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
     "scenarios": [{"disturbance": "step"}, {"disturbance": "random", "reference": "multisine"}],
     "duration_s": 0.5,
@@ -33,13 +37,26 @@ def write(tmp_path, doc, name="study.yaml"):
 
 
 def test_end_to_end_outputs_and_resimulation(tmp_path):
-    doc = dict(TINY, objectives=[{"metric": "rmse", "aggregate": "mean"},
-                                 {"metric": "chattering_energy", "aggregate": "worst"}],
-               optimizer={"sampler": "nsga2", "n_trials": 12, "batch_size": 6, "seed": 1})
+    doc = dict(
+        TINY,
+        objectives=[
+            {"metric": "rmse", "aggregate": "mean"},
+            {"metric": "chattering_energy", "aggregate": "worst"},
+        ],
+        optimizer={"sampler": "nsga2", "n_trials": 12, "batch_size": 6, "seed": 1},
+    )
     r = run_study(write(tmp_path, doc), results_root=tmp_path / "res", progress=False)
     out = r.results_dir
-    for f in ("trials.csv", "pareto.csv", "best.yaml", "summary.md", "pareto.png", "convergence.png",
-              "best_traces.png", "study.db"):
+    for f in (
+        "trials.csv",
+        "pareto.csv",
+        "best.yaml",
+        "summary.md",
+        "pareto.png",
+        "convergence.png",
+        "best_traces.png",
+        "study.db",
+    ):
         assert (out / f).is_file(), f
     df = pd.read_csv(out / "trials.csv")
     assert len(df) == 12 and set(df.state) == {"COMPLETE"}
@@ -62,9 +79,11 @@ def test_resume_continues_without_recomputing(tmp_path):
     run_study(p, n_trials=8, results_root=tmp_path / "res", progress=False)
     second = pd.read_csv(tmp_path / "res" / "tiny" / "trials.csv")
     assert (second.state == "COMPLETE").sum() == 8
-    pd.testing.assert_frame_equal(first.drop(columns=["duration_s"]),
-                                  second.iloc[:4].drop(columns=["duration_s"]).reset_index(drop=True),
-                                  check_dtype=False)
+    pd.testing.assert_frame_equal(
+        first.drop(columns=["duration_s"]),
+        second.iloc[:4].drop(columns=["duration_s"]).reset_index(drop=True),
+        check_dtype=False,
+    )
     # the same total again adds nothing
     r = run_study(p, n_trials=8, results_root=tmp_path / "res", progress=False)
     assert r.n_new == 0
@@ -76,8 +95,20 @@ def test_changed_problem_is_refused_unless_new_name(tmp_path):
     write(tmp_path, dict(TINY, duration_s=0.4))
     res = CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"])
     assert res.exit_code == 2 and "another problem definition" in res.output and "--study-name" in res.output
-    res = CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet",
-                                    "--study-name", "tiny2", "--n-trials", "4"])
+    res = CliRunner().invoke(
+        main,
+        [
+            "run",
+            str(p),
+            "--results-dir",
+            str(tmp_path / "res"),
+            "--quiet",
+            "--study-name",
+            "tiny2",
+            "--n-trials",
+            "4",
+        ],
+    )
     assert res.exit_code == 0, res.output
     # the budget and seed are not part of the problem: changing them resumes
     write(tmp_path, dict(TINY, optimizer=dict(TINY["optimizer"], n_trials=6, seed=9)))
@@ -89,15 +120,23 @@ def test_seeded_runs_are_reproducible(tmp_path):
     b = run_study(write(tmp_path, TINY), results_root=tmp_path / "b", progress=False)
     da = pd.read_csv(a.results_dir / "trials.csv")
     db = pd.read_csv(b.results_dir / "trials.csv")
-    pd.testing.assert_frame_equal(da[["h", "c1", "k1_bar", "rmse_mean"]], db[["h", "c1", "k1_bar", "rmse_mean"]])
+    pd.testing.assert_frame_equal(
+        da[["h", "c1", "k1_bar", "rmse_mean"]], db[["h", "c1", "k1_bar", "rmse_mean"]]
+    )
 
 
 @pytest.mark.parametrize("sampler", ["cmaes", "random", "tpe"])
 def test_samplers_run_and_diverged_candidates_are_infeasible_not_errors(tmp_path, sampler):
-    doc = dict(TINY, tune={"h": {"low": 1, "high": 1e4}, "c1": {"low": 30, "high": 1e5},
-                           "k1_bar": {"low": 1e3, "high": 1e8}},
-               fixed=dict(TINY["fixed"], eps3=1e3),
-               optimizer={"sampler": sampler, "n_trials": 8, "batch_size": 8, "seed": 0})
+    doc = dict(
+        TINY,
+        tune={
+            "h": {"low": 1, "high": 1e4},
+            "c1": {"low": 30, "high": 1e5},
+            "k1_bar": {"low": 1e3, "high": 1e8},
+        },
+        fixed=dict(TINY["fixed"], eps3=1e3),
+        optimizer={"sampler": sampler, "n_trials": 8, "batch_size": 8, "seed": 0},
+    )
     r = run_study(write(tmp_path, doc), results_root=tmp_path / "res", progress=False)
     df = pd.read_csv(r.results_dir / "trials.csv")
     assert (df.state == "COMPLETE").all()
@@ -112,19 +151,25 @@ def test_aggregates():
     assert aggregate(v, "cvar", 0.9)[0] == 10.0
 
 
-@pytest.mark.parametrize("patch, needle", [
-    ({"controler": "rasmc"}, "controler: unknown key"),
-    ({"controller": "pid"}, "controller: got 'pid'; allowed"),
-    ({"tune": {"hh": None}}, "unknown gain 'hh'"),
-    ({"duration_s": -1}, "duration_s: Input should be greater than or equal to 0.01"),
-    ({"optimizer": {"sampler": "grid"}}, "optimizer.sampler: got 'grid'; allowed"),
-    ({"optimizer": {"n_trials": 0}}, "optimizer.n_trials"),
-    ({"objectives": [{"metric": "rmse", "aggregate": "median"}]}, "objectives.0.aggregate"),
-    ({"scenarios": [{"disturbance": "quake"}]}, "scenarios.0.disturbance: got 'quake'"),
-    ({"tune": {"h": {"low": 10, "high": 1}}, "fixed": dict(TINY["fixed"], c1=1.0, k1_bar=1.0)}, "low=10 must be < high=1"),
-    ({"fixed": {"beta": 1.0}}, "gains neither tuned nor fixed"),
-    ({"constraints": [{"type": "saturation_fraction"}]}, "needs 'max'"),
-])
+@pytest.mark.parametrize(
+    "patch, needle",
+    [
+        ({"controler": "rasmc"}, "controler: unknown key"),
+        ({"controller": "pid"}, "controller: got 'pid'; allowed"),
+        ({"tune": {"hh": None}}, "unknown gain 'hh'"),
+        ({"duration_s": -1}, "duration_s: Input should be greater than or equal to 0.01"),
+        ({"optimizer": {"sampler": "grid"}}, "optimizer.sampler: got 'grid'; allowed"),
+        ({"optimizer": {"n_trials": 0}}, "optimizer.n_trials"),
+        ({"objectives": [{"metric": "rmse", "aggregate": "median"}]}, "objectives.0.aggregate"),
+        ({"scenarios": [{"disturbance": "quake"}]}, "scenarios.0.disturbance: got 'quake'"),
+        (
+            {"tune": {"h": {"low": 10, "high": 1}}, "fixed": dict(TINY["fixed"], c1=1.0, k1_bar=1.0)},
+            "low=10 must be < high=1",
+        ),
+        ({"fixed": {"beta": 1.0}}, "gains neither tuned nor fixed"),
+        ({"constraints": [{"type": "saturation_fraction"}]}, "needs 'max'"),
+    ],
+)
 def test_bad_study_files_name_file_and_key(tmp_path, patch, needle):
     p = write(tmp_path, {**TINY, **patch})
     with pytest.raises(StudyError) as exc:
@@ -141,11 +186,20 @@ def test_committed_studies_load():
 
 
 def test_comparison_study_tunes_each_controller(tmp_path):
-    doc = {"name": "cmp", "controllers": {
-               "pi": {"tune": ["kp", "ki"]},
-               "rasmc": {"tune": {"h": {"low": 1, "high": 100}}, "fixed": TINY["fixed"] | {"c1": 300.0, "k1_bar": 9e4}}},
-           "scenarios": [{"disturbance": "step"}], "duration_s": 0.3,
-           "objectives": [{"metric": "rmse"}], "optimizer": {"n_trials": 4, "batch_size": 4}}
+    doc = {
+        "name": "cmp",
+        "controllers": {
+            "pi": {"tune": ["kp", "ki"]},
+            "rasmc": {
+                "tune": {"h": {"low": 1, "high": 100}},
+                "fixed": TINY["fixed"] | {"c1": 300.0, "k1_bar": 9e4},
+            },
+        },
+        "scenarios": [{"disturbance": "step"}],
+        "duration_s": 0.3,
+        "objectives": [{"metric": "rmse"}],
+        "optimizer": {"n_trials": 4, "batch_size": 4},
+    }
     r = run_study(write(tmp_path, doc), results_root=tmp_path / "res", progress=False)
     table = pd.read_csv(tmp_path / "res" / "cmp" / "comparison.csv")
     assert set(table.controller) == {"pi", "rasmc"}

@@ -25,32 +25,30 @@ import time
 
 import numpy as np
 
-__all__ = ["build", "run", "run_numpy", "sine_step_scenario", "random_gains",
-           "validation_gains"]
+__all__ = ["build", "run", "run_numpy", "sine_step_scenario", "random_gains", "validation_gains"]
 
 SRC = pathlib.Path(__file__).with_name("rasmc_ref.c")
 CACHE_DIR = pathlib.Path.home() / ".cache" / "ehfls_tune" / "c_reference"
 # -ffp-contract=off: no FMA contraction, so results match numpy/numba to
 # rounding.  -fno-math-errno: lets sqrt() vectorise; every argument is >= 0.
-CFLAGS = ["-O3", "-march=native", "-fopenmp", "-ffp-contract=off",
-          "-fno-math-errno", "-shared", "-fPIC"]
+CFLAGS = ["-O3", "-march=native", "-fopenmp", "-ffp-contract=off", "-fno-math-errno", "-shared", "-fPIC"]
 
 # ---------------------------------------------------------------------------
 # Model constants (must equal the #defines in rasmc_ref.c)
 # ---------------------------------------------------------------------------
-BETA_E = 1e9            # Pa
-VT = 3.8e-4             # m^3
-AP = 1.88e-3            # m^2
-MP = 530.0              # kg
-BP = 7000.0             # N s/m
-KF = 1.9e7              # N/m
-UMAX = 10.0             # V
-QR = 38.0 / 60000.0     # m^3/s
-DPR = 7e6               # Pa
-CIP = 6.9e-13           # m^3/(s Pa)
-PS = 9e6                # Pa
-TS = 1e-3               # s
-OMEGA_D = 100.0         # rad/s
+BETA_E = 1e9  # Pa
+VT = 3.8e-4  # m^3
+AP = 1.88e-3  # m^2
+MP = 530.0  # kg
+BP = 7000.0  # N s/m
+KF = 1.9e7  # N/m
+UMAX = 10.0  # V
+QR = 38.0 / 60000.0  # m^3/s
+DPR = 7e6  # Pa
+CIP = 6.9e-13  # m^3/(s Pa)
+PS = 9e6  # Pa
+TS = 1e-3  # s
+OMEGA_D = 100.0  # rad/s
 
 TH1 = AP / MP
 TH2 = BP / MP
@@ -86,14 +84,16 @@ def build() -> pathlib.Path:
         raise RuntimeError(
             "benchmarks.c_reference: no C compiler found ('gcc' not on PATH, "
             "or $CC not found). Install gcc (with OpenMP) to build the C "
-            "reference simulator.")
+            "reference simulator."
+        )
     CACHE_DIR.mkdir(parents=True, exist_ok=True)
     tmp = out.with_suffix(f".{os.getpid()}.tmp")
     cmd = [gcc, *CFLAGS, str(SRC), "-o", str(tmp), "-lm"]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
-        raise RuntimeError("benchmarks.c_reference: compilation failed:\n"
-                           + " ".join(cmd) + "\n" + proc.stderr)
+        raise RuntimeError(
+            "benchmarks.c_reference: compilation failed:\n" + " ".join(cmd) + "\n" + proc.stderr
+        )
     os.replace(tmp, out)  # atomic, safe against concurrent builds
     return out
 
@@ -105,8 +105,7 @@ def _load() -> ctypes.CDLL:
         dp = ctypes.POINTER(ctypes.c_double)
         ci = ctypes.c_int
         lib.rasmc_ref_run.restype = ci
-        lib.rasmc_ref_run.argtypes = [ci, dp, ci, dp, dp, ci, ci,
-                                      dp, dp, dp, dp, dp]
+        lib.rasmc_ref_run.argtypes = [ci, dp, ci, dp, dp, ci, ci, dp, dp, dp, dp, dp]
         lib.rasmc_ref_lanes.restype = ci
         lib.rasmc_ref_lanes.argtypes = [ci]
         _LIB = lib
@@ -133,8 +132,9 @@ def _check_inputs(gains, ref, xc):
 # ---------------------------------------------------------------------------
 # C entry point
 # ---------------------------------------------------------------------------
-def run(gains: np.ndarray, ref: np.ndarray, xc: np.ndarray,
-        n_sub: int = 10, n_threads: int = 2) -> dict[str, np.ndarray]:
+def run(
+    gains: np.ndarray, ref: np.ndarray, xc: np.ndarray, n_sub: int = 10, n_threads: int = 2
+) -> dict[str, np.ndarray]:
     """Simulate every gain set with the C reference.
 
     gains: (n, 9) = (h, beta, c1, c2, k1b, k2b, eps1, eps2, eps3)
@@ -147,13 +147,21 @@ def run(gains: np.ndarray, ref: np.ndarray, xc: np.ndarray,
     gains, ref, xc = _check_inputs(gains, ref, xc)
     lib = _load()
     n, N = gains.shape[0], ref.shape[1]
-    out = {k: np.empty(n) for k in ("rmse", "peak", "chatter", "satfrac",
-                                    "diverged")}
-    rc = lib.rasmc_ref_run(n, _ptr(gains), N, _ptr(ref), _ptr(xc),
-                           int(n_sub), int(n_threads),
-                           _ptr(out["rmse"]), _ptr(out["peak"]),
-                           _ptr(out["chatter"]), _ptr(out["satfrac"]),
-                           _ptr(out["diverged"]))
+    out = {k: np.empty(n) for k in ("rmse", "peak", "chatter", "satfrac", "diverged")}
+    rc = lib.rasmc_ref_run(
+        n,
+        _ptr(gains),
+        N,
+        _ptr(ref),
+        _ptr(xc),
+        int(n_sub),
+        int(n_threads),
+        _ptr(out["rmse"]),
+        _ptr(out["peak"]),
+        _ptr(out["chatter"]),
+        _ptr(out["satfrac"]),
+        _ptr(out["diverged"]),
+    )
     if rc != 0:
         raise ValueError(f"rasmc_ref_run rejected its arguments (rc={rc})")
     out["diverged"] = out["diverged"] != 0.0
@@ -185,8 +193,7 @@ def _finite_ok(x1, x2, x3, xd, vd, Y1, Y2, Y3, lim):
     return ok
 
 
-def run_numpy(gains: np.ndarray, ref: np.ndarray, xc: np.ndarray,
-              n_sub: int = 10) -> dict[str, np.ndarray]:
+def run_numpy(gains: np.ndarray, ref: np.ndarray, xc: np.ndarray, n_sub: int = 10) -> dict[str, np.ndarray]:
     """Same algorithm and outputs as :func:`run`, in numpy (for checking)."""
     gains, ref, xc = _check_inputs(gains, ref, xc)
     with np.errstate(all="ignore"):  # overflow/NaN are legitimate here
@@ -251,20 +258,21 @@ def _run_numpy(gains, ref, xc, n_sub):
         e1d = KF * (x2 + vd) - dFr
         e1dd = KF * (a + add) - ddFr
         sigma = e1dd + a1 * e1d + a0 * e1
-        f = (KF * (TH1 * (-TH4 * x2 - TH5 * x3) - TH2 * a
-                   - TH3 * KF * (x2 + vd))
-             - dddFr + a1 * e1dd + a0 * e1d)
-        QLc = (-h * (sigma + beta * _sgn(sigma)) - f
-               - (kap1 * Y1 + kap2 * Y2 + kap3 * Y3)) / k0
+        f = (
+            KF * (TH1 * (-TH4 * x2 - TH5 * x3) - TH2 * a - TH3 * KF * (x2 + vd))
+            - dddFr
+            + a1 * e1dd
+            + a0 * e1d
+        )
+        QLc = (-h * (sigma + beta * _sgn(sigma)) - f - (kap1 * Y1 + kap2 * Y2 + kap3 * Y3)) / k0
         Y1 = Y1 + gy1 * sigma
         Y2 = Y2 + gy2 * sigma
         Y3 = Y3 + gy3 * sigma
         p = PS - _sgn(QLc) * x3
         den = QR * np.sqrt(np.where(p > PMIN, p, PMIN) / DPR)
         ucmd = UMAX * QLc / den
-        sat += (alive & (np.abs(ucmd) >= UMAX))
-        u = np.where(ucmd > UMAX, UMAX,
-                     np.where(ucmd < -UMAX, -UMAX, ucmd))
+        sat += alive & (np.abs(ucmd) >= UMAX)
+        u = np.where(ucmd > UMAX, UMAX, np.where(ucmd < -UMAX, -UMAX, ucmd))
         u = np.where(alive, u, 0.0)
         if k >= 1:
             du = u - up
@@ -275,20 +283,43 @@ def _run_numpy(gains, ref, xc, n_sub):
         su = _sgn(u)
         for _ in range(n_sub):
             k1 = _rhs(x1, x2, x3, xd, vd, qu, su, xck)
-            k2 = _rhs(x1 + hh * k1[0], x2 + hh * k1[1], x3 + hh * k1[2],
-                      xd + hh * k1[3], vd + hh * k1[4], qu, su, xck)
-            k3 = _rhs(x1 + hh * k2[0], x2 + hh * k2[1], x3 + hh * k2[2],
-                      xd + hh * k2[3], vd + hh * k2[4], qu, su, xck)
-            k4 = _rhs(x1 + hs * k3[0], x2 + hs * k3[1], x3 + hs * k3[2],
-                      xd + hs * k3[3], vd + hs * k3[4], qu, su, xck)
+            k2 = _rhs(
+                x1 + hh * k1[0],
+                x2 + hh * k1[1],
+                x3 + hh * k1[2],
+                xd + hh * k1[3],
+                vd + hh * k1[4],
+                qu,
+                su,
+                xck,
+            )
+            k3 = _rhs(
+                x1 + hh * k2[0],
+                x2 + hh * k2[1],
+                x3 + hh * k2[2],
+                xd + hh * k2[3],
+                vd + hh * k2[4],
+                qu,
+                su,
+                xck,
+            )
+            k4 = _rhs(
+                x1 + hs * k3[0],
+                x2 + hs * k3[1],
+                x3 + hs * k3[2],
+                xd + hs * k3[3],
+                vd + hs * k3[4],
+                qu,
+                su,
+                xck,
+            )
             x1, x2, x3, xd, vd = (
                 x + h6 * (a_ + 2.0 * b_ + 2.0 * c_ + d_)
-                for x, a_, b_, c_, d_ in zip((x1, x2, x3, xd, vd),
-                                             k1, k2, k3, k4))
+                for x, a_, b_, c_, d_ in zip((x1, x2, x3, xd, vd), k1, k2, k3, k4)
+            )
 
     ok = _finite_ok(x1, x2, x3, xd, vd, Y1, Y2, Y3, lim)
-    return {"rmse": np.sqrt(se / N), "peak": pk, "chatter": ch,
-            "satfrac": sat / N, "diverged": dead | ~ok}
+    return {"rmse": np.sqrt(se / N), "peak": pk, "chatter": ch, "satfrac": sat / N, "diverged": dead | ~ok}
 
 
 # ---------------------------------------------------------------------------
@@ -299,10 +330,14 @@ def sine_step_scenario(N: int = 2000) -> tuple[np.ndarray, np.ndarray]:
     and disturbance 'step' (xc = 0.5 mm square wave at 2 Hz)."""
     t = np.arange(N) * TS
     w = 2.0 * np.pi * 2.0
-    ref = np.stack([5000.0 + 5000.0 * np.sin(w * t),
-                    5000.0 * w * np.cos(w * t),
-                    -5000.0 * w ** 2 * np.sin(w * t),
-                    -5000.0 * w ** 3 * np.cos(w * t)])
+    ref = np.stack(
+        [
+            5000.0 + 5000.0 * np.sin(w * t),
+            5000.0 * w * np.cos(w * t),
+            -5000.0 * w**2 * np.sin(w * t),
+            -5000.0 * w**3 * np.cos(w * t),
+        ]
+    )
     xc = 0.5e-3 * (1.0 + np.sign(np.sin(w * t))) / 2.0
     return ref, xc
 
@@ -342,43 +377,41 @@ def _main() -> None:
     rng = np.random.default_rng(12345)
     g = validation_gains(rng)
     lib = _load()
-    print(f"library: {build()}  (lane blocks: {lib.rasmc_ref_lanes(0)} / "
-          f"{lib.rasmc_ref_lanes(1)} doubles)")
+    print(f"library: {build()}  (lane blocks: {lib.rasmc_ref_lanes(0)} / {lib.rasmc_ref_lanes(1)} doubles)")
 
     rc, rn = run(g, ref, xc), run_numpy(g, ref, xc)
     print("\nC vs numpy, 16 gain sets (12-15: eps forced out of range):")
-    print(f"{'i':>2} {'rmse_C [N]':>14} {'rmse_np [N]':>14} {'rel':>8} "
-          f"{'peak_C [N]':>11} {'chatter':>9} {'satfrac':>7} div")
+    print(
+        f"{'i':>2} {'rmse_C [N]':>14} {'rmse_np [N]':>14} {'rel':>8} "
+        f"{'peak_C [N]':>11} {'chatter':>9} {'satfrac':>7} div"
+    )
     for i in range(len(g)):
-        rel = abs(rc["rmse"][i] - rn["rmse"][i]) / max(abs(rn["rmse"][i]),
-                                                       1e-300)
-        print(f"{i:2d} {rc['rmse'][i]:14.6f} {rn['rmse'][i]:14.6f} {rel:8.1e} "
-              f"{rc['peak'][i]:11.3f} {rc['chatter'][i]:9.3g} "
-              f"{rc['satfrac'][i]:7.4f} {int(rc['diverged'][i])}")
+        rel = abs(rc["rmse"][i] - rn["rmse"][i]) / max(abs(rn["rmse"][i]), 1e-300)
+        print(
+            f"{i:2d} {rc['rmse'][i]:14.6f} {rn['rmse'][i]:14.6f} {rel:8.1e} "
+            f"{rc['peak'][i]:11.3f} {rc['chatter'][i]:9.3g} "
+            f"{rc['satfrac'][i]:7.4f} {int(rc['diverged'][i])}"
+        )
     worst = 0.0
     for key in ("rmse", "peak", "chatter", "satfrac"):
         d = np.abs(rc[key] - rn[key]) / np.maximum(np.abs(rn[key]), 1e-300)
         worst = max(worst, d.max())
         print(f"max rel diff {key:8s}: {d.max():.2e}")
     same_div = bool(np.all(rc["diverged"] == rn["diverged"]))
-    print(f"diverged flags equal: {same_div} "
-          f"({int(rc['diverged'].sum())}/16 diverged)")
+    print(f"diverged flags equal: {same_div} ({int(rc['diverged'].sum())}/16 diverged)")
     ok = worst <= 1e-9 and same_div
     print("CROSS-CHECK", "PASS" if ok else "FAIL", "(tolerance 1e-9 relative)")
 
     T_sim = ref.shape[1] * TS
-    print(f"\nThroughput = n_runs * {T_sim:g} s / wall s, 2 threads "
-          "(best of repeats, after warm-up):")
+    print(f"\nThroughput = n_runs * {T_sim:g} s / wall s, 2 threads (best of repeats, after warm-up):")
     big = random_gains(8192, rng)
     run(big[:64], ref, xc)  # warm-up (library load, thread pool)
     for n in (1, 64, 1024, 8192):
         reps = 3 if n >= 1024 else 10
         dt = _best_time(lambda: run(big[:n], ref, xc, n_threads=2), reps)  # noqa: B023 - called at once
-        print(f"  C     batch {n:5d}: {n * T_sim / dt:10.4g} sim-s/s "
-              f"({dt * 1e3:9.2f} ms per batch)")
+        print(f"  C     batch {n:5d}: {n * T_sim / dt:10.4g} sim-s/s ({dt * 1e3:9.2f} ms per batch)")
     dt = _best_time(lambda: run_numpy(big[:1024], ref, xc), 1)
-    print(f"  numpy batch  1024: {1024 * T_sim / dt:10.4g} sim-s/s "
-          f"({dt * 1e3:9.2f} ms per batch)")
+    print(f"  numpy batch  1024: {1024 * T_sim / dt:10.4g} sim-s/s ({dt * 1e3:9.2f} ms per batch)")
     if not ok:
         raise SystemExit(1)
 

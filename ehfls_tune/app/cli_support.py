@@ -18,8 +18,10 @@ class UserError(click.ClickException):
     exit_code = 2
 
     def show(self, file=None) -> None:  # noqa: D102 - one line, no "Error:" banner noise
-        line = "".join(repr(c)[1:-1] if len(c.splitlines()) != 1 or c.splitlines()[0] != c else c
-                       for c in self.format_message())   # line breaks inside keys or values escaped
+        line = "".join(
+            repr(c)[1:-1] if len(c.splitlines()) != 1 or c.splitlines()[0] != c else c
+            for c in self.format_message()
+        )  # line breaks inside keys or values escaped
         click.echo(f"ehfls-tune: error: {line}", err=True)
 
 
@@ -54,15 +56,20 @@ LARGE_OUTPUT_BYTES = 50_000_000
 
 def _announce(path):
     """Callback printing an output's estimated size on stderr when it is large."""
+
     def say(size: int) -> None:
         if size > LARGE_OUTPUT_BYTES:
             click.echo(f"writing {path}: about {size / 1e6:.0f} MB", err=True)
+
     return say
 
 
 def _abandoned() -> None:
-    click.echo("ehfls-tune: interrupted twice: abandoned the batch in progress (its trials are marked FAIL); "
-               "finished trials are kept in the storage — rerun to continue", err=True)
+    click.echo(
+        "ehfls-tune: interrupted twice: abandoned the batch in progress (its trials are marked FAIL); "
+        "finished trials are kept in the storage — rerun to continue",
+        err=True,
+    )
     sys.exit(130)
 
 
@@ -75,8 +82,18 @@ def _study_errors() -> tuple[type[Exception], ...]:
     from ..tuning.storage import StorageError
     from ..tuning.study import StorageLost, StudyMismatch
 
-    return (StudyError, StudyMismatch, GainError, ScenarioError, WorkerError, StorageLost, StorageError, FolderError,
-            InputError, OutputError)
+    return (
+        StudyError,
+        StudyMismatch,
+        GainError,
+        ScenarioError,
+        WorkerError,
+        StorageLost,
+        StorageError,
+        FolderError,
+        InputError,
+        OutputError,
+    )
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

@@ -24,19 +24,22 @@ from .cli_support import UserError, _parse_assignments, _parse_gains
 @click.option("--force", is_flag=True, help="export despite violations (written into the file)")
 def export(results_folder, trial, pick_best, knee, output, fmt, force):
     """Export a trial's gains for the rig controller (YAML, MATLAB script or C header)."""
-    from ..rig.export import ExportError, export as do_export
+    from ..rig.export import ExportError
+    from ..rig.export import export as do_export
 
     if sum([trial is not None, pick_best, knee]) > 1:
         raise UserError("give at most one of --trial N, --best, --knee")
-    check_writable_target(output, "export")    # before the certificates are computed
+    check_writable_target(output, "export")  # before the certificates are computed
     try:
         doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
     except (ExportError, GainError, ScenarioError) as exc:
         raise UserError(str(exc)) from None
     viol = doc["certificates"]["violations"]
-    click.echo(f"wrote {output} ({fmt}): {doc['controller']} trial {doc['provenance']['trial']} of "
-               f"{doc['provenance']['study']}, {doc['checksum'][:19]}…"
-               + (f"; FORCED with {len(viol)} violation(s)" if viol else ""))
+    click.echo(
+        f"wrote {output} ({fmt}): {doc['controller']} trial {doc['provenance']['trial']} of "
+        f"{doc['provenance']['study']}, {doc['checksum'][:19]}…"
+        + (f"; FORCED with {len(viol)} violation(s)" if viol else "")
+    )
 
 
 @click.command()
@@ -46,8 +49,13 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
 @click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE")
 @click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
-@click.option("--code", "code_dir", default=None, metavar="DIR",
-              help="with FILE: also compare the law hash and options of generated code in DIR")
+@click.option(
+    "--code",
+    "code_dir",
+    default=None,
+    metavar="DIR",
+    help="with FILE: also compare the law hash and options of generated code in DIR",
+)
 def check(gain_file, controller, preset, gain_items, option_items, as_json, code_dir):
     """Stability certificates of a gain set, or validate + re-check an exported FILE.yaml.
 
@@ -61,10 +69,20 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
         from ..rig.gainfile import GainFileError
 
         if controller or preset or gain_items or option_items:
-            given = [f for f, v in (("--controller", controller), ("--preset", preset), ("--gain", gain_items),
-                                    ("--option", option_items)) if v]
-            raise UserError(f"{gain_file}: give either FILE.yaml or --controller/--preset/--gain/--option, "
-                            f"not both (got {', '.join(given)}); the file holds its own gains and options")
+            given = [
+                f
+                for f, v in (
+                    ("--controller", controller),
+                    ("--preset", preset),
+                    ("--gain", gain_items),
+                    ("--option", option_items),
+                )
+                if v
+            ]
+            raise UserError(
+                f"{gain_file}: give either FILE.yaml or --controller/--preset/--gain/--option, "
+                f"not both (got {', '.join(given)}); the file holds its own gains and options"
+            )
         try:
             rep = check_file(gain_file, code_dir)
         except (GainFileError, CodeStampError) as exc:
@@ -74,17 +92,32 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
         else:
             click.echo(f"{gain_file}: schema and checksum ok ({rep['controller']})")
             if not rep["provenance_checksummed"]:
-                click.echo("  note: schema 1 file — its provenance is not covered by the checksum; "
-                           "re-export it for a schema 2 file")
+                click.echo(
+                    "  note: schema 1 file — its provenance is not covered by the checksum; "
+                    "re-export it for a schema 2 file"
+                )
             click.echo("  recorded objective values: " + ("reproduce" if rep["reproduces"] else "DRIFT"))
             for d in rep["drift"]:
-                click.echo(f"    {d['metric']} on {d['scenario']}: recorded {d['recorded']:.6g}, now {d['now']}")
-            click.echo("  certificates: " + ("hold" if not rep["certificate_problems"]
-                                             else "FAIL — " + "; ".join(rep["certificate_problems"])))
+                click.echo(
+                    f"    {d['metric']} on {d['scenario']}: recorded {d['recorded']:.6g}, now {d['now']}"
+                )
+            click.echo(
+                "  certificates: "
+                + (
+                    "hold"
+                    if not rep["certificate_problems"]
+                    else "FAIL — " + "; ".join(rep["certificate_problems"])
+                )
+            )
             if "code" in rep:
-                click.echo(f"  generated code {rep['code']['header']}: "
-                           + ("law hash and options match" if rep["code"]["matches"]
-                              else "MISMATCH — " + "; ".join(rep["code"]["problems"])))
+                click.echo(
+                    f"  generated code {rep['code']['header']}: "
+                    + (
+                        "law hash and options match"
+                        if rep["code"]["matches"]
+                        else "MISMATCH — " + "; ".join(rep["code"]["problems"])
+                    )
+                )
         sys.exit(0 if rep["ok"] else 1)
     if controller is None:
         raise UserError("give FILE.yaml or --controller; allowed controllers: pi, abc, rasmc")
@@ -104,26 +137,42 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
         sys.exit(0 if rep["sampled_data_certified"] and rep.get("q_positive_definite") is not False else 1)
     click.echo(f"controller {controller}: " + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
     if spec.normalised:
-        click.echo("  normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items()))
+        click.echo(
+            "  normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items())
+        )
     if rep.get("q_margin") is not None:
-        click.echo(f"  Q margin  eig {rep['q_margin']:.6g}   LMI {rep['q_margin_lmi']:.6g}   "
-                   f"positive definite: {'yes' if rep['q_positive_definite'] else 'NO'}")
-    click.echo(f"  sampled-data (1 kHz, ZOH) spectral radius max {rep['spectral_radius_max']:.6g} — "
-               + ("certified" if rep["sampled_data_certified"]
-                  else f"NOT certified ({rep.get('reason') or 'worst ' + str(rep.get('worst_vertex'))})"))
+        click.echo(
+            f"  Q margin  eig {rep['q_margin']:.6g}   LMI {rep['q_margin_lmi']:.6g}   "
+            f"positive definite: {'yes' if rep['q_positive_definite'] else 'NO'}"
+        )
+    click.echo(
+        f"  sampled-data (1 kHz, ZOH) spectral radius max {rep['spectral_radius_max']:.6g} — "
+        + (
+            "certified"
+            if rep["sampled_data_certified"]
+            else f"NOT certified ({rep.get('reason') or 'worst ' + str(rep.get('worst_vertex'))})"
+        )
+    )
     if rep.get("neutral_modes"):
         click.echo(f"  neutral modes (adaptive integrators outside the loop): {rep['neutral_modes']}")
     if rep.get("lmi_certified") is not None:
-        click.echo("  common quadratic Lyapunov function over the vertices: "
-                   + (f"found (rate {rep.get('rho_lmi'):.6g})" if rep["lmi_certified"] else "not found"))
+        click.echo(
+            "  common quadratic Lyapunov function over the vertices: "
+            + (f"found (rate {rep.get('rho_lmi'):.6g})" if rep["lmi_certified"] else "not found")
+        )
     ok = rep["sampled_data_certified"] and (rep.get("q_positive_definite") is not False)
     sys.exit(0 if ok else 1)
 
 
 @click.command()
 @click.option("--controller", required=True, help="pi, abc or rasmc")
-@click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE",
-              help="controller option, e.g. scaling=paper (ABC)")
+@click.option(
+    "--option",
+    "option_items",
+    multiple=True,
+    metavar="NAME=VALUE",
+    help="controller option, e.g. scaling=paper (ABC)",
+)
 @click.option("-o", "--output", "out_dir", required=True, metavar="DIR", help="folder for the .h and .c")
 def codegen(controller, option_items, out_dir):
     """Write the controller law as C99 (ehfls_NAME.h, ehfls_NAME.c) for the rig's real-time loop."""
@@ -135,8 +184,11 @@ def codegen(controller, option_items, out_dir):
     except (GainError, CodegenError, OutputError) as exc:
         raise UserError(str(exc)) from None
     opts = ", ".join(f"{k}={v}" for k, v in code.options.items())
-    click.echo(f"wrote {paths[0]} and {paths[1]}: {code.controller}" + (f" ({opts})" if opts else "")
-               + f", {code.n_instructions} instructions, law {code.law_hash[:19]}…")
+    click.echo(
+        f"wrote {paths[0]} and {paths[1]}: {code.controller}"
+        + (f" ({opts})" if opts else "")
+        + f", {code.n_instructions} instructions, law {code.law_hash[:19]}…"
+    )
 
 
 #: the commands of this module, registered on ``ehfls-tune`` by cli.py

@@ -20,8 +20,13 @@ from .cli_support import UserError, _announce, _number, _parse_assignments, _par
 @click.option("--preset", default=None, help="gain preset, e.g. 'paper'")
 @click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE", help="override one gain")
 @click.option("--gains", "gains_file", default=None, metavar="FILE.yaml", help="exported gain file")
-@click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE",
-              help="controller option, e.g. scaling=paper (ABC)")
+@click.option(
+    "--option",
+    "option_items",
+    multiple=True,
+    metavar="NAME=VALUE",
+    help="controller option, e.g. scaling=paper (ABC)",
+)
 @click.option("--reference", default="sine", help="sine, multisine or file")
 @click.option("--reference-file", default=None, help="CSV with columns t, F_ref")
 @click.option("--disturbance", default="none", help=f"{', '.join(DISTURBANCES)}")
@@ -33,10 +38,32 @@ from .cli_support import UserError, _announce, _number, _parse_assignments, _par
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
 @click.option("--plot", default=None, metavar="FILE.png", help="draw force, error and valve voltage")
 @click.option("--trace", default=None, metavar="FILE.csv", help="write the time traces (a valid rig log)")
-@click.option("--plant", "plant_file", default=None, metavar="PLANT.yaml",
-              help="simulated plant from a plant file (calibrate --plant-out)")
-def simulate(controller, preset, gain_items, gains_file, option_items, reference, reference_file,
-             disturbance, disturbance_file, sensors, duration, n_sub, seed, as_json, plot, trace, plant_file):
+@click.option(
+    "--plant",
+    "plant_file",
+    default=None,
+    metavar="PLANT.yaml",
+    help="simulated plant from a plant file (calibrate --plant-out)",
+)
+def simulate(
+    controller,
+    preset,
+    gain_items,
+    gains_file,
+    option_items,
+    reference,
+    reference_file,
+    disturbance,
+    disturbance_file,
+    sensors,
+    duration,
+    n_sub,
+    seed,
+    as_json,
+    plot,
+    trace,
+    plant_file,
+):
     """Simulate one controller on one scenario and print its metrics.
 
     Exit status: 0 the run stayed bounded, 1 it diverged (text, JSON and plot title say
@@ -52,6 +79,7 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         check_writable_target(trace, "trace")
     if plot:
         from ..report.figures import figure_format
+
         check_writable_target(plot, "figure")
         figure_format(plot)
     loaded = None
@@ -60,8 +88,9 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         if gains_file is not None:
             loaded = load_gain_file(gains_file)
             if controller is not None and controller != loaded.controller:
-                raise UserError(f"{gains_file}: holds gains for {loaded.controller!r}, "
-                                f"not --controller {controller!r}")
+                raise UserError(
+                    f"{gains_file}: holds gains for {loaded.controller!r}, not --controller {controller!r}"
+                )
             controller = loaded.controller
             base = dict(loaded.gains)
             options = {**loaded.options, **options}
@@ -75,19 +104,27 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         duration_s = _number("--duration", duration, 0.01, 3600.0)
         n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
         seed_i = int(_number("--seed", seed, 0, 2**31 - 1, integer=True))
-        scenario = Scenario(reference=reference, disturbance=disturbance, sensors=sensors,
-                            duration_s=duration_s, seed=seed_i, reference_file=reference_file,
-                            disturbance_file=disturbance_file)
+        scenario = Scenario(
+            reference=reference,
+            disturbance=disturbance,
+            sensors=sensors,
+            duration_s=duration_s,
+            seed=seed_i,
+            reference_file=reference_file,
+            disturbance_file=disturbance_file,
+        )
         # the controller's model: the gain file's nominal model, else the plant file's, else
         # the paper's (docs/model.md §1); the simulated plant: the plant file's, else that model
         plant = load_plant_file(plant_file).plant if plant_file is not None else None
         nominal = loaded.nominal if loaded is not None else plant if plant is not None else PAPER_PARAMETERS
         instances = build_instances([scenario], plant if plant is not None else nominal)
         kwargs = dict(options=opts, n_sub=n_sub_i, nominal=nominal)
-        if trace and not plot:   # streamed in time chunks: memory independent of the duration
+        if trace and not plot:  # streamed in time chunks: memory independent of the duration
             from ..sim.simulate import simulate_to_csv
-            result = simulate_to_csv(trace, spec, gains, instances, on_size=_announce(trace),
-                                     table=log_table, **kwargs)
+
+            result = simulate_to_csv(
+                trace, spec, gains, instances, on_size=_announce(trace), table=log_table, **kwargs
+            )
         else:
             result = run_simulation(spec, gains, instances, traces=bool(plot or trace), **kwargs)
     except (GainError, ScenarioError, GainFileError, PlantFileError) as exc:
@@ -100,26 +137,46 @@ def simulate(controller, preset, gain_items, gains_file, option_items, reference
         result.write_trace_csv(trace, table=log_table)
     if plot:
         from ..report.figures import plot_traces
-        plot_traces({f"{controller} ({preset or 'custom'})": result.trace_frame()}, plot,
-                    title=f"{controller} on {label}" + (f" — {diverged}" if diverged else ""))
+
+        plot_traces(
+            {f"{controller} ({preset or 'custom'})": result.trace_frame()},
+            plot,
+            title=f"{controller} on {label}" + (f" — {diverged}" if diverged else ""),
+        )
     if as_json:
-        payload = {**summary, "controller": controller, "scenario": label,
-                   "gains": gains, "options": opts, "n_sub": n_sub_i, "duration_s": duration_s,
-                   **({"plant": plant_file} if plant_file else {})}
+        payload = {
+            **summary,
+            "controller": controller,
+            "scenario": label,
+            "gains": gains,
+            "options": opts,
+            "n_sub": n_sub_i,
+            "duration_s": duration_s,
+            **({"plant": plant_file} if plant_file else {}),
+        }
         click.echo(json.dumps(payload))
         sys.exit(1 if summary["diverged"] else 0)
-    click.echo(f"controller  {controller}  gains: "
-               + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
+    click.echo(f"controller  {controller}  gains: " + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
     if spec.normalised:
-        click.echo("            normalised: " + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items()))
-    click.echo(f"scenario    {label}, {duration_s:g} s, n_sub={n_sub_i}"
-               + (f", plant {plant_file}" if plant_file else ""))
+        click.echo(
+            "            normalised: "
+            + ", ".join(f"{k}={v:.4g}" for k, v in spec.normalised_values(gains).items())
+        )
+    click.echo(
+        f"scenario    {label}, {duration_s:g} s, n_sub={n_sub_i}"
+        + (f", plant {plant_file}" if plant_file else "")
+    )
     upto = " (up to the divergence)" if diverged else ""
-    rows = [("diverged", f"YES, at t = {summary['diverged_at_s']:.3f} s of {duration_s:g} s" if diverged else "no"),
-            ("RMSE", f"{summary['rmse_N']:.2f} N{upto}"),
-            ("peak error", f"{summary['peak_error_N']:.2f} N{upto}"),
-            ("chattering energy", f"{summary['chattering_energy_V2']:.4g} V²"),
-            ("saturation fraction", f"{summary['saturation_fraction']:.3f}")]
+    rows = [
+        (
+            "diverged",
+            f"YES, at t = {summary['diverged_at_s']:.3f} s of {duration_s:g} s" if diverged else "no",
+        ),
+        ("RMSE", f"{summary['rmse_N']:.2f} N{upto}"),
+        ("peak error", f"{summary['peak_error_N']:.2f} N{upto}"),
+        ("chattering energy", f"{summary['chattering_energy_V2']:.4g} V²"),
+        ("saturation fraction", f"{summary['saturation_fraction']:.3f}"),
+    ]
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
     sys.exit(1 if summary["diverged"] else 0)
@@ -141,9 +198,15 @@ def gains_cmd(controller, as_json):
 
 @click.command()
 @click.argument("log_file", metavar="LOG.csv")
-@click.option("--params", default=None, metavar="NAME,…",
-              help="parameters to estimate (default: the four uncertain ones)")
-@click.option("--validate", "validate_file", default=None, metavar="LOG2.csv", help="held-out log: fit % on it")
+@click.option(
+    "--params",
+    default=None,
+    metavar="NAME,…",
+    help="parameters to estimate (default: the four uncertain ones)",
+)
+@click.option(
+    "--validate", "validate_file", default=None, metavar="LOG2.csv", help="held-out log: fit % on it"
+)
 @click.option("--plant-out", default=None, metavar="PLANT.yaml", help="write the identified plant file")
 @click.option("--plot", default=None, metavar="FIG.png", help="measured vs simulated channels and residuals")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
@@ -159,10 +222,18 @@ def calibrate(log_file, params, validate_file, plant_out, plot, as_json):
     except (LogError, CalibrationError, OutputError) as exc:
         raise UserError(str(exc)) from None
     if as_json:
-        click.echo(json.dumps({**result.to_json(), "log": str(log.path), "log_sha256": log.sha256,
-                               "time_range_s": list(log.time_range_s),
-                               "sample_rate_hz": 1.0 / log.sample_period_s,
-                               **({"plant_out": plant_out} if plant_out else {})}))
+        click.echo(
+            json.dumps(
+                {
+                    **result.to_json(),
+                    "log": str(log.path),
+                    "log_sha256": log.sha256,
+                    "time_range_s": list(log.time_range_s),
+                    "sample_rate_hz": 1.0 / log.sample_period_s,
+                    **({"plant_out": plant_out} if plant_out else {}),
+                }
+            )
+        )
         return
     click.echo(format_text(result, log))
     if plant_out:

@@ -16,37 +16,59 @@ from .cli_support import UserError, _abandoned, _study_errors
 
 @click.command()
 @click.argument("study_file", metavar="STUDY.yaml")
-@click.option("--n-trials", type=click.IntRange(1, 10_000_000), default=None,
-              help="total complete trials (default: the study file's)")
+@click.option(
+    "--n-trials",
+    type=click.IntRange(1, 10_000_000),
+    default=None,
+    help="total complete trials (default: the study file's)",
+)
 @click.option("--storage", default=None, help="Optuna storage URL (default: SQLite in results/<study>/)")
 @click.option("--study-name", default=None, help="store under another name (a new study)")
 @click.option("--results-dir", default="results", show_default=True, help="root of results folders")
 @click.option("--quiet", is_flag=True, help="no progress bar")
-@click.option("--workers", type=click.IntRange(1, 256), default=1,
-              help="local worker processes on the same storage (needs PostgreSQL for > 1)")
-@click.option("--overwrite", is_flag=True,
-              help="replace a results folder that holds results this run does not continue")
+@click.option(
+    "--workers",
+    type=click.IntRange(1, 256),
+    default=1,
+    help="local worker processes on the same storage (needs PostgreSQL for > 1)",
+)
+@click.option(
+    "--overwrite", is_flag=True, help="replace a results folder that holds results this run does not continue"
+)
 def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite):
     """Run or resume a tuning study and write results/<study>/."""
     from .run import run_study
 
     try:
-        r = run_study(study_file, n_trials=n_trials, storage=storage, study_name=study_name,
-                      results_root=results_dir, progress=not quiet, workers=workers, overwrite=overwrite)
+        r = run_study(
+            study_file,
+            n_trials=n_trials,
+            storage=storage,
+            study_name=study_name,
+            results_root=results_dir,
+            progress=not quiet,
+            workers=workers,
+            overwrite=overwrite,
+        )
     except _study_errors() as exc:
         raise UserError(str(exc)) from None
     except KeyboardInterrupt:
         _abandoned()
     info = r.info
     if r.interrupted:
-        click.echo(f"{r.study_name}: interrupted after finishing the current batch: {r.n_new} new trials kept; "
-                   f"{info['n_complete']} complete — results in {r.results_dir}/ (rerun to continue)", err=True)
+        click.echo(
+            f"{r.study_name}: interrupted after finishing the current batch: {r.n_new} new trials kept; "
+            f"{info['n_complete']} complete — results in {r.results_dir}/ (rerun to continue)",
+            err=True,
+        )
         sys.exit(130)
     if r.up_to_date:
         click.echo(f"{r.results_dir}/ is up to date: nothing new to compute, files left as they are")
-    click.echo(f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {info['n_complete']} complete, "
-               f"{info['n_feasible']} feasible; best trial {info['best_trial']}"
-               + (f" {info['best']}" if info.get("best") else ""))
+    click.echo(
+        f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {info['n_complete']} complete, "
+        f"{info['n_feasible']} feasible; best trial {info['best_trial']}"
+        + (f" {info['best']}" if info.get("best") else "")
+    )
     click.echo(f"results in {r.results_dir}/")
 
 
@@ -55,8 +77,12 @@ def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, 
 @click.option("--storage", required=True, help="Optuna storage URL shared by all workers (PostgreSQL)")
 @click.option("--study-name", default=None, help="study to join (default: the file's name)")
 @click.option("--n-trials", type=click.IntRange(1, 10_000_000), default=None, help="total complete trials")
-@click.option("--rank", type=click.IntRange(0, 1_000_000), default=None,
-              help="worker index: its own sampler seed stream (default: from the process id)")
+@click.option(
+    "--rank",
+    type=click.IntRange(0, 1_000_000),
+    default=None,
+    help="worker index: its own sampler seed stream (default: from the process id)",
+)
 @click.option("--quiet", is_flag=True, help="no progress bar")
 def worker(study_file, storage, study_name, n_trials, rank, quiet):
     """Join a study on a shared storage and evaluate batches until its total is reached."""
@@ -65,8 +91,14 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
     from ..tuning.runner import run_worker
 
     try:
-        rep = run_worker(study_file, storage=storage, study_name=study_name, n_trials=n_trials,
-                         rank=rank if rank is not None else os.getpid() % 100_000 + 1, progress=not quiet)
+        rep = run_worker(
+            study_file,
+            storage=storage,
+            study_name=study_name,
+            n_trials=n_trials,
+            rank=rank if rank is not None else os.getpid() % 100_000 + 1,
+            progress=not quiet,
+        )
     except _study_errors() as exc:
         raise UserError(str(exc)) from None
     except KeyboardInterrupt:
@@ -95,15 +127,25 @@ def show(results_folder, top):
 
 @click.command()
 @click.argument("results_folder", metavar="results/<study>")
-@click.option("-o", "--output", default=None, metavar="FILE.html", help="default: results/<study>/report.html")
-@click.option("--gain-file", "gain_files", multiple=True, metavar="FILE.yaml",
-              help="gain file exported from the study: its checksum goes into the report (repeatable)")
+@click.option(
+    "-o", "--output", default=None, metavar="FILE.html", help="default: results/<study>/report.html"
+)
+@click.option(
+    "--gain-file",
+    "gain_files",
+    multiple=True,
+    metavar="FILE.yaml",
+    help="gain file exported from the study: its checksum goes into the report (repeatable)",
+)
 def report(results_folder, output, gain_files):
     """One self-contained HTML report of a study (for a rig change request)."""
     from ..rig.export import ExportError
     from .html_report import write_report
 
-    if not (Path(results_folder) / "trials.csv").is_file() and not (Path(results_folder) / "comparison.csv").is_file():
+    if (
+        not (Path(results_folder) / "trials.csv").is_file()
+        and not (Path(results_folder) / "comparison.csv").is_file()
+    ):
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
     missing = [g for g in gain_files if not Path(g).is_file()]
     if missing:

@@ -75,11 +75,15 @@ def _cell(v, tag: str = "td") -> str:
     return f'<{tag} class="text">{html.escape(_fmt(v))}</{tag}>'
 
 
-def _table(header: list[str], rows: list[list], table_id: str | None = None,
-           chosen: list[bool] | None = None) -> str:
+def _table(
+    header: list[str], rows: list[list], table_id: str | None = None, chosen: list[bool] | None = None
+) -> str:
     tid = f' id="{table_id}"' if table_id else ""
-    out = [f'<div class="scroll"><table{tid}>', "<thead><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header)
-           + "</tr></thead>", "<tbody>"]
+    out = [
+        f'<div class="scroll"><table{tid}>',
+        "<thead><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr></thead>",
+        "<tbody>",
+    ]
     for i, r in enumerate(rows):
         cls = ' class="chosen"' if chosen and chosen[i] else ""
         out.append(f"<tr{cls}>" + "".join(_cell(v) for v in r) + "</tr>")
@@ -118,29 +122,39 @@ def _evidence(r: StudyResults, gain_files: list[Path]) -> list[str]:
     from ..schema import source_revision
 
     h = r.spec.problem_hash()
-    items = [f"toolkit: ehfls_tune {html.escape(__version__)}, source revision "
-             f"<code>{html.escape(source_revision())}</code>",
-             f"study <code>{html.escape(r.name)}</code>, problem hash <code>{h}</code>"]
-    files = ([("best.yaml", r.path / "best.yaml")] if (r.path / "best.yaml").is_file() else [])
+    items = [
+        f"toolkit: ehfls_tune {html.escape(__version__)}, source revision "
+        f"<code>{html.escape(source_revision())}</code>",
+        f"study <code>{html.escape(r.name)}</code>, problem hash <code>{h}</code>",
+    ]
+    files = [("best.yaml", r.path / "best.yaml")] if (r.path / "best.yaml").is_file() else []
     files += [(Path(g).name if Path(g).is_absolute() else Path(g).as_posix(), Path(g)) for g in gain_files]
     for shown, path in files:
         try:
             doc = load_gain_file(path).doc
         except GainFileError as exc:
-            items.append(f'gain file <code>{html.escape(shown)}</code>: <span class="bad">not usable '
-                         f"({html.escape(str(exc).split(': ', 1)[-1])})</span>")
+            items.append(
+                f'gain file <code>{html.escape(shown)}</code>: <span class="bad">not usable '
+                f"({html.escape(str(exc).split(': ', 1)[-1])})</span>"
+            )
             continue
         prov = doc.provenance
         same = prov.study_hash == h
-        items.append(f"gain file <code>{html.escape(shown)}</code>: checksum <code>{html.escape(doc.checksum)}</code>, "
-                     f"trial {prov.trial}, "
-                     + ('<span class="ok">exported from this study</span>' if same else
-                        f'<span class="bad">NOT from this study (problem hash {html.escape(str(prov.study_hash))})</span>'))
+        items.append(
+            f"gain file <code>{html.escape(shown)}</code>: checksum <code>{html.escape(doc.checksum)}</code>, "
+            f"trial {prov.trial}, "
+            + (
+                '<span class="ok">exported from this study</span>'
+                if same
+                else f'<span class="bad">NOT from this study (problem hash {html.escape(str(prov.study_hash))})</span>'
+            )
+        )
     return ['<ul class="facts" id="evidence-list">'] + [f"<li>{i}</li>" for i in items] + ["</ul>"]
 
 
-def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = "",
-                    gain_files: list[Path] = ()) -> list[str]:
+def _study_sections(
+    r: StudyResults, tmp: Path, level: int = 2, anchor: str = "", gain_files: list[Path] = ()
+) -> list[str]:
     h = f"h{level}"
     names = r.objective_names
     df = r.trials
@@ -154,21 +168,34 @@ def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = ""
     n_complete = int((df.state == "COMPLETE").sum())
     kind = "knee of the feasible Pareto front" if r.is_multi_objective else "lowest feasible objective"
     parts = [f'<{h} id="{anchor}evidence">Evidence</{h}>'] + _evidence(r, list(gain_files))
-    parts += [f'<{h} id="{anchor}overview">Overview</{h}>', '<ul class="facts">',
-             f"<li>controller: <b>{html.escape(r.controller)}</b>"
-             + (f" {html.escape(str(r.spec.options))}" if r.spec.options else "") + "</li>",
-             f"<li>trials: {len(df)} ({n_complete} complete, {len(feas)} feasible)</li>",
-             f"<li>objectives (minimised): {html.escape('; '.join(f'{n} = {objective_title(n)}' for n in names))}; constraints: "
-             f"{html.escape(', '.join(r.constraint_names))}</li>",
-             f"<li>scenario instances: {html.escape(', '.join(r.scenario_labels))}; "
-             f"{r.spec.duration_s:g} s, n_sub = {r.spec.n_sub}</li>",
-             f"<li>optimiser: {html.escape(r.spec.optimizer.sampler)}, seed {r.spec.optimizer.seed}; "
-             f"problem hash <code>{r.spec.problem_hash()}</code></li>",
-             "<li>best trial (" + kind + "): " + ("<b>none feasible</b>" if best_n is None else f"<b>{best_n}</b>")
-             + "</li>", "</ul>"]
+    parts += [
+        f'<{h} id="{anchor}overview">Overview</{h}>',
+        '<ul class="facts">',
+        f"<li>controller: <b>{html.escape(r.controller)}</b>"
+        + (f" {html.escape(str(r.spec.options))}" if r.spec.options else "")
+        + "</li>",
+        f"<li>trials: {len(df)} ({n_complete} complete, {len(feas)} feasible)</li>",
+        f"<li>objectives (minimised): {html.escape('; '.join(f'{n} = {objective_title(n)}' for n in names))}; constraints: "
+        f"{html.escape(', '.join(r.constraint_names))}</li>",
+        f"<li>scenario instances: {html.escape(', '.join(r.scenario_labels))}; "
+        f"{r.spec.duration_s:g} s, n_sub = {r.spec.n_sub}</li>",
+        f"<li>optimiser: {html.escape(r.spec.optimizer.sampler)}, seed {r.spec.optimizer.seed}; "
+        f"problem hash <code>{r.spec.problem_hash()}</code></li>",
+        "<li>best trial ("
+        + kind
+        + "): "
+        + ("<b>none feasible</b>" if best_n is None else f"<b>{best_n}</b>")
+        + "</li>",
+        "</ul>",
+    ]
 
-    spec_yaml = yaml.safe_dump(r.spec.model_dump(mode="json", exclude_none=True), sort_keys=False,
-                               allow_unicode=True, default_flow_style=None, width=100)
+    spec_yaml = yaml.safe_dump(
+        r.spec.model_dump(mode="json", exclude_none=True),
+        sort_keys=False,
+        allow_unicode=True,
+        default_flow_style=None,
+        width=100,
+    )
     parts += [f'<{h} id="{anchor}definition">Study definition</{h}>', f"<pre>{html.escape(spec_yaml)}</pre>"]
 
     # best trials
@@ -178,17 +205,25 @@ def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = ""
     else:
         if r.is_multi_objective:
             top = _spread(r.pareto(), best_n)
-            note = (f"Feasible Pareto front ({len(r.pareto())} trials): {len(top)} spread along it, both ends and "
-                    f"the knee (highlighted) included, sorted by {names[0]}.")
+            note = (
+                f"Feasible Pareto front ({len(r.pareto())} trials): {len(top)} spread along it, both ends and "
+                f"the knee (highlighted) included, sorted by {names[0]}."
+            )
         else:
             top = feas.sort_values(names[0]).head(TOP_N)
             note = f"The {min(TOP_N, len(feas))} feasible trials with the lowest {names[0]}."
         units = {g: get_controller(r.controller).gain(g).unit for g in r.gain_names}
         header = ["trial"] + [with_unit(n) for n in names] + [f"{g} [{units[g]}]" for g in r.gain_names]
         rows = [[int(x["number"])] + [_value(x, c) for c in names + r.gain_names] for _, x in top.iterrows()]
-        parts += [f"<p>{html.escape(note)}</p>",
-                  _table(header, rows, table_id=f"{anchor}best-trials-table",
-                         chosen=[int(x["number"]) == best_n for _, x in top.iterrows()])]
+        parts += [
+            f"<p>{html.escape(note)}</p>",
+            _table(
+                header,
+                rows,
+                table_id=f"{anchor}best-trials-table",
+                chosen=[int(x["number"]) == best_n for _, x in top.iterrows()],
+            ),
+        ]
 
     if best is not None:
         parts.append(f'<{h} id="{anchor}best-vs-paper">Best trial {best_n} against the paper gains</{h}>')
@@ -205,26 +240,34 @@ def _study_sections(r: StudyResults, tmp: Path, level: int = 2, anchor: str = ""
         labels = [lab for lab in r.scenario_labels if f"{metrics[0]}@{lab}" in df.columns] if metrics else []
         if labels:
             rows = [[lab] + [_value(best, f"{m}@{lab}") for m in metrics] for lab in labels]
-            parts += [f"<p>Trial {best_n} per scenario instance (recorded in trials.csv):</p>",
-                      _table(["scenario"] + metrics, rows, table_id=f"{anchor}per-scenario-table")]
+            parts += [
+                f"<p>Trial {best_n} per scenario instance (recorded in trials.csv):</p>",
+                _table(["scenario"] + metrics, rows, table_id=f"{anchor}per-scenario-table"),
+            ]
 
     # figures
     if r.is_multi_objective:
-        p = pareto_figure(df, names, tmp / f"{anchor}pareto.png", paper=None if paper is None else paper.F[0],
-                          chosen=best_n)
-        parts += [f'<{h} id="{anchor}pareto">Pareto front</{h}>',
-                  f"<p>{html.escape(names[0])} against {html.escape(names[1])}: every complete trial, "
-                  "feasible and infeasible, the feasible front, the knee (diamond: the chosen trial) and the "
-                  "paper gains (star).</p>",
-                  _img(p, "Pareto front")]
+        p = pareto_figure(
+            df, names, tmp / f"{anchor}pareto.png", paper=None if paper is None else paper.F[0], chosen=best_n
+        )
+        parts += [
+            f'<{h} id="{anchor}pareto">Pareto front</{h}>',
+            f"<p>{html.escape(names[0])} against {html.escape(names[1])}: every complete trial, "
+            "feasible and infeasible, the feasible front, the knee (diamond: the chosen trial) and the "
+            "paper gains (star).</p>",
+            _img(p, "Pareto front"),
+        ]
     p = convergence_figure(df, names[0], tmp / f"{anchor}convergence.png")
     parts += [f'<{h} id="{anchor}convergence">Convergence</{h}>', _img(p, "convergence")]
     if best is not None:
         res = r.replay(best_n)
         p = trace_figure(res, tmp / f"{anchor}traces.png", title=f"{r.name}: trial {best_n}")
-        parts += [f'<{h} id="{anchor}traces">Traces of trial {best_n}</{h}>',
-                  "<p>Re-simulated on the study's scenario instances (first four): force and reference, "
-                  "tracking error, applied valve voltage.</p>", _img(p, f"traces of trial {best_n}")]
+        parts += [
+            f'<{h} id="{anchor}traces">Traces of trial {best_n}</{h}>',
+            "<p>Re-simulated on the study's scenario instances (first four): force and reference, "
+            "tracking error, applied valve voltage.</p>",
+            _img(p, f"traces of trial {best_n}"),
+        ]
 
     parts += [f'<{h} id="{anchor}certificates">Certificates</{h}>', _certificates(r)]
     return parts
@@ -249,8 +292,11 @@ def _certificates(r: StudyResults) -> str:
             out.append(f"<p>{html.escape(name)}: {html.escape(_fmt(block))}</p>")
     viol = certs.get("violations") or []
     if viol:
-        out.append('<p class="bad">Violations:</p><ul>' + "".join(f"<li>{html.escape(str(v))}</li>" for v in viol)
-                   + "</ul>")
+        out.append(
+            '<p class="bad">Violations:</p><ul>'
+            + "".join(f"<li>{html.escape(str(v))}</li>" for v in viol)
+            + "</ul>"
+        )
     else:
         out.append('<p class="ok">No violations.</p>')
     return "\n".join(out)
@@ -258,25 +304,57 @@ def _certificates(r: StudyResults) -> str:
 
 def _comparison_sections(c: ComparisonResults) -> list[str]:
     t = c.tables_2_3()
-    header = ["controller", "gains", "scenario", "peak [N]", "RMSE [N]", "paper peak [N]", "paper RMSE [N]",
-              "chattering [V²]", "saturated", "diverged"]
-    rows = [[x.controller, x.gains, x.scenario, x.peak_error_N, x.rmse_N, x.paper_peak_N, x.paper_rmse_N,
-             x.chattering_energy_V2, x.saturation_fraction, bool(x.diverged)] for x in t.itertuples()]
-    return ['<h2 id="comparison">Controllers compared (Tables 2–3 analogue)</h2>',
-            "<p>Best tuned trial and paper gains of each controller on the same scenarios (comparison.csv). "
-            "Paper columns: the experimental Tables 2–3 of the paper (rig, not this model). Metrics of diverged "
-            "runs are accumulated up to the divergence.</p>",
-            _table(header, rows, table_id="comparison-table")]
+    header = [
+        "controller",
+        "gains",
+        "scenario",
+        "peak [N]",
+        "RMSE [N]",
+        "paper peak [N]",
+        "paper RMSE [N]",
+        "chattering [V²]",
+        "saturated",
+        "diverged",
+    ]
+    rows = [
+        [
+            x.controller,
+            x.gains,
+            x.scenario,
+            x.peak_error_N,
+            x.rmse_N,
+            x.paper_peak_N,
+            x.paper_rmse_N,
+            x.chattering_energy_V2,
+            x.saturation_fraction,
+            bool(x.diverged),
+        ]
+        for x in t.itertuples()
+    ]
+    return [
+        '<h2 id="comparison">Controllers compared (Tables 2–3 analogue)</h2>',
+        "<p>Best tuned trial and paper gains of each controller on the same scenarios (comparison.csv). "
+        "Paper columns: the experimental Tables 2–3 of the paper (rig, not this model). Metrics of diverged "
+        "runs are accumulated up to the divergence.</p>",
+        _table(header, rows, table_id="comparison-table"),
+    ]
 
 
 def _page(title: str, body: list[str]) -> str:
     now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    return "\n".join(["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
-                      '<meta name="viewport" content="width=device-width, initial-scale=1">',
-                      f"<title>{html.escape(title)}</title>", f"<style>{_CSS}</style></head><body>",
-                      *body,
-                      f'<hr><p class="muted">ehfls_tune {html.escape(__version__)}, generated {now}.</p>',
-                      "</body></html>", ""])
+    return "\n".join(
+        [
+            "<!DOCTYPE html>",
+            '<html lang="en"><head><meta charset="utf-8">',
+            '<meta name="viewport" content="width=device-width, initial-scale=1">',
+            f"<title>{html.escape(title)}</title>",
+            f"<style>{_CSS}</style></head><body>",
+            *body,
+            f'<hr><p class="muted">ehfls_tune {html.escape(__version__)}, generated {now}.</p>',
+            "</body></html>",
+            "",
+        ]
+    )
 
 
 def write_report(results_dir: str | Path, out: str | Path | None = None, gain_files=()) -> Path:
@@ -285,7 +363,7 @@ def write_report(results_dir: str | Path, out: str | Path | None = None, gain_fi
     the study, whose checksums the report records (and checks against the study)."""
     d = Path(results_dir)
     out = Path(out) if out is not None else d / "report.html"
-    check_writable_target(out, "report")     # before the figures are drawn
+    check_writable_target(out, "report")  # before the figures are drawn
     with tempfile.TemporaryDirectory(prefix="ehfls_report_") as tmpdir:
         tmp = Path(tmpdir)
         if not (d / "study.json").is_file() and (d / "comparison.csv").is_file():

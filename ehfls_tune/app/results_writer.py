@@ -20,28 +20,45 @@ from ..tuning.problem import TuningProblem
 from ..tuning.results import best_trial_number, pareto_mask, trials_frame
 
 
-def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
-                  study_name: str, storage: str) -> dict:
+def write_results(
+    study: optuna.Study, problem: TuningProblem, out: Path, study_name: str, storage: str
+) -> dict:
     """Write every output file; returns a small summary dict."""
     from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 
     out.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out / "study.json", json.dumps(
-        {"spec": problem.spec.model_dump(mode="json"), "base_dir": portable_base_dir(problem.base_dir, out),
-         "study_name": study_name, "problem_hash": problem.spec.problem_hash(problem.base_dir),
-         **_file_record(problem)}, indent=1))
+    atomic_write_text(
+        out / "study.json",
+        json.dumps(
+            {
+                "spec": problem.spec.model_dump(mode="json"),
+                "base_dir": portable_base_dir(problem.base_dir, out),
+                "study_name": study_name,
+                "problem_hash": problem.spec.problem_hash(problem.base_dir),
+                **_file_record(problem),
+            },
+            indent=1,
+        ),
+    )
     df = trials_frame(study, problem)
     atomic_write_with(out / "trials.csv", lambda tmp: df.to_csv(tmp, index=False))
     names = problem.objective_names
-    info: dict = {"n_trials": int(len(df)), "n_complete": int((df.state == "COMPLETE").sum()),
-                  "n_feasible": int(df.feasible.sum())}
+    info: dict = {
+        "n_trials": int(len(df)),
+        "n_complete": int((df.state == "COMPLETE").sum()),
+        "n_feasible": int(df.feasible.sum()),
+    }
     paper = problem.evaluate_preset("paper")
     if len(names) > 1:
         feas = df[df.feasible]
         front = feas[pareto_mask(feas[names].to_numpy(float))] if len(feas) else feas
-        atomic_write_with(out / "pareto.csv", lambda tmp: front.sort_values(names[0]).to_csv(tmp, index=False))
-        atomic_write_with(out / "pareto.png", lambda tmp: pareto_figure(
-            df, names, tmp, paper=None if paper is None else paper.F[0]))
+        atomic_write_with(
+            out / "pareto.csv", lambda tmp: front.sort_values(names[0]).to_csv(tmp, index=False)
+        )
+        atomic_write_with(
+            out / "pareto.png",
+            lambda tmp: pareto_figure(df, names, tmp, paper=None if paper is None else paper.F[0]),
+        )
         info["n_pareto"] = int(len(front))
     best = best_trial_number(df, names)
     info["best_trial"] = best
@@ -50,14 +67,20 @@ def write_results(study: optuna.Study, problem: TuningProblem, out: Path,
         row = df[df.number == best].iloc[0]
         gains = problem.gains_of({n: float(row[n]) for n in problem.names})
         ev = problem.evaluate_gains([gains], traces=True)
-        atomic_write_with(out / "best_traces.png",
-                          lambda tmp: trace_figure(ev.result, tmp, title=f"{study_name}: trial {best}"))
+        atomic_write_with(
+            out / "best_traces.png",
+            lambda tmp: trace_figure(ev.result, tmp, title=f"{study_name}: trial {best}"),
+        )
         write_best_yaml(out / "best.yaml", problem, study_name, int(best), gains, row)
         info["best"] = {n: float(row[n]) for n in names}
     from ..tuning.local import LOCAL_RUNS_ATTR
+
     local_runs = study.user_attrs.get(LOCAL_RUNS_ATTR, [])
-    atomic_write_text(out / "summary.md", _summary(problem, df, info, paper, study_name, storage)
-                      + _local_summary(local_runs, problem.objective_names[0]))
+    atomic_write_text(
+        out / "summary.md",
+        _summary(problem, df, info, paper, study_name, storage)
+        + _local_summary(local_runs, problem.objective_names[0]),
+    )
     return info
 
 
@@ -69,45 +92,73 @@ def _file_record(problem: TuningProblem) -> dict:
     return {"file_sha256": d} if d else {}
 
 
-def write_best_yaml(path: Path, problem: TuningProblem, study_name: str, trial: int,
-                    gains: dict, row: pd.Series) -> None:
+def write_best_yaml(
+    path: Path, problem: TuningProblem, study_name: str, trial: int, gains: dict, row: pd.Series
+) -> None:
     """best.yaml in the rig export format (docs/export-files.md), violations written in."""
     from ..rig.export import export_trial_file
 
     export_trial_file(path, problem, study_name, trial, gains, row)
 
 
-def _summary(problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_name: str,
-             storage: str) -> str:
+def _summary(
+    problem: TuningProblem, df: pd.DataFrame, info: dict, paper, study_name: str, storage: str
+) -> str:
     spec = problem.spec
     names = problem.objective_names
-    lines = [f"# Study `{study_name}`", "", spec.description or "", "",
-             f"* controller: **{spec.controller}** {problem.options or ''}",
-             f"* tuned gains: {', '.join(problem.names)}; fixed: "
-             + (", ".join(f"{k}={v:g}" for k, v in spec.fixed.items()) or "none"),
-             f"* scenarios: {_scenario_count(spec, problem)}, {spec.duration_s:g} s, n_sub={spec.n_sub}",
-             f"* objectives: {'; '.join(f'`{n}` = {objective_title(n)}' for n in names)}; "
-             f"constraints: {', '.join(problem.constraint_names)}",
-             (f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, Nelder–Mead polish), "
-              f"seed {spec.optimizer.seed}" if spec.optimizer.sampler == "ipop-cmaes" else
-              f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}")
-             + (f" — CMA-ES cannot take constraints: it minimised f + {spec.optimizer.penalty:g}·Σmax(g, 0)·(1 + |f|); "
-                "the values below are unpenalised" if spec.optimizer.sampler == "cmaes" else ""),
-             f"* storage: `{masked_storage(storage)}`; problem hash `{spec.problem_hash()}`",
-             f"* trials: {info['n_trials']} ({info['n_complete']} complete, {info['n_feasible']} feasible)", ""]
+    lines = [
+        f"# Study `{study_name}`",
+        "",
+        spec.description or "",
+        "",
+        f"* controller: **{spec.controller}** {problem.options or ''}",
+        f"* tuned gains: {', '.join(problem.names)}; fixed: "
+        + (", ".join(f"{k}={v:g}" for k, v in spec.fixed.items()) or "none"),
+        f"* scenarios: {_scenario_count(spec, problem)}, {spec.duration_s:g} s, n_sub={spec.n_sub}",
+        f"* objectives: {'; '.join(f'`{n}` = {objective_title(n)}' for n in names)}; "
+        f"constraints: {', '.join(problem.constraint_names)}",
+        (
+            f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, Nelder–Mead polish), "
+            f"seed {spec.optimizer.seed}"
+            if spec.optimizer.sampler == "ipop-cmaes"
+            else f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}"
+        )
+        + (
+            f" — CMA-ES cannot take constraints: it minimised f + {spec.optimizer.penalty:g}·Σmax(g, 0)·(1 + |f|); "
+            "the values below are unpenalised"
+            if spec.optimizer.sampler == "cmaes"
+            else ""
+        ),
+        f"* storage: `{masked_storage(storage)}`; problem hash `{spec.problem_hash()}`",
+        f"* trials: {info['n_trials']} ({info['n_complete']} complete, {info['n_feasible']} feasible)",
+        "",
+    ]
     if info.get("best_trial") is None:
         lines += ["**No feasible trial.**", ""]
     else:
         best = df[df.number == info["best_trial"]].iloc[0]
-        lines += [f"## Best trial: {info['best_trial']}" + (" (knee of the Pareto front)" if len(names) > 1 else ""),
-                  "", "| objective | best trial | paper gains |", "|---|---|---|"]
+        lines += [
+            f"## Best trial: {info['best_trial']}"
+            + (" (knee of the Pareto front)" if len(names) > 1 else ""),
+            "",
+            "| objective | best trial | paper gains |",
+            "|---|---|---|",
+        ]
         for i, n in enumerate(names):
-            pv = "—" if paper is None else (f"{paper.F[0, i]:.4g}" + (" (diverged)" if paper.G[0, 0] > 0 else ""))
+            pv = (
+                "—"
+                if paper is None
+                else (f"{paper.F[0, i]:.4g}" + (" (diverged)" if paper.G[0, 0] > 0 else ""))
+            )
             lines.append(f"| {objective_title(n)} | {best[n]:.4g} | {pv} |")
         lines += ["", "| gain | value | unit |", "|---|---|---|"]
         lines += [f"| {n} | {best[n]:.6g} | {problem.controller.gain(n).unit} |" for n in problem.names]
-        lines += ["", "Files: `trials.csv`, `best.yaml`, `convergence.png`, `best_traces.png`"
-                  + (", `pareto.csv`, `pareto.png`" if len(names) > 1 else "") + "."]
+        lines += [
+            "",
+            "Files: `trials.csv`, `best.yaml`, `convergence.png`, `best_traces.png`"
+            + (", `pareto.csv`, `pareto.png`" if len(names) > 1 else "")
+            + ".",
+        ]
     return "\n".join(lines) + "\n"
 
 
@@ -123,18 +174,21 @@ def masked_storage(url: str) -> str:
     """A storage URL fit for a report: any password replaced by ***."""
     try:
         from sqlalchemy.engine import make_url
+
         return make_url(url).render_as_string(hide_password=True)
-    except Exception:   # not an SQLAlchemy URL: mask what looks like user:password@
+    except Exception:  # not an SQLAlchemy URL: mask what looks like user:password@
         import re
+
         return re.sub(r"(//[^/:@]*:)[^@/]*@", r"\1***@", url)
 
 
 def portable_base_dir(base: Path, out: Path) -> str:
     """The study file's folder relative to the results folder (no machine path in study.json)."""
     import os
+
     try:
         return Path(os.path.relpath(Path(base).resolve(), Path(out).resolve())).as_posix()
-    except ValueError:    # another drive (Windows): nothing relative exists
+    except ValueError:  # another drive (Windows): nothing relative exists
         return str(Path(base).resolve())
 
 
@@ -142,15 +196,24 @@ def _local_summary(runs: list[dict], objective: str) -> str:
     """Local refinements: start → end on the exact simulator, flagged when worse."""
     if not runs:
         return ""
-    lines = ["", "## Local refinement (exact simulator)", "",
-             f"| start trial | method | {objective} start | {objective} end | iterations | "
-             "first-order optimality | wall [s] | note |", "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "",
+        "## Local refinement (exact simulator)",
+        "",
+        f"| start trial | method | {objective} start | {objective} end | iterations | "
+        "first-order optimality | wall [s] | note |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for r in runs:
-        note = "WORSE than its warm start (kept the start as best)" if r.get("worse_than_start") else "improved"
+        note = (
+            "WORSE than its warm start (kept the start as best)" if r.get("worse_than_start") else "improved"
+        )
         if not r.get("feasible_end", True):
             note += "; end point infeasible"
         opt = r.get("first_order_optimality")
-        lines.append(f"| {r['start_trial']} | {r.get('method', 'ipopt')} | {r['exact_start']:.6g} | "
-                     f"{r['exact_end']:.6g} | {r.get('iterations')} | "
-                     f"{'—' if opt is None else f'{opt:.3g}'} | {r['wall_s']:.1f} | {note} |")
+        lines.append(
+            f"| {r['start_trial']} | {r.get('method', 'ipopt')} | {r['exact_start']:.6g} | "
+            f"{r['exact_end']:.6g} | {r.get('iterations')} | "
+            f"{'—' if opt is None else f'{opt:.3g}'} | {r['wall_s']:.1f} | {note} |"
+        )
     return "\n".join(lines) + "\n"

@@ -11,11 +11,24 @@ from pathlib import Path
 
 from ..tuning.ask_tell import run_batches
 from ..tuning.budget import n_complete
-from ..tuning.folder import (FolderError, check_folder_owner, check_study_name, folder_summary, results_path,
-                             safe_url, seed_storage_from_folder)
+from ..tuning.folder import (
+    FolderError,
+    check_folder_owner,
+    check_study_name,
+    folder_summary,
+    results_path,
+    safe_url,
+    seed_storage_from_folder,
+)
 from ..tuning.problem import TuningProblem
 from ..tuning.quiet import quiet_optuna
-from ..tuning.runner import WorkerError, check_concurrent_storage, run_local_workers, stored_trials, up_to_date
+from ..tuning.runner import (
+    WorkerError,
+    check_concurrent_storage,
+    run_local_workers,
+    stored_trials,
+    up_to_date,
+)
 from ..tuning.spec import ComparisonSpec, StudySpec, load_study_file
 from ..tuning.storage import check_storage_url, default_storage
 from ..tuning.study import open_study
@@ -32,13 +45,21 @@ class StudyRun:
     n_new: int
     wall_s: float
     interrupted: bool = False
-    up_to_date: bool = False      # nothing new: the folder already held exactly these results
+    up_to_date: bool = False  # nothing new: the folder already held exactly these results
 
 
 @quiet_optuna()
-def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | None = None,
-              study_name: str | None = None, results_root: str | Path = "results",
-              progress: bool = True, workers: int = 1, overwrite: bool = False) -> StudyRun:
+def run_study(
+    path: str | Path,
+    *,
+    n_trials: int | None = None,
+    storage: str | None = None,
+    study_name: str | None = None,
+    results_root: str | Path = "results",
+    progress: bool = True,
+    workers: int = 1,
+    overwrite: bool = False,
+) -> StudyRun:
     """Run (or resume) the study in ``path`` up to its total trial count and write results.
 
     A comparison study runs one sub-study per controller (results/<name>/<controller>/)
@@ -51,63 +72,101 @@ def run_study(path: str | Path, *, n_trials: int | None = None, storage: str | N
     if isinstance(spec, ComparisonSpec):
         if workers > 1:
             raise WorkerError("--workers applies to single-controller studies")
-        return _run_comparison(spec, base, n_trials=n_trials, storage=storage, study_name=study_name,
-                               results_root=results_root, progress=progress, overwrite=overwrite)
+        return _run_comparison(
+            spec,
+            base,
+            n_trials=n_trials,
+            storage=storage,
+            study_name=study_name,
+            results_root=results_root,
+            progress=progress,
+            overwrite=overwrite,
+        )
     out = results_path(results_root, study_name or spec.name)
     check_concurrent_storage(storage or spec.storage or default_storage(out), workers)
     if workers > 1 and spec.optimizer.type == "scipy-de":
         raise WorkerError("--workers needs an Optuna optimizer; scipy-de runs in one process")
     if workers > 1 and spec.optimizer.sampler == "ipop-cmaes":
-        raise WorkerError(f"{path}: --workers needs an Optuna sampler (e.g. optimizer.sampler: tpe); "
-                          "ipop-cmaes runs in one process")
-    return _run_single(spec, base, n_trials=n_trials, storage=storage, study_name=study_name,
-                       out=out, progress=progress, workers=workers, study_file=path, overwrite=overwrite)
+        raise WorkerError(
+            f"{path}: --workers needs an Optuna sampler (e.g. optimizer.sampler: tpe); "
+            "ipop-cmaes runs in one process"
+        )
+    return _run_single(
+        spec,
+        base,
+        n_trials=n_trials,
+        storage=storage,
+        study_name=study_name,
+        out=out,
+        progress=progress,
+        workers=workers,
+        study_file=path,
+        overwrite=overwrite,
+    )
 
 
-def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, out: Path,
-                progress: bool, workers: int = 1, study_file: str | Path | None = None,
-                overwrite: bool = False) -> StudyRun:
+def _run_single(
+    spec: StudySpec,
+    base: Path,
+    *,
+    n_trials,
+    storage,
+    study_name,
+    out: Path,
+    progress: bool,
+    workers: int = 1,
+    study_file: str | Path | None = None,
+    overwrite: bool = False,
+) -> StudyRun:
     name = study_name or spec.name
     check_study_name(name, "--study-name")
     if storage is not None or spec.storage:
-        check_storage_url(storage if storage is not None else spec.storage)   # before creating anything
+        check_storage_url(storage if storage is not None else spec.storage)  # before creating anything
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise FolderError(f"cannot create the results folder {str(out)!r}: {exc.strerror or exc}") from None
     url = storage if storage is not None else spec.storage or default_storage(out)
     check_storage_url(url)
-    state = check_folder_owner(out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite,
-                               spec=spec)
+    state = check_folder_owner(
+        out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite, spec=spec
+    )
     problem = TuningProblem(spec, base)
     study = open_study(spec, url, name)
     if not overwrite and state.n_trials > 0 and not study.get_trials(deepcopy=False):
         n = seed_storage_from_folder(study, out, problem)
-        print(f"{out}: no storage held its trials; rebuilt study {name!r} in {safe_url(url)} from "
-              f"{out / 'trials.csv'} ({n} trials)", file=sys.stderr)
+        print(
+            f"{out}: no storage held its trials; rebuilt study {name!r} in {safe_url(url)} from "
+            f"{out / 'trials.csv'} ({n} trials)",
+            file=sys.stderr,
+        )
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
     t0 = time.perf_counter()
     n0 = n_complete(study)
     rep = None
     if spec.optimizer.type == "scipy-de":
         from ..tuning.local import run_scipy_de
+
         run_scipy_de(problem, study, total, out)
     elif workers > 1:
         run_local_workers(study_file, url, name, total, workers, quiet=not progress, study=study)
     elif spec.optimizer.sampler == "ipop-cmaes":
         from ..tuning.cmaes_search import run_cma_search
+
         if run_cma_search(problem, study, total, progress=progress)["interrupted"]:
             info = write_results(study, problem, out, name, url)
-            return StudyRun(spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0,
-                            interrupted=True)
+            return StudyRun(
+                spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0, interrupted=True
+            )
     else:
         rep = run_batches(problem, study, total, progress=progress)
-        if rep.interrupted:       # SIGINT: keep what is done, skip the local phase
+        if rep.interrupted:  # SIGINT: keep what is done, skip the local phase
             info = write_results(study, problem, out, name, url)
             return StudyRun(spec, name, out, url, info, rep.n_new, rep.wall_s, interrupted=True)
     n1 = n_complete(study)
     if spec.optimizer.local is not None:
         from ..tuning.local import run_local_phase
+
         run_local_phase(problem, study, out)
     # trials THIS process made (another run on the same storage may have added its own)
     n_new = (rep.n_new if rep is not None else n1 - n0) + n_complete(study) - n1
@@ -119,8 +178,17 @@ def _run_single(spec: StudySpec, base: Path, *, n_trials, storage, study_name, o
     return StudyRun(spec, name, out, url, info, n_new, wall)
 
 
-def _run_comparison(spec: ComparisonSpec, base: Path, *, n_trials, storage, study_name, results_root,
-                    progress: bool, overwrite: bool = False) -> StudyRun:
+def _run_comparison(
+    spec: ComparisonSpec,
+    base: Path,
+    *,
+    n_trials,
+    storage,
+    study_name,
+    results_root,
+    progress: bool,
+    overwrite: bool = False,
+) -> StudyRun:
     from .comparison import write_comparison
 
     name = study_name or spec.name
@@ -128,22 +196,44 @@ def _run_comparison(spec: ComparisonSpec, base: Path, *, n_trials, storage, stud
     runs = []
     for sub in spec.studies():
         ctrl = sub.controller
-        runs.append(_run_single(sub, base, n_trials=n_trials, storage=storage,
-                                study_name=f"{name}-{ctrl}", out=root / ctrl, progress=progress,
-                                overwrite=overwrite))
+        runs.append(
+            _run_single(
+                sub,
+                base,
+                n_trials=n_trials,
+                storage=storage,
+                study_name=f"{name}-{ctrl}",
+                out=root / ctrl,
+                progress=progress,
+                overwrite=overwrite,
+            )
+        )
         if runs[-1].interrupted:
             break
     if any(r.interrupted for r in runs):
-        return StudyRun(spec, name, root, runs[0].storage, runs[-1].info, sum(r.n_new for r in runs),
-                        sum(r.wall_s for r in runs), interrupted=True)
+        return StudyRun(
+            spec,
+            name,
+            root,
+            runs[0].storage,
+            runs[-1].info,
+            sum(r.n_new for r in runs),
+            sum(r.wall_s for r in runs),
+            interrupted=True,
+        )
     if all(r.up_to_date for r in runs) and (root / "comparison.csv").is_file():
         import pandas as pd
-        table = pd.read_csv(root / "comparison.csv")      # nothing new: the committed table stands
+
+        table = pd.read_csv(root / "comparison.csv")  # nothing new: the committed table stands
     else:
         table = write_comparison(spec, base, runs, root)
-    info = {"n_complete": sum(r.info["n_complete"] for r in runs),
-            "n_feasible": sum(r.info["n_feasible"] for r in runs),
-            "best_trial": {r.spec.controller: r.info["best_trial"] for r in runs},
-            "runs": runs, "table": table}
-    return StudyRun(spec, name, root, runs[0].storage, info, sum(r.n_new for r in runs),
-                    sum(r.wall_s for r in runs))
+    info = {
+        "n_complete": sum(r.info["n_complete"] for r in runs),
+        "n_feasible": sum(r.info["n_feasible"] for r in runs),
+        "best_trial": {r.spec.controller: r.info["best_trial"] for r in runs},
+        "runs": runs,
+        "table": table,
+    }
+    return StudyRun(
+        spec, name, root, runs[0].storage, info, sum(r.n_new for r in runs), sum(r.wall_s for r in runs)
+    )

@@ -45,21 +45,24 @@ class CalibrationParameter:
     low: float
     high: float
     log: bool = True
-    scale: float = 1.0          # linear parameters: fitted as value / scale
-    plant_field: bool = True    # a PlantParameters field (else a sensor parameter)
+    scale: float = 1.0  # linear parameters: fitted as value / scale
+    plant_field: bool = True  # a PlantParameters field (else a sensor parameter)
 
 
 #: The estimable parameters, by the toolkit's plant parameter names (PlantParameters fields)
 #: plus the force-sensor offset (measured force = F + offset).  Bounds: physically possible
 #: values for servo-hydraulic rigs, wide on purpose.
-PARAMETERS: dict[str, CalibrationParameter] = {p.name: p for p in (
-    CalibrationParameter("viscous_damping_Ns_per_m", "N*s/m", 1.0, 1e7),
-    CalibrationParameter("leakage_m3_per_s_Pa", "m^3/(s*Pa)", 1e-17, 1e-9),
-    CalibrationParameter("bulk_modulus_Pa", "Pa", 1e7, 1e11),
-    CalibrationParameter("moving_mass_kg", "kg", 0.1, 1e6),
-    CalibrationParameter("rated_flow_m3_per_s", "m^3/s", 1e-7, 1e-1),
-    CalibrationParameter("force_offset_N", "N", -1e5, 1e5, log=False, scale=100.0, plant_field=False),
-)}
+PARAMETERS: dict[str, CalibrationParameter] = {
+    p.name: p
+    for p in (
+        CalibrationParameter("viscous_damping_Ns_per_m", "N*s/m", 1.0, 1e7),
+        CalibrationParameter("leakage_m3_per_s_Pa", "m^3/(s*Pa)", 1e-17, 1e-9),
+        CalibrationParameter("bulk_modulus_Pa", "Pa", 1e7, 1e11),
+        CalibrationParameter("moving_mass_kg", "kg", 0.1, 1e6),
+        CalibrationParameter("rated_flow_m3_per_s", "m^3/s", 1e-7, 1e-1),
+        CalibrationParameter("force_offset_N", "N", -1e5, 1e5, log=False, scale=100.0, plant_field=False),
+    )
+}
 FORCE_OFFSET = "force_offset_N"
 #: default: the four uncertain parameters of docs/model.md §2.4
 DEFAULT_PARAMETERS = tuple(DEFAULT_UNCERTAINTY)
@@ -102,8 +105,9 @@ def nominal_value(nominal: PlantParameters, name: str) -> float:
 def apply_estimates(nominal: PlantParameters, values: dict[str, float]) -> PlantParameters:
     """The nominal plant with the estimated plant parameters substituted (the sensor
     offset is not a plant parameter and is left out)."""
-    return dataclasses.replace(nominal, **{k: float(v) for k, v in values.items()
-                                           if PARAMETERS[k].plant_field})
+    return dataclasses.replace(
+        nominal, **{k: float(v) for k, v in values.items() if PARAMETERS[k].plant_field}
+    )
 
 
 @dataclass
@@ -113,7 +117,7 @@ class CalibrationResult:
     names: tuple[str, ...]
     estimates: dict[str, float]
     ci95: dict[str, list[float] | None]
-    std_scaled: dict[str, float]                  # σ of log(value) or of value/scale
+    std_scaled: dict[str, float]  # σ of log(value) or of value/scale
     correlation: dict[str, dict[str, float]]
     unidentifiable: list[str]
     fit_percent: dict[str, float]
@@ -122,7 +126,7 @@ class CalibrationResult:
     plant: PlantParameters
     force_offset_N: float
     channels: tuple[str, ...]
-    simulated: dict[str, np.ndarray]              # fitted model's channels (offset included)
+    simulated: dict[str, np.ndarray]  # fitted model's channels (offset included)
     disturbance_source: str
     n_starts: int
     cost: float
@@ -134,15 +138,26 @@ class CalibrationResult:
     starts: list[dict] = field(default_factory=list)
 
     def to_json(self) -> dict:
-        out = {"estimates": self.estimates, "ci95": self.ci95, "correlation": self.correlation,
-               "unidentifiable": self.unidentifiable, "fit_percent": self.fit_percent,
-               "parameters": list(self.names), "units": {n: PARAMETERS[n].unit for n in self.names},
-               "nominal": {n: nominal_value(self.nominal, n) for n in self.names},
-               "std_log": {n: v for n, v in self.std_scaled.items() if PARAMETERS[n].log},
-               "channels": list(self.channels), "residual_std": self.residual_std,
-               "initial_state": self.initial_state, "disturbance_input": self.disturbance_source,
-               "method": self.method, "n_sub": self.n_sub, "n_starts": self.n_starts,
-               "cost": self.cost, "wall_s": self.wall_s}
+        out = {
+            "estimates": self.estimates,
+            "ci95": self.ci95,
+            "correlation": self.correlation,
+            "unidentifiable": self.unidentifiable,
+            "fit_percent": self.fit_percent,
+            "parameters": list(self.names),
+            "units": {n: PARAMETERS[n].unit for n in self.names},
+            "nominal": {n: nominal_value(self.nominal, n) for n in self.names},
+            "std_log": {n: v for n, v in self.std_scaled.items() if PARAMETERS[n].log},
+            "channels": list(self.channels),
+            "residual_std": self.residual_std,
+            "initial_state": self.initial_state,
+            "disturbance_input": self.disturbance_source,
+            "method": self.method,
+            "n_sub": self.n_sub,
+            "n_starts": self.n_starts,
+            "cost": self.cost,
+            "wall_s": self.wall_s,
+        }
         if self.validation is not None:
             out["validation"] = self.validation
         return out
@@ -151,8 +166,15 @@ class CalibrationResult:
 class _Problem:
     """Weighted simulation-error residuals of one log for a subset of free parameters."""
 
-    def __init__(self, log: RigLog, nominal: PlantParameters, free: list[str], held: dict[str, float],
-                 weights: dict[str, float], n_sub: int) -> None:
+    def __init__(
+        self,
+        log: RigLog,
+        nominal: PlantParameters,
+        free: list[str],
+        held: dict[str, float],
+        weights: dict[str, float],
+        n_sub: int,
+    ) -> None:
         self.log, self.nominal, self.free, self.held, self.n_sub = log, nominal, free, held, n_sub
         self.channels = log.outputs
         self.idx = [OUTPUT_CHANNELS.index(c) for c in self.channels]
@@ -162,8 +184,11 @@ class _Problem:
         self.u = log.valve_input_V
         f0 = float(log.columns["force_N"][0])
         v0 = float(log.columns.get("piston_velocity_m_s", [0.0])[0])
-        p0 = float(log.columns["load_pressure_Pa"][0]) if "load_pressure_Pa" in log.columns \
+        p0 = (
+            float(log.columns["load_pressure_Pa"][0])
+            if "load_pressure_Pa" in log.columns
             else f0 / nominal.piston_area_m2
+        )
         self.state_guess = np.array([f0, v0, p0])
 
     @property
@@ -172,7 +197,7 @@ class _Problem:
 
     def values(self, x: np.ndarray) -> dict[str, float]:
         out = dict(self.held)
-        for name, xi in zip(self.free, x[:self.n_free]):
+        for name, xi in zip(self.free, x[: self.n_free]):
             p = PARAMETERS[name]
             out[name] = nominal_value(self.nominal, name) * math.exp(xi) if p.log else xi * p.scale
         return out
@@ -199,7 +224,7 @@ class _Problem:
         return (np.array(lo + [-np.inf] * 3), np.array(hi + [np.inf] * 3))
 
     def state(self, x: np.ndarray) -> np.ndarray:
-        return self.state_guess + STATE_SCALE * x[self.n_free:]
+        return self.state_guess + STATE_SCALE * x[self.n_free :]
 
     def simulate(self, X: np.ndarray) -> np.ndarray:
         """Rows of X (scaled) → simulated measured channels (m, n_channels, N)."""
@@ -210,8 +235,9 @@ class _Problem:
             vecs.append(apply_estimates(self.nominal, vals).vector())
             x0s.append(self.state(x))
             offs.append(vals.get(FORCE_OFFSET, 0.0))
-        y = replay(np.array(vecs), self.u, np.array(x0s), self.log.sample_period_s, self.vd,
-                   self.n_sub)[:, self.idx, :]
+        y = replay(np.array(vecs), self.u, np.array(x0s), self.log.sample_period_s, self.vd, self.n_sub)[
+            :, self.idx, :
+        ]
         if "force_N" in self.channels:
             y[:, self.channels.index("force_N"), :] += np.array(offs)[:, None]
         return y
@@ -228,7 +254,7 @@ class _Problem:
         """Central differences (all 2·n columns in one batched replay)."""
         E = FD_STEP * np.eye(x.size)
         R = self.residuals_of(self.simulate(np.vstack([x + E, x - E])))
-        return ((R[:x.size] - R[x.size:]) / (2 * FD_STEP)).T
+        return ((R[: x.size] - R[x.size :]) / (2 * FD_STEP)).T
 
 
 def fit_percent(y: np.ndarray, yhat: np.ndarray) -> float:
@@ -242,8 +268,18 @@ def fit_percent(y: np.ndarray, yhat: np.ndarray) -> float:
 def _solve(prob: _Problem, x0: np.ndarray, max_nfev: int) -> least_squares:
     lo, hi = prob.bounds()
     x0 = np.clip(x0, lo + 1e-9, hi - 1e-9)
-    return least_squares(prob.fun, x0, jac=prob.jac, bounds=(lo, hi), method="trf", x_scale=1.0,
-                         max_nfev=max_nfev, xtol=1e-10, ftol=1e-12, gtol=1e-10)
+    return least_squares(
+        prob.fun,
+        x0,
+        jac=prob.jac,
+        bounds=(lo, hi),
+        method="trf",
+        x_scale=1.0,
+        max_nfev=max_nfev,
+        xtol=1e-10,
+        ftol=1e-12,
+        gtol=1e-10,
+    )
 
 
 def _covariance(prob: _Problem, sol) -> tuple[np.ndarray, float]:
@@ -267,9 +303,16 @@ def _too_uncertain(name: str, std_scaled: float) -> bool:
     return Z95 * std_scaled * p.scale > MAX_OFFSET_HALF_WIDTH_N
 
 
-def calibrate(log: RigLog, names: tuple[str, ...] = DEFAULT_PARAMETERS, *,
-              nominal: PlantParameters = PAPER_PARAMETERS, n_starts: int = 3, seed: int = 0,
-              n_sub: int = 10, max_nfev: int = 60) -> CalibrationResult:
+def calibrate(
+    log: RigLog,
+    names: tuple[str, ...] = DEFAULT_PARAMETERS,
+    *,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    n_starts: int = 3,
+    seed: int = 0,
+    n_sub: int = 10,
+    max_nfev: int = 60,
+) -> CalibrationResult:
     """Estimate ``names`` from ``log`` (see the module docstring)."""
     t0 = time.perf_counter()
     names = tuple(names)
@@ -281,21 +324,29 @@ def calibrate(log: RigLog, names: tuple[str, ...] = DEFAULT_PARAMETERS, *,
     prob = _Problem(log, nominal, list(names), {}, weights, n_sub)
     rng = np.random.default_rng(seed)
     starts = [np.zeros(prob.n_free)]
-    for _ in range(max(n_starts, 1) - 1):     # factors log-uniform in ×[1/2, 2]
-        starts.append(np.array([rng.uniform(-math.log(2), math.log(2)) if PARAMETERS[n].log
-                                else 0.0 for n in names]))
+    for _ in range(max(n_starts, 1) - 1):  # factors log-uniform in ×[1/2, 2]
+        starts.append(
+            np.array([rng.uniform(-math.log(2), math.log(2)) if PARAMETERS[n].log else 0.0 for n in names])
+        )
     best, tried, ends = None, [], []
     for s in starts:
         sol = _solve(prob, np.concatenate([s, np.zeros(3)]), max_nfev)
-        tried.append({"start": prob.values(np.concatenate([s, np.zeros(3)])), "cost": float(sol.cost),
-                      "nfev": int(sol.nfev)})
+        tried.append(
+            {
+                "start": prob.values(np.concatenate([s, np.zeros(3)])),
+                "cost": float(sol.cost),
+                "nfev": int(sol.nfev),
+            }
+        )
         ends.append(sol.x)
         if best is None or sol.cost < best.cost:
             best = sol
     # re-weight by the residual RMS per channel and polish
     if len(prob.channels) > 1:
-        r = (prob.simulate(best.x)[0] - prob.y)
-        weights = {c: 1.0 / max(float(np.sqrt(np.mean(r[i] ** 2))), 1e-300) for i, c in enumerate(prob.channels)}
+        r = prob.simulate(best.x)[0] - prob.y
+        weights = {
+            c: 1.0 / max(float(np.sqrt(np.mean(r[i] ** 2))), 1e-300) for i, c in enumerate(prob.channels)
+        }
         prob = _Problem(log, nominal, list(names), {}, weights, n_sub)
         best = _solve(prob, best.x, max_nfev)
     # identifiability from the marginal intervals of the joint fit (correlations included)
@@ -325,33 +376,61 @@ def calibrate(log: RigLog, names: tuple[str, ...] = DEFAULT_PARAMETERS, *,
         p = PARAMETERS[n]
         std_scaled[n] = float(std[i])
         v = estimates[n]
-        ci95[n] = ([v * math.exp(-Z95 * std[i]), v * math.exp(Z95 * std[i])] if p.log
-                   else [v - Z95 * std[i] * p.scale, v + Z95 * std[i] * p.scale])
+        ci95[n] = (
+            [v * math.exp(-Z95 * std[i]), v * math.exp(Z95 * std[i])]
+            if p.log
+            else [v - Z95 * std[i] * p.scale, v + Z95 * std[i] * p.scale]
+        )
     d = np.sqrt(np.maximum(np.diag(cov), 1e-300))
     corr = cov / np.outer(d, d)
-    correlation = {prob.free[i]: {prob.free[j]: float(np.clip(corr[i, j], -1, 1)) for j in ident}
-                   for i in ident}
+    correlation = {
+        prob.free[i]: {prob.free[j]: float(np.clip(corr[i, j], -1, 1)) for j in ident} for i in ident
+    }
     # the plant as reported: unidentifiable parameters at their nominal values
-    held = _Problem(log, nominal, [n for n in prob.free if n not in unident],
-                    {n: values[n] for n in unident}, weights, n_sub)
-    prob, best_x = held, np.concatenate([held.scaled(values), best.x[prob.n_free:]])
+    held = _Problem(
+        log,
+        nominal,
+        [n for n in prob.free if n not in unident],
+        {n: values[n] for n in unident},
+        weights,
+        n_sub,
+    )
+    prob, best_x = held, np.concatenate([held.scaled(values), best.x[prob.n_free :]])
     y = prob.simulate(best_x)[0]
     fits = {c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)}
     resid = {c: float(np.sqrt(np.mean((prob.y[i] - y[i]) ** 2))) for i, c in enumerate(prob.channels)}
     x0 = prob.state(best_x)
     return CalibrationResult(
-        names=names, estimates=estimates, ci95=ci95, std_scaled=std_scaled, correlation=correlation,
-        unidentifiable=list(unident), fit_percent=fits, residual_std=resid,
-        initial_state={"force_N": float(x0[0]), "piston_velocity_m_s": float(x0[1]),
-                       "load_pressure_Pa": float(x0[2])},
-        plant=apply_estimates(nominal, values), force_offset_N=float(values.get(FORCE_OFFSET, 0.0)),
-        channels=tuple(prob.channels), simulated={c: y[i] for i, c in enumerate(prob.channels)},
-        disturbance_source=prob.vd_source, n_starts=len(starts), cost=float(best.cost),
-        wall_s=time.perf_counter() - t0, nominal=nominal, n_sub=n_sub, starts=tried)
+        names=names,
+        estimates=estimates,
+        ci95=ci95,
+        std_scaled=std_scaled,
+        correlation=correlation,
+        unidentifiable=list(unident),
+        fit_percent=fits,
+        residual_std=resid,
+        initial_state={
+            "force_N": float(x0[0]),
+            "piston_velocity_m_s": float(x0[1]),
+            "load_pressure_Pa": float(x0[2]),
+        },
+        plant=apply_estimates(nominal, values),
+        force_offset_N=float(values.get(FORCE_OFFSET, 0.0)),
+        channels=tuple(prob.channels),
+        simulated={c: y[i] for i, c in enumerate(prob.channels)},
+        disturbance_source=prob.vd_source,
+        n_starts=len(starts),
+        cost=float(best.cost),
+        wall_s=time.perf_counter() - t0,
+        nominal=nominal,
+        n_sub=n_sub,
+        starts=tried,
+    )
 
 
-def validate(log: RigLog, plant: PlantParameters, force_offset_N: float = 0.0, n_sub: int = 10
-             ) -> tuple[dict[str, float], dict[str, np.ndarray]]:
+def validate(
+    log: RigLog, plant: PlantParameters, force_offset_N: float = 0.0, n_sub: int = 10
+) -> tuple[dict[str, float], dict[str, np.ndarray]]:
     """Fit % per channel of ``plant`` on a held-out log (only its initial state is
     estimated, parameters fixed) and the simulated channels."""
     held = {n: float(getattr(plant, n)) for n, p in PARAMETERS.items() if p.plant_field}
@@ -360,5 +439,7 @@ def validate(log: RigLog, plant: PlantParameters, force_offset_N: float = 0.0, n
     prob = _Problem(log, plant, [], held, weights, n_sub)
     sol = least_squares(prob.fun, np.zeros(3), jac=prob.jac, method="trf", max_nfev=30)
     y = prob.simulate(sol.x)[0]
-    return ({c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)},
-            {c: y[i] for i, c in enumerate(prob.channels)})
+    return (
+        {c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)},
+        {c: y[i] for i, c in enumerate(prob.channels)},
+    )

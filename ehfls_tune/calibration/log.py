@@ -20,16 +20,15 @@ import numpy as np
 from ..safe_io import InputError, read_text_file
 
 REQUIRED = ("time_s", "valve_input_V", "force_N")
-OPTIONAL = ("load_pressure_Pa", "piston_velocity_m_s", "disturbance_position_m",
-            "disturbance_velocity_m_s")
+OPTIONAL = ("load_pressure_Pa", "piston_velocity_m_s", "disturbance_position_m", "disturbance_velocity_m_s")
 #: measured plant outputs a fit can use, in the replay's channel order
 OUTPUT_CHANNELS = ("force_N", "piston_velocity_m_s", "load_pressure_Pa")
 
 #: plausibility bounds (max |value|) that catch wrong units (kN, mV, bar, mm/s, ms)
 MAGNITUDE_LIMITS = {
-    "valve_input_V": 20.0,                 # rig servo-valve inputs are ±10 V
+    "valve_input_V": 20.0,  # rig servo-valve inputs are ±10 V
     "force_N": 1e7,
-    "load_pressure_Pa": 1e8,               # 1000 bar
+    "load_pressure_Pa": 1e8,  # 1000 bar
     "piston_velocity_m_s": 10.0,
     "disturbance_position_m": 1.0,
     "disturbance_velocity_m_s": 10.0,
@@ -88,8 +87,11 @@ class RigLog:
             if not np.any(x):
                 return None, "none (disturbance_position_m is zero)"
             from scipy.signal import savgol_filter
-            return (savgol_filter(x, 11, 3, deriv=1, delta=self.sample_period_s),
-                    "disturbance_position_m (differentiated)")
+
+            return (
+                savgol_filter(x, 11, 3, deriv=1, delta=self.sample_period_s),
+                "disturbance_position_m (differentiated)",
+            )
         if "disturbance_velocity_m_s" in self.columns:
             return self.columns["disturbance_velocity_m_s"], "disturbance_velocity_m_s"
         return None, "none (not logged; zero disturbance velocity assumed)"
@@ -112,8 +114,10 @@ def load_log(path: str | Path) -> RigLog:
     df.columns = [str(c).strip() for c in df.columns]
     missing = [c for c in REQUIRED if c not in df.columns]
     if missing:
-        raise LogError(f"{p}: missing column(s) {', '.join(missing)}; required: {', '.join(REQUIRED)} "
-                       f"(optional: {', '.join(OPTIONAL)}); found: {', '.join(df.columns) or 'none'}")
+        raise LogError(
+            f"{p}: missing column(s) {', '.join(missing)}; required: {', '.join(REQUIRED)} "
+            f"(optional: {', '.join(OPTIONAL)}); found: {', '.join(df.columns) or 'none'}"
+        )
     dup = sorted({c for c in df.columns if list(df.columns).count(c) > 1 and c in REQUIRED + OPTIONAL})
     if dup:
         raise LogError(f"{p}: column {dup[0]!r} appears twice")
@@ -126,8 +130,11 @@ def load_log(path: str | Path) -> RigLog:
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             r = int(bad[0])
-            what = "not a number" if pd.isna(pd.to_numeric(raw.iloc[r], errors="coerce")) and \
-                not _is_nan_text(raw.iloc[r]) else "not finite"
+            what = (
+                "not a number"
+                if pd.isna(pd.to_numeric(raw.iloc[r], errors="coerce")) and not _is_nan_text(raw.iloc[r])
+                else "not finite"
+            )
             raise LogError(f"{p}: {name} row {r + 2}: {raw.iloc[r]!r} is {what}; allowed: finite numbers")
         columns[name] = values
     t = columns.pop("time_s")
@@ -137,38 +144,52 @@ def load_log(path: str | Path) -> RigLog:
     dt = np.diff(t)
     if np.any(dt == 0):
         r = int(np.flatnonzero(dt == 0)[0]) + 1
-        raise LogError(f"{p}: time_s row {r + 2}: duplicated time {t[r]!r}; time_s must be strictly increasing")
+        raise LogError(
+            f"{p}: time_s row {r + 2}: duplicated time {t[r]!r}; time_s must be strictly increasing"
+        )
     if np.any(dt < 0):
         r = int(np.flatnonzero(dt < 0)[0]) + 1
-        raise LogError(f"{p}: time_s row {r + 2}: {t[r]!r} after {t[r - 1]!r}; time_s must be strictly increasing")
+        raise LogError(
+            f"{p}: time_s row {r + 2}: {t[r]!r} after {t[r - 1]!r}; time_s must be strictly increasing"
+        )
     ts = float(np.median(dt))
     rate = 1.0 / ts
     if not SAMPLE_RATE_RANGE_HZ[0] <= rate <= SAMPLE_RATE_RANGE_HZ[1]:
-        raise LogError(f"{p}: time_s sampled at {rate:.6g} Hz; allowed: {SAMPLE_RATE_RANGE_HZ[0]:g} Hz .. "
-                       f"{SAMPLE_RATE_RANGE_HZ[1]:g} Hz (time in seconds)")
+        raise LogError(
+            f"{p}: time_s sampled at {rate:.6g} Hz; allowed: {SAMPLE_RATE_RANGE_HZ[0]:g} Hz .. "
+            f"{SAMPLE_RATE_RANGE_HZ[1]:g} Hz (time in seconds)"
+        )
     jitter = np.abs(dt - ts) / ts
     if np.any(jitter > SAMPLING_JITTER):
         r = int(np.argmax(jitter > SAMPLING_JITTER)) + 1
-        raise LogError(f"{p}: time_s row {r + 2}: interval {dt[r - 1]:.6g} s vs median {ts:.6g} s; "
-                       f"allowed: uniform sampling within {SAMPLING_JITTER:.0%} (resample the log first)")
-    duration = n * ts                 # n samples of one period each
+        raise LogError(
+            f"{p}: time_s row {r + 2}: interval {dt[r - 1]:.6g} s vs median {ts:.6g} s; "
+            f"allowed: uniform sampling within {SAMPLING_JITTER:.0%} (resample the log first)"
+        )
+    duration = n * ts  # n samples of one period each
     if duration < MIN_DURATION_S * (1 - 1e-9):
         raise LogError(f"{p}: covers {duration:.6g} s; allowed: at least {MIN_DURATION_S:g} s")
     for name, values in columns.items():
         peak = float(np.max(np.abs(values)))
         if peak > MAGNITUDE_LIMITS[name]:
             r = int(np.argmax(np.abs(values)))
-            raise LogError(f"{p}: {name} row {r + 2}: |{values[r]:.6g}| exceeds {MAGNITUDE_LIMITS[name]:g}; "
-                           f"check the units (column names give them: {name.rsplit('_', 1)[-1]})")
+            raise LogError(
+                f"{p}: {name} row {r + 2}: |{values[r]:.6g}| exceeds {MAGNITUDE_LIMITS[name]:g}; "
+                f"check the units (column names give them: {name.rsplit('_', 1)[-1]})"
+            )
     span = float(np.ptp(columns["force_N"]))
     if span < MIN_FORCE_SPAN_N:
-        raise LogError(f"{p}: force_N varies by {span:.6g} N only; allowed: at least {MIN_FORCE_SPAN_N:g} N "
-                       "(is the force in kN? the column must be in N)")
+        raise LogError(
+            f"{p}: force_N varies by {span:.6g} N only; allowed: at least {MIN_FORCE_SPAN_N:g} N "
+            "(is the force in kN? the column must be in N)"
+        )
     if "load_pressure_Pa" in columns:
         peak = float(np.max(np.abs(columns["load_pressure_Pa"])))
         if peak < MIN_PRESSURE_PEAK_PA:
-            raise LogError(f"{p}: load_pressure_Pa peaks at {peak:.6g}; allowed: a pressure log in Pa "
-                           f"(reaching at least {MIN_PRESSURE_PEAK_PA:g} Pa; bar or MPa?)")
+            raise LogError(
+                f"{p}: load_pressure_Pa peaks at {peak:.6g}; allowed: a pressure log in Pa "
+                f"(reaching at least {MIN_PRESSURE_PEAK_PA:g} Pa; bar or MPa?)"
+            )
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     return RigLog(path=p, sha256=digest, time_s=t, sample_period_s=ts, columns=columns)
 
@@ -192,19 +213,22 @@ def log_table(tr, inst, instance: int = 0, k0: int = 0):
     the true force, becomes ``true_force_N``)."""
     import pandas as pd
 
-    noise = inst.noise[instance][:, k0:k0 + len(tr)]
+    noise = inst.noise[instance][:, k0 : k0 + len(tr)]
     q = float(inst.quant_step[instance])
     force = tr.force_N.to_numpy() + noise[0]
     if q > 0:
-        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)   # as engine._measure
-    log = pd.DataFrame({
-        "time_s": tr.t_s.to_numpy(),
-        "valve_input_V": tr.valve_V.to_numpy(),
-        "force_N": force,
-        "load_pressure_Pa": tr.pressure_Pa.to_numpy() + noise[1],
-        "piston_velocity_m_s": tr.velocity_m_s.to_numpy() + noise[2],
-        "disturbance_position_m": tr.xd_m.to_numpy(),
-        "disturbance_velocity_m_s": tr.vd_m_s.to_numpy() + noise[3],
-    }, index=tr.index)
+        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)  # as engine._measure
+    log = pd.DataFrame(
+        {
+            "time_s": tr.t_s.to_numpy(),
+            "valve_input_V": tr.valve_V.to_numpy(),
+            "force_N": force,
+            "load_pressure_Pa": tr.pressure_Pa.to_numpy() + noise[1],
+            "piston_velocity_m_s": tr.velocity_m_s.to_numpy() + noise[2],
+            "disturbance_position_m": tr.xd_m.to_numpy(),
+            "disturbance_velocity_m_s": tr.vd_m_s.to_numpy() + noise[3],
+        },
+        index=tr.index,
+    )
     own = tr.rename(columns={"force_N": "true_force_N"})
     return pd.concat([log, own], axis=1)

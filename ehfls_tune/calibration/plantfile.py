@@ -33,10 +33,18 @@ SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / f"plantfile-v{SC
 
 #: unit of every PlantParameters field in a plant file
 PLANT_UNITS = {
-    "bulk_modulus_Pa": "Pa", "total_volume_m3": "m^3", "piston_area_m2": "m^2",
-    "moving_mass_kg": "kg", "viscous_damping_Ns_per_m": "N*s/m", "sensor_stiffness_N_per_m": "N/m",
-    "valve_max_input_V": "V", "rated_flow_m3_per_s": "m^3/s", "rated_pressure_drop_Pa": "Pa",
-    "leakage_m3_per_s_Pa": "m^3/(s*Pa)", "supply_pressure_Pa": "Pa", "sample_period_s": "s",
+    "bulk_modulus_Pa": "Pa",
+    "total_volume_m3": "m^3",
+    "piston_area_m2": "m^2",
+    "moving_mass_kg": "kg",
+    "viscous_damping_Ns_per_m": "N*s/m",
+    "sensor_stiffness_N_per_m": "N/m",
+    "valve_max_input_V": "V",
+    "rated_flow_m3_per_s": "m^3/s",
+    "rated_pressure_drop_Pa": "Pa",
+    "leakage_m3_per_s_Pa": "m^3/(s*Pa)",
+    "supply_pressure_Pa": "Pa",
+    "sample_period_s": "s",
     "disturbance_bandwidth_rad_s": "rad/s",
 }
 
@@ -93,10 +101,10 @@ class LoadedPlant:
     """A validated plant file."""
 
     path: Path
-    sha256: str                 # of the file's contents
+    sha256: str  # of the file's contents
     plant: PlantParameters
     estimates: dict[str, float]
-    intervals: dict[str, tuple[float, float]]     # identifiable estimates only
+    intervals: dict[str, tuple[float, float]]  # identifiable estimates only
     unidentifiable: list[str]
     force_offset_N: float
     doc: PlantFile
@@ -104,8 +112,12 @@ class LoadedPlant:
     def origin(self) -> dict:
         """Where a nominal model came from (recorded in exported gain files)."""
         prov = self.doc.provenance
-        return {"plant_file": str(self.path), "plant_sha256": self.sha256, "log_sha256": prov.log_sha256,
-                "method": prov.method}
+        return {
+            "plant_file": str(self.path),
+            "plant_sha256": self.sha256,
+            "log_sha256": prov.log_sha256,
+            "method": prov.method,
+        }
 
     def uncertainty_ranges(self) -> tuple[tuple[str, float, float], ...]:
         """Multiplicative factor ranges around this plant for ``from_plant`` sampling:
@@ -128,29 +140,44 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
     estimates = {}
     for n in result.names:
         ci = result.ci95[n]
-        estimates[n] = {"value": float(result.estimates[n]), "unit": PARAMETERS[n].unit,
-                        "ci95": None if ci is None else [float(ci[0]), float(ci[1])],
-                        "identifiable": n not in result.unidentifiable}
-    fit: dict[str, Any] = {"fit_percent": result.fit_percent, "residual_std": result.residual_std,
-                           "correlation": result.correlation, "force_offset_N": result.force_offset_N}
+        estimates[n] = {
+            "value": float(result.estimates[n]),
+            "unit": PARAMETERS[n].unit,
+            "ci95": None if ci is None else [float(ci[0]), float(ci[1])],
+            "identifiable": n not in result.unidentifiable,
+        }
+    fit: dict[str, Any] = {
+        "fit_percent": result.fit_percent,
+        "residual_std": result.residual_std,
+        "correlation": result.correlation,
+        "force_offset_N": result.force_offset_N,
+    }
     if result.validation is not None:
         fit["validation_fit_percent"] = result.validation["fit_percent"]
     doc = {
         "schema_version": SCHEMA_VERSION,
         "kind": "ehfls_plant",
-        "parameters": {f: {"value": float(getattr(result.plant, f)), "unit": u} for f, u in PLANT_UNITS.items()},
+        "parameters": {
+            f: {"value": float(getattr(result.plant, f)), "unit": u} for f, u in PLANT_UNITS.items()
+        },
         "estimates": estimates,
         "unidentifiable": list(result.unidentifiable),
         "fit": fit,
         "provenance": {
-            "log": str(log.path), "log_sha256": log.sha256,
+            "log": str(log.path),
+            "log_sha256": log.sha256,
             "time_range_s": [float(v) for v in log.time_range_s],
-            "sample_rate_hz": 1.0 / log.sample_period_s, "n_samples": int(log.n_samples),
-            "channels": list(result.channels), "disturbance_input": result.disturbance_source,
-            "method": result.method, "n_starts": int(result.n_starts), "n_sub": int(result.n_sub),
+            "sample_rate_hz": 1.0 / log.sample_period_s,
+            "n_samples": int(log.n_samples),
+            "channels": list(result.channels),
+            "disturbance_input": result.disturbance_source,
+            "method": result.method,
+            "n_starts": int(result.n_starts),
+            "n_sub": int(result.n_sub),
             "validation_log": None if validation_log is None else str(validation_log.path),
             "validation_log_sha256": None if validation_log is None else validation_log.sha256,
-            "toolkit_version": __version__, "source_revision": source_revision(),
+            "toolkit_version": __version__,
+            "source_revision": source_revision(),
             "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         },
     }
@@ -159,11 +186,14 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
 
 
 def write_plant_file(doc: dict, path: str | Path) -> Path:
-    header = ("# ehfls_tune plant file (docs/calibration.md): an identified plant model, its 95 %\n"
-              "# intervals and provenance.  Read by `simulate --plant`, study files (plant:) and\n"
-              "# uncertainty: {from_plant: true}.\n")
-    return atomic_write_text(path, header + yaml.safe_dump(doc, sort_keys=False, allow_unicode=True),
-                             "plant file")
+    header = (
+        "# ehfls_tune plant file (docs/calibration.md): an identified plant model, its 95 %\n"
+        "# intervals and provenance.  Read by `simulate --plant`, study files (plant:) and\n"
+        "# uncertainty: {from_plant: true}.\n"
+    )
+    return atomic_write_text(
+        path, header + yaml.safe_dump(doc, sort_keys=False, allow_unicode=True), "plant file"
+    )
 
 
 def load_plant_file(path: str | Path) -> LoadedPlant:
@@ -178,8 +208,10 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         raise PlantFileError(f"{p}: expected a plant-file mapping")
     version = data.get("schema_version")
     if isinstance(version, int) and version > SCHEMA_VERSION:
-        raise PlantFileError(f"{p}: schema_version {version} is newer than this toolkit reads "
-                             f"(<= {SCHEMA_VERSION}); upgrade ehfls_tune")
+        raise PlantFileError(
+            f"{p}: schema_version {version} is newer than this toolkit reads "
+            f"(<= {SCHEMA_VERSION}); upgrade ehfls_tune"
+        )
     try:
         doc = PlantFile.model_validate(data)
     except ValidationError as exc:
@@ -202,7 +234,9 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
     intervals: dict[str, tuple[float, float]] = {}
     for name, e in doc.estimates.items():
         if name not in PARAMETERS:
-            raise PlantFileError(f"{p}: estimates.{name}: unknown parameter; allowed: {', '.join(PARAMETERS)}")
+            raise PlantFileError(
+                f"{p}: estimates.{name}: unknown parameter; allowed: {', '.join(PARAMETERS)}"
+            )
         if e.unit != PARAMETERS[name].unit:
             raise PlantFileError(f"{p}: estimates.{name}.unit {e.unit!r}; expected {PARAMETERS[name].unit!r}")
         if PARAMETERS[name].plant_field and not math.isclose(e.value, getattr(plant, name), rel_tol=1e-12):
@@ -213,18 +247,30 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
             lo, hi = e.ci95
             positive = PARAMETERS[name].log
             if not (lo <= e.value <= hi) or (positive and lo <= 0):
-                raise PlantFileError(f"{p}: estimates.{name}.ci95 [{lo!r}, {hi!r}] must contain the value "
-                                     f"{e.value!r}" + (" and be > 0" if positive else ""))
+                raise PlantFileError(
+                    f"{p}: estimates.{name}.ci95 [{lo!r}, {hi!r}] must contain the value "
+                    f"{e.value!r}" + (" and be > 0" if positive else "")
+                )
             intervals[name] = (float(lo), float(hi))
         elif name not in doc.unidentifiable:
-            raise PlantFileError(f"{p}: estimates.{name} is not identifiable but not listed in unidentifiable")
+            raise PlantFileError(
+                f"{p}: estimates.{name} is not identifiable but not listed in unidentifiable"
+            )
     for name in doc.unidentifiable:
         if name not in doc.estimates or doc.estimates[name].identifiable:
             raise PlantFileError(f"{p}: unidentifiable: {name!r} is not an unidentifiable estimate")
     offset = doc.estimates[FORCE_OFFSET].value if FORCE_OFFSET in doc.estimates else 0.0
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
-    return LoadedPlant(p, digest, plant, {n: e.value for n, e in doc.estimates.items()}, intervals,
-                       list(doc.unidentifiable), float(offset), doc)
+    return LoadedPlant(
+        p,
+        digest,
+        plant,
+        {n: e.value for n, e in doc.estimates.items()},
+        intervals,
+        list(doc.unidentifiable),
+        float(offset),
+        doc,
+    )
 
 
 def json_schema() -> dict:
@@ -233,5 +279,3 @@ def json_schema() -> dict:
     schema["$id"] = f"https://ehfls-tune.invalid/schemas/plantfile-v{SCHEMA_VERSION}.json"
     schema["title"] = "ehfls_tune plant file"
     return schema
-
-

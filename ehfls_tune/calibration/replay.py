@@ -19,8 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from ..model.parameters import (DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5,
-                                TH6, UMAX)
+from ..model.parameters import DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX
 from ..model.plant import plant_rhs, rk4_substep
 
 #: channels of a replay, in this order
@@ -34,16 +33,21 @@ def rk4_plant_substep(x1, x2, x3, u, vd0, vd1, dt, kf, th1, th2, th3, th4, th5, 
     vm = 0.5 * (vd0 + vd1)
     h = 0.5 * dt
     a1, b1, c1 = plant_rhs(x1, x2, x3, vd0, u, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
-    a2, b2, c2 = plant_rhs(x1 + h * a1, x2 + h * b1, x3 + h * c1, vm, u,
-                           kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
-    a3, b3, c3 = plant_rhs(x1 + h * a2, x2 + h * b2, x3 + h * c2, vm, u,
-                           kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
-    a4, b4, c4 = plant_rhs(x1 + dt * a3, x2 + dt * b3, x3 + dt * c3, vd1, u,
-                           kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
+    a2, b2, c2 = plant_rhs(
+        x1 + h * a1, x2 + h * b1, x3 + h * c1, vm, u, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr
+    )
+    a3, b3, c3 = plant_rhs(
+        x1 + h * a2, x2 + h * b2, x3 + h * c2, vm, u, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr
+    )
+    a4, b4, c4 = plant_rhs(
+        x1 + dt * a3, x2 + dt * b3, x3 + dt * c3, vd1, u, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr
+    )
     s = dt / 6.0
-    return (x1 + s * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
-            x2 + s * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
-            x3 + s * (c1 + 2.0 * c2 + 2.0 * c3 + c4))
+    return (
+        x1 + s * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+        x2 + s * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
+        x3 + s * (c1 + 2.0 * c2 + 2.0 * c3 + c4),
+    )
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -69,16 +73,43 @@ def _replay_kernel(params, u, vd, use_vd, x0, dt_sample, n_sub, out):
                 for s in range(n_sub):
                     a = v0 + (v1 - v0) * (s / n_sub)
                     b = v0 + (v1 - v0) * ((s + 1) / n_sub)
-                    x1, x2, x3 = rk4_plant_substep(x1, x2, x3, uk, a, b, dt, kf, th1, th2, th3,
-                                                   th4, th5, th6, qr, umax, ps, dpr)
+                    x1, x2, x3 = rk4_plant_substep(
+                        x1, x2, x3, uk, a, b, dt, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr
+                    )
             else:
                 for _ in range(n_sub):
-                    x1, x2, x3, _, _ = rk4_substep(x1, x2, x3, 0.0, 0.0, uk, 0.0, dt, kf, th1, th2,
-                                                   th3, th4, th5, th6, qr, umax, ps, dpr, om)
+                    x1, x2, x3, _, _ = rk4_substep(
+                        x1,
+                        x2,
+                        x3,
+                        0.0,
+                        0.0,
+                        uk,
+                        0.0,
+                        dt,
+                        kf,
+                        th1,
+                        th2,
+                        th3,
+                        th4,
+                        th5,
+                        th6,
+                        qr,
+                        umax,
+                        ps,
+                        dpr,
+                        om,
+                    )
 
 
-def replay(param_vectors: np.ndarray, u: np.ndarray, x0: np.ndarray, sample_period_s: float,
-           vd: np.ndarray | None = None, n_sub: int = 10) -> np.ndarray:
+def replay(
+    param_vectors: np.ndarray,
+    u: np.ndarray,
+    x0: np.ndarray,
+    sample_period_s: float,
+    vd: np.ndarray | None = None,
+    n_sub: int = 10,
+) -> np.ndarray:
     """Replay the valve input ``u`` [V] through every plant of ``param_vectors``
     (n, N_PARAMS) from the initial states ``x0`` (n, 3) → array (n, 3, N) of
     (F [N], ẋ_p [m/s], P_L [Pa]) at the sample instants.  Non-finite results are left

@@ -4,15 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
 from ..model.parameters import PAPER_PARAMETERS
 from .fit import PARAMETERS, CalibrationResult, calibrate, parse_parameter_names, validate
 from .log import RigLog, load_log
 
 
-def run_calibration(log_path: str | Path, params: str | None = None, validate_path: str | Path | None = None,
-                    plant_out: str | Path | None = None, plot: str | Path | None = None
-                    ) -> tuple[CalibrationResult, RigLog]:
+def run_calibration(
+    log_path: str | Path,
+    params: str | None = None,
+    validate_path: str | Path | None = None,
+    plant_out: str | Path | None = None,
+    plot: str | Path | None = None,
+) -> tuple[CalibrationResult, RigLog]:
     """Calibrate on ``log_path``; optionally validate on a held-out log, write the plant
     file and the figure.  Errors are one-line ValueErrors (LogError, CalibrationError, …)."""
     from ..safe_io import check_writable_target
@@ -20,7 +23,7 @@ def run_calibration(log_path: str | Path, params: str | None = None, validate_pa
     names = parse_parameter_names(params)
     for target, what in ((plant_out, "plant file"), (plot, "figure")):
         if target is not None:
-            check_writable_target(target, what)      # fail before minutes of fitting
+            check_writable_target(target, what)  # fail before minutes of fitting
     log = load_log(log_path)
     vlog = load_log(validate_path) if validate_path is not None else None
     result = calibrate(log, names, nominal=PAPER_PARAMETERS)
@@ -30,6 +33,7 @@ def run_calibration(log_path: str | Path, params: str | None = None, validate_pa
         result.validation = {"log": str(vlog.path), "log_sha256": vlog.sha256, "fit_percent": vfit}
     if plant_out is not None:
         from .plantfile import plant_document, write_plant_file
+
         write_plant_file(plant_document(result, log, vlog), plant_out)
     if plot is not None:
         plot_fit(result, log, plot, vlog, vsim)
@@ -39,36 +43,53 @@ def run_calibration(log_path: str | Path, params: str | None = None, validate_pa
 def format_text(result: CalibrationResult, log: RigLog) -> str:
     """The human-readable calibration report."""
     t0, t1 = log.time_range_s
-    lines = [f"log         {log.path}: {log.n_samples} samples, {t0:g}..{t1:g} s at "
-             f"{1 / log.sample_period_s:.6g} Hz, sha256 {log.sha256[:16]}…",
-             f"channels    {', '.join(result.channels)}; disturbance input: {result.disturbance_source}",
-             f"method      {result.method}, {result.n_starts} starts, {result.wall_s:.1f} s",
-             "",
-             f"  {'parameter':<28} {'nominal':>12} {'estimate':>12} {'95 % interval':>28}  unit"]
+    lines = [
+        f"log         {log.path}: {log.n_samples} samples, {t0:g}..{t1:g} s at "
+        f"{1 / log.sample_period_s:.6g} Hz, sha256 {log.sha256[:16]}…",
+        f"channels    {', '.join(result.channels)}; disturbance input: {result.disturbance_source}",
+        f"method      {result.method}, {result.n_starts} starts, {result.wall_s:.1f} s",
+        "",
+        f"  {'parameter':<28} {'nominal':>12} {'estimate':>12} {'95 % interval':>28}  unit",
+    ]
     for n in result.names:
         ci = result.ci95[n]
         nominal = 0.0 if not PARAMETERS[n].plant_field else getattr(result.nominal, n)
         ci_txt = "unidentifiable (nominal)" if ci is None else f"[{ci[0]:.5g}, {ci[1]:.5g}]"
-        lines.append(f"  {n:<28} {nominal:>12.5g} {result.estimates[n]:>12.5g} {ci_txt:>28}  {PARAMETERS[n].unit}")
+        lines.append(
+            f"  {n:<28} {nominal:>12.5g} {result.estimates[n]:>12.5g} {ci_txt:>28}  {PARAMETERS[n].unit}"
+        )
     lines.append("")
-    lines.append("fit %       " + ", ".join(f"{c} {v:.2f}" for c, v in result.fit_percent.items())
-                 + "  (residual RMS " + ", ".join(f"{c} {v:.4g}" for c, v in result.residual_std.items()) + ")")
+    lines.append(
+        "fit %       "
+        + ", ".join(f"{c} {v:.2f}" for c, v in result.fit_percent.items())
+        + "  (residual RMS "
+        + ", ".join(f"{c} {v:.4g}" for c, v in result.residual_std.items())
+        + ")"
+    )
     if result.validation is not None:
-        lines.append("validation  " + ", ".join(f"{c} {v:.2f}" for c, v in result.validation["fit_percent"].items())
-                     + f"  on {result.validation['log']}")
+        lines.append(
+            "validation  "
+            + ", ".join(f"{c} {v:.2f}" for c, v in result.validation["fit_percent"].items())
+            + f"  on {result.validation['log']}"
+        )
     if result.unidentifiable:
-        lines.append(f"unidentifiable from this log: {', '.join(result.unidentifiable)} "
-                     "(held at the nominal value; excite them or fix them)")
-    strong = [(a, b, r) for a, row in result.correlation.items() for b, r in row.items() if a < b and abs(r) > 0.9]
+        lines.append(
+            f"unidentifiable from this log: {', '.join(result.unidentifiable)} "
+            "(held at the nominal value; excite them or fix them)"
+        )
+    strong = [
+        (a, b, r) for a, row in result.correlation.items() for b, r in row.items() if a < b and abs(r) > 0.9
+    ]
     for a, b, r in strong:
         lines.append(f"correlated  {a} ~ {b}: {r:+.3f}")
     return "\n".join(lines)
 
 
-def plot_fit(result: CalibrationResult, log: RigLog, path, vlog: RigLog | None = None,
-             vsim: dict | None = None) -> None:
+def plot_fit(
+    result: CalibrationResult, log: RigLog, path, vlog: RigLog | None = None, vsim: dict | None = None
+) -> None:
     """Measured vs simulated channels and residuals (fitting log; held-out log if given)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg   # object API: no backend switch
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # object API: no backend switch
     from matplotlib.figure import Figure
 
     from ..safe_io import atomic_write_with

@@ -66,7 +66,7 @@ def step_function(controller: str, options: Mapping[str, str] | None = None) -> 
     spec = get_controller(controller)
     opts = spec.resolve_options(None, options)
     simplify = casadi.GlobalOptions.getSimplificationOnTheFly()
-    casadi.GlobalOptions.setSimplificationOnTheFly(False)   # see _build_step
+    casadi.GlobalOptions.setSimplificationOnTheFly(False)  # see _build_step
     try:
         return _build_step(spec, opts)
     finally:
@@ -93,39 +93,74 @@ def _build_step(spec, opts: dict) -> casadi.Function:
             nom[index] = msym[j]
     nom[TS] = 1.0 / msym[len(itf.MODEL_FIELDS) - 1]
     x = [xsym[i] for i in range(len(itf.INPUT_FIELDS))]
-    ucmd, memory_next = command.valve_command(spec, symbolic, x[0], x[1], x[2], x[3], x[4],
-                                              tuple(x[5:9]), tuple(memsym[i] for i in range(memsym.numel())),
-                                              g, nom)
+    ucmd, memory_next = command.valve_command(
+        spec,
+        symbolic,
+        x[0],
+        x[1],
+        x[2],
+        x[3],
+        x[4],
+        tuple(x[5:9]),
+        tuple(memsym[i] for i in range(memsym.numel())),
+        g,
+        nom,
+    )
     umax = msym[[f.name for f in itf.MODEL_FIELDS].index("u_max")]
     u = symbolic(ops.clip)(ucmd, -umax, umax)
-    return casadi.Function(f"ehfls_{name}_law", [gsym, msym, memsym, xsym],
-                           [ucmd, u, casadi.vertcat(*memory_next)],
-                           ["gains", "model", "memory", "input"], ["u_cmd", "u", "memory_next"])
+    return casadi.Function(
+        f"ehfls_{name}_law",
+        [gsym, msym, memsym, xsym],
+        [ucmd, u, casadi.vertcat(*memory_next)],
+        ["gains", "model", "memory", "input"],
+        ["u_cmd", "u", "memory_next"],
+    )
 
 
 # ------------------------------------------------------------ SX algorithm → C
 
-_BINARY = {"OP_ADD": "{0}+{1}", "OP_SUB": "{0}-{1}", "OP_MUL": "{0}*{1}", "OP_DIV": "{0}/{1}",
-           "OP_LT": "{0}<{1}", "OP_LE": "{0}<={1}", "OP_EQ": "{0}=={1}", "OP_NE": "{0}!={1}",
-           "OP_AND": "{0}&&{1}", "OP_OR": "{0}||{1}", "OP_FMIN": "fmin({0},{1})",
-           "OP_FMAX": "fmax({0},{1})", "OP_IF_ELSE_ZERO": "{0}?{1}:0.0"}
-_UNARY = {"OP_NEG": "-{0}", "OP_SQRT": "sqrt({0})", "OP_FABS": "fabs({0})", "OP_SQ": "{0}*{0}",
-          "OP_TWICE": "2.0*{0}", "OP_INV": "1.0/{0}", "OP_NOT": "!{0}", "OP_ASSIGN": "{0}",
-          "OP_SIGN": "{0}<0.0 ? -1.0 : ({0}>0.0 ? 1.0 : {0})", "OP_FLOOR": "floor({0})"}
-_OP_NAMES = {getattr(casadi, n): n for n in dir(casadi) if n.startswith("OP_") and n in
-             (*_BINARY, *_UNARY, "OP_CONST", "OP_INPUT", "OP_OUTPUT")}
+_BINARY = {
+    "OP_ADD": "{0}+{1}",
+    "OP_SUB": "{0}-{1}",
+    "OP_MUL": "{0}*{1}",
+    "OP_DIV": "{0}/{1}",
+    "OP_LT": "{0}<{1}",
+    "OP_LE": "{0}<={1}",
+    "OP_EQ": "{0}=={1}",
+    "OP_NE": "{0}!={1}",
+    "OP_AND": "{0}&&{1}",
+    "OP_OR": "{0}||{1}",
+    "OP_FMIN": "fmin({0},{1})",
+    "OP_FMAX": "fmax({0},{1})",
+    "OP_IF_ELSE_ZERO": "{0}?{1}:0.0",
+}
+_UNARY = {
+    "OP_NEG": "-{0}",
+    "OP_SQRT": "sqrt({0})",
+    "OP_FABS": "fabs({0})",
+    "OP_SQ": "{0}*{0}",
+    "OP_TWICE": "2.0*{0}",
+    "OP_INV": "1.0/{0}",
+    "OP_NOT": "!{0}",
+    "OP_ASSIGN": "{0}",
+    "OP_SIGN": "{0}<0.0 ? -1.0 : ({0}>0.0 ? 1.0 : {0})",
+    "OP_FLOOR": "floor({0})",
+}
+_OP_NAMES = {
+    getattr(casadi, n): n
+    for n in dir(casadi)
+    if n.startswith("OP_") and n in (*_BINARY, *_UNARY, "OP_CONST", "OP_INPUT", "OP_OUTPUT")
+}
 
 
 def _c_double(value: float) -> str:
     if not math.isfinite(value):
-        raise CodegenError(f"non-finite constant {value!r} in the law (a model entry the law "
-                           "must not read?)")
+        raise CodegenError(f"non-finite constant {value!r} in the law (a model entry the law must not read?)")
     text = repr(float(value))
     return text if any(c in text for c in ".en") else text + ".0"
 
 
-def emit_algorithm(f: casadi.Function, inputs: list[list[str]], outputs: list[list[str]]
-                    ) -> list[str]:
+def emit_algorithm(f: casadi.Function, inputs: list[list[str]], outputs: list[list[str]]) -> list[str]:
     """C statements of an SX function: ``inputs[i][nz]`` / ``outputs[i][nz]`` are the C
     expressions of its arguments' and results' entries."""
     n_w = f.sz_w()
@@ -144,8 +179,10 @@ def emit_algorithm(f: casadi.Function, inputs: list[list[str]], outputs: list[li
         elif op in _UNARY:
             lines.append(f"    w[{o[0]}] = " + _UNARY[op].format(f"w[{i[0]}]") + ";")
         else:
-            raise CodegenError(f"{f.name()}: CasADi operation {f.instruction_id(k)} has no C "
-                               "translation here; extend ehfls_tune/codegen/generate.py")
+            raise CodegenError(
+                f"{f.name()}: CasADi operation {f.instruction_id(k)} has no C "
+                "translation here; extend ehfls_tune/codegen/generate.py"
+            )
     return lines
 
 
@@ -159,11 +196,12 @@ def _law_name(spec) -> str:
 
 def _banner(spec, opts: dict, digest: str, what: str) -> list[str]:
     opt_text = ", ".join(f"{k}={v}" for k, v in opts.items()) or "(none)"
-    title = spec.title.replace("§", "sec. ")   # ASCII-only files (MATLAB mex, old toolchains)
+    title = spec.title.replace("§", "sec. ")  # ASCII-only files (MATLAB mex, old toolchains)
     return [
         f"/* ehfls_{spec.name}.{what} -- {title}: one 1 kHz sample of the rig controller.",
         f" * Generated by ehfls_tune {__version__} (ehfls-tune codegen --controller {spec.name}"
-        + "".join(f" --option {k}={v}" for k, v in opts.items()) + ") -- do not edit.",
+        + "".join(f" --option {k}={v}" for k, v in opts.items())
+        + ") -- do not edit.",
         f" * Source: the law {_law_name(spec)} and the dispatch of",
         " * ehfls_tune/control/command.py (the simulator's own), via their CasADi binding.",
         f" * Law source hash: {digest}",
@@ -175,35 +213,57 @@ def _banner(spec, opts: dict, digest: str, what: str) -> list[str]:
 
 def _header(spec, opts: dict, digest: str) -> str:
     c, C = spec.name, spec.name.upper()
-    t = lambda s: itf.type_name(c, s)   # noqa: E731
+    t = lambda s: itf.type_name(c, s)  # noqa: E731
     out = _banner(spec, opts, digest, "h") + [
-        f"#ifndef EHFLS_{C}_H", f"#define EHFLS_{C}_H", "",
+        f"#ifndef EHFLS_{C}_H",
+        f"#define EHFLS_{C}_H",
+        "",
         f'#define EHFLS_{C}_TOOLKIT_VERSION "{__version__}"',
         f'#define EHFLS_{C}_LAW_HASH "{digest}"',
         f"#define EHFLS_{C}_LAW_HASH32 0x{law_hash32(digest):08x}UL",
-        f'#define EHFLS_{C}_OPTIONS "' + ",".join(f"{k}={v}" for k, v in opts.items()) + '"']
+        f'#define EHFLS_{C}_OPTIONS "' + ",".join(f"{k}={v}" for k, v in opts.items()) + '"',
+    ]
     for o in spec.options:
-        out.append(f"#define EHFLS_{C}_OPTION_{o.name.upper()} {list(o.choices).index(opts[o.name])}"
-                   f"  /* {', '.join(f'{i} = {n}' for i, n in enumerate(o.choices))} */")
+        out.append(
+            f"#define EHFLS_{C}_OPTION_{o.name.upper()} {list(o.choices).index(opts[o.name])}"
+            f"  /* {', '.join(f'{i} = {n}' for i, n in enumerate(o.choices))} */"
+        )
     layout = itf.memory_layout(c)
-    out += [f"#define EHFLS_{C}_N_MEMORY {len(layout)}", "",
-            "/* a gain header (ehfls-tune export --format c-header) made for other law code */",
-            f"#if defined(EHFLS_{C}_GAINS_LAW_HASH32) && (EHFLS_{C}_GAINS_LAW_HASH32 != EHFLS_{C}_LAW_HASH32)",
-            f'#error "gain file exported for another law source than ehfls_{c}.c; regenerate one of them"',
-            "#endif"]
+    out += [
+        f"#define EHFLS_{C}_N_MEMORY {len(layout)}",
+        "",
+        "/* a gain header (ehfls-tune export --format c-header) made for other law code */",
+        f"#if defined(EHFLS_{C}_GAINS_LAW_HASH32) && (EHFLS_{C}_GAINS_LAW_HASH32 != EHFLS_{C}_LAW_HASH32)",
+        f'#error "gain file exported for another law source than ehfls_{c}.c; regenerate one of them"',
+        "#endif",
+    ]
     for o in spec.options:
         O = o.name.upper()
-        out += [f"#if defined(EHFLS_{C}_GAINS_OPTION_{O}) && (EHFLS_{C}_GAINS_OPTION_{O} != EHFLS_{C}_OPTION_{O})",
-                f'#error "gain file tuned with another {o.name} option than ehfls_{c}.c was generated for"',
-                "#endif"]
-    out += ["", "#ifndef EHFLS_STATUS_CODES", "#define EHFLS_STATUS_CODES",
-            "#define EHFLS_OK 0     /* command computed */",
-            "#define EHFLS_FAULT 1  /* non-finite input, memory or command: valve = 0 V, memory held */",
-            "#endif", "", "#ifdef __cplusplus", 'extern "C" {', "#endif", "",
-            "/* gains (ehfls-tune export --format c-header initialises this struct: EHFLS_GAINS) */"]
+        out += [
+            f"#if defined(EHFLS_{C}_GAINS_OPTION_{O}) && (EHFLS_{C}_GAINS_OPTION_{O} != EHFLS_{C}_OPTION_{O})",
+            f'#error "gain file tuned with another {o.name} option than ehfls_{c}.c was generated for"',
+            "#endif",
+        ]
+    out += [
+        "",
+        "#ifndef EHFLS_STATUS_CODES",
+        "#define EHFLS_STATUS_CODES",
+        "#define EHFLS_OK 0     /* command computed */",
+        "#define EHFLS_FAULT 1  /* non-finite input, memory or command: valve = 0 V, memory held */",
+        "#endif",
+        "",
+        "#ifdef __cplusplus",
+        'extern "C" {',
+        "#endif",
+        "",
+        "/* gains (ehfls-tune export --format c-header initialises this struct: EHFLS_GAINS) */",
+    ]
     out += itf.struct_typedef(c, "gains", itf.gain_fields(c), guard=True)
-    out += ["", "/* the controller's nominal model and valve (gain file: nominal_model, valve,",
-            " * sample_rate_hz; export --format c-header initialises it: EHFLS_MODEL) */"]
+    out += [
+        "",
+        "/* the controller's nominal model and valve (gain file: nominal_model, valve,",
+        " * sample_rate_hz; export --format c-header initialises it: EHFLS_MODEL) */",
+    ]
     out += itf.struct_typedef(c, "model", itf.MODEL_FIELDS, guard=True)
     out += ["", "/* controller memory (ehfls_" + c + "_init sets it as the simulator starts a run) */"]
     out += itf.struct_typedef(c, "memory", itf.memory_fields(c), guard=False)
@@ -211,58 +271,94 @@ def _header(spec, opts: dict, digest: str) -> str:
     out += itf.struct_typedef(c, "input", itf.INPUT_FIELDS, guard=False)
     out += [""]
     out += itf.struct_typedef(c, "output", itf.OUTPUT_FIELDS, guard=False)
-    out += ["", f"/* memory at the start of a run: {', '.join(f.name + ' = ' + (v if isinstance(v, str) else repr(v)) for f, v in layout)} */",
-            f"void ehfls_{c}_init(const {t('model')} *model, {t('memory')} *memory);", "",
-            "/* one sample: command and memory for the next sample; memory_next may be memory.",
-            " * Returns EHFLS_OK, or EHFLS_FAULT (output->valve = 0, memory_next = memory). */",
-            f"int ehfls_{c}_step(const {t('gains')} *gains, const {t('model')} *model,",
-            f"    const {t('memory')} *memory, const {t('input')} *input,",
-            f"    {t('output')} *output, {t('memory')} *memory_next);", "",
-            "#ifdef __cplusplus", "}", "#endif", "", f"#endif /* EHFLS_{C}_H */", ""]
+    out += [
+        "",
+        f"/* memory at the start of a run: {', '.join(f.name + ' = ' + (v if isinstance(v, str) else repr(v)) for f, v in layout)} */",
+        f"void ehfls_{c}_init(const {t('model')} *model, {t('memory')} *memory);",
+        "",
+        "/* one sample: command and memory for the next sample; memory_next may be memory.",
+        " * Returns EHFLS_OK, or EHFLS_FAULT (output->valve = 0, memory_next = memory). */",
+        f"int ehfls_{c}_step(const {t('gains')} *gains, const {t('model')} *model,",
+        f"    const {t('memory')} *memory, const {t('input')} *input,",
+        f"    {t('output')} *output, {t('memory')} *memory_next);",
+        "",
+        "#ifdef __cplusplus",
+        "}",
+        "#endif",
+        "",
+        f"#endif /* EHFLS_{C}_H */",
+        "",
+    ]
     return "\n".join(out)
 
 
 def _source(spec, opts: dict, digest: str, f: casadi.Function) -> str:
     c = spec.name
-    t = lambda s: itf.type_name(c, s)   # noqa: E731
+    t = lambda s: itf.type_name(c, s)  # noqa: E731
     gains, mem = itf.gain_fields(c), itf.memory_fields(c)
-    inputs = [[f"gains->{x.name}" for x in gains], [f"model->{x.name}" for x in itf.MODEL_FIELDS],
-              [f"memory->{x.name}" for x in mem], [f"input->{x.name}" for x in itf.INPUT_FIELDS]]
-    read = {tuple(f.instruction_input(k)) for k in range(f.n_instructions())
-            if _OP_NAMES.get(f.instruction_id(k)) == "OP_INPUT"}
-    checked = ([f"input->{x.name}" for j, x in enumerate(itf.INPUT_FIELDS) if (3, j) in read]
-               + [f"memory->{x.name}" for x in mem] + ["u_cmd"] + [f"m[{j}]" for j in range(len(mem))])
-    init = [f"    memory->{x.name} = " + (f"model->{v}" if isinstance(v, str) else _c_double(v)) + ";"
-            for x, v in itf.memory_layout(c)]
+    inputs = [
+        [f"gains->{x.name}" for x in gains],
+        [f"model->{x.name}" for x in itf.MODEL_FIELDS],
+        [f"memory->{x.name}" for x in mem],
+        [f"input->{x.name}" for x in itf.INPUT_FIELDS],
+    ]
+    read = {
+        tuple(f.instruction_input(k))
+        for k in range(f.n_instructions())
+        if _OP_NAMES.get(f.instruction_id(k)) == "OP_INPUT"
+    }
+    checked = (
+        [f"input->{x.name}" for j, x in enumerate(itf.INPUT_FIELDS) if (3, j) in read]
+        + [f"memory->{x.name}" for x in mem]
+        + ["u_cmd"]
+        + [f"m[{j}]" for j in range(len(mem))]
+    )
+    init = [
+        f"    memory->{x.name} = " + (f"model->{v}" if isinstance(v, str) else _c_double(v)) + ";"
+        for x, v in itf.memory_layout(c)
+    ]
     out = _banner(spec, opts, digest, "c") + [
-        f'#include "ehfls_{c}.h"', "", "#include <math.h>", "",
-        f"void ehfls_{c}_init(const {t('model')} *model, {t('memory')} *memory)", "{"]
+        f'#include "ehfls_{c}.h"',
+        "",
+        "#include <math.h>",
+        "",
+        f"void ehfls_{c}_init(const {t('model')} *model, {t('memory')} *memory)",
+        "{",
+    ]
     if not any(isinstance(v, str) for _, v in itf.memory_layout(c)):
         out.append("    (void)model;")
-    out += init + ["}", "",
-                   f"/* the law: {f.n_instructions()} CasADi SX instructions of",
-                   " * valve_command(...) + clip(u_cmd, -u_max, u_max), in evaluation order */",
-                   f"static void law(const {t('gains')} *gains, const {t('model')} *model,",
-                   f"    const {t('memory')} *memory, const {t('input')} *input,",
-                   "    double *u_cmd_out, double *u_out, double *m_out)", "{"]
+    out += init + [
+        "}",
+        "",
+        f"/* the law: {f.n_instructions()} CasADi SX instructions of",
+        " * valve_command(...) + clip(u_cmd, -u_max, u_max), in evaluation order */",
+        f"static void law(const {t('gains')} *gains, const {t('model')} *model,",
+        f"    const {t('memory')} *memory, const {t('input')} *input,",
+        "    double *u_cmd_out, double *u_out, double *m_out)",
+        "{",
+    ]
     body = emit_algorithm(f, inputs, [["*u_cmd_out"], ["*u_out"], [f"m_out[{j}]" for j in range(len(mem))]])
-    out += body + ["}", "",
-                   f"int ehfls_{c}_step(const {t('gains')} *gains, const {t('model')} *model,",
-                   f"    const {t('memory')} *memory, const {t('input')} *input,",
-                   f"    {t('output')} *output, {t('memory')} *memory_next)", "{",
-                   f"    double u_cmd, u, m[{len(mem)}];",
-                   f"    {t('memory')} held = *memory;",
-                   "    int ok;",
-                   "    law(gains, model, memory, input, &u_cmd, &u, m);",
-                   "    ok = " + "\n        && ".join(f"isfinite({e})" for e in checked) + ";",
-                   "    if (!ok) {",
-                   "        output->valve_command = u_cmd;",
-                   "        output->valve = 0.0;",
-                   "        *memory_next = held;",
-                   "        return EHFLS_FAULT;",
-                   "    }",
-                   "    output->valve_command = u_cmd;",
-                   "    output->valve = u;"]
+    out += body + [
+        "}",
+        "",
+        f"int ehfls_{c}_step(const {t('gains')} *gains, const {t('model')} *model,",
+        f"    const {t('memory')} *memory, const {t('input')} *input,",
+        f"    {t('output')} *output, {t('memory')} *memory_next)",
+        "{",
+        f"    double u_cmd, u, m[{len(mem)}];",
+        f"    {t('memory')} held = *memory;",
+        "    int ok;",
+        "    law(gains, model, memory, input, &u_cmd, &u, m);",
+        "    ok = " + "\n        && ".join(f"isfinite({e})" for e in checked) + ";",
+        "    if (!ok) {",
+        "        output->valve_command = u_cmd;",
+        "        output->valve = 0.0;",
+        "        *memory_next = held;",
+        "        return EHFLS_FAULT;",
+        "    }",
+        "    output->valve_command = u_cmd;",
+        "    output->valve = u;",
+    ]
     out += [f"    memory_next->{x.name} = m[{j}];" for j, x in enumerate(mem)]
     out += ["    return EHFLS_OK;", "}", ""]
     return "\n".join(out)
@@ -274,12 +370,21 @@ def generate_code(controller: str, options: Mapping[str, str] | None = None) -> 
     opts = spec.resolve_options(None, options)
     digest = law_hash(spec.name)
     f = step_function(spec.name, opts)
-    return GeneratedCode(spec.name, opts, digest, f"ehfls_{spec.name}.h", _header(spec, opts, digest),
-                         f"ehfls_{spec.name}.c", _source(spec, opts, digest, f), f.n_instructions())
+    return GeneratedCode(
+        spec.name,
+        opts,
+        digest,
+        f"ehfls_{spec.name}.h",
+        _header(spec, opts, digest),
+        f"ehfls_{spec.name}.c",
+        _source(spec, opts, digest, f),
+        f.n_instructions(),
+    )
 
 
-def write_code(controller: str, options: Mapping[str, str] | None, out_dir: str | Path
-               ) -> tuple[GeneratedCode, list[Path]]:
+def write_code(
+    controller: str, options: Mapping[str, str] | None, out_dir: str | Path
+) -> tuple[GeneratedCode, list[Path]]:
     """Write ``ehfls_<controller>.h`` and ``.c`` into ``out_dir`` (created if missing)."""
     code = generate_code(controller, options)
     d = Path(out_dir)
@@ -289,6 +394,8 @@ def write_code(controller: str, options: Mapping[str, str] | None, out_dir: str 
         d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"output folder {str(d)!r}: {exc.strerror or type(exc).__name__}") from None
-    paths = [atomic_write_text(d / code.header_name, code.header),
-             atomic_write_text(d / code.source_name, code.source)]
+    paths = [
+        atomic_write_text(d / code.header_name, code.header),
+        atomic_write_text(d / code.source_name, code.source),
+    ]
     return code, paths

@@ -12,8 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..control import get_controller
-from ..model.parameters import (DPR, KF, N_PARAMS, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX,
-                                PlantParameters)
+from ..model.parameters import DPR, KF, N_PARAMS, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX, PlantParameters
 
 
 @dataclass(frozen=True)
@@ -61,6 +60,7 @@ OUTPUT_FIELDS = (
     Field("valve", "V", "clip(u_cmd, -u_max, u_max): write this to the valve (0 on a fault)"),
 )
 
+
 def memory_layout(controller: str) -> tuple[tuple[Field, str | float], ...]:
     """Controller memory (the engine's memory rows, in order) and its initial value: a
     model field name (a nominal parameter) or a number — as the simulator starts a run.
@@ -84,8 +84,10 @@ def memory_layout(controller: str) -> tuple[tuple[Field, str | float], ...]:
         elif isinstance(v, casadi.SX) and v.is_constant():
             out.append((field, float(v)))
         else:
-            raise ValueError(f"controller {spec.name}: initial memory {m.name} = {v} is neither a "
-                             "nominal model field nor a constant; the C init cannot express it")
+            raise ValueError(
+                f"controller {spec.name}: initial memory {m.name} = {v} is neither a "
+                "nominal model field nor a constant; the C init cannot express it"
+            )
     return tuple(out)
 
 
@@ -94,10 +96,44 @@ def _py(func):
 
 
 #: the generated files are ASCII: the gain meanings' symbols spelled out
-_ASCII = {"²": "^2", "³": "^3", "⁴": "^4", "⁵": "^5", "⁶": "^6", "−": "-", "·": "*", "Σ": "sum ",
-          "θ": "theta", "̂": "_hat", "β": "beta", "δ": "delta", "ε": "eps", "κ": "kappa", "σ": "sigma",
-          "Υ": "Upsilon", "γ": "gamma", "ż": "dz", "ẋ": "dx", "≥": ">=", "≤": "<=", "→": "->", "×": "x",
-          "…": "...", "ē": "e_bar", "̄": "_bar", "φ": "phi", "ė": "de", "–": "-", "—": "-", "’": "'", "“": '"', "”": '"', "≈": "~", "°": " deg", "µ": "u"}
+_ASCII = {
+    "²": "^2",
+    "³": "^3",
+    "⁴": "^4",
+    "⁵": "^5",
+    "⁶": "^6",
+    "−": "-",
+    "·": "*",
+    "Σ": "sum ",
+    "θ": "theta",
+    "̂": "_hat",
+    "β": "beta",
+    "δ": "delta",
+    "ε": "eps",
+    "κ": "kappa",
+    "σ": "sigma",
+    "Υ": "Upsilon",
+    "γ": "gamma",
+    "ż": "dz",
+    "ẋ": "dx",
+    "≥": ">=",
+    "≤": "<=",
+    "→": "->",
+    "×": "x",
+    "…": "...",
+    "ē": "e_bar",
+    "̄": "_bar",
+    "φ": "phi",
+    "ė": "de",
+    "–": "-",
+    "—": "-",
+    "’": "'",
+    "“": '"',
+    "”": '"',
+    "≈": "~",
+    "°": " deg",
+    "µ": "u",
+}
 
 
 def ascii_text(text: str) -> str:
@@ -163,9 +199,13 @@ def struct_typedef(controller: str, struct: str, fields: tuple[Field, ...], guar
 def interface_description(controller: str) -> str:
     """Text of the whole C interface of one controller (enters the law hash)."""
     lines = []
-    for struct, fields in (("gains", gain_fields(controller)), ("model", MODEL_FIELDS),
-                           ("memory", memory_fields(controller)), ("input", INPUT_FIELDS),
-                           ("output", OUTPUT_FIELDS)):
+    for struct, fields in (
+        ("gains", gain_fields(controller)),
+        ("model", MODEL_FIELDS),
+        ("memory", memory_fields(controller)),
+        ("input", INPUT_FIELDS),
+        ("output", OUTPUT_FIELDS),
+    ):
         lines.append(struct + ": " + ", ".join(f"{f.name}[{f.unit}]" for f in fields))
     lines.append("initial memory: " + ", ".join(repr(v) for _, v in memory_layout(controller)))
     return "\n".join(lines)

@@ -17,14 +17,13 @@ import ctypes
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from collections.abc import Mapping
 
 import numpy as np
 
-from ..model.parameters import (DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX,
-                                PlantParameters)
+from ..model.parameters import DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX, PlantParameters
 from ..model.plant import rk4_substep
 from ..model.scenarios import Instances
 from ..safe_io import atomic_write_text
@@ -46,9 +45,9 @@ def _struct(name: str, fields) -> type[ctypes.Structure]:
 
 @dataclass
 class StepResult:
-    status: int            # 0 = EHFLS_OK, 1 = EHFLS_FAULT
-    valve_command: float   # u_cmd [V]
-    valve: float           # saturated command [V]
+    status: int  # 0 = EHFLS_OK, 1 = EHFLS_FAULT
+    valve_command: float  # u_cmd [V]
+    valve: float  # saturated command [V]
     memory: tuple[float, ...]
 
 
@@ -65,8 +64,10 @@ class CController:
         self.Output = _struct("Output", itf.OUTPUT_FIELDS)
         self._step = getattr(lib, f"ehfls_{c}_step")
         self._step.restype = ctypes.c_int
-        self._step.argtypes = [ctypes.POINTER(t) for t in (self.Gains, self.Model, self.Memory, self.Input,
-                                                           self.Output, self.Memory)]
+        self._step.argtypes = [
+            ctypes.POINTER(t)
+            for t in (self.Gains, self.Model, self.Memory, self.Input, self.Output, self.Memory)
+        ]
         self._init = getattr(lib, f"ehfls_{c}_init")
         self._init.restype = None
         self._init.argtypes = [ctypes.POINTER(self.Model), ctypes.POINTER(self.Memory)]
@@ -88,9 +89,17 @@ class CController:
         mem = self.Memory(*memory)
         inp = self.Input(*measured, *reference)
         out, nxt = self.Output(), self.Memory()
-        status = self._step(ctypes.byref(gains), ctypes.byref(model), ctypes.byref(mem), ctypes.byref(inp),
-                            ctypes.byref(out), ctypes.byref(nxt))
-        return StepResult(status, out.valve_command, out.valve, tuple(getattr(nxt, n) for n in self._mem_names))
+        status = self._step(
+            ctypes.byref(gains),
+            ctypes.byref(model),
+            ctypes.byref(mem),
+            ctypes.byref(inp),
+            ctypes.byref(out),
+            ctypes.byref(nxt),
+        )
+        return StepResult(
+            status, out.valve_command, out.valve, tuple(getattr(nxt, n) for n in self._mem_names)
+        )
 
 
 def compiler() -> str | None:
@@ -98,8 +107,12 @@ def compiler() -> str | None:
     return shutil.which("gcc") or shutil.which("cc")
 
 
-def build_library(controller: str, options: Mapping[str, str] | None = None,
-                  out_dir: str | Path | None = None, extra_flags: tuple[str, ...] = ()) -> CController:
+def build_library(
+    controller: str,
+    options: Mapping[str, str] | None = None,
+    out_dir: str | Path | None = None,
+    extra_flags: tuple[str, ...] = (),
+) -> CController:
     """Generate, compile (``CFLAGS``) and load the step of ``controller``."""
     cc = compiler()
     if cc is None:
@@ -110,8 +123,11 @@ def build_library(controller: str, options: Mapping[str, str] | None = None,
     atomic_write_text(d / code.header_name, code.header)
     atomic_write_text(d / code.source_name, code.source)
     lib = d / f"libehfls_{code.controller}.so"
-    proc = subprocess.run([cc, *CFLAGS, *extra_flags, str(d / code.source_name), "-o", str(lib), "-lm"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [cc, *CFLAGS, *extra_flags, str(d / code.source_name), "-o", str(lib), "-lm"],
+        capture_output=True,
+        text=True,
+    )
     if proc.returncode != 0:
         raise BuildError(f"{cc} failed on {d / code.source_name}: {proc.stderr.strip().splitlines()[:3]}")
     return CController(ctypes.CDLL(str(lib)), code, lib)
@@ -158,13 +174,24 @@ class LoopTraces:
 
     @classmethod
     def empty(cls, n: int, n_memory: int) -> LoopTraces:
-        return cls(np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan),
-                   np.full((n, n_memory), np.nan), np.full((n, n_memory), np.nan))
+        return cls(
+            np.full(n, np.nan),
+            np.full(n, np.nan),
+            np.full(n, np.nan),
+            np.full((n, n_memory), np.nan),
+            np.full((n, n_memory), np.nan),
+        )
 
 
-def run_closed_loop(ctrl: CController, gains: Mapping[str, float], nominal: PlantParameters,
-                    inst: Instances, i: int = 0, n_sub: int = 10, n_samples: int | None = None
-                    ) -> LoopTraces:
+def run_closed_loop(
+    ctrl: CController,
+    gains: Mapping[str, float],
+    nominal: PlantParameters,
+    inst: Instances,
+    i: int = 0,
+    n_sub: int = 10,
+    n_samples: int | None = None,
+) -> LoopTraces:
     """Close the loop of instance ``i`` with the compiled C step (engine order per sample).
 
     Divergence as in the engine: a non-finite state or memory, |F| > 10 × max|F_r| or a
@@ -200,8 +227,26 @@ def run_closed_loop(ctrl: CController, gains: Mapping[str, float], nominal: Plan
         out.valve[k] = u
         out.memory_next[k] = mem = r.memory
         for _ in range(n_sub):
-            x = list(rk4_substep(*x, u, xcs[k], dt, p[KF], p[TH1], p[TH2], p[TH3], p[TH4], p[TH5],
-                                 p[TH6], p[QR], p[UMAX], p[PS], p[DPR], p[OMEGA_D]))
+            x = list(
+                rk4_substep(
+                    *x,
+                    u,
+                    xcs[k],
+                    dt,
+                    p[KF],
+                    p[TH1],
+                    p[TH2],
+                    p[TH3],
+                    p[TH4],
+                    p[TH5],
+                    p[TH6],
+                    p[QR],
+                    p[UMAX],
+                    p[PS],
+                    p[DPR],
+                    p[OMEGA_D],
+                )
+            )
     return out
 
 
@@ -214,13 +259,25 @@ def trace_measurements(inst: Instances, trace: np.ndarray, i: int = 0) -> np.nda
         col = trace[:, k]
         if not np.isfinite(col[engine.T_FORCE]):
             break
-        state = (col[engine.T_FORCE], col[engine.T_VEL], col[engine.T_PRES], col[engine.T_XD], col[engine.T_VD])
+        state = (
+            col[engine.T_FORCE],
+            col[engine.T_VEL],
+            col[engine.T_PRES],
+            col[engine.T_XD],
+            col[engine.T_VD],
+        )
         out[k] = _measure(W, state, inst.disturbance[i, k], inst.noise[i, :, k])
     return out
 
 
-def replay_measurements(ctrl: CController, gains: Mapping[str, float], nominal: PlantParameters,
-                        inst: Instances, trace: np.ndarray, i: int = 0) -> LoopTraces:
+def replay_measurements(
+    ctrl: CController,
+    gains: Mapping[str, float],
+    nominal: PlantParameters,
+    inst: Instances,
+    trace: np.ndarray,
+    i: int = 0,
+) -> LoopTraces:
     """Open loop: the C step fed with the measurements and memory of a simulator run.
 
     ``trace`` is one run of ``simulate(..., traces=True).traces`` (N_TRACE, N); at every
@@ -248,5 +305,5 @@ def replay_measurements(ctrl: CController, gains: Mapping[str, float], nominal: 
             u, pending = pending, u
         out.valve[k] = u
         out.memory[k] = mem
-        out.memory_next[k] = r.memory     # compare with the trace's memory at k + 1
+        out.memory_next[k] = r.memory  # compare with the trace's memory at k + 1
     return out

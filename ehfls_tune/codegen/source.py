@@ -101,7 +101,7 @@ def law_source(controller: str) -> str:
     return "\n".join(parts)
 
 
-_HASHES: dict[int, tuple[object, str]] = {}   # id(controller) → (controller, hash)
+_HASHES: dict[int, tuple[object, str]] = {}  # id(controller) → (controller, hash)
 
 
 def law_hash(controller: str) -> str:

@@ -17,6 +17,21 @@ from .registry import CONTROLLERS, get_controller, register, unregister
 for _c in (PI, ABC, RASMC):
     register(_c)
 
-__all__ = ["ABC", "CONTROLLERS", "Controller", "ControllerSpec", "GainError", "GainSpec", "MemoryState",
-           "N_MEMORY", "OptionSpec", "PI", "RASMC", "Relay", "get_controller", "rasmc_kappa_squared",
-           "register", "unregister"]
+__all__ = [
+    "ABC",
+    "CONTROLLERS",
+    "Controller",
+    "ControllerSpec",
+    "GainError",
+    "GainSpec",
+    "MemoryState",
+    "N_MEMORY",
+    "OptionSpec",
+    "PI",
+    "RASMC",
+    "Relay",
+    "get_controller",
+    "rasmc_kappa_squared",
+    "register",
+    "unregister",
+]

@@ -14,8 +14,19 @@ from ..model.plant import flow_to_voltage
 from .controller import N_MEMORY
 
 
-def valve_command(controller, bind: Callable, x1, x2, x3, vd, ad, ref: Sequence, memory: Sequence,
-                  g: Sequence, nom: Sequence):
+def valve_command(
+    controller,
+    bind: Callable,
+    x1,
+    x2,
+    x3,
+    vd,
+    ad,
+    ref: Sequence,
+    memory: Sequence,
+    g: Sequence,
+    nom: Sequence,
+):
     """Valve command u_cmd [V] and the controller memory after this sample.
 
     ``controller`` a :class:`~ehfls_tune.control.controller.Controller`; ``bind`` maps a
@@ -29,10 +40,9 @@ def valve_command(controller, bind: Callable, x1, x2, x3, vd, ad, ref: Sequence,
     fr, dfr, ddfr, dddfr = ref
     n = len(memory)
     m = tuple(memory) + (0.0,) * (N_MEMORY - n)
-    out, m0, m1, m2, _ = bind(controller.law)(x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr,
-                                              m[0], m[1], m[2], g, nom)
+    out, m0, m1, m2, _ = bind(controller.law)(
+        x1, x2, x3, vd, ad, fr, dfr, ddfr, dddfr, m[0], m[1], m[2], g, nom
+    )
     if controller.inverts_valve:
         out = bind(flow_to_voltage)(out, x3, nom[QR], nom[UMAX], nom[PS], nom[DPR])
     return out, (m0, m1, m2)[:n]
-
-

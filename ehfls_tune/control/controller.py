@@ -43,10 +43,10 @@ OUTPUTS = ("voltage", "flow")
 class MemoryState:
     """One controller memory state (one slot of the law's m0..m2)."""
 
-    name: str          # state name in the sampled-data certificate (ξ = plant, memory)
+    name: str  # state name in the sampled-data certificate (ξ = plant, memory)
     unit: str
-    trace: str         # trace column of the memory the law used at t_k
-    c_name: str        # member of the generated C memory struct
+    trace: str  # trace column of the memory the law used at t_k
+    c_name: str  # member of the generated C memory struct
     description: str = ""
 
 
@@ -97,9 +97,13 @@ class Controller(ControllerSpec):
 
     def __post_init__(self) -> None:
         if self.output not in OUTPUTS:
-            raise GainError(f"controller {self.name!r}: output={self.output!r}; allowed: {', '.join(OUTPUTS)}")
+            raise GainError(
+                f"controller {self.name!r}: output={self.output!r}; allowed: {', '.join(OUTPUTS)}"
+            )
         if len(self.memory) > N_MEMORY:
-            raise GainError(f"controller {self.name!r} has {len(self.memory)} memory states; at most {N_MEMORY}")
+            raise GainError(
+                f"controller {self.name!r} has {len(self.memory)} memory states; at most {N_MEMORY}"
+            )
 
     @property
     def inverts_valve(self) -> bool:
@@ -132,8 +136,9 @@ class Controller(ControllerSpec):
 
     def relay_notes(self, gains: Mapping[str, float]) -> list[str]:
         """Certificate notes for the relays that are dropped at these gains (gain > 0)."""
-        return [r.note.format(value=gains[r.gain]) for r in self.relays
-                if r.active(gains) and gains[r.gain] > 0]
+        return [
+            r.note.format(value=gains[r.gain]) for r in self.relays if r.active(gains) and gains[r.gain] > 0
+        ]
 
     def scales(self, gains: Mapping[str, float], nominal, force_scale_N: float) -> list[float]:
         """Typical magnitude of each memory state (:attr:`memory_scales`)."""

@@ -11,11 +11,10 @@ certificates and the gain file always see the raw gains.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
-
 
 #: the unit earlier toolkit versions wrote for every adaptation rate (still accepted)
 ADAPTATION_LEGACY_UNITS = ("adaptation gain",)
@@ -34,7 +33,7 @@ class GainSpec:
     low: float
     high: float
     log: bool = True
-    optional_default: float | None = None   # value used when an optional gain is absent
+    optional_default: float | None = None  # value used when an optional gain is absent
     description: str = ""
     #: what a value of 0 does (every gain is >= 0)
     zero: str = ""
@@ -90,8 +89,10 @@ class ControllerSpec:
         names = set(names)
         for g in self.normalised:
             if g.name in names and g.normalises in names:
-                raise GainError(f"gain {g.normalises} given twice for controller {self.name!r}: "
-                                f"as {g.normalises} and as its normalised form {g.name}; give one")
+                raise GainError(
+                    f"gain {g.normalises} given twice for controller {self.name!r}: "
+                    f"as {g.normalises} and as its normalised form {g.name}; give one"
+                )
         covered = names | {g.normalises for g in self.normalised if g.name in names}
         return [g.name for g in self.gains if g.name not in covered and g.optional_default is None]
 
@@ -126,24 +127,29 @@ class ControllerSpec:
             if float(value) == 0.0:
                 values[raw] = 0.0
             elif not (math.isfinite(scale) and scale > 0):
-                raise GainError(f"gain {name}={value!r} for controller {self.name!r} cannot be realised: its "
-                                f"scale is {scale:g} at these gains; give {raw} directly")
+                raise GainError(
+                    f"gain {name}={value!r} for controller {self.name!r} cannot be realised: its "
+                    f"scale is {scale:g} at these gains; give {raw} directly"
+                )
             else:
                 values[raw] = float(value) / scale
 
-    def resolve(self, preset: str | None = None, overrides: Mapping[str, float] | None = None,
-                nominal=None) -> dict[str, float]:
+    def resolve(
+        self, preset: str | None = None, overrides: Mapping[str, float] | None = None, nominal=None
+    ) -> dict[str, float]:
         """Raw gains from a preset plus overrides (raw or normalised names), validated;
         missing gains are an error.  ``nominal``: the plant of the normalisation (None = paper)."""
         values: dict[str, float] = {}
         norm: dict[str, float] = {}
         if preset is not None:
             if preset not in self.presets:
-                raise GainError(f"unknown preset {preset!r} for controller {self.name!r}; "
-                                f"allowed: {', '.join(self.presets) or '(none)'}")
+                raise GainError(
+                    f"unknown preset {preset!r} for controller {self.name!r}; "
+                    f"allowed: {', '.join(self.presets) or '(none)'}"
+                )
             values.update(self.presets[preset])
         overrides = dict(overrides or {})
-        self.missing(overrides)                # a gain given in both forms is an error
+        self.missing(overrides)  # a gain given in both forms is an error
         for name, value in overrides.items():
             g = self.gain(name)
             if g.normalises is not None:
@@ -157,16 +163,19 @@ class ControllerSpec:
                 if g.optional_default is not None:
                     values[g.name] = g.optional_default
                 else:
-                    raise GainError(f"missing gain {g.name!r} for controller {self.name!r} "
-                                    f"(give a value for {g.name} or a preset); "
-                                    f"search range {g.low:g}..{g.high:g} {g.unit}")
+                    raise GainError(
+                        f"missing gain {g.name!r} for controller {self.name!r} "
+                        f"(give a value for {g.name} or a preset); "
+                        f"search range {g.low:g}..{g.high:g} {g.unit}"
+                    )
         for name, value in values.items():
             check_gain_value(self.name, name, value)
         self._denormalise(values, norm, nominal)
         return {g.name: float(values[g.name]) for g in self.gains}
 
-    def resolve_options(self, preset: str | None = None,
-                        overrides: Mapping[str, str] | None = None) -> dict[str, str]:
+    def resolve_options(
+        self, preset: str | None = None, overrides: Mapping[str, str] | None = None
+    ) -> dict[str, str]:
         """Controller options: defaults, then the preset's, then overrides (validated)."""
         out = {o.name: o.default for o in self.options}
         if preset is not None:
@@ -177,8 +186,10 @@ class ControllerSpec:
                 allowed = ", ".join(o.name for o in self.options) or "(none)"
                 raise GainError(f"unknown option {name!r} for controller {self.name!r}; allowed: {allowed}")
             if str(value) not in spec.choices:
-                raise GainError(f"option {name}={value!r} for controller {self.name!r}; "
-                                f"allowed: {', '.join(spec.choices)}")
+                raise GainError(
+                    f"option {name}={value!r} for controller {self.name!r}; "
+                    f"allowed: {', '.join(spec.choices)}"
+                )
             out[name] = str(value)
         return out
 
@@ -190,22 +201,25 @@ class ControllerSpec:
         g += list(self.numeric_options.values())
         return np.asarray(g, dtype=float)
 
-    def matrix(self, gain_sets: list[Mapping[str, float]] | np.ndarray,
-               options: Mapping[str, str] | None = None) -> np.ndarray:
+    def matrix(
+        self, gain_sets: list[Mapping[str, float]] | np.ndarray, options: Mapping[str, str] | None = None
+    ) -> np.ndarray:
         """(n, n_engine) gain matrix from dicts or from an (n, n_gains) array."""
         if isinstance(gain_sets, np.ndarray):
             arr = np.atleast_2d(np.asarray(gain_sets, dtype=float))
             n_req = len(self.gains)
             while n_req and self.gains[n_req - 1].optional_default is not None:
-                n_req -= 1                       # trailing optional gains may be left out, as in a dict
+                n_req -= 1  # trailing optional gains may be left out, as in a dict
             if not n_req <= arr.shape[1] <= len(self.gains):
                 allowed = f"{n_req}..{len(self.gains)}" if n_req < len(self.gains) else f"{n_req}"
-                raise GainError(f"gain array has {arr.shape[1]} columns; {self.name} takes {allowed} "
-                                f"({', '.join(self.gain_names)}, in this order)")
+                raise GainError(
+                    f"gain array has {arr.shape[1]} columns; {self.name} takes {allowed} "
+                    f"({', '.join(self.gain_names)}, in this order)"
+                )
             if arr.shape[1] < len(self.gains):
-                fill = [g.optional_default for g in self.gains[arr.shape[1]:]]
+                fill = [g.optional_default for g in self.gains[arr.shape[1] :]]
                 arr = np.hstack([arr, np.broadcast_to(np.asarray(fill, float), (arr.shape[0], len(fill)))])
-            tail = self.vector(dict(zip(self.gain_names, arr[0])), options)[len(self.gains):]
+            tail = self.vector(dict(zip(self.gain_names, arr[0])), options)[len(self.gains) :]
             return np.hstack([arr, np.broadcast_to(tail, (arr.shape[0], tail.size))])
         return np.vstack([self.vector(g, options) for g in gain_sets])
 
@@ -215,8 +229,12 @@ def check_gain_value(controller: str, name: str, value: object) -> None:
     try:
         v = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise GainError(f"gain {name}={value!r} for controller {controller!r} is not a number; "
-                        "allowed: finite values >= 0") from None
+        raise GainError(
+            f"gain {name}={value!r} for controller {controller!r} is not a number; "
+            "allowed: finite values >= 0"
+        ) from None
     if not math.isfinite(v) or v < 0:
-        raise GainError(f"gain {name}={value!r} for controller {controller!r} is out of domain; "
-                        "allowed: finite values >= 0")
+        raise GainError(
+            f"gain {name}={value!r} for controller {controller!r} is out of domain; "
+            "allowed: finite values >= 0"
+        )

@@ -13,5 +13,16 @@ from .jets import jet_lin, jet_mul, jet_shift
 from .pi import pi_control, pi_law
 from .rasmc import rasmc_control, rasmc_law, rasmc_surface
 
-__all__ = ["abc_control", "abc_law", "abc_virtual_controls", "jet_lin", "jet_mul", "jet_shift",
-           "pi_control", "pi_law", "rasmc_control", "rasmc_law", "rasmc_surface"]
+__all__ = [
+    "abc_control",
+    "abc_law",
+    "abc_virtual_controls",
+    "jet_lin",
+    "jet_mul",
+    "jet_shift",
+    "pi_control",
+    "pi_law",
+    "rasmc_control",
+    "rasmc_law",
+    "rasmc_surface",
+]

@@ -34,7 +34,7 @@ def pi_initial_memory(nom):
 def pi_rest_memory(f0, x3, q_leak, true, nominal, gains):
     """Σe = u*/K_I: the sum whose voltage u* supplies the true plant's leakage flow at rest."""
     t = true
-    drop = np.maximum(t[:, PS] - np.sign(q_leak) * x3, 0.0)   # valve pressure drop
+    drop = np.maximum(t[:, PS] - np.sign(q_leak) * x3, 0.0)  # valve pressure drop
     u_star = np.where(drop > 0, t[:, UMAX] * q_leak / (t[:, QR] * np.sqrt(drop / t[:, DPR])), 0.0)
     ki = gains["ki"]
     return [np.where(ki > 0, u_star / ki, 0.0)]
@@ -46,17 +46,32 @@ def pi_memory_scales(gains, nominal, force_scale_N):
 
 
 PI = Controller(
-    name="pi", title="PI (paper §IV.i)",
+    name="pi",
+    title="PI (paper §IV.i)",
     gains=(
-        GainSpec("kp", "V/N", 1e-7, 1e-2, description="proportional gain on the force error e = F_r − F",
-                 zero="no proportional action"),
-        GainSpec("ki", "V/N per sample", 1e-9, 1e-2,
-                 description="gain on the per-sample error sum Σe (ki/T_s is the integral gain in V/(N·s))",
-                 zero="no integral action"),
+        GainSpec(
+            "kp",
+            "V/N",
+            1e-7,
+            1e-2,
+            description="proportional gain on the force error e = F_r − F",
+            zero="no proportional action",
+        ),
+        GainSpec(
+            "ki",
+            "V/N per sample",
+            1e-9,
+            1e-2,
+            description="gain on the per-sample error sum Σe (ki/T_s is the integral gain in V/(N·s))",
+            zero="no integral action",
+        ),
     ),
     presets={"paper": {"kp": 0.0008, "ki": 0.025}},
-    law=pi_control, output="voltage",
+    law=pi_control,
+    output="voltage",
     memory=(MemoryState("sum_e_N", "N", "error_sum_before_N", "error_sum", "per-sample sum of F_r - F"),),
-    initial_memory=pi_initial_memory, aux="error_sum_N",
-    memory_scales=pi_memory_scales, rest_memory=pi_rest_memory,
+    initial_memory=pi_initial_memory,
+    aux="error_sum_N",
+    memory_scales=pi_memory_scales,
+    rest_memory=pi_rest_memory,
 )

@@ -33,8 +33,10 @@ __all__ = ["complex_version"]
 
 def _stable(name: str):
     """njit with a uuid from the name (kernels closing over these functions stay cacheable)."""
+
     def wrap(func):
         return stable_dispatcher(njit(error_model="numpy")(func), f"ehfls_tune.model.complex_step.{name}")
+
     return wrap
 
 
@@ -87,8 +89,14 @@ def _absval(x):
     return 0.0 * x.imag
 
 
-_PRIMITIVES = {"sgn": _sgn, "clip": _clip, "sqrt_pos": _sqrt_pos, "sqrt_floor": _sqrt_floor,
-               "switch": _switch, "absval": _absval}
+_PRIMITIVES = {
+    "sgn": _sgn,
+    "clip": _clip,
+    "sqrt_pos": _sqrt_pos,
+    "sqrt_floor": _sqrt_floor,
+    "switch": _switch,
+    "absval": _absval,
+}
 _PRIMITIVE_IDS = {id(_py_func(getattr(ops, n))): n for n in _PRIMITIVES}
 #: builtins that would silently take the modulus or fail on complex numbers
 _UNSAFE = {"min", "max", "abs", "math"}
@@ -115,9 +123,12 @@ def complex_version(func: object):
     new_globals = dict(f.__globals__)
     for name in _names(f.__code__):
         if (name in _UNSAFE and name not in f.__globals__) or (
-                name == "math" and isinstance(f.__globals__.get(name), types.ModuleType)):
-            raise ValueError(f"{qualname} uses {name!r} directly; write it with the primitives "
-                             "of ehfls_tune.model.ops so that every backend can re-bind it")
+            name == "math" and isinstance(f.__globals__.get(name), types.ModuleType)
+        ):
+            raise ValueError(
+                f"{qualname} uses {name!r} directly; write it with the primitives "
+                "of ehfls_tune.model.ops so that every backend can re-bind it"
+            )
         value = f.__globals__.get(name)
         if value is None:
             continue

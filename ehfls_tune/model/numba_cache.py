@@ -58,14 +58,14 @@ class ToolkitCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
     @classmethod
     def from_function(cls, py_func, py_file):
         if not _in_package(py_file):
-            return None          # not ours: numba's next locator decides
+            return None  # not ours: numba's next locator decides
         return super().from_function(py_func, py_file)
 
 
 def register() -> None:
     """Put :class:`ToolkitCacheLocator` first in numba's locator list (once); must run
     before the first ``cache=True`` function of the package is decorated."""
-    impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl   # older numba: _CacheImpl
+    impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl  # older numba: _CacheImpl
     locators = impl._locator_classes
     if not any(c.__name__ == ToolkitCacheLocator.__name__ and c.__module__ == __name__ for c in locators):
         locators.insert(0, ToolkitCacheLocator)

@@ -36,8 +36,10 @@ def stable_dispatcher(dispatcher, name: str):
 def stable_njit(name: str, **options):
     """Decorator: ``njit(cache=True, error_model="numpy", **options)`` with a uuid from
     ``name`` (:func:`stable_dispatcher`)."""
+
     def wrap(func):
         return stable_dispatcher(njit(cache=True, error_model="numpy", **options)(func), name)
+
     return wrap
 
 

@@ -67,7 +67,7 @@ class PlantParameters:
         """Flat parameter vector in the engine layout (see the index constants)."""
         out = np.empty(N_PARAMS)
         out[KF] = self.sensor_stiffness_N_per_m
-        out[TH1:TH6 + 1] = self.theta
+        out[TH1 : TH6 + 1] = self.theta
         out[QR] = self.rated_flow_m3_per_s
         out[UMAX] = self.valve_max_input_V
         out[PS] = self.supply_pressure_Pa

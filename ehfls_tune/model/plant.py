@@ -39,28 +39,77 @@ def disturbance_accel(xd, vd, xc, omega):
 
 
 @model_function
-def rk4_substep(x1, x2, x3, xd, vd, u, xc, dt,
-                kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr, omega):
+def rk4_substep(x1, x2, x3, xd, vd, u, xc, dt, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr, omega):
     """One classic RK4 step of length dt [s] of plant + disturbance actuator, u and xc held."""
     a1, b1, c1 = plant_rhs(x1, x2, x3, vd, u, kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
     d1 = vd
     e1 = disturbance_accel(xd, vd, xc, omega)
     h = 0.5 * dt
-    a2, b2, c2 = plant_rhs(x1 + h * a1, x2 + h * b1, x3 + h * c1, vd + h * e1, u,
-                           kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
+    a2, b2, c2 = plant_rhs(
+        x1 + h * a1,
+        x2 + h * b1,
+        x3 + h * c1,
+        vd + h * e1,
+        u,
+        kf,
+        th1,
+        th2,
+        th3,
+        th4,
+        th5,
+        th6,
+        qr,
+        umax,
+        ps,
+        dpr,
+    )
     d2 = vd + h * e1
     e2 = disturbance_accel(xd + h * d1, vd + h * e1, xc, omega)
-    a3, b3, c3 = plant_rhs(x1 + h * a2, x2 + h * b2, x3 + h * c2, vd + h * e2, u,
-                           kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
+    a3, b3, c3 = plant_rhs(
+        x1 + h * a2,
+        x2 + h * b2,
+        x3 + h * c2,
+        vd + h * e2,
+        u,
+        kf,
+        th1,
+        th2,
+        th3,
+        th4,
+        th5,
+        th6,
+        qr,
+        umax,
+        ps,
+        dpr,
+    )
     d3 = vd + h * e2
     e3 = disturbance_accel(xd + h * d2, vd + h * e2, xc, omega)
-    a4, b4, c4 = plant_rhs(x1 + dt * a3, x2 + dt * b3, x3 + dt * c3, vd + dt * e3, u,
-                           kf, th1, th2, th3, th4, th5, th6, qr, umax, ps, dpr)
+    a4, b4, c4 = plant_rhs(
+        x1 + dt * a3,
+        x2 + dt * b3,
+        x3 + dt * c3,
+        vd + dt * e3,
+        u,
+        kf,
+        th1,
+        th2,
+        th3,
+        th4,
+        th5,
+        th6,
+        qr,
+        umax,
+        ps,
+        dpr,
+    )
     d4 = vd + dt * e3
     e4 = disturbance_accel(xd + dt * d3, vd + dt * e3, xc, omega)
     s = dt / 6.0
-    return (x1 + s * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
-            x2 + s * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
-            x3 + s * (c1 + 2.0 * c2 + 2.0 * c3 + c4),
-            xd + s * (d1 + 2.0 * d2 + 2.0 * d3 + d4),
-            vd + s * (e1 + 2.0 * e2 + 2.0 * e3 + e4))
+    return (
+        x1 + s * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+        x2 + s * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
+        x3 + s * (c1 + 2.0 * c2 + 2.0 * c3 + c4),
+        xd + s * (d1 + 2.0 * d2 + 2.0 * d3 + d4),
+        vd + s * (e1 + 2.0 * e2 + 2.0 * e3 + e4),
+    )

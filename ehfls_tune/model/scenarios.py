@@ -47,15 +47,17 @@ class Uncertainty:
     n_plants: int = 32
     seed: int = 0
     ranges: tuple[tuple[str, float, float], ...] = tuple(
-        (k, lo, hi) for k, (lo, hi) in DEFAULT_UNCERTAINTY.items())
+        (k, lo, hi) for k, (lo, hi) in DEFAULT_UNCERTAINTY.items()
+    )
     include_nominal: bool = False
 
     def sample(self, nominal: PlantParameters) -> list[PlantParameters]:
         rng = np.random.default_rng(self.seed)
         plants = [nominal] if self.include_nominal else []
         for _ in range(self.n_plants - len(plants)):
-            factors = {name: float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
-                       for name, lo, hi in self.ranges}
+            factors = {
+                name: float(math.exp(rng.uniform(math.log(lo), math.log(hi)))) for name, lo, hi in self.ranges
+            }
             plants.append(nominal.scaled(**factors))
         return plants
 
@@ -75,9 +77,11 @@ class Scenario:
     name: str | None = None
 
     def __post_init__(self) -> None:
-        for key, value, allowed in (("reference", self.reference, REFERENCES),
-                                    ("disturbance", self.disturbance, DISTURBANCES),
-                                    ("sensors", self.sensors, SENSORS)):
+        for key, value, allowed in (
+            ("reference", self.reference, REFERENCES),
+            ("disturbance", self.disturbance, DISTURBANCES),
+            ("sensors", self.sensors, SENSORS),
+        ):
             if value not in allowed:
                 raise ScenarioError(f"{key}={value!r}; allowed: {', '.join(allowed)}")
         if not (math.isfinite(self.duration_s) and 0.01 <= self.duration_s <= 3600):
@@ -87,11 +91,15 @@ class Scenario:
         if self.disturbance == "file" and not self.disturbance_file:
             raise ScenarioError("disturbance 'file' needs disturbance_file (CSV with columns t, x_d)")
         if self.reference_file and self.reference != "file":
-            raise ScenarioError(f"reference_file is read only with reference 'file' (got {self.reference!r}); "
-                                "set reference (--reference) to file or drop the file")
+            raise ScenarioError(
+                f"reference_file is read only with reference 'file' (got {self.reference!r}); "
+                "set reference (--reference) to file or drop the file"
+            )
         if self.disturbance_file and self.disturbance != "file":
-            raise ScenarioError(f"disturbance_file is read only with disturbance 'file' (got {self.disturbance!r}); "
-                                "set disturbance (--disturbance) to file or drop the file")
+            raise ScenarioError(
+                f"disturbance_file is read only with disturbance 'file' (got {self.disturbance!r}); "
+                "set disturbance (--disturbance) to file or drop the file"
+            )
 
     @property
     def label(self) -> str:
@@ -129,7 +137,7 @@ def _fine_peak(t, freqs, amps, phases, chunk: int = 1 << 18) -> float:
     for i0 in range(0, n, chunk):
         x = np.arange(i0, min(i0 + chunk, n), dtype=float) * step
         if i0 + chunk >= n and n > 1:
-            x[-1] = stop                      # np.linspace sets the end point exactly
+            x[-1] = stop  # np.linspace sets the end point exactly
         peak = max(peak, float(np.abs((a * np.sin(w * x[None, :] + ph)).sum(0)).max()))
     return peak
 
@@ -196,20 +204,25 @@ def read_signal_csv(path: str | Path, column: str) -> tuple[np.ndarray, np.ndarr
     need = f"a header line with columns 't' [s] and {column!r} [{FILE_RANGES[column][2]}], then one row per sample"
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("error", pd.errors.ParserWarning)   # a row longer than the header
-            df = pd.read_csv(io.StringIO(text), dtype=str, keep_default_na=False, skipinitialspace=True,
-                             index_col=False)
+            warnings.simplefilter("error", pd.errors.ParserWarning)  # a row longer than the header
+            df = pd.read_csv(
+                io.StringIO(text), dtype=str, keep_default_na=False, skipinitialspace=True, index_col=False
+            )
     except pd.errors.ParserWarning:
         raise ScenarioError(f"{p}: a row has more fields than the header; needs {need}") from None
     except pd.errors.EmptyDataError:
         raise ScenarioError(f"{p}: empty; needs {need}") from None
     except (pd.errors.ParserError, ValueError) as exc:
         m = re.search(r"line (\d+)", str(exc))
-        raise ScenarioError(f"{p}: not a CSV table{f' (at line {m.group(1)})' if m else ''}; needs {need}") from None
+        raise ScenarioError(
+            f"{p}: not a CSV table{f' (at line {m.group(1)})' if m else ''}; needs {need}"
+        ) from None
     cols = [str(c).strip() for c in df.columns]
     if "t" not in cols or column not in cols:
-        raise ScenarioError(f"{p}: needs columns 't' [s] and {column!r} [{FILE_RANGES[column][2]}] in its header "
-                            f"line; its header has {len(cols)} column(s) without them")
+        raise ScenarioError(
+            f"{p}: needs columns 't' [s] and {column!r} [{FILE_RANGES[column][2]}] in its header "
+            f"line; its header has {len(cols)} column(s) without them"
+        )
     if len(df) == 0:
         raise ScenarioError(f"{p}: only a header, no data rows; needs {need}")
     if len(df) > MAX_FILE_ROWS:
@@ -223,17 +236,28 @@ def read_signal_csv(path: str | Path, column: str) -> tuple[np.ndarray, np.ndarr
         if bad.any():
             i = int(np.argmax(bad))
             cell = raw.iloc[i].lower()
-            what = ("empty" if cell == "" else "NaN" if cell.lstrip("+-") == "nan"
-                    else "not a number" if np.isnan(vals[i]) else "out of range")
-            raise ScenarioError(f"{p}: data row {i + 1}, column {name!r}: {what}; allowed: finite numbers "
-                                f"{lo:g}..{hi:g} {unit}")
+            what = (
+                "empty"
+                if cell == ""
+                else "NaN"
+                if cell.lstrip("+-") == "nan"
+                else "not a number"
+                if np.isnan(vals[i])
+                else "out of range"
+            )
+            raise ScenarioError(
+                f"{p}: data row {i + 1}, column {name!r}: {what}; allowed: finite numbers "
+                f"{lo:g}..{hi:g} {unit}"
+            )
         out.append(vals)
     tt, yy = out
     step = np.diff(tt)
     if (step <= 0).any():
         i = int(np.argmax(step <= 0))
-        raise ScenarioError(f"{p}: data row {i + 2}, column 't': time does not increase (row {i + 1} is "
-                            "later or equal); allowed: strictly increasing t")
+        raise ScenarioError(
+            f"{p}: data row {i + 2}, column 't': time does not increase (row {i + 1} is "
+            "later or equal); allowed: strictly increasing t"
+        )
     return tt, yy
 
 
@@ -262,14 +286,14 @@ class Instances:
     """Engine inputs for a list of scenario instances (one per scenario × plant)."""
 
     labels: list[str]
-    scenario_index: np.ndarray          # (n_inst,) which input scenario
-    plant_index: np.ndarray             # (n_inst,) which sampled plant of that scenario
-    true_params: np.ndarray             # (n_inst, N_PARAMS)
-    reference: np.ndarray               # (n_inst, 4, N)
-    disturbance: np.ndarray             # (n_inst, N)  x_c
-    noise: np.ndarray                   # (n_inst, 5, N)  F, P_L, ẋ_p, ẋ_d, ẍ_d
-    quant_step: np.ndarray              # (n_inst,) force quantisation step [N], 0 = none
-    delay: np.ndarray                   # (n_inst,) 1 = one sample of computation delay
+    scenario_index: np.ndarray  # (n_inst,) which input scenario
+    plant_index: np.ndarray  # (n_inst,) which sampled plant of that scenario
+    true_params: np.ndarray  # (n_inst, N_PARAMS)
+    reference: np.ndarray  # (n_inst, 4, N)
+    disturbance: np.ndarray  # (n_inst, N)  x_c
+    noise: np.ndarray  # (n_inst, 5, N)  F, P_L, ẋ_p, ẋ_d, ẍ_d
+    quant_step: np.ndarray  # (n_inst,) force quantisation step [N], 0 = none
+    delay: np.ndarray  # (n_inst,) 1 = one sample of computation delay
     plants: list[PlantParameters] = field(default_factory=list)
 
     @property
@@ -277,8 +301,7 @@ class Instances:
         return self.reference.shape[2]
 
 
-def build_instances(scenarios: list[Scenario], nominal: PlantParameters = PAPER_PARAMETERS
-                    ) -> Instances:
+def build_instances(scenarios: list[Scenario], nominal: PlantParameters = PAPER_PARAMETERS) -> Instances:
     """Expand scenarios (× sampled plants) into engine arrays.  All scenarios must share
     one duration (one time grid per simulator call)."""
     if not scenarios:
@@ -303,8 +326,15 @@ def build_instances(scenarios: list[Scenario], nominal: PlantParameters = PAPER_
             plants.append(plant)
             if sc.sensors == "rig":
                 rng = np.random.default_rng([sc.seed, 3_000, j])
-                sig = np.array([NOISE_FORCE_N, NOISE_PRESSURE_PA, NOISE_VELOCITY_M_S,
-                                NOISE_VELOCITY_M_S, NOISE_ACCEL_M_S2])
+                sig = np.array(
+                    [
+                        NOISE_FORCE_N,
+                        NOISE_PRESSURE_PA,
+                        NOISE_VELOCITY_M_S,
+                        NOISE_VELOCITY_M_S,
+                        NOISE_ACCEL_M_S2,
+                    ]
+                )
                 noises.append(sig[:, None] * rng.standard_normal((5, len(t))))
                 quant.append(2 * FORCE_ADC_RANGE_N / 2**FORCE_ADC_BITS)
                 delay.append(1)
@@ -312,7 +342,15 @@ def build_instances(scenarios: list[Scenario], nominal: PlantParameters = PAPER_
                 noises.append(np.zeros((5, len(t))))
                 quant.append(0.0)
                 delay.append(0)
-    return Instances(labels, np.array(sidx), np.array(pidx), np.array(params),
-                     np.ascontiguousarray(refs), np.ascontiguousarray(dists),
-                     np.ascontiguousarray(noises), np.array(quant), np.array(delay, dtype=np.int64),
-                     plants)
+    return Instances(
+        labels,
+        np.array(sidx),
+        np.array(pidx),
+        np.array(params),
+        np.ascontiguousarray(refs),
+        np.ascontiguousarray(dists),
+        np.ascontiguousarray(noises),
+        np.array(quant),
+        np.array(delay, dtype=np.int64),
+        plants,
+    )

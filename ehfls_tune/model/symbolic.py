@@ -119,12 +119,14 @@ def _sat(x):
 def _primitive_table(width: float | None) -> dict[str, Callable]:
     """CasADi versions of the ops primitives for one calling function."""
     if width is None:
+
         def sgn(x):
             return casadi.sign(x)
 
         def absval(x):
             return casadi.fabs(x)
     else:
+
         def sgn(x):
             return casadi.tanh(x / width)
 
@@ -135,13 +137,15 @@ def _primitive_table(width: float | None) -> dict[str, Callable]:
         return casadi.fmin(casadi.fmax(x, lo), hi)
 
     if width is None:
+
         def sqrt_pos(x):
             return casadi.sqrt(casadi.fmax(x, 0.0))
     else:
+
         def sqrt_pos(x):
             # safe form: finite derivative where the argument reaches 0 (the exact form's
             # 1/(2√0)·0 is NaN); the offset changes the value by at most 1e-6
-            return casadi.sqrt(casadi.fmax(x, 0.0) + SQRT_EPS ** 2)
+            return casadi.sqrt(casadi.fmax(x, 0.0) + SQRT_EPS**2)
 
     def sqrt_floor(x, floor):
         return casadi.sqrt(casadi.fmax(x, floor))
@@ -152,8 +156,14 @@ def _primitive_table(width: float | None) -> dict[str, Callable]:
         safe = casadi.if_else(w > 0.0, w, 1.0)
         return casadi.if_else(w > 0.0, _sat(x / safe), sgn(x))
 
-    return {"sgn": sgn, "clip": clip, "sqrt_pos": sqrt_pos, "sqrt_floor": sqrt_floor,
-            "switch": switch, "absval": absval}
+    return {
+        "sgn": sgn,
+        "clip": clip,
+        "sqrt_pos": sqrt_pos,
+        "sqrt_floor": sqrt_floor,
+        "switch": switch,
+        "absval": absval,
+    }
 
 
 def _min(a, b, *rest):
@@ -169,8 +179,15 @@ def _max(a, b, *rest):
 
 
 _MATH = types.SimpleNamespace(
-    sqrt=casadi.sqrt, exp=casadi.exp, log=casadi.log, tanh=casadi.tanh, sin=casadi.sin,
-    cos=casadi.cos, fabs=casadi.fabs, floor=casadi.floor, pi=3.141592653589793,
+    sqrt=casadi.sqrt,
+    exp=casadi.exp,
+    log=casadi.log,
+    tanh=casadi.tanh,
+    sin=casadi.sin,
+    cos=casadi.cos,
+    fabs=casadi.fabs,
+    floor=casadi.floor,
+    pi=3.141592653589793,
 )
 
 _BUILTINS = {"min": _min, "max": _max, "abs": casadi.fabs, "math": _MATH}
@@ -219,18 +236,22 @@ def symbolic(func: object, smooth_width: SmoothWidth = None) -> types.FunctionTy
         try:
             func = ops.MODEL_FUNCTIONS[func]
         except KeyError:
-            raise KeyError(f"{func!r} is not a registered model function; known: "
-                           f"{', '.join(sorted(ops.MODEL_FUNCTIONS))}") from None
+            raise KeyError(
+                f"{func!r} is not a registered model function; known: "
+                f"{', '.join(sorted(ops.MODEL_FUNCTIONS))}"
+            ) from None
     f = _py_func(func)
     qualname = registered_name(f)
     if qualname is None:
-        raise ValueError(f"{f.__module__}.{f.__name__} is not a registered model function "
-                         "(decorate it with ehfls_tune.model.ops.model_function)")
+        raise ValueError(
+            f"{f.__module__}.{f.__name__} is not a registered model function "
+            "(decorate it with ehfls_tune.model.ops.model_function)"
+        )
     key = (qualname, _width_key(smooth_width))
     cached = _CACHE.get(key)
     if cached is not None:
         return cached
-    if id(f) in _PRIMITIVE_FUNCS:     # a primitive asked for directly
+    if id(f) in _PRIMITIVE_FUNCS:  # a primitive asked for directly
         out = _primitive_table(_width_for(qualname, smooth_width))[_PRIMITIVE_FUNCS[id(f)]]
         _CACHE[key] = out
         return out
@@ -241,7 +262,8 @@ def symbolic(func: object, smooth_width: SmoothWidth = None) -> types.FunctionTy
         if value is None:
             continue
         if (name in _BUILTINS and value is getattr(builtins, name, object())) or (
-                name == "math" and isinstance(value, types.ModuleType)):
+            name == "math" and isinstance(value, types.ModuleType)
+        ):
             new_globals[name] = _BUILTINS[name]
             continue
         try:

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import sys
+from pathlib import Path
 
 import matplotlib
 import numpy as np
@@ -63,10 +62,17 @@ def plot_traces(traces: dict[str, pd.DataFrame], path: str | Path, title: str = 
         ax.grid(True, alpha=0.3)
     handles, labels = axes[0].get_legend_handles_labels()
     height = fig.get_figheight()
-    title_in, row_in = (0.35 if title else 0.05), 0.22         # inches above the axes
+    title_in, row_in = (0.35 if title else 0.05), 0.22  # inches above the axes
     rows = (len(labels) + 3) // 4
-    fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 4), fontsize=8, frameon=False,
-               bbox_to_anchor=(0.5, 1 - title_in / height))
+    fig.legend(
+        handles,
+        labels,
+        loc="upper center",
+        ncol=min(len(labels), 4),
+        fontsize=8,
+        frameon=False,
+        bbox_to_anchor=(0.5, 1 - title_in / height),
+    )
     if title:
         fig.suptitle(title, y=1 - 0.08 / height, va="top")
     fig.tight_layout(rect=(0, 0, 1, 1 - (title_in + row_in * rows - 0.1) / height))
@@ -85,7 +91,9 @@ def figure_format(path: str | Path) -> str:
 
     allowed = FigureCanvasBase.get_supported_filetypes()
     if fmt not in allowed:
-        raise OutputError(f"figure {str(path)!r}: format {fmt!r} not supported; allowed: {', '.join(sorted(allowed))}")
+        raise OutputError(
+            f"figure {str(path)!r}: format {fmt!r} not supported; allowed: {', '.join(sorted(allowed))}"
+        )
     return fmt
 
 
@@ -98,7 +106,7 @@ def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
         fmt = figure_format(path)
         atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt), "figure")
     finally:
-        pyplot = sys.modules.get("matplotlib.pyplot")   # loaded by the caller, if at all
+        pyplot = sys.modules.get("matplotlib.pyplot")  # loaded by the caller, if at all
         if pyplot is not None:
             pyplot.close(fig)
     return Path(path)

@@ -10,7 +10,9 @@ import pandas as pd
 from .figures import new_figure, plot_traces, save_figure
 
 
-def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None, chosen: int | None = None) -> Path:
+def pareto_figure(
+    df: pd.DataFrame, names: list[str], path: Path, paper=None, chosen: int | None = None
+) -> Path:
     """First two objectives of every complete trial; feasible / infeasible / front marked,
     and the chosen trial (default: the knee of the feasible front, what best.yaml holds)."""
     from ..tuning.labels import objective_title
@@ -28,8 +30,17 @@ def pareto_figure(df: pd.DataFrame, names: list[str], path: Path, paper=None, ch
         knee = best_trial_number(df, names) if chosen is None else chosen
         row = df[df.number == knee]
         if len(row):
-            ax.scatter(row[names[0]], row[names[1]], marker="D", s=80, facecolors="none", edgecolors="k",
-                       linewidths=1.5, zorder=5, label=f"knee (trial {int(knee)}, best.yaml)")
+            ax.scatter(
+                row[names[0]],
+                row[names[1]],
+                marker="D",
+                s=80,
+                facecolors="none",
+                edgecolors="k",
+                linewidths=1.5,
+                zorder=5,
+                label=f"knee (trial {int(knee)}, best.yaml)",
+            )
     if paper is not None:
         ax.scatter([paper[0]], [paper[1]], marker="*", s=150, c="k", label="paper gains")
     ax.set_xscale("log")
@@ -52,7 +63,7 @@ def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
     d = df.sort_values("number")
     feas = d.feasible.to_numpy(bool)
     vals = np.where(feas, d[name].astype(float), np.nan)
-    best = np.minimum.accumulate(np.where(np.isnan(vals), np.inf, vals))   # carried over infeasible trials
+    best = np.minimum.accumulate(np.where(np.isnan(vals), np.inf, vals))  # carried over infeasible trials
     best[np.isinf(best)] = np.nan
     ax.scatter(d.number[~feas], d[name][~feas], s=5, c="0.72", alpha=0.6, lw=0, label="infeasible trial")
     ax.scatter(d.number[feas], d[name][feas], s=6, c="tab:blue", alpha=0.45, lw=0, label="feasible trial")

@@ -25,25 +25,42 @@ class ExportError(ValueError):
     """An export that is refused (one line)."""
 
 
-def certificates_for(controller: str, gains: dict, options: dict, nominal=PAPER_PARAMETERS
-                     ) -> tuple[dict, list[str]]:
+def certificates_for(
+    controller: str, gains: dict, options: dict, nominal=PAPER_PARAMETERS
+) -> tuple[dict, list[str]]:
     """Certificates (Q-margin LMI, sampled-data) and the list of what they fail."""
     from ..control import get_controller
     from ..stability.check import check_gains
 
     rep = check_gains(controller, gains, options, nominal)
-    certs: dict = {"sampled_data": {k: rep.get(k) for k in ("sampled_data_certified", "spectral_radius_max",
-                                                            "worst_vertex", "neutral_modes", "lmi_status")}}
+    certs: dict = {
+        "sampled_data": {
+            k: rep.get(k)
+            for k in (
+                "sampled_data_certified",
+                "spectral_radius_max",
+                "worst_vertex",
+                "neutral_modes",
+                "lmi_status",
+            )
+        }
+    }
     problems = []
     if get_controller(controller).has_q_margin:
-        certs["q_margin_lmi"] = {"margin": rep.get("q_margin_lmi"), "margin_eig": rep.get("q_margin"),
-                                 "positive_definite": rep.get("q_positive_definite"),
-                                 "solver": rep.get("q_solver", "CLARABEL"), "status": rep.get("q_status")}
+        certs["q_margin_lmi"] = {
+            "margin": rep.get("q_margin_lmi"),
+            "margin_eig": rep.get("q_margin"),
+            "positive_definite": rep.get("q_positive_definite"),
+            "solver": rep.get("q_solver", "CLARABEL"),
+            "status": rep.get("q_status"),
+        }
         if not rep.get("q_positive_definite"):
             problems.append(f"Q not positive definite (margin {rep.get('q_margin_lmi')})")
     if not rep.get("sampled_data_certified"):
-        problems.append(f"sampled-data loop not certified (spectral radius {rep.get('spectral_radius_max')}, "
-                        f"worst {rep.get('worst_vertex')})")
+        problems.append(
+            f"sampled-data loop not certified (spectral radius {rep.get('spectral_radius_max')}, "
+            f"worst {rep.get('worst_vertex')})"
+        )
     return json.loads(json.dumps(certs, default=_plain)), problems
 
 
@@ -61,10 +78,12 @@ def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame
 
     d = Path(results_dir)
     if not (d / "study.json").is_file() or not (d / "trials.csv").is_file():
-        raise ExportError(f"{d}: not a results folder of a single-controller study "
-                          "(needs study.json and trials.csv; run the study first)")
+        raise ExportError(
+            f"{d}: not a results folder of a single-controller study "
+            "(needs study.json and trials.csv; run the study first)"
+        )
     try:
-        return load_folder(d)     # pandas >= 2 parses floats round-trip exactly
+        return load_folder(d)  # pandas >= 2 parses floats round-trip exactly
     except ValueError as exc:
         raise ExportError(str(exc)) from None
 
@@ -78,7 +97,7 @@ def pick_trial(df: pd.DataFrame, spec: StudySpec, trial: int | None, knee: bool)
         return rows.iloc[0]
     if knee and len(names) < 2:
         raise ExportError("--knee needs a multi-objective study; use --best")
-    best = best_trial_number(df, names)      # the knee already, for several objectives
+    best = best_trial_number(df, names)  # the knee already, for several objectives
     if best is None:
         raise ExportError("no feasible trial to export (use --trial N --force to export an infeasible one)")
     return df[df.number == best].iloc[0]
@@ -88,25 +107,38 @@ def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, forc
     """Gain-file document for a trials.csv row; refuses violations unless ``force``."""
     spec = problem.spec
     gains = problem.gains_of({n: float(row[n]) for n in problem.names})
-    violations = [f"constraint {c} violated (g = {row[f'g_{c}']:.4g})" for c in problem.constraint_names
-                  if f"g_{c}" in row and not row[f"g_{c}"] <= 0]
+    violations = [
+        f"constraint {c} violated (g = {row[f'g_{c}']:.4g})"
+        for c in problem.constraint_names
+        if f"g_{c}" in row and not row[f"g_{c}"] <= 0
+    ]
     certs, problems = certificates_for(problem.controller.name, gains, problem.options, problem.nominal)
     violations += problems
     if violations and not force:
-        raise ExportError(f"trial {int(row['number'])} of {study_name}: " + "; ".join(violations)
-                          + " — refused (use --force to export with the violations written into the file)")
+        raise ExportError(
+            f"trial {int(row['number'])} of {study_name}: "
+            + "; ".join(violations)
+            + " — refused (use --force to export with the violations written into the file)"
+        )
     certs["violations"] = violations
     per_scenario = {k: float(v) for k, v in row.items() if "@" in str(k) and _finite(v)}
     plant = spec.plant_model(problem.base_dir)
-    provenance = {"study": study_name, "study_hash": spec.problem_hash(), "trial": int(row["number"]),
-                  "origin": str(row.get("origin", "")) or None, "optimizer": spec.optimizer.sampler,
-                  "seed": spec.optimizer.seed,
-                  "objectives": {n: float(row[n]) for n in problem.objective_names},
-                  "per_scenario": per_scenario,
-                  "scenarios": [_scenario_record(s, problem.base_dir, plant) for s in spec.scenarios],
-                  "duration_s": spec.duration_s, "n_sub": spec.n_sub,
-                  "nominal_model_origin": (plant.origin() if plant is not None
-                                           else {"source": "docs/model.md §1 (paper Table 1)"})}
+    provenance = {
+        "study": study_name,
+        "study_hash": spec.problem_hash(),
+        "trial": int(row["number"]),
+        "origin": str(row.get("origin", "")) or None,
+        "optimizer": spec.optimizer.sampler,
+        "seed": spec.optimizer.seed,
+        "objectives": {n: float(row[n]) for n in problem.objective_names},
+        "per_scenario": per_scenario,
+        "scenarios": [_scenario_record(s, problem.base_dir, plant) for s in spec.scenarios],
+        "duration_s": spec.duration_s,
+        "n_sub": spec.n_sub,
+        "nominal_model_origin": (
+            plant.origin() if plant is not None else {"source": "docs/model.md §1 (paper Table 1)"}
+        ),
+    }
     return build_document(problem.controller.name, gains, problem.options, problem.nominal, provenance, certs)
 
 
@@ -120,7 +152,7 @@ def _finite(v) -> bool:
 def _scenario_record(s: ScenarioSpec, base: Path, plant=None) -> dict:
     d = s.model_dump(mode="json", exclude_none=True)
     unc = d.get("uncertainty")
-    if unc is not None:      # from_plant: the plant file's ranges, written out
+    if unc is not None:  # from_plant: the plant file's ranges, written out
         if unc.pop("from_plant", False) and plant is not None:
             unc["ranges"] = {k: [a, b] for k, a, b in plant.uncertainty_ranges()}
     for key in ("reference_file", "disturbance_file"):
@@ -129,8 +161,9 @@ def _scenario_record(s: ScenarioSpec, base: Path, plant=None) -> dict:
     return d
 
 
-def export_trial_file(path: Path, problem: TuningProblem, study_name: str, trial: int, gains: dict,
-                      row: pd.Series) -> None:
+def export_trial_file(
+    path: Path, problem: TuningProblem, study_name: str, trial: int, gains: dict, row: pd.Series
+) -> None:
     """best.yaml of a results folder: the rig format, violations (if any) written in."""
     from ..safe_io import atomic_write_with
 
@@ -138,8 +171,15 @@ def export_trial_file(path: Path, problem: TuningProblem, study_name: str, trial
     atomic_write_with(path, lambda tmp: WRITERS["yaml"](doc, tmp), "best.yaml")
 
 
-def export(results_dir: str | Path, out: str | Path, *, trial: int | None = None, knee: bool = False,
-           fmt: str = "yaml", force: bool = False) -> dict:
+def export(
+    results_dir: str | Path,
+    out: str | Path,
+    *,
+    trial: int | None = None,
+    knee: bool = False,
+    fmt: str = "yaml",
+    force: bool = False,
+) -> dict:
     """Export one trial of ``results_dir`` to ``out`` in ``fmt``; returns the document."""
     if fmt not in WRITERS:
         raise ExportError(f"--format {fmt!r}; allowed: {', '.join(WRITERS)}")
@@ -153,7 +193,11 @@ def export(results_dir: str | Path, out: str | Path, *, trial: int | None = None
 
 
 #: first-line markers of the files ``export`` writes (YAML, MATLAB, C header)
-EXPORT_MARKERS = ("ehfls_tune rig gain file", "ehfls_tune gain file", "generated from the ehfls_tune YAML gain file")
+EXPORT_MARKERS = (
+    "ehfls_tune rig gain file",
+    "ehfls_tune gain file",
+    "generated from the ehfls_tune YAML gain file",
+)
 
 
 def is_previous_export(path: Path) -> bool:
@@ -173,11 +217,15 @@ def check_export_target(out: str | Path) -> None:
 
     p = Path(out)
     if is_result_file(p):
-        raise ExportError(f"-o {str(p)!r} is a file of the results folder {str(p.parent)!r}; export never "
-                          "replaces a study's own files — choose another -o")
+        raise ExportError(
+            f"-o {str(p)!r} is a file of the results folder {str(p.parent)!r}; export never "
+            "replaces a study's own files — choose another -o"
+        )
     if p.is_file() and not is_previous_export(p):
-        raise ExportError(f"-o {str(p)!r} exists and is not a gain file written by export; not replaced "
-                          "(also not with --force) — choose another -o or remove it yourself")
+        raise ExportError(
+            f"-o {str(p)!r} exists and is not a gain file written by export; not replaced "
+            "(also not with --force) — choose another -o or remove it yourself"
+        )
 
 
 def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
@@ -196,8 +244,14 @@ def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
 
         code = compare_code(g.controller, g.options, g.doc.provenance.law_hash, code_dir)
     prov = g.doc.provenance
-    report: dict = {"file": str(path), "controller": g.controller, "schema_ok": True, "checksum_ok": True,
-                    "provenance_checksummed": g.doc.schema_version >= 2, "gains": g.gains}
+    report: dict = {
+        "file": str(path),
+        "controller": g.controller,
+        "schema_ok": True,
+        "checksum_ok": True,
+        "provenance_checksummed": g.doc.schema_version >= 2,
+        "gains": g.gains,
+    }
     drift = []
     if prov.scenarios:
         instances, n_sub = _recorded_instances(g)
@@ -206,13 +260,26 @@ def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
         now = per_scenario_values(res, score_diverged(res, worst), 0)
         for key, recorded in prov.per_scenario.items():
             if key not in now:
-                drift.append({"scenario": key.split("@", 1)[-1], "metric": key.split("@")[0],
-                              "recorded": recorded, "now": None, "reason": "scenario not reproduced"})
+                drift.append(
+                    {
+                        "scenario": key.split("@", 1)[-1],
+                        "metric": key.split("@")[0],
+                        "recorded": recorded,
+                        "now": None,
+                        "reason": "scenario not reproduced",
+                    }
+                )
                 continue
             if not math.isclose(now[key], recorded, rel_tol=REPRODUCE_RTOL, abs_tol=1e-12):
-                drift.append({"scenario": key.split("@", 1)[1], "metric": key.split("@")[0],
-                              "recorded": recorded, "now": now[key],
-                              "rel_diff": abs(now[key] - recorded) / max(abs(recorded), 1e-300)})
+                drift.append(
+                    {
+                        "scenario": key.split("@", 1)[1],
+                        "metric": key.split("@")[0],
+                        "recorded": recorded,
+                        "now": now[key],
+                        "rel_diff": abs(now[key] - recorded) / max(abs(recorded), 1e-300),
+                    }
+                )
         report["simulated"] = now
     report["reproduces"] = not drift
     report["drift"] = drift
@@ -238,6 +305,6 @@ def _recorded_instances(g: LoadedGains):
         raise GainFileError(f"{g.path}: {exc}") from None
     out = [s.build(prov.duration_s or DEFAULT_DURATION_S, g.path.parent) for s in prov.scenarios]
     try:
-        return build_instances(out, g.nominal), n_sub   # reads and checks the recorded signal files
+        return build_instances(out, g.nominal), n_sub  # reads and checks the recorded signal files
     except ScenarioError as exc:
         raise GainFileError(f"{g.path}: provenance.scenarios: {exc}") from None

@@ -12,18 +12,21 @@ from ..safe_io import atomic_write_text
 def _header_lines(doc: dict) -> list[str]:
     """The two provenance lines every exported format starts with (as comments)."""
     prov = doc["provenance"]
-    return [f"generated from the ehfls_tune YAML gain file (schema {doc['schema_version']}, {doc['checksum']});"
-            " ehfls-tune check reads that YAML file",
-            f"study {prov.get('study')} trial {prov.get('trial')}, created {prov['created_utc']}"]
+    return [
+        f"generated from the ehfls_tune YAML gain file (schema {doc['schema_version']}, {doc['checksum']});"
+        " ehfls-tune check reads that YAML file",
+        f"study {prov.get('study')} trial {prov.get('trial')}, created {prov['created_utc']}",
+    ]
 
 
 def write_matlab(doc: dict, path: str | Path) -> Path:
     """A MATLAB script defining struct ``ehfls`` (for Simulink / xPC target)."""
     lines = [f"% {line}" for line in _header_lines(doc)] + [
-             "ehfls = struct();",
-             f"ehfls.controller = '{doc['controller']}';",
-             f"ehfls.sample_rate_hz = {doc['sample_rate_hz']!r};",
-             f"ehfls.checksum = '{doc['checksum']}';"]
+        "ehfls = struct();",
+        f"ehfls.controller = '{doc['controller']}';",
+        f"ehfls.sample_rate_hz = {doc['sample_rate_hz']!r};",
+        f"ehfls.checksum = '{doc['checksum']}';",
+    ]
     for k, v in doc["options"].items():
         lines.append(f"ehfls.options.{k} = '{v}';")
     for group in ("gains", "nominal_model", "valve"):
@@ -47,27 +50,36 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
     C = ctrl.upper()
     guard = f"EHFLS_GAINS_{C}_H"
     out = [f"/* {line} */" for line in _header_lines(doc)] + [
-           f"#ifndef {guard}", f"#define {guard}", "",
-           f"#define EHFLS_CONTROLLER \"{ctrl}\"",
-           f"#define EHFLS_SAMPLE_RATE_HZ {doc['sample_rate_hz']!r}",
-           f"#define EHFLS_CHECKSUM \"{doc['checksum']}\""]
+        f"#ifndef {guard}",
+        f"#define {guard}",
+        "",
+        f'#define EHFLS_CONTROLLER "{ctrl}"',
+        f"#define EHFLS_SAMPLE_RATE_HZ {doc['sample_rate_hz']!r}",
+        f'#define EHFLS_CHECKSUM "{doc["checksum"]}"',
+    ]
     for k, v in doc["options"].items():
-        out.append(f"#define EHFLS_OPTION_{k.upper()} \"{v}\"")
+        out.append(f'#define EHFLS_OPTION_{k.upper()} "{v}"')
     law = doc["provenance"].get("law_hash")
     if law:
-        out += [f"#define EHFLS_LAW_HASH \"{law}\"",
-                f"#define EHFLS_{C}_GAINS_LAW_HASH32 0x{law_hash32(law):08x}UL",
-                f"#if defined(EHFLS_{C}_LAW_HASH32) && (EHFLS_{C}_LAW_HASH32 != EHFLS_{C}_GAINS_LAW_HASH32)",
-                f"#error \"ehfls_{ctrl}.h was generated from another law source than these gains were tuned with\"",
-                "#endif"]
+        out += [
+            f'#define EHFLS_LAW_HASH "{law}"',
+            f"#define EHFLS_{C}_GAINS_LAW_HASH32 0x{law_hash32(law):08x}UL",
+            f"#if defined(EHFLS_{C}_LAW_HASH32) && (EHFLS_{C}_LAW_HASH32 != EHFLS_{C}_GAINS_LAW_HASH32)",
+            f'#error "ehfls_{ctrl}.h was generated from another law source than these gains were tuned with"',
+            "#endif",
+        ]
     for opt in get_controller(ctrl).options:
         O = opt.name.upper()
-        out += [f"#define EHFLS_{C}_GAINS_OPTION_{O} {list(opt.choices).index(doc['options'][opt.name])}",
-                f"#if defined(EHFLS_{C}_OPTION_{O}) && (EHFLS_{C}_OPTION_{O} != EHFLS_{C}_GAINS_OPTION_{O})",
-                f"#error \"ehfls_{ctrl}.h was generated for another {opt.name} option than these gains\"",
-                "#endif"]
-    values = {"gains": {k: q["value"] for k, q in doc["gains"].items()},
-              "model": itf.model_values_from_document(doc)}
+        out += [
+            f"#define EHFLS_{C}_GAINS_OPTION_{O} {list(opt.choices).index(doc['options'][opt.name])}",
+            f"#if defined(EHFLS_{C}_OPTION_{O}) && (EHFLS_{C}_OPTION_{O} != EHFLS_{C}_GAINS_OPTION_{O})",
+            f'#error "ehfls_{ctrl}.h was generated for another {opt.name} option than these gains"',
+            "#endif",
+        ]
+    values = {
+        "gains": {k: q["value"] for k, q in doc["gains"].items()},
+        "model": itf.model_values_from_document(doc),
+    }
     for group, fields in (("gains", itf.gain_fields(ctrl)), ("model", itf.MODEL_FIELDS)):
         tname = itf.type_name(ctrl, group)
         out += [""] + itf.struct_typedef(ctrl, group, fields, guard=True)
@@ -83,4 +95,3 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
         out += ["};"]
     out += ["", f"#endif /* {guard} */", ""]
     return atomic_write_text(path, "\n".join(out), "C gain header")
-

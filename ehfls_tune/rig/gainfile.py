@@ -30,7 +30,8 @@ from .. import __version__
 from ..control import GainError, get_controller
 from ..model.parameters import PlantParameters
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
-from ..schema import Quantity as _FiniteQuantity, Text, _Strict, source_revision
+from ..schema import Quantity as _FiniteQuantity
+from ..schema import Text, _Strict, source_revision
 from ..tuning.spec import ScenarioSpec
 from .formats import write_c_header, write_matlab
 
@@ -42,8 +43,8 @@ MAX_GAIN_FILE_BYTES = 1024 * 1024
 #: budget of the re-simulation ``check`` runs from the provenance (duration and n_sub
 #: have the study-file limits; this bounds the whole run: memory and time)
 MAX_SCENARIOS = 64
-MAX_CHECK_SAMPLES = 4_000_000        # Σ instances × samples: ~ 320 MB of engine inputs
-MAX_CHECK_SUBSTEPS = 200_000_000     # Σ instances × samples × n_sub: ~ 10–20 s of engine time
+MAX_CHECK_SAMPLES = 4_000_000  # Σ instances × samples: ~ 320 MB of engine inputs
+MAX_CHECK_SUBSTEPS = 200_000_000  # Σ instances × samples × n_sub: ~ 10–20 s of engine time
 DEFAULT_DURATION_S = 2.0
 DEFAULT_N_SUB = 10
 SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / f"gainfile-v{SCHEMA_VERSION}.json"
@@ -65,8 +66,14 @@ VALVE_FIELDS = {
     "rated_pressure_drop_Pa": ("rated_pressure_drop", "Pa"),
     "supply_pressure_Pa": ("supply_pressure", "Pa"),
 }
-THETA_UNITS = {"theta1": "m^2/kg", "theta2": "1/s", "theta3": "1/kg", "theta4": "N/(m^3)",
-               "theta5": "1/s", "theta6": "Pa/m^3"}
+THETA_UNITS = {
+    "theta1": "m^2/kg",
+    "theta2": "1/s",
+    "theta3": "1/kg",
+    "theta4": "N/(m^3)",
+    "theta5": "1/s",
+    "theta6": "Pa/m^3",
+}
 
 
 class GainFileError(ValueError):
@@ -74,7 +81,7 @@ class GainFileError(ValueError):
 
 
 class Quantity(_FiniteQuantity):
-    unit: Text     # printable, one line: a gain file's units are written into C and MATLAB comments
+    unit: Text  # printable, one line: a gain file's units are written into C and MATLAB comments
 
 
 class Provenance(_Strict):
@@ -97,8 +104,8 @@ class Provenance(_Strict):
     toolkit_version: Text
     source_revision: Text
     created_utc: Text
-    nominal_model_origin: dict[Text, Any] | None = None   # where nominal_model came from (plant file)
-    law_hash: Text | None = None     # the law source the gains were tuned with (absent in old files)
+    nominal_model_origin: dict[Text, Any] | None = None  # where nominal_model came from (plant file)
+    law_hash: Text | None = None  # the law source the gains were tuned with (absent in old files)
 
     def check_run_size(self, sample_rate_hz: float) -> tuple[int, int, int]:
         """(instances, samples per run, n_sub) of the re-simulation; over the budget of
@@ -108,11 +115,15 @@ class Provenance(_Strict):
         n_sub = self.n_sub or DEFAULT_N_SUB
         work = n_inst * n_samples
         if work > MAX_CHECK_SAMPLES:
-            raise ValueError(f"provenance.scenarios: re-simulating {n_inst} instance(s) × {n_samples} samples "
-                             f"= {work}; allowed: at most {MAX_CHECK_SAMPLES} instance-samples")
+            raise ValueError(
+                f"provenance.scenarios: re-simulating {n_inst} instance(s) × {n_samples} samples "
+                f"= {work}; allowed: at most {MAX_CHECK_SAMPLES} instance-samples"
+            )
         if work * n_sub > MAX_CHECK_SUBSTEPS:
-            raise ValueError(f"provenance.n_sub: re-simulating {work} instance-samples × n_sub {n_sub} = "
-                             f"{work * n_sub} RK4 substeps; allowed: at most {MAX_CHECK_SUBSTEPS}")
+            raise ValueError(
+                f"provenance.n_sub: re-simulating {work} instance-samples × n_sub {n_sub} = "
+                f"{work * n_sub} RK4 substeps; allowed: at most {MAX_CHECK_SUBSTEPS}"
+            )
         return n_inst, n_samples, n_sub
 
 
@@ -153,8 +164,18 @@ class LoadedGains:
 
 
 def _checksummed_part(doc: dict) -> dict:
-    return {k: doc[k] for k in ("schema_version", "controller", "options", "sample_rate_hz", "gains",
-                                "nominal_model", "valve")}
+    return {
+        k: doc[k]
+        for k in (
+            "schema_version",
+            "controller",
+            "options",
+            "sample_rate_hz",
+            "gains",
+            "nominal_model",
+            "valve",
+        )
+    }
 
 
 def compute_checksum(doc: dict) -> str:
@@ -164,8 +185,10 @@ def compute_checksum(doc: dict) -> str:
 
 
 _CHECKSUM_LINE = re.compile(r"^checksum:[^\n]*(\n|$)", re.M)
-YAML_HEADER = ("# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum\n"
-               "# covers every byte of this file except the checksum line.\n")
+YAML_HEADER = (
+    "# ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum\n"
+    "# covers every byte of this file except the checksum line.\n"
+)
 
 
 def file_checksum(text: str) -> str:
@@ -182,15 +205,23 @@ def render_yaml(doc: dict) -> str:
     return text + f"checksum: {doc['checksum']}\n"
 
 
-def build_document(controller: str, gains: dict[str, float], options: dict[str, str],
-                   nominal: PlantParameters, provenance: dict, certificates: dict) -> dict:
+def build_document(
+    controller: str,
+    gains: dict[str, float],
+    options: dict[str, str],
+    nominal: PlantParameters,
+    provenance: dict,
+    certificates: dict,
+) -> dict:
     """The gain-file document as plain data (checksum of its YAML text filled in)."""
     from ..codegen.source import law_hash
 
     spec = get_controller(controller)
     gains = spec.resolve(None, gains)
     opts = spec.resolve_options(None, options)
-    model = {key: {"value": float(getattr(nominal, f)), "unit": unit} for f, (key, unit) in MODEL_FIELDS.items()}
+    model = {
+        key: {"value": float(getattr(nominal, f)), "unit": unit} for f, (key, unit) in MODEL_FIELDS.items()
+    }
     for i, (name, unit) in enumerate(THETA_UNITS.items()):
         model[name] = {"value": float(nominal.theta[i]), "unit": unit}
     doc = {
@@ -200,10 +231,17 @@ def build_document(controller: str, gains: dict[str, float], options: dict[str, 
         "sample_rate_hz": 1.0 / nominal.sample_period_s,
         "gains": {n: {"value": float(v), "unit": spec.gain(n).unit} for n, v in gains.items()},
         "nominal_model": model,
-        "valve": {key: {"value": float(getattr(nominal, f)), "unit": unit} for f, (key, unit) in VALVE_FIELDS.items()},
-        "provenance": {"toolkit_version": __version__, "source_revision": source_revision(),
-                       "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
-                       "law_hash": law_hash(spec.name), **provenance},
+        "valve": {
+            key: {"value": float(getattr(nominal, f)), "unit": unit}
+            for f, (key, unit) in VALVE_FIELDS.items()
+        },
+        "provenance": {
+            "toolkit_version": __version__,
+            "source_revision": source_revision(),
+            "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "law_hash": law_hash(spec.name),
+            **provenance,
+        },
         "certificates": {"violations": [], **certificates},
     }
     render_yaml(doc)
@@ -242,15 +280,19 @@ def load_gain_file(path: str | Path) -> LoadedGains:
     p = Path(path)
     kind = _GENERATED.get(p.suffix.lower())
     if kind is not None:
-        raise GainFileError(f"{p}: is {kind} ({p.suffix}); check and simulate --gains read the YAML gain "
-                            "file — .m and .h files are generated from it by export --format matlab/c-header")
+        raise GainFileError(
+            f"{p}: is {kind} ({p.suffix}); check and simulate --gains read the YAML gain "
+            "file — .m and .h files are generated from it by export --format matlab/c-header"
+        )
     try:
         text = read_text_file(p, "gain file", max_bytes=MAX_GAIN_FILE_BYTES)
     except InputError as exc:
         raise GainFileError(str(exc)) from None
     if text.lstrip().startswith(("% generated from the ehfls_tune", "/* generated from the ehfls_tune")):
-        raise GainFileError(f"{p}: is a MATLAB/C file generated from a gain file; check and simulate "
-                            "--gains read the YAML gain file it was generated from")
+        raise GainFileError(
+            f"{p}: is a MATLAB/C file generated from a gain file; check and simulate "
+            "--gains read the YAML gain file it was generated from"
+        )
     try:
         data = load_yaml_text(text, str(p))
     except InputError as exc:
@@ -261,8 +303,10 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         raise GainFileError(f"{p}: expected a gain-file mapping")
     version = data.get("schema_version")
     if isinstance(version, int) and not isinstance(version, bool) and version > SCHEMA_VERSION:
-        raise GainFileError(f"{p}: schema_version {version} is newer than this toolkit reads "
-                            f"(<= {SCHEMA_VERSION}); upgrade ehfls_tune")
+        raise GainFileError(
+            f"{p}: schema_version {version} is newer than this toolkit reads "
+            f"(<= {SCHEMA_VERSION}); upgrade ehfls_tune"
+        )
     try:
         doc = GainFile.model_validate(data)
     except ValidationError as exc:
@@ -279,8 +323,10 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         for name, q in doc.gains.items():
             g = spec.gain(name)
             if g.normalises is not None:
-                raise GainFileError(f"{p}: gains.{name}: a gain file holds raw gains; "
-                                    f"write {g.normalises} (the normalised form is derived)")
+                raise GainFileError(
+                    f"{p}: gains.{name}: a gain file holds raw gains; "
+                    f"write {g.normalises} (the normalised form is derived)"
+                )
             if q.unit != g.unit and q.unit not in g.legacy_units:
                 raise GainFileError(f"{p}: gains.{name}.unit {q.unit!r}; expected {g.unit!r}")
         missing = [g.name for g in spec.gains if g.name not in doc.gains and g.optional_default is None]
@@ -301,15 +347,18 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         extra = set(have) - set(expected)
         if extra:
             raise GainFileError(f"{p}: {group}: unknown key(s) {', '.join(sorted(extra))}")
-    for i, sc in enumerate(doc.provenance.scenarios):      # consistent (files are read by check only)
+    for i, sc in enumerate(doc.provenance.scenarios):  # consistent (files are read by check only)
         try:
             sc.build(doc.provenance.duration_s or DEFAULT_DURATION_S, p.parent)
         except ValueError as exc:
             raise GainFileError(_printable(f"{p}: provenance.scenarios.{i}: {exc}", 400)) from None
     expected_checksum = file_checksum(text) if doc.schema_version >= 2 else compute_checksum(data)
     if expected_checksum != doc.checksum:
-        what = ("the file was edited after export" if doc.schema_version >= 2 else
-                "the file was edited after export (gains, model or valve changed)")
+        what = (
+            "the file was edited after export"
+            if doc.schema_version >= 2
+            else "the file was edited after export (gains, model or valve changed)"
+        )
         raise GainFileError(f"{p}: checksum mismatch — {what}; re-export it")
     fields = {f: doc.nominal_model[key].value for f, (key, _) in MODEL_FIELDS.items()}
     fields |= {f: doc.valve[key].value for f, (key, _) in VALVE_FIELDS.items()}

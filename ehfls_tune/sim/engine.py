@@ -49,15 +49,29 @@ N_TRACE = 12
 # row offsets lets LLVM prove the lanes independent and vectorise the lane loops.
 # Plant rows (read and written by _integrate_lanes): state, held u and x_c, true parameters.
 R_X1, R_X2, R_X3, R_XD, R_VD, R_U, R_XC = range(7)
-R_P = 7                                   # N_PARAMS rows
+R_P = 7  # N_PARAMS rows
 # Controller rows: memory, gains, this sample's reference and sensor noise.
-R_CS = R_P + N_PARAMS                     # N_CSTATE rows
-R_G = R_CS + N_CSTATE                     # N_GAINS_MAX rows
-R_FR = R_G + N_GAINS_MAX                  # 4 rows: F_r and its first three derivatives
-R_NOISE = R_FR + 4                        # 5 rows, channels as in Instances.noise
+R_CS = R_P + N_PARAMS  # N_CSTATE rows
+R_G = R_CS + N_CSTATE  # N_GAINS_MAX rows
+R_FR = R_G + N_GAINS_MAX  # 4 rows: F_r and its first three derivatives
+R_NOISE = R_FR + 4  # 5 rows, channels as in Instances.noise
 # Per-lane scalars: sensor set-up, pending/previous valve input, law output, metrics.
-(R_QUANT, R_DELAY, R_UPEND, R_UPREV, R_QL, R_PM, R_UCMD, R_AUX,
- R_SSE, R_PEAK, R_CHAT, R_NSAT, R_DIV, R_DIVK) = range(R_NOISE + 5, R_NOISE + 19)
+(
+    R_QUANT,
+    R_DELAY,
+    R_UPEND,
+    R_UPREV,
+    R_QL,
+    R_PM,
+    R_UCMD,
+    R_AUX,
+    R_SSE,
+    R_PEAK,
+    R_CHAT,
+    R_NSAT,
+    R_DIV,
+    R_DIVK,
+) = range(R_NOISE + 5, R_NOISE + 19)
 N_WORK = R_NOISE + 19
 
 
@@ -68,12 +82,27 @@ def _integrate_lanes(W, n_sub, dt):
     for _ in range(n_sub):
         for l in range(L):
             x1, x2, x3, xd, vd = rk4_substep(
-                W[R_X1 * L + l], W[R_X2 * L + l], W[R_X3 * L + l], W[R_XD * L + l],
-                W[R_VD * L + l], W[R_U * L + l], W[R_XC * L + l], dt,
-                W[(R_P + KF) * L + l], W[(R_P + TH1) * L + l], W[(R_P + TH2) * L + l],
-                W[(R_P + TH3) * L + l], W[(R_P + TH4) * L + l], W[(R_P + TH5) * L + l],
-                W[(R_P + TH6) * L + l], W[(R_P + QR) * L + l], W[(R_P + UMAX) * L + l],
-                W[(R_P + PS) * L + l], W[(R_P + DPR) * L + l], W[(R_P + OMEGA_D) * L + l])
+                W[R_X1 * L + l],
+                W[R_X2 * L + l],
+                W[R_X3 * L + l],
+                W[R_XD * L + l],
+                W[R_VD * L + l],
+                W[R_U * L + l],
+                W[R_XC * L + l],
+                dt,
+                W[(R_P + KF) * L + l],
+                W[(R_P + TH1) * L + l],
+                W[(R_P + TH2) * L + l],
+                W[(R_P + TH3) * L + l],
+                W[(R_P + TH4) * L + l],
+                W[(R_P + TH5) * L + l],
+                W[(R_P + TH6) * L + l],
+                W[(R_P + QR) * L + l],
+                W[(R_P + UMAX) * L + l],
+                W[(R_P + PS) * L + l],
+                W[(R_P + DPR) * L + l],
+                W[(R_P + OMEGA_D) * L + l],
+            )
             W[R_X1 * L + l] = x1
             W[R_X2 * L + l] = x2
             W[R_X3 * L + l] = x3
@@ -86,8 +115,10 @@ def _measure(W, l):
     """Measured signals of lane l (docs/model.md §2.3): F (quantised if the ADC step is > 0), P_L,
     ẋ_p, ẋ_d and ẍ_d, each plus its noise sample."""
     L = LANES
-    adm = disturbance_accel(W[R_XD * L + l], W[R_VD * L + l], W[R_XC * L + l],
-                            W[(R_P + OMEGA_D) * L + l]) + W[(R_NOISE + 4) * L + l]
+    adm = (
+        disturbance_accel(W[R_XD * L + l], W[R_VD * L + l], W[R_XC * L + l], W[(R_P + OMEGA_D) * L + l])
+        + W[(R_NOISE + 4) * L + l]
+    )
     f_m = W[R_X1 * L + l] + W[R_NOISE * L + l]
     q = W[R_QUANT * L + l]
     # 16-bit ADC: computed for every lane and selected, so the lane loop stays
@@ -95,7 +126,7 @@ def _measure(W, l):
     # are calls that only get inlined after LLVM has given up vectorising the loop.
     f_q = math.floor(f_m / q + 0.5) * q
     lo, hi = -q * 32768.0, q * 32767.0
-    f_q = lo if lo > f_q else f_q        # == clip(f_q, lo, hi)
+    f_q = lo if lo > f_q else f_q  # == clip(f_q, lo, hi)
     f_q = hi if hi < f_q else f_q
     f_m = f_q if q > 0.0 else f_m
     p_m = W[R_X3 * L + l] + W[(R_NOISE + 1) * L + l]
@@ -108,16 +139,40 @@ def _measure(W, l):
 def _lane_gains(W, l):
     """The engine gain vector of lane l (N_GAINS_MAX entries; a law reads its own)."""
     L = LANES
-    return (W[R_G * L + l], W[(R_G + 1) * L + l], W[(R_G + 2) * L + l], W[(R_G + 3) * L + l],
-            W[(R_G + 4) * L + l], W[(R_G + 5) * L + l], W[(R_G + 6) * L + l], W[(R_G + 7) * L + l],
-            W[(R_G + 8) * L + l], W[(R_G + 9) * L + l], W[(R_G + 10) * L + l], W[(R_G + 11) * L + l])
+    return (
+        W[R_G * L + l],
+        W[(R_G + 1) * L + l],
+        W[(R_G + 2) * L + l],
+        W[(R_G + 3) * L + l],
+        W[(R_G + 4) * L + l],
+        W[(R_G + 5) * L + l],
+        W[(R_G + 6) * L + l],
+        W[(R_G + 7) * L + l],
+        W[(R_G + 8) * L + l],
+        W[(R_G + 9) * L + l],
+        W[(R_G + 10) * L + l],
+        W[(R_G + 11) * L + l],
+    )
 
 
 @_compiled("ehfls_tune.sim.engine._parameter_tuple", inline="always")
 def _parameter_tuple(p):
     """The nominal parameter vector as a tuple (passed by value: no aliasing with W)."""
-    return (p[KF], p[TH1], p[TH2], p[TH3], p[TH4], p[TH5], p[TH6], p[QR], p[UMAX], p[PS],
-            p[DPR], p[OMEGA_D], p[TS])
+    return (
+        p[KF],
+        p[TH1],
+        p[TH2],
+        p[TH3],
+        p[TH4],
+        p[TH5],
+        p[TH6],
+        p[QR],
+        p[UMAX],
+        p[PS],
+        p[DPR],
+        p[OMEGA_D],
+        p[TS],
+    )
 
 
 class EngineKernel:
@@ -152,8 +207,12 @@ def kernel_for(controller) -> EngineKernel:
     key = (controller.name, id(controller.law), id(controller.initial_memory), controller.output)
     kernel = _KERNELS.get(key)
     if kernel is None:
-        kernel = _KERNELS[key] = EngineKernel(controller.name, _build_kernel(
-            controller.law, controller.initial_memory, controller.inverts_valve, _kernel_tag(controller)))
+        kernel = _KERNELS[key] = EngineKernel(
+            controller.name,
+            _build_kernel(
+                controller.law, controller.initial_memory, controller.inverts_valve, _kernel_tag(controller)
+            ),
+        )
     return kernel
 
 
@@ -177,9 +236,21 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
         for l in range(L):
             f_m, p_m, v_m, vd_m, adm = _measure(W, l)
             out, W[C0 + l], W[C1 + l], W[C2 + l], W[R_AUX * L + l] = law(
-                f_m, v_m, p_m, vd_m, adm, W[R_FR * L + l], W[(R_FR + 1) * L + l],
-                W[(R_FR + 2) * L + l], W[(R_FR + 3) * L + l], W[C0 + l], W[C1 + l], W[C2 + l],
-                _lane_gains(W, l), nom)
+                f_m,
+                v_m,
+                p_m,
+                vd_m,
+                adm,
+                W[R_FR * L + l],
+                W[(R_FR + 1) * L + l],
+                W[(R_FR + 2) * L + l],
+                W[(R_FR + 3) * L + l],
+                W[C0 + l],
+                W[C1 + l],
+                W[C2 + l],
+                _lane_gains(W, l),
+                nom,
+            )
             if flow_output:
                 W[R_QL * L + l] = out
                 W[R_PM * L + l] = p_m
@@ -189,8 +260,9 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
             # Valve inversion in its own loop: its sqrt(max(x, floor)) stays a libm call
             # (errno) that LLVM cannot vectorise, and would stop the law loop vectorising.
             for l in range(L):
-                W[R_UCMD * L + l] = flow_to_voltage(W[R_QL * L + l], W[R_PM * L + l],
-                                                    nom[QR], umax, nom[PS], nom[DPR])
+                W[R_UCMD * L + l] = flow_to_voltage(
+                    W[R_QL * L + l], W[R_PM * L + l], nom[QR], umax, nom[PS], nom[DPR]
+                )
         for l in range(L):
             alive = W[R_DIV * L + l] == 0.0
             # --- score (true force at t_k)
@@ -207,8 +279,9 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
             nsat = W[R_NSAT * L + l]
             W[R_NSAT * L + l] = nsat + 1.0 if (alive and abs(ucmd) >= umax) else nsat
             # --- saturate, optional one-sample computation delay, chattering energy
-            u, W[R_UPEND * L + l] = computation_delay(clip(ucmd, -umax, umax), W[R_UPEND * L + l],
-                                                      W[R_DELAY * L + l] == 1.0)
+            u, W[R_UPEND * L + l] = computation_delay(
+                clip(ucmd, -umax, umax), W[R_UPEND * L + l], W[R_DELAY * L + l] == 1.0
+            )
             du = u - W[R_UPREV * L + l]
             chat = W[R_CHAT * L + l]
             W[R_CHAT * L + l] = chat + du * du if (k > 0 and alive) else chat
@@ -219,26 +292,46 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
         """Initial state of lane l (force f0 at rest, the pressure that balances it) and
         initial controller memory."""
         L = LANES
-        (W[R_X1 * L + l], W[R_X2 * L + l], W[R_X3 * L + l], W[R_XD * L + l],
-         W[R_VD * L + l]) = initial_plant_state(f0, W[(R_P + TH1) * L + l], W[(R_P + TH3) * L + l])
+        (W[R_X1 * L + l], W[R_X2 * L + l], W[R_X3 * L + l], W[R_XD * L + l], W[R_VD * L + l]) = (
+            initial_plant_state(f0, W[(R_P + TH1) * L + l], W[(R_P + TH3) * L + l])
+        )
         W[R_CS * L + l], W[(R_CS + 1) * L + l], W[(R_CS + 2) * L + l] = initial_memory(nom)
 
     control_lanes = compiled(_control_lanes)
     reset_lane = compiled(_reset_lane)
 
-    def _run_block(b, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
-                   quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
+    def _run_block(
+        b,
+        gains,
+        run_cand,
+        run_inst,
+        nominal,
+        true_params,
+        ref,
+        xc,
+        noise,
+        quant,
+        delay,
+        thresh,
+        n_sub,
+        want_trace,
+        metrics,
+        trace,
+        state,
+        k0,
+        k1,
+    ):
         L = LANES
         n_runs = run_cand.size
         inst = np.empty(L, np.int64)
         ng = gains.shape[1]
         nom = _parameter_tuple(nominal)
-        W = np.zeros(N_WORK * L)      # the lane block, rows R_* above
+        W = np.zeros(N_WORK * L)  # the lane block, rows R_* above
         for l in range(L):
-            r = min(b * L + l, n_runs - 1)   # a partial block repeats its last run
+            r = min(b * L + l, n_runs - 1)  # a partial block repeats its last run
             i = run_inst[r]
             inst[l] = i
-            if k0 > 0:                       # resumed: the block's state is restored below
+            if k0 > 0:  # resumed: the block's state is restored below
                 continue
             for j in range(N_PARAMS):
                 W[(R_P + j) * L + l] = true_params[i, j]
@@ -253,15 +346,19 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                 W[j] = state[b, j]
         dt = nom[TS] / n_sub
         for k in range(k0, k1):
-            kt = k - k0               # column of this sample in the trace chunk
+            kt = k - k0  # column of this sample in the trace chunk
             for l in range(L):
                 i = inst[l]
                 # --- divergence (docs/model.md §4): non-finite state or |F| > 10× reference peak
                 x1 = W[R_X1 * L + l]
-                bad = not (math.isfinite(x1) and math.isfinite(W[R_X2 * L + l])
-                           and math.isfinite(W[R_X3 * L + l]) and math.isfinite(W[R_CS * L + l])
-                           and math.isfinite(W[(R_CS + 1) * L + l])
-                           and math.isfinite(W[(R_CS + 2) * L + l]))
+                bad = not (
+                    math.isfinite(x1)
+                    and math.isfinite(W[R_X2 * L + l])
+                    and math.isfinite(W[R_X3 * L + l])
+                    and math.isfinite(W[R_CS * L + l])
+                    and math.isfinite(W[(R_CS + 1) * L + l])
+                    and math.isfinite(W[(R_CS + 2) * L + l])
+                )
                 if bad or abs(x1) > thresh[i]:
                     if W[R_DIV * L + l] == 0.0:
                         W[R_DIV * L + l] = 1.0
@@ -277,7 +374,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                     W[(R_NOISE + j) * L + l] = noise[i, j, k]
                 if want_trace:
                     r = b * L + l
-                    if r < n_runs:   # state and controller memory the law sees at t_k
+                    if r < n_runs:  # state and controller memory the law sees at t_k
                         trace[r, T_VEL, kt] = W[R_X2 * L + l]
                         trace[r, T_PRES, kt] = W[R_X3 * L + l]
                         trace[r, T_XD, kt] = W[R_XD * L + l]
@@ -292,7 +389,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                     r = b * L + l
                     if r >= n_runs:
                         continue
-                    if W[R_DIV * L + l] != 0.0:   # a diverged lane only idles: no trace
+                    if W[R_DIV * L + l] != 0.0:  # a diverged lane only idles: no trace
                         for c in range(N_TRACE):
                             trace[r, c, kt] = np.nan
                     else:
@@ -317,16 +414,53 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
 
     run_block = compiled(_run_block)
 
-    def run_kernel(gains, run_cand, run_inst, nominal, true_params, ref, xc, noise, quant,
-                   delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1):
+    def run_kernel(
+        gains,
+        run_cand,
+        run_inst,
+        nominal,
+        true_params,
+        ref,
+        xc,
+        noise,
+        quant,
+        delay,
+        thresh,
+        n_sub,
+        want_trace,
+        metrics,
+        trace,
+        state,
+        k0,
+        k1,
+    ):
         """Simulate every run r = (candidate run_cand[r], instance run_inst[r]) over the samples
         k0 ≤ k < k1; fills ``metrics`` (n_runs, N_METRICS) and, if ``want_trace``, ``trace``
         (n_runs, N_TRACE, k1 − k0).  ``state`` (n_blocks, N_WORK·LANES) carries the lane blocks
         from one call to the next: k0 = 0 starts the runs, k0 > 0 resumes them (time chunks)."""
         n_blocks = (run_cand.size + LANES - 1) // LANES
         for b in prange(n_blocks):
-            run_block(b, gains, run_cand, run_inst, nominal, true_params, ref, xc, noise,
-                      quant, delay, thresh, n_sub, want_trace, metrics, trace, state, k0, k1)
+            run_block(
+                b,
+                gains,
+                run_cand,
+                run_inst,
+                nominal,
+                true_params,
+                ref,
+                xc,
+                noise,
+                quant,
+                delay,
+                thresh,
+                n_sub,
+                want_trace,
+                metrics,
+                trace,
+                state,
+                k0,
+                k1,
+            )
 
     # nogil: Ctrl-C stays responsive
     return compiled(run_kernel, parallel=True, nogil=True)
@@ -348,9 +482,9 @@ def needs_compiling(controller=None) -> bool:
     kernel = kernel_for(get_controller(controller)).run_kernel
     if kernel.signatures:
         return False
-    try:        # entries of the on-disk index are keyed by the hash of the closure variables
+    try:  # entries of the on-disk index are keyed by the hash of the closure variables
         cache = kernel._cache
         mine = cache._index_key(None, kernel.targetctx.codegen())[1:]
         return not any(key[1:] == mine for key in cache._cache_file._load_index())
-    except Exception:   # numba internals changed: fall back to "some kernel is cached"
+    except Exception:  # numba internals changed: fall back to "some kernel is cached"
         return not index

@@ -47,14 +47,42 @@ def plant_substeps(x1, x2, x3, xd, vd, u, xc, n_sub, dt, p):
     held (zero-order hold); ``p`` the true parameter vector."""
     for _ in range(n_sub):
         x1, x2, x3, xd, vd = rk4_substep(
-            x1, x2, x3, xd, vd, u, xc, dt, p[KF], p[TH1], p[TH2], p[TH3], p[TH4], p[TH5],
-            p[TH6], p[QR], p[UMAX], p[PS], p[DPR], p[OMEGA_D])
+            x1,
+            x2,
+            x3,
+            xd,
+            vd,
+            u,
+            xc,
+            dt,
+            p[KF],
+            p[TH1],
+            p[TH2],
+            p[TH3],
+            p[TH4],
+            p[TH5],
+            p[TH6],
+            p[QR],
+            p[UMAX],
+            p[PS],
+            p[DPR],
+            p[OMEGA_D],
+        )
     return x1, x2, x3, xd, vd
 
 
-def closed_loop_sample(controller, bind: Callable, xi: Sequence, ref: Sequence, g: Sequence,
-                       nom: Sequence, true: Sequence, n_sub: int, dist=(0.0, 0.0, 0.0),
-                       numeric: bool = True):
+def closed_loop_sample(
+    controller,
+    bind: Callable,
+    xi: Sequence,
+    ref: Sequence,
+    g: Sequence,
+    nom: Sequence,
+    true: Sequence,
+    n_sub: int,
+    dist=(0.0, 0.0, 0.0),
+    numeric: bool = True,
+):
     """One sample with ideal sensors and no delay on backend ``bind`` (a function mapping a
     registered model function to its backend version: identity for numba, ``symbolic``
     for CasADi).  ``xi`` = (F, ẋ_p, P_L, memory...), ``ref`` = (F_r, Ḟ_r, F̈_r, F_r'''),
@@ -70,4 +98,3 @@ def closed_loop_sample(controller, bind: Callable, xi: Sequence, ref: Sequence, 
     u = bind(clip)(ucmd, -umax, umax)
     x1, x2, x3, _, _ = bind(plant_substeps)(x1, x2, x3, xd, vd, u, xc, n_sub, ts / n_sub, true)
     return (x1, x2, x3) + tuple(mem), ucmd
-

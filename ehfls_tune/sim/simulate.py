@@ -19,6 +19,7 @@ from . import engine
 
 METRIC_NAMES = ("rmse_N", "peak_error_N", "chattering_energy_V2", "saturation_fraction")
 
+
 class _TraceColumns(Mapping[str, Mapping[str, str]]):
     """Controller name → {engine slot: column} of every registered controller."""
 
@@ -59,7 +60,7 @@ class SimulationResult:
     saturation_fraction: np.ndarray
     diverged: np.ndarray
     diverged_at_s: np.ndarray
-    traces: np.ndarray | None = None       # (n_cand, n_inst, N_TRACE, N)
+    traces: np.ndarray | None = None  # (n_cand, n_inst, N_TRACE, N)
     sample_period_s: float = 1e-3
 
     @property
@@ -80,11 +81,13 @@ class SimulationResult:
     def to_frame(self) -> pd.DataFrame:
         """Long table: one row per (candidate, instance)."""
         n_c, n_i = self.rmse_N.shape
-        df = pd.DataFrame({
-            "candidate": np.repeat(np.arange(n_c), n_i),
-            "instance": np.tile(np.arange(n_i), n_c),
-            "scenario": np.tile(np.asarray(self.instances.labels, dtype=object), n_c),
-        })
+        df = pd.DataFrame(
+            {
+                "candidate": np.repeat(np.arange(n_c), n_i),
+                "instance": np.tile(np.arange(n_i), n_c),
+                "scenario": np.tile(np.asarray(self.instances.labels, dtype=object), n_c),
+            }
+        )
         for m in METRIC_NAMES + ("diverged", "diverged_at_s"):
             df[m] = self.metric(m).ravel()
         return df
@@ -110,6 +113,7 @@ class SimulationResult:
         def chunk(k0, k1):
             frame = self._trace_chunk(candidate, instance, k0, k1)
             return frame if table is None else table(frame, self.instances, instance, k0)
+
         header = len(",".join(chunk(0, 0).columns)) + 1
         starts = sorted({int(k) for k in np.linspace(0, max(n - 100, 0), 20)})
         rows = [chunk(k, min(k + 100, n)) for k in starts]
@@ -117,8 +121,9 @@ class SimulationResult:
         body = sum(len(r.to_csv(index=False, header=False).encode()) for r in rows)
         return int(header + body / max(n_probe, 1) * n)
 
-    def write_trace_csv(self, path, candidate: int = 0, instance: int = 0,
-                        chunk_rows: int = 65_536, table=None) -> None:
+    def write_trace_csv(
+        self, path, candidate: int = 0, instance: int = 0, chunk_rows: int = 65_536, table=None
+    ) -> None:
         """Write :meth:`trace_frame` as CSV chunk by chunk (memory bounded by the chunk,
         not by the run length), atomically: an unwritable path is a one-line OutputError
         and a failed write leaves any previous file intact."""
@@ -130,15 +135,18 @@ class SimulationResult:
             with open(tmp, "w", newline="") as fh:
                 for k0 in range(0, max(n, 1), chunk_rows):
                     chunk = self._trace_chunk(candidate, instance, k0, min(k0 + chunk_rows, n))
-                    if table is not None:        # e.g. the rig-log columns (calibration/log.py)
+                    if table is not None:  # e.g. the rig-log columns (calibration/log.py)
                         chunk = table(chunk, self.instances, instance, k0)
                     chunk.to_csv(fh, index=False, header=k0 == 0)
+
         atomic_write_with(path, write, "trace")
 
     def _trace_chunk(self, candidate: int, instance: int, k0: int, k1: int) -> pd.DataFrame:
         if self.traces is None:
             raise ValueError("simulate(..., traces=True) is needed for time traces")
-        return trace_table(self.traces[candidate, instance, :, k0:k1], k0, self.sample_period_s, self.controller)
+        return trace_table(
+            self.traces[candidate, instance, :, k0:k1], k0, self.sample_period_s, self.controller
+        )
 
 
 def trace_table(tr: np.ndarray, k0: int, sample_period_s: float, controller: str) -> pd.DataFrame:
@@ -146,21 +154,34 @@ def trace_table(tr: np.ndarray, k0: int, sample_period_s: float, controller: str
     array ``tr`` (N_TRACE, n) holding the samples k0 … k0 + n − 1 of ``controller``."""
     slots = {"aux": engine.T_AUX, "memory0": engine.T_C0, "memory1": engine.T_C1, "memory2": engine.T_C2}
     own = {col: tr[slots[slot]] for slot, col in CONTROLLER_TRACE_COLUMNS[controller].items()}
-    return pd.DataFrame({
-        "t_s": np.arange(k0, k0 + tr.shape[1]) * sample_period_s,
-        "force_N": tr[engine.T_FORCE], "reference_N": tr[engine.T_REF],
-        "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
-        "valve_V": tr[engine.T_U], "valve_command_V": tr[engine.T_UCMD],
-        "velocity_m_s": tr[engine.T_VEL], "pressure_Pa": tr[engine.T_PRES],
-        "xd_m": tr[engine.T_XD], "vd_m_s": tr[engine.T_VD],
-        **own,
-    })
+    return pd.DataFrame(
+        {
+            "t_s": np.arange(k0, k0 + tr.shape[1]) * sample_period_s,
+            "force_N": tr[engine.T_FORCE],
+            "reference_N": tr[engine.T_REF],
+            "error_N": tr[engine.T_REF] - tr[engine.T_FORCE],
+            "valve_V": tr[engine.T_U],
+            "valve_command_V": tr[engine.T_UCMD],
+            "velocity_m_s": tr[engine.T_VEL],
+            "pressure_Pa": tr[engine.T_PRES],
+            "xd_m": tr[engine.T_XD],
+            "vd_m_s": tr[engine.T_VD],
+            **own,
+        }
+    )
 
 
-def simulate_to_csv(path, controller, gains, scenario: Scenario | Instances, *,
-                    on_size: Callable[[int], None] | None = None, chunk_samples: int = 65_536,
-                    table: Callable[[pd.DataFrame, Instances, int, int], pd.DataFrame] | None = None,
-                    **kwargs) -> SimulationResult:
+def simulate_to_csv(
+    path,
+    controller,
+    gains,
+    scenario: Scenario | Instances,
+    *,
+    on_size: Callable[[int], None] | None = None,
+    chunk_samples: int = 65_536,
+    table: Callable[[pd.DataFrame, Instances, int, int], pd.DataFrame] | None = None,
+    **kwargs,
+) -> SimulationResult:
     """Simulate one run and stream its traces to the CSV ``path`` (columns of
     :meth:`SimulationResult.trace_frame`, or ``table(frame, instances, 0, k0)`` of each chunk)
     in time chunks: memory bounded by the chunk, not the run length.  ``on_size(bytes)``
@@ -175,6 +196,7 @@ def simulate_to_csv(path, controller, gains, scenario: Scenario | Instances, *,
 
     def write(tmp):
         with open(tmp, "w", newline="") as fh:
+
             def sink(k0, tr):
                 frame = trace_table(tr[0, 0], k0, nominal.sample_period_s, name)
                 if table is not None:
@@ -183,22 +205,27 @@ def simulate_to_csv(path, controller, gains, scenario: Scenario | Instances, *,
                 if k0 == 0 and on_size is not None:
                     on_size(int(len(text.encode()) * inst.n_samples / max(tr.shape[-1], 1)))
                 fh.write(text)
-            out["result"] = simulate(controller, gains, inst, trace_sink=sink,
-                                     chunk_samples=chunk_samples, **kwargs)
+
+            out["result"] = simulate(
+                controller, gains, inst, trace_sink=sink, chunk_samples=chunk_samples, **kwargs
+            )
+
     atomic_write_with(path, write, "trace")
     return out["result"]
 
 
-def simulate(controller: str | ControllerSpec,
-             gains: Mapping[str, float] | Sequence[Mapping[str, float]] | np.ndarray,
-             scenarios: Scenario | Sequence[Scenario] | Instances = Scenario(),
-             *,
-             options: Mapping[str, str] | None = None,
-             nominal: PlantParameters = PAPER_PARAMETERS,
-             n_sub: int = 10,
-             traces: bool = False,
-             trace_sink: Callable[[int, np.ndarray], None] | None = None,
-             chunk_samples: int = 65_536) -> SimulationResult:
+def simulate(
+    controller: str | ControllerSpec,
+    gains: Mapping[str, float] | Sequence[Mapping[str, float]] | np.ndarray,
+    scenarios: Scenario | Sequence[Scenario] | Instances = Scenario(),
+    *,
+    options: Mapping[str, str] | None = None,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    n_sub: int = 10,
+    traces: bool = False,
+    trace_sink: Callable[[int, np.ndarray], None] | None = None,
+    chunk_samples: int = 65_536,
+) -> SimulationResult:
     """Simulate candidates × scenario instances in one batched call.
 
     Parameters
@@ -225,11 +252,15 @@ def simulate(controller: str | ControllerSpec,
     gmat = np.ascontiguousarray(spec.matrix(gains, options), dtype=float)
     if not np.all(np.isfinite(gmat)) or np.any(gmat < 0):
         bad = np.argwhere(~np.isfinite(gmat) | (gmat < 0))[0]
-        raise ValueError(f"gain {spec.gain_names[bad[1]] if bad[1] < len(spec.gains) else 'option'} "
-                         f"of candidate {bad[0]} is {gmat[tuple(bad)]!r}; allowed: finite values >= 0")
+        raise ValueError(
+            f"gain {spec.gain_names[bad[1]] if bad[1] < len(spec.gains) else 'option'} "
+            f"of candidate {bad[0]} is {gmat[tuple(bad)]!r}; allowed: finite values >= 0"
+        )
     if gmat.shape[1] > engine.N_GAINS_MAX:
-        raise ValueError(f"controller {spec.name}: engine gain vector has {gmat.shape[1]} entries; "
-                         f"the engine holds at most {engine.N_GAINS_MAX}")
+        raise ValueError(
+            f"controller {spec.name}: engine gain vector has {gmat.shape[1]} entries; "
+            f"the engine holds at most {engine.N_GAINS_MAX}"
+        )
     if int(n_sub) < 1:
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
     if isinstance(scenarios, Scenario):
@@ -247,9 +278,26 @@ def simulate(controller: str | ControllerSpec,
         k1 = min(k0 + chunk, n_t)
         want = bool(traces) or trace_sink is not None
         trace = np.zeros((n_c * n_i if want else 0, engine.N_TRACE, k1 - k0))
-        kernel(gmat, run_cand, run_inst, nominal.vector(), inst.true_params,
-               inst.reference, inst.disturbance, inst.noise, inst.quant_step, inst.delay,
-               thresh, int(n_sub), want, metrics, trace, state, k0, k1)
+        kernel(
+            gmat,
+            run_cand,
+            run_inst,
+            nominal.vector(),
+            inst.true_params,
+            inst.reference,
+            inst.disturbance,
+            inst.noise,
+            inst.quant_step,
+            inst.delay,
+            thresh,
+            int(n_sub),
+            want,
+            metrics,
+            trace,
+            state,
+            k0,
+            k1,
+        )
         if trace_sink is not None:
             trace_sink(k0, trace.reshape(n_c, n_i, engine.N_TRACE, k1 - k0))
             trace = None
@@ -258,7 +306,8 @@ def simulate(controller: str | ControllerSpec,
     ts = nominal.sample_period_s
     divk = m[..., engine.M_DIVERGED_K]
     return SimulationResult(
-        controller=spec.name, instances=inst,
+        controller=spec.name,
+        instances=inst,
         rmse_N=np.sqrt(m[..., engine.M_SSE] / n_t),
         peak_error_N=m[..., engine.M_PEAK].copy(),
         chattering_energy_V2=m[..., engine.M_CHATTER].copy(),

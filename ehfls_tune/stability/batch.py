@@ -29,12 +29,20 @@ from ..model.parameters import TH1, TH3, TH5, TH6
 from .batch_map import A_LIMIT, N_PLANT, STEP, jacobian_in_range, map_and_jacobian
 from .batch_minimal import _newton_subspaces, minimal_radii, rank_of  # noqa: F401
 
-__all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "initial_guess", "linearise_points",
-           "minimal_radii", "jacobian_in_range"]
+__all__ = [
+    "A_LIMIT",
+    "STEP",
+    "map_and_jacobian",
+    "initial_guess",
+    "linearise_points",
+    "minimal_radii",
+    "jacobian_in_range",
+]
 
 
-def initial_guess(controller, f0: np.ndarray, true: np.ndarray, nominal: np.ndarray,
-                  gains: np.ndarray) -> np.ndarray:
+def initial_guess(
+    controller, f0: np.ndarray, true: np.ndarray, nominal: np.ndarray, gains: np.ndarray
+) -> np.ndarray:
     """Newton's starting points (P, n): the rest point F = F0, ẋ_p = 0, P_L = F0·θ3/θ1 of
     the true plant and the memory that supplies the true plant's leakage flow at rest
     (``Controller.rest_memory``; PI: Σe = u*/K_I; ABC: θ̂5 from the leakage balance when
@@ -48,11 +56,11 @@ def initial_guess(controller, f0: np.ndarray, true: np.ndarray, nominal: np.ndar
         # the rest pressure as F0·θ3/θ1, not initial_plant_state's F0/θ1·θ3: a start one ulp
         # away moves Newton's verdict for extreme gains (results/ reproduce bit for bit)
         x3 = f0 * t[:, TH3] / t[:, TH1]
-        q_leak = t[:, TH5] * x3 / t[:, TH6]                     # true leakage flow at rest
+        q_leak = t[:, TH5] * x3 / t[:, TH6]  # true leakage flow at rest
         if spec.rest_memory is not None:
             mem = spec.rest_memory(f0, x3, q_leak, t, nm, spec.gain_columns(gains))
         else:
-            mem = [zero + v for v in spec.initial_memory.py_func(nm)[:spec.n_memory]]
+            mem = [zero + v for v in spec.initial_memory.py_func(nm)[: spec.n_memory]]
     return np.column_stack([f0, zero, x3] + list(mem))
 
 
@@ -61,9 +69,17 @@ def _norm2(m: np.ndarray) -> np.ndarray:
     return np.linalg.svd(m, compute_uv=False)[:, 0]
 
 
-def linearise_points(controller, gains: np.ndarray, nominal: np.ndarray, true: np.ndarray,
-                     f0: np.ndarray, scale: np.ndarray, n_sub: int, tol: float = 1e-9,
-                     max_iter: int = 30) -> dict[str, np.ndarray]:
+def linearise_points(
+    controller,
+    gains: np.ndarray,
+    nominal: np.ndarray,
+    true: np.ndarray,
+    f0: np.ndarray,
+    scale: np.ndarray,
+    n_sub: int,
+    tol: float = 1e-9,
+    max_iter: int = 30,
+) -> dict[str, np.ndarray]:
     """Operating points and Jacobians of P points (the per-gain ``linearise``, stacked).
 
     ``gains`` (P, n_engine) with the relays dropped.  Returns arrays ``state`` (P, n),
@@ -81,13 +97,14 @@ def linearise_points(controller, gains: np.ndarray, nominal: np.ndarray, true: n
     active = np.arange(n_pts)
     eye = np.eye(n)
     pn_last, pc_last = np.full((n_pts, m, m), np.nan), np.full((n_pts, m, m), np.nan)
-    have = np.zeros(n_pts, dtype=bool)    # projectors of the returned A known
+    have = np.zeros(n_pts, dtype=bool)  # projectors of the returned A known
     for _ in range(max_iter):
         if active.size == 0:
             break
         sc = scale[active]
-        nxt, a, _ = map_and_jacobian(controller, xi[active], f0[active], gains[active], nominal,
-                                     true[active], n_sub, sc)
+        nxt, a, _ = map_and_jacobian(
+            controller, xi[active], f0[active], gains[active], nominal, true[active], n_sub, sc
+        )
         A[active] = a
         iterations[active] += 1
         with np.errstate(all="ignore"):
@@ -95,7 +112,7 @@ def linearise_points(controller, gains: np.ndarray, nominal: np.ndarray, true: n
             r = (nxt - xi[active]) / sc
         ok = jacobian_in_range(at)
         in_range[active] = ok
-        go = active[ok]                    # the others stop: residual inf, not converged
+        go = active[ok]  # the others stop: residual inf, not converged
         at, r, sc = at[ok], r[ok], sc[ok]
         jm = at - eye
         cols = np.broadcast_to(eye, at.shape).copy()
@@ -122,14 +139,23 @@ def linearise_points(controller, gains: np.ndarray, nominal: np.ndarray, true: n
             step = -np.einsum("pij,pj->pi", np.linalg.pinv(jm[j] @ cols[j], rcond=1e-12), r[j])
             xi[go[j]] += sc[j] * step
         active = go[step_rows]
-    if active.size:                        # iteration cap reached: A at the last iterate
+    if active.size:  # iteration cap reached: A at the last iterate
         sc = scale[active]
-        _, a, _ = map_and_jacobian(controller, xi[active], f0[active], gains[active], nominal,
-                                   true[active], n_sub, sc)
+        _, a, _ = map_and_jacobian(
+            controller, xi[active], f0[active], gains[active], nominal, true[active], n_sub, sc
+        )
         A[active] = a
         have[active] = False
         with np.errstate(all="ignore"):
             in_range[active] = jacobian_in_range(a / sc[:, :, None] * sc[:, None, :])
-    return dict(state=xi, A=A, residual=residual, converged=converged, in_range=in_range,
-                iterations=iterations, unobservable=pn_last, controllable=pc_last, have=have)
-
+    return dict(
+        state=xi,
+        A=A,
+        residual=residual,
+        converged=converged,
+        in_range=in_range,
+        iterations=iterations,
+        unobservable=pn_last,
+        controllable=pc_last,
+        have=have,
+    )

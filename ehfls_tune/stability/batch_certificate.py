@@ -11,30 +11,42 @@ LAPACK, so every finite gain set gets a verdict.
 from __future__ import annotations
 
 import math
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from ..control import ControllerSpec
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario
-from .certificate import (SampledDataCertificate, _assemble, _certificate_setup, _minimal,
-                          gains_beyond_numeric_range, sampled_data_certificate)
+from .certificate import (
+    SampledDataCertificate,
+    _assemble,
+    _certificate_setup,
+    _minimal,
+    gains_beyond_numeric_range,
+    sampled_data_certificate,
+)
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, state_scales
 from .sample_map import N_PLANT, PLANT_NAMES, _spec
 
 __all__ = ["certificate_points", "sampled_data_certificates", "certificate_constraint"]
 
 
-def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping[str, float]],
-                       options: Mapping[str, str] | None = None,
-                       nominal: PlantParameters = PAPER_PARAMETERS, *, full_radius: bool = True,
-                       scenario: Scenario = Scenario(),
-                       operating_forces: Sequence[float] | None = None,
-                       uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
-                       include_nominal: bool = True,
-                       plants: Sequence[tuple[str, PlantParameters]] | None = None,
-                       n_sub: int = 10, tol: float = 1e-9) -> dict:
+def certificate_points(
+    controller: str | ControllerSpec,
+    gains: Sequence[Mapping[str, float]],
+    options: Mapping[str, str] | None = None,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    *,
+    full_radius: bool = True,
+    scenario: Scenario = Scenario(),
+    operating_forces: Sequence[float] | None = None,
+    uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
+    include_nominal: bool = True,
+    plants: Sequence[tuple[str, PlantParameters]] | None = None,
+    n_sub: int = 10,
+    tol: float = 1e-9,
+) -> dict:
     """Every gain set × true plant × operating force linearised in one batched pass
     (:mod:`ehfls_tune.stability.batch`).
 
@@ -55,9 +67,9 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
     if not gains:
         raise ValueError("no gain sets")
-    _, _, forces, vertices, _ = _certificate_setup(spec, gains[0], nominal, scenario,
-                                                   operating_forces, uncertainty, include_nominal,
-                                                   plants)
+    _, _, forces, vertices, _ = _certificate_setup(
+        spec, gains[0], nominal, scenario, operating_forces, uncertainty, include_nominal, plants
+    )
     resolved = [spec.resolve(None, g) for g in gains]
     f_scale = max(1e3, max(abs(f) for f in forces))
     S, V, F = len(resolved), len(vertices), len(forces)
@@ -67,42 +79,57 @@ def certificate_points(controller: str | ControllerSpec, gains: Sequence[Mapping
     lin = spec.matrix(np.array([list(g.values()) for g in lin_sets]), options)
     true = np.stack([p.vector() for _, p in vertices])
     g_full, g_lin = np.repeat(full, V * F, axis=0), np.repeat(lin, V * F, axis=0)
-    scale = np.repeat(np.stack([state_scales(spec, g, nominal, f_scale) for g in resolved]),
-                      V * F, axis=0)
+    scale = np.repeat(np.stack([state_scales(spec, g, nominal, f_scale) for g in resolved]), V * F, axis=0)
     t = np.tile(np.repeat(true, F, axis=0), (S, 1))
     f0 = np.tile(np.asarray(forces, dtype=float), S * V)
     nom = nominal.vector()
     with np.errstate(all="ignore"):
         pts = linearise_points(spec, g_lin, nom, t, f0, scale, int(n_sub), tol, MAX_NEWTON)
-        _, _, ucmd = map_and_jacobian(spec, pts["state"], f0, g_full, nom, t, int(n_sub),
-                                      scale, np.zeros(f0.size, dtype=bool))
+        _, _, ucmd = map_and_jacobian(
+            spec, pts["state"], f0, g_full, nom, t, int(n_sub), scale, np.zeros(f0.size, dtype=bool)
+        )
         at = pts["A"] / scale[:, :, None] * scale[:, None, :]
     ok = pts["in_range"]
     m = n - N_PLANT
     rho, rho_full = np.full(f0.size, np.inf), np.full(f0.size, np.inf)
     neutral = np.zeros(f0.size, dtype=int)
     proj = np.full((f0.size, m, m), np.nan)
-    mr = minimal_radii(at[ok], tol, full_radius,
-                       {k: pts[k][ok] for k in ("unobservable", "controllable", "have")})
+    mr = minimal_radii(
+        at[ok], tol, full_radius, {k: pts[k][ok] for k in ("unobservable", "controllable", "have")}
+    )
     rho[ok], rho_full[ok], neutral[ok], proj[ok] = mr["rho"], mr["rho_full"], mr["neutral"], mr["projector"]
     shape = (S, V, F)
-    out = dict(vertices=[v for v, _ in vertices], forces=tuple(forces),
-               rho=rho.reshape(shape), rho_full=rho_full.reshape(shape),
-               neutral=neutral.reshape(shape), u_cmd=ucmd.reshape(shape),
-               saturated=(~np.isfinite(ucmd) | (np.abs(ucmd) >= nominal.valve_max_input_V)).reshape(shape),
-               converged=pts["converged"].reshape(shape), in_range=ok.reshape(shape),
-               residual=pts["residual"].reshape(shape), iterations=pts["iterations"].reshape(shape),
-               state=pts["state"].reshape(shape + (n,)), scale=scale.reshape(shape + (n,)),
-               A=pts["A"].reshape(shape + (n, n)), projector=proj.reshape(shape + (m, m)))
+    out = dict(
+        vertices=[v for v, _ in vertices],
+        forces=tuple(forces),
+        rho=rho.reshape(shape),
+        rho_full=rho_full.reshape(shape),
+        neutral=neutral.reshape(shape),
+        u_cmd=ucmd.reshape(shape),
+        saturated=(~np.isfinite(ucmd) | (np.abs(ucmd) >= nominal.valve_max_input_V)).reshape(shape),
+        converged=pts["converged"].reshape(shape),
+        in_range=ok.reshape(shape),
+        residual=pts["residual"].reshape(shape),
+        iterations=pts["iterations"].reshape(shape),
+        state=pts["state"].reshape(shape + (n,)),
+        scale=scale.reshape(shape + (n,)),
+        A=pts["A"].reshape(shape + (n, n)),
+        projector=proj.reshape(shape + (m, m)),
+    )
     return out
 
 
-def sampled_data_certificates(controller: str | ControllerSpec,
-                              gains: Sequence[Mapping[str, float]],
-                              options: Mapping[str, str] | None = None,
-                              nominal: PlantParameters = PAPER_PARAMETERS, *,
-                              lmi: bool = True, rho: float | None = None, tol: float = 1e-9,
-                              **kwargs) -> list[SampledDataCertificate]:
+def sampled_data_certificates(
+    controller: str | ControllerSpec,
+    gains: Sequence[Mapping[str, float]],
+    options: Mapping[str, str] | None = None,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    *,
+    lmi: bool = True,
+    rho: float | None = None,
+    tol: float = 1e-9,
+    **kwargs,
+) -> list[SampledDataCertificate]:
     """:func:`sampled_data_certificate` of many gain sets, the equilibria and Jacobians of
     all points computed in one batched pass (:func:`certificate_points`; ``kwargs``:
     ``scenario``, ``operating_forces``, ``uncertainty``, ``include_nominal``, ``plants``,
@@ -120,21 +147,34 @@ def sampled_data_certificates(controller: str | ControllerSpec,
         results = []
         for v, label in enumerate(vertices):
             for k, f0 in enumerate(pts["forces"]):
-                lin = Linearisation(pts["A"][s, v, k], pts["state"][s, v, k], pts["scale"][s, v, k],
-                                    float(f0), float(pts["u_cmd"][s, v, k]),
-                                    bool(pts["saturated"][s, v, k]), float(pts["residual"][s, v, k]),
-                                    bool(pts["converged"][s, v, k]), names)
+                lin = Linearisation(
+                    pts["A"][s, v, k],
+                    pts["state"][s, v, k],
+                    pts["scale"][s, v, k],
+                    float(f0),
+                    float(pts["u_cmd"][s, v, k]),
+                    bool(pts["saturated"][s, v, k]),
+                    float(pts["residual"][s, v, k]),
+                    bool(pts["converged"][s, v, k]),
+                    names,
+                )
                 with np.errstate(all="ignore"):
                     results.append((label, float(f0), lin) + _minimal(lin.scaled_A, tol))
         out.append(_assemble(spec, full, vertices, pts["forces"], results, lmi=lmi, rho=rho, tol=tol))
     return out
 
 
-def certificate_constraint(controller: str | ControllerSpec, gains: Sequence[Mapping[str, float]],
-                           options: Mapping[str, str] | None = None,
-                           nominal: PlantParameters = PAPER_PARAMETERS, *,
-                           margin: float = 1e-9, lmi: bool = False, reference: bool = False,
-                           **kwargs) -> np.ndarray:
+def certificate_constraint(
+    controller: str | ControllerSpec,
+    gains: Sequence[Mapping[str, float]],
+    options: Mapping[str, str] | None = None,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    *,
+    margin: float = 1e-9,
+    lmi: bool = False,
+    reference: bool = False,
+    **kwargs,
+) -> np.ndarray:
     """Constraint values g (n,) for a list of gain sets, g ≤ 0 feasible.
 
     g = spectral_radius_max − 1 + ``margin`` (worst point of the certificate); g = +1 if
@@ -150,15 +190,25 @@ def certificate_constraint(controller: str | ControllerSpec, gains: Sequence[Map
     if len(gains) == 0:
         return np.empty(0)
     if reference:
-        return np.array([_constraint_value(_reference_or_none(controller, g, options, nominal,
-                                                              lmi, kwargs), margin, lmi,
-                                           bool(gains_beyond_numeric_range(controller, g)))
-                         for g in gains])
+        return np.array(
+            [
+                _constraint_value(
+                    _reference_or_none(controller, g, options, nominal, lmi, kwargs),
+                    margin,
+                    lmi,
+                    bool(gains_beyond_numeric_range(controller, g)),
+                )
+                for g in gains
+            ]
+        )
     if lmi:
         certs = sampled_data_certificates(controller, gains, options, nominal, lmi=True, **kwargs)
-        return np.array([_constraint_value(c, margin, lmi,
-                                           bool(gains_beyond_numeric_range(controller, g)))
-                         for c, g in zip(certs, gains)])
+        return np.array(
+            [
+                _constraint_value(c, margin, lmi, bool(gains_beyond_numeric_range(controller, g)))
+                for c, g in zip(certs, gains)
+            ]
+        )
     pts = certificate_points(controller, gains, options, nominal, full_radius=False, **kwargs)
     with np.errstate(all="ignore"):
         value = np.max(pts["rho"], axis=(1, 2)) - 1.0 + margin
@@ -173,11 +223,12 @@ def _reference_or_none(controller, g, options, nominal, lmi, kwargs):
         with np.errstate(all="ignore"):
             return sampled_data_certificate(controller, g, options, nominal, lmi=lmi, **kwargs)
     except (np.linalg.LinAlgError, ArithmeticError, ValueError):
-        return None          # not certifiable, never a crash
+        return None  # not certifiable, never a crash
 
 
-def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: bool,
-                      huge: bool = False) -> float:
+def _constraint_value(
+    cert: SampledDataCertificate | None, margin: float, lmi: bool, huge: bool = False
+) -> float:
     if cert is None:
         return 1.0
     value = cert.spectral_radius_max - 1.0 + margin
@@ -187,7 +238,6 @@ def _constraint_value(cert: SampledDataCertificate | None, margin: float, lmi: b
         value = max(value, 1.0)
     if lmi and not cert.lmi_certified:
         value = max(value, 1.0)
-    if huge:                              # a gain beyond the numerical range
+    if huge:  # a gain beyond the numerical range
         value = max(value, 1.0)
     return float(value)
-

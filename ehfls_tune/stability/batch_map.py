@@ -47,6 +47,7 @@ def _sample_law(control, to_voltage, finite, saturate, flow_output: bool):
     ẍ_d = 0, reference held at fr), on one backend (the functions passed in): the law of
     :func:`ehfls_tune.control.command.valve_command`, non-finite command → 0, clip.
     The returned function gives (applied u, memory 0..2 after the sample, u_cmd before the clip)."""
+
     def law(x1, x2, x3, m0, m1, m2, fr, g, nom):
         zero = 0.0 * x1
         out, m0, m1, m2, _ = control(x1, x2, x3, zero, zero, fr, 0.0, 0.0, 0.0, m0, m1, m2, g, nom)
@@ -56,6 +57,7 @@ def _sample_law(control, to_voltage, finite, saturate, flow_output: bool):
             ucmd = out
         ucmd = finite(ucmd)[0]
         return saturate(ucmd, -nom[UMAX], nom[UMAX]), m0, m1, m2, ucmd
+
     return law
 
 
@@ -84,11 +86,21 @@ def _own_file(func, suffix: str):
 def _build_kernel(control, control_cx, flow_output: bool, tag: str):
     name = f"ehfls_tune.stability.batch_map.map_kernel_for[{tag}]"
     own = re.sub(r"\W", "_", tag.split("|", 1)[0])
-    law_real = stable_njit(name + ".law_real")(_own_file(
-        _sample_law(control, flow_to_voltage, finite_command, clip, flow_output), own + "_real"))
-    law_cx = stable_njit(name + ".law_cx")(_own_file(
-        _sample_law(control_cx, complex_version(flow_to_voltage), complex_version(finite_command),
-                    complex_version(clip), flow_output), own + "_complex"))
+    law_real = stable_njit(name + ".law_real")(
+        _own_file(_sample_law(control, flow_to_voltage, finite_command, clip, flow_output), own + "_real")
+    )
+    law_cx = stable_njit(name + ".law_cx")(
+        _own_file(
+            _sample_law(
+                control_cx,
+                complex_version(flow_to_voltage),
+                complex_version(finite_command),
+                complex_version(clip),
+                flow_output,
+            ),
+            own + "_complex",
+        )
+    )
 
     def _map_jacobian_kernel(xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd):
         """Φ(ξ) and (want_jac) A by complex steps: the law in every direction, the substeps
@@ -106,7 +118,8 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
             for i in range(N_PLANT, n):
                 nxt[p, i] = mem[i - N_PLANT]
             nxt[p, 0], nxt[p, 1], nxt[p, 2], _, _ = plant_substeps(
-                x[0], x[1], x[2], 0.0 * x[0], 0.0 * x[0], u0, 0.0, n_sub, dt, true[p])
+                x[0], x[1], x[2], 0.0 * x[0], 0.0 * x[0], u0, 0.0, n_sub, dt, true[p]
+            )
             if not want_jac[p]:
                 continue
             z = np.zeros(6, dtype=np.complex128)
@@ -120,16 +133,18 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
                 for i in range(N_PLANT, n):
                     A[p, i, j] = mem_c[i - N_PLANT].imag / h[p, j]
                 if j < N_PLANT:
-                    x1, x2, x3, _, _ = _substeps_cx(z[0], z[1], z[2], 0.0 * z[0], 0.0 * z[0], u, 0.0,
-                                                    n_sub, dt, true[p])
+                    x1, x2, x3, _, _ = _substeps_cx(
+                        z[0], z[1], z[2], 0.0 * z[0], 0.0 * z[0], u, 0.0, n_sub, dt, true[p]
+                    )
                     A[p, 0, j] = x1.imag / h[p, j]
                     A[p, 1, j] = x2.imag / h[p, j]
                     A[p, 2, j] = x3.imag / h[p, j]
             if n > N_PLANT:
                 hu = STEP * nom[UMAX]
                 z0 = x[0] + 0j
-                x1, x2, x3, _, _ = _substeps_cx(z0, x[1] + 0j, x[2] + 0j, 0.0 * z0, 0.0 * z0,
-                                                u0 + 1j * hu, 0.0, n_sub, dt, true[p])
+                x1, x2, x3, _, _ = _substeps_cx(
+                    z0, x[1] + 0j, x[2] + 0j, 0.0 * z0, 0.0 * z0, u0 + 1j * hu, 0.0, n_sub, dt, true[p]
+                )
                 for j in range(N_PLANT, n):
                     A[p, 0, j] = x1.imag / hu * du[j]
                     A[p, 1, j] = x2.imag / hu * du[j]
@@ -138,10 +153,17 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
     return stable_njit(name + ".kernel", parallel=True)(_own_file(_map_jacobian_kernel, own))
 
 
-def map_and_jacobian(controller, xi: np.ndarray, fr: np.ndarray, gains: np.ndarray,
-                     nominal: np.ndarray, true: np.ndarray, n_sub: int, scale: np.ndarray,
-                     want_jac: np.ndarray | None = None
-                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def map_and_jacobian(
+    controller,
+    xi: np.ndarray,
+    fr: np.ndarray,
+    gains: np.ndarray,
+    nominal: np.ndarray,
+    true: np.ndarray,
+    n_sub: int,
+    scale: np.ndarray,
+    want_jac: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Φ(ξ), A = ∂Φ/∂ξ (SI units) and u_cmd [V] at P points of ``controller`` (name or object).
 
     ``xi`` (P, n) states, ``fr`` (P,) held reference [N], ``gains`` (P, n_engine) engine
@@ -156,9 +178,18 @@ def map_and_jacobian(controller, xi: np.ndarray, fr: np.ndarray, gains: np.ndarr
     A = np.full((n_pts, n, n), np.nan)
     ucmd = np.empty(n_pts)
     map_kernel_for(get_controller(controller))(
-        xi, np.ascontiguousarray(fr, dtype=float), np.ascontiguousarray(gains, dtype=float),
-        np.ascontiguousarray(nominal, dtype=float), np.ascontiguousarray(true, dtype=float),
-        int(n_sub), np.ascontiguousarray(STEP * scale, dtype=float), want, nxt, A, ucmd)
+        xi,
+        np.ascontiguousarray(fr, dtype=float),
+        np.ascontiguousarray(gains, dtype=float),
+        np.ascontiguousarray(nominal, dtype=float),
+        np.ascontiguousarray(true, dtype=float),
+        int(n_sub),
+        np.ascontiguousarray(STEP * scale, dtype=float),
+        want,
+        nxt,
+        A,
+        ucmd,
+    )
     return nxt, A, ucmd
 
 
@@ -166,4 +197,3 @@ def jacobian_in_range(at: np.ndarray) -> np.ndarray:
     """(…) bool: every entry of the scaled Jacobian(s) finite and ≤ :data:`A_LIMIT`."""
     with np.errstate(invalid="ignore"):
         return np.all(np.abs(at) <= A_LIMIT, axis=(-2, -1))
-

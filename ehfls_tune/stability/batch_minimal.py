@@ -98,7 +98,7 @@ def _range_projector(M, thr):
     out = np.zeros((r, r))
     k = 0
     if r < M.shape[1]:
-        W, s, V = _jacobi_svd(np.ascontiguousarray(M.T))     # M = V diag(s) Uᵀ
+        W, s, V = _jacobi_svd(np.ascontiguousarray(M.T))  # M = V diag(s) Uᵀ
         for j in range(s.size):
             if s[j] > thr:
                 k += 1
@@ -220,31 +220,31 @@ def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, reduced):
             pn1 = pn_in[q].copy()
         else:
             pn1 = _unobservable_one(a, tol, _norm2_one(np.ascontiguousarray(a[N_PLANT:, N_PLANT:])))
-        if np.trace(pn1) < 0.5:                       # nothing unobservable: Q1 = I
+        if np.trace(pn1) < 0.5:  # nothing unobservable: Q1 = I
             q1 = np.eye(m)
         else:
             q1 = _basis_of(np.eye(m) - pn1)
-        if have[q] and np.trace(pn1) < 0.5:           # A itself: its controllable projector
+        if have[q] and np.trace(pn1) < 0.5:  # A itself: its controllable projector
             qk = _basis_of(pc_in[q])
         elif q1.shape[1] == 0:
             qk = q1
         else:
             a1 = _reduce_one(a, q1)
-            pr = _controllable_one(a1, tol,
-                                   _norm2_one(np.ascontiguousarray(a1[N_PLANT:, N_PLANT:])))
+            pr = _controllable_one(a1, tol, _norm2_one(np.ascontiguousarray(a1[N_PLANT:, N_PLANT:])))
             qk = _mm(q1, _basis_of(pr))
         pq[q] = _mm(qk, np.ascontiguousarray(qk.T))
         red = _reduce_one(a, qk)
         reduced[q] = 0.0
-        reduced[q, :red.shape[0], :red.shape[0]] = red
+        reduced[q, : red.shape[0], : red.shape[0]] = red
 
 
 def rank_of(proj: np.ndarray) -> np.ndarray:
     return np.rint(np.trace(proj, axis1=1, axis2=2)).astype(int)
 
 
-def minimal_radii(at: np.ndarray, tol: float = 1e-9, full: bool = True,
-                  known: dict | None = None) -> dict[str, np.ndarray]:
+def minimal_radii(
+    at: np.ndarray, tol: float = 1e-9, full: bool = True, known: dict | None = None
+) -> dict[str, np.ndarray]:
     """Spectral radii of the minimal part and (``full``) of the whole scaled A (P points,
     all in range), the number of removed neutral modes and the kept memory projector.
     ``known``: ``unobservable``, ``controllable`` projectors and ``have`` flags of these
@@ -252,15 +252,19 @@ def minimal_radii(at: np.ndarray, tol: float = 1e-9, full: bool = True,
     n_pts, n, _ = at.shape
     m = n - N_PLANT
     at = np.ascontiguousarray(at)
-    rho_full = (np.max(np.abs(np.linalg.eigvals(at)), axis=1) if full and n_pts
-                else np.full(n_pts, np.nan))
+    rho_full = np.max(np.abs(np.linalg.eigvals(at)), axis=1) if full and n_pts else np.full(n_pts, np.nan)
     pq = np.zeros((n_pts, m, m))
     reduced = np.empty_like(at)
     if known is None:
         known = dict(unobservable=pq, controllable=pq, have=np.zeros(n_pts, dtype=bool))
-    _minimal_kernel(at, tol, np.ascontiguousarray(known["unobservable"]),
-                    np.ascontiguousarray(known["controllable"]),
-                    np.ascontiguousarray(known["have"]), pq, reduced)
+    _minimal_kernel(
+        at,
+        tol,
+        np.ascontiguousarray(known["unobservable"]),
+        np.ascontiguousarray(known["controllable"]),
+        np.ascontiguousarray(known["have"]),
+        pq,
+        reduced,
+    )
     rho = np.max(np.abs(np.linalg.eigvals(reduced)), axis=1) if n_pts else np.zeros(0)
     return dict(rho=rho, rho_full=rho_full, neutral=m - rank_of(pq), projector=pq)
-

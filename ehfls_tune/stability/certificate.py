@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
-from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -40,27 +40,40 @@ from .lyapunov import _balance, _solve_common_lyapunov
 from .minimal import MinimalPart, minimal_part
 from .sample_map import N_PLANT, _spec, one_sample_map
 
-__all__ = ["operating_forces_of", "uncertainty_vertices", "OperatingPointResult",
-           "SampledDataCertificate", "sampled_data_certificate", "gains_beyond_numeric_range",
-           "GAIN_RANGE_FACTOR"]
+__all__ = [
+    "operating_forces_of",
+    "uncertainty_vertices",
+    "OperatingPointResult",
+    "SampledDataCertificate",
+    "sampled_data_certificate",
+    "gains_beyond_numeric_range",
+    "GAIN_RANGE_FACTOR",
+]
 
 
 #: short labels of the uncertain parameters (vertex labels)
-_SHORT = {"viscous_damping_Ns_per_m": "B_p", "leakage_m3_per_s_Pa": "C_ip",
-          "bulk_modulus_Pa": "beta_e", "moving_mass_kg": "m_p"}
+_SHORT = {
+    "viscous_damping_Ns_per_m": "B_p",
+    "leakage_m3_per_s_Pa": "C_ip",
+    "bulk_modulus_Pa": "beta_e",
+    "moving_mass_kg": "m_p",
+}
 
 
-def operating_forces_of(scenario: Scenario = Scenario(),
-                        nominal: PlantParameters = PAPER_PARAMETERS) -> tuple[float, float, float]:
+def operating_forces_of(
+    scenario: Scenario = Scenario(), nominal: PlantParameters = PAPER_PARAMETERS
+) -> tuple[float, float, float]:
     """(min, mid, max) of the scenario's sampled reference force [N], rounded to 1 mN."""
     fr = reference_signal(scenario, sample_times(scenario.duration_s, nominal.sample_period_s))[0]
     lo, hi = float(fr.min()), float(fr.max())
     return tuple(round(v, 3) + 0.0 for v in (lo, 0.5 * (lo + hi), hi))
 
 
-def uncertainty_vertices(nominal: PlantParameters = PAPER_PARAMETERS,
-                         uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
-                         include_nominal: bool = True) -> list[tuple[str, PlantParameters]]:
+def uncertainty_vertices(
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
+    include_nominal: bool = True,
+) -> list[tuple[str, PlantParameters]]:
     """(label, true plant) for the 2^k corners of the multiplicative box (+ nominal)."""
     out = [("nominal", nominal)] if include_nominal else []
     names = list(uncertainty)
@@ -76,16 +89,16 @@ class OperatingPointResult:
 
     vertex: str
     force_N: float
-    spectral_radius: float            # of the minimal part
-    spectral_radius_full: float       # of the whole A (neutral modes included)
-    neutral_modes: tuple[tuple[float, float], ...]   # removed eigenvalues (re, im)
+    spectral_radius: float  # of the minimal part
+    spectral_radius_full: float  # of the whole A (neutral modes included)
+    neutral_modes: tuple[tuple[float, float], ...]  # removed eigenvalues (re, im)
     minimal_order: int
     u_cmd_V: float
     saturated: bool
     equilibrium_residual: float
     converged: bool
-    group: int                        # LMI group (shared minimal memory subspace)
-    jacobian_in_range: bool = True    # scaled A finite and <= A_LIMIT (else not linearisable)
+    group: int  # LMI group (shared minimal memory subspace)
+    jacobian_in_range: bool = True  # scaled A finite and <= A_LIMIT (else not linearisable)
 
 
 @dataclass(frozen=True)
@@ -131,16 +144,22 @@ class SampledDataCertificate:
         return d
 
 
-def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[str, float],
-                             options: Mapping[str, str] | None = None,
-                             nominal: PlantParameters = PAPER_PARAMETERS, *,
-                             scenario: Scenario = Scenario(),
-                             operating_forces: Sequence[float] | None = None,
-                             uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
-                             include_nominal: bool = True,
-                             plants: Sequence[tuple[str, PlantParameters]] | None = None,
-                             n_sub: int = 10, lmi: bool = True, rho: float | None = None,
-                             tol: float = 1e-9) -> SampledDataCertificate:
+def sampled_data_certificate(
+    controller: str | ControllerSpec,
+    gains: Mapping[str, float],
+    options: Mapping[str, str] | None = None,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    *,
+    scenario: Scenario = Scenario(),
+    operating_forces: Sequence[float] | None = None,
+    uncertainty: Mapping[str, tuple[float, float]] = DEFAULT_UNCERTAINTY,
+    include_nominal: bool = True,
+    plants: Sequence[tuple[str, PlantParameters]] | None = None,
+    n_sub: int = 10,
+    lmi: bool = True,
+    rho: float | None = None,
+    tol: float = 1e-9,
+) -> SampledDataCertificate:
     """Sampled-data certificate of one gain set over vertices × operating forces.
 
     Parameters
@@ -161,7 +180,8 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
     entry points once per machine); the LMI ≈ 0.1–0.5 s more.
     """
     spec, full, forces, vertices, scale = _certificate_setup(
-        controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants)
+        controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants
+    )
     lin_gains = linearisation_gains(spec, full)
     results: list[tuple[str, float, Linearisation, MinimalPart, float]] = []
     with np.errstate(all="ignore"):
@@ -171,9 +191,17 @@ def sampled_data_certificate(controller: str | ControllerSpec, gains: Mapping[st
             for f0 in forces:
                 lin = linearise(m_lin, f0, scale, tol=tol)
                 ucmd = m_real.command(lin.state, f0)
-                lin = Linearisation(lin.A, lin.state, lin.scale, lin.force_N, ucmd,
-                                    bool(not math.isfinite(ucmd) or abs(ucmd) >= nominal.valve_max_input_V),
-                                    lin.residual, lin.converged, lin.state_names)
+                lin = Linearisation(
+                    lin.A,
+                    lin.state,
+                    lin.scale,
+                    lin.force_N,
+                    ucmd,
+                    bool(not math.isfinite(ucmd) or abs(ucmd) >= nominal.valve_max_input_V),
+                    lin.residual,
+                    lin.converged,
+                    lin.state_names,
+                )
                 results.append((label, f0, lin) + _minimal(lin.scaled_A, tol))
     return _assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol)
 
@@ -191,22 +219,29 @@ def gains_beyond_numeric_range(controller: str | ControllerSpec, gains: Mapping[
     for gs in spec.gains:
         v = float(gains.get(gs.name, 0.0) or 0.0)
         if v > GAIN_RANGE_FACTOR * gs.high:
-            return (f"gain {gs.name}={v:g} beyond the numerically meaningful range "
-                    f"(> {GAIN_RANGE_FACTOR:g} x its search bound {gs.high:g})")
+            return (
+                f"gain {gs.name}={v:g} beyond the numerically meaningful range "
+                f"(> {GAIN_RANGE_FACTOR:g} x its search bound {gs.high:g})"
+            )
     return ""
 
 
-def _certificate_setup(controller, gains, nominal, scenario, operating_forces, uncertainty,
-                       include_nominal, plants):
+def _certificate_setup(
+    controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants
+):
     """(spec, resolved gains, operating forces, (label, plant) list, state scales)."""
     spec = _spec(controller)
     full = spec.resolve(None, gains)
-    forces = (tuple(float(f) for f in operating_forces) if operating_forces is not None
-              else operating_forces_of(scenario, nominal))
+    forces = (
+        tuple(float(f) for f in operating_forces)
+        if operating_forces is not None
+        else operating_forces_of(scenario, nominal)
+    )
     if not forces:
         raise ValueError("operating_forces is empty")
-    vertices = list(plants) if plants is not None else uncertainty_vertices(nominal, uncertainty,
-                                                                            include_nominal)
+    vertices = (
+        list(plants) if plants is not None else uncertainty_vertices(nominal, uncertainty, include_nominal)
+    )
     scale = state_scales(spec, full, nominal, max(1e3, max(abs(f) for f in forces)))
     return spec, full, forces, vertices, scale
 
@@ -219,11 +254,19 @@ def _minimal(at: np.ndarray, tol: float) -> tuple[MinimalPart, float]:
     return minimal_part(at, tol), float(np.max(np.abs(np.linalg.eigvals(at))))
 
 
-def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
-              results: list[tuple[str, float, Linearisation, MinimalPart, float]], *,
-              lmi: bool, rho: float | None, tol: float) -> SampledDataCertificate:
+def _assemble(
+    spec: ControllerSpec,
+    full: Mapping[str, float],
+    vertices,
+    forces,
+    results: list[tuple[str, float, Linearisation, MinimalPart, float]],
+    *,
+    lmi: bool,
+    rho: float | None,
+    tol: float,
+) -> SampledDataCertificate:
     """The certificate of one gain set from its linearised points (groups, notes, LMI)."""
-    notes: list[str] = spec.relay_notes(full)      # the relays the linearisation dropped
+    notes: list[str] = spec.relay_notes(full)  # the relays the linearisation dropped
 
     # groups: points sharing the minimal memory subspace get one common P
     groups: list[tuple[np.ndarray, list[int]]] = []
@@ -242,12 +285,22 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
     for i, (label, f0, lin, mp, rho_full) in enumerate(results):
         ev = np.linalg.eigvals(mp.A_min) if jacobian_in_range(mp.A_min) else np.array([np.inf])
         rho_min = float(np.max(np.abs(ev))) if ev.size else 0.0
-        points.append(OperatingPointResult(
-            vertex=label, force_N=f0, spectral_radius=rho_min, spectral_radius_full=rho_full,
-            neutral_modes=tuple((float(z.real), float(z.imag)) for z in mp.neutral),
-            minimal_order=int(mp.A_min.shape[0]), u_cmd_V=lin.u_cmd_V, saturated=lin.saturated,
-            equilibrium_residual=lin.residual, converged=lin.converged, group=gid[i],
-            jacobian_in_range=bool(jacobian_in_range(lin.scaled_A))))
+        points.append(
+            OperatingPointResult(
+                vertex=label,
+                force_N=f0,
+                spectral_radius=rho_min,
+                spectral_radius_full=rho_full,
+                neutral_modes=tuple((float(z.real), float(z.imag)) for z in mp.neutral),
+                minimal_order=int(mp.A_min.shape[0]),
+                u_cmd_V=lin.u_cmd_V,
+                saturated=lin.saturated,
+                equilibrium_residual=lin.residual,
+                converged=lin.converged,
+                group=gid[i],
+                jacobian_in_range=bool(jacobian_in_range(lin.scaled_A)),
+            )
+        )
     radii = tuple((p.vertex, p.force_N, p.spectral_radius) for p in points)
     iworst = int(np.argmax([p.spectral_radius for p in points]))
     rho_max = points[iworst].spectral_radius
@@ -258,41 +311,56 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
     sat = [p for p in points if p.saturated]
     if sat:
         certified = False
-        notes.append(f"command saturated at {len(sat)} operating point(s), e.g. {sat[0].vertex}, "
-                     f"F0={sat[0].force_N:g} N (u_cmd={sat[0].u_cmd_V:.4g} V): not linearisable")
+        notes.append(
+            f"command saturated at {len(sat)} operating point(s), e.g. {sat[0].vertex}, "
+            f"F0={sat[0].force_N:g} N (u_cmd={sat[0].u_cmd_V:.4g} V): not linearisable"
+        )
     wild = [p for p in points if not p.jacobian_in_range]
     if wild:
         certified = False
-        notes.append(f"non-finite or out-of-range Jacobian (scaled entry > {A_LIMIT:g} or not a "
-                     f"number) at {len(wild)} point(s), e.g. {wild[0].vertex}, F0={wild[0].force_N:g} N")
+        notes.append(
+            f"non-finite or out-of-range Jacobian (scaled entry > {A_LIMIT:g} or not a "
+            f"number) at {len(wild)} point(s), e.g. {wild[0].vertex}, F0={wild[0].force_N:g} N"
+        )
     bad = [p for p in points if not p.converged and p.jacobian_in_range]
     if bad:
         certified = False
-        notes.append(f"no equilibrium found in {MAX_NEWTON} Newton iterations at {len(bad)} "
-                     f"point(s), e.g. {bad[0].vertex}, "
-                     f"F0={bad[0].force_N:g} N (scaled residual {bad[0].equilibrium_residual:.3g})")
+        notes.append(
+            f"no equilibrium found in {MAX_NEWTON} Newton iterations at {len(bad)} "
+            f"point(s), e.g. {bad[0].vertex}, "
+            f"F0={bad[0].force_N:g} N (scaled residual {bad[0].equilibrium_residual:.3g})"
+        )
     n_pts = len(points)
     huge = gains_beyond_numeric_range(spec, full)
     if huge:
         certified = False
         notes.append(huge)
-    reason = ("" if certified else
-              huge if huge else
-              f"non-finite Jacobian (or scaled entry > {A_LIMIT:g}) at {len(wild)} of {n_pts} "
-              "points" if wild else
-              f"equilibrium not found in {MAX_NEWTON} Newton iterations at {len(bad)} of {n_pts} "
-              "points" if bad else
-              f"command saturated at {len(sat)} of {n_pts} points" if sat else
-              f"spectral radius {rho_max:.6g} >= 1 at {worst[0]}, F0={worst[1]:g} N")
+    reason = (
+        ""
+        if certified
+        else huge
+        if huge
+        else f"non-finite Jacobian (or scaled entry > {A_LIMIT:g}) at {len(wild)} of {n_pts} points"
+        if wild
+        else f"equilibrium not found in {MAX_NEWTON} Newton iterations at {len(bad)} of {n_pts} points"
+        if bad
+        else f"command saturated at {len(sat)} of {n_pts} points"
+        if sat
+        else f"spectral radius {rho_max:.6g} >= 1 at {worst[0]}, F0={worst[1]:g} N"
+    )
     off = max(abs(p.u_cmd_V) for p in points)
     neutral = max(len(p.neutral_modes) for p in points)
     if neutral:
         vals = sorted({(round(re, 12), round(im, 12)) for p in points for re, im in p.neutral_modes})
-        notes.append(f"removed {neutral} neutral memory mode(s) (max per point); eigenvalues "
-                     + ", ".join(f"{re:.12g}" + (f"{im:+.3g}j" if im else "") for re, im in vals[:6]))
+        notes.append(
+            f"removed {neutral} neutral memory mode(s) (max per point); eigenvalues "
+            + ", ".join(f"{re:.12g}" + (f"{im:+.3g}j" if im else "") for re, im in vals[:6])
+        )
     if len(groups) > 1:
-        notes.append(f"{len(groups)} LMI groups (minimal memory subspace differs between points, "
-                     "e.g. a parameter estimate decoupled at P_L = 0): one common P per group")
+        notes.append(
+            f"{len(groups)} LMI groups (minimal memory subspace differs between points, "
+            "e.g. a parameter estimate decoupled at P_L = 0): one common P per group"
+        )
 
     rho_lmi: float | None = None
     lmi_ok: bool | None = None
@@ -308,29 +376,42 @@ def _assemble(spec: ControllerSpec, full: Mapping[str, float], vertices, forces,
             statuses.append(st)
             verified.append(r)
         if all(r is not None and r < 1.0 - tol for r in verified):
-            rho_lmi = max(verified)                       # type: ignore[arg-type]
+            rho_lmi = max(verified)  # type: ignore[arg-type]
             status = "optimal"
             lmi_ok = bool(certified)
             if rho is not None and rho_lmi > rho * (1 + 1e-6):
                 notes.append(f"LMI at rho={rho:g}: verified rate {rho_lmi:.6g}")
         else:
-            status = next((s for r, s in zip(verified, statuses) if r is None or r >= 1.0 - tol),
-                          "infeasible")
+            status = next(
+                (s for r, s in zip(verified, statuses) if r is None or r >= 1.0 - tol), "infeasible"
+            )
             if status == "optimal":
                 status = "infeasible"
             lmi_ok = False
-            notes.append("no common quadratic Lyapunov function found"
-                         + (f" at rho={rho:g}" if rho is not None else " for any rho < 1"))
+            notes.append(
+                "no common quadratic Lyapunov function found"
+                + (f" at rho={rho:g}" if rho is not None else " for any rho < 1")
+            )
     elif lmi:
         status = "skipped: spectral radius >= 1"
         lmi_ok = False
     if not lmi:
         notes.append("LMI not requested: spectral-radius test only")
-    notes.append(f"{len(vertices)} plants x {len(forces)} operating forces "
-                 f"({', '.join(f'{f:g}' for f in forces)} N); max |u_cmd| at rest {off:.3g} V")
+    notes.append(
+        f"{len(vertices)} plants x {len(forces)} operating forces "
+        f"({', '.join(f'{f:g}' for f in forces)} N); max |u_cmd| at rest {off:.3g} V"
+    )
     return SampledDataCertificate(
-        certified=bool(certified), spectral_radius_max=float(rho_max), spectral_radii=radii,
-        worst=worst, rho_lmi=rho_lmi, neutral_modes=int(neutral), lmi_status=status,
-        solve_time_s=float(solve_time), notes="; ".join(notes), lmi_certified=lmi_ok,
-        points=tuple(points), reason=reason)
-
+        certified=bool(certified),
+        spectral_radius_max=float(rho_max),
+        spectral_radii=radii,
+        worst=worst,
+        rho_lmi=rho_lmi,
+        neutral_modes=int(neutral),
+        lmi_status=status,
+        solve_time_s=float(solve_time),
+        notes="; ".join(notes),
+        lmi_certified=lmi_ok,
+        points=tuple(points),
+        reason=reason,
+    )

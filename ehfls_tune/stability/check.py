@@ -33,10 +33,15 @@ def _num(x: float | None) -> float | None:
     return x if math.isfinite(x) else None
 
 
-def check_gains(controller: str, gains: Mapping[str, float],
-                options: Mapping[str, str] | None = None,
-                nominal: PlantParameters = PAPER_PARAMETERS, *, lmi: bool = True,
-                **certificate_kwargs) -> dict:
+def check_gains(
+    controller: str,
+    gains: Mapping[str, float],
+    options: Mapping[str, str] | None = None,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    *,
+    lmi: bool = True,
+    **certificate_kwargs,
+) -> dict:
     """Stability report of one gain set.
 
     Parameters
@@ -68,23 +73,35 @@ def check_gains(controller: str, gains: Mapping[str, float],
     spec = get_controller(controller)
     g = spec.resolve(None, gains)
     opts = spec.resolve_options(None, options)
-    rep: dict = {"controller": spec.name, "gains": dict(g), "options": dict(opts),
-                 "q_margin": None, "q_margin_lmi": None, "q_positive_definite": None,
-                 "q_solver": None, "q_status": None}
+    rep: dict = {
+        "controller": spec.name,
+        "gains": dict(g),
+        "options": dict(opts),
+        "q_margin": None,
+        "q_margin_lmi": None,
+        "q_positive_definite": None,
+        "q_solver": None,
+        "q_status": None,
+    }
     if spec.has_q_margin:
         qg = spec.q_gains(g)
-        with np.errstate(all="ignore"):           # extreme gains: overflow → a verdict, quietly
+        with np.errstate(all="ignore"):  # extreme gains: overflow → a verdict, quietly
             qc = q_margin_lmi(*qg)
             margin = q_margin(*qg)
-        rep.update(q_margin=_num(margin), q_margin_lmi=_num(qc.margin),
-                   q_positive_definite=bool(qc.positive_definite), q_solver=qc.solver,
-                   q_status=qc.status)
+        rep.update(
+            q_margin=_num(margin),
+            q_margin_lmi=_num(qc.margin),
+            q_positive_definite=bool(qc.positive_definite),
+            q_solver=qc.solver,
+            q_status=qc.status,
+        )
     cert = sampled_data_certificate(spec, g, opts, nominal, lmi=lmi, **certificate_kwargs)
     rep.update(
         sampled_data_certified=bool(cert.certified),
         spectral_radius_max=float(cert.spectral_radius_max),
-        spectral_radii=[{"vertex": v, "force_N": float(f), "rho": _num(r)}
-                        for v, f, r in cert.spectral_radii],
+        spectral_radii=[
+            {"vertex": v, "force_N": float(f), "rho": _num(r)} for v, f, r in cert.spectral_radii
+        ],
         worst_vertex=f"{cert.worst[0]} at F0={cert.worst[1]:g} N",
         worst_force_N=float(cert.worst[1]),
         neutral_modes=int(cert.neutral_modes),

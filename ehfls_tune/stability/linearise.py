@@ -30,8 +30,8 @@ certified).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -49,8 +49,7 @@ __all__ = ["Linearisation", "linearise", "linearisation_gains", "state_scales", 
 MAX_NEWTON = 30
 
 
-def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, float]
-                        ) -> dict[str, float]:
+def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, float]) -> dict[str, float]:
     """Gains with the controller's relay terms dropped (``Controller.relays``; module
     docstring): e.g. RASMC β = 0 when φ = 0, ABC F3 = 0.  They change neither A nor (away
     from the switching surface) the map."""
@@ -58,9 +57,12 @@ def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, fl
     return spec.without_relays(_resolved(spec, gains))
 
 
-def state_scales(controller: str | ControllerSpec, gains: Mapping[str, float],
-                 nominal: PlantParameters = PAPER_PARAMETERS, force_scale_N: float = 1e4
-                 ) -> np.ndarray:
+def state_scales(
+    controller: str | ControllerSpec,
+    gains: Mapping[str, float],
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    force_scale_N: float = 1e4,
+) -> np.ndarray:
     """Typical magnitudes of ξ (diagonal state scaling).
 
     F: ``force_scale_N``; P_L: F/A_p; ẋ_p: Q_r/A_p (no-load valve velocity); the memory
@@ -104,12 +106,23 @@ class Linearisation:
 def _initial_guess(m: OneSampleMap, spec: ControllerSpec, f0: float) -> np.ndarray:
     """F = F0, ẋ_p = 0, P_L = F0/A_p, memory supplying the true plant's leakage flow
     (:func:`ehfls_tune.stability.batch.initial_guess`, one point)."""
-    return initial_guess(spec, np.array([float(f0)]), np.asarray(m.true)[None, :],
-                         np.asarray(m.nominal), np.asarray(m.gains)[None, :])[0]
+    return initial_guess(
+        spec,
+        np.array([float(f0)]),
+        np.asarray(m.true)[None, :],
+        np.asarray(m.nominal),
+        np.asarray(m.gains)[None, :],
+    )[0]
 
 
-def linearise(m: OneSampleMap, force_N: float, scale: np.ndarray | None = None, *,
-              tol: float = 1e-9, max_iter: int = MAX_NEWTON) -> Linearisation:
+def linearise(
+    m: OneSampleMap,
+    force_N: float,
+    scale: np.ndarray | None = None,
+    *,
+    tol: float = 1e-9,
+    max_iter: int = MAX_NEWTON,
+) -> Linearisation:
     """Operating point (fixed point of the map, module docstring) and A at it.
 
     ``m`` should be built with :func:`linearisation_gains` (relays dropped); the valve
@@ -118,8 +131,9 @@ def linearise(m: OneSampleMap, force_N: float, scale: np.ndarray | None = None, 
     spec = _spec(m.controller)
     if scale is None:
         ng = len(spec.gains)
-        scale = state_scales(spec, dict(zip(spec.gain_names, m.gains[:ng])), m.nominal_params,
-                             max(abs(force_N), 1e3))
+        scale = state_scales(
+            spec, dict(zip(spec.gain_names, m.gains[:ng])), m.nominal_params, max(abs(force_N), 1e3)
+        )
     scale = np.asarray(scale, dtype=float)
     jac = _jacobian_fn(m)
     xi = _initial_guess(m, spec, force_N)
@@ -133,7 +147,7 @@ def linearise(m: OneSampleMap, force_N: float, scale: np.ndarray | None = None, 
         at = a / scale[:, None] * scale[None, :]
         r = (nxt - xi) / scale
         if not jacobian_in_range(at):
-            break                         # non-finite or > A_LIMIT: no LAPACK on it
+            break  # non-finite or > A_LIMIT: no LAPACK on it
         jm = at - np.eye(n)
         cols = np.eye(n)
         if m_mem:
@@ -161,7 +175,14 @@ def linearise(m: OneSampleMap, force_N: float, scale: np.ndarray | None = None, 
         _, a = jac(xi, force_N)
     ucmd = m.command(xi, force_N)
     umax = m.nominal[UMAX]
-    return Linearisation(A=a, state=xi, scale=scale, force_N=float(force_N), u_cmd_V=ucmd,
-                         saturated=bool(not math.isfinite(ucmd) or abs(ucmd) >= umax),
-                         residual=residual, converged=converged, state_names=m.state_names)
-
+    return Linearisation(
+        A=a,
+        state=xi,
+        scale=scale,
+        force_N=float(force_N),
+        u_cmd_V=ucmd,
+        saturated=bool(not math.isfinite(ucmd) or abs(ucmd) >= umax),
+        residual=residual,
+        converged=converged,
+        state_names=m.state_names,
+    )

@@ -22,9 +22,9 @@ import warnings
 import numpy as np
 
 
-def _solve_common_lyapunov(mats: list[np.ndarray], rho_lo: float, rho: float | None,
-                           cond_max: float = 1e9, max_solves: int = 10
-                           ) -> tuple[float | None, str, float, int]:
+def _solve_common_lyapunov(
+    mats: list[np.ndarray], rho_lo: float, rho: float | None, cond_max: float = 1e9, max_solves: int = 10
+) -> tuple[float | None, str, float, int]:
     """Common P for ``mats`` (already balanced).  Returns (verified ρ or None, status,
     time [s], solves).  ``rho`` given: one test at that ρ; else bisection of 1 − ρ
     (log scale) between the spectral bound ``rho_lo`` and 1."""
@@ -63,8 +63,8 @@ def _solve_common_lyapunov(mats: list[np.ndarray], rho_lo: float, rho: float | N
     if rho is not None:
         best = attempt(rho)
         return best, last, elapsed, solves
-    gap_hi = 1.0 - rho_lo                     # ρ = rho_lo: the most one can hope for
-    gap_fail = gap_hi * 1.0000001             # smallest gap known infeasible (none yet)
+    gap_hi = 1.0 - rho_lo  # ρ = rho_lo: the most one can hope for
+    gap_fail = gap_hi * 1.0000001  # smallest gap known infeasible (none yet)
     gap = 0.5 * gap_hi
     gap_ok = None
     while solves < max_solves:
@@ -108,4 +108,3 @@ def _balance(mats: list[np.ndarray]) -> list[np.ndarray]:
 
     _, (s, _) = matrix_balance(sum(np.abs(a) for a in mats), permute=False, separate=True)
     return [a / s[:, None] * s[None, :] for a in mats]
-

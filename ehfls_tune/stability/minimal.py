@@ -48,12 +48,12 @@ def _unobservable_memory(at: np.ndarray, tol: float) -> np.ndarray:
     """
     apm, amm = at[:N_PLANT, N_PLANT:], at[N_PLANT:, N_PLANT:]
     m = amm.shape[0]
-    n = _orth(apm.T, tol)[1]                      # ker A_PM = complement of range(A_PMᵀ)
+    n = _orth(apm.T, tol)[1]  # ker A_PM = complement of range(A_PMᵀ)
     thr = tol * max(1.0, float(np.linalg.norm(amm, 2)))
     for _ in range(m):
         if n.shape[1] == 0:
             break
-        leak = (np.eye(m) - n @ n.T) @ amm @ n    # part of A_MM N leaving span N
+        leak = (np.eye(m) - n @ n.T) @ amm @ n  # part of A_MM N leaving span N
         _, s, vt = np.linalg.svd(leak)
         keep = int(np.sum(s > thr))
         if keep == 0:
@@ -133,4 +133,3 @@ def minimal_part(at: np.ndarray, tol: float = 1e-9) -> MinimalPart:
             neutral += list(np.linalg.eigvals(n2.T @ a1[p:, p:] @ n2))
         q = q1 @ r
     return MinimalPart(_reduce(at, q), q, np.asarray(neutral, dtype=complex))
-

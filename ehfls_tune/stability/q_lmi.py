@@ -65,24 +65,20 @@ class QCertificate:
     tol: float = math.nan
 
 
-def _congruent_pair(h: float, c1: float, c2: float, k1: float, k2: float
-                    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _congruent_pair(
+    h: float, c1: float, c2: float, k1: float, k2: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """(Q', B) = (Tᵀ Q T, Tᵀ T) with T = [[1,0,0],[0,1,0],[−k̄1,−k̄2,1]] (det T = 1).
 
     Q' is formed from the gains directly (no cancellation):
     Q' = [[c1, (k̄1 − 1)/2, 0], [(k̄1 − 1)/2, c2 + k̄2, −1/2], [0, −1/2, h]].
     """
-    qp = np.array([[c1, 0.5 * (k1 - 1.0), 0.0],
-                   [0.5 * (k1 - 1.0), c2 + k2, -0.5],
-                   [0.0, -0.5, h]])
-    b = np.array([[1.0 + k1 * k1, k1 * k2, -k1],
-                  [k1 * k2, 1.0 + k2 * k2, -k2],
-                  [-k1, -k2, 1.0]])
+    qp = np.array([[c1, 0.5 * (k1 - 1.0), 0.0], [0.5 * (k1 - 1.0), c2 + k2, -0.5], [0.0, -0.5, h]])
+    b = np.array([[1.0 + k1 * k1, k1 * k2, -k1], [k1 * k2, 1.0 + k2 * k2, -k2], [-k1, -k2, 1.0]])
     return qp, b
 
 
-def _rayleigh_q(h: float, c1: float, c2: float, k1: float, k2: float,
-                v: NDArray[np.float64]) -> float:
+def _rayleigh_q(h: float, c1: float, c2: float, k1: float, k2: float, v: NDArray[np.float64]) -> float:
     """vᵀQv / vᵀv in structured form (Q's large entries never formed).
 
     vᵀQv = h (k̄1 v1 + k̄2 v2 + v3)² + c1 v1² + c2 v2² − v1 v2 − v2 v3.
@@ -93,8 +89,9 @@ def _rayleigh_q(h: float, c1: float, c2: float, k1: float, k2: float,
     return num / (v1 * v1 + v2 * v2 + v3 * v3)
 
 
-def _rayleigh_congruent(h: float, c1: float, c2: float, k1: float, k2: float,
-                        x: NDArray[np.float64]) -> float:
+def _rayleigh_congruent(
+    h: float, c1: float, c2: float, k1: float, k2: float, x: NDArray[np.float64]
+) -> float:
     """xᵀQ'x / xᵀBx = vᵀQv / vᵀv for v = T x, in structured form.
 
     xᵀQ'x = h x3² + c1 x1² + (c2 + k̄2) x2² + (k̄1 − 1) x1 x2 − x2 x3 and
@@ -116,13 +113,14 @@ def _dual_vector(z: NDArray[np.float64] | None) -> NDArray[np.float64] | None:
     return np.linalg.eigh(0.5 * (z + z.T))[1][:, -1]
 
 
-def _inverse_iteration(pencil: NDArray[np.float64], rhs_matrix: NDArray[np.float64],
-                       x: NDArray[np.float64], steps: int) -> NDArray[np.float64]:
+def _inverse_iteration(
+    pencil: NDArray[np.float64], rhs_matrix: NDArray[np.float64], x: NDArray[np.float64], steps: int
+) -> NDArray[np.float64]:
     """x ← (pencil)⁻¹ · rhs_matrix · x, normalised, ``steps`` times (stops on breakdown)."""
     for _ in range(steps):
         try:
             y = np.linalg.solve(pencil, rhs_matrix @ x)
-        except np.linalg.LinAlgError:     # shift is (numerically) an exact eigenvalue
+        except np.linalg.LinAlgError:  # shift is (numerically) an exact eigenvalue
             break
         ny = float(np.linalg.norm(y))
         if not math.isfinite(ny) or ny == 0.0:
@@ -131,10 +129,19 @@ def _inverse_iteration(pencil: NDArray[np.float64], rhs_matrix: NDArray[np.float
     return x
 
 
-def q_margin_lmi(h: float, c1: float, c2: float, k1_bar: float, k2_bar: float, *,
-                 tol: float = 1e-10, retries: int = 3,
-                 formulation: Literal["congruent", "direct"] = "congruent",
-                 polish: bool = True, polish_rtol: float = 1e-2) -> QCertificate:
+def q_margin_lmi(
+    h: float,
+    c1: float,
+    c2: float,
+    k1_bar: float,
+    k2_bar: float,
+    *,
+    tol: float = 1e-10,
+    retries: int = 3,
+    formulation: Literal["congruent", "direct"] = "congruent",
+    polish: bool = True,
+    polish_rtol: float = 1e-2,
+) -> QCertificate:
     """Margin λ_min(Q) for one gain set from the LMI ``max t s.t. Q − t I ⪰ 0``.
 
     Formulations
@@ -217,8 +224,10 @@ def q_margin_lmi(h: float, c1: float, c2: float, k1_bar: float, k2_bar: float, *
     vals = _validated((h, c1, c2, k1_bar, k2_bar))
     for name, arr in zip(_GAIN_NAMES, vals):
         if arr.size != 1:
-            raise ValueError(f"gain {name} must be a scalar for q_margin_lmi; "
-                             f"got shape {arr.shape} (use q_margin for batches)")
+            raise ValueError(
+                f"gain {name} must be a scalar for q_margin_lmi; "
+                f"got shape {arr.shape} (use q_margin for batches)"
+            )
     gains = tuple(float(arr.reshape(())) for arr in vals)
 
     if formulation == "congruent":
@@ -228,7 +237,7 @@ def q_margin_lmi(h: float, c1: float, c2: float, k1_bar: float, k2_bar: float, *
         scale = s_q / s_b
     else:
         q = q_matrix(*gains)
-        s = float(np.max(np.abs(q)))                                     # ≥ 1/2
+        s = float(np.max(np.abs(q)))  # ≥ 1/2
         lhs, rhs = q / s, np.eye(3)
         scale = s
 
@@ -247,11 +256,15 @@ def q_margin_lmi(h: float, c1: float, c2: float, k1_bar: float, k2_bar: float, *
             with warnings.catch_warnings():
                 # "Solution may be inaccurate": reported through the status instead
                 warnings.simplefilter("ignore", UserWarning)
-                problem.solve(solver=cp.CLARABEL, tol_gap_abs=cur_tol, tol_gap_rel=cur_tol,
-                              tol_feas=cur_tol, max_iter=200)
+                problem.solve(
+                    solver=cp.CLARABEL,
+                    tol_gap_abs=cur_tol,
+                    tol_gap_rel=cur_tol,
+                    tol_feas=cur_tol,
+                    max_iter=200,
+                )
             status = str(problem.status)
-        except (cp.error.SolverError, ArithmeticError, ValueError,
-                np.linalg.LinAlgError) as exc:
+        except (cp.error.SolverError, ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
             status = f"solver_error: {type(exc).__name__}: {exc}"
         elapsed += time.perf_counter() - t0
         if status == _OPTIMAL:
@@ -259,9 +272,16 @@ def q_margin_lmi(h: float, c1: float, c2: float, k1_bar: float, k2_bar: float, *
 
     t_val = t.value if status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) else None
     if t_val is None or not math.isfinite(float(t_val)):
-        return QCertificate(margin=math.nan, positive_definite=False, solver="CLARABEL",
-                            status=status, solve_time_s=elapsed, scale=scale,
-                            lmi_margin=math.nan, tol=cur_tol)
+        return QCertificate(
+            margin=math.nan,
+            positive_definite=False,
+            solver="CLARABEL",
+            status=status,
+            solve_time_s=elapsed,
+            scale=scale,
+            lmi_margin=math.nan,
+            tol=cur_tol,
+        )
     tau = float(t_val)
     raw = scale * tau
 
@@ -284,7 +304,13 @@ def q_margin_lmi(h: float, c1: float, c2: float, k1_bar: float, k2_bar: float, *
         pd = status == _OPTIMAL and margin > 0.0
     else:
         pd = status == _OPTIMAL and margin > 0.0 and raw > 10.0 * cur_tol * scale
-    return QCertificate(margin=float(margin), positive_definite=bool(pd), solver="CLARABEL",
-                        status=status, solve_time_s=elapsed, scale=scale,
-                        lmi_margin=raw, tol=cur_tol)
-
+    return QCertificate(
+        margin=float(margin),
+        positive_definite=bool(pd),
+        solver="CLARABEL",
+        status=status,
+        solve_time_s=elapsed,
+        scale=scale,
+        lmi_margin=raw,
+        tol=cur_tol,
+    )

@@ -39,7 +39,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .q_lmi import QCertificate, q_margin_lmi  # noqa: F401  (re-exported)
+from .q_lmi import QCertificate, q_margin_lmi
 
 __all__ = [
     "q_matrix",
@@ -69,8 +69,9 @@ def _validated(values: tuple[ArrayLike, ...]) -> list[NDArray[np.float64]]:
     return out
 
 
-def q_matrix(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
-             k1_bar: ArrayLike, k2_bar: ArrayLike) -> NDArray[np.float64]:
+def q_matrix(
+    h: ArrayLike, c1: ArrayLike, c2: ArrayLike, k1_bar: ArrayLike, k2_bar: ArrayLike
+) -> NDArray[np.float64]:
     """RASMC stability matrix Q (docs/model.md §5), broadcast over batches.
 
     Parameters
@@ -106,8 +107,9 @@ def q_matrix(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
     return q
 
 
-def q_margin(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
-             k1_bar: ArrayLike, k2_bar: ArrayLike) -> NDArray[np.float64]:
+def q_margin(
+    h: ArrayLike, c1: ArrayLike, c2: ArrayLike, k1_bar: ArrayLike, k2_bar: ArrayLike
+) -> NDArray[np.float64]:
     """Stability margin λ_min(Q), vectorised over a batch of gain sets.
 
     One ``np.linalg.eigvalsh`` call on the stacked (..., 3, 3) batch; no Python
@@ -140,9 +142,9 @@ def q_margin(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
     return np.linalg.eigvalsh(q_matrix(h, c1, c2, k1_bar, k2_bar))[..., 0]
 
 
-def positive_definite(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
-                      k1_bar: ArrayLike, k2_bar: ArrayLike,
-                      delta: float = 0.0) -> NDArray[np.bool_]:
+def positive_definite(
+    h: ArrayLike, c1: ArrayLike, c2: ArrayLike, k1_bar: ArrayLike, k2_bar: ArrayLike, delta: float = 0.0
+) -> NDArray[np.bool_]:
     """Admissibility mask ``λ_min(Q) > delta`` over a batch (eigvalsh path).
 
     Parameters
@@ -160,8 +162,9 @@ def positive_definite(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
     return q_margin(h, c1, c2, k1_bar, k2_bar) > delta
 
 
-def positive_definite_sylvester(h: ArrayLike, c1: ArrayLike, c2: ArrayLike,
-                                k1_bar: ArrayLike, k2_bar: ArrayLike) -> NDArray[np.bool_]:
+def positive_definite_sylvester(
+    h: ArrayLike, c1: ArrayLike, c2: ArrayLike, k1_bar: ArrayLike, k2_bar: ArrayLike
+) -> NDArray[np.bool_]:
     """Q ≻ 0 decided in closed form, without forming the ill-conditioned Q.
 
     With T = [[1, 0, 0], [0, 1, 0], [−k̄1, −k̄2, 1]] (det T = 1),

@@ -19,8 +19,8 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass, field
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -39,10 +39,12 @@ class _MemoryNames(Mapping):
 
     def __iter__(self):
         from ..control import CONTROLLERS
+
         return iter(CONTROLLERS)
 
     def __len__(self):
         from ..control import CONTROLLERS
+
         return len(CONTROLLERS)
 
 
@@ -57,8 +59,9 @@ def _numba(func):
     return func
 
 
-def _sample(controller, bind: Callable, xi, ref, g, nom, true, n_sub: int,
-            dist=(0.0, 0.0, 0.0), numeric: bool = True):
+def _sample(
+    controller, bind: Callable, xi, ref, g, nom, true, n_sub: int, dist=(0.0, 0.0, 0.0), numeric: bool = True
+):
     """One engine sample (ideal sensors, no delay) on backend ``bind``
     (:func:`ehfls_tune.sim.sample.closed_loop_sample`): measure → law → flow_to_voltage →
     (non-finite command → 0) → clip → ``n_sub`` RK4 substeps with u and x_c held.
@@ -74,8 +77,11 @@ def _spec(controller: str | ControllerSpec) -> ControllerSpec:
 def _resolved(spec: ControllerSpec, gains: Mapping[str, float]) -> Mapping[str, float]:
     """``gains`` if already a resolved dict of this spec (its names in order, finite floats
     ≥ 0), else ``spec.resolve`` (validation) — batches resolve each gain set once."""
-    if (type(gains) is dict and tuple(gains) == spec.gain_names
-            and all(type(v) is float and 0.0 <= v < math.inf for v in gains.values())):
+    if (
+        type(gains) is dict
+        and tuple(gains) == spec.gain_names
+        and all(type(v) is float and 0.0 <= v < math.inf for v in gains.values())
+    ):
         return gains
     return spec.resolve(None, gains)
 
@@ -91,11 +97,11 @@ class OneSampleMap:
     """
 
     controller: str
-    gains: tuple[float, ...]          # engine gain vector (gains, option codes, numeric options)
-    nominal_params: PlantParameters   # the controller's parameters
-    plant: PlantParameters            # the true plant
+    gains: tuple[float, ...]  # engine gain vector (gains, option codes, numeric options)
+    nominal_params: PlantParameters  # the controller's parameters
+    plant: PlantParameters  # the true plant
     n_sub: int = 10
-    nominal: tuple[float, ...] = field(init=False, repr=False)   # parameter vectors
+    nominal: tuple[float, ...] = field(init=False, repr=False)  # parameter vectors
     true: tuple[float, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -110,22 +116,48 @@ class OneSampleMap:
     def n_states(self) -> int:
         return N_PLANT + _spec(self.controller).n_memory
 
-    def step(self, xi: Sequence[float], fr: float, dfr: float = 0.0, ddfr: float = 0.0,
-             dddfr: float = 0.0, xd: float = 0.0, vd: float = 0.0, xc: float = 0.0
-             ) -> tuple[np.ndarray, float]:
+    def step(
+        self,
+        xi: Sequence[float],
+        fr: float,
+        dfr: float = 0.0,
+        ddfr: float = 0.0,
+        dddfr: float = 0.0,
+        xd: float = 0.0,
+        vd: float = 0.0,
+        xc: float = 0.0,
+    ) -> tuple[np.ndarray, float]:
         """(ξ_{k+1}, u_cmd [V] before the clip)."""
         xi = [float(v) for v in xi]
         if len(xi) != self.n_states:
-            raise ValueError(f"state has {len(xi)} entries; {self.controller} needs "
-                             f"{self.n_states}: {', '.join(self.state_names)}")
-        out, ucmd = _sample(_spec(self.controller), _numba, xi, (float(fr), float(dfr), float(ddfr), float(dddfr)),
-                            self.gains, self.nominal, self.true, self.n_sub,
-                            (float(xd), float(vd), float(xc)))
+            raise ValueError(
+                f"state has {len(xi)} entries; {self.controller} needs "
+                f"{self.n_states}: {', '.join(self.state_names)}"
+            )
+        out, ucmd = _sample(
+            _spec(self.controller),
+            _numba,
+            xi,
+            (float(fr), float(dfr), float(ddfr), float(dddfr)),
+            self.gains,
+            self.nominal,
+            self.true,
+            self.n_sub,
+            (float(xd), float(vd), float(xc)),
+        )
         return np.array([float(v) for v in out]), float(ucmd)
 
-    def __call__(self, xi: Sequence[float], fr: float, dfr: float = 0.0, ddfr: float = 0.0,
-                 dddfr: float = 0.0, xd: float = 0.0, vd: float = 0.0, xc: float = 0.0
-                 ) -> np.ndarray:
+    def __call__(
+        self,
+        xi: Sequence[float],
+        fr: float,
+        dfr: float = 0.0,
+        ddfr: float = 0.0,
+        dddfr: float = 0.0,
+        xd: float = 0.0,
+        vd: float = 0.0,
+        xc: float = 0.0,
+    ) -> np.ndarray:
         return self.step(xi, fr, dfr, ddfr, dddfr, xd, vd, xc)[0]
 
     def command(self, xi: Sequence[float], fr: float, **kw: float) -> float:
@@ -133,10 +165,14 @@ class OneSampleMap:
         return self.step(xi, fr, **kw)[1]
 
 
-def one_sample_map(controller: str | ControllerSpec, gains: Mapping[str, float],
-                   options: Mapping[str, str] | None = None,
-                   plant: PlantParameters = PAPER_PARAMETERS,
-                   nominal: PlantParameters = PAPER_PARAMETERS, n_sub: int = 10) -> OneSampleMap:
+def one_sample_map(
+    controller: str | ControllerSpec,
+    gains: Mapping[str, float],
+    options: Mapping[str, str] | None = None,
+    plant: PlantParameters = PAPER_PARAMETERS,
+    nominal: PlantParameters = PAPER_PARAMETERS,
+    n_sub: int = 10,
+) -> OneSampleMap:
     """The engine's one-sample closed-loop map for ``gains`` on the true ``plant``.
 
     Parameters
@@ -172,13 +208,25 @@ def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: i
     nom = ca.SX.sym("nom", N_PARAMS)
     true = ca.SX.sym("true", N_PARAMS)
     g = [gs[i] for i in range(n_gains)] + list(tail)
-    out, ucmd = _sample(spec, symbolic, [xi[i] for i in range(n)],
-                        [ref[i] for i in range(4)], g, [nom[i] for i in range(N_PARAMS)],
-                        [true[i] for i in range(N_PARAMS)], n_sub, numeric=False)
+    out, ucmd = _sample(
+        spec,
+        symbolic,
+        [xi[i] for i in range(n)],
+        [ref[i] for i in range(4)],
+        g,
+        [nom[i] for i in range(N_PARAMS)],
+        [true[i] for i in range(N_PARAMS)],
+        n_sub,
+        numeric=False,
+    )
     nxt = ca.vertcat(*out)
-    return ca.Function("one_sample_map", [xi, ref, gs, nom, true],
-                       [nxt, ca.jacobian(nxt, xi), ucmd],
-                       ["xi", "ref", "gains", "nominal", "true"], ["xi_next", "A", "u_cmd"])
+    return ca.Function(
+        "one_sample_map",
+        [xi, ref, gs, nom, true],
+        [nxt, ca.jacobian(nxt, xi), ucmd],
+        ["xi", "ref", "gains", "nominal", "true"],
+        ["xi_next", "A", "u_cmd"],
+    )
 
 
 def _jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
@@ -191,5 +239,5 @@ def _jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndar
     def jac(xi: np.ndarray, fr: float) -> tuple[np.ndarray, np.ndarray]:
         nxt, a, _ = fn(xi, [fr, 0.0, 0.0, 0.0], g, nom, true)
         return np.asarray(nxt).ravel(), np.asarray(a)
-    return jac
 
+    return jac

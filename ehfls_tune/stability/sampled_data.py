@@ -14,25 +14,57 @@ here (old import paths keep working).
 from __future__ import annotations
 
 from ..model.parameters import PAPER_PARAMETERS  # noqa: F401  (used through this module)
-from .batch_certificate import (_constraint_value, _reference_or_none,  # noqa: F401
-                                certificate_constraint, certificate_points,
-                                sampled_data_certificates)
-from .certificate import (GAIN_RANGE_FACTOR, _SHORT, OperatingPointResult,  # noqa: F401
-                          SampledDataCertificate, _assemble, _certificate_setup, _minimal,
-                          gains_beyond_numeric_range, operating_forces_of,
-                          sampled_data_certificate, uncertainty_vertices)
-from .linearise import (MAX_NEWTON, Linearisation, _initial_guess,  # noqa: F401
-                        linearisation_gains, linearise, state_scales)
+from .batch_certificate import (  # noqa: F401
+    _constraint_value,
+    _reference_or_none,
+    certificate_constraint,
+    certificate_points,
+    sampled_data_certificates,
+)
+from .certificate import (  # noqa: F401
+    _SHORT,
+    GAIN_RANGE_FACTOR,
+    OperatingPointResult,
+    SampledDataCertificate,
+    _assemble,
+    _certificate_setup,
+    _minimal,
+    gains_beyond_numeric_range,
+    operating_forces_of,
+    sampled_data_certificate,
+    uncertainty_vertices,
+)
+from .linearise import MAX_NEWTON, Linearisation, _initial_guess, linearisation_gains, linearise, state_scales  # noqa: F401
 from .lyapunov import _balance, _solve_common_lyapunov, _verified_rho  # noqa: F401
-from .minimal import (MinimalPart, _controllable_memory, _orth, _reduce,  # noqa: F401
-                      _unobservable_memory, minimal_part)
-from .sample_map import (MEMORY_NAMES, N_PLANT, PLANT_NAMES, OneSampleMap,  # noqa: F401
-                         _casadi_map, _jacobian_fn, _resolved, _sample, _spec, one_sample_map)
+from .minimal import MinimalPart, _controllable_memory, _orth, _reduce, _unobservable_memory, minimal_part  # noqa: F401
+from .sample_map import (  # noqa: F401
+    MEMORY_NAMES,
+    N_PLANT,
+    PLANT_NAMES,
+    OneSampleMap,
+    _casadi_map,
+    _jacobian_fn,
+    _resolved,
+    _sample,
+    _spec,
+    one_sample_map,
+)
 
 __all__ = [
-    "OneSampleMap", "one_sample_map", "Linearisation", "linearise", "operating_forces_of",
-    "uncertainty_vertices", "MinimalPart", "minimal_part", "OperatingPointResult",
-    "SampledDataCertificate", "sampled_data_certificate", "sampled_data_certificates",
-    "certificate_points", "certificate_constraint",
-    "state_scales", "linearisation_gains",
+    "OneSampleMap",
+    "one_sample_map",
+    "Linearisation",
+    "linearise",
+    "operating_forces_of",
+    "uncertainty_vertices",
+    "MinimalPart",
+    "minimal_part",
+    "OperatingPointResult",
+    "SampledDataCertificate",
+    "sampled_data_certificate",
+    "sampled_data_certificates",
+    "certificate_points",
+    "certificate_constraint",
+    "state_scales",
+    "linearisation_gains",
 ]

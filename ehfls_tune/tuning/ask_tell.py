@@ -21,9 +21,9 @@ from .budget import claim_budget, n_complete
 from .constraints import penalised
 from .interrupt import StopFlag, evaluate_abandonable
 from .problem import TuningProblem
+from .quiet import quiet_optuna
 from .storage import Heartbeat, with_retries
 from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR, constraints_of, set_trial_attrs, trial_record
-from .quiet import quiet_optuna
 
 
 @dataclass
@@ -42,8 +42,15 @@ def suggest(trial: optuna.Trial, problem: TuningProblem) -> np.ndarray:
 
 
 @quiet_optuna()
-def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, progress: bool = True,
-                origin: str = "optuna", poll_s: float = 1.0) -> RunReport:
+def run_batches(
+    problem: TuningProblem,
+    study: optuna.Study,
+    n_trials: int,
+    *,
+    progress: bool = True,
+    origin: str = "optuna",
+    poll_s: float = 1.0,
+) -> RunReport:
     """Ask/evaluate/tell batches until the study holds ``n_trials`` complete trials.
 
     Safe with several workers on one storage (see :func:`.budget.claim_budget`); trials of dead workers
@@ -57,8 +64,10 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
     bar = None
     if progress and todo:
         from tqdm import tqdm
+
         bar = tqdm(total=todo, unit="trial", desc=spec.name, dynamic_ncols=True)
         from ..sim.engine import needs_compiling
+
         if needs_compiling(problem.controller):
             bar.set_postfix_str("compiling, first run only")
             bar.refresh()
@@ -78,7 +87,7 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
                     interrupted = True
                     break
                 free = n_trials - complete - running
-                if free <= 0:            # other workers hold the remaining slots
+                if free <= 0:  # other workers hold the remaining slots
                     time.sleep(poll_s)
                     continue
                 n = min(spec.optimizer.batch_size, free)
@@ -87,12 +96,12 @@ def run_batches(problem: TuningProblem, study: optuna.Study, n_trials: int, *, p
                     for _ in range(n):
                         asked.append(with_retries(study.ask, "ask for a trial"))
                         stop.check()
-                        if stop.requested:   # Ctrl-C while asking: this batch is what was asked
+                        if stop.requested:  # Ctrl-C while asking: this batch is what was asked
                             break
                     trials = claim_budget(study, asked, n_trials)
                     if trials:
                         done += _evaluate_and_tell(problem, study, trials, origin, penalise, stop)
-                except BaseException as exc:   # never leave RUNNING trials behind
+                except BaseException as exc:  # never leave RUNNING trials behind
                     _fail_unfinished(study, asked, exc)
                     raise
                 if not trials:
@@ -113,24 +122,37 @@ def _fail_unfinished(study: optuna.Study, trials: list, exc: BaseException) -> N
     reason = f"{type(exc).__name__}: {exc}".strip().splitlines()[0][:500] if str(exc) else type(exc).__name__
     storage = study._storage
     for t in trials:
-        try:   # one transaction per trial; a trial already told raises and is skipped
+        try:  # one transaction per trial; a trial already told raises and is skipped
             if storage.set_trial_state_values(t._trial_id, TrialState.FAIL):
                 storage.set_trial_system_attr(t._trial_id, "ehfls_error", reason)
         except Exception:  # noqa: BLE001 - finished already, or storage gone (heartbeat fails them)
             pass
 
 
-def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list, origin: str,
-                       penalise: bool, stop=None) -> int:
+def _evaluate_and_tell(
+    problem: TuningProblem, study: optuna.Study, trials: list, origin: str, penalise: bool, stop=None
+) -> int:
     spec = problem.spec
     t0 = time.perf_counter()
     with Heartbeat(study, [t._trial_id for t in trials]):
         X = np.vstack([suggest(t, problem) for t in trials])
         ev = evaluate_abandonable(problem, X, stop)
     dt = (time.perf_counter() - t0) / len(trials)
-    items = [(t._trial_id, {RECORD_ATTR: {"objectives": [float(v) for v in ev.F[i]],
-                                          "per_scenario": ev.per_scenario(i), "origin": origin, "eval_s": dt}},
-              {CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}) for i, t in enumerate(trials)]
+    items = [
+        (
+            t._trial_id,
+            {
+                RECORD_ATTR: {
+                    "objectives": [float(v) for v in ev.F[i]],
+                    "per_scenario": ev.per_scenario(i),
+                    "origin": origin,
+                    "eval_s": dt,
+                }
+            },
+            {CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]},
+        )
+        for i, t in enumerate(trials)
+    ]
     with_retries(lambda: set_trial_attrs(study, items), "tell")
     # Optuna's CMA-ES ignores constraints: the penalty stands in
     penalised_f = penalised(ev.F[:, 0], ev.G, spec.optimizer.penalty) if penalise else None
@@ -143,7 +165,11 @@ def _evaluate_and_tell(problem: TuningProblem, study: optuna.Study, trials: list
 
 
 def best_feasible_value(study: optuna.Study) -> float | None:
-    vals = [trial_record(t)["objectives"][0] for t in study.get_trials(deepcopy=False)
-            if t.state == optuna.trial.TrialState.COMPLETE and "objectives" in trial_record(t)
-            and all(g <= 0 for g in constraints_of(t))]
+    vals = [
+        trial_record(t)["objectives"][0]
+        for t in study.get_trials(deepcopy=False)
+        if t.state == optuna.trial.TrialState.COMPLETE
+        and "objectives" in trial_record(t)
+        and all(g <= 0 for g in constraints_of(t))
+    ]
     return min(vals) if vals else None

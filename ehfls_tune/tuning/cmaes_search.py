@@ -36,9 +36,9 @@ import optuna
 from cmaes import CMA
 
 from .constraints import violation
+from .interrupt import StopFlag
 from .problem import TuningProblem
 from .search_space import SearchSpace
-from .interrupt import StopFlag
 from .storage import with_retries
 from .trial_store import RECORD_ATTR, constraints_of, tell_external
 
@@ -49,7 +49,7 @@ POLISH_ORIGIN = "nelder-mead"
 POLISH_SHARE = 0.3
 #: score of an infeasible point in the polish: above every feasible objective
 BIG = 1e30
-SIGMA0 = 0.25          # initial step size, share of the unit box
+SIGMA0 = 0.25  # initial step size, share of the unit box
 MAX_RESTARTS = 12
 #: a restart stalls when its best key improved by less than STALL_RTOL (relative) over
 #: PATIENCE + PATIENCE_PER_DIM·d/λ generations
@@ -99,7 +99,7 @@ class _Evaluations:
         self.by_position: dict[tuple, tuple[float, list[float], list[float]]] = {}
         self.by_point: dict[tuple, tuple[float, list[float]]] = {}
         self.n_search = self.n_polish = 0
-        self.best: tuple | None = None        # (key tuple, u) of the best feasible point
+        self.best: tuple | None = None  # (key tuple, u) of the best feasible point
         trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
         self.n_total = sum(t.state == optuna.trial.TrialState.COMPLETE for t in trials)
         for t in trials:
@@ -110,6 +110,7 @@ class _Evaluations:
         self.bar = None
         if progress:
             from tqdm import tqdm
+
             self.bar = tqdm(unit="trial", desc=problem.spec.name, dynamic_ncols=True)
 
     def _remember(self, rec: dict, f: float, g: list[float]) -> None:
@@ -134,8 +135,9 @@ class _Evaluations:
             if positions is not None:
                 e["search"] = list(positions[i])
             extra.append(e)
-        tell_external(self.study, self.problem, self.space.from_unit(U), origin=origin, extra=extra,
-                      evaluation=ev)
+        tell_external(
+            self.study, self.problem, self.space.from_unit(U), origin=origin, extra=extra, evaluation=ev
+        )
         for i in range(len(U)):
             self._remember({**extra[i], "origin": origin}, float(ev.F[i, 0]), [float(v) for v in ev.G[i]])
         self.n_total += len(U)
@@ -149,8 +151,9 @@ class _Evaluations:
             self.bar.close()
 
 
-def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *,
-                   progress: bool = True) -> dict:
+def run_cma_search(
+    problem: TuningProblem, study: optuna.Study, n_trials: int, *, progress: bool = True
+) -> dict:
     """Run (or resume) the search until the study holds ``n_trials`` complete trials.
     Returns a summary (restarts, populations, trials per phase, interrupted)."""
     space = problem.space
@@ -165,8 +168,15 @@ def run_cma_search(problem: TuningProblem, study: optuna.Study, n_trials: int, *
                 _polish_phase(memo, n_trials, stop, summary)
             if not (summary["interrupted"] or stop.requested) and memo.n_total < n_trials:
                 # no feasible point to polish, or the polish converged: back to the restarts
-                _cma_phase(memo, problem.spec.optimizer.seed, space.d, n_trials - memo.n_polish, n_trials,
-                           stop, summary)
+                _cma_phase(
+                    memo,
+                    problem.spec.optimizer.seed,
+                    space.d,
+                    n_trials - memo.n_polish,
+                    n_trials,
+                    stop,
+                    summary,
+                )
     finally:
         memo.close()
     summary.update({"trials_search": memo.n_search, "trials_polish": memo.n_polish})
@@ -180,7 +190,9 @@ def first_population(study: optuna.Study, problem: TuningProblem, d: int) -> int
 
     state = study.user_attrs.get(SEARCH_ATTR)
     if state is None:
-        state = {"first_population": default_population(d, len(problem.instances.labels), LANES, FIRST_BLOCKS)}
+        state = {
+            "first_population": default_population(d, len(problem.instances.labels), LANES, FIRST_BLOCKS)
+        }
         with_retries(lambda: study.set_user_attr(SEARCH_ATTR, state), "store the search settings")
     return int(state["first_population"])
 
@@ -188,11 +200,16 @@ def first_population(study: optuna.Study, problem: TuningProblem, d: int) -> int
 def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, stop, summary) -> None:
     lam0 = first_population(memo.study, memo.problem, d)
     for restart in range(MAX_RESTARTS):
-        lam = lam0 * 2 ** restart
+        lam = lam0 * 2**restart
         rng = np.random.default_rng([seed, restart])
         mean = np.full(d, 0.5) if restart == 0 else rng.uniform(0.15, 0.85, d)
-        cma = CMA(mean=mean, sigma=SIGMA0, bounds=np.array([[0.0, 1.0]] * d), seed=int(rng.integers(2**31)),
-                  population_size=lam)
+        cma = CMA(
+            mean=mean,
+            sigma=SIGMA0,
+            bounds=np.array([[0.0, 1.0]] * d),
+            seed=int(rng.integers(2**31)),
+            population_size=lam,
+        )
         summary["restarts"], summary["populations"] = restart, summary["populations"] + [lam]
         patience = PATIENCE + int(math.ceil(PATIENCE_PER_DIM * d / lam))
         best_key, since = None, 0
@@ -211,7 +228,7 @@ def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, s
                 todo = missing[:room]
                 memo.evaluate(U[todo], ORIGIN, [pos[i] for i in todo])
                 if len(todo) < len(missing):
-                    return               # the budget ends inside this generation
+                    return  # the budget ends inside this generation
             stored = [memo.by_position[p] for p in pos]
             f = np.array([s[0] for s in stored])
             G = np.array([s[1] for s in stored])
@@ -220,7 +237,7 @@ def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, s
             cma.tell([(Us[i], float(r[i])) for i in range(lam)])
             gen += 1
             k = feasibility_order(f, G)[0]
-            key = (bool(violation(G[k:k + 1])[0] > 0), float(violation(G[k:k + 1])[0]), float(f[k]))
+            key = (bool(violation(G[k : k + 1])[0] > 0), float(violation(G[k : k + 1])[0]), float(f[k]))
             if best_key is None or (key < best_key and not _same(key, best_key, STALL_RTOL)):
                 best_key, since = key, 0
             else:
@@ -256,11 +273,13 @@ def _polish_phase(memo: _Evaluations, total: int, stop, summary) -> None:
                 if stop.requested or room <= 0:
                     raise _BudgetSpent
                 memo.evaluate(np.array(new[:room]), POLISH_ORIGIN)
-                if len(new) > room:        # the budget ends inside this iteration
+                if len(new) > room:  # the budget ends inside this iteration
                     raise _BudgetSpent
             return np.array([scalar_key(*memo.by_point[k]) for k in keys])
 
-        simplex = [u0] + [np.clip(u0 + step * e * (1 if u0 @ e <= 0.5 else -1), 0, 1) for e in np.eye(len(u0))]
+        simplex = [u0] + [
+            np.clip(u0 + step * e * (1 if u0 @ e <= 0.5 else -1), 0, 1) for e in np.eye(len(u0))
+        ]
         try:
             batched_nelder_mead(fun, np.array(simplex))
         except _BudgetSpent:
@@ -271,8 +290,9 @@ def _polish_phase(memo: _Evaluations, total: int, stop, summary) -> None:
     summary["interrupted"] = summary["interrupted"] or stop.requested
 
 
-def batched_nelder_mead(fun, simplex: np.ndarray, *, xatol: float = 1e-5, fatol: float = 1e-6,
-                        max_iter: int = 100_000) -> tuple[np.ndarray, float]:
+def batched_nelder_mead(
+    fun, simplex: np.ndarray, *, xatol: float = 1e-5, fatol: float = 1e-6, max_iter: int = 100_000
+) -> tuple[np.ndarray, float]:
     """Nelder–Mead (coefficients 1, 2, ½, ½) in the unit box, its four trial points of an
     iteration (reflection, expansion, outside and inside contraction) evaluated in one
     call of ``fun(U) -> values``: the same path as the sequential method, one simulator
@@ -296,7 +316,7 @@ def batched_nelder_mead(fun, simplex: np.ndarray, *, xatol: float = 1e-5, fatol:
             X[-1], F[-1] = P[2], foc
         elif fr >= F[-1] and fic < F[-1]:
             X[-1], F[-1] = P[3], fic
-        else:                                  # shrink towards the best point
+        else:  # shrink towards the best point
             X[1:] = X[0] + 0.5 * (X[1:] - X[0])
             F[1:] = fun(X[1:])
     i = int(np.argmin(F))

@@ -69,7 +69,8 @@ class QMargin(Constraint):
     def evaluate(self, batch: Batch) -> np.ndarray:
         from ..control import get_controller
         from ..stability.q_matrix import q_margin
-        ctrl = get_controller(batch.controller)      # its Q-matrix gains (h, c1, c2, k̄1, k̄2)
+
+        ctrl = get_controller(batch.controller)  # its Q-matrix gains (h, c1, c2, k̄1, k̄2)
         g = {k: np.array([d[k] for d in batch.gains]) for k in ctrl.q_margin_gains}
         return self.minimum - q_margin(*ctrl.q_gains(g))
 
@@ -82,6 +83,7 @@ class SampledData(Constraint):
 
     def evaluate(self, batch: Batch) -> np.ndarray:
         from ..stability.batch_certificate import certificate_constraint
+
         return certificate_constraint(batch.controller, batch.gains, batch.options, batch.nominal)
 
 

@@ -20,9 +20,24 @@ from dataclasses import dataclass
 from pathlib import Path
 
 #: files a study run writes (and therefore may replace) in its results folder
-RESULT_FILES = ("study.json", "trials.csv", "pareto.csv", "best.yaml", "summary.md", "convergence.png",
-                "pareto.png", "best_traces.png", "local_runs.csv", "scipy_de.json", "comparison.csv",
-                "comparison.md", "study.db", "study.db-wal", "study.db-shm", "study.db-journal")
+RESULT_FILES = (
+    "study.json",
+    "trials.csv",
+    "pareto.csv",
+    "best.yaml",
+    "summary.md",
+    "convergence.png",
+    "pareto.png",
+    "best_traces.png",
+    "local_runs.csv",
+    "scipy_de.json",
+    "comparison.csv",
+    "comparison.md",
+    "study.db",
+    "study.db-wal",
+    "study.db-shm",
+    "study.db-journal",
+)
 
 _NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}$")
 
@@ -35,8 +50,10 @@ def check_study_name(name: str, what: str = "study name") -> str:
     """A study name is one safe path component: letters, digits, ``_ . -``, not starting
     with ``.`` or ``-``, at most 128 characters (no ``..``, ``/``, NUL, empty)."""
     if not isinstance(name, str) or not _NAME.match(name) or "\x00" in name:
-        raise FolderError(f"{what} {name!r} is not allowed; allowed: 1-128 letters, digits, '_', '.', '-', "
-                          "starting with a letter, digit or '_'")
+        raise FolderError(
+            f"{what} {name!r} is not allowed; allowed: 1-128 letters, digits, '_', '.', '-', "
+            "starting with a letter, digit or '_'"
+        )
     return name
 
 
@@ -153,7 +170,7 @@ def load_folder(d: Path):
     base = meta.get("base_dir", ".")
     if not isinstance(base, str):
         raise ValueError(f"{meta_p}: base_dir must be a path string")
-    base = Path(base) if Path(base).is_absolute() else (Path(d) / base).resolve()   # relative to the folder
+    base = Path(base) if Path(base).is_absolute() else (Path(d) / base).resolve()  # relative to the folder
     spec.with_base(base)
     try:
         df = read_trials_csv(d / "trials.csv")
@@ -179,8 +196,15 @@ def _same_params(a: dict, b: dict) -> bool:
     return a.keys() == b.keys() and all(math.isclose(a[k], b[k], rel_tol=1e-12, abs_tol=0) for k in a)
 
 
-def check_folder_owner(out: Path, study_name: str, problem_hash: str, storage_trials: list | None,
-                       storage: str, overwrite: bool = False, spec=None) -> FolderState:
+def check_folder_owner(
+    out: Path,
+    study_name: str,
+    problem_hash: str,
+    storage_trials: list | None,
+    storage: str,
+    overwrite: bool = False,
+    spec=None,
+) -> FolderState:
     """Refuse to write ``out`` when it holds results this run would not continue.
 
     ``storage_trials``: the study's trials in the storage (None: the storage has no such study).
@@ -196,24 +220,33 @@ def check_folder_owner(out: Path, study_name: str, problem_hash: str, storage_tr
 
             changed = changed_files(spec, state.file_sha256, file_digests(spec, spec._base_dir or Path(".")))
             if changed:
-                raise FolderError(f"{out} holds results of study {study_name!r} scored before {changed} changed; "
-                                  f"{way_out}")
-        raise FolderError(f"{out} holds results of study {study_name!r} made for another problem definition "
-                          f"(hash {state.problem_hash}; this file {problem_hash}); {way_out}")
+                raise FolderError(
+                    f"{out} holds results of study {study_name!r} scored before {changed} changed; {way_out}"
+                )
+        raise FolderError(
+            f"{out} holds results of study {study_name!r} made for another problem definition "
+            f"(hash {state.problem_hash}; this file {problem_hash}); {way_out}"
+        )
     if state.study_name != study_name:
-        raise FolderError(f"{out} holds results of another study ({state.study_name!r}, problem hash "
-                          f"{state.problem_hash}; this run: {study_name!r}, {problem_hash}); {way_out}")
+        raise FolderError(
+            f"{out} holds results of another study ({state.study_name!r}, problem hash "
+            f"{state.problem_hash}; this run: {study_name!r}, {problem_hash}); {way_out}"
+        )
     if state.n_trials < 0:
         raise FolderError(f"{out}/trials.csv is damaged and the folder cannot be continued; {way_out}")
     if not storage_trials:
-        return state          # committed results without storage: rebuilt from trials.csv
+        return state  # committed results without storage: rebuilt from trials.csv
     n = len(storage_trials)
     first = storage_trials[0].params if n else None
-    if n < state.n_trials or (state.first_params and first is not None
-                              and not _same_params({k: first.get(k, math.nan) for k in state.first_params},
-                                                   state.first_params)):
-        raise FolderError(f"{out} holds {state.n_trials} trials that the storage {safe_url(storage)} does not hold "
-                          f"(its study {study_name!r} has {n} other trials); {way_out}")
+    if n < state.n_trials or (
+        state.first_params
+        and first is not None
+        and not _same_params({k: first.get(k, math.nan) for k in state.first_params}, state.first_params)
+    ):
+        raise FolderError(
+            f"{out} holds {state.n_trials} trials that the storage {safe_url(storage)} does not hold "
+            f"(its study {study_name!r} has {n} other trials); {way_out}"
+        )
     return state
 
 
@@ -259,31 +292,48 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
         complete = row["state"] == "COMPLETE" and all(np.isfinite(float(row[o])) for o in objectives)
         if complete:
             g = [float(row[f"g_{c}"]) for c in constraints]
-            rec = {"constraints": g, "objectives": [float(row[o]) for o in objectives],
-                   "per_scenario": {c: float(row[c]) for c in per_cols if np.isfinite(row[c])},
-                   "origin": "" if not isinstance(row.get("origin"), str) else row["origin"],
-                   "eval_s": float(row["duration_s"]) if "duration_s" in row else math.nan,
-                   "imported_from": "trials.csv"}
+            rec = {
+                "constraints": g,
+                "objectives": [float(row[o]) for o in objectives],
+                "per_scenario": {c: float(row[c]) for c in per_cols if np.isfinite(row[c])},
+                "origin": "" if not isinstance(row.get("origin"), str) else row["origin"],
+                "eval_s": float(row["duration_s"]) if "duration_s" in row else math.nan,
+                "imported_from": "trials.csv",
+            }
             rec = json.loads(json.dumps(rec, default=float).replace("NaN", "null"))
-            trials.append(optuna.trial.create_trial(
-                params=params, distributions={n: dists[n] for n in params},
-                values=[float(row[o]) for o in objectives], user_attrs={RECORD_ATTR: rec},
-                system_attrs={CONSTRAINTS_KEY: g}))     # Optuna's (and optuna-dashboard's) list
+            trials.append(
+                optuna.trial.create_trial(
+                    params=params,
+                    distributions={n: dists[n] for n in params},
+                    values=[float(row[o]) for o in objectives],
+                    user_attrs={RECORD_ATTR: rec},
+                    system_attrs={CONSTRAINTS_KEY: g},
+                )
+            )  # Optuna's (and optuna-dashboard's) list
         else:
-            trials.append(optuna.trial.create_trial(
-                params=params, distributions={n: dists[n] for n in params}, state=TrialState.FAIL,
-                user_attrs={"error": str(row.get("error", "failed before the import")),
-                            "imported_from": "trials.csv"}))
+            trials.append(
+                optuna.trial.create_trial(
+                    params=params,
+                    distributions={n: dists[n] for n in params},
+                    state=TrialState.FAIL,
+                    user_attrs={
+                        "error": str(row.get("error", "failed before the import")),
+                        "imported_from": "trials.csv",
+                    },
+                )
+            )
     _keep_times(trials, df)
     study.add_trials(trials)
     runs_csv = out / "local_runs.csv"
-    if runs_csv.is_file():   # the local refinements already made (so they are not repeated)
+    if runs_csv.is_file():  # the local refinements already made (so they are not repeated)
         import pandas as pd
 
         from .local import LOCAL_RUNS_ATTR
 
         runs = pd.read_csv(runs_csv).to_dict(orient="records")
-        study.set_user_attr(LOCAL_RUNS_ATTR, json.loads(json.dumps(runs, default=float).replace("NaN", "null")))
+        study.set_user_attr(
+            LOCAL_RUNS_ATTR, json.loads(json.dumps(runs, default=float).replace("NaN", "null"))
+        )
     return len(trials)
 
 
@@ -292,8 +342,11 @@ def folder_summary(out: Path, objective_names: list[str]) -> dict:
     from .results import best_trial_number
 
     df = read_trials_csv(out / "trials.csv")
-    info = {"n_trials": int(len(df)), "n_complete": int((df.state == "COMPLETE").sum()),
-            "n_feasible": int(df.feasible.sum())}
+    info = {
+        "n_trials": int(len(df)),
+        "n_complete": int((df.state == "COMPLETE").sum()),
+        "n_feasible": int(df.feasible.sum()),
+    }
     best = best_trial_number(df, objective_names)
     info["best_trial"] = best
     if best is not None:

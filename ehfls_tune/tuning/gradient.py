@@ -32,10 +32,12 @@ from .problem import TuningProblem
 
 #: default smoothing widths of the plant, per calling function (units of the primitive's
 #: argument); each controller adds its own (``Controller.smoothing``, e.g. σ [N/s²] in rasmc_law)
-DEFAULT_WIDTHS = {"valve_flow": 1e-3,          # valve input [V]
-                  "flow_to_voltage": 1e-8}     # commanded flow [m³/s]
+DEFAULT_WIDTHS = {
+    "valve_flow": 1e-3,  # valve input [V]
+    "flow_to_voltage": 1e-8,
+}  # commanded flow [m³/s]
 
-N_STATE = 10   # x1, x2, x3, xd, vd, memory0..2, u_prev, u_pending
+N_STATE = 10  # x1, x2, x3, xd, vd, memory0..2, u_prev, u_pending
 
 
 @dataclass
@@ -72,7 +74,9 @@ class SmoothedRollout:
         self.widths = {**DEFAULT_WIDTHS, **spec.smoothing, **(widths or {})}
         self.controller = spec
         self.n_gains = len(spec.gains)
-        tail = spec.vector(spec.resolve(None, {n: 1.0 for n in spec.gain_names}), problem.options)[self.n_gains:]
+        tail = spec.vector(spec.resolve(None, dict.fromkeys(spec.gain_names, 1.0)), problem.options)[
+            self.n_gains :
+        ]
         self.option_values = [float(v) for v in tail]
         self.nominal = problem.nominal.vector()
         self.inst = problem.instances
@@ -85,7 +89,7 @@ class SmoothedRollout:
         w = self.widths
         acc = symbolic(disturbance_accel, w)
         x = ca.SX.sym("x", N_STATE)
-        inp = ca.SX.sym("inp", 10)          # fr, dfr, ddfr, dddfr, xc, noise F, P, v, vd, ad
+        inp = ca.SX.sym("inp", 10)  # fr, dfr, ddfr, dddfr, xc, noise F, P, v, vd, ad
         g = ca.SX.sym("g", self.n_gains)
         p = ca.SX.sym("p", len(self.nominal))
         delay = ca.SX.sym("delay")
@@ -95,8 +99,19 @@ class SmoothedRollout:
         ad_m = acc(xd, vd, xc, p[OMEGA_D]) + inp[9]
         f_m, p_m, v_m, vd_m = x1 + inp[5], x3 + inp[6], x2 + inp[7], vd + inp[8]
         G = [g[i] for i in range(self.n_gains)] + self.option_values
-        ucmd, mem = valve_command(self.controller, lambda f: symbolic(f, w), f_m, v_m, p_m, vd_m,
-                                  ad_m, (fr, dfr, ddfr, dddfr), (c0, c1, c2), G, nm)
+        ucmd, mem = valve_command(
+            self.controller,
+            lambda f: symbolic(f, w),
+            f_m,
+            v_m,
+            p_m,
+            vd_m,
+            ad_m,
+            (fr, dfr, ddfr, dddfr),
+            (c0, c1, c2),
+            G,
+            nm,
+        )
         umax = nm[UMAX]
         u_now = ca.fmin(ca.fmax(ucmd, -umax), umax)
         u = delay * upend + (1 - delay) * u_now
@@ -111,7 +126,9 @@ class SmoothedRollout:
     def initial_state(self, j: int) -> np.ndarray:
         i = self.inst
         x0 = np.zeros(N_STATE)
-        x0[:5] = initial_plant_state.py_func(i.reference[j, 0, 0], i.true_params[j, TH1], i.true_params[j, TH3])
+        x0[:5] = initial_plant_state.py_func(
+            i.reference[j, 0, 0], i.true_params[j, TH1], i.true_params[j, TH3]
+        )
         x0[5:8] = self.controller.initial_memory.py_func(self.nominal)
         return x0
 
@@ -121,8 +138,9 @@ class SmoothedRollout:
 
     def trajectory(self, j: int, g):
         """States after each sample (N_STATE × N) and per-sample costs (2 × N) of instance j."""
-        return self._roll(self.initial_state(j), self.inputs(j), g, self.inst.true_params[j],
-                          float(self.inst.delay[j]))
+        return self._roll(
+            self.initial_state(j), self.inputs(j), g, self.inst.true_params[j], float(self.inst.delay[j])
+        )
 
     def metrics(self, g: ca.MX | ca.SX | np.ndarray):
         """(rmse per instance, chattering per instance) as CasADi expressions of g."""
@@ -138,8 +156,10 @@ class SmoothedRollout:
         gains = self.problem.controller.resolve(None, gains)
         g = np.array([gains[n] for n in self.problem.controller.gain_names])
         rmse, chat = self.metrics(ca.DM(g))
-        return {"rmse_N": np.array([float(r) for r in rmse]),
-                "chattering_energy_V2": np.array([float(c) for c in chat])}
+        return {
+            "rmse_N": np.array([float(r) for r in rmse]),
+            "chattering_energy_V2": np.array([float(c) for c in chat]),
+        }
 
 
 def _aggregate(values: list, how: str, alpha: float):
@@ -149,7 +169,7 @@ def _aggregate(values: list, how: str, alpha: float):
     if how == "mean":
         return ca.sum1(v) / v.shape[0]
     p = 16.0 if how == "worst" else 4.0
-    return (ca.sum1(v ** p) / v.shape[0]) ** (1.0 / p)
+    return (ca.sum1(v**p) / v.shape[0]) ** (1.0 / p)
 
 
 def _q_pd_constraints(controller, gains: dict) -> list:
@@ -161,8 +181,16 @@ def _q_pd_constraints(controller, gains: dict) -> list:
     return [m2 / (c1 * (c2 + k2)), (h * m2 - c1 / 4) / (h * c1 * (c2 + k2))]
 
 
-def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = None, max_iter: int = 60,
-                 start_trial: int | None = None, tol: float = 1e-6, trust_decades: float = 0.5) -> LocalResult:
+def refine_ipopt(
+    problem: TuningProblem,
+    start: dict,
+    *,
+    widths: dict | None = None,
+    max_iter: int = 60,
+    start_trial: int | None = None,
+    tol: float = 1e-6,
+    trust_decades: float = 0.5,
+) -> LocalResult:
     """IPOPT on the smoothed rollout from ``start`` (tuned gains), over log-parametrised
     gains within the study bounds and a trust box of ±``trust_decades`` around the start
     (a local method: far steps leave the region where the smoothed loop is stable and
@@ -184,12 +212,26 @@ def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = N
     if obj.metric not in per:
         raise ValueError(f"local refinement supports objectives rmse and chattering_energy, not {obj.metric}")
     f = _aggregate(per[obj.metric], obj.aggregate, obj.alpha)
-    cons = _q_pd_constraints(problem.controller, gsym) if any(c.type == "q_margin" for c in spec.constraints) else []
+    cons = (
+        _q_pd_constraints(problem.controller, gsym)
+        if any(c.type == "q_margin" for c in spec.constraints)
+        else []
+    )
     f_start = float(ca.Function("f", [z], [f])(z0))
     nlp = {"x": z, "f": f / max(abs(f_start), 1e-12), "g": ca.vertcat(*cons) if cons else ca.MX(0, 1)}
-    solver = ca.nlpsol("local", "ipopt", nlp, {
-        "ipopt.max_iter": max_iter, "ipopt.tol": tol, "ipopt.print_level": 0, "print_time": False,
-        "ipopt.sb": "yes", "ipopt.hessian_approximation": "limited-memory"})
+    solver = ca.nlpsol(
+        "local",
+        "ipopt",
+        nlp,
+        {
+            "ipopt.max_iter": max_iter,
+            "ipopt.tol": tol,
+            "ipopt.print_level": 0,
+            "print_time": False,
+            "ipopt.sb": "yes",
+            "ipopt.hessian_approximation": "limited-memory",
+        },
+    )
     sol = solver(x0=z0, lbx=lo, ubx=hi, lbg=[1e-9] * len(cons), ubg=[ca.inf] * len(cons))
     stats = solver.stats()
     z_end = np.array(sol["x"]).ravel()
@@ -198,8 +240,18 @@ def refine_ipopt(problem: TuningProblem, start: dict, *, widths: dict | None = N
     iters = stats.get("iterations", {})
     inf_du = iters.get("inf_du", [None])[-1] if isinstance(iters, dict) and iters.get("inf_du") else None
     e0, e1 = float(exact.F[0, 0]), float(exact.F[1, 0])
-    return LocalResult(start_trial, {n: float(start[n]) for n in names}, end, f_start,
-                       float(sol["f"]) * max(abs(f_start), 1e-12), e0, e1, int(stats.get("iter_count", 0)),
-                       None if inf_du is None else float(inf_du), str(stats.get("return_status")),
-                       time.perf_counter() - t0, worse_than_start=e1 > e0,
-                       feasible_end=bool(exact.feasible[1]))
+    return LocalResult(
+        start_trial,
+        {n: float(start[n]) for n in names},
+        end,
+        f_start,
+        float(sol["f"]) * max(abs(f_start), 1e-12),
+        e0,
+        e1,
+        int(stats.get("iter_count", 0)),
+        None if inf_du is None else float(inf_du),
+        str(stats.get("return_status")),
+        time.perf_counter() - t0,
+        worse_than_start=e1 > e0,
+        feasible_end=bool(exact.feasible[1]),
+    )

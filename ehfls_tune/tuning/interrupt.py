@@ -19,14 +19,14 @@ class StopFlag:
 
     def __init__(self):
         self.requested = False
-        self.abandon = False      # second SIGINT seen
-        self.waiting = False      # main thread only waits for the evaluation: safe to raise at once
+        self.abandon = False  # second SIGINT seen
+        self.waiting = False  # main thread only waits for the evaluation: safe to raise at once
         self._old = None
 
     def _handler(self, signum, frame):
         if self.requested:
             self.abandon = True
-            if self.waiting:      # never inside a storage call: no trial half-created
+            if self.waiting:  # never inside a storage call: no trial half-created
                 raise KeyboardInterrupt
             return
         self.requested = True

@@ -48,8 +48,13 @@ def objective_title(label: str) -> str:
         return label
     _, name, unit = METRICS[m.group("metric")]
     agg = m.group("agg")
-    how = ("mean over scenarios" if agg == "mean" else "worst scenario" if agg == "worst"
-           else f"CVaR{m.group('alpha')} over scenarios (mean of the worst {1 - float(m.group('alpha')):.0%})")
+    how = (
+        "mean over scenarios"
+        if agg == "mean"
+        else "worst scenario"
+        if agg == "worst"
+        else f"CVaR{m.group('alpha')} over scenarios (mean of the worst {1 - float(m.group('alpha')):.0%})"
+    )
     return f"{name}, {how} [{unit}]"
 
 

@@ -18,8 +18,8 @@ import numpy as np
 import optuna
 import pandas as pd
 
-from .problem import TuningProblem
 from .budget import n_complete
+from .problem import TuningProblem
 from .trial_store import tell_external
 
 LOCAL_RUNS_ATTR = "ehfls_local_runs"
@@ -40,7 +40,9 @@ def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> l
     done = {r["start_trial"] for r in runs}
     df = trials_frame(study, problem)
     obj = problem.objective_names[0]
-    starts = df[df.feasible & ~df.origin.isin(["ipopt", "nelder-mead", "powell"])].sort_values(obj).head(o.n_local)
+    starts = (
+        df[df.feasible & ~df.origin.isin(["ipopt", "nelder-mead", "powell"])].sort_values(obj).head(o.n_local)
+    )
     for row in starts.itertuples():
         n = int(row.number)
         if n in done:
@@ -53,33 +55,58 @@ def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> l
                 # IPOPT sees only the smooth constraints (Q ≻ 0, bounds): walk back towards
                 # the feasible start until the exact constraints hold again
                 end, t, f_end = feasible_along_segment(problem, start, end)
-                rec.update({"backtracked_to": t, "exact_end": f_end, "feasible_end": t > 0,
-                            "worse_than_start": f_end > rec["exact_start"],
-                            **{f"end_{k}": v for k, v in end.items()}})
+                rec.update(
+                    {
+                        "backtracked_to": t,
+                        "exact_end": f_end,
+                        "feasible_end": t > 0,
+                        "worse_than_start": f_end > rec["exact_start"],
+                        **{f"end_{k}": v for k, v in end.items()},
+                    }
+                )
         else:
             method = {"nelder-mead": "Nelder-Mead", "powell": "Powell"}[o.local]
-            d = refine_derivative_free(problem, start, method=method, max_evals=o.local_iterations * 10,
-                                       penalty=o.penalty)
+            d = refine_derivative_free(
+                problem, start, method=method, max_evals=o.local_iterations * 10, penalty=o.penalty
+            )
             end = d["end"]
-            ex = problem.evaluate(np.array([[start[k] for k in problem.names], [end[k] for k in problem.names]]))
-            rec = {"start_trial": n, "method": method, "exact_start": float(ex.F[0, 0]),
-                   "exact_end": float(ex.F[1, 0]), "iterations": d["evaluations"],
-                   "first_order_optimality": None, "status": d["message"], "wall_s": d["wall_s"],
-                   "worse_than_start": bool(ex.F[1, 0] > ex.F[0, 0]), "feasible_end": bool(ex.feasible[1]),
-                   **{f"start_{k}": v for k, v in start.items()}, **{f"end_{k}": v for k, v in end.items()}}
-        numbers = tell_external(study, problem, np.array([[end[k] for k in problem.names]]), origin=o.local,
-                                extra=[{"local_start_trial": n}])
+            ex = problem.evaluate(
+                np.array([[start[k] for k in problem.names], [end[k] for k in problem.names]])
+            )
+            rec = {
+                "start_trial": n,
+                "method": method,
+                "exact_start": float(ex.F[0, 0]),
+                "exact_end": float(ex.F[1, 0]),
+                "iterations": d["evaluations"],
+                "first_order_optimality": None,
+                "status": d["message"],
+                "wall_s": d["wall_s"],
+                "worse_than_start": bool(ex.F[1, 0] > ex.F[0, 0]),
+                "feasible_end": bool(ex.feasible[1]),
+                **{f"start_{k}": v for k, v in start.items()},
+                **{f"end_{k}": v for k, v in end.items()},
+            }
+        numbers = tell_external(
+            study,
+            problem,
+            np.array([[end[k] for k in problem.names]]),
+            origin=o.local,
+            extra=[{"local_start_trial": n}],
+        )
         rec["trial"] = numbers[0]
         runs.append(_plain(rec))
         study.set_user_attr(LOCAL_RUNS_ATTR, runs)
     if runs:
         from ..safe_io import atomic_write_with
+
         atomic_write_with(out / "local_runs.csv", lambda tmp: pd.DataFrame(runs).to_csv(tmp, index=False))
     return runs
 
 
-def feasible_along_segment(problem: TuningProblem, start: dict, end: dict, n_bisect: int = 8
-                           ) -> tuple[dict, float, float]:
+def feasible_along_segment(
+    problem: TuningProblem, start: dict, end: dict, n_bisect: int = 8
+) -> tuple[dict, float, float]:
     """Largest t in [0, 1] (bisection in search coordinates) whose point on the segment
     start → end is feasible on the exact simulator; returns (gains, t, objective)."""
     space = problem.space
@@ -107,9 +134,11 @@ def run_scipy_de(problem: TuningProblem, study: optuna.Study, total: int, out: P
     def record(X, ev):
         tell_external(study, problem, X, origin="scipy-de", evaluation=ev)
 
-    summary = run_differential_evolution(problem, remaining, popsize=o.batch_size, seed=o.seed,
-                                         penalty=o.penalty, record=record)
+    summary = run_differential_evolution(
+        problem, remaining, popsize=o.batch_size, seed=o.seed, penalty=o.penalty, record=record
+    )
     study.set_user_attr("ehfls_scipy_de", _plain(summary))
     from ..safe_io import atomic_write_text
+
     atomic_write_text(out / "scipy_de.json", json.dumps(_plain(summary), indent=1))
     return summary

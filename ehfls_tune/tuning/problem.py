@@ -49,7 +49,9 @@ def score_diverged(res: SimulationResult, worst: dict[str, np.ndarray]) -> dict[
 def per_scenario_values(res: SimulationResult, scored: dict[str, np.ndarray], i: int) -> dict[str, float]:
     """Candidate i's scored metrics and diverged flags per instance, keys 'metric@label'."""
     labels = res.instances.labels
-    out = {f"{field}@{lab}": float(arr[i, j]) for field, arr in scored.items() for j, lab in enumerate(labels)}
+    out = {
+        f"{field}@{lab}": float(arr[i, j]) for field, arr in scored.items() for j, lab in enumerate(labels)
+    }
     out.update({f"diverged@{lab}": float(res.diverged[i, j]) for j, lab in enumerate(labels)})
     return out
 
@@ -62,7 +64,7 @@ class Evaluation:
     G: np.ndarray
     result: SimulationResult
     gains: list[dict[str, float]]
-    scored: dict[str, np.ndarray]         # metric field → (n, n_inst) with worst-case for diverged
+    scored: dict[str, np.ndarray]  # metric field → (n, n_inst) with worst-case for diverged
 
     @property
     def feasible(self) -> np.ndarray:
@@ -76,9 +78,10 @@ class Evaluation:
 class TuningProblem:
     """A study's problem: tuned gains → objectives and constraints over all scenarios."""
 
-    def __init__(self, spec: StudySpec, base_dir: Path = Path("."),
-                 nominal: PlantParameters | None = None) -> None:
-        if nominal is None:     # the study's plant file, else docs/model.md §1
+    def __init__(
+        self, spec: StudySpec, base_dir: Path = Path("."), nominal: PlantParameters | None = None
+    ) -> None:
+        if nominal is None:  # the study's plant file, else docs/model.md §1
             nominal = spec.nominal_plant(base_dir) if spec.plant else PAPER_PARAMETERS
         self.spec = spec
         self.controller = get_controller(spec.controller)
@@ -91,7 +94,7 @@ class TuningProblem:
         self.instances = build_instances(spec.build_scenarios(base_dir), nominal)
         self.worst = self.worst_case_bounds(self.instances, nominal)
         self.objectives: list[ObjectiveSpec] = list(spec.objectives)
-        self.constraints: list[Constraint] = study_constraints(spec)   # diverged first
+        self.constraints: list[Constraint] = study_constraints(spec)  # diverged first
 
     @staticmethod
     def worst_case_bounds(instances, nominal: PlantParameters) -> dict[str, np.ndarray]:
@@ -99,9 +102,12 @@ class TuningProblem:
         ref_peak = np.abs(instances.reference[:, 0, :]).max(axis=1)
         n_t = instances.n_samples
         umax = nominal.valve_max_input_V
-        return {"rmse_N": 10 * ref_peak, "peak_error_N": 10 * ref_peak,
-                "chattering_energy_V2": np.full_like(ref_peak, (2 * umax) ** 2 * n_t),
-                "saturation_fraction": np.ones_like(ref_peak)}
+        return {
+            "rmse_N": 10 * ref_peak,
+            "peak_error_N": 10 * ref_peak,
+            "chattering_energy_V2": np.full_like(ref_peak, (2 * umax) ** 2 * n_t),
+            "saturation_fraction": np.ones_like(ref_peak),
+        }
 
     @property
     def objective_names(self) -> list[str]:
@@ -119,14 +125,23 @@ class TuningProblem:
         """Evaluate candidates (rows of tuned-gain values, or dicts) in one simulator call."""
         return self.evaluate_gains([self.gains_of(x) for x in X], traces=traces)
 
-    def evaluate_gains(self, gains: list[dict[str, float]], options: dict[str, str] | None = None,
-                       traces: bool = False) -> Evaluation:
+    def evaluate_gains(
+        self, gains: list[dict[str, float]], options: dict[str, str] | None = None, traces: bool = False
+    ) -> Evaluation:
         """Evaluate complete gain sets (e.g. a preset) on the study's scenarios."""
-        res = simulate(self.controller, gains, self.instances, options=options or self.options,
-                       nominal=self.nominal, n_sub=self.spec.n_sub, traces=traces)
+        res = simulate(
+            self.controller,
+            gains,
+            self.instances,
+            options=options or self.options,
+            nominal=self.nominal,
+            n_sub=self.spec.n_sub,
+            traces=traces,
+        )
         scored = score_diverged(res, self.worst)
-        F = np.column_stack([aggregate(scored[METRIC_FIELDS[o.metric]], o.aggregate, o.alpha)
-                             for o in self.objectives])
+        F = np.column_stack(
+            [aggregate(scored[METRIC_FIELDS[o.metric]], o.aggregate, o.alpha) for o in self.objectives]
+        )
         batch = Batch(gains, res.diverged, scored, self.controller.name, self.options, self.nominal)
         G = np.column_stack([c.evaluate(batch) for c in self.constraints])
         return Evaluation(F=F, G=G, result=res, gains=gains, scored=scored)
@@ -137,4 +152,6 @@ class TuningProblem:
         ctrl = self.controller
         if preset not in ctrl.presets:
             return None
-        return self.evaluate_gains([ctrl.resolve(preset)], options=ctrl.resolve_options(preset), traces=traces)
+        return self.evaluate_gains(
+            [ctrl.resolve(preset)], options=ctrl.resolve_options(preset), traces=traces
+        )

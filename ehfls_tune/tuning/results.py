@@ -34,8 +34,9 @@ def trials_frame(study: optuna.Study, problem: TuningProblem) -> pd.DataFrame:
         cons = constraints_of(t) if done else [np.nan] * len(cnames)
         for name, v in zip(cnames, cons):
             row[f"g_{name}"] = v
-        row["feasible"] = bool(t.state == optuna.trial.TrialState.COMPLETE
-                               and all(g <= 0 for g in constraints_of(t)))
+        row["feasible"] = bool(
+            t.state == optuna.trial.TrialState.COMPLETE and all(g <= 0 for g in constraints_of(t))
+        )
         row["diverged"] = bool(cons and cons[0] > 0)
         row.update(rec.get("per_scenario", {}))
         row["duration_s"] = rec.get("eval_s", np.nan)

@@ -45,27 +45,45 @@ def stored_trials(url: str, study_name: str) -> list | None:
 def up_to_date(out: Path, name: str, problem_hash: str, study) -> bool:
     """The folder already holds this study's results for exactly the stored trials."""
     state = folder_state(out)
-    return (state.study_name == name and state.problem_hash == problem_hash
-            and state.n_trials == len(study.get_trials(deepcopy=False))
-            and all((out / f).is_file() for f in ("summary.md", "convergence.png")))
+    return (
+        state.study_name == name
+        and state.problem_hash == problem_hash
+        and state.n_trials == len(study.get_trials(deepcopy=False))
+        and all((out / f).is_file() for f in ("summary.md", "convergence.png"))
+    )
 
 
 def check_concurrent_storage(url: str, workers: int) -> None:
     """Several workers need a server database: SQLite is refused (one writer at a time)."""
     if workers > 1 and url.startswith("sqlite"):
-        raise WorkerError(f"--workers {workers} on SQLite ({url}) is refused: SQLite allows one writer at a "
-                          "time; use --storage postgresql://USER@HOST/DB (docs/distributed.md)")
+        raise WorkerError(
+            f"--workers {workers} on SQLite ({url}) is refused: SQLite allows one writer at a "
+            "time; use --storage postgresql://USER@HOST/DB (docs/distributed.md)"
+        )
 
 
-def run_local_workers(study_file, url: str, study_name: str, total: int, workers: int,
-                      quiet: bool = True, study=None) -> None:
+def run_local_workers(
+    study_file, url: str, study_name: str, total: int, workers: int, quiet: bool = True, study=None
+) -> None:
     """Start ``workers`` worker processes on ``url`` and wait for them; unless ``quiet``,
     one progress bar over all workers (complete trials read from ``study``'s storage)."""
     check_concurrent_storage(url, workers)
     if study_file is None:
         raise WorkerError("local workers need the study file")
-    cmd = [sys.executable, "-m", "ehfls_tune.cli", "worker", str(study_file), "--storage", url,
-           "--study-name", study_name, "--n-trials", str(total), "--quiet"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "ehfls_tune.cli",
+        "worker",
+        str(study_file),
+        "--storage",
+        url,
+        "--study-name",
+        study_name,
+        "--n-trials",
+        str(total),
+        "--quiet",
+    ]
     procs = [subprocess.Popen(cmd + ["--rank", str(i)]) for i in range(workers)]
     try:
         if not quiet and study is not None:
@@ -77,7 +95,9 @@ def run_local_workers(study_file, url: str, study_name: str, total: int, workers
         codes = [p.wait() for p in procs]
     bad = [c for c in codes if c != 0]
     if bad:
-        raise WorkerError(f"{len(bad)} of {workers} workers exited with status {bad}; the study is intact — rerun to continue")
+        raise WorkerError(
+            f"{len(bad)} of {workers} workers exited with status {bad}; the study is intact — rerun to continue"
+        )
 
 
 def _workers_progress(procs, study, study_name: str, total: int, workers: int, poll_s: float = 1.0) -> None:
@@ -88,8 +108,12 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
     from .storage import with_retries
 
     done0 = with_retries(lambda: n_complete(study), "read the trials")
-    with tqdm(total=max(total - done0, 0), unit="trial", desc=f"{study_name} ({workers} workers)",
-              dynamic_ncols=True) as bar:
+    with tqdm(
+        total=max(total - done0, 0),
+        unit="trial",
+        desc=f"{study_name} ({workers} workers)",
+        dynamic_ncols=True,
+    ) as bar:
         if needs_compiling():
             bar.set_postfix_str("compiling, first run only")
             bar.refresh()
@@ -102,8 +126,15 @@ def _workers_progress(procs, study, study_name: str, total: int, workers: int, p
 
 
 @quiet_optuna()
-def run_worker(path: str | Path, *, storage: str, study_name: str | None = None, n_trials: int | None = None,
-               rank: int = 0, progress: bool = False):
+def run_worker(
+    path: str | Path,
+    *,
+    storage: str,
+    study_name: str | None = None,
+    n_trials: int | None = None,
+    rank: int = 0,
+    progress: bool = False,
+):
     """Join the study on ``storage`` and evaluate batches until its total is reached."""
     if study_name is not None:
         check_study_name(study_name, "--study-name")
@@ -111,13 +142,17 @@ def run_worker(path: str | Path, *, storage: str, study_name: str | None = None,
     if isinstance(spec, ComparisonSpec):
         raise WorkerError(f"{path}: comparison studies run with `ehfls-tune run`, not workers")
     if spec.optimizer.type == "scipy-de":
-        raise WorkerError(f"{path}: optimizer.type scipy-de runs in one process (`ehfls-tune run`); "
-                          "workers drive Optuna samplers")
+        raise WorkerError(
+            f"{path}: optimizer.type scipy-de runs in one process (`ehfls-tune run`); "
+            "workers drive Optuna samplers"
+        )
     check_study_name(study_name or spec.name, "--study-name")
     check_storage_url(storage)
     if spec.optimizer.sampler == "ipop-cmaes":
-        raise WorkerError(f"{path}: optimizer.sampler ipop-cmaes (the single-objective default) runs in one "
-                          "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe")
+        raise WorkerError(
+            f"{path}: optimizer.sampler ipop-cmaes (the single-objective default) runs in one "
+            "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe"
+        )
     problem = TuningProblem(spec, base)
     study = open_study(spec, storage, study_name or spec.name, rank=rank)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials

@@ -24,11 +24,13 @@ def make_sampler(spec: StudySpec, rank: int = 0, n_existing: int = 0) -> optuna.
     seed = sampler_seed(o.seed, rank, n_existing)
     startup = o.n_startup_trials if o.n_startup_trials is not None else max(10, o.batch_size)
     if o.sampler in ("tpe", "motpe"):
-        return optuna.samplers.TPESampler(seed=seed, n_startup_trials=startup,
-                                          multivariate=True, constant_liar=True)
+        return optuna.samplers.TPESampler(
+            seed=seed, n_startup_trials=startup, multivariate=True, constant_liar=True
+        )
     if o.sampler == "nsga2":
         return optuna.samplers.NSGAIISampler(seed=seed, population_size=max(o.batch_size, 4))
     if o.sampler == "cmaes":
-        return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=0, popsize=max(o.batch_size, 4),
-                                            warn_independent_sampling=False)
+        return optuna.samplers.CmaEsSampler(
+            seed=seed, n_startup_trials=0, popsize=max(o.batch_size, 4), warn_independent_sampling=False
+        )
     return optuna.samplers.RandomSampler(seed=seed)

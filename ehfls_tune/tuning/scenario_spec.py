@@ -12,7 +12,6 @@ from pydantic import Field, field_validator
 from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SENSORS, Scenario, Uncertainty
 from .spec_checks import StrictModel as _Strict
 
-
 #: parameters a range may name: the four uncertain ones and the valve's rated flow
 UNCERTAIN_PARAMETERS = tuple(DEFAULT_UNCERTAINTY) + ("rated_flow_m3_per_s",)
 
@@ -54,13 +53,31 @@ class ScenarioSpec(_Strict):
             u = self.uncertainty
             if u.from_plant and plant_ranges is None:
                 raise ValueError("uncertainty.from_plant needs the study's plant: PLANT.yaml")
-            ranges = ({k: (a, b) for k, a, b in plant_ranges} if u.from_plant
-                      else u.ranges if u.ranges is not None else DEFAULT_UNCERTAINTY)
-            unc = Uncertainty(n_plants=u.n_plants, seed=u.seed, include_nominal=u.include_nominal,
-                              ranges=tuple((k, float(a), float(b)) for k, (a, b) in ranges.items()))
+            ranges = (
+                {k: (a, b) for k, a, b in plant_ranges}
+                if u.from_plant
+                else u.ranges
+                if u.ranges is not None
+                else DEFAULT_UNCERTAINTY
+            )
+            unc = Uncertainty(
+                n_plants=u.n_plants,
+                seed=u.seed,
+                include_nominal=u.include_nominal,
+                ranges=tuple((k, float(a), float(b)) for k, (a, b) in ranges.items()),
+            )
 
         def resolve(p):
             return None if p is None else str((base / p).resolve())
-        return Scenario(reference=self.reference, disturbance=self.disturbance, sensors=self.sensors,
-                        duration_s=duration_s, seed=self.seed, reference_file=resolve(self.reference_file),
-                        disturbance_file=resolve(self.disturbance_file), uncertainty=unc, name=self.name)
+
+        return Scenario(
+            reference=self.reference,
+            disturbance=self.disturbance,
+            sensors=self.sensors,
+            duration_s=duration_s,
+            seed=self.seed,
+            reference_file=resolve(self.reference_file),
+            disturbance_file=resolve(self.disturbance_file),
+            uncertainty=unc,
+            name=self.name,
+        )

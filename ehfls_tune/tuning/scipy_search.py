@@ -27,8 +27,9 @@ def penalised(ev, penalty: float) -> np.ndarray:
     return penalised_objective(ev.F[:, 0], ev.G, penalty)
 
 
-def run_differential_evolution(problem: TuningProblem, n_evals: int, *, popsize: int, seed: int,
-                               penalty: float, record=None) -> dict:
+def run_differential_evolution(
+    problem: TuningProblem, n_evals: int, *, popsize: int, seed: int, penalty: float, record=None
+) -> dict:
     """Vectorised DE: each generation is one simulator call.  ``record(X, ev)`` is called
     with every evaluated batch (e.g. to store trials).  Returns a summary dict."""
     space = problem.space
@@ -38,7 +39,7 @@ def run_differential_evolution(problem: TuningProblem, n_evals: int, *, popsize:
     t0 = time.perf_counter()
     count = {"n": 0}
 
-    def f(Z):                       # Z: (d, S)
+    def f(Z):  # Z: (d, S)
         X = space.to_gains(Z.T)
         ev = problem.evaluate(X)
         count["n"] += len(X)
@@ -46,16 +47,37 @@ def run_differential_evolution(problem: TuningProblem, n_evals: int, *, popsize:
             record(X, ev)
         return penalised(ev, penalty)
 
-    res = differential_evolution(f, space.scipy_bounds(), vectorized=True, updating="deferred",
-                                 popsize=pop_mult, maxiter=generations, seed=seed, polish=False, tol=0)
+    res = differential_evolution(
+        f,
+        space.scipy_bounds(),
+        vectorized=True,
+        updating="deferred",
+        popsize=pop_mult,
+        maxiter=generations,
+        seed=seed,
+        polish=False,
+        tol=0,
+    )
     best = space.to_gains(res.x)[0]
-    return {"method": "differential_evolution", "best": dict(zip(space.names, map(float, best))),
-            "objective": float(res.fun), "generations": int(res.nit), "evaluations": count["n"],
-            "wall_s": time.perf_counter() - t0, "message": str(res.message)}
+    return {
+        "method": "differential_evolution",
+        "best": dict(zip(space.names, map(float, best))),
+        "objective": float(res.fun),
+        "generations": int(res.nit),
+        "evaluations": count["n"],
+        "wall_s": time.perf_counter() - t0,
+        "message": str(res.message),
+    }
 
 
-def refine_derivative_free(problem: TuningProblem, start: dict, *, method: str = "Nelder-Mead",
-                           max_evals: int = 300, penalty: float = 1e3) -> dict:
+def refine_derivative_free(
+    problem: TuningProblem,
+    start: dict,
+    *,
+    method: str = "Nelder-Mead",
+    max_evals: int = 300,
+    penalty: float = 1e3,
+) -> dict:
     """Nelder–Mead or Powell from ``start`` on the exact simulator (one run per call)."""
     space = problem.space
     z0 = space.to_search(np.array([[start[n] for n in space.names]]))[0]
@@ -65,10 +87,23 @@ def refine_derivative_free(problem: TuningProblem, start: dict, *, method: str =
         return float(penalised(problem.evaluate(space.to_gains(z)), penalty)[0])
 
     f0 = f(z0)
-    res = minimize(f, z0, method=method, bounds=space.scipy_bounds(),
-                   options={"maxfev": max_evals, "xatol": 1e-4, "fatol": 1e-6} if method == "Nelder-Mead"
-                   else {"maxfev": max_evals})
+    res = minimize(
+        f,
+        z0,
+        method=method,
+        bounds=space.scipy_bounds(),
+        options={"maxfev": max_evals, "xatol": 1e-4, "fatol": 1e-6}
+        if method == "Nelder-Mead"
+        else {"maxfev": max_evals},
+    )
     end = space.to_gains(res.x)[0]
-    return {"method": method, "start": dict(start), "end": dict(zip(space.names, map(float, end))),
-            "objective_start": f0, "objective_end": float(res.fun), "evaluations": int(res.nfev),
-            "wall_s": time.perf_counter() - t0, "message": str(res.message)}
+    return {
+        "method": method,
+        "start": dict(start),
+        "end": dict(zip(space.names, map(float, end))),
+        "objective_start": f0,
+        "objective_end": float(res.fun),
+        "evaluations": int(res.nfev),
+        "wall_s": time.perf_counter() - t0,
+        "message": str(res.message),
+    }

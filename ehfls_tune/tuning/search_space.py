@@ -30,8 +30,9 @@ class SearchSpace:
     fixed : gains held at a value, name → value [gain units]
     """
 
-    def __init__(self, names: list[str], bounds: list[tuple[float, float, bool]],
-                 fixed: dict[str, float] | None = None):
+    def __init__(
+        self, names: list[str], bounds: list[tuple[float, float, bool]], fixed: dict[str, float] | None = None
+    ):
         self.names = list(names)
         self.bounds = list(bounds)
         self.fixed = dict(fixed or {})
@@ -56,8 +57,8 @@ class SearchSpace:
     def to_gains(self, Z: np.ndarray) -> np.ndarray:
         """Search coordinates (n, d) → gain values (n, d), clipped to the box."""
         Z = np.clip(np.atleast_2d(Z), self.lo, self.hi)
-        with np.errstate(over="ignore"):      # 10 ** z of linear gains, not taken
-            return np.where(self.log, 10.0 ** Z, Z)
+        with np.errstate(over="ignore"):  # 10 ** z of linear gains, not taken
+            return np.where(self.log, 10.0**Z, Z)
 
     def to_search(self, X: np.ndarray) -> np.ndarray:
         """Gain values (n, d) → search coordinates (n, d)."""
@@ -82,13 +83,16 @@ class SearchSpace:
         """Optuna's distribution of every tuned gain."""
         import optuna
 
-        return {n: optuna.distributions.FloatDistribution(lo, hi, log=log)
-                for n, (lo, hi, log) in zip(self.names, self.bounds)}
+        return {
+            n: optuna.distributions.FloatDistribution(lo, hi, log=log)
+            for n, (lo, hi, log) in zip(self.names, self.bounds)
+        }
 
     def suggest(self, trial) -> np.ndarray:
         """The gain values an Optuna trial suggests, in the order of :attr:`names`."""
-        return np.array([trial.suggest_float(n, lo, hi, log=log)
-                         for n, (lo, hi, log) in zip(self.names, self.bounds)])
+        return np.array(
+            [trial.suggest_float(n, lo, hi, log=log) for n, (lo, hi, log) in zip(self.names, self.bounds)]
+        )
 
     def clip_params(self, values, dists: dict) -> dict[str, float]:
         """Gain values as Optuna parameters: name → value clamped into its distribution."""
@@ -109,15 +113,19 @@ class SearchSpace:
                 z0.append(l0)
             else:
                 span = (b - a) * decades / 4
-                lo.append(max(a, s0 - span)); hi.append(min(b, s0 + span)); z0.append(s0)
+                lo.append(max(a, s0 - span))
+                hi.append(min(b, s0 + span))
+                z0.append(s0)
         return lo, hi, z0
 
     def casadi_gains(self, z) -> dict:
         """Tuned gain name → expression of the CasADi search coordinates ``z``."""
-        return {n: (10 ** z[k] if log else z[k])
-                for k, (n, (_, _, log)) in enumerate(zip(self.names, self.bounds))}
+        return {
+            n: (10 ** z[k] if log else z[k])
+            for k, (n, (_, _, log)) in enumerate(zip(self.names, self.bounds))
+        }
 
     def gains_of_point(self, z) -> dict[str, float]:
         """Tuned gain name → value of one point of search coordinates, clipped to the bounds."""
-        end = {n: float(10 ** v if log else v) for n, v, (_, _, log) in zip(self.names, z, self.bounds)}
+        end = {n: float(10**v if log else v) for n, v, (_, _, log) in zip(self.names, z, self.bounds)}
         return {n: min(max(v, a), b) for (n, v), (a, b, _) in zip(end.items(), self.bounds)}

@@ -25,8 +25,7 @@ AGGREGATES = ("mean", "worst", "cvar")
 SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "random")
 #: what a study file that names no sampler gets: single objective, several objectives
 DEFAULT_SAMPLERS = ("ipop-cmaes", "nsga2")
-CONSTRAINTS = ("q_margin", "sampled_data", "saturation_fraction", "peak_error", "rmse",
-               "chattering_energy")
+CONSTRAINTS = ("q_margin", "sampled_data", "saturation_fraction", "peak_error", "rmse", "chattering_energy")
 
 
 class StudyError(ValueError):
@@ -93,8 +92,9 @@ class OptimizerSpec(_Strict):
     local: Literal[LOCAL_METHODS] | None = None  # type: ignore[valid-type]
     n_local: int = Field(1, ge=1, le=100, description="best feasible trials refined locally")
     local_iterations: int = Field(60, ge=1, le=10_000)
-    smoothing: dict[str, float] = Field(default_factory=dict,
-                                        description="surrogate widths per call site (gradient path)")
+    smoothing: dict[str, float] = Field(
+        default_factory=dict, description="surrogate widths per call site (gradient path)"
+    )
     n_trials: int = Field(100, ge=1, le=1_000_000)
     batch_size: int = Field(32, ge=1, le=65_536)
     seed: int = Field(0, ge=0, le=2**32 - 1)
@@ -163,9 +163,11 @@ class StudySpec(_Strict):
             raise ValueError(f"gains both tuned and fixed: {', '.join(sorted(both))}")
         if not self.tune:
             raise ValueError("tune: at least one gain to tune")
-        missing = spec.missing(set(self.tune) | set(self.fixed))   # raw or normalised (eps1_n) names
+        missing = spec.missing(set(self.tune) | set(self.fixed))  # raw or normalised (eps1_n) names
         if missing:
-            raise ValueError(f"gains neither tuned nor fixed: {', '.join(missing)} (add them to tune or fixed)")
+            raise ValueError(
+                f"gains neither tuned nor fixed: {', '.join(missing)} (add them to tune or fixed)"
+            )
         for name, value in self.fixed.items():
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"fixed.{name}={value}; allowed: finite values >= 0")
@@ -174,12 +176,16 @@ class StudySpec(_Strict):
             if not lo < hi:
                 raise ValueError(f"tune.{name}: low={lo:g} must be < high={hi:g}")
         if self.optimizer.local == "ipopt" and any(spec.gain(n).normalises for n in self.tune):
-            raise ValueError("optimizer.local ipopt differentiates raw gains; tune eps1..eps3 "
-                             "instead of their normalised forms, or use nelder-mead / powell")
+            raise ValueError(
+                "optimizer.local ipopt differentiates raw gains; tune eps1..eps3 "
+                "instead of their normalised forms, or use nelder-mead / powell"
+            )
         if self.optimizer.sampler is None:
             object.__setattr__(self.optimizer, "sampler", DEFAULT_SAMPLERS[len(self.objectives) > 1])
         if self.optimizer.sampler in ("cmaes", "ipop-cmaes") and len(self.objectives) > 1:
-            raise ValueError(f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe")
+            raise ValueError(
+                f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe"
+            )
         if self.optimizer.sampler in ("motpe",) and len(self.objectives) < 2:
             raise ValueError("optimizer.sampler motpe needs at least two objectives")
         if any(c.type in ("q_margin",) for c in self.constraints) and not spec.has_q_margin:
@@ -195,8 +201,11 @@ class StudySpec(_Strict):
     def bounds(self, name: str) -> tuple[float, float, bool]:
         g = get_controller(self.controller).gain(name)
         r = self.tune.get(name) or GainRange()
-        return (r.low if r.low is not None else g.low, r.high if r.high is not None else g.high,
-                r.log if r.log is not None else g.log)
+        return (
+            r.low if r.low is not None else g.low,
+            r.high if r.high is not None else g.high,
+            r.log if r.log is not None else g.log,
+        )
 
     def build_scenarios(self, base: Path) -> list[Scenario]:
         plant = self.plant_model(base)
@@ -210,6 +219,7 @@ class StudySpec(_Strict):
     def nominal_plant(self, base: Path = Path(".")):
         """The nominal model: the plant file's, else docs/model.md §1."""
         from ..model.parameters import PAPER_PARAMETERS
+
         plant = self.plant_model(base)
         return plant.plant if plant is not None else PAPER_PARAMETERS
 
@@ -290,8 +300,13 @@ class ComparisonSpec(_Strict):
         shared = self.model_dump(mode="python", exclude={"controllers", "name", "description"})
         out = []
         for ctrl, entry in self.controllers.items():
-            d = {**shared, **entry.model_dump(mode="python"), "controller": ctrl,
-                 "name": f"{self.name}-{ctrl}", "description": f"{self.description} ({ctrl})"}
+            d = {
+                **shared,
+                **entry.model_dump(mode="python"),
+                "controller": ctrl,
+                "name": f"{self.name}-{ctrl}",
+                "description": f"{self.description} ({ctrl})",
+            }
             sub = StudySpec.model_validate(d)
             out.append(sub.with_base(self._base_dir) if self._base_dir is not None else sub)
         return out
@@ -302,7 +317,9 @@ def _check_from_plant(spec) -> None:
         u = sc.uncertainty
         if u is not None and u.from_plant:
             if spec.plant is None:
-                raise ValueError(f"scenarios.{i}.uncertainty.from_plant needs a study-level plant: PLANT.yaml")
+                raise ValueError(
+                    f"scenarios.{i}.uncertainty.from_plant needs a study-level plant: PLANT.yaml"
+                )
             if u.ranges is not None:
                 raise ValueError(f"scenarios.{i}.uncertainty: give either from_plant or ranges, not both")
 
@@ -312,6 +329,7 @@ def load_study_plant(plant: str | None, base: Path):
     if plant is None:
         return None
     from ..calibration.plantfile import load_plant_file
+
     return load_plant_file(base / plant)
 
 
@@ -341,8 +359,9 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
         raise StudyError(f"{p}: {bad}")
     try:
         spec = model.model_validate(data)
-        if spec.plant is not None:      # resolve against the study's folder and validate it now
+        if spec.plant is not None:  # resolve against the study's folder and validate it now
             from ..calibration.plantfile import PlantFileError
+
             try:
                 load_study_plant(spec.plant, p.parent)
             except PlantFileError as exc:
@@ -363,7 +382,9 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             msg = "unknown key"
         elif err["type"] == "literal_error":
             msg = f"got {err.get('input')!r}; allowed: {err['ctx']['expected']}"
-        return_msg = f"{p}: {loc}: {msg}" if loc != "(top level)" or err["type"] != "value_error" else f"{p}: {msg}"
+        return_msg = (
+            f"{p}: {loc}: {msg}" if loc != "(top level)" or err["type"] != "value_error" else f"{p}: {msg}"
+        )
         raise StudyError(return_msg) from None
     except ValueError as exc:  # GainError / ScenarioError raised inside validators
         raise StudyError(f"{p}: {exc}") from None

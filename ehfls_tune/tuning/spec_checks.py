@@ -23,6 +23,7 @@ FILE_KEYS = ("reference_file", "disturbance_file")
 
 # ---------------------------------------------------------------- strict numbers
 
+
 def _args(ann) -> tuple:
     origin = typing.get_origin(ann)
     if origin in (typing.Union, types.UnionType):
@@ -47,8 +48,13 @@ def _find_bool(ann, value, path: str) -> str | None:
                     return hit
         elif origin in (tuple, list) and isinstance(value, (list, tuple)) and sub:
             for i, v in enumerate(value):
-                hit = _find_bool(sub[0] if origin is list or len(sub) == 1 or sub[-1] is Ellipsis
-                                 else sub[min(i, len(sub) - 1)], v, f"{path}.{i}")
+                hit = _find_bool(
+                    sub[0]
+                    if origin is list or len(sub) == 1 or sub[-1] is Ellipsis
+                    else sub[min(i, len(sub) - 1)],
+                    v,
+                    f"{path}.{i}",
+                )
                 if hit:
                     return hit
     return None
@@ -76,11 +82,12 @@ class StrictModel(BaseModel):
 
     @model_validator(mode="before")
     @classmethod
-    def _no_bool_numbers(cls, data):   # strict types: YAML true/false is not a number
+    def _no_bool_numbers(cls, data):  # strict types: YAML true/false is not a number
         return bool_where_number(cls, data)
 
 
 # ---------------------------------------------------------------- finite numbers
+
 
 def _model_of(ann):
     for a in _args(ann):
@@ -99,7 +106,8 @@ def _range_of(model, key: str) -> str:
     if model is None:
         return ""
     field = model.model_fields.get(key) or next(
-        (f for f in model.model_fields.values() if f.alias == key), None)
+        (f for f in model.model_fields.values() if f.alias == key), None
+    )
     if field is None:
         return ""
     parts = []
@@ -137,6 +145,7 @@ def check_finite(model: type[BaseModel], data, path: str = "") -> str | None:
 
 # ---------------------------------------------------------------- constraints, names
 
+
 def check_constraint_bounds(c) -> None:
     """A constraint takes only the bound it uses."""
     if c.type == "sampled_data" and (c.min is not None or c.max is not None):
@@ -163,6 +172,7 @@ def check_names(spec) -> None:
 
 # ---------------------------------------------------------------- recorded signal files
 
+
 def _scenario_files(spec):
     for i, s in enumerate(spec.scenarios):
         for key in FILE_KEYS:
@@ -179,8 +189,10 @@ def check_file_paths(spec, base: Path) -> str | None:
             return f"scenarios.{i}.{key}: contains a NUL character"
         target = (root / v).resolve()
         if not target.is_relative_to(root):
-            return (f"scenarios.{i}.{key} {v!r} leaves the study file's folder {str(root)!r}; allowed: "
-                    "a path inside that folder (put the recording beside the study file)")
+            return (
+                f"scenarios.{i}.{key} {v!r} leaves the study file's folder {str(root)!r}; allowed: "
+                "a path inside that folder (put the recording beside the study file)"
+            )
     return None
 
 

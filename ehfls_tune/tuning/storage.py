@@ -34,10 +34,24 @@ HEARTBEAT_S = int(os.environ.get("EHFLS_HEARTBEAT_S", "5"))
 GRACE_S = int(os.environ.get("EHFLS_GRACE_S", "20"))
 
 #: causes that waiting does not cure (lower-case substrings of the driver's message)
-PERMANENT = ("unable to open database file", "readonly database", "read-only", "file is not a database",
-             "database disk image is malformed", "no such table", "not authorized", "authentication failed",
-             "password authentication", "does not exist", "permission denied", "no password supplied",
-             "could not translate host name", "invalid dsn", "invalid connection option", "disk i/o error")
+PERMANENT = (
+    "unable to open database file",
+    "readonly database",
+    "read-only",
+    "file is not a database",
+    "database disk image is malformed",
+    "no such table",
+    "not authorized",
+    "authentication failed",
+    "password authentication",
+    "does not exist",
+    "permission denied",
+    "no password supplied",
+    "could not translate host name",
+    "invalid dsn",
+    "invalid connection option",
+    "disk i/o error",
+)
 
 
 class StorageError(RuntimeError):
@@ -70,8 +84,9 @@ def check_storage_url(url: str) -> str:
     backend = u.get_backend_name()
     if backend == "sqlite":
         if not u.database:
-            raise StorageError(f"storage {safe_url(url)!r}: an in-memory SQLite database keeps nothing; "
-                               f"allowed: {ALLOWED}")
+            raise StorageError(
+                f"storage {safe_url(url)!r}: an in-memory SQLite database keeps nothing; allowed: {ALLOWED}"
+            )
         folder = Path(u.database).parent
         if not folder.is_dir():
             raise StorageError(f"storage {safe_url(url)!r}: folder {str(folder)!r} does not exist")
@@ -81,13 +96,19 @@ def check_storage_url(url: str) -> str:
     if backend == "postgresql":
         driver = u.get_driver_name()
         if driver not in ("psycopg", "psycopg2"):
-            raise StorageError(f"storage {safe_url(url)!r}: driver {driver!r} is not supported; allowed: "
-                               "postgresql:// or postgresql+psycopg://")
+            raise StorageError(
+                f"storage {safe_url(url)!r}: driver {driver!r} is not supported; allowed: "
+                "postgresql:// or postgresql+psycopg://"
+            )
         if not _has(driver):
-            raise StorageError(f"storage {safe_url(url)!r}: the PostgreSQL driver {driver} is not installed "
-                               "(pip install 'psycopg[binary]')")
+            raise StorageError(
+                f"storage {safe_url(url)!r}: the PostgreSQL driver {driver} is not installed "
+                "(pip install 'psycopg[binary]')"
+            )
         return url
-    raise StorageError(f"storage {safe_url(url)!r}: database {backend!r} is not supported; allowed: {ALLOWED}")
+    raise StorageError(
+        f"storage {safe_url(url)!r}: database {backend!r} is not supported; allowed: {ALLOWED}"
+    )
 
 
 def _has(module: str) -> bool:
@@ -100,9 +121,13 @@ def engine_kwargs(url: str) -> dict:
     """SQLAlchemy engine options: time limits for PostgreSQL (SQLite: none needed)."""
     if url.startswith("sqlite"):
         return {}
-    return {"pool_pre_ping": True,
-            "connect_args": {"connect_timeout": connect_timeout_s(),
-                             "options": f"-c statement_timeout={1000 * statement_timeout_s()}"}}
+    return {
+        "pool_pre_ping": True,
+        "connect_args": {
+            "connect_timeout": connect_timeout_s(),
+            "options": f"-c statement_timeout={1000 * statement_timeout_s()}",
+        },
+    }
 
 
 def cause_of(exc: BaseException) -> str:
@@ -132,15 +157,20 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
     check_storage_url(url)
     for attempt in range(4):
         try:
-            storage = optuna.storages.RDBStorage(url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S,
-                                                 engine_kwargs=engine_kwargs(url))
+            storage = optuna.storages.RDBStorage(
+                url, heartbeat_interval=HEARTBEAT_S, grace_period=GRACE_S, engine_kwargs=engine_kwargs(url)
+            )
             break
         except (SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
-            cause = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
+            cause = (
+                exc.__cause__
+                if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__
+                else exc
+            )
             text = str(cause).lower()
             racing = ("already exists", "database is locked", "unique constraint")
             if attempt < 3 and any(m in text for m in racing):
-                time.sleep(0.2 * (attempt + 1))      # two processes creating the same new database
+                time.sleep(0.2 * (attempt + 1))  # two processes creating the same new database
                 continue
             raise StorageError(f"cannot open the study storage {safe_url(url)}: {cause_of(cause)}") from None
     if url.startswith("sqlite"):
@@ -169,16 +199,24 @@ def with_retries(fn, what: str, retries: int | None = None, first_wait_s: float 
         try:
             return fn()
         except (OperationalError, DBAPIError, optuna.exceptions.StorageInternalError) as exc:
-            exc = exc.__cause__ if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ else exc
+            exc = (
+                exc.__cause__
+                if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__
+                else exc
+            )
 
             if is_permanent(exc):
-                raise StorageLost(f"study storage failed while trying to {what}: {cause_of(exc)} — not retried "
-                                  "(waiting cannot fix this); finished trials are safe") from None
+                raise StorageLost(
+                    f"study storage failed while trying to {what}: {cause_of(exc)} — not retried "
+                    "(waiting cannot fix this); finished trials are safe"
+                ) from None
             if attempt == n:
                 msg = cause_of(exc)
-                raise StorageLost(f"lost the study storage while trying to {what} ({msg}); gave up after "
-                                  f"{n} retries — finished trials are safe, this batch's trials will be "
-                                  "failed by the heartbeat; rerun to continue") from None
+                raise StorageLost(
+                    f"lost the study storage while trying to {what} ({msg}); gave up after "
+                    f"{n} retries — finished trials are safe, this batch's trials will be "
+                    "failed by the heartbeat; rerun to continue"
+                ) from None
             time.sleep(wait)
             wait = min(2 * wait, 30.0)
 

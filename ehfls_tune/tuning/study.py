@@ -22,15 +22,36 @@ from .spec import StudySpec
 from .storage import GRACE_S, HEARTBEAT_S, StorageLost, default_storage, make_storage, with_retries
 from .trial_store import RECORD_ATTR, constraints_of, tell_external, trial_record
 
-__all__ = ["CONSTRAINT_NAMES_ATTR", "FILES_ATTR", "GRACE_S", "HASH_ATTR", "HEARTBEAT_S", "RECORD_ATTR",
-           "SPEC_ATTR", "RunReport", "StorageLost", "StudyMismatch", "best_feasible_value", "constraints_of",
-           "default_storage", "make_sampler", "make_storage", "n_complete", "open_study", "run_batches",
-           "sampler_seed", "suggest", "tell_external", "trial_record", "with_retries"]
+__all__ = [
+    "CONSTRAINT_NAMES_ATTR",
+    "FILES_ATTR",
+    "GRACE_S",
+    "HASH_ATTR",
+    "HEARTBEAT_S",
+    "RECORD_ATTR",
+    "SPEC_ATTR",
+    "RunReport",
+    "StorageLost",
+    "StudyMismatch",
+    "best_feasible_value",
+    "constraints_of",
+    "default_storage",
+    "make_sampler",
+    "make_storage",
+    "n_complete",
+    "open_study",
+    "run_batches",
+    "sampler_seed",
+    "suggest",
+    "tell_external",
+    "trial_record",
+    "with_retries",
+]
 
 
 HASH_ATTR = "ehfls_problem_hash"
 SPEC_ATTR = "ehfls_spec"
-FILES_ATTR = "ehfls_file_sha256"   # sha256 of each recorded signal file, when the study was created
+FILES_ATTR = "ehfls_file_sha256"  # sha256 of each recorded signal file, when the study was created
 #: study attribute: names of the entries of every trial's constraint list
 CONSTRAINT_NAMES_ATTR = "ehfls_constraint_names"
 
@@ -43,9 +64,17 @@ class StudyMismatch(RuntimeError):
 def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) -> optuna.Study:
     """Create or load the study; refuse one stored with another problem hash."""
     directions = ["minimize"] * len(spec.objectives)
-    study = with_retries(lambda: optuna.create_study(   # nothing to recover yet: no retries
-        storage=make_storage(storage), study_name=study_name, directions=directions,
-        sampler=make_sampler(spec, rank), load_if_exists=True), "open the study", retries=0)
+    study = with_retries(
+        lambda: optuna.create_study(  # nothing to recover yet: no retries
+            storage=make_storage(storage),
+            study_name=study_name,
+            directions=directions,
+            sampler=make_sampler(spec, rank),
+            load_if_exists=True,
+        ),
+        "open the study",
+        retries=0,
+    )
     n_existing = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
     if n_existing or rank:
         study.sampler = make_sampler(spec, rank, n_existing)
@@ -62,13 +91,16 @@ def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) ->
     elif stored != h:
         changed = changed_files(spec, study.user_attrs.get(FILES_ATTR, {}), digests)
         if changed:
-            raise StudyMismatch(f"study {study_name!r}: {changed} changed since the study was created; its trials "
-                                "were scored on the old contents — restore the file, or use --study-name NEW_NAME "
-                                "(and --results-dir) for a new study")
+            raise StudyMismatch(
+                f"study {study_name!r}: {changed} changed since the study was created; its trials "
+                "were scored on the old contents — restore the file, or use --study-name NEW_NAME "
+                "(and --results-dir) for a new study"
+            )
         raise StudyMismatch(
             f"study {study_name!r} in {storage} was created for another problem definition "
             f"(hash {stored}, this file {h}); its trials are not comparable — "
-            f"use --study-name NEW_NAME for a new study")
+            f"use --study-name NEW_NAME for a new study"
+        )
     if CONSTRAINT_NAMES_ATTR not in study.user_attrs:
         study.set_user_attr(CONSTRAINT_NAMES_ATTR, constraint_names(spec))
     return study

@@ -38,7 +38,7 @@ def trial_record(trial: optuna.trial.FrozenTrial) -> dict:
     """What the toolkit recorded on a trial: objectives, per_scenario, origin, eval_s
     (empty for a trial that never finished an evaluation; constraints: :func:`constraints_of`)."""
     rec = trial.user_attrs.get(RECORD_ATTR)
-    return rec if rec is not None else trial.user_attrs   # studies written before 0.1.0 final
+    return rec if rec is not None else trial.user_attrs  # studies written before 0.1.0 final
 
 
 def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
@@ -50,8 +50,11 @@ def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
 
 def _rdb_backend(study: optuna.Study):
     backend = getattr(study._storage, "_backend", study._storage)
-    ok = (isinstance(backend, optuna.storages.RDBStorage)
-          and hasattr(backend, "_get_prepared_new_trial") and hasattr(backend, "_set_trial_attr_without_commit"))
+    ok = (
+        isinstance(backend, optuna.storages.RDBStorage)
+        and hasattr(backend, "_get_prepared_new_trial")
+        and hasattr(backend, "_set_trial_attr_without_commit")
+    )
     return backend if ok else None
 
 
@@ -73,7 +76,11 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
             study.add_trial(t)
             numbers.append(study.get_trials(deepcopy=False)[-1].number)
         return numbers
-    from optuna.distributions import check_distribution_compatibility, distribution_to_json, json_to_distribution
+    from optuna.distributions import (
+        check_distribution_compatibility,
+        distribution_to_json,
+        json_to_distribution,
+    )
     from optuna.storages._rdb import models
     from optuna.storages._rdb.storage import _create_scoped_session
     from sqlalchemy import func, insert
@@ -82,15 +89,37 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
     with _create_scoped_session(backend.scoped_session) as session:
         models.StudyModel.find_or_raise_by_id(sid, session, for_update=True)
         dists = trials[0].distributions
-        checked = (str(backend.engine.url), sid, tuple(sorted(dists.items(), key=lambda kv: kv[0])).__repr__())
-        for name, dist in ({} if checked in _CHECKED else dists).items():   # as _set_trial_param_without_commit
-            prev = (session.query(models.TrialParamModel).join(models.TrialModel)
-                    .filter(models.TrialModel.study_id == sid, models.TrialParamModel.param_name == name).first())
+        checked = (
+            str(backend.engine.url),
+            sid,
+            tuple(sorted(dists.items(), key=lambda kv: kv[0])).__repr__(),
+        )
+        for name, dist in (
+            {} if checked in _CHECKED else dists
+        ).items():  # as _set_trial_param_without_commit
+            prev = (
+                session.query(models.TrialParamModel)
+                .join(models.TrialModel)
+                .filter(models.TrialModel.study_id == sid, models.TrialParamModel.param_name == name)
+                .first()
+            )
             if prev is not None:
                 check_distribution_compatibility(json_to_distribution(prev.distribution_json), dist)
-        n0 = session.query(func.count(models.TrialModel.trial_id)).filter(models.TrialModel.study_id == sid).scalar()
-        rows = [models.TrialModel(number=n0 + i, study_id=sid, state=t.state, datetime_start=t.datetime_start,
-                                  datetime_complete=t.datetime_complete) for i, t in enumerate(trials)]
+        n0 = (
+            session.query(func.count(models.TrialModel.trial_id))
+            .filter(models.TrialModel.study_id == sid)
+            .scalar()
+        )
+        rows = [
+            models.TrialModel(
+                number=n0 + i,
+                study_id=sid,
+                state=t.state,
+                datetime_start=t.datetime_start,
+                datetime_complete=t.datetime_complete,
+            )
+            for i, t in enumerate(trials)
+        ]
         session.add_all(rows)
         session.flush()
         values, params, user, system = [], [], [], []
@@ -101,12 +130,26 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
                 values.append({"trial_id": tid, "objective": k, "value": stored, "value_type": vtype})
             for name, v in t.params.items():
                 dist = t.distributions[name]
-                params.append({"trial_id": tid, "param_name": name, "param_value": dist.to_internal_repr(v),
-                               "distribution_json": distribution_to_json(dist)})
-            user += [{"trial_id": tid, "key": k, "value_json": json.dumps(v)} for k, v in t.user_attrs.items()]
-            system += [{"trial_id": tid, "key": k, "value_json": json.dumps(v)} for k, v in t.system_attrs.items()]
-        for model, batch in ((models.TrialValueModel, values), (models.TrialParamModel, params),
-                             (models.TrialUserAttributeModel, user), (models.TrialSystemAttributeModel, system)):
+                params.append(
+                    {
+                        "trial_id": tid,
+                        "param_name": name,
+                        "param_value": dist.to_internal_repr(v),
+                        "distribution_json": distribution_to_json(dist),
+                    }
+                )
+            user += [
+                {"trial_id": tid, "key": k, "value_json": json.dumps(v)} for k, v in t.user_attrs.items()
+            ]
+            system += [
+                {"trial_id": tid, "key": k, "value_json": json.dumps(v)} for k, v in t.system_attrs.items()
+            ]
+        for model, batch in (
+            (models.TrialValueModel, values),
+            (models.TrialParamModel, params),
+            (models.TrialUserAttributeModel, user),
+            (models.TrialSystemAttributeModel, system),
+        ):
             if batch:
                 session.execute(insert(model), batch)
     if all(t.distributions == dists for t in trials):
@@ -135,8 +178,14 @@ def set_trial_attrs(study: optuna.Study, items: list[tuple[int, dict[str, Any], 
                 backend._set_trial_attr_without_commit(session, models.TrialSystemAttributeModel, tid, k, v)
 
 
-def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, origin: str,
-                  extra: list[dict] | None = None, evaluation=None) -> list[int]:
+def tell_external(
+    study: optuna.Study,
+    problem: TuningProblem,
+    X: np.ndarray,
+    origin: str,
+    extra: list[dict] | None = None,
+    evaluation=None,
+) -> list[int]:
     """Record externally found candidates (local refinements, SciPy) as COMPLETE trials,
     scored on the exact simulator (``evaluation`` if already computed for X)."""
     ev = evaluation if evaluation is not None else problem.evaluate(X)
@@ -144,10 +193,19 @@ def tell_external(study: optuna.Study, problem: TuningProblem, X: np.ndarray, or
     new = []
     for i in range(len(X)):
         params = problem.space.clip_params(X[i], dists)
-        attrs = {"objectives": [float(v) for v in ev.F[i]], "per_scenario": ev.per_scenario(i),
-                 "origin": origin, **(extra[i] if extra else {})}
-        new.append(optuna.trial.create_trial(
-            params=params, distributions=dists, values=[float(v) for v in ev.F[i]],
-            user_attrs={RECORD_ATTR: json.loads(json.dumps(attrs, default=float))},
-            system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]}))
+        attrs = {
+            "objectives": [float(v) for v in ev.F[i]],
+            "per_scenario": ev.per_scenario(i),
+            "origin": origin,
+            **(extra[i] if extra else {}),
+        }
+        new.append(
+            optuna.trial.create_trial(
+                params=params,
+                distributions=dists,
+                values=[float(v) for v in ev.F[i]],
+                user_attrs={RECORD_ATTR: json.loads(json.dumps(attrs, default=float))},
+                system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]},
+            )
+        )
     return with_retries(lambda: add_finished_trials(study, new), "store the trials")
