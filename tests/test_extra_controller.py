@@ -91,8 +91,8 @@ def test_registered_controller_simulates_like_its_law(pid):
 
 
 def test_registered_controller_runs_a_study_exports_and_checks(pid, tmp_path):
-    from ehfls_tune.rig.export import check_file, export
     from ehfls_tune.app.run import run_study
+    from ehfls_tune.rig.export import check_file, export
 
     doc = {
         "name": "pid_tiny",
