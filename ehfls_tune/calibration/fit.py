@@ -19,148 +19,32 @@ reported, and written to the plant file, at its nominal value.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import least_squares
 from scipy.stats import chi2
 
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
-from ..model.scenarios import DEFAULT_UNCERTAINTY
+from .estimates import (  # noqa: F401  (re-exported: the calibration API)
+    DEFAULT_PARAMETERS,
+    FD_STEP,
+    FORCE_OFFSET,
+    MAX_LOG_HALF_WIDTH,
+    MAX_OFFSET_HALF_WIDTH_N,
+    PARAMETERS,
+    STATE_SCALE,
+    Z95,
+    CalibrationError,
+    CalibrationParameter,
+    CalibrationResult,
+    apply_estimates,
+    nominal_value,
+    parse_parameter_names,
+)
 from .log import OUTPUT_CHANNELS, RigLog
 from .replay import replay
-
-Z95 = 1.959963984540054
-
-
-@dataclass(frozen=True)
-class CalibrationParameter:
-    """A parameter the calibration can estimate: SI unit, physical bounds, scaling."""
-
-    name: str
-    unit: str
-    low: float
-    high: float
-    log: bool = True
-    scale: float = 1.0  # linear parameters: fitted as value / scale
-    plant_field: bool = True  # a PlantParameters field (else a sensor parameter)
-
-
-#: The estimable parameters, by the toolkit's plant parameter names (PlantParameters fields)
-#: plus the force-sensor offset (measured force = F + offset).  Bounds: physically possible
-#: values for servo-hydraulic rigs, wide on purpose.
-PARAMETERS: dict[str, CalibrationParameter] = {
-    p.name: p
-    for p in (
-        CalibrationParameter("viscous_damping_Ns_per_m", "N*s/m", 1.0, 1e7),
-        CalibrationParameter("leakage_m3_per_s_Pa", "m^3/(s*Pa)", 1e-17, 1e-9),
-        CalibrationParameter("bulk_modulus_Pa", "Pa", 1e7, 1e11),
-        CalibrationParameter("moving_mass_kg", "kg", 0.1, 1e6),
-        CalibrationParameter("rated_flow_m3_per_s", "m^3/s", 1e-7, 1e-1),
-        CalibrationParameter("force_offset_N", "N", -1e5, 1e5, log=False, scale=100.0, plant_field=False),
-    )
-}
-FORCE_OFFSET = "force_offset_N"
-#: default: the four uncertain parameters of docs/model.md §2.4
-DEFAULT_PARAMETERS = tuple(DEFAULT_UNCERTAINTY)
-
-#: unidentifiable when the 95 % interval is wider than a factor 2 either way (log) …
-MAX_LOG_HALF_WIDTH = math.log(2.0)
-#: … or wider than ± this [N] (force offset)
-MAX_OFFSET_HALF_WIDTH_N = 1000.0
-#: initial-state nuisance scaling: F [N], ẋ_p [m/s], P_L [Pa]
-STATE_SCALE = np.array([100.0, 1e-3, 1e5])
-#: finite-difference step in the scaled coordinates (0.01 % for log-scaled parameters): the
-#: valve's √(P_s − sgn(u)·P_L) has a kink where P_L reaches the supply pressure, so much
-#: smaller steps see roughness instead of the slope
-FD_STEP = 1e-4
-
-
-class CalibrationError(ValueError):
-    """A calibration request that cannot be served (one line)."""
-
-
-def parse_parameter_names(text: str | None) -> tuple[str, ...]:
-    """``--params NAME,…`` → names (default: the four uncertain ones); unknown → error."""
-    if text is None:
-        return DEFAULT_PARAMETERS
-    names = tuple(n.strip() for n in text.split(",") if n.strip())
-    if not names:
-        raise CalibrationError(f"--params {text!r}: no parameter; allowed: {', '.join(PARAMETERS)}")
-    for n in names:
-        if n not in PARAMETERS:
-            raise CalibrationError(f"--params: unknown parameter {n!r}; allowed: {', '.join(PARAMETERS)}")
-    if len(set(names)) != len(names):
-        raise CalibrationError(f"--params {text!r}: a parameter is listed twice")
-    return names
-
-
-def nominal_value(nominal: PlantParameters, name: str) -> float:
-    return 0.0 if name == FORCE_OFFSET else float(getattr(nominal, name))
-
-
-def apply_estimates(nominal: PlantParameters, values: dict[str, float]) -> PlantParameters:
-    """The nominal plant with the estimated plant parameters substituted (the sensor
-    offset is not a plant parameter and is left out)."""
-    return dataclasses.replace(
-        nominal, **{k: float(v) for k, v in values.items() if PARAMETERS[k].plant_field}
-    )
-
-
-@dataclass
-class CalibrationResult:
-    """Estimates, intervals and fit quality of one calibration."""
-
-    names: tuple[str, ...]
-    estimates: dict[str, float]
-    ci95: dict[str, list[float] | None]
-    std_scaled: dict[str, float]  # σ of log(value) or of value/scale
-    correlation: dict[str, dict[str, float]]
-    unidentifiable: list[str]
-    fit_percent: dict[str, float]
-    residual_std: dict[str, float]
-    initial_state: dict[str, float]
-    plant: PlantParameters
-    force_offset_N: float
-    channels: tuple[str, ...]
-    simulated: dict[str, np.ndarray]  # fitted model's channels (offset included)
-    disturbance_source: str
-    n_starts: int
-    cost: float
-    wall_s: float
-    nominal: PlantParameters = PAPER_PARAMETERS
-    validation: dict | None = None
-    method: str = "simulation-error least squares (scipy trf), log-scaled, finite-difference Jacobian"
-    n_sub: int = 10
-    starts: list[dict] = field(default_factory=list)
-
-    def to_json(self) -> dict:
-        out = {
-            "estimates": self.estimates,
-            "ci95": self.ci95,
-            "correlation": self.correlation,
-            "unidentifiable": self.unidentifiable,
-            "fit_percent": self.fit_percent,
-            "parameters": list(self.names),
-            "units": {n: PARAMETERS[n].unit for n in self.names},
-            "nominal": {n: nominal_value(self.nominal, n) for n in self.names},
-            "std_log": {n: v for n, v in self.std_scaled.items() if PARAMETERS[n].log},
-            "channels": list(self.channels),
-            "residual_std": self.residual_std,
-            "initial_state": self.initial_state,
-            "disturbance_input": self.disturbance_source,
-            "method": self.method,
-            "n_sub": self.n_sub,
-            "n_starts": self.n_starts,
-            "cost": self.cost,
-            "wall_s": self.wall_s,
-        }
-        if self.validation is not None:
-            out["validation"] = self.validation
-        return out
 
 
 class _Problem:
