@@ -8,7 +8,7 @@ import sys
 
 import click
 
-from ..control import GainError, get_controller
+from ..control import CONTROLLERS, GainError, get_controller
 from ..model.scenarios import ScenarioError
 
 
@@ -105,3 +105,7 @@ def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -
         kind = "integers" if integer else "values"
         raise UserError(f"{flag} {text!r} is out of range; allowed: {kind} {lo:g}..{hi:g}")
     return value
+
+
+#: the ``--controller`` help: the registered controllers (built in: pi, abc, rasmc)
+CONTROLLER_NAMES = ", ".join(CONTROLLERS)

@@ -11,7 +11,7 @@ import click
 from ..control import GainError, get_controller
 from ..model.scenarios import ScenarioError
 from ..safe_io import check_writable_target
-from .cli_support import UserError, _parse_assignments, _parse_gains
+from .cli_support import CONTROLLER_NAMES, UserError, _parse_assignments, _parse_gains
 
 
 @click.command()
@@ -44,7 +44,7 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
 
 @click.command()
 @click.argument("gain_file", required=False, metavar="[FILE.yaml]")
-@click.option("--controller", default=None, help="pi, abc or rasmc (without FILE)")
+@click.option("--controller", default=None, help=f"{CONTROLLER_NAMES} (without FILE)")
 @click.option("--preset", default=None, help="gain preset, e.g. 'paper'")
 @click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE")
 @click.option("--option", "option_items", multiple=True, metavar="NAME=VALUE")
@@ -165,7 +165,7 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
 
 
 @click.command()
-@click.option("--controller", required=True, help="pi, abc or rasmc")
+@click.option("--controller", required=True, help=CONTROLLER_NAMES)
 @click.option(
     "--option",
     "option_items",

@@ -12,11 +12,11 @@ from ..control import GainError, get_controller
 from ..model.scenarios import DISTURBANCES, SENSORS, Scenario, ScenarioError
 from ..rig.gainfile import GainFileError, load_gain_file
 from ..safe_io import check_writable_target
-from .cli_support import UserError, _announce, _number, _parse_assignments, _parse_gains
+from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse_assignments, _parse_gains
 
 
 @click.command()
-@click.option("--controller", required=False, help="pi, abc or rasmc")
+@click.option("--controller", required=False, help=CONTROLLER_NAMES)
 @click.option("--preset", default=None, help="gain preset, e.g. 'paper'")
 @click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE", help="override one gain")
 @click.option("--gains", "gains_file", default=None, metavar="FILE.yaml", help="exported gain file")
@@ -183,7 +183,7 @@ def simulate(
 
 
 @click.command("gains")
-@click.option("--controller", default=None, help="pi, abc or rasmc (default: all)")
+@click.option("--controller", default=None, help=f"{CONTROLLER_NAMES} (default: all)")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON list of gain records")
 def gains_cmd(controller, as_json):
     """List every gain: unit, meaning, search bounds, scale, paper value, what 0 means."""

@@ -5,8 +5,6 @@ share.  Writing the results folder is ``app/results_writer.py``.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import optuna
 import pandas as pd
@@ -77,9 +75,3 @@ def best_trial_number(df: pd.DataFrame, objective_names: list[str]) -> int | Non
         return int(feas.number.iloc[int(np.argmin(F[:, 0]))])
     front = feas[pareto_mask(F)]
     return int(front.number.iloc[knee_index(front[objective_names].to_numpy(float))])
-
-
-def resolve_base_dir(recorded: str, results_dir: Path) -> Path:
-    """The study file's folder from study.json (relative to the results folder, or absolute)."""
-    p = Path(recorded)
-    return p if p.is_absolute() else (Path(results_dir) / p).resolve()
