@@ -1,20 +1,16 @@
 """What a calibration estimates and what it returns: the parameter table (names, units,
-physical bounds), the limits that make a parameter *unidentifiable*, and the result
-with its intervals (docs/calibration.md).  The fit itself is :mod:`.fit`.
+physical bounds) and the result with its intervals (docs/calibration.md).  The fit itself is :mod:`.fit`.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
-
-Z95 = 1.959963984540054
 
 
 @dataclass(frozen=True)
@@ -47,17 +43,6 @@ PARAMETERS: dict[str, CalibrationParameter] = {
 FORCE_OFFSET = "force_offset_N"
 #: default: the four uncertain parameters of docs/model.md §2.4
 DEFAULT_PARAMETERS = tuple(DEFAULT_UNCERTAINTY)
-
-#: unidentifiable when the 95 % interval is wider than a factor 2 either way (log) …
-MAX_LOG_HALF_WIDTH = math.log(2.0)
-#: … or wider than ± this [N] (force offset)
-MAX_OFFSET_HALF_WIDTH_N = 1000.0
-#: initial-state nuisance scaling: F [N], ẋ_p [m/s], P_L [Pa]
-STATE_SCALE = np.array([100.0, 1e-3, 1e5])
-#: finite-difference step in the scaled coordinates (0.01 % for log-scaled parameters): the
-#: valve's √(P_s − sgn(u)·P_L) has a kink where P_L reaches the supply pressure, so much
-#: smaller steps see roughness instead of the slope
-FD_STEP = 1e-4
 
 
 class CalibrationError(ValueError):

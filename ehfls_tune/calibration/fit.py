@@ -29,13 +29,8 @@ from scipy.stats import chi2
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from .estimates import (  # noqa: F401  (re-exported: the calibration API)
     DEFAULT_PARAMETERS,
-    FD_STEP,
     FORCE_OFFSET,
-    MAX_LOG_HALF_WIDTH,
-    MAX_OFFSET_HALF_WIDTH_N,
     PARAMETERS,
-    STATE_SCALE,
-    Z95,
     CalibrationError,
     CalibrationParameter,
     CalibrationResult,
@@ -45,6 +40,18 @@ from .estimates import (  # noqa: F401  (re-exported: the calibration API)
 )
 from .log import OUTPUT_CHANNELS, RigLog
 from .replay import replay
+
+Z95 = 1.959963984540054
+#: unidentifiable when the 95 % interval is wider than a factor 2 either way (log) …
+MAX_LOG_HALF_WIDTH = math.log(2.0)
+#: … or wider than ± this [N] (force offset)
+MAX_OFFSET_HALF_WIDTH_N = 1000.0
+#: initial-state nuisance scaling: F [N], ẋ_p [m/s], P_L [Pa]
+STATE_SCALE = np.array([100.0, 1e-3, 1e5])
+#: finite-difference step in the scaled coordinates (0.01 % for log-scaled parameters): the
+#: valve's √(P_s − sgn(u)·P_L) has a kink where P_L reaches the supply pressure, so much
+#: smaller steps see roughness instead of the slope
+FD_STEP = 1e-4
 
 
 class _Problem:
