@@ -17,7 +17,7 @@ from conftest import STABLE_GAINS
 from ehfls_tune.cli import main
 from ehfls_tune.codegen import generate_code, law_hash, write_code
 from ehfls_tune.codegen.loop import build_library
-from ehfls_tune.codegen.source import law_functions, law_source
+from ehfls_tune.codegen.source import law_algorithm, law_source
 from ehfls_tune.codegen.verify import CodeStampError, compare_code
 from ehfls_tune.control import get_controller
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
@@ -96,13 +96,16 @@ def test_source_is_straight_line_without_allocation(variant):
     assert f"Law source hash: {law_hash(variant[0])}" in code.source
 
 
-def test_law_hash_covers_the_executed_functions_only():
-    names = {f.__name__ for f in law_functions("rasmc")}
-    assert {"rasmc_law", "rasmc_surface", "switch", "sgn", "flow_to_voltage", "sqrt_floor", "clip"} <= names
-    assert not names & {"rk4_substep", "plant_rhs", "valve_flow", "abc_law", "pi_law"}
-    abc = {f.__name__ for f in law_functions("abc")}
-    assert {"abc_virtual_controls", "jet_lin", "jet_mul", "jet_shift", "absval"} <= abc
-    assert {f.__name__ for f in law_functions("pi")} == {"pi_law", "clip"}
+def test_law_hash_covers_the_executed_algorithm_only():
+    """The hashed algorithm is the step the rig runs: the saturation for every law (fmin/fmax),
+    the valve inversion of eq. 67 (sqrt) only for flow laws, the relays' sign, ABC's |z|
+    robust terms; nothing of the plant (its RK4 is not part of the step)."""
+    algo = {c: law_algorithm(c) for c in ("pi", "abc", "rasmc")}
+    assert all("fmin(" in a and "fmax(" in a for a in algo.values())
+    assert "sqrt(" in algo["abc"] and "sqrt(" in algo["rasmc"] and "sqrt(" not in algo["pi"]
+    assert "? -1.0" in algo["rasmc"] and "? -1.0" in algo["abc"] and "? -1.0" not in algo["pi"]
+    assert "fabs(" in algo["abc"] and "fabs(" not in algo["rasmc"]
+    assert len(algo["pi"].splitlines()) < len(algo["rasmc"].splitlines()) < len(algo["abc"].splitlines())
     src = law_source("abc")
     assert "numeric options: {'delta': 1.0}" in src and "theta2_hat" in src
     assert "options: scaling=paper" in src and "options: scaling=scaled" in src  # every option set
@@ -124,7 +127,6 @@ def _pi_clone(name, law):
 def test_law_hash_follows_the_arithmetic_not_the_source_text():
     """The same arithmetic written differently (other names, layout, comments, module) traces
     to the same algorithm; one reordered sum gives another one."""
-    from ehfls_tune.codegen.source import law_algorithm
     from ehfls_tune.control import unregister
     from ehfls_tune.model.ops import model_function
 

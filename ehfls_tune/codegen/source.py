@@ -14,65 +14,10 @@ from __future__ import annotations
 
 import hashlib
 import itertools
-import types
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 
-from ..control import CONTROLLERS, get_controller
-from ..model import ops, plant
-from ..model.symbolic import _names  # the global names a function's code reads (as complex_step.py)
+from ..control import get_controller
 from .interface import interface_description
-
-
-class _LawFunctions(Mapping):
-    """Controller name → its law (the uniform adapter) for every registered controller."""
-
-    def __getitem__(self, name: str):
-        return get_controller(name).law
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(CONTROLLERS)
-
-    def __len__(self) -> int:
-        return len(CONTROLLERS)
-
-
-#: the law function of each controller (``Controller.law``)
-LAW_FUNCTIONS: Mapping = _LawFunctions()
-
-
-def step_functions(controller) -> tuple:
-    """Registered functions a controller's step calls besides its law: the valve inversion
-    (flow controllers) and the saturation."""
-    return (plant.flow_to_voltage, ops.clip) if controller.inverts_valve else (ops.clip,)
-
-
-def _py(func) -> types.FunctionType:
-    return getattr(func, "py_func", func)
-
-
-def _callees(f: types.FunctionType, registered: set[int]) -> list[types.FunctionType]:
-    out = []
-    for n in sorted(_names(f.__code__)):
-        g = _py(f.__globals__.get(n))
-        if isinstance(g, types.FunctionType) and id(g) in registered:
-            out.append(g)
-    return out
-
-
-def law_functions(controller: str) -> list[types.FunctionType]:
-    """Every registered model function the controller's step executes, callers first
-    (the law adapter itself is part of the dispatch, :func:`law_source`)."""
-    registered = {id(f) for f in ops.MODEL_FUNCTIONS.values()}
-    spec = get_controller(controller)
-    todo = _callees(_py(spec.law), registered) + [_py(f) for f in step_functions(spec)]
-    seen: list[types.FunctionType] = []
-    while todo:
-        f = todo.pop(0)
-        if f in seen:
-            continue
-        seen.append(f)
-        todo += [g for g in _callees(f, registered) if g not in seen]
-    return seen
 
 
 def law_algorithm(controller: str, options: Mapping[str, str] | None = None) -> str:
