@@ -5,8 +5,8 @@ a :class:`CController` (ctypes mirrors of the generated structs).  :func:`run_cl
 closes the loop of one scenario instance with it: the engine's own measurement model
 (noise, 16-bit force ADC) samples the plant at t_k, the C step computes the command,
 saturation and the optional one-sample computation delay apply it, and ``n_sub`` RK4
-substeps of :func:`ehfls_tune.model.plant.rk4_substep` advance plant and disturbance
-actuator — sample for sample what the engine does, so its traces can be compared with
+substeps advance plant and disturbance actuator — the initial state, delay and substeps are
+the engine's own pieces (:mod:`ehfls_tune.sim.sample`), sample for sample what the engine does, so its traces can be compared with
 the simulator's (tests/test_codegen_loop.py).  :func:`replay_measurements` is the open-loop
 variant: the C step fed with the measurements of a simulator run.
 """
@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model.parameters import DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX, PlantParameters
-from ..model.plant import rk4_substep
+from ..model.parameters import TH1, TH3, PlantParameters
 from ..model.scenarios import Instances
 from ..safe_io import atomic_write_text
 from ..sim import engine
+from ..sim.sample import computation_delay, initial_plant_state, plant_substeps
 from . import interface as itf
 from .generate import GeneratedCode, generate_code
 
@@ -204,7 +204,7 @@ def run_closed_loop(
     W = _work_block(inst, i)
     g, m = ctrl.gains(gains), ctrl.model(nominal)
     f0 = ref[0, 0]
-    x = [f0, 0.0, f0 / p[TH1] * p[TH3], 0.0, 0.0]
+    x = list(initial_plant_state(f0, p[TH1], p[TH3]))
     mem = ctrl.init(m)
     delayed = inst.delay[i] == 1
     pending = 0.0
@@ -222,31 +222,10 @@ def run_closed_loop(
             break
         out.valve_command[k] = r.valve_command
         u = r.valve
-        if delayed:
-            u, pending = pending, u
+        u, pending = computation_delay(u, pending, delayed)
         out.valve[k] = u
         out.memory_next[k] = mem = r.memory
-        for _ in range(n_sub):
-            x = list(
-                rk4_substep(
-                    *x,
-                    u,
-                    xcs[k],
-                    dt,
-                    p[KF],
-                    p[TH1],
-                    p[TH2],
-                    p[TH3],
-                    p[TH4],
-                    p[TH5],
-                    p[TH6],
-                    p[QR],
-                    p[UMAX],
-                    p[PS],
-                    p[DPR],
-                    p[OMEGA_D],
-                )
-            )
+        x = list(plant_substeps(*x, u, xcs[k], n_sub, dt, p))
     return out
 
 
