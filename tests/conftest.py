@@ -27,6 +27,28 @@ STABLE_GAINS = {
 }
 
 
+#: gain sets with every memory coupling active (adaptation on, boundary layer, F1/F2):
+#: the certificate tests' linearisation cases
+ACTIVE_GAINS = {
+    "pi": dict(kp=1e-5, ki=1e-5),
+    "abc": dict(
+        k1=300.0, k2=300.0, k3=300.0, gamma2=1e-12, gamma4=1e-2, gamma5=1e-18, F1=10.0, F2=10.0, F3=0.0
+    ),
+    "rasmc": dict(
+        h=10.0,
+        beta=1e3,
+        phi=1e5,
+        c1=300.0,
+        c2=300.0,
+        k1_bar=9e4,
+        k2_bar=300.0,
+        eps1=1e-12,
+        eps2=1e-19,
+        eps3=1e-3,
+    ),
+}
+
+
 @pytest.fixture
 def stable_gains():
     return {k: dict(v) for k, v in STABLE_GAINS.items()}

@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import ACTIVE_GAINS as ACTIVE
+from conftest import STABLE_GAINS as CERTIFIED
 
 from ehfls_tune.control import get_controller
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
@@ -22,32 +24,6 @@ _spec = importlib.util.spec_from_file_location("bench_certificate", ROOT / "benc
 bench = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(bench)
 
-#: every memory coupling active (as tests/test_sampled_data.py) and certified examples
-ACTIVE = {
-    "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(
-        k1=300.0, k2=300.0, k3=300.0, gamma2=1e-12, gamma4=1e-2, gamma5=1e-18, F1=10.0, F2=10.0, F3=0.0
-    ),
-    "rasmc": dict(
-        h=10.0,
-        beta=1e3,
-        phi=1e5,
-        c1=300.0,
-        c2=300.0,
-        k1_bar=9e4,
-        k2_bar=300.0,
-        eps1=1e-12,
-        eps2=1e-19,
-        eps3=1e-3,
-    ),
-}
-CERTIFIED = {
-    "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0, F1=0.0, F2=0.0, F3=0.0),
-    "rasmc": dict(
-        h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0, eps1=0.0, eps2=0.0, eps3=0.0
-    ),
-}
 CORNER = PAPER_PARAMETERS.scaled(
     viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0, bulk_modulus_Pa=0.7, moving_mass_kg=1.1
 )

@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 import pytest
+from conftest import ACTIVE_GAINS as ACTIVE
+from conftest import STABLE_GAINS as CERTIFIED
 
 from ehfls_tune.control import get_controller, laws
 from ehfls_tune.model import plant as plant_eqs
@@ -19,34 +21,6 @@ from ehfls_tune.stability import sampled_data as sd
 from ehfls_tune.stability.check import check_gains
 from ehfls_tune.stability.q_matrix import positive_definite_sylvester, q_margin
 
-#: certified examples (docs/model.md §3 gain names).  The PI example of the issue
-#: (kp=1e-4, ki=1e-5) is NOT certified — see test_issue_pi_example_is_a_50hz_limit_cycle.
-CERTIFIED = {
-    "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(k1=300.0, k2=300.0, k3=300.0, gamma2=0.0, gamma4=0.0, gamma5=0.0, F1=0.0, F2=0.0, F3=0.0),
-    "rasmc": dict(
-        h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0, eps1=0.0, eps2=0.0, eps3=0.0
-    ),
-}
-#: gain sets with every memory coupling active (adaptation on, boundary layer, F1/F2)
-ACTIVE = {
-    "pi": dict(kp=1e-5, ki=1e-5),
-    "abc": dict(
-        k1=300.0, k2=300.0, k3=300.0, gamma2=1e-12, gamma4=1e-2, gamma5=1e-18, F1=10.0, F2=10.0, F3=0.0
-    ),
-    "rasmc": dict(
-        h=10.0,
-        beta=1e3,
-        phi=1e5,
-        c1=300.0,
-        c2=300.0,
-        k1_bar=9e4,
-        k2_bar=300.0,
-        eps1=1e-12,
-        eps2=1e-19,
-        eps3=1e-3,
-    ),
-}
 CORNER = PAPER_PARAMETERS.scaled(
     viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0, bulk_modulus_Pa=0.7, moving_mass_kg=1.1
 )
