@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ..control import ControllerSpec
+from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario
 from .certificate import (
@@ -27,7 +27,7 @@ from .certificate import (
     sampled_data_certificate,
 )
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, state_scales
-from .sample_map import N_PLANT, PLANT_NAMES, _spec
+from .sample_map import N_PLANT, PLANT_NAMES
 
 __all__ = ["certificate_points", "sampled_data_certificates", "certificate_constraint"]
 
@@ -62,7 +62,7 @@ def certificate_points(
 
     if isinstance(gains, Mapping):
         gains = [gains]
-    spec = _spec(controller)
+    spec = get_controller(controller)
     if int(n_sub) < 1:
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
     if not gains:
@@ -137,7 +137,7 @@ def sampled_data_certificates(
     taken per point."""
     if isinstance(gains, Mapping):
         gains = [gains]
-    spec = _spec(controller)
+    spec = get_controller(controller)
     pts = certificate_points(spec, gains, options, nominal, tol=tol, **kwargs)
     vertices = pts["vertices"]
     names = PLANT_NAMES + spec.memory_names

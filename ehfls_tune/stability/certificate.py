@@ -31,14 +31,14 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from ..control import ControllerSpec
+from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario, reference_signal, sample_times
 from .batch_map import A_LIMIT, jacobian_in_range
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, linearise, state_scales
 from .lyapunov import _balance, _solve_common_lyapunov
 from .minimal import MinimalPart, minimal_part
-from .sample_map import N_PLANT, _spec, one_sample_map
+from .sample_map import N_PLANT, one_sample_map
 
 __all__ = [
     "operating_forces_of",
@@ -215,7 +215,7 @@ GAIN_RANGE_FACTOR = 1e12
 def gains_beyond_numeric_range(controller: str | ControllerSpec, gains: Mapping[str, float]) -> str:
     """'' or the reason why a gain set is not certifiable on numerical grounds (a gain
     above ``GAIN_RANGE_FACTOR`` × its default search bound)."""
-    spec = _spec(controller)
+    spec = get_controller(controller)
     for gs in spec.gains:
         v = float(gains.get(gs.name, 0.0) or 0.0)
         if v > GAIN_RANGE_FACTOR * gs.high:
@@ -230,7 +230,7 @@ def _certificate_setup(
     controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants
 ):
     """(spec, resolved gains, operating forces, (label, plant) list, state scales)."""
-    spec = _spec(controller)
+    spec = get_controller(controller)
     full = spec.resolve(None, gains)
     forces = (
         tuple(float(f) for f in operating_forces)

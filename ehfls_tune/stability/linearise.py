@@ -35,12 +35,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..control import ControllerSpec
+from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, UMAX, PlantParameters
 from .batch import initial_guess
 from .batch_map import jacobian_in_range
 from .minimal import _controllable_memory, _unobservable_memory
-from .sample_map import N_PLANT, OneSampleMap, _jacobian_fn, _resolved, _spec
+from .sample_map import N_PLANT, OneSampleMap, _jacobian_fn, _resolved
 
 __all__ = ["Linearisation", "linearise", "linearisation_gains", "state_scales", "MAX_NEWTON"]
 
@@ -53,7 +53,7 @@ def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, fl
     """Gains with the controller's relay terms dropped (``Controller.relays``; module
     docstring): e.g. RASMC β = 0 when φ = 0, ABC F3 = 0.  They change neither A nor (away
     from the switching surface) the map."""
-    spec = _spec(controller)
+    spec = get_controller(controller)
     return spec.without_relays(_resolved(spec, gains))
 
 
@@ -69,7 +69,7 @@ def state_scales(
     states: the controller's ``memory_scales`` (PI Σe: u_max/K_I; ABC θ̂i: their nominal
     values; RASMC Υ̂i: κ0·Q_r/|κi|, a full-scale valve flow in σ' units).
     """
-    spec = _spec(controller)
+    spec = get_controller(controller)
     g = _resolved(spec, gains)
     ap = nominal.piston_area_m2
     s = [force_scale_N, nominal.rated_flow_m3_per_s / ap, force_scale_N / ap]
@@ -128,7 +128,7 @@ def linearise(
     ``m`` should be built with :func:`linearisation_gains` (relays dropped); the valve
     command is evaluated with ``m``'s gains.  ``scale`` defaults to :func:`state_scales`.
     """
-    spec = _spec(m.controller)
+    spec = get_controller(m.controller)
     if scale is None:
         ng = len(spec.gains)
         scale = state_scales(

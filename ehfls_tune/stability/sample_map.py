@@ -9,7 +9,7 @@ checks that the map reproduces the engine's traces sample by sample.
 The closed-loop state is ξ = (F [N], ẋ_p [m/s], P_L [Pa], controller memory) with
 memory = Σe [N] (PI), (θ̂2, θ̂4, θ̂5) (ABC) or (Υ̂1, Υ̂2, Υ̂3) (RASMC).
 :func:`one_sample_map` returns ξ_k ↦ ξ_{k+1} built from the *compiled* equation
-functions (the engine's), so it is the real map.  The same code (:func:`_sample`) is
+functions (the engine's), so it is the real map.  The same code (:func:`~ehfls_tune.sim.sample.closed_loop_sample`) is
 re-run with the :func:`ehfls_tune.model.symbolic.symbolic` versions of those functions on
 CasADi symbols to obtain the Jacobian A = ∂ξ_{k+1}/∂ξ_k by algorithmic differentiation —
 an independent method from the finite differences the tests compare it with.
@@ -59,21 +59,6 @@ def _numba(func):
     return func
 
 
-def _sample(
-    controller, bind: Callable, xi, ref, g, nom, true, n_sub: int, dist=(0.0, 0.0, 0.0), numeric: bool = True
-):
-    """One engine sample (ideal sensors, no delay) on backend ``bind``
-    (:func:`ehfls_tune.sim.sample.closed_loop_sample`): measure → law → flow_to_voltage →
-    (non-finite command → 0) → clip → ``n_sub`` RK4 substeps with u and x_c held.
-    Returns (ξ_{k+1} as a tuple, u_cmd).
-    """
-    return closed_loop_sample(controller, bind, xi, ref, g, nom, true, n_sub, dist, numeric)
-
-
-def _spec(controller: str | ControllerSpec) -> ControllerSpec:
-    return get_controller(controller) if isinstance(controller, str) else controller
-
-
 def _resolved(spec: ControllerSpec, gains: Mapping[str, float]) -> Mapping[str, float]:
     """``gains`` if already a resolved dict of this spec (its names in order, finite floats
     ≥ 0), else ``spec.resolve`` (validation) — batches resolve each gain set once."""
@@ -110,11 +95,11 @@ class OneSampleMap:
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        return PLANT_NAMES + _spec(self.controller).memory_names
+        return PLANT_NAMES + get_controller(self.controller).memory_names
 
     @property
     def n_states(self) -> int:
-        return N_PLANT + _spec(self.controller).n_memory
+        return N_PLANT + get_controller(self.controller).n_memory
 
     def step(
         self,
@@ -134,8 +119,8 @@ class OneSampleMap:
                 f"state has {len(xi)} entries; {self.controller} needs "
                 f"{self.n_states}: {', '.join(self.state_names)}"
             )
-        out, ucmd = _sample(
-            _spec(self.controller),
+        out, ucmd = closed_loop_sample(
+            get_controller(self.controller),
             _numba,
             xi,
             (float(fr), float(dfr), float(ddfr), float(dddfr)),
@@ -183,7 +168,7 @@ def one_sample_map(
     plant : the true plant; nominal : the controller's parameters.
     n_sub : RK4 substeps per sample (the engine's default 10).
     """
-    spec = _spec(controller)
+    spec = get_controller(controller)
     gvec = spec.vector(spec.resolve(None, gains), options)
     if int(n_sub) < 1:
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
@@ -200,7 +185,7 @@ def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: i
 
     from ..model.symbolic import symbolic
 
-    spec = _spec(controller)
+    spec = get_controller(controller)
     n = N_PLANT + spec.n_memory
     xi = ca.SX.sym("xi", n)
     ref = ca.SX.sym("ref", 4)
@@ -208,7 +193,7 @@ def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: i
     nom = ca.SX.sym("nom", N_PARAMS)
     true = ca.SX.sym("true", N_PARAMS)
     g = [gs[i] for i in range(n_gains)] + list(tail)
-    out, ucmd = _sample(
+    out, ucmd = closed_loop_sample(
         spec,
         symbolic,
         [xi[i] for i in range(n)],
@@ -230,7 +215,7 @@ def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: i
 
 
 def _jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
-    spec = _spec(m.controller)
+    spec = get_controller(m.controller)
     ng = len(spec.gains)
     fn = _casadi_map(m.controller, ng, tuple(m.gains[ng:]), m.n_sub)
     g = np.asarray(m.gains[:ng])

@@ -45,8 +45,6 @@ from .sample_map import (  # noqa: F401
     _casadi_map,
     _jacobian_fn,
     _resolved,
-    _sample,
-    _spec,
     one_sample_map,
 )
 
