@@ -174,13 +174,14 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
     help="controller option, e.g. scaling=paper (ABC)",
 )
 @click.option("-o", "--output", "out_dir", required=True, metavar="DIR", help="folder for the .h and .c")
-def codegen(controller, option_items, out_dir):
+@click.option("--force", is_flag=True, help="replace .h/.c that an earlier codegen wrote there")
+def codegen(controller, option_items, out_dir, force):
     """Write the controller law as C99 (ehfls_NAME.h, ehfls_NAME.c) for the rig's real-time loop."""
     from ..codegen import CodegenError, write_code
     from ..safe_io import OutputError
 
     try:
-        code, paths = write_code(controller, _parse_assignments(option_items, "option"), out_dir)
+        code, paths = write_code(controller, _parse_assignments(option_items, "option"), out_dir, force=force)
     except (GainError, CodegenError, OutputError) as exc:
         raise UserError(str(exc)) from None
     opts = ", ".join(f"{k}={v}" for k, v in code.options.items())

@@ -11,7 +11,6 @@ import click
 from ..control import GainError, get_controller
 from ..model.scenarios import DISTURBANCES, SENSORS, Scenario, ScenarioError
 from ..rig.gainfile import GainFileError, load_gain_file
-from ..safe_io import check_writable_target
 from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse_assignments, _parse_gains
 
 
@@ -36,7 +35,9 @@ from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse
 @click.option("--n-sub", "n_sub", default="10", help="RK4 substeps per 1 ms sample")
 @click.option("--seed", default="0", help="seed of the scenario's random parts")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
-@click.option("--plot", default=None, metavar="FILE.png", help="draw force, error and valve voltage")
+@click.option(
+    "--plot", default=None, metavar="FILE.png", help="draw force, error and valve voltage (.png, .pdf, .svg)"
+)
 @click.option("--trace", default=None, metavar="FILE.csv", help="write the time traces (a valid rig log)")
 @click.option(
     "--plant",
@@ -45,6 +46,7 @@ from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse
     metavar="PLANT.yaml",
     help="simulated plant from a plant file (calibrate --plant-out)",
 )
+@click.option("--force", is_flag=True, help="replace an earlier --trace / --plot of ehfls_tune")
 def simulate(
     controller,
     preset,
@@ -63,6 +65,7 @@ def simulate(
     plot,
     trace,
     plant_file,
+    force,
 ):
     """Simulate one controller on one scenario and print its metrics.
 
@@ -73,15 +76,39 @@ def simulate(
     from ..calibration.plantfile import PlantFileError, load_plant_file
     from ..model.parameters import PAPER_PARAMETERS
     from ..model.scenarios import build_instances
+    from ..safe_io import FIGURE_FORMATS, TEXT_MARKERS, OutputError, guard_output, is_own_figure, own_text
     from ..sim.simulate import simulate as run_simulation
 
-    if trace:
-        check_writable_target(trace, "trace")
-    if plot:
-        from ..report.figures import figure_format
-
-        check_writable_target(plot, "figure")
-        figure_format(plot)
+    inputs = [
+        ("the --gains file", gains_file),
+        ("the --plant file", plant_file),
+        ("the --reference-file", reference_file),
+        ("the --disturbance-file", disturbance_file),
+    ]
+    try:  # the output rule (safe_io.guard_output), checked before simulating
+        if trace:
+            guard_output(
+                trace,
+                "--trace",
+                own=own_text("trace"),
+                what="trace",
+                force=force,
+                inputs=inputs,
+                extensions=("csv",),
+            )
+        if plot:
+            guard_output(
+                plot,
+                "--plot",
+                own=is_own_figure,
+                what="figure",
+                force=force,
+                inputs=inputs + [("--trace", trace)],
+                extensions=tuple(FIGURE_FORMATS),
+            )
+    except OutputError as exc:
+        raise UserError(str(exc)) from None
+    preamble = f"{TEXT_MARKERS['trace'][0]} (ehfls-tune simulate --trace; a rig log: docs/calibration.md)\n"
     loaded = None
     try:
         options = _parse_assignments(option_items, "option")
@@ -123,7 +150,14 @@ def simulate(
             from ..sim.simulate import simulate_to_csv
 
             result = simulate_to_csv(
-                trace, spec, gains, instances, on_size=_announce(trace), table=log_table, **kwargs
+                trace,
+                spec,
+                gains,
+                instances,
+                on_size=_announce(trace),
+                table=log_table,
+                preamble=preamble,
+                **kwargs,
             )
         else:
             result = run_simulation(spec, gains, instances, traces=bool(plot or trace), **kwargs)
@@ -134,7 +168,7 @@ def simulate(
     diverged = f"DIVERGED at t = {summary['diverged_at_s']:.3f} s" if summary["diverged"] else ""
     if trace and plot:
         _announce(trace)(result.trace_csv_size(table=log_table))
-        result.write_trace_csv(trace, table=log_table)
+        result.write_trace_csv(trace, table=log_table, preamble=preamble)
     if plot:
         from ..report.figures import plot_traces
 
@@ -210,7 +244,8 @@ def gains_cmd(controller, as_json):
 @click.option("--plant-out", default=None, metavar="PLANT.yaml", help="write the identified plant file")
 @click.option("--plot", default=None, metavar="FIG.png", help="measured vs simulated channels and residuals")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
-def calibrate(log_file, params, validate_file, plant_out, plot, as_json):
+@click.option("--force", is_flag=True, help="replace an earlier --plant-out / --plot of ehfls_tune")
+def calibrate(log_file, params, validate_file, plant_out, plot, as_json, force):
     """Estimate plant parameters from a rig log (replay of the logged valve input)."""
     from ..calibration.fit import CalibrationError
     from ..calibration.log import LogError
@@ -218,7 +253,7 @@ def calibrate(log_file, params, validate_file, plant_out, plot, as_json):
     from ..safe_io import OutputError
 
     try:
-        result, log = run_calibration(log_file, params, validate_file, plant_out, plot)
+        result, log = run_calibration(log_file, params, validate_file, plant_out, plot, force=force)
     except (LogError, CalibrationError, OutputError) as exc:
         raise UserError(str(exc)) from None
     if as_json:

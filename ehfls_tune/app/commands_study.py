@@ -10,7 +10,6 @@ import click
 
 from ..control import GainError
 from ..model.scenarios import ScenarioError
-from ..safe_io import check_writable_target
 from .cli_support import UserError, _abandoned, _study_errors
 
 
@@ -137,7 +136,8 @@ def show(results_folder, top):
     metavar="FILE.yaml",
     help="gain file exported from the study: its checksum goes into the report (repeatable)",
 )
-def report(results_folder, output, gain_files):
+@click.option("--force", is_flag=True, help="replace an earlier report of ehfls_tune")
+def report(results_folder, output, gain_files, force):
     """One self-contained HTML report of a study (for a rig change request)."""
     from ..rig.export import ExportError
     from .html_report import write_report
@@ -150,10 +150,8 @@ def report(results_folder, output, gain_files):
     missing = [g for g in gain_files if not Path(g).is_file()]
     if missing:
         raise UserError(f"--gain-file {missing[0]}: no such file")
-    if output is not None:
-        check_writable_target(output, "report")
     try:
-        click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files)}")
+        click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files, force=force)}")
     except (ExportError, GainError, ScenarioError) as exc:
         raise UserError(str(exc)) from None
 
@@ -161,12 +159,13 @@ def report(results_folder, output, gain_files):
 @click.command("paper-comparison")
 @click.option("-o", "--out", default="results/paper_gains", show_default=True, help="output folder")
 @click.option("--n-sub", "n_sub", default=10, type=click.IntRange(1, 1000), help="RK4 substeps per sample")
-def paper_comparison_cmd(out, n_sub):
+@click.option("--force", is_flag=True, help="replace the files of an earlier paper-comparison")
+def paper_comparison_cmd(out, n_sub, force):
     """PI, ABC and RASMC with the paper's gains (Tables 2–3, Figs 5–10 analogue)."""
-    from ..report.paper import output_folder, paper_comparison
+    from ..report.paper import check_paper_outputs, paper_comparison
 
-    output_folder(out)
-    table = paper_comparison(out, n_sub=n_sub)
+    check_paper_outputs(out, force)
+    table = paper_comparison(out, n_sub=n_sub, force=force)
     click.echo((Path(out) / "table.md").read_text())
     click.echo(f"wrote {out}/table.csv, table.md, traces_step.png, traces_random.png ({len(table)} runs)")
 

@@ -29,7 +29,7 @@ from ..api import ComparisonResults, StudyResults
 from ..control import get_controller
 from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
 from ..rig.export import ExportError
-from ..safe_io import atomic_write_text, check_writable_target
+from ..safe_io import TEXT_MARKERS, atomic_write_text, guard_output, own_text
 from ..sim.simulate import METRIC_NAMES
 from ..tuning.labels import objective_title, with_unit
 
@@ -346,6 +346,7 @@ def _page(title: str, body: list[str]) -> str:
         [
             "<!DOCTYPE html>",
             '<html lang="en"><head><meta charset="utf-8">',
+            f'{TEXT_MARKERS["report"][0]} {html.escape(__version__)}">',
             '<meta name="viewport" content="width=device-width, initial-scale=1">',
             f"<title>{html.escape(title)}</title>",
             f"<style>{_CSS}</style></head><body>",
@@ -357,13 +358,25 @@ def _page(title: str, body: list[str]) -> str:
     )
 
 
-def write_report(results_dir: str | Path, out: str | Path | None = None, gain_files=()) -> Path:
+def write_report(
+    results_dir: str | Path, out: str | Path | None = None, gain_files=(), force: bool = False
+) -> Path:
     """Write one self-contained HTML report of ``results_dir``; returns its path
     (default ``results_dir/report.html``).  ``gain_files``: YAML gain files exported from
-    the study, whose checksums the report records (and checks against the study)."""
+    the study, whose checksums the report records (and checks against the study).
+    ``out`` follows the output rule (:func:`~ehfls_tune.safe_io.guard_output`): never a
+    file of the folder, a gain file or a foreign file; an earlier report only with ``force``."""
     d = Path(results_dir)
     out = Path(out) if out is not None else d / "report.html"
-    check_writable_target(out, "report")  # before the figures are drawn
+    guard_output(  # before the figures are drawn
+        out,
+        "-o",
+        own=own_text("report"),
+        what="report",
+        force=force,
+        inputs=[("a --gain-file", g) for g in gain_files],
+        extensions=("html",),
+    )
     with tempfile.TemporaryDirectory(prefix="ehfls_report_") as tmpdir:
         tmp = Path(tmpdir)
         if not (d / "study.json").is_file() and (d / "comparison.csv").is_file():

@@ -107,7 +107,7 @@ def load_log(path: str | Path) -> RigLog:
     except InputError as exc:
         raise LogError(str(exc)) from None
     try:
-        df = pd.read_csv(io.StringIO(text), skipinitialspace=True)
+        df = pd.read_csv(io.StringIO(text), skipinitialspace=True, skiprows=_comment_lines(text))
     except (ValueError, pd.errors.ParserError) as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise LogError(f"{p}: not a CSV table ({first})") from None
@@ -192,6 +192,19 @@ def load_log(path: str | Path) -> RigLog:
             )
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     return RigLog(path=p, sha256=digest, time_s=t, sample_period_s=ts, columns=columns)
+
+
+def _comment_lines(text: str) -> int:
+    """How many leading ``#`` comment lines a log has (``simulate --trace`` writes one, its
+    marker); row numbers in messages count from the header line below them."""
+    n, pos = 0, 0
+    while text.startswith("#", pos):
+        n += 1
+        end = text.find("\n", pos)
+        if end < 0:
+            break
+        pos = end + 1
+    return n
 
 
 def _is_nan_text(v) -> bool:

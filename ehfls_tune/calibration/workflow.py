@@ -15,15 +15,36 @@ def run_calibration(
     validate_path: str | Path | None = None,
     plant_out: str | Path | None = None,
     plot: str | Path | None = None,
+    force: bool = False,
 ) -> tuple[CalibrationResult, RigLog]:
     """Calibrate on ``log_path``; optionally validate on a held-out log, write the plant
-    file and the figure.  Errors are one-line ValueErrors (LogError, CalibrationError, …)."""
-    from ..safe_io import check_writable_target
+    file and the figure.  Errors are one-line ValueErrors (LogError, CalibrationError, …).
+    The outputs follow the toolkit's output rule (:func:`~ehfls_tune.safe_io.guard_output`):
+    never the logs, a results folder's or a foreign file; an earlier output only with ``force``."""
+    from ..safe_io import FIGURE_FORMATS, guard_output, is_own_figure, own_text
 
     names = parse_parameter_names(params)
-    for target, what in ((plant_out, "plant file"), (plot, "figure")):
-        if target is not None:
-            check_writable_target(target, what)  # fail before minutes of fitting
+    inputs = [("the log", log_path), ("the --validate log", validate_path)]
+    if plant_out is not None:  # fail before minutes of fitting
+        guard_output(
+            plant_out,
+            "--plant-out",
+            own=own_text("plant file"),
+            what="plant file",
+            force=force,
+            inputs=inputs,
+            extensions=("yaml", "yml"),
+        )
+    if plot is not None:
+        guard_output(
+            plot,
+            "--plot",
+            own=is_own_figure,
+            what="figure",
+            force=force,
+            inputs=inputs + [("--plant-out", plant_out)],
+            extensions=tuple(FIGURE_FORMATS),
+        )
     log = load_log(log_path)
     vlog = load_log(validate_path) if validate_path is not None else None
     result = calibrate(log, names, nominal=PAPER_PARAMETERS)
@@ -92,8 +113,9 @@ def plot_fit(
     from matplotlib.backends.backend_agg import FigureCanvasAgg  # object API: no backend switch
     from matplotlib.figure import Figure
 
-    from ..safe_io import atomic_write_with
+    from ..safe_io import atomic_write_with, figure_format, figure_metadata
 
+    fmt = figure_format(path, "--plot")
     logs = [(log, result.simulated, "fit")] + ([(vlog, vsim, "validation")] if vlog is not None else [])
     chans = list(result.channels)
     fig = Figure(figsize=(7 * len(logs), 3.2 * len(chans)))
@@ -112,7 +134,8 @@ def plot_fit(
             axr.set_ylabel(f"residual {c}")
         axes[-1, j].set_xlabel("time [s]")
     fig.tight_layout()
-    atomic_write_with(path, lambda p: fig.savefig(p, dpi=110, format="png"), "figure")
+    meta = figure_metadata(fmt)
+    atomic_write_with(path, lambda p: fig.savefig(p, dpi=110, format=fmt, metadata=meta), "figure")
 
 
 __all__ = ["run_calibration", "format_text", "plot_fit"]

@@ -81,30 +81,23 @@ def plot_traces(traces: dict[str, pd.DataFrame], path: str | Path, title: str = 
     return save_figure(fig, path)
 
 
-def figure_format(path: str | Path) -> str:
-    """The image format of ``path`` from its suffix (png without one); an unknown one →
+def figure_format(path: str | Path, option: str = "figure") -> str:
+    """The image format of ``path`` from its extension (png, pdf, svg); another one or none →
     :class:`~ehfls_tune.safe_io.OutputError` (checked before anything is computed)."""
-    from ..safe_io import OutputError
+    from ..safe_io import figure_format as fmt_of
 
-    fmt = Path(path).suffix.lstrip(".").lower() or "png"
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    allowed = FigureCanvasBase.get_supported_filetypes()
-    if fmt not in allowed:
-        raise OutputError(
-            f"figure {str(path)!r}: format {fmt!r} not supported; allowed: {', '.join(sorted(allowed))}"
-        )
-    return fmt
+    return fmt_of(path, option)
 
 
 def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
     """``fig.savefig`` through an atomic write (one-line OutputError; old file kept on
     failure); closes the figure if pyplot manages it."""
-    from ..safe_io import atomic_write_with
+    from ..safe_io import atomic_write_with, figure_metadata
 
     try:
         fmt = figure_format(path)
-        atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt), "figure")
+        meta = figure_metadata(fmt)  # the mark that tells the toolkit's own figures (safe_io)
+        atomic_write_with(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt, metadata=meta), "figure")
     finally:
         pyplot = sys.modules.get("matplotlib.pyplot")  # loaded by the caller, if at all
         if pyplot is not None:

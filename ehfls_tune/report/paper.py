@@ -22,10 +22,44 @@ PAPER_SCENARIOS = {
 }
 
 
-def paper_comparison(out_dir: str | Path = "results/paper_gains", n_sub: int = 10) -> pd.DataFrame:
-    """Simulate PI, ABC and RASMC with the paper's gains on the paper's two scenarios;
-    write ``table.csv``, ``table.md`` and one trace figure per disturbance."""
+#: the files ``paper-comparison`` writes into its folder
+PAPER_FILES = ("table.csv", "table.md", "traces_step.png", "traces_random.png")
+
+#: first line of ``table.md``: marks a folder written by ``paper-comparison``
+PAPER_MARKER = "# Paper gains in the canonical model"
+
+
+def _own_paper_file(p: Path) -> bool:
+    """A file of a folder ``paper-comparison`` wrote: its name is one of :data:`PAPER_FILES`
+    and the folder's ``table.md`` starts with :data:`PAPER_MARKER` (figures: or their mark)."""
+    from ..safe_io import has_text_marker, is_own_figure
+
+    if p.name not in PAPER_FILES:
+        return False
+    return has_text_marker(p.parent / "table.md", (PAPER_MARKER,), lines=1) or (
+        p.suffix == ".png" and is_own_figure(p)
+    )
+
+
+def check_paper_outputs(out_dir: str | Path, force: bool = False) -> Path:
+    """The output folder (created if missing) after checking every file to be written against
+    the output rule (:func:`~ehfls_tune.safe_io.guard_output`): an existing one is replaced only
+    if ``paper-comparison`` wrote it, and only with ``force``."""
+    from ..safe_io import guard_output
+
     out = output_folder(out_dir)
+    for name in PAPER_FILES:
+        guard_output(out / name, "-o", own=_own_paper_file, what="paper-comparison file", force=force)
+    return out
+
+
+def paper_comparison(
+    out_dir: str | Path = "results/paper_gains", n_sub: int = 10, force: bool = False
+) -> pd.DataFrame:
+    """Simulate PI, ABC and RASMC with the paper's gains on the paper's two scenarios;
+    write ``table.csv``, ``table.md`` and one trace figure per disturbance (an existing
+    folder of an earlier run is replaced only with ``force``; see :func:`check_paper_outputs`)."""
+    out = check_paper_outputs(out_dir, force)
     scenarios = list(PAPER_SCENARIOS.values())
     rows, traces = [], {d: {} for d in PAPER_SCENARIOS}
     variants = [

@@ -212,20 +212,15 @@ def is_previous_export(path: Path) -> bool:
 
 def check_export_target(out: str | Path) -> None:
     """Export writes only new files or its own previous exports — never a study's own files
-    (trials.csv, best.yaml, … of a results folder) nor any other existing file, even with --force."""
-    from ..tuning.folder import is_result_file
+    (trials.csv, best.yaml, … of a results folder) nor any other existing file, even with --force
+    (the toolkit's one output rule, :func:`~ehfls_tune.safe_io.guard_output`; a previous
+    export is replaced without --force, whose meaning here is "despite violations")."""
+    from ..safe_io import OutputError, guard_output
 
-    p = Path(out)
-    if is_result_file(p):
-        raise ExportError(
-            f"-o {str(p)!r} is a file of the results folder {str(p.parent)!r}; export never "
-            "replaces a study's own files — choose another -o"
-        )
-    if p.is_file() and not is_previous_export(p):
-        raise ExportError(
-            f"-o {str(p)!r} exists and is not a gain file written by export; not replaced "
-            "(also not with --force) — choose another -o or remove it yourself"
-        )
+    try:
+        guard_output(out, "-o", own=is_previous_export, what="gain file", writer="export", force=True)
+    except OutputError as exc:
+        raise ExportError(str(exc)) from None
 
 
 def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:

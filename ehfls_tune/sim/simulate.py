@@ -122,17 +122,25 @@ class SimulationResult:
         return int(header + body / max(n_probe, 1) * n)
 
     def write_trace_csv(
-        self, path, candidate: int = 0, instance: int = 0, chunk_rows: int = 65_536, table=None
+        self,
+        path,
+        candidate: int = 0,
+        instance: int = 0,
+        chunk_rows: int = 65_536,
+        table=None,
+        preamble: str = "",
     ) -> None:
         """Write :meth:`trace_frame` as CSV chunk by chunk (memory bounded by the chunk,
         not by the run length), atomically: an unwritable path is a one-line OutputError
-        and a failed write leaves any previous file intact."""
+        and a failed write leaves any previous file intact.  ``preamble``: text written
+        first (e.g. the ``# ehfls_tune simulated trace`` comment line)."""
         from ..safe_io import atomic_write_with
 
         n = self.traces.shape[-1] if self.traces is not None else 0
 
         def write(tmp):
             with open(tmp, "w", newline="") as fh:
+                fh.write(preamble)
                 for k0 in range(0, max(n, 1), chunk_rows):
                     chunk = self._trace_chunk(candidate, instance, k0, min(k0 + chunk_rows, n))
                     if table is not None:  # e.g. the rig-log columns (calibration/log.py)
@@ -180,13 +188,15 @@ def simulate_to_csv(
     on_size: Callable[[int], None] | None = None,
     chunk_samples: int = 65_536,
     table: Callable[[pd.DataFrame, Instances, int, int], pd.DataFrame] | None = None,
+    preamble: str = "",
     **kwargs,
 ) -> SimulationResult:
     """Simulate one run and stream its traces to the CSV ``path`` (columns of
     :meth:`SimulationResult.trace_frame`, or ``table(frame, instances, 0, k0)`` of each chunk)
     in time chunks: memory bounded by the chunk, not the run length.  ``on_size(bytes)``
     gets the estimated file size (from the first chunk) before anything is written.
-    Atomic: a failed write is a one-line OutputError and leaves any previous file intact."""
+    Atomic: a failed write is a one-line OutputError and leaves any previous file intact.
+    ``preamble``: text written first (e.g. the ``# ehfls_tune simulated trace`` comment line)."""
     from ..safe_io import atomic_write_with
 
     out: dict = {}
@@ -196,6 +206,7 @@ def simulate_to_csv(
 
     def write(tmp):
         with open(tmp, "w", newline="") as fh:
+            fh.write(preamble)
 
             def sink(k0, tr):
                 frame = trace_table(tr[0, 0], k0, nominal.sample_period_s, name)

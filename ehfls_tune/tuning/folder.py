@@ -19,25 +19,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-#: files a study run writes (and therefore may replace) in its results folder
-RESULT_FILES = (
-    "study.json",
-    "trials.csv",
-    "pareto.csv",
-    "best.yaml",
-    "summary.md",
-    "convergence.png",
-    "pareto.png",
-    "best_traces.png",
-    "local_runs.csv",
-    "scipy_de.json",
-    "comparison.csv",
-    "comparison.md",
-    "study.db",
-    "study.db-wal",
-    "study.db-shm",
-    "study.db-journal",
-)
+from ..safe_io import RESULT_FILES, is_result_file  # noqa: F401 - the one list, in the base layer
 
 _NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}$")
 
@@ -65,17 +47,6 @@ def results_path(root: str | Path, name: str) -> Path:
     if out.resolve().parent != root_p.resolve():
         raise FolderError(f"results folder {str(out)!r} escapes --results-dir {str(root_p)!r}")
     return out
-
-
-def is_result_file(path: str | Path) -> bool:
-    """Whether ``path`` is one of the files a study run manages in a results folder
-    (a folder holding ``study.json``, ``trials.csv`` or ``comparison.csv``)."""
-    p = Path(path)
-    folder = p.parent
-    holds = any((folder / f).exists() for f in ("study.json", "trials.csv", "comparison.csv"))
-    if not holds:
-        return False
-    return p.name in RESULT_FILES or (p.name.startswith("traces_") and p.suffix == ".png")
 
 
 @dataclass
