@@ -195,7 +195,7 @@ def test_plant_file_round_trip_through_simulate(calibrated, tmp_path):
         "--json",
     )
     assert r.exit_code == 0, r.output
-    tr = pd.read_csv(tmp_path / "t.csv")
+    tr = pd.read_csv(tmp_path / "t.csv", comment="#")
     x0 = [tr.true_force_N[0], tr.velocity_m_s[0], tr.pressure_Pa[0]]
     y = replay(plant.plant.vector(), tr.valve_input_V.to_numpy(), np.array(x0), 1e-3)[0]
     np.testing.assert_allclose(y[0], tr.force_N, rtol=1e-13, atol=1e-9)  # CSV round trip of floats

@@ -63,7 +63,7 @@ def test_table_plot_and_trace(tmp_path):
     assert "RMSE" in r.output and png.stat().st_size > 1000
     import pandas as pd
 
-    df = pd.read_csv(csv)
+    df = pd.read_csv(csv, comment="#")  # the first line: the toolkit's marker
     assert len(df) == 500 and {"t_s", "force_N", "reference_N", "valve_V"} <= set(df.columns)
 
 

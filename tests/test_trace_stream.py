@@ -74,4 +74,6 @@ def test_streamed_csv_equals_the_trace_frame(tmp_path):
 
     simulate_to_csv(tmp_path / "log.csv", s, g, sc, chunk_samples=64, options=o, table=log_table)
     assert (tmp_path / "log.csv").read_text() == log_frame(ref).to_csv(index=False)
-    assert (tmp_path / "cli.csv").read_text() == (tmp_path / "log.csv").read_text()
+    marker, body = (tmp_path / "cli.csv").read_text().split("\n", 1)  # first line: the toolkit's marker
+    assert marker.startswith("# ehfls_tune simulated trace")
+    assert body == (tmp_path / "log.csv").read_text()
