@@ -186,8 +186,12 @@ def has_text_marker(path: str | Path, markers: tuple[str, ...], lines: int = 3) 
 
 def check_extension(path: str | Path, option: str, allowed: tuple[str, ...]) -> str:
     """The suffix of ``path`` (lower case, without the dot) if it is one of ``allowed``;
-    else one-line :class:`OutputError` with the allowed list."""
-    ext = Path(path).suffix.lstrip(".").lower()
+    else one-line :class:`OutputError` with the allowed list.  A device or FIFO
+    (``/dev/null``: nothing is stored) takes the first allowed format."""
+    p = Path(path)
+    if p.exists() and not p.is_file() and not p.is_dir():
+        return allowed[0]
+    ext = p.suffix.lstrip(".").lower()
     if ext not in allowed:
         got = f"format {ext!r} not supported" if ext else "no extension"
         raise OutputError(
@@ -248,10 +252,9 @@ def guard_output(
     ``force``); an earlier output of the toolkit without ``force``.  Devices and FIFOs
     (``/dev/null``) are written through, nothing is replaced there.
     """
-    p = Path(path)
+    p = check_writable_target(path, f"{option}")
     if extensions is not None:
         check_extension(p, option, extensions)
-    check_writable_target(p, f"{option}")
     for inp in inputs:
         label, q = inp if isinstance(inp, tuple) else ("an input", inp)
         if q is not None and _same_file(p, Path(q)):

@@ -344,10 +344,14 @@ def _limit_file_size():
     resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
 
 
-@pytest.mark.parametrize("flag, name", [("--trace", "old.csv"), ("--plot", "old.png")])
+@pytest.mark.parametrize("flag, name", [("--trace", "own.csv"), ("--plot", "own.png")])
 def test_write_failing_midway_keeps_the_previous_file(work, flag, name):
-    """A disk that fills up mid-write (file size limit): one line, exit 2, old file intact."""
+    """A disk that fills up mid-write (file size limit): one line, exit 2, old file intact
+    (the old file: an earlier output of the toolkit, replaced with --force)."""
     target = work / name
+    if not target.exists():
+        r = CliRunner().invoke(main, [*SIM, flag, str(target)])
+        assert r.exit_code == 0, r.output
     before = target.read_bytes()
     r = subprocess.run(
         [
@@ -363,6 +367,7 @@ def test_write_failing_midway_keeps_the_previous_file(work, flag, name):
             "2",
             flag,
             str(target),
+            "--force",
         ],
         capture_output=True,
         text=True,
