@@ -245,16 +245,15 @@ def guard_output(
     """The one check every writer calls before writing ``path`` (given as ``option``).
 
     Refused with a one-line :class:`OutputError` naming ``option`` and the path:
-    an extension not in ``extensions``; a missing folder or a folder as target; any file
+    a missing folder or a folder as target; any file
     named in ``inputs`` (the command's own inputs, compared as files: symlinks and hard
     links included); any file of a results folder (:func:`is_result_file`); an existing file
     that ``own`` does not recognise as the toolkit's (never replaced, also not with
-    ``force``); an earlier output of the toolkit without ``force``.  Devices and FIFOs
+    ``force``); an earlier output of the toolkit without ``force``; an extension not in
+    ``extensions`` (the extension decides the format).  Devices and FIFOs
     (``/dev/null``) are written through, nothing is replaced there.
     """
     p = check_writable_target(path, f"{option}")
-    if extensions is not None:
-        check_extension(p, option, extensions)
     for inp in inputs:
         label, q = inp if isinstance(inp, tuple) else ("an input", inp)
         if q is not None and _same_file(p, Path(q)):
@@ -278,6 +277,8 @@ def guard_output(
                 f"{option} {str(p)!r} exists (an earlier {what} of {writer}); give --force to "
                 f"replace it, or choose another {option}"
             )
+    if extensions is not None:
+        check_extension(p, option, extensions)
     return p
 
 

@@ -1,0 +1,263 @@
+"""Issue 21, class 1: one output rule for every file the toolkit writes (safe_io.guard_output).
+
+For every writer option: the command's own input (also through a symlink and a hard link), a
+file of a results folder (a copy of results/quickstart), a foreign existing file, a wrong
+extension and an own earlier output without --force are refused — exit 2, one line, no
+traceback — and every stored or input file stays byte-identical (sha256 before/after).
+New files are written; an own earlier output is replaced with --force; the extension decides
+the format.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+from gainfile_cases import make_gain_file
+
+from ehfls_tune.cli import main
+from ehfls_tune.safe_io import FIGURE_FORMATS, OutputError, guard_output, is_own_figure
+
+ROOT = Path(__file__).resolve().parents[1]
+TRUE_PLANT = ROOT / "studies" / "calibration" / "true_plant.yaml"  # hand-written: not the toolkit's
+SMOOTH = [
+    f"--gain={k}={v}"
+    for k, v in dict(
+        h=10.0, beta=1.0, c1=300.0, c2=300.0, k1_bar=9e4, k2_bar=300.0, eps1=0.0, eps2=0.0, eps3=0.0
+    ).items()
+]
+NOTES = "my own notes, not the toolkit's\n"
+
+
+def snapshot(folder: Path) -> dict:
+    return {
+        p: hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and not p.is_symlink()
+    }
+
+
+def invoke(args) -> object:
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def assert_refused(r, *needles) -> str:
+    assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
+    assert r.exit_code == 2, r.output
+    lines = [x for x in r.output.splitlines() if x.strip()]
+    assert len(lines) == 1, r.output
+    assert "Traceback" not in r.output and lines[0].startswith("ehfls-tune: error: ")
+    for n in needles:
+        assert str(n) in lines[0], (n, lines[0])
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def world(tmp_path_factory):
+    """A results folder (copy of results/quickstart), a simulated rig log, a hand-written
+    plant file, a gain file, foreign files of every extension and links to the inputs."""
+    w = tmp_path_factory.mktemp("no_overwrite")
+    shutil.copytree(ROOT / "results" / "quickstart", w / "rq")
+    shutil.copy(TRUE_PLANT, w / "plant.yaml")
+    make_gain_file(w / "g.yaml")
+    r = invoke(
+        ["simulate", "--controller", "rasmc", *SMOOTH, "--plant", w / "plant.yaml"]
+        + ["--reference", "multisine", "--sensors", "rig", "--duration", "1", "--trace", w / "log.csv"]
+    )
+    assert r.exit_code == 0, r.output
+    for ext in ("yaml", "csv", "html", "png", "pdf", "svg", "c"):
+        (w / f"foreign.{ext}").write_text(NOTES)
+    for name in ("log.csv", "plant.yaml", "g.yaml"):
+        stem, ext = name.split(".")
+        (w / f"sym_{stem}.{ext}").symlink_to(w / name)
+        os.link(w / name, w / f"hard_{stem}.{ext}")
+    return w
+
+
+CAL = ["calibrate", "{W}/log.csv", "--params", "moving_mass_kg"]
+SIM = [
+    "simulate",
+    "--controller",
+    "pi",
+    "--preset",
+    "paper",
+    "--duration",
+    "0.05",
+    "--plant",
+    "{W}/plant.yaml",
+]
+REPORT = ["report", "{W}/rq", "--gain-file", "{W}/g.yaml"]
+
+#: writer option → (command before the option, the option, good extension, bad extension, its input)
+WRITERS = {
+    "calibrate --plant-out": (CAL, "--plant-out", "yaml", "json", "log.csv"),
+    "calibrate --plot": (CAL, "--plot", "png", "jpg", "log.csv"),
+    "simulate --trace": (SIM, "--trace", "csv", "txt", "plant.yaml"),
+    "simulate --plot": (SIM, "--plot", "svg", "yaml", "plant.yaml"),
+    "report -o": (REPORT, "-o", "html", "csv", "g.yaml"),
+}
+
+
+def _args(world, writer, target, force=False):
+    before, option, *_ = WRITERS[writer]
+    return (
+        [str(a).replace("{W}", str(world)) for a in before]
+        + [option, target]
+        + (["--force"] if force else [])
+    )
+
+
+def _refused(world, writer, target, *needles, force_too=True):
+    before = snapshot(world)
+    for force in (False, True) if force_too else (False,):
+        r = invoke(_args(world, writer, target, force))
+        line = assert_refused(r, WRITERS[writer][1], Path(target).name, *needles)
+        assert snapshot(world) == before, (writer, target, force)
+        assert not list(world.rglob(".*.tmp*"))
+    return line
+
+
+@pytest.mark.parametrize("link", ["", "sym_", "hard_"])
+@pytest.mark.parametrize("writer", WRITERS)
+def test_the_commands_own_input_is_never_replaced(world, writer, link):
+    stem, ext = WRITERS[writer][4].split(".")
+    _refused(world, writer, world / f"{link}{stem}.{ext}", "of this command")
+
+
+@pytest.mark.parametrize("name", ["trials.csv", "best.yaml", "convergence.png", "summary.md", "study.json"])
+@pytest.mark.parametrize("writer", WRITERS)
+def test_a_results_folder_file_is_never_replaced(world, writer, name):
+    _refused(world, writer, world / "rq" / name, "results folder")
+
+
+@pytest.mark.parametrize("writer", WRITERS)
+def test_a_foreign_file_is_never_replaced(world, writer):
+    ext = WRITERS[writer][2]
+    line = _refused(world, writer, world / f"foreign.{ext}", "not a", "written by ehfls_tune")
+    assert NOTES.strip() not in line  # never echo a foreign file's content
+
+
+@pytest.mark.parametrize("writer", WRITERS)
+def test_a_wrong_extension_is_refused(world, writer):
+    bad = WRITERS[writer][3]
+    _refused(world, writer, world / f"new.{bad}", "allowed", force_too=False)
+    assert not (world / f"new.{bad}").exists()
+    _refused(world, writer, world / "noext", "no extension", force_too=False)
+
+
+@pytest.mark.parametrize("writer", WRITERS)
+def test_an_own_earlier_output_needs_force(world, writer):
+    ext = WRITERS[writer][2]
+    target = world / f"own_{writer.split()[0]}_{WRITERS[writer][1].strip('-')}.{ext}"
+    r = invoke(_args(world, writer, target))
+    assert r.exit_code == 0, r.output
+    assert target.is_file()
+    _refused(world, writer, target, "--force", force_too=False)
+    stamp = target.stat().st_mtime_ns
+    inputs = {p: h for p, h in snapshot(world).items() if p != target}
+    r = invoke(_args(world, writer, target, force=True))
+    assert r.exit_code == 0, r.output
+    assert target.stat().st_mtime_ns != stamp  # replaced (atomically: a new file)
+    assert {p: h for p, h in snapshot(world).items() if p != target} == inputs
+
+
+@pytest.mark.parametrize("writer", ["calibrate --plot", "simulate --plot"])
+@pytest.mark.parametrize("fmt", list(FIGURE_FORMATS))
+def test_the_extension_decides_the_figure_format(world, writer, fmt, tmp_path):
+    out = tmp_path / f"fig.{fmt}"
+    r = invoke(_args(world, writer, out))
+    assert r.exit_code == 0, r.output
+    magic = {"png": b"\x89PNG", "pdf": b"%PDF", "svg": b"<?xml"}[fmt]
+    assert out.read_bytes().startswith(magic)
+    assert is_own_figure(out)
+
+
+def test_a_simulated_trace_stays_a_rig_log(world):
+    from ehfls_tune.calibration.log import load_log
+
+    assert (world / "log.csv").read_text().startswith("# ehfls_tune simulated trace")
+    assert load_log(world / "log.csv").n_samples == 1000
+
+
+# ------------------------------------------------------------------ codegen -o DIR
+
+
+def test_codegen_never_replaces_hand_written_code(world, tmp_path):
+    d = tmp_path / "code"
+    d.mkdir()
+    (d / "ehfls_pi.c").write_text("/* my hand-written PI for the rig */\n")
+    before = snapshot(d)
+    for force in (False, True):
+        r = invoke(["codegen", "--controller", "pi", "-o", d] + (["--force"] if force else []))
+        assert_refused(r, "ehfls_pi.c", "not a generated code written by ehfls_tune")
+        assert snapshot(d) == before and not (d / "ehfls_pi.h").exists()
+
+
+def test_codegen_replaces_its_own_code_only_with_force(tmp_path):
+    d = tmp_path / "code"
+    r = invoke(["codegen", "--controller", "pi", "-o", d])
+    assert r.exit_code == 0, r.output
+    before = snapshot(d)
+    assert_refused(invoke(["codegen", "--controller", "pi", "-o", d]), "ehfls_pi.h", "--force")
+    assert snapshot(d) == before
+    r = invoke(["codegen", "--controller", "pi", "-o", d, "--force"])
+    assert r.exit_code == 0, r.output
+    assert snapshot(d) == before  # the same law: the same bytes
+
+
+def test_codegen_into_a_results_folder_touches_none_of_its_files(world, tmp_path):
+    rq = tmp_path / "rq"
+    shutil.copytree(world / "rq", rq)
+    (rq / "ehfls_pi.h").write_text(NOTES)  # a foreign file of that name: refused
+    before = snapshot(rq)
+    assert_refused(invoke(["codegen", "--controller", "pi", "-o", rq, "--force"]), "ehfls_pi.h")
+    assert snapshot(rq) == before
+
+
+# ------------------------------------------------------------------ export, paper-comparison
+
+
+@pytest.mark.parametrize("target", ["plant.yaml", "foreign.yaml", "log.csv", "rq/trials.csv", "rq/best.yaml"])
+def test_export_refuses_every_file_it_did_not_export(world, target):
+    before = snapshot(world)
+    r = invoke(["export", world / "rq", "-o", world / target, "--force"])
+    assert_refused(r, Path(target).name)
+    assert snapshot(world) == before
+
+
+def test_paper_comparison_refuses_foreign_files_and_needs_force_for_its_own(world, tmp_path):
+    d = tmp_path / "pc"
+    d.mkdir()
+    (d / "table.csv").write_text(NOTES)
+    before = snapshot(d)
+    for force in ([], ["--force"]):
+        assert_refused(invoke(["paper-comparison", "-o", d, *force]), "table.csv", "not a")
+        assert snapshot(d) == before
+    committed = tmp_path / "paper_gains"  # a copy of the committed folder: its own files
+    shutil.copytree(ROOT / "results" / "paper_gains", committed)
+    before = snapshot(committed)
+    assert_refused(invoke(["paper-comparison", "-o", committed]), "--force")
+    assert snapshot(committed) == before
+
+
+# ------------------------------------------------------------------ the function itself
+
+
+def test_guard_output_devices_pass_and_messages_name_the_option(tmp_path):
+    assert guard_output("/dev/null", "--trace", own=lambda p: False, extensions=("csv",)) == Path("/dev/null")
+    (tmp_path / "x.csv").write_text(NOTES)
+    with pytest.raises(OutputError, match=r"^--trace .*x\.csv.* not replaced \(also not with --force\)"):
+        guard_output(tmp_path / "x.csv", "--trace", own=lambda p: False, force=True)
+    with pytest.raises(OutputError, match="is the log of this command"):
+        guard_output(
+            tmp_path / "x.csv",
+            "--plot",
+            own=lambda p: True,
+            force=True,
+            inputs=[("the log", tmp_path / "x.csv")],
+        )
+    assert guard_output(tmp_path / "x.csv", "--trace", own=lambda p: True, force=True) == tmp_path / "x.csv"
