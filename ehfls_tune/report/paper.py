@@ -1,6 +1,7 @@
 """Paper comparison: the paper's gains in this model (analogue of Tables 2–3, Figs 5–10).
 
-``ehfls-tune paper-comparison`` regenerates ``results/paper_gains/``.
+``ehfls-tune paper-comparison`` regenerates ``results/paper_gains/`` (``--force``: the folder
+holds an earlier run's files) or writes another folder (``-o``).
 """
 
 from __future__ import annotations
