@@ -18,9 +18,19 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 from gainfile_cases import make_gain_file
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from ehfls_tune.cli import main
-from ehfls_tune.safe_io import FIGURE_FORMATS, OutputError, guard_output, is_own_figure
+from ehfls_tune.safe_io import (
+    FIGURE_FORMATS,
+    FIGURE_MARK,
+    TEXT_MARKERS,
+    OutputError,
+    guard_output,
+    is_own_figure,
+    own_text,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 TRUE_PLANT = ROOT / "studies" / "calibration" / "true_plant.yaml"  # hand-written: not the toolkit's
@@ -261,3 +271,37 @@ def test_guard_output_devices_pass_and_messages_name_the_option(tmp_path):
             inputs=[("the log", tmp_path / "x.csv")],
         )
     assert guard_output(tmp_path / "x.csv", "--trace", own=lambda p: True, force=True) == tmp_path / "x.csv"
+
+
+def test_trace_and_plot_on_one_path_refused(world, tmp_path):
+    args = [str(a).replace("{W}", str(world)) for a in SIM]
+    r = invoke(args + ["--trace", tmp_path / "x.csv", "--plot", tmp_path / "x.csv"])
+    assert_refused(r, "--plot", "x.csv", "allowed: .png, .pdf, .svg")
+    assert not (tmp_path / "x.csv").exists()
+
+
+KINDS = {
+    "plant file": own_text("plant file"),
+    "trace": own_text("trace"),
+    "report": own_text("report"),
+    "generated code": own_text("generated code"),
+    "figure": is_own_figure,
+}
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    content=st.binary(max_size=300),
+    kind=st.sampled_from(list(KINDS)),
+    ext=st.sampled_from(["yaml", "csv", "html", "c", "png", "pdf", "svg"]),
+    force=st.booleans(),
+)
+def test_fuzz_no_content_without_the_marker_is_replaced(tmp_path, content, kind, ext, force):
+    """Whatever an existing file holds, without the toolkit's marker it is never replaced."""
+    assume(not any(m.encode() in content for ms in TEXT_MARKERS.values() for m in ms))
+    assume(FIGURE_MARK.encode() not in content)
+    p = tmp_path / f"f.{ext}"
+    p.write_bytes(content)
+    with pytest.raises(OutputError, match=r"not replaced \(also not with --force\)"):
+        guard_output(p, "--out", own=KINDS[kind], what=kind, force=force)
+    assert p.read_bytes() == content

@@ -103,7 +103,7 @@ def simulate(
                 own=is_own_figure,
                 what="figure",
                 force=force,
-                inputs=inputs + [("--trace", trace)],
+                inputs=inputs,
                 extensions=tuple(FIGURE_FORMATS),
             )
     except OutputError as exc:

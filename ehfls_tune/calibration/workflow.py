@@ -42,7 +42,7 @@ def run_calibration(
             own=is_own_figure,
             what="figure",
             force=force,
-            inputs=inputs + [("--plant-out", plant_out)],
+            inputs=inputs,
             extensions=tuple(FIGURE_FORMATS),
         )
     log = load_log(log_path)
