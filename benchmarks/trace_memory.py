@@ -51,7 +51,7 @@ def main(durations: list[float]) -> None:
         csv = os.path.join(tmp, "t.csv")
         for d in durations:
             sim = peak_mb(cli + ["--duration", str(d)])
-            streamed = peak_mb(cli + ["--duration", str(d), "--trace", csv])
+            streamed = peak_mb(cli + ["--duration", str(d), "--trace", csv, "--force"])  # replaces its own
             size = os.path.getsize(csv) / 1e6
             whole = peak_mb([sys.executable, "-c", IN_MEMORY, str(d), csv])
             print(

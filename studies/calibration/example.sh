@@ -16,12 +16,14 @@ mkdir -p "$OUT" "$LOGS"
 # 1. two rig logs (rig sensors: noise, 16-bit force ADC, one sample of computation delay)
 $R export results/quickstart --best -o "$OUT/gains_nominal.yaml"
 $R simulate --gains "$OUT/gains_nominal.yaml" --plant $T --reference multisine --sensors rig \
-    --duration 10 --seed 1 --trace "$LOGS/log_fit.csv" --json > "$OUT/log_fit_run.json"
+    --duration 10 --seed 1 --trace "$LOGS/log_fit.csv" --force --json > "$OUT/log_fit_run.json"
 $R simulate --gains "$OUT/gains_nominal.yaml" --plant $T --reference multisine --sensors rig \
-    --disturbance random --duration 10 --seed 2 --trace "$LOGS/log_heldout.csv" --json > "$OUT/log_heldout_run.json"
+    --disturbance random --duration 10 --seed 2 --trace "$LOGS/log_heldout.csv" --force --json > "$OUT/log_heldout_run.json"
 
-# 2. calibrate on the first log, validate on the second
-$R calibrate "$LOGS/log_fit.csv" --validate "$LOGS/log_heldout.csv" \
+# 2. calibrate on the first log, validate on the second (--force: this script's own earlier
+# outputs; the committed figure predates the figures' ehfls_tune mark, so it is removed first)
+rm -f "$OUT/calibration_fit.png"
+$R calibrate "$LOGS/log_fit.csv" --validate "$LOGS/log_heldout.csv" --force \
     --plant-out studies/calibration/calibrated_plant.yaml --plot "$OUT/calibration_fit.png" --json \
     > "$OUT/calibration.json"
 
