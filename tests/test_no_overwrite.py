@@ -305,3 +305,19 @@ def test_fuzz_no_content_without_the_marker_is_replaced(tmp_path, content, kind,
     with pytest.raises(OutputError, match=r"not replaced \(also not with --force\)"):
         guard_output(p, "--out", own=KINDS[kind], what=kind, force=force)
     assert p.read_bytes() == content
+
+
+# ------------------------------------------------------------------ run into a folder without results
+
+
+@pytest.mark.parametrize("name", ["summary.md", "best.yaml", "convergence.png"])
+def test_run_never_replaces_foreign_files_in_a_folder_without_results(tmp_path, name):
+    study = tmp_path / "tiny_step.yaml"
+    shutil.copy(ROOT / "tests" / "data" / "studies" / "tiny_step.yaml", study)
+    folder = tmp_path / "res" / "tiny_step"
+    folder.mkdir(parents=True)
+    (folder / name).write_text(NOTES)
+    before = snapshot(tmp_path)
+    r = invoke(["run", study, "--results-dir", tmp_path / "res", "--quiet", "--n-trials", "2"])
+    assert_refused(r, name, "no study results", "--overwrite")
+    assert snapshot(tmp_path) == before and sorted(p.name for p in folder.iterdir()) == [name]

@@ -182,9 +182,16 @@ def check_folder_owner(
     Returns the folder state (``seed`` it from trials.csv when the storage lacks the study).
     """
     state = folder_state(out)
+    way_out = "nothing written — use --results-dir DIR (or --study-name NEW) for a new folder, or --overwrite to replace them"
+    if state.empty and not overwrite:  # the output rule: files of that name not written by a run
+        present = [f for f in RESULT_FILES if not f.startswith("study.db") and (out / f).exists()]
+        if present:
+            raise FolderError(
+                f"{out} holds {', '.join(present)} but no study results (no study.json, trials.csv); "
+                f"not replaced — {way_out}"
+            )
     if state.empty or overwrite:
         return state
-    way_out = "nothing written — use --results-dir DIR (or --study-name NEW) for a new folder, or --overwrite to replace them"
     if state.study_name == study_name and state.problem_hash != problem_hash:
         if spec is not None and state.file_sha256:
             from .spec_checks import changed_files, file_digests
