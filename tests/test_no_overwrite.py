@@ -321,3 +321,15 @@ def test_run_never_replaces_foreign_files_in_a_folder_without_results(tmp_path, 
     r = invoke(["run", study, "--results-dir", tmp_path / "res", "--quiet", "--n-trials", "2"])
     assert_refused(r, name, "no study results", "--overwrite")
     assert snapshot(tmp_path) == before and sorted(p.name for p in folder.iterdir()) == [name]
+
+
+def test_paper_comparison_writes_a_new_folder_and_replaces_it_with_force(tmp_path):
+    d = tmp_path / "pc"
+    r = invoke(["paper-comparison", "-o", d, "--n-sub", "2"])
+    assert r.exit_code == 0, r.output
+    assert all(is_own_figure(d / f"traces_{x}.png") for x in ("step", "random"))
+    before = snapshot(d)
+    assert_refused(invoke(["paper-comparison", "-o", d, "--n-sub", "2"]), "--force")
+    assert snapshot(d) == before
+    r = invoke(["paper-comparison", "-o", d, "--n-sub", "2", "--force"])
+    assert r.exit_code == 0, r.output
