@@ -32,6 +32,7 @@ from ..tuning.runner import (
 from ..tuning.spec import ComparisonSpec, StudySpec, load_study_file
 from ..tuning.storage import check_storage_url, default_storage
 from ..tuning.study import open_study
+from ..tuning.writer_lock import lock_mode, release_study
 from .results_writer import write_results
 
 
@@ -132,7 +133,31 @@ def _run_single(
         out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite, spec=spec
     )
     problem = TuningProblem(spec, base)
-    study = open_study(spec, url, name)
+    # one writer per study: a plain run holds it alone, local workers share it (tuning/writer_lock.py)
+    study = open_study(spec, url, name, lock=lock_mode(url, shared=workers > 1), command="run")
+    try:
+        return _search_and_write(
+            spec,
+            base,
+            problem,
+            study,
+            n_trials,
+            url,
+            name,
+            state,
+            out,
+            progress,
+            workers,
+            study_file,
+            overwrite,
+        )
+    finally:
+        release_study(study)
+
+
+def _search_and_write(
+    spec, base, problem, study, n_trials, url, name, state, out, progress, workers, study_file, overwrite
+) -> StudyRun:
     if not overwrite and state.n_trials > 0 and not study.get_trials(deepcopy=False):
         n = seed_storage_from_folder(study, out, problem)
         print(

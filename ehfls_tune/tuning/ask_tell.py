@@ -24,6 +24,7 @@ from .problem import TuningProblem
 from .quiet import quiet_optuna
 from .storage import Heartbeat, with_retries
 from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR, constraints_of, set_trial_attrs, trial_record
+from .writer_lock import check_claim
 
 
 @dataclass
@@ -77,6 +78,7 @@ def run_batches(
     with StopFlag() as stop:
         try:
             while True:
+                check_claim(study)  # this process still holds the study (tuning/writer_lock.py)
                 with_retries(lambda: optuna.storages.fail_stale_trials(study), "check heartbeats")
                 trials_now = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
                 complete = sum(t.state == TrialState.COMPLETE for t in trials_now)
@@ -153,6 +155,7 @@ def _evaluate_and_tell(
         )
         for i, t in enumerate(trials)
     ]
+    check_claim(study)
     with_retries(lambda: set_trial_attrs(study, items), "tell")
     # Optuna's CMA-ES ignores constraints: the penalty stands in
     penalised_f = penalised(ev.F[:, 0], ev.G, spec.optimizer.penalty) if penalise else None

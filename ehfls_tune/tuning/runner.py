@@ -18,6 +18,7 @@ from .quiet import quiet_optuna
 from .spec import ComparisonSpec, load_study_file
 from .storage import check_storage_url
 from .study import open_study
+from .writer_lock import lock_mode, release_study
 
 
 class WorkerError(RuntimeError):
@@ -154,6 +155,11 @@ def run_worker(
             "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe"
         )
     problem = TuningProblem(spec, base)
-    study = open_study(spec, storage, study_name or spec.name, rank=rank)
+    # workers share a server database; on SQLite a worker is the one writer of its study
+    mode = lock_mode(storage, shared=True)
+    study = open_study(spec, storage, study_name or spec.name, rank=rank, lock=mode, command=f"worker {rank}")
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
-    return run_batches(problem, study, total, progress=progress)
+    try:
+        return run_batches(problem, study, total, progress=progress)
+    finally:
+        release_study(study)

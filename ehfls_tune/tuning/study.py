@@ -61,8 +61,21 @@ class StudyMismatch(RuntimeError):
 
 
 @quiet_optuna()
-def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) -> optuna.Study:
-    """Create or load the study; refuse one stored with another problem hash."""
+def open_study(
+    spec: StudySpec,
+    storage: str,
+    study_name: str,
+    rank: int = 0,
+    *,
+    lock: str | None = None,
+    command: str = "run",
+) -> optuna.Study:
+    """Create or load the study; refuse one stored with another problem hash.
+
+    With ``lock`` (:data:`.writer_lock.EXCLUSIVE` or :data:`.writer_lock.SHARED`) the study
+    is claimed for this process before anything is written to it (:mod:`.writer_lock`;
+    :class:`.writer_lock.StudyBusy` when another live run holds it); the caller releases
+    the claim with :func:`.writer_lock.release_study`."""
     directions = ["minimize"] * len(spec.objectives)
     study = with_retries(
         lambda: optuna.create_study(  # nothing to recover yet: no retries
@@ -75,6 +88,20 @@ def open_study(spec: StudySpec, storage: str, study_name: str, rank: int = 0) ->
         "open the study",
         retries=0,
     )
+    if lock is not None:
+        from .folder import safe_url
+        from .writer_lock import claim_study, release_study
+
+        claim_study(study, lock, command, safe_url(storage))
+        try:
+            return _check_identity(spec, storage, study_name, rank, study)
+        except BaseException:
+            release_study(study)
+            raise
+    return _check_identity(spec, storage, study_name, rank, study)
+
+
+def _check_identity(spec: StudySpec, storage: str, study_name: str, rank: int, study: optuna.Study):
     n_existing = len(with_retries(lambda: study.get_trials(deepcopy=False), "read the trials"))
     if n_existing or rank:
         study.sampler = make_sampler(spec, rank, n_existing)

@@ -208,4 +208,7 @@ def tell_external(
                 system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]},
             )
         )
+    from .writer_lock import check_claim
+
+    check_claim(study)  # this process still holds the study
     return with_retries(lambda: add_finished_trials(study, new), "store the trials")
