@@ -1,0 +1,253 @@
+"""One writer per study (issue 21, class 2): the claim in the study's storage.
+
+Two `run` of one study started together end with exactly ``n_trials`` trials, unique
+numbers, and one of them refused with one line (exit 2); a claim left by a killed run is
+taken over once its heartbeat is older than EHFLS_LOCK_EXPIRY_S; PostgreSQL workers share
+the study, a plain run does not.  The subprocesses are synchronised with files: the one
+that wins the claim holds it until the test has seen the other one refused.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+import time
+import uuid
+
+import optuna
+import pytest
+import yaml
+from optuna.trial import TrialState
+
+from ehfls_tune.tuning import writer_lock
+from ehfls_tune.tuning.storage import make_storage
+from ehfls_tune.tuning.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
+
+PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
+
+#: runs the CLI; after winning the claim it writes DIR/held and waits for DIR/go
+#: (or, with "kill", kill -9s itself while holding the claim); every copy first waits for DIR/start
+WRAPPER = textwrap.dedent(
+    """
+    import os, pathlib, signal, sys, time
+    sync, mode = pathlib.Path(sys.argv[1]), sys.argv[2]
+    del sys.argv[1:3]
+    from ehfls_tune.tuning import writer_lock
+    _acquire = writer_lock.StudyLock.acquire
+    def acquire(self):
+        out = _acquire(self)
+        (sync / f"held-{os.getpid()}").write_text("")
+        if mode == "kill":
+            os.kill(os.getpid(), signal.SIGKILL)
+        while not (sync / "go").exists():
+            time.sleep(0.01)
+        return out
+    writer_lock.StudyLock.acquire = acquire
+    while not (sync / "start").exists():
+        time.sleep(0.01)
+    from ehfls_tune.cli import main
+    sys.argv[0] = "ehfls-tune"
+    main()
+    """
+)
+
+
+def study_file(tmp_path, name, n_trials, sampler=None):
+    doc = {
+        "name": name,
+        "controller": "rasmc",
+        "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}},
+        "fixed": {
+            "beta": 1.0,
+            "c2": 300.0,
+            "k1_bar": 9e4,
+            "k2_bar": 300.0,
+            "eps1": 0.0,
+            "eps2": 0.0,
+            "eps3": 0.0,
+        },
+        "scenarios": [{"disturbance": "step"}],
+        "duration_s": 0.3,
+        "objectives": [{"metric": "rmse"}],
+        "optimizer": {"n_trials": n_trials, "seed": 0, **({"sampler": sampler} if sampler else {})},
+    }
+    p = tmp_path / f"{name}.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    return p
+
+
+def wrapped(sync, mode, args, env=None):
+    return subprocess.Popen(
+        [sys.executable, "-c", WRAPPER, str(sync), mode, *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+
+
+def wait_for(cond, what, timeout=120):
+    deadline = time.time() + timeout
+    while not cond():
+        assert time.time() < deadline, f"timed out waiting for {what}"
+        time.sleep(0.02)
+
+
+def trials_of(url, name):
+    return optuna.load_study(study_name=name, storage=make_storage(url)).get_trials(deepcopy=False)
+
+
+def claim_row(url, name):
+    return (
+        make_storage(url).get_study_system_attrs(make_storage(url).get_study_id_from_name(name)).get(LOCK_KEY)
+    )
+
+
+def two_runs_at_once(tmp_path, args, url, name, n_trials):
+    """Start two identical `run`s together; the winner holds its claim until the loser exits."""
+    sync = tmp_path / "sync"
+    sync.mkdir()
+    procs = [wrapped(sync, "hold", args) for _ in range(2)]
+    (sync / "start").write_text("")
+    wait_for(lambda: any(sync.glob("held-*")) and any(p.poll() is not None for p in procs), "one refused")
+    (winner_pid,) = [int(f.name.split("-")[1]) for f in sync.glob("held-*")]
+    winner = next(p for p in procs if p.pid == winner_pid)
+    loser = next(p for p in procs if p is not winner)
+    out, err = loser.communicate(timeout=60)
+    assert loser.returncode == 2, (out, err)
+    assert out == "" and len(err.strip().splitlines()) == 1, err
+    assert "is being written by another process" in err and "Traceback" not in err
+    assert f"pid {winner_pid}" in err
+    (sync / "go").write_text("")
+    wout, werr = winner.communicate(timeout=300)
+    assert winner.returncode == 0, (wout, werr)
+    assert f"{n_trials} new trials" in wout
+    trials = trials_of(url, name)
+    numbers = [t.number for t in trials]
+    assert sorted(numbers) == list(range(n_trials))  # exactly the budget, numbers unique
+    assert all(t.state == TrialState.COMPLETE for t in trials)
+    assert claim_row(url, name) is None  # released at the end
+    return trials
+
+
+@pytest.mark.slow
+def test_two_runs_of_one_sqlite_study_at_once_one_is_refused(tmp_path):
+    p = study_file(tmp_path, "ow2", n_trials=40)
+    res = tmp_path / "res"
+    args = ["run", str(p), "--results-dir", str(res), "--quiet"]
+    url = f"sqlite:///{res / 'ow2' / 'study.db'}"
+    two_runs_at_once(tmp_path, args, url, "ow2", 40)
+    # a rerun finds the study complete — and truly is
+    r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", *args], capture_output=True, text=True)
+    assert r.returncode == 0 and "is up to date" in r.stdout, r.stderr
+    assert len(trials_of(url, "ow2")) == 40
+
+
+@pytest.mark.slow
+@pytest.mark.postgres
+def test_two_runs_of_one_postgres_study_at_once_one_is_refused(tmp_path):
+    name = f"ow2pg_{uuid.uuid4().hex[:8]}"
+    p = study_file(tmp_path, name, n_trials=40)
+    args = ["run", str(p), "--storage", PG_URL, "--results-dir", str(tmp_path / "res"), "--quiet"]
+    try:
+        two_runs_at_once(tmp_path, args, PG_URL, name, 40)
+    finally:
+        optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
+
+
+@pytest.mark.slow
+def test_a_claim_left_by_a_killed_run_is_taken_over_after_its_expiry(tmp_path):
+    p = study_file(tmp_path, "owk", n_trials=24)
+    res = tmp_path / "res"
+    args = ["run", str(p), "--results-dir", str(res), "--quiet"]
+    url = f"sqlite:///{res / 'owk' / 'study.db'}"
+    sync = tmp_path / "sync"
+    sync.mkdir()
+    (sync / "start").write_text("")
+    killed = wrapped(sync, "kill", args)
+    killed.communicate(timeout=120)
+    assert killed.returncode == -9
+    row = json.loads(claim_row(url, "owk"))  # the claim outlived its process
+    (beat,) = [h["beat"] for h in row["holders"].values()]
+    cmd = [sys.executable, "-m", "ehfls_tune.cli", *args]
+    # while the heartbeat is younger than the expiry the study stays claimed
+    r = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "EHFLS_LOCK_EXPIRY_S": "3600"})
+    assert r.returncode == 2 and "is being written by another process" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert trials_of(url, "owk") == []  # nothing written
+    wait_for(lambda: time.time() - beat > 1.5, "the dead claim's heartbeat to age")
+    r = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "EHFLS_LOCK_EXPIRY_S": "1"})
+    assert r.returncode == 0, r.stderr
+    assert sorted(t.number for t in trials_of(url, "owk")) == list(range(24))
+    assert claim_row(url, "owk") is None
+
+
+# ------------------------------------------------------------------ the claim itself, in process
+
+
+@pytest.fixture
+def study(tmp_path):
+    url = f"sqlite:///{tmp_path / 'lock.db'}"
+    return optuna.create_study(storage=make_storage(url), study_name="lk")
+
+
+def test_exclusive_claim_refuses_every_other_and_is_released(study):
+    a = StudyLock(study, EXCLUSIVE, "run").acquire()
+    for mode in (EXCLUSIVE, SHARED):
+        with pytest.raises(StudyBusy, match=r"'lk' is being written by another process \(run pid \d+"):
+            StudyLock(study, mode, "worker 1").acquire()
+    a.release()
+    assert LOCK_KEY not in study._storage.get_study_system_attrs(study._study_id)
+    b = StudyLock(study, SHARED, "worker 1").acquire()
+    b.release()
+
+
+def test_shared_claims_join_each_other_but_not_an_exclusive_one(study):
+    a = StudyLock(study, SHARED, "worker 0").acquire()
+    b = StudyLock(study, SHARED, "worker 1").acquire()
+    with pytest.raises(StudyBusy, match="; shared\\)") as busy:
+        StudyLock(study, EXCLUSIVE, "run").acquire()
+    assert "worker 0 pid" in str(busy.value) and "worker 1 pid" in str(busy.value)
+    a.release()
+    with pytest.raises(StudyBusy, match="worker 1"):
+        StudyLock(study, EXCLUSIVE, "run").acquire()
+    b.release()
+    StudyLock(study, EXCLUSIVE, "run").acquire().release()
+
+
+def test_a_silent_claim_is_taken_over_after_the_expiry_and_its_holder_stops(study, monkeypatch):
+    monkeypatch.setenv("EHFLS_LOCK_EXPIRY_S", "30")
+    a = StudyLock(study, EXCLUSIVE, "run").acquire()
+    a._stop.set()  # as if the process hung: no more heartbeats
+    a._thread.join()
+    with pytest.raises(StudyBusy):
+        StudyLock(study, EXCLUSIVE, "run").acquire()
+    now = time.time()
+    monkeypatch.setattr(writer_lock.time, "time", lambda: now + 31)
+    b = StudyLock(study, EXCLUSIVE, "run").acquire()  # the dead claim is taken over
+    with pytest.raises(StudyBusy, match="lost its claim"):
+        a.check()  # the old holder writes nothing more
+    a.release()  # releasing a lost claim leaves the new holder's claim alone
+    with pytest.raises(StudyBusy):
+        StudyLock(study, SHARED, "worker 3").acquire()
+    b.release()
+
+
+def test_two_claims_racing_for_a_fresh_study_one_wins(study):
+    # both read "no claim", then both insert: the unique row lets exactly one through
+    a, b = StudyLock(study, EXCLUSIVE, "run"), StudyLock(study, EXCLUSIVE, "run")
+    assert a._swap(None, '{"holders": {}, "mode": "exclusive"}')
+    assert not b._swap(None, '{"holders": {}, "mode": "exclusive"}')
+    assert not b._swap('{"stale": 1}', None)  # compare-and-set: a changed row is not replaced
+
+
+@pytest.mark.parametrize("value", ["0", "x", "1e9"])
+def test_a_bad_expiry_is_one_line(monkeypatch, value):
+    from ehfls_tune.tuning.storage import StorageError
+
+    monkeypatch.setenv("EHFLS_LOCK_EXPIRY_S", value)
+    with pytest.raises(StorageError, match="EHFLS_LOCK_EXPIRY_S.*allowed: 1..86400 seconds"):
+        writer_lock.expiry_s()
