@@ -9,7 +9,6 @@ that wins the claim holds it until the test has seen the other one refused.
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -170,7 +169,7 @@ def test_a_claim_left_by_a_killed_run_is_taken_over_after_its_expiry(tmp_path):
     killed = wrapped(sync, "kill", args)
     killed.communicate(timeout=120)
     assert killed.returncode == -9
-    row = json.loads(claim_row(url, "owk"))  # the claim outlived its process
+    row = claim_row(url, "owk")  # the claim outlived its process
     (beat,) = [h["beat"] for h in row["holders"].values()]
     cmd = [sys.executable, "-m", "ehfls_tune.cli", *args]
     # while the heartbeat is younger than the expiry the study stays claimed
@@ -249,5 +248,5 @@ def test_a_bad_expiry_is_one_line(monkeypatch, value):
     from ehfls_tune.tuning.storage import StorageError
 
     monkeypatch.setenv("EHFLS_LOCK_EXPIRY_S", value)
-    with pytest.raises(StorageError, match="EHFLS_LOCK_EXPIRY_S.*allowed: 1..86400 seconds"):
+    with pytest.raises(StorageError, match=r"EHFLS_LOCK_EXPIRY_S.*allowed: 1\.\.86400 seconds"):
         writer_lock.expiry_s()
