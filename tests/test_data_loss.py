@@ -460,10 +460,20 @@ def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
         subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)
     ]
     outs = [q.communicate(timeout=300) for q in procs]
-    assert [q.returncode for q in procs] == [0, 0], outs
-    made = [int(re.search(r"(\d+) new trials", o).group(1)) for o, _ in outs]
+    # one writer per study: the second is refused while the first runs (or, if it came
+    # after, finds the study complete); the trials reported are the trials stored
+    codes = sorted(q.returncode for q in procs)
+    assert codes in ([0, 0], [0, 2]), outs
+    refused = [e for (_, e), q in zip(outs, procs) if q.returncode == 2]
+    assert all(
+        "is being written by another process" in e and len(e.strip().splitlines()) == 1 for e in refused
+    )
+    made = [
+        int(re.search(r"(\d+) new trials", o).group(1)) for (o, _), q in zip(outs, procs) if q.returncode == 0
+    ]
     url = f"sqlite:///{tmp_path / 'res' / 'dlcc' / 'study.db'}"
     assert sum(made) == sum(t.state == TrialState.COMPLETE for t in trials_of(url, "dlcc")) == 40
+    assert len(trials_of(url, "dlcc")) == 40
 
 
 @pytest.mark.postgres
