@@ -250,3 +250,70 @@ def test_a_bad_expiry_is_one_line(monkeypatch, value):
     monkeypatch.setenv("EHFLS_LOCK_EXPIRY_S", value)
     with pytest.raises(StorageError, match=r"EHFLS_LOCK_EXPIRY_S.*allowed: 1\.\.86400 seconds"):
         writer_lock.expiry_s()
+
+
+# ------------------------------------------------------------------ run and worker meet a held claim
+
+
+def held_study(url, name):
+    return optuna.create_study(storage=make_storage(url), study_name=name)
+
+
+def refused_in_process(args):
+    from click.testing import CliRunner
+
+    from ehfls_tune.cli import main
+
+    r = CliRunner().invoke(main, args)
+    assert r.exit_code == 2, r.output
+    assert "is being written by another process" in r.output and len(r.output.strip().splitlines()) == 1
+    assert "Traceback" not in r.output
+
+
+@pytest.mark.parametrize("command", ["run", "worker"])
+def test_run_and_worker_of_a_claimed_sqlite_study_are_refused_and_write_nothing(tmp_path, command):
+    p = study_file(tmp_path, "owc", n_trials=8, sampler="random")
+    res = tmp_path / "res"
+    (res / "owc").mkdir(parents=True)
+    url = f"sqlite:///{res / 'owc' / 'study.db'}"
+    study = held_study(url, "owc")
+    held = StudyLock(study, EXCLUSIVE, "run").acquire()
+    try:
+        if command == "run":
+            refused_in_process(["run", str(p), "--results-dir", str(res), "--quiet"])
+        else:
+            refused_in_process(["worker", str(p), "--storage", url, "--quiet"])
+    finally:
+        held.release()
+    assert trials_of(url, "owc") == []
+    assert optuna.load_study(study_name="owc", storage=make_storage(url)).user_attrs == {}  # nothing written
+    assert sorted(f.name for f in (res / "owc").iterdir() if not f.name.startswith("study.db")) == []
+
+
+@pytest.mark.postgres
+def test_postgres_workers_share_a_study_but_a_run_and_a_worker_exclude_each_other(tmp_path):
+    name = f"owpg_{uuid.uuid4().hex[:8]}"
+    p = study_file(tmp_path, name, n_trials=8, sampler="random")
+    study = held_study(PG_URL, name)
+    try:
+        held = StudyLock(study, EXCLUSIVE, "run").acquire()
+        refused_in_process(["worker", str(p), "--storage", PG_URL, "--quiet"])
+        held.release()
+        held = StudyLock(study, SHARED, "worker 7").acquire()
+        run = ["run", str(p), "--storage", PG_URL, "--results-dir", str(tmp_path / "res"), "--quiet"]
+        refused_in_process(run)
+        assert trials_of(PG_URL, name) == []
+        # another worker joins the shared claim and fills exactly the budget
+        from click.testing import CliRunner
+
+        from ehfls_tune.cli import main
+
+        r = CliRunner().invoke(main, ["worker", str(p), "--storage", PG_URL, "--quiet"])
+        assert r.exit_code == 0, r.output
+        held.release()
+        trials = trials_of(PG_URL, name)
+        assert sum(t.state == TrialState.COMPLETE for t in trials) == 8
+        assert len({t.number for t in trials}) == len(trials)
+        assert claim_row(PG_URL, name) is None
+    finally:
+        optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
