@@ -227,6 +227,7 @@ def test_a_silent_claim_is_taken_over_after_the_expiry_and_its_holder_stops(stud
     now = time.time()
     monkeypatch.setattr(writer_lock.time, "time", lambda: now + 31)
     b = StudyLock(study, EXCLUSIVE, "run").acquire()  # the dead claim is taken over
+    a._last_ok -= 31  # the hang lasted as long on the old holder's own clock
     with pytest.raises(StudyBusy, match="lost its claim"):
         a.check()  # the old holder writes nothing more
     a.release()  # releasing a lost claim leaves the new holder's claim alone

@@ -5,7 +5,8 @@ one row of Optuna's ``study_system_attributes`` table (key :data:`LOCK_KEY`), wr
 single compare-and-set statement (``INSERT`` when there is no claim, else ``UPDATE … WHERE
 value_json = <the value read>``), so of two processes claiming together exactly one wins,
 on SQLite and PostgreSQL alike.  The row holds the mode and, per holder, its host, pid,
-command and last heartbeat (Unix time).
+command and last heartbeat (Unix time of the database server on PostgreSQL, so that
+workers on machines with skewed clocks agree).
 
 * **exclusive** — ``run`` (one process; ipop-cmaes, scipy-de and every single-process
   search) and every writer on SQLite: any other live claim refuses it, and it refuses
@@ -107,15 +108,21 @@ class StudyLock:
 
         return models.StudySystemAttributeModel.__table__
 
-    def _read(self) -> str | None:
-        from sqlalchemy import select
+    def _read(self) -> tuple[str | None, float]:
+        """The claim row and the time now [Unix s] — the database server's clock on
+        PostgreSQL, so that workers on machines with skewed clocks agree on heartbeat ages."""
+        from sqlalchemy import select, text
 
         t = self._table()
         with self.backend.engine.begin() as c:
             row = c.execute(
                 select(t.c.value_json).where(t.c.study_id == self.study._study_id, t.c.key == LOCK_KEY)
             ).first()
-        return row[0] if row is not None else None
+            if c.dialect.name == "postgresql":
+                now = float(c.execute(text("SELECT EXTRACT(EPOCH FROM clock_timestamp())")).scalar())
+            else:
+                now = time.time()
+        return (row[0] if row is not None else None), now
 
     def _swap(self, old: str | None, new: str | None) -> bool:
         """Compare-and-set the claim row in one statement; False when someone else changed it."""
@@ -162,8 +169,7 @@ class StudyLock:
         if self.backend is None:
             return self
         for _ in range(200):
-            old = with_retries(self._read, "read the study's claim")
-            now = time.time()
+            old, now = with_retries(self._read, "read the study's claim")
             state = self._parse(old)
             live = {
                 k: v
@@ -176,7 +182,7 @@ class StudyLock:
                 {"mode": self.mode, "holders": {**live, self.me: self._entry(now)}}, sort_keys=True
             )
             if with_retries(lambda old=old, new=new: self._swap(old, new), "claim the study"):
-                self._value, self._last_ok = new, now
+                self._value, self._last_ok = new, time.monotonic()
                 self._thread = threading.Thread(target=self._beat_loop, daemon=True)
                 self._thread.start()
                 return self
@@ -188,16 +194,15 @@ class StudyLock:
             for _ in range(200):
                 if self._lost:
                     return
-                old = self._read()
+                old, now = self._read()
                 state = self._parse(old)
                 if self.me not in state["holders"]:
                     self._lost = "its heartbeat expired and another process took the study over"
                     return
-                now = time.time()
                 state["holders"][self.me] = self._entry(now)
                 new = json.dumps(state, sort_keys=True)
                 if self._swap(old, new):
-                    self._value, self._last_ok = new, now
+                    self._value, self._last_ok = new, time.monotonic()
                     return
 
     def _beat_loop(self) -> None:
@@ -214,7 +219,7 @@ class StudyLock:
         """Raise :class:`StudyBusy` unless this process still holds the study (call before a write)."""
         if self.backend is None:
             return
-        if not self._lost and time.time() - self._last_ok > self.expiry / 2:
+        if not self._lost and time.monotonic() - self._last_ok > self.expiry / 2:
             with_retries(self.renew, "renew the study's claim")
         if self._lost:
             raise StudyBusy(
@@ -231,7 +236,7 @@ class StudyLock:
         with self._mutex:
             for _ in range(200):
                 try:
-                    old = self._read()
+                    old, _ = self._read()
                     state = self._parse(old)
                     if self.me not in state["holders"]:
                         break
