@@ -473,7 +473,9 @@ def test_two_concurrent_runs_report_the_trials_each_made(tmp_path):
     ]
     url = f"sqlite:///{tmp_path / 'res' / 'dlcc' / 'study.db'}"
     assert sum(made) == sum(t.state == TrialState.COMPLETE for t in trials_of(url, "dlcc")) == 40
-    assert len(trials_of(url, "dlcc")) == 40
+    with make_storage(url).engine.connect() as c:  # SQL: Optuna's reader folds rows sharing a number
+        numbers = [r[0] for r in c.exec_driver_sql("SELECT number FROM trials")]
+    assert sorted(numbers) == list(range(40))
 
 
 @pytest.mark.postgres

@@ -99,6 +99,21 @@ def trials_of(url, name):
     return optuna.load_study(study_name=name, storage=make_storage(url)).get_trials(deepcopy=False)
 
 
+def stored_numbers(url, name):
+    """Every trial row's number, read with SQL (Optuna's reader folds rows sharing a number)."""
+    from sqlalchemy import text
+
+    with make_storage(url).engine.connect() as c:
+        rows = c.execute(
+            text(
+                "SELECT t.number FROM trials t JOIN studies s ON s.study_id = t.study_id "
+                "WHERE s.study_name = :n"
+            ),
+            {"n": name},
+        )
+        return sorted(r[0] for r in rows)
+
+
 def claim_row(url, name):
     return (
         make_storage(url).get_study_system_attrs(make_storage(url).get_study_id_from_name(name)).get(LOCK_KEY)
@@ -125,8 +140,7 @@ def two_runs_at_once(tmp_path, args, url, name, n_trials):
     assert winner.returncode == 0, (wout, werr)
     assert f"{n_trials} new trials" in wout
     trials = trials_of(url, name)
-    numbers = [t.number for t in trials]
-    assert sorted(numbers) == list(range(n_trials))  # exactly the budget, numbers unique
+    assert stored_numbers(url, name) == list(range(n_trials))  # exactly the budget, numbers unique
     assert all(t.state == TrialState.COMPLETE for t in trials)
     assert claim_row(url, name) is None  # released at the end
     return trials
@@ -142,7 +156,7 @@ def test_two_runs_of_one_sqlite_study_at_once_one_is_refused(tmp_path):
     # a rerun finds the study complete — and truly is
     r = subprocess.run([sys.executable, "-m", "ehfls_tune.cli", *args], capture_output=True, text=True)
     assert r.returncode == 0 and "is up to date" in r.stdout, r.stderr
-    assert len(trials_of(url, "ow2")) == 40
+    assert stored_numbers(url, "ow2") == list(range(40))
 
 
 @pytest.mark.slow
@@ -180,7 +194,7 @@ def test_a_claim_left_by_a_killed_run_is_taken_over_after_its_expiry(tmp_path):
     wait_for(lambda: time.time() - beat > 1.5, "the dead claim's heartbeat to age")
     r = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "EHFLS_LOCK_EXPIRY_S": "1"})
     assert r.returncode == 0, r.stderr
-    assert sorted(t.number for t in trials_of(url, "owk")) == list(range(24))
+    assert stored_numbers(url, "owk") == list(range(24))
     assert claim_row(url, "owk") is None
 
 
@@ -314,7 +328,8 @@ def test_postgres_workers_share_a_study_but_a_run_and_a_worker_exclude_each_othe
         held.release()
         trials = trials_of(PG_URL, name)
         assert sum(t.state == TrialState.COMPLETE for t in trials) == 8
-        assert len({t.number for t in trials}) == len(trials)
+        numbers = stored_numbers(PG_URL, name)
+        assert len(set(numbers)) == len(numbers) == len(trials)
         assert claim_row(PG_URL, name) is None
     finally:
         optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
