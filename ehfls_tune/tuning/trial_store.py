@@ -23,6 +23,7 @@ import optuna
 from optuna.trial import FrozenTrial
 
 from .storage import with_retries
+from .writer_lock import check_claim
 
 if TYPE_CHECKING:
     from .problem import TuningProblem
@@ -208,7 +209,5 @@ def tell_external(
                 system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]},
             )
         )
-    from .writer_lock import check_claim
-
-    check_claim(study)  # this process still holds the study
+    check_claim(study)  # this process still holds the study (tuning/writer_lock.py)
     return with_retries(lambda: add_finished_trials(study, new), "store the trials")
