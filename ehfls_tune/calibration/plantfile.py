@@ -22,7 +22,7 @@ import yaml
 from pydantic import Field, ValidationError
 
 from .. import __version__
-from ..model.parameters import PlantParameters
+from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
 from ..schema import Quantity, _Strict, source_revision
@@ -47,6 +47,12 @@ PLANT_UNITS = {
     "sample_period_s": "s",
     "disturbance_bandwidth_rad_s": "rad/s",
 }
+
+
+#: the control loop's sample period [s] (docs/model.md: T_s = 1 ms).  The gains, the
+#: integral sum, the discrete adaptation and the generated code are all per sample of this
+#: loop, so a plant file must carry exactly this period; any other is refused, not taken.
+LOOP_SAMPLE_PERIOD_S = PAPER_PARAMETERS.sample_period_s
 
 
 class PlantFileError(ValueError):
@@ -206,6 +212,15 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         raise PlantFileError(str(exc)) from None
     if not isinstance(data, dict):
         raise PlantFileError(f"{p}: expected a plant-file mapping")
+    if data.get("kind") != "ehfls_plant":
+        what = "a gain file" if "gains" in data and "controller" in data else f"kind {data.get('kind')!r}"
+        raise PlantFileError(
+            f"{p}: not a plant file ({what}; a plant file has kind: ehfls_plant, "
+            "as calibrate --plant-out writes)"
+        )
+    bad = _non_finite(data)
+    if bad is not None:
+        raise PlantFileError(f"{p}: {bad[0]}: {bad[1]!r} is not finite; allowed: finite numbers")
     version = data.get("schema_version")
     if isinstance(version, int) and version > SCHEMA_VERSION:
         raise PlantFileError(
@@ -231,6 +246,13 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         plant = PlantParameters(**{f: q.value for f, q in doc.parameters.items()})
     except ValueError as exc:
         raise PlantFileError(f"{p}: parameters: {exc}") from None
+    ts = doc.parameters["sample_period_s"].value
+    if not math.isclose(ts, LOOP_SAMPLE_PERIOD_S, rel_tol=1e-9):
+        raise PlantFileError(
+            f"{p}: parameters.sample_period_s {ts:g} s; allowed: {LOOP_SAMPLE_PERIOD_S:g} s only "
+            f"(the control loop's period, {1 / LOOP_SAMPLE_PERIOD_S:g} Hz; a log's own rate "
+            "belongs in provenance.sample_rate_hz)"
+        )
     intervals: dict[str, tuple[float, float]] = {}
     for name, e in doc.estimates.items():
         if name not in PARAMETERS:
@@ -271,6 +293,18 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         float(offset),
         doc,
     )
+
+
+def _non_finite(data, path: str = ""):
+    """(key path, value) of the first non-finite number in a loaded document, else None."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return path or "(top level)", data
+    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else ()
+    for k, v in items:
+        hit = _non_finite(v, f"{path}.{k}" if path else str(k))
+        if hit is not None:
+            return hit
+    return None
 
 
 def json_schema() -> dict:

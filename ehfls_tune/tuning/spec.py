@@ -324,6 +324,22 @@ def _check_from_plant(spec) -> None:
                 raise ValueError(f"scenarios.{i}.uncertainty: give either from_plant or ranges, not both")
 
 
+def check_from_plant_ranges(spec, plant) -> str | None:
+    """``from_plant`` needs ranges from the plant file: the first scenario that would
+    sample nothing (a plant file without 95 % intervals, e.g. a hand-written one) as an
+    error message, else None — never a "robust" study of identical plants."""
+    if plant is None or plant.uncertainty_ranges():
+        return None
+    for i, sc in enumerate(spec.scenarios):
+        if sc.uncertainty is not None and sc.uncertainty.from_plant:
+            return (
+                f"scenarios.{i}.uncertainty.from_plant: the plant file {str(plant.path)!r} has no "
+                "estimates with 95 % intervals (a hand-written plant file?), so every sampled "
+                "plant would be the nominal one; give uncertainty.ranges instead"
+            )
+    return None
+
+
 def load_study_plant(plant: str | None, base: Path):
     """Load a study's plant file (path relative to the study file's folder)."""
     if plant is None:
@@ -363,9 +379,12 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             from ..calibration.plantfile import PlantFileError
 
             try:
-                load_study_plant(spec.plant, p.parent)
+                loaded = load_study_plant(spec.plant, p.parent)
             except PlantFileError as exc:
                 raise StudyError(f"{p}: plant: {exc}") from None
+            bad = check_from_plant_ranges(spec, loaded)
+            if bad:
+                raise ValueError(bad)  # one "{p}: " prefix, added below
             spec = spec.model_copy(update={"plant": str((p.parent / spec.plant).resolve())})
         spec = spec.with_base(p.parent)
         if isinstance(spec, ComparisonSpec):
