@@ -112,15 +112,13 @@ def load_log(path: str | Path) -> RigLog:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise LogError(f"{p}: not a CSV table ({first})") from None
     df.columns = [str(c).strip() for c in df.columns]
+    _check_header(p, text)
     missing = [c for c in REQUIRED if c not in df.columns]
     if missing:
         raise LogError(
             f"{p}: missing column(s) {', '.join(missing)}; required: {', '.join(REQUIRED)} "
             f"(optional: {', '.join(OPTIONAL)}); found: {', '.join(df.columns) or 'none'}"
         )
-    dup = sorted({c for c in df.columns if list(df.columns).count(c) > 1 and c in REQUIRED + OPTIONAL})
-    if dup:
-        raise LogError(f"{p}: column {dup[0]!r} appears twice")
     columns: dict[str, np.ndarray] = {}
     for name in REQUIRED + OPTIONAL:
         if name not in df.columns:
@@ -135,7 +133,7 @@ def load_log(path: str | Path) -> RigLog:
                 if pd.isna(pd.to_numeric(raw.iloc[r], errors="coerce")) and not _is_nan_text(raw.iloc[r])
                 else "not finite"
             )
-            raise LogError(f"{p}: {name} row {r + 2}: {raw.iloc[r]!r} is {what}; allowed: finite numbers")
+            raise LogError(f"{p}: {name} row {r + 2}: {_plain(raw.iloc[r])} is {what}; allowed: finite numbers")
         columns[name] = values
     t = columns.pop("time_s")
     n = t.size
@@ -145,12 +143,12 @@ def load_log(path: str | Path) -> RigLog:
     if np.any(dt == 0):
         r = int(np.flatnonzero(dt == 0)[0]) + 1
         raise LogError(
-            f"{p}: time_s row {r + 2}: duplicated time {t[r]!r}; time_s must be strictly increasing"
+            f"{p}: time_s row {r + 2}: duplicated time {_plain(t[r])}; time_s must be strictly increasing"
         )
     if np.any(dt < 0):
         r = int(np.flatnonzero(dt < 0)[0]) + 1
         raise LogError(
-            f"{p}: time_s row {r + 2}: {t[r]!r} after {t[r - 1]!r}; time_s must be strictly increasing"
+            f"{p}: time_s row {r + 2}: {_plain(t[r])} after {_plain(t[r - 1])}; time_s must be strictly increasing"
         )
     ts = float(np.median(dt))
     rate = 1.0 / ts
@@ -190,8 +188,39 @@ def load_log(path: str | Path) -> RigLog:
                 f"{p}: load_pressure_Pa peaks at {peak:.6g}; allowed: a pressure log in Pa "
                 f"(reaching at least {MIN_PRESSURE_PEAK_PA:g} Pa; bar or MPa?)"
             )
+    for name in OUTPUT_CHANNELS[1:]:  # a constant measured channel carries no information
+        if name in columns and float(np.ptp(columns[name])) == 0.0:
+            raise LogError(
+                f"{p}: {name} is {_plain(columns[name][0])} on every row; allowed: a measured "
+                "channel that varies (drop the column if the sensor was not logged)"
+            )
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     return RigLog(path=p, sha256=digest, time_s=t, sample_period_s=ts, columns=columns)
+
+
+def _check_header(p: str, text: str) -> None:
+    """A known column named twice is refused (pandas would rename the second 'force_N.1'
+    and the first would be used silently)."""
+    import csv
+
+    header = [c.strip() for c in next(csv.reader(io.StringIO(text)), [])]
+    for name in REQUIRED + OPTIONAL:
+        if header.count(name) > 1:
+            cols = [i + 1 for i, c in enumerate(header) if c == name]
+            raise LogError(
+                f"{p}: column {name!r} appears {len(cols)} times (columns {', '.join(map(str, cols))}); "
+                "allowed: each column once"
+            )
+
+
+def _plain(v) -> str:
+    """A cell or value as the log shows it: numbers plainly (0.1, nan — not np.float64(0.1)),
+    text quoted."""
+    if isinstance(v, (bool, np.bool_)):
+        return repr(str(v))
+    if isinstance(v, (int, float, np.integer, np.floating)):
+        return repr(float(v)) if isinstance(v, (float, np.floating)) else str(int(v))
+    return repr(str(v))
 
 
 def _is_nan_text(v) -> bool:
