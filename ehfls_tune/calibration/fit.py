@@ -53,6 +53,71 @@ STATE_SCALE = np.array([100.0, 1e-3, 1e5])
 #: smaller steps see roughness instead of the slope
 FD_STEP = 1e-4
 
+#: Fit-quality refusal (docs/calibration.md "When a calibration is refused"): a calibration
+#: writes no plant file when, on any fitted channel, the NRMSE fit % is below this …
+MIN_FIT_PERCENT = 50.0
+#: … or the mean residual exceeds this share of the channel's standard deviation (an
+#: offset the model cannot follow, e.g. a load-cell offset not estimated) …
+MAX_RESIDUAL_MEAN = 0.2
+#: … or the scale of measured on simulated (least-squares slope) lies outside this range
+#: (a sensor gain or unit error)
+SCALE_RANGE = (0.8, 1.25)
+
+
+def fit_problem(measured: dict[str, np.ndarray], simulated: dict[str, np.ndarray]) -> str | None:
+    """The first evident fit problem over the channels as one phrase with the figure and
+    its threshold, or None when the fit is usable."""
+    for c, y in measured.items():
+        yh = simulated[c]
+        fit = fit_percent(y, yh)
+        r = y - yh
+        sd = float(np.std(y))
+        dy = yh - yh.mean()
+        den = float(np.dot(dy, dy))
+        slope = float(np.dot(y - y.mean(), dy) / den) if den > 0 else float("nan")
+        rel_mean = float(np.mean(r)) / sd if sd > 0 else float("nan")
+        if not (math.isfinite(fit) and math.isfinite(rel_mean)):
+            return f"{c}: the simulated channel is not finite (the model diverges on this log)"
+        if abs(rel_mean) > MAX_RESIDUAL_MEAN:
+            return (
+                f"{c}: mean residual {float(np.mean(r)):+.4g} is {rel_mean:+.3g} x the channel's standard "
+                f"deviation (allowed: |…| <= {MAX_RESIDUAL_MEAN:g}; fit {fit:.1f} %) — a sensor offset or gain error?"
+                + (" estimate it with --params …,force_offset_N" if c == "force_N" else "")
+            )
+        if not (math.isfinite(slope) and SCALE_RANGE[0] <= slope <= SCALE_RANGE[1]):
+            return (
+                f"{c}: measured is {slope:.3g} x simulated (allowed: {SCALE_RANGE[0]:g} .. "
+                f"{SCALE_RANGE[1]:g}; fit {fit:.1f} %) — a sensor gain or unit error?"
+            )
+        if fit < MIN_FIT_PERCENT:
+            return (
+                f"{c}: fit {fit:.1f} %; allowed: >= {MIN_FIT_PERCENT:g} % (drop a column whose sensor "
+                "is mostly noise, or excite the rig more)"
+            )
+    return None
+
+
+def _non_finite(result: CalibrationResult) -> str | None:
+    """The first non-finite number a calibration result would report, else None."""
+    groups = {
+        "estimates": result.estimates,
+        "fit_percent": result.fit_percent,
+        "residual_std": result.residual_std,
+        "initial_state": result.initial_state,
+    }
+    for g, d in groups.items():
+        for k, v in d.items():
+            if not math.isfinite(v):
+                return f"{g}.{k}"
+    for k, ci in result.ci95.items():
+        if ci is not None and not all(math.isfinite(v) for v in ci):
+            return f"ci95.{k}"
+    for a, row in result.correlation.items():
+        for b, v in row.items():
+            if not math.isfinite(v):
+                return f"correlation.{a}.{b}"
+    return None
+
 
 class _Problem:
     """Weighted simulation-error residuals of one log for a subset of free parameters."""
@@ -159,6 +224,11 @@ def fit_percent(y: np.ndarray, yhat: np.ndarray) -> float:
 def _solve(prob: _Problem, x0: np.ndarray, max_nfev: int) -> least_squares:
     lo, hi = prob.bounds()
     x0 = np.clip(x0, lo + 1e-9, hi - 1e-9)
+    with np.errstate(over="ignore", invalid="ignore"):  # far-off trial points: scored, not warned
+        return _least_squares(prob, x0, lo, hi, max_nfev)
+
+
+def _least_squares(prob: _Problem, x0: np.ndarray, lo: np.ndarray, hi: np.ndarray, max_nfev: int):
     return least_squares(
         prob.fun,
         x0,
@@ -290,8 +360,13 @@ def calibrate(
     y = prob.simulate(best_x)[0]
     fits = {c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)}
     resid = {c: float(np.sqrt(np.mean((prob.y[i] - y[i]) ** 2))) for i, c in enumerate(prob.channels)}
+    problem = fit_problem(
+        {c: prob.y[i] for i, c in enumerate(prob.channels)}, {c: y[i] for i, c in enumerate(prob.channels)}
+    )
+    if problem is not None:
+        raise CalibrationError(f"{log.path}: poor fit, refused: {problem}")
     x0 = prob.state(best_x)
-    return CalibrationResult(
+    result = CalibrationResult(
         names=names,
         estimates=estimates,
         ci95=ci95,
@@ -317,6 +392,10 @@ def calibrate(
         n_sub=n_sub,
         starts=tried,
     )
+    bad = _non_finite(result)
+    if bad is not None:
+        raise CalibrationError(f"{log.path}: the fit gives a non-finite {bad}; refused (nothing written)")
+    return result
 
 
 def validate(
@@ -330,6 +409,11 @@ def validate(
     prob = _Problem(log, plant, [], held, weights, n_sub)
     sol = least_squares(prob.fun, np.zeros(3), jac=prob.jac, method="trf", max_nfev=30)
     y = prob.simulate(sol.x)[0]
+    problem = fit_problem(
+        {c: prob.y[i] for i, c in enumerate(prob.channels)}, {c: y[i] for i, c in enumerate(prob.channels)}
+    )
+    if problem is not None:
+        raise CalibrationError(f"{log.path}: held-out log: poor fit, refused: {problem}")
     return (
         {c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)},
         {c: y[i] for i, c in enumerate(prob.channels)},

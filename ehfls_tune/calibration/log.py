@@ -133,7 +133,9 @@ def load_log(path: str | Path) -> RigLog:
                 if pd.isna(pd.to_numeric(raw.iloc[r], errors="coerce")) and not _is_nan_text(raw.iloc[r])
                 else "not finite"
             )
-            raise LogError(f"{p}: {name} row {r + 2}: {_plain(raw.iloc[r])} is {what}; allowed: finite numbers")
+            raise LogError(
+                f"{p}: {name} row {r + 2}: {_plain(raw.iloc[r])} is {what}; allowed: finite numbers"
+            )
         columns[name] = values
     t = columns.pop("time_s")
     n = t.size

@@ -26,7 +26,7 @@ from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
 from ..schema import Quantity, _Strict, source_revision
-from .fit import FORCE_OFFSET, PARAMETERS, CalibrationResult
+from .fit import FORCE_OFFSET, PARAMETERS, CalibrationError, CalibrationResult
 
 SCHEMA_VERSION = 1
 SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / f"plantfile-v{SCHEMA_VERSION}.json"
@@ -187,6 +187,9 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
             "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         },
     }
+    bad = _non_finite(doc)
+    if bad is not None:  # never written: a plant file holds finite numbers only
+        raise CalibrationError(f"{log.path}: {bad[0]} is {bad[1]!r}; refused (no plant file written)")
     PlantFile.model_validate(doc)
     return doc
 
