@@ -54,10 +54,14 @@ STATE_SCALE = np.array([100.0, 1e-3, 1e5])
 FD_STEP = 1e-4
 
 #: Fit-quality refusal (docs/calibration.md "When a calibration is refused"): a calibration
-#: writes no plant file when, on any fitted channel, the NRMSE fit % is below this …
+#: writes no plant file when the NRMSE fit % of the force (the load cell, always logged) is
+#: below this — velocity and pressure sensors may be mostly noise (a correct 10 s fit can
+#: explain a quarter of a velocity signal), so their fit % is reported, not judged — …
 MIN_FIT_PERCENT = 50.0
-#: … or the mean residual exceeds this share of the channel's standard deviation (an
-#: offset the model cannot follow, e.g. a load-cell offset not estimated) …
+FIT_JUDGED_CHANNEL = "force_N"
+#: … or, on any fitted channel, the mean residual exceeds this share of the channel's
+#: standard deviation (an offset the model cannot follow, e.g. a load-cell offset not
+#: estimated; noise does not move it) …
 MAX_RESIDUAL_MEAN = 0.2
 #: … or the scale of measured on simulated (least-squares slope) lies outside this range
 #: (a sensor gain or unit error)
@@ -89,10 +93,10 @@ def fit_problem(measured: dict[str, np.ndarray], simulated: dict[str, np.ndarray
                 f"{c}: measured is {slope:.3g} x simulated (allowed: {SCALE_RANGE[0]:g} .. "
                 f"{SCALE_RANGE[1]:g}; fit {fit:.1f} %) — a sensor gain or unit error?"
             )
-        if fit < MIN_FIT_PERCENT:
+        if c == FIT_JUDGED_CHANNEL and fit < MIN_FIT_PERCENT:
             return (
-                f"{c}: fit {fit:.1f} %; allowed: >= {MIN_FIT_PERCENT:g} % (drop a column whose sensor "
-                "is mostly noise, or excite the rig more)"
+                f"{c}: fit {fit:.1f} %; allowed: >= {MIN_FIT_PERCENT:g} % (the model does not explain "
+                "the force: wrong channel, unmodelled dynamics or too little excitation)"
             )
     return None
 
