@@ -261,6 +261,16 @@ PLANT_CASES = [
         _plant(CALIBRATED_PLANT, **{"fit.fit_percent.force_N": math.nan}),
         "fit.fit_percent.force_N: nan is not finite",
     ),
+    (
+        "mass-1e-300",
+        _plant(**{"parameters.moving_mass_kg.value": 1e-300}),
+        "parameters.moving_mass_kg 1e-300; allowed: 0.1 .. 1e+06 kg",
+    ),
+    (
+        "ci95-1e-300..1e300",
+        _plant(CALIBRATED_PLANT, **{"estimates.moving_mass_kg.ci95": [1e-300, 1e300]}),
+        "estimates.moving_mass_kg.ci95 [1e-300, 1e+300]; allowed: inside 0.1 .. 1e+06 kg",
+    ),
     ("gain-file", GAIN_FILE.read_text(), "not a plant file (a gain file"),
     ("wrong-kind", _plant(kind="ehfls_study"), "not a plant file (kind 'ehfls_study'"),
     ("no-kind-newer-version", {"schema_version": 7}, "not a plant file"),

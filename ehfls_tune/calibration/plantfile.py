@@ -256,6 +256,13 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
             f"(the control loop's period, {1 / LOOP_SAMPLE_PERIOD_S:g} Hz; a log's own rate "
             "belongs in provenance.sample_rate_hz)"
         )
+    for name, cp in PARAMETERS.items():  # the estimable ones: within physics (docs/calibration.md)
+        v = getattr(plant, name) if cp.plant_field else None
+        if v is not None and not cp.low <= v <= cp.high:
+            raise PlantFileError(
+                f"{p}: parameters.{name} {v:g}; allowed: {cp.low:g} .. {cp.high:g} {cp.unit} "
+                "(physically possible values)"
+            )
     intervals: dict[str, tuple[float, float]] = {}
     for name, e in doc.estimates.items():
         if name not in PARAMETERS:
@@ -275,6 +282,12 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
                 raise PlantFileError(
                     f"{p}: estimates.{name}.ci95 [{lo!r}, {hi!r}] must contain the value "
                     f"{e.value!r}" + (" and be > 0" if positive else "")
+                )
+            cp = PARAMETERS[name]
+            if lo < cp.low or hi > cp.high:
+                raise PlantFileError(
+                    f"{p}: estimates.{name}.ci95 [{lo:g}, {hi:g}]; allowed: inside {cp.low:g} .. "
+                    f"{cp.high:g} {cp.unit} (physically possible values)"
                 )
             intervals[name] = (float(lo), float(hi))
         elif name not in doc.unidentifiable:
