@@ -326,7 +326,8 @@ def test_bad_study_plant_is_one_line_exit_2(tmp_path, case, command):
         if command == "run"
         else ["--storage", f"sqlite:///{tmp_path / 'w.db'}"]
     )
-    assert_one_line_refusal(CliRunner().invoke(main, args), needle)
+    line = assert_one_line_refusal(CliRunner().invoke(main, args), needle)
+    assert line.count("study.yaml") == 1  # the study path once (issue 21 class 7)
     assert snapshot(tmp_path) == before
 
 

@@ -381,7 +381,7 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             try:
                 loaded = load_study_plant(spec.plant, p.parent)
             except PlantFileError as exc:
-                raise StudyError(f"{p}: plant: {exc}") from None
+                raise ValueError(f"plant: {exc}") from None  # the "{p}: " prefix is added below
             bad = check_from_plant_ranges(spec, loaded)
             if bad:
                 raise ValueError(bad)  # one "{p}: " prefix, added below
