@@ -271,6 +271,7 @@ PLANT_CASES = [
         _plant(CALIBRATED_PLANT, **{"estimates.moving_mass_kg.ci95": [1e-300, 1e300]}),
         "estimates.moving_mass_kg.ci95 [1e-300, 1e+300]; allowed: inside 0.1 .. 1e+06 kg",
     ),
+    ("key-with-newline", {**_plant(), "a\nb": 1}, "'a\\nb': unknown key"),
     ("gain-file", GAIN_FILE.read_text(), "not a plant file (a gain file"),
     ("wrong-kind", _plant(kind="ehfls_study"), "not a plant file (kind 'ehfls_study'"),
     ("no-kind-newer-version", {"schema_version": 7}, "not a plant file"),

@@ -234,7 +234,7 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         doc = PlantFile.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = ".".join(str(x) for x in err["loc"]) or "(top level)"
+        loc = ".".join(_key(x) for x in err["loc"]) or "(top level)"
         msg = "unknown key" if err["type"] == "extra_forbidden" else err["msg"].removeprefix("Value error, ")
         raise PlantFileError(f"{p}: {loc}: {msg}") from None
     for f, unit in PLANT_UNITS.items():
@@ -244,7 +244,7 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
             raise PlantFileError(f"{p}: parameters.{f}.unit {doc.parameters[f].unit!r}; expected {unit!r}")
     extra = set(doc.parameters) - set(PLANT_UNITS)
     if extra:
-        raise PlantFileError(f"{p}: parameters: unknown key(s) {', '.join(sorted(extra))}")
+        raise PlantFileError(f"{p}: parameters: unknown key(s) {', '.join(_key(k) for k in sorted(extra))}")
     try:
         plant = PlantParameters(**{f: q.value for f, q in doc.parameters.items()})
     except ValueError as exc:
@@ -267,7 +267,7 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
     for name, e in doc.estimates.items():
         if name not in PARAMETERS:
             raise PlantFileError(
-                f"{p}: estimates.{name}: unknown parameter; allowed: {', '.join(PARAMETERS)}"
+                f"{p}: estimates.{_key(name)}: unknown parameter; allowed: {', '.join(PARAMETERS)}"
             )
         if e.unit != PARAMETERS[name].unit:
             raise PlantFileError(f"{p}: estimates.{name}.unit {e.unit!r}; expected {PARAMETERS[name].unit!r}")
@@ -311,13 +311,18 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
     )
 
 
+def _key(k) -> str:
+    """A key as a message shows it: printable as it is, else quoted (one line, always)."""
+    return str(k) if str(k).isprintable() else repr(k)
+
+
 def _non_finite(data, path: str = ""):
     """(key path, value) of the first non-finite number in a loaded document, else None."""
     if isinstance(data, float) and not math.isfinite(data):
         return path or "(top level)", data
     items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else ()
     for k, v in items:
-        hit = _non_finite(v, f"{path}.{k}" if path else str(k))
+        hit = _non_finite(v, f"{path}.{_key(k)}" if path else _key(k))
         if hit is not None:
             return hit
     return None
