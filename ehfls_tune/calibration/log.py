@@ -117,7 +117,7 @@ def load_log(path: str | Path) -> RigLog:
     if missing:
         raise LogError(
             f"{p}: missing column(s) {', '.join(missing)}; required: {', '.join(REQUIRED)} "
-            f"(optional: {', '.join(OPTIONAL)}); found: {', '.join(df.columns) or 'none'}"
+            f"(optional: {', '.join(OPTIONAL)}); found: {', '.join(map(_name, df.columns)) or 'none'}"
         )
     columns: dict[str, np.ndarray] = {}
     for name in REQUIRED + OPTIONAL:
@@ -213,6 +213,11 @@ def _check_header(p: str, text: str) -> None:
                 f"{p}: column {name!r} appears {len(cols)} times (columns {', '.join(map(str, cols))}); "
                 "allowed: each column once"
             )
+
+
+def _name(c) -> str:
+    """A column name as a message shows it: printable as it is, else quoted (one line)."""
+    return str(c) if str(c).isprintable() else repr(str(c))
 
 
 def _plain(v) -> str:
