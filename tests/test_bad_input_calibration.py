@@ -300,9 +300,18 @@ STUDY = {
     "optimizer": {"sampler": "random", "n_trials": 2, "batch_size": 2},
 }
 
+
 # (id, plant document, text the message must contain)
+def _zero_width_intervals() -> dict:
+    d = _plant(CALIBRATED_PLANT)
+    for e in d["estimates"].values():
+        e["ci95"] = [e["value"], e["value"]]
+    return d
+
+
 STUDY_PLANT_CASES = [
     ("from-plant-without-intervals", _plant(), "has no estimates with 95 % intervals"),
+    ("from-plant-zero-width-intervals", _zero_width_intervals(), "intervals of non-zero width"),
     ("period-0.5", _plant(CALIBRATED_PLANT, **{"parameters.sample_period_s.value": 0.5}), "0.001 s only"),
     (
         "ci95-inf",

@@ -53,7 +53,7 @@ class ScenarioSpec(_Strict):
             u = self.uncertainty
             if u.from_plant and plant_ranges is None:
                 raise ValueError("uncertainty.from_plant needs the study's plant: PLANT.yaml")
-            if u.from_plant and not plant_ranges:
+            if u.from_plant and not any(hi > lo for _, lo, hi in plant_ranges):
                 raise ValueError(
                     "uncertainty.from_plant: the plant file has no estimates with 95 % intervals; "
                     "give uncertainty.ranges instead"

@@ -328,14 +328,14 @@ def check_from_plant_ranges(spec, plant) -> str | None:
     """``from_plant`` needs ranges from the plant file: the first scenario that would
     sample nothing (a plant file without 95 % intervals, e.g. a hand-written one) as an
     error message, else None — never a "robust" study of identical plants."""
-    if plant is None or plant.uncertainty_ranges():
+    if plant is None or any(hi > lo for _, lo, hi in plant.uncertainty_ranges()):
         return None
     for i, sc in enumerate(spec.scenarios):
         if sc.uncertainty is not None and sc.uncertainty.from_plant:
             return (
                 f"scenarios.{i}.uncertainty.from_plant: the plant file {str(plant.path)!r} has no "
-                "estimates with 95 % intervals (a hand-written plant file?), so every sampled "
-                "plant would be the nominal one; give uncertainty.ranges instead"
+                "estimates with 95 % intervals of non-zero width (a hand-written plant file?), so "
+                "every sampled plant would be the nominal one; give uncertainty.ranges instead"
             )
     return None
 
