@@ -22,11 +22,11 @@ import yaml
 from pydantic import Field, ValidationError
 
 from .. import __version__
-from ..model.parameters import PlantParameters
+from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
 from ..schema import Quantity, _Strict, source_revision
-from .fit import FORCE_OFFSET, PARAMETERS, CalibrationResult
+from .fit import FORCE_OFFSET, PARAMETERS, CalibrationError, CalibrationResult
 
 SCHEMA_VERSION = 1
 SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / f"plantfile-v{SCHEMA_VERSION}.json"
@@ -47,6 +47,12 @@ PLANT_UNITS = {
     "sample_period_s": "s",
     "disturbance_bandwidth_rad_s": "rad/s",
 }
+
+
+#: the control loop's sample period [s] (docs/model.md: T_s = 1 ms).  The gains, the
+#: integral sum, the discrete adaptation and the generated code are all per sample of this
+#: loop, so a plant file must carry exactly this period; any other is refused, not taken.
+LOOP_SAMPLE_PERIOD_S = PAPER_PARAMETERS.sample_period_s
 
 
 class PlantFileError(ValueError):
@@ -181,6 +187,9 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
             "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         },
     }
+    bad = _non_finite(doc)
+    if bad is not None:  # never written: a plant file holds finite numbers only
+        raise CalibrationError(f"{log.path}: {bad[0]} is {bad[1]!r}; refused (no plant file written)")
     PlantFile.model_validate(doc)
     return doc
 
@@ -206,6 +215,15 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         raise PlantFileError(str(exc)) from None
     if not isinstance(data, dict):
         raise PlantFileError(f"{p}: expected a plant-file mapping")
+    if data.get("kind") != "ehfls_plant":
+        what = "a gain file" if "gains" in data and "controller" in data else f"kind {data.get('kind')!r}"
+        raise PlantFileError(
+            f"{p}: not a plant file ({what}; a plant file has kind: ehfls_plant, "
+            "as calibrate --plant-out writes)"
+        )
+    bad = _non_finite(data)
+    if bad is not None:
+        raise PlantFileError(f"{p}: {bad[0]}: {bad[1]!r} is not finite; allowed: finite numbers")
     version = data.get("schema_version")
     if isinstance(version, int) and version > SCHEMA_VERSION:
         raise PlantFileError(
@@ -216,7 +234,7 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         doc = PlantFile.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = ".".join(str(x) for x in err["loc"]) or "(top level)"
+        loc = ".".join(_key(x) for x in err["loc"]) or "(top level)"
         msg = "unknown key" if err["type"] == "extra_forbidden" else err["msg"].removeprefix("Value error, ")
         raise PlantFileError(f"{p}: {loc}: {msg}") from None
     for f, unit in PLANT_UNITS.items():
@@ -226,16 +244,30 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
             raise PlantFileError(f"{p}: parameters.{f}.unit {doc.parameters[f].unit!r}; expected {unit!r}")
     extra = set(doc.parameters) - set(PLANT_UNITS)
     if extra:
-        raise PlantFileError(f"{p}: parameters: unknown key(s) {', '.join(sorted(extra))}")
+        raise PlantFileError(f"{p}: parameters: unknown key(s) {', '.join(_key(k) for k in sorted(extra))}")
     try:
         plant = PlantParameters(**{f: q.value for f, q in doc.parameters.items()})
     except ValueError as exc:
         raise PlantFileError(f"{p}: parameters: {exc}") from None
+    ts = doc.parameters["sample_period_s"].value
+    if not math.isclose(ts, LOOP_SAMPLE_PERIOD_S, rel_tol=1e-9):
+        raise PlantFileError(
+            f"{p}: parameters.sample_period_s {ts:g} s; allowed: {LOOP_SAMPLE_PERIOD_S:g} s only "
+            f"(the control loop's period, {1 / LOOP_SAMPLE_PERIOD_S:g} Hz; a log's own rate "
+            "belongs in provenance.sample_rate_hz)"
+        )
+    for name, cp in PARAMETERS.items():  # the estimable ones: within physics (docs/calibration.md)
+        v = getattr(plant, name) if cp.plant_field else None
+        if v is not None and not cp.low <= v <= cp.high:
+            raise PlantFileError(
+                f"{p}: parameters.{name} {v:g}; allowed: {cp.low:g} .. {cp.high:g} {cp.unit} "
+                "(physically possible values)"
+            )
     intervals: dict[str, tuple[float, float]] = {}
     for name, e in doc.estimates.items():
         if name not in PARAMETERS:
             raise PlantFileError(
-                f"{p}: estimates.{name}: unknown parameter; allowed: {', '.join(PARAMETERS)}"
+                f"{p}: estimates.{_key(name)}: unknown parameter; allowed: {', '.join(PARAMETERS)}"
             )
         if e.unit != PARAMETERS[name].unit:
             raise PlantFileError(f"{p}: estimates.{name}.unit {e.unit!r}; expected {PARAMETERS[name].unit!r}")
@@ -250,6 +282,12 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
                 raise PlantFileError(
                     f"{p}: estimates.{name}.ci95 [{lo!r}, {hi!r}] must contain the value "
                     f"{e.value!r}" + (" and be > 0" if positive else "")
+                )
+            cp = PARAMETERS[name]
+            if lo < cp.low or hi > cp.high:
+                raise PlantFileError(
+                    f"{p}: estimates.{name}.ci95 [{lo:g}, {hi:g}]; allowed: inside {cp.low:g} .. "
+                    f"{cp.high:g} {cp.unit} (physically possible values)"
                 )
             intervals[name] = (float(lo), float(hi))
         elif name not in doc.unidentifiable:
@@ -271,6 +309,23 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         float(offset),
         doc,
     )
+
+
+def _key(k) -> str:
+    """A key as a message shows it: printable as it is, else quoted (one line, always)."""
+    return str(k) if str(k).isprintable() else repr(k)
+
+
+def _non_finite(data, path: str = ""):
+    """(key path, value) of the first non-finite number in a loaded document, else None."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return path or "(top level)", data
+    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else ()
+    for k, v in items:
+        hit = _non_finite(v, f"{path}.{_key(k)}" if path else _key(k))
+        if hit is not None:
+            return hit
+    return None
 
 
 def json_schema() -> dict:
