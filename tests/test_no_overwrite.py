@@ -75,7 +75,7 @@ def world(tmp_path_factory):
     shutil.copy(TRUE_PLANT, w / "plant.yaml")
     make_gain_file(w / "g.yaml")
     r = invoke(
-        ["simulate", "--controller", "rasmc", *SMOOTH, "--plant", w / "plant.yaml"]
+        ["simulate", "--controller", "rasmc", *SMOOTH]  # nominal plant: a mass-only fit fits well
         + ["--reference", "multisine", "--sensors", "rig", "--duration", "1", "--trace", w / "log.csv"]
     )
     assert r.exit_code == 0, r.output
