@@ -8,6 +8,7 @@ live by group in ``app/commands_simulate.py`` (simulate, gains, calibrate),
 
 from __future__ import annotations
 
+import signal
 import sys
 
 import click
@@ -17,11 +18,29 @@ from .app.cli_support import UserError
 from .safe_io import InputError, OutputError
 
 
+def _sigterm(signum, frame):
+    raise KeyboardInterrupt  # unwinds like Ctrl-C: atomic writes remove their temp files
+
+
+def _terminate_like_ctrl_c():
+    """SIGTERM handled as SIGINT for the command's duration (main thread only): a partial
+    output's temp file is removed, ``run`` finishes its batch; returns the old handler."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    try:
+        return signal.signal(signal.SIGTERM, _sigterm)
+    except (ValueError, OSError):
+        return None
+
+
 class _OneLineErrors(click.Group):
     """Click's usage errors (unknown flag, missing argument, bad type) as one line, exit 2."""
 
     def main(self, *args, **kwargs):
         kwargs["standalone_mode"] = False
+        old_term = _terminate_like_ctrl_c()
         try:
             return super().main(*args, **kwargs)
         except click.UsageError as exc:
@@ -37,6 +56,9 @@ class _OneLineErrors(click.Group):
         except click.Abort:
             click.echo("ehfls-tune: interrupted", err=True)
             sys.exit(130)
+        finally:
+            if old_term is not None:
+                signal.signal(signal.SIGTERM, old_term)
 
     def format_commands(self, ctx, formatter):
         """The command list with each command's full first sentence (wrapped, never cut off)."""

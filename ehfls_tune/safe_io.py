@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import stat
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -104,32 +105,84 @@ def atomic_write_with(path: str | Path, writer: Callable[[Path], None], what: st
 # ----------------------------------------------------------------------------- input
 
 MAX_INPUT_BYTES = 16 * 1024 * 1024  # study, gain and plant files are small; refuse anything huge
+#: tables the toolkit wrote (trials.csv, comparison.csv, local_runs.csv)
+MAX_TABLE_BYTES = 512 * 1024 * 1024
 
 
 class InputError(ValueError):
     """An input file could not be read; the message is one line naming the file and the cause."""
 
 
-def read_text_file(path: str | Path, what: str = "file", max_bytes: int = MAX_INPUT_BYTES) -> str:
-    """Read a UTF-8 text file with a size bound; binary, missing or huge files → :class:`InputError`."""
+def check_regular_file(path: str | Path, what: str = "file") -> int:
+    """Size [bytes] of ``path`` if it is a regular file; a folder, FIFO, device or socket (or a
+    missing file) → one-line :class:`InputError`, checked with ``os.stat`` before anything
+    opens it (opening a FIFO blocks; a device such as ``/dev/zero`` never ends)."""
     p = Path(path)
     try:
-        if p.is_dir():
-            raise InputError(f"{what} {str(p)!r} is a folder, not a file")
-        size = p.stat().st_size
-        if size > max_bytes:
-            raise InputError(f"{what} {str(p)!r} is {size} bytes; allowed: at most {max_bytes}")
-        data = p.read_bytes()
+        st = os.stat(p)
     except FileNotFoundError:
         raise InputError(f"{what} {str(p)!r} does not exist") from None
     except OSError as exc:
         raise InputError(f"cannot read {what} {str(p)!r}: {_cause(exc)}") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError(f"{what} {str(p)!r} is a folder, not a file")
+    if not stat.S_ISREG(st.st_mode):
+        kind = (
+            "a FIFO (named pipe)"
+            if stat.S_ISFIFO(st.st_mode)
+            else "a socket"
+            if stat.S_ISSOCK(st.st_mode)
+            else "a device"
+        )
+        raise InputError(f"{what} {str(p)!r} is {kind}, not a regular file; allowed: regular files")
+    return st.st_size
+
+
+def read_bytes_file(path: str | Path, what: str = "file", max_bytes: int = MAX_INPUT_BYTES) -> bytes:
+    """Read a regular file (see :func:`check_regular_file`) of at most ``max_bytes`` bytes;
+    never reads more than ``max_bytes + 1`` bytes, even if the file grows meanwhile."""
+    p = Path(path)
+    size = check_regular_file(p, what)
+    if size > max_bytes:
+        raise InputError(f"{what} {str(p)!r} is {size} bytes; allowed: at most {max_bytes}")
+    try:
+        with open(p, "rb") as fh:
+            data = fh.read(max_bytes + 1)
+    except FileNotFoundError:
+        raise InputError(f"{what} {str(p)!r} does not exist") from None
+    except OSError as exc:
+        raise InputError(f"cannot read {what} {str(p)!r}: {_cause(exc)}") from None
+    if len(data) > max_bytes:
+        raise InputError(f"{what} {str(p)!r} is over {max_bytes} bytes; allowed: at most {max_bytes}")
+    return data
+
+
+def read_text_file(path: str | Path, what: str = "file", max_bytes: int = MAX_INPUT_BYTES) -> str:
+    """Read a UTF-8 text file with a size bound; binary, missing, huge or non-regular files
+    (FIFOs, devices, sockets) → :class:`InputError`."""
+    p = Path(path)
+    data = read_bytes_file(p, what, max_bytes)
     if b"\x00" in data:
         raise InputError(f"{what} {str(p)!r} is binary, not a text file")
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"{what} {str(p)!r} is not UTF-8 text (byte {exc.start})") from None
+
+
+def read_csv_file(path: str | Path, what: str = "file", max_bytes: int = MAX_TABLE_BYTES, **kwargs):
+    """``pandas.read_csv`` of a bounded regular text file (see :func:`read_text_file`); a file
+    that is not a CSV table → one-line :class:`InputError`."""
+    import io
+
+    import pandas as pd
+
+    text = read_text_file(path, what, max_bytes)
+    try:
+        return pd.read_csv(io.StringIO(text), **kwargs)
+    except (ValueError, pd.errors.ParserError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise InputError(f"{what} {str(path)!r}: not a CSV table ({first})") from None
 
 
 def _strict_loader():

@@ -29,7 +29,8 @@ from ..tuning.runner import (
     stored_trials,
     up_to_date,
 )
-from ..tuning.spec import ComparisonSpec, StudySpec, load_study_file
+from ..tuning.spec import ComparisonSpec, StudyError, StudySpec, load_study_file
+from ..tuning.spec_checks import check_run_size
 from ..tuning.storage import check_storage_url, default_storage
 from ..tuning.study import open_study
 from .results_writer import write_results
@@ -69,6 +70,10 @@ def run_study(
     if study_name is not None:
         check_study_name(study_name, "--study-name")
     spec, base = load_study_file(path)
+    try:
+        check_run_size(spec, path, workers)  # before any scenario array is allocated
+    except ValueError as exc:
+        raise StudyError(str(exc)) from None
     if isinstance(spec, ComparisonSpec):
         if workers > 1:
             raise WorkerError("--workers applies to single-controller studies")

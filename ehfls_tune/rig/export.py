@@ -203,6 +203,8 @@ EXPORT_MARKERS = (
 def is_previous_export(path: Path) -> bool:
     """Whether ``path`` starts like a file written by ``export`` (its first line's marker)."""
     try:
+        if not Path(path).is_file():  # never open a FIFO (it blocks) or a device
+            return False
         with open(path, "rb") as fh:
             first = fh.read(200).split(b"\n", 1)[0].decode("utf-8", "replace")
     except OSError:

@@ -12,12 +12,14 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..control import CONTROLLERS, ControllerSpec, get_controller
+from ..control import CONTROLLERS, ControllerSpec, GainError, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
-from ..model.scenarios import Instances, Scenario, build_instances
+from ..model.scenarios import Instances, Scenario, ScenarioError, build_instances
 from . import engine
 
 METRIC_NAMES = ("rmse_N", "peak_error_N", "chattering_energy_V2", "saturation_fraction")
+#: most RK4 substeps per sample :func:`simulate` takes (as study files and gain files)
+MAX_N_SUB = 1000
 
 
 class _TraceColumns(Mapping[str, Mapping[str, str]]):
@@ -214,6 +216,66 @@ def simulate_to_csv(
     return out["result"]
 
 
+def _gain_sets(spec: ControllerSpec, gains) -> list[dict[str, float]] | np.ndarray:
+    """``gains`` of :func:`simulate` as resolved gain dicts or a 2-D float array; anything
+    else (empty, 3-D, text, a list of neither) → one-line :class:`GainError`."""
+    expected = (
+        f"expected a gain dict, a non-empty list of them, or an (n_candidates, n_gains) array "
+        f"of numbers ({', '.join(spec.gain_names)}, in this order)"
+    )
+    if isinstance(gains, Mapping):
+        gains = [gains]
+    if isinstance(gains, (str, bytes)) or not isinstance(gains, (Sequence, np.ndarray)):
+        raise GainError(f"gains: {type(gains).__name__}; {expected}")
+    if not isinstance(gains, np.ndarray):
+        if len(gains) == 0:
+            raise GainError(f"gains: an empty list; {expected}")
+        if all(isinstance(g, Mapping) for g in gains):
+            return [spec.resolve(None, g) for g in gains]
+        if any(isinstance(g, Mapping) for g in gains):
+            raise GainError(f"gains: a list mixing gain dicts and other values; {expected}")
+        try:
+            gains = np.asarray(gains, dtype=float)
+        except (TypeError, ValueError):
+            raise GainError(f"gains: a list that is not a table of numbers; {expected}") from None
+    if gains.dtype == object or not (
+        np.issubdtype(gains.dtype, np.floating)
+        or np.issubdtype(gains.dtype, np.integer)
+        or np.issubdtype(gains.dtype, np.bool_)
+    ):
+        raise GainError(f"gains: array of dtype {gains.dtype}; {expected}")
+    if gains.ndim == 1:
+        gains = gains[None, :]
+    if gains.ndim != 2 or gains.shape[0] == 0:
+        raise GainError(f"gains: array of shape {gains.shape}; {expected}")
+    return gains.astype(float)
+
+
+def _check_setup(nominal, n_sub, chunk_samples, scenarios) -> None:
+    """The non-gain arguments of :func:`simulate` (one-line :class:`ScenarioError`)."""
+    if not isinstance(nominal, PlantParameters):
+        raise ScenarioError(
+            f"nominal: {nominal!r:.60}; expected a PlantParameters (e.g. model.parameters.PAPER_PARAMETERS "
+            "or load_plant_file(path).parameters)"
+        )
+    for name, value, hi in (("n_sub", n_sub, MAX_N_SUB), ("chunk_samples", chunk_samples, 2**40)):
+        integral = isinstance(value, (int, np.integer)) or (
+            isinstance(value, (float, np.floating)) and float(value).is_integer()
+        )
+        if isinstance(value, bool) or not integral or not 1 <= value <= hi:
+            raise ScenarioError(f"{name}={value!r:.60}; allowed: integers 1..{hi}")
+    if isinstance(scenarios, (Scenario, Instances)):
+        return
+    if isinstance(scenarios, (str, bytes)) or not isinstance(scenarios, Sequence):
+        raise ScenarioError(
+            f"scenarios: {type(scenarios).__name__}; expected a Scenario, a non-empty list of them, or Instances"
+        )
+    bad = next((s for s in scenarios if not isinstance(s, Scenario)), None)
+    if bad is not None or not scenarios:
+        what = "an empty list" if not scenarios else f"a list holding a {type(bad).__name__}"
+        raise ScenarioError(f"scenarios: {what}; expected a Scenario, a non-empty list of them, or Instances")
+
+
 def simulate(
     controller: str | ControllerSpec,
     gains: Mapping[str, float] | Sequence[Mapping[str, float]] | np.ndarray,
@@ -244,25 +306,23 @@ def simulate(
         (n_cand, n_inst, N_TRACE, k1 − k0) of the samples k0 ≤ k < k1 (memory bounded by
         the chunk); the result then holds no traces.  Metrics are identical either way.
     """
-    spec = get_controller(controller) if isinstance(controller, str) else controller
-    if isinstance(gains, Mapping):
-        gains = [gains]
-    if not isinstance(gains, np.ndarray):
-        gains = [spec.resolve(None, g) for g in gains]
+    spec = controller if isinstance(controller, ControllerSpec) else get_controller(controller)
+    if options is not None and not isinstance(options, Mapping):
+        raise GainError(f"options: {type(options).__name__}; expected a mapping of option names to values")
+    gains = _gain_sets(spec, gains)
+    _check_setup(nominal, n_sub, chunk_samples, scenarios)
     gmat = np.ascontiguousarray(spec.matrix(gains, options), dtype=float)
     if not np.all(np.isfinite(gmat)) or np.any(gmat < 0):
         bad = np.argwhere(~np.isfinite(gmat) | (gmat < 0))[0]
-        raise ValueError(
+        raise GainError(
             f"gain {spec.gain_names[bad[1]] if bad[1] < len(spec.gains) else 'option'} "
-            f"of candidate {bad[0]} is {gmat[tuple(bad)]!r}; allowed: finite values >= 0"
+            f"of candidate {bad[0]} is {float(gmat[tuple(bad)])!r}; allowed: finite values >= 0"
         )
     if gmat.shape[1] > engine.N_GAINS_MAX:
-        raise ValueError(
+        raise GainError(
             f"controller {spec.name}: engine gain vector has {gmat.shape[1]} entries; "
             f"the engine holds at most {engine.N_GAINS_MAX}"
         )
-    if int(n_sub) < 1:
-        raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
     if isinstance(scenarios, Scenario):
         scenarios = [scenarios]
     inst = scenarios if isinstance(scenarios, Instances) else build_instances(list(scenarios), nominal)

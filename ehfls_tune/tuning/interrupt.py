@@ -1,6 +1,7 @@
 """Ctrl-C during a search: the first SIGINT finishes the current batch, the second abandons it.
+SIGTERM (``kill``, a service manager stopping the job) is handled exactly like SIGINT.
 
-:class:`StopFlag` is the SIGINT handler the search loops poll; :func:`evaluate_abandonable`
+:class:`StopFlag` is the SIGINT/SIGTERM handler the search loops poll; :func:`evaluate_abandonable`
 runs a batch's evaluation in a helper thread so that the second SIGINT stops it at once.
 """
 
@@ -13,15 +14,18 @@ import numpy as np
 
 from .problem import TuningProblem
 
+#: the signals a search treats as Ctrl-C
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
 
 class StopFlag:
-    """First SIGINT: finish the current batch, then stop.  Second: abandon the batch."""
+    """First SIGINT or SIGTERM: finish the current batch, then stop.  Second: abandon the batch."""
 
     def __init__(self):
         self.requested = False
         self.abandon = False  # second SIGINT seen
         self.waiting = False  # main thread only waits for the evaluation: safe to raise at once
-        self._old = None
+        self._old: dict = {}
 
     def _handler(self, signum, frame):
         if self.requested:
@@ -38,12 +42,13 @@ class StopFlag:
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
-            self._old = signal.signal(signal.SIGINT, self._handler)
+            self._old = {s: signal.signal(s, self._handler) for s in STOP_SIGNALS}
         return self
 
     def __exit__(self, *exc):
-        if self._old is not None:
-            signal.signal(signal.SIGINT, self._old)
+        for s, old in self._old.items():
+            signal.signal(s, old)
+        self._old = {}
 
 
 def evaluate_abandonable(problem: TuningProblem, X: np.ndarray, stop=None):

@@ -202,6 +202,8 @@ def file_digests(spec, base: Path) -> dict[str, str]:
     for i, key, v in _scenario_files(spec):
         p = Path(base) / v
         try:
+            if not p.is_file():  # a FIFO or device would block or never end: the loader says why
+                raise OSError
             h = hashlib.sha256()
             with open(p, "rb") as fh:
                 for chunk in iter(lambda: fh.read(1 << 20), b""):
@@ -219,3 +221,45 @@ def changed_files(spec, recorded: dict[str, str], now: dict[str, str]) -> str | 
             i, field = key.split(".", 1)
             return f"scenarios.{i}.{field} {getattr(spec.scenarios[int(i)], field)!r}"
     return None
+
+
+# ---------------------------------------------------------------- run size
+
+#: bytes of engine input per instance-sample (reference 4, disturbance 1, noise 5 doubles),
+#: doubled while :func:`~ehfls_tune.model.scenarios.build_instances` assembles them
+BYTES_PER_INSTANCE_SAMPLE = 2 * 10 * 8
+#: bytes of engine state and metrics per candidate × instance of a batch
+BYTES_PER_BATCH_RUN = (58 + 6) * 8
+#: memory ``run`` may allocate for a study's scenarios and one batch (all workers together)
+MAX_RUN_BYTES = 4_000_000_000
+
+
+def run_memory(spec, workers: int = 1) -> tuple[int, int, int]:
+    """(instances, samples per run, bytes) a run of ``spec`` (a study or comparison study)
+    allocates for its scenario arrays and one batch, times the local ``workers``."""
+    n_inst = sum(s.uncertainty.n_plants if s.uncertainty else 1 for s in spec.scenarios)
+    n_samples = max(int(math.ceil(spec.duration_s / 1e-3 - 1e-9)), 1)  # the 1 kHz loop
+    need = (
+        n_inst * n_samples * BYTES_PER_INSTANCE_SAMPLE
+        + spec.optimizer.batch_size * n_inst * BYTES_PER_BATCH_RUN
+    )
+    return n_inst, n_samples, need * max(int(workers), 1)
+
+
+def check_run_size(spec, where, workers: int = 1) -> None:
+    """Refuse (one-line ValueError naming the file, the keys and the allowed size) a study
+    whose scenarios and batches would need more than :data:`MAX_RUN_BYTES` — before anything
+    is allocated (a 3600 s study on 64 plants needs ~37 GB)."""
+    n_inst, n_samples, need = run_memory(spec, workers)
+    if need <= MAX_RUN_BYTES:
+        return
+    plants = ", ".join(f"{s.uncertainty.n_plants}" if s.uncertainty else "1" for s in spec.scenarios[:8]) + (
+        ", …" if len(spec.scenarios) > 8 else ""
+    )
+    w = f" × workers {workers}" if workers > 1 else ""
+    raise ValueError(
+        f"{where}: duration_s {spec.duration_s:g} s ({n_samples} samples) × {n_inst} instance(s) "
+        f"({len(spec.scenarios)} scenario(s), uncertainty.n_plants {plants}), optimizer.batch_size "
+        f"{spec.optimizer.batch_size}{w} need about {need / 1e9:.1f} GB; allowed: at most "
+        f"{MAX_RUN_BYTES / 1e9:g} GB (shorten duration_s, or fewer plants, scenarios or batch_size)"
+    )
