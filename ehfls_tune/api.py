@@ -21,10 +21,10 @@ from functools import cached_property
 from pathlib import Path
 
 import pandas as pd
-import yaml
 
 from .model.paper_tables import PAPER_TABLES
 from .rig import export as _export
+from .safe_io import MAX_TABLE_BYTES, InputError, load_yaml_file, read_csv_file, read_text_file
 from .sim.simulate import SimulationResult
 from .tuning.problem import Evaluation, TuningProblem
 from .tuning.results import pareto_mask
@@ -61,7 +61,7 @@ class StudyResults:
         self.base_dir: Path = base
         #: every trial, one row each (trials.csv read with exact round-trip floats)
         self.trials: pd.DataFrame = trials
-        meta = json.loads((self.path / "study.json").read_text())
+        meta = json.loads(read_text_file(self.path / "study.json", "study.json"))
         #: the study name as stored (e.g. ``compare_controllers-pi``); falls back to the folder name
         self.name: str = meta.get("study_name") or self.path.name
 
@@ -142,7 +142,7 @@ class StudyResults:
 
     @cached_property
     def _problem(self) -> TuningProblem:
-        return TuningProblem(self.spec, self.base_dir)
+        return _export.study_problem(self.spec, self.base_dir, self.path)
 
     @property
     def scenario_labels(self) -> list[str]:
@@ -166,7 +166,7 @@ class StudyResults:
     def best_yaml(self) -> dict | None:
         """best.yaml as a dict (the rig gain-file document), or None if absent."""
         p = self.path / "best.yaml"
-        return yaml.safe_load(p.read_text()) if p.is_file() else None
+        return load_yaml_file(p, "best.yaml") if p.is_file() else None
 
     def certificates(self) -> dict | None:
         """The ``certificates`` block of best.yaml (None if absent or in an older format)."""
@@ -200,6 +200,61 @@ def trace_frames(result: SimulationResult, candidate: int = 0) -> dict[str, pd.D
     return {lab: result.trace_frame(candidate, j) for j, lab in enumerate(result.instances.labels)}
 
 
+#: the columns of comparison.csv (app/comparison.py write_comparison)
+COMPARISON_COLUMNS = {
+    "controller": str,
+    "gains": str,
+    "scenario": str,
+    "peak_error_N": float,
+    "rmse_N": float,
+    "chattering_energy_V2": float,
+    "saturation_fraction": float,
+    "diverged": bool,
+}
+
+
+def _read_comparison(csv: Path) -> pd.DataFrame:
+    """comparison.csv, checked: every column, every cell (a truncated or edited table →
+    one-line :class:`~ehfls_tune.rig.export.ExportError` naming the row and column)."""
+    try:
+        table = read_csv_file(csv, "comparison.csv", MAX_TABLE_BYTES, dtype=str, keep_default_na=False)
+    except InputError as exc:
+        raise _export.ExportError(str(exc)) from None
+    missing = [c for c in COMPARISON_COLUMNS if c not in table.columns]
+    if missing or table.empty:
+        what = f"missing column(s) {', '.join(missing)}" if missing else "no rows"
+        raise _export.ExportError(
+            f"{csv}: {what}; expected the table 'run' writes ({', '.join(COMPARISON_COLUMNS)}); rerun the study"
+        )
+    out = {}
+    for col, kind in COMPARISON_COLUMNS.items():
+        values = []
+        for i, text in enumerate(table[col]):
+            text = str(text).strip()
+            where = f"{csv}: row {i + 2}, column {col}: {text!r}"
+            if kind is str:
+                ok = bool(text) and (col != "gains" or text in ("tuned", "paper"))
+                if col == "controller" and ok:
+                    ok = text.replace("_", "").replace("-", "").isalnum()
+                value = text
+            elif kind is bool:
+                ok = text in ("True", "False")
+                value = text == "True"
+            else:
+                try:
+                    value = float(text)
+                    ok = value == value and value >= 0 and value != float("inf")
+                except ValueError:
+                    ok = False
+            if not ok:
+                raise _export.ExportError(
+                    f"{where} is not what 'run' writes (truncated or edited file?); rerun the study"
+                )
+            values.append(value)
+        out[col] = values
+    return pd.DataFrame(out)
+
+
 class ComparisonResults:
     """A comparison results folder (``results/<name>/``: comparison.csv + one folder per controller)."""
 
@@ -212,8 +267,14 @@ class ComparisonResults:
                 "run a study file with 'controllers:' first)"
             )
         #: one row per controller × gains (tuned | paper) × scenario instance
-        self.table: pd.DataFrame = pd.read_csv(csv)
+        self.table: pd.DataFrame = _read_comparison(csv)
         names = list(dict.fromkeys(self.table.controller))
+        folders = sorted(p.name for p in self.path.iterdir() if (p / "study.json").is_file())
+        if sorted(names) != folders:
+            raise _export.ExportError(
+                f"{csv}: lists controller(s) {', '.join(names)} but the folder holds results of "
+                f"{', '.join(folders) or 'none'} (truncated or edited table?); rerun the study"
+            )
         #: controller name → its sub-study
         self.studies: dict[str, StudyResults] = {c: StudyResults(self.path / c) for c in names}
 

@@ -158,6 +158,10 @@ def _study_sections(
     h = f"h{level}"
     names = r.objective_names
     df = r.trials
+    if df.empty or not (df.state == "COMPLETE").any():
+        raise ExportError(
+            f"{r.path / 'trials.csv'}: no complete trial; nothing to report (run the study first)"
+        )
     feas = r.feasible()
     try:
         best = r.best()

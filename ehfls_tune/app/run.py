@@ -226,11 +226,16 @@ def _run_comparison(
             sum(r.wall_s for r in runs),
             interrupted=True,
         )
+    table = None
     if all(r.up_to_date for r in runs) and (root / "comparison.csv").is_file():
-        import pandas as pd
+        from ..api import _read_comparison
+        from ..rig.export import ExportError
 
-        table = pd.read_csv(root / "comparison.csv")  # nothing new: the committed table stands
-    else:
+        try:
+            table = _read_comparison(root / "comparison.csv")  # nothing new: the committed table stands
+        except ExportError:
+            table = None  # damaged: written anew from the sub-studies
+    if table is None:
         table = write_comparison(spec, base, runs, root)
     info = {
         "n_complete": sum(r.info["n_complete"] for r in runs),

@@ -68,7 +68,7 @@ def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
     ax.scatter(d.number[~feas], d[name][~feas], s=5, c="0.72", alpha=0.6, lw=0, label="infeasible trial")
     ax.scatter(d.number[feas], d[name][feas], s=6, c="tab:blue", alpha=0.45, lw=0, label="feasible trial")
     ax.step(d.number, best, where="post", c="tab:red", lw=2.2, zorder=4, label="best feasible so far")
-    if np.all(d[name].dropna() > 0):
+    if len(d[name].dropna()) and np.all(d[name].dropna() > 0):
         ax.set_yscale("log")
     ax.set_xlabel("trial")
     ax.set_ylabel(objective_title(name))

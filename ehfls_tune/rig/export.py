@@ -88,6 +88,15 @@ def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame
         raise ExportError(str(exc)) from None
 
 
+def study_problem(spec: StudySpec, base: Path, results_dir: str | Path) -> TuningProblem:
+    """The study's problem for a results folder; a plant or signal file that moved, vanished or
+    no longer loads → one-line :class:`ExportError` naming the folder and the file."""
+    try:
+        return TuningProblem(spec, base)
+    except ValueError as exc:  # PlantFileError, ScenarioError, InputError: one line each
+        raise ExportError(f"{results_dir}: the study's files no longer load: {exc}") from None
+
+
 def pick_trial(df: pd.DataFrame, spec: StudySpec, trial: int | None, knee: bool) -> pd.Series:
     names = [o.label for o in spec.objectives]
     if trial is not None:
@@ -185,7 +194,7 @@ def export(
         raise ExportError(f"--format {fmt!r}; allowed: {', '.join(WRITERS)}")
     spec, base, df = load_results(results_dir)
     check_export_target(out)
-    problem = TuningProblem(spec, base)
+    problem = study_problem(spec, base, results_dir)
     row = pick_trial(df, spec, trial, knee)
     doc = trial_document(problem, Path(results_dir).name, row, force)
     WRITERS[fmt](doc, out)
