@@ -67,6 +67,7 @@ class _Problem:
         n_sub: int,
     ) -> None:
         self.log, self.nominal, self.free, self.held, self.n_sub = log, nominal, free, held, n_sub
+        self.bar = None  # progress bar (tqdm) counting replayed samples
         self.channels = log.outputs
         self.idx = [OUTPUT_CHANNELS.index(c) for c in self.channels]
         self.y = np.stack([log.columns[c] for c in self.channels])
@@ -131,6 +132,8 @@ class _Problem:
         ]
         if "force_N" in self.channels:
             y[:, self.channels.index("force_N"), :] += np.array(offs)[:, None]
+        if self.bar is not None:
+            self.bar.update(X.shape[0] * self.u.size)
         return y
 
     def residuals_of(self, y: np.ndarray) -> np.ndarray:
@@ -203,8 +206,32 @@ def calibrate(
     seed: int = 0,
     n_sub: int = 10,
     max_nfev: int = 60,
+    progress: bool | None = None,
 ) -> CalibrationResult:
-    """Estimate ``names`` from ``log`` (see the module docstring)."""
+    """Estimate ``names`` from ``log`` (see the module docstring).  ``progress``: a progress
+    bar on stderr (replayed samples, the start being fitted) for fits longer than a second;
+    None = only when stderr is a terminal."""
+    bar = None
+    if progress is not False:
+        from tqdm import tqdm
+
+        bar = tqdm(
+            desc="calibrate",
+            unit=" samples",
+            unit_scale=True,
+            bar_format="{desc}{n_fmt} samples replayed [{elapsed}, {rate_fmt}]",
+            delay=1.0,
+            disable=None if progress is None else False,
+            dynamic_ncols=True,
+        )
+    try:
+        return _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> CalibrationResult:
     t0 = time.perf_counter()
     names = tuple(names)
     for n in names:
@@ -213,6 +240,7 @@ def calibrate(
     # channel weights: first the signal spread, then each channel's residual RMS
     weights = {c: 1.0 / max(float(np.std(log.columns[c])), 1e-300) for c in log.outputs}
     prob = _Problem(log, nominal, list(names), {}, weights, n_sub)
+    prob.bar = bar
     rng = np.random.default_rng(seed)
     starts = [np.zeros(prob.n_free)]
     for _ in range(max(n_starts, 1) - 1):  # factors log-uniform in ×[1/2, 2]
@@ -220,7 +248,9 @@ def calibrate(
             np.array([rng.uniform(-math.log(2), math.log(2)) if PARAMETERS[n].log else 0.0 for n in names])
         )
     best, tried, ends = None, [], []
-    for s in starts:
+    for k, s in enumerate(starts):
+        if bar is not None:
+            bar.set_description(f"calibrate (start {k + 1}/{len(starts)})", refresh=False)
         sol = _solve(prob, np.concatenate([s, np.zeros(3)]), max_nfev)
         tried.append(
             {
@@ -239,6 +269,9 @@ def calibrate(
             c: 1.0 / max(float(np.sqrt(np.mean(r[i] ** 2))), 1e-300) for i, c in enumerate(prob.channels)
         }
         prob = _Problem(log, nominal, list(names), {}, weights, n_sub)
+        prob.bar = bar
+        if bar is not None:
+            bar.set_description("calibrate (polish)", refresh=False)
         best = _solve(prob, best.x, max_nfev)
     # identifiability from the marginal intervals of the joint fit (correlations included)
     cov, _ = _covariance(prob, best)

@@ -386,5 +386,7 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             f"{p}: {loc}: {msg}" if loc != "(top level)" or err["type"] != "value_error" else f"{p}: {msg}"
         )
         raise StudyError(return_msg) from None
+    except StudyError:
+        raise  # already names the file (once)
     except ValueError as exc:  # GainError / ScenarioError raised inside validators
         raise StudyError(f"{p}: {exc}") from None
