@@ -209,8 +209,8 @@ def calibrate(
     progress: bool | None = None,
 ) -> CalibrationResult:
     """Estimate ``names`` from ``log`` (see the module docstring).  ``progress``: a progress
-    bar on stderr (replayed samples, the start being fitted) for fits longer than a second;
-    None = only when stderr is a terminal."""
+    bar on stderr (replayed samples, the start being fitted); None = only when stderr is a
+    terminal and the fit takes longer than a second."""
     bar = None
     if progress is not False:
         from tqdm import tqdm
@@ -220,7 +220,7 @@ def calibrate(
             unit=" samples",
             unit_scale=True,
             bar_format="{desc}{n_fmt} samples replayed [{elapsed}, {rate_fmt}]",
-            delay=1.0,
+            delay=1.0 if progress is None else 0.0,
             disable=None if progress is None else False,
             dynamic_ncols=True,
         )

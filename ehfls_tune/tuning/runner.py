@@ -16,6 +16,7 @@ from .folder import check_study_name, folder_state
 from .problem import TuningProblem
 from .quiet import quiet_optuna
 from .spec import ComparisonSpec, load_study_file
+from .spec_checks import check_run_size
 from .storage import check_storage_url
 from .study import open_study
 
@@ -139,6 +140,10 @@ def run_worker(
     if study_name is not None:
         check_study_name(study_name, "--study-name")
     spec, base = load_study_file(path)
+    try:
+        check_run_size(spec, path)  # before any scenario array is allocated
+    except ValueError as exc:
+        raise WorkerError(str(exc)) from None
     if isinstance(spec, ComparisonSpec):
         raise WorkerError(f"{path}: comparison studies run with `ehfls-tune run`, not workers")
     if spec.optimizer.type == "scipy-de":
