@@ -100,12 +100,28 @@ STUDY_CASES = [
     ("storage-foo", BASE, ["--storage", "foo://"], "'foo'"),
     ("storage-mysql", BASE, ["--storage", "mysql://u@localhost/db"], "'mysql'"),
     ("storage-missing-folder", BASE, ["--storage", "sqlite:////nonexistent/dir/x.db"], "/nonexistent/dir"),
+    (
+        "memory-3600s-64-plants",  # issue 21: died of ArrayMemoryError; now refused before allocating
+        doc(duration_s=3600, scenarios=[{"reference": "sine", "uncertainty": {"n_plants": 64}}]),
+        [],
+        "allowed: at most 4 GB",
+    ),
+    (
+        "memory-batch",
+        doc(**{"optimizer.batch_size": 65536}, scenarios=[{"uncertainty": {"n_plants": 4096}}]),
+        [],
+        "batch_size 65536",
+    ),
+    ("plant-missing", doc(plant="nope.yaml"), [], "plant file"),
+    ("study-file-is-a-folder", None, [], "is a folder"),
 ]
 
 
 def _write_study(folder: Path, content) -> Path:
     p = folder / "case.yaml"
-    if isinstance(content, bytes):
+    if content is None:
+        p.mkdir()
+    elif isinstance(content, bytes):
         p.write_bytes(content)
     elif isinstance(content, str):
         p.write_text(content)
@@ -141,12 +157,13 @@ def test_bad_study_input_is_one_line_exit_2_and_stored_files_stay(world, case, c
             else [command, str(p), "--quiet", *args],
         )
         line = assert_one_line_refusal(r, needle)
+        assert line.count("case.yaml") <= 1, line  # the study path once (issue 21)
         if name == "reference-file-escapes":
             host = Path("/etc/hostname")
             if host.is_file() and host.read_text().strip():
                 assert host.read_text().strip() not in line  # no foreign file contents
     finally:
-        p.unlink()
+        p.rmdir() if p.is_dir() else p.unlink()
     assert snapshot(world / "res") == before
     assert not (world.parent / "x").exists() and not (world / "x").exists()
 
@@ -243,3 +260,82 @@ def test_export_replaces_only_a_previous_export(world, tmp_path):
         r = CliRunner().invoke(main, ["export", str(folder), "-o", str(out), "--force", "--format", fmt])
         assert r.exit_code == 0, r.output
     assert out.read_text().startswith("# ehfls_tune rig gain file")
+
+
+# ----------------------------------------------------------------- report / export on unusable folders (issue 21)
+
+TINY_COMPARE = Path(__file__).resolve().parent / "data" / "results" / "tiny_compare"
+
+
+def _damage_comparison(csv: Path, how: str) -> None:
+    text = csv.read_text()
+    lines = text.splitlines()
+    if how == "truncated-mid-row":
+        csv.write_text(text[: len(lines[0]) + 60])
+    elif how == "rows-of-a-controller-cut":
+        csv.write_text("\n".join(lines[:5]) + "\n")  # pi only: abc and rasmc folders remain
+    elif how == "binary":
+        csv.write_bytes(b"garbage\x00\x01")
+    elif how == "empty":
+        csv.write_text("")
+    elif how == "header-only":
+        csv.write_text(lines[0] + "\n")
+    elif how == "column-missing":
+        csv.write_text("\n".join(",".join(x.split(",")[:-1]) for x in lines) + "\n")
+    elif how == "text-in-rmse":
+        head = lines[0].split(",")
+        row = lines[1].split(",")
+        row[head.index("rmse_N")] = "fast"
+        csv.write_text("\n".join([lines[0], ",".join(row), *lines[2:]]) + "\n")
+    elif how == "diverged-not-bool":
+        csv.write_text(text.replace(",False\n", ",maybe\n", 1))
+
+
+COMPARISON_DAMAGE = [
+    "truncated-mid-row",
+    "rows-of-a-controller-cut",
+    "binary",
+    "empty",
+    "header-only",
+    "column-missing",
+    "text-in-rmse",
+    "diverged-not-bool",
+]
+
+
+@pytest.mark.parametrize("damage", COMPARISON_DAMAGE)
+def test_report_on_a_damaged_comparison_csv_is_one_line_exit_2(damage, tmp_path):
+    folder = tmp_path / "cmp"
+    shutil.copytree(TINY_COMPARE, folder)
+    _damage_comparison(folder / "comparison.csv", damage)
+    before = snapshot(folder)
+    r = CliRunner().invoke(main, ["report", str(folder), "-o", str(tmp_path / "r.html")])
+    assert_one_line_refusal(r, "comparison.csv")
+    assert snapshot(folder) == before and not (tmp_path / "r.html").exists()
+
+
+def test_report_on_a_header_only_trials_csv_is_one_line_exit_2(world, tmp_path):
+    folder = tmp_path / "hb"
+    shutil.copytree(world / "res" / "hb", folder)
+    trials = folder / "trials.csv"
+    trials.write_text(trials.read_text().splitlines()[0] + "\n")
+    r = CliRunner().invoke(main, ["report", str(folder), "-o", str(tmp_path / "r.html")])
+    assert_one_line_refusal(r, "no complete trial")
+    assert not (tmp_path / "r.html").exists()
+
+
+def test_export_and_report_after_the_plant_file_moved_are_one_line(tmp_path):
+    plant = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
+    shutil.copy(plant, tmp_path / "plant.yaml")
+    study = tmp_path / "pl.yaml"
+    study.write_text(yaml.safe_dump(doc(name="pl", plant="plant.yaml")))
+    res = tmp_path / "res"
+    r = CliRunner().invoke(main, ["run", str(study), "--results-dir", str(res), "--quiet"])
+    assert r.exit_code == 0, r.output
+    (tmp_path / "plant.yaml").rename(tmp_path / "moved.yaml")
+    before = snapshot(res)
+    for args in (["export", str(res / "pl"), "-o", str(tmp_path / "g.yaml")], ["report", str(res / "pl")]):
+        r = CliRunner().invoke(main, args)
+        line = assert_one_line_refusal(r, "plant.yaml")
+        assert line.count(str(res / "pl")) == 1, line
+    assert snapshot(res) == before and not (tmp_path / "g.yaml").exists()
