@@ -326,11 +326,10 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
     study.add_trials(trials)
     runs_csv = out / "local_runs.csv"
     if runs_csv.is_file():  # the local refinements already made (so they are not repeated)
-        import pandas as pd
-
+        from ..safe_io import read_csv_file
         from .local import LOCAL_RUNS_ATTR
 
-        runs = pd.read_csv(runs_csv).to_dict(orient="records")
+        runs = read_csv_file(runs_csv, "local_runs.csv").to_dict(orient="records")
         study.set_user_attr(
             LOCAL_RUNS_ATTR, json.loads(json.dumps(runs, default=float).replace("NaN", "null"))
         )
