@@ -17,6 +17,7 @@ See ``docs/api.md``.
 from __future__ import annotations
 
 import json
+import os
 from functools import cached_property
 from pathlib import Path
 
@@ -51,11 +52,27 @@ def _api_error(exc: Exception) -> Exception:
     return type(exc)(msg)
 
 
+def _path(path, what: str = "path") -> Path:
+    if not isinstance(path, (str, os.PathLike)) or (isinstance(path, str) and not path):
+        raise _export.ExportError(f"{what}: {path!r:.60}; expected a file or folder path (str or Path)")
+    return Path(path)
+
+
+def _trial_number(number) -> int:
+    """A trial number as given to the API: an integer (or an integral float) >= 0."""
+    import numbers
+
+    ok = isinstance(number, numbers.Integral) or (isinstance(number, float) and number.is_integer())
+    if isinstance(number, bool) or not ok or number < 0:
+        raise _export.ExportError(f"trial_number: {number!r:.60}; expected a trial number (an integer >= 0)")
+    return int(number)
+
+
 class StudyResults:
     """A single-controller results folder ``results/<study>/`` (study.json + trials.csv)."""
 
     def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
+        self.path = _path(path)
         spec, base, trials = _export.load_results(self.path)
         self.spec: StudySpec = spec
         self.base_dir: Path = base
@@ -119,7 +136,7 @@ class StudyResults:
 
     def trial(self, number: int) -> pd.Series:
         """One trial's row of trials.csv."""
-        return self._pick(int(number), knee=False)
+        return self._pick(_trial_number(number), knee=False)
 
     def _pick(self, number: int | None, knee: bool) -> pd.Series:
         try:
@@ -128,7 +145,7 @@ class StudyResults:
             raise _api_error(exc) from None
 
     def _number(self, trial_number: int | None) -> int:
-        return int(self.best()["number"] if trial_number is None else trial_number)
+        return int(self.best()["number"]) if trial_number is None else _trial_number(trial_number)
 
     def gains(self, trial_number: int | None = None) -> dict[str, float]:
         """Complete gain set of a trial (tuned + fixed + defaults); None = the best trial."""
@@ -181,8 +198,8 @@ class StudyResults:
         try:
             return _export.export(
                 self.path,
-                path,
-                trial=None if trial_number is None else int(trial_number),
+                _path(path),
+                trial=None if trial_number is None else _trial_number(trial_number),
                 fmt=fmt,
                 force=force,
             )
@@ -259,7 +276,7 @@ class ComparisonResults:
     """A comparison results folder (``results/<name>/``: comparison.csv + one folder per controller)."""
 
     def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
+        self.path = _path(path)
         csv = self.path / "comparison.csv"
         if not csv.is_file():
             raise _export.ExportError(

@@ -356,3 +356,39 @@ def test_calibration_progress_bar_on_stderr(tmp_path, capsys):
     assert "calibrate (start 1/1)" in err and "samples replayed" in err, err
     calibrate(log, ("moving_mass_kg",), n_starts=1, max_nfev=2)  # default: terminals only
     assert capsys.readouterr().err == ""
+
+
+RESULTS_CASES = [
+    ("open_results int", lambda r: __import__("ehfls_tune.api").api.open_results(3), "path: 3"),
+    ("open_comparison None", lambda r: __import__("ehfls_tune.api").api.open_comparison(None), "path: None"),
+    ("trial text", lambda r: r.trial("x"), "trial_number: 'x'"),
+    ("trial None", lambda r: r.trial(None), "trial_number: None"),
+    ("trial 1.5", lambda r: r.trial(1.5), "trial_number: 1.5"),
+    ("trial negative", lambda r: r.trial(-1), "trial_number: -1"),
+    ("trial bool", lambda r: r.trial(True), "trial_number: True"),
+    ("trial huge", lambda r: r.trial(10**30), "not found"),
+    ("gains list", lambda r: r.gains([1]), "trial_number: [1]"),
+    ("gains nan", lambda r: r.gains(float("nan")), "trial_number: nan"),
+    ("evaluate text", lambda r: r.evaluate("a"), "trial_number: 'a'"),
+    ("export fmt", lambda r: r.export(None, "x.yaml", fmt=3), "fmt 3"),
+    ("export path int", lambda r: r.export(None, 3), "path: 3"),
+]
+
+
+@pytest.mark.parametrize("case", RESULTS_CASES, ids=[c[0] for c in RESULTS_CASES])
+def test_results_api_raises_export_errors_for_bad_arguments(case):
+    from ehfls_tune.api import open_results
+    from ehfls_tune.rig.export import ExportError
+
+    r = open_results(REPO / "tests" / "data" / "results" / "tiny_step")
+    with pytest.raises(ExportError) as info:
+        case[1](r)
+    assert case[2] in str(info.value) and "\n" not in str(info.value), str(info.value)
+
+
+def test_results_api_takes_numpy_and_integral_trial_numbers():
+    from ehfls_tune.api import open_results
+
+    r = open_results(REPO / "tests" / "data" / "results" / "tiny_step")
+    n = r.best()["number"]  # a numpy integer from trials.csv
+    assert r.trial(n)["number"] == r.trial(int(n))["number"] == r.trial(float(n))["number"] == n
