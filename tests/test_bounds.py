@@ -392,3 +392,14 @@ def test_results_api_takes_numpy_and_integral_trial_numbers():
     r = open_results(REPO / "tests" / "data" / "results" / "tiny_step")
     n = r.best()["number"]  # a numpy integer from trials.csv
     assert r.trial(n)["number"] == r.trial(int(n))["number"] == r.trial(float(n))["number"] == n
+
+
+def test_logs_have_their_own_larger_cap(tmp_path, monkeypatch):
+    from ehfls_tune.calibration import log as log_mod
+    from ehfls_tune.safe_io import MAX_INPUT_BYTES
+
+    assert log_mod.MAX_LOG_BYTES > MAX_INPUT_BYTES  # documented in docs/calibration.md
+    p = good_log(tmp_path / "log.csv")
+    monkeypatch.setattr(log_mod, "MAX_LOG_BYTES", p.stat().st_size - 1)
+    r = CliRunner().invoke(main, ["calibrate", str(p)])
+    one_line(r, f"allowed: at most {p.stat().st_size - 1}")
