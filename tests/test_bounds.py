@@ -106,6 +106,14 @@ def _commands(x: str, tmp: Path) -> dict[str, list[str]]:
         "simulate --reference-file": ["simulate", *PI, "--reference", "file", "--reference-file", x],
         "run": ["run", x, "--results-dir", str(tmp / "res"), "--quiet"],
         "worker": ["worker", x, "--storage", f"sqlite:///{tmp / 'w.db'}", "--quiet"],
+        "report --gain-file": [
+            "report",
+            str(REPO / "tests" / "data" / "results" / "tiny_step"),
+            "-o",
+            str(tmp / "r.html"),
+            "--gain-file",
+            x,
+        ],
     }
 
 

@@ -10,7 +10,7 @@ import click
 
 from ..control import GainError
 from ..model.scenarios import ScenarioError
-from ..safe_io import check_writable_target
+from ..safe_io import check_regular_file, check_writable_target
 from .cli_support import UserError, _abandoned, _study_errors
 
 
@@ -147,9 +147,8 @@ def report(results_folder, output, gain_files):
         and not (Path(results_folder) / "comparison.csv").is_file()
     ):
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
-    missing = [g for g in gain_files if not Path(g).is_file()]
-    if missing:
-        raise UserError(f"--gain-file {missing[0]}: no such file")
+    for g in gain_files:  # a regular file (a FIFO would block, a device never end)
+        check_regular_file(g, "--gain-file")
     if output is not None:
         check_writable_target(output, "report")
     try:
