@@ -17,14 +17,15 @@ See ``docs/api.md``.
 from __future__ import annotations
 
 import json
+import os
 from functools import cached_property
 from pathlib import Path
 
 import pandas as pd
-import yaml
 
 from .model.paper_tables import PAPER_TABLES
 from .rig import export as _export
+from .safe_io import MAX_TABLE_BYTES, InputError, load_yaml_file, read_csv_file, read_text_file
 from .sim.simulate import SimulationResult
 from .tuning.problem import Evaluation, TuningProblem
 from .tuning.results import pareto_mask
@@ -51,17 +52,33 @@ def _api_error(exc: Exception) -> Exception:
     return type(exc)(msg)
 
 
+def _path(path, what: str = "path") -> Path:
+    if not isinstance(path, (str, os.PathLike)) or (isinstance(path, str) and not path):
+        raise _export.ExportError(f"{what}: {path!r:.60}; expected a file or folder path (str or Path)")
+    return Path(path)
+
+
+def _trial_number(number) -> int:
+    """A trial number as given to the API: an integer (or an integral float) >= 0."""
+    import numbers
+
+    ok = isinstance(number, numbers.Integral) or (isinstance(number, float) and number.is_integer())
+    if isinstance(number, bool) or not ok or number < 0:
+        raise _export.ExportError(f"trial_number: {number!r:.60}; expected a trial number (an integer >= 0)")
+    return int(number)
+
+
 class StudyResults:
     """A single-controller results folder ``results/<study>/`` (study.json + trials.csv)."""
 
     def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
+        self.path = _path(path)
         spec, base, trials = _export.load_results(self.path)
         self.spec: StudySpec = spec
         self.base_dir: Path = base
         #: every trial, one row each (trials.csv read with exact round-trip floats)
         self.trials: pd.DataFrame = trials
-        meta = json.loads((self.path / "study.json").read_text())
+        meta = json.loads(read_text_file(self.path / "study.json", "study.json"))
         #: the study name as stored (e.g. ``compare_controllers-pi``); falls back to the folder name
         self.name: str = meta.get("study_name") or self.path.name
 
@@ -119,7 +136,7 @@ class StudyResults:
 
     def trial(self, number: int) -> pd.Series:
         """One trial's row of trials.csv."""
-        return self._pick(int(number), knee=False)
+        return self._pick(_trial_number(number), knee=False)
 
     def _pick(self, number: int | None, knee: bool) -> pd.Series:
         try:
@@ -128,7 +145,7 @@ class StudyResults:
             raise _api_error(exc) from None
 
     def _number(self, trial_number: int | None) -> int:
-        return int(self.best()["number"] if trial_number is None else trial_number)
+        return int(self.best()["number"]) if trial_number is None else _trial_number(trial_number)
 
     def gains(self, trial_number: int | None = None) -> dict[str, float]:
         """Complete gain set of a trial (tuned + fixed + defaults); None = the best trial."""
@@ -142,7 +159,7 @@ class StudyResults:
 
     @cached_property
     def _problem(self) -> TuningProblem:
-        return TuningProblem(self.spec, self.base_dir)
+        return _export.study_problem(self.spec, self.base_dir, self.path)
 
     @property
     def scenario_labels(self) -> list[str]:
@@ -166,7 +183,7 @@ class StudyResults:
     def best_yaml(self) -> dict | None:
         """best.yaml as a dict (the rig gain-file document), or None if absent."""
         p = self.path / "best.yaml"
-        return yaml.safe_load(p.read_text()) if p.is_file() else None
+        return load_yaml_file(p, "best.yaml") if p.is_file() else None
 
     def certificates(self) -> dict | None:
         """The ``certificates`` block of best.yaml (None if absent or in an older format)."""
@@ -181,8 +198,8 @@ class StudyResults:
         try:
             return _export.export(
                 self.path,
-                path,
-                trial=None if trial_number is None else int(trial_number),
+                _path(path),
+                trial=None if trial_number is None else _trial_number(trial_number),
                 fmt=fmt,
                 force=force,
             )
@@ -200,11 +217,66 @@ def trace_frames(result: SimulationResult, candidate: int = 0) -> dict[str, pd.D
     return {lab: result.trace_frame(candidate, j) for j, lab in enumerate(result.instances.labels)}
 
 
+#: the columns of comparison.csv (app/comparison.py write_comparison)
+COMPARISON_COLUMNS = {
+    "controller": str,
+    "gains": str,
+    "scenario": str,
+    "peak_error_N": float,
+    "rmse_N": float,
+    "chattering_energy_V2": float,
+    "saturation_fraction": float,
+    "diverged": bool,
+}
+
+
+def _read_comparison(csv: Path) -> pd.DataFrame:
+    """comparison.csv, checked: every column, every cell (a truncated or edited table →
+    one-line :class:`~ehfls_tune.rig.export.ExportError` naming the row and column)."""
+    try:
+        table = read_csv_file(csv, "comparison.csv", MAX_TABLE_BYTES, dtype=str, keep_default_na=False)
+    except InputError as exc:
+        raise _export.ExportError(str(exc)) from None
+    missing = [c for c in COMPARISON_COLUMNS if c not in table.columns]
+    if missing or table.empty:
+        what = f"missing column(s) {', '.join(missing)}" if missing else "no rows"
+        raise _export.ExportError(
+            f"{csv}: {what}; expected the table 'run' writes ({', '.join(COMPARISON_COLUMNS)}); rerun the study"
+        )
+    out = {}
+    for col, kind in COMPARISON_COLUMNS.items():
+        values = []
+        for i, text in enumerate(table[col]):
+            text = str(text).strip()
+            where = f"{csv}: row {i + 2}, column {col}: {text!r}"
+            if kind is str:
+                ok = bool(text) and (col != "gains" or text in ("tuned", "paper"))
+                if col == "controller" and ok:
+                    ok = text.replace("_", "").replace("-", "").isalnum()
+                value = text
+            elif kind is bool:
+                ok = text in ("True", "False")
+                value = text == "True"
+            else:
+                try:
+                    value = float(text)
+                    ok = value == value and value >= 0 and value != float("inf")
+                except ValueError:
+                    ok = False
+            if not ok:
+                raise _export.ExportError(
+                    f"{where} is not what 'run' writes (truncated or edited file?); rerun the study"
+                )
+            values.append(value)
+        out[col] = values
+    return pd.DataFrame(out)
+
+
 class ComparisonResults:
     """A comparison results folder (``results/<name>/``: comparison.csv + one folder per controller)."""
 
     def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
+        self.path = _path(path)
         csv = self.path / "comparison.csv"
         if not csv.is_file():
             raise _export.ExportError(
@@ -212,8 +284,14 @@ class ComparisonResults:
                 "run a study file with 'controllers:' first)"
             )
         #: one row per controller × gains (tuned | paper) × scenario instance
-        self.table: pd.DataFrame = pd.read_csv(csv)
+        self.table: pd.DataFrame = _read_comparison(csv)
         names = list(dict.fromkeys(self.table.controller))
+        folders = sorted(p.name for p in self.path.iterdir() if (p / "study.json").is_file())
+        if sorted(names) != folders:
+            raise _export.ExportError(
+                f"{csv}: lists controller(s) {', '.join(names)} but the folder holds results of "
+                f"{', '.join(folders) or 'none'} (truncated or edited table?); rerun the study"
+            )
         #: controller name → its sub-study
         self.studies: dict[str, StudyResults] = {c: StudyResults(self.path / c) for c in names}
 

@@ -29,7 +29,8 @@ from ..tuning.runner import (
     stored_trials,
     up_to_date,
 )
-from ..tuning.spec import ComparisonSpec, StudySpec, load_study_file
+from ..tuning.spec import ComparisonSpec, StudyError, StudySpec, load_study_file
+from ..tuning.spec_checks import check_run_size
 from ..tuning.storage import check_storage_url, default_storage
 from ..tuning.study import open_study
 from ..tuning.writer_lock import lock_mode, release_study
@@ -70,6 +71,10 @@ def run_study(
     if study_name is not None:
         check_study_name(study_name, "--study-name")
     spec, base = load_study_file(path)
+    try:
+        check_run_size(spec, path, workers)  # before any scenario array is allocated
+    except ValueError as exc:
+        raise StudyError(str(exc)) from None
     if isinstance(spec, ComparisonSpec):
         if workers > 1:
             raise WorkerError("--workers applies to single-controller studies")
@@ -246,11 +251,16 @@ def _run_comparison(
             sum(r.wall_s for r in runs),
             interrupted=True,
         )
+    table = None
     if all(r.up_to_date for r in runs) and (root / "comparison.csv").is_file():
-        import pandas as pd
+        from ..api import _read_comparison
+        from ..rig.export import ExportError
 
-        table = pd.read_csv(root / "comparison.csv")  # nothing new: the committed table stands
-    else:
+        try:
+            table = _read_comparison(root / "comparison.csv")  # nothing new: the committed table stands
+        except ExportError:
+            table = None  # damaged: written anew from the sub-studies
+    if table is None:
         table = write_comparison(spec, base, runs, root)
     info = {
         "n_complete": sum(r.info["n_complete"] for r in runs),
