@@ -358,11 +358,18 @@ def test_calibration_progress_bar_on_stderr(tmp_path, capsys):
     from ehfls_tune.calibration.fit import calibrate
     from ehfls_tune.calibration.log import load_log
 
+    from ehfls_tune.calibration.estimates import CalibrationError
+
     log = load_log(good_log(tmp_path / "log.csv"))
-    calibrate(log, ("moving_mass_kg",), n_starts=1, max_nfev=2, progress=True)
+
+    def fit(**kw):  # the synthetic log is no rig's: its poor fit is refused after the bar ran
+        with pytest.raises(CalibrationError, match="poor fit, refused"):
+            calibrate(log, ("moving_mass_kg",), n_starts=1, max_nfev=2, **kw)
+
+    fit(progress=True)
     err = capsys.readouterr().err
     assert "calibrate (start 1/1)" in err and "samples replayed" in err, err
-    calibrate(log, ("moving_mass_kg",), n_starts=1, max_nfev=2)  # default: terminals only
+    fit()  # default: terminals only
     assert capsys.readouterr().err == ""
 
 
