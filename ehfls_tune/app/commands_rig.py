@@ -54,14 +54,16 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
     "code_dir",
     default=None,
     metavar="DIR",
-    help="with FILE: also compare the law hash and options of generated code in DIR",
+    help="with FILE: also check generated code in DIR: law hash, options, and every byte "
+    "against the code generated again from the law",
 )
 def check(gain_file, controller, preset, gain_items, option_items, as_json, code_dir):
     """Stability certificates of a gain set, or validate + re-check an exported FILE.yaml.
 
     Exit status: 0 all checks pass, 1 a check fails (drift, Q not positive definite,
-    sampled-data loop not certified, --code DIR generated from another law or options),
-    2 bad input.
+    sampled-data loop not certified, --code DIR generated from another law or options or
+    not byte for byte the code generated from the law), 2 bad input (also: a plant file
+    named by the file's provenance changed or moved).
     """
     if gain_file is not None:
         from ..codegen.verify import CodeStampError
@@ -113,7 +115,7 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
                 click.echo(
                     f"  generated code {rep['code']['header']}: "
                     + (
-                        "law hash and options match"
+                        "identical to the code generated from the law (law hash and options match)"
                         if rep["code"]["matches"]
                         else "MISMATCH — " + "; ".join(rep["code"]["problems"])
                     )

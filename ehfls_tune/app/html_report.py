@@ -28,7 +28,7 @@ from .. import __version__
 from ..api import ComparisonResults, StudyResults
 from ..control import get_controller
 from ..report.study_figures import convergence_figure, pareto_figure, trace_figure
-from ..rig.export import ExportError
+from ..rig.export import ExportError, verify_row
 from ..safe_io import atomic_write_text, check_writable_target
 from ..sim.simulate import METRIC_NAMES
 from ..tuning.labels import objective_title, with_unit
@@ -164,6 +164,8 @@ def _study_sections(
     except ExportError:
         best = None
     best_n = None if best is None else int(best["number"])
+    # the chosen trial re-simulated and compared with trials.csv before anything is drawn
+    best_ev = None if best is None else verify_row(r.path, r.problem(), best, traces=True)
     paper = r.paper()
     n_complete = int((df.state == "COMPLETE").sum())
     kind = "knee of the feasible Pareto front" if r.is_multi_objective else "lowest feasible objective"
@@ -260,7 +262,7 @@ def _study_sections(
     p = convergence_figure(df, names[0], tmp / f"{anchor}convergence.png")
     parts += [f'<{h} id="{anchor}convergence">Convergence</{h}>', _img(p, "convergence")]
     if best is not None:
-        res = r.replay(best_n)
+        res = best_ev.result
         p = trace_figure(res, tmp / f"{anchor}traces.png", title=f"{r.name}: trial {best_n}")
         parts += [
             f'<{h} id="{anchor}traces">Traces of trial {best_n}</{h}>',

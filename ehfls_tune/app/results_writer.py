@@ -85,11 +85,16 @@ def write_results(
 
 
 def _file_record(problem: TuningProblem) -> dict:
-    """sha256 of the study's recorded signal files (none: no key, study.json unchanged)."""
+    """sha256 of the study's recorded signal files and of its plant file (none: no key,
+    study.json unchanged); what ``export``/``report``/``show`` re-check (tuning/evidence.py)."""
     from ..tuning.spec_checks import file_digests
 
     d = file_digests(problem.spec, Path(problem.base_dir))
-    return {"file_sha256": d} if d else {}
+    rec: dict = {"file_sha256": d} if d else {}
+    plant = problem.spec.plant_model(Path(problem.base_dir)) if problem.spec.plant else None
+    if plant is not None:
+        rec["plant_sha256"] = plant.sha256
+    return rec
 
 
 def write_best_yaml(

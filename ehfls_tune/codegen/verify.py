@@ -3,7 +3,10 @@
 The generated header states the toolkit version, the law source hash and the options it
 was generated for; the gain file states the law hash the gains were tuned with
 (``provenance.law_hash``) and its options.  A difference in either means the rig would
-run another law than the one that was tuned.
+run another law than the one that was tuned.  The stamps are not trusted on their own:
+the code is generated again from the law (the gain file's controller and options) and
+both files in DIR must equal it byte for byte — an edited operator, constant or guard
+is reported with the file and its first differing line.
 """
 
 from __future__ import annotations
@@ -89,6 +92,13 @@ def compare_code(
     if stamp.options != dict(options):
         problems.append(f"options mismatch: gain file {dict(options)}, {stamp.header.name} {stamp.options}")
     current = law_hash(controller)
+    files = regenerated_differences(controller, options, stamp.header.parent)
+    for name, diff in files.items():
+        if not diff["identical"]:
+            problems.append(
+                f"{Path(code_dir) / name}: differs from the code generated from the law at line "
+                f"{diff['first_difference_line']} (found {diff['found']!r}, generated {diff['generated']!r})"
+            )
     return {
         "dir": str(Path(code_dir)),
         "header": str(stamp.header),
@@ -100,4 +110,36 @@ def compare_code(
         "code_is_current": stamp.law_hash == current,
         "matches": not problems,
         "problems": problems,
+        "sources_identical": all(f["identical"] for f in files.values()),
+        "files": files,
     }
+
+
+def _first_difference(found: bytes, generated: bytes) -> dict:
+    """Where two files first differ: 1-based line and the two lines (None past the end)."""
+    if found == generated:
+        return {"identical": True, "first_difference_line": None, "found": None, "generated": None}
+    a, b = found.split(b"\n"), generated.split(b"\n")
+    i = next((k for k in range(min(len(a), len(b))) if a[k] != b[k]), min(len(a), len(b)))
+
+    def line(lines, k):
+        return lines[k].decode("utf-8", "replace")[:200] if k < len(lines) else None
+
+    return {"identical": False, "first_difference_line": i + 1, "found": line(a, i), "generated": line(b, i)}
+
+
+def regenerated_differences(controller: str, options: dict[str, str], code_dir: Path) -> dict[str, dict]:
+    """Each generated file in ``code_dir`` against the code generated now from the law with
+    ``options`` (file name → identical, first differing line, the two lines)."""
+    from .generate import generate_code
+
+    code = generate_code(controller, options)
+    out = {}
+    for name, text in ((code.header_name, code.header), (code.source_name, code.source)):
+        try:
+            with open(Path(code_dir) / name, "rb") as fh:
+                found = fh.read(64 * 1024 * 1024 + 1)
+        except OSError as exc:
+            raise CodeStampError(f"{Path(code_dir) / name}: {exc.strerror or type(exc).__name__}") from None
+        out[name] = _first_difference(found, text.encode("utf-8"))
+    return out

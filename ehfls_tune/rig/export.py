@@ -12,13 +12,11 @@ import pandas as pd
 from ..model.parameters import PAPER_PARAMETERS
 from ..model.scenarios import ScenarioError, build_instances
 from ..sim.simulate import simulate
+from ..tuning.evidence import REPRODUCE_RTOL, EvidenceError, check_folder, has_storage, verify_trial
 from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
 from ..tuning.results import best_trial_number
 from ..tuning.spec import ScenarioSpec, StudySpec
 from .gainfile import DEFAULT_DURATION_S, WRITERS, GainFileError, LoadedGains, build_document, load_gain_file
-
-#: relative tolerance for "the recorded objective values still reproduce"
-REPRODUCE_RTOL = 1e-6
 
 
 class ExportError(ValueError):
@@ -73,7 +71,10 @@ def _plain(v):
 
 
 def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame]:
-    """study.json and trials.csv of a results folder; a damaged file → one-line ExportError."""
+    """study.json and trials.csv of a results folder; a damaged file, a trials.csv that its
+    folder's other files (summary.md, best.yaml, pareto.csv, study.db) contradict, or a plant
+    or signal file changed since the study ran → one-line ExportError
+    (:func:`ehfls_tune.tuning.evidence.check_folder`)."""
     from ..tuning.folder import load_folder
 
     d = Path(results_dir)
@@ -83,8 +84,22 @@ def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame
             "(needs study.json and trials.csv; run the study first)"
         )
     try:
-        return load_folder(d)  # pandas >= 2 parses floats round-trip exactly
+        spec, base, df = load_folder(d)  # pandas >= 2 parses floats round-trip exactly
+        check_folder(d, spec, base, df)
     except ValueError as exc:
+        raise ExportError(str(exc)) from None
+    return spec, base, df
+
+
+def verify_row(results_dir: str | Path, problem: TuningProblem, row: pd.Series, traces: bool = False):
+    """The chosen trial re-derived: compared with the storage already when the folder holds it
+    (:func:`load_results`), else re-simulated on the study's scenarios; returns the
+    re-simulation (None when the storage vouched for it and no traces were asked)."""
+    if has_storage(Path(results_dir)) and not traces:
+        return None
+    try:
+        return verify_trial(Path(results_dir), problem, row, traces=traces)
+    except EvidenceError as exc:
         raise ExportError(str(exc)) from None
 
 
@@ -187,6 +202,7 @@ def export(
     check_export_target(out)
     problem = TuningProblem(spec, base)
     row = pick_trial(df, spec, trial, knee)
+    verify_row(results_dir, problem, row)  # an edited trials.csv is refused, not exported
     doc = trial_document(problem, Path(results_dir).name, row, force)
     WRITERS[fmt](doc, out)
     return doc
@@ -238,6 +254,7 @@ def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
     :class:`~ehfls_tune.codegen.verify.CodeStampError`.
     """
     g = load_gain_file(path)
+    check_recorded_plant(g)
     code = None
     if code_dir is not None:
         from ..codegen.verify import compare_code
@@ -292,6 +309,34 @@ def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
         report["code"] = code
         report["ok"] = report["ok"] and code["matches"]
     return report
+
+
+def check_recorded_plant(g: LoadedGains) -> None:
+    """The plant file a gain file's nominal model came from (``provenance.nominal_model_origin``)
+    is still where it was and holds what it held at the export (sha256, as ``run`` checks a
+    study's files); a changed or moved one → one-line GainFileError."""
+    origin = g.doc.provenance.nominal_model_origin or {}
+    pf, sha = origin.get("plant_file"), origin.get("plant_sha256")
+    if not isinstance(pf, str) or not isinstance(sha, str):
+        return
+    from ..calibration.plantfile import PlantFileError, load_plant_file
+
+    p = Path(pf) if Path(pf).is_absolute() else g.path.parent / pf
+    key = "provenance.nominal_model_origin.plant_file"
+    if not p.is_file():
+        raise GainFileError(
+            f"{g.path}: {key} {pf!r} is missing (moved or deleted since the export); put it back "
+            "at that path — the gains were tuned on it"
+        )
+    try:
+        now = load_plant_file(p).sha256
+    except PlantFileError as exc:
+        raise GainFileError(f"{g.path}: {key} no longer loads: {exc}") from None
+    if now != sha:
+        raise GainFileError(
+            f"{g.path}: {key} {pf!r} changed since the export (sha256 {now[:16]}…, recorded "
+            f"{sha[:16]}…); the gains were tuned on the old contents — restore it or re-run the study"
+        )
 
 
 def _recorded_instances(g: LoadedGains):

@@ -1,0 +1,313 @@
+"""A results folder's evidence is re-derived, never trusted.
+
+Every command that reads a results folder (``export``, ``report``, ``show``, the API)
+checks, before it uses a number of ``trials.csv``:
+
+* **inputs**: the study's plant file and recorded signal files are still there and still
+  hold what the study was scored on (sha256, as ``run`` checks them; the folder's
+  ``problem_hash`` covers both);
+* **the folder's own files agree**: ``summary.md``'s trial counts, ``best.yaml``'s trial and
+  objective values, ``pareto.csv``'s front and — when the folder holds its storage
+  (``study.db``) — every stored trial's gains, objectives and constraints are those of
+  ``trials.csv`` (a truncated, reordered or edited table is refused, not summarised);
+* **the chosen trial** (the exported one, the report's best): with the storage at hand its
+  values were compared above; without it (committed results ship without ``study.db``) it
+  is re-simulated on the study's scenarios and its objectives, constraints and
+  per-scenario metrics must reproduce within :data:`REPRODUCE_RTOL`.
+
+A failure is one :class:`EvidenceError` line naming the file, the trial and the column.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+#: relative tolerance for "the recorded values still reproduce" (also ``check``'s)
+REPRODUCE_RTOL = 1e-6
+_ABS_TOL = 1e-12
+#: how exactly a file of the folder must repeat a trials.csv value (both written from one table)
+_COPY_RTOL = 1e-12
+
+_NOT_TRUSTED = "the folder's evidence is not trusted — restore the files or re-run the study"
+
+
+class EvidenceError(ValueError):
+    """A results folder whose files disagree with each other or with the study's inputs (one line)."""
+
+
+def _close(a, b, rtol: float) -> bool:
+    try:
+        a, b = float(a), float(b)
+    except (TypeError, ValueError):
+        return False
+    if math.isnan(a) or math.isnan(b):
+        return math.isnan(a) and math.isnan(b)
+    return math.isclose(a, b, rel_tol=rtol, abs_tol=_ABS_TOL)
+
+
+# ------------------------------------------------------------------ the study's inputs
+
+
+def check_inputs(d: Path, meta: dict, spec, base: Path) -> None:
+    """The plant file and signal files of the study still hold what it was scored on."""
+    from .spec_checks import changed_files, file_digests
+
+    meta_p = d / "study.json"
+    if spec.plant is not None:
+        from ..calibration.plantfile import PlantFileError, load_plant_file
+
+        p = Path(base) / spec.plant
+        if not p.is_file():
+            raise EvidenceError(
+                f"{meta_p}: plant file {str(p)!r} of the study is missing (moved or deleted since the "
+                "study ran); put it back at that path — the study's trials were scored on it"
+            )
+        try:
+            sha = load_plant_file(p).sha256
+        except PlantFileError as exc:
+            raise EvidenceError(f"{meta_p}: plant file of the study no longer loads: {exc}") from None
+        recorded = meta.get("plant_sha256")
+        if isinstance(recorded, str) and recorded != sha:
+            raise EvidenceError(
+                f"{meta_p}: plant file {str(p)!r} changed since the study ran (sha256 {sha[:16]}…, "
+                f"recorded {recorded[:16]}…); {_NOT_TRUSTED}"
+            )
+    now = file_digests(spec, base)
+    for key, digest in now.items():
+        if digest == "missing":
+            i, field = key.split(".", 1)
+            v = getattr(spec.scenarios[int(i)], field)
+            raise EvidenceError(
+                f"{meta_p}: scenarios.{i}.{field} {str(Path(base) / v)!r} is missing (moved or deleted "
+                "since the study ran); put it back at that path"
+            )
+    recorded_files = meta.get("file_sha256")
+    if isinstance(recorded_files, dict):
+        changed = changed_files(spec, recorded_files, now)
+        if changed:
+            raise EvidenceError(f"{meta_p}: {changed} changed since the study ran; {_NOT_TRUSTED}")
+    recorded_hash = meta.get("problem_hash")
+    if isinstance(recorded_hash, str):
+        try:
+            h = spec.problem_hash(base)
+        except ValueError as exc:
+            raise EvidenceError(f"{meta_p}: {exc}") from None
+        if h != recorded_hash:
+            what = (
+                "the plant file or a signal file" if spec.plant else "a signal file or the study definition"
+            )
+            raise EvidenceError(
+                f"{meta_p}: problem hash now {h}, recorded {recorded_hash}: {what} changed since the "
+                f"study ran; {_NOT_TRUSTED}"
+            )
+
+
+# ------------------------------------------------------------------ the folder's own files
+
+_SUMMARY_COUNTS = re.compile(r"^\* trials: (\d+) \((\d+) complete, (\d+) feasible\)", re.M)
+
+
+def check_summary(d: Path, df) -> None:
+    """summary.md's trial counts are trials.csv's."""
+    p = d / "summary.md"
+    if not p.is_file():
+        return
+    from ..safe_io import InputError, read_text_file
+
+    try:
+        m = _SUMMARY_COUNTS.search(read_text_file(p, "summary.md", max_bytes=16 * 1024 * 1024))
+    except InputError:
+        return
+    if m is None:
+        return
+    n, n_complete, n_feasible = (int(x) for x in m.groups())
+    got = (len(df), int((df.state == "COMPLETE").sum()), int(df.feasible.sum()))
+    if got != (n, n_complete, n_feasible):
+        raise EvidenceError(
+            f"{d / 'trials.csv'}: holds {got[0]} trials ({got[1]} complete, {got[2]} feasible); "
+            f"{p.name} records {n} ({n_complete} complete, {n_feasible} feasible) — truncated or "
+            f"edited; {_NOT_TRUSTED}"
+        )
+
+
+def _row(d: Path, df, number: int, where: str):
+    rows = df[df.number == number]
+    if rows.empty:
+        raise EvidenceError(
+            f"{d / 'trials.csv'}: has no trial {number}, which {where} holds — truncated or edited; {_NOT_TRUSTED}"
+        )
+    if len(rows) > 1:
+        raise EvidenceError(f"{d / 'trials.csv'}: trial {number} listed {len(rows)} times; {_NOT_TRUSTED}")
+    return rows.iloc[0]
+
+
+def _same(d: Path, row, col: str, recorded, where: str, rtol: float = _COPY_RTOL) -> None:
+    if col not in row.index:
+        raise EvidenceError(f"{d / 'trials.csv'}: no column {col} (in {where}); {_NOT_TRUSTED}")
+    if not _close(row[col], recorded, rtol):
+        raise EvidenceError(
+            f"{d / 'trials.csv'}: trial {int(row['number'])} column {col} = {float(row[col])!r}, but "
+            f"{where} holds {recorded!r}; {_NOT_TRUSTED}"
+        )
+
+
+def check_best_yaml(d: Path, spec, df) -> None:
+    """best.yaml's trial is trials.csv's best (or knee), with the same values."""
+    p = d / "best.yaml"
+    if not p.is_file():
+        return
+    from ..safe_io import InputError, load_yaml_file
+    from .results import best_trial_number
+
+    try:
+        doc = load_yaml_file(p, "best.yaml")
+    except InputError as exc:
+        raise EvidenceError(str(exc)) from None
+    prov = doc.get("provenance") if isinstance(doc, dict) else None
+    if not isinstance(prov, dict) or not isinstance(prov.get("trial"), int):
+        raise EvidenceError(
+            f"{p}: no provenance.trial — not a best.yaml written by the study; {_NOT_TRUSTED}"
+        )
+    trial = prov["trial"]
+    row = _row(d, df, trial, p.name)
+    for block in ("objectives", "per_scenario"):
+        values = prov.get(block)
+        if isinstance(values, dict):
+            for col, v in values.items():
+                _same(d, row, col, v, f"{p.name} provenance.{block}")
+    best = best_trial_number(df, [o.label for o in spec.objectives])
+    if best != trial:
+        raise EvidenceError(
+            f"{d / 'trials.csv'}: its best trial is {best}, but {p.name} holds trial {trial} — "
+            f"trials.csv was edited or truncated; {_NOT_TRUSTED}"
+        )
+
+
+def check_pareto(d: Path, spec, df) -> None:
+    """pareto.csv is the feasible front of trials.csv, with the same values."""
+    p = d / "pareto.csv"
+    names = [o.label for o in spec.objectives]
+    if not p.is_file() or len(names) < 2:
+        return
+    from .folder import read_trials_csv
+    from .results import pareto_mask
+
+    try:
+        front = read_trials_csv(p)
+    except Exception as exc:  # noqa: BLE001 — InputError/ValueError: one line
+        raise EvidenceError(str(exc).replace("trials.csv", "pareto.csv")) from None
+    for _, rec in front.iterrows():
+        row = _row(d, df, int(rec["number"]), p.name)
+        for col in names:
+            if col in rec.index:
+                _same(d, row, col, float(rec[col]), p.name)
+    feas = df[df.feasible]
+    now = set(feas.number[pareto_mask(feas[names].to_numpy(float))]) if len(feas) else set()
+    if now != set(front.number):
+        extra = sorted(now - set(front.number))[:3] or sorted(set(front.number) - now)[:3]
+        raise EvidenceError(
+            f"{d / 'trials.csv'}: its feasible Pareto front ({len(now)} trials) is not {p.name}'s "
+            f"({len(front)}; differs at trial {', '.join(map(str, extra))}); {_NOT_TRUSTED}"
+        )
+
+
+def check_storage(d: Path, meta: dict, spec, df) -> bool:
+    """trials.csv against the folder's own storage (``study.db``); False when there is none."""
+    db = d / "study.db"
+    if not db.is_file():
+        return False
+    from .runner import stored_trials
+    from .study import constraints_of
+
+    name = str(meta.get("study_name") or d.name)
+    try:
+        trials = stored_trials(f"sqlite:///{db.resolve()}", name)
+    except Exception as exc:  # noqa: BLE001 — a damaged database: one line
+        raise EvidenceError(f"{db}: cannot read the study storage ({type(exc).__name__})") from None
+    if trials is None:
+        return False  # another study's database: nothing to compare with
+    csv_p = d / "trials.csv"
+    if len(trials) != len(df) or {t.number for t in trials} != set(df.number):
+        raise EvidenceError(
+            f"{csv_p}: holds {len(df)} trials, its storage {db.name} {len(trials)} — trials.csv "
+            f"is truncated, edited or stale; {_NOT_TRUSTED}"
+        )
+    names = [o.label for o in spec.objectives]
+    rows = {int(n): i for i, n in enumerate(df.number)}
+    cols = {c: df[c].to_numpy() for c in df.columns if c in names or c in spec.tune or c.startswith("g_")}
+    gcols = [c for c in df.columns if c.startswith("g_")]
+    for t in trials:
+        i = rows[t.number]
+        checks = [(n, t.params[n]) for n in spec.tune if n in t.params and n in cols]
+        if t.values is not None:
+            checks += [(n, v) for n, v in zip(names, t.values)]
+            checks += [(c, v) for c, v in zip(gcols, constraints_of(t))]
+        for col, v in checks:
+            if not _close(cols[col][i], v, _COPY_RTOL):
+                raise EvidenceError(
+                    f"{csv_p}: trial {t.number} column {col} = {float(cols[col][i])!r}, but the storage "
+                    f"{db.name} holds {float(v)!r}; {_NOT_TRUSTED}"
+                )
+    return True
+
+
+def check_folder(d: Path, spec, base: Path, df) -> None:
+    """Inputs and the folder's own files (not the re-simulation: :func:`verify_trial`)."""
+    from ..safe_io import InputError, read_text_file
+
+    try:
+        meta = json.loads(read_text_file(d / "study.json", "study.json"))
+    except (InputError, ValueError):
+        meta = {}
+    meta = meta if isinstance(meta, dict) else {}
+    check_inputs(d, meta, spec, base)
+    check_summary(d, df)
+    check_best_yaml(d, spec, df)
+    check_pareto(d, spec, df)
+    check_storage(d, meta, spec, df)
+
+
+def has_storage(d: Path) -> bool:
+    """Whether the folder holds its storage (its trials were compared with it)."""
+    return (Path(d) / "study.db").is_file()
+
+
+# ------------------------------------------------------------------ the chosen trial
+
+
+def compare_evaluation(d: Path, problem, row, ev, i: int = 0) -> None:
+    """Candidate ``i`` of evaluation ``ev`` against its trials.csv ``row`` (objectives,
+    constraints, per-scenario metrics) within :data:`REPRODUCE_RTOL`."""
+    where = f"{Path(d) / 'trials.csv'}: trial {int(row['number'])}"
+    now = {n: float(ev.F[i, j]) for j, n in enumerate(problem.objective_names)}
+    now.update({f"g_{c}": float(ev.G[i, j]) for j, c in enumerate(problem.constraint_names)})
+    now.update(ev.per_scenario(i))
+    for col, v in now.items():
+        if col not in row.index:
+            continue
+        rec = row[col]
+        try:
+            rec_f = float(rec)
+        except (TypeError, ValueError):
+            rec_f = math.nan
+        if not np.isfinite(rec_f) and not np.isfinite(v):
+            continue
+        if not _close(rec_f, v, REPRODUCE_RTOL):
+            raise EvidenceError(
+                f"{where} column {col} = {rec_f!r} does not reproduce (re-simulated {v!r}); "
+                f"trials.csv was edited or the study's inputs changed; {_NOT_TRUSTED}"
+            )
+
+
+def verify_trial(d: Path, problem, row, traces: bool = False):
+    """Re-simulate a trials.csv row and compare (see :func:`compare_evaluation`); returns
+    the evaluation (with traces when asked, for the report's figure)."""
+    ev = problem.evaluate([{n: float(row[n]) for n in problem.names}], traces=traces)
+    if str(row.get("state", "COMPLETE")) == "COMPLETE":  # a failed trial recorded no values
+        compare_evaluation(d, problem, row, ev)
+    return ev
