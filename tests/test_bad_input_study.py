@@ -243,3 +243,198 @@ def test_export_replaces_only_a_previous_export(world, tmp_path):
         r = CliRunner().invoke(main, ["export", str(folder), "-o", str(out), "--force", "--format", fmt])
         assert r.exit_code == 0, r.output
     assert out.read_text().startswith("# ehfls_tune rig gain file")
+
+
+# ----------------------------------------------------------------- edited evidence (issue 21, class 3)
+#
+# trials.csv is re-derived, never trusted: against summary.md, best.yaml and the folder's
+# storage (study.db), and — without the storage — by re-simulating the chosen trial; the
+# study's plant and signal files must still hold what it was scored on.
+
+PLANT = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "calibrated_plant.yaml"
+
+
+@pytest.fixture(scope="module")
+def evidence_world(tmp_path_factory):
+    """A study on a plant file with a recorded reference signal, run once (4 trials)."""
+    root = tmp_path_factory.mktemp("evidence")
+    studies = root / "studies"
+    studies.mkdir()
+    shutil.copy(PLANT, studies / "plant.yaml")
+    rows = [f"{k * 0.001:.3f},{2000.0 * (k >= 10):.1f}" for k in range(100)]
+    (studies / "ref.csv").write_text("t,F_ref\n" + "\n".join(rows) + "\n")
+    study = {
+        **BASE,
+        "name": "ev",
+        "plant": "plant.yaml",
+        "scenarios": [{"reference": "file", "reference_file": "ref.csv"}],
+    }
+    (studies / "ev.yaml").write_text(yaml.safe_dump(study))
+    r = CliRunner().invoke(
+        main, ["run", str(studies / "ev.yaml"), "--results-dir", str(root / "res"), "--quiet"]
+    )
+    assert r.exit_code == 0, r.output
+    gc.collect()
+    return root
+
+
+def _csv_rows(folder: Path) -> tuple[list[str], list[list[str]]]:
+    import csv
+
+    with open(folder / "trials.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], rows[1:]
+
+
+def _write_rows(folder: Path, head: list[str], rows: list[list[str]]) -> None:
+    import csv
+
+    with open(folder / "trials.csv", "w", newline="") as fh:
+        csv.writer(fh).writerows([head, *rows])
+
+
+def _best(folder: Path) -> int:
+    return int(yaml.safe_load((folder / "best.yaml").read_text())["provenance"]["trial"])
+
+
+def _edit_trials(folder: Path, which: str) -> None:
+    head, rows = _csv_rows(folder)
+    best = _best(folder)
+    by_number = {int(r[0]): r for r in rows}
+    obj = head.index("rmse_mean")
+    if which == "best-value-edited":
+        by_number[best][obj] = repr(float(by_number[best][obj]) * 0.5)
+    elif which == "other-value-edited":  # another trial made to look best
+        other = next(n for n in by_number if n != best)
+        by_number[other][obj] = "1e-6"
+        by_number[other][head.index("feasible")] = "True"
+    elif which == "best-gain-edited":
+        g = head.index("kp")
+        by_number[best][g] = repr(float(by_number[best][g]) * 1.5)
+    elif which == "truncated":
+        rows = [r for r in rows if int(r[0]) == best]
+    elif which == "row-missing":
+        rows = [r for r in rows if int(r[0]) != best]
+    _write_rows(folder, head, rows)
+
+
+TRIALS_EDITS = ["best-value-edited", "other-value-edited", "best-gain-edited", "truncated", "row-missing"]
+
+
+def _cmd(command: str, folder: Path, tmp_path: Path) -> list[str]:
+    return {
+        "show": ["show", str(folder)],
+        "export": ["export", str(folder), "--best", "--force", "-o", str(tmp_path / "g.yaml")],
+        "report": ["report", str(folder), "-o", str(tmp_path / "r.html")],
+    }[command]
+
+
+@pytest.mark.parametrize("storage", ["study.db", "no-storage"])
+@pytest.mark.parametrize("command", ["show", "export", "report"])
+@pytest.mark.parametrize("edit", TRIALS_EDITS)
+def test_edited_trials_csv_is_refused_not_trusted(world, edit, command, storage, tmp_path):
+    folder = tmp_path / "hb"
+    shutil.copytree(world / "res" / "hb", folder)
+    if storage == "no-storage":  # as committed results ship
+        for p in folder.glob("study.db*"):
+            p.unlink()
+    _edit_trials(folder, edit)
+    before = snapshot(folder)
+    r = CliRunner().invoke(main, _cmd(command, folder, tmp_path))
+    line = assert_one_line_refusal(r, "trials.csv")
+    assert "not trusted" in line
+    assert snapshot(folder) == before
+    assert not (tmp_path / "g.yaml").exists() and not (tmp_path / "r.html").exists()
+
+
+def test_edited_value_of_a_chosen_trial_is_re_simulated_without_storage(world, tmp_path):
+    """No storage, no best.yaml / summary.md to compare with: export --trial N re-simulates N."""
+    folder = tmp_path / "hb"
+    shutil.copytree(world / "res" / "hb", folder)
+    for name in ("study.db", "best.yaml", "summary.md"):
+        (folder / name).unlink()
+    head, rows = _csv_rows(folder)
+    n = int(rows[1][0])
+    rows[1][head.index("rmse_mean")] = repr(float(rows[1][head.index("rmse_mean")]) * 1.001)
+    _write_rows(folder, head, rows)
+    before = snapshot(folder)
+    out = tmp_path / "g.yaml"
+    r = CliRunner().invoke(main, ["export", str(folder), "--trial", str(n), "--force", "-o", str(out)])
+    line = assert_one_line_refusal(r, f"trial {n} column rmse_mean")
+    assert "does not reproduce" in line and "re-simulated" in line
+    assert snapshot(folder) == before and not out.exists()
+    # the untouched trials still export (re-simulated, they reproduce)
+    other = int(rows[0][0])
+    r = CliRunner().invoke(main, ["export", str(folder), "--trial", str(other), "--force", "-o", str(out)])
+    assert r.exit_code == 0, r.output
+
+
+def _copy_evidence_world(src: Path, root: Path) -> Path:
+    """A copy of the evidence study; study.json names its plant file by absolute path (it
+    enters the problem hash by content), so the copy is pointed at the copied plant file."""
+    import json
+
+    shutil.copytree(src / "studies", root / "studies")
+    shutil.copytree(src / "res", root / "res")
+    meta_p = root / "res" / "ev" / "study.json"
+    meta = json.loads(meta_p.read_text())
+    meta["spec"]["plant"] = str(root / "studies" / "plant.yaml")
+    meta_p.write_text(json.dumps(meta, indent=1))
+    return root / "res" / "ev"
+
+
+def _edit_inputs(root: Path, which: str) -> str:
+    studies = root / "studies"
+    if which == "plant-edited":
+        p = studies / "plant.yaml"
+        p.write_text(p.read_text() + "# edited after the study\n")
+        return "plant"
+    if which == "plant-moved":
+        (studies / "plant.yaml").rename(studies / "plant_moved.yaml")
+        return "missing"
+    if which == "signal-edited":
+        p = studies / "ref.csv"
+        p.write_text(p.read_text().replace("2000.0", "2500.0"))
+        return "reference_file"
+    if which == "signal-moved":
+        (studies / "ref.csv").unlink()
+        return "missing"
+    raise AssertionError(which)
+
+
+INPUT_EDITS = ["plant-edited", "plant-moved", "signal-edited", "signal-moved"]
+
+
+@pytest.mark.parametrize("command", ["show", "export", "report"])
+@pytest.mark.parametrize("edit", INPUT_EDITS)
+def test_study_inputs_changed_after_the_study_are_refused(evidence_world, edit, command, tmp_path):
+    root = tmp_path / "w"
+    folder = _copy_evidence_world(evidence_world, root)
+    r = CliRunner().invoke(main, _cmd(command, folder, tmp_path))  # before the edit: fine
+    assert r.exit_code == 0, r.output
+    (tmp_path / "g.yaml").unlink(missing_ok=True)
+    (tmp_path / "r.html").unlink(missing_ok=True)
+    needle = _edit_inputs(root, edit)
+    before = snapshot(root)
+    r = CliRunner().invoke(main, _cmd(command, folder, tmp_path))
+    line = assert_one_line_refusal(r, "study.json")
+    assert needle in line
+    assert snapshot(root) == before
+    assert not (tmp_path / "g.yaml").exists() and not (tmp_path / "r.html").exists()
+
+
+@pytest.mark.parametrize("edit", ["plant-edited", "plant-moved"])
+def test_check_of_a_gain_file_refuses_a_changed_or_moved_plant_file(evidence_world, edit, tmp_path):
+    root = tmp_path / "w"
+    folder = _copy_evidence_world(evidence_world, root)
+    g = tmp_path / "g.yaml"
+    r = CliRunner().invoke(main, ["export", str(folder), "-o", str(g), "--force"])
+    assert r.exit_code == 0, r.output
+    r = CliRunner().invoke(main, ["check", str(g)])
+    assert r.exit_code in (0, 1) and "reproduce" in r.output, r.output
+    _edit_inputs(root, edit)
+    before = snapshot(tmp_path)
+    r = CliRunner().invoke(main, ["check", str(g)])
+    line = assert_one_line_refusal(r, "provenance.nominal_model_origin.plant_file")
+    assert ("changed" if edit == "plant-edited" else "missing") in line
+    assert snapshot(tmp_path) == before

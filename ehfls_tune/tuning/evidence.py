@@ -175,6 +175,12 @@ def check_best_yaml(d: Path, spec, df) -> None:
         )
     trial = prov["trial"]
     row = _row(d, df, trial, p.name)
+    gains = doc.get("gains")
+    if isinstance(gains, dict):  # normalised forms (eps1_n …) are not in best.yaml: skipped
+        for col in spec.tune:
+            q = gains.get(col)
+            if isinstance(q, dict) and "value" in q:
+                _same(d, row, col, q["value"], f"{p.name} gains")
     for block in ("objectives", "per_scenario"):
         values = prov.get(block)
         if isinstance(values, dict):
@@ -216,41 +222,92 @@ def check_pareto(d: Path, spec, df) -> None:
         )
 
 
+def _stored(db: Path, study_name: str) -> dict[int, tuple] | None:
+    """number → (state, params, values, constraints) of ``study_name`` in an Optuna SQLite
+    file, read through SQLite's read-only immutable mode: nothing is created or changed
+    (no -wal/-shm, no schema check), unlike opening it as an Optuna storage.  None: the
+    file holds no such study."""
+    import sqlite3
+
+    wal = db.with_name(db.name + "-wal")
+    pending = wal.is_file() and wal.stat().st_size > 0  # a killed run's log: read it too
+    uri = f"file:{db.resolve().as_posix()}?mode=ro" + ("" if pending else "&immutable=1")
+    con = sqlite3.connect(uri, uri=True)
+    try:
+        row = con.execute("SELECT study_id FROM studies WHERE study_name = ?", (study_name,)).fetchone()
+        if row is None:
+            return None
+        sid = row[0]
+        trials = {
+            tid: [num, state, {}, {}, None]
+            for tid, num, state in con.execute(
+                "SELECT trial_id, number, state FROM trials WHERE study_id = ?", (sid,)
+            )
+        }
+        for tid, name, value in con.execute(
+            "SELECT p.trial_id, p.param_name, p.param_value FROM trial_params p "
+            "JOIN trials t ON t.trial_id = p.trial_id WHERE t.study_id = ?",
+            (sid,),
+        ):
+            trials[tid][2][name] = value
+        inf = {"INF_POS": math.inf, "INF_NEG": -math.inf}
+        for tid, obj, value, kind in con.execute(
+            "SELECT v.trial_id, v.objective, v.value, v.value_type FROM trial_values v "
+            "JOIN trials t ON t.trial_id = v.trial_id WHERE t.study_id = ?",
+            (sid,),
+        ):
+            trials[tid][3][obj] = inf.get(kind, value)
+        for tid, value in con.execute(
+            "SELECT a.trial_id, a.value_json FROM trial_system_attributes a "
+            "JOIN trials t ON t.trial_id = a.trial_id WHERE t.study_id = ? AND a.key = 'constraints'",
+            (sid,),
+        ):
+            trials[tid][4] = json.loads(value)
+    finally:
+        con.close()
+    out = {}
+    for num, state, params, values, cons in trials.values():
+        vals = [values[k] for k in sorted(values)] if values else None
+        out[int(num)] = (state, params, vals, cons)
+    return out
+
+
 def check_storage(d: Path, meta: dict, spec, df) -> bool:
-    """trials.csv against the folder's own storage (``study.db``); False when there is none."""
+    """trials.csv against the folder's own storage (``study.db``): the same trial numbers,
+    and every trial's gains, objectives and constraints; False when there is none."""
+    import sqlite3
+
     db = d / "study.db"
     if not db.is_file():
         return False
-    from .runner import stored_trials
-    from .study import constraints_of
-
     name = str(meta.get("study_name") or d.name)
     try:
-        trials = stored_trials(f"sqlite:///{db.resolve()}", name)
-    except Exception as exc:  # noqa: BLE001 — a damaged database: one line
-        raise EvidenceError(f"{db}: cannot read the study storage ({type(exc).__name__})") from None
+        trials = _stored(db, name)
+    except (sqlite3.Error, ValueError, OSError) as exc:  # a damaged database: one line
+        raise EvidenceError(f"{db}: cannot read the study storage ({exc})") from None
     if trials is None:
         return False  # another study's database: nothing to compare with
     csv_p = d / "trials.csv"
-    if len(trials) != len(df) or {t.number for t in trials} != set(df.number):
+    if len(trials) != len(df) or set(trials) != set(df.number):
         raise EvidenceError(
             f"{csv_p}: holds {len(df)} trials, its storage {db.name} {len(trials)} — trials.csv "
             f"is truncated, edited or stale; {_NOT_TRUSTED}"
         )
     names = [o.label for o in spec.objectives]
     rows = {int(n): i for i, n in enumerate(df.number)}
-    cols = {c: df[c].to_numpy() for c in df.columns if c in names or c in spec.tune or c.startswith("g_")}
     gcols = [c for c in df.columns if c.startswith("g_")]
-    for t in trials:
-        i = rows[t.number]
-        checks = [(n, t.params[n]) for n in spec.tune if n in t.params and n in cols]
-        if t.values is not None:
-            checks += [(n, v) for n, v in zip(names, t.values)]
-            checks += [(c, v) for c, v in zip(gcols, constraints_of(t))]
+    cols = {c: df[c].to_numpy() for c in [*names, *spec.tune, *gcols] if c in df.columns}
+    for number, (_state, params, values, cons) in sorted(trials.items()):
+        i = rows[number]
+        checks = [(n, v) for n, v in params.items() if n in cols]
+        if values is not None:
+            checks += list(zip(names, values))
+            if cons is not None:
+                checks += list(zip(gcols, cons))
         for col, v in checks:
             if not _close(cols[col][i], v, _COPY_RTOL):
                 raise EvidenceError(
-                    f"{csv_p}: trial {t.number} column {col} = {float(cols[col][i])!r}, but the storage "
+                    f"{csv_p}: trial {number} column {col} = {float(cols[col][i])!r}, but the storage "
                     f"{db.name} holds {float(v)!r}; {_NOT_TRUSTED}"
                 )
     return True
