@@ -438,3 +438,27 @@ def test_check_of_a_gain_file_refuses_a_changed_or_moved_plant_file(evidence_wor
     line = assert_one_line_refusal(r, "provenance.nominal_model_origin.plant_file")
     assert ("changed" if edit == "plant-edited" else "missing") in line
     assert snapshot(tmp_path) == before
+
+
+RESULTS = Path(__file__).resolve().parents[1] / "results"
+
+
+def test_committed_results_still_export_and_check(tmp_path):
+    """Happy path on copies of committed results (no study.db: the chosen trial is
+    re-simulated and reproduces; summary.md, best.yaml and pareto.csv agree)."""
+    committed = snapshot(RESULTS / "quickstart")
+    folder = tmp_path / "quickstart"
+    shutil.copytree(RESULTS / "quickstart", folder)
+    before = snapshot(folder)
+    g = tmp_path / "g.yaml"
+    r = CliRunner().invoke(main, ["export", str(folder), "--best", "-o", str(g)])
+    assert r.exit_code == 0, r.output
+    assert f"trial {_best(folder)} of quickstart" in r.output
+    r = CliRunner().invoke(main, ["check", str(g)])
+    assert r.exit_code == 0, r.output
+    assert "recorded objective values: reproduce" in r.output
+    pareto = tmp_path / "rasmc_pareto"
+    shutil.copytree(RESULTS / "rasmc_pareto", pareto)
+    r = CliRunner().invoke(main, ["show", str(pareto)])
+    assert r.exit_code == 0, r.output
+    assert snapshot(folder) == before and snapshot(RESULTS / "quickstart") == committed

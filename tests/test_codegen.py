@@ -220,6 +220,54 @@ def test_cli_check_code_exit_status(tmp_path):
     assert r.exit_code == 2 and "needs a gain FILE.yaml" in r.output
 
 
+def _first_changed_line(a: str, b: str) -> int:
+    x, y = a.split("\n"), b.split("\n")
+    return next((i + 1 for i in range(min(len(x), len(y))) if x[i] != y[i]), min(len(x), len(y)) + 1)
+
+
+# (file, edit of its text): each keeps the stamps (law hash, options) intact
+CODE_EDITS = {
+    "fmin-into-fmax": ("ehfls_rasmc.c", lambda t: t.replace("fmin(", "fmax(", 1)),
+    "constant-digit": ("ehfls_rasmc.c", lambda t: re.sub(r"(\d)\.(\d)", r"\1.9", t, count=1)),
+    "guard-removed": ("ehfls_rasmc.c", lambda t: t.replace("isfinite", "!isnan", 1)),
+    "one-byte-appended": ("ehfls_rasmc.h", lambda t: t + " "),
+    "truncated": ("ehfls_rasmc.c", lambda t: "\n".join(t.split("\n")[:-8])),
+}
+
+
+@pytest.mark.parametrize("edit", list(CODE_EDITS))
+def test_check_code_compares_every_byte_with_the_code_generated_from_the_law(tmp_path, edit):
+    """The stamps alone (law hash, options) do not vouch for the code: check --code generates
+    it again and names the file and the first differing line (exit 1, no traceback)."""
+    p = write_yaml(_doc("rasmc"), tmp_path / "g.yaml")
+    write_code("rasmc", {}, tmp_path / "code")
+    name, fn = CODE_EDITS[edit]
+    f = tmp_path / "code" / name
+    text = f.read_text()
+    edited = fn(text)
+    assert edited != text, edit
+    f.write_text(edited)
+    line = _first_changed_line(edited, text)
+    before = {q: q.read_bytes() for q in tmp_path.rglob("*") if q.is_file()}
+    r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "code"), "--json"])
+    assert r.exit_code == 1, r.output
+    rep = json.loads(r.output)["code"]
+    assert rep["law_hash"] == law_hash("rasmc") and rep["options"] == {}  # the stamps still agree
+    assert rep["matches"] is False and rep["sources_identical"] is False
+    assert rep["files"][name]["identical"] is False
+    assert rep["files"][name]["first_difference_line"] == line
+    other = "ehfls_rasmc.h" if name.endswith(".c") else "ehfls_rasmc.c"
+    assert rep["files"][other]["identical"] is True
+    r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "code")])
+    assert r.exit_code == 1 and "Traceback" not in r.output
+    mismatch = [x for x in r.output.splitlines() if "MISMATCH" in x]
+    assert len(mismatch) == 1 and f"{name}: differs" in mismatch[0] and f"at line {line} " in mismatch[0]
+    assert {q: q.read_bytes() for q in tmp_path.rglob("*") if q.is_file()} == before  # nothing rewritten
+    f.write_text(text)  # restored: identical again
+    r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "code"), "--json"])
+    assert r.exit_code == 0 and json.loads(r.output)["code"]["sources_identical"] is True
+
+
 def test_check_file_without_code_has_no_code_report(tmp_path):
     rep = check_file(write_yaml(_doc("pi"), tmp_path / "g.yaml"))
     assert "code" not in rep
