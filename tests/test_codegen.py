@@ -265,7 +265,8 @@ def test_check_code_compares_every_byte_with_the_code_generated_from_the_law(tmp
     assert {q: q.read_bytes() for q in tmp_path.rglob("*") if q.is_file()} == before  # nothing rewritten
     f.write_text(text)  # restored: identical again
     r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "code"), "--json"])
-    assert r.exit_code == 0 and json.loads(r.output)["code"]["sources_identical"] is True
+    code = json.loads(r.output)["code"]
+    assert code["matches"] is True and code["sources_identical"] is True and not code["problems"]
 
 
 def test_check_file_without_code_has_no_code_report(tmp_path):
