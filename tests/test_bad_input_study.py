@@ -10,11 +10,14 @@ import copy
 import gc
 import hashlib
 import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
 import yaml
 from click.testing import CliRunner
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from ehfls_tune.cli import main
 
@@ -462,3 +465,38 @@ def test_committed_results_still_export_and_check(tmp_path):
     r = CliRunner().invoke(main, ["show", str(pareto)])
     assert r.exit_code == 0, r.output
     assert snapshot(folder) == before and snapshot(RESULTS / "quickstart") == committed
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_fuzz_any_edited_value_of_an_exported_trial_is_refused(world, data):
+    """Any one number of the exported trial's row (gain, objective, constraint, per-scenario
+    metric) edited in trials.csv: with the storage beside it or without (re-simulated), export
+    refuses it in one line and changes nothing."""
+    src = world / "res" / "hb"
+    head, rows = _csv_rows(src)
+    i = data.draw(st.integers(0, len(rows) - 1), label="row")
+    cols = [c for c in head if c in ("kp", "ki", "rmse_mean") or c.startswith("g_") or "@" in c]
+    col = data.draw(st.sampled_from(cols), label="column")
+    low = 1e-2 if col in ("kp", "ki") else 1e-4  # a gain moved far enough to change the metrics
+    delta = data.draw(st.floats(low, 0.5), label="delta") * data.draw(st.sampled_from([-1, 1]))
+    storage = data.draw(st.booleans(), label="storage")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) / "hb"
+        shutil.copytree(src, folder)
+        if not storage:
+            for p in folder.glob("study.db*"):
+                p.unlink()
+        j = head.index(col)
+        v = float(rows[i][j])
+        rows = [list(r) for r in rows]
+        rows[i][j] = repr(v + delta * max(abs(v), 1.0) if col not in ("kp", "ki") else v * (1 + delta))
+        _write_rows(folder, head, rows)
+        before = snapshot(folder)
+        out = Path(tmp) / "g.yaml"
+        r = CliRunner().invoke(
+            main, ["export", str(folder), "--trial", rows[i][0], "--force", "-o", str(out)]
+        )
+        line = assert_one_line_refusal(r, "trials.csv")
+        assert "not trusted" in line
+        assert snapshot(folder) == before and not out.exists()

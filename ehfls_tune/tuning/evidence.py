@@ -223,7 +223,7 @@ def check_pareto(d: Path, spec, df) -> None:
 
 
 def _stored(db: Path, study_name: str) -> dict[int, tuple] | None:
-    """number → (state, params, values, constraints) of ``study_name`` in an Optuna SQLite
+    """number → (state, params, values, constraints, per-scenario metrics) of ``study_name`` in an Optuna SQLite
     file, read through SQLite's read-only immutable mode: nothing is created or changed
     (no -wal/-shm, no schema check), unlike opening it as an Optuna storage.  None: the
     file holds no such study."""
@@ -239,7 +239,7 @@ def _stored(db: Path, study_name: str) -> dict[int, tuple] | None:
             return None
         sid = row[0]
         trials = {
-            tid: [num, state, {}, {}, None]
+            tid: [num, state, {}, {}, None, {}]
             for tid, num, state in con.execute(
                 "SELECT trial_id, number, state FROM trials WHERE study_id = ?", (sid,)
             )
@@ -263,18 +263,29 @@ def _stored(db: Path, study_name: str) -> dict[int, tuple] | None:
             (sid,),
         ):
             trials[tid][4] = json.loads(value)
+        for tid, value in con.execute(
+            "SELECT a.trial_id, a.value_json FROM trial_user_attributes a "
+            "JOIN trials t ON t.trial_id = a.trial_id WHERE t.study_id = ? AND a.key = 'ehfls'",
+            (sid,),
+        ):
+            rec = json.loads(value)
+            per = rec.get("per_scenario") if isinstance(rec, dict) else None
+            trials[tid][5] = per if isinstance(per, dict) else {}
+            if trials[tid][4] is None and isinstance(rec, dict) and isinstance(rec.get("constraints"), list):
+                trials[tid][4] = rec["constraints"]  # studies before 0.2 kept them in the record
     finally:
         con.close()
     out = {}
-    for num, state, params, values, cons in trials.values():
+    for num, state, params, values, cons, per in trials.values():
         vals = [values[k] for k in sorted(values)] if values else None
-        out[int(num)] = (state, params, vals, cons)
+        out[int(num)] = (state, params, vals, cons, per)
     return out
 
 
 def check_storage(d: Path, meta: dict, spec, df) -> bool:
     """trials.csv against the folder's own storage (``study.db``): the same trial numbers,
-    and every trial's gains, objectives and constraints; False when there is none."""
+    and every trial's gains, objectives, constraints and per-scenario metrics; False when
+    there is none."""
     import sqlite3
 
     db = d / "study.db"
@@ -296,14 +307,16 @@ def check_storage(d: Path, meta: dict, spec, df) -> bool:
     names = [o.label for o in spec.objectives]
     rows = {int(n): i for i, n in enumerate(df.number)}
     gcols = [c for c in df.columns if c.startswith("g_")]
-    cols = {c: df[c].to_numpy() for c in [*names, *spec.tune, *gcols] if c in df.columns}
-    for number, (_state, params, values, cons) in sorted(trials.items()):
+    pcols = [c for c in df.columns if "@" in str(c)]
+    cols = {c: df[c].to_numpy() for c in [*names, *spec.tune, *gcols, *pcols] if c in df.columns}
+    for number, (_state, params, values, cons, per) in sorted(trials.items()):
         i = rows[number]
         checks = [(n, v) for n, v in params.items() if n in cols]
         if values is not None:
             checks += list(zip(names, values))
             if cons is not None:
                 checks += list(zip(gcols, cons))
+            checks += [(c, v) for c, v in per.items() if c in cols and v is not None]
         for col, v in checks:
             if not _close(cols[col][i], v, _COPY_RTOL):
                 raise EvidenceError(
