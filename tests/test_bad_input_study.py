@@ -426,8 +426,10 @@ def test_study_inputs_changed_after_the_study_are_refused(evidence_world, edit, 
     assert not (tmp_path / "g.yaml").exists() and not (tmp_path / "r.html").exists()
 
 
-@pytest.mark.parametrize("edit", ["plant-edited", "plant-moved"])
+@pytest.mark.parametrize("edit", ["plant-edited", "plant-moved", "signal-edited", "signal-moved"])
 def test_check_of_a_gain_file_refuses_a_changed_or_moved_plant_file(evidence_world, edit, tmp_path):
+    """The plant file named by the provenance is re-checked (exit 2); a recorded signal file is
+    re-read: moved → exit 2 one line, edited → the re-simulation drifts (exit 1)."""
     root = tmp_path / "w"
     folder = _copy_evidence_world(evidence_world, root)
     g = tmp_path / "g.yaml"
@@ -438,8 +440,13 @@ def test_check_of_a_gain_file_refuses_a_changed_or_moved_plant_file(evidence_wor
     _edit_inputs(root, edit)
     before = snapshot(tmp_path)
     r = CliRunner().invoke(main, ["check", str(g)])
-    line = assert_one_line_refusal(r, "provenance.nominal_model_origin.plant_file")
-    assert ("changed" if edit == "plant-edited" else "missing") in line
+    if edit == "signal-edited":
+        assert r.exit_code == 1 and "recorded objective values: DRIFT" in r.output, r.output
+    elif edit == "signal-moved":
+        assert_one_line_refusal(r, "ref.csv")
+    else:
+        line = assert_one_line_refusal(r, "provenance.nominal_model_origin.plant_file")
+        assert ("changed" if edit == "plant-edited" else "missing") in line
     assert snapshot(tmp_path) == before
 
 
@@ -500,3 +507,21 @@ def test_fuzz_any_edited_value_of_an_exported_trial_is_refused(world, data):
         line = assert_one_line_refusal(r, "trials.csv")
         assert "not trusted" in line
         assert snapshot(folder) == before and not out.exists()
+
+
+@pytest.mark.parametrize("edit", ["best-value-edited", "truncated", "other-value-edited"])
+def test_run_does_not_import_an_edited_trials_csv_into_a_new_storage(world, edit, tmp_path):
+    """Committed results (no study.db) are resumed by rebuilding the storage from trials.csv:
+    an edited or truncated table is refused before anything is created."""
+    shutil.copytree(world / "studies", tmp_path / "studies")
+    shutil.copytree(world / "res", tmp_path / "res")
+    folder = tmp_path / "res" / "hb"
+    for p in folder.glob("study.db*"):
+        p.unlink()
+    _edit_trials(folder, edit)
+    before = snapshot(tmp_path)
+    args = ["run", str(tmp_path / "studies" / "hb.yaml"), "--results-dir", str(tmp_path / "res"), "--quiet"]
+    r = CliRunner().invoke(main, [*args, "--n-trials", "6"])
+    line = assert_one_line_refusal(r, "trials.csv")
+    assert "nothing imported" in line
+    assert snapshot(tmp_path) == before and not list(folder.glob("study.db*"))

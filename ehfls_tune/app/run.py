@@ -11,6 +11,7 @@ from pathlib import Path
 
 from ..tuning.ask_tell import run_batches
 from ..tuning.budget import n_complete
+from ..tuning.evidence import check_before_seeding
 from ..tuning.folder import (
     FolderError,
     check_folder_owner,
@@ -128,10 +129,11 @@ def _run_single(
         raise FolderError(f"cannot create the results folder {str(out)!r}: {exc.strerror or exc}") from None
     url = storage if storage is not None else spec.storage or default_storage(out)
     check_storage_url(url)
-    state = check_folder_owner(
-        out, name, spec.problem_hash(base), stored_trials(url, name), url, overwrite, spec=spec
-    )
+    stored = stored_trials(url, name)
+    state = check_folder_owner(out, name, spec.problem_hash(base), stored, url, overwrite, spec=spec)
     problem = TuningProblem(spec, base)
+    if not overwrite and state.n_trials > 0 and not stored:
+        check_before_seeding(out, problem)  # an edited trials.csv is not imported as evidence
     study = open_study(spec, url, name)
     if not overwrite and state.n_trials > 0 and not study.get_trials(deepcopy=False):
         n = seed_storage_from_folder(study, out, problem)

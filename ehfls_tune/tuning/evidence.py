@@ -381,3 +381,27 @@ def verify_trial(d: Path, problem, row, traces: bool = False):
     if str(row.get("state", "COMPLETE")) == "COMPLETE":  # a failed trial recorded no values
         compare_evaluation(d, problem, row, ev)
     return ev
+
+
+def check_before_seeding(out: Path, problem) -> None:
+    """A run that rebuilds its storage from the folder's ``trials.csv`` (committed results,
+    no ``study.db``) imports it only when ``summary.md``, ``best.yaml`` and ``pareto.csv``
+    agree with it and ``best.yaml``'s trial reproduces — an edited table would otherwise
+    become the storage's evidence.  Raises :class:`~ehfls_tune.tuning.folder.FolderError`
+    (one line) before anything is created."""
+    from .folder import FolderError, read_trials_csv
+
+    out = Path(out)
+    try:
+        df = read_trials_csv(out / "trials.csv")
+        spec = problem.spec
+        check_summary(out, df)
+        check_best_yaml(out, spec, df)
+        check_pareto(out, spec, df)
+        if (out / "best.yaml").is_file():
+            from ..safe_io import load_yaml_file
+
+            trial = load_yaml_file(out / "best.yaml", "best.yaml")["provenance"]["trial"]
+            verify_trial(out, problem, df[df.number == trial].iloc[0])
+    except EvidenceError as exc:
+        raise FolderError(f"{exc}; nothing imported into the storage") from None
