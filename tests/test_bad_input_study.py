@@ -525,3 +525,16 @@ def test_run_does_not_import_an_edited_trials_csv_into_a_new_storage(world, edit
     line = assert_one_line_refusal(r, "trials.csv")
     assert "nothing imported" in line
     assert snapshot(tmp_path) == before and not list(folder.glob("study.db*"))
+
+
+@pytest.mark.parametrize("command", ["show", "export", "report"])
+def test_edited_best_yaml_is_refused(world, command, tmp_path):
+    """best.yaml vouches for trials.csv only when its checksum holds."""
+    folder = tmp_path / "hb"
+    shutil.copytree(world / "res" / "hb", folder)
+    p = folder / "best.yaml"
+    p.write_text(p.read_text().replace("Do not edit by hand", "Do not edit by foot", 1))
+    before = snapshot(folder)
+    r = CliRunner().invoke(main, _cmd(command, folder, tmp_path))
+    assert "checksum" in assert_one_line_refusal(r, "best.yaml")
+    assert snapshot(folder) == before

@@ -85,6 +85,8 @@ def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame
         )
     try:
         spec, base, df = load_folder(d)  # pandas >= 2 parses floats round-trip exactly
+        if (d / "best.yaml").is_file():
+            load_gain_file(d / "best.yaml")  # its checksum: an edited best.yaml vouches for nothing
         check_folder(d, spec, base, df)
     except ValueError as exc:
         raise ExportError(str(exc)) from None
