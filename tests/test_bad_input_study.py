@@ -392,6 +392,16 @@ def _edit_inputs(root: Path, which: str) -> str:
         p = studies / "plant.yaml"
         p.write_text(p.read_text() + "# edited after the study\n")
         return "plant"
+    if which == "plant-edited-unrecorded":  # study.json before plant_sha256: the problem hash tells
+        import json
+
+        meta_p = root / "res" / "ev" / "study.json"
+        meta = json.loads(meta_p.read_text())
+        del meta["plant_sha256"]
+        meta_p.write_text(json.dumps(meta, indent=1))
+        p = studies / "plant.yaml"
+        p.write_text(p.read_text().replace("value: 0.00038\n", "value: 0.00045\n", 1))
+        return "plant file"
     if which == "plant-moved":
         (studies / "plant.yaml").rename(studies / "plant_moved.yaml")
         return "missing"
@@ -405,7 +415,7 @@ def _edit_inputs(root: Path, which: str) -> str:
     raise AssertionError(which)
 
 
-INPUT_EDITS = ["plant-edited", "plant-moved", "signal-edited", "signal-moved"]
+INPUT_EDITS = ["plant-edited", "plant-edited-unrecorded", "plant-moved", "signal-edited", "signal-moved"]
 
 
 @pytest.mark.parametrize("command", ["show", "export", "report"])

@@ -98,9 +98,13 @@ def check_inputs(d: Path, meta: dict, spec, base: Path) -> None:
         except ValueError as exc:
             raise EvidenceError(f"{meta_p}: {exc}") from None
         if h != recorded_hash:
-            what = (
-                "the plant file or a signal file" if spec.plant else "a signal file or the study definition"
-            )
+            signals_same = not now or isinstance(recorded_files, dict)  # compared just above
+            if spec.plant is not None and signals_same:
+                what = f"the plant file {str(Path(base) / spec.plant)!r}"
+            elif spec.plant is not None:
+                what = "the plant file or a signal file"
+            else:
+                what = "a signal file or the study definition"
             raise EvidenceError(
                 f"{meta_p}: problem hash now {h}, recorded {recorded_hash}: {what} changed since the "
                 f"study ran; {_NOT_TRUSTED}"
