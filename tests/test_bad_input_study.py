@@ -323,7 +323,7 @@ def test_report_on_a_header_only_trials_csv_is_one_line_exit_2(world, tmp_path):
     trials = folder / "trials.csv"
     trials.write_text(trials.read_text().splitlines()[0] + "\n")
     r = CliRunner().invoke(main, ["report", str(folder), "-o", str(tmp_path / "r.html")])
-    assert_one_line_refusal(r, "no complete trial")
+    assert_one_line_refusal(r, "trials.csv: holds 0 trials")
     assert not (tmp_path / "r.html").exists()
 
 
