@@ -112,7 +112,18 @@ GAIN_EDITS = {
         ["provenance.objectives.rmse_mean", "finite"],
     ),
     "huge seed": (lambda d: d["provenance"].update(seed=10**30), ["provenance.seed"]),
-    "sample rate 1e300": (lambda d: d.update(sample_rate_hz=1e300), ["sample_rate_hz", "100000"]),
+    "sample rate 1e300": (lambda d: d.update(sample_rate_hz=1e300), ["sample_rate_hz", "1000 Hz only"]),
+    # the loop's rate only: the gains are per sample of the 1 kHz loop (a 500 Hz file would
+    # silently simulate, re-check and certify another loop; plant files have the same rule)
+    "sample rate 500": (lambda d: d.update(sample_rate_hz=500.0), ["sample_rate_hz 500 Hz", "1000 Hz only"]),
+    "sample rate 2000": (lambda d: d.update(sample_rate_hz=2000), ["sample_rate_hz 2000 Hz", "1000 Hz only"]),
+    "sample rate 999.9": (
+        lambda d: d.update(sample_rate_hz=999.9),
+        ["sample_rate_hz 999.9 Hz", "1000 Hz only"],
+    ),
+    "sample rate 1": (lambda d: d.update(sample_rate_hz=1), ["sample_rate_hz 1 Hz", "1000 Hz only"]),
+    "sample rate 0": (lambda d: d.update(sample_rate_hz=0), ["sample_rate_hz 0 Hz", "1000 Hz only"]),
+    "sample rate text": (lambda d: d.update(sample_rate_hz="1 kHz"), ["sample_rate_hz", "number"]),
     "schema_version 0": (lambda d: d.update(schema_version=0), ["schema_version"]),
     "schema_version 99": (lambda d: d.update(schema_version=99), ["newer than this toolkit reads"]),
 }

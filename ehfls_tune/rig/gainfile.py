@@ -27,6 +27,7 @@ import yaml
 from pydantic import ConfigDict, Field, ValidationError
 
 from .. import __version__
+from ..calibration.plantfile import LOOP_SAMPLE_PERIOD_S
 from ..control import GainError, get_controller
 from ..model.parameters import PlantParameters
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
@@ -78,6 +79,24 @@ THETA_UNITS = {
 
 class GainFileError(ValueError):
     """A gain file that must not be used (one line: file, key, reason)."""
+
+
+#: the one sample rate a gain file may carry: the control loop's (plant files: the same
+#: LOOP_SAMPLE_PERIOD_S).  The gains, the integral sum and the discrete adaptation are per
+#: sample of that loop, so a file at another rate would simulate another loop.
+LOOP_SAMPLE_RATE_HZ = 1.0 / LOOP_SAMPLE_PERIOD_S
+
+
+def _rate_error(p: Path, rate) -> GainFileError:
+    shown = (
+        f"{rate:g} Hz"
+        if isinstance(rate, (int, float)) and not isinstance(rate, bool)
+        else _printable(repr(rate), 60)
+    )
+    return GainFileError(
+        f"{p}: sample_rate_hz {shown}; allowed: {LOOP_SAMPLE_RATE_HZ:g} Hz only (the control loop's "
+        f"rate, T_s = {LOOP_SAMPLE_PERIOD_S:g} s; the gains are per sample of that loop)"
+    )
 
 
 class Quantity(_FiniteQuantity):
@@ -139,7 +158,12 @@ class GainFile(_Strict):
     schema_version: int = Field(ge=1, le=SCHEMA_VERSION)
     controller: Text
     options: dict[Text, Text] = {}
-    sample_rate_hz: float = Field(ge=1, le=100_000)
+    sample_rate_hz: float = Field(
+        ge=1,
+        le=100_000,
+        description="the control loop's rate; the toolkit reads only 1000 Hz (1/LOOP_SAMPLE_PERIOD_S): "
+        "the gains are per sample of that loop",
+    )
     gains: dict[Text, Quantity] = Field(max_length=64)
     nominal_model: dict[Text, Quantity] = Field(max_length=64)
     valve: dict[Text, Quantity] = Field(max_length=64)
@@ -312,6 +336,8 @@ def load_gain_file(path: str | Path) -> LoadedGains:
     except ValidationError as exc:
         err = exc.errors()[0]
         loc = ".".join(str(x) for x in err["loc"])
+        if loc == "sample_rate_hz" and err["type"] in ("greater_than_equal", "less_than_equal"):
+            raise _rate_error(p, err.get("input")) from None
         msg = "unknown key" if err["type"] == "extra_forbidden" else err["msg"].removeprefix("Value error, ")
         if err["type"] in ("string_pattern_mismatch", "string_too_long"):
             msg = "must be printable text on one line, at most 200 characters"
@@ -347,6 +373,8 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         extra = set(have) - set(expected)
         if extra:
             raise GainFileError(f"{p}: {group}: unknown key(s) {', '.join(sorted(extra))}")
+    if not math.isclose(doc.sample_rate_hz, LOOP_SAMPLE_RATE_HZ, rel_tol=1e-9):
+        raise _rate_error(p, doc.sample_rate_hz)  # the plant files' rule (calibration/plantfile.py)
     for i, sc in enumerate(doc.provenance.scenarios):  # consistent (files are read by check only)
         try:
             sc.build(doc.provenance.duration_s or DEFAULT_DURATION_S, p.parent)
