@@ -191,10 +191,12 @@ class StudyResults:
         return doc.get("certificates") if isinstance(doc, dict) else None
 
     def export(
-        self, trial_number: int | None, path: str | Path, fmt: str = "yaml", force: bool = False
+        self, trial_number: int | None, path: str | Path, fmt: str | None = None, force: bool = False
     ) -> dict:
         """Write a trial (None = the best) to a rig gain file, exactly as ``ehfls-tune export``
-        (refused with :class:`~ehfls_tune.rig.export.ExportError` on violations unless ``force``)."""
+        (refused with :class:`~ehfls_tune.rig.export.ExportError` on violations unless ``force``).
+        ``path``'s extension decides the format (``.yaml``/``.yml``, ``.m``, ``.h``); ``fmt``
+        (yaml, matlab, c-header), if given, must agree with it."""
         try:
             return _export.export(
                 self.path,

@@ -185,19 +185,20 @@ def has_text_marker(path: str | Path, markers: tuple[str, ...], lines: int = 3) 
     return any(m in text for m in markers)
 
 
-def check_extension(path: str | Path, option: str, allowed: tuple[str, ...]) -> str:
+def check_extension(
+    path: str | Path, option: str, allowed: tuple[str, ...], note: str = "the extension decides the format"
+) -> str:
     """The suffix of ``path`` (lower case, without the dot) if it is one of ``allowed``;
-    else one-line :class:`OutputError` with the allowed list.  A device or FIFO
-    (``/dev/null``: nothing is stored) takes the first allowed format."""
+    else one-line :class:`OutputError` with the allowed list (and ``note`` in brackets).
+    A device or FIFO (``/dev/null``: nothing is stored) takes the first allowed format."""
     p = Path(path)
     if p.exists() and not p.is_file() and not p.is_dir():
         return allowed[0]
     ext = p.suffix.lstrip(".").lower()
     if ext not in allowed:
-        got = f"format {ext!r} not supported" if ext else "no extension"
+        got = f"extension '.{ext}' not allowed" if ext else "no extension"
         raise OutputError(
-            f"{option} {str(path)!r}: {got}; allowed: {', '.join('.' + a for a in allowed)} "
-            "(the extension decides the format)"
+            f"{option} {str(path)!r}: {got}; allowed: {', '.join('.' + a for a in allowed)} ({note})"
         )
     return ext
 
@@ -242,6 +243,7 @@ def guard_output(
     force: bool = False,
     inputs=(),
     extensions: tuple[str, ...] | None = None,
+    note: str = "the extension decides the format",
 ) -> Path:
     """The one check every writer calls before writing ``path`` (given as ``option``).
 
@@ -251,7 +253,7 @@ def guard_output(
     links included); any file of a results folder (:func:`is_result_file`); an existing file
     that ``own`` does not recognise as the toolkit's (never replaced, also not with
     ``force``); an earlier output of the toolkit without ``force``; an extension not in
-    ``extensions`` (the extension decides the format).  Devices and FIFOs
+    ``extensions`` (the extension decides the format; ``note`` says how, in the message).  Devices and FIFOs
     (``/dev/null``) are written through, nothing is replaced there.
     """
     p = check_writable_target(path, f"{option}")
@@ -279,7 +281,7 @@ def guard_output(
                 f"replace it, or choose another {option}"
             )
     if extensions is not None:
-        check_extension(p, option, extensions)
+        check_extension(p, option, extensions, note)
     return p
 
 

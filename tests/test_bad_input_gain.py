@@ -314,7 +314,7 @@ OUTPUT_CASES = [
     (SIM + ["--plot", "{W}/missing/f.png"], ["{W}/missing", "does not exist"]),
     (SIM + ["--plot", "{W}/a_folder"], ["a_folder", "is a folder"]),
     (SIM + ["--plot", "/dev/full"], ["/dev/full", "No space left"]),
-    (SIM + ["--plot", "{W}/f.txt"], ["f.txt", "format 'txt' not supported"]),
+    (SIM + ["--plot", "{W}/f.txt"], ["f.txt", "extension '.txt' not allowed"]),
     (["export", DATA / "tiny_step", "-o", "{W}/missing/g.yaml"], ["{W}/missing", "does not exist"]),
     (["export", DATA / "tiny_step", "-o", "{W}/a_folder"], ["a_folder", "is a folder"]),
     (["report", DATA / "tiny_step", "-o", "{W}/missing/r.html"], ["{W}/missing", "does not exist"]),

@@ -258,11 +258,24 @@ def test_export_replaces_only_a_previous_export(world, tmp_path):
     r = CliRunner().invoke(main, ["export", str(folder), "-o", str(other), "--force"])
     assert_one_line_refusal(r, "not a gain file written by export")
     assert other.read_text() == "my notes\n"
-    out = tmp_path / "g.yaml"
-    for fmt in ("yaml", "matlab", "c-header", "yaml"):  # each replaces the previous export
-        r = CliRunner().invoke(main, ["export", str(folder), "-o", str(out), "--force", "--format", fmt])
-        assert r.exit_code == 0, r.output
-    assert out.read_text().startswith("# ehfls_tune rig gain file")
+    for name, fmt, first in (
+        ("g.yaml", "yaml", "# ehfls_tune rig gain file"),
+        ("g.m", "matlab", "% generated from the ehfls_tune"),
+        ("g.h", "c-header", "/* generated from the ehfls_tune"),
+    ):
+        out = tmp_path / name
+        for fmt_args in ([], ["--format", fmt]):  # each replaces the previous export of its format
+            r = CliRunner().invoke(main, ["export", str(folder), "-o", str(out), "--force", *fmt_args])
+            assert r.exit_code == 0, r.output
+            assert f"({fmt})" in r.output
+        assert out.read_text().startswith(first)
+    # a previous export under another format's extension is not replaced by that format
+    before = snapshot(tmp_path)
+    for name, fmt in (("g.yaml", "matlab"), ("g.m", "c-header"), ("g.h", "yaml")):
+        r = CliRunner().invoke(main, ["export", str(folder), "-o", str(tmp_path / name), "--format", fmt])
+        line = assert_one_line_refusal(r, name)
+        assert f"--format {fmt} writes" in line and "allowed: ." in line
+    assert snapshot(tmp_path) == before
 
 
 # ----------------------------------------------------------------- report / export on unusable folders (issue 21)

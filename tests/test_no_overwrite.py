@@ -239,6 +239,80 @@ def test_export_refuses_every_file_it_did_not_export(world, target):
     assert snapshot(world) == before
 
 
+TINY_STEP = ROOT / "tests" / "data" / "results" / "tiny_step"
+EXPORT_MARKS = {
+    "yaml": "# ehfls_tune rig gain file",
+    "matlab": "% generated from the ehfls_tune",
+    "c-header": "/* generated from the ehfls_tune",
+}
+ALL_EXPORT = "allowed: .yaml, .yml, .m, .h (the extension decides the format"
+
+#: -o FILE [--format F] → the format written, or the needles of the refusal (nothing written)
+EXPORT_FORMATS = {
+    "yaml": ("g.yaml", None, "yaml"),
+    "yml": ("g.yml", None, "yaml"),
+    "upper case YAML": ("G.YAML", None, "yaml"),
+    "matlab": ("g.m", None, "matlab"),
+    "c header": ("g.h", None, "c-header"),
+    "yaml given": ("g.yaml", "yaml", "yaml"),
+    "matlab given": ("g.m", "matlab", "matlab"),
+    "c-header given": ("g.h", "c-header", "c-header"),
+    "matlab into .yaml": (
+        "g.yaml",
+        "matlab",
+        ["extension '.yaml' not allowed", "allowed: .m ", "--format matlab"],
+    ),
+    "c-header into .yaml": ("g.yaml", "c-header", ["extension '.yaml'", "allowed: .h "]),
+    "c-header into .yml": ("g.yml", "c-header", ["extension '.yml'", "allowed: .h "]),
+    "yaml into .m": ("g.m", "yaml", ["extension '.m'", "allowed: .yaml, .yml "]),
+    "yaml into .h": ("g.h", "yaml", ["extension '.h'", "allowed: .yaml, .yml "]),
+    "matlab into .h": ("g.h", "matlab", ["extension '.h'", "allowed: .m "]),
+    "c-header into .m": ("g.m", "c-header", ["extension '.m'", "allowed: .h "]),
+    "unknown .txt": ("g.txt", None, ["extension '.txt'", ALL_EXPORT]),
+    "unknown .c": ("g.c", None, ["extension '.c'", ALL_EXPORT]),
+    "unknown .json with yaml": ("g.json", "yaml", ["extension '.json'", "allowed: .yaml, .yml "]),
+    "no extension": ("gains", None, ["no extension", ALL_EXPORT]),
+    "unknown format": ("g.yaml", "json", ["--format 'json'", "allowed: yaml, matlab, c-header"]),
+}
+
+
+@pytest.mark.parametrize("case", list(EXPORT_FORMATS))
+def test_export_the_extension_decides_the_format_or_is_refused(case, tmp_path):
+    name, fmt, expect = EXPORT_FORMATS[case]
+    out = tmp_path / name
+    r = invoke(["export", TINY_STEP, "-o", out, "--force"] + (["--format", fmt] if fmt else []))
+    if isinstance(expect, str):
+        assert r.exit_code == 0, r.output
+        assert f"({expect})" in r.output
+        assert out.read_text().startswith(EXPORT_MARKS[expect])
+        return
+    line = assert_refused(r, *expect)
+    assert fmt == "json" or line.startswith(f"ehfls-tune: error: -o {str(out)!r}: ")
+    assert list(tmp_path.iterdir()) == []  # nothing written, no temp file
+
+
+def test_export_to_a_device_writes_through_in_the_given_format():
+    for fmt, shown in ((None, "yaml"), ("c-header", "c-header")):
+        r = invoke(["export", TINY_STEP, "-o", "/dev/null"] + (["--format", fmt] if fmt else []))
+        assert r.exit_code == 0 and f"/dev/null ({shown})" in r.output, r.output
+
+
+def test_api_export_the_extension_decides_the_format(tmp_path):
+    from ehfls_tune.api import open_results
+    from ehfls_tune.rig.export import ExportError
+
+    r = open_results(TINY_STEP)
+    r.export(None, tmp_path / "g.h")
+    assert (tmp_path / "g.h").read_text().startswith(EXPORT_MARKS["c-header"])
+    with pytest.raises(
+        ExportError, match=r"g\.yaml.*extension '\.yaml' not allowed; allowed: \.m .*fmt matlab"
+    ):
+        r.export(None, tmp_path / "g.yaml", fmt="matlab")
+    with pytest.raises(ExportError, match=r"no extension"):
+        r.export(None, tmp_path / "gains")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["g.h"]
+
+
 def test_paper_comparison_refuses_foreign_files_and_needs_force_for_its_own(world, tmp_path):
     d = tmp_path / "pc"
     d.mkdir()

@@ -19,12 +19,29 @@ from .cli_support import CONTROLLER_NAMES, UserError, _parse_assignments, _parse
 @click.option("--trial", type=int, default=None, help="trial number to export")
 @click.option("--best", "pick_best", is_flag=True, help="the best feasible trial (default)")
 @click.option("--knee", is_flag=True, help="the knee of the Pareto front (multi-objective)")
-@click.option("-o", "--output", required=True, metavar="FILE", help="file to write")
-@click.option("--format", "fmt", default="yaml", show_default=True, help="yaml, matlab or c-header")
+@click.option(
+    "-o",
+    "--output",
+    required=True,
+    metavar="FILE",
+    help="file to write: FILE.yaml / .yml (YAML), FILE.m (MATLAB) or FILE.h (C header)",
+)
+@click.option(
+    "--format",
+    "fmt",
+    default=None,
+    metavar="FORMAT",
+    help="yaml, matlab or c-header; default: the format of the -o extension (.yaml/.yml, .m, .h); "
+    "a FILE with another extension is refused",
+)
 @click.option("--force", is_flag=True, help="export despite violations (written into the file)")
 def export(results_folder, trial, pick_best, knee, output, fmt, force):
-    """Export a trial's gains for the rig controller (YAML, MATLAB script or C header)."""
-    from ..rig.export import ExportError
+    """Export a trial's gains for the rig controller (YAML, MATLAB script or C header).
+
+    The extension of -o decides the format (.yaml or .yml: YAML, .m: MATLAB script, .h:
+    C header); --format, if given, must agree with it.
+    """
+    from ..rig.export import ExportError, export_format
     from ..rig.export import export as do_export
 
     if sum([trial is not None, pick_best, knee]) > 1:
@@ -36,7 +53,7 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
         raise UserError(str(exc)) from None
     viol = doc["certificates"]["violations"]
     click.echo(
-        f"wrote {output} ({fmt}): {doc['controller']} trial {doc['provenance']['trial']} of "
+        f"wrote {output} ({export_format(output, fmt)}): {doc['controller']} trial {doc['provenance']['trial']} of "
         f"{doc['provenance']['study']}, {doc['checksum'][:19]}…"
         + (f"; FORCED with {len(viol)} violation(s)" if viol else "")
     )

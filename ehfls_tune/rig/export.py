@@ -203,14 +203,14 @@ def export(
     *,
     trial: int | None = None,
     knee: bool = False,
-    fmt: str = "yaml",
+    fmt: str | None = None,
     force: bool = False,
 ) -> dict:
-    """Export one trial of ``results_dir`` to ``out`` in ``fmt``; returns the document."""
-    if fmt not in WRITERS:
-        raise ExportError(f"--format {fmt!r}; allowed: {', '.join(WRITERS)}")
+    """Export one trial of ``results_dir`` to ``out`` in ``fmt`` (None: the format of
+    ``out``'s extension, :data:`FORMAT_EXTENSIONS`); returns the document."""
+    check_format(fmt)
     spec, base, df = load_results(results_dir)
-    check_export_target(out)
+    fmt = check_export_target(out, fmt)
     problem = study_problem(spec, base, results_dir)
     row = pick_trial(df, spec, trial, knee)
     verify_row(results_dir, problem, row)  # an edited trials.csv is refused, not exported
@@ -239,17 +239,59 @@ def is_previous_export(path: Path) -> bool:
     return any(m in first for m in EXPORT_MARKERS)
 
 
-def check_export_target(out: str | Path) -> None:
+#: the extensions of each export format: the extension decides the format (``--format``
+#: omitted) or must be the given format's — a gain file named ``g.yaml`` is always YAML
+FORMAT_EXTENSIONS = {"yaml": ("yaml", "yml"), "matlab": ("m",), "c-header": ("h",)}
+
+
+def check_format(fmt: str | None) -> None:
+    """``--format`` is one of :data:`FORMAT_EXTENSIONS` (or None: the extension decides)."""
+    if fmt is not None and (not isinstance(fmt, str) or fmt not in FORMAT_EXTENSIONS):
+        raise ExportError(f"--format {fmt!r}; allowed: {', '.join(FORMAT_EXTENSIONS)}")
+
+
+def export_format(out: str | Path, fmt: str | None = None) -> str:
+    """The format an export to ``out`` is written in: ``fmt``, or the one of ``out``'s
+    extension (a device such as ``/dev/null``: ``fmt`` or yaml); the extension itself is
+    checked by :func:`check_export_target`."""
+    if fmt is not None:
+        return fmt
+    ext = Path(out).suffix.lstrip(".").lower()
+    return next((f for f, exts in FORMAT_EXTENSIONS.items() if ext in exts), "yaml")
+
+
+def check_export_target(out: str | Path, fmt: str | None = None) -> str:
     """Export writes only new files or its own previous exports — never a study's own files
     (trials.csv, best.yaml, … of a results folder) nor any other existing file, even with --force
     (the toolkit's one output rule, :func:`~ehfls_tune.safe_io.guard_output`; a previous
-    export is replaced without --force, whose meaning here is "despite violations")."""
+    export is replaced without --force, whose meaning here is "despite violations") — and
+    only under an extension of its format (:data:`FORMAT_EXTENSIONS`: ``.yaml``/``.yml``,
+    ``.m``, ``.h``; with ``fmt`` None the extension decides).  Returns the format."""
     from ..safe_io import OutputError, guard_output
 
+    check_format(fmt)
+    if fmt is None:
+        allowed = tuple(e for exts in FORMAT_EXTENSIONS.values() for e in exts)
+        note = "the extension decides the format: " + ", ".join(
+            f"{'/'.join('.' + e for e in exts)} {f}" for f, exts in FORMAT_EXTENSIONS.items()
+        )
+    else:
+        allowed = FORMAT_EXTENSIONS[fmt]
+        note = f"--format {fmt} writes {'/'.join('.' + e for e in allowed)} files; without --format the extension decides"
     try:
-        guard_output(out, "-o", own=is_previous_export, what="gain file", writer="export", force=True)
+        guard_output(
+            out,
+            "-o",
+            own=is_previous_export,
+            what="gain file",
+            writer="export",
+            force=True,
+            extensions=allowed,
+            note=note,
+        )
     except OutputError as exc:
         raise ExportError(str(exc)) from None
+    return export_format(out, fmt)
 
 
 def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
