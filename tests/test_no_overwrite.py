@@ -15,6 +15,7 @@ import os
 import shutil
 from pathlib import Path
 
+import pandas as pd
 import pytest
 from click.testing import CliRunner
 from gainfile_cases import make_gain_file
@@ -407,3 +408,151 @@ def test_paper_comparison_writes_a_new_folder_and_replaces_it_with_force(tmp_pat
     assert snapshot(d) == before
     r = invoke(["paper-comparison", "-o", d, "--n-sub", "2", "--force"])
     assert r.exit_code == 0, r.output
+
+
+# ------------------------------------------------------------------ a comparison study's root files
+
+COMPARISON = """name: cmp
+controllers:
+  pi: {tune: [kp, ki]}
+scenarios: [{disturbance: step}]
+duration_s: 0.3
+objectives: [{metric: rmse}]
+optimizer: {n_trials: 4, batch_size: 4}
+"""
+TRACE = "traces_sine_step_ideal.png"  # the one trace figure this comparison writes
+#: a PNG without the toolkit's figure mark (the committed comparison figures predate it)
+UNMARKED_PNG = ROOT / "results" / "compare_controllers" / "traces_multisine_step_ideal.png"
+
+
+@pytest.fixture(scope="module")
+def own_comparison(tmp_path_factory):
+    """The root of a comparison that ``run`` wrote (comparison.csv, comparison.md, a trace, pi/)."""
+    w = tmp_path_factory.mktemp("comparison")
+    (w / "cmp.yaml").write_text(COMPARISON)
+    r = invoke(["run", w / "cmp.yaml", "--results-dir", w / "res", "--quiet"])
+    assert r.exit_code == 0, r.output
+    root = w / "res" / "cmp"
+    assert {"comparison.csv", "comparison.md", TRACE, "pi"} <= {p.name for p in root.iterdir()}
+    assert is_own_figure(root / TRACE)
+    return root
+
+
+def _put(root: Path, name: str, content=NOTES) -> None:
+    p = root / name
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_bytes(content if isinstance(content, bytes) else content.encode())
+
+
+#: case → (start from run's own root?, what is put there, needles of the refusal,
+#:         whether --overwrite then replaces it: the single-study semantics)
+COMPARISON_ROOTS = {
+    "foreign comparison.md, no results": (
+        False,
+        lambda root: _put(root, "comparison.md"),
+        ["comparison.md", "no comparison results", "--overwrite"],
+        True,
+    ),
+    "foreign comparison.csv, no results": (
+        False,
+        lambda root: _put(root, "comparison.csv"),
+        ["comparison.csv", "not a comparison table written by ehfls_tune", "--overwrite"],
+        True,
+    ),
+    "foreign trace figure, no results": (
+        False,
+        lambda root: _put(root, TRACE),
+        [TRACE, "no comparison results"],
+        True,
+    ),
+    "a single study's results folder": (
+        False,
+        lambda root: shutil.copytree(ROOT / "results" / "quickstart", root, dirs_exist_ok=True),
+        ["single-controller study", "study.json", "--overwrite"],
+        True,
+    ),
+    "foreign comparison.md over run's own": (
+        True,
+        lambda root: _put(root, "comparison.md"),
+        ["comparison.md", "not a comparison summary written by ehfls_tune"],
+        True,
+    ),
+    "foreign comparison.csv over run's own": (
+        True,
+        lambda root: _put(root, "comparison.csv", "a,b\n1,2\n"),
+        ["comparison.csv", "not a comparison table"],
+        True,
+    ),
+    "foreign trace figure over run's own": (
+        True,
+        lambda root: _put(root, TRACE),
+        [TRACE, "not a figure written by ehfls_tune"],
+        True,
+    ),
+    "another comparison's controller folder": (
+        True,
+        lambda root: shutil.copytree(root / "pi", root / "abc"),
+        ["controller(s) abc", "does not tune"],
+        True,
+    ),
+    "comparison.csv listing another controller": (
+        True,
+        lambda root: _put(
+            root, "comparison.csv", (root / "comparison.csv").read_text().replace("\npi,", "\nabc,")
+        ),
+        ["controller(s) abc", "does not tune"],
+        True,
+    ),
+    "comparison.csv a FIFO": (
+        True,
+        lambda root: ((root / "comparison.csv").unlink(), os.mkfifo(root / "comparison.csv")),
+        ["comparison.csv", "not a regular file"],
+        False,
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(COMPARISON_ROOTS))
+def test_a_comparison_never_replaces_root_files_it_did_not_write(own_comparison, tmp_path, case):
+    from_own, put, needles, overwrite_replaces = COMPARISON_ROOTS[case]
+    (tmp_path / "cmp.yaml").write_text(COMPARISON)
+    root = tmp_path / "res" / "cmp"
+    if from_own:
+        shutil.copytree(own_comparison, root)
+    else:
+        root.mkdir(parents=True)
+    put(root)
+    before, names = snapshot(tmp_path), sorted(p.name for p in root.iterdir())
+    args = ["run", tmp_path / "cmp.yaml", "--results-dir", tmp_path / "res", "--quiet", "--n-trials", "6"]
+    assert_refused(invoke(args), str(root), *needles)
+    assert snapshot(tmp_path) == before and sorted(p.name for p in root.iterdir()) == names
+    r = invoke(args + ["--overwrite"])
+    if not overwrite_replaces:
+        assert_refused(r, *needles)
+        assert snapshot(tmp_path) == before
+        return
+    assert r.exit_code == 0, r.output
+    assert (root / "comparison.md").read_text().startswith("# cmp: controllers tuned on the same scenarios")
+    assert (root / "comparison.csv").read_text().startswith("controller,gains,scenario,")
+    assert is_own_figure(root / TRACE)
+
+
+def test_a_comparison_replaces_its_own_root_files(own_comparison, tmp_path):
+    """run's own root (also with trace figures older than the figure mark, as committed) is
+    continued: more trials rewrite comparison.csv / .md and the trace; the same budget
+    leaves every file as it is."""
+    (tmp_path / "cmp.yaml").write_text(COMPARISON)
+    root = tmp_path / "res" / "cmp"
+    shutil.copytree(own_comparison, root)
+    shutil.copy(UNMARKED_PNG, root / TRACE)
+    assert not is_own_figure(root / TRACE)
+    args = ["run", tmp_path / "cmp.yaml", "--results-dir", tmp_path / "res", "--quiet"]
+    files = lambda: {p: h for p, h in snapshot(tmp_path).items() if not p.name.startswith("study.db")}  # noqa: E731
+    before = files()
+    r = invoke(args)
+    assert r.exit_code == 0 and "0 new trials" in r.output, r.output
+    assert files() == before  # the storage holds the writer claim; every result file stands
+    r = invoke(args + ["--n-trials", "6"])
+    assert r.exit_code == 0, r.output
+    assert is_own_figure(root / TRACE)
+    assert len(pd.read_csv(root / "pi" / "trials.csv")) == 6

@@ -8,9 +8,102 @@ import pandas as pd
 
 from ..model.paper_tables import PAPER_TABLES
 from ..report.figures import plot_traces
-from ..safe_io import atomic_write_text, atomic_write_with
+from ..safe_io import atomic_write_text, atomic_write_with, has_text_marker
+from ..tuning.folder import FolderError
 from ..tuning.problem import TuningProblem
 from ..tuning.spec import ComparisonSpec
+
+#: the first line of every comparison.md the toolkit writes (after "# <name>"): its marker
+MD_MARK = ": controllers tuned on the same scenarios"
+#: what a comparison run writes at the root of its results folder (beside <controller>/)
+ROOT_TABLES = ("comparison.csv", "comparison.md")
+_WAY_OUT = (
+    "nothing written — use --results-dir DIR (or --study-name NEW) for a new folder, "
+    "or --overwrite to replace them"
+)
+
+
+def _first_line(path: Path) -> str:
+    try:
+        with open(path, "rb") as fh:
+            return fh.read(4096).split(b"\n", 1)[0].decode("utf-8", "replace").rstrip("\r")
+    except OSError:
+        return ""
+
+
+def _is_png(path: Path) -> bool:
+    try:
+        with open(path, "rb") as fh:
+            return fh.read(8) == b"\x89PNG\r\n\x1a\n"
+    except OSError:
+        return False
+
+
+def check_comparison_root(spec: ComparisonSpec, root: Path, overwrite: bool = False) -> None:
+    """The output rule for a comparison's root folder, checked before any sub-study runs.
+
+    ``run`` writes ``comparison.csv``, ``comparison.md`` and ``traces_<scenario>.png`` at
+    the root (beside one ``<controller>/`` results folder per controller).  As for a single
+    study's folder (:func:`~ehfls_tune.tuning.folder.check_folder_owner`) it replaces them
+    only when they are its own: the root holds a ``comparison.csv`` that ``run`` wrote (its
+    header line), a ``comparison.md`` with its first-line marker, PNG trace figures, and no
+    results of a single-controller study nor of controllers this comparison does not tune.
+    Anything else → one-line :class:`FolderError` with the way out; ``--overwrite`` replaces
+    them.  Files that are not regular files (FIFOs, devices, folders) are refused always.
+    """
+    from ..api import COMPARISON_COLUMNS, _read_comparison
+    from ..rig.export import ExportError
+
+    if not root.is_dir():
+        return
+    traces = sorted(root.glob("traces_*.png"))
+    for p in [root / n for n in ROOT_TABLES] + traces:
+        if (p.exists() or p.is_symlink()) and not p.is_file():
+            raise FolderError(f"{p} is not a regular file; a comparison writes its table there — remove it")
+    if overwrite:
+        return
+    single = [n for n in ("study.json", "trials.csv") if (root / n).exists()]
+    if single:
+        raise FolderError(
+            f"{root} holds the results of a single-controller study ({', '.join(single)}); a comparison "
+            f"is not written into it — {_WAY_OUT}"
+        )
+    csv, md = root / "comparison.csv", root / "comparison.md"
+    if not csv.is_file():
+        present = [p.name for p in [md, *traces] if p.is_file()]
+        if present:
+            raise FolderError(
+                f"{root} holds {', '.join(present)} but no comparison results (no comparison.csv); "
+                f"not replaced — {_WAY_OUT}"
+            )
+        return
+    if _first_line(csv) != ",".join(COMPARISON_COLUMNS):
+        raise FolderError(
+            f"{csv} is not a comparison table written by ehfls_tune (its first line is not the "
+            f"header run writes); not replaced — {_WAY_OUT}"
+        )
+    if md.is_file() and not has_text_marker(md, (MD_MARK,), lines=1):
+        raise FolderError(
+            f"{md} is not a comparison summary written by ehfls_tune (its first line is not "
+            f"'# <name>{MD_MARK}'); not replaced — {_WAY_OUT}"
+        )
+    foreign = [p.name for p in traces if not _is_png(p)]
+    if foreign:
+        raise FolderError(
+            f"{root} holds {', '.join(foreign)}, not a figure written by ehfls_tune; not replaced — {_WAY_OUT}"
+        )
+    tuned = set(spec.controllers)
+    others = sorted(p.name for p in root.iterdir() if (p / "study.json").is_file() and p.name not in tuned)
+    try:
+        listed = set(_read_comparison(csv).controller)
+    except ExportError:
+        listed = tuned  # a damaged table of its own: written anew from the sub-studies
+    others = sorted(set(others) | (listed - tuned))
+    if others:
+        raise FolderError(
+            f"{root} holds results of controller(s) {', '.join(others)} that this comparison "
+            f"({', '.join(spec.controllers)}) does not tune (another comparison of that name?); {_WAY_OUT}"
+        )
 
 
 def write_comparison(spec: ComparisonSpec, base: Path, runs: list, root: Path) -> pd.DataFrame:

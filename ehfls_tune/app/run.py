@@ -221,10 +221,11 @@ def _run_comparison(
     progress: bool,
     overwrite: bool = False,
 ) -> StudyRun:
-    from .comparison import write_comparison
+    from .comparison import check_comparison_root, write_comparison
 
     name = study_name or spec.name
     root = results_path(results_root, name)
+    check_comparison_root(spec, root, overwrite)  # the output rule, before any sub-study runs
     runs = []
     for sub in spec.studies():
         ctrl = sub.controller
