@@ -41,6 +41,8 @@ _API_WORDS = (
     ("--force", "force=True"),
     ("--format", "fmt"),
     ("--trial", "trial_number"),
+    ("-o '", "path '"),
+    ("another -o", "another path"),
 )
 
 

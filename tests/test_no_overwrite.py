@@ -306,7 +306,7 @@ def test_api_export_the_extension_decides_the_format(tmp_path):
     r.export(None, tmp_path / "g.h")
     assert (tmp_path / "g.h").read_text().startswith(EXPORT_MARKS["c-header"])
     with pytest.raises(
-        ExportError, match=r"g\.yaml.*extension '\.yaml' not allowed; allowed: \.m .*fmt matlab"
+        ExportError, match=r"^path '.*g\.yaml': extension '\.yaml' not allowed; allowed: \.m .*fmt matlab"
     ):
         r.export(None, tmp_path / "g.yaml", fmt="matlab")
     with pytest.raises(ExportError, match=r"no extension"):
