@@ -15,6 +15,7 @@ import os
 import shutil
 from pathlib import Path
 
+import pandas as pd
 import pytest
 from click.testing import CliRunner
 from gainfile_cases import make_gain_file
@@ -239,6 +240,80 @@ def test_export_refuses_every_file_it_did_not_export(world, target):
     assert snapshot(world) == before
 
 
+TINY_STEP = ROOT / "tests" / "data" / "results" / "tiny_step"
+EXPORT_MARKS = {
+    "yaml": "# ehfls_tune rig gain file",
+    "matlab": "% generated from the ehfls_tune",
+    "c-header": "/* generated from the ehfls_tune",
+}
+ALL_EXPORT = "allowed: .yaml, .yml, .m, .h (the extension decides the format"
+
+#: -o FILE [--format F] → the format written, or the needles of the refusal (nothing written)
+EXPORT_FORMATS = {
+    "yaml": ("g.yaml", None, "yaml"),
+    "yml": ("g.yml", None, "yaml"),
+    "upper case YAML": ("G.YAML", None, "yaml"),
+    "matlab": ("g.m", None, "matlab"),
+    "c header": ("g.h", None, "c-header"),
+    "yaml given": ("g.yaml", "yaml", "yaml"),
+    "matlab given": ("g.m", "matlab", "matlab"),
+    "c-header given": ("g.h", "c-header", "c-header"),
+    "matlab into .yaml": (
+        "g.yaml",
+        "matlab",
+        ["extension '.yaml' not allowed", "allowed: .m ", "--format matlab"],
+    ),
+    "c-header into .yaml": ("g.yaml", "c-header", ["extension '.yaml'", "allowed: .h "]),
+    "c-header into .yml": ("g.yml", "c-header", ["extension '.yml'", "allowed: .h "]),
+    "yaml into .m": ("g.m", "yaml", ["extension '.m'", "allowed: .yaml, .yml "]),
+    "yaml into .h": ("g.h", "yaml", ["extension '.h'", "allowed: .yaml, .yml "]),
+    "matlab into .h": ("g.h", "matlab", ["extension '.h'", "allowed: .m "]),
+    "c-header into .m": ("g.m", "c-header", ["extension '.m'", "allowed: .h "]),
+    "unknown .txt": ("g.txt", None, ["extension '.txt'", ALL_EXPORT]),
+    "unknown .c": ("g.c", None, ["extension '.c'", ALL_EXPORT]),
+    "unknown .json with yaml": ("g.json", "yaml", ["extension '.json'", "allowed: .yaml, .yml "]),
+    "no extension": ("gains", None, ["no extension", ALL_EXPORT]),
+    "unknown format": ("g.yaml", "json", ["--format 'json'", "allowed: yaml, matlab, c-header"]),
+}
+
+
+@pytest.mark.parametrize("case", list(EXPORT_FORMATS))
+def test_export_the_extension_decides_the_format_or_is_refused(case, tmp_path):
+    name, fmt, expect = EXPORT_FORMATS[case]
+    out = tmp_path / name
+    r = invoke(["export", TINY_STEP, "-o", out, "--force"] + (["--format", fmt] if fmt else []))
+    if isinstance(expect, str):
+        assert r.exit_code == 0, r.output
+        assert f"({expect})" in r.output
+        assert out.read_text().startswith(EXPORT_MARKS[expect])
+        return
+    line = assert_refused(r, *expect)
+    assert fmt == "json" or line.startswith(f"ehfls-tune: error: -o {str(out)!r}: ")
+    assert list(tmp_path.iterdir()) == []  # nothing written, no temp file
+
+
+def test_export_to_a_device_writes_through_in_the_given_format():
+    for fmt, shown in ((None, "yaml"), ("c-header", "c-header")):
+        r = invoke(["export", TINY_STEP, "-o", "/dev/null"] + (["--format", fmt] if fmt else []))
+        assert r.exit_code == 0 and f"/dev/null ({shown})" in r.output, r.output
+
+
+def test_api_export_the_extension_decides_the_format(tmp_path):
+    from ehfls_tune.api import open_results
+    from ehfls_tune.rig.export import ExportError
+
+    r = open_results(TINY_STEP)
+    r.export(None, tmp_path / "g.h")
+    assert (tmp_path / "g.h").read_text().startswith(EXPORT_MARKS["c-header"])
+    with pytest.raises(
+        ExportError, match=r"^path '.*g\.yaml': extension '\.yaml' not allowed; allowed: \.m .*fmt matlab"
+    ):
+        r.export(None, tmp_path / "g.yaml", fmt="matlab")
+    with pytest.raises(ExportError, match=r"no extension"):
+        r.export(None, tmp_path / "gains")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["g.h"]
+
+
 def test_paper_comparison_refuses_foreign_files_and_needs_force_for_its_own(world, tmp_path):
     d = tmp_path / "pc"
     d.mkdir()
@@ -333,3 +408,151 @@ def test_paper_comparison_writes_a_new_folder_and_replaces_it_with_force(tmp_pat
     assert snapshot(d) == before
     r = invoke(["paper-comparison", "-o", d, "--n-sub", "2", "--force"])
     assert r.exit_code == 0, r.output
+
+
+# ------------------------------------------------------------------ a comparison study's root files
+
+COMPARISON = """name: cmp
+controllers:
+  pi: {tune: [kp, ki]}
+scenarios: [{disturbance: step}]
+duration_s: 0.3
+objectives: [{metric: rmse}]
+optimizer: {n_trials: 4, batch_size: 4}
+"""
+TRACE = "traces_sine_step_ideal.png"  # the one trace figure this comparison writes
+#: a PNG without the toolkit's figure mark (the committed comparison figures predate it)
+UNMARKED_PNG = ROOT / "results" / "compare_controllers" / "traces_multisine_step_ideal.png"
+
+
+@pytest.fixture(scope="module")
+def own_comparison(tmp_path_factory):
+    """The root of a comparison that ``run`` wrote (comparison.csv, comparison.md, a trace, pi/)."""
+    w = tmp_path_factory.mktemp("comparison")
+    (w / "cmp.yaml").write_text(COMPARISON)
+    r = invoke(["run", w / "cmp.yaml", "--results-dir", w / "res", "--quiet"])
+    assert r.exit_code == 0, r.output
+    root = w / "res" / "cmp"
+    assert {"comparison.csv", "comparison.md", TRACE, "pi"} <= {p.name for p in root.iterdir()}
+    assert is_own_figure(root / TRACE)
+    return root
+
+
+def _put(root: Path, name: str, content=NOTES) -> None:
+    p = root / name
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_bytes(content if isinstance(content, bytes) else content.encode())
+
+
+#: case → (start from run's own root?, what is put there, needles of the refusal,
+#:         whether --overwrite then replaces it: the single-study semantics)
+COMPARISON_ROOTS = {
+    "foreign comparison.md, no results": (
+        False,
+        lambda root: _put(root, "comparison.md"),
+        ["comparison.md", "no comparison results", "--overwrite"],
+        True,
+    ),
+    "foreign comparison.csv, no results": (
+        False,
+        lambda root: _put(root, "comparison.csv"),
+        ["comparison.csv", "not a comparison table written by ehfls_tune", "--overwrite"],
+        True,
+    ),
+    "foreign trace figure, no results": (
+        False,
+        lambda root: _put(root, TRACE),
+        [TRACE, "no comparison results"],
+        True,
+    ),
+    "a single study's results folder": (
+        False,
+        lambda root: shutil.copytree(ROOT / "results" / "quickstart", root, dirs_exist_ok=True),
+        ["single-controller study", "study.json", "--overwrite"],
+        True,
+    ),
+    "foreign comparison.md over run's own": (
+        True,
+        lambda root: _put(root, "comparison.md"),
+        ["comparison.md", "not a comparison summary written by ehfls_tune"],
+        True,
+    ),
+    "foreign comparison.csv over run's own": (
+        True,
+        lambda root: _put(root, "comparison.csv", "a,b\n1,2\n"),
+        ["comparison.csv", "not a comparison table"],
+        True,
+    ),
+    "foreign trace figure over run's own": (
+        True,
+        lambda root: _put(root, TRACE),
+        [TRACE, "not a figure written by ehfls_tune"],
+        True,
+    ),
+    "another comparison's controller folder": (
+        True,
+        lambda root: shutil.copytree(root / "pi", root / "abc"),
+        ["controller(s) abc", "does not tune"],
+        True,
+    ),
+    "comparison.csv listing another controller": (
+        True,
+        lambda root: _put(
+            root, "comparison.csv", (root / "comparison.csv").read_text().replace("\npi,", "\nabc,")
+        ),
+        ["controller(s) abc", "does not tune"],
+        True,
+    ),
+    "comparison.csv a FIFO": (
+        True,
+        lambda root: ((root / "comparison.csv").unlink(), os.mkfifo(root / "comparison.csv")),
+        ["comparison.csv", "not a regular file"],
+        False,
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(COMPARISON_ROOTS))
+def test_a_comparison_never_replaces_root_files_it_did_not_write(own_comparison, tmp_path, case):
+    from_own, put, needles, overwrite_replaces = COMPARISON_ROOTS[case]
+    (tmp_path / "cmp.yaml").write_text(COMPARISON)
+    root = tmp_path / "res" / "cmp"
+    if from_own:
+        shutil.copytree(own_comparison, root)
+    else:
+        root.mkdir(parents=True)
+    put(root)
+    before, names = snapshot(tmp_path), sorted(p.name for p in root.iterdir())
+    args = ["run", tmp_path / "cmp.yaml", "--results-dir", tmp_path / "res", "--quiet", "--n-trials", "6"]
+    assert_refused(invoke(args), str(root), *needles)
+    assert snapshot(tmp_path) == before and sorted(p.name for p in root.iterdir()) == names
+    r = invoke(args + ["--overwrite"])
+    if not overwrite_replaces:
+        assert_refused(r, *needles)
+        assert snapshot(tmp_path) == before
+        return
+    assert r.exit_code == 0, r.output
+    assert (root / "comparison.md").read_text().startswith("# cmp: controllers tuned on the same scenarios")
+    assert (root / "comparison.csv").read_text().startswith("controller,gains,scenario,")
+    assert is_own_figure(root / TRACE)
+
+
+def test_a_comparison_replaces_its_own_root_files(own_comparison, tmp_path):
+    """run's own root (also with trace figures older than the figure mark, as committed) is
+    continued: more trials rewrite comparison.csv / .md and the trace; the same budget
+    leaves every file as it is."""
+    (tmp_path / "cmp.yaml").write_text(COMPARISON)
+    root = tmp_path / "res" / "cmp"
+    shutil.copytree(own_comparison, root)
+    shutil.copy(UNMARKED_PNG, root / TRACE)
+    assert not is_own_figure(root / TRACE)
+    args = ["run", tmp_path / "cmp.yaml", "--results-dir", tmp_path / "res", "--quiet"]
+    files = lambda: {p: h for p, h in snapshot(tmp_path).items() if not p.name.startswith("study.db")}  # noqa: E731
+    before = files()
+    r = invoke(args)
+    assert r.exit_code == 0 and "0 new trials" in r.output, r.output
+    assert files() == before  # the storage holds the writer claim; every result file stands
+    r = invoke(args + ["--n-trials", "6"])
+    assert r.exit_code == 0, r.output
+    assert is_own_figure(root / TRACE)
+    assert len(pd.read_csv(root / "pi" / "trials.csv")) == 6
