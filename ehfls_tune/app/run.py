@@ -21,6 +21,7 @@ from ..tuning.folder import (
     safe_url,
     seed_storage_from_folder,
 )
+from ..tuning.integrity import StudyCorrupted, check_storage_counts, delete_corrupted_study, record_budget
 from ..tuning.problem import TuningProblem
 from ..tuning.quiet import quiet_optuna
 from ..tuning.runner import (
@@ -135,6 +136,13 @@ def _run_single(
         raise FolderError(f"cannot create the results folder {str(out)!r}: {exc.strerror or exc}") from None
     url = storage if storage is not None else spec.storage or default_storage(out)
     check_storage_url(url)
+    total = n_trials if n_trials is not None else spec.optimizer.n_trials
+    try:  # a study corrupted by two runs at once before the writer claim (tuning/integrity.py)
+        check_storage_counts(url, name, total, check_budget=spec.optimizer.type != "scipy-de")
+    except StudyCorrupted:
+        if not overwrite:
+            raise
+        delete_corrupted_study(url, name)  # --overwrite: start the study again
     stored = stored_trials(url, name)
     state = check_folder_owner(out, name, spec.problem_hash(base), stored, url, overwrite, spec=spec)
     problem = TuningProblem(spec, base)
@@ -173,6 +181,7 @@ def _search_and_write(
             file=sys.stderr,
         )
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
+    record_budget(study, total)
     t0 = time.perf_counter()
     n0 = n_complete(study)
     rep = None

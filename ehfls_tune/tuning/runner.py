@@ -13,6 +13,7 @@ from pathlib import Path
 from .ask_tell import run_batches
 from .budget import n_complete
 from .folder import check_study_name, folder_state
+from .integrity import check_storage_counts, record_budget
 from .problem import TuningProblem
 from .quiet import quiet_optuna
 from .spec import ComparisonSpec, load_study_file
@@ -159,12 +160,14 @@ def run_worker(
             f"{path}: optimizer.sampler ipop-cmaes (the single-objective default) runs in one "
             "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe"
         )
+    total = n_trials if n_trials is not None else spec.optimizer.n_trials
+    check_storage_counts(storage, study_name or spec.name, total)  # a study corrupted earlier
     problem = TuningProblem(spec, base)
     # workers share a server database; on SQLite a worker is the one writer of its study
     mode = lock_mode(storage, shared=True)
     study = open_study(spec, storage, study_name or spec.name, rank=rank, lock=mode, command=f"worker {rank}")
-    total = n_trials if n_trials is not None else spec.optimizer.n_trials
     try:
+        record_budget(study, total)
         return run_batches(problem, study, total, progress=progress)
     finally:
         release_study(study)
