@@ -355,10 +355,9 @@ def test_simulate_api_still_takes_what_it_documents():
 
 
 def test_calibration_progress_bar_on_stderr(tmp_path, capsys):
+    from ehfls_tune.calibration.estimates import CalibrationError
     from ehfls_tune.calibration.fit import calibrate
     from ehfls_tune.calibration.log import load_log
-
-    from ehfls_tune.calibration.estimates import CalibrationError
 
     log = load_log(good_log(tmp_path / "log.csv"))
 

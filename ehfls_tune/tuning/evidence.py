@@ -226,17 +226,38 @@ def check_pareto(d: Path, spec, df) -> None:
         )
 
 
-def _stored(db: Path, study_name: str) -> dict[int, tuple] | None:
-    """number → (state, params, values, constraints, per-scenario metrics) of ``study_name`` in an Optuna SQLite
-    file, read through SQLite's read-only immutable mode: nothing is created or changed
-    (no -wal/-shm, no schema check), unlike opening it as an Optuna storage.  None: the
-    file holds no such study."""
+def _connect_ro(db: Path):
+    """``db`` opened read-only (immutable unless a killed run left a write-ahead log)."""
     import sqlite3
 
     wal = db.with_name(db.name + "-wal")
     pending = wal.is_file() and wal.stat().st_size > 0  # a killed run's log: read it too
     uri = f"file:{db.resolve().as_posix()}?mode=ro" + ("" if pending else "&immutable=1")
-    con = sqlite3.connect(uri, uri=True)
+    return sqlite3.connect(uri, uri=True)
+
+
+def _stored_counts(db: Path, study_name: str):
+    """:class:`.integrity.TrialCounts` of ``study_name`` in ``db`` (None: no such study)."""
+    from .integrity import trial_counts
+
+    con = _connect_ro(db)
+    try:
+
+        def fetch(sql, params):
+            return con.execute(sql, params).fetchall()
+
+        row = fetch("SELECT study_id FROM studies WHERE study_name = :n", {"n": study_name})
+        return trial_counts(fetch, int(row[0][0])) if row else None
+    finally:
+        con.close()
+
+
+def _stored(db: Path, study_name: str) -> dict[int, tuple] | None:
+    """number → (state, params, values, constraints, per-scenario metrics) of ``study_name`` in an Optuna SQLite
+    file, read through SQLite's read-only immutable mode: nothing is created or changed
+    (no -wal/-shm, no schema check), unlike opening it as an Optuna storage.  None: the
+    file holds no such study."""
+    con = _connect_ro(db)
     try:
         row = con.execute("SELECT study_id FROM studies WHERE study_name = ?", (study_name,)).fetchone()
         if row is None:
@@ -284,6 +305,30 @@ def _stored(db: Path, study_name: str) -> dict[int, tuple] | None:
         vals = [values[k] for k in sorted(values)] if values else None
         out[int(num)] = (state, params, vals, cons, per)
     return out
+
+
+def check_storage_sound(d: Path, meta: dict, spec) -> None:
+    """The folder's own storage holds no duplicate trial numbers and no more trials than the
+    recorded budget (:mod:`.integrity`; counted with SQL: Optuna's reader, and so trials.csv,
+    fold rows that share a number)."""
+    import sqlite3
+
+    from .integrity import corruption
+
+    db = d / "study.db"
+    if not db.is_file():
+        return
+    name = str(meta.get("study_name") or d.name)
+    try:
+        counts = _stored_counts(db, name)
+    except (sqlite3.Error, ValueError, OSError) as exc:  # a damaged database: one line
+        raise EvidenceError(f"{db}: cannot read the study storage ({exc})") from None
+    what = corruption(counts, None, check_budget=spec.optimizer.type != "scipy-de") if counts else None
+    if what:
+        raise EvidenceError(
+            f"{db}: study {name!r} {what}; its trials are not evidence — rerun the study with "
+            "--overwrite to start it again"
+        )
 
 
 def check_storage(d: Path, meta: dict, spec, df) -> bool:
@@ -340,6 +385,7 @@ def check_folder(d: Path, spec, base: Path, df) -> None:
         meta = {}
     meta = meta if isinstance(meta, dict) else {}
     check_inputs(d, meta, spec, base)
+    check_storage_sound(d, meta, spec)
     check_summary(d, df)
     check_best_yaml(d, spec, df)
     check_pareto(d, spec, df)

@@ -140,7 +140,9 @@ def _sqlalchemy_fetch(conn) -> Fetch:
     return lambda sql, params: list(conn.execute(text(sql), params))
 
 
-def check_storage_counts(url: str, study_name: str, total: int, *, check_budget: bool = True) -> None:
+def check_storage_counts(
+    url: str, study_name: str, total: int, *, check_budget: bool = True, command: str = "run"
+) -> None:
     """``run`` / ``worker``: refuse a study of ``url`` that :func:`corruption` finds corrupted
     (:class:`StudyCorrupted`, nothing written); a missing storage or study passes."""
     from pathlib import Path
@@ -169,7 +171,12 @@ def check_storage_counts(url: str, study_name: str, total: int, *, check_budget:
     if what:
         raise StudyCorrupted(
             f"storage {safe_url(url)}: study {study_name!r} {what}; refused, nothing changed — "
-            "rerun with --overwrite to delete the study and start it again, or use --study-name NEW"
+            + (
+                "rerun with --overwrite to delete the study and start it again"
+                if command == "run"
+                else "delete it and start it again with `ehfls-tune run STUDY.yaml --storage URL --overwrite`"
+            )
+            + ", or use --study-name NEW"
             + (
                 "; if an earlier run asked for more with --n-trials, pass that --n-trials"
                 if counts.numbers == counts.rows
@@ -191,7 +198,9 @@ def record_budget(study, total: int) -> None:
     runs = study.user_attrs.get(_LOCAL_RUNS)
     searched = len(trials) - (len(runs) if isinstance(runs, list) else 0)
     want = max(int(total), searched)
-    old = study.system_attrs.get(BUDGET_KEY)
+    old = with_retries(lambda: study._storage.get_study_system_attrs(study._study_id), "read the budget").get(
+        BUDGET_KEY
+    )
     if not isinstance(old, int) or isinstance(old, bool) or want > old:
         with_retries(
             lambda: study._storage.set_study_system_attr(study._study_id, BUDGET_KEY, want),

@@ -161,7 +161,9 @@ def run_worker(
             "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe"
         )
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
-    check_storage_counts(storage, study_name or spec.name, total)  # a study corrupted earlier
+    check_storage_counts(
+        storage, study_name or spec.name, total, command="worker"
+    )  # a study corrupted earlier
     problem = TuningProblem(spec, base)
     # workers share a server database; on SQLite a worker is the one writer of its study
     mode = lock_mode(storage, shared=True)
