@@ -57,6 +57,7 @@ def atomic_path(path: str | Path, what: str = "output") -> Iterator[Path]:
         raise OutputError(f"cannot write {what} {str(p)!r}: {_cause(exc)}") from None
     os.close(fd)
     tmp = Path(tmp_name)
+    staged = False
     try:
         yield tmp
         if p.exists():
@@ -67,12 +68,81 @@ def atomic_path(path: str | Path, what: str = "output") -> Iterator[Path]:
                 umask = os.umask(0)
                 os.umask(umask)
                 os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, p)
+        group = _group()
+        if group is not None:  # renamed with the others at the end of written_together()
+            group.staged.append((tmp, p, what))
+            staged = True
+        else:
+            os.replace(tmp, p)
     except OSError as exc:
         raise OutputError(f"cannot write {what} {str(p)!r}: {_cause(exc)}") from None
     finally:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
+        if not staged:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
+
+
+class _Group:
+    def __init__(self):
+        self.staged: list[tuple[Path, Path, str]] = []
+        self.committed = False  # every staged file renamed onto its target
+
+
+_GROUPS: dict[int, _Group] = {}  # thread id → the open written_together() of that thread
+
+
+def _group() -> _Group | None:
+    import threading
+
+    return _GROUPS.get(threading.get_ident())
+
+
+@contextlib.contextmanager
+def written_together() -> Iterator[_Group]:
+    """Atomic writes inside the block are renamed onto their targets **together** at its
+    end: an exception or an interrupt (Ctrl-C, SIGTERM) inside the block removes their temp
+    files and leaves every target as it was; on success the renames run with SIGINT and
+    SIGTERM held back (a signal that arrives then is delivered right after them), so a set of
+    files — a results folder — is either written completely or left as before.  The yielded
+    object's ``committed`` says which happened."""
+    import signal
+    import threading
+
+    tid = threading.get_ident()
+    if tid in _GROUPS:  # nested: the outer block commits
+        yield _GROUPS[tid]
+        return
+    group = _GROUPS[tid] = _Group()
+    try:
+        try:
+            yield group
+        finally:
+            del _GROUPS[tid]
+        # the renames run with SIGINT/SIGTERM held back by Python-level handlers (a signal
+        # mask would hold back only this thread's share: the kernel hands a process signal to
+        # any thread that does not block it, e.g. a storage heartbeat thread)
+        pending: list[int] = []
+        old = {}
+        try:
+            if threading.current_thread() is threading.main_thread():
+                for sig in (signal.SIGINT, signal.SIGTERM):
+                    with contextlib.suppress(ValueError, OSError):
+                        old[sig] = signal.signal(sig, lambda signum, _frame: pending.append(signum))
+            for tmp, p, what in group.staged:
+                try:
+                    os.replace(tmp, p)
+                except OSError as exc:
+                    raise OutputError(f"cannot write {what} {str(p)!r}: {_cause(exc)}") from None
+            group.committed = True
+        finally:
+            for sig, handler in old.items():
+                signal.signal(sig, handler)
+            if pending:
+                signal.raise_signal(pending[0])  # delivered now, to the command's own handler
+    finally:
+        for tmp, _p, _what in group.staged:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
 
 
 def atomic_write_text(path: str | Path, text: str, what: str = "output") -> Path:

@@ -73,6 +73,33 @@ def _abandoned() -> None:
     sys.exit(130)
 
 
+def _interrupted_outside_batch() -> None:
+    """A first SIGINT/SIGTERM outside the search loop (opening the study, the local phase):
+    a plain KeyboardInterrupt — no batch was abandoned."""
+    click.echo(
+        "ehfls-tune: interrupted (outside a batch): finished trials are kept in the storage and no "
+        "file was half-written — rerun to continue",
+        err=True,
+    )
+    sys.exit(130)
+
+
+def _results_interrupted(exc) -> None:
+    """SIGINT/SIGTERM while ``run`` wrote its results folder (app/run.py ResultsInterrupted)."""
+    kept = f"its {exc.n_complete} complete trials" if exc.n_complete >= 0 else "its finished trials"
+    folder = (
+        "the folder was written completely"
+        if exc.committed
+        else "the folder was left as it was (its files are replaced together) — rerun to write it"
+    )
+    click.echo(
+        f"ehfls-tune: interrupted while writing {exc.out}/: study {exc.study_name!r} keeps {kept} in the "
+        f"storage; {folder}",
+        err=True,
+    )
+    sys.exit(130)
+
+
 def _study_errors() -> tuple[type[Exception], ...]:
     """Errors of run / worker that are the user's to fix: one line, exit 2."""
     from ..safe_io import InputError, OutputError

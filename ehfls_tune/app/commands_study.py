@@ -11,7 +11,13 @@ import click
 from ..control import GainError
 from ..model.scenarios import ScenarioError
 from ..safe_io import check_regular_file
-from .cli_support import UserError, _abandoned, _study_errors
+from .cli_support import (
+    UserError,
+    _abandoned,
+    _interrupted_outside_batch,
+    _results_interrupted,
+    _study_errors,
+)
 
 
 @click.command()
@@ -37,7 +43,8 @@ from .cli_support import UserError, _abandoned, _study_errors
 )
 def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite):
     """Run or resume a tuning study and write results/<study>/."""
-    from .run import run_study
+    from ..tuning.interrupt import Abandoned
+    from .run import ResultsInterrupted, run_study
 
     try:
         r = run_study(
@@ -52,8 +59,12 @@ def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, 
         )
     except _study_errors() as exc:
         raise UserError(str(exc)) from None
-    except KeyboardInterrupt:
+    except ResultsInterrupted as exc:  # a signal while the results folder was written
+        _results_interrupted(exc)
+    except Abandoned:  # the second signal of a search: its batch abandoned
         _abandoned()
+    except KeyboardInterrupt:  # a first signal outside the search loop
+        _interrupted_outside_batch()
     info = r.info
     if r.interrupted:
         click.echo(
@@ -88,6 +99,7 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
     """Join a study on a shared storage and evaluate batches until its total is reached."""
     import os
 
+    from ..tuning.interrupt import Abandoned
     from ..tuning.runner import run_worker
 
     try:
@@ -101,8 +113,10 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
         )
     except _study_errors() as exc:
         raise UserError(str(exc)) from None
-    except KeyboardInterrupt:
+    except Abandoned:
         _abandoned()
+    except KeyboardInterrupt:
+        _interrupted_outside_batch()
     if rep.interrupted:
         click.echo(f"interrupted after finishing the current batch: {rep.n_new} trials told", err=True)
         sys.exit(130)

@@ -9,6 +9,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..safe_io import written_together
 from ..tuning.ask_tell import run_batches
 from ..tuning.budget import n_complete
 from ..tuning.evidence import check_before_seeding
@@ -22,6 +23,7 @@ from ..tuning.folder import (
     seed_storage_from_folder,
 )
 from ..tuning.integrity import StudyCorrupted, check_storage_counts, delete_corrupted_study, record_budget
+from ..tuning.interrupt import Abandoned
 from ..tuning.problem import TuningProblem
 from ..tuning.quiet import quiet_optuna
 from ..tuning.runner import (
@@ -50,6 +52,32 @@ class StudyRun:
     wall_s: float
     interrupted: bool = False
     up_to_date: bool = False  # nothing new: the folder already held exactly these results
+
+
+class ResultsInterrupted(KeyboardInterrupt):
+    """SIGINT/SIGTERM while ``run`` wrote its results folder: the search's trials are in the
+    storage; the folder is either complete (``committed``) or exactly as it was."""
+
+    def __init__(self, study_name: str, out: Path, n_complete: int, committed: bool):
+        super().__init__(study_name)
+        self.study_name, self.out, self.n_complete, self.committed = study_name, out, n_complete, committed
+
+
+def _write_folder(study, problem, out: Path, name: str, url: str) -> dict:
+    """write_results with every file renamed into place together (safe_io.written_together):
+    an interrupt leaves the folder complete or as it was, never half old, half new."""
+    group = None
+    try:
+        with written_together() as group:
+            return write_results(study, problem, out, name, url)
+    except Abandoned:
+        raise
+    except KeyboardInterrupt:
+        try:
+            done = n_complete(study)
+        except Exception:  # noqa: BLE001 - the message does without the count
+            done = -1
+        raise ResultsInterrupted(name, out, done, bool(group is not None and group.committed)) from None
 
 
 @quiet_optuna()
@@ -195,14 +223,14 @@ def _search_and_write(
         from ..tuning.cmaes_search import run_cma_search
 
         if run_cma_search(problem, study, total, progress=progress)["interrupted"]:
-            info = write_results(study, problem, out, name, url)
+            info = _write_folder(study, problem, out, name, url)
             return StudyRun(
                 spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0, interrupted=True
             )
     else:
         rep = run_batches(problem, study, total, progress=progress)
         if rep.interrupted:  # SIGINT: keep what is done, skip the local phase
-            info = write_results(study, problem, out, name, url)
+            info = _write_folder(study, problem, out, name, url)
             return StudyRun(spec, name, out, url, info, rep.n_new, rep.wall_s, interrupted=True)
     n1 = n_complete(study)
     if spec.optimizer.local is not None:
@@ -215,7 +243,7 @@ def _search_and_write(
     if not overwrite and n_new == 0 and up_to_date(out, name, spec.problem_hash(base), study):
         info = folder_summary(out, problem.objective_names)
         return StudyRun(spec, name, out, url, info, 0, wall, up_to_date=True)
-    info = write_results(study, problem, out, name, url)
+    info = _write_folder(study, problem, out, name, url)
     return StudyRun(spec, name, out, url, info, n_new, wall)
 
 

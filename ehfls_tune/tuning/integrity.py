@@ -32,6 +32,8 @@ from .storage import StorageError
 BUDGET_KEY = "ehfls_budget"
 #: study user attribute of the local phase's runs (:data:`.local.LOCAL_RUNS_ATTR`)
 _LOCAL_RUNS = "ehfls_local_runs"
+#: trial user attribute of the toolkit's record (:data:`.trial_store.RECORD_ATTR`)
+_RECORD = "ehfls"
 
 #: ``fetch(sql, params) -> list of rows``: the same SQL (named ``:params``) runs on a
 #: SQLAlchemy connection (``text``) and on a ``sqlite3`` connection
@@ -64,6 +66,14 @@ def _json(value):
         return None
 
 
+def _attr(fetch: Fetch, table: str, study_id: int, key: str):
+    """A study attribute's value read with SQL (None: absent or not JSON)."""
+    rows = fetch(
+        f"SELECT value_json FROM {table} WHERE study_id = :sid AND key = :k", {"sid": study_id, "k": key}
+    )
+    return _json(rows[0][0]) if rows else None
+
+
 def trial_counts(fetch: Fetch, study_id: int) -> TrialCounts:
     """The trial counts of study ``study_id`` (see :class:`TrialCounts`)."""
     p = {"sid": study_id}
@@ -83,33 +93,18 @@ def trial_counts(fetch: Fetch, study_id: int) -> TrialCounts:
                 p,
             )
         )
-    local = _json(
-        next(
-            iter(
-                fetch(
-                    "SELECT value_json FROM study_user_attributes WHERE study_id = :sid AND key = :k",
-                    {**p, "k": _LOCAL_RUNS},
-                )
-            ),
-            (None,),
-        )[0]
-    )
-    budget = _json(
-        next(
-            iter(
-                fetch(
-                    "SELECT value_json FROM study_system_attributes WHERE study_id = :sid AND key = :k",
-                    {**p, "k": BUDGET_KEY},
-                )
-            ),
-            (None,),
-        )[0]
-    )
+    local = _attr(fetch, "study_user_attributes", study_id, _LOCAL_RUNS)
+    (marked,) = fetch(  # local trials carry their start trial in their record
+        "SELECT COUNT(*) FROM trials t JOIN trial_user_attributes a ON a.trial_id = t.trial_id "
+        "WHERE t.study_id = :sid AND t.state = 'COMPLETE' AND a.key = :k AND a.value_json LIKE :m",
+        {**p, "k": _RECORD, "m": '%"local_start_trial"%'},
+    )[0]
+    budget = _attr(fetch, "study_system_attributes", study_id, BUDGET_KEY)
     return TrialCounts(
         int(rows),
         int(numbers),
         int(complete),
-        len(local) if isinstance(local, list) else 0,
+        max(len(local) if isinstance(local, list) else 0, int(marked)),
         budget if isinstance(budget, int) and not isinstance(budget, bool) else None,
         dup,
     )
@@ -196,7 +191,11 @@ def record_budget(study, total: int) -> None:
         lambda: study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)), "read the trials"
     )
     runs = study.user_attrs.get(_LOCAL_RUNS)
-    searched = len(trials) - (len(runs) if isinstance(runs, list) else 0)
+    marked = sum(
+        isinstance(t.user_attrs.get(_RECORD), dict) and "local_start_trial" in t.user_attrs[_RECORD]
+        for t in trials
+    )
+    searched = len(trials) - max(len(runs) if isinstance(runs, list) else 0, marked)
     want = max(int(total), searched)
     old = with_retries(lambda: study._storage.get_study_system_attrs(study._study_id), "read the budget").get(
         BUDGET_KEY

@@ -1,5 +1,8 @@
-"""Ctrl-C during a search: the first SIGINT finishes the current batch, the second abandons it.
-SIGTERM (``kill``, a service manager stopping the job) is handled exactly like SIGINT.
+"""Ctrl-C during a search: the first SIGINT finishes the current batch, the second abandons it
+(:class:`Abandoned`).  SIGTERM (``kill``, a service manager stopping the job) is handled
+exactly like SIGINT.  Outside the search loop (opening the study, the local phase, writing
+the results folder) a signal is a plain ``KeyboardInterrupt`` (``cli.py``): the command says
+where it stopped, never "interrupted twice".
 
 :class:`StopFlag` is the SIGINT/SIGTERM handler the search loops poll; :func:`evaluate_abandonable`
 runs a batch's evaluation in a helper thread so that the second SIGINT stops it at once.
@@ -18,6 +21,11 @@ from .problem import TuningProblem
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
+class Abandoned(KeyboardInterrupt):
+    """The second SIGINT/SIGTERM of a search: the batch in progress was abandoned (its trials
+    are told FAIL).  A plain KeyboardInterrupt is a signal outside the search loop."""
+
+
 class StopFlag:
     """First SIGINT or SIGTERM: finish the current batch, then stop.  Second: abandon the batch."""
 
@@ -31,14 +39,14 @@ class StopFlag:
         if self.requested:
             self.abandon = True
             if self.waiting:  # never inside a storage call: no trial half-created
-                raise KeyboardInterrupt
+                raise Abandoned
             return
         self.requested = True
 
     def check(self):
         """Raise KeyboardInterrupt if a second SIGINT arrived (called between storage calls)."""
         if self.abandon:
-            raise KeyboardInterrupt
+            raise Abandoned
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
