@@ -333,3 +333,44 @@ def test_postgres_workers_share_a_study_but_a_run_and_a_worker_exclude_each_othe
         assert claim_row(PG_URL, name) is None
     finally:
         optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
+
+
+# ------------------------------------------------------------------ one local phase per study
+
+
+def test_a_unique_shared_claim_refuses_a_second_holder_of_its_command_but_not_workers(study):
+    a = StudyLock(study, SHARED, "run", unique=True).acquire()
+    w = StudyLock(study, SHARED, "worker 0").acquire()  # workers still join
+    with pytest.raises(
+        StudyBusy, match=r"already has a `run --workers` parent \(run pid \d+.*optimizer\.local"
+    ):
+        StudyLock(study, SHARED, "run", unique=True).acquire()
+    w.release()
+    a.release()
+    StudyLock(study, SHARED, "run", unique=True).acquire().release()  # once it has finished
+
+
+@pytest.mark.postgres
+def test_a_second_run_workers_parent_of_a_study_with_a_local_phase_is_refused(tmp_path):
+    name = f"owloc_{uuid.uuid4().hex[:8]}"
+    p = study_file(tmp_path, name, n_trials=8, sampler="tpe")
+    doc = yaml.safe_load(p.read_text())
+    doc["optimizer"].update({"type": "hybrid", "local": "nelder-mead", "local_iterations": 2})
+    p.write_text(yaml.safe_dump(doc))
+    study = held_study(PG_URL, name)
+    try:
+        parent = StudyLock(study, SHARED, "run").acquire()  # the first `run --workers` parent
+        res = tmp_path / "res"
+        args = ["run", str(p), "--storage", PG_URL, "--results-dir", str(res), "--workers", "2", "--quiet"]
+        from click.testing import CliRunner
+
+        from ehfls_tune.cli import main
+
+        r = CliRunner().invoke(main, args)
+        assert r.exit_code == 2, r.output
+        assert len(r.output.strip().splitlines()) == 1 and "Traceback" not in r.output, r.output
+        assert "already has a `run --workers` parent" in r.output and "optimizer.local" in r.output
+        assert trials_of(PG_URL, name) == [] and not (res / name / "trials.csv").exists()  # nothing written
+        parent.release()
+    finally:
+        optuna.delete_study(study_name=name, storage=make_storage(PG_URL))

@@ -177,7 +177,15 @@ def _run_single(
     if not overwrite and state.n_trials > 0 and not stored:
         check_before_seeding(out, problem)  # an edited trials.csv is not imported as evidence
     # one writer per study: a plain run holds it alone, local workers share it (tuning/writer_lock.py)
-    study = open_study(spec, url, name, lock=lock_mode(url, shared=workers > 1), command="run")
+    # … and with a local phase a second `run --workers` parent is refused: it runs once per study
+    study = open_study(
+        spec,
+        url,
+        name,
+        lock=lock_mode(url, shared=workers > 1),
+        command="run",
+        unique=workers > 1 and spec.optimizer.local is not None,
+    )
     try:
         return _search_and_write(
             spec,

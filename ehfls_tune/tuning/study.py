@@ -69,13 +69,15 @@ def open_study(
     *,
     lock: str | None = None,
     command: str = "run",
+    unique: bool = False,
 ) -> optuna.Study:
     """Create or load the study; refuse one stored with another problem hash.
 
     With ``lock`` (:data:`.writer_lock.EXCLUSIVE` or :data:`.writer_lock.SHARED`) the study
     is claimed for this process before anything is written to it (:mod:`.writer_lock`;
     :class:`.writer_lock.StudyBusy` when another live run holds it); the caller releases
-    the claim with :func:`.writer_lock.release_study`."""
+    the claim with :func:`.writer_lock.release_study`; ``unique``: no other live holder may
+    run ``command`` (a second ``run --workers`` parent of a study with a local phase)."""
     directions = ["minimize"] * len(spec.objectives)
     study = with_retries(
         lambda: optuna.create_study(  # nothing to recover yet: no retries
@@ -92,7 +94,7 @@ def open_study(
         from .folder import safe_url
         from .writer_lock import claim_study, release_study
 
-        claim_study(study, lock, command, safe_url(storage))
+        claim_study(study, lock, command, safe_url(storage), unique)
         try:
             return _check_identity(spec, storage, study_name, rank, study)
         except BaseException:

@@ -13,7 +13,9 @@ workers on machines with skewed clocks agree).
   every later ``run`` or ``worker`` of the study with one line (:class:`StudyBusy`, exit 2).
 * **shared** — ``worker`` and ``run --workers N`` on PostgreSQL: they join each other
   (the budget claims of :mod:`.budget` keep the total exact), but an exclusive claim
-  refuses them and they refuse it.
+  refuses them and they refuse it.  A ``run --workers N`` parent of a study with
+  ``optimizer.local`` claims with ``unique``: a second such parent is refused (the local
+  phase runs once per study, in the parent that holds the claim); workers still join.
 
 Holders renew their heartbeat from a background thread every :func:`beat_s` seconds and
 before each batch they write when the last renewal is older than half the expiry.  A
@@ -88,8 +90,9 @@ def _describe(holders: dict, now: float) -> str:
 class StudyLock:
     """The claim of one process on one study (a no-op for storages other than RDB)."""
 
-    def __init__(self, study: optuna.Study, mode: str, command: str, url: str = ""):
+    def __init__(self, study: optuna.Study, mode: str, command: str, url: str = "", unique: bool = False):
         self.study, self.mode, self.command = study, mode, command
+        self.unique = unique  # no other live holder may run the same command (one local phase)
         self.name = study.study_name
         self.url = url
         self.backend = _backend(study)
@@ -178,6 +181,15 @@ class StudyLock:
             }
             if live and (self.mode == EXCLUSIVE or state.get("mode") != SHARED):
                 raise self._busy(state, live, now)
+            same = {k: v for k, v in live.items() if v.get("command") == self.command}
+            if self.unique and same:
+                where = f" in {self.url}" if self.url else ""
+                raise StudyBusy(
+                    f"study {self.name!r}{where} already has a `{self.command} --workers` parent "
+                    f"({_describe(same, now)}) and the study file names optimizer.local: its local "
+                    "phase runs once per study, in that parent; refused, nothing written — add "
+                    "processes with `ehfls-tune worker` instead, or rerun once it has finished"
+                )
             new = json.dumps(
                 {"mode": self.mode, "holders": {**live, self.me: self._entry(now)}}, sort_keys=True
             )
@@ -253,9 +265,12 @@ class StudyLock:
 _ATTR = "_ehfls_writer_lock"
 
 
-def claim_study(study: optuna.Study, mode: str, command: str, url: str = "") -> StudyLock:
-    """Claim ``study`` for this process (raises :class:`StudyBusy`) and remember the claim on it."""
-    lock = StudyLock(study, mode, command, url).acquire()
+def claim_study(
+    study: optuna.Study, mode: str, command: str, url: str = "", unique: bool = False
+) -> StudyLock:
+    """Claim ``study`` for this process (raises :class:`StudyBusy`) and remember the claim on it;
+    ``unique``: refuse also when another live holder runs the same ``command``."""
+    lock = StudyLock(study, mode, command, url, unique).acquire()
     setattr(study, _ATTR, lock)
     return lock
 
