@@ -374,3 +374,38 @@ def test_a_second_run_workers_parent_of_a_study_with_a_local_phase_is_refused(tm
         parent.release()
     finally:
         optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
+
+
+@pytest.mark.slow
+@pytest.mark.postgres
+def test_two_run_workers_parents_with_a_local_phase_at_once_one_runs_it(tmp_path):
+    name = f"owlp_{uuid.uuid4().hex[:8]}"
+    p = study_file(tmp_path, name, n_trials=8, sampler="tpe")
+    doc = yaml.safe_load(p.read_text())
+    doc["optimizer"].update({"type": "hybrid", "local": "nelder-mead", "local_iterations": 2})
+    p.write_text(yaml.safe_dump(doc))
+    args = ["run", str(p), "--storage", PG_URL, "--results-dir", str(tmp_path / "res"), "--workers", "2"]
+    sync = tmp_path / "sync"
+    sync.mkdir()
+    try:
+        procs = [wrapped(sync, "hold", [*args, "--quiet"]) for _ in range(2)]
+        (sync / "start").write_text("")
+        wait_for(lambda: any(sync.glob("held-*")) and any(q.poll() is not None for q in procs), "one refused")
+        (winner_pid,) = [int(f.name.split("-")[1]) for f in sync.glob("held-*")]
+        winner = next(q for q in procs if q.pid == winner_pid)
+        loser = next(q for q in procs if q is not winner)
+        _, err = loser.communicate(timeout=60)
+        assert loser.returncode == 2 and len(err.strip().splitlines()) == 1, err
+        assert "already has a `run --workers` parent" in err and f"pid {winner_pid}" in err
+        (sync / "go").write_text("")
+        out, err = winner.communicate(timeout=600)
+        assert winner.returncode == 0, (out, err)
+        study = optuna.load_study(study_name=name, storage=make_storage(PG_URL))
+        complete = [t for t in study.get_trials(deepcopy=False) if t.state == TrialState.COMPLETE]
+        assert len(complete) == 8 + 1  # the budget and one local refinement, once
+        assert len(study.user_attrs["ehfls_local_runs"]) == 1
+        numbers = stored_numbers(PG_URL, name)
+        assert len(set(numbers)) == len(numbers)
+        assert claim_row(PG_URL, name) is None
+    finally:
+        optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
