@@ -110,3 +110,83 @@ def test_sigterm_while_results_are_rewritten_leaves_the_old_folder_or_the_comple
     r = run("none", [*args, "--n-trials", "12"])
     assert r.returncode == 0 and "is up to date" in r.stdout, r.stderr
     assert files_of(folder) == new
+
+
+# ------------------------------------------------------------------ the pieces, in process
+
+
+def test_files_written_together_are_all_replaced_or_none(tmp_path):
+    from ehfls_tune.safe_io import atomic_write_text, written_together
+
+    a, b = tmp_path / "a.txt", tmp_path / "b.txt"
+    a.write_text("old a")
+    with pytest.raises(KeyboardInterrupt):
+        with written_together() as group:
+            atomic_write_text(a, "new a")
+            assert a.read_text() == "old a"  # staged, not yet renamed
+            raise KeyboardInterrupt  # as SIGTERM would, before b is written
+    assert not group.committed and a.read_text() == "old a" and sorted(tmp_path.iterdir()) == [a]
+    with written_together() as group:
+        atomic_write_text(a, "new a")
+        with written_together():  # nested: renamed with the outer block
+            atomic_write_text(b, "new b")
+        assert not b.exists()
+    assert group.committed and (a.read_text(), b.read_text()) == ("new a", "new b")
+    assert sorted(tmp_path.iterdir()) == [a, b]  # no temp file left
+
+
+def test_a_signal_during_the_renames_is_held_back_until_they_are_done(tmp_path, monkeypatch):
+    import os
+    import signal
+
+    from ehfls_tune import safe_io
+
+    files = [tmp_path / f"f{i}.txt" for i in range(3)]
+    real, seen = os.replace, []
+
+    def replace(src, dst):
+        if not seen:
+            os.kill(os.getpid(), signal.SIGINT)  # Python's handler: KeyboardInterrupt
+        seen.append(dst)
+        real(src, dst)
+
+    monkeypatch.setattr(safe_io.os, "replace", replace)
+    with pytest.raises(KeyboardInterrupt):
+        with safe_io.written_together() as group:
+            for f in files:
+                safe_io.atomic_write_text(f, f.name)
+    assert group.committed and len(seen) == 3  # every rename done, then the signal
+    assert [f.read_text() for f in files] == [f.name for f in files]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handler restored
+
+
+@pytest.mark.parametrize(
+    "raised, line",
+    [
+        ("abandoned", "interrupted twice: abandoned the batch in progress"),
+        ("plain", "interrupted (outside a batch): finished trials are kept in the storage"),
+        ("writing", "interrupted while writing res/x/: study 'x' keeps its 5 complete trials"),
+    ],
+)
+def test_each_interrupt_says_where_it_stopped(monkeypatch, tmp_path, raised, line):
+    from pathlib import Path
+
+    from click.testing import CliRunner
+
+    from ehfls_tune.app import run as run_mod
+    from ehfls_tune.cli import main
+    from ehfls_tune.tuning.interrupt import Abandoned
+
+    exc = {
+        "abandoned": Abandoned(),
+        "plain": KeyboardInterrupt(),
+        "writing": run_mod.ResultsInterrupted("x", Path("res/x"), 5, committed=False),
+    }[raised]
+
+    def interrupted(*a, **k):
+        raise exc
+
+    monkeypatch.setattr(run_mod, "run_study", interrupted)
+    r = CliRunner().invoke(main, ["run", str(tmp_path / "x.yaml")])
+    assert r.exit_code == 130 and len(r.output.strip().splitlines()) == 1, r.output
+    assert line in r.output, r.output
