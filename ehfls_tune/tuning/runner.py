@@ -161,9 +161,8 @@ def run_worker(
             "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe"
         )
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
-    check_storage_counts(
-        storage, study_name or spec.name, total, command="worker"
-    )  # a study corrupted earlier
+    # a study corrupted earlier (duplicate numbers, over its budget): refused before any write
+    check_storage_counts(storage, study_name or spec.name, total, command="worker")
     problem = TuningProblem(spec, base)
     # workers share a server database; on SQLite a worker is the one writer of its study
     mode = lock_mode(storage, shared=True)
