@@ -171,3 +171,26 @@ def test_counts_are_sql_aggregates_of_the_trials_table(study):
     assert (counts.rows, counts.numbers, counts.complete, counts.local) == (16, 8, 16, 0)
     assert counts.budget == 8 == int(budget) and counts.duplicated == (0, 1, 2)
     assert "16 trial rows but only 8 trial numbers" in corruption(counts, None)
+
+
+@pytest.mark.postgres
+def test_a_postgres_study_over_its_budget_is_refused_and_local_trials_do_not_count():
+    import uuid
+
+    import optuna
+    from test_one_writer import PG_URL
+
+    from ehfls_tune.tuning.integrity import StudyCorrupted, check_storage_counts
+
+    name = f"crpg_{uuid.uuid4().hex[:8]}"
+    st = optuna.create_study(storage=make_storage(PG_URL), study_name=name)
+    try:
+        st.optimize(lambda t: t.suggest_float("x", 0, 1), n_trials=5)
+        st.set_user_attr("ehfls_local_runs", [{"start_trial": 0}])  # one of them refined locally
+        check_storage_counts(PG_URL, name, 4)  # 5 complete, 1 of the local phase: within 4
+        with pytest.raises(
+            StudyCorrupted, match=rf"study '{name}' holds 4 complete trials for a budget of 3"
+        ):
+            check_storage_counts(PG_URL, name, 3)
+    finally:
+        optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
