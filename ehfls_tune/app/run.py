@@ -9,6 +9,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..safe_io import written_together
 from ..tuning.ask_tell import run_batches
 from ..tuning.budget import n_complete
 from ..tuning.evidence import check_before_seeding
@@ -21,6 +22,8 @@ from ..tuning.folder import (
     safe_url,
     seed_storage_from_folder,
 )
+from ..tuning.integrity import StudyCorrupted, check_storage_counts, delete_corrupted_study, record_budget
+from ..tuning.interrupt import Abandoned
 from ..tuning.problem import TuningProblem
 from ..tuning.quiet import quiet_optuna
 from ..tuning.runner import (
@@ -49,6 +52,32 @@ class StudyRun:
     wall_s: float
     interrupted: bool = False
     up_to_date: bool = False  # nothing new: the folder already held exactly these results
+
+
+class ResultsInterrupted(KeyboardInterrupt):
+    """SIGINT/SIGTERM while ``run`` wrote its results folder: the search's trials are in the
+    storage; the folder is either complete (``committed``) or exactly as it was."""
+
+    def __init__(self, study_name: str, out: Path, n_complete: int, committed: bool):
+        super().__init__(study_name)
+        self.study_name, self.out, self.n_complete, self.committed = study_name, out, n_complete, committed
+
+
+def _write_folder(study, problem, out: Path, name: str, url: str) -> dict:
+    """write_results with every file renamed into place together (safe_io.written_together):
+    an interrupt leaves the folder complete or as it was, never half old, half new."""
+    group = None
+    try:
+        with written_together() as group:
+            return write_results(study, problem, out, name, url)
+    except Abandoned:
+        raise
+    except KeyboardInterrupt:
+        try:
+            done = n_complete(study)
+        except Exception:  # noqa: BLE001 - the message does without the count
+            done = -1
+        raise ResultsInterrupted(name, out, done, bool(group is not None and group.committed)) from None
 
 
 @quiet_optuna()
@@ -135,13 +164,28 @@ def _run_single(
         raise FolderError(f"cannot create the results folder {str(out)!r}: {exc.strerror or exc}") from None
     url = storage if storage is not None else spec.storage or default_storage(out)
     check_storage_url(url)
+    total = n_trials if n_trials is not None else spec.optimizer.n_trials
+    try:  # a study corrupted by two runs at once before the writer claim (tuning/integrity.py)
+        check_storage_counts(url, name, total, check_budget=spec.optimizer.type != "scipy-de")
+    except StudyCorrupted:
+        if not overwrite:
+            raise
+        delete_corrupted_study(url, name)  # --overwrite: start the study again
     stored = stored_trials(url, name)
     state = check_folder_owner(out, name, spec.problem_hash(base), stored, url, overwrite, spec=spec)
     problem = TuningProblem(spec, base)
     if not overwrite and state.n_trials > 0 and not stored:
         check_before_seeding(out, problem)  # an edited trials.csv is not imported as evidence
     # one writer per study: a plain run holds it alone, local workers share it (tuning/writer_lock.py)
-    study = open_study(spec, url, name, lock=lock_mode(url, shared=workers > 1), command="run")
+    # … and with a local phase a second `run --workers` parent is refused: it runs once per study
+    study = open_study(
+        spec,
+        url,
+        name,
+        lock=lock_mode(url, shared=workers > 1),
+        command="run",
+        unique=workers > 1 and spec.optimizer.local is not None,
+    )
     try:
         return _search_and_write(
             spec,
@@ -173,6 +217,7 @@ def _search_and_write(
             file=sys.stderr,
         )
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
+    record_budget(study, total)
     t0 = time.perf_counter()
     n0 = n_complete(study)
     rep = None
@@ -186,14 +231,14 @@ def _search_and_write(
         from ..tuning.cmaes_search import run_cma_search
 
         if run_cma_search(problem, study, total, progress=progress)["interrupted"]:
-            info = write_results(study, problem, out, name, url)
+            info = _write_folder(study, problem, out, name, url)
             return StudyRun(
                 spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0, interrupted=True
             )
     else:
         rep = run_batches(problem, study, total, progress=progress)
         if rep.interrupted:  # SIGINT: keep what is done, skip the local phase
-            info = write_results(study, problem, out, name, url)
+            info = _write_folder(study, problem, out, name, url)
             return StudyRun(spec, name, out, url, info, rep.n_new, rep.wall_s, interrupted=True)
     n1 = n_complete(study)
     if spec.optimizer.local is not None:
@@ -206,7 +251,7 @@ def _search_and_write(
     if not overwrite and n_new == 0 and up_to_date(out, name, spec.problem_hash(base), study):
         info = folder_summary(out, problem.objective_names)
         return StudyRun(spec, name, out, url, info, 0, wall, up_to_date=True)
-    info = write_results(study, problem, out, name, url)
+    info = _write_folder(study, problem, out, name, url)
     return StudyRun(spec, name, out, url, info, n_new, wall)
 
 
