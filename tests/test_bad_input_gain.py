@@ -204,6 +204,20 @@ def test_hostile_gain_file_text_refused(work, name):
         p.unlink()
 
 
+PLANT_FILE = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
+
+
+@pytest.mark.parametrize("command", [["check"], ["simulate", "--duration", "0.05", "--gains"]])
+def test_a_plant_file_given_as_a_gain_file_is_named_so(work, command):
+    """The reverse of plant files' "not a plant file (a gain file …)" (issue 21, class 7)."""
+    p = work / "plant.yaml"
+    p.write_bytes(PLANT_FILE.read_bytes())
+    try:
+        run(work, [*command, p], [str(p), "not a gain file (a plant file", "--plant"])
+    finally:
+        p.unlink()
+
+
 @pytest.mark.parametrize("suffix, kind", [(".m", "MATLAB"), (".h", "C header")])
 def test_check_of_generated_m_and_h_files_points_to_the_yaml(work, suffix, kind):
     p = _text_case(work, "% whatever\n", "gains" + suffix)

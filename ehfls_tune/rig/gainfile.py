@@ -325,6 +325,11 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         raise GainFileError(f"{p}: not valid YAML (a number or date out of range)") from None
     if not isinstance(data, dict):
         raise GainFileError(f"{p}: expected a gain-file mapping")
+    if data.get("kind") == "ehfls_plant" or ("parameters" in data and "controller" not in data):
+        raise GainFileError(
+            f"{p}: not a gain file (a plant file; a gain file names its controller and gains, "
+            "as export writes — give a plant file with --plant)"
+        )
     version = data.get("schema_version")
     if isinstance(version, int) and not isinstance(version, bool) and version > SCHEMA_VERSION:
         raise GainFileError(
