@@ -334,10 +334,12 @@ def guard_output(
                 f"{option} {str(p)!r} is {label} of this command; an input is never replaced "
                 f"(also not with --force) — choose another {option}"
             )
-    if is_result_file(p) or (p.is_symlink() and is_result_file(p.resolve())):
+    target = p.resolve() if p.is_symlink() and is_result_file(p.resolve()) else p
+    if is_result_file(target):
+        link = f" (a link to {str(target)!r})" if target is not p else ""
         raise OutputError(
-            f"{option} {str(p)!r} is a file of the results folder {str(p.parent)!r}; a study's own "
-            f"files are never replaced (also not with --force) — choose another {option}"
+            f"{option} {str(p)!r}{link} is a file of the results folder {str(target.parent)!r}; a "
+            f"study's own files are never replaced (also not with --force) — choose another {option}"
         )
     if p.is_file():
         if not own(p):

@@ -262,6 +262,7 @@ def test_check_code_compares_every_byte_with_the_code_generated_from_the_law(tmp
     assert r.exit_code == 1 and "Traceback" not in r.output
     mismatch = [x for x in r.output.splitlines() if "MISMATCH" in x]
     assert len(mismatch) == 1 and f"{name}: differs" in mismatch[0] and f"at line {line} " in mismatch[0]
+    assert mismatch[0].startswith(f"  generated code in {tmp_path / 'code'}/ (")  # the folder, not one file
     assert {q: q.read_bytes() for q in tmp_path.rglob("*") if q.is_file()} == before  # nothing rewritten
     f.write_text(text)  # restored: identical again
     r = CliRunner().invoke(main, ["check", str(p), "--code", str(tmp_path / "code"), "--json"])

@@ -145,6 +145,13 @@ def test_a_results_folder_file_is_never_replaced(world, writer, name):
     _refused(world, writer, world / "rq" / name, "results folder")
 
 
+def test_a_link_to_a_results_folder_file_names_the_folder_it_points_into(world, tmp_path):
+    link = tmp_path / "l.yaml"
+    link.symlink_to(world / "rq" / "best.yaml")
+    _refused(world, "calibrate --plant-out", link, "a link to", f"results folder {str(world / 'rq')!r}")
+    assert link.is_symlink()
+
+
 @pytest.mark.parametrize("writer", WRITERS)
 def test_a_foreign_file_is_never_replaced(world, writer):
     ext = WRITERS[writer][2]

@@ -130,7 +130,7 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
             )
             if "code" in rep:
                 click.echo(
-                    f"  generated code {rep['code']['header']}: "
+                    f"  generated code in {rep['code']['dir']}/ ({', '.join(rep['code']['files'])}): "
                     + (
                         "identical to the code generated from the law (law hash and options match)"
                         if rep["code"]["matches"]
