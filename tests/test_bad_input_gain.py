@@ -465,3 +465,24 @@ def test_editing_any_byte_of_the_provenance_fails_the_checksum(work):
             by_checksum += "checksum mismatch" in str(exc.value)
     p.unlink()
     assert by_checksum > 0.04 * (end - start)  # edits that still validate are caught by the checksum
+
+
+def test_report_refuses_an_edited_gain_file(work):
+    """An edited gain file is evidence of nothing: report names only files that pass their
+    checksum (issue 21, class 3); nothing is written."""
+    p = edited(
+        work / "g.yaml",
+        lambda d: d["gains"]["kp"].update(value=2 * d["gains"]["kp"]["value"]),
+        work / "edited.yaml",
+        False,
+    )
+    out = work / "r.html"
+    try:
+        run(
+            work,
+            ["report", DATA / "tiny_step", "-o", out, "--gain-file", p],
+            [str(p), "not usable", "checksum"],
+        )
+        assert not out.exists()
+    finally:
+        p.unlink()

@@ -152,6 +152,21 @@ def _evidence(r: StudyResults, gain_files: list[Path]) -> list[str]:
     return ['<ul class="facts" id="evidence-list">'] + [f"<li>{i}</li>" for i in items] + ["</ul>"]
 
 
+def _check_gain_files(gain_files) -> None:
+    """A ``--gain-file`` the report is to name must be a valid gain file (schema, checksum):
+    an edited or damaged file is evidence of nothing — one-line :class:`ExportError`."""
+    from ..rig.gainfile import GainFileError, load_gain_file
+
+    for g in gain_files:
+        try:
+            load_gain_file(g)
+        except GainFileError as exc:
+            raise ExportError(
+                f"--gain-file {str(g)!r} is not usable ({str(exc).split(': ', 1)[-1]}); the report "
+                "names only gain files that pass their checksum — re-export it, or leave it out"
+            ) from None
+
+
 def _study_sections(
     r: StudyResults, tmp: Path, level: int = 2, anchor: str = "", gain_files: list[Path] = ()
 ) -> list[str]:
@@ -383,6 +398,7 @@ def write_report(
         inputs=[("a --gain-file", g) for g in gain_files],
         extensions=("html",),
     )
+    _check_gain_files(gain_files)
     with tempfile.TemporaryDirectory(prefix="ehfls_report_") as tmpdir:
         tmp = Path(tmpdir)
         if not (d / "study.json").is_file() and (d / "comparison.csv").is_file():
