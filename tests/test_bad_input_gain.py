@@ -204,6 +204,20 @@ def test_hostile_gain_file_text_refused(work, name):
         p.unlink()
 
 
+PLANT_FILE = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
+
+
+@pytest.mark.parametrize("command", [["check"], ["simulate", "--duration", "0.05", "--gains"]])
+def test_a_plant_file_given_as_a_gain_file_is_named_so(work, command):
+    """The reverse of plant files' "not a plant file (a gain file …)" (issue 21, class 7)."""
+    p = work / "plant.yaml"
+    p.write_bytes(PLANT_FILE.read_bytes())
+    try:
+        run(work, [*command, p], [str(p), "not a gain file (a plant file", "--plant"])
+    finally:
+        p.unlink()
+
+
 @pytest.mark.parametrize("suffix, kind", [(".m", "MATLAB"), (".h", "C header")])
 def test_check_of_generated_m_and_h_files_points_to_the_yaml(work, suffix, kind):
     p = _text_case(work, "% whatever\n", "gains" + suffix)
@@ -451,3 +465,24 @@ def test_editing_any_byte_of_the_provenance_fails_the_checksum(work):
             by_checksum += "checksum mismatch" in str(exc.value)
     p.unlink()
     assert by_checksum > 0.04 * (end - start)  # edits that still validate are caught by the checksum
+
+
+def test_report_refuses_an_edited_gain_file(work):
+    """An edited gain file is evidence of nothing: report names only files that pass their
+    checksum (issue 21, class 3); nothing is written."""
+    p = edited(
+        work / "g.yaml",
+        lambda d: d["gains"]["kp"].update(value=2 * d["gains"]["kp"]["value"]),
+        work / "edited.yaml",
+        False,
+    )
+    out = work / "r.html"
+    try:
+        run(
+            work,
+            ["report", DATA / "tiny_step", "-o", out, "--gain-file", p],
+            [str(p), "not usable", "checksum"],
+        )
+        assert not out.exists()
+    finally:
+        p.unlink()
