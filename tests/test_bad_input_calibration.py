@@ -252,6 +252,12 @@ PLANT_CASES = [
     ("period-1e300", _plant(**{"parameters.sample_period_s.value": 1e300}), "sample_period_s 1e+300"),
     ("period-inf", _plant(**{"parameters.sample_period_s.value": math.inf}), "sample_period_s.value: inf"),
     (
+        "period-0",
+        _plant(**{"parameters.sample_period_s.value": 0.0}),
+        "sample_period_s 0 s; allowed: 0.001 s only",
+    ),
+    ("period-negative", _plant(**{"parameters.sample_period_s.value": -0.001}), "-0.001 s; allowed: 0.001 s"),
+    (
         "ci95-inf",
         _plant(CALIBRATED_PLANT, **{"estimates.moving_mass_kg.ci95": [582.0, math.inf]}),
         "estimates.moving_mass_kg.ci95.1: inf is not finite",

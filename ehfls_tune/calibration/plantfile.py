@@ -245,10 +245,6 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
     extra = set(doc.parameters) - set(PLANT_UNITS)
     if extra:
         raise PlantFileError(f"{p}: parameters: unknown key(s) {', '.join(_key(k) for k in sorted(extra))}")
-    try:
-        plant = PlantParameters(**{f: q.value for f, q in doc.parameters.items()})
-    except ValueError as exc:
-        raise PlantFileError(f"{p}: parameters: {exc}") from None
     ts = doc.parameters["sample_period_s"].value
     if not math.isclose(ts, LOOP_SAMPLE_PERIOD_S, rel_tol=1e-9):
         raise PlantFileError(
@@ -256,6 +252,10 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
             f"(the control loop's period, {1 / LOOP_SAMPLE_PERIOD_S:g} Hz; a log's own rate "
             "belongs in provenance.sample_rate_hz)"
         )
+    try:
+        plant = PlantParameters(**{f: q.value for f, q in doc.parameters.items()})
+    except ValueError as exc:
+        raise PlantFileError(f"{p}: parameters: {exc}") from None
     for name, cp in PARAMETERS.items():  # the estimable ones: within physics (docs/calibration.md)
         v = getattr(plant, name) if cp.plant_field else None
         if v is not None and not cp.low <= v <= cp.high:
