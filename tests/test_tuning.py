@@ -157,9 +157,14 @@ def test_aggregates():
         ({"controler": "rasmc"}, "controler: unknown key"),
         ({"controller": "pid"}, "controller: got 'pid'; allowed"),
         ({"tune": {"hh": None}}, "unknown gain 'hh'"),
-        ({"duration_s": -1}, "duration_s: Input should be greater than or equal to 0.01"),
+        ({"duration_s": -1}, "duration_s: got -1; allowed: 0.01 .. 3600"),
+        ({"duration_s": 7200}, "duration_s: got 7200; allowed: 0.01 .. 3600"),
         ({"optimizer": {"sampler": "grid"}}, "optimizer.sampler: got 'grid'; allowed"),
-        ({"optimizer": {"n_trials": 0}}, "optimizer.n_trials"),
+        ({"optimizer": {"n_trials": 0}}, "optimizer.n_trials: got 0; allowed: 1 .. 1e+06"),
+        (
+            {"scenarios": [{"disturbance": "step", "uncertainty": {"n_plants": 0}}]},
+            "scenarios.0.uncertainty.n_plants: got 0; allowed: 1 .. 4096",
+        ),
         ({"objectives": [{"metric": "rmse", "aggregate": "median"}]}, "objectives.0.aggregate"),
         ({"scenarios": [{"disturbance": "quake"}]}, "scenarios.0.disturbance: got 'quake'"),
         (

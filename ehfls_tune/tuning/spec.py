@@ -357,6 +357,50 @@ def load_study(path: str | Path) -> tuple[StudySpec, Path]:
     return spec, base
 
 
+_BOUND_ERRORS = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
+
+
+def _allowed_range(model: type, loc: tuple) -> str | None:
+    """The bounds of the field at ``loc`` of ``model`` as text (``0.01 .. 3600``, ``> 0``), for
+    a message naming both ends of the allowed range; None when the field is not found."""
+    import typing
+
+    from pydantic import BaseModel
+
+    def is_model(t) -> bool:
+        return isinstance(t, type) and issubclass(t, BaseModel)
+
+    field = None
+    for key in loc:
+        if isinstance(key, int):
+            continue  # a list index: ``model`` is already the item's model
+        if not is_model(model) or key not in model.model_fields:
+            return None
+        field = model.model_fields[key]
+        # step into a nested model, also through list[...], dict[..., ...] and X | None
+        ann = field.annotation
+        nested = [t for a in (typing.get_args(ann) or (ann,)) for t in (typing.get_args(a) or (a,))]
+        model = next((t for t in nested if is_model(t)), None)
+    if field is None:
+        return None
+    low = high = None
+    for m in field.metadata:
+        for attr, op in (("ge", ">="), ("gt", ">")):
+            if getattr(m, attr, None) is not None:
+                low = (op, getattr(m, attr))
+        for attr, op in (("le", "<="), ("lt", "<")):
+            if getattr(m, attr, None) is not None:
+                high = (op, getattr(m, attr))
+    if low and high:
+        if low[0] == ">=" and high[0] == "<=":
+            return f"{low[1]:g} .. {high[1]:g}"
+        return f"{low[0]} {low[1]:g} and {high[0]} {high[1]:g}"
+    if low or high:
+        op, v = low or high
+        return f"{op} {v:g}"
+    return None
+
+
 def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]:
     """Load and validate a study file (single-controller or comparison)."""
     from ..safe_io import InputError, load_yaml_file
@@ -401,6 +445,8 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             msg = "unknown key"
         elif err["type"] == "literal_error":
             msg = f"got {err.get('input')!r}; allowed: {err['ctx']['expected']}"
+        elif err["type"] in _BOUND_ERRORS and (allowed := _allowed_range(model, err["loc"])):
+            msg = f"got {err.get('input')!r}; allowed: {allowed}"
         return_msg = (
             f"{p}: {loc}: {msg}" if loc != "(top level)" or err["type"] != "value_error" else f"{p}: {msg}"
         )
