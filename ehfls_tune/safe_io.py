@@ -357,6 +357,20 @@ def guard_output(
     return p
 
 
+def guard_figure(path: str | Path, option: str = "--plot", *, force: bool = False, inputs=()) -> Path:
+    """:func:`guard_output` for a figure (PNG, PDF or SVG by its extension; the toolkit's own
+    figures are recognised by their metadata)."""
+    return guard_output(
+        path,
+        option,
+        own=is_own_figure,
+        what="figure",
+        force=force,
+        inputs=inputs,
+        extensions=tuple(FIGURE_FORMATS),
+    )
+
+
 # ----------------------------------------------------------------------------- input
 
 MAX_INPUT_BYTES = 16 * 1024 * 1024  # study, gain and plant files are small; refuse anything huge

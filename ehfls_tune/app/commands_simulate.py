@@ -76,7 +76,7 @@ def simulate(
     from ..calibration.plantfile import PlantFileError, load_plant_file
     from ..model.parameters import PAPER_PARAMETERS
     from ..model.scenarios import build_instances
-    from ..safe_io import FIGURE_FORMATS, TEXT_MARKERS, OutputError, guard_output, is_own_figure, own_text
+    from ..safe_io import TEXT_MARKERS, OutputError, guard_figure, guard_output, own_text
     from ..sim.simulate import simulate as run_simulation
 
     inputs = [
@@ -97,15 +97,7 @@ def simulate(
                 extensions=("csv",),
             )
         if plot:
-            guard_output(
-                plot,
-                "--plot",
-                own=is_own_figure,
-                what="figure",
-                force=force,
-                inputs=inputs,
-                extensions=tuple(FIGURE_FORMATS),
-            )
+            guard_figure(plot, force=force, inputs=inputs)
     except OutputError as exc:
         raise UserError(str(exc)) from None
     preamble = f"{TEXT_MARKERS['trace'][0]} (ehfls-tune simulate --trace; a rig log: docs/calibration.md)\n"

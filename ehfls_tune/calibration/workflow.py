@@ -21,7 +21,7 @@ def run_calibration(
     file and the figure.  Errors are one-line ValueErrors (LogError, CalibrationError, …).
     The outputs follow the toolkit's output rule (:func:`~ehfls_tune.safe_io.guard_output`):
     never the logs, a results folder's or a foreign file; an earlier output only with ``force``."""
-    from ..safe_io import FIGURE_FORMATS, guard_output, is_own_figure, own_text
+    from ..safe_io import guard_figure, guard_output, own_text
 
     names = parse_parameter_names(params)
     inputs = [("the log", log_path), ("the --validate log", validate_path)]
@@ -36,15 +36,7 @@ def run_calibration(
             extensions=("yaml", "yml"),
         )
     if plot is not None:
-        guard_output(
-            plot,
-            "--plot",
-            own=is_own_figure,
-            what="figure",
-            force=force,
-            inputs=inputs,
-            extensions=tuple(FIGURE_FORMATS),
-        )
+        guard_figure(plot, force=force, inputs=inputs)
     log = load_log(log_path)
     vlog = load_log(validate_path) if validate_path is not None else None
     result = calibrate(log, names, nominal=PAPER_PARAMETERS)
