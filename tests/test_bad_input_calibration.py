@@ -26,6 +26,7 @@ from ehfls_tune.calibration.fit import (
     MAX_RESIDUAL_MEAN,
     MIN_FIT_PERCENT,
     SCALE_RANGE,
+    DEFAULT_PARAMETERS,
     CalibrationError,
     fit_problem,
 )
@@ -106,6 +107,10 @@ def _log(kind: str):
         df.loc[500, "time_s"] = 0.1
     elif kind == "time-duplicated":
         df.loc[500, "time_s"] = df.loc[499, "time_s"]
+    elif kind == "no-excitation":
+        df["valve_input_V"] = 0.0
+    elif kind == "constant-valve":
+        df["valve_input_V"] = 0.25
     return df.to_csv(index=False)
 
 
@@ -119,6 +124,14 @@ LOG_CASES = [
     ("inf-force", "inf-force", [], "force_N row 12: inf is not finite"),
     ("time-backwards", "time-backwards", [], "time_s row 502: 0.1 after 0.499"),
     ("time-duplicated", "time-duplicated", [], "duplicated time 0.499"),
+    ("no-excitation", "no-excitation", [], "valve_input_V is 0.0 on every row: no excitation; allowed:"),
+    ("constant-valve", "constant-valve", [], "valve_input_V is 0.25 on every row: no excitation"),
+    (
+        "no-excitation-held-out",
+        "good",
+        ["--validate", "VALIDATE:no-excitation"],
+        "held.csv: valve_input_V is 0.0 on every row: no excitation",
+    ),
     (
         "constant-velocity-held-out",
         "good",
@@ -147,6 +160,7 @@ def test_bad_log_is_one_line_exit_2_and_nothing_written(tmp_path, case):
 
 
 # (id, how the log is spoiled, text the message must contain) — each runs a whole fit
+DEFAULT_PARAMS = ",".join(DEFAULT_PARAMETERS)
 POOR_FITS = [
     ("load-cell-offset-50kN", lambda d: d.assign(force_N=d.force_N + 5e4), "force_N: mean residual"),
     ("force-scale-x3", lambda d: d.assign(force_N=d.force_N * 3), "force_N: measured is"),
@@ -170,8 +184,47 @@ def test_poor_fit_is_refused_and_writes_no_plant_file(tmp_path, case, held_out):
     before = snapshot(tmp_path)
     line = assert_one_line_refusal(CliRunner().invoke(main, args), needle)
     assert ("held.csv: held-out log" in line) == held_out
-    assert "identifiable" not in line and "allowed:" in line
+    assert "identifiable" not in line and "allowed:" in line and "…," not in line
+    if "mean residual" in needle:  # the advice is the list to paste, or (held out) the cause
+        advice = f"estimate it with --params {DEFAULT_PARAMS},force_offset_N"
+        assert (advice in line) != held_out and ("re-zeroed" in line) == held_out, line
     assert not (tmp_path / "plant.yaml").exists() and snapshot(tmp_path) == before
+
+
+# (id, --params given, the force-offset advice in the refusal)
+OFFSET_ADVICE = [
+    ("default-set", None, f"estimate it with --params {DEFAULT_PARAMS},force_offset_N"),
+    ("one-param", ("moving_mass_kg",), "estimate it with --params moving_mass_kg,force_offset_N"),
+    (
+        "two-params",
+        ("leakage_m3_per_s_Pa", "bulk_modulus_Pa"),
+        "estimate it with --params leakage_m3_per_s_Pa,bulk_modulus_Pa,force_offset_N",
+    ),
+    ("offset-already-fitted", ("moving_mass_kg", "force_offset_N"), "force_offset_N was estimated"),
+]
+
+
+@pytest.mark.parametrize("case", OFFSET_ADVICE, ids=[c[0] for c in OFFSET_ADVICE])
+def test_offset_refusal_spells_out_the_params_to_paste(case):
+    _name, names, advice = case
+    sim = 1000 * np.sin(2 * np.pi * 3 * np.arange(2000) * 1e-3)
+    msg = fit_problem({"force_N": sim + 5e4}, {"force_N": sim}, names)
+    assert msg.endswith(advice) if "--params" in advice else advice in msg, msg
+    assert "…," not in msg
+    held = fit_problem({"force_N": sim + 5e4}, {"force_N": sim}, names, held_out=True)
+    assert "--params" not in held and "held-out log only" in held, held
+
+
+def test_no_excitation_is_refused_before_any_fit(tmp_path, monkeypatch):
+    """A log whose valve input never moves is refused when it is read — not after minutes
+    of fitting with an offset hint that does not apply."""
+    from ehfls_tune.calibration import fit as fit_mod
+
+    monkeypatch.setattr(fit_mod, "replay", lambda *a, **k: pytest.fail("replayed a log with no excitation"))
+    (tmp_path / "log.csv").write_text(_log("no-excitation"))
+    r = CliRunner().invoke(main, ["calibrate", str(tmp_path / "log.csv")])
+    line = assert_one_line_refusal(r, "no excitation")
+    assert "valve_input_V" in line and "force_offset_N" not in line
 
 
 @pytest.mark.slow

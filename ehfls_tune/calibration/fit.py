@@ -39,7 +39,7 @@ from .estimates import (  # noqa: F401  (re-exported: the calibration API)
     parse_parameter_names,
 )
 from .log import OUTPUT_CHANNELS, RigLog
-from .replay import replay
+from .replay import CHUNK_SAMPLES, replay
 
 Z95 = 1.959963984540054
 #: unidentifiable when the 95 % interval is wider than a factor 2 either way (log) …
@@ -68,9 +68,27 @@ MAX_RESIDUAL_MEAN = 0.2
 SCALE_RANGE = (0.8, 1.25)
 
 
-def fit_problem(measured: dict[str, np.ndarray], simulated: dict[str, np.ndarray]) -> str | None:
+def offset_advice(names: tuple[str, ...] | None, held_out: bool = False) -> str:
+    """What to do about a force offset: the full ``--params`` list to paste (``names``, the
+    parameters fitted, plus force_offset_N), or, for a held-out log, the offset's cause."""
+    if held_out:
+        return " (an offset on the held-out log only: was the load cell re-zeroed between the two logs?)"
+    names = tuple(DEFAULT_PARAMETERS if names is None else names)
+    if FORCE_OFFSET in names:
+        return f" ({FORCE_OFFSET} was estimated: the offset is not constant — drift, or the wrong channel?)"
+    return f" estimate it with --params {','.join(names + (FORCE_OFFSET,))}"
+
+
+def fit_problem(
+    measured: dict[str, np.ndarray],
+    simulated: dict[str, np.ndarray],
+    names: tuple[str, ...] | None = None,
+    held_out: bool = False,
+) -> str | None:
     """The first evident fit problem over the channels as one phrase with the figure and
-    its threshold, or None when the fit is usable."""
+    its threshold, or None when the fit is usable.  ``names``: the parameters fitted
+    (default: the default set), for the advice on a force offset; ``held_out``: the log is
+    a held-out one (parameters fixed)."""
     for c, y in measured.items():
         yh = simulated[c]
         fit = fit_percent(y, yh)
@@ -86,7 +104,7 @@ def fit_problem(measured: dict[str, np.ndarray], simulated: dict[str, np.ndarray
             return (
                 f"{c}: mean residual {float(np.mean(r)):+.4g} is {rel_mean:+.3g} x the channel's standard "
                 f"deviation (allowed: |…| <= {MAX_RESIDUAL_MEAN:g}; fit {fit:.1f} %) — a sensor offset or gain error?"
-                + (" estimate it with --params …,force_offset_N" if c == "force_N" else "")
+                + (offset_advice(names, held_out) if c == "force_N" else "")
             )
         if not (math.isfinite(slope) and SCALE_RANGE[0] <= slope <= SCALE_RANGE[1]):
             return (
@@ -196,13 +214,18 @@ class _Problem:
             vecs.append(apply_estimates(self.nominal, vals).vector())
             x0s.append(self.state(x))
             offs.append(vals.get(FORCE_OFFSET, 0.0))
-        y = replay(np.array(vecs), self.u, np.array(x0s), self.log.sample_period_s, self.vd, self.n_sub)[
-            :, self.idx, :
-        ]
+        bar, m = self.bar, X.shape[0]
+        y = replay(
+            np.array(vecs),
+            self.u,
+            np.array(x0s),
+            self.log.sample_period_s,
+            self.vd,
+            self.n_sub,
+            progress=None if bar is None else (lambda k: _advance(bar, m * k, self.u.size > CHUNK_SAMPLES)),
+        )[:, self.idx, :]
         if "force_N" in self.channels:
             y[:, self.channels.index("force_N"), :] += np.array(offs)[:, None]
-        if self.bar is not None:
-            self.bar.update(X.shape[0] * self.u.size)
         return y
 
     def residuals_of(self, y: np.ndarray) -> np.ndarray:
@@ -218,6 +241,14 @@ class _Problem:
         E = FD_STEP * np.eye(x.size)
         R = self.residuals_of(self.simulate(np.vstack([x + E, x - E])))
         return ((R[: x.size] - R[x.size :]) / (2 * FD_STEP)).T
+
+
+def _advance(bar, n: int, long_log: bool) -> None:
+    """Count ``n`` replayed samples; on a long log (chunked replays, each chunk a visible
+    step) draw the bar at every chunk once its delay has passed."""
+    bar.update(n)
+    if long_log and not bar.disable and time.time() >= bar.start_t + bar.delay:
+        bar.refresh()
 
 
 def fit_percent(y: np.ndarray, yhat: np.ndarray) -> float:
@@ -398,7 +429,9 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
     fits = {c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)}
     resid = {c: float(np.sqrt(np.mean((prob.y[i] - y[i]) ** 2))) for i, c in enumerate(prob.channels)}
     problem = fit_problem(
-        {c: prob.y[i] for i, c in enumerate(prob.channels)}, {c: y[i] for i, c in enumerate(prob.channels)}
+        {c: prob.y[i] for i, c in enumerate(prob.channels)},
+        {c: y[i] for i, c in enumerate(prob.channels)},
+        names,
     )
     if problem is not None:
         raise CalibrationError(f"{log.path}: poor fit, refused: {problem}")
@@ -447,7 +480,9 @@ def validate(
     sol = least_squares(prob.fun, np.zeros(3), jac=prob.jac, method="trf", max_nfev=30)
     y = prob.simulate(sol.x)[0]
     problem = fit_problem(
-        {c: prob.y[i] for i, c in enumerate(prob.channels)}, {c: y[i] for i, c in enumerate(prob.channels)}
+        {c: prob.y[i] for i, c in enumerate(prob.channels)},
+        {c: y[i] for i, c in enumerate(prob.channels)},
+        held_out=True,
     )
     if problem is not None:
         raise CalibrationError(f"{log.path}: held-out log: poor fit, refused: {problem}")

@@ -190,6 +190,12 @@ def load_log(path: str | Path) -> RigLog:
                 f"{p}: load_pressure_Pa peaks at {peak:.6g}; allowed: a pressure log in Pa "
                 f"(reaching at least {MIN_PRESSURE_PEAK_PA:g} Pa; bar or MPa?)"
             )
+    u = columns["valve_input_V"]
+    if float(np.ptp(u)) == 0.0:  # nothing drove the plant: no fit can tell parameters apart
+        raise LogError(
+            f"{p}: valve_input_V is {_plain(u[0])} on every row: no excitation; allowed: a valve "
+            "input that varies (a multisine, chirp or steps of the valve during the log)"
+        )
     for name in OUTPUT_CHANNELS[1:]:  # a constant measured channel carries no information
         if name in columns and float(np.ptp(columns[name])) == 0.0:
             raise LogError(

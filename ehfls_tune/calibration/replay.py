@@ -5,7 +5,10 @@ through the plant equations of :mod:`ehfls_tune.model.plant` with the same fixed
 (``n_sub`` substeps per sample, input held) gives the simulated force, velocity and load
 pressure at the logged instants — whatever controller produced the input.  Many parameter
 sets are replayed in one compiled, parallel call (the finite-difference Jacobian of the
-fit needs n_params + 1 of them per iteration).
+fit needs n_params + 1 of them per iteration).  A long log is replayed in chunks of
+:data:`CHUNK_SAMPLES` samples, the plant state carried from one chunk to the next (the
+result is bit-identical to one call over all samples), so that a progress callback can
+report each chunk — a 2.5 M-sample replay takes seconds per plant.
 
 Disturbance input: the disturbance-cylinder velocity ẋ_d enters the force equation.  With
 a logged velocity it is used as an input, linear between samples (:func:`rk4_plant_substep`,
@@ -24,6 +27,8 @@ from ..model.plant import plant_rhs, rk4_substep
 
 #: channels of a replay, in this order
 CHANNELS = ("force_N", "piston_velocity_m_s", "load_pressure_Pa")
+#: samples per compiled call of a long replay (one progress step); shorter logs: one call
+CHUNK_SAMPLES = 1 << 16
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -51,17 +56,18 @@ def rk4_plant_substep(x1, x2, x3, u, vd0, vd1, dt, kf, th1, th2, th3, th4, th5, 
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _replay_kernel(params, u, vd, use_vd, x0, dt_sample, n_sub, out):
+def _replay_kernel(params, u, vd, use_vd, x, dt_sample, n_sub, out, k0, k1):
     """params (n, N_PARAMS), u (N,) applied valve input [V], vd (N,) disturbance velocity
-    [m/s], x0 (n, 3) state at t_0 → out (n, 3, N): F, ẋ_p, P_L at t_k."""
+    [m/s], x (n, 3) state at t_k0 → out (n, 3, N): F, ẋ_p, P_L at t_k for k0 <= k < k1;
+    x is left at the state at t_k1 (unchanged past the last sample)."""
     n, N = params.shape[0], u.shape[0]
     for r in prange(n):
         p = params[r]
         kf, th1, th2, th3, th4, th5, th6 = p[KF], p[TH1], p[TH2], p[TH3], p[TH4], p[TH5], p[TH6]
         qr, umax, ps, dpr, om = p[QR], p[UMAX], p[PS], p[DPR], p[OMEGA_D]
-        x1, x2, x3 = x0[r, 0], x0[r, 1], x0[r, 2]
+        x1, x2, x3 = x[r, 0], x[r, 1], x[r, 2]
         dt = dt_sample / n_sub
-        for k in range(N):
+        for k in range(k0, k1):
             out[r, 0, k] = x1
             out[r, 1, k] = x2
             out[r, 2, k] = x3
@@ -100,6 +106,9 @@ def _replay_kernel(params, u, vd, use_vd, x0, dt_sample, n_sub, out):
                         dpr,
                         om,
                     )
+        x[r, 0] = x1
+        x[r, 1] = x2
+        x[r, 2] = x3
 
 
 def replay(
@@ -109,11 +118,14 @@ def replay(
     sample_period_s: float,
     vd: np.ndarray | None = None,
     n_sub: int = 10,
+    progress=None,
+    chunk: int | None = None,
 ) -> np.ndarray:
     """Replay the valve input ``u`` [V] through every plant of ``param_vectors``
     (n, N_PARAMS) from the initial states ``x0`` (n, 3) → array (n, 3, N) of
     (F [N], ẋ_p [m/s], P_L [Pa]) at the sample instants.  Non-finite results are left
-    as they come (the caller scores them)."""
+    as they come (the caller scores them).  ``progress(k)``, if given, is called after each
+    chunk of ``k`` samples (``chunk``, default :data:`CHUNK_SAMPLES`)."""
     P = np.ascontiguousarray(np.atleast_2d(param_vectors), dtype=float)
     if P.shape[1] != N_PARAMS:
         raise ValueError(f"parameter vectors need {N_PARAMS} entries, got {P.shape[1]}")
@@ -122,5 +134,11 @@ def replay(
     use_vd = vd is not None
     vv = np.ascontiguousarray(vd if use_vd else np.zeros(1), dtype=float)
     out = np.empty((P.shape[0], 3, uu.size))
-    _replay_kernel(P, uu, vv, use_vd, X0, float(sample_period_s), int(n_sub), out)
+    X = X0.copy()  # the state carried from chunk to chunk
+    step = max(int(chunk or CHUNK_SAMPLES), 1)
+    for k0 in range(0, uu.size, step):
+        k1 = min(k0 + step, uu.size)
+        _replay_kernel(P, uu, vv, use_vd, X, float(sample_period_s), int(n_sub), out, k0, k1)
+        if progress is not None:
+            progress(k1 - k0)
     return out
