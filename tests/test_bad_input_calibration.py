@@ -23,10 +23,10 @@ import yaml
 from click.testing import CliRunner
 
 from ehfls_tune.calibration.fit import (
+    DEFAULT_PARAMETERS,
     MAX_RESIDUAL_MEAN,
     MIN_FIT_PERCENT,
     SCALE_RANGE,
-    DEFAULT_PARAMETERS,
     CalibrationError,
     fit_problem,
 )

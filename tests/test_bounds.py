@@ -372,6 +372,78 @@ def test_calibration_progress_bar_on_stderr(tmp_path, capsys):
     assert capsys.readouterr().err == ""
 
 
+@pytest.mark.parametrize("with_vd", [False, True])
+def test_chunked_replay_equals_one_call_bit_for_bit(with_vd):
+    """A long log is replayed chunk by chunk, the state carried: the same numbers exactly."""
+    from ehfls_tune.calibration.replay import replay
+    from ehfls_tune.model.parameters import PAPER_PARAMETERS
+
+    rng = np.random.default_rng(3)
+    n = 5003
+    u = 0.05 * np.sin(2 * np.pi * 7 * np.arange(n) * 1e-3) + 0.01 * rng.standard_normal(n)
+    vd = 1e-3 * rng.standard_normal(n) if with_vd else None
+    P = np.stack([PAPER_PARAMETERS.vector(), PAPER_PARAMETERS.scaled(moving_mass_kg=1.5).vector()])
+    x0 = np.array([[100.0, 0.0, 1e5], [-50.0, 1e-4, 0.0]])
+    whole = replay(P, u, x0, 1e-3, vd, chunk=n)
+    steps = []
+    for chunk in (1, 2, 997, 1000, 4096, n - 1):
+        parts = replay(P, u, x0, 1e-3, vd, chunk=chunk, progress=steps.append)
+        assert np.array_equal(parts, whole, equal_nan=True), chunk
+        assert sum(steps) == n and steps[0] == min(chunk, n)
+        steps.clear()
+    assert np.isfinite(whole).all()
+
+
+def test_progress_bar_shows_within_the_first_chunk_of_a_long_log(tmp_path, monkeypatch, capsys):
+    """Issue 21: a 2.5 M-sample log was silent for minutes — the bar advanced only after a
+    whole replay.  Now it advances (and is drawn) per chunk: stop the fit inside its first
+    replay, after one chunk, and the bar is already on stderr with that chunk's samples."""
+    from ehfls_tune.calibration import fit as fit_mod
+    from ehfls_tune.calibration import replay as replay_mod
+    from ehfls_tune.calibration.log import load_log
+
+    chunk = 700  # the 2000-sample log stands for a long one: 3 chunks per replay
+    monkeypatch.setattr(replay_mod, "CHUNK_SAMPLES", chunk)
+    monkeypatch.setattr(fit_mod, "CHUNK_SAMPLES", chunk)
+    kernel, calls = replay_mod._replay_kernel, []
+
+    class Stop(Exception):
+        pass
+
+    def first_chunk_only(*args):
+        calls.append(args[-2:])
+        if len(calls) > 1:
+            raise Stop
+        kernel(*args)
+
+    monkeypatch.setattr(replay_mod, "_replay_kernel", first_chunk_only)
+    log = load_log(good_log(tmp_path / "log.csv"))
+    with pytest.raises(Stop):
+        fit_mod.calibrate(log, ("moving_mass_kg",), n_starts=1, max_nfev=2, progress=True)
+    assert calls == [(0, chunk), (chunk, 2 * chunk)]  # stopped inside the first replay
+    err = capsys.readouterr().err
+    assert f"{chunk} samples replayed" in err and "calibrate (start 1/1)" in err, err
+
+
+@pytest.mark.parametrize(
+    "size, shape",
+    [
+        ((0, 0), {"ncols": 80, "nrows": 24}),
+        ((0, 50), {"ncols": 80, "nrows": 50}),
+        ((120, 40), {"dynamic_ncols": True}),
+    ],
+)
+def test_progress_bar_on_a_terminal_without_a_size(monkeypatch, size, shape):
+    """A pseudo-terminal that reports 0 columns (script(1) without a size, CI runners) made
+    tqdm draw an empty bar: the long fit looked silent.  Then the bar has a fixed size."""
+    import os
+
+    from ehfls_tune.calibration import fit as fit_mod
+
+    monkeypatch.setattr(os, "get_terminal_size", lambda fd=None: os.terminal_size(size))
+    assert fit_mod._bar_shape() == shape
+
+
 RESULTS_CASES = [
     ("open_results int", lambda r: __import__("ehfls_tune.api").api.open_results(3), "path: 3"),
     ("open_comparison None", lambda r: __import__("ehfls_tune.api").api.open_comparison(None), "path: None"),

@@ -246,9 +246,25 @@ class _Problem:
 def _advance(bar, n: int, long_log: bool) -> None:
     """Count ``n`` replayed samples; on a long log (chunked replays, each chunk a visible
     step) draw the bar at every chunk once its delay has passed."""
-    bar.update(n)
-    if long_log and not bar.disable and time.time() >= bar.start_t + bar.delay:
+    drawn = bar.update(n)
+    if long_log and not drawn and not bar.disable and time.time() >= bar.start_t + bar.delay:
         bar.refresh()
+
+
+def _bar_shape() -> dict:
+    """tqdm's size options: a fixed 80 x 24 when stderr is a terminal that reports no size
+    (a pseudo-terminal without one, as test harnesses and some CI runners make: tqdm would
+    draw an empty or hidden bar — silence), else follow the terminal."""
+    import os
+    import sys
+
+    try:
+        size = os.get_terminal_size(sys.stderr.fileno())
+    except (OSError, ValueError, AttributeError):
+        return {"dynamic_ncols": True}
+    if size.columns > 0 and size.lines > 0:
+        return {"dynamic_ncols": True}
+    return {"ncols": size.columns or 80, "nrows": size.lines or 24}
 
 
 def fit_percent(y: np.ndarray, yhat: np.ndarray) -> float:
@@ -327,7 +343,7 @@ def calibrate(
             bar_format="{desc}{n_fmt} samples replayed [{elapsed}, {rate_fmt}]",
             delay=1.0 if progress is None else 0.0,
             disable=None if progress is None else False,
-            dynamic_ncols=True,
+            **_bar_shape(),
         )
     try:
         return _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar)
