@@ -191,6 +191,30 @@ def test_poor_fit_is_refused_and_writes_no_plant_file(tmp_path, case, held_out):
     assert not (tmp_path / "plant.yaml").exists() and snapshot(tmp_path) == before
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("held_out", [False, True])
+def test_a_refused_fit_still_writes_the_asked_figure(tmp_path, held_out):
+    """--plot of a refused fit: the figure (to look at what went wrong) is written and the
+    line says so; still no plant file, the logs untouched."""
+    offset = replayed_log(seed=1).assign(force_N=lambda d: d.force_N + 5e4)
+    (replayed_log() if held_out else offset).to_csv(tmp_path / "log.csv", index=False)
+    args = ["calibrate", str(tmp_path / "log.csv"), "--plant-out", str(tmp_path / "p.yaml")]
+    args += ["--plot", str(tmp_path / "fit.png")]
+    if held_out:
+        offset.to_csv(tmp_path / "held.csv", index=False)
+        args += ["--validate", str(tmp_path / "held.csv")]
+    before = snapshot(tmp_path)
+    line = assert_one_line_refusal(CliRunner().invoke(main, args), "poor fit, refused")
+    assert line.endswith(f"the refused fit's figure was written to {tmp_path / 'fit.png'}"), line
+    assert ("held-out log" in line) == held_out
+    assert (tmp_path / "fit.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not (tmp_path / "p.yaml").exists()
+    assert snapshot(tmp_path) == {**before, "fit.png": snapshot(tmp_path)["fit.png"]}
+    # the figure is the toolkit's own: the next refused run may replace it only with --force
+    again = assert_one_line_refusal(CliRunner().invoke(main, args), "--plot")
+    assert "--force" in again
+
+
 # (id, --params given, the force-offset advice in the refusal)
 OFFSET_ADVICE = [
     ("default-set", None, f"estimate it with --params {DEFAULT_PARAMS},force_offset_N"),

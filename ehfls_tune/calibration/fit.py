@@ -68,6 +68,15 @@ MAX_RESIDUAL_MEAN = 0.2
 SCALE_RANGE = (0.8, 1.25)
 
 
+class PoorFitError(CalibrationError):
+    """A fit refused by :func:`fit_problem`; carries the refused fit's simulated channels
+    (for a figure of it) — never a plant file."""
+
+    def __init__(self, message: str, simulated: dict[str, np.ndarray], held_out: bool = False) -> None:
+        super().__init__(message)
+        self.simulated, self.held_out = simulated, held_out
+
+
 def offset_advice(names: tuple[str, ...] | None, held_out: bool = False) -> str:
     """What to do about a force offset: the full ``--params`` list to paste (``names``, the
     parameters fitted, plus force_offset_N), or, for a held-out log, the offset's cause."""
@@ -450,7 +459,9 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
         names,
     )
     if problem is not None:
-        raise CalibrationError(f"{log.path}: poor fit, refused: {problem}")
+        raise PoorFitError(
+            f"{log.path}: poor fit, refused: {problem}", {c: y[i] for i, c in enumerate(prob.channels)}
+        )
     x0 = prob.state(best_x)
     result = CalibrationResult(
         names=names,
@@ -501,7 +512,11 @@ def validate(
         held_out=True,
     )
     if problem is not None:
-        raise CalibrationError(f"{log.path}: held-out log: poor fit, refused: {problem}")
+        raise PoorFitError(
+            f"{log.path}: held-out log: poor fit, refused: {problem}",
+            {c: y[i] for i, c in enumerate(prob.channels)},
+            held_out=True,
+        )
     return (
         {c: fit_percent(prob.y[i], y[i]) for i, c in enumerate(prob.channels)},
         {c: y[i] for i, c in enumerate(prob.channels)},

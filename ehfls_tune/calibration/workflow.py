@@ -3,9 +3,18 @@
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 from ..model.parameters import PAPER_PARAMETERS
-from .fit import PARAMETERS, CalibrationResult, calibrate, parse_parameter_names, validate
+from .fit import (
+    PARAMETERS,
+    CalibrationError,
+    CalibrationResult,
+    PoorFitError,
+    calibrate,
+    parse_parameter_names,
+    validate,
+)
 from .log import RigLog, load_log
 
 
@@ -47,10 +56,23 @@ def run_calibration(
         )
     log = load_log(log_path)
     vlog = load_log(validate_path) if validate_path is not None else None
-    result = calibrate(log, names, nominal=PAPER_PARAMETERS)
+    try:
+        result = calibrate(log, names, nominal=PAPER_PARAMETERS)
+    except PoorFitError as exc:  # the refused fit's figure, to look at: still no plant file
+        if plot is None:
+            raise
+        refused = SimpleNamespace(channels=tuple(exc.simulated), simulated=exc.simulated)
+        plot_fit(refused, log, plot, titles=("refused fit",))
+        raise CalibrationError(f"{exc}; the refused fit's figure was written to {plot}") from None
     vsim = None
     if vlog is not None:
-        vfit, vsim = validate(vlog, result.plant, result.force_offset_N, n_sub=result.n_sub)
+        try:
+            vfit, vsim = validate(vlog, result.plant, result.force_offset_N, n_sub=result.n_sub)
+        except PoorFitError as exc:
+            if plot is None:
+                raise
+            plot_fit(result, log, plot, vlog, exc.simulated, titles=("fit", "refused validation"))
+            raise CalibrationError(f"{exc}; the refused fit's figure was written to {plot}") from None
         result.validation = {"log": str(vlog.path), "log_sha256": vlog.sha256, "fit_percent": vfit}
     if plant_out is not None:
         from .plantfile import plant_document, write_plant_file
@@ -107,16 +129,22 @@ def format_text(result: CalibrationResult, log: RigLog) -> str:
 
 
 def plot_fit(
-    result: CalibrationResult, log: RigLog, path, vlog: RigLog | None = None, vsim: dict | None = None
+    result: CalibrationResult,
+    log: RigLog,
+    path,
+    vlog: RigLog | None = None,
+    vsim: dict | None = None,
+    titles: tuple[str, ...] = ("fit", "validation"),
 ) -> None:
-    """Measured vs simulated channels and residuals (fitting log; held-out log if given)."""
+    """Measured vs simulated channels and residuals (fitting log; held-out log if given);
+    ``titles`` of the columns (a refused fit's figure says so)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg  # object API: no backend switch
     from matplotlib.figure import Figure
 
     from ..safe_io import atomic_write_with, figure_format, figure_metadata
 
     fmt = figure_format(path, "--plot")
-    logs = [(log, result.simulated, "fit")] + ([(vlog, vsim, "validation")] if vlog is not None else [])
+    logs = [(log, result.simulated, titles[0])] + ([(vlog, vsim, titles[1])] if vlog is not None else [])
     chans = list(result.channels)
     fig = Figure(figsize=(7 * len(logs), 3.2 * len(chans)))
     FigureCanvasAgg(fig)
