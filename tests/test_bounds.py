@@ -370,6 +370,17 @@ def test_calibration_progress_bar_on_stderr(tmp_path, capsys):
     assert "calibrate (start 1/1)" in err and "samples replayed" in err, err
     fit()  # default: terminals only
     assert capsys.readouterr().err == ""
+    # the held-out log's replays are counted as well
+    from ehfls_tune.calibration.fit import validate
+    from ehfls_tune.model.parameters import PAPER_PARAMETERS
+
+    with pytest.raises(CalibrationError, match="held-out log: poor fit"):
+        validate(log, PAPER_PARAMETERS, progress=True)
+    err = capsys.readouterr().err
+    assert "validate" in err and "samples replayed" in err, err
+    with pytest.raises(CalibrationError):
+        validate(log, PAPER_PARAMETERS)
+    assert capsys.readouterr().err == ""
 
 
 @pytest.mark.parametrize("with_vd", [False, True])

@@ -327,6 +327,23 @@ def _too_uncertain(name: str, std_scaled: float) -> bool:
     return Z95 * std_scaled * p.scale > MAX_OFFSET_HALF_WIDTH_N
 
 
+def _progress_bar(progress: bool | None, desc: str):
+    """The replayed-samples bar on stderr (see :func:`calibrate`), or None."""
+    if progress is False:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(
+        desc=desc,
+        unit=" samples",
+        unit_scale=True,
+        bar_format="{desc}{n_fmt} samples replayed [{elapsed}, {rate_fmt}]",
+        delay=1.0 if progress is None else 0.0,
+        disable=None if progress is None else False,
+        **_bar_shape(),
+    )
+
+
 def calibrate(
     log: RigLog,
     names: tuple[str, ...] = DEFAULT_PARAMETERS,
@@ -341,19 +358,7 @@ def calibrate(
     """Estimate ``names`` from ``log`` (see the module docstring).  ``progress``: a progress
     bar on stderr (replayed samples, the start being fitted); None = only when stderr is a
     terminal and the fit takes longer than a second."""
-    bar = None
-    if progress is not False:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            desc="calibrate",
-            unit=" samples",
-            unit_scale=True,
-            bar_format="{desc}{n_fmt} samples replayed [{elapsed}, {rate_fmt}]",
-            delay=1.0 if progress is None else 0.0,
-            disable=None if progress is None else False,
-            **_bar_shape(),
-        )
+    bar = _progress_bar(progress, "calibrate")
     try:
         return _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar)
     finally:
@@ -496,16 +501,26 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
 
 
 def validate(
-    log: RigLog, plant: PlantParameters, force_offset_N: float = 0.0, n_sub: int = 10
+    log: RigLog,
+    plant: PlantParameters,
+    force_offset_N: float = 0.0,
+    n_sub: int = 10,
+    progress: bool | None = None,
 ) -> tuple[dict[str, float], dict[str, np.ndarray]]:
     """Fit % per channel of ``plant`` on a held-out log (only its initial state is
-    estimated, parameters fixed) and the simulated channels."""
+    estimated, parameters fixed) and the simulated channels.  ``progress`` as for
+    :func:`calibrate`."""
     held = {n: float(getattr(plant, n)) for n, p in PARAMETERS.items() if p.plant_field}
     held[FORCE_OFFSET] = force_offset_N
     weights = {c: 1.0 / max(float(np.std(log.columns[c])), 1e-300) for c in log.outputs}
     prob = _Problem(log, plant, [], held, weights, n_sub)
-    sol = least_squares(prob.fun, np.zeros(3), jac=prob.jac, method="trf", max_nfev=30)
-    y = prob.simulate(sol.x)[0]
+    prob.bar = _progress_bar(progress, "validate")
+    try:
+        sol = least_squares(prob.fun, np.zeros(3), jac=prob.jac, method="trf", max_nfev=30)
+        y = prob.simulate(sol.x)[0]
+    finally:
+        if prob.bar is not None:
+            prob.bar.close()
     problem = fit_problem(
         {c: prob.y[i] for i, c in enumerate(prob.channels)},
         {c: y[i] for i, c in enumerate(prob.channels)},
