@@ -1,8 +1,9 @@
 """The batched Optuna search loop: ask a batch, evaluate it in one simulator call, tell it.
 
-Each batch of ``optimizer.batch_size`` trials is asked from the sampler, claimed against
-the budget (:mod:`.budget`), evaluated by one :meth:`TuningProblem.evaluate` call under a
-heartbeat (:mod:`.storage`) and told back; its records and constraints go to the storage
+Each batch of ``optimizer.batch_size`` trials is asked from the sampler for slots first
+claimed against the budget (:mod:`.budget`: never more than the budget's free slots),
+evaluated by one :meth:`TuningProblem.evaluate` call under a heartbeat (:mod:`.storage`)
+and told back; its records and constraints go to the storage
 in one transaction (:mod:`.trial_store`).  Optuna's CMA-ES does not take constraints, so
 it minimises the penalised objective instead (:func:`.constraints.penalised`; the raw
 objective is kept in the trial's record).  Ctrl-C: :mod:`.interrupt`.
@@ -17,7 +18,7 @@ import numpy as np
 import optuna
 from optuna.trial import TrialState
 
-from .budget import claim_budget, n_complete
+from .budget import claim_trials, n_complete
 from .constraints import penalised
 from .interrupt import StopFlag, evaluate_abandonable
 from .problem import TuningProblem
@@ -54,8 +55,8 @@ def run_batches(
 ) -> RunReport:
     """Ask/evaluate/tell batches until the study holds ``n_trials`` complete trials.
 
-    Safe with several workers on one storage (see :func:`.budget.claim_budget`); trials of dead workers
-    are failed through Optuna's heartbeat (``fail_stale_trials``) and replaced.  SIGINT
+    Safe with several workers on one storage (see :func:`.budget.claim_trials`); trials of
+    dead workers are failed through Optuna's heartbeat (``fail_stale_trials``) and replaced.  SIGINT
     finishes the current batch and returns (``interrupted``); a second SIGINT abandons
     the batch (its trials are told FAIL) and re-raises.
     """
@@ -80,34 +81,31 @@ def run_batches(
             while True:
                 check_claim(study)  # this process still holds the study (tuning/writer_lock.py)
                 with_retries(lambda: optuna.storages.fail_stale_trials(study), "check heartbeats")
-                trials_now = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
-                complete = sum(t.state == TrialState.COMPLETE for t in trials_now)
-                running = sum(t.state == TrialState.RUNNING for t in trials_now)
-                if complete >= n_trials:
-                    break
-                if stop.requested:
-                    interrupted = True
-                    break
-                free = n_trials - complete - running
-                if free <= 0:  # other workers hold the remaining slots
-                    time.sleep(poll_s)
-                    continue
-                n = min(spec.optimizer.batch_size, free)
                 asked: list = []
-                try:
-                    for _ in range(n):
-                        asked.append(with_retries(study.ask, "ask for a trial"))
-                        stop.check()
-                        if stop.requested:  # Ctrl-C while asking: this batch is what was asked
-                            break
-                    trials = claim_budget(study, asked, n_trials)
-                    if trials:
-                        done += _evaluate_and_tell(problem, study, trials, origin, penalise, stop)
+
+                def ask():
+                    trial = with_retries(study.ask, "ask for a trial")
+                    stop.check()
+                    return trial
+
+                try:  # slots claimed before trials are asked (tuning/budget.py)
+                    complete = claim_trials(
+                        study, n_trials, spec.optimizer.batch_size, asked, ask, lambda: stop.requested
+                    )
+                    if asked:
+                        done += _evaluate_and_tell(problem, study, asked, origin, penalise, stop)
                 except BaseException as exc:  # never leave RUNNING trials behind
                     _fail_unfinished(study, asked, exc)
                     raise
-                if not trials:
+                if complete >= n_trials:
+                    break
+                if not asked:
+                    if stop.requested:
+                        interrupted = True
+                        break
+                    time.sleep(poll_s)  # other workers hold the remaining slots
                     continue
+                trials = asked
                 if bar is not None:
                     bar.update(min(len(trials), bar.total - bar.n))
                     best = best_feasible_value(study)

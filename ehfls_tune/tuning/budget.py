@@ -1,12 +1,44 @@
-"""The trial budget of a study shared by several workers: complete trials, and claims on the
-remaining slots that never overshoot the total."""
+"""The trial budget of a study shared by several workers: claimed before a trial is asked.
+
+The budget counts COMPLETE trials.  A slot of it is taken by a COMPLETE or a RUNNING
+trial; a FAIL trial takes none (a run that really failed, or the RUNNING trials of a
+killed worker that Optuna's heartbeat ends FAIL) — the other workers re-run its slot.
+
+A worker asks trials from Optuna only for slots it has claimed, so it never creates a
+trial it cannot run and the storage ends with exactly ``n_trials`` trial records (plus
+the FAIL ones of real failures and killed workers).  The claim is one critical section
+of the storage — :func:`budget_mutex` — in which the worker counts the slots taken
+(COMPLETE + RUNNING: that count is the atomic counter of the budget, kept by the storage
+itself) and asks at most the free ones: every trial asked is RUNNING in the storage
+before the section ends, so the next worker's count includes it.
+
+* PostgreSQL: the section is a session-level advisory lock of the database server keyed
+  by the study (``pg_try_advisory_lock``), taken on a connection of its own.  The server
+  drops it when that connection closes, so a worker killed (``kill -9``) inside the
+  section never blocks the others.
+* SQLite: one writer per study (:mod:`.writer_lock`, exclusive claim): nothing to
+  serialise, the count and the asks are this process's own.
+
+Before this, workers asked first and then failed the trials over the budget (user
+attribute ``surplus``): two tpe workers started together left 120 COMPLETE + 8 FAIL
+records for ``n_trials: 120``.  No path needs that any more.
+"""
 
 from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 
 import optuna
 from optuna.trial import TrialState
 
 from .storage import with_retries
+
+#: first key of the advisory lock (``'EHFS'``); the second is the study's id
+LOCK_CLASS = 0x45484653
+#: wait between two tries of the advisory lock [s]
+_TRY_S = 0.02
 
 
 def n_complete(study: optuna.Study) -> int:
@@ -14,22 +46,66 @@ def n_complete(study: optuna.Study) -> int:
     return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
 
 
-def claim_budget(study: optuna.Study, asked: list[optuna.Trial], n_trials: int) -> list[optuna.Trial]:
-    """Keep the asked trials that fit in the budget; fail the surplus.
+def _postgres_engine(study: optuna.Study):
+    backend = getattr(study._storage, "_backend", study._storage)
+    if not isinstance(backend, optuna.storages.RDBStorage):
+        return None
+    return backend.engine if backend.engine.dialect.name == "postgresql" else None
 
-    Trial numbers are assigned atomically and increase, and an earlier trial can only
-    leave the RUNNING/COMPLETE set (by failing), never join it.  So a trial whose earlier
-    COMPLETE or RUNNING trials already fill the budget can never be needed: several
-    workers racing for the last slots can never overshoot the total.
+
+@contextmanager
+def budget_mutex(study: optuna.Study) -> Iterator[None]:
+    """The storage's critical section of ``study``'s budget (a no-op but on PostgreSQL)."""
+    engine = _postgres_engine(study)
+    if engine is None:
+        yield
+        return
+    from sqlalchemy import text
+
+    def connect():
+        conn = engine.connect().execution_options(isolation_level="AUTOCOMMIT")
+        try:
+            while not conn.execute(
+                text("SELECT pg_try_advisory_lock(:c, :s)"), {"c": LOCK_CLASS, "s": study._study_id}
+            ).scalar():
+                time.sleep(_TRY_S)
+        except BaseException:
+            conn.invalidate()  # closes it: the server drops whatever it held
+            conn.close()
+            raise
+        return conn
+
+    conn = with_retries(connect, "claim the budget")
+    try:
+        yield
+    finally:
+        try:
+            conn.execute(text("SELECT pg_advisory_unlock(:c, :s)"), {"c": LOCK_CLASS, "s": study._study_id})
+        except Exception:  # noqa: BLE001 - closing the connection below releases it as well
+            conn.invalidate()
+        conn.close()
+
+
+def claim_trials(
+    study: optuna.Study,
+    n_trials: int,
+    batch_size: int,
+    asked: list,
+    ask: Callable[[], optuna.Trial],
+    stopping: Callable[[], bool] = lambda: False,
+) -> int:
+    """Claim up to ``batch_size`` free slots of the budget and ask one trial per slot into
+    ``asked`` (appended one by one, so that the caller can fail them on an error).
+
+    Returns the number of COMPLETE trials.  Nothing is asked when the budget is complete,
+    when the other workers' RUNNING trials hold the remaining slots, or once ``stopping()``.
     """
-    trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
-    live = sorted(t.number for t in trials if t.state in (TrialState.COMPLETE, TrialState.RUNNING))
-    keep = []
-    for t in asked:
-        before = sum(1 for n in live if n < t.number)
-        if before >= n_trials:
-            with_retries(lambda t=t: t.set_user_attr("surplus", "budget filled by other workers"), "tell")
-            with_retries(lambda t=t: study.tell(t, state=TrialState.FAIL), "tell")
-        else:
-            keep.append(t)
-    return keep
+    with budget_mutex(study):
+        trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
+        complete = sum(t.state == TrialState.COMPLETE for t in trials)
+        running = sum(t.state == TrialState.RUNNING for t in trials)
+        for _ in range(min(batch_size, n_trials - complete - running)):
+            if stopping():  # Ctrl-C while asking: the batch is what was asked
+                break
+            asked.append(ask())
+    return complete
