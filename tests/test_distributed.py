@@ -1,5 +1,10 @@
 """Scale-out on the real local PostgreSQL server: workers, kill -9, SIGINT.
 
+The budget is exact: workers claim slots before they ask trials (tuning/budget.py), so two
+workers started together leave exactly ``n_trials`` trial records, all COMPLETE; only a
+killed worker's RUNNING trials end FAIL, and the others re-run their slots.  Every
+PostgreSQL study a test creates is deleted at its end (fixture ``pg_name``).
+
 The ``postgres`` tests skip with a reason when no server answers, except under CI
 (``CI=true`` or ``EHFLS_REQUIRE_POSTGRES=1``), where that is a failure (tests/conftest.py).
 """
@@ -8,6 +13,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 import uuid
 
@@ -17,6 +23,7 @@ import yaml
 from click.testing import CliRunner
 
 from ehfls_tune.cli import main
+from ehfls_tune.tuning.budget import claim_trials
 from ehfls_tune.tuning.study import make_storage
 
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
@@ -78,25 +85,78 @@ def states(url, name):
     return study.get_trials(deepcopy=False)
 
 
-@pytest.mark.slow
+@pytest.fixture
+def pg_name(request):
+    """A fresh PostgreSQL study name; the study (if any was created) is deleted afterwards."""
+    name = f"{request.node.name[:20]}_{uuid.uuid4().hex[:8]}".replace("[", "_").replace("]", "")
+    yield name
+    try:
+        optuna.delete_study(study_name=name, storage=make_storage(PG_URL))
+    except KeyError:  # never created
+        pass
+
+
 @pytest.mark.postgres
-def test_two_workers_reach_exactly_the_target_without_duplicates(tmp_path):
-    name = f"t2w_{uuid.uuid4().hex[:8]}"
-    p = write(tmp_path, study_doc(name, n_trials=30, batch=4))
-    procs = [subprocess.Popen(worker_cmd(p, PG_URL, name, r)) for r in (0, 1)]
-    assert [q.wait(timeout=120) for q in procs] == [0, 0]
-    trials = states(PG_URL, name)
-    complete = [t for t in trials if t.state == optuna.trial.TrialState.COMPLETE]
-    assert len(complete) == 30
-    params = [tuple(sorted(t.params.items())) for t in complete]
-    assert len(set(params)) == 30
-    assert not [t for t in trials if t.state == optuna.trial.TrialState.RUNNING]
+def test_a_second_claim_waits_for_the_first_and_takes_only_the_free_slots(pg_name):
+    """Worker B claims while worker A is between two asks of its batch: B must wait for A's
+    claim and then ask only what is left (without the claim: 2 + 2 records for a budget of 3)."""
+    storage = make_storage(PG_URL)
+    study_a = optuna.create_study(study_name=pg_name, storage=storage)
+    study_b = optuna.load_study(study_name=pg_name, storage=make_storage(PG_URL))
+    asked_a, asked_b, errors = [], [], []
+
+    def worker_b():
+        try:
+            claim_trials(study_b, 3, 2, asked_b, study_b.ask)
+        except Exception as exc:  # noqa: BLE001 - reported below
+            errors.append(exc)
+
+    b = threading.Thread(target=worker_b)
+
+    def ask_a():
+        trial = study_a.ask()
+        if not b.is_alive() and not asked_b:
+            b.start()  # B claims now, while A holds a RUNNING trial and asks another
+            b.join(timeout=2.0)  # B is blocked by A's claim: it cannot finish in the meantime
+        return trial
+
+    assert claim_trials(study_a, 3, 2, asked_a, ask_a) == 0
+    b.join(timeout=60)
+    assert not errors and not b.is_alive()
+    assert (len(asked_a), len(asked_b)) == (2, 1)
+    trials = optuna.load_study(study_name=pg_name, storage=make_storage(PG_URL)).get_trials()
+    assert sorted(t.number for t in trials) == [0, 1, 2]
+    # the budget full of RUNNING trials: a third claim asks nothing
+    more = []
+    assert claim_trials(study_b, 3, 2, more, study_b.ask) == 0 and more == []
+    for t in asked_a + asked_b:
+        study_a.tell(t, 1.0)
+    assert claim_trials(study_b, 3, 2, more, study_b.ask) == 3 and more == []
 
 
 @pytest.mark.slow
 @pytest.mark.postgres
-def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path):
-    name = f"tkill_{uuid.uuid4().hex[:8]}"
+@pytest.mark.parametrize("sampler", ["tpe", "random"])
+def test_two_workers_started_together_leave_exactly_the_budget(tmp_path, pg_name, sampler):
+    """The QA case: two workers of one study started together, n_trials 120 (it left 120
+    COMPLETE + 4..8 FAIL "surplus" records before the budget was claimed before asking)."""
+    doc = study_doc(pg_name, n_trials=120, batch=16)
+    doc["optimizer"]["sampler"] = sampler
+    p = write(tmp_path, doc)
+    procs = [subprocess.Popen(worker_cmd(p, PG_URL, pg_name, r)) for r in (0, 1)]
+    assert [q.wait(timeout=300) for q in procs] == [0, 0]
+    trials = states(PG_URL, pg_name)
+    assert len(trials) == 120  # exactly n_trials records
+    assert sorted(t.number for t in trials) == list(range(120))  # numbers unique
+    assert all(t.state == optuna.trial.TrialState.COMPLETE for t in trials)
+    assert not [t for t in trials if "surplus" in t.user_attrs]
+    assert len({tuple(sorted(t.params.items())) for t in trials}) == 120
+
+
+@pytest.mark.slow
+@pytest.mark.postgres
+def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path, pg_name):
+    name = pg_name
     p = write(tmp_path, study_doc(name, n_trials=96, batch=16, plants=96, duration=1.0))
     a = subprocess.Popen(worker_cmd(p, PG_URL, name, 0), env=FAST_HEARTBEAT)
     b = subprocess.Popen(worker_cmd(p, PG_URL, name, 1), env=FAST_HEARTBEAT)
@@ -121,14 +181,18 @@ def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path):
     complete = {t.number for t in ts if t.state == optuna.trial.TrialState.COMPLETE}
     assert len(complete) == 96
     assert before <= complete  # no COMPLETE trial lost
-    failed = [t for t in ts if t.state == optuna.trial.TrialState.FAIL and "surplus" not in t.user_attrs]
+    failed = [t for t in ts if t.state == optuna.trial.TrialState.FAIL]
     assert failed, "the killed worker's running trials must end FAIL"
     assert not [t for t in ts if t.state == optuna.trial.TrialState.RUNNING]
+    # the FAIL records are the killed worker's only: they do not count, the survivor re-ran them
+    assert len(ts) == 96 + len(failed) and not [t for t in ts if "surplus" in t.user_attrs]
+    assert sorted(t.number for t in ts) == list(range(len(ts)))
     # a restarted worker carries on to a larger total
     c = subprocess.run(worker_cmd(p, PG_URL, name, 2, n_trials=112), env=FAST_HEARTBEAT, timeout=120)
     assert c.returncode == 0
     ts = states(PG_URL, name)
     assert sum(t.state == optuna.trial.TrialState.COMPLETE for t in ts) == 112
+    assert len(ts) == 112 + len(failed)
 
 
 @pytest.mark.slow
@@ -170,8 +234,8 @@ def test_several_workers_on_sqlite_are_refused_with_advice(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.postgres
-def test_run_with_local_workers_on_postgres(tmp_path):
-    name = f"tlw_{uuid.uuid4().hex[:8]}"
+def test_run_with_local_workers_on_postgres(tmp_path, pg_name):
+    name = pg_name
     p = write(tmp_path, study_doc(name, n_trials=12, batch=3))
     r = CliRunner().invoke(
         main,
@@ -188,7 +252,8 @@ def test_run_with_local_workers_on_postgres(tmp_path):
         ],
     )
     assert r.exit_code == 0, r.output
-    assert sum(t.state == optuna.trial.TrialState.COMPLETE for t in states(PG_URL, name)) == 12
+    trials = states(PG_URL, name)
+    assert len(trials) == 12 and all(t.state == optuna.trial.TrialState.COMPLETE for t in trials)
     assert (tmp_path / "res" / name / "trials.csv").is_file()
 
 
