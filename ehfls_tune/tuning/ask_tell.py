@@ -83,10 +83,9 @@ def run_batches(
                 with_retries(lambda: optuna.storages.fail_stale_trials(study), "check heartbeats")
                 asked: list = []
 
-                def ask():
-                    trial = with_retries(study.ask, "ask for a trial")
+                def ask():  # a second Ctrl-C raises before a trial is asked: none left RUNNING
                     stop.check()
-                    return trial
+                    return with_retries(study.ask, "ask for a trial")
 
                 try:  # slots claimed before trials are asked (tuning/budget.py)
                     complete = claim_trials(
