@@ -16,7 +16,6 @@ import socket
 import subprocess
 import sys
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +24,7 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
+from hang_guard import time_limit
 from optuna.trial import TrialState
 
 from ehfls_tune.cli import main
@@ -39,20 +39,6 @@ from ehfls_tune.tuning.study import make_storage
 REPO = Path(__file__).resolve().parents[1]
 CASE_TIMEOUT_S = 30
 PI = ["--controller", "pi", "--gain", "kp=1e-5", "--gain", "ki=1e-5", "--duration", "0.05"]
-
-
-@contextmanager
-def time_limit(seconds: int = CASE_TIMEOUT_S):
-    def fail(*_):
-        raise TimeoutError(f"case took more than {seconds} s (a hang)")
-
-    old = signal.signal(signal.SIGALRM, fail)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
 
 
 def one_line(r, needle: str, exit_code: int = 2) -> str:
@@ -124,7 +110,7 @@ COMMANDS = list(_commands("x", Path("/nonexistent")))
 def test_a_fifo_is_refused_before_it_is_opened(tmp_path, command):
     fifo = tmp_path / "in.fifo"
     os.mkfifo(fifo)
-    with time_limit():  # opening a FIFO for reading blocks until a writer comes: never here
+    with time_limit(CASE_TIMEOUT_S):  # opening a FIFO for reading blocks until a writer comes: never here
         r = CliRunner().invoke(main, _commands(str(fifo), tmp_path)[command])
     one_line(r, "is a FIFO (named pipe), not a regular file")
     assert str(fifo) in r.output
@@ -136,7 +122,7 @@ def test_a_socket_is_refused(tmp_path, command):
     sock = socket.socket(socket.AF_UNIX)
     sock.bind(str(path))
     try:
-        with time_limit():
+        with time_limit(CASE_TIMEOUT_S):
             r = CliRunner().invoke(main, _commands(str(path), tmp_path)[command])
     finally:
         sock.close()
@@ -167,7 +153,7 @@ def test_a_study_whose_signal_file_is_a_fifo_is_refused(tmp_path):
     os.mkfifo(tmp_path / "ref.csv")
     p = tmp_path / "s.yaml"
     p.write_text(yaml.safe_dump(study_doc(scenarios=[{"reference": "file", "reference_file": "ref.csv"}])))
-    with time_limit():
+    with time_limit(CASE_TIMEOUT_S):
         r = CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"])
     one_line(r, "is a FIFO")
     assert not (tmp_path / "res" / "bd" / "trials.csv").exists()
@@ -190,7 +176,7 @@ def test_run_refuses_a_study_too_large_for_memory_before_allocating(tmp_path):
     )
     p = tmp_path / "huge.yaml"
     p.write_text(yaml.safe_dump(d))
-    with time_limit():
+    with time_limit(CASE_TIMEOUT_S):
         r = CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"])
     line = one_line(r, f"allowed: at most {MAX_RUN_BYTES / 1e9:g} GB")
     for key in ("huge.yaml", "duration_s 3600", "64 instance(s)", "uncertainty.n_plants 64", "batch_size 2"):

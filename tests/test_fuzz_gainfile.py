@@ -12,14 +12,13 @@ holds for any budget, and the refusals happen before anything is simulated.
 
 from __future__ import annotations
 
-import signal
-from contextlib import contextmanager
 from unittest import mock
 
 import pytest
 import yaml
 from click.testing import CliRunner
 from gainfile_cases import make_gain_file, seal
+from hang_guard import time_limit
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -34,20 +33,6 @@ def base(tmp_path_factory):
     d = tmp_path_factory.mktemp("fuzz")
     p = make_gain_file(d / "g.yaml")
     return d, p.read_text()
-
-
-@contextmanager
-def time_limit(seconds: int):
-    def fail(*_):
-        raise TimeoutError(f"case took more than {seconds} s (a hang)")
-
-    old = signal.signal(signal.SIGALRM, fail)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
 
 
 def check_property(path) -> None:

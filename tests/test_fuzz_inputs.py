@@ -8,9 +8,7 @@ each CLI case runs a (short) calibration or simulation."""
 from __future__ import annotations
 
 import copy
-import signal
 import tempfile
-from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +16,7 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
+from hang_guard import time_limit
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
@@ -37,22 +36,8 @@ FUZZ = settings(
 )
 
 
-@contextmanager
-def time_limit(seconds: int = CASE_TIMEOUT_S):
-    def fail(*_):
-        raise TimeoutError(f"case took more than {seconds} s (a hang)")
-
-    old = signal.signal(signal.SIGALRM, fail)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
-
-
 def cli_property(args: list[str], path: Path) -> int:
-    with time_limit():
+    with time_limit(CASE_TIMEOUT_S):
         r = CliRunner().invoke(main, args)
     assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
     assert "Traceback" not in r.output
@@ -271,7 +256,7 @@ api_gains = st.one_of(
 def test_fuzzed_api_calls_raise_only_the_toolkits_errors(
     controller, gains, scenarios, nominal, n_sub, options
 ):
-    with time_limit():
+    with time_limit(CASE_TIMEOUT_S):
         try:
             res = simulate(controller, gains, scenarios, nominal=nominal, n_sub=n_sub, options=options)
         except (GainError, ScenarioError) as exc:
