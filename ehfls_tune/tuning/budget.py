@@ -33,7 +33,7 @@ from contextlib import contextmanager
 import optuna
 from optuna.trial import TrialState
 
-from .storage import with_retries
+from .storage import rdb_backend, with_retries
 
 #: first key of the advisory lock (``'EHFS'``); the second is the study's id
 LOCK_CLASS = 0x45484653
@@ -47,10 +47,8 @@ def n_complete(study: optuna.Study) -> int:
 
 
 def _postgres_engine(study: optuna.Study):
-    backend = getattr(study._storage, "_backend", study._storage)
-    if not isinstance(backend, optuna.storages.RDBStorage):
-        return None
-    return backend.engine if backend.engine.dialect.name == "postgresql" else None
+    backend = rdb_backend(study)
+    return backend.engine if backend is not None and backend.engine.dialect.name == "postgresql" else None
 
 
 @contextmanager

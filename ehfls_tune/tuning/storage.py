@@ -148,6 +148,13 @@ def default_storage(results_dir: Path) -> str:
 
 
 @quiet_optuna()
+def rdb_backend(study: optuna.Study) -> optuna.storages.RDBStorage | None:
+    """The SQLAlchemy storage under ``study`` (through Optuna's cached/heartbeat wrappers), or
+    None for an in-memory or other storage."""
+    backend = getattr(study._storage, "_backend", study._storage)
+    return backend if isinstance(backend, optuna.storages.RDBStorage) else None
+
+
 def make_storage(url: str) -> optuna.storages.BaseStorage:
     """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
     ``synchronous=NORMAL``: durable across a killed process (not across power loss) and

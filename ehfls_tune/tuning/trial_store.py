@@ -22,7 +22,7 @@ import numpy as np
 import optuna
 from optuna.trial import FrozenTrial
 
-from .storage import with_retries
+from .storage import rdb_backend, with_retries
 from .writer_lock import check_claim
 
 if TYPE_CHECKING:
@@ -50,9 +50,9 @@ def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
 
 
 def _rdb_backend(study: optuna.Study):
-    backend = getattr(study._storage, "_backend", study._storage)
+    backend = rdb_backend(study)
     ok = (
-        isinstance(backend, optuna.storages.RDBStorage)
+        backend is not None
         and hasattr(backend, "_get_prepared_new_trial")
         and hasattr(backend, "_set_trial_attr_without_commit")
     )

@@ -17,7 +17,7 @@ workers on machines with skewed clocks agree).
   ``optimizer.local`` claims with ``unique``: a second such parent is refused (the local
   phase runs once per study, in the parent that holds the claim); workers still join.
 
-Holders renew their heartbeat from a background thread every :func:`beat_s` seconds and
+Holders renew their heartbeat from a background thread every sixth of the expiry and
 before each batch they write when the last renewal is older than half the expiry.  A
 claim whose heartbeat is older than :func:`expiry_s` (``EHFLS_LOCK_EXPIRY_S``, default
 60 s) is dead — its process was killed — and is taken over; a holder that finds its claim
@@ -36,7 +36,7 @@ import uuid
 
 import optuna
 
-from .storage import StorageError, with_retries
+from .storage import StorageError, rdb_backend, with_retries
 
 #: key of the claim in the study's system attributes
 LOCK_KEY = "ehfls_writer"
@@ -61,19 +61,9 @@ def expiry_s() -> float:
     return v
 
 
-def beat_s() -> float:
-    """Interval of the claim's heartbeat [s]: a sixth of the expiry."""
-    return expiry_s() / 6
-
-
 def lock_mode(url: str, shared: bool) -> str:
     """The claim a writer takes: shared only for workers meant to share a server database."""
     return SHARED if shared and not url.startswith("sqlite") else EXCLUSIVE
-
-
-def _backend(study: optuna.Study):
-    backend = getattr(study._storage, "_backend", study._storage)
-    return backend if isinstance(backend, optuna.storages.RDBStorage) else None
 
 
 def _describe(holders: dict, now: float) -> str:
@@ -95,7 +85,7 @@ class StudyLock:
         self.unique = unique  # no other live holder may run the same command (one local phase)
         self.name = study.study_name
         self.url = url
-        self.backend = _backend(study)
+        self.backend = rdb_backend(study)
         self.me = uuid.uuid4().hex
         self.expiry = expiry_s()
         self._value: str | None = None  # the row as this process last wrote it
@@ -218,7 +208,7 @@ class StudyLock:
                     return
 
     def _beat_loop(self) -> None:
-        interval = self.expiry / 6
+        interval = self.expiry / 6  # the heartbeat: six renewals per expiry
         while not self._stop.wait(interval):
             try:
                 self.renew()
