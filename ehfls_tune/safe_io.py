@@ -230,6 +230,8 @@ FIGURE_FORMATS = {
 
 
 def _head_tail(path: Path, n: int = 65536) -> bytes:
+    if not Path(path).is_file():  # never open a FIFO (it blocks) or a device
+        return b""
     try:
         with open(path, "rb") as fh:
             head = fh.read(n)
@@ -245,7 +247,10 @@ def _head_tail(path: Path, n: int = 65536) -> bytes:
 
 
 def has_text_marker(path: str | Path, markers: tuple[str, ...], lines: int = 3) -> bool:
-    """Whether one of ``markers`` is in the first ``lines`` lines of ``path``."""
+    """Whether one of ``markers`` is in the first ``lines`` lines of ``path`` (a regular
+    file: a FIFO or a device is never opened, and is nobody's marked file)."""
+    if not Path(path).is_file():
+        return False
     try:
         with open(path, "rb") as fh:
             first = fh.read(4096).split(b"\n")[:lines]

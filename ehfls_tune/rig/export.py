@@ -229,14 +229,9 @@ EXPORT_MARKERS = (
 
 def is_previous_export(path: Path) -> bool:
     """Whether ``path`` starts like a file written by ``export`` (its first line's marker)."""
-    try:
-        if not Path(path).is_file():  # never open a FIFO (it blocks) or a device
-            return False
-        with open(path, "rb") as fh:
-            first = fh.read(200).split(b"\n", 1)[0].decode("utf-8", "replace")
-    except OSError:
-        return False
-    return any(m in first for m in EXPORT_MARKERS)
+    from ..safe_io import has_text_marker
+
+    return has_text_marker(path, EXPORT_MARKERS, lines=1)
 
 
 #: the extensions of each export format: the extension decides the format (``--format``
