@@ -176,9 +176,8 @@ def report(results_folder, output, gain_files, force):
 @click.option("--force", is_flag=True, help="replace the files of an earlier paper-comparison")
 def paper_comparison_cmd(out, n_sub, force):
     """PI, ABC and RASMC with the paper's gains (Tables 2–3, Figs 5–10 analogue)."""
-    from ..report.paper import check_paper_outputs, paper_comparison
+    from ..report.paper import paper_comparison
 
-    check_paper_outputs(out, force)
     table = paper_comparison(out, n_sub=n_sub, force=force)
     click.echo((Path(out) / "table.md").read_text())
     click.echo(f"wrote {out}/table.csv, table.md, traces_step.png, traces_random.png ({len(table)} runs)")
