@@ -131,15 +131,15 @@ def _first_difference(found: bytes, generated: bytes) -> dict:
 def regenerated_differences(controller: str, options: dict[str, str], code_dir: Path) -> dict[str, dict]:
     """Each generated file in ``code_dir`` against the code generated now from the law with
     ``options`` (file name → identical, first differing line, the two lines)."""
+    from ..safe_io import InputError, read_bytes_file
     from .generate import generate_code
 
     code = generate_code(controller, options)
     out = {}
     for name, text in ((code.header_name, code.header), (code.source_name, code.source)):
-        try:
-            with open(Path(code_dir) / name, "rb") as fh:
-                found = fh.read(64 * 1024 * 1024 + 1)
-        except OSError as exc:
-            raise CodeStampError(f"{Path(code_dir) / name}: {exc.strerror or type(exc).__name__}") from None
+        try:  # bounded, regular files only, as read_stamp read them
+            found = read_bytes_file(Path(code_dir) / name, "generated code")
+        except InputError as exc:
+            raise CodeStampError(str(exc)) from None
         out[name] = _first_difference(found, text.encode("utf-8"))
     return out
