@@ -160,7 +160,7 @@ def write_comparison(spec: ComparisonSpec, base: Path, runs: list, root: Path) -
 
 def _markdown(spec: ComparisonSpec, table: pd.DataFrame) -> str:
     lines = [
-        f"# {spec.name}: controllers tuned on the same scenarios",
+        f"# {spec.name}{MD_MARK}",
         "",
         spec.description,
         "",

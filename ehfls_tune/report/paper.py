@@ -129,7 +129,7 @@ def output_folder(path: str | Path) -> Path:
 
 def _markdown(table: pd.DataFrame) -> str:
     lines = [
-        "# Paper gains in the canonical model",
+        PAPER_MARKER,
         "",
         "Regenerate with `ehfls-tune paper-comparison` (writes this folder).",
         "Scenarios: multisine ('random force') reference, step / random disturbance, ideal sensors, "
