@@ -153,6 +153,26 @@ def test_two_workers_started_together_leave_exactly_the_budget(tmp_path, pg_name
     assert len({tuple(sorted(t.params.items())) for t in trials}) == 120
 
 
+@pytest.mark.postgres
+def test_a_trial_whose_worker_died_before_its_first_heartbeat_is_failed_not_waited_for(pg_name):
+    """A worker killed between ``study.ask`` and its first heartbeat leaves a RUNNING trial
+    that Optuna's heartbeat never fails (it has no heartbeat).  Without the orphan rule it
+    held a budget slot for ever and the surviving worker waited (CI: a 180 s timeout)."""
+    storage = make_storage(PG_URL)
+    study = optuna.create_study(study_name=pg_name, storage=storage)
+    orphan = optuna.load_study(study_name=pg_name, storage=PG_URL).ask()  # no heartbeat, ever
+    asked = []
+    assert claim_trials(study, 2, 2, asked, study.ask) == 0
+    assert len(asked) == 2  # the orphan's slot is free again
+    trials = {t.number: t for t in study.get_trials()}
+    assert trials[orphan.number].state == optuna.trial.TrialState.FAIL
+    assert "first heartbeat" in trials[orphan.number].system_attrs["ehfls_error"]
+    # the trials asked by the claim got their first beat inside it: a second claim keeps them
+    again = []
+    assert claim_trials(study, 2, 2, again, study.ask) == 0 and again == []
+    assert all(study.get_trials()[t.number].state == optuna.trial.TrialState.RUNNING for t in asked)
+
+
 @pytest.mark.slow
 @pytest.mark.postgres
 def test_kill_9_worker_other_finishes_and_restarted_worker_carries_on(tmp_path, pg_name):

@@ -121,9 +121,10 @@ def _fail_unfinished(study: optuna.Study, trials: list, exc: BaseException) -> N
     reason = f"{type(exc).__name__}: {exc}".strip().splitlines()[0][:500] if str(exc) else type(exc).__name__
     storage = study._storage
     for t in trials:
-        try:  # one transaction per trial; a trial already told raises and is skipped
-            if storage.set_trial_state_values(t._trial_id, TrialState.FAIL):
-                storage.set_trial_system_attr(t._trial_id, "ehfls_error", reason)
+        try:  # a trial already told raises and is skipped; the reason first (a finished
+            # trial takes no attribute)
+            storage.set_trial_system_attr(t._trial_id, "ehfls_error", reason)
+            storage.set_trial_state_values(t._trial_id, TrialState.FAIL)
         except Exception:  # noqa: BLE001 - finished already, or storage gone (heartbeat fails them)
             pass
 

@@ -98,12 +98,44 @@ def claim_trials(
     Returns the number of COMPLETE trials.  Nothing is asked when the budget is complete,
     when the other workers' RUNNING trials hold the remaining slots, or once ``stopping()``.
     """
+    backend = rdb_backend(study)
+    beats = backend is not None and backend.get_heartbeat_interval() is not None
     with budget_mutex(study):
+        if beats:
+            with_retries(lambda: fail_orphans(study), "fail orphaned trials")
         trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
         complete = sum(t.state == TrialState.COMPLETE for t in trials)
         running = sum(t.state == TrialState.RUNNING for t in trials)
         for _ in range(min(batch_size, n_trials - complete - running)):
             if stopping():  # Ctrl-C while asking: the batch is what was asked
                 break
-            asked.append(ask())
+            trial = ask()
+            asked.append(trial)
+            if beats:  # the first beat inside the section: never an orphan once it ends
+                with_retries(lambda: study._storage.record_heartbeat(trial._trial_id), "record a heartbeat")
     return complete
+
+
+def fail_orphans(study: optuna.Study) -> list[int]:
+    """Fail the study's RUNNING trials that have no heartbeat (their worker died between
+    the ask and its first beat; call inside :func:`budget_mutex`).  Returns their numbers."""
+    from optuna.storages._rdb import models
+
+    session = rdb_backend(study).scoped_session()
+    try:
+        rows = (
+            session.query(models.TrialModel.trial_id, models.TrialModel.number)
+            .outerjoin(models.TrialHeartbeatModel)
+            .filter(models.TrialModel.study_id == study._study_id)
+            .filter(models.TrialModel.state == TrialState.RUNNING)
+            .filter(models.TrialHeartbeatModel.trial_heartbeat_id.is_(None))
+            .all()
+        )
+    finally:
+        session.close()
+    for trial_id, _ in rows:  # the reason first: a finished trial takes no attribute
+        study._storage.set_trial_system_attr(
+            trial_id, "ehfls_error", "its worker stopped between asking the trial and its first heartbeat"
+        )
+        study._storage.set_trial_state_values(trial_id, TrialState.FAIL)
+    return [number for _, number in rows]
