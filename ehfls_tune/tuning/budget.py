@@ -112,7 +112,9 @@ def claim_trials(
             trial = ask()
             asked.append(trial)
             if beats:  # the first beat inside the section: never an orphan once it ends
-                with_retries(lambda: study._storage.record_heartbeat(trial._trial_id), "record a heartbeat")
+                with_retries(
+                    lambda t=trial: study._storage.record_heartbeat(t._trial_id), "record a heartbeat"
+                )
     return complete
 
 
