@@ -9,7 +9,15 @@ import sys
 import click
 
 from ..control import GainError, get_controller
-from ..model.scenarios import DISTURBANCES, SENSORS, Scenario, ScenarioError
+from ..model.scenarios import (
+    DISTURBANCES,
+    MAX_DELAY_SAMPLES,
+    SENSORS,
+    Scenario,
+    ScenarioError,
+    default_delay_samples,
+    timing_dict,
+)
 from ..rig.gainfile import GainFileError, load_gain_file
 from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse_assignments, _parse_gains
 
@@ -31,6 +39,21 @@ from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse
 @click.option("--disturbance", default="none", help=f"{', '.join(DISTURBANCES)}")
 @click.option("--disturbance-file", default=None, help="CSV with columns t, x_d")
 @click.option("--sensors", default="ideal", help=f"{', '.join(SENSORS)}")
+@click.option(
+    "--delay-samples",
+    "delay_samples",
+    default=None,
+    metavar="K",
+    help=f"computation delay 0..{MAX_DELAY_SAMPLES} samples (default: the slower of the gain "
+    "file's timing and the sensors' own: rig 1, ideal 0)",
+)
+@click.option(
+    "--extra-gain-dB",
+    "extra_gain_db",
+    default=None,
+    metavar="X",
+    help="extra loop gain 10^(X/20) at the valve command (e.g. a gain margin to verify)",
+)
 @click.option("--duration", default="2", help="simulated time [s]")
 @click.option("--n-sub", "n_sub", default="10", help="RK4 substeps per 1 ms sample")
 @click.option("--seed", default="0", help="seed of the scenario's random parts")
@@ -58,6 +81,8 @@ def simulate(
     disturbance,
     disturbance_file,
     sensors,
+    delay_samples,
+    extra_gain_db,
     duration,
     n_sub,
     seed,
@@ -123,10 +148,13 @@ def simulate(
         duration_s = _number("--duration", duration, 0.01, 3600.0)
         n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
         seed_i = int(_number("--seed", seed, 0, 2**31 - 1, integer=True))
+        delay_i, timing_from = simulate_timing(sensors, delay_samples, loaded)
+        gain_db = 0.0 if extra_gain_db is None else _number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
         scenario = Scenario(
             reference=reference,
             disturbance=disturbance,
             sensors=sensors,
+            delay_samples=delay_i,
             duration_s=duration_s,
             seed=seed_i,
             reference_file=reference_file,
@@ -137,7 +165,7 @@ def simulate(
         plant = load_plant_file(plant_file).plant if plant_file is not None else None
         nominal = loaded.nominal if loaded is not None else plant if plant is not None else PAPER_PARAMETERS
         instances = build_instances([scenario], plant if plant is not None else nominal)
-        kwargs = dict(options=opts, n_sub=n_sub_i, nominal=nominal)
+        kwargs = dict(options=opts, n_sub=n_sub_i, nominal=nominal, extra_gain=10.0 ** (gain_db / 20.0))
         if trace and not plot:  # streamed in time chunks: memory independent of the duration
             from ..sim.simulate import simulate_to_csv
 
@@ -178,6 +206,8 @@ def simulate(
             "options": opts,
             "n_sub": n_sub_i,
             "duration_s": duration_s,
+            "timing": timing_dict(delay_i),
+            "extra_gain_dB": gain_db,
             **({"plant": plant_file} if plant_file else {}),
         }
         click.echo(json.dumps(payload))
@@ -191,6 +221,10 @@ def simulate(
     click.echo(
         f"scenario    {label}, {duration_s:g} s, n_sub={n_sub_i}"
         + (f", plant {plant_file}" if plant_file else "")
+    )
+    click.echo(
+        f"timing      {timing_dict(delay_i)['description']} ({timing_from})"
+        + (f", extra loop gain {gain_db:+g} dB" if gain_db else "")
     )
     upto = " (up to the divergence)" if diverged else ""
     rows = [
@@ -206,6 +240,21 @@ def simulate(
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
     sys.exit(1 if summary["diverged"] else 0)
+
+
+def simulate_timing(sensors: str, delay_samples: str | None, loaded) -> tuple[int, str]:
+    """The computation delay [samples] ``simulate`` runs with and where it comes from:
+    ``--delay-samples``, else the slower of the gain file's recorded timing (the loop the gains
+    were certified for; 0 for files without one) and the sensors' own (rig: the rig code's
+    one sample) — never a faster loop than either declares."""
+    if delay_samples is not None:
+        return int(_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True)), (
+            "--delay-samples"
+        )
+    own = default_delay_samples(sensors) if sensors in SENSORS else 0
+    if loaded is not None and loaded.delay_samples > own:
+        return loaded.delay_samples, f"the gain file's timing, {loaded.path.name}"
+    return own, f"sensors {sensors}" if own else "no delay: ideal loop"
 
 
 @click.command("gains")

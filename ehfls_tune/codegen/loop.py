@@ -4,7 +4,7 @@
 a :class:`CController` (ctypes mirrors of the generated structs).  :func:`run_closed_loop`
 closes the loop of one scenario instance with it: the engine's own measurement model
 (noise, 16-bit force ADC) samples the plant at t_k, the C step computes the command,
-saturation and the optional one-sample computation delay apply it, and ``n_sub`` RK4
+saturation and the instance's computation delay (k = 0…4 samples) apply it, and ``n_sub`` RK4
 substeps advance plant and disturbance actuator — the initial state, delay and substeps are
 the engine's own pieces (:mod:`ehfls_tune.sim.sample`), sample for sample what the engine does, so its traces can be compared with
 the simulator's (tests/test_codegen_loop.py).  :func:`replay_measurements` is the open-loop
@@ -24,10 +24,11 @@ from pathlib import Path
 import numpy as np
 
 from ..model.parameters import TH1, TH3, PlantParameters
-from ..model.scenarios import Instances
+from ..model.scenarios import MAX_DELAY_SAMPLES, Instances
 from ..safe_io import atomic_write_text
 from ..sim import engine
-from ..sim.sample import computation_delay, initial_plant_state, plant_substeps
+from ..model.ops import clip
+from ..sim.sample import delay_line, initial_plant_state, plant_substeps
 from . import interface as itf
 from .generate import GeneratedCode, generate_code
 
@@ -144,6 +145,7 @@ def _work_block(inst: Instances, i: int) -> np.ndarray:
         W[(engine.R_P + j) * L] = inst.true_params[i, j]
     W[engine.R_QUANT * L] = inst.quant_step[i]
     W[engine.R_DELAY * L] = float(inst.delay[i])
+    W[engine.R_LGAIN * L] = inst.loop_gain[i]
     return W
 
 
@@ -206,8 +208,8 @@ def run_closed_loop(
     f0 = ref[0, 0]
     x = list(initial_plant_state(f0, p[TH1], p[TH3]))
     mem = ctrl.init(m)
-    delayed = inst.delay[i] == 1
-    pending = 0.0
+    delay, gain, umax = int(inst.delay[i]), float(inst.loop_gain[i]), nominal.valve_max_input_V
+    pending = (0.0,) * MAX_DELAY_SAMPLES
     dt = nominal.sample_period_s / n_sub
     out = LoopTraces.empty(N, len(mem))
     for k in range(N):
@@ -220,9 +222,9 @@ def run_closed_loop(
         if r.status != 0:
             out.diverged_at = k
             break
-        out.valve_command[k] = r.valve_command
-        u = r.valve
-        u, pending = computation_delay(u, pending, delayed)
+        out.valve_command[k] = r.valve_command * gain
+        u = r.valve if gain == 1.0 else clip(r.valve_command * gain, -umax, umax)
+        u, *pending = delay_line(u, *pending, delay)
         out.valve[k] = u
         out.memory_next[k] = mem = r.memory
         x = list(plant_substeps(*x, u, xcs[k], n_sub, dt, p))
@@ -269,7 +271,7 @@ def replay_measurements(
     g, m = ctrl.gains(gains), ctrl.model(nominal)
     n_mem = len(itf.memory_fields(ctrl.code.controller))
     out = LoopTraces.empty(N, n_mem)
-    pending = 0.0
+    pending = (0.0,) * MAX_DELAY_SAMPLES
     for k in range(N):
         col = trace[:, k]
         if not np.isfinite(col[engine.T_FORCE]):
@@ -280,8 +282,7 @@ def replay_measurements(
         out.force[k] = col[engine.T_FORCE]
         out.valve_command[k] = r.valve_command if r.status == 0 else np.nan
         u = r.valve if r.status == 0 else np.nan
-        if inst.delay[i] == 1:
-            u, pending = pending, u
+        u, *pending = delay_line(u, *pending, int(inst.delay[i]))
         out.valve[k] = u
         out.memory[k] = mem
         out.memory_next[k] = r.memory  # compare with the trace's memory at k + 1

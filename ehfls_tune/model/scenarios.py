@@ -19,6 +19,11 @@ REFERENCES = ("sine", "multisine", "file")
 DISTURBANCES = ("none", "step", "random", "file")
 SENSORS = ("ideal", "rig")
 
+#: loop timing (docs/model.md §2.5): whole samples of computation delay between measuring at
+#: t_k and the valve receiving the command; the rig code of docs/rig-code.md writes at t_{k+1}
+MAX_DELAY_SAMPLES = 4
+RIG_DELAY_SAMPLES = 1
+
 #: rig sensor model (docs/model.md §2.3)
 NOISE_FORCE_N = 20.0
 NOISE_PRESSURE_PA = 20e3
@@ -38,6 +43,32 @@ DEFAULT_UNCERTAINTY = {
 
 class ScenarioError(ValueError):
     """A scenario that cannot be built (unknown name, unreadable file, bad range)."""
+
+
+def check_delay_samples(value, key: str = "delay_samples") -> int:
+    """``value`` as a loop delay in whole samples, an integer 0..MAX_DELAY_SAMPLES (no bools, no
+    floats); anything else → one-line :class:`ScenarioError` naming ``key`` (if any) and the range."""
+    ok = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+    if not ok or not 0 <= value <= MAX_DELAY_SAMPLES:
+        msg = f"{value!r:.60}; allowed: integers 0..{MAX_DELAY_SAMPLES} (samples of computation delay)"
+        raise ScenarioError(f"{key}={msg}" if key else msg)
+    return int(value)
+
+
+def default_delay_samples(sensors: str) -> int:
+    """The timing a scenario has when it declares none: the rig code's one sample for
+    ``sensors: rig``, none for ideal sensors."""
+    return RIG_DELAY_SAMPLES if sensors == "rig" else 0
+
+
+def timing_dict(delay_samples: int) -> dict:
+    """The loop timing as JSON/YAML: delay in samples, the loop's sample period, in words."""
+    k = check_delay_samples(delay_samples)
+    return {
+        "delay_samples": k,
+        "sample_period_s": PAPER_PARAMETERS.sample_period_s,  # the 1 kHz loop's T_s
+        "description": f"{k} sample(s) computation delay",
+    }
 
 
 @dataclass(frozen=True)
@@ -75,6 +106,8 @@ class Scenario:
     disturbance_file: str | None = None
     uncertainty: Uncertainty | None = None
     name: str | None = None
+    #: samples of computation delay (None: the sensors' default, :func:`default_delay_samples`)
+    delay_samples: int | None = None
 
     def __post_init__(self) -> None:
         for key, value, allowed in (
@@ -84,6 +117,8 @@ class Scenario:
         ):
             if value not in allowed:
                 raise ScenarioError(f"{key}={value!r}; allowed: {', '.join(allowed)}")
+        delay = default_delay_samples(self.sensors) if self.delay_samples is None else self.delay_samples
+        object.__setattr__(self, "delay_samples", check_delay_samples(delay))
         if not (math.isfinite(self.duration_s) and 0.01 <= self.duration_s <= 3600):
             raise ScenarioError(f"duration={self.duration_s!r} s; allowed: 0.01..3600")
         if self.reference == "file" and not self.reference_file:
@@ -105,7 +140,10 @@ class Scenario:
     def label(self) -> str:
         if self.name:
             return self.name
-        return f"{self.reference}/{self.disturbance}/{self.sensors}"
+        label = f"{self.reference}/{self.disturbance}/{self.sensors}"
+        if self.delay_samples != default_delay_samples(self.sensors):
+            label += f"/delay{self.delay_samples}"
+        return label
 
 
 # ------------------------------------------------------------------ signals
@@ -293,8 +331,14 @@ class Instances:
     disturbance: np.ndarray  # (n_inst, N)  x_c
     noise: np.ndarray  # (n_inst, 5, N)  F, P_L, ẋ_p, ẋ_d, ẍ_d
     quant_step: np.ndarray  # (n_inst,) force quantisation step [N], 0 = none
-    delay: np.ndarray  # (n_inst,) 1 = one sample of computation delay
+    delay: np.ndarray  # (n_inst,) int samples of computation delay, 0..MAX_DELAY_SAMPLES
     plants: list[PlantParameters] = field(default_factory=list)
+    #: (n_inst,) extra loop gain at the valve command (multiplies u_cmd before the clip); None → 1
+    loop_gain: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.loop_gain is None:
+            self.loop_gain = np.ones(len(self.labels))
 
     @property
     def n_samples(self) -> int:
@@ -337,11 +381,10 @@ def build_instances(scenarios: list[Scenario], nominal: PlantParameters = PAPER_
                 )
                 noises.append(sig[:, None] * rng.standard_normal((5, len(t))))
                 quant.append(2 * FORCE_ADC_RANGE_N / 2**FORCE_ADC_BITS)
-                delay.append(1)
             else:
                 noises.append(np.zeros((5, len(t))))
                 quant.append(0.0)
-                delay.append(0)
+            delay.append(sc.delay_samples)
     return Instances(
         labels,
         np.array(sidx),

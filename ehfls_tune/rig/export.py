@@ -165,7 +165,21 @@ def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, forc
             plant.origin() if plant is not None else {"source": "docs/model.md §1 (paper Table 1)"}
         ),
     }
-    return build_document(problem.controller.name, gains, problem.options, problem.nominal, provenance, certs)
+    return build_document(
+        problem.controller.name,
+        gains,
+        problem.options,
+        problem.nominal,
+        provenance,
+        certs,
+        delay_samples=study_delay_samples(problem),
+    )
+
+
+def study_delay_samples(problem: TuningProblem) -> int:
+    """The timing a study's gains are tuned for: the largest computation delay [samples] of
+    its scenarios (the slowest loop they must hold on)."""
+    return int(problem.instances.delay.max())
 
 
 def _finite(v) -> bool:

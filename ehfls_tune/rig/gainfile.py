@@ -3,9 +3,11 @@
 A gain file carries the controller, its gains with units, the nominal plant model the
 controller was tuned for (the θ's the rig code needs), the valve limits, provenance
 (study, trial, optimiser, recorded objective values, scenarios, toolkit version, source
-revision, UTC time), stability certificates, and a SHA-256 checksum over the whole file
-(schema 2: every byte except the ``checksum:`` line itself; schema 1 files, whose checksum
-covers only what the rig controller executes, are still read).
+revision, UTC time), the loop timing the gains were tuned and certified for (schema 3:
+``timing``; older files have none and mean the ideal loop, delay 0), stability certificates,
+and a SHA-256 checksum over the whole file (schemas 2 and 3: every byte except the
+``checksum:`` line itself; schema 1 files, whose checksum covers only what the rig
+controller executes, are still read).
 
 Nothing in a gain file is trusted blindly: it is read bounded and strictly (no YAML
 aliases, no duplicate keys), the provenance is validated with the study-file scenario
@@ -24,21 +26,23 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pydantic import ConfigDict, Field, ValidationError
+from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .. import __version__
 from ..calibration.plantfile import LOOP_SAMPLE_PERIOD_S
 from ..control import GainError, get_controller
 from ..model.parameters import PlantParameters
+from ..model.scenarios import MAX_DELAY_SAMPLES, ScenarioError, check_delay_samples, timing_dict
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
 from ..schema import Quantity as _FiniteQuantity
 from ..schema import Text, _Strict, source_revision
 from ..tuning.spec import ScenarioSpec
 from .formats import write_c_header, write_matlab
 
-SCHEMA_VERSION = 2
-#: schema versions this toolkit reads (1: checksum over the executed part only)
-READABLE_VERSIONS = (1, 2)
+SCHEMA_VERSION = 3
+#: schema versions this toolkit reads (1: checksum over the executed part only; 1 and 2: no
+#: ``timing``, i.e. tuned for the ideal loop, delay 0)
+READABLE_VERSIONS = (1, 2, 3)
 #: a gain file is a few kB (a robust study's provenance ~ 30 kB); refuse anything larger
 MAX_GAIN_FILE_BYTES = 1024 * 1024
 #: budget of the re-simulation ``check`` runs from the provenance (duration and n_sub
@@ -152,8 +156,32 @@ class Certificates(_Strict):
     violations: list[str] = []
 
 
+class Timing(_Strict):
+    """The loop timing the gains were tuned and certified for (docs/model.md §2.5)."""
+
+    delay_samples: int = Field(ge=0, le=MAX_DELAY_SAMPLES)
+    sample_period_s: float
+
+    @field_validator("delay_samples", mode="before")
+    @classmethod
+    def _delay(cls, v):
+        try:
+            return check_delay_samples(v, "")
+        except ScenarioError as exc:
+            raise ValueError(str(exc)) from None
+
+    @field_validator("sample_period_s")
+    @classmethod
+    def _period(cls, v: float) -> float:
+        if not math.isclose(v, LOOP_SAMPLE_PERIOD_S, rel_tol=1e-9):
+            raise ValueError(
+                f"{v!r:.30}; allowed: {LOOP_SAMPLE_PERIOD_S:g} s only (the control loop's sample period)"
+            )
+        return v
+
+
 class GainFile(_Strict):
-    """The gain-file document (schema versions 1 and 2)."""
+    """The gain-file document (schema versions 1 to 3)."""
 
     schema_version: int = Field(ge=1, le=SCHEMA_VERSION)
     controller: Text
@@ -167,9 +195,20 @@ class GainFile(_Strict):
     gains: dict[Text, Quantity] = Field(max_length=64)
     nominal_model: dict[Text, Quantity] = Field(max_length=64)
     valve: dict[Text, Quantity] = Field(max_length=64)
+    timing: Timing | None = None
     provenance: Provenance
     certificates: Certificates
     checksum: Text
+
+    @model_validator(mode="after")
+    def _timing_from_v3(self):
+        if self.schema_version >= 3 and self.timing is None:
+            raise ValueError(
+                "timing missing (schema 3 records the loop timing: delay_samples, sample_period_s)"
+            )
+        if self.schema_version < 3 and self.timing is not None:
+            raise ValueError(f"timing is a schema-3 key; this file says schema_version {self.schema_version}")
+        return self
 
 
 @dataclass
@@ -182,6 +221,17 @@ class LoadedGains:
     options: dict[str, str]
     nominal: PlantParameters
     doc: GainFile
+
+    @property
+    def delay_samples(self) -> int:
+        """Samples of computation delay the gains were tuned and certified for (0 for a file
+        from before schema 3, which records no timing: the ideal loop)."""
+        return self.doc.timing.delay_samples if self.doc.timing is not None else 0
+
+    @property
+    def timing(self) -> dict:
+        """:func:`~ehfls_tune.model.scenarios.timing_dict` of :attr:`delay_samples`."""
+        return timing_dict(self.delay_samples)
 
 
 # ----------------------------------------------------------------- writing
@@ -236,8 +286,10 @@ def build_document(
     nominal: PlantParameters,
     provenance: dict,
     certificates: dict,
+    delay_samples: int = 0,
 ) -> dict:
-    """The gain-file document as plain data (checksum of its YAML text filled in)."""
+    """The gain-file document as plain data (checksum of its YAML text filled in);
+    ``delay_samples``: the loop timing the gains were tuned and certified for."""
     from ..codegen.source import law_hash
 
     spec = get_controller(controller)
@@ -259,6 +311,7 @@ def build_document(
             key: {"value": float(getattr(nominal, f)), "unit": unit}
             for f, (key, unit) in VALVE_FIELDS.items()
         },
+        "timing": {k: v for k, v in timing_dict(delay_samples).items() if k != "description"},
         "provenance": {
             "toolkit_version": __version__,
             "source_revision": source_revision(),
@@ -348,7 +401,7 @@ def load_gain_file(path: str | Path) -> LoadedGains:
             msg = "must be printable text on one line, at most 200 characters"
         if err["type"] == "literal_error":
             msg += f"; got {_printable(repr(err.get('input')), 60)}"
-        raise GainFileError(_printable(f"{p}: {loc}: {msg}", 400)) from None
+        raise GainFileError(_printable(f"{p}: {loc + ': ' if loc else ''}{msg}", 400)) from None
     try:
         spec = get_controller(doc.controller)
         for name, q in doc.gains.items():
@@ -406,7 +459,7 @@ def load_gain_file(path: str | Path) -> LoadedGains:
 
 
 def json_schema() -> dict:
-    """JSON Schema of the gain file (committed as ``ehfls_tune/schemas/gainfile-v2.json``)."""
+    """JSON Schema of the gain file (committed as ``ehfls_tune/schemas/gainfile-v3.json``)."""
     schema = GainFile.model_json_schema()
     schema["$id"] = f"https://ehfls-tune.invalid/schemas/gainfile-v{SCHEMA_VERSION}.json"
     schema["title"] = "ehfls_tune rig gain file"

@@ -31,6 +31,7 @@ from ..model.ops import clip
 from ..model.ops import stable_njit as _compiled
 from ..model.parameters import DPR, N_PARAMS, PS, QR, TH1, TH3, TS, UMAX
 from ..model.plant import flow_to_voltage
+from ..model.scenarios import MAX_DELAY_SAMPLES
 from ..model.symbolic import registered_name
 from .lanes import (  # noqa: F401  (the layout is re-exported: simulate, codegen.loop, tests)
     LANES,
@@ -53,6 +54,7 @@ from .lanes import (  # noqa: F401  (the layout is re-exported: simulate, codege
     R_DIVK,
     R_FR,
     R_G,
+    R_LGAIN,
     R_NOISE,
     R_NSAT,
     R_P,
@@ -88,7 +90,7 @@ from .lanes import (  # noqa: F401  (the layout is re-exported: simulate, codege
     _measure,
     _parameter_tuple,
 )
-from .sample import computation_delay, finite_command, initial_plant_state
+from .sample import delay_line, finite_command, initial_plant_state
 
 
 class EngineKernel:
@@ -186,17 +188,28 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
             sse, peak = W[R_SSE * L + l], W[R_PEAK * L + l]
             W[R_SSE * L + l] = sse + e * e if alive else sse
             W[R_PEAK * L + l] = max(peak, abs(e)) if alive else peak
-            # --- a non-finite command diverges the run
-            ucmd, bad = finite_command(W[R_UCMD * L + l])
+            # --- extra loop gain (1.0 unless asked for), then a non-finite command diverges the run
+            ucmd, bad = finite_command(W[R_UCMD * L + l] * W[R_LGAIN * L + l])
             W[R_UCMD * L + l] = ucmd
             W[R_DIVK * L + l] = float(k) if (bad and alive) else W[R_DIVK * L + l]
             alive = alive and not bad
             W[R_DIV * L + l] = 0.0 if alive else 1.0
             nsat = W[R_NSAT * L + l]
             W[R_NSAT * L + l] = nsat + 1.0 if (alive and abs(ucmd) >= umax) else nsat
-            # --- saturate, optional one-sample computation delay, chattering energy
-            u, W[R_UPEND * L + l] = computation_delay(
-                clip(ucmd, -umax, umax), W[R_UPEND * L + l], W[R_DELAY * L + l] == 1.0
+            # --- saturate, computation delay of R_DELAY samples, chattering energy of the valve input
+            (
+                u,
+                W[R_UPEND * L + l],
+                W[(R_UPEND + 1) * L + l],
+                W[(R_UPEND + 2) * L + l],
+                W[(R_UPEND + 3) * L + l],
+            ) = delay_line(
+                clip(ucmd, -umax, umax),
+                W[R_UPEND * L + l],
+                W[(R_UPEND + 1) * L + l],
+                W[(R_UPEND + 2) * L + l],
+                W[(R_UPEND + 3) * L + l],
+                W[R_DELAY * L + l],
             )
             du = u - W[R_UPREV * L + l]
             chat = W[R_CHAT * L + l]
@@ -228,6 +241,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
         noise,
         quant,
         delay,
+        loop_gain,
         thresh,
         n_sub,
         want_trace,
@@ -255,6 +269,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                 W[(R_G + j) * L + l] = gains[run_cand[r], j]
             W[R_QUANT * L + l] = quant[i]
             W[R_DELAY * L + l] = float(delay[i])
+            W[R_LGAIN * L + l] = loop_gain[i]
             W[R_DIVK * L + l] = -1.0
             reset_lane(nom, W, l, ref[i, 0, 0])
         if k0 > 0:
@@ -280,7 +295,8 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                         W[R_DIV * L + l] = 1.0
                         W[R_DIVK * L + l] = k
                     reset_lane(nom, W, l, ref[i, 0, 0])
-                    W[R_UPEND * L + l] = 0.0
+                    for j in range(MAX_DELAY_SAMPLES):
+                        W[(R_UPEND + j) * L + l] = 0.0
                     W[R_UPREV * L + l] = 0.0
                 # --- this sample's inputs from the lane's scenario instance
                 for j in range(4):
@@ -341,6 +357,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
         noise,
         quant,
         delay,
+        loop_gain,
         thresh,
         n_sub,
         want_trace,
@@ -368,6 +385,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                 noise,
                 quant,
                 delay,
+                loop_gain,
                 thresh,
                 n_sub,
                 want_trace,

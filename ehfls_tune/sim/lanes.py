@@ -12,6 +12,7 @@ import math
 from ..model.ops import stable_njit as _compiled
 from ..model.parameters import DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
 from ..model.plant import disturbance_accel, rk4_substep
+from ..model.scenarios import MAX_DELAY_SAMPLES
 
 LANES = 16
 N_GAINS_MAX = 12
@@ -34,11 +35,12 @@ R_CS = R_P + N_PARAMS  # N_CSTATE rows
 R_G = R_CS + N_CSTATE  # N_GAINS_MAX rows
 R_FR = R_G + N_GAINS_MAX  # 4 rows: F_r and its first three derivatives
 R_NOISE = R_FR + 4  # 5 rows, channels as in Instances.noise
-# Per-lane scalars: sensor set-up, pending/previous valve input, law output, metrics.
+# Per-lane scalars: sensor set-up, loop timing and extra loop gain, previous valve input,
+# law output, metrics; then the pending commands of the computation delay.
 (
     R_QUANT,
     R_DELAY,
-    R_UPEND,
+    R_LGAIN,
     R_UPREV,
     R_QL,
     R_PM,
@@ -51,7 +53,8 @@ R_NOISE = R_FR + 4  # 5 rows, channels as in Instances.noise
     R_DIV,
     R_DIVK,
 ) = range(R_NOISE + 5, R_NOISE + 19)
-N_WORK = R_NOISE + 19
+R_UPEND = R_NOISE + 19  # MAX_DELAY_SAMPLES rows: commands computed 1, 2, … samples ago
+N_WORK = R_UPEND + MAX_DELAY_SAMPLES
 
 
 @_compiled("ehfls_tune.sim.lanes._integrate_lanes")

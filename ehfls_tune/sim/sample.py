@@ -1,8 +1,8 @@
 """The closed-loop sample and the initial state, written once for every backend.
 
 One 1 kHz sample (docs/model.md §2): measure → controller law → valve inversion (flow
-controllers) → non-finite command → 0 → clip to ±u_max → hold (optional one-sample
-computation delay) → ``n_sub`` RK4 substeps of plant + disturbance actuator with u and x_c
+controllers) → non-finite command → 0 → clip to ±u_max → hold (a computation
+delay of k = 0…4 samples) → ``n_sub`` RK4 substeps of plant + disturbance actuator with u and x_c
 held.  The scalar pieces below are registered model functions, so the engine compiles them
 into its lane loops, :mod:`ehfls_tune.model.symbolic` re-binds them to CasADi (certificate
 Jacobian, gradient rollout, C code) and :mod:`ehfls_tune.model.complex_step` to complex
@@ -35,10 +35,12 @@ def finite_command(ucmd):
 
 
 @model_function
-def computation_delay(u, pending, delayed):
-    """(u applied now, pending command for the next sample): with ``delayed`` the previous
-    sample's command is applied (one-sample computation delay of ``rig`` sensors)."""
-    return (pending if delayed else u), (u if delayed else pending)
+def delay_line(u, p0, p1, p2, p3, k):
+    """(valve input applied now [V], new pending commands p0…p3) of a ``k``-sample computation
+    delay, k = 0…4 (MAX_DELAY_SAMPLES): p_j holds the command computed j + 1 samples ago, so
+    the command computed at t_{n−k} is applied at t_n; the line shifts every sample."""
+    applied = u if k == 0 else p0 if k == 1 else p1 if k == 2 else p2 if k == 3 else p3
+    return applied, u, p0, p1, p2
 
 
 @model_function

@@ -7,14 +7,15 @@ sampled plant) in one compiled computation; diverged runs are flagged, never rai
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
 
 from ..control import CONTROLLERS, ControllerSpec, GainError, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
-from ..model.scenarios import Instances, Scenario, ScenarioError, build_instances
+from ..model.scenarios import Instances, Scenario, ScenarioError, build_instances, check_delay_samples
 from . import engine
 
 METRIC_NAMES = ("rmse_N", "peak_error_N", "chattering_energy_V2", "saturation_fraction")
@@ -287,6 +288,30 @@ def _check_setup(nominal, n_sub, chunk_samples, scenarios) -> None:
         raise ScenarioError(f"scenarios: {what}; expected a Scenario, a non-empty list of them, or Instances")
 
 
+def with_timing(
+    inst: Instances, delay_samples: int | None = None, extra_gain: float | None = None
+) -> Instances:
+    """``inst`` with every instance's computation delay set to ``delay_samples`` (0..4) and its
+    extra loop gain to ``extra_gain`` (finite, > 0); None keeps what ``inst`` holds.  Bad values
+    → one-line :class:`ScenarioError`."""
+    if delay_samples is None and extra_gain is None:
+        return inst
+    n = len(inst.labels)
+    delay, gain = inst.delay, inst.loop_gain
+    if delay_samples is not None:
+        delay = np.full(n, check_delay_samples(delay_samples), dtype=np.int64)
+    if extra_gain is not None:
+        ok = isinstance(extra_gain, (int, float, np.integer, np.floating)) and not isinstance(
+            extra_gain, bool
+        )
+        if not ok or not (math.isfinite(extra_gain) and 1e-6 <= extra_gain <= 1e6):
+            raise ScenarioError(
+                f"extra_gain={extra_gain!r:.60}; allowed: finite factors 1e-6..1e6 (1 = none)"
+            )
+        gain = np.full(n, float(extra_gain))
+    return replace(inst, delay=delay, loop_gain=gain)
+
+
 def simulate(
     controller: str | ControllerSpec,
     gains: Mapping[str, float] | Sequence[Mapping[str, float]] | np.ndarray,
@@ -298,6 +323,8 @@ def simulate(
     traces: bool = False,
     trace_sink: Callable[[int, np.ndarray], None] | None = None,
     chunk_samples: int = 65_536,
+    delay_samples: int | None = None,
+    extra_gain: float | None = None,
 ) -> SimulationResult:
     """Simulate candidates × scenario instances in one batched call.
 
@@ -316,6 +343,11 @@ def simulate(
         ``chunk_samples`` and ``trace_sink(k0, chunk)`` receives each chunk, an array
         (n_cand, n_inst, N_TRACE, k1 − k0) of the samples k0 ≤ k < k1 (memory bounded by
         the chunk); the result then holds no traces.  Metrics are identical either way.
+    delay_samples : loop timing of every instance, 0..4 samples of computation delay
+        (None: each scenario's own, ``Scenario.delay_samples``).
+    extra_gain : extra loop gain at the valve command, a factor > 0 on u_cmd before the
+        clip (None: each instance's ``Instances.loop_gain``, 1 unless set) — e.g. the gain
+        margin the linear analysis predicts, to see the simulated loop at its limit.
     """
     spec = controller if isinstance(controller, ControllerSpec) else get_controller(controller)
     if options is not None and not isinstance(options, Mapping):
@@ -337,6 +369,7 @@ def simulate(
     if isinstance(scenarios, Scenario):
         scenarios = [scenarios]
     inst = scenarios if isinstance(scenarios, Instances) else build_instances(list(scenarios), nominal)
+    inst = with_timing(inst, delay_samples, extra_gain)
     n_c, n_i, n_t = gmat.shape[0], len(inst.labels), inst.n_samples
     run_cand = np.repeat(np.arange(n_c), n_i).astype(np.int64)
     run_inst = np.tile(np.arange(n_i), n_c).astype(np.int64)
@@ -360,6 +393,7 @@ def simulate(
             inst.noise,
             inst.quant_step,
             inst.delay,
+            inst.loop_gain,
             thresh,
             int(n_sub),
             want,

@@ -10,8 +10,9 @@ finite, which is all IPOPT needs).  One sample (law + ZOH + n_sub RK4 substeps) 
 CasADi function; ``Function.mapaccum`` chains it over the samples, so the graph stays
 compact for thousands of samples, and every scenario instance is one call of it.
 
-Sensors: noise and the computation delay of ``rig`` scenarios are reproduced; the 16-bit
-quantisation is not (it has zero derivative almost everywhere) — the exact re-scoring
+Sensors and timing: noise and each instance's computation delay (``Instances.delay``, 0…4
+samples; the engine's own :func:`~ehfls_tune.sim.sample.delay_line`, one step function per
+delay in the study) are reproduced; the 16-bit quantisation is not (it has zero derivative almost everywhere) — the exact re-scoring
 includes it.
 """
 
@@ -27,7 +28,8 @@ from ..control.command import valve_command
 from ..model.parameters import OMEGA_D, TH1, TH3, TS, UMAX
 from ..model.plant import disturbance_accel
 from ..model.symbolic import symbolic
-from ..sim.sample import initial_plant_state, plant_substeps
+from ..model.scenarios import MAX_DELAY_SAMPLES
+from ..sim.sample import delay_line, initial_plant_state, plant_substeps
 from .problem import TuningProblem
 
 #: default smoothing widths of the plant, per calling function (units of the primitive's
@@ -37,7 +39,8 @@ DEFAULT_WIDTHS = {
     "flow_to_voltage": 1e-8,
 }  # commanded flow [m³/s]
 
-N_STATE = 10  # x1, x2, x3, xd, vd, memory0..2, u_prev, u_pending
+#: x1, x2, x3, xd, vd, memory0..2, u_prev, the MAX_DELAY_SAMPLES pending commands
+N_STATE = 9 + MAX_DELAY_SAMPLES
 
 
 @dataclass
@@ -81,20 +84,24 @@ class SmoothedRollout:
         self.nominal = problem.nominal.vector()
         self.inst = problem.instances
         self.n_samples = self.inst.n_samples
-        self._step = self._build_step(problem.spec.n_sub)
-        self._roll = self._step.mapaccum("rollout", self.n_samples)
+        #: one rollout per computation delay [samples] of the study's instances
+        self._rolls = {
+            k: self._build_step(problem.spec.n_sub, k).mapaccum("rollout", self.n_samples)
+            for k in sorted({int(d) for d in self.inst.delay})
+        }
 
     # ---------------------------------------------------------------- one sample
-    def _build_step(self, n_sub: int) -> ca.Function:
+    def _build_step(self, n_sub: int, delay: int) -> ca.Function:
+        """One sample with ``delay`` samples of computation delay as a CasADi function."""
         w = self.widths
         acc = symbolic(disturbance_accel, w)
         x = ca.SX.sym("x", N_STATE)
         inp = ca.SX.sym("inp", 10)  # fr, dfr, ddfr, dddfr, xc, noise F, P, v, vd, ad
         g = ca.SX.sym("g", self.n_gains)
         p = ca.SX.sym("p", len(self.nominal))
-        delay = ca.SX.sym("delay")
         nm = self.nominal
-        x1, x2, x3, xd, vd, c0, c1, c2, uprev, upend = [x[i] for i in range(N_STATE)]
+        x1, x2, x3, xd, vd, c0, c1, c2, uprev = [x[i] for i in range(9)]
+        pending = [x[i] for i in range(9, N_STATE)]
         fr, dfr, ddfr, dddfr, xc = [inp[i] for i in range(5)]
         ad_m = acc(xd, vd, xc, p[OMEGA_D]) + inp[9]
         f_m, p_m, v_m, vd_m = x1 + inp[5], x3 + inp[6], x2 + inp[7], vd + inp[8]
@@ -114,13 +121,12 @@ class SmoothedRollout:
         )
         umax = nm[UMAX]
         u_now = ca.fmin(ca.fmax(ucmd, -umax), umax)
-        u = delay * upend + (1 - delay) * u_now
-        upend_next = delay * u_now
+        u, *pending_next = delay_line.py_func(u_now, *pending, delay)
         e = fr - x1
         s = symbolic(plant_substeps, w)(x1, x2, x3, xd, vd, u, xc, n_sub, nm[TS] / n_sub, p)
-        x_next = ca.vertcat(*s, *mem, u, upend_next)
+        x_next = ca.vertcat(*s, *mem, u, *pending_next)
         y = ca.vertcat(e * e, (u - uprev) ** 2)
-        return ca.Function("sample", [x, inp, g, p, delay], [x_next, y])
+        return ca.Function("sample", [x, inp, g, p], [x_next, y])
 
     # ---------------------------------------------------------------- rollouts
     def initial_state(self, j: int) -> np.ndarray:
@@ -138,8 +144,8 @@ class SmoothedRollout:
 
     def trajectory(self, j: int, g):
         """States after each sample (N_STATE × N) and per-sample costs (2 × N) of instance j."""
-        return self._roll(
-            self.initial_state(j), self.inputs(j), g, self.inst.true_params[j], float(self.inst.delay[j])
+        return self._rolls[int(self.inst.delay[j])](
+            self.initial_state(j), self.inputs(j), g, self.inst.true_params[j]
         )
 
     def metrics(self, g: ca.MX | ca.SX | np.ndarray):

@@ -1,5 +1,5 @@
-"""The scenarios of a study file: reference, disturbance, sensors, signal files and the
-sampled plant uncertainty (see ``docs/study-files.md``)."""
+"""The scenarios of a study file: reference, disturbance, sensors, loop timing, signal files
+and the sampled plant uncertainty (see ``docs/study-files.md``)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,15 @@ from typing import Literal
 
 from pydantic import Field, field_validator
 
-from ..model.scenarios import DEFAULT_UNCERTAINTY, DISTURBANCES, REFERENCES, SENSORS, Scenario, Uncertainty
+from ..model.scenarios import (
+    DEFAULT_UNCERTAINTY,
+    DISTURBANCES,
+    MAX_DELAY_SAMPLES,
+    REFERENCES,
+    SENSORS,
+    Scenario,
+    Uncertainty,
+)
 from .spec_checks import StrictModel as _Strict
 
 #: parameters a range may name: the four uncertain ones and the valve's rated flow
@@ -41,6 +49,12 @@ class ScenarioSpec(_Strict):
     reference: Literal[REFERENCES] = "sine"  # type: ignore[valid-type]
     disturbance: Literal[DISTURBANCES] = "none"  # type: ignore[valid-type]
     sensors: Literal[SENSORS] = "ideal"  # type: ignore[valid-type]
+    delay_samples: int | None = Field(
+        None,
+        ge=0,
+        le=MAX_DELAY_SAMPLES,
+        description="samples of computation delay (default: 1 for sensors rig, 0 for ideal)",
+    )
     seed: int = Field(0, ge=0, le=2**31 - 1)
     reference_file: str | None = None
     disturbance_file: str | None = None
@@ -79,6 +93,7 @@ class ScenarioSpec(_Strict):
             reference=self.reference,
             disturbance=self.disturbance,
             sensors=self.sensors,
+            delay_samples=self.delay_samples,
             duration_s=duration_s,
             seed=self.seed,
             reference_file=resolve(self.reference_file),
