@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..model.ops import clip
 from ..model.parameters import TH1, TH3, PlantParameters
 from ..model.scenarios import MAX_DELAY_SAMPLES, Instances
 from ..safe_io import atomic_write_text
 from ..sim import engine
-from ..model.ops import clip
 from ..sim.sample import delay_line, initial_plant_state, plant_substeps
 from . import interface as itf
 from .generate import GeneratedCode, generate_code

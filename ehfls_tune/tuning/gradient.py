@@ -27,8 +27,8 @@ import numpy as np
 from ..control.command import valve_command
 from ..model.parameters import OMEGA_D, TH1, TH3, TS, UMAX
 from ..model.plant import disturbance_accel
-from ..model.symbolic import symbolic
 from ..model.scenarios import MAX_DELAY_SAMPLES
+from ..model.symbolic import symbolic
 from ..sim.sample import delay_line, initial_plant_state, plant_substeps
 from .problem import TuningProblem
 
