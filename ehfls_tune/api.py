@@ -26,7 +26,7 @@ import pandas as pd
 from .model.paper_tables import PAPER_TABLES
 from .rig import export as _export
 from .safe_io import MAX_TABLE_BYTES, InputError, load_yaml_file, read_csv_file, read_text_file
-from .sim.simulate import SimulationResult
+from .sim.simulate import SimulationResult, simulate
 from .tuning.problem import Evaluation, TuningProblem
 from .tuning.results import pareto_mask
 from .tuning.spec import StudySpec
@@ -172,10 +172,38 @@ class StudyResults:
         """Re-evaluate a trial on the study's scenarios (objectives F, constraints G, result)."""
         return self.problem().evaluate_gains([self.gains(trial_number)], traces=traces)
 
-    def replay(self, trial_number: int | None = None) -> SimulationResult:
+    def replay(
+        self,
+        trial_number: int | None = None,
+        *,
+        delay_samples: int | None = None,
+        extra_gain: float | None = None,
+    ) -> SimulationResult:
         """Re-simulate a trial (None = the best) on every scenario instance of the study,
-        with time traces: ``replay(n).trace_frame(0, j)`` is instance ``j``."""
-        return self.evaluate(trial_number, traces=True).result
+        with time traces: ``replay(n).trace_frame(0, j)`` is instance ``j``.
+        ``delay_samples`` (0..4) replaces every scenario's computation delay and
+        ``extra_gain`` (a factor, 1 = none) multiplies the valve command before the clip —
+        what one more sample of delay, or a gain margin, does to the tuned loop."""
+        if delay_samples is None and extra_gain is None:
+            return self.evaluate(trial_number, traces=True).result
+        p = self.problem()
+        return simulate(
+            p.controller,
+            [self.gains(trial_number)],
+            p.instances,
+            options=p.options,
+            nominal=p.nominal,
+            n_sub=p.spec.n_sub,
+            traces=True,
+            delay_samples=delay_samples,
+            extra_gain=extra_gain,
+        )
+
+    @property
+    def delay_samples(self) -> int:
+        """The timing the study tunes for: the largest computation delay [samples] of its
+        scenarios (what its gain files record)."""
+        return _export.study_delay_samples(self.problem())
 
     def paper(self, traces: bool = False) -> Evaluation | None:
         """The controller's paper preset on the same scenarios (None if it has none)."""

@@ -15,7 +15,7 @@ from typing import Literal
 from pydantic import ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from ..control import CONTROLLERS, get_controller
-from ..model.scenarios import Scenario
+from ..model.scenarios import Scenario, default_delay_samples
 from .labels import METRICS as METRIC_TABLE
 from .scenario_spec import UNCERTAIN_PARAMETERS, ScenarioSpec, UncertaintySpec  # noqa: F401  (their former home)
 from .spec_checks import StrictModel as _Strict
@@ -245,6 +245,8 @@ class StudySpec(_Strict):
         for sc in d["scenarios"]:
             if sc.get("uncertainty") and not sc["uncertainty"].get("from_plant"):
                 sc["uncertainty"].pop("from_plant", None)
+            if sc.get("delay_samples") in (None, default_delay_samples(sc["sensors"])):
+                sc.pop("delay_samples", None)  # the sensors' default timing: the hash of before timing
         d["optimizer"] = {k: v for k, v in d["optimizer"].items() if k in ("sampler", "penalty")}
         digests = file_digests(self, Path(base) if base is not None else self._base_dir or Path("."))
         if digests:
@@ -358,6 +360,7 @@ def load_study(path: str | Path) -> tuple[StudySpec, Path]:
 
 
 _BOUND_ERRORS = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
+_INT_ERRORS = ("int_from_float", "int_parsing", "int_type")
 
 
 def _allowed_range(model: type, loc: tuple) -> str | None:
@@ -447,6 +450,8 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             msg = f"got {err.get('input')!r}; allowed: {err['ctx']['expected']}"
         elif err["type"] in _BOUND_ERRORS and (allowed := _allowed_range(model, err["loc"])):
             msg = f"got {err.get('input')!r}; allowed: {allowed}"
+        elif err["type"] in _INT_ERRORS and (allowed := _allowed_range(model, err["loc"])):
+            msg = f"got {err.get('input')!r:.60}; allowed: integers {allowed}"
         return_msg = (
             f"{p}: {loc}: {msg}" if loc != "(top level)" or err["type"] != "value_error" else f"{p}: {msg}"
         )
