@@ -27,6 +27,8 @@ def write_matlab(doc: dict, path: str | Path) -> Path:
         f"ehfls.sample_rate_hz = {doc['sample_rate_hz']!r};",
         f"ehfls.checksum = '{doc['checksum']}';",
     ]
+    if doc.get("timing"):  # the loop timing the gains are certified for (schema 3)
+        lines.append(f"ehfls.delay_samples = {doc['timing']['delay_samples']};  % [samples of computation delay]")
     for k, v in doc["options"].items():
         lines.append(f"ehfls.options.{k} = '{v}';")
     for group in ("gains", "nominal_model", "valve"):
@@ -57,6 +59,11 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
         f"#define EHFLS_SAMPLE_RATE_HZ {doc['sample_rate_hz']!r}",
         f'#define EHFLS_CHECKSUM "{doc["checksum"]}"',
     ]
+    if doc.get("timing"):  # the loop timing the gains are certified for (schema 3)
+        out.append(
+            f"#define EHFLS_DELAY_SAMPLES {doc['timing']['delay_samples']}"
+            "  /* samples from measurement to valve write the gains are certified for */"
+        )
     for k, v in doc["options"].items():
         out.append(f'#define EHFLS_OPTION_{k.upper()} "{v}"')
     law = doc["provenance"].get("law_hash")
