@@ -237,6 +237,14 @@ def test_gradient_rollout_runs_the_engines_timing():
         np.testing.assert_array_equal(X[8, :k], 0.0)
         for jj in {0, 1, 2} - {j}:
             assert np.abs(X[0, :-1] - exact.traces[0, jj, engine.T_FORCE, 1:]).max() > 1e3
+    # the extra loop gain too (k = 2 instance, command × 1.5)
+    pr.instances = with_timing(pr.instances, extra_gain=1.5)
+    lifted = simulate("pi", g, pr.instances, traces=True, n_sub=pr.spec.n_sub).traces[0, 1]
+    roll = SmoothedRollout(pr, {k: 1e-9 * w for k, w in SmoothedRollout(pr).widths.items()})
+    X = np.array(roll.trajectory(1, gvec)[0])
+    scale = np.abs(lifted[engine.T_FORCE]).max()
+    np.testing.assert_allclose(X[0, :-1], lifted[engine.T_FORCE, 1:], rtol=0, atol=1e-5 * scale)
+    assert np.abs(X[0, :-1] - forces[1][0, :-1]).max() > 1e2
 
 
 # ------------------------------------------------------------------ gain files and simulate

@@ -28,7 +28,9 @@ def write_matlab(doc: dict, path: str | Path) -> Path:
         f"ehfls.checksum = '{doc['checksum']}';",
     ]
     if doc.get("timing"):  # the loop timing the gains are certified for (schema 3)
-        lines.append(f"ehfls.delay_samples = {doc['timing']['delay_samples']};  % [samples of computation delay]")
+        lines.append(
+            f"ehfls.delay_samples = {doc['timing']['delay_samples']};  % [samples of computation delay]"
+        )
     for k, v in doc["options"].items():
         lines.append(f"ehfls.options.{k} = '{v}';")
     for group in ("gains", "nominal_model", "valve"):

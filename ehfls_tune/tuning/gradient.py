@@ -99,6 +99,7 @@ class SmoothedRollout:
         inp = ca.SX.sym("inp", 10)  # fr, dfr, ddfr, dddfr, xc, noise F, P, v, vd, ad
         g = ca.SX.sym("g", self.n_gains)
         p = ca.SX.sym("p", len(self.nominal))
+        gain = ca.SX.sym("loop_gain")  # the instance's extra loop gain (1: x·1 = x exactly)
         nm = self.nominal
         x1, x2, x3, xd, vd, c0, c1, c2, uprev = [x[i] for i in range(9)]
         pending = [x[i] for i in range(9, N_STATE)]
@@ -120,13 +121,13 @@ class SmoothedRollout:
             nm,
         )
         umax = nm[UMAX]
-        u_now = ca.fmin(ca.fmax(ucmd, -umax), umax)
+        u_now = ca.fmin(ca.fmax(ucmd * gain, -umax), umax)
         u, *pending_next = delay_line.py_func(u_now, *pending, delay)
         e = fr - x1
         s = symbolic(plant_substeps, w)(x1, x2, x3, xd, vd, u, xc, n_sub, nm[TS] / n_sub, p)
         x_next = ca.vertcat(*s, *mem, u, *pending_next)
         y = ca.vertcat(e * e, (u - uprev) ** 2)
-        return ca.Function("sample", [x, inp, g, p], [x_next, y])
+        return ca.Function("sample", [x, inp, g, p, gain], [x_next, y])
 
     # ---------------------------------------------------------------- rollouts
     def initial_state(self, j: int) -> np.ndarray:
@@ -145,7 +146,7 @@ class SmoothedRollout:
     def trajectory(self, j: int, g):
         """States after each sample (N_STATE × N) and per-sample costs (2 × N) of instance j."""
         return self._rolls[int(self.inst.delay[j])](
-            self.initial_state(j), self.inputs(j), g, self.inst.true_params[j]
+            self.initial_state(j), self.inputs(j), g, self.inst.true_params[j], float(self.inst.loop_gain[j])
         )
 
     def metrics(self, g: ca.MX | ca.SX | np.ndarray):
