@@ -52,7 +52,7 @@ from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse
     "extra_gain_db",
     default=None,
     metavar="X",
-    help="extra loop gain 10^(X/20) at the valve command (e.g. a gain margin to verify)",
+    help="extra loop gain 10^(X/20) at the valve command, -60..60 dB (e.g. a gain margin to verify)",
 )
 @click.option("--duration", default="2", help="simulated time [s]")
 @click.option("--n-sub", "n_sub", default="10", help="RK4 substeps per 1 ms sample")
