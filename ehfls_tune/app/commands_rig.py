@@ -1,5 +1,5 @@
-"""``ehfls-tune export``, ``check``, ``codegen``: what goes to the rig — gain files, their
-certificates, the controller law as C."""
+"""``ehfls-tune export``, ``check``, ``frequency``, ``codegen``: what goes to the rig — gain
+files, their certificates and frequency response, the controller law as C."""
 
 from __future__ import annotations
 
@@ -211,5 +211,150 @@ def codegen(controller, option_items, out_dir, force):
     )
 
 
+@click.command()
+@click.argument("gain_file", metavar="GAINS.yaml")
+@click.option(
+    "--plant",
+    "plant_file",
+    default=None,
+    metavar="PLANT.yaml",
+    help="true plant from a plant file (default: the gain file's nominal model)",
+)
+@click.option(
+    "--delay-samples",
+    "delay",
+    default=None,
+    metavar="K",
+    help="computation delay [samples] (default: the gain file's timing, else 0)",
+)
+@click.option("--operating-force", "force_n", default="5000", metavar="N", help="operating force F0 [N]")
+@click.option("--verify", "do_verify", is_flag=True, help="confirm the curve by simulated sine dwells")
+@click.option("--amplitude", default="20", metavar="N", help="sine-dwell amplitude [N] (--verify)")
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object")
+@click.option("--plot", default=None, metavar="FILE.png", help="draw the Bode plot (.png, .pdf, .svg)")
+@click.option("--force", is_flag=True, help="replace an earlier --plot of ehfls_tune")
+def frequency(gain_file, plant_file, delay, force_n, do_verify, amplitude, as_json, plot, force):
+    """Frequency response of a gain file's loop: F/F_r, surplus force, bandwidth, double-ten, margins.
+
+    The 1 kHz loop linearised at the operating force (docs/model.md §6).  Exit status: 0 the
+    linearised loop is stable (and --verify agrees), 1 it is unstable, saturated at the
+    operating point, or a linear sine dwell disagrees with the curve by > 1 dB / 5°, 2 bad input.
+    """
+    from ..calibration.plantfile import PlantFileError, load_plant_file
+    from ..rig.gainfile import GainFileError, load_gain_file
+    from ..safe_io import OutputError, guard_figure
+    from ..stability.frequency import MAX_DELAY_SAMPLES, frequency_response, gain_file_delay, verify
+    from .cli_support import _number
+
+    inputs = [("the gain file", gain_file), ("the --plant file", plant_file)]
+    try:
+        if plot:
+            guard_figure(plot, force=force, inputs=inputs)
+    except OutputError as exc:
+        raise UserError(str(exc)) from None
+    try:
+        loaded = load_gain_file(gain_file)
+        plant = load_plant_file(plant_file).plant if plant_file is not None else None
+    except (GainFileError, PlantFileError) as exc:
+        raise UserError(str(exc)) from None
+    k = (
+        gain_file_delay(loaded.doc)
+        if delay is None
+        else int(_number("--delay-samples", delay, 0, MAX_DELAY_SAMPLES, integer=True))
+    )
+    f0 = _number("--operating-force", force_n, -1e6, 1e6)
+    amp = _number("--amplitude", amplitude, 1e-3, 1e5)
+    try:
+        fr = frequency_response(
+            loaded.controller,
+            loaded.gains,
+            loaded.options,
+            loaded.nominal,
+            plant=plant,
+            delay_samples=k,
+            force_N=f0,
+        )
+    except GainError as exc:
+        raise UserError(f"{gain_file}: {exc}") from None
+    rep = {
+        "gain_file": str(gain_file),
+        "controller": loaded.controller,
+        **({"plant": str(plant_file)} if plant_file else {}),
+        **fr.to_dict(),
+    }
+    ok = rep["stable"]
+    if do_verify:
+        rep["verify"] = verify(
+            fr, loaded.controller, loaded.gains, loaded.options, loaded.nominal, plant=plant, amplitude_N=amp
+        )
+        ok = ok and rep["verify"]["passed"]
+    if plot:
+        from ..report.figures import plot_bode
+
+        plot_bode(rep, plot, title=f"{gain_file} ({loaded.controller}), {rep['timing']['description']}")
+    if as_json:
+        click.echo(json.dumps(rep, allow_nan=False))
+        sys.exit(0 if ok else 1)
+    _print_frequency(rep)
+    sys.exit(0 if ok else 1)
+
+
+def _print_frequency(rep: dict) -> None:
+    """The human summary of ``frequency``."""
+
+    def num(key, fmt, unit="", none="none on the grid"):
+        v = rep.get(key)
+        return none if v is None else f"{v:{fmt}}{unit}"
+
+    nyq = rep["frequencies_Hz"][-1]
+    plant = f", plant {rep['plant']}" if rep.get("plant") else ", the gain file's nominal plant"
+    click.echo(
+        f"{rep['gain_file']}: {rep['controller']} at F0 = {rep['operating_force_N']:g} N{plant}; "
+        f"{rep['timing']['description']} at {1 / rep['timing']['sample_period_s']:g} Hz"
+    )
+    rho = num("spectral_radius", ".4g")
+    if not rep["stable"]:
+        why = "valve saturated at the operating point" if rep["saturated"] else f"spectral radius {rho}"
+        click.echo(f"  closed loop          UNSTABLE ({why}): no bandwidth, no margins")
+    else:
+        click.echo(f"  closed loop          stable (spectral radius {rho})")
+        bw = rep["bandwidth_Hz"]
+        click.echo(
+            "  bandwidth (−3 dB)    "
+            + (f"≥ {nyq:g} Hz (Nyquist; never below −3 dB)" if bw >= nyq else f"{bw:.4g} Hz")
+        )
+        click.echo(
+            f"  double-ten           {num('double_ten_Hz', '.4g', ' Hz')} (|amplitude error| ≤ 10 %, lag ≤ 10°)"
+        )
+        click.echo(
+            f"  gain margin          {num('gain_margin_dB', '.3g', ' dB')} (loop broken at the valve command)"
+        )
+        pm = num("phase_margin_deg", ".3g", "°")
+        click.echo(
+            f"  phase margin         {pm}"
+            + (f" at {rep['crossover_Hz']:.4g} Hz" if rep.get("crossover_Hz") else "")
+        )
+        click.echo(f"  delay margin         {num('delay_margin_samples', '.3g', ' samples')} of extra delay")
+        for fq in (1.0, 10.0, 100.0):
+            i = min(range(len(rep["frequencies_Hz"])), key=lambda j: abs(rep["frequencies_Hz"][j] - fq))
+            s = rep["surplus_magnitude_dB_N_per_mm"][i]
+            if s is not None:
+                click.echo(f"  surplus force {fq:>5g} Hz {10 ** (s / 20):.4g} N/mm ({s:.1f} dB)")
+    v = rep.get("verify")
+    if v:
+        click.echo("  sine dwells (amplitude ratio / phase: dwell vs linear; tolerance 1 dB / 5°):")
+        for d in v["dwells"]:
+            state = "ok" if d["ok"] else "FAIL" if d["ok"] is False else "not linear (not checked)"
+            if d["magnitude_dB"] is None:
+                state, pair = "diverged", ""
+            else:
+                pair = (
+                    f"{d['magnitude_dB']:+.2f} dB / {d['phase_deg']:+.1f}°  vs  "
+                    f"{d['linear_magnitude_dB']:+.2f} dB / {d['linear_phase_deg']:+.1f}°"
+                )
+            click.echo(f"    {d['frequency_Hz']:7.3g} Hz  {pair}  {state}")
+        click.echo("  verify: " + ("passed" if v["passed"] else "FAILED"))
+
+
 #: the commands of this module, registered on ``ehfls-tune`` by cli.py
-COMMANDS = (export, check, codegen)
+COMMANDS = (export, check, frequency, codegen)

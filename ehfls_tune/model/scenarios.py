@@ -159,6 +159,14 @@ def reference_signal(scenario: Scenario, t: np.ndarray) -> np.ndarray:
     return out
 
 
+def sine_reference(t: np.ndarray, offset_N: float, amplitude_N: float, frequency_Hz: float) -> np.ndarray:
+    """F_r = offset + amplitude·sin(2πft) and its exact derivatives at t: (4, len(t)) (a sine
+    dwell of ``ehfls-tune frequency --verify``)."""
+    out = amplitude_N * _sum_of_sines(t, [frequency_Hz], [1.0], [0.0])
+    out[0] += offset_N
+    return out
+
+
 def disturbance_command(scenario: Scenario, t: np.ndarray) -> np.ndarray:
     """Disturbance-cylinder position command x_c at t [m] (held between samples)."""
     if scenario.disturbance == "none":

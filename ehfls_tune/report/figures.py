@@ -103,3 +103,51 @@ def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
         if pyplot is not None:
             pyplot.close(fig)
     return Path(path)
+
+
+def plot_bode(report: dict, path: str | Path, title: str = "") -> Path:
+    """Bode plot of ``frequency`` (:meth:`~ehfls_tune.stability.frequency.FrequencyResponse.to_dict`):
+    |F/F_r| [dB] with the −3 dB and ±10 % lines, phase [deg] with the −10° line, and the
+    surplus-force magnitude [dB re 1 N/mm]; sine dwells (``report["verify"]``) as markers."""
+    f = np.asarray(report["frequencies_Hz"], float)
+
+    def arr(key):
+        return np.asarray([np.nan if v is None else v for v in report[key]], float)
+
+    fig = new_figure((8, 8))
+    ax = fig.subplots(3, 1, sharex=True)
+    ax[0].semilogx(f, arr("magnitude_dB"), lw=1.2, label="linearised loop")
+    ax[0].axhline(-3, c="0.4", ls=":", lw=0.8, label="−3 dB")
+    for lvl in (20 * np.log10(0.9), 20 * np.log10(1.1)):
+        ax[0].axhline(lvl, c="0.6", ls="--", lw=0.7)
+    ax[1].semilogx(f, arr("phase_deg"), lw=1.2)
+    ax[1].axhline(-10, c="0.6", ls="--", lw=0.7, label="−10°")
+    ax[2].semilogx(f, arr("surplus_magnitude_dB_N_per_mm"), lw=1.2, c="C2")
+    dwells = (report.get("verify") or {}).get("dwells") or []
+    if dwells:
+        fd = [d["frequency_Hz"] for d in dwells]
+        ok = ["C0" if d["linear"] else "0.6" for d in dwells]
+        mag = [np.nan if d["magnitude_dB"] is None else d["magnitude_dB"] for d in dwells]
+        ph = [np.nan if d["phase_deg"] is None else d["phase_deg"] for d in dwells]
+        ax[0].scatter(fd, mag, c=ok, marker="o", zorder=3, label="sine dwells (grey: not linear)")
+        # the dwell phase is wrapped: put it on the branch of the unwrapped curve
+        cur = np.interp(np.log(fd), np.log(f), arr("phase_deg"))
+        ph = np.asarray(ph) + 360.0 * np.round((cur - np.asarray(ph)) / 360.0)
+        ax[1].scatter(fd, ph, c=ok, marker="o", zorder=3)
+    for key, label in (("bandwidth_Hz", "bandwidth"), ("double_ten_Hz", "double-ten")):
+        v = report.get(key)
+        if v:
+            for a in ax[:2]:
+                a.axvline(v, c="C3" if key == "bandwidth_Hz" else "C1", lw=0.8, alpha=0.7)
+            ax[0].text(v, ax[0].get_ylim()[0], f" {label} {v:.3g} Hz", fontsize=7, va="bottom", rotation=90)
+    ax[0].set_ylabel("|F/F_r| [dB]")
+    ax[1].set_ylabel("phase F/F_r [deg]")
+    ax[2].set_ylabel("surplus |(F_r − F)/x_d|\n[dB re 1 N/mm]")
+    ax[2].set_xlabel("frequency [Hz]")
+    ax[0].legend(fontsize=7, loc="lower left")
+    for a in ax:
+        a.grid(True, which="both", alpha=0.3)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
