@@ -383,7 +383,8 @@ def _first_crossing(f: np.ndarray, y: np.ndarray) -> float:
 
 def loop_margins(f: np.ndarray, g: np.ndarray, sample_period_s: float = 1e-3) -> dict:
     """Margins of the loop transfer G(e^{jωT}) on the grid f [Hz] (closed loop 1/(1 + G)),
-    crossings interpolated linearly in log f (keys: :meth:`FrequencyResponse.margins`)."""
+    crossings interpolated linearly in log f, Nyquist (where G is real) included when the
+    grid ends there (keys: :meth:`FrequencyResponse.margins`)."""
     mag = np.abs(g)
     logm = np.log10(np.where(mag > 0, mag, 1e-300))
     ph = np.unwrap(np.angle(g))
@@ -399,6 +400,9 @@ def loop_margins(f: np.ndarray, g: np.ndarray, sample_period_s: float = 1e-3) ->
             gm_up = min(gm_up, gm)
         else:
             gm_low = max(gm_low, gm)
+    if abs(2 * f[-1] * sample_period_s - 1) < 1e-9 and g[-1].real < 0:  # G(−1) is real
+        gm = -20.0 * float(logm[-1])
+        gm_up, gm_low = (min(gm_up, gm), gm_low) if gm > 0 else (gm_up, max(gm_low, gm))
     pm, dm, fc = math.inf, math.inf, None
     for i in np.nonzero(np.sign(logm[:-1]) != np.sign(logm[1:]))[0]:
         s = logm[i] / (logm[i] - logm[i + 1])

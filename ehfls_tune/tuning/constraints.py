@@ -9,11 +9,11 @@ study file, in its order; a constraint's :attr:`~Constraint.name` is the study f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from .labels import METRIC_FIELDS
+from .labels import FREQUENCY_METRICS, METRIC_FIELDS
 
 
 @dataclass(frozen=True)
@@ -22,7 +22,8 @@ class Batch:
 
     ``gains``: complete gain sets (n); ``diverged``: (n, n_inst) flags; ``scored``: metric
     field → (n, n_inst) values (diverged runs at their worst-case bound); the controller,
-    its options and the nominal plant the batch ran with.
+    its options and the nominal plant the batch ran with; ``delay_samples`` the study's
+    loop timing (largest computation delay of its scenarios).
     """
 
     gains: list[dict[str, float]]
@@ -31,6 +32,21 @@ class Batch:
     controller: str
     options: dict[str, str]
     nominal: object
+    delay_samples: int = 0
+    _frequency: dict = field(default_factory=dict, repr=False)
+
+    def frequency_metrics(self) -> dict[str, np.ndarray]:
+        """``bandwidth_Hz``, ``double_ten_Hz`` (n,) of the gain sets at the nominal plant
+        (computed once per batch, ≈ 20 ms per gain set)."""
+        if not self._frequency:
+            from ..stability.frequency import frequency_metrics
+
+            self._frequency.update(
+                frequency_metrics(
+                    self.controller, self.gains, self.options, self.nominal, delay_samples=self.delay_samples
+                )
+            )
+        return self._frequency
 
 
 class Constraint:
@@ -87,6 +103,19 @@ class SampledData(Constraint):
         return certificate_constraint(batch.controller, batch.gains, batch.options, batch.nominal)
 
 
+class FrequencyBound(Constraint):
+    """A frequency-response metric of the nominal loop ≥ ``minimum`` [Hz]
+    (``bandwidth_Hz``, ``double_ten_Hz``): g = minimum − value."""
+
+    def __init__(self, metric: str, minimum: float):
+        self.name = metric
+        self.minimum = minimum
+        self.description = f"{metric} >= {minimum:g} Hz (nominal plant)"
+
+    def evaluate(self, batch: Batch) -> np.ndarray:
+        return self.minimum - batch.frequency_metrics()[self.name]
+
+
 class MetricBound(Constraint):
     """A metric's worst case over the scenario instances ≤ ``maximum``."""
 
@@ -106,6 +135,8 @@ def constraint_of(c) -> Constraint:
         return QMargin(c.min)
     if c.type == "sampled_data":
         return SampledData()
+    if c.type in FREQUENCY_METRICS:
+        return FrequencyBound(c.type, c.min)
     return MetricBound(c.type, c.max)
 
 

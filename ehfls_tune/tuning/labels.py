@@ -26,6 +26,14 @@ METRICS: dict[str, Metric] = {
     "chattering_energy": Metric("chattering_energy_V2", "chattering energy", "V²"),
     "saturation_fraction": Metric("saturation_fraction", "saturation fraction", "share of samples"),
 }
+#: metrics of the linearised loop's frequency response at the nominal plant and operating
+#: force (docs/model.md §6, :func:`~ehfls_tune.stability.frequency.frequency_metrics`):
+#: maximised — an objective's column holds the negative (``neg_bandwidth_Hz``) — and
+#: constraints ``{type: bandwidth_Hz, min: X}``
+FREQUENCY_METRICS: dict[str, Metric] = {
+    "bandwidth_Hz": Metric("bandwidth_Hz", "force-tracking bandwidth (−3 dB), nominal plant", "Hz"),
+    "double_ten_Hz": Metric("double_ten_Hz", "double-ten frequency (10 %, 10°), nominal plant", "Hz"),
+}
 #: metric → simulator metric field (:class:`~ehfls_tune.sim.simulate.SimulationResult`)
 METRIC_FIELDS = {m: v.field for m, v in METRICS.items()}
 #: simulator metric field → metric
@@ -36,6 +44,8 @@ _LABEL = re.compile(r"^(?P<metric>" + "|".join(METRICS) + r")_(?P<agg>mean|worst
 
 def unit_of(column: str) -> str:
     """Unit of an objective label or metric field ('' if unknown)."""
+    if column.removeprefix("neg_") in FREQUENCY_METRICS:
+        return FREQUENCY_METRICS[column.removeprefix("neg_")].unit
     m = _LABEL.match(column)
     metric = m.group("metric") if m else FIELDS.get(column.split("@")[0])
     return METRICS[metric].unit if metric else ""
@@ -43,6 +53,9 @@ def unit_of(column: str) -> str:
 
 def objective_title(label: str) -> str:
     """``rmse_mean`` → ``RMSE, mean over scenarios [N]``; unknown labels are returned as is."""
+    if label.removeprefix("neg_") in FREQUENCY_METRICS:
+        _, name, unit = FREQUENCY_METRICS[label.removeprefix("neg_")]
+        return f"−{name} [{unit}] (maximised)"
     m = _LABEL.match(label)
     if not m:
         return label

@@ -20,7 +20,7 @@ from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import build_instances
 from ..sim.simulate import SimulationResult, simulate
 from .constraints import Batch, Constraint, study_constraints
-from .labels import METRIC_FIELDS
+from .labels import FREQUENCY_METRICS, METRIC_FIELDS
 from .search_space import SearchSpace
 from .spec import ObjectiveSpec, StudySpec
 
@@ -94,6 +94,8 @@ class TuningProblem:
         self.instances = build_instances(spec.build_scenarios(base_dir), nominal)
         self.worst = self.worst_case_bounds(self.instances, nominal)
         self.objectives: list[ObjectiveSpec] = list(spec.objectives)
+        #: the study's loop timing: the largest computation delay of its scenarios
+        self.delay_samples = int(self.instances.delay.max())
         self.constraints: list[Constraint] = study_constraints(spec)  # diverged first
 
     @staticmethod
@@ -139,10 +141,23 @@ class TuningProblem:
             traces=traces,
         )
         scored = score_diverged(res, self.worst)
-        F = np.column_stack(
-            [aggregate(scored[METRIC_FIELDS[o.metric]], o.aggregate, o.alpha) for o in self.objectives]
+        batch = Batch(
+            gains,
+            res.diverged,
+            scored,
+            self.controller.name,
+            self.options,
+            self.nominal,
+            self.delay_samples,
         )
-        batch = Batch(gains, res.diverged, scored, self.controller.name, self.options, self.nominal)
+        F = np.column_stack(
+            [
+                -batch.frequency_metrics()[o.metric]  # maximised: the negative is minimised
+                if o.metric in FREQUENCY_METRICS
+                else aggregate(scored[METRIC_FIELDS[o.metric]], o.aggregate, o.alpha)
+                for o in self.objectives
+            ]
+        )
         G = np.column_stack([c.evaluate(batch) for c in self.constraints])
         return Evaluation(F=F, G=G, result=res, gains=gains, scored=scored)
 

@@ -16,6 +16,7 @@ from pydantic import ConfigDict, Field, PrivateAttr, ValidationError, field_vali
 
 from ..control import CONTROLLERS, get_controller
 from ..model.scenarios import Scenario
+from .labels import FREQUENCY_METRICS
 from .labels import METRICS as METRIC_TABLE
 from .scenario_spec import UNCERTAIN_PARAMETERS, ScenarioSpec, UncertaintySpec  # noqa: F401  (their former home)
 from .spec_checks import StrictModel as _Strict
@@ -26,6 +27,9 @@ SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "random")
 #: what a study file that names no sampler gets: single objective, several objectives
 DEFAULT_SAMPLERS = ("ipop-cmaes", "nsga2")
 CONSTRAINTS = ("q_margin", "sampled_data", "saturation_fraction", "peak_error", "rmse", "chattering_energy")
+#: frequency-response metrics (nominal plant; maximised objectives, ``min`` constraints)
+FREQUENCY = tuple(FREQUENCY_METRICS)
+CONSTRAINTS += FREQUENCY
 
 
 class StudyError(ValueError):
@@ -41,14 +45,28 @@ class GainRange(_Strict):
 
 
 class ObjectiveSpec(_Strict):
-    """An objective: a metric aggregated over scenarios and plants (minimised)."""
+    """An objective: a metric aggregated over scenarios and plants (minimised), or a
+    frequency-response metric of the nominal loop (``bandwidth_Hz``, ``double_ten_Hz``:
+    maximised, i.e. its negative minimised; no aggregate)."""
 
-    metric: Literal[METRICS]  # type: ignore[valid-type]
+    metric: Literal[METRICS + FREQUENCY]  # type: ignore[valid-type]
     aggregate: Literal[AGGREGATES] = "mean"  # type: ignore[valid-type]
     alpha: float = Field(0.9, gt=0, lt=1, description="CVaR level: mean of the worst (1-alpha) share")
 
+    @model_validator(mode="after")
+    def _frequency(self):
+        given = {"aggregate", "alpha"} & self.model_fields_set
+        if self.metric in FREQUENCY and given:
+            raise ValueError(
+                f"objective {self.metric} is computed once at the nominal plant; "
+                f"it takes no {' or '.join(sorted(given))}"
+            )
+        return self
+
     @property
     def label(self) -> str:
+        if self.metric in FREQUENCY:
+            return f"neg_{self.metric}"
         return f"{self.metric}_{self.aggregate}" + (f"{self.alpha:g}" if self.aggregate == "cvar" else "")
 
 
@@ -69,6 +87,8 @@ class ConstraintSpec(_Strict):
             object.__setattr__(self, "min", 0.0)
         if self.type in METRICS and self.max is None:
             raise ValueError(f"constraint {self.type} needs 'max'")
+        if self.type in FREQUENCY and self.min is None:
+            raise ValueError(f"constraint {self.type} needs 'min' [Hz]")
         from .spec_checks import check_constraint_bounds
 
         check_constraint_bounds(self)

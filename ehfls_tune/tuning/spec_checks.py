@@ -152,6 +152,12 @@ def check_constraint_bounds(c) -> None:
         raise ValueError("constraint sampled_data takes no 'min' or 'max' (it is the certificate itself)")
     if c.type == "q_margin" and c.max is not None:
         raise ValueError("constraint q_margin takes 'min' only (λ_min(Q) >= min)")
+    from .labels import FREQUENCY_METRICS
+
+    if c.type in FREQUENCY_METRICS:
+        if c.max is not None or not (math.isfinite(c.min) and c.min >= 0):
+            raise ValueError(f"constraint {c.type} takes 'min' only; allowed: finite values >= 0 Hz")
+        return
     if c.type not in ("q_margin", "sampled_data") and c.min is not None:
         raise ValueError(f"constraint {c.type} takes 'max' only (worst case <= max)")
 
