@@ -493,9 +493,14 @@ def frequency_metrics(
     return out
 
 
-#: a dwell counts as linear when the valve never saturates and the force's departure from
-#: the fitted sine (harmonics, chattering) is at most this share of the sine's amplitude
+#: a dwell counts as linear when the valve never saturates, the output's departure from the
+#: fitted sine (harmonics, chattering) is at most LINEAR_DISTORTION of its amplitude and the
+#: dwell at half the amplitude gives the same response within SUPERPOSITION_DB / _DEG
+#: (superposition: catches amplitude-dependent effects such as adaptation driven by products
+#: of states, boundary layers, relays)
 LINEAR_DISTORTION = 0.05
+SUPERPOSITION_DB = 0.2
+SUPERPOSITION_DEG = 1.0
 #: verify tolerances: dwell vs linear curve
 VERIFY_DB = 1.0
 VERIFY_DEG = 5.0
@@ -551,9 +556,13 @@ def sine_dwells(
     ``surplus_mm`` = X: F_r = F0 held, disturbance command x_c = X·sin 2πft [mm], response
     (F_r − F)/x_d [N/mm] (x_d as simulated).
 
-    Per frequency: ``frequency_Hz``, ``magnitude_dB`` and ``phase_deg`` (in (−180, 180]),
-    ``distortion`` (rms fit residual / fitted amplitude of the output), ``saturation_fraction``,
-    ``diverged``, ``linear`` (no saturation, distortion ≤ :data:`LINEAR_DISTORTION`).
+    Every frequency is run at the amplitude and at half of it.  Per frequency:
+    ``frequency_Hz``, ``magnitude_dB`` and ``phase_deg`` (in (−180, 180]) at the full
+    amplitude, ``distortion`` (rms fit residual / fitted output amplitude, the larger of the
+    two), ``superposition_dB``/``_deg`` (half-amplitude response relative to the full one),
+    ``saturation_fraction``, ``diverged``, ``linear`` (no saturation, distortion ≤
+    :data:`LINEAR_DISTORTION`, superposition within :data:`SUPERPOSITION_DB` /
+    :data:`SUPERPOSITION_DEG`).
     """
     from ..model.scenarios import Scenario, build_instances, sample_times, sine_reference
     from ..sim.simulate import simulate
@@ -565,46 +574,63 @@ def sine_dwells(
     if settle_s is None:
         settle_s = settle_time(controller, gains, options, nominal, plant, k, force_N, n_sub)
     duration = settle_s + periods / float(f.min())
-    inst = build_instances([Scenario(duration_s=duration)] * f.size, plant)
+    inst = build_instances([Scenario(duration_s=duration)] * (2 * f.size), plant)
     t = sample_times(duration, ts)
-    for j, fj in enumerate(f):
+    scale = np.repeat([1.0, 0.5], f.size)  # every frequency at the amplitude and at half of it
+    for j, fj in enumerate(np.tile(f, 2)):
         if surplus_mm is None:
-            inst.reference[j] = sine_reference(t, force_N, amplitude_N, fj)
+            inst.reference[j] = sine_reference(t, force_N, scale[j] * amplitude_N, fj)
         else:
             inst.reference[j] = sine_reference(t, force_N, 0.0, fj)
-            inst.disturbance[j] = sine_reference(t, 0.0, surplus_mm * 1e-3, fj)[0]
+            inst.disturbance[j] = sine_reference(t, 0.0, scale[j] * surplus_mm * 1e-3, fj)[0]
     inst.delay[:] = k
     res = simulate(controller, gains, inst, options=options, nominal=nominal, n_sub=n_sub, traces=True)
-    out = []
-    for j, fj in enumerate(f):
+
+    def fitted(j: int, fj: float) -> tuple[complex, float, bool]:
+        """(response, distortion, diverged) of instance j."""
         frame = res.trace_frame(0, j)
         n_per = max(1, int((duration - settle_s) * fj))
         start = len(t) - int(round(n_per / fj / ts))
         tt, y = t[start:], frame["force_N"].to_numpy()[start:]
-        diverged = bool(res.diverged[0, j]) or not np.all(np.isfinite(y))
-        ratio, rms = complex("nan"), math.nan
-        if not diverged and surplus_mm is None:
-            ratio, rms = _fit_sine(tt, y, fj)
-            ratio /= amplitude_N
-            amp = abs(ratio) * amplitude_N
-        elif not diverged:
-            err, rms = _fit_sine(tt, frame["reference_N"].to_numpy()[start:] - y, fj)
-            xd, _ = _fit_sine(tt, frame["xd_m"].to_numpy()[start:], fj)
-            ratio, amp = err / xd * 1e-3, abs(err)
-        sat = float(res.metric("saturation_fraction")[0, j])
-        dist = rms / amp if not diverged and amp > 0 else math.inf
-        out.append(
+        if bool(res.diverged[0, j]) or not np.all(np.isfinite(y)):
+            return complex("nan"), math.inf, True
+        if surplus_mm is None:
+            out, rms = _fit_sine(tt, y, fj)
+            ratio = out / (scale[j] * amplitude_N)
+        else:
+            out, rms = _fit_sine(tt, frame["reference_N"].to_numpy()[start:] - y, fj)
+            ratio = out / _fit_sine(tt, frame["xd_m"].to_numpy()[start:], fj)[0] * 1e-3
+        return ratio, (rms / abs(out) if abs(out) > 0 else math.inf), False
+
+    rows = []
+    sat = res.metric("saturation_fraction")[0]
+    for j, fj in enumerate(f):
+        ratio, dist, diverged = fitted(j, fj)
+        half, dist2, diverged2 = fitted(j + f.size, fj)
+        with np.errstate(all="ignore"):
+            sup_db = 20 * np.log10(abs(half) / abs(ratio))
+            sup_deg = (math.degrees(np.angle(half / ratio)) + 180.0) % 360.0 - 180.0
+        linear = (
+            not (diverged or diverged2)
+            and max(sat[j], sat[j + f.size]) == 0.0
+            and max(dist, dist2) <= LINEAR_DISTORTION
+            and abs(sup_db) <= SUPERPOSITION_DB
+            and abs(sup_deg) <= SUPERPOSITION_DEG
+        )
+        rows.append(
             {
                 "frequency_Hz": float(fj),
                 "magnitude_dB": _num(20 * math.log10(abs(ratio))) if abs(ratio) > 0 else None,
                 "phase_deg": _num(math.degrees(np.angle(ratio))),
-                "distortion": _num(dist),
-                "saturation_fraction": sat,
-                "diverged": diverged,
-                "linear": bool(not diverged and sat == 0.0 and dist <= LINEAR_DISTORTION),
+                "distortion": _num(max(dist, dist2)),
+                "superposition_dB": _num(sup_db),
+                "superposition_deg": _num(sup_deg),
+                "saturation_fraction": float(max(sat[j], sat[j + f.size])),
+                "diverged": bool(diverged or diverged2),
+                "linear": bool(linear),
             }
         )
-    return out
+    return rows
 
 
 def verify(fr: FrequencyResponse, controller, gains, options=None, nominal=PAPER_PARAMETERS, **kw) -> dict:
