@@ -20,7 +20,7 @@ from ehfls_tune.tuning.constraints import (
 from ehfls_tune.tuning.labels import FIELDS, METRIC_FIELDS
 from ehfls_tune.tuning.problem import TuningProblem
 from ehfls_tune.tuning.search_space import SearchSpace
-from ehfls_tune.tuning.spec import CONSTRAINTS, METRICS, StudySpec
+from ehfls_tune.tuning.spec import CONSTRAINTS, FREQUENCY, METRICS, StudySpec
 
 SPEC = {
     "name": "space",
@@ -131,4 +131,4 @@ def test_one_penalty_equals_the_scalar_formula():
 def test_one_table_of_metrics():
     assert tuple(METRIC_FIELDS.values()) == METRIC_NAMES  # the simulator's metric fields, in order
     assert METRICS == tuple(METRIC_FIELDS) and {FIELDS[f] for f in METRIC_NAMES} == set(METRICS)
-    assert set(CONSTRAINTS) == {"q_margin", "sampled_data", *METRICS}
+    assert set(CONSTRAINTS) == {"q_margin", "sampled_data", *METRICS, *FREQUENCY}  # frequency: min bounds
