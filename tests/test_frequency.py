@@ -173,6 +173,20 @@ def test_cli_json_keys_exit_status_and_verify(tmp_path):
         "description": "0 sample(s) computation delay",
     }
     assert 0 < data["double_ten_Hz"] <= data["bandwidth_Hz"]
+    # another true plant (the controller keeps the file's model): another response
+    r = CliRunner().invoke(
+        main,
+        [
+            "frequency",
+            "results/rasmc_robust/best.yaml",
+            "--plant",
+            "studies/calibration/true_plant.yaml",
+            "--json",
+        ],
+    )
+    other = _strict(r.output)
+    assert r.exit_code == 0 and other["plant"] == "studies/calibration/true_plant.yaml"
+    assert abs(other["double_ten_Hz"] - data["double_ten_Hz"]) > 1.0
     png = tmp_path / "bode.png"
     r = CliRunner().invoke(
         main,

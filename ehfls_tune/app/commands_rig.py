@@ -283,7 +283,9 @@ def frequency(gain_file, plant_file, delay, force_n, do_verify, amplitude, as_js
         **fr.to_dict(),
     }
     ok = rep["stable"]
-    if do_verify:
+    if do_verify and not ok:  # no steady state to dwell on
+        rep["verify"] = {"dwells": [], "passed": False, "reason": "the linearised loop is not stable"}
+    elif do_verify:
         rep["verify"] = verify(
             fr, loaded.controller, loaded.gains, loaded.options, loaded.nominal, plant=plant, amplitude_N=amp
         )
@@ -341,7 +343,7 @@ def _print_frequency(rep: dict) -> None:
             if s is not None:
                 click.echo(f"  surplus force {fq:>5g} Hz {10 ** (s / 20):.4g} N/mm ({s:.1f} dB)")
     v = rep.get("verify")
-    if v:
+    if v and v["dwells"]:
         click.echo("  sine dwells (amplitude ratio / phase: dwell vs linear; tolerance 1 dB / 5°):")
         for d in v["dwells"]:
             state = "ok" if d["ok"] else "FAIL" if d["ok"] is False else "not linear (not checked)"
@@ -353,7 +355,12 @@ def _print_frequency(rep: dict) -> None:
                     f"{d['linear_magnitude_dB']:+.2f} dB / {d['linear_phase_deg']:+.1f}°"
                 )
             click.echo(f"    {d['frequency_Hz']:7.3g} Hz  {pair}  {state}")
-        click.echo("  verify: " + ("passed" if v["passed"] else "FAILED"))
+    if v:
+        click.echo(
+            "  verify: "
+            + ("passed" if v["passed"] else "FAILED")
+            + (f" ({v['reason']})" if v.get("reason") else "")
+        )
 
 
 #: the commands of this module, registered on ``ehfls-tune`` by cli.py
