@@ -50,7 +50,7 @@ __all__ = [
     "verify",
     "settle_time",
     "dwell_frequencies",
-    "loop_margins",
+    "grid_margins",
 ]
 
 try:  # i20-timing adds these to model/scenarios.py
@@ -325,7 +325,7 @@ class FrequencyResponse:
         PM/(ω_c T), the smallest over the gain crossovers; None without crossover),
         ``crossover_Hz`` (that crossover's frequency); all None for an unstable loop (the
         margins of a stable loop only)."""
-        mg = loop_margins(self.frequencies_Hz, self.loop, self.pieces.sample_period_s)
+        mg = grid_margins(self.frequencies_Hz, self.loop, self.pieces.sample_period_s)
         return mg if self.stable else dict.fromkeys(mg)
 
     def to_dict(self) -> dict:
@@ -381,7 +381,7 @@ def _first_crossing(f: np.ndarray, y: np.ndarray) -> float:
     return float(np.exp(np.log(f[i - 1]) + s * (np.log(f[i]) - np.log(f[i - 1]))))
 
 
-def loop_margins(f: np.ndarray, g: np.ndarray, sample_period_s: float = 1e-3) -> dict:
+def grid_margins(f: np.ndarray, g: np.ndarray, sample_period_s: float = 1e-3) -> dict:
     """Margins of the loop transfer G(e^{jωT}) on the grid f [Hz] (closed loop 1/(1 + G)),
     crossings interpolated linearly in log f, Nyquist (where G is real) included when the
     grid ends there (keys: :meth:`FrequencyResponse.margins`)."""
@@ -408,7 +408,7 @@ def loop_margins(f: np.ndarray, g: np.ndarray, sample_period_s: float = 1e-3) ->
         s = logm[i] / (logm[i] - logm[i + 1])
         phc = ph[i] + s * (ph[i + 1] - ph[i])
         wc = 2 * np.pi * float(np.exp(lf[i] + s * (lf[i + 1] - lf[i])))
-        m = math.degrees((phc + np.pi + np.pi) % (2 * np.pi) - np.pi)  # 180° + arg G in (−180, 180]
+        m = math.degrees((phc + np.pi + np.pi) % (2 * np.pi) - np.pi)  # 180° + arg G in [−180, 180)
         if abs(m) < abs(pm):
             pm = m
         d = math.radians(m % 360.0) / (wc * sample_period_s)  # delay rotates G clockwise
