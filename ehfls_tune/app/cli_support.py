@@ -136,3 +136,28 @@ def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -
 
 #: the ``--controller`` help: the registered controllers (built in: pi, abc, rasmc)
 CONTROLLER_NAMES = ", ".join(CONTROLLERS)
+
+
+def _strict(x):
+    """``x`` with non-finite floats as None, tuples as lists and paths as strings (strict JSON)."""
+    import math
+    from pathlib import PurePath
+
+    if isinstance(x, float):
+        return x if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {str(k): _strict(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_strict(v) for v in x]
+    if isinstance(x, PurePath):
+        return str(x)
+    if hasattr(x, "item") and not isinstance(x, (str, bytes)):  # numpy scalars
+        return _strict(x.item())
+    return x
+
+
+def echo_json(obj) -> None:
+    """Print ``obj`` as one strict JSON object on stdout (NaN/inf → null): what ``--json`` prints."""
+    import json
+
+    click.echo(json.dumps(_strict(obj), allow_nan=False))

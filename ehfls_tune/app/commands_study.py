@@ -41,7 +41,11 @@ from .cli_support import (
 @click.option(
     "--overwrite", is_flag=True, help="replace a results folder that holds results this run does not continue"
 )
-def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite):
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object (the run summary) on stdout")
+@click.option(
+    "-v", "--verbose", is_flag=True, help="also print the storage, the optimiser and the files written"
+)
+def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite, as_json, verbose):
     """Run or resume a tuning study and write results/<study>/."""
     from ..tuning.interrupt import Abandoned
     from .run import ResultsInterrupted, run_study
@@ -65,21 +69,31 @@ def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, 
         _abandoned()
     except KeyboardInterrupt:  # a first signal outside the search loop
         _interrupted_outside_batch()
-    info = r.info
+    from .run import run_summary
+
+    summary = run_summary(r)
+    if as_json:
+        from .cli_support import echo_json
+
+        echo_json(summary)
+        if r.interrupted:
+            sys.exit(130)
+        return
     if r.interrupted:
         click.echo(
             f"{r.study_name}: interrupted after finishing the current batch: {r.n_new} new trials kept; "
-            f"{info['n_complete']} complete — results in {r.results_dir}/ (rerun to continue)",
+            f"{summary['n_complete']} complete — results in {r.results_dir}/ (rerun to continue)",
             err=True,
         )
         sys.exit(130)
     if r.up_to_date:
         click.echo(f"{r.results_dir}/ is up to date: nothing new to compute, files left as they are")
-    click.echo(
-        f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {info['n_complete']} complete, "
-        f"{info['n_feasible']} feasible; best trial {info['best_trial']}"
-        + (f" {info['best']}" if info.get("best") else "")
-    )
+    click.echo(f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {summary['best_line']}")
+    if verbose:
+        click.echo(f"storage: {summary['storage']}")
+        for sub in summary.get("runs", []):
+            click.echo(f"  {sub['controller']}: {sub['best_line']}")
+        click.echo(f"files: {', '.join(summary['files'])}")
     click.echo(f"results in {r.results_dir}/")
 
 

@@ -320,3 +320,48 @@ def _run_comparison(
     return StudyRun(
         spec, name, root, runs[0].storage, info, sum(r.n_new for r in runs), sum(r.wall_s for r in runs)
     )
+
+
+def best_line(info: dict, objective_names: list[str]) -> str:
+    """``best trial 2973: rmse_mean 10.72 N (feasible, 1758 of 3000 feasible)``."""
+    from ..tuning.labels import unit_of
+
+    counts = f"{info['n_feasible']} of {info['n_complete']} feasible"
+    if info.get("best_trial") is None or not info.get("best"):
+        return f"no feasible trial ({counts})"
+    values = ", ".join(
+        f"{n} {info['best'][n]:.4g}" + (f" {unit_of(n)}" if unit_of(n) else "") for n in objective_names
+    )
+    return f"best trial {info['best_trial']}: {values} (feasible, {counts})"
+
+
+def run_summary(r: StudyRun) -> dict:
+    """The JSON-ready summary of a run (``run --json``): study, counts, best trial with units,
+    wall time, storage (password hidden), results folder and its files."""
+    info = r.info
+    names = [o.label for o in r.spec.objectives]
+    out = {
+        "study": r.study_name,
+        "results_dir": str(r.results_dir),
+        "storage": safe_url(r.storage),
+        "n_new": int(r.n_new),
+        "wall_s": float(r.wall_s),
+        "n_complete": int(info.get("n_complete", 0)),
+        "n_feasible": int(info.get("n_feasible", 0)),
+        "interrupted": bool(r.interrupted),
+        "up_to_date": bool(r.up_to_date),
+        "files": sorted(p.name for p in Path(r.results_dir).iterdir() if p.name != "study.db")
+        if Path(r.results_dir).is_dir()
+        else [],
+    }
+    if "runs" in info:  # a comparison: one entry per controller
+        out["runs"] = [{"controller": sub.spec.controller, **run_summary(sub)} for sub in info["runs"]]
+        out["best_line"] = "; ".join(f"{s['controller']}: {s['best_line']}" for s in out["runs"])
+        return out
+    from ..tuning.labels import unit_of
+
+    out["objectives"] = {n: unit_of(n) for n in names}
+    out["best_trial"] = info.get("best_trial")
+    out["best"] = info.get("best")
+    out["best_line"] = best_line(info, names)
+    return out

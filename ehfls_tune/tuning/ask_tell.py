@@ -22,6 +22,7 @@ from .budget import claim_trials, n_complete
 from .constraints import penalised
 from .interrupt import StopFlag, evaluate_abandonable
 from .problem import TuningProblem
+from .progress import SearchProgress
 from .quiet import quiet_optuna
 from .storage import Heartbeat, with_retries
 from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR, constraints_of, set_trial_attrs, trial_record
@@ -63,16 +64,7 @@ def run_batches(
     spec = problem.spec
     start = time.perf_counter()
     todo = max(0, n_trials - with_retries(lambda: n_complete(study), "read the trials"))
-    bar = None
-    if progress and todo:
-        from tqdm import tqdm
-
-        bar = tqdm(total=todo, unit="trial", desc=spec.name, dynamic_ncols=True)
-        from ..sim.engine import needs_compiling
-
-        if needs_compiling(problem.controller):
-            bar.set_postfix_str("compiling, first run only")
-            bar.refresh()
+    bar = SearchProgress.compiled_for(problem, todo, enabled=progress)
     done = 0
     penalise = spec.optimizer.sampler == "cmaes"
     interrupted = False
@@ -104,15 +96,13 @@ def run_batches(
                         break
                     time.sleep(poll_s)  # other workers hold the remaining slots
                     continue
-                trials = asked
-                if bar is not None:
-                    bar.update(min(len(trials), bar.total - bar.n))
+                if bar.bar is not None:
                     best = best_feasible_value(study)
-                    if best is not None:
-                        bar.set_postfix_str(f"best {problem.objective_names[0]}={best:.4g}")
+                    bar.update(
+                        len(asked), None if best is None else f"best {problem.objective_names[0]}={best:.4g}"
+                    )
         finally:
-            if bar is not None:
-                bar.close()
+            bar.close()
     return RunReport(study, done, time.perf_counter() - start, interrupted)
 
 

@@ -38,6 +38,7 @@ from cmaes import CMA
 from .constraints import violation
 from .interrupt import StopFlag
 from .problem import TuningProblem
+from .progress import SearchProgress
 from .search_space import SearchSpace
 from .storage import with_retries
 from .trial_store import RECORD_ATTR, constraints_of, tell_external
@@ -94,7 +95,9 @@ def default_population(d: int, n_instances: int = 1, lanes: int = 16, blocks: in
 class _Evaluations:
     """Stored search trials by position, and the writer of new ones."""
 
-    def __init__(self, problem: TuningProblem, study: optuna.Study, space: SearchSpace, progress: bool):
+    def __init__(
+        self, problem: TuningProblem, study: optuna.Study, space: SearchSpace, progress: bool, n_trials: int
+    ):
         self.problem, self.study, self.space = problem, study, space
         self.by_position: dict[tuple, tuple[float, list[float], list[float]]] = {}
         self.by_point: dict[tuple, tuple[float, list[float]]] = {}
@@ -107,11 +110,7 @@ class _Evaluations:
             if t.state != optuna.trial.TrialState.COMPLETE or "u" not in rec:
                 continue
             self._remember(rec, rec["objectives"][0], constraints_of(t))
-        self.bar = None
-        if progress:
-            from tqdm import tqdm
-
-            self.bar = tqdm(unit="trial", desc=problem.spec.name, dynamic_ncols=True)
+        self.bar = SearchProgress.compiled_for(problem, max(n_trials - self.n_total, 0), enabled=progress)
 
     def _remember(self, rec: dict, f: float, g: list[float]) -> None:
         u = tuple(rec["u"])
@@ -141,14 +140,11 @@ class _Evaluations:
         for i in range(len(U)):
             self._remember({**extra[i], "origin": origin}, float(ev.F[i, 0]), [float(v) for v in ev.G[i]])
         self.n_total += len(U)
-        if self.bar is not None:
-            self.bar.update(len(U))
-            if self.best is not None:
-                self.bar.set_postfix_str(f"best {self.problem.objective_names[0]}={self.best[0]:.4g}")
+        best = None if self.best is None else f"best {self.problem.objective_names[0]}={self.best[0]:.4g}"
+        self.bar.update(len(U), best)
 
     def close(self):
-        if self.bar is not None:
-            self.bar.close()
+        self.bar.close()
 
 
 def run_cma_search(
@@ -157,7 +153,7 @@ def run_cma_search(
     """Run (or resume) the search until the study holds ``n_trials`` complete trials.
     Returns a summary (restarts, populations, trials per phase, interrupted)."""
     space = problem.space
-    memo = _Evaluations(problem, study, space, progress)
+    memo = _Evaluations(problem, study, space, progress, n_trials)
     n_polish_budget = int(round(POLISH_SHARE * n_trials)) if n_trials >= 40 else 0
     n_search_budget = n_trials - n_polish_budget
     summary = {"restarts": 0, "populations": [], "interrupted": False}

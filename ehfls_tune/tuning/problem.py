@@ -121,6 +121,12 @@ class TuningProblem:
         tuned = dict(zip(self.names, map(float, x))) if not isinstance(x, dict) else dict(x)
         return self.controller.resolve(None, {**self.space.fixed, **tuned}, nominal=self.nominal)
 
+    def compile_ahead(self) -> None:
+        """Build the compiled engine and certificate kernels (first run: about a minute) by
+        evaluating the centre of the search box once, before a search installs its Ctrl-C
+        handler: an interrupt during compilation then ends the command at once."""
+        self.evaluate(self.space.from_unit(np.full((1, self.space.d), 0.5)))
+
     def evaluate(self, X: np.ndarray | list[dict], traces: bool = False) -> Evaluation:
         """Evaluate candidates (rows of tuned-gain values, or dicts) in one simulator call."""
         return self.evaluate_gains([self.gains_of(x) for x in X], traces=traces)

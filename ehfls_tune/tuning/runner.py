@@ -104,28 +104,21 @@ def run_local_workers(
 
 
 def _workers_progress(procs, study, study_name: str, total: int, workers: int, poll_s: float = 1.0) -> None:
-    """One tqdm bar over every worker until they all exit: complete trials in the storage."""
-    from tqdm import tqdm
-
+    """One progress bar over every worker until they all exit: complete trials in the storage."""
     from ..sim.engine import needs_compiling
+    from .progress import SearchProgress
     from .storage import with_retries
 
     done0 = with_retries(lambda: n_complete(study), "read the trials")
-    with tqdm(
-        total=max(total - done0, 0),
-        unit="trial",
-        desc=f"{study_name} ({workers} workers)",
-        dynamic_ncols=True,
-    ) as bar:
-        if needs_compiling():
-            bar.set_postfix_str("compiling, first run only")
-            bar.refresh()
+    todo = max(total - done0, 0)
+    with SearchProgress(todo, f"{study_name} ({workers} workers)", compiling=needs_compiling()) as bar:
+        done = 0
         while any(p.poll() is None for p in procs):
             time.sleep(poll_s)
-            now = min(with_retries(lambda: n_complete(study), "read the trials") - done0, bar.total)
-            if now > bar.n:
-                bar.set_postfix_str("")
-                bar.update(now - bar.n)
+            now = min(with_retries(lambda: n_complete(study), "read the trials") - done0, todo)
+            if now > done:
+                bar.update(now - done)
+                done = now
 
 
 @quiet_optuna()

@@ -1,0 +1,73 @@
+"""What `run` prints: the one-line summary with units, `--json` (one strict JSON object on
+stdout, matching trials.csv), `-v`, and the progress bar's total and compile notice."""
+
+import json
+import math
+
+import pandas as pd
+import yaml
+from click.testing import CliRunner
+from test_tuning import TINY
+
+from ehfls_tune.cli import main
+from ehfls_tune.tuning.progress import SearchProgress
+
+
+def _run(tmp_path, *extra):
+    p = tmp_path / "study.yaml"
+    p.write_text(yaml.safe_dump(TINY))
+    return CliRunner().invoke(
+        main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet", *extra]
+    )
+
+
+def test_summary_line_names_the_best_trial_with_units_and_the_feasible_count(tmp_path):
+    res = _run(tmp_path)
+    assert res.exit_code == 0, res.output
+    trials = pd.read_csv(tmp_path / "res" / "tiny" / "trials.csv")
+    feas = trials[trials.feasible]
+    best = feas.loc[feas.rmse_mean.idxmin()]
+    line = next(ln for ln in res.output.splitlines() if "best trial" in ln)
+    assert f"best trial {int(best.number)}: rmse_mean {best.rmse_mean:.4g} N (feasible, " in line
+    assert f"{len(feas)} of {len(trials)} feasible)" in line
+    assert "{" not in line  # no Python dict
+
+
+def test_json_is_one_strict_object_that_agrees_with_the_results_folder(tmp_path):
+    res = _run(tmp_path, "--json")
+    assert res.exit_code == 0, res.output
+    lines = [ln for ln in res.stdout.splitlines() if ln.strip()]
+    assert len(lines) == 1
+    out = json.loads(lines[0], parse_constant=lambda c: (_ for _ in ()).throw(ValueError(c)))
+    trials = pd.read_csv(tmp_path / "res" / "tiny" / "trials.csv")
+    assert out["n_complete"] == len(trials) == TINY["optimizer"]["n_trials"]
+    assert out["n_feasible"] == int(trials.feasible.sum())
+    assert out["objectives"] == {"rmse_mean": "N"}
+    best = trials[trials.number == out["best_trial"]].iloc[0]
+    assert math.isclose(out["best"]["rmse_mean"], best.rmse_mean, rel_tol=1e-12)
+    assert {"trials.csv", "best.yaml", "summary.md"} <= set(out["files"])
+    assert out["up_to_date"] is False and out["interrupted"] is False
+    again = _run(tmp_path, "--json")  # resumed: nothing new, the same best
+    out2 = json.loads(again.stdout)
+    assert out2["up_to_date"] is True and out2["n_new"] == 0 and out2["best_trial"] == out["best_trial"]
+
+
+def test_verbose_names_the_storage_and_the_files(tmp_path):
+    res = _run(tmp_path, "-v")
+    assert res.exit_code == 0, res.output
+    assert "storage: sqlite:///" in res.output and "files: " in res.output and "trials.csv" in res.output
+
+
+def test_progress_bar_has_a_total_and_shows_the_compile_notice_until_the_first_trials(capsys):
+    bar = SearchProgress(10, "demo", compiling=True)
+    assert bar.bar.total == 10
+    assert "compiling (first run only)" in bar.bar.postfix
+    bar.update(4, "best rmse_mean=3.2")
+    assert bar._thread is None and bar.bar.n == 4 and "compiling" not in bar.bar.postfix
+    bar.update(100)  # never beyond the total
+    assert bar.bar.n == 10
+    bar.close()
+    quiet = SearchProgress(10, "demo", compiling=True, enabled=False)
+    quiet.update(3)
+    quiet.close()
+    assert quiet.bar is None
