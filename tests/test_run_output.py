@@ -71,3 +71,20 @@ def test_progress_bar_has_a_total_and_shows_the_compile_notice_until_the_first_t
     quiet.update(3)
     quiet.close()
     assert quiet.bar is None
+
+
+def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table():
+    """Committed quickstart: beta = 999 833 N/s² against the search range's 1e6 (within 1 %)."""
+    res = CliRunner().invoke(main, ["show", "results/quickstart", "--top", "3"])
+    assert res.exit_code == 0, res.output
+    assert "beta [N/s^2]" in res.output and "h [1/s]" in res.output  # gain columns carry units
+    assert "beta = 999833 N/s^2 within 1 % of the search range's high bound 1e+06" in res.output
+    js = CliRunner().invoke(main, ["show", "results/quickstart", "--top", "3", "--json"])
+    out = json.loads(js.stdout)
+    trials = pd.read_csv("results/quickstart/trials.csv")
+    assert out["chosen_trial"] == 2973 and out["at_bound"] == {"beta": "high"}
+    assert out["n_trials"] == len(trials) and out["n_feasible"] == int(trials.feasible.sum())
+    first = trials[trials.feasible].sort_values("rmse_mean").iloc[0]
+    assert out["trials"][0]["number"] == int(first.number)
+    assert out["trials"][0]["gains"]["beta"] == float(first.beta)
+    assert out["gain_units"]["beta"] == "N/s^2"

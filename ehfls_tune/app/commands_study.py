@@ -141,15 +141,21 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
 @click.command()
 @click.argument("results_folder", metavar="results/<study>")
 @click.option("--top", default=10, type=click.IntRange(1, 10_000), help="rows to show")
-def show(results_folder, top):
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object instead of the table")
+def show(results_folder, top, as_json):
     """Print the best trials of a results folder as a table (units, chosen trial marked)."""
     from ..rig.export import ExportError, load_results
-    from ..tuning.show import show_text
+    from ..tuning.show import show_data, show_text
 
     try:
         spec, _, df = load_results(results_folder)
     except ExportError as exc:
         raise UserError(str(exc)) from None
+    if as_json:
+        from .cli_support import echo_json
+
+        echo_json(show_data(spec, df, results_folder, top))
+        return
     click.echo(show_text(spec, df, results_folder, top))
 
 

@@ -8,8 +8,66 @@ from pathlib import Path
 
 import pandas as pd
 
-from .labels import objective_title, with_unit
+from .labels import objective_title, unit_of, with_unit
 from .results import best_trial_number
+
+#: a tuned gain within this fraction of a bound of its search range is flagged
+AT_BOUND_RTOL = 0.01
+
+
+def gains_at_bound(spec, gains: dict[str, float], rtol: float = AT_BOUND_RTOL) -> dict[str, str]:
+    """Tuned gains of ``gains`` within ``rtol`` (relative) of a bound of the study's search
+    range: name → ``"low"`` / ``"high"`` (the search may have wanted to go further)."""
+    out = {}
+    for name in spec.tune:
+        low, high, _ = spec.bounds(name)
+        x = float(gains[name])
+        if abs(x - high) <= rtol * abs(high):
+            out[name] = "high"
+        elif abs(x - low) <= rtol * abs(low):
+            out[name] = "low"
+    return out
+
+
+def gain_units(spec) -> dict[str, str]:
+    """Tuned gain → its unit (the controller's gain table)."""
+    from ..control import get_controller
+
+    units = {g.name: g.unit for g in get_controller(spec.controller).gains}
+    return {n: units.get(n, "") for n in spec.tune}
+
+
+def show_data(spec, df: pd.DataFrame, folder: str | Path, top: int = 10) -> dict:
+    """What ``show --json`` prints: counts, objectives with units, the chosen trial, the gains
+    it has at a bound of the search range, and the ``top`` feasible trials (plus the chosen)."""
+    objs = [o.label for o in spec.objectives]
+    feas = df[df.feasible].sort_values(objs[0])
+    chosen = best_trial_number(df, objs) if not feas.empty else None
+    rows = feas.head(top)
+    if chosen is not None and chosen not in set(rows.number):
+        rows = pd.concat([rows, feas[feas.number == chosen]])
+    at_bound = {}
+    if chosen is not None:
+        row = df[df.number == chosen].iloc[0]
+        at_bound = gains_at_bound(spec, {g: row[g] for g in spec.tune})
+    return {
+        "results_folder": str(folder),
+        "n_trials": int(len(df)),
+        "n_feasible": int(df.feasible.sum()),
+        "objectives": {o: unit_of(o) for o in objs},
+        "gain_units": gain_units(spec),
+        "chosen_trial": chosen,
+        "chosen_kind": "knee" if len(objs) > 1 else "best",
+        "at_bound": at_bound,
+        "trials": [
+            {
+                "number": int(r.number),
+                "objectives": {o: float(r[o]) for o in objs},
+                "gains": {g: float(r[g]) for g in spec.tune},
+            }
+            for _, r in rows.iterrows()
+        ],
+    }
 
 
 def show_text(spec, df: pd.DataFrame, folder: str | Path, top: int = 10) -> str:
@@ -30,7 +88,15 @@ def show_text(spec, df: pd.DataFrame, folder: str | Path, top: int = 10) -> str:
         rows = pd.concat([rows, feas[feas.number == chosen]])
     table = rows[["number"] + objs + gains].copy()
     table.insert(0, " ", ["*" if n == chosen else "" for n in table.number])
-    table.columns = [" ", "number"] + [with_unit(o) for o in objs] + gains
+    units = gain_units(spec)
+    table.columns = [" ", "number"] + [with_unit(o) for o in objs] + [f"{g} [{units[g]}]" for g in gains]
     with pd.option_context("display.width", 250, "display.max_columns", 60):
         lines.append(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    best = df[df.number == chosen].iloc[0]
+    for name, side in gains_at_bound(spec, {g: best[g] for g in gains}).items():
+        low, high, _ = spec.bounds(name)
+        lines.append(
+            f"  note: trial {chosen} has {name} = {best[name]:.6g} {units[name]} within 1 % of the search range's "
+            f"{side} bound {high if side == 'high' else low:g}: the optimum may lie beyond it (widen the range)"
+        )
     return "\n".join(lines)
