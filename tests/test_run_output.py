@@ -88,3 +88,11 @@ def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table():
     assert out["trials"][0]["number"] == int(first.number)
     assert out["trials"][0]["gains"]["beta"] == float(first.beta)
     assert out["gain_units"]["beta"] == "N/s^2"
+
+
+def test_the_study_names_its_objectives_for_the_dashboard(tmp_path):
+    import optuna
+
+    assert _run(tmp_path).exit_code == 0
+    url = f"sqlite:///{tmp_path / 'res' / 'tiny' / 'study.db'}"
+    assert optuna.load_study(study_name="tiny", storage=url).metric_names == ["rmse_mean"]

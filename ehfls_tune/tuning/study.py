@@ -132,4 +132,6 @@ def _check_identity(spec: StudySpec, storage: str, study_name: str, rank: int, s
         )
     if CONSTRAINT_NAMES_ATTR not in study.user_attrs:
         study.set_user_attr(CONSTRAINT_NAMES_ATTR, constraint_names(spec))
+    if study.metric_names is None:  # optuna-dashboard's axis and column names
+        study.set_metric_names([o.label for o in spec.objectives])
     return study
