@@ -60,6 +60,28 @@ def test_round_trip_gains_bit_identical(results, tmp_path):
     assert doc["provenance"]["study_hash"] == results.spec.problem_hash()
 
 
+def test_the_same_trial_exported_twice_gives_the_same_bytes(results, tmp_path, monkeypatch):
+    """An approved file can be re-derived: the export carries the trial's completion time,
+    not the export's (a lab's change control: approve file X, deploy exactly X)."""
+    import datetime as dt
+
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    export(results.results_dir, a, knee=True)
+
+    class Later(dt.datetime):  # the second export an hour later
+        @classmethod
+        def now(cls, tz=None):
+            return dt.datetime.now(tz) + dt.timedelta(hours=1)
+
+    monkeypatch.setattr("ehfls_tune.rig.gainfile._dt.datetime", Later)
+    export(results.results_dir, b, knee=True)
+    assert a.read_bytes() == b.read_bytes()
+    doc = yaml.safe_load(a.read_text())
+    study = optuna.load_study(study_name="exp", storage=results.storage)
+    done = study.trials[doc["provenance"]["trial"]].datetime_complete.astimezone(dt.UTC)
+    assert doc["provenance"]["created_utc"] == done.strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
 @pytest.mark.parametrize("fmt", ["matlab", "c-header"])
 def test_matlab_and_c_header_values_equal_yaml(results, tmp_path, fmt):
     y = export(results.results_dir, tmp_path / "g.yaml", trial=None)

@@ -173,7 +173,23 @@ def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, forc
         provenance,
         certs,
         delay_samples=study_delay_samples(problem),
+        created_utc=trial_time_utc(row),
     )
+
+
+def trial_time_utc(row: pd.Series) -> str | None:
+    """The trial's completion time as ``YYYY-MM-DDTHH:MM:SSZ`` (trials.csv ``datetime_complete``,
+    which Optuna records in local time), None when the row has none."""
+    value = row.get("datetime_complete")
+    if value is None or (isinstance(value, float) and value != value) or str(value).strip() in ("", "nan", "NaT"):
+        return None
+    import datetime as dt
+
+    try:  # a naive stamp is local time (astimezone assumes so)
+        t = dt.datetime.fromisoformat(str(value)).astimezone(dt.UTC)
+    except ValueError:
+        return None
+    return t.strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 def study_delay_samples(problem: TuningProblem) -> int:

@@ -287,9 +287,12 @@ def build_document(
     provenance: dict,
     certificates: dict,
     delay_samples: int = 0,
+    created_utc: str | None = None,
 ) -> dict:
     """The gain-file document as plain data (checksum of its YAML text filled in);
-    ``delay_samples``: the loop timing the gains were tuned and certified for."""
+    ``delay_samples``: the loop timing the gains were tuned and certified for;
+    ``created_utc``: when the gains were made (a trial's completion time, so that exporting
+    the same trial twice gives the same bytes; default: now)."""
     from ..codegen.source import law_hash
 
     spec = get_controller(controller)
@@ -315,7 +318,7 @@ def build_document(
         "provenance": {
             "toolkit_version": __version__,
             "source_revision": source_revision(),
-            "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "created_utc": created_utc or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
             "law_hash": law_hash(spec.name),
             **provenance,
         },
