@@ -73,21 +73,30 @@ def test_progress_bar_has_a_total_and_shows_the_compile_notice_until_the_first_t
     assert quiet.bar is None
 
 
-def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table():
-    """Committed quickstart: beta = 999 833 N/s² against the search range's 1e6 (within 1 %)."""
-    res = CliRunner().invoke(main, ["show", "results/quickstart", "--top", "3"])
+def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table(tmp_path):
+    """A search range of h only 0.5 % wide: the chosen h is within 1 % of its high bound."""
+    doc = {**TINY, "tune": {**TINY["tune"], "h": {"low": 200.0, "high": 201.0, "log": False}}}
+    p = tmp_path / "study.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    assert (
+        CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"]).exit_code
+        == 0
+    )
+    folder = str(tmp_path / "res" / "tiny")
+    res = CliRunner().invoke(main, ["show", folder, "--top", "3"])
     assert res.exit_code == 0, res.output
-    assert "beta [N/s^2]" in res.output and "h [1/s]" in res.output  # gain columns carry units
-    assert "beta = 999833 N/s^2 within 1 % of the search range's high bound 1e+06" in res.output
-    js = CliRunner().invoke(main, ["show", "results/quickstart", "--top", "3", "--json"])
+    assert "h [1/s]" in res.output and "k1_bar [1/s^2]" in res.output  # gain columns carry units
+    js = CliRunner().invoke(main, ["show", folder, "--top", "3", "--json"])
     out = json.loads(js.stdout)
-    trials = pd.read_csv("results/quickstart/trials.csv")
-    assert out["chosen_trial"] == 2973 and out["at_bound"] == {"beta": "high"}
+    trials = pd.read_csv(tmp_path / "res" / "tiny" / "trials.csv")
+    chosen = trials[trials.number == out["chosen_trial"]].iloc[0]
+    assert out["at_bound"].get("h") == "high" and "c1" not in out["at_bound"]
+    assert f"has h = {chosen.h:.6g} 1/s within 1 % of the search range's high bound 201" in res.output
     assert out["n_trials"] == len(trials) and out["n_feasible"] == int(trials.feasible.sum())
     first = trials[trials.feasible].sort_values("rmse_mean").iloc[0]
     assert out["trials"][0]["number"] == int(first.number)
-    assert out["trials"][0]["gains"]["beta"] == float(first.beta)
-    assert out["gain_units"]["beta"] == "N/s^2"
+    assert out["trials"][0]["gains"]["c1"] == float(first.c1)
+    assert out["gain_units"]["k1_bar"] == "1/s^2"
 
 
 def test_the_study_names_its_objectives_for_the_dashboard(tmp_path):
