@@ -176,6 +176,22 @@ def test_default_output_path_and_comparison_folder(tmp_path):
     assert comp.count('src="data:image/png;base64,') == 3 * 2
 
 
+def test_report_json_names_the_file_and_its_hash(tmp_path):
+    import hashlib
+    import json
+
+    from click.testing import CliRunner
+
+    from ehfls_tune.cli import main
+
+    shutil.copytree(DATA / "tiny_step", tmp_path / "tiny_step")
+    out = tmp_path / "r.html"
+    res = CliRunner().invoke(main, ["report", str(tmp_path / "tiny_step"), "-o", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    js = json.loads(res.stdout)
+    assert js["report"] == str(out) and js["sha256"] == hashlib.sha256(out.read_bytes()).hexdigest()
+
+
 @pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (apt-get install -y chromium)")
 def test_report_renders_in_headless_chromium(reports, tmp_path):
     """docs/report-browser-check.md: the page loads, has its headings, logs no console

@@ -172,7 +172,10 @@ def show(results_folder, top, as_json):
     help="gain file exported from the study: its checksum goes into the report (repeatable)",
 )
 @click.option("--force", is_flag=True, help="replace an earlier report of ehfls_tune")
-def report(results_folder, output, gain_files, force):
+@click.option(
+    "--json", "as_json", is_flag=True, help="print one JSON object (report path, sha256, gain files)"
+)
+def report(results_folder, output, gain_files, force, as_json):
     """One self-contained HTML report of a study (for a rig change request)."""
     from ..rig.export import ExportError
     from .html_report import write_report
@@ -185,9 +188,24 @@ def report(results_folder, output, gain_files, force):
     for g in gain_files:  # a regular file (a FIFO would block, a device never end)
         check_regular_file(g, "--gain-file")
     try:
-        click.echo(f"wrote {write_report(results_folder, output, gain_files=gain_files, force=force)}")
+        written = write_report(results_folder, output, gain_files=gain_files, force=force)
     except (ExportError, GainError, ScenarioError) as exc:
         raise UserError(str(exc)) from None
+    if as_json:
+        import hashlib
+
+        from .cli_support import echo_json
+
+        echo_json(
+            {
+                "report": str(written),
+                "sha256": hashlib.sha256(Path(written).read_bytes()).hexdigest(),
+                "results_folder": str(results_folder),
+                "gain_files": [str(g) for g in gain_files],
+            }
+        )
+        return
+    click.echo(f"wrote {written}")
 
 
 @click.command("paper-comparison")

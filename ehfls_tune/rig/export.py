@@ -181,7 +181,11 @@ def trial_time_utc(row: pd.Series) -> str | None:
     """The trial's completion time as ``YYYY-MM-DDTHH:MM:SSZ`` (trials.csv ``datetime_complete``,
     which Optuna records in local time), None when the row has none."""
     value = row.get("datetime_complete")
-    if value is None or (isinstance(value, float) and value != value) or str(value).strip() in ("", "nan", "NaT"):
+    if (
+        value is None
+        or (isinstance(value, float) and value != value)
+        or str(value).strip() in ("", "nan", "NaT")
+    ):
         return None
     import datetime as dt
 
