@@ -54,3 +54,22 @@ def source_revision() -> str:
         return rev + ("+dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return "unknown"
+
+
+#: the packages whose versions decide the numbers a study or gain file holds
+NUMERIC_STACK = ("numpy", "scipy", "numba", "casadi", "cvxpy", "clarabel", "optuna", "cmaes", "pandas")
+
+
+def numeric_stack() -> dict[str, str]:
+    """Installed version of every :data:`NUMERIC_STACK` package (``"not installed"`` if absent)
+    and of Python: recorded next to the numbers they produced."""
+    import platform
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"python": platform.python_version()}
+    for name in NUMERIC_STACK:
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = "not installed"
+    return out

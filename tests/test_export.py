@@ -80,6 +80,13 @@ def test_the_same_trial_exported_twice_gives_the_same_bytes(results, tmp_path, m
     study = optuna.load_study(study_name="exp", storage=results.storage)
     done = study.trials[doc["provenance"]["trial"]].datetime_complete.astimezone(dt.UTC)
     assert doc["provenance"]["created_utc"] == done.strftime("%Y-%m-%dT%H:%M:%SZ")
+    # the numeric stack that produced the numbers, in the gain file and in study.json
+    from importlib.metadata import version
+
+    for name in ("numpy", "scipy", "numba", "casadi", "cvxpy", "clarabel", "optuna", "cmaes"):
+        assert doc["provenance"]["versions"][name] == version(name)
+    study_json = json.loads((results.results_dir / "study.json").read_text())
+    assert study_json["versions"] == doc["provenance"]["versions"]
 
 
 @pytest.mark.parametrize("fmt", ["matlab", "c-header"])

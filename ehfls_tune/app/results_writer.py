@@ -15,6 +15,7 @@ import optuna
 import pandas as pd
 
 from ..safe_io import atomic_write_text, atomic_write_with
+from ..schema import numeric_stack
 from ..tuning.labels import objective_title
 from ..tuning.problem import TuningProblem
 from ..tuning.results import best_trial_number, pareto_mask, trials_frame
@@ -35,6 +36,7 @@ def write_results(
                 "base_dir": portable_base_dir(problem.base_dir, out),
                 "study_name": study_name,
                 "problem_hash": problem.spec.problem_hash(problem.base_dir),
+                "versions": numeric_stack(),
                 **_file_record(problem),
             },
             indent=1,

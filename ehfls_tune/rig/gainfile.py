@@ -35,7 +35,7 @@ from ..model.parameters import PlantParameters
 from ..model.scenarios import MAX_DELAY_SAMPLES, ScenarioError, check_delay_samples, timing_dict
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
 from ..schema import Quantity as _FiniteQuantity
-from ..schema import Text, _Strict, source_revision
+from ..schema import Text, _Strict, numeric_stack, source_revision
 from ..tuning.spec import ScenarioSpec
 from .formats import write_c_header, write_matlab
 
@@ -129,6 +129,7 @@ class Provenance(_Strict):
     created_utc: Text
     nominal_model_origin: dict[Text, Any] | None = None  # where nominal_model came from (plant file)
     law_hash: Text | None = None  # the law source the gains were tuned with (absent in old files)
+    versions: dict[Text, Text] | None = Field(None, max_length=32)  # numeric stack (absent in old files)
 
     def check_run_size(self, sample_rate_hz: float) -> tuple[int, int, int]:
         """(instances, samples per run, n_sub) of the re-simulation; over the budget of
@@ -320,6 +321,7 @@ def build_document(
             "source_revision": source_revision(),
             "created_utc": created_utc or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
             "law_hash": law_hash(spec.name),
+            "versions": numeric_stack(),
             **provenance,
         },
         "certificates": {"violations": [], **certificates},
