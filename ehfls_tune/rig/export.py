@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -129,8 +130,13 @@ def pick_trial(df: pd.DataFrame, spec: StudySpec, trial: int | None, knee: bool)
     return df[df.number == best].iloc[0]
 
 
-def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, force: bool) -> dict:
-    """Gain-file document for a trials.csv row; refuses violations unless ``force``."""
+def trial_document(
+    problem: TuningProblem, study_name: str, row: pd.Series, force: bool, out_dir: str | Path = "."
+) -> dict:
+    """Gain-file document for a trials.csv row; refuses violations unless ``force``.  The
+    files it names (plant, reference and disturbance files) are written relative to
+    ``out_dir``, the folder the gain file goes to (never as absolute paths: the file reads
+    the same on another machine or checkout; ``check`` resolves them against its folder)."""
     spec = problem.spec
     gains = problem.gains_of({n: float(row[n]) for n in problem.names})
     violations = [
@@ -158,11 +164,13 @@ def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, forc
         "seed": spec.optimizer.seed,
         "objectives": {n: float(row[n]) for n in problem.objective_names},
         "per_scenario": per_scenario,
-        "scenarios": [_scenario_record(s, problem.base_dir, plant) for s in spec.scenarios],
+        "scenarios": [_scenario_record(s, problem.base_dir, out_dir, plant) for s in spec.scenarios],
         "duration_s": spec.duration_s,
         "n_sub": spec.n_sub,
         "nominal_model_origin": (
-            plant.origin() if plant is not None else {"source": "docs/model.md §1 (paper Table 1)"}
+            {**plant.origin(), "plant_file": relative_path(plant.path, out_dir)}
+            if plant is not None
+            else {"source": "docs/model.md §1 (paper Table 1)"}
         ),
     }
     return build_document(
@@ -209,7 +217,12 @@ def _finite(v) -> bool:
         return False
 
 
-def _scenario_record(s: ScenarioSpec, base: Path, plant=None) -> dict:
+def relative_path(path: str | Path, out_dir: str | Path) -> str:
+    """``path`` relative to the folder ``out_dir`` (POSIX separators), as a written file names it."""
+    return Path(os.path.relpath(Path(path).resolve(), Path(out_dir).resolve())).as_posix()
+
+
+def _scenario_record(s: ScenarioSpec, base: Path, out_dir: str | Path, plant=None) -> dict:
     d = s.model_dump(mode="json", exclude_none=True)
     unc = d.get("uncertainty")
     if unc is not None:  # from_plant: the plant file's ranges, written out
@@ -217,7 +230,7 @@ def _scenario_record(s: ScenarioSpec, base: Path, plant=None) -> dict:
             unc["ranges"] = {k: [a, b] for k, a, b in plant.uncertainty_ranges()}
     for key in ("reference_file", "disturbance_file"):
         if key in d:
-            d[key] = str((base / d[key]).resolve())
+            d[key] = relative_path(base / d[key], out_dir)
     return d
 
 
@@ -227,7 +240,7 @@ def export_trial_file(
     """best.yaml of a results folder: the rig format, violations (if any) written in."""
     from ..safe_io import atomic_write_with
 
-    doc = trial_document(problem, study_name, row, force=True)
+    doc = trial_document(problem, study_name, row, force=True, out_dir=Path(path).parent)
     atomic_write_with(path, lambda tmp: WRITERS["yaml"](doc, tmp), "best.yaml")
 
 
@@ -248,7 +261,7 @@ def export(
     problem = study_problem(spec, base, results_dir)
     row = pick_trial(df, spec, trial, knee)
     verify_row(results_dir, problem, row)  # an edited trials.csv is refused, not exported
-    doc = trial_document(problem, Path(results_dir).name, row, force)
+    doc = trial_document(problem, Path(results_dir).name, row, force, out_dir=Path(out).parent)
     WRITERS[fmt](doc, out)
     return doc
 

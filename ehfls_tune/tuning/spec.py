@@ -261,7 +261,8 @@ class StudySpec(_Strict):
         d.pop("storage", None)
         plant = d.pop("plant", None)
         if plant is not None:
-            d["plant_sha256"] = load_study_plant(plant, Path(".")).sha256
+            where = Path(base) if base is not None else self._base_dir or Path(".")
+            d["plant_sha256"] = load_study_plant(plant, where).sha256
         for sc in d["scenarios"]:
             if sc.get("uncertainty") and not sc["uncertainty"].get("from_plant"):
                 sc["uncertainty"].pop("from_plant", None)
@@ -442,7 +443,7 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
         raise StudyError(f"{p}: {bad}")
     try:
         spec = model.model_validate(data)
-        if spec.plant is not None:  # resolve against the study's folder and validate it now
+        if spec.plant is not None:  # validate it now (relative to the study's folder, as written)
             from ..calibration.plantfile import PlantFileError
 
             try:
@@ -452,7 +453,6 @@ def load_study_file(path: str | Path) -> tuple[StudySpec | ComparisonSpec, Path]
             bad = check_from_plant_ranges(spec, loaded)
             if bad:
                 raise ValueError(bad)  # one "{p}: " prefix, added below
-            spec = spec.model_copy(update={"plant": str((p.parent / spec.plant).resolve())})
         spec = spec.with_base(p.parent)
         if isinstance(spec, ComparisonSpec):
             spec.studies()
