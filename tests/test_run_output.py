@@ -105,3 +105,27 @@ def test_the_study_names_its_objectives_for_the_dashboard(tmp_path):
     assert _run(tmp_path).exit_code == 0
     url = f"sqlite:///{tmp_path / 'res' / 'tiny' / 'study.db'}"
     assert optuna.load_study(study_name="tiny", storage=url).metric_names == ["rmse_mean"]
+
+
+def test_export_and_codegen_json(tmp_path):
+    """One JSON object each, naming what was written; the export's checksum is the file's."""
+    from ehfls_tune.codegen.source import law_hash
+    from ehfls_tune.rig.gainfile import load_gain_file
+
+    assert _run(tmp_path).exit_code == 0
+    out = tmp_path / "g.yaml"
+    res = CliRunner().invoke(
+        main, ["export", str(tmp_path / "res" / "tiny"), "-o", str(out), "--json", "--force"]
+    )
+    assert res.exit_code == 0, res.output
+    js = json.loads(res.stdout)
+    assert js["file"] == str(out) and js["format"] == "yaml"
+    loaded = load_gain_file(out).doc
+    assert js["checksum"] == loaded.checksum and js["violations"] == loaded.certificates.violations
+    res = CliRunner().invoke(main, ["codegen", "--controller", "pi", "-o", str(tmp_path / "c"), "--json"])
+    assert res.exit_code == 0, res.output
+    js = json.loads(res.stdout)
+    assert [p.rsplit("/", 1)[-1] for p in js["files"]] == ["ehfls_pi.h", "ehfls_pi.c"]
+    assert js["law_hash"] == law_hash("pi") and all(
+        (tmp_path / "c" / f).is_file() for f in ("ehfls_pi.h", "ehfls_pi.c")
+    )

@@ -35,7 +35,8 @@ from .cli_support import CONTROLLER_NAMES, UserError, _parse_assignments, _parse
     "a FILE with another extension is refused",
 )
 @click.option("--force", is_flag=True, help="export despite violations (written into the file)")
-def export(results_folder, trial, pick_best, knee, output, fmt, force):
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object (file, format, trial, checksum)")
+def export(results_folder, trial, pick_best, knee, output, fmt, force, as_json):
     """Export a trial's gains for the rig controller (YAML, MATLAB script or C header).
 
     The extension of -o decides the format (.yaml or .yml: YAML, .m: MATLAB script, .h:
@@ -52,6 +53,21 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
     except (ExportError, GainError, ScenarioError) as exc:
         raise UserError(str(exc)) from None
     viol = doc["certificates"]["violations"]
+    if as_json:
+        from .cli_support import echo_json
+
+        echo_json(
+            {
+                "file": str(output),
+                "format": export_format(output, fmt),
+                "controller": doc["controller"],
+                "study": doc["provenance"]["study"],
+                "trial": doc["provenance"]["trial"],
+                "checksum": doc["checksum"],
+                "violations": viol,
+            }
+        )
+        return
     click.echo(
         f"wrote {output} ({export_format(output, fmt)}): {doc['controller']} trial {doc['provenance']['trial']} of "
         f"{doc['provenance']['study']}, {doc['checksum'][:19]}…"
@@ -194,7 +210,8 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
 )
 @click.option("-o", "--output", "out_dir", required=True, metavar="DIR", help="folder for the .h and .c")
 @click.option("--force", is_flag=True, help="replace .h/.c that an earlier codegen wrote there")
-def codegen(controller, option_items, out_dir, force):
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object (files, law hash, options)")
+def codegen(controller, option_items, out_dir, force, as_json):
     """Write the controller law as C99 (ehfls_NAME.h, ehfls_NAME.c) for the rig's real-time loop."""
     from ..codegen import CodegenError, write_code
     from ..safe_io import OutputError
@@ -203,6 +220,19 @@ def codegen(controller, option_items, out_dir, force):
         code, paths = write_code(controller, _parse_assignments(option_items, "option"), out_dir, force=force)
     except (GainError, CodegenError, OutputError) as exc:
         raise UserError(str(exc)) from None
+    if as_json:
+        from .cli_support import echo_json
+
+        echo_json(
+            {
+                "files": [str(p) for p in paths],
+                "controller": code.controller,
+                "options": dict(code.options),
+                "law_hash": code.law_hash,
+                "n_instructions": code.n_instructions,
+            }
+        )
+        return
     opts = ", ".join(f"{k}={v}" for k, v in code.options.items())
     click.echo(
         f"wrote {paths[0]} and {paths[1]}: {code.controller}"
