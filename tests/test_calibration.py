@@ -273,7 +273,13 @@ def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
     moved.mkdir()
     (moved / "p2.yaml").write_text(text)
     assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h  # contents, not path
+    # a comment or the write time is not content; a changed value is
     (moved / "p2.yaml").write_text(text.replace("kind: ehfls_plant", "kind: ehfls_plant\n# edited"))
+    assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h
+    stamp = yaml.safe_load(text)["provenance"]["created_utc"]
+    (moved / "p2.yaml").write_text(text.replace(stamp, "1999-01-01T00:00:00Z"))
+    assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h
+    (moved / "p2.yaml").write_text(text.replace("n_starts: 3", "n_starts: 2"))
     assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() != h
     r = run_study(tmp_path / "s.yaml", results_root=tmp_path / "res", progress=False)
     doc = export(r.results_dir, tmp_path / "g.yaml", trial=0, force=True)

@@ -102,6 +102,30 @@ class CalibrationResult:
     method: str = "simulation-error least squares (scipy trf), log-scaled, finite-difference Jacobian"
     n_sub: int = 10
     starts: list[dict] = field(default_factory=list)
+    ci95_method: str = ""
+    residual_whiteness: dict[str, float] = field(default_factory=dict)  # Ljung–Box p per channel
+    interval_widening: dict[str, float] = field(default_factory=dict)  # HAC σ / white-noise σ
+
+    def coloured_channels(self) -> list[str]:
+        """Channels whose residuals fail the whiteness test (Ljung–Box p < WHITENESS_ALPHA)."""
+        from .intervals import WHITENESS_ALPHA
+
+        return [c for c, p in self.residual_whiteness.items() if p < WHITENESS_ALPHA]
+
+    def whiteness_warning(self) -> str | None:
+        """One line when residuals are coloured (the intervals are then HAC-widened), else None."""
+        from .intervals import LB_LAGS, WHITENESS_ALPHA
+
+        bad = self.coloured_channels()
+        if not bad:
+            return None
+        widest = max(self.interval_widening.values(), default=1.0)
+        return (
+            "warning: residuals are coloured ("
+            + ", ".join(f"{c} Ljung-Box p = {self.residual_whiteness[c]:.2g}" for c in bad)
+            + f" < {WHITENESS_ALPHA:g}, {LB_LAGS} lags): unmodelled dynamics or coloured sensor noise; "
+            f"the intervals allow for it (HAC, up to x{widest:.2f} the white-noise width)"
+        )
 
     def to_json(self) -> dict:
         out = {
@@ -119,6 +143,9 @@ class CalibrationResult:
             "initial_state": self.initial_state,
             "disturbance_input": self.disturbance_source,
             "method": self.method,
+            "ci95_method": self.ci95_method,
+            "residual_whiteness": self.residual_whiteness,
+            "interval_widening": self.interval_widening,
             "n_sub": self.n_sub,
             "n_starts": self.n_starts,
             "cost": self.cost,

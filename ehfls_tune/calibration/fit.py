@@ -8,8 +8,9 @@ offset linearly; the initial plant state (F, ẋ_p, P_L at the first sample) is 
 with them as a nuisance.  Several starts; the best is kept.  The Jacobian is a central
 difference computed in one batched replay.
 
-Uncertainty: cov = s² (JᵀJ)⁻¹ at the optimum (J of the weighted residuals, s² their
-variance) — the Fisher information scaled by the residual variance.  A parameter whose
+Uncertainty: the sandwich covariance with a Newey–West HAC estimate of the score
+autocorrelation (:mod:`.intervals`), which holds when the residuals are coloured (model
+error), and is the classical s² (JᵀJ)⁻¹ when they are white.  A parameter whose
 95 % interval would exceed a factor of 2 either way (log-scaled) or ±1 kN (offset), which
 ends on a physical bound, or which another start fits as well (likelihood ratio) at a value outside its interval, is
 *unidentifiable* from this log (judged on the marginal intervals of the joint fit, so a
@@ -38,6 +39,8 @@ from .estimates import (  # noqa: F401  (re-exported: the calibration API)
     nominal_value,
     parse_parameter_names,
 )
+from .intervals import METHOD as CI95_METHOD
+from .intervals import hac_covariance, ljung_box
 from .log import OUTPUT_CHANNELS, RigLog
 from .replay import CHUNK_SAMPLES, replay
 
@@ -168,7 +171,7 @@ class _Problem:
         self.idx = [OUTPUT_CHANNELS.index(c) for c in self.channels]
         self.y = np.stack([log.columns[c] for c in self.channels])
         self.w = np.array([weights[c] for c in self.channels])[:, None]
-        self.vd, self.vd_source = log.disturbance_velocity()
+        self.vd, self.xd, self.vd_source = log.disturbance_input()
         self.u = log.valve_input_V
         f0 = float(log.columns["force_N"][0])
         v0 = float(log.columns.get("piston_velocity_m_s", [0.0])[0])
@@ -232,6 +235,7 @@ class _Problem:
             self.vd,
             self.n_sub,
             progress=None if bar is None else (lambda k: _advance(bar, m * k, self.u.size > CHUNK_SAMPLES)),
+            xd=self.xd,
         )[:, self.idx, :]
         if "force_N" in self.channels:
             y[:, self.channels.index("force_N"), :] += np.array(offs)[:, None]
@@ -304,18 +308,6 @@ def _least_squares(prob: _Problem, x0: np.ndarray, lo: np.ndarray, hi: np.ndarra
         ftol=1e-12,
         gtol=1e-10,
     )
-
-
-def _covariance(prob: _Problem, sol) -> tuple[np.ndarray, float]:
-    J = sol.jac
-    dof = max(J.shape[0] - J.shape[1], 1)
-    s2 = float(2.0 * sol.cost / dof)
-    # eigen-inverse of the information with its tiny eigenvalues floored, so that a
-    # direction the log does not inform gets a huge variance (a pseudo-inverse would give 0)
-    lam, V = np.linalg.eigh(J.T @ J)
-    lam = np.maximum(lam, max(float(lam.max()), 1e-300) * 1e-16)
-    cov = s2 * (V / lam) @ V.T
-    return cov, s2
 
 
 def _too_uncertain(name: str, std_scaled: float) -> bool:
@@ -397,6 +389,17 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
         ends.append(sol.x)
         if best is None or sol.cost < best.cost:
             best = sol
+    # the starts, judged with the weights they were fitted with: an end point that fits as
+    # well (likelihood ratio within the 95 % χ² bound) but lies outside a parameter's
+    # interval makes that interval a lie
+    cov0 = hac_covariance(best.jac, best.fun, len(prob.channels))[0]
+    std0 = np.sqrt(np.maximum(np.diag(cov0), 0.0))
+    dof = max(best.fun.size - best.x.size, 1)
+    as_good = best.cost * (1.0 + chi2.ppf(0.95, best.x.size) / dof)
+    rival = set()
+    for x in ends:
+        if 0.5 * float(np.sum(prob.fun(x) ** 2)) <= as_good:
+            rival |= {n for i, n in enumerate(prob.free) if abs(x[i] - best.x[i]) > Z95 * std0[i]}
     # re-weight by the residual RMS per channel and polish
     if len(prob.channels) > 1:
         r = prob.simulate(best.x)[0] - prob.y
@@ -409,21 +412,12 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
             bar.set_description("calibrate (polish)", refresh=False)
         best = _solve(prob, best.x, max_nfev)
     # identifiability from the marginal intervals of the joint fit (correlations included)
-    cov, _ = _covariance(prob, best)
+    cov, bandwidth, classical = hac_covariance(best.jac, best.fun, len(prob.channels))
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    widening = std / np.sqrt(np.maximum(np.diag(classical), 1e-300))
     lo, hi = prob.bounds()
     at_bound = (np.abs(best.x - lo) < 1e-3) | (np.abs(best.x - hi) < 1e-3)
-    unident = [n for i, n in enumerate(prob.free) if _too_uncertain(n, std[i]) or at_bound[i]]
-    # … and from the starts: an end point that fits as well (likelihood ratio within the
-    # 95 % χ² bound) but lies outside a parameter's interval makes that interval a lie
-    dof = max(best.fun.size - best.x.size, 1)
-    s2 = 2.0 * best.cost / dof
-    as_good = best.cost + 0.5 * s2 * chi2.ppf(0.95, best.x.size)
-    for x in ends:
-        if 0.5 * float(np.sum(prob.fun(x) ** 2)) <= as_good:
-            for i, n in enumerate(prob.free):
-                if n not in unident and abs(x[i] - best.x[i]) > Z95 * std[i]:
-                    unident.append(n)
+    unident = [n for i, n in enumerate(prob.free) if _too_uncertain(n, std[i]) or at_bound[i] or n in rival]
     fitted = prob.values(best.x)
     values = {n: (nominal_value(nominal, n) if n in unident else fitted[n]) for n in names}
     estimates = {n: float(values[n]) for n in names}
@@ -468,6 +462,7 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
             f"{log.path}: poor fit, refused: {problem}", {c: y[i] for i, c in enumerate(prob.channels)}
         )
     x0 = prob.state(best_x)
+    whiteness = {c: ljung_box(prob.y[i] - y[i]) for i, c in enumerate(prob.channels)}
     result = CalibrationResult(
         names=names,
         estimates=estimates,
@@ -493,6 +488,9 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
         nominal=nominal,
         n_sub=n_sub,
         starts=tried,
+        ci95_method=f"{CI95_METHOD}, L = {bandwidth} samples",
+        residual_whiteness=whiteness,
+        interval_widening={prob.free[i]: float(widening[i]) for i in ident},
     )
     bad = _non_finite(result)
     if bad is not None:

@@ -76,25 +76,28 @@ class RigLog:
     def time_range_s(self) -> tuple[float, float]:
         return float(self.time_s[0]), float(self.time_s[-1])
 
-    def disturbance_velocity(self) -> tuple[np.ndarray | None, str]:
-        """ẋ_d [m/s] at the samples and where it came from.  The logged position is
-        preferred (a displacement sensor is far less noisy than a velocity signal; it is
-        differentiated by a Savitzky–Golay filter, cubic, 11 samples), then the logged
-        velocity; without either ẋ_d = 0.  A position that is zero throughout means no
-        disturbance."""
+    def disturbance_input(self) -> tuple[np.ndarray | None, np.ndarray | None, str]:
+        """(ẋ_d [m/s] at the samples, x_d [m] at the samples or None, where they came from).
+        The logged position is preferred (a displacement sensor is far less noisy than a
+        velocity signal): the replay follows the cubic Hermite curve through the logged
+        positions, with slopes from a Savitzky–Golay derivative (cubic, 11 samples), so the
+        force sees exactly the logged displacement between samples; else the logged velocity
+        (linear between samples); without either ẋ_d = 0.  A position that is zero
+        throughout means no disturbance."""
         if "disturbance_position_m" in self.columns:
             x = self.columns["disturbance_position_m"]
             if not np.any(x):
-                return None, "none (disturbance_position_m is zero)"
+                return None, None, "none (disturbance_position_m is zero)"
             from scipy.signal import savgol_filter
 
             return (
                 savgol_filter(x, 11, 3, deriv=1, delta=self.sample_period_s),
-                "disturbance_position_m (differentiated)",
+                x,
+                "disturbance_position_m (cubic Hermite through the positions)",
             )
         if "disturbance_velocity_m_s" in self.columns:
-            return self.columns["disturbance_velocity_m_s"], "disturbance_velocity_m_s"
-        return None, "none (not logged; zero disturbance velocity assumed)"
+            return self.columns["disturbance_velocity_m_s"], None, "disturbance_velocity_m_s"
+        return None, None, "none (not logged; zero disturbance velocity assumed)"
 
 
 def load_log(path: str | Path) -> RigLog:

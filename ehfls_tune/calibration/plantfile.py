@@ -55,6 +55,23 @@ PLANT_UNITS = {
 LOOP_SAMPLE_PERIOD_S = PAPER_PARAMETERS.sample_period_s
 
 
+#: provenance keys outside the content hash: when the file was written, not what it holds
+UNHASHED_PROVENANCE = ("created_utc",)
+
+
+def content_sha256(data: dict) -> str:
+    """Content hash of a loaded plant-file document [hex]: sha256 of its canonical JSON
+    (sorted keys) without :data:`UNHASHED_PROVENANCE` — the same log calibrated again gives
+    the same hash, so a study on it is the same problem; comments and layout do not count."""
+    import json
+
+    prov = data.get("provenance")
+    if isinstance(prov, dict):
+        data = {**data, "provenance": {k: v for k, v in prov.items() if k not in UNHASHED_PROVENANCE}}
+    blob = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False, default=str)
+    return hashlib.sha256(blob.encode("utf-8")).hexdigest()
+
+
 class PlantFileError(ValueError):
     """A plant file that must not be used (one line: file, key, reason)."""
 
@@ -107,13 +124,19 @@ class LoadedPlant:
     """A validated plant file."""
 
     path: Path
-    sha256: str  # of the file's contents
+    sha256: str  # content hash (:func:`content_sha256`; no timestamp)
     plant: PlantParameters
     estimates: dict[str, float]
     intervals: dict[str, tuple[float, float]]  # identifiable estimates only
     unidentifiable: list[str]
     force_offset_N: float
     doc: PlantFile
+    file_sha256: str = ""  # of the file's bytes
+
+    def matches(self, recorded: str) -> bool:
+        """True when ``recorded`` (a study's or gain file's plant sha256) is this file's
+        content hash, or the hash of its bytes (what the toolkit recorded before issue 22)."""
+        return recorded in (self.sha256, self.file_sha256)
 
     def origin(self) -> dict:
         """Where a nominal model came from (recorded in exported gain files)."""
@@ -157,6 +180,8 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
         "residual_std": result.residual_std,
         "correlation": result.correlation,
         "force_offset_N": result.force_offset_N,
+        "ci95_method": result.ci95_method,
+        "residual_whiteness": result.residual_whiteness,
     }
     if result.validation is not None:
         fit["validation_fit_percent"] = result.validation["fit_percent"]
@@ -298,16 +323,16 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         if name not in doc.estimates or doc.estimates[name].identifiable:
             raise PlantFileError(f"{p}: unidentifiable: {name!r} is not an unidentifiable estimate")
     offset = doc.estimates[FORCE_OFFSET].value if FORCE_OFFSET in doc.estimates else 0.0
-    digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     return LoadedPlant(
         p,
-        digest,
+        content_sha256(data),
         plant,
         {n: e.value for n, e in doc.estimates.items()},
         intervals,
         list(doc.unidentifiable),
         float(offset),
         doc,
+        hashlib.sha256(text.encode("utf-8")).hexdigest(),
     )
 
 

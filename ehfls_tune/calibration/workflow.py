@@ -94,6 +94,10 @@ def format_text(result: CalibrationResult, log: RigLog) -> str:
             f"  {n:<28} {nominal:>12.5g} {result.estimates[n]:>12.5g} {ci_txt:>28}  {PARAMETERS[n].unit}"
         )
     lines.append("")
+    lines.append(f"intervals   {result.ci95_method}")
+    lines.append(
+        "whiteness   Ljung-Box p " + ", ".join(f"{c} {p:.3g}" for c, p in result.residual_whiteness.items())
+    )
     lines.append(
         "fit %       "
         + ", ".join(f"{c} {v:.2f}" for c, v in result.fit_percent.items())
@@ -107,6 +111,9 @@ def format_text(result: CalibrationResult, log: RigLog) -> str:
             + ", ".join(f"{c} {v:.2f}" for c, v in result.validation["fit_percent"].items())
             + f"  on {result.validation['log']}"
         )
+    warning = result.whiteness_warning()
+    if warning is not None:
+        lines.append(warning)
     if result.unidentifiable:
         lines.append(
             f"unidentifiable from this log: {', '.join(result.unidentifiable)} "
