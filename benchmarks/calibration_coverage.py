@@ -81,6 +81,23 @@ def summary(rows: list[dict]) -> dict:
         ident = [p for p in ps if p["ci95"] is not None]
         out["identified"][n] = len(ident)
         out["bias"][n] = float(np.mean([p["error"] for p in ps]))
+        out.setdefault("bias_se", {})[n] = float(
+            np.std([p["error"] for p in ps], ddof=1) / math.sqrt(len(ps))
+        )
+        out.setdefault("bias_by_disturbance", {})[n] = {
+            d: float(np.mean([r["parameters"][n]["error"] for r in fitted if r["disturbance"] == d]))
+            for d in DISTURBANCES
+            if any(r["disturbance"] == d for r in fitted)
+        }
+        out.setdefault("median_half_width_by_disturbance", {})[n] = {
+            d: float(
+                np.median(
+                    [r["parameters"][n].get("half_width", math.nan) for r in fitted if r["disturbance"] == d]
+                )
+            )
+            for d in DISTURBANCES
+            if any(r["disturbance"] == d for r in fitted)
+        }
         out["max_abs_error"][n] = float(np.max(np.abs([p["error"] for p in ps])))
         out["coverage"][n] = float(np.mean([p["covered"] for p in ident])) if ident else None
         out["median_error_over_halfwidth"][n] = (
@@ -88,6 +105,9 @@ def summary(rows: list[dict]) -> dict:
         )
         out["median_half_width"][n] = float(np.median([p["half_width"] for p in ident])) if ident else None
     walls = [r["wall_s"] for r in fitted]
+    white = [r["residual_whiteness"] for r in fitted if "residual_whiteness" in r]
+    if white:
+        out["coloured_logs"] = sum(any(p < 0.01 for p in w.values()) for w in white)
     out["wall_s"] = {"total": float(np.sum(walls)), "median_per_log": float(np.median(walls))}
     return out
 
@@ -139,6 +159,7 @@ def main() -> None:
         cov, hw, eh = out["coverage"][n], out["median_half_width"][n], out["median_error_over_halfwidth"][n]
         print(
             f"{n:<28} {'-' if cov is None else f'{100 * cov:.0f} %':>9} {100 * out['bias'][n]:>+8.3f} "
+            f"{100 * out['bias_se'][n]:>6.3f} "
             f"{'-' if eh is None else f'{eh:.2f}':>11} {'-' if hw is None else f'{100 * hw:.3f}':>9} "
             f"{100 * out['max_abs_error'][n]:>9.3f}"
         )

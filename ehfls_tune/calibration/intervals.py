@@ -4,8 +4,10 @@ test (docs/calibration.md "Intervals"; issue 22).
 The estimate minimises ½Σ r² over the log.  Its covariance is the sandwich (Huber 1967,
 White 1982) A⁻¹ B A⁻¹ with A = JᵀJ and B the long-run covariance of the score series
 g_t = Σ_channels J_t,cᵀ r_t,c (one row per sample), estimated by Newey & West (1987):
-Bartlett weights 1 − l/(L+1) over lags l ≤ L, the bandwidth L by Andrews' (1991) AR(1)
-plug-in rule.  For white residuals B ≈ s² JᵀJ and this is the classical s²(JᵀJ)⁻¹; for
+Bartlett weights 1 − l/(L+1) over lags l ≤ L, the bandwidth L = 2·m̂ where m̂ is the lag
+after which the sample autocorrelation of the score stays inside its noise band (Politis
+2003; Politis & White 2004), taken over the score of each channel and parameter apart (the
+most persistent one decides: a slowly correlated score is not averaged away by a white one).  For white residuals B ≈ s² JᵀJ and this is the classical s²(JᵀJ)⁻¹; for
 coloured residuals (model error, coloured sensor noise) it widens the intervals by what
 the autocorrelation costs.  Whiteness per channel: Ljung & Box (1978), :data:`LB_LAGS` lags.
 """
@@ -24,7 +26,7 @@ MAX_BANDWIDTH_SHARE = 0.25
 
 METHOD = (
     "sandwich covariance A^-1 B A^-1 (Huber-White) with a Newey-West HAC estimate of B "
-    "(Bartlett kernel, Andrews 1991 AR(1) bandwidth)"
+    "(Bartlett kernel, bandwidth 2x the scores' decorrelation lag, Politis-White 2004)"
 )
 
 
@@ -37,22 +39,31 @@ def floored_inverse(a: np.ndarray) -> np.ndarray:
     return (v / lam) @ v.T
 
 
-def andrews_bandwidth(g: np.ndarray) -> int:
-    """Bartlett-kernel bandwidth [samples] of Andrews (1991, eq. 6.4) from AR(1) fits of
-    each score column of ``g`` (N, p); at most :data:`MAX_BANDWIDTH_SHARE` of N."""
-    n = g.shape[0]
-    num = den = 0.0
-    for a in g.T:
-        a = a - a.mean()
-        d = float(np.dot(a[:-1], a[:-1]))
-        if d <= 0.0:
-            continue
-        rho = min(max(float(np.dot(a[1:], a[:-1])) / d, -0.97), 0.97)
-        s2 = float(np.mean((a[1:] - rho * a[:-1]) ** 2))
-        num += 4.0 * rho**2 * s2**2 / ((1 - rho) ** 6 * (1 + rho) ** 2)
-        den += s2**2 / (1 - rho) ** 4
-    alpha = num / den if den > 0 else 0.0
-    return int(min(math.ceil(1.1447 * (alpha * n) ** (1.0 / 3.0)), MAX_BANDWIDTH_SHARE * n))
+def decorrelation_lag(a: np.ndarray) -> int:
+    """Politis' (2003) empirical rule: the smallest lag m after which the sample
+    autocorrelation of ``a`` stays inside ±2·√(log10 N / N) for K_N = max(5, √log10 N)
+    consecutive lags [samples]."""
+    n = a.size
+    x = a - a.mean()
+    f = np.fft.rfft(x, 2 * n)
+    acov = np.fft.irfft(f * np.conj(f))[: n // 2]
+    if acov[0] <= 0.0:
+        return 0
+    inside = np.abs(acov / acov[0]) < 2.0 * math.sqrt(math.log10(n) / n)
+    k = max(5, math.ceil(math.sqrt(math.log10(n))))
+    run = 0
+    for lag in range(1, inside.size):
+        run = run + 1 if inside[lag] else 0
+        if run == k:
+            return lag - k
+    return inside.size
+
+
+def bandwidth(g: np.ndarray) -> int:
+    """Bartlett bandwidth L = 2·m̂ [samples] (Politis & White 2004), m̂ the largest
+    :func:`decorrelation_lag` of the columns of ``g`` (N, k); 1 … :data:`MAX_BANDWIDTH_SHARE` of N."""
+    m = max((decorrelation_lag(a) for a in g.T), default=0)
+    return int(min(max(2 * m, 1), MAX_BANDWIDTH_SHARE * g.shape[0]))
 
 
 def hac_covariance(jac: np.ndarray, resid: np.ndarray, n_channels: int) -> tuple[np.ndarray, int, np.ndarray]:
@@ -63,9 +74,12 @@ def hac_covariance(jac: np.ndarray, resid: np.ndarray, n_channels: int) -> tuple
     n = m // n_channels
     J = jac.reshape(n_channels, n, p)
     r = resid.reshape(n_channels, n)
-    g = np.einsum("cnp,cn->np", J, r)  # score per sample
+    gc = J * r[:, :, None]  # score per channel and sample
+    g = gc.sum(axis=0)  # score per sample
     a_inv = floored_inverse(jac.T @ jac)
-    L = andrews_bandwidth(g)
+    # the bandwidth from each channel's score apart: a coloured channel is not hidden behind
+    # a white, larger one (velocity noise) in their sum
+    L = bandwidth(np.concatenate(list(gc), axis=1))
     b = g.T @ g
     for lag in range(1, L + 1):
         gam = g[lag:].T @ g[:-lag]

@@ -1,0 +1,128 @@
+"""Calibration on logs the calibrator did not make (issue 22): the rig of tests/rig_logs.py
+(finer integration, the disturbance actuator moving between samples, noise on every
+channel, 16-bit force ADC, computation delay), the HAC intervals and the whiteness test."""
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from rig_logs import NOISE, rig_run, write_log
+
+from ehfls_tune.calibration.fit import DEFAULT_PARAMETERS, calibrate
+from ehfls_tune.calibration.intervals import hac_covariance, ljung_box
+from ehfls_tune.calibration.log import load_log
+from ehfls_tune.calibration.replay import replay
+from ehfls_tune.cli import main
+from ehfls_tune.model.parameters import PAPER_PARAMETERS
+
+#: issue 15's mismatched plant
+TRUE = PAPER_PARAMETERS.scaled(
+    viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0, bulk_modulus_Pa=0.7, moving_mass_kg=1.1
+)
+QUIET = dict.fromkeys(NOISE, 0.0)  # the ADC stays
+
+
+def _log(tmp_path, name, **kw):
+    run = rig_run(TRUE, **kw)
+    write_log(run, tmp_path / f"{name}.csv")
+    return run, load_log(tmp_path / f"{name}.csv")
+
+
+def _errors(r):
+    return {n: r.estimates[n] / getattr(TRUE, n) - 1 for n in DEFAULT_PARAMETERS}
+
+
+def test_replay_follows_the_logged_disturbance_position(tmp_path):
+    """The true plant replayed on a noise-free rig log with a step disturbance gives the
+    rig's force (64 RK4 steps per sample, x_d moving between samples) to a fraction of a
+    newton; the Savitzky–Golay velocity linear between samples (the replay before issue 22)
+    is off by tens of newtons at the steps."""
+    run, log = _log(tmp_path, "step", controller="rasmc", disturbance="step", duration_s=1.0, noise=QUIET)
+    vd, xd, source = log.disturbance_input()
+    assert "Hermite" in source
+    x0 = np.array([run.true_force_N[0], 0.0, run.true_force_N[0] / TRUE.piston_area_m2])
+    hermite = replay(TRUE.vector(), log.valve_input_V, x0, 1e-3, vd, xd=xd)[0, 0]
+    linear = replay(TRUE.vector(), log.valve_input_V, x0, 1e-3, vd)[0, 0]
+    assert np.max(np.abs(hermite - run.true_force_N)) < 0.5
+    assert np.max(np.abs(linear - run.true_force_N)) > 10.0
+
+
+def test_no_bias_on_a_finer_integrated_log(tmp_path):
+    """Noise-free rig log, step disturbance: the estimates are the truth (the replay before
+    issue 22: damping −0.63 %, mass +0.49 %)."""
+    _, log = _log(tmp_path, "quiet", controller="rasmc", disturbance="step", duration_s=3.0, noise=QUIET)
+    r = calibrate(log, n_starts=1, progress=False)
+    for name, e in _errors(r).items():
+        assert abs(e) < 2e-4, (name, e)
+
+
+@pytest.mark.parametrize(
+    "controller, disturbance", [("rasmc_chattering", "random"), ("abc", "step"), ("pi", "random")]
+)
+def test_estimates_within_their_intervals_on_rig_logs(tmp_path, controller, disturbance):
+    """Rig logs with noise on every channel (a chattering pure-sgn RASMC whose valve input
+    saturates, ABC, PI): each estimate's 95 % interval holds the truth, the residuals pass
+    the whiteness test, and the HAC interval is about the white-noise one."""
+    _, log = _log(tmp_path, "rig", controller=controller, disturbance=disturbance, duration_s=3.0, seed=3)
+    r = calibrate(log, n_starts=1, progress=False)
+    assert r.unidentifiable == []
+    for name in DEFAULT_PARAMETERS:
+        lo, hi = r.ci95[name]
+        assert lo <= getattr(TRUE, name) <= hi, (name, r.estimates[name], r.ci95[name])
+    assert r.coloured_channels() == [] and r.whiteness_warning() is None
+    assert set(r.residual_whiteness) == set(r.channels)
+    assert all(0.8 < w < 1.5 for w in r.interval_widening.values()), r.interval_widening
+
+
+def test_coloured_residuals_warn_and_widen(tmp_path):
+    """A force sensor with slow coloured noise (AR(1), ρ = 0.99, 30 N): the whiteness test
+    fails on the force, the CLI says so in one line, and every interval is widened well
+    beyond the white-noise one (which the slow noise makes several times too narrow)."""
+    run = rig_run(TRUE, "rasmc", "step", 3.0, seed=5)
+    rng = np.random.default_rng(0)
+    e = np.zeros(len(run.log))
+    w = rng.standard_normal(len(run.log)) * 30.0 * np.sqrt(1 - 0.99**2)
+    for k in range(1, e.size):
+        e[k] = 0.99 * e[k - 1] + w[k]
+    run.log["force_N"] += e
+    write_log(run, tmp_path / "coloured.csv")
+    r = calibrate(load_log(tmp_path / "coloured.csv"), n_starts=1, progress=False)
+    assert r.coloured_channels() == ["force_N"]
+    assert min(r.interval_widening.values()) > 2.0, r.interval_widening
+    assert "HAC" in r.whiteness_warning()
+    out = CliRunner().invoke(main, ["calibrate", str(tmp_path / "coloured.csv")])
+    assert out.exit_code == 0, out.output
+    warnings = [ln for ln in out.output.splitlines() if ln.startswith("warning: residuals are coloured")]
+    assert len(warnings) == 1 and "force_N Ljung-Box p =" in warnings[0]
+
+
+def test_hac_covariance_matches_monte_carlo():
+    """Least squares y = Xb + AR(1) noise (ρ = 0.8, smooth regressors): the sandwich HAC
+    variance agrees with the spread of the estimates over 300 noise draws; the classical
+    s²(XᵀX)⁻¹ is several times too small."""
+    n, rho = 2000, 0.8
+    t = np.arange(n) / n
+    X = np.stack([np.sin(2 * np.pi * 3 * t), np.cos(2 * np.pi * 5 * t)], axis=1)
+    rng = np.random.default_rng(1)
+    est, hac, classical = [], [], []
+    for _ in range(300):
+        w = rng.standard_normal(n)
+        e = np.empty(n)
+        e[0] = w[0] / np.sqrt(1 - rho**2)
+        for k in range(1, n):
+            e[k] = rho * e[k - 1] + w[k]
+        b, *_ = np.linalg.lstsq(X, e, rcond=None)
+        cov, _, cl = hac_covariance(X, X @ b - e, 1)
+        est.append(b)
+        hac.append(np.diag(cov))
+        classical.append(np.diag(cl))
+    mc = np.var(est, axis=0)
+    assert np.all(np.abs(np.mean(hac, axis=0) / mc - 1) < 0.25), (np.mean(hac, axis=0), mc)
+    assert np.all(np.mean(classical, axis=0) < mc / 3)
+
+
+def test_ljung_box_size_and_power():
+    rng = np.random.default_rng(2)
+    p_white = [ljung_box(rng.standard_normal(2000)) for _ in range(200)]
+    assert 0.02 <= np.mean(np.array(p_white) < 0.05) <= 0.09  # the test's size
+    x = rng.standard_normal(2000)
+    assert ljung_box(x[1:] + 0.5 * x[:-1]) < 1e-6  # MA(1): coloured
