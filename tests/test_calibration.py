@@ -108,6 +108,18 @@ def test_replay_is_the_engine(tmp_path):
     assert np.array_equal(y[2], tr.pressure_Pa.to_numpy())
 
 
+def _calibrate_args(d, plant_name):
+    """calibrate the fixture's fit.csv, validated on held.csv, into d / plant_name."""
+    return [
+        "calibrate",
+        str(d / "fit.csv"),
+        "--validate",
+        str(d / "held.csv"),
+        "--plant-out",
+        str(d / plant_name),
+    ]
+
+
 @pytest.fixture(scope="module")
 def calibrated(tmp_path_factory):
     """CLI: simulate a log on the true plant file, calibrate it (JSON, plant file, plot)."""
@@ -140,12 +152,7 @@ def calibrated(tmp_path_factory):
         )
         assert r.exit_code == 0, r.output
     r = run(
-        "calibrate",
-        str(d / "fit.csv"),
-        "--validate",
-        str(d / "held.csv"),
-        "--plant-out",
-        str(d / "plant.yaml"),
+        *_calibrate_args(d, "plant.yaml"),
         "--plot",
         str(d / "fit.png"),
         "--json",
@@ -166,6 +173,23 @@ def test_calibrate_json_keys_and_values(calibrated):
     assert out["validation"]["fit_percent"]["force_N"] > 95  # held-out log, with a disturbance
     assert out["log_sha256"] == load_log(d / "fit.csv").sha256
     assert (d / "fit.png").stat().st_size > 10_000
+    assert "Newey-West" in out["ci95_method"]
+    assert set(out["residual_whiteness"]) == set(out["channels"])
+    assert all(0.0 <= p <= 1.0 for p in out["residual_whiteness"].values())
+    assert set(out["interval_widening"]) == set(DEFAULT_PARAMETERS)
+
+
+def test_recalibrating_the_same_log_keeps_the_plant_file_hash(calibrated):
+    """The same log calibrated again gives the same plant file, byte for byte (no write
+    time in it), so its sha256 — what studies and gain files record — does not change."""
+    d, _out, _true = calibrated
+    r = run(*_calibrate_args(d, "again.yaml"))
+    assert r.exit_code == 0, r.output
+    assert (d / "again.yaml").read_bytes() == (d / "plant.yaml").read_bytes()
+    assert load_plant_file(d / "again.yaml").sha256 == load_plant_file(d / "plant.yaml").sha256
+    doc = load_plant_file(d / "again.yaml").doc
+    assert doc.provenance.created_utc is None
+    assert set(doc.fit["residual_whiteness"]) == set(doc.provenance.channels)
 
 
 def test_plant_file_round_trip_through_simulate(calibrated, tmp_path):
@@ -273,13 +297,7 @@ def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
     moved.mkdir()
     (moved / "p2.yaml").write_text(text)
     assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h  # contents, not path
-    # a comment or the write time is not content; a changed value is
     (moved / "p2.yaml").write_text(text.replace("kind: ehfls_plant", "kind: ehfls_plant\n# edited"))
-    assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h
-    stamp = yaml.safe_load(text)["provenance"]["created_utc"]
-    (moved / "p2.yaml").write_text(text.replace(stamp, "1999-01-01T00:00:00Z"))
-    assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() == h
-    (moved / "p2.yaml").write_text(text.replace("n_starts: 3", "n_starts: 2"))
     assert load_study(_study(moved, "p2.yaml"))[0].problem_hash() != h
     r = run_study(tmp_path / "s.yaml", results_root=tmp_path / "res", progress=False)
     doc = export(r.results_dir, tmp_path / "g.yaml", trial=0, force=True)

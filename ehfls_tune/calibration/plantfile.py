@@ -11,7 +11,6 @@ sha256, its time range, the method and the toolkit version.
 
 from __future__ import annotations
 
-import datetime as _dt
 import hashlib
 import math
 from dataclasses import dataclass
@@ -53,23 +52,6 @@ PLANT_UNITS = {
 #: integral sum, the discrete adaptation and the generated code are all per sample of this
 #: loop, so a plant file must carry exactly this period; any other is refused, not taken.
 LOOP_SAMPLE_PERIOD_S = PAPER_PARAMETERS.sample_period_s
-
-
-#: provenance keys outside the content hash: when the file was written, not what it holds
-UNHASHED_PROVENANCE = ("created_utc",)
-
-
-def content_sha256(data: dict) -> str:
-    """Content hash of a loaded plant-file document [hex]: sha256 of its canonical JSON
-    (sorted keys) without :data:`UNHASHED_PROVENANCE` — the same log calibrated again gives
-    the same hash, so a study on it is the same problem; comments and layout do not count."""
-    import json
-
-    prov = data.get("provenance")
-    if isinstance(prov, dict):
-        data = {**data, "provenance": {k: v for k, v in prov.items() if k not in UNHASHED_PROVENANCE}}
-    blob = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False, default=str)
-    return hashlib.sha256(blob.encode("utf-8")).hexdigest()
 
 
 class PlantFileError(ValueError):
@@ -124,19 +106,13 @@ class LoadedPlant:
     """A validated plant file."""
 
     path: Path
-    sha256: str  # content hash (:func:`content_sha256`; no timestamp)
+    sha256: str  # of the file's contents
     plant: PlantParameters
     estimates: dict[str, float]
     intervals: dict[str, tuple[float, float]]  # identifiable estimates only
     unidentifiable: list[str]
     force_offset_N: float
     doc: PlantFile
-    file_sha256: str = ""  # of the file's bytes
-
-    def matches(self, recorded: str) -> bool:
-        """True when ``recorded`` (a study's or gain file's plant sha256) is this file's
-        content hash, or the hash of its bytes (what the toolkit recorded before issue 22)."""
-        return recorded in (self.sha256, self.file_sha256)
 
     def origin(self) -> dict:
         """Where a nominal model came from (recorded in exported gain files)."""
@@ -209,7 +185,8 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
             "validation_log_sha256": None if validation_log is None else validation_log.sha256,
             "toolkit_version": __version__,
             "source_revision": source_revision(),
-            "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            # no write time: the same log calibrated again gives the same bytes, so the same
+            # sha256 — a study on the plant file stays the same problem (issue 22)
         },
     }
     bad = _non_finite(doc)
@@ -325,14 +302,13 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
     offset = doc.estimates[FORCE_OFFSET].value if FORCE_OFFSET in doc.estimates else 0.0
     return LoadedPlant(
         p,
-        content_sha256(data),
+        hashlib.sha256(text.encode("utf-8")).hexdigest(),
         plant,
         {n: e.value for n, e in doc.estimates.items()},
         intervals,
         list(doc.unidentifiable),
         float(offset),
         doc,
-        hashlib.sha256(text.encode("utf-8")).hexdigest(),
     )
 
 

@@ -374,11 +374,10 @@ def check_recorded_plant(g: LoadedGains) -> None:
             "at that path — the gains were tuned on it"
         )
     try:
-        loaded = load_plant_file(p)
+        now = load_plant_file(p).sha256
     except PlantFileError as exc:
         raise GainFileError(f"{g.path}: {key} no longer loads: {exc}") from None
-    now = loaded.sha256
-    if not loaded.matches(sha):
+    if now != sha:
         raise GainFileError(
             f"{g.path}: {key} {pf!r} changed since the export (sha256 {now[:16]}…, recorded "
             f"{sha[:16]}…); the gains were tuned on the old contents — restore it or re-run the study"

@@ -68,12 +68,11 @@ def check_inputs(d: Path, meta: dict, spec, base: Path) -> None:
                 "study ran); put it back at that path — the study's trials were scored on it"
             )
         try:
-            loaded = load_plant_file(p)
+            sha = load_plant_file(p).sha256
         except PlantFileError as exc:
             raise EvidenceError(f"{meta_p}: plant file of the study no longer loads: {exc}") from None
-        sha = loaded.sha256
         recorded = meta.get("plant_sha256")
-        if isinstance(recorded, str) and not loaded.matches(recorded):
+        if isinstance(recorded, str) and recorded != sha:
             raise EvidenceError(
                 f"{meta_p}: plant file {str(p)!r} changed since the study ran (sha256 {sha[:16]}…, "
                 f"recorded {recorded[:16]}…); {_NOT_TRUSTED}"
