@@ -5,7 +5,7 @@ channel, 16-bit force ADC, computation delay), the HAC intervals and the whitene
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from rig_logs import NOISE, rig_run, write_log
+from rig_logs import NOISE, rig_run, true_plant, write_log
 
 from ehfls_tune.calibration.fit import DEFAULT_PARAMETERS, calibrate
 from ehfls_tune.calibration.intervals import hac_covariance, ljung_box
@@ -126,3 +126,20 @@ def test_ljung_box_size_and_power():
     assert 0.02 <= np.mean(np.array(p_white) < 0.05) <= 0.09  # the test's size
     x = rng.standard_normal(2000)
     assert ljung_box(x[1:] + 0.5 * x[:-1]) < 1e-6  # MA(1): coloured
+
+
+def test_replay_refines_its_substeps_where_the_valve_flow_has_a_kink(tmp_path):
+    """A chattering RASMC with the random disturbance drives the load pressure past the
+    supply pressure: the valve's √(P_s − sgn(u)·P_L) kink makes 10 RK4 substeps first-order
+    accurate (leakage +1.06 % ± 0.39 % on the 10 s log of benchmarks/calibration_coverage.py
+    log 35), so the calibrator doubles them until the replay has converged, and the truth is
+    inside every interval again."""
+    plant = true_plant(np.random.default_rng(35))
+    run = rig_run(plant, "rasmc_chattering", "random", 3.0, seed=35)
+    assert np.max(np.abs(run.log["load_pressure_Pa"])) > plant.supply_pressure_Pa
+    write_log(run, tmp_path / "kink.csv")
+    r = calibrate(load_log(tmp_path / "kink.csv"), n_starts=1, progress=False)
+    assert r.n_sub >= 20
+    for name in DEFAULT_PARAMETERS:
+        lo, hi = r.ci95[name]
+        assert lo <= getattr(plant, name) <= hi, (name, r.estimates[name], r.ci95[name])

@@ -56,6 +56,11 @@ STATE_SCALE = np.array([100.0, 1e-3, 1e5])
 #: smaller steps see roughness instead of the slope
 FD_STEP = 1e-4
 
+#: replay substeps: doubled from the default while doubling moves the simulated channels by
+#: more than this share of the residual RMS (:func:`integration_substeps`), at most MAX_N_SUB
+INTEGRATION_TOL = 0.01
+MAX_N_SUB = 80
+
 #: Fit-quality refusal (docs/calibration.md "When a calibration is refused"): a calibration
 #: writes no plant file when the NRMSE fit % of the force (the load cell, always logged) is
 #: below this — velocity and pressure sensors may be mostly noise (a correct 10 s fit can
@@ -170,6 +175,7 @@ class _Problem:
         self.channels = log.outputs
         self.idx = [OUTPUT_CHANNELS.index(c) for c in self.channels]
         self.y = np.stack([log.columns[c] for c in self.channels])
+        self.weights = weights
         self.w = np.array([weights[c] for c in self.channels])[:, None]
         self.vd, self.xd, self.vd_source = log.disturbance_input()
         self.u = log.valve_input_V
@@ -310,6 +316,22 @@ def _least_squares(prob: _Problem, x0: np.ndarray, lo: np.ndarray, hi: np.ndarra
     )
 
 
+def integration_substeps(prob: _Problem, x: np.ndarray) -> int:
+    """RK4 substeps per sample for the replay at the scaled point ``x``: ``prob.n_sub``
+    doubled (up to :data:`MAX_N_SUB`) while doubling it again still moves a simulated
+    channel by more than :data:`INTEGRATION_TOL` of that channel's residual RMS."""
+    scale = np.sqrt(np.mean((prob.simulate(x)[0] - prob.y) ** 2, axis=1))
+    n = prob.n_sub
+    while n < MAX_N_SUB:
+        coarse = _Problem(prob.log, prob.nominal, prob.free, prob.held, prob.weights, n)
+        fine = _Problem(prob.log, prob.nominal, prob.free, prob.held, prob.weights, 2 * n)
+        d = np.sqrt(np.mean((fine.simulate(x) - coarse.simulate(x))[0] ** 2, axis=1))
+        if np.all(d <= INTEGRATION_TOL * scale):
+            break
+        n *= 2
+    return n
+
+
 def _too_uncertain(name: str, std_scaled: float) -> bool:
     p = PARAMETERS[name]
     if not math.isfinite(std_scaled):
@@ -400,12 +422,18 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
     for x in ends:
         if 0.5 * float(np.sum(prob.fun(x) ** 2)) <= as_good:
             rival |= {n for i, n in enumerate(prob.free) if abs(x[i] - best.x[i]) > Z95 * std0[i]}
+    # the replay's integration error at the optimum: finer substeps until it is negligible
+    # against the residuals (a load pressure that reaches the supply pressure puts a kink in
+    # the valve flow that 10 substeps integrate to first order only)
+    n_fine = integration_substeps(prob, best.x)
     # re-weight by the residual RMS per channel and polish
-    if len(prob.channels) > 1:
+    if len(prob.channels) > 1 or n_fine != n_sub:
         r = prob.simulate(best.x)[0] - prob.y
-        weights = {
-            c: 1.0 / max(float(np.sqrt(np.mean(r[i] ** 2))), 1e-300) for i, c in enumerate(prob.channels)
-        }
+        if len(prob.channels) > 1:
+            weights = {
+                c: 1.0 / max(float(np.sqrt(np.mean(r[i] ** 2))), 1e-300) for i, c in enumerate(prob.channels)
+            }
+        n_sub = n_fine
         prob = _Problem(log, nominal, list(names), {}, weights, n_sub)
         prob.bar = bar
         if bar is not None:
