@@ -5,7 +5,8 @@ The logged valve input is replayed through the plant (:mod:`.replay`, the equati
 weighted least squares (``scipy.optimize.least_squares``, trust-region reflective, bounds
 from physics).  Positive parameters are fitted as log(value / nominal), the force-sensor
 offset linearly; the initial plant state (F, ẋ_p, P_L at the first sample) is estimated
-with them as a nuisance.  Several starts; the best is kept.  The Jacobian is a central
+with them as a nuisance.  Several starts; the best is kept, its replay's substeps doubled
+while that still changes the simulated channels (:func:`integration_substeps`).  The Jacobian is a central
 difference computed in one batched replay.
 
 Uncertainty: the sandwich covariance with a Newey–West HAC estimate of the score

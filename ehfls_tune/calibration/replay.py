@@ -11,8 +11,10 @@ result is bit-identical to one call over all samples), so that a progress callba
 report each chunk — a 2.5 M-sample replay takes seconds per plant.
 
 Disturbance input: the disturbance-cylinder velocity ẋ_d enters the force equation.  With
-a logged velocity it is used as an input, linear between samples (:func:`rk4_plant_substep`,
-the plant vector field with ẋ_d given); without one ẋ_d = 0 and the engine's own
+a logged position ẋ_d is the derivative of the cubic Hermite curve through the positions
+(:func:`hermite_velocity`: the force sees exactly the logged displacement between samples);
+with a logged velocity only, that velocity linear between samples (:func:`rk4_plant_substep`,
+the plant vector field with ẋ_d given); without either ẋ_d = 0 and the engine's own
 :func:`~ehfls_tune.model.plant.rk4_substep` is used with the actuator at rest, so a replay
 of a disturbance-free simulation is bit-identical to the engine.
 """
