@@ -453,6 +453,7 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
     ci95: dict[str, list[float] | None] = dict.fromkeys(names)
     std_scaled: dict[str, float] = {}
     ident = [i for i, n in enumerate(prob.free) if n not in unident]
+    widen = {prob.free[i]: float(widening[i]) for i in ident}
     for i in ident:
         n = prob.free[i]
         p = PARAMETERS[n]
@@ -519,7 +520,7 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
         starts=tried,
         ci95_method=f"{CI95_METHOD}, L = {bandwidth} samples",
         residual_whiteness=whiteness,
-        interval_widening={prob.free[i]: float(widening[i]) for i in ident},
+        interval_widening=widen,
     )
     bad = _non_finite(result)
     if bad is not None:
