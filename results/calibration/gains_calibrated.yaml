@@ -93,11 +93,11 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
-  created_utc: '2026-12-13T13:22:26Z'
+  source_revision: 259469bce2e6797fbe9aaf68f344751ff62865de
+  created_utc: '2026-12-17T09:29:13Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: quickstart_calibrated
-  study_hash: 66b99862f068c640
+  study_hash: cd39865c683b5a9e
   trial: 2997
   origin: nelder-mead
   optimizer: ipop-cmaes
@@ -127,9 +127,9 @@ provenance:
   duration_s: 2.0
   n_sub: 10
   nominal_model_origin:
-    plant_file: /work/main/studies/calibration/calibrated_plant.yaml
-    plant_sha256: 9cae3300aefdb5d8c4bd2e6234611e3c57412d3d8fb9334a0c8239bb983e5bff
-    log_sha256: 09acbb9f14b123c2b000cec46c8e3a5c66c9b0f4faf4a7fa42bf6632587f6e50
+    plant_file: /work/wt-i22-cal/studies/calibration/calibrated_plant.yaml
+    plant_sha256: 88fff1eb9e183c7317a35aec83c3872c46c1f5d90f204295fb44136226a4488b
+    log_sha256: 4e0a45ea27641fa2da80b609a7d4e390cd4a0fa28e7116f3d353cef826139587
     method: simulation-error least squares (scipy trf), log-scaled, finite-difference
       Jacobian
 certificates:
@@ -146,4 +146,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:e4460e8b3d720b5ff98afc4e771750f87fa293a1b09bc458b06bb43148fff797
+checksum: sha256:a5c3911fe31f4cbea2d068d44ee583042cf5c42204861d2074546369fab3e90d

@@ -93,8 +93,8 @@ valve:
     unit: Pa
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
-  created_utc: '2026-12-13T13:20:46Z'
+  source_revision: 259469bce2e6797fbe9aaf68f344751ff62865de
+  created_utc: '2026-12-17T09:27:38Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   study: quickstart
   study_hash: 91acd6b0c0fb2293
@@ -142,4 +142,4 @@ certificates:
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:94338d78cb3f8d0df74052f1d68c3802fef5e779bb668aa5caa282a9f9f3c854
+checksum: sha256:ea52742f222563e4b06f94b88aa20644fef849559d7166fa8e7ad69160ffdaa1

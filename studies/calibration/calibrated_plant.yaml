@@ -48,29 +48,29 @@ estimates:
     value: 14054.433749928561
     unit: N*s/m
     ci95:
-    - 13804.859889246116
-    - 14308.51958048507
+    - 13791.622368835064
+    - 14322.253230880444
     identifiable: true
   leakage_m3_per_s_Pa:
     value: 3.4476626514733094e-12
     unit: m^3/(s*Pa)
     ci95:
-    - 3.444744135310338e-12
-    - 3.4505836403124097e-12
+    - 3.4447388296756734e-12
+    - 3.450588954949333e-12
     identifiable: true
   bulk_modulus_Pa:
     value: 700074745.8413981
     unit: Pa
     ci95:
-    - 699995459.657623
-    - 700154041.0056585
+    - 699990998.6964961
+    - 700158503.005835
     identifiable: true
   moving_mass_kg:
     value: 583.1697029923874
     unit: kg
     ci95:
-    - 582.7225747559295
-    - 583.617174314335
+    - 582.7452676166964
+    - 583.594447500384
     identifiable: true
 unidentifiable: []
 fit:
@@ -84,33 +84,40 @@ fit:
     load_pressure_Pa: 20000.75083293554
   correlation:
     viscous_damping_Ns_per_m:
-      viscous_damping_Ns_per_m: 0.9999999999999999
-      leakage_m3_per_s_Pa: -0.21794223003124946
-      bulk_modulus_Pa: 0.07444016998163747
-      moving_mass_kg: 0.014703197105295652
+      viscous_damping_Ns_per_m: 1.0
+      leakage_m3_per_s_Pa: -0.22013801555874088
+      bulk_modulus_Pa: 0.02415574349641614
+      moving_mass_kg: -0.03819984263147015
     leakage_m3_per_s_Pa:
-      viscous_damping_Ns_per_m: -0.21794223003124946
+      viscous_damping_Ns_per_m: -0.22013801555874088
       leakage_m3_per_s_Pa: 1.0
-      bulk_modulus_Pa: -0.47051046535550706
-      moving_mass_kg: -0.010062662360147778
+      bulk_modulus_Pa: -0.5043416729897922
+      moving_mass_kg: 0.0703924817797096
     bulk_modulus_Pa:
-      viscous_damping_Ns_per_m: 0.07444016998163747
-      leakage_m3_per_s_Pa: -0.47051046535550706
+      viscous_damping_Ns_per_m: 0.02415574349641614
+      leakage_m3_per_s_Pa: -0.5043416729897922
       bulk_modulus_Pa: 1.0
-      moving_mass_kg: 0.5110538733761197
+      moving_mass_kg: 0.518743932325927
     moving_mass_kg:
-      viscous_damping_Ns_per_m: 0.014703197105295652
-      leakage_m3_per_s_Pa: -0.010062662360147766
-      bulk_modulus_Pa: 0.5110538733761197
+      viscous_damping_Ns_per_m: -0.03819984263147015
+      leakage_m3_per_s_Pa: 0.0703924817797096
+      bulk_modulus_Pa: 0.518743932325927
       moving_mass_kg: 1.0
   force_offset_N: 0.0
+  ci95_method: sandwich covariance A^-1 B A^-1 (Huber-White) with a Newey-West HAC
+    estimate of B (Bartlett kernel, bandwidth 2x the scores' decorrelation lag, Politis-White
+    2004), L = 68 samples
+  residual_whiteness:
+    force_N: 0.8487388052126165
+    piston_velocity_m_s: 0.26837180840779823
+    load_pressure_Pa: 0.34372456085082737
   validation_fit_percent:
-    force_N: 99.0630601915402
-    piston_velocity_m_s: 94.8389248042376
-    load_pressure_Pa: 99.55767983627952
+    force_N: 99.06261471725729
+    piston_velocity_m_s: 94.83886318480765
+    load_pressure_Pa: 99.55772113682914
 provenance:
   log: results/calibration/logs/log_fit.csv
-  log_sha256: 09acbb9f14b123c2b000cec46c8e3a5c66c9b0f4faf4a7fa42bf6632587f6e50
+  log_sha256: 4e0a45ea27641fa2da80b609a7d4e390cd4a0fa28e7116f3d353cef826139587
   time_range_s:
   - 0.0
   - 9.999
@@ -126,7 +133,6 @@ provenance:
   n_starts: 3
   n_sub: 10
   validation_log: results/calibration/logs/log_heldout.csv
-  validation_log_sha256: 9e098b46d767808f54f2c14ec5d7f11b76f7a25e6ce82aecf079bc6fd6d620de
+  validation_log_sha256: 5bc1e2e09f939116e9b8d43f243107080c0ded6d64dc1656fc5a104b88238f59
   toolkit_version: 0.1.0
-  source_revision: 8b2b7d0db35ba74cbee3dd0f7c58fc90e56480e2
-  created_utc: '2026-12-13T13:21:01Z'
+  source_revision: 259469bce2e6797fbe9aaf68f344751ff62865de
