@@ -11,7 +11,6 @@ sha256, its time range, the method and the toolkit version.
 
 from __future__ import annotations
 
-import datetime as _dt
 import hashlib
 import math
 from dataclasses import dataclass
@@ -157,6 +156,8 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
         "residual_std": result.residual_std,
         "correlation": result.correlation,
         "force_offset_N": result.force_offset_N,
+        "ci95_method": result.ci95_method,
+        "residual_whiteness": result.residual_whiteness,
     }
     if result.validation is not None:
         fit["validation_fit_percent"] = result.validation["fit_percent"]
@@ -184,7 +185,8 @@ def plant_document(result: CalibrationResult, log, validation_log=None) -> dict:
             "validation_log_sha256": None if validation_log is None else validation_log.sha256,
             "toolkit_version": __version__,
             "source_revision": source_revision(),
-            "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            # no write time: the same log calibrated again gives the same bytes, so the same
+            # sha256 — a study on the plant file stays the same problem (issue 22)
         },
     }
     bad = _non_finite(doc)
@@ -298,10 +300,9 @@ def load_plant_file(path: str | Path) -> LoadedPlant:
         if name not in doc.estimates or doc.estimates[name].identifiable:
             raise PlantFileError(f"{p}: unidentifiable: {name!r} is not an unidentifiable estimate")
     offset = doc.estimates[FORCE_OFFSET].value if FORCE_OFFSET in doc.estimates else 0.0
-    digest = hashlib.sha256(text.encode("utf-8")).hexdigest()
     return LoadedPlant(
         p,
-        digest,
+        hashlib.sha256(text.encode("utf-8")).hexdigest(),
         plant,
         {n: e.value for n, e in doc.estimates.items()},
         intervals,
