@@ -18,6 +18,7 @@ import numpy as np
 from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario
+from .batch_map import jacobian_in_range
 from .certificate import (
     SampledDataCertificate,
     _assemble,
@@ -26,6 +27,7 @@ from .certificate import (
     gains_beyond_numeric_range,
     sampled_data_certificate,
 )
+from .delay import check_delay, closed_loop, delayed_minimal, reduce_memory, scaled_open_loop
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, state_scales
 from .sample_map import N_PLANT, PLANT_NAMES
 
@@ -46,9 +48,16 @@ def certificate_points(
     plants: Sequence[tuple[str, PlantParameters]] | None = None,
     n_sub: int = 10,
     tol: float = 1e-9,
+    delay_samples: int = 0,
+    split: bool = False,
 ) -> dict:
     """Every gain set × true plant × operating force linearised in one batched pass
     (:mod:`ehfls_tune.stability.batch`).
+
+    ``delay_samples`` k > 0: the radii are those of the loop with k samples of computation
+    delay (:mod:`~ehfls_tune.stability.delay`; same operating points and memory
+    subspaces).  ``split`` (always when k > 0): also ``B_u`` (S, V, F, 3) and ``K``
+    (S, V, F, n), the loop broken at the valve (NaN where the Jacobian is out of range).
 
     Returns a dict: ``vertices`` (labels), ``forces`` [N]; arrays of shape (S, V, F):
     ``rho`` (minimal part), ``rho_full`` (whole A; NaN unless ``full_radius``), ``neutral`` (removed modes), ``u_cmd`` [V] (real
@@ -63,6 +72,7 @@ def certificate_points(
     if isinstance(gains, Mapping):
         gains = [gains]
     spec = get_controller(controller)
+    k = check_delay(delay_samples)
     if int(n_sub) < 1:
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
     if not gains:
@@ -98,6 +108,17 @@ def certificate_points(
         at[ok], tol, full_radius, {k: pts[k][ok] for k in ("unobservable", "controllable", "have")}
     )
     rho[ok], rho_full[ok], neutral[ok], proj[ok] = mr["rho"], mr["rho_full"], mr["neutral"], mr["projector"]
+    bu, kk = np.full((f0.size, N_PLANT), np.nan), np.full((f0.size, n), np.nan)
+    if k or split:
+        with np.errstate(all="ignore"):
+            _, _, _, bu_ok, k_ok = map_and_jacobian(
+                spec, pts["state"][ok], f0[ok], g_lin[ok], nom, t[ok], int(n_sub), scale[ok], split=True
+            )
+        bu[ok], kk[ok] = bu_ok, k_ok
+    if k:
+        rho[ok], rho_full[ok] = _delayed_radii(
+            pts["A"][ok], bu_ok, k_ok, scale[ok], nominal.valve_max_input_V, proj[ok], k, full_radius
+        )
     shape = (S, V, F)
     out = dict(
         vertices=[v for v, _ in vertices],
@@ -115,8 +136,39 @@ def certificate_points(
         scale=scale.reshape(shape + (n,)),
         A=pts["A"].reshape(shape + (n, n)),
         projector=proj.reshape(shape + (m, m)),
+        B_u=bu.reshape(shape + (N_PLANT,)),
+        K=kk.reshape(shape + (n,)),
+        delay_samples=k,
     )
     return out
+
+
+def memory_basis(projector: np.ndarray) -> np.ndarray:
+    """Orthonormal basis of the kept memory subspaces (…, m, m) from their projectors, the
+    columns outside the subspace zero (they add decoupled zero modes)."""
+    if projector.shape[-1] == 0:
+        return projector.copy()
+    w, v = np.linalg.eigh(projector)
+    return v * (w > 0.5)[..., None, :]
+
+
+def _delayed_radii(A, bu, kk, scale, u_scale, proj, k, full_radius):
+    """(ρ of the minimal part, ρ of the whole loop or NaN) with k samples of delay."""
+    a, b, c = scaled_open_loop(A, bu, kk, scale, u_scale)
+    with np.errstate(all="ignore"):
+        red = closed_loop(*reduce_memory(a, b, c, memory_basis(proj)), k)
+        fine = jacobian_in_range(red)
+        rho = np.full(len(A), np.inf)
+        if fine.any():
+            rho[fine] = np.max(np.abs(np.linalg.eigvals(red[fine])), axis=1)
+        rho_full = np.full(len(A), np.nan)
+        if full_radius:
+            full = closed_loop(a, b, c, k)
+            fine = jacobian_in_range(full)
+            rho_full[:] = np.inf
+            if fine.any():
+                rho_full[fine] = np.max(np.abs(np.linalg.eigvals(full[fine])), axis=1)
+    return rho, rho_full
 
 
 def sampled_data_certificates(
@@ -140,27 +192,38 @@ def sampled_data_certificates(
     spec = get_controller(controller)
     pts = certificate_points(spec, gains, options, nominal, tol=tol, **kwargs)
     vertices = pts["vertices"]
+    k = pts["delay_samples"]
     names = PLANT_NAMES + spec.memory_names
     out = []
     for s, g in enumerate(gains):
         full = spec.resolve(None, g)
         results = []
         for v, label in enumerate(vertices):
-            for k, f0 in enumerate(pts["forces"]):
+            for kf, f0 in enumerate(pts["forces"]):
                 lin = Linearisation(
-                    pts["A"][s, v, k],
-                    pts["state"][s, v, k],
-                    pts["scale"][s, v, k],
+                    pts["A"][s, v, kf],
+                    pts["state"][s, v, kf],
+                    pts["scale"][s, v, kf],
                     float(f0),
-                    float(pts["u_cmd"][s, v, k]),
-                    bool(pts["saturated"][s, v, k]),
-                    float(pts["residual"][s, v, k]),
-                    bool(pts["converged"][s, v, k]),
+                    float(pts["u_cmd"][s, v, kf]),
+                    bool(pts["saturated"][s, v, kf]),
+                    float(pts["residual"][s, v, kf]),
+                    bool(pts["converged"][s, v, kf]),
                     names,
                 )
                 with np.errstate(all="ignore"):
-                    results.append((label, float(f0), lin) + _minimal(lin.scaled_A, tol))
-        out.append(_assemble(spec, full, vertices, pts["forces"], results, lmi=lmi, rho=rho, tol=tol))
+                    if k and np.isfinite(pts["rho"][s, v, kf]):
+                        split = (pts["B_u"][s, v, kf], pts["K"][s, v, kf])
+                        umax = nominal.valve_max_input_V
+                        delayed = delayed_minimal(lin.A, *split, lin.scale, umax, k, tol)
+                        results.append((label, float(f0), lin) + delayed)
+                    else:
+                        results.append((label, float(f0), lin) + _minimal(lin.scaled_A, tol))
+        out.append(
+            _assemble(
+                spec, full, vertices, pts["forces"], results, lmi=lmi, rho=rho, tol=tol, delay_samples=k
+            )
+        )
     return out
 
 

@@ -102,10 +102,11 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
         )
     )
 
-    def _map_jacobian_kernel(xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd):
+    def _map_jacobian_kernel(xi, fr, g, nom, true, n_sub, h, want_jac, nxt, A, ucmd, split, bu, du_out):
         """Φ(ξ) and (want_jac) A by complex steps: the law in every direction, the substeps
         in the plant directions (x and u moving together) and once in u alone, whose
-        column, times ∂u/∂memory, gives the plant rows of the memory columns."""
+        column, times ∂u/∂memory, gives the plant rows of the memory columns.  ``split``:
+        also keep that u column B_u = ∂x⁺/∂u (``bu``) and K = ∂u/∂ξ (``du_out``)."""
         n_pts, n = xi.shape
         dt = nom[TS] / n_sub
         for p in prange(n_pts):
@@ -139,7 +140,9 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
                     A[p, 0, j] = x1.imag / h[p, j]
                     A[p, 1, j] = x2.imag / h[p, j]
                     A[p, 2, j] = x3.imag / h[p, j]
-            if n > N_PLANT:
+            if split:
+                du_out[p, :n] = du[:n]
+            if n > N_PLANT or split:
                 hu = STEP * nom[UMAX]
                 z0 = x[0] + 0j
                 x1, x2, x3, _, _ = _substeps_cx(
@@ -149,6 +152,8 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
                     A[p, 0, j] = x1.imag / hu * du[j]
                     A[p, 1, j] = x2.imag / hu * du[j]
                     A[p, 2, j] = x3.imag / hu * du[j]
+                if split:
+                    bu[p, 0], bu[p, 1], bu[p, 2] = x1.imag / hu, x2.imag / hu, x3.imag / hu
 
     return stable_njit(name + ".kernel", parallel=True)(_own_file(_map_jacobian_kernel, own))
 
@@ -163,13 +168,17 @@ def map_and_jacobian(
     n_sub: int,
     scale: np.ndarray,
     want_jac: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    split: bool = False,
+) -> tuple:
     """Φ(ξ), A = ∂Φ/∂ξ (SI units) and u_cmd [V] at P points of ``controller`` (name or object).
 
     ``xi`` (P, n) states, ``fr`` (P,) held reference [N], ``gains`` (P, n_engine) engine
     gain vectors, ``nominal`` (N_PARAMS,) the controller's parameters, ``true``
     (P, N_PARAMS) the true plants, ``scale`` (P, n) state scales (complex-step size
     ``STEP·scale``).  ``want_jac`` (P,) bool: skip A where False (left NaN).
+    ``split``: also return B_u = ∂(F, ẋ_p, P_L)⁺/∂u (P, 3) [SI/V] and K = ∂u/∂ξ (P, n)
+    [V/SI] of the applied (clipped) command — the loop broken at the valve
+    (:mod:`~ehfls_tune.stability.delay`).
     """
     xi = np.ascontiguousarray(xi, dtype=float)
     n_pts, n = xi.shape
@@ -177,6 +186,8 @@ def map_and_jacobian(
     nxt = np.empty((n_pts, n))
     A = np.full((n_pts, n, n), np.nan)
     ucmd = np.empty(n_pts)
+    bu = np.full((n_pts, N_PLANT), np.nan)
+    du = np.full((n_pts, n), np.nan)
     map_kernel_for(get_controller(controller))(
         xi,
         np.ascontiguousarray(fr, dtype=float),
@@ -189,8 +200,11 @@ def map_and_jacobian(
         nxt,
         A,
         ucmd,
+        bool(split),
+        bu,
+        du,
     )
-    return nxt, A, ucmd
+    return (nxt, A, ucmd, bu, du) if split else (nxt, A, ucmd)
 
 
 def jacobian_in_range(at: np.ndarray) -> np.ndarray:

@@ -35,10 +35,11 @@ from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario, reference_signal, sample_times
 from .batch_map import A_LIMIT, jacobian_in_range
+from .delay import check_delay, delayed_minimal
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, linearise, state_scales
 from .lyapunov import _balance, _solve_common_lyapunov
 from .minimal import MinimalPart, minimal_part
-from .sample_map import N_PLANT, one_sample_map
+from .sample_map import N_PLANT, _split_fn, one_sample_map
 
 __all__ = [
     "operating_forces_of",
@@ -135,6 +136,8 @@ class SampledDataCertificate:
     #: why not certified, the most basic failure first (non-finite Jacobian, no
     #: equilibrium, saturated command, spectral radius); "" when certified
     reason: str = ""
+    #: samples of computation delay of the certified loop (docs/model.md §5)
+    delay_samples: int = 0
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -159,6 +162,7 @@ def sampled_data_certificate(
     lmi: bool = True,
     rho: float | None = None,
     tol: float = 1e-9,
+    delay_samples: int = 0,
 ) -> SampledDataCertificate:
     """Sampled-data certificate of one gain set over vertices × operating forces.
 
@@ -174,6 +178,8 @@ def sampled_data_certificate(
     lmi : also search a common quadratic Lyapunov function.
     rho : test the LMI at this ρ only (e.g. 0.999) instead of bisecting for the smallest.
     tol : rank tolerance of the minimal-part decomposition and margin on ρ < 1.
+    delay_samples : k samples of computation delay in the loop (:mod:`~ehfls_tune.stability.delay`:
+        the state gets the k pending commands; the operating points are the undelayed ones).
 
     Cost: spectral part ≈ 1 ms per point (17 × 3 points ≈ 50 ms; the first call per
     controller/option builds the CasADi map, ≈ 0.5–1 s, and numba compiles the Python
@@ -182,12 +188,14 @@ def sampled_data_certificate(
     spec, full, forces, vertices, scale = _certificate_setup(
         controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants
     )
+    k = check_delay(delay_samples)
     lin_gains = linearisation_gains(spec, full)
     results: list[tuple[str, float, Linearisation, MinimalPart, float]] = []
     with np.errstate(all="ignore"):
         for label, true_plant in vertices:
             m_lin = one_sample_map(spec, lin_gains, options, true_plant, nominal, n_sub)
             m_real = one_sample_map(spec, full, options, true_plant, nominal, n_sub)
+            split = _split_fn(m_lin) if k else None
             for f0 in forces:
                 lin = linearise(m_lin, f0, scale, tol=tol)
                 ucmd = m_real.command(lin.state, f0)
@@ -202,8 +210,13 @@ def sampled_data_certificate(
                     lin.converged,
                     lin.state_names,
                 )
-                results.append((label, f0, lin) + _minimal(lin.scaled_A, tol))
-    return _assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol)
+                if k and jacobian_in_range(lin.scaled_A):
+                    bu, kk = split(lin.state, f0)
+                    umax = nominal.valve_max_input_V
+                    results.append((label, f0, lin) + delayed_minimal(lin.A, bu, kk, scale, umax, k, tol))
+                else:
+                    results.append((label, f0, lin) + _minimal(lin.scaled_A, tol))
+    return _assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol, delay_samples=k)
 
 
 #: gains above this multiple of their default search bound are outside the numerically
@@ -264,6 +277,7 @@ def _assemble(
     lmi: bool,
     rho: float | None,
     tol: float,
+    delay_samples: int = 0,
 ) -> SampledDataCertificate:
     """The certificate of one gain set from its linearised points (groups, notes, LMI)."""
     notes: list[str] = spec.relay_notes(full)  # the relays the linearisation dropped
@@ -397,6 +411,8 @@ def _assemble(
         lmi_ok = False
     if not lmi:
         notes.append("LMI not requested: spectral-radius test only")
+    if delay_samples:
+        notes.append(f"loop with {delay_samples} sample(s) computation delay (pending commands in the state)")
     notes.append(
         f"{len(vertices)} plants x {len(forces)} operating forces "
         f"({', '.join(f'{f:g}' for f in forces)} N); max |u_cmd| at rest {off:.3g} V"
@@ -414,4 +430,5 @@ def _assemble(
         lmi_certified=lmi_ok,
         points=tuple(points),
         reason=reason,
+        delay_samples=int(delay_samples),
     )

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..control import ControllerSpec, get_controller
 from ..model.parameters import N_PARAMS, PAPER_PARAMETERS, PlantParameters
+from ..model.parameters import UMAX as UMAX_INDEX
 from ..sim.sample import closed_loop_sample
 
 __all__ = ["OneSampleMap", "one_sample_map", "MEMORY_NAMES", "PLANT_NAMES", "N_PLANT"]
@@ -226,3 +227,69 @@ def _jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndar
         return np.asarray(nxt).ravel(), np.asarray(a)
 
     return jac
+
+
+@functools.cache
+def _casadi_split(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: int):
+    """CasADi Function (ξ, ref[4], gains, nominal, true, u) → (B_u, K): the loop broken at
+    the valve — B_u = ∂(F, ẋ_p, P_L)⁺/∂u of the plant integrated with u [V] held, K = ∂u/∂ξ
+    of the applied (clipped) command (:mod:`~ehfls_tune.stability.delay`)."""
+    import casadi as ca
+
+    from ..model.ops import clip
+    from ..model.parameters import TS
+    from ..model.symbolic import symbolic
+    from ..sim.sample import plant_substeps
+
+    spec = get_controller(controller)
+    n = N_PLANT + spec.n_memory
+    xi = ca.SX.sym("xi", n)
+    ref = ca.SX.sym("ref", 4)
+    gs = ca.SX.sym("g", n_gains)
+    nom = ca.SX.sym("nom", N_PARAMS)
+    true = ca.SX.sym("true", N_PARAMS)
+    u = ca.SX.sym("u")
+    g = [gs[i] for i in range(n_gains)] + list(tail)
+    nom_l, true_l = [nom[i] for i in range(N_PARAMS)], [true[i] for i in range(N_PARAMS)]
+    _, ucmd = closed_loop_sample(
+        spec,
+        symbolic,
+        [xi[i] for i in range(n)],
+        [ref[i] for i in range(4)],
+        g,
+        nom_l,
+        true_l,
+        n_sub,
+        numeric=False,
+    )
+    umax = nom_l[UMAX_INDEX]
+    applied = symbolic(clip)(ucmd, -umax, umax)
+    x1, x2, x3, _, _ = symbolic(plant_substeps)(
+        xi[0], xi[1], xi[2], 0.0, 0.0, u, 0.0, n_sub, nom_l[TS] / n_sub, true_l
+    )
+    plant_next = ca.vertcat(x1, x2, x3)
+    return ca.Function(
+        "valve_split",
+        [xi, ref, gs, nom, true, u],
+        [ca.jacobian(plant_next, u), ca.jacobian(applied, xi)],
+        ["xi", "ref", "gains", "nominal", "true", "u"],
+        ["B_u", "K"],
+    )
+
+
+def _split_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
+    """(ξ, F0) ↦ (B_u (3,), K (n,)) of ``m`` at ξ (CasADi; the per-gain reference of the
+    batched kernel's ``split``)."""
+    spec = get_controller(m.controller)
+    ng = len(spec.gains)
+    fn = _casadi_split(m.controller, ng, tuple(m.gains[ng:]), m.n_sub)
+    g = np.asarray(m.gains[:ng])
+    nom, true = np.asarray(m.nominal), np.asarray(m.true)
+
+    def split(xi: np.ndarray, fr: float) -> tuple[np.ndarray, np.ndarray]:
+        u = m.step(xi, fr)[1]
+        u = min(max(u, -nom[UMAX_INDEX]), nom[UMAX_INDEX])
+        bu, k = fn(xi, [fr, 0.0, 0.0, 0.0], g, nom, true, u)
+        return np.asarray(bu).ravel(), np.asarray(k).ravel()
+
+    return split
