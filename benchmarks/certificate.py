@@ -20,6 +20,7 @@ Usage (from the repository root)::
     python benchmarks/certificate.py --batch 64            # table
     python benchmarks/certificate.py --batch 256 --json    # one JSON object
     python benchmarks/certificate.py --agreement 1000      # PI, ABC, RASMC (slow: reference)
+    python benchmarks/certificate.py --margins --json      # + ms_per_gain_set_margins
 
 The machine is shared: quote figures measured side by side in one run.
 """
@@ -141,14 +142,34 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     )
 
 
-def timing(controller: str, batch: int, repeats: int, n_reference: int, seed: int) -> dict:
-    sets = random_gain_sets(controller, batch, np.random.default_rng(seed))
-    sd.certificate_constraint(controller, sets)  # warm-up (compile)
+def _best_of(repeats: int, call) -> float:
+    """Best wall time [s] of ``repeats`` calls after one untimed warm-up call."""
+    call()
     best = np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
-        sd.certificate_constraint(controller, sets)
+        call()
         best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def timing(
+    controller: str,
+    batch: int,
+    repeats: int,
+    n_reference: int,
+    seed: int,
+    margins: bool = False,
+    delay_samples: int = 0,
+) -> dict:
+    sets = random_gain_sets(controller, batch, np.random.default_rng(seed))
+    best = _best_of(repeats, lambda: sd.certificate_constraint(controller, sets, delay_samples=delay_samples))
+    extra = {}
+    if margins:  # the full margin set (radius included), side by side with the radius alone
+        from ehfls_tune.stability.margins import loop_margins
+
+        t_m = _best_of(repeats, lambda: loop_margins(controller, sets, delay_samples=delay_samples))
+        extra = dict(ms_per_gain_set_margins=1e3 * t_m / batch)
     ref_sets = sets[: max(1, min(n_reference, batch))]
     sd.certificate_constraint(controller, ref_sets[:1], reference=True)  # CasADi build
     t0 = time.perf_counter()
@@ -167,6 +188,8 @@ def timing(controller: str, batch: int, repeats: int, n_reference: int, seed: in
         speedup=ref / (best / batch),
         n_reference=len(ref_sets),
         threads=numba.get_num_threads(),
+        delay_samples=delay_samples,
+        **extra,
     )
 
 
@@ -188,6 +211,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--controllers", nargs="+", default=["pi", "abc", "rasmc"])
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument(
+        "--margins", action="store_true", help="also time the full margin set (ms_per_gain_set_margins)"
+    )
+    ap.add_argument("--delay-samples", type=int, default=0, help="samples of computation delay (0..4)")
     a = ap.parse_args(argv)
     if a.batch < 1 or a.repeats < 1 or a.agreement < 0:
         ap.error("--batch and --repeats must be >= 1, --agreement >= 0")
@@ -207,7 +234,7 @@ def main(argv: list[str] | None = None) -> int:
                 )
         ok = all(r["verdicts_equal"] and r["max_rel_radius_diff"] <= 1e-6 for r in out.values())
         return 0 if ok else 1
-    r = timing(a.controller, a.batch, a.repeats, a.reference_sets, a.seed)
+    r = timing(a.controller, a.batch, a.repeats, a.reference_sets, a.seed, a.margins, a.delay_samples)
     if a.json:
         print(json.dumps(r))
     else:
@@ -216,6 +243,11 @@ def main(argv: list[str] | None = None) -> int:
             f"(17 plants x 3 forces), {r['threads']} numba threads"
         )
         print(f"  batched   (batch {r['batch']:4d}): {r['ms_per_gain_set']:9.3f} ms per gain set")
+        if "ms_per_gain_set_margins" in r:
+            print(
+                f"  margins   (batch {r['batch']:4d}): {r['ms_per_gain_set_margins']:9.3f} ms per gain set "
+                "(gain, phase, delay margin and radius)"
+            )
         print(
             f"  per-gain reference ({r['n_reference']} sets): {r['ms_per_gain_set_reference']:9.3f} "
             f"ms per gain set  (x{r['speedup']:.0f})"
