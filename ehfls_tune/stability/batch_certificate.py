@@ -273,6 +273,13 @@ def certificate_constraint(
             ]
         )
     pts = certificate_points(controller, gains, options, nominal, full_radius=False, **kwargs)
+    return radius_constraint(controller, gains, pts, margin)
+
+
+def radius_constraint(controller, gains: Sequence[Mapping[str, float]], pts: dict, margin: float = 1e-9):
+    """g = ρ_max − 1 + ``margin`` per gain set from :func:`certificate_points`' dict, +1 (at
+    least) where a point is saturated, has no equilibrium or no finite Jacobian, or a gain is
+    beyond the numerical range."""
     with np.errstate(all="ignore"):
         value = np.max(pts["rho"], axis=(1, 2)) - 1.0 + margin
     bad = np.any(pts["saturated"] | ~pts["converged"] | ~pts["in_range"], axis=(1, 2))

@@ -75,16 +75,124 @@ class QMargin(Constraint):
         return self.minimum - q_margin(*ctrl.q_gains(g))
 
 
+#: the default margin requirements of a study that does not name them (docs/model.md §5)
+DEFAULT_MARGINS = {
+    "gain_margin": 6.0,  # dB: the valve gain may double
+    "phase_margin": 30.0,  # deg
+    "delay_margin": 1.0,  # samples: one more sample of computation delay
+    "sampled_data": 0.999,  # spectral radius: every mode decays, time constant <= 1 s
+}
+#: the margin constraints and their units
+MARGIN_UNITS = {"gain_margin": "dB", "phase_margin": "deg", "delay_margin": "samples"}
+#: g of a margin constraint whose margins are not defined (saturated, no equilibrium,
+#: not linearisable, closed loop not stable), in the constraint's own unit
+MARGIN_UNDEFINED = 100.0
+#: g is clipped below here (an unlimited margin, e.g. no phase crossover)
+_G_FLOOR = -1e3
+
+
+def study_delay_samples(spec) -> int:
+    """The study's loop timing: the largest ``delay_samples`` of its scenarios (the one place
+    that reads it; a scenario without the key: 1 for ``sensors: rig``, else 0)."""
+    out = 0
+    for sc in spec.scenarios:
+        k = getattr(sc, "delay_samples", None)
+        out = max(out, int(k) if k is not None else (1 if sc.sensors == "rig" else 0))
+    return out
+
+
+class LoopCheck:
+    """The linearised loop of one study, computed once per batch for every margin and
+    certificate constraint that reads it (the batch object is the key)."""
+
+    def __init__(self, delay_samples: int = 0):
+        self.delay_samples = int(delay_samples)
+        self._batch = None
+        self._margins = None
+        self._radius = None
+
+    def _fresh(self, batch) -> None:
+        """Forget the previous batch's results when ``batch`` is another one."""
+        if self._batch is not batch:
+            self._batch, self._margins, self._radius = batch, None, None
+
+    def margins(self, batch: Batch) -> dict:
+        """:func:`~ehfls_tune.stability.margins.loop_margins` of the batch."""
+        from ..stability.margins import loop_margins
+
+        self._fresh(batch)
+        if self._margins is None:
+            self._margins = loop_margins(
+                batch.controller, batch.gains, batch.options, batch.nominal, delay_samples=self.delay_samples
+            )
+        return self._margins
+
+    def radius_constraint(self, batch: Batch) -> np.ndarray:
+        """The certificate's g = ρ_max − 1 + 1e-9 (+1 where not certifiable)."""
+        from ..stability.batch_certificate import certificate_constraint, radius_constraint
+
+        self._fresh(batch)
+        if self._radius is None:
+            if self._margins is not None:  # the same certificate points, already computed
+                self._radius = radius_constraint(batch.controller, batch.gains, self._margins["certificate"])
+            else:
+                self._radius = certificate_constraint(
+                    batch.controller,
+                    batch.gains,
+                    batch.options,
+                    batch.nominal,
+                    delay_samples=self.delay_samples,
+                )
+        return self._radius
+
+
 class SampledData(Constraint):
-    """The sampled-data certificate (linearised 1 kHz loop stable over the uncertainty box)."""
+    """The sampled-data certificate (linearised 1 kHz loop stable over the uncertainty box,
+    with the study's delay): ρ_max < 1, or ρ_max ≤ ``max_radius``."""
 
     name = "sampled_data"
-    description = "sampled-data certificate: spectral radius < 1"
+
+    def __init__(self, max_radius: float | None = None, loop: LoopCheck | None = None):
+        self.max_radius = max_radius
+        self.loop = loop or LoopCheck()
+        k = self.loop.delay_samples
+        bound = "< 1" if max_radius is None else f"<= {max_radius:g}"
+        self.description = f"sampled-data certificate: spectral radius {bound}" + (
+            f" ({k} sample(s) delay)" if k else ""
+        )
 
     def evaluate(self, batch: Batch) -> np.ndarray:
-        from ..stability.batch_certificate import certificate_constraint
+        g = self.loop.radius_constraint(batch)
+        if self.max_radius is None:
+            return g
+        return np.where(g >= 1.0, g, g + (1.0 - 1e-9) - self.max_radius)
 
-        return certificate_constraint(batch.controller, batch.gains, batch.options, batch.nominal)
+
+class Margin(Constraint):
+    """A stability margin of the loop broken at the valve ≥ ``minimum`` (docs/model.md §5):
+    g = minimum − margin; :data:`MARGIN_UNDEFINED` where the margins are not defined."""
+
+    def __init__(self, name: str, minimum: float, loop: LoopCheck):
+        self.name = name
+        self.minimum = float(minimum)
+        self.loop = loop
+        k = loop.delay_samples
+        self.description = f"{name} >= {minimum:g} {MARGIN_UNITS[name]}" + (
+            f" ({k} sample(s) delay)" if k else ""
+        )
+
+    def value(self, r: dict) -> np.ndarray:
+        """The margin per gain set (gain margin: the smaller of the upper and the lower)."""
+        if self.name == "gain_margin":
+            low = np.where(np.isnan(r["gain_margin_low_dB"]), np.inf, -r["gain_margin_low_dB"])
+            return np.minimum(r["gain_margin_dB"], low)
+        return r["phase_margin_deg" if self.name == "phase_margin" else "delay_margin_samples"]
+
+    def evaluate(self, batch: Batch) -> np.ndarray:
+        r = self.loop.margins(batch)
+        with np.errstate(invalid="ignore"):
+            g = np.maximum(self.minimum - self.value(r), _G_FLOOR)
+        return np.where(r["valid"] & ~np.isnan(g), g, MARGIN_UNDEFINED)
 
 
 class MetricBound(Constraint):
@@ -100,18 +208,33 @@ class MetricBound(Constraint):
         return batch.scored[self.field].max(axis=1) - self.maximum
 
 
-def constraint_of(c) -> Constraint:
-    """The constraint object of one study-file entry (:class:`~.spec.ConstraintSpec`)."""
+def constraint_of(c, loop: LoopCheck | None = None) -> Constraint:
+    """The constraint object of one study-file entry (:class:`~.spec.ConstraintSpec`);
+    ``loop`` the study's shared :class:`LoopCheck` (its timing)."""
+    loop = loop or LoopCheck()
     if c.type == "q_margin":
         return QMargin(c.min)
     if c.type == "sampled_data":
-        return SampledData()
+        return SampledData(c.max_radius, loop)
+    if c.type in MARGIN_UNITS:
+        key = {"gain_margin": "min_dB", "phase_margin": "min_deg", "delay_margin": "min_samples"}[c.type]
+        v = getattr(c, key)
+        return Margin(c.type, DEFAULT_MARGINS[c.type] if v is None else v, loop)
     return MetricBound(c.type, c.max)
 
 
 def study_constraints(spec) -> list[Constraint]:
-    """``diverged``, then the study file's constraints in their order."""
-    return [Diverged()] + [constraint_of(c) for c in spec.constraints]
+    """``diverged``, then the study file's constraints in their order, then the default
+    margin requirements (:data:`DEFAULT_MARGINS`) the file does not name, unless it says
+    ``margins: none``; all on the study's timing (:func:`study_delay_samples`)."""
+    loop = LoopCheck(study_delay_samples(spec))
+    out = [Diverged()] + [constraint_of(c, loop) for c in spec.constraints]
+    if getattr(spec, "margins", "default") != "none":
+        named = {c.type for c in spec.constraints}
+        for name, bound in DEFAULT_MARGINS.items():
+            if name not in named:
+                out.append(SampledData(bound, loop) if name == "sampled_data" else Margin(name, bound, loop))
+    return out
 
 
 def constraint_names(spec) -> list[str]:

@@ -25,7 +25,21 @@ AGGREGATES = ("mean", "worst", "cvar")
 SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "random")
 #: what a study file that names no sampler gets: single objective, several objectives
 DEFAULT_SAMPLERS = ("ipop-cmaes", "nsga2")
-CONSTRAINTS = ("q_margin", "sampled_data", "saturation_fraction", "peak_error", "rmse", "chattering_energy")
+CONSTRAINTS = (
+    "q_margin",
+    "sampled_data",
+    "gain_margin",
+    "phase_margin",
+    "delay_margin",
+    "saturation_fraction",
+    "peak_error",
+    "rmse",
+    "chattering_energy",
+)
+#: the constraints that the default margin requirements fill in (docs/model.md §5)
+MARGIN_CONSTRAINTS = ("gain_margin", "phase_margin", "delay_margin", "sampled_data")
+#: what a study's ``margins`` key allows: the default margin requirements, or none
+MARGIN_MODES = ("default", "none")
 
 
 class StudyError(ValueError):
@@ -55,13 +69,20 @@ class ObjectiveSpec(_Strict):
 class ConstraintSpec(_Strict):
     """A constraint, reported as g ≤ 0 feasible.
 
-    ``q_margin``: λ_min(Q) ≥ min (RASMC); ``sampled_data``: the sampled-data certificate;
-    metric constraints: the metric's worst case over scenarios ≤ max.
+    ``q_margin``: λ_min(Q) ≥ min (RASMC); ``sampled_data``: the sampled-data certificate
+    (spectral radius < 1, or ≤ ``max_radius``); ``gain_margin`` ≥ ``min_dB``,
+    ``phase_margin`` ≥ ``min_deg``, ``delay_margin`` ≥ ``min_samples`` (docs/model.md §5;
+    an omitted bound is the default requirement); metric constraints: the metric's worst
+    case over scenarios ≤ max.
     """
 
     type: Literal[CONSTRAINTS]  # type: ignore[valid-type]
     min: float | None = None
     max: float | None = None
+    min_dB: float | None = None
+    min_deg: float | None = None
+    min_samples: float | None = None
+    max_radius: float | None = None
 
     @model_validator(mode="after")
     def _bounds(self):
@@ -134,6 +155,9 @@ class StudySpec(_Strict):
     n_sub: int = Field(10, ge=1, le=1000)
     objectives: list[ObjectiveSpec] = Field(min_length=1, max_length=4)
     constraints: list[ConstraintSpec] = []
+    margins: Literal[MARGIN_MODES] = Field(  # type: ignore[valid-type]
+        "default", description="default: the default margin requirements fill in; none: only those named"
+    )
     optimizer: OptimizerSpec = OptimizerSpec()
     storage: str | None = None
     plant: str | None = Field(None, description="plant file (calibrate --plant-out): the nominal model")
@@ -191,6 +215,10 @@ class StudySpec(_Strict):
         if any(c.type in ("q_margin",) for c in self.constraints) and not spec.has_q_margin:
             with_q = [n for n, c in CONTROLLERS.items() if c.has_q_margin]
             raise ValueError(f"constraint q_margin applies to controller {', '.join(with_q)} only")
+        named = [c.type for c in self.constraints if c.type in MARGIN_CONSTRAINTS]
+        twice = sorted({t for t in named if named.count(t) > 1})
+        if twice:
+            raise ValueError(f"constraints: {', '.join(twice)} given twice; allowed: each margin once")
         _check_from_plant(self)
         from .spec_checks import check_names
 
@@ -239,6 +267,12 @@ class StudySpec(_Strict):
         d = self.model_dump(mode="json")
         d.pop("description", None)
         d.pop("storage", None)
+        if d.get("margins") == "default":  # the toolkit's defaults, like its law: not the file's
+            d.pop("margins")
+        for c in d.get("constraints", []):  # bounds a file does not give: as before they existed
+            for key in ("min_dB", "min_deg", "min_samples", "max_radius"):
+                if c.get(key) is None:
+                    c.pop(key, None)
         plant = d.pop("plant", None)
         if plant is not None:
             d["plant_sha256"] = load_study_plant(plant, Path(".")).sha256
@@ -273,6 +307,7 @@ class ComparisonSpec(_Strict):
     duration_s: float = Field(2.0, ge=0.01, le=3600)
     n_sub: int = Field(10, ge=1, le=1000)
     objectives: list[ObjectiveSpec] = Field(min_length=1, max_length=4)
+    margins: Literal[MARGIN_MODES] = "default"  # type: ignore[valid-type]
     optimizer: OptimizerSpec = OptimizerSpec()
     storage: str | None = None
     plant: str | None = None

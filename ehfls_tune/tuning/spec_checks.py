@@ -146,13 +146,40 @@ def check_finite(model: type[BaseModel], data, path: str = "") -> str | None:
 # ---------------------------------------------------------------- constraints, names
 
 
+#: the bound each margin constraint takes: type → (key, low, high, low allowed)
+MARGIN_BOUNDS = {
+    "gain_margin": ("min_dB", 0.0, 40.0, True),
+    "phase_margin": ("min_deg", 0.0, 90.0, True),
+    "delay_margin": ("min_samples", 0.0, 20.0, True),
+    "sampled_data": ("max_radius", 0.0, 1.0, False),
+}
+
+
 def check_constraint_bounds(c) -> None:
-    """A constraint takes only the bound it uses."""
-    if c.type == "sampled_data" and (c.min is not None or c.max is not None):
-        raise ValueError("constraint sampled_data takes no 'min' or 'max' (it is the certificate itself)")
+    """A constraint takes only the bound it uses, in its allowed range."""
+    margin_keys = {k for k, *_ in MARGIN_BOUNDS.values()}
+    own = MARGIN_BOUNDS.get(c.type, (None,))[0]
+    for key in sorted(margin_keys - {own}):
+        if getattr(c, key) is not None:
+            allowed = next(t for t, (k, *_) in MARGIN_BOUNDS.items() if k == key)
+            raise ValueError(f"constraint {c.type} takes no '{key}' ({key} belongs to {allowed})")
+    if own is not None:
+        _, lo, hi, closed = MARGIN_BOUNDS[c.type]
+        v = getattr(c, own)
+        if v is not None and not (math.isfinite(v) and (lo <= v if closed else lo < v) and v <= hi):
+            raise ValueError(
+                f"constraint {c.type}: {own}={v}; allowed: {lo:g} {'<=' if closed else '<'} {own} <= {hi:g}"
+            )
+    if c.type in MARGIN_BOUNDS and (c.min is not None or c.max is not None):
+        raise ValueError(
+            f"constraint {c.type} takes no 'min' or 'max' (its bound is '{own}')"
+            if c.type != "sampled_data"
+            else "constraint sampled_data takes no 'min' or 'max' (it is the certificate itself; "
+            "a bound on the spectral radius is 'max_radius')"
+        )
     if c.type == "q_margin" and c.max is not None:
         raise ValueError("constraint q_margin takes 'min' only (λ_min(Q) >= min)")
-    if c.type not in ("q_margin", "sampled_data") and c.min is not None:
+    if c.type not in ("q_margin",) + tuple(MARGIN_BOUNDS) and c.min is not None:
         raise ValueError(f"constraint {c.type} takes 'max' only (worst case <= max)")
 
 
