@@ -74,11 +74,22 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force):
     help="with FILE: also check generated code in DIR: law hash, options, and every byte "
     "against the code generated again from the law",
 )
-def check(gain_file, controller, preset, gain_items, option_items, as_json, code_dir):
-    """Stability certificates of a gain set, or validate + re-check an exported FILE.yaml.
+@click.option(
+    "--delay-samples",
+    "delay_samples",
+    type=click.IntRange(0, 4),
+    default=None,
+    metavar="K",
+    help="check the loop with K samples of computation delay (default: the gain file's timing; "
+    "without FILE 0)",
+)
+def check(gain_file, controller, preset, gain_items, option_items, as_json, code_dir, delay_samples):
+    """Stability certificates and margins of a gain set, or validate + re-check an exported
+    FILE.yaml.
 
     Exit status: 0 all checks pass, 1 a check fails (drift, Q not positive definite,
-    sampled-data loop not certified, --code DIR generated from another law or options or
+    sampled-data loop not certified, stability margins below the file's requirements or
+    the defaults of docs/model.md §5, --code DIR generated from another law or options or
     not byte for byte the code generated from the law), 2 bad input (also: a plant file
     named by the file's provenance changed or moved).
     """
@@ -103,7 +114,7 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
                 f"not both (got {', '.join(given)}); the file holds its own gains and options"
             )
         try:
-            rep = check_file(gain_file, code_dir)
+            rep = check_file(gain_file, code_dir, delay_samples)
         except (GainFileError, CodeStampError) as exc:
             raise UserError(str(exc)) from None
         if as_json:
@@ -115,19 +126,16 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
                     "  note: schema 1 file — its provenance is not covered by the checksum; "
                     "re-export it for a schema 2 file"
                 )
+            if rep.get("timing_warning"):
+                click.echo(f"  warning: {rep['timing_warning']}")
             click.echo("  recorded objective values: " + ("reproduce" if rep["reproduces"] else "DRIFT"))
             for d in rep["drift"]:
                 click.echo(
                     f"    {d['metric']} on {d['scenario']}: recorded {d['recorded']:.6g}, now {d['now']}"
                 )
-            click.echo(
-                "  certificates: "
-                + (
-                    "hold"
-                    if not rep["certificate_problems"]
-                    else "FAIL — " + "; ".join(rep["certificate_problems"])
-                )
-            )
+            _echo_margins(rep, rep["requirements"])
+            certs = [p for p in rep["certificate_problems"] if p not in rep["margin_problems"]]
+            click.echo("  certificates: " + ("hold" if not certs else "FAIL — " + "; ".join(certs)))
             if "code" in rep:
                 click.echo(
                     f"  generated code in {rep['code']['dir']}/ ({', '.join(rep['code']['files'])}): "
@@ -150,10 +158,16 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
         opts = spec.resolve_options(preset, _parse_assignments(option_items, "option"))
     except GainError as exc:
         raise UserError(str(exc)) from None
-    rep = check_gains(controller, gains, opts)
+    from ..stability.margins import DEFAULT_REQUIREMENTS, margin_problems
+
+    rep = check_gains(controller, gains, opts, delay_samples=delay_samples or 0)
+    rep["requirements"] = dict(DEFAULT_REQUIREMENTS)
+    rep["margin_problems"] = margin_problems(rep, DEFAULT_REQUIREMENTS)
+    ok = rep["sampled_data_certified"] and (rep.get("q_positive_definite") is not False)
+    ok = ok and not rep["margin_problems"]
     if as_json:
         click.echo(json.dumps(rep, default=str))
-        sys.exit(0 if rep["sampled_data_certified"] and rep.get("q_positive_definite") is not False else 1)
+        sys.exit(0 if ok else 1)
     click.echo(f"controller {controller}: " + ", ".join(f"{k}={v:g}" for k, v in gains.items()))
     if spec.normalised:
         click.echo(
@@ -179,8 +193,45 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
             "  common quadratic Lyapunov function over the vertices: "
             + (f"found (rate {rep.get('rho_lmi'):.6g})" if rep["lmi_certified"] else "not found")
         )
-    ok = rep["sampled_data_certified"] and (rep.get("q_positive_definite") is not False)
+    _echo_margins(rep, rep["requirements"])
     sys.exit(0 if ok else 1)
+
+
+def _fmt(v, unit: str) -> str:
+    return "unlimited" if v is None else f"{v:.3g} {unit}"
+
+
+def _echo_margins(rep: dict, requirements: dict) -> None:
+    """The timing, the margins and their verdict against ``requirements`` (two or three lines)."""
+    t = rep["timing"]
+    click.echo(f"  timing: {t['description']} at {1.0 / t['sample_period_s']:g} Hz")
+    if (
+        rep.get("gain_margin_dB") is None
+        and rep.get("phase_margin_deg") is None
+        and not rep.get("margins_valid", rep.get("delay_margin_samples") is not None)
+    ):
+        click.echo("  margins: none (the linearised loop is not stable or not linearisable)")
+    else:
+        low = rep.get("gain_margin_low_dB")
+        click.echo(
+            f"  margins (loop broken at the valve): gain {_fmt(rep.get('gain_margin_dB'), 'dB')}"
+            + (f" / lower {low:.3g} dB" if low is not None else "")
+            + f", phase {_fmt(rep.get('phase_margin_deg'), 'deg')}"
+            + f", delay {_fmt(rep.get('delay_margin_samples'), 'samples')}"
+            + f", spectral radius {rep.get('spectral_radius_max'):.6g}"
+        )
+    req = ", ".join(
+        f"{k} {'<=' if k == 'spectral_radius_max' else '>='} {v:g}" for k, v in requirements.items()
+    )
+    problems = rep.get("margin_problems") or []
+    click.echo(
+        f"  margin requirements ({req or 'none'}): "
+        + (
+            "met"
+            if not problems
+            else "NOT met — " + "; ".join(p.removeprefix("margin below requirement: ") for p in problems)
+        )
+    )
 
 
 @click.command()

@@ -18,19 +18,46 @@ from ..tuning.results import best_trial_number
 from ..tuning.spec import ScenarioSpec, StudySpec
 from .gainfile import DEFAULT_DURATION_S, WRITERS, GainFileError, LoadedGains, build_document, load_gain_file
 
+try:  # the rig code's timing (docs/rig-code.md; model/scenarios.py after issue 20)
+    from ..model.scenarios import RIG_DELAY_SAMPLES
+except ImportError:  # pragma: no cover - until the timing branch is merged
+    RIG_DELAY_SAMPLES = 1
+
 
 class ExportError(ValueError):
     """An export that is refused (one line)."""
 
 
+#: the margin figures a gain file records under ``certificates.sampled_data``
+MARGIN_RECORD = (
+    "delay_samples",
+    "gain_margin_dB",
+    "gain_margin_low_dB",
+    "phase_margin_deg",
+    "delay_margin_samples",
+    "crossover_Hz",
+    "margins_valid",
+)
+
+
 def certificates_for(
-    controller: str, gains: dict, options: dict, nominal=PAPER_PARAMETERS
+    controller: str,
+    gains: dict,
+    options: dict,
+    nominal=PAPER_PARAMETERS,
+    *,
+    delay_samples: int = 0,
+    requirements: dict | None = None,
 ) -> tuple[dict, list[str]]:
-    """Certificates (Q-margin LMI, sampled-data) and the list of what they fail."""
+    """Certificates (Q-margin LMI, sampled-data with ``delay_samples`` of computation delay,
+    stability margins) and the list of what they fail; ``requirements`` (margin requirements,
+    keys of :data:`~ehfls_tune.stability.margins.DEFAULT_REQUIREMENTS`) are recorded and
+    judged (None: neither)."""
     from ..control import get_controller
     from ..stability.check import check_gains
+    from ..stability.margins import margin_problems
 
-    rep = check_gains(controller, gains, options, nominal)
+    rep = check_gains(controller, gains, options, nominal, delay_samples=delay_samples)
     certs: dict = {
         "sampled_data": {
             k: rep.get(k)
@@ -41,8 +68,11 @@ def certificates_for(
                 "neutral_modes",
                 "lmi_status",
             )
+            + MARGIN_RECORD
         }
     }
+    if requirements is not None:
+        certs["sampled_data"]["requirements"] = dict(requirements)
     problems = []
     if get_controller(controller).has_q_margin:
         certs["q_margin_lmi"] = {
@@ -59,6 +89,8 @@ def certificates_for(
             f"sampled-data loop not certified (spectral radius {rep.get('spectral_radius_max')}, "
             f"worst {rep.get('worst_vertex')})"
         )
+    if requirements is not None:
+        problems += [f"margin below requirement: {p}" for p in margin_problems(rep, requirements)]
     return json.loads(json.dumps(certs, default=_plain)), problems
 
 
@@ -138,7 +170,16 @@ def trial_document(problem: TuningProblem, study_name: str, row: pd.Series, forc
         for c in problem.constraint_names
         if f"g_{c}" in row and not row[f"g_{c}"] <= 0
     ]
-    certs, problems = certificates_for(problem.controller.name, gains, problem.options, problem.nominal)
+    from ..tuning.constraints import study_delay_samples, study_requirements
+
+    certs, problems = certificates_for(
+        problem.controller.name,
+        gains,
+        problem.options,
+        problem.nominal,
+        delay_samples=study_delay_samples(spec),
+    )
+    certs["sampled_data"]["requirements"] = study_requirements(problem.constraints)  # judged by check
     violations += problems
     if violations and not force:
         raise ExportError(
@@ -289,8 +330,33 @@ def check_export_target(out: str | Path, fmt: str | None = None) -> str:
     return export_format(out, fmt)
 
 
-def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
+def recorded_delay_samples(g: LoadedGains) -> int:
+    """The loop timing a gain file was tuned and certified for (the one place that reads
+    it; a file without ``timing``: the ideal loop, 0)."""
+    k = getattr(g, "delay_samples", None)
+    if k is None:
+        t = getattr(g.doc, "timing", None)
+        k = t.get("delay_samples") if isinstance(t, dict) else getattr(t, "delay_samples", None)
+    return int(k) if k is not None else 0
+
+
+def recorded_requirements(g: LoadedGains) -> dict:
+    """The margin requirements a gain file records (export), else the defaults."""
+    from ..stability.margins import DEFAULT_REQUIREMENTS
+
+    rec = (g.doc.certificates.sampled_data or {}).get("requirements")
+    return dict(rec) if isinstance(rec, dict) else dict(DEFAULT_REQUIREMENTS)
+
+
+def check_file(
+    path: str | Path, code_dir: str | Path | None = None, delay_samples: int | None = None
+) -> dict:
     """Validate a gain file, re-simulate its recorded scenarios, re-run its certificates.
+
+    The certificates and margins are computed for the file's timing, or ``delay_samples``
+    when given (report keys ``timing``, ``recorded_timing``, ``timing_warning``), and judged
+    against the file's recorded margin requirements or the defaults (``requirements``,
+    ``margin_problems``).
 
     Returns a JSON-able report; ``ok`` is True when the file is valid, every recorded
     per-scenario value reproduces within ``REPRODUCE_RTOL`` and the certificates hold
@@ -345,7 +411,30 @@ def check_file(path: str | Path, code_dir: str | Path | None = None) -> dict:
         report["simulated"] = now
     report["reproduces"] = not drift
     report["drift"] = drift
-    certs, problems = certificates_for(g.controller, g.gains, g.options, g.nominal)
+    from ..stability.delay import check_delay, timing_dict
+
+    recorded = recorded_delay_samples(g)
+    k = recorded if delay_samples is None else check_delay(delay_samples)
+    req = recorded_requirements(g)
+    certs, problems = certificates_for(
+        g.controller, g.gains, g.options, g.nominal, delay_samples=k, requirements=req
+    )
+    sd = certs["sampled_data"]
+    report["timing"] = timing_dict(k)
+    report["recorded_timing"] = timing_dict(recorded)
+    report["timing_warning"] = (
+        f"certified for {recorded} sample(s) of computation delay; the rig code runs with "
+        f"{RIG_DELAY_SAMPLES} (docs/rig-code.md)"
+        if recorded != RIG_DELAY_SAMPLES
+        else None
+    )
+    for key in ("gain_margin_dB", "gain_margin_low_dB", "phase_margin_deg", "delay_margin_samples"):
+        report[key] = sd.get(key)
+    report["spectral_radius_max"] = sd.get("spectral_radius_max")
+    report["crossover_Hz"] = sd.get("crossover_Hz")
+    report["margins_valid"] = sd.get("margins_valid")
+    report["requirements"] = req
+    report["margin_problems"] = [p for p in problems if p.startswith("margin below requirement")]
     report["certificates"] = certs
     report["certificate_problems"] = problems
     report["recorded_violations"] = list(g.doc.certificates.violations)

@@ -19,6 +19,8 @@ import numpy as np
 from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from .certificate import sampled_data_certificate
+from .delay import check_delay, timing_dict
+from .margins import margins_of
 from .q_lmi import q_margin_lmi
 from .q_matrix import q_margin
 
@@ -40,6 +42,7 @@ def check_gains(
     nominal: PlantParameters = PAPER_PARAMETERS,
     *,
     lmi: bool = True,
+    delay_samples: int = 0,
     **certificate_kwargs,
 ) -> dict:
     """Stability report of one gain set.
@@ -51,6 +54,7 @@ def check_gains(
     options : controller options.
     nominal : the controller's nominal plant (the uncertainty box is taken around it).
     lmi : also search the common quadratic Lyapunov function (≈ 0.1–0.5 s).
+    delay_samples : samples of computation delay of the loop checked (docs/model.md §5).
     certificate_kwargs : passed to :func:`~ehfls_tune.stability.certificate.sampled_data_certificate`
         (``operating_forces``, ``uncertainty``, ``n_sub``, ``rho``, …).
 
@@ -68,7 +72,10 @@ def check_gains(
     ``worst_force_N``, ``neutral_modes`` (removed memory modes, max per point),
     ``lmi_certified``, ``rho_lmi``, ``lmi_status``, ``lmi_solve_time_s``, ``notes``,
     ``reason`` (why not certified, e.g. "non-finite Jacobian at 51 of 51 points"; None if
-    certified).
+    certified); ``timing`` (the loop's timing dict), ``delay_samples``; the margins of
+    :func:`~ehfls_tune.stability.margins.margins_of` — ``gain_margin_dB``,
+    ``gain_margin_low_dB``, ``phase_margin_deg``, ``delay_margin_samples``, ``crossover_Hz``
+    (None where not defined or unlimited), ``margins_valid``, ``margin_worst``.
     """
     spec = get_controller(controller)
     g = spec.resolve(None, gains)
@@ -95,7 +102,11 @@ def check_gains(
             q_solver=qc.solver,
             q_status=qc.status,
         )
-    cert = sampled_data_certificate(spec, g, opts, nominal, lmi=lmi, **certificate_kwargs)
+    k = check_delay(delay_samples)
+    cert = sampled_data_certificate(spec, g, opts, nominal, lmi=lmi, delay_samples=k, **certificate_kwargs)
+    kw = {x: v for x, v in certificate_kwargs.items() if x not in ("rho",)}
+    with np.errstate(all="ignore"):
+        mg = margins_of(spec, g, opts, nominal, delay_samples=k, **kw)
     rep.update(
         sampled_data_certified=bool(cert.certified),
         spectral_radius_max=float(cert.spectral_radius_max),
@@ -111,5 +122,14 @@ def check_gains(
         lmi_solve_time_s=float(cert.solve_time_s),
         notes=cert.notes,
         reason=cert.reason or None,
+        timing=timing_dict(k),
+        delay_samples=k,
+        gain_margin_dB=_num(mg["gain_margin_dB"]),
+        gain_margin_low_dB=_num(mg["gain_margin_low_dB"]),
+        phase_margin_deg=_num(mg["phase_margin_deg"]),
+        delay_margin_samples=_num(mg["delay_margin_samples"]),
+        crossover_Hz=_num(mg["crossover_Hz"]),
+        margins_valid=bool(mg["valid"]),
+        margin_worst=mg["worst"],
     )
     return rep

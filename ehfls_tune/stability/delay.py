@@ -33,13 +33,28 @@ import numpy as np
 from .batch_map import N_PLANT, jacobian_in_range
 from .minimal import MinimalPart, minimal_part
 
-__all__ = ["scaled_open_loop", "reduce_memory", "closed_loop", "delayed_minimal", "check_delay"]
+__all__ = [
+    "scaled_open_loop",
+    "reduce_memory",
+    "closed_loop",
+    "delayed_minimal",
+    "check_delay",
+    "timing_dict",
+]
 
-#: the largest delay the certificate accepts (MAX_DELAY_SAMPLES of model/scenarios.py)
-try:  # pragma: no cover - the timing helper adds it
-    from ..model.scenarios import MAX_DELAY_SAMPLES
-except ImportError:  # pragma: no cover
+try:  # the loop timing of model/scenarios.py (issue 20)
+    from ..model.scenarios import MAX_DELAY_SAMPLES, timing_dict
+except ImportError:  # pragma: no cover - until the timing branch is merged
+    #: the largest delay the certificate accepts
     MAX_DELAY_SAMPLES = 4
+
+    def timing_dict(k: int) -> dict:
+        """The loop timing as JSON/YAML data (model/scenarios.py's, same output)."""
+        return {
+            "delay_samples": int(k),
+            "sample_period_s": 0.001,
+            "description": f"{int(k)} sample(s) computation delay",
+        }
 
 
 def check_delay(delay_samples) -> int:

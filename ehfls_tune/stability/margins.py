@@ -53,7 +53,25 @@ from .batch_map import jacobian_in_range
 from .certificate import gains_beyond_numeric_range
 from .delay import check_delay, closed_loop, reduce_memory, scaled_open_loop
 
-__all__ = ["loop_margins", "margins_of", "point_margins", "MARGIN_KEYS", "N_GRID"]
+__all__ = [
+    "loop_margins",
+    "margins_of",
+    "point_margins",
+    "margin_problems",
+    "gain_margin_both_dB",
+    "MARGIN_KEYS",
+    "DEFAULT_REQUIREMENTS",
+    "N_GRID",
+]
+
+#: the default margin requirements (docs/model.md §5): minimum gain margin (upper and
+#: lower) [dB], phase margin [deg], delay margin [samples]; maximum spectral radius
+DEFAULT_REQUIREMENTS = {
+    "gain_margin_dB": 6.0,
+    "phase_margin_deg": 30.0,
+    "delay_margin_samples": 1.0,
+    "spectral_radius_max": 0.999,
+}
 
 #: keys of the margin set of one gain set (``margins_of``, ``check --json``)
 MARGIN_KEYS = (
@@ -440,4 +458,42 @@ def margins_of(
         }
     else:
         out["worst"] = None
+    return out
+
+
+def gain_margin_both_dB(upper, lower):
+    """The smaller of the upper gain margin and the lower one's magnitude [dB] (the lower
+    is negative; NaN or None: there is none)."""
+    up = np.asarray(np.nan if upper is None else upper, dtype=float)
+    low = np.asarray(np.nan if lower is None else lower, dtype=float)
+    return np.minimum(up, np.where(np.isnan(low), np.inf, -low))
+
+
+def margin_problems(rep: Mapping, requirements: Mapping[str, float]) -> list[str]:
+    """What a margin report (keys :data:`MARGIN_KEYS`, ``valid`` or ``margins_valid``) fails of ``requirements``
+    (keys of :data:`DEFAULT_REQUIREMENTS`; absent: not required)."""
+    req = dict(requirements)
+    k = rep.get("delay_samples", 0)
+    out = []
+    r_max = req.get("spectral_radius_max")
+    rho = rep.get("spectral_radius_max")
+    if r_max is not None and not (rho is not None and rho <= r_max):
+        out.append(f"spectral radius {rho:.6g} > {r_max:g} (delay {k})")
+    if not any(x in req for x in MARGIN_KEYS[:4]):
+        return out
+    if not rep.get("valid", rep.get("margins_valid")):
+        return out + [
+            f"no stability margins: the loop with {k} sample(s) delay is not linearisable or not stable"
+        ]
+    up = rep.get("gain_margin_dB")
+    gm = float(gain_margin_both_dB(math.inf if up is None else up, rep.get("gain_margin_low_dB")))
+    for key, value, unit in (
+        ("gain_margin_dB", gm, "dB"),
+        ("phase_margin_deg", rep.get("phase_margin_deg"), "deg"),
+        ("delay_margin_samples", rep.get("delay_margin_samples"), "samples"),
+    ):
+        need = req.get(key)
+        value = math.inf if value is None else value  # valid, None: unlimited (no crossover)
+        if need is not None and not value >= need:
+            out.append(f"{key.rsplit('_', 1)[0].replace('_', ' ')} {value:.3g} {unit} < {need:g} (delay {k})")
     return out

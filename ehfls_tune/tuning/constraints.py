@@ -75,13 +75,20 @@ class QMargin(Constraint):
         return self.minimum - q_margin(*ctrl.q_gains(g))
 
 
-#: the default margin requirements of a study that does not name them (docs/model.md §5)
-DEFAULT_MARGINS = {
-    "gain_margin": 6.0,  # dB: the valve gain may double
-    "phase_margin": 30.0,  # deg
-    "delay_margin": 1.0,  # samples: one more sample of computation delay
-    "sampled_data": 0.999,  # spectral radius: every mode decays, time constant <= 1 s
-}
+def _defaults() -> dict[str, float]:
+    from ..stability.margins import DEFAULT_REQUIREMENTS as R
+
+    return {
+        "gain_margin": R["gain_margin_dB"],
+        "phase_margin": R["phase_margin_deg"],
+        "delay_margin": R["delay_margin_samples"],
+        "sampled_data": R["spectral_radius_max"],
+    }
+
+
+#: the default margin requirements of a study that does not name them, by constraint type
+#: (docs/model.md §5; stability.margins.DEFAULT_REQUIREMENTS)
+DEFAULT_MARGINS = _defaults()
 #: the margin constraints and their units
 MARGIN_UNITS = {"gain_margin": "dB", "phase_margin": "deg", "delay_margin": "samples"}
 #: g of a margin constraint whose margins are not defined (saturated, no equilibrium,
@@ -184,8 +191,9 @@ class Margin(Constraint):
     def value(self, r: dict) -> np.ndarray:
         """The margin per gain set (gain margin: the smaller of the upper and the lower)."""
         if self.name == "gain_margin":
-            low = np.where(np.isnan(r["gain_margin_low_dB"]), np.inf, -r["gain_margin_low_dB"])
-            return np.minimum(r["gain_margin_dB"], low)
+            from ..stability.margins import gain_margin_both_dB
+
+            return gain_margin_both_dB(r["gain_margin_dB"], r["gain_margin_low_dB"])
         return r["phase_margin_deg" if self.name == "phase_margin" else "delay_margin_samples"]
 
     def evaluate(self, batch: Batch) -> np.ndarray:
@@ -234,6 +242,23 @@ def study_constraints(spec) -> list[Constraint]:
         for name, bound in DEFAULT_MARGINS.items():
             if name not in named:
                 out.append(SampledData(bound, loop) if name == "sampled_data" else Margin(name, bound, loop))
+    return out
+
+
+def study_requirements(constraints: list[Constraint]) -> dict[str, float]:
+    """The margin requirements of a study's constraint objects, keyed like
+    :data:`~ehfls_tune.stability.margins.DEFAULT_REQUIREMENTS` (what a gain file records)."""
+    keys = {
+        "gain_margin": "gain_margin_dB",
+        "phase_margin": "phase_margin_deg",
+        "delay_margin": "delay_margin_samples",
+    }
+    out: dict[str, float] = {}
+    for c in constraints:
+        if isinstance(c, Margin):
+            out[keys[c.name]] = c.minimum
+        elif isinstance(c, SampledData):
+            out["spectral_radius_max"] = 1.0 if c.max_radius is None else c.max_radius
     return out
 
 
