@@ -21,6 +21,7 @@ def make_gain_file(path: Path) -> Path:
         mode="json", exclude_none=True, exclude={"toolkit_version", "source_revision", "created_utc"}
     )
     certs = g.doc.certificates.model_dump(mode="json", exclude_none=True)
+    certs["sampled_data"] = {**certs.get("sampled_data", {}), "requirements": {}}  # no margin requirements
     doc = build_document(g.controller, g.gains, g.options, g.nominal, prov, certs)
     return write_yaml(doc, path)
 

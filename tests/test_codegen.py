@@ -167,7 +167,12 @@ def test_abc_options_change_the_code_not_the_hash():
 def _doc(controller, options=None, **prov):
     spec = get_controller(controller)
     return build_document(
-        controller, spec.resolve(None, STABLE_GAINS[controller]), options or {}, PAPER_PARAMETERS, prov, {}
+        controller,
+        spec.resolve(None, STABLE_GAINS[controller]),
+        options or {},
+        PAPER_PARAMETERS,
+        prov,
+        {"sampled_data": {"requirements": {}}},  # records no margin requirements: judged on the certificate
     )
 
 

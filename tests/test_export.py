@@ -15,6 +15,7 @@ from ehfls_tune.rig.gainfile import SCHEMA_FILE, GainFileError, json_schema, loa
 
 STUDY = {
     "name": "exp",
+    "margins": "none",  # export mechanics: the tiny budget meets no default margin requirement
     "controller": "rasmc",
     "tune": {"h": {"low": 5, "high": 50}, "c1": {"low": 200, "high": 400}},
     "fixed": {

@@ -6,6 +6,7 @@ crossing, and the simulated nonlinear loop made unstable by the extra gain / del
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -191,3 +192,106 @@ def test_margins_of_a_boundary_loop_and_of_unstable_or_saturated_sets():
     paper = get_controller("rasmc").resolve("paper")  # saturated at rest
     r = loop_margins("rasmc", [paper, STABLE_GAINS["rasmc"], {**STABLE_GAINS["rasmc"], "h": 1e300}])
     assert list(r["valid"]) == [False, True, False] and np.isnan(r["phase_margin_deg"][0])
+
+
+# ----------------------------------------------------------------- study constraints
+
+STUDY = {
+    "name": "m",
+    "controller": "abc",
+    "tune": {"k1": {"low": 50, "high": 500}},
+    "fixed": {k: v for k, v in ABC_SLOW.items() if k != "k1"},
+    "scenarios": [{"disturbance": "step"}],
+    "duration_s": 0.05,
+    "objectives": [{"metric": "rmse"}],
+}
+
+
+def _spec(**kw):
+    from ehfls_tune.tuning.spec import StudySpec
+
+    return StudySpec.model_validate({**STUDY, **kw})
+
+
+@pytest.mark.parametrize(
+    ("constraint", "needle"),
+    [
+        ({"type": "gain_margin", "min_dB": -1}, "gain_margin: min_dB=-1.0; allowed: 0 <= min_dB <= 40"),
+        ({"type": "phase_margin", "min_deg": 120}, "min_deg=120.0; allowed: 0 <= min_deg <= 90"),
+        ({"type": "delay_margin", "min_samples": 1e9}, "allowed: 0 <= min_samples <= 20"),
+        ({"type": "sampled_data", "max_radius": 0}, "max_radius=0.0; allowed: 0 < max_radius <= 1"),
+        ({"type": "sampled_data", "max_radius": 1.5}, "allowed: 0 < max_radius <= 1"),
+        ({"type": "phase_margin", "min_dB": 3}, "constraint phase_margin takes no 'min_dB'"),
+        ({"type": "gain_margin", "min": 3}, "takes no 'min' or 'max' (its bound is 'min_dB')"),
+        ({"type": "rmse", "max": 9, "max_radius": 0.9}, "constraint rmse takes no 'max_radius'"),
+    ],
+)
+def test_margin_constraint_errors_name_the_key_and_range(constraint, needle):
+    with pytest.raises(ValueError, match=re.escape(needle)):
+        _spec(constraints=[constraint])
+
+
+def test_default_margins_fill_in_and_margins_none_opts_out():
+    from ehfls_tune.tuning.constraints import (
+        DEFAULT_MARGINS,
+        Margin,
+        SampledData,
+        constraint_names,
+        study_constraints,
+    )
+
+    assert constraint_names(_spec()) == [
+        "diverged",
+        "gain_margin",
+        "phase_margin",
+        "delay_margin",
+        "sampled_data",
+    ]
+    assert constraint_names(_spec(margins="none")) == ["diverged"]
+    cons = study_constraints(
+        _spec(constraints=[{"type": "gain_margin", "min_dB": 10}, {"type": "sampled_data"}])
+    )
+    assert [c.name for c in cons] == [
+        "diverged",
+        "gain_margin",
+        "sampled_data",
+        "phase_margin",
+        "delay_margin",
+    ]
+    assert cons[1].minimum == 10 and cons[2].max_radius is None  # named: today's meaning, ρ < 1
+    assert cons[3].minimum == DEFAULT_MARGINS["phase_margin"] and isinstance(cons[4], Margin)
+    assert (
+        isinstance(study_constraints(_spec())[-1], SampledData)
+        and study_constraints(_spec())[-1].max_radius == 0.999
+    )
+    rig = study_constraints(
+        _spec(scenarios=[{"disturbance": "step"}, {"disturbance": "step", "sensors": "rig"}])
+    )
+    assert all(c.loop.delay_samples == 1 for c in rig[1:])  # the study's timing: its slowest loop
+    assert _spec(margins="default").problem_hash() == _spec().problem_hash()
+    assert _spec(margins="none").problem_hash() != _spec().problem_hash()
+    with pytest.raises(ValueError, match="gain_margin given twice"):
+        _spec(constraints=[{"type": "gain_margin"}, {"type": "gain_margin", "min_dB": 3}])
+
+
+def test_margin_constraints_are_feasible_exactly_when_the_margins_meet_them():
+    from ehfls_tune.tuning.constraints import Batch, LoopCheck, Margin, SampledData
+
+    sets = [ABC_SLOW, STABLE_GAINS["abc"], get_controller("abc").resolve(None, {**ABC_SLOW, "k1": 1e5})]
+    batch = Batch(sets, np.zeros((3, 1), bool), {}, "abc", {}, PAPER_PARAMETERS)
+    loop = LoopCheck(1)
+    r = loop_margins("abc", sets, delay_samples=1)
+    gm, dm = Margin("gain_margin", 2.0, loop), Margin("delay_margin", 1.0, loop)
+    g_gm, g_dm = gm.evaluate(batch), dm.evaluate(batch)
+    assert loop.margins(batch) is loop.margins(batch)  # computed once per batch
+    assert r["valid"][0] and not r["valid"][2]
+    assert g_gm[0] == pytest.approx(2.0 - r["gain_margin_dB"][0]) and g_dm[0] == pytest.approx(
+        1.0 - r["delay_margin_samples"][0]
+    )
+    assert g_gm[2] == g_dm[2] == 100.0  # no margins: violated
+    radius = SampledData(0.99, loop).evaluate(batch)
+    assert radius[0] == pytest.approx(r["spectral_radius_max"][0] - 0.99, abs=1e-8)
+    np.testing.assert_array_equal(
+        SampledData(None, LoopCheck(1)).evaluate(batch),
+        sd.certificate_constraint("abc", sets, delay_samples=1),
+    )

@@ -17,6 +17,7 @@ from ehfls_tune.tuning.trial_store import add_finished_trials
 
 TINY = {
     "name": "tiny",
+    "margins": "none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
     "controller": "rasmc",
     "tune": {
         "h": {"low": 1, "high": 300},

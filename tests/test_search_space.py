@@ -91,11 +91,12 @@ def test_casadi_gains_and_point_mapping_agree_with_the_batch_mapping():
 def test_constraints_are_built_from_the_study_file_in_its_order():
     spec = StudySpec.model_validate(SPEC)
     cons = study_constraints(spec)
-    assert [type(c) for c in cons] == [Diverged, MetricBound, QMargin, MetricBound]
-    assert constraint_names(spec) == ["diverged", "saturation_fraction", "q_margin", "peak_error"]
+    defaults = ["gain_margin", "phase_margin", "delay_margin", "sampled_data"]  # not named: filled in
+    assert [type(c) for c in cons[:4]] == [Diverged, MetricBound, QMargin, MetricBound]
+    assert constraint_names(spec) == ["diverged", "saturation_fraction", "q_margin", "peak_error"] + defaults
     assert cons[1].field == "saturation_fraction" and cons[3].field == "peak_error_N"
     assert cons[2].minimum == 0.0 and "400" in cons[3].description
-    sd = StudySpec.model_validate({**SPEC, "constraints": [{"type": "sampled_data"}]})
+    sd = StudySpec.model_validate({**SPEC, "constraints": [{"type": "sampled_data"}], "margins": "none"})
     assert [type(c) for c in study_constraints(sd)] == [Diverged, SampledData]
 
 
@@ -104,7 +105,7 @@ def test_the_problem_evaluates_its_constraint_objects():
     assert problem.constraint_names == constraint_names(problem.spec)
     X = problem.space.from_unit(np.random.default_rng(1).random((5, 3)))
     ev = problem.evaluate(X)
-    assert ev.G.shape == (5, 4)
+    assert ev.G.shape == (5, 8)  # diverged, the file's three, the four default margin requirements
     sat = ev.scored["saturation_fraction"].max(axis=1) - 0.05
     np.testing.assert_array_equal(ev.G[:, 1], sat)
     np.testing.assert_array_equal(ev.G[:, 0], ev.result.diverged.any(axis=1) - 0.5)
@@ -131,4 +132,11 @@ def test_one_penalty_equals_the_scalar_formula():
 def test_one_table_of_metrics():
     assert tuple(METRIC_FIELDS.values()) == METRIC_NAMES  # the simulator's metric fields, in order
     assert METRICS == tuple(METRIC_FIELDS) and {FIELDS[f] for f in METRIC_NAMES} == set(METRICS)
-    assert set(CONSTRAINTS) == {"q_margin", "sampled_data", *METRICS}
+    assert set(CONSTRAINTS) == {
+        "q_margin",
+        "sampled_data",
+        "gain_margin",
+        "phase_margin",
+        "delay_margin",
+        *METRICS,
+    }

@@ -15,6 +15,7 @@ from ehfls_tune.tuning.spec import StudyError, load_study, load_study_file
 
 TINY = {
     "name": "tiny",
+    "margins": "none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
     "controller": "rasmc",
     "tune": {
         "h": {"low": 1, "high": 300},
@@ -193,6 +194,7 @@ def test_committed_studies_load():
 def test_comparison_study_tunes_each_controller(tmp_path):
     doc = {
         "name": "cmp",
+        "margins": "none",
         "controllers": {
             "pi": {"tune": ["kp", "ki"]},
             "rasmc": {
