@@ -419,7 +419,7 @@ def check_file(
     certs, problems = certificates_for(
         g.controller, g.gains, g.options, g.nominal, delay_samples=k, requirements=req
     )
-    sd = certs["sampled_data"]
+    sd = certs.get("sampled_data") or {}
     report["timing"] = timing_dict(k)
     report["recorded_timing"] = timing_dict(recorded)
     report["timing_warning"] = (

@@ -262,6 +262,13 @@ def seed_storage_from_folder(study, out: Path, problem) -> int:
     df = read_trials_csv(out / "trials.csv").sort_values("number")
     dists = problem.space.distributions()
     objectives, constraints = problem.objective_names, problem.constraint_names
+    missing = [c for c in constraints if f"g_{c}" not in df.columns]
+    if missing:  # e.g. tuned before the default margin requirements (docs/model.md §5)
+        raise FolderError(
+            f"{out / 'trials.csv'}: no column g_{missing[0]}: these results were tuned without the "
+            f"constraint(s) {', '.join(missing)}; start again with --overwrite, or add "
+            "'margins: none' to the study file to continue without the default margin requirements"
+        )
     per_cols = [c for c in df.columns if "@" in str(c)]
     trials = []
     for _, row in df.iterrows():
