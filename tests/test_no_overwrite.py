@@ -420,6 +420,7 @@ def test_paper_comparison_writes_a_new_folder_and_replaces_it_with_force(tmp_pat
 # ------------------------------------------------------------------ a comparison study's root files
 
 COMPARISON = """name: cmp
+margins: none
 controllers:
   pi: {tune: [kp, ki]}
 scenarios: [{disturbance: step}]

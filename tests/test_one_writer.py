@@ -57,6 +57,7 @@ WRAPPER = textwrap.dedent(
 def study_file(tmp_path, name, n_trials, sampler=None):
     doc = {
         "name": name,
+        "margins": "none",  # tiny budgets: no default margin requirements
         "controller": "rasmc",
         "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}},
         "fixed": {
