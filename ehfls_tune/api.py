@@ -203,7 +203,9 @@ class StudyResults:
     def delay_samples(self) -> int:
         """The timing the study tunes for: the largest computation delay [samples] of its
         scenarios (what its gain files record)."""
-        return _export.study_delay_samples(self.problem())
+        from .tuning.constraints import study_delay_samples
+
+        return study_delay_samples(self.problem().spec)
 
     def paper(self, traces: bool = False) -> Evaluation | None:
         """The controller's paper preset on the same scenarios (None if it has none)."""

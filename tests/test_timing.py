@@ -26,10 +26,10 @@ from ehfls_tune.model.scenarios import (
     build_instances,
     timing_dict,
 )
-from ehfls_tune.rig.export import study_delay_samples
 from ehfls_tune.rig.gainfile import GainFileError, build_document, load_gain_file, write_yaml
 from ehfls_tune.sim import engine
 from ehfls_tune.sim.simulate import simulate, with_timing
+from ehfls_tune.tuning.constraints import study_delay_samples
 from ehfls_tune.tuning.gradient import SmoothedRollout
 from ehfls_tune.tuning.problem import TuningProblem
 from ehfls_tune.tuning.spec import StudyError, StudySpec, load_study
@@ -94,7 +94,7 @@ def test_study_delay_and_gain_file_record_the_slowest_scenario():
     }
     pr = TuningProblem(StudySpec.model_validate(doc))
     assert pr.instances.delay.tolist() == [0, 1, 3]
-    assert study_delay_samples(pr) == 3
+    assert study_delay_samples(pr.spec) == 3 == int(pr.instances.delay.max())
     # explicit default timing = no timing key: the same problem, the same hash (old results stay valid)
     same = {
         **doc,

@@ -53,6 +53,7 @@ __all__ = [
 ]
 
 from ..model.scenarios import MAX_DELAY_SAMPLES, timing_dict
+from .delay import check_delay
 
 
 def timing_of(delay_samples: int, sample_period_s: float = 0.001) -> dict:
@@ -60,13 +61,6 @@ def timing_of(delay_samples: int, sample_period_s: float = 0.001) -> dict:
     out = dict(timing_dict(int(delay_samples)))
     out["sample_period_s"] = float(sample_period_s)
     return out
-
-
-def _check_delay(delay_samples) -> int:
-    k = int(delay_samples)
-    if k != delay_samples or not 0 <= k <= MAX_DELAY_SAMPLES:
-        raise ValueError(f"delay_samples={delay_samples!r}; allowed: integers 0..{MAX_DELAY_SAMPLES}")
-    return k
 
 
 @functools.cache
@@ -164,7 +158,7 @@ class LoopPieces:
         from .batch_map import jacobian_in_range
         from .minimal import minimal_part
 
-        k = _check_delay(delay_samples)
+        k = check_delay(delay_samples)
         s = self.scale
         at = self.A_cl / s[:, None] * s[None, :]
         if not jacobian_in_range(at):
@@ -426,7 +420,7 @@ def frequency_response(
 ) -> FrequencyResponse:
     """F/F_r, surplus force and the loop transfer of ``gains`` (module docstring) on the
     grid ``frequencies_Hz`` (default :func:`frequency_grid`), ``delay_samples`` k ∈ 0..4."""
-    k = _check_delay(delay_samples)
+    k = check_delay(delay_samples)
     p = pieces or loop_pieces(controller, gains, options, nominal, plant, force_N, n_sub)
     ts = p.sample_period_s
     f = frequency_grid(sample_period_s=ts) if frequencies_Hz is None else np.asarray(frequencies_Hz, float)
@@ -555,7 +549,7 @@ def sine_dwells(
     from ..model.scenarios import Scenario, build_instances, sample_times, sine_reference
     from ..sim.simulate import simulate
 
-    k = _check_delay(delay_samples)
+    k = check_delay(delay_samples)
     f = np.asarray(frequencies_Hz, dtype=float)
     plant = nominal if plant is None else plant
     ts = nominal.sample_period_s
