@@ -249,6 +249,7 @@ def test_bandwidth_and_double_ten_as_study_objective_and_constraint():
         "duration_s": 0.2,
         "objectives": [{"metric": "rmse"}, {"metric": "bandwidth_Hz"}],
         "constraints": [{"type": "double_ten_Hz", "min": 2.0}],
+        "margins": "none",  # only the frequency constraint under test
         "optimizer": {"sampler": "nsga2"},
     }
     pr = TuningProblem(StudySpec.model_validate(doc))

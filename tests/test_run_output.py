@@ -122,6 +122,9 @@ def test_export_and_codegen_json(tmp_path):
     assert js["file"] == str(out) and js["format"] == "yaml"
     loaded = load_gain_file(out).doc
     assert js["checksum"] == loaded.checksum and js["violations"] == loaded.certificates.violations
+    # a study without the q_margin constraint: Q > 0 is recorded, not required, not a violation
+    assert loaded.certificates.q_margin_lmi["required"] is False
+    assert not [v for v in loaded.certificates.violations if "Q not positive definite" in v]
     res = CliRunner().invoke(main, ["codegen", "--controller", "pi", "-o", str(tmp_path / "c"), "--json"])
     assert res.exit_code == 0, res.output
     js = json.loads(res.stdout)

@@ -151,6 +151,12 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
                 )
             _echo_margins(rep, rep["requirements"])
             certs = [p for p in rep["certificate_problems"] if p not in rep["margin_problems"]]
+            q = rep["certificates"].get("q_margin_lmi") or {}
+            if q and q.get("required") is False:
+                click.echo(
+                    f"  Q > 0 (paper eq. 49-51, continuous time): not required by the study; "
+                    f"{'holds' if q.get('positive_definite') else 'does not hold'} (LMI margin {q.get('margin'):.4g})"
+                )
             click.echo("  certificates: " + ("hold" if not certs else "FAIL — " + "; ".join(certs)))
             if "code" in rep:
                 click.echo(

@@ -49,11 +49,13 @@ def certificates_for(
     *,
     delay_samples: int = 0,
     requirements: dict | None = None,
+    require_q: bool = True,
 ) -> tuple[dict, list[str]]:
     """Certificates (Q-margin LMI, sampled-data with ``delay_samples`` of computation delay,
     stability margins) and the list of what they fail; ``requirements`` (margin requirements,
     keys of :data:`~ehfls_tune.stability.margins.DEFAULT_REQUIREMENTS`) are recorded and
-    judged (None: neither)."""
+    judged (None: neither); ``require_q``: Q ≻ 0 is a requirement (a study that names the
+    ``q_margin`` constraint; recorded as ``q_margin_lmi.required``), else only recorded."""
     from ..control import get_controller
     from ..stability.check import check_gains
     from ..stability.margins import margin_problems
@@ -82,8 +84,9 @@ def certificates_for(
             "positive_definite": rep.get("q_positive_definite"),
             "solver": rep.get("q_solver", "CLARABEL"),
             "status": rep.get("q_status"),
+            "required": bool(require_q),
         }
-        if not rep.get("q_positive_definite"):
+        if require_q and not rep.get("q_positive_definite"):
             problems.append(f"Q not positive definite (margin {rep.get('q_margin_lmi')})")
     if not rep.get("sampled_data_certified"):
         problems.append(
@@ -184,6 +187,7 @@ def trial_document(
         problem.options,
         problem.nominal,
         delay_samples=study_delay_samples(spec),
+        require_q="q_margin" in problem.constraint_names,
     )
     certs["sampled_data"]["requirements"] = study_requirements(problem.constraints)  # judged by check
     violations += problems
@@ -453,8 +457,15 @@ def check_file(
     recorded = recorded_delay_samples(g)
     k = recorded if delay_samples is None else check_delay(delay_samples)
     req = recorded_requirements(g)
+    q_record = g.doc.certificates.q_margin_lmi or {}
     certs, problems = certificates_for(
-        g.controller, g.gains, g.options, g.nominal, delay_samples=k, requirements=req
+        g.controller,
+        g.gains,
+        g.options,
+        g.nominal,
+        delay_samples=k,
+        requirements=req,
+        require_q=q_record.get("required", True) is not False,  # files before it: required
     )
     sd = certs.get("sampled_data") or {}
     report["timing"] = timing_dict(k)
