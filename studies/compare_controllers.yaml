@@ -1,7 +1,7 @@
 # PI, ABC and RASMC each tuned on the same scenarios (the paper's multisine reference with
 # the step and random disturbances): the Tables 2-3 analogue with tuned gains.
 name: compare_controllers
-description: PI, ABC and RASMC tuned for mean RMSE over the paper's two disturbance scenarios.
+description: PI, ABC and RASMC tuned for mean RMSE over the paper's two disturbance scenarios; rig loop (rig sensors, one-sample delay).
 controllers:
   pi:
     tune:
@@ -9,7 +9,8 @@ controllers:
       ki: {low: 1.0e-9, high: 1.0e-2}
     constraints:
       - {type: saturation_fraction, max: 0.01}
-      - {type: sampled_data}
+      - {type: sampled_data, max_radius: 0.999}
+      - {type: gain_margin, min_dB: 4}   # at the worst of the box's 17 plants (see the note below)
   abc:
     tune:
       k1: {low: 1, high: 3000}
@@ -22,7 +23,8 @@ controllers:
     fixed: {F1: 0, F2: 0}
     constraints:
       - {type: saturation_fraction, max: 0.01}
-      - {type: sampled_data}
+      - {type: sampled_data, max_radius: 0.999}
+      - {type: gain_margin, min_dB: 4}   # at the worst of the box's 17 plants (see the note below)
   rasmc:
     tune:
       h: {low: 0.1, high: 1000}
@@ -35,11 +37,15 @@ controllers:
     fixed: {eps1: 0, eps2: 0}
     constraints:
       - {type: saturation_fraction, max: 0.01}
-      - {type: sampled_data}
-      - {type: q_margin, min: 0}
+      - {type: sampled_data, max_radius: 0.999}
+      - {type: gain_margin, min_dB: 4}   # at the worst of the box's 17 plants (see the note below)
+      # no q_margin: Q > 0 and the margins of the one-sample-delay loop exclude each other (studies/quickstart.yaml)
 scenarios:
-  - {reference: multisine, disturbance: step}
-  - {reference: multisine, disturbance: random}
+  - {reference: multisine, disturbance: step, sensors: rig}
+  - {reference: multisine, disturbance: random, sensors: rig}
 objectives:
   - {metric: rmse, aggregate: mean}
+# gain margin 4 dB, not the default 6: it is required at the worst vertex of the parameter box
+# (B_p, C_ip halved, beta_e +30 %), which already carries the plant's uncertainty; with one
+# sample of delay ABC reached at most 5.3 dB there in 1000 trials (0 feasible at 6 dB).
 optimizer: {n_trials: 1000, seed: 5}       # per controller; no sampler named: the default ipop-cmaes

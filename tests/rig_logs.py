@@ -41,7 +41,8 @@ NOISE = {
 FORCE_ADC_RANGE_N = 5e4
 FORCE_ADC_BITS = 16
 
-#: gain sets (tests/conftest.py STABLE_GAINS; the chattering RASMC is results/quickstart's:
+#: gain sets (tests/conftest.py STABLE_GAINS; the chattering RASMC is the pre-issue-20 quickstart's,
+#: tests/data/ideal_loop_quickstart.yaml:
 #: pure sgn, β ≈ 1e6 — the valve input switches every sample)
 CONTROLLERS = {
     "pi": dict(kp=1e-5, ki=1e-5),

@@ -585,11 +585,10 @@ def test_committed_results_still_export_and_check(tmp_path):
     assert r.exit_code == 0, r.output
     assert f"trial {_best(folder)} of quickstart" in r.output
     r = CliRunner().invoke(main, ["check", str(g)])
-    # tuned before the margin requirements (issue 20): reproduces and is certified, but its
-    # margins are ~0 (spectral radius 1 − 5e-8) — below the study's default requirements
-    assert r.exit_code == 1, r.output
+    # tuned on the rig loop with the default margin requirements (issue 20): all hold
+    assert r.exit_code == 0, r.output
     assert "recorded objective values: reproduce" in r.output and "certificates: hold" in r.output
-    assert "margin requirements" in r.output and "NOT met" in r.output
+    assert "margin requirements" in r.output and "NOT met" not in r.output
     pareto = tmp_path / "rasmc_pareto"
     shutil.copytree(RESULTS / "rasmc_pareto", pareto)
     r = CliRunner().invoke(main, ["show", str(pareto)])

@@ -48,9 +48,10 @@ def test_certified_abc_gains_below_the_default_margins_exit_1_and_table():
 
 
 def test_gain_file_on_the_stability_boundary_does_not_meet_the_default_margins():
-    """results/quickstart/best.yaml (tuned on the ideal loop, spectral radius 1 − 5e-8): the
-    certificate holds, the margins are ~0 (exit 1); it warns that the rig code's timing differs."""
-    r = run("results/quickstart/best.yaml", "--json")
+    """tests/data/ideal_loop_quickstart.yaml (the quickstart gains committed before issue 20,
+    tuned on the ideal loop, spectral radius 1 − 5e-8): the certificate holds, the margins are
+    ~0 (exit 1); it warns that the rig code's timing differs."""
+    r = run("tests/data/ideal_loop_quickstart.yaml", "--json")
     assert r.exit_code == 1
     data = json.loads(r.output)
     assert MARGIN_KEYS <= set(data)
@@ -65,10 +66,10 @@ def test_gain_file_on_the_stability_boundary_does_not_meet_the_default_margins()
         and data["delay_margin_samples"] < 0.01
     )
     assert data["reproduces"] and data["margin_problems"] and "rig code runs with 1" in data["timing_warning"]
-    text = run("results/quickstart/best.yaml")
+    text = run("tests/data/ideal_loop_quickstart.yaml")
     assert text.exit_code == 1 and "warning: certified for 0 sample(s)" in text.output
     assert "margin requirements" in text.output and "NOT met" in text.output
-    one = json.loads(run("results/quickstart/best.yaml", "--json", "--delay-samples", "1").output)
+    one = json.loads(run("tests/data/ideal_loop_quickstart.yaml", "--json", "--delay-samples", "1").output)
     assert one["timing"]["delay_samples"] == 1 and one["spectral_radius_max"] > 1
 
 
@@ -81,3 +82,17 @@ def test_bad_input_one_line_exit_2():
     ):
         r = run(*args)
         assert r.exit_code == 2 and len(r.output.strip().splitlines()) == 1, (args, r.output)
+
+
+def test_the_committed_quickstart_gains_meet_the_default_margins_on_the_rig_timing():
+    """results/quickstart/best.yaml, tuned on the rig loop (issue 20): exit 0, no timing warning."""
+    r = run("results/quickstart/best.yaml", "--json")
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.output)
+    assert data["timing"]["delay_samples"] == 1 and data["timing_warning"] is None
+    assert data["margin_problems"] == [] and data["spectral_radius_max"] <= 0.999
+    assert (
+        data["gain_margin_dB"] >= 6 - 1e-6
+        and data["phase_margin_deg"] >= 30
+        and data["delay_margin_samples"] >= 1 - 1e-6
+    )

@@ -210,7 +210,7 @@ def test_cli_json_keys_exit_status_and_verify(tmp_path):
 
 def test_cli_unstable_loop_exits_1():
     r = CliRunner().invoke(
-        main, ["frequency", "results/quickstart/best.yaml", "--delay-samples", "4", "--json"]
+        main, ["frequency", "tests/data/ideal_loop_quickstart.yaml", "--delay-samples", "4", "--json"]
     )
     assert r.exit_code == 1
     data = _strict(r.output)

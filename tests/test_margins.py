@@ -179,11 +179,11 @@ def test_simulated_loop_goes_unstable_at_the_gain_and_delay_margins(controller, 
 
 
 def test_margins_of_a_boundary_loop_and_of_unstable_or_saturated_sets():
-    """results/quickstart/best.yaml sits on the stability boundary (ρ ≈ 1 − 5e-8): margins ≈ 0;
+    """The pre-issue-20 quickstart gains (tests/data/ideal_loop_quickstart.yaml) sit on the stability boundary (ρ ≈ 1 − 5e-8): margins ≈ 0;
     with one sample of delay it is unstable: no margins, never a crash."""
     from ehfls_tune.rig.gainfile import load_gain_file
 
-    g = load_gain_file("results/quickstart/best.yaml")
+    g = load_gain_file("tests/data/ideal_loop_quickstart.yaml")
     m0 = margins_of(g.controller, g.gains, g.options, g.nominal)
     assert m0["valid"] and m0["gain_margin_dB"] < 1e-3 and m0["phase_margin_deg"] < 0.1
     assert m0["crossover_Hz"] == pytest.approx(500.0, rel=1e-3)  # the pole at z = −1
@@ -295,3 +295,27 @@ def test_margin_constraints_are_feasible_exactly_when_the_margins_meet_them():
         SampledData(None, LoopCheck(1)).evaluate(batch),
         sd.certificate_constraint("abc", sets, delay_samples=1),
     )
+
+
+def test_batched_margins_agree_with_the_frequency_response_and_the_delay_identity():
+    """Two implementations — the batched complex-step margins (stability/margins.py) and the
+    CasADi frequency response on a grid (stability/frequency.py) — give the same margins of the
+    committed quickstart gains at the nominal plant; one more sample of delay costs exactly one
+    sample of delay margin and leaves the gain crossover where it was."""
+    from ehfls_tune.rig.gainfile import load_gain_file
+    from ehfls_tune.stability.frequency import frequency_response
+
+    g = load_gain_file("results/quickstart/best.yaml")
+    got = {}
+    for k in (0, 1):
+        m = margins_of(
+            g.controller, g.gains, g.options, g.nominal, delay_samples=k,
+            plants=[("nominal", g.nominal)], operating_forces=[5000.0],
+        )  # fmt: skip
+        f = frequency_response(g.controller, g.gains, g.options, g.nominal, delay_samples=k, force_N=5000.0)
+        fm = f.margins()
+        for key in ("gain_margin_dB", "phase_margin_deg", "delay_margin_samples"):
+            assert m[key] == pytest.approx(fm[key], rel=2e-3, abs=1e-3), (k, key)
+        got[k] = m
+    assert got[0]["delay_margin_samples"] == pytest.approx(got[1]["delay_margin_samples"] + 1, abs=1e-3)
+    assert got[0]["crossover_Hz"] == pytest.approx(got[1]["crossover_Hz"], rel=1e-6)

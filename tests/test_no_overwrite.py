@@ -429,8 +429,8 @@ objectives: [{metric: rmse}]
 optimizer: {n_trials: 4, batch_size: 4}
 """
 TRACE = "traces_sine_step_ideal.png"  # the one trace figure this comparison writes
-#: a PNG without the toolkit's figure mark (the committed comparison figures predate it)
-UNMARKED_PNG = ROOT / "results" / "compare_controllers" / "traces_multisine_step_ideal.png"
+#: a PNG without the toolkit's figure mark (a comparison figure committed before the mark existed)
+UNMARKED_PNG = ROOT / "tests" / "data" / "unmarked_figure.png"
 
 
 @pytest.fixture(scope="module")

@@ -1,36 +1,36 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
 # covers every byte of this file except the checksum line.
-schema_version: 2
+schema_version: 3
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 693.0964655864825
+    value: 89.43341969081595
     unit: 1/s
   beta:
-    value: 3.451192534713786
+    value: 26220.138252980814
     unit: N/s^2
   c1:
-    value: 121.78491775285619
+    value: 121.97290373288853
     unit: 1/s
   c2:
-    value: 11.433799714518585
+    value: 23.979411891883707
     unit: 1/s
   k1_bar:
-    value: 1.8608383384570986
+    value: 85627.5889516924
     unit: 1/s^2
   k2_bar:
-    value: 714.4414042388914
+    value: 95.68028460212525
     unit: 1/s
   eps1:
-    value: 1.745965783277155e-20
+    value: 6.617382006806082e-13
     unit: s^2
   eps2:
-    value: 2.6091561204159757e-20
+    value: 6.740373673170618e-20
     unit: m^2/N^2
   eps3:
-    value: 0.0001568787658039958
+    value: 0.03624937668970595
     unit: s^2/m^4
   phi:
     value: 0.0
@@ -91,29 +91,43 @@ valve:
   supply_pressure:
     value: 9000000.0
     unit: Pa
+timing:
+  delay_samples: 1
+  sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10859ed095e3209e9859a6991577726809477184+dirty
-  created_utc: '2026-12-13T13:11:56Z'
+  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  created_utc: '2026-12-17T09:44:22Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
+  versions:
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    casadi: 3.8.2
+    cvxpy: 1.9.4
+    clarabel: 0.11.1
+    optuna: 5.1.0
+    cmaes: 0.13.1
+    pandas: 3.1.2
   study: rasmc_hybrid
-  study_hash: 9261b3f4c7285069
+  study_hash: 05260a0d117dfe44
   trial: 600
   origin: ipopt
   optimizer: tpe
   seed: 1
   objectives:
-    rmse_mean: 14.994064000901927
+    rmse_mean: 100.37591421353054
   per_scenario:
-    rmse_N@multisine/step/ideal: 14.994064000901927
-    peak_error_N@multisine/step/ideal: 69.27693010909661
-    chattering_energy_V2@multisine/step/ideal: 221.9951611460836
-    saturation_fraction@multisine/step/ideal: 0.0
-    diverged@multisine/step/ideal: 0.0
+    rmse_N@multisine/step/rig: 100.37591421353054
+    peak_error_N@multisine/step/rig: 558.9868295952556
+    chattering_energy_V2@multisine/step/rig: 10.526894354083428
+    saturation_fraction@multisine/step/rig: 0.0
+    diverged@multisine/step/rig: 0.0
   scenarios:
   - reference: multisine
     disturbance: step
-    sensors: ideal
+    sensors: rig
     seed: 0
   duration_s: 2.0
   n_sub: 10
@@ -123,14 +137,27 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999896843793943
+    spectral_radius_max: 0.9983122598590097
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
+    delay_samples: 1
+    gain_margin_dB: 6.788793682173802
+    gain_margin_low_dB: null
+    phase_margin_deg: 34.71983689836623
+    delay_margin_samples: 1.000385975895057
+    crossover_Hz: 96.40678069088392
+    margins_valid: true
+    requirements:
+      spectral_radius_max: 0.999
+      gain_margin_dB: 6.0
+      phase_margin_deg: 30.0
+      delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: 0.0014220575571106567
-    margin_eig: 0.0014220575573312413
-    positive_definite: true
+    margin: -0.010420203786934985
+    margin_eig: -0.010420203786717151
+    positive_definite: false
     solver: CLARABEL
     status: optimal
-checksum: sha256:9216877f695e858775919398d81e9316bd81cce2d61c5529aeee1a0d7fdb9f79
+    required: false
+checksum: sha256:e668b53ea5710a293e5bb36c96dd265c197d35e92e8603a724305c4925f503a8

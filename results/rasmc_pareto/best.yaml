@@ -1,27 +1,27 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
 # covers every byte of this file except the checksum line.
-schema_version: 2
+schema_version: 3
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 221.56768736047792
+    value: 7.6056386505654405
     unit: 1/s
   beta:
-    value: 0.2013774817153639
+    value: 34832.27134040809
     unit: N/s^2
   c1:
-    value: 232.22893685758078
+    value: 20.869328090169663
     unit: 1/s
   c2:
-    value: 27.302921097014814
+    value: 87.45995841288557
     unit: 1/s
   k1_bar:
-    value: 2.6705757705986644
+    value: 81763.4747692365
     unit: 1/s^2
   k2_bar:
-    value: 165.35972092022809
+    value: 41.840741153302865
     unit: 1/s
   eps1:
     value: 0.0
@@ -30,10 +30,10 @@ gains:
     value: 0.0
     unit: m^2/N^2
   eps3:
-    value: 0.0007199227565413142
+    value: 2.1905412156637346e-10
     unit: s^2/m^4
   phi:
-    value: 3024545.908924039
+    value: 2554.8758121320398
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -91,39 +91,53 @@ valve:
   supply_pressure:
     value: 9000000.0
     unit: Pa
+timing:
+  delay_samples: 1
+  sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10859ed095e3209e9859a6991577726809477184
-  created_utc: '2026-12-13T13:06:42Z'
+  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  created_utc: '2026-12-17T09:42:19Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
+  versions:
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    casadi: 3.8.2
+    cvxpy: 1.9.4
+    clarabel: 0.11.1
+    optuna: 5.1.0
+    cmaes: 0.13.1
+    pandas: 3.1.2
   study: rasmc_pareto
-  study_hash: 7a10f65ed7c19c32
-  trial: 754
+  study_hash: 430ab926d5b7fc04
+  trial: 583
   origin: optuna
   optimizer: nsga2
   seed: 4
   objectives:
-    rmse_mean: 77.67497771808951
-    chattering_energy_worst: 18.546602735937135
+    rmse_mean: 240.27228631957828
+    chattering_energy_worst: 3.139526563990378
   per_scenario:
-    rmse_N@multisine/step/ideal: 59.35769676039018
-    rmse_N@multisine/random/ideal: 95.99225867578885
-    peak_error_N@multisine/step/ideal: 236.46887515492108
-    peak_error_N@multisine/random/ideal: 235.55322970596717
-    chattering_energy_V2@multisine/step/ideal: 18.546602735937135
-    chattering_energy_V2@multisine/random/ideal: 0.4465892433487748
-    saturation_fraction@multisine/step/ideal: 0.0
-    saturation_fraction@multisine/random/ideal: 0.0
-    diverged@multisine/step/ideal: 0.0
-    diverged@multisine/random/ideal: 0.0
+    rmse_N@multisine/step/rig: 200.81808962786806
+    rmse_N@multisine/random/rig: 279.7264830112885
+    peak_error_N@multisine/step/rig: 951.0903874374965
+    peak_error_N@multisine/random/rig: 699.1169333574906
+    chattering_energy_V2@multisine/step/rig: 3.139526563990378
+    chattering_energy_V2@multisine/random/rig: 2.4675005032535307
+    saturation_fraction@multisine/step/rig: 0.0
+    saturation_fraction@multisine/random/rig: 0.0
+    diverged@multisine/step/rig: 0.0
+    diverged@multisine/random/rig: 0.0
   scenarios:
   - reference: multisine
     disturbance: step
-    sensors: ideal
+    sensors: rig
     seed: 0
   - reference: multisine
     disturbance: random
-    sensors: ideal
+    sensors: rig
     seed: 0
   duration_s: 2.0
   n_sub: 10
@@ -133,14 +147,27 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999866438950659
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
-    neutral_modes: 2
+    spectral_radius_max: 0.9360218876229185
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
+    neutral_modes: 3
     lmi_status: optimal
+    delay_samples: 1
+    gain_margin_dB: 9.52400657420364
+    gain_margin_low_dB: null
+    phase_margin_deg: 50.36825769058674
+    delay_margin_samples: 1.649856640955747
+    crossover_Hz: 84.8024146129732
+    margins_valid: true
+    requirements:
+      spectral_radius_max: 0.999
+      gain_margin_dB: 6.0
+      phase_margin_deg: 30.0
+      delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: 0.007044779122711771
-    margin_eig: 0.0070447791227280215
-    positive_definite: true
+    margin: -0.002858266087792867
+    margin_eig: -0.002858266087793475
+    positive_definite: false
     solver: CLARABEL
     status: optimal
-checksum: sha256:82b7d5bcc8d31d0301079009c66b58edf5ea061ff49916d633b32c8ac6265366
+    required: false
+checksum: sha256:6642ffbcf5babd1b7012d02a69820900b6f2ae42c8f71484b08bfc2cf79cd710

@@ -1,36 +1,36 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
 # covers every byte of this file except the checksum line.
-schema_version: 2
+schema_version: 3
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 485.9861958540479
+    value: 316.80828345223273
     unit: 1/s
   beta:
-    value: 42.108316931267176
+    value: 229.64843576806228
     unit: N/s^2
   c1:
-    value: 539.1259436916962
+    value: 18.598976251867803
     unit: 1/s
   c2:
-    value: 139.94672701576872
+    value: 15.480366628570625
     unit: 1/s
   k1_bar:
-    value: 171.31556626781105
+    value: 98097.74120219982
     unit: 1/s^2
   k2_bar:
-    value: 383.8566042046011
+    value: 33.1060683334279
     unit: 1/s
   eps1:
-    value: 3.1720057052535626e-13
+    value: 3.917126722214029e-14
     unit: s^2
   eps2:
-    value: 4.589776660125634e-24
+    value: 1.0409960265712095e-24
     unit: m^2/N^2
   eps3:
-    value: 3.6666270464975516e-06
+    value: 2.4883826278008254e-08
     unit: s^2/m^4
   phi:
     value: 0.0
@@ -91,29 +91,43 @@ valve:
   supply_pressure:
     value: 9000000.0
     unit: Pa
+timing:
+  delay_samples: 1
+  sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10859ed095e3209e9859a6991577726809477184
-  created_utc: '2026-12-13T13:05:56Z'
+  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  created_utc: '2026-12-17T09:47:27Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
+  versions:
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    casadi: 3.8.2
+    cvxpy: 1.9.4
+    clarabel: 0.11.1
+    optuna: 5.1.0
+    cmaes: 0.13.1
+    pandas: 3.1.2
   study: rasmc_random
-  study_hash: bcd483e1e5d13f64
-  trial: 1998
+  study_hash: 28d3588adf1910fd
+  trial: 1979
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 2
   objectives:
-    rmse_mean: 14.161632773179367
+    rmse_mean: 52.830817779022226
   per_scenario:
-    rmse_N@multisine/random/ideal: 14.161632773179367
-    peak_error_N@multisine/random/ideal: 34.826700784138666
-    chattering_energy_V2@multisine/random/ideal: 2.3210227227319438
-    saturation_fraction@multisine/random/ideal: 0.0
-    diverged@multisine/random/ideal: 0.0
+    rmse_N@multisine/random/rig: 52.830817779022226
+    peak_error_N@multisine/random/rig: 182.23841116037875
+    chattering_energy_V2@multisine/random/rig: 6.67152780194322
+    saturation_fraction@multisine/random/rig: 0.0
+    diverged@multisine/random/rig: 0.0
   scenarios:
   - reference: multisine
     disturbance: random
-    sensors: ideal
+    sensors: rig
     seed: 0
   duration_s: 2.0
   n_sub: 10
@@ -123,14 +137,27 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999999228290019
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*0.9 at F0=0 N
-    neutral_modes: 2
-    lmi_status: optimal
+    spectral_radius_max: 0.9925083584697894
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
+    neutral_modes: 3
+    lmi_status: infeasible
+    delay_samples: 1
+    gain_margin_dB: 6.001530424138567
+    gain_margin_low_dB: null
+    phase_margin_deg: 30.62971296737353
+    delay_margin_samples: 1.0911394664552316
+    crossover_Hz: 51.9556509855579
+    margins_valid: true
+    requirements:
+      spectral_radius_max: 0.999
+      gain_margin_dB: 6.0
+      phase_margin_deg: 30.0
+      delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: 0.0032907340871722213
-    margin_eig: 0.0032907340872781942
-    positive_definite: true
+    margin: -0.01613198805768032
+    margin_eig: -0.016131988058112126
+    positive_definite: false
     solver: CLARABEL
     status: optimal
-checksum: sha256:0a62af04d1286b36065f8d2e0b5669dbd318452106a4826f3a80701a1d730490
+    required: false
+checksum: sha256:73192f9fa87bd67fce98f428b86127e2aa46ae3959c66a66b1953159ef2fc7e4

@@ -1,39 +1,39 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
 # covers every byte of this file except the checksum line.
-schema_version: 2
+schema_version: 3
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 216.84467207473273
+    value: 297.96266818385095
     unit: 1/s
   beta:
-    value: 0.4256313118103244
+    value: 93.56441943977194
     unit: N/s^2
   c1:
-    value: 362.94628941021523
+    value: 51.55238059564714
     unit: 1/s
   c2:
-    value: 23.505899929562347
+    value: 11.776490346934978
     unit: 1/s
   k1_bar:
-    value: 274.37027348498896
+    value: 97810.95265946093
     unit: 1/s^2
   k2_bar:
-    value: 212.0848489225786
+    value: 13.083648349403301
     unit: 1/s
   eps1:
-    value: 8.631429573636276e-21
+    value: 2.5852744668247205e-17
     unit: s^2
   eps2:
-    value: 8.907236117024796e-28
+    value: 9.376764323667203e-23
     unit: m^2/N^2
   eps3:
-    value: 0.9155995686871093
+    value: 9.880603192402331e-09
     unit: s^2/m^4
   phi:
-    value: 3207.8199090444923
+    value: 1320.1240822870948
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -91,212 +91,226 @@ valve:
   supply_pressure:
     value: 9000000.0
     unit: Pa
+timing:
+  delay_samples: 1
+  sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: aff48b3dc8fe70b8b343fff8c9fe55638c5c977a
-  created_utc: '2026-12-13T14:09:24Z'
+  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  created_utc: '2026-12-17T09:53:34Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
+  versions:
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    casadi: 3.8.2
+    cvxpy: 1.9.4
+    clarabel: 0.11.1
+    optuna: 5.1.0
+    cmaes: 0.13.1
+    pandas: 3.1.2
   study: rasmc_robust
-  study_hash: e19e548152aa8ea3
-  trial: 366
+  study_hash: d9c9917ade69284e
+  trial: 1957
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 3
   objectives:
-    rmse_cvar0.9: 148.8718057770498
+    rmse_cvar0.9: 232.94810118133213
   per_scenario:
-    rmse_N@multisine/step/rig#0: 70.41999297217785
-    rmse_N@multisine/step/rig#1: 78.74539221426632
-    rmse_N@multisine/step/rig#2: 115.95845775200246
-    rmse_N@multisine/step/rig#3: 64.13446938590218
-    rmse_N@multisine/step/rig#4: 62.13224538567377
-    rmse_N@multisine/step/rig#5: 90.00527616063259
-    rmse_N@multisine/step/rig#6: 62.79063430943867
-    rmse_N@multisine/step/rig#7: 91.94652584452237
-    rmse_N@multisine/step/rig#8: 60.417146001737144
-    rmse_N@multisine/step/rig#9: 101.15954405121283
-    rmse_N@multisine/step/rig#10: 126.51495385362693
-    rmse_N@multisine/step/rig#11: 86.47242510801811
-    rmse_N@multisine/step/rig#12: 71.07237245285494
-    rmse_N@multisine/step/rig#13: 119.57386294348146
-    rmse_N@multisine/step/rig#14: 99.87142661190427
-    rmse_N@multisine/step/rig#15: 83.73320809880045
-    rmse_N@multisine/step/rig#16: 95.61744821118226
-    rmse_N@multisine/step/rig#17: 70.41938068108963
-    rmse_N@multisine/step/rig#18: 93.4845946898306
-    rmse_N@multisine/step/rig#19: 84.71303697965612
-    rmse_N@multisine/step/rig#20: 89.81372202305867
-    rmse_N@multisine/step/rig#21: 151.8055588705206
-    rmse_N@multisine/step/rig#22: 89.1071410354094
-    rmse_N@multisine/step/rig#23: 90.06767918185038
-    rmse_N@multisine/step/rig#24: 72.65599745722564
-    rmse_N@multisine/step/rig#25: 97.57043506191735
-    rmse_N@multisine/step/rig#26: 84.51190383014178
-    rmse_N@multisine/step/rig#27: 63.22633887634633
-    rmse_N@multisine/step/rig#28: 69.36219224768841
-    rmse_N@multisine/step/rig#29: 95.39814508354705
-    rmse_N@multisine/step/rig#30: 70.77885431469036
-    rmse_N@multisine/step/rig#31: 82.66985501384723
-    rmse_N@multisine/random/rig#0: 77.56277134195089
-    rmse_N@multisine/random/rig#1: 125.7578026422689
-    rmse_N@multisine/random/rig#2: 97.26194131452705
-    rmse_N@multisine/random/rig#3: 76.53234304748659
-    rmse_N@multisine/random/rig#4: 120.80412760559396
-    rmse_N@multisine/random/rig#5: 99.2474855692816
-    rmse_N@multisine/random/rig#6: 128.2178981966962
-    rmse_N@multisine/random/rig#7: 152.13615178075474
-    rmse_N@multisine/random/rig#8: 104.22573612516229
-    rmse_N@multisine/random/rig#9: 62.81491047710929
-    rmse_N@multisine/random/rig#10: 151.77840112509483
-    rmse_N@multisine/random/rig#11: 100.26852392379082
-    rmse_N@multisine/random/rig#12: 73.40331433215907
-    rmse_N@multisine/random/rig#13: 123.95209253265566
-    rmse_N@multisine/random/rig#14: 142.2733173642059
-    rmse_N@multisine/random/rig#15: 159.11074381562503
-    rmse_N@multisine/random/rig#16: 57.12535387233514
-    rmse_N@multisine/random/rig#17: 84.51163407487661
-    rmse_N@multisine/random/rig#18: 58.72763891548393
-    rmse_N@multisine/random/rig#19: 110.91413082821653
-    rmse_N@multisine/random/rig#20: 69.35314651631798
-    rmse_N@multisine/random/rig#21: 141.0088146435576
-    rmse_N@multisine/random/rig#22: 129.46982448863938
-    rmse_N@multisine/random/rig#23: 93.09351491638509
-    rmse_N@multisine/random/rig#24: 132.86731444873905
-    rmse_N@multisine/random/rig#25: 96.33210631126377
-    rmse_N@multisine/random/rig#26: 75.35917656297173
-    rmse_N@multisine/random/rig#27: 128.82283867860522
-    rmse_N@multisine/random/rig#28: 94.84716396122212
-    rmse_N@multisine/random/rig#29: 64.23858216615974
-    rmse_N@multisine/random/rig#30: 75.94104173182343
-    rmse_N@multisine/random/rig#31: 143.98965283958978
-    peak_error_N@multisine/step/rig#0: 360.30521584509825
-    peak_error_N@multisine/step/rig#1: 480.8135562906373
-    peak_error_N@multisine/step/rig#2: 689.4495307125144
-    peak_error_N@multisine/step/rig#3: 332.03448818065954
-    peak_error_N@multisine/step/rig#4: 361.2108267223198
-    peak_error_N@multisine/step/rig#5: 398.6973401065825
-    peak_error_N@multisine/step/rig#6: 331.0058117220815
-    peak_error_N@multisine/step/rig#7: 436.2487867263335
-    peak_error_N@multisine/step/rig#8: 305.0662322005496
-    peak_error_N@multisine/step/rig#9: 582.3646668148886
-    peak_error_N@multisine/step/rig#10: 426.7281359926237
-    peak_error_N@multisine/step/rig#11: 353.6622187196608
-    peak_error_N@multisine/step/rig#12: 369.44752009966396
-    peak_error_N@multisine/step/rig#13: 725.4593583115056
-    peak_error_N@multisine/step/rig#14: 360.09074612459153
-    peak_error_N@multisine/step/rig#15: 360.97466282680034
-    peak_error_N@multisine/step/rig#16: 588.2012682313816
-    peak_error_N@multisine/step/rig#17: 410.77483264357306
-    peak_error_N@multisine/step/rig#18: 367.65148614141526
-    peak_error_N@multisine/step/rig#19: 355.30796024616484
-    peak_error_N@multisine/step/rig#20: 498.35719531549694
-    peak_error_N@multisine/step/rig#21: 830.1613592779722
-    peak_error_N@multisine/step/rig#22: 373.9580144712363
-    peak_error_N@multisine/step/rig#23: 394.46954554480544
-    peak_error_N@multisine/step/rig#24: 330.13069836676914
-    peak_error_N@multisine/step/rig#25: 453.45318447059435
-    peak_error_N@multisine/step/rig#26: 376.4796800808781
-    peak_error_N@multisine/step/rig#27: 361.8062200234526
-    peak_error_N@multisine/step/rig#28: 403.463915368824
-    peak_error_N@multisine/step/rig#29: 511.2971879848719
-    peak_error_N@multisine/step/rig#30: 387.2984490534636
-    peak_error_N@multisine/step/rig#31: 369.697704578708
-    peak_error_N@multisine/random/rig#0: 278.6934387153906
-    peak_error_N@multisine/random/rig#1: 517.2093581231584
-    peak_error_N@multisine/random/rig#2: 400.9704690848457
-    peak_error_N@multisine/random/rig#3: 339.07717512151794
-    peak_error_N@multisine/random/rig#4: 422.0920507003866
-    peak_error_N@multisine/random/rig#5: 408.1088459513212
-    peak_error_N@multisine/random/rig#6: 523.3972581925027
-    peak_error_N@multisine/random/rig#7: 518.11725123416
-    peak_error_N@multisine/random/rig#8: 383.2819796925587
-    peak_error_N@multisine/random/rig#9: 237.90504468903782
-    peak_error_N@multisine/random/rig#10: 552.3943065750154
-    peak_error_N@multisine/random/rig#11: 309.2620633523811
-    peak_error_N@multisine/random/rig#12: 269.1332131440522
-    peak_error_N@multisine/random/rig#13: 356.71779776560834
-    peak_error_N@multisine/random/rig#14: 594.0456148780995
-    peak_error_N@multisine/random/rig#15: 470.86938322418064
-    peak_error_N@multisine/random/rig#16: 200.40713337745092
-    peak_error_N@multisine/random/rig#17: 245.0270535997056
-    peak_error_N@multisine/random/rig#18: 178.92193189125874
-    peak_error_N@multisine/random/rig#19: 482.7173923593182
-    peak_error_N@multisine/random/rig#20: 224.65367094956355
-    peak_error_N@multisine/random/rig#21: 451.687060319754
-    peak_error_N@multisine/random/rig#22: 398.7688398989776
-    peak_error_N@multisine/random/rig#23: 275.92846437773824
-    peak_error_N@multisine/random/rig#24: 448.32803569747557
-    peak_error_N@multisine/random/rig#25: 374.9805758017792
-    peak_error_N@multisine/random/rig#26: 281.88049246259106
-    peak_error_N@multisine/random/rig#27: 389.5243617308488
-    peak_error_N@multisine/random/rig#28: 530.4628980738053
-    peak_error_N@multisine/random/rig#29: 266.72167272337174
-    peak_error_N@multisine/random/rig#30: 256.9123647548108
-    peak_error_N@multisine/random/rig#31: 535.6496674980644
-    chattering_energy_V2@multisine/step/rig#0: 230.35057527708398
-    chattering_energy_V2@multisine/step/rig#1: 303.535418505961
-    chattering_energy_V2@multisine/step/rig#2: 94.67017484632534
-    chattering_energy_V2@multisine/step/rig#3: 131.649109565286
-    chattering_energy_V2@multisine/step/rig#4: 92.14082235503626
-    chattering_energy_V2@multisine/step/rig#5: 1822.9841177023088
-    chattering_energy_V2@multisine/step/rig#6: 205.92445967574866
-    chattering_energy_V2@multisine/step/rig#7: 101.0423052643392
-    chattering_energy_V2@multisine/step/rig#8: 167.40692667546156
-    chattering_energy_V2@multisine/step/rig#9: 144.63238169489247
-    chattering_energy_V2@multisine/step/rig#10: 5083.736536680846
-    chattering_energy_V2@multisine/step/rig#11: 124.53740112094897
-    chattering_energy_V2@multisine/step/rig#12: 132.52385063016587
-    chattering_energy_V2@multisine/step/rig#13: 151.28180867391757
-    chattering_energy_V2@multisine/step/rig#14: 2492.275781922252
-    chattering_energy_V2@multisine/step/rig#15: 98.53667438504287
-    chattering_energy_V2@multisine/step/rig#16: 166.8800184906095
-    chattering_energy_V2@multisine/step/rig#17: 83.37747394883299
-    chattering_energy_V2@multisine/step/rig#18: 2160.8727054517954
-    chattering_energy_V2@multisine/step/rig#19: 108.14842463084321
-    chattering_energy_V2@multisine/step/rig#20: 112.46091491668467
-    chattering_energy_V2@multisine/step/rig#21: 4135.6110410271285
-    chattering_energy_V2@multisine/step/rig#22: 1121.9545656826647
-    chattering_energy_V2@multisine/step/rig#23: 106.21901863793003
-    chattering_energy_V2@multisine/step/rig#24: 335.78563951480317
-    chattering_energy_V2@multisine/step/rig#25: 112.32129947990211
-    chattering_energy_V2@multisine/step/rig#26: 810.4922382649893
-    chattering_energy_V2@multisine/step/rig#27: 133.76904135381565
-    chattering_energy_V2@multisine/step/rig#28: 106.2986194202158
-    chattering_energy_V2@multisine/step/rig#29: 318.54277126855084
-    chattering_energy_V2@multisine/step/rig#30: 335.47493724429876
-    chattering_energy_V2@multisine/step/rig#31: 205.5720731566258
-    chattering_energy_V2@multisine/random/rig#0: 117.07653279929809
-    chattering_energy_V2@multisine/random/rig#1: 60.316166699555694
-    chattering_energy_V2@multisine/random/rig#2: 390.17671062522453
-    chattering_energy_V2@multisine/random/rig#3: 50.318668934391575
-    chattering_energy_V2@multisine/random/rig#4: 71.18121734235454
-    chattering_energy_V2@multisine/random/rig#5: 63.780688547313275
-    chattering_energy_V2@multisine/random/rig#6: 2873.407496283745
-    chattering_energy_V2@multisine/random/rig#7: 119.89461456375523
-    chattering_energy_V2@multisine/random/rig#8: 1051.6146056314756
-    chattering_energy_V2@multisine/random/rig#9: 48.089338641705005
-    chattering_energy_V2@multisine/random/rig#10: 51.87946950951843
-    chattering_energy_V2@multisine/random/rig#11: 50.52966609279282
-    chattering_energy_V2@multisine/random/rig#12: 115.19344299553468
-    chattering_energy_V2@multisine/random/rig#13: 4597.998054436446
-    chattering_energy_V2@multisine/random/rig#14: 4009.165742227525
-    chattering_energy_V2@multisine/random/rig#15: 6362.025918987562
-    chattering_energy_V2@multisine/random/rig#16: 82.3863229089585
-    chattering_energy_V2@multisine/random/rig#17: 57.43332503075925
-    chattering_energy_V2@multisine/random/rig#18: 67.94639645962508
-    chattering_energy_V2@multisine/random/rig#19: 53.92212407479386
-    chattering_energy_V2@multisine/random/rig#20: 53.59600459549035
-    chattering_energy_V2@multisine/random/rig#21: 57.34228691624013
-    chattering_energy_V2@multisine/random/rig#22: 207.05739806905925
-    chattering_energy_V2@multisine/random/rig#23: 49.97497600089176
-    chattering_energy_V2@multisine/random/rig#24: 50.986217091811895
-    chattering_energy_V2@multisine/random/rig#25: 70.6537901143513
-    chattering_energy_V2@multisine/random/rig#26: 897.8450049021775
-    chattering_energy_V2@multisine/random/rig#27: 43.477435700250446
-    chattering_energy_V2@multisine/random/rig#28: 48.134116076950164
-    chattering_energy_V2@multisine/random/rig#29: 93.16076514666881
-    chattering_energy_V2@multisine/random/rig#30: 1113.5119212696118
-    chattering_energy_V2@multisine/random/rig#31: 49.893483697062756
+    rmse_N@multisine/step/rig#0: 109.89802960667264
+    rmse_N@multisine/step/rig#1: 115.41920299911155
+    rmse_N@multisine/step/rig#2: 270.4559849703079
+    rmse_N@multisine/step/rig#3: 139.45829045138763
+    rmse_N@multisine/step/rig#4: 184.42513980568444
+    rmse_N@multisine/step/rig#5: 94.52164780787912
+    rmse_N@multisine/step/rig#6: 104.71377458624349
+    rmse_N@multisine/step/rig#7: 184.50548111916834
+    rmse_N@multisine/step/rig#8: 111.93025058169474
+    rmse_N@multisine/step/rig#9: 208.8098811995356
+    rmse_N@multisine/step/rig#10: 77.25739676885955
+    rmse_N@multisine/step/rig#11: 152.92273799382656
+    rmse_N@multisine/step/rig#12: 145.08360578590606
+    rmse_N@multisine/step/rig#13: 256.7897785076372
+    rmse_N@multisine/step/rig#14: 95.50932221119045
+    rmse_N@multisine/step/rig#15: 213.29086227656256
+    rmse_N@multisine/step/rig#16: 186.69019040689415
+    rmse_N@multisine/step/rig#17: 187.97923463747898
+    rmse_N@multisine/step/rig#18: 86.80032020166695
+    rmse_N@multisine/step/rig#19: 173.24753151505303
+    rmse_N@multisine/step/rig#20: 211.57728332422
+    rmse_N@multisine/step/rig#21: 225.10687765019014
+    rmse_N@multisine/step/rig#22: 89.64533066943491
+    rmse_N@multisine/step/rig#23: 178.26981269470826
+    rmse_N@multisine/step/rig#24: 104.93791360510171
+    rmse_N@multisine/step/rig#25: 244.60604034087137
+    rmse_N@multisine/step/rig#26: 101.71468246194732
+    rmse_N@multisine/step/rig#27: 127.90144221697399
+    rmse_N@multisine/step/rig#28: 136.29823587399224
+    rmse_N@multisine/step/rig#29: 187.20140452073335
+    rmse_N@multisine/step/rig#30: 108.0822728514099
+    rmse_N@multisine/step/rig#31: 124.93443564996082
+    rmse_N@multisine/random/rig#0: 55.74160044223112
+    rmse_N@multisine/random/rig#1: 192.1175646862748
+    rmse_N@multisine/random/rig#2: 55.73222854680672
+    rmse_N@multisine/random/rig#3: 155.1943822278343
+    rmse_N@multisine/random/rig#4: 69.71800100688297
+    rmse_N@multisine/random/rig#5: 179.81076669578727
+    rmse_N@multisine/random/rig#6: 188.57600942174633
+    rmse_N@multisine/random/rig#7: 188.23952104246507
+    rmse_N@multisine/random/rig#8: 57.000499690041096
+    rmse_N@multisine/random/rig#9: 69.80295985844714
+    rmse_N@multisine/random/rig#10: 198.99095920532017
+    rmse_N@multisine/random/rig#11: 70.2363886046535
+    rmse_N@multisine/random/rig#12: 101.92689051266721
+    rmse_N@multisine/random/rig#13: 62.92817077034961
+    rmse_N@multisine/random/rig#14: 189.31345303659396
+    rmse_N@multisine/random/rig#15: 101.64047755076511
+    rmse_N@multisine/random/rig#16: 57.15788256785235
+    rmse_N@multisine/random/rig#17: 67.80909044576696
+    rmse_N@multisine/random/rig#18: 60.76120961238283
+    rmse_N@multisine/random/rig#19: 200.6366280500134
+    rmse_N@multisine/random/rig#20: 63.72483760492936
+    rmse_N@multisine/random/rig#21: 108.72292925089621
+    rmse_N@multisine/random/rig#22: 156.82342565641733
+    rmse_N@multisine/random/rig#23: 72.04118556971606
+    rmse_N@multisine/random/rig#24: 83.93855788929294
+    rmse_N@multisine/random/rig#25: 164.07281935801726
+    rmse_N@multisine/random/rig#26: 55.5971174794183
+    rmse_N@multisine/random/rig#27: 83.07694569034301
+    rmse_N@multisine/random/rig#28: 172.1455860689668
+    rmse_N@multisine/random/rig#29: 92.3354702754222
+    rmse_N@multisine/random/rig#30: 43.361451640557796
+    rmse_N@multisine/random/rig#31: 192.14993588974343
+    peak_error_N@multisine/step/rig#0: 587.4996355862186
+    peak_error_N@multisine/step/rig#1: 633.6392207173194
+    peak_error_N@multisine/step/rig#2: 1171.0424715726003
+    peak_error_N@multisine/step/rig#3: 673.7300014416778
+    peak_error_N@multisine/step/rig#4: 761.1310338701933
+    peak_error_N@multisine/step/rig#5: 560.0574347907241
+    peak_error_N@multisine/step/rig#6: 531.4630370703817
+    peak_error_N@multisine/step/rig#7: 891.1948245436461
+    peak_error_N@multisine/step/rig#8: 633.9474744888366
+    peak_error_N@multisine/step/rig#9: 879.9316435216842
+    peak_error_N@multisine/step/rig#10: 418.7119924276685
+    peak_error_N@multisine/step/rig#11: 743.5957051478326
+    peak_error_N@multisine/step/rig#12: 660.3251200463765
+    peak_error_N@multisine/step/rig#13: 945.3629378316618
+    peak_error_N@multisine/step/rig#14: 509.0388079929089
+    peak_error_N@multisine/step/rig#15: 887.5341672112318
+    peak_error_N@multisine/step/rig#16: 825.7694646591026
+    peak_error_N@multisine/step/rig#17: 859.251713694839
+    peak_error_N@multisine/step/rig#18: 490.5649125959426
+    peak_error_N@multisine/step/rig#19: 849.9004519993896
+    peak_error_N@multisine/step/rig#20: 918.092198346043
+    peak_error_N@multisine/step/rig#21: 744.2225256177444
+    peak_error_N@multisine/step/rig#22: 470.01667570567565
+    peak_error_N@multisine/step/rig#23: 840.6909726962085
+    peak_error_N@multisine/step/rig#24: 545.5366674847428
+    peak_error_N@multisine/step/rig#25: 979.4792884763247
+    peak_error_N@multisine/step/rig#26: 507.04223213342993
+    peak_error_N@multisine/step/rig#27: 644.9549370104451
+    peak_error_N@multisine/step/rig#28: 636.9091933290765
+    peak_error_N@multisine/step/rig#29: 727.815736622113
+    peak_error_N@multisine/step/rig#30: 603.7819173396219
+    peak_error_N@multisine/step/rig#31: 669.0476105017588
+    peak_error_N@multisine/random/rig#0: 223.55423027397956
+    peak_error_N@multisine/random/rig#1: 674.4343592859314
+    peak_error_N@multisine/random/rig#2: 197.9792638416984
+    peak_error_N@multisine/random/rig#3: 624.0189901002041
+    peak_error_N@multisine/random/rig#4: 301.9617732849456
+    peak_error_N@multisine/random/rig#5: 559.2489693387015
+    peak_error_N@multisine/random/rig#6: 392.60194284445515
+    peak_error_N@multisine/random/rig#7: 505.99644618290586
+    peak_error_N@multisine/random/rig#8: 183.22174456680204
+    peak_error_N@multisine/random/rig#9: 301.0246388530795
+    peak_error_N@multisine/random/rig#10: 742.2583986040727
+    peak_error_N@multisine/random/rig#11: 410.6290376629877
+    peak_error_N@multisine/random/rig#12: 322.28953009303586
+    peak_error_N@multisine/random/rig#13: 220.28554363457806
+    peak_error_N@multisine/random/rig#14: 455.36269663244093
+    peak_error_N@multisine/random/rig#15: 268.78024107467536
+    peak_error_N@multisine/random/rig#16: 236.29594294913113
+    peak_error_N@multisine/random/rig#17: 331.89784553590835
+    peak_error_N@multisine/random/rig#18: 211.42720194690992
+    peak_error_N@multisine/random/rig#19: 621.6653924522489
+    peak_error_N@multisine/random/rig#20: 269.99082588430247
+    peak_error_N@multisine/random/rig#21: 375.7731789329573
+    peak_error_N@multisine/random/rig#22: 443.6358952105729
+    peak_error_N@multisine/random/rig#23: 348.34387863873417
+    peak_error_N@multisine/random/rig#24: 496.60054012374894
+    peak_error_N@multisine/random/rig#25: 495.1789611644235
+    peak_error_N@multisine/random/rig#26: 243.80458407535843
+    peak_error_N@multisine/random/rig#27: 444.3851699976876
+    peak_error_N@multisine/random/rig#28: 594.8455950933203
+    peak_error_N@multisine/random/rig#29: 363.07738477527346
+    peak_error_N@multisine/random/rig#30: 130.25474512576147
+    peak_error_N@multisine/random/rig#31: 712.8781843747411
+    chattering_energy_V2@multisine/step/rig#0: 11.785391643728984
+    chattering_energy_V2@multisine/step/rig#1: 12.722841036890664
+    chattering_energy_V2@multisine/step/rig#2: 11.625778112943934
+    chattering_energy_V2@multisine/step/rig#3: 12.18390814704483
+    chattering_energy_V2@multisine/step/rig#4: 11.236251132603787
+    chattering_energy_V2@multisine/step/rig#5: 13.531704097951993
+    chattering_energy_V2@multisine/step/rig#6: 11.800721022763389
+    chattering_energy_V2@multisine/step/rig#7: 12.209716387148047
+    chattering_energy_V2@multisine/step/rig#8: 11.263443372815459
+    chattering_energy_V2@multisine/step/rig#9: 12.031032983432357
+    chattering_energy_V2@multisine/step/rig#10: 13.201551766522941
+    chattering_energy_V2@multisine/step/rig#11: 11.298391430189191
+    chattering_energy_V2@multisine/step/rig#12: 11.865955392250115
+    chattering_energy_V2@multisine/step/rig#13: 12.241627335182004
+    chattering_energy_V2@multisine/step/rig#14: 11.663618530034578
+    chattering_energy_V2@multisine/step/rig#15: 11.4591243301919
+    chattering_energy_V2@multisine/step/rig#16: 12.875861746834415
+    chattering_energy_V2@multisine/step/rig#17: 10.42761992543903
+    chattering_energy_V2@multisine/step/rig#18: 12.65660006645903
+    chattering_energy_V2@multisine/step/rig#19: 11.297611359699578
+    chattering_energy_V2@multisine/step/rig#20: 12.809535269218083
+    chattering_energy_V2@multisine/step/rig#21: 13.688626125136416
+    chattering_energy_V2@multisine/step/rig#22: 12.863163733136751
+    chattering_energy_V2@multisine/step/rig#23: 11.490280173745354
+    chattering_energy_V2@multisine/step/rig#24: 12.328596327146974
+    chattering_energy_V2@multisine/step/rig#25: 12.96241574370201
+    chattering_energy_V2@multisine/step/rig#26: 12.393131870395722
+    chattering_energy_V2@multisine/step/rig#27: 11.550668792772088
+    chattering_energy_V2@multisine/step/rig#28: 11.648222950880157
+    chattering_energy_V2@multisine/step/rig#29: 13.236027630265566
+    chattering_energy_V2@multisine/step/rig#30: 12.377128121928862
+    chattering_energy_V2@multisine/step/rig#31: 11.512106855815011
+    chattering_energy_V2@multisine/random/rig#0: 6.993550299600975
+    chattering_energy_V2@multisine/random/rig#1: 7.256715802847883
+    chattering_energy_V2@multisine/random/rig#2: 7.5402141424933165
+    chattering_energy_V2@multisine/random/rig#3: 7.2942473457597075
+    chattering_energy_V2@multisine/random/rig#4: 6.605752173929424
+    chattering_energy_V2@multisine/random/rig#5: 7.486039853143904
+    chattering_energy_V2@multisine/random/rig#6: 7.835227712141995
+    chattering_energy_V2@multisine/random/rig#7: 7.577857255481327
+    chattering_energy_V2@multisine/random/rig#8: 7.563508442418932
+    chattering_energy_V2@multisine/random/rig#9: 6.423742804696957
+    chattering_energy_V2@multisine/random/rig#10: 7.013381193967258
+    chattering_energy_V2@multisine/random/rig#11: 7.110901277666406
+    chattering_energy_V2@multisine/random/rig#12: 6.906335682449219
+    chattering_energy_V2@multisine/random/rig#13: 7.73759086459489
+    chattering_energy_V2@multisine/random/rig#14: 7.926205995047922
+    chattering_energy_V2@multisine/random/rig#15: 7.8831121333340946
+    chattering_energy_V2@multisine/random/rig#16: 7.0718631328585015
+    chattering_energy_V2@multisine/random/rig#17: 6.915440840918125
+    chattering_energy_V2@multisine/random/rig#18: 6.724755389593738
+    chattering_energy_V2@multisine/random/rig#19: 7.244923466362637
+    chattering_energy_V2@multisine/random/rig#20: 6.474075709539308
+    chattering_energy_V2@multisine/random/rig#21: 6.929275903655933
+    chattering_energy_V2@multisine/random/rig#22: 7.243746570679045
+    chattering_energy_V2@multisine/random/rig#23: 6.790544982129012
+    chattering_energy_V2@multisine/random/rig#24: 6.8826160865806125
+    chattering_energy_V2@multisine/random/rig#25: 7.183712314028057
+    chattering_energy_V2@multisine/random/rig#26: 7.114369650016093
+    chattering_energy_V2@multisine/random/rig#27: 6.647230688383439
+    chattering_energy_V2@multisine/random/rig#28: 6.843257589152395
+    chattering_energy_V2@multisine/random/rig#29: 7.521579238240408
+    chattering_energy_V2@multisine/random/rig#30: 7.083689384966597
+    chattering_energy_V2@multisine/random/rig#31: 7.191574559324818
     saturation_fraction@multisine/step/rig#0: 0.0
     saturation_fraction@multisine/step/rig#1: 0.0
     saturation_fraction@multisine/step/rig#2: 0.0
@@ -450,14 +464,27 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9806534326924256
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
-    neutral_modes: 2
-    lmi_status: optimal
+    spectral_radius_max: 0.9881544394846346
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
+    neutral_modes: 3
+    lmi_status: infeasible
+    delay_samples: 1
+    gain_margin_dB: 5.66427077566177
+    gain_margin_low_dB: null
+    phase_margin_deg: 34.517184838477775
+    delay_margin_samples: 1.0002176459145218
+    crossover_Hz: 95.86020541369807
+    margins_valid: true
+    requirements:
+      spectral_radius_max: 0.9999
+      gain_margin_dB: 4.0
+      phase_margin_deg: 30.0
+      delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: 0.0036810879524943885
-    margin_eig: 0.0036810879525015373
-    positive_definite: true
+    margin: -0.02118991990995736
+    margin_eig: -0.021189919910069435
+    positive_definite: false
     solver: CLARABEL
     status: optimal
-checksum: sha256:b416306732a5ab34ebf8c600b3157491b55283c937b45be99c6a54ac0524055d
+    required: false
+checksum: sha256:9cc11970037ececeeb6e51078207112d9f77b32ef2689a60c99d4b37f3e0c830

@@ -1,28 +1,28 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
 # covers every byte of this file except the checksum line.
-schema_version: 2
+schema_version: 3
 controller: abc
 options:
   scaling: scaled
 sample_rate_hz: 1000.0
 gains:
   k1:
-    value: 536.9084757174785
+    value: 127.10955848210594
     unit: 1/s
   k2:
-    value: 504.6781863473959
+    value: 131.31695946851104
     unit: 1/s
   k3:
-    value: 506.8444851704883
+    value: 153.00407064878587
     unit: 1/s
   gamma2:
-    value: 2.0189952264148673e-21
+    value: 1.3117976106010346e-24
     unit: 1/N^2
   gamma4:
-    value: 2.2754943578714595e-06
+    value: 2.548208336877548e-10
     unit: s^4/m^6
   gamma5:
-    value: 1.7502654122697294e-28
+    value: 1.0504548094526631e-29
     unit: s^2/N^2
   F1:
     value: 0.0
@@ -31,7 +31,7 @@ gains:
     value: 0.0
     unit: N/s^4
   F3:
-    value: 270.37031593783587
+    value: 132823.4436453144
     unit: N/s^3
 nominal_model:
   bulk_modulus:
@@ -89,38 +89,52 @@ valve:
   supply_pressure:
     value: 9000000.0
     unit: Pa
+timing:
+  delay_samples: 1
+  sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10859ed095e3209e9859a6991577726809477184
-  created_utc: '2026-12-13T13:07:06Z'
+  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  created_utc: '2026-12-17T09:49:24Z'
   law_hash: sha256:9143cd6c2259add1ccbb106125c9c8bb90e82f8a2b37ab585fdb0d56ee5d742a
+  versions:
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    casadi: 3.8.2
+    cvxpy: 1.9.4
+    clarabel: 0.11.1
+    optuna: 5.1.0
+    cmaes: 0.13.1
+    pandas: 3.1.2
   study: compare_controllers-abc
-  study_hash: 08b026b6c4b8cdb1
-  trial: 966
+  study_hash: 00d626f200848c75
+  trial: 977
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 11.470834541087175
+    rmse_mean: 258.99185042445686
   per_scenario:
-    rmse_N@multisine/step/ideal: 8.785109673284976
-    rmse_N@multisine/random/ideal: 14.156559408889375
-    peak_error_N@multisine/step/ideal: 47.76998305710458
-    peak_error_N@multisine/random/ideal: 34.8140531508252
-    chattering_energy_V2@multisine/step/ideal: 217.7276994573636
-    chattering_energy_V2@multisine/random/ideal: 2.317002623092973
-    saturation_fraction@multisine/step/ideal: 0.0
-    saturation_fraction@multisine/random/ideal: 0.0
-    diverged@multisine/step/ideal: 0.0
-    diverged@multisine/random/ideal: 0.0
+    rmse_N@multisine/step/rig: 173.11261021718434
+    rmse_N@multisine/random/rig: 344.87109063172943
+    peak_error_N@multisine/step/rig: 635.8312772860629
+    peak_error_N@multisine/random/rig: 791.3469598476345
+    chattering_energy_V2@multisine/step/rig: 11.260397159649047
+    chattering_energy_V2@multisine/random/rig: 3.9761654838376126
+    saturation_fraction@multisine/step/rig: 0.0
+    saturation_fraction@multisine/random/rig: 0.0
+    diverged@multisine/step/rig: 0.0
+    diverged@multisine/random/rig: 0.0
   scenarios:
   - reference: multisine
     disturbance: step
-    sensors: ideal
+    sensors: rig
     seed: 0
   - reference: multisine
     disturbance: random
-    sensors: ideal
+    sensors: rig
     seed: 0
   duration_s: 2.0
   n_sub: 10
@@ -130,8 +144,20 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999982641427192
-    worst_vertex: B_p*2,C_ip*0.5,beta_e*1.3,m_p*0.9 at F0=5000 N
+    spectral_radius_max: 0.9625213630202
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 3
     lmi_status: optimal
-checksum: sha256:10e327f2f6762fad93cddb911a18b0034667a8821401c3fa6640efbd8d1656b6
+    delay_samples: 1
+    gain_margin_dB: 5.006126012354351
+    gain_margin_low_dB: null
+    phase_margin_deg: 41.11499042164168
+    delay_margin_samples: 1.000090064985309
+    crossover_Hz: 114.19802148365518
+    margins_valid: true
+    requirements:
+      spectral_radius_max: 0.999
+      gain_margin_dB: 4.0
+      phase_margin_deg: 30.0
+      delay_margin_samples: 1.0
+checksum: sha256:75d4e34d1ca71eeb06caaedae59c5ac6a10ac56bdd254850fbc451a7167ec2c6

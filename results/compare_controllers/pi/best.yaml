@@ -1,15 +1,15 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
 # covers every byte of this file except the checksum line.
-schema_version: 2
+schema_version: 3
 controller: pi
 options: {}
 sample_rate_hz: 1000.0
 gains:
   kp:
-    value: 1.3624052933876126e-05
+    value: 1.222650598218667e-05
     unit: V/N
   ki:
-    value: 3.0403590186678737e-05
+    value: 7.80227113040494e-08
     unit: V/N per sample
 nominal_model:
   bulk_modulus:
@@ -67,38 +67,52 @@ valve:
   supply_pressure:
     value: 9000000.0
     unit: Pa
+timing:
+  delay_samples: 1
+  sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10859ed095e3209e9859a6991577726809477184
-  created_utc: '2026-12-13T13:06:57Z'
+  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  created_utc: '2026-12-17T09:48:52Z'
   law_hash: sha256:2988c7839d07f83901ed30d87233ac4a65b7db6fa80c862668601782602bce93
+  versions:
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    casadi: 3.8.2
+    cvxpy: 1.9.4
+    clarabel: 0.11.1
+    optuna: 5.1.0
+    cmaes: 0.13.1
+    pandas: 3.1.2
   study: compare_controllers-pi
-  study_hash: 6f77346d0a66fb00
-  trial: 999
+  study_hash: 5777c58a0e77bae6
+  trial: 990
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 809.6807732420368
+    rmse_mean: 3428.615122092988
   per_scenario:
-    rmse_N@multisine/step/ideal: 948.0007070320463
-    rmse_N@multisine/random/ideal: 671.3608394520273
-    peak_error_N@multisine/step/ideal: 2447.3161744262743
-    peak_error_N@multisine/random/ideal: 2103.923252720643
-    chattering_energy_V2@multisine/step/ideal: 1.6808551996789451
-    chattering_energy_V2@multisine/random/ideal: 0.8374481953654718
-    saturation_fraction@multisine/step/ideal: 0.0
-    saturation_fraction@multisine/random/ideal: 0.0
-    diverged@multisine/step/ideal: 0.0
-    diverged@multisine/random/ideal: 0.0
+    rmse_N@multisine/step/rig: 3049.5024085005875
+    rmse_N@multisine/random/rig: 3807.7278356853885
+    peak_error_N@multisine/step/rig: 7074.076738596613
+    peak_error_N@multisine/random/rig: 11649.110016643961
+    chattering_energy_V2@multisine/step/rig: 0.0016537412345567026
+    chattering_energy_V2@multisine/random/rig: 0.005583533779688039
+    saturation_fraction@multisine/step/rig: 0.0
+    saturation_fraction@multisine/random/rig: 0.0
+    diverged@multisine/step/rig: 0.0
+    diverged@multisine/random/rig: 0.0
   scenarios:
   - reference: multisine
     disturbance: step
-    sensors: ideal
+    sensors: rig
     seed: 0
   - reference: multisine
     disturbance: random
-    sensors: ideal
+    sensors: rig
     seed: 0
   duration_s: 2.0
   n_sub: 10
@@ -108,8 +122,20 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999999989965463
-    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=0 N
+    spectral_radius_max: 0.998999995825204
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=10000 N
     neutral_modes: 0
     lmi_status: infeasible
-checksum: sha256:ca863c9012818823daf2fabbe7d02f6feafbb3050d8cb821968d7cfbfe7b78e2
+    delay_samples: 1
+    gain_margin_dB: 4.000001294623042
+    gain_margin_low_dB: null
+    phase_margin_deg: 55.166961676147245
+    delay_margin_samples: 130.7892840988255
+    crossover_Hz: 0.97137688041361
+    margins_valid: true
+    requirements:
+      spectral_radius_max: 0.999
+      gain_margin_dB: 4.0
+      phase_margin_deg: 30.0
+      delay_margin_samples: 1.0
+checksum: sha256:9df6525586cc29fe76245184f0e18bccd05c0c5a5071bcef24044f3896256cd7

@@ -1,27 +1,27 @@
 # ehfls_tune rig gain file (docs/export-files.md). Do not edit by hand: the checksum
 # covers every byte of this file except the checksum line.
-schema_version: 2
+schema_version: 3
 controller: rasmc
 options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 592.4515267160093
+    value: 190.4481026305348
     unit: 1/s
   beta:
-    value: 997683.5891502821
+    value: 6.711334586581759
     unit: N/s^2
   c1:
-    value: 550.4761139415746
+    value: 127.25081051140447
     unit: 1/s
   c2:
-    value: 273.13729066824027
+    value: 21.739935670980206
     unit: 1/s
   k1_bar:
-    value: 40.60688286980855
+    value: 85820.53597242606
     unit: 1/s^2
   k2_bar:
-    value: 131.5138639521418
+    value: 15.944292441305063
     unit: 1/s
   eps1:
     value: 0.0
@@ -30,7 +30,7 @@ gains:
     value: 0.0
     unit: m^2/N^2
   eps3:
-    value: 1.1630851705530449e-05
+    value: 1.0792987820393113e-08
     unit: s^2/m^4
   phi:
     value: 0.0
@@ -91,38 +91,52 @@ valve:
   supply_pressure:
     value: 9000000.0
     unit: Pa
+timing:
+  delay_samples: 1
+  sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10859ed095e3209e9859a6991577726809477184
-  created_utc: '2026-12-13T13:07:14Z'
+  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  created_utc: '2026-12-17T09:49:58Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
+  versions:
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    casadi: 3.8.2
+    cvxpy: 1.9.4
+    clarabel: 0.11.1
+    optuna: 5.1.0
+    cmaes: 0.13.1
+    pandas: 3.1.2
   study: compare_controllers-rasmc
-  study_hash: 8bd00a09541d1ca7
+  study_hash: 1ad74b8fa9bbd205
   trial: 996
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 10.016844513677896
+    rmse_mean: 83.52907840951531
   per_scenario:
-    rmse_N@multisine/step/ideal: 8.160070493040381
-    rmse_N@multisine/random/ideal: 11.873618534315408
-    peak_error_N@multisine/step/ideal: 46.06183263413368
-    peak_error_N@multisine/random/ideal: 31.717773802725787
-    chattering_energy_V2@multisine/step/ideal: 248.65611229367607
-    chattering_energy_V2@multisine/random/ideal: 11.12144572085216
-    saturation_fraction@multisine/step/ideal: 0.0
-    saturation_fraction@multisine/random/ideal: 0.0
-    diverged@multisine/step/ideal: 0.0
-    diverged@multisine/random/ideal: 0.0
+    rmse_N@multisine/step/rig: 95.36863912470885
+    rmse_N@multisine/random/rig: 71.68951769432176
+    peak_error_N@multisine/step/rig: 534.6382843138508
+    peak_error_N@multisine/random/rig: 194.98847342385125
+    chattering_energy_V2@multisine/step/rig: 11.264828798375753
+    chattering_energy_V2@multisine/random/rig: 6.544734001223917
+    saturation_fraction@multisine/step/rig: 0.0
+    saturation_fraction@multisine/random/rig: 0.0
+    diverged@multisine/step/rig: 0.0
+    diverged@multisine/random/rig: 0.0
   scenarios:
   - reference: multisine
     disturbance: step
-    sensors: ideal
+    sensors: rig
     seed: 0
   - reference: multisine
     disturbance: random
-    sensors: ideal
+    sensors: rig
     seed: 0
   duration_s: 2.0
   n_sub: 10
@@ -132,14 +146,27 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9999999115258285
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*0.9 at F0=0 N
-    neutral_modes: 2
+    spectral_radius_max: 0.9337675489905548
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
+    neutral_modes: 3
     lmi_status: optimal
+    delay_samples: 1
+    gain_margin_dB: 6.349659464881454
+    gain_margin_low_dB: null
+    phase_margin_deg: 34.74737045536422
+    delay_margin_samples: 1.001489546966668
+    crossover_Hz: 96.37691554491609
+    margins_valid: true
+    requirements:
+      spectral_radius_max: 0.999
+      gain_margin_dB: 4.0
+      phase_margin_deg: 30.0
+      delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: 0.022286013121236365
-    margin_eig: 0.022286013121327112
-    positive_definite: true
+    margin: -0.011493099578407918
+    margin_eig: -0.011493099578515074
+    positive_definite: false
     solver: CLARABEL
     status: optimal
-checksum: sha256:b3c9b8ec7fa0e50ff10560e76283d916e0d5ec51a969f5aa92bdf3f03a23632a
+    required: false
+checksum: sha256:ee6a9d19f9da6b4ca90d5be149350157af3c8b3266b7b692140ea1c1ec50b5d9
