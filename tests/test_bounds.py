@@ -249,7 +249,7 @@ def test_sigterm_on_run_finishes_the_batch_and_keeps_the_trials(tmp_path):
     assert len(pd.read_csv(res / "term" / "trials.csv")) == len(done)  # nothing computed lost
     r = CliRunner().invoke(main, ["run", str(p), "--results-dir", str(res), "--quiet"])
     assert r.exit_code == 0, r.output
-    assert f"{96 - len(done)} new trials" in r.output and "96 complete" in r.output, r.output
+    assert f"{96 - len(done)} new trials" in r.output and "of 96 feasible)" in r.output, r.output
 
 
 def test_sigterm_during_simulate_trace_leaves_no_temp_file(tmp_path):

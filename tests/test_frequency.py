@@ -167,10 +167,10 @@ def test_cli_json_keys_exit_status_and_verify(tmp_path):
         n == len(data["magnitude_dB"]) == len(data["phase_deg"]) == len(data["surplus_magnitude_dB_N_per_mm"])
     )
     assert data["frequencies_Hz"][-1] == pytest.approx(500.0)
-    assert data["timing"] == {
-        "delay_samples": 0,
+    assert data["timing"] == {  # the gain file's own timing: tuned on the rig loop
+        "delay_samples": 1,
         "sample_period_s": 0.001,
-        "description": "0 sample(s) computation delay",
+        "description": "1 sample(s) computation delay",
     }
     assert 0 < data["double_ten_Hz"] <= data["bandwidth_Hz"]
     # another true plant (the controller keeps the file's model): another response
@@ -186,7 +186,8 @@ def test_cli_json_keys_exit_status_and_verify(tmp_path):
     )
     other = _strict(r.output)
     assert r.exit_code == 0 and other["plant"] == "studies/calibration/true_plant.yaml"
-    assert abs(other["double_ten_Hz"] - data["double_ten_Hz"]) > 1.0
+    assert abs(other["double_ten_Hz"] - data["double_ten_Hz"]) > 0.1  # robust gains: 24.1 vs 23.3 Hz
+    assert abs(other["spectral_radius"] - data["spectral_radius"]) > 1e-3
     png = tmp_path / "bode.png"
     r = CliRunner().invoke(
         main,
