@@ -132,6 +132,7 @@ class LoopCheck:
 
     def __init__(self, delay_samples: int = 0):
         self.delay_samples = int(delay_samples)
+        self.wants_margins = False  # a margin constraint reads this loop (set by Margin)
         self._batch = None
         self._margins = None
         self._radius = None
@@ -158,7 +159,9 @@ class LoopCheck:
 
         self._fresh(batch)
         if self._radius is None:
-            if self._margins is not None:  # the same certificate points, already computed
+            if self._margins is None and self.wants_margins:  # one linearisation for both
+                self.margins(batch)
+            if self._margins is not None:  # the same certificate points (bit-identical g)
                 self._radius = radius_constraint(batch.controller, batch.gains, self._margins["certificate"])
             else:
                 self._radius = certificate_constraint(
@@ -201,6 +204,7 @@ class Margin(Constraint):
         self.name = name
         self.minimum = float(minimum)
         self.loop = loop
+        loop.wants_margins = True
         k = loop.delay_samples
         self.description = f"{name} >= {minimum:g} {MARGIN_UNITS[name]}" + (
             f" ({k} sample(s) delay)" if k else ""
