@@ -1,8 +1,10 @@
-# Robust tuning: CVaR(0.9) of the RMSE over 32 sampled true plants per disturbance
+# Robust tuning: CVaR(0.9) of the RMSE over 4 sampled true plants per disturbance
 # (B_p, C_ip, beta_e, m_p from docs/model.md §2.4), with rig sensors (noise, 16-bit force
 # quantisation, one sample of computation delay).  The controller keeps the nominal model.
+# Stability and margins are required over the whole box (17 plants x 3 forces); the objective
+# samples 4 plants per disturbance (was 32) so that 2000 trials keep trials.csv under 2 MB.
 name: rasmc_robust
-description: RASMC robust to the parameter box, rig sensors, CVaR over 2 x 32 plants.
+description: RASMC robust to the parameter box, rig sensors, CVaR over 2 x 4 plants; rig loop (rig sensors, one-sample delay).
 controller: rasmc
 tune:
   h: {low: 0.1, high: 1000}
@@ -16,8 +18,8 @@ tune:
   eps3: {low: 1.0e-10, high: 1.0}
   phi: {low: 1.0, high: 1.0e7}
 scenarios:
-  - {reference: multisine, disturbance: step, sensors: rig, seed: 1, uncertainty: {n_plants: 32, seed: 11, include_nominal: true}}
-  - {reference: multisine, disturbance: random, sensors: rig, seed: 2, uncertainty: {n_plants: 32, seed: 12, include_nominal: true}}
+  - {reference: multisine, disturbance: step, sensors: rig, seed: 1, uncertainty: {n_plants: 4, seed: 11, include_nominal: true}}
+  - {reference: multisine, disturbance: random, sensors: rig, seed: 2, uncertainty: {n_plants: 4, seed: 12, include_nominal: true}}
 objectives:
   - {metric: rmse, aggregate: cvar, alpha: 0.9}
 constraints:

@@ -186,8 +186,11 @@ def test_cli_json_keys_exit_status_and_verify(tmp_path):
     )
     other = _strict(r.output)
     assert r.exit_code == 0 and other["plant"] == "studies/calibration/true_plant.yaml"
-    assert abs(other["double_ten_Hz"] - data["double_ten_Hz"]) > 0.1  # robust gains: 24.1 vs 23.3 Hz
-    assert abs(other["spectral_radius"] - data["spectral_radius"]) > 1e-3
+    assert abs(other["double_ten_Hz"] - data["double_ten_Hz"]) > 0.1  # robust gains: 18.5 vs 21.2 Hz
+    gap = np.abs(
+        np.array(other["surplus_magnitude_dB_N_per_mm"]) - np.array(data["surplus_magnitude_dB_N_per_mm"])
+    )
+    assert gap.max() > 1.0  # the true plant's stiffness shows in the surplus force (26 dB here)
     png = tmp_path / "bode.png"
     r = CliRunner().invoke(
         main,
