@@ -375,12 +375,6 @@ def check_export_target(out: str | Path, fmt: str | None = None) -> str:
     return export_format(out, fmt)
 
 
-def recorded_delay_samples(g: LoadedGains) -> int:
-    """The loop timing a gain file was tuned and certified for (its ``timing``; a file
-    without one: the ideal loop, 0)."""
-    return g.delay_samples
-
-
 def recorded_requirements(g: LoadedGains) -> dict:
     """The margin requirements a gain file records (export), else the defaults."""
     from ..stability.margins import DEFAULT_REQUIREMENTS
@@ -454,7 +448,7 @@ def check_file(
     report["drift"] = drift
     from ..stability.delay import check_delay, timing_dict
 
-    recorded = recorded_delay_samples(g)
+    recorded = g.delay_samples  # the file's timing (a file without one: the ideal loop, 0)
     k = recorded if delay_samples is None else check_delay(delay_samples)
     req = recorded_requirements(g)
     q_record = g.doc.certificates.q_margin_lmi or {}

@@ -33,8 +33,11 @@ import numpy as np
 
 from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from ..model.scenarios import MAX_DELAY_SAMPLES, timing_dict
+from .check import _num  # plain float, None when absent or non-finite (strict JSON)
+from .delay import check_delay
 from .linearise import linearisation_gains, linearise
-from .sample_map import N_PLANT, one_sample_map
+from .sample_map import N_PLANT, one_sample_map, symbolic_sample_inputs
 
 __all__ = [
     "MAX_DELAY_SAMPLES",
@@ -51,9 +54,6 @@ __all__ = [
     "dwell_frequencies",
     "grid_margins",
 ]
-
-from ..model.scenarios import MAX_DELAY_SAMPLES, timing_dict
-from .delay import check_delay
 
 
 def timing_of(delay_samples: int, sample_period_s: float = 0.001) -> dict:
@@ -72,31 +72,16 @@ def _casadi_pieces(controller: str, n_gains: int, tail: tuple[float, ...], n_sub
     import casadi as ca
 
     from ..model.ops import clip
-    from ..model.parameters import N_PARAMS, TS, UMAX
+    from ..model.parameters import TS, UMAX
     from ..model.symbolic import symbolic
     from ..sim.sample import closed_loop_sample, plant_substeps
 
     spec = get_controller(controller)
-    n = N_PLANT + spec.n_memory
-    xi = ca.SX.sym("xi", n)
-    ref = ca.SX.sym("ref", 4)
+    sy = symbolic_sample_inputs(spec, n_gains, tail)
+    xi, ref, nom, tl = sy.xi, sy.ref, sy.nom, sy.true_l
     w = ca.SX.sym("w", 3)
-    gs = ca.SX.sym("g", n_gains)
-    nom = ca.SX.sym("nom", N_PARAMS)
-    true = ca.SX.sym("true", N_PARAMS)
-    g = [gs[i] for i in range(n_gains)] + list(tail)
-    tl = [true[i] for i in range(N_PARAMS)]
     out, ucmd = closed_loop_sample(
-        spec,
-        symbolic,
-        [xi[i] for i in range(n)],
-        [ref[i] for i in range(4)],
-        g,
-        [nom[i] for i in range(N_PARAMS)],
-        tl,
-        n_sub,
-        (w[0], w[1], w[2]),
-        numeric=False,
+        spec, symbolic, sy.xi_l, sy.ref_l, sy.g_l, sy.nom_l, tl, n_sub, (w[0], w[1], w[2]), numeric=False
     )
     nxt = ca.vertcat(*out)
     u = ca.SX.sym("u")
@@ -107,7 +92,7 @@ def _casadi_pieces(controller: str, n_gains: int, tail: tuple[float, ...], n_sub
     jd = ca.jacobian(dist, w)
     return ca.Function(
         "frequency_pieces",
-        [xi, ref, w, gs, nom, true],
+        [xi, ref, w, sy.gains, nom, sy.true],
         [
             ca.jacobian(nxt, xi),
             ca.jacobian(nxt, ref),
@@ -263,23 +248,21 @@ class FrequencyResponse:
 
     @property
     def magnitude_dB(self) -> np.ndarray:
-        with np.errstate(divide="ignore"):
-            return 20 * np.log10(np.abs(self.tracking))
+        return _dB(self.tracking)
 
     @property
     def phase_deg(self) -> np.ndarray:
         """Unwrapped phase of F/F_r [deg] (starting in (−180, 180] at the lowest frequency)."""
-        return np.degrees(np.unwrap(np.angle(self.tracking)))
+        return _unwrapped_deg(self.tracking)
 
     @property
     def surplus_magnitude_dB(self) -> np.ndarray:
         """20 log10 |(F_r − F)/x_d| with x_d in mm (0 dB = 1 N/mm)."""
-        with np.errstate(divide="ignore"):
-            return 20 * np.log10(np.abs(self.surplus_N_per_mm))
+        return _dB(self.surplus_N_per_mm)
 
     @property
     def surplus_phase_deg(self) -> np.ndarray:
-        return np.degrees(np.unwrap(np.angle(self.surplus_N_per_mm)))
+        return _unwrapped_deg(self.surplus_N_per_mm)
 
     @property
     def bandwidth_Hz(self) -> float:
@@ -336,11 +319,15 @@ class FrequencyResponse:
         return out
 
 
-def _num(x) -> float | None:
-    if x is None:
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
+def _dB(h: np.ndarray) -> np.ndarray:
+    """20 log10 |h| (−inf at a zero)."""
+    with np.errstate(divide="ignore"):
+        return 20 * np.log10(np.abs(h))
+
+
+def _unwrapped_deg(h: np.ndarray) -> np.ndarray:
+    """The phase of ``h`` along the frequency grid, unwrapped [deg]."""
+    return np.degrees(np.unwrap(np.angle(h)))
 
 
 def _list(a: np.ndarray) -> list:

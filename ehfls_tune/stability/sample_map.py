@@ -21,6 +21,7 @@ import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -176,6 +177,45 @@ def one_sample_map(
     return OneSampleMap(spec.name, tuple(map(float, gvec)), nominal, plant, int(n_sub))
 
 
+class SymbolicSample(NamedTuple):
+    """CasADi symbols of one sample's inputs and their per-entry lists, as
+    :func:`~ehfls_tune.sim.sample.closed_loop_sample` takes them: state ξ, reference (F_r and
+    3 derivatives), tuned gains (+ the numeric option ``tail``), nominal and true parameters."""
+
+    xi: object
+    ref: object
+    gains: object
+    nom: object
+    true: object
+    xi_l: list
+    ref_l: list
+    g_l: list
+    nom_l: list
+    true_l: list
+
+
+def symbolic_sample_inputs(spec, n_gains: int, tail: tuple[float, ...]) -> SymbolicSample:
+    """The symbols of :class:`SymbolicSample` for controller ``spec`` (gains symbolic, option
+    values ``tail`` numbers)."""
+    import casadi as ca
+
+    n = N_PLANT + spec.n_memory
+    xi, ref = ca.SX.sym("xi", n), ca.SX.sym("ref", 4)
+    gs, nom, true = ca.SX.sym("g", n_gains), ca.SX.sym("nom", N_PARAMS), ca.SX.sym("true", N_PARAMS)
+    return SymbolicSample(
+        xi,
+        ref,
+        gs,
+        nom,
+        true,
+        [xi[i] for i in range(n)],
+        [ref[i] for i in range(4)],
+        [gs[i] for i in range(n_gains)] + list(tail),
+        [nom[i] for i in range(N_PARAMS)],
+        [true[i] for i in range(N_PARAMS)],
+    )
+
+
 @functools.cache
 def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: int):
     """CasADi Function (ξ, ref[4], gains[n_gains], nominal[N_PARAMS], true[N_PARAMS]) → (ξ⁺, ∂ξ⁺/∂ξ, u_cmd).
@@ -187,29 +227,15 @@ def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: i
     from ..model.symbolic import symbolic
 
     spec = get_controller(controller)
-    n = N_PLANT + spec.n_memory
-    xi = ca.SX.sym("xi", n)
-    ref = ca.SX.sym("ref", 4)
-    gs = ca.SX.sym("g", n_gains)
-    nom = ca.SX.sym("nom", N_PARAMS)
-    true = ca.SX.sym("true", N_PARAMS)
-    g = [gs[i] for i in range(n_gains)] + list(tail)
+    sy = symbolic_sample_inputs(spec, n_gains, tail)
     out, ucmd = closed_loop_sample(
-        spec,
-        symbolic,
-        [xi[i] for i in range(n)],
-        [ref[i] for i in range(4)],
-        g,
-        [nom[i] for i in range(N_PARAMS)],
-        [true[i] for i in range(N_PARAMS)],
-        n_sub,
-        numeric=False,
+        spec, symbolic, sy.xi_l, sy.ref_l, sy.g_l, sy.nom_l, sy.true_l, n_sub, numeric=False
     )
     nxt = ca.vertcat(*out)
     return ca.Function(
         "one_sample_map",
-        [xi, ref, gs, nom, true],
-        [nxt, ca.jacobian(nxt, xi), ucmd],
+        [sy.xi, sy.ref, sy.gains, sy.nom, sy.true],
+        [nxt, ca.jacobian(nxt, sy.xi), ucmd],
         ["xi", "ref", "gains", "nominal", "true"],
         ["xi_next", "A", "u_cmd"],
     )
@@ -242,25 +268,11 @@ def _casadi_split(controller: str, n_gains: int, tail: tuple[float, ...], n_sub:
     from ..sim.sample import plant_substeps
 
     spec = get_controller(controller)
-    n = N_PLANT + spec.n_memory
-    xi = ca.SX.sym("xi", n)
-    ref = ca.SX.sym("ref", 4)
-    gs = ca.SX.sym("g", n_gains)
-    nom = ca.SX.sym("nom", N_PARAMS)
-    true = ca.SX.sym("true", N_PARAMS)
+    sy = symbolic_sample_inputs(spec, n_gains, tail)
+    xi, nom_l, true_l = sy.xi, sy.nom_l, sy.true_l
     u = ca.SX.sym("u")
-    g = [gs[i] for i in range(n_gains)] + list(tail)
-    nom_l, true_l = [nom[i] for i in range(N_PARAMS)], [true[i] for i in range(N_PARAMS)]
     _, ucmd = closed_loop_sample(
-        spec,
-        symbolic,
-        [xi[i] for i in range(n)],
-        [ref[i] for i in range(4)],
-        g,
-        nom_l,
-        true_l,
-        n_sub,
-        numeric=False,
+        spec, symbolic, sy.xi_l, sy.ref_l, sy.g_l, nom_l, true_l, n_sub, numeric=False
     )
     umax = nom_l[UMAX_INDEX]
     applied = symbolic(clip)(ucmd, -umax, umax)
@@ -270,7 +282,7 @@ def _casadi_split(controller: str, n_gains: int, tail: tuple[float, ...], n_sub:
     plant_next = ca.vertcat(x1, x2, x3)
     return ca.Function(
         "valve_split",
-        [xi, ref, gs, nom, true, u],
+        [sy.xi, sy.ref, sy.gains, sy.nom, sy.true, u],
         [ca.jacobian(plant_next, u), ca.jacobian(applied, xi)],
         ["xi", "ref", "gains", "nominal", "true", "u"],
         ["B_u", "K"],
