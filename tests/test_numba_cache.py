@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import json
+import os
 import pkgutil
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numba
 from numba.core.caching import NullCache
@@ -49,3 +56,39 @@ def test_functions_outside_the_package_keep_numbas_own_cache_rules(tmp_path):
     locator = module.add_one._cache._impl.locator
     assert not isinstance(locator, ToolkitCacheLocator)
     assert not locator.get_cache_path().startswith(cache_dir())
+
+
+def _locator_figures(root) -> dict:
+    """cache_dir, per-function cache path and source stamp, read in a fresh interpreter
+    importing the package from ``root``."""
+    code = (
+        "import json\n"
+        "from ehfls_tune.model.numba_cache import cache_dir\n"
+        "from ehfls_tune.model import ops\n"
+        "loc = ops.clip._cache._impl.locator\n"
+        "print(json.dumps(dict(file=ops.__file__, dir=cache_dir(), path=loc.get_cache_path(),"
+        " stamp=loc.get_source_stamp())))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    out = subprocess.run([sys.executable, "-c", code], env=env, cwd=root, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_a_second_copy_of_the_same_version_at_another_path_reuses_the_cache(tmp_path):
+    """Same sources at two paths with other modification times -> the same cache entries
+    (numba's own locator would key them by the absolute path and the mtime)."""
+    package = Path(ehfls_tune.__file__).resolve().parent
+    copy = tmp_path / "second clone"
+    shutil.copytree(package, copy / "ehfls_tune", ignore=shutil.ignore_patterns("__pycache__"))
+    later = time.time() + 3600
+    for f in (copy / "ehfls_tune").rglob("*.py"):
+        os.utime(f, (later, later))
+    here, there = _locator_figures(package.parent), _locator_figures(copy)
+    assert Path(there["file"]).resolve().is_relative_to(copy)  # really the copy was imported
+    assert there["dir"] == here["dir"] and there["path"] == here["path"]
+    assert there["stamp"] == here["stamp"]
+    # an edited model source is another cache folder: never stale machine code
+    ops_py = copy / "ehfls_tune" / "model" / "ops.py"
+    ops_py.write_text(ops_py.read_text() + "\n# edited\n")
+    assert _locator_figures(copy)["dir"] != here["dir"]

@@ -7,6 +7,11 @@ in a folder named by a hash of every compiled module's source:
 ``$EHFLS_TUNE_CACHE_DIR/numba/<hash>/`` (default ``~/.cache/ehfls_tune``).  The locator
 below claims those files only; other packages' numba functions keep numba's own rules
 (``NUMBA_CACHE_DIR``, ``__pycache__``).
+
+Inside that folder an entry is named by the module's path *within the package* and
+stamped with the hash of its source, not with its absolute path and modification time as
+numba does: a second clone (or a reinstall) of the same version at another path reuses
+the machine code instead of compiling again for minutes.
 """
 
 from __future__ import annotations
@@ -54,6 +59,16 @@ class ToolkitCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
 
     def get_cache_path(self):
         return self._cache_path
+
+    def get_source_stamp(self):
+        """The module source's hash (numba: mtime and size, which a fresh clone changes)."""
+        return hashlib.sha256(Path(self._py_file).read_bytes()).hexdigest()
+
+    @classmethod
+    def get_suitable_cache_subpath(cls, py_file):
+        """The module's folder relative to the package (numba: a hash of its absolute path)."""
+        rel = Path(py_file).resolve().parent.relative_to(PACKAGE_ROOT)
+        return "_".join(("ehfls_tune", *rel.parts))
 
     @classmethod
     def from_function(cls, py_func, py_file):
