@@ -21,6 +21,11 @@ Usage (from the repository root)::
     python benchmarks/certificate.py --batch 256 --json    # one JSON object
     python benchmarks/certificate.py --agreement 1000      # PI, ABC, RASMC (slow: reference)
     python benchmarks/certificate.py --margins --json      # + ms_per_gain_set_margins
+    python benchmarks/certificate.py --margins --delay-samples 1   # the rig loop's timing
+
+With ``--margins`` the margins are also timed on certified gain sets (feasible trials of
+results/quickstart: stable loops, where every margin is searched; random sets are mostly
+unstable and cheap), ``ms_per_gain_set_margins_certified``.
 
 The machine is shared: quote figures measured side by side in one run.
 """
@@ -87,6 +92,29 @@ def mixed_gain_sets(controller: str, n: int, seed: int = 0) -> list[dict[str, fl
     rng = np.random.default_rng(seed)
     sizes = [n // len(GROUPS) + (i < n % len(GROUPS)) for i in range(len(GROUPS))]
     return [g for grp, k in zip(GROUPS, sizes) for g in random_gain_sets(controller, k, rng, grp)]
+
+
+#: committed single-objective results whose feasible trials give certified gain sets
+CERTIFIED_FROM = {"rasmc": "quickstart"}
+
+
+def certified_gain_sets(controller: str, n: int, seed: int = 0) -> list[dict[str, float]]:
+    """Up to n feasible gain sets (stable loops, margins met) from the committed results
+    of :data:`CERTIFIED_FROM` (their trials.csv; fixed gains from best.yaml); [] if none."""
+    study = CERTIFIED_FROM.get(controller)
+    folder = ROOT / "results" / str(study)
+    if study is None or not (folder / "trials.csv").is_file():
+        return []
+    import pandas as pd
+
+    from ehfls_tune.rig.gainfile import load_gain_file
+
+    df = pd.read_csv(folder / "trials.csv")
+    df = df[df["feasible"] == True]  # noqa: E712  (a column of booleans)
+    gains = load_gain_file(folder / "best.yaml").gains
+    tuned = [name for name in gains if name in df.columns]
+    rows = df.sample(min(n, len(df)), random_state=seed)
+    return [{**gains, **{name: float(r[name]) for name in tuned}} for _, r in rows.iterrows()]
 
 
 def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256) -> dict:
@@ -170,6 +198,10 @@ def timing(
 
         t_m = _best_of(repeats, lambda: loop_margins(controller, sets, delay_samples=delay_samples))
         extra = dict(ms_per_gain_set_margins=1e3 * t_m / batch)
+        certified = certified_gain_sets(controller, batch, seed)
+        if certified:  # random sets are mostly unstable (cheap); these are what a search polishes
+            t_c = _best_of(repeats, lambda: loop_margins(controller, certified, delay_samples=delay_samples))
+            extra.update(ms_per_gain_set_margins_certified=1e3 * t_c / len(certified))
     ref_sets = sets[: max(1, min(n_reference, batch))]
     sd.certificate_constraint(controller, ref_sets[:1], reference=True)  # CasADi build
     t0 = time.perf_counter()
@@ -247,6 +279,11 @@ def main(argv: list[str] | None = None) -> int:
             print(
                 f"  margins   (batch {r['batch']:4d}): {r['ms_per_gain_set_margins']:9.3f} ms per gain set "
                 "(gain, phase, delay margin and radius)"
+            )
+        if "ms_per_gain_set_margins_certified" in r:
+            print(
+                f"  margins, certified sets:  {r['ms_per_gain_set_margins_certified']:9.3f} ms per gain set "
+                "(feasible trials of a committed study)"
             )
         print(
             f"  per-gain reference ({r['n_reference']} sets): {r['ms_per_gain_set_reference']:9.3f} "
