@@ -74,13 +74,17 @@ def test_progress_bar_has_a_total_and_shows_the_compile_notice_until_the_first_t
 
 
 def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table(tmp_path):
-    """A search range of h only 0.5 % wide: the chosen h is within 1 % of its high bound."""
-    doc = {**TINY, "tune": {**TINY["tune"], "h": {"low": 200.0, "high": 201.0, "log": False}}}
+    """The default search (CMA-ES in the unit box) pushes k1_bar to its high bound 1e6: the
+    chosen trial has it within 1 % of the search box of that bound (and not c1)."""
+    doc = {**TINY, "optimizer": {"n_trials": 40, "batch_size": 8, "seed": 3}}
     p = tmp_path / "study.yaml"
     p.write_text(yaml.safe_dump(doc))
+    ran = CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"])
+    assert ran.exit_code == 0, ran.output
+    assert "note: " in ran.output and "k1_bar at its high bound" in ran.output  # the run's summary
     assert (
-        CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"]).exit_code
-        == 0
+        "Note: k1_bar = 1e+06 1/s^2 is at the high bound 1e+06 of the search box"
+        in (tmp_path / "res" / "tiny" / "summary.md").read_text()
     )
     folder = str(tmp_path / "res" / "tiny")
     res = CliRunner().invoke(main, ["show", folder, "--top", "3"])
@@ -90,8 +94,11 @@ def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table(tmp_path):
     out = json.loads(js.stdout)
     trials = pd.read_csv(tmp_path / "res" / "tiny" / "trials.csv")
     chosen = trials[trials.number == out["chosen_trial"]].iloc[0]
-    assert out["at_bound"].get("h") == "high" and "c1" not in out["at_bound"]
-    assert f"has h = {chosen.h:.6g} 1/s within 1 % of the search range's high bound 201" in res.output
+    assert out["at_bound"]["k1_bar"] == "high" and "c1" not in out["at_bound"]
+    assert (
+        f"has k1_bar = {chosen.k1_bar:.6g} 1/s^2 at the high bound 1e+06 of the search box "
+        "(within 1 % of its range, in decades)" in res.output
+    )
     assert out["n_trials"] == len(trials) and out["n_feasible"] == int(trials.feasible.sum())
     first = trials[trials.feasible].sort_values("rmse_mean").iloc[0]
     assert out["trials"][0]["number"] == int(first.number)
@@ -132,3 +139,30 @@ def test_export_and_codegen_json(tmp_path):
     assert js["law_hash"] == law_hash("pi") and all(
         (tmp_path / "c" / f).is_file() for f in ("ehfls_pi.h", "ehfls_pi.c")
     )
+
+
+def test_at_bound_is_measured_in_the_search_box():
+    """1 % of the range (of its decades for a log gain), not 1 % of the bound's value: a wide
+    linear range, a narrow one and a log range."""
+    from ehfls_tune.tuning.show import gains_at_bound
+    from ehfls_tune.tuning.spec import StudySpec
+
+    doc = {
+        **TINY,
+        "tune": {
+            "h": {"low": 200.0, "high": 201.0, "log": False},  # 0.5 % wide: most values inside
+            "c1": {"low": 10.0, "high": 1000.0, "log": False},  # 1 % of 990 from 10: up to 19.9
+            "k1_bar": {"low": 1e-3, "high": 1e3, "log": True},  # six decades
+        },
+    }
+    spec = StudySpec.model_validate(doc)
+    assert gains_at_bound(spec, {"h": 200.5, "c1": 500.0, "k1_bar": 1.0}) == {}
+    assert gains_at_bound(spec, {"h": 200.995, "c1": 15.0, "k1_bar": 1.1e-3}) == {
+        "h": "high",
+        "c1": "low",
+        "k1_bar": "low",
+    }
+    assert gains_at_bound(spec, {"h": 200.02, "c1": 995.0, "k1_bar": 0.9e3}) == {
+        "c1": "high",
+        "k1_bar": "high",
+    }

@@ -89,6 +89,12 @@ def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, 
     if r.up_to_date:
         click.echo(f"{r.results_dir}/ is up to date: nothing new to compute, files left as they are")
     click.echo(f"{r.study_name}: {r.n_new} new trials in {r.wall_s:.1f} s; {summary['best_line']}")
+    if summary.get("at_bound"):
+        click.echo(
+            "note: "
+            + ", ".join(f"{g} at its {side} bound" for g, side in summary["at_bound"].items())
+            + " of the search box (within 1 %): the optimum may lie beyond (widen the range; show)"
+        )
     if verbose:
         click.echo(f"storage: {summary['storage']}")
         for sub in summary.get("runs", []):
@@ -162,6 +168,69 @@ def show(results_folder, top, as_json):
 @click.command()
 @click.argument("results_folder", metavar="results/<study>")
 @click.option(
+    "--trial",
+    type=click.IntRange(0, None),
+    default=None,
+    help="trial number (default: the best feasible trial, or the knee of a Pareto front: export's)",
+)
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object instead of the tables")
+@click.option("--plot", default=None, metavar="FILE.png", help="tornado plot (.png, .pdf, .svg)")
+@click.option("--force", is_flag=True, help="replace an earlier --plot of ehfls_tune")
+def sensitivity(results_folder, trial, as_json, plot, force):
+    """Change of each objective and constraint value g for -10 % and +10 % on each tuned gain
+    around a trial (one batched evaluation on the study's scenarios).
+
+    Points that leave the search box, are infeasible or diverge are named (never an error).
+    Exit status: 0, 2 bad input or a results folder whose evidence does not hold.
+    """
+    from ..rig.export import ExportError, load_results, pick_trial, study_problem
+    from ..safe_io import OutputError, guard_figure
+    from ..tuning.evidence import EvidenceError
+    from ..tuning.sensitivity import sensitivity as compute
+    from ..tuning.sensitivity import sensitivity_text
+
+    try:
+        if plot:
+            guard_figure(plot, force=force)
+        spec, base, df = load_results(results_folder)
+        problem = study_problem(spec, base, results_folder)
+        row = pick_trial(df, spec, trial, False)
+        data = compute(problem, row, results_folder)
+    except (ExportError, EvidenceError, OutputError, GainError, ScenarioError) as exc:
+        raise UserError(str(exc)) from None
+    kind = (
+        "given with --trial"
+        if trial is not None
+        else "knee of the feasible Pareto front"
+        if len(spec.objectives) > 1
+        else "best feasible trial"
+    )
+    data = {"results_folder": str(results_folder), "trial_kind": kind, **data}
+    if plot:
+        from ..report.study_figures import tornado_figure
+
+        try:
+            tornado_figure(
+                data,
+                plot,
+                title=f"{Path(results_folder).name}: trial {data['trial']} ({kind}), ±10 % per gain",
+            )
+        except OutputError as exc:
+            raise UserError(str(exc)) from None
+        data["plot"] = str(plot)
+    if as_json:
+        from .cli_support import echo_json
+
+        echo_json(data)
+        return
+    click.echo(sensitivity_text(data, results_folder, kind))
+    if plot:
+        click.echo(f"wrote {plot}")
+
+
+@click.command()
+@click.argument("results_folder", metavar="results/<study>")
+@click.option(
     "-o", "--output", default=None, metavar="FILE.html", help="default: results/<study>/report.html"
 )
 @click.option(
@@ -222,4 +291,4 @@ def paper_comparison_cmd(out, n_sub, force):
 
 
 #: the commands of this module, registered on ``ehfls-tune`` by cli.py
-COMMANDS = (run, worker, show, report, paper_comparison_cmd)
+COMMANDS = (run, worker, show, sensitivity, report, paper_comparison_cmd)

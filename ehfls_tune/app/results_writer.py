@@ -75,6 +75,9 @@ def write_results(
         )
         write_best_yaml(out / "best.yaml", problem, study_name, int(best), gains, row)
         info["best"] = {n: float(row[n]) for n in names}
+        from ..tuning.show import gains_at_bound
+
+        info["at_bound"] = gains_at_bound(problem.spec, {g: float(row[g]) for g in problem.names})
     from ..tuning.local import LOCAL_RUNS_ATTR
 
     local_runs = study.user_attrs.get(LOCAL_RUNS_ATTR, [])
@@ -160,6 +163,14 @@ def _summary(
             lines.append(f"| {objective_title(n)} | {best[n]:.4g} | {pv} |")
         lines += ["", "| gain | value | unit |", "|---|---|---|"]
         lines += [f"| {n} | {best[n]:.6g} | {problem.controller.gain(n).unit} |" for n in problem.names]
+        for n, side in info.get("at_bound", {}).items():
+            low, high, _ = spec.bounds(n)
+            lines += [
+                "",
+                f"Note: {n} = {best[n]:.6g} {problem.controller.gain(n).unit} is at the {side} bound "
+                f"{high if side == 'high' else low:g} of the search box (within 1 % of its range): "
+                "the optimum may lie beyond it (widen the range).",
+            ]
         lines += [
             "",
             "Files: `trials.csv`, `best.yaml`, `convergence.png`, `best_traces.png`"

@@ -364,4 +364,5 @@ def run_summary(r: StudyRun) -> dict:
     out["best_trial"] = info.get("best_trial")
     out["best"] = info.get("best")
     out["best_line"] = best_line(info, names)
+    out["at_bound"] = dict(info.get("at_bound", {}))  # gain → "low" / "high" (show.gains_at_bound)
     return out

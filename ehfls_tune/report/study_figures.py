@@ -83,3 +83,70 @@ def trace_figure(result, path: Path, title: str = "", max_instances: int = 4) ->
     labels = result.instances.labels
     traces = {labels[j]: result.trace_frame(0, j) for j in range(min(len(labels), max_instances))}
     return plot_traces(traces, path, title=title)
+
+
+def tornado_figure(data: dict, path: Path, title: str = "") -> Path:
+    """Tornado plot of :func:`~ehfls_tune.tuning.sensitivity.sensitivity`: one panel per
+    objective and constraint value g (``g_diverged`` left out: the text marks diverged points),
+    a bar per tuned gain and side (−10 %, +10 %) of its change from the centre in the
+    panel's unit, gains sorted by effect (largest on top).  Infeasible points are hatched,
+    diverged or refused ones drawn as a grey × at 0 (their scores are worst-case bounds), a
+    point outside the search box marked † on the gain's label."""
+    from ..tuning.sensitivity import SIDES, ranked
+
+    panels = [("delta_objectives", o, v["unit"], o, v["centre"]) for o, v in data["objectives"].items()]
+    panels += [
+        ("delta_constraints", c, v["unit"], c, v["centre"])
+        for c, v in data["constraints"].items()
+        if c != "g_diverged"
+    ]
+    n_g = len(data["gains"])
+    ncol = 1 if len(panels) == 1 else 2
+    nrow = (len(panels) + ncol - 1) // ncol
+    fig = new_figure((5.2 * ncol, 0.9 + nrow * (0.45 * n_g + 1.1)))
+    axes = np.atleast_1d(fig.subplots(nrow, ncol, squeeze=False).ravel())
+    colours = {"minus_10": "tab:blue", "plus_10": "tab:orange"}
+    labels = {"minus_10": "−10 %", "plus_10": "+10 %"}
+    for ax, (key, col, unit, name, centre) in zip(axes, panels):
+        order = ranked(data, key, col)[::-1]  # largest effect on top
+        y = np.arange(len(order))
+        for s, off in zip(SIDES, (-0.18, 0.18)):
+            for j, n in enumerate(order):
+                side = data["gains"][n][s]
+                if "refused" in side or side["diverged"]:
+                    ax.plot([0], [j + off], "x", c="0.4", ms=7)
+                    continue
+                d = side[key][col]
+                ax.barh(
+                    j + off,
+                    d,
+                    height=0.34,
+                    color=colours[s],
+                    hatch="//" if not side["feasible"] else None,
+                    edgecolor="k" if not side["feasible"] else colours[s],
+                    lw=0.5,
+                )
+        ax.axvline(0, c="k", lw=0.8)
+        ax.set_yticks(y)
+        ax.set_yticklabels(
+            [n + (" †" if any(data["gains"][n][s].get("outside_box") for s in SIDES) else "") for n in order],
+            fontsize=8,
+        )
+        u = f" [{unit}]" if unit else ""
+        ax.set_xlabel(f"change of {name}{u}", fontsize=8)
+        ax.set_title(f"{name}: centre {centre:.4g}" + (f" {unit}" if unit else ""), fontsize=9)
+        ax.tick_params(axis="x", labelsize=7)
+        ax.grid(True, axis="x", alpha=0.3)
+    for ax in axes[len(panels) :]:
+        ax.set_visible(False)
+    from matplotlib.patches import Patch
+
+    handles = [Patch(color=colours[s], label=labels[s]) for s in SIDES]
+    extra = "hatched: infeasible · grey ×: diverged or refused · †: a side outside the search box"
+    fig.legend(handles=handles, loc="upper right", fontsize=8, frameon=False, ncol=2)
+    fig.suptitle(
+        title or f"sensitivity of trial {data['trial']}: ±10 % on each gain", fontsize=10, x=0.02, ha="left"
+    )
+    fig.text(0.01, 0.005, extra, fontsize=7, color="0.35")
+    fig.tight_layout(rect=(0, 0.02, 1, 1 - 0.3 / fig.get_figheight()))
+    return save_figure(fig, path)

@@ -299,6 +299,22 @@ def study_requirements(constraints: list[Constraint]) -> dict[str, float]:
     return out
 
 
+def constraint_unit(name: str) -> str:
+    """The unit of a constraint's g (its trials.csv column ``g_<name>``; docs/glossary.md):
+    a margin's (dB, deg, samples; g = requirement − margin), a metric bound's (N, V², share
+    of samples), a frequency bound's (Hz); ``1`` for the dimensionless ones (``diverged`` ±0.5,
+    ``sampled_data`` spectral radius − bound, ``q_margin`` λ_min of Q, whose entries mix units)."""
+    from .labels import METRICS
+
+    if name in MARGIN_UNITS:
+        return MARGIN_UNITS[name]
+    if name in FREQUENCY_METRICS:
+        return FREQUENCY_METRICS[name].unit
+    if name in METRICS:
+        return METRICS[name].unit
+    return "1"
+
+
 def constraint_names(spec) -> list[str]:
     """Names of a study's constraint list (what trials store, in that order)."""
     return [c.name for c in study_constraints(spec)]

@@ -6,25 +6,33 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from .labels import objective_title, unit_of, with_unit
 from .results import best_trial_number
 
-#: a tuned gain within this fraction of a bound of its search range is flagged
+#: a tuned gain within this fraction of its search box (the unit box of
+#: :class:`~.search_space.SearchSpace`: log10 of a log-scaled gain) of a bound is flagged
 AT_BOUND_RTOL = 0.01
 
 
 def gains_at_bound(spec, gains: dict[str, float], rtol: float = AT_BOUND_RTOL) -> dict[str, str]:
-    """Tuned gains of ``gains`` within ``rtol`` (relative) of a bound of the study's search
-    range: name → ``"low"`` / ``"high"`` (the search may have wanted to go further)."""
+    """Tuned gains of ``gains`` within ``rtol`` of a bound, measured in the search box (the
+    unit box the searches move in: 1 % of the range, of its decades for a log-scaled gain;
+    a bound of 0 or a narrow range are measured the same way): name → ``"low"`` /
+    ``"high"`` (the search may have wanted to go further)."""
+    from .search_space import SearchSpace
+
+    space = SearchSpace.from_spec(spec)
+    x = np.array([[float(gains[n]) for n in space.names]])
+    with np.errstate(divide="ignore", invalid="ignore"):  # log10(0) of a value outside a log box
+        u = space.to_unit(x)[0]
     out = {}
-    for name in spec.tune:
-        low, high, _ = spec.bounds(name)
-        x = float(gains[name])
-        if abs(x - high) <= rtol * abs(high):
+    for name, ui in zip(space.names, u):
+        if ui >= 1.0 - rtol:
             out[name] = "high"
-        elif abs(x - low) <= rtol * abs(low):
+        elif ui <= rtol:
             out[name] = "low"
     return out
 
@@ -94,9 +102,10 @@ def show_text(spec, df: pd.DataFrame, folder: str | Path, top: int = 10) -> str:
         lines.append(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     best = df[df.number == chosen].iloc[0]
     for name, side in gains_at_bound(spec, {g: best[g] for g in gains}).items():
-        low, high, _ = spec.bounds(name)
+        low, high, log = spec.bounds(name)
         lines.append(
-            f"  note: trial {chosen} has {name} = {best[name]:.6g} {units[name]} within 1 % of the search range's "
-            f"{side} bound {high if side == 'high' else low:g}: the optimum may lie beyond it (widen the range)"
+            f"  note: trial {chosen} has {name} = {best[name]:.6g} {units[name]} at the {side} bound "
+            f"{high if side == 'high' else low:g} of the search box (within 1 % of its range"
+            f"{', in decades' if log else ''}): the optimum may lie beyond it (widen the range)"
         )
     return "\n".join(lines)
