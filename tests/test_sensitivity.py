@@ -170,3 +170,79 @@ def test_an_edited_trial_is_refused(folder, tmp_path):
     row["rmse_mean"] *= 1.01
     with pytest.raises(EvidenceError, match="does not reproduce"):
         sensitivity(problem, row, copy)
+
+
+# ------------------------------------------------------------------ simulate --gains A --gains B
+
+
+def test_simulate_runs_the_recorded_scenarios_of_several_gain_files(folder, tmp_path):
+    """Without scenario flags every file runs on the scenarios the files record (its
+    per-scenario values reproduce what the study recorded); --plot overlays them with the
+    file names; --json has one entry per file; with flags the one scenario of the flags."""
+    from PIL import Image
+
+    from ehfls_tune.rig.gainfile import load_gain_file
+
+    a, b = tmp_path / "a.yaml", folder / "best.yaml"
+    trials = pd.read_csv(folder / "trials.csv")
+    other = int(trials.number[trials.number != load_gain_file(b).doc.provenance.trial].iloc[0])
+    assert (
+        CliRunner()
+        .invoke(main, ["export", str(folder), "--trial", str(other), "-o", str(a), "--force"])
+        .exit_code
+        == 0
+    )
+    png = tmp_path / "ab.png"
+    r = CliRunner().invoke(
+        main, ["simulate", "--gains", str(a), "--gains", str(b), "--json", "--plot", str(png)]
+    )
+    assert r.exit_code == 0, r.output
+    out = json.loads(r.stdout)
+    assert out["scenario_source"] == "recorded" and out["scenarios"] == [
+        "sine/step/ideal",
+        "multisine/random/ideal",
+    ]
+    assert [e["gains_file"] for e in out["files"]] == [str(a), str(b)]
+    for e in out["files"]:
+        rec = load_gain_file(e["gains_file"]).doc.provenance.per_scenario
+        for lab, v in e["scenarios"].items():
+            assert v["rmse_N"] == pytest.approx(rec[f"rmse_N@{lab}"], rel=1e-12)
+    assert out["files"][0]["scenarios"] != out["files"][1]["scenarios"]
+    assert is_own_figure(png) and Image.open(png).size[1] > 500
+    text = CliRunner().invoke(main, ["simulate", "--gains", str(a), "--gains", str(b)])
+    assert text.exit_code == 0 and "on the scenarios the files record" in text.output
+    assert sum(str(a) in ln for ln in text.output.splitlines()) == 3  # its header and two runs
+    flags = CliRunner().invoke(
+        main,
+        [
+            "simulate",
+            "--gains",
+            str(a),
+            "--gains",
+            str(b),
+            "--disturbance",
+            "step",
+            "--duration",
+            "0.3",
+            "--json",
+        ],
+    )
+    fo = json.loads(flags.stdout)
+    assert (
+        fo["scenario_source"] == "flags"
+        and fo["scenarios"] == ["sine/step/ideal"]
+        and fo["duration_s"] == 0.3
+    )
+    # one file with the flags: the one flat object it always printed
+    one = CliRunner().invoke(
+        main, ["simulate", "--gains", str(a), "--disturbance", "step", "--duration", "0.3", "--json"]
+    )
+    flat = json.loads(one.stdout)
+    assert "files" not in flat and flat["rmse_N"] == fo["files"][0]["scenarios"]["sine/step/ideal"]["rmse_N"]
+    # one file without flags: its recorded scenarios
+    rec = json.loads(CliRunner().invoke(main, ["simulate", "--gains", str(b), "--json"]).stdout)
+    assert rec["scenario_source"] == "recorded" and len(rec["files"]) == 1
+    bad = CliRunner().invoke(
+        main, ["simulate", "--gains", str(a), "--gains", str(b), "--trace", str(tmp_path / "t.csv")]
+    )
+    assert bad.exit_code == 2 and "--trace" in bad.output and len(bad.output.strip().splitlines()) == 1

@@ -26,7 +26,14 @@ from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse
 @click.option("--controller", required=False, help=CONTROLLER_NAMES)
 @click.option("--preset", default=None, help="gain preset, e.g. 'paper'")
 @click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE", help="override one gain")
-@click.option("--gains", "gains_file", default=None, metavar="FILE.yaml", help="exported gain file")
+@click.option(
+    "--gains",
+    "gains_files",
+    multiple=True,
+    metavar="FILE.yaml",
+    help="exported gain file (repeatable: several files on the same scenarios, overlaid by --plot); "
+    "without scenario flags the scenarios the files record",
+)
 @click.option(
     "--option",
     "option_items",
@@ -34,11 +41,11 @@ from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse
     metavar="NAME=VALUE",
     help="controller option, e.g. scaling=paper (ABC)",
 )
-@click.option("--reference", default="sine", help="sine, multisine or file")
+@click.option("--reference", default=None, help="sine (default), multisine or file")
 @click.option("--reference-file", default=None, help="CSV with columns t, F_ref")
-@click.option("--disturbance", default="none", help=f"{', '.join(DISTURBANCES)}")
+@click.option("--disturbance", default=None, help=f"{', '.join(DISTURBANCES)} (default none)")
 @click.option("--disturbance-file", default=None, help="CSV with columns t, x_d")
-@click.option("--sensors", default="ideal", help=f"{', '.join(SENSORS)}")
+@click.option("--sensors", default=None, help=f"{', '.join(SENSORS)} (default ideal)")
 @click.option(
     "--delay-samples",
     "delay_samples",
@@ -54,9 +61,11 @@ from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse
     metavar="X",
     help="extra loop gain 10^(X/20) at the valve command, -60..60 dB (e.g. a gain margin to verify)",
 )
-@click.option("--duration", default="2", help="simulated time [s]")
-@click.option("--n-sub", "n_sub", default="10", help="RK4 substeps per 1 ms sample")
-@click.option("--seed", default="0", help="seed of the scenario's random parts")
+@click.option("--duration", default=None, help="simulated time [s] (default 2)")
+@click.option(
+    "--n-sub", "n_sub", default=None, help="RK4 substeps per 1 ms sample (default 10, or the files' recorded)"
+)
+@click.option("--seed", default=None, help="seed of the scenario's random parts (default 0)")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object")
 @click.option(
     "--plot", default=None, metavar="FILE.png", help="draw force, error and valve voltage (.png, .pdf, .svg)"
@@ -74,7 +83,7 @@ def simulate(
     controller,
     preset,
     gain_items,
-    gains_file,
+    gains_files,
     option_items,
     reference,
     reference_file,
@@ -92,7 +101,13 @@ def simulate(
     plant_file,
     force,
 ):
-    """Simulate one controller on one scenario and print its metrics.
+    """Simulate one controller on one scenario and print its metrics; or gain files on the
+    scenarios they record.
+
+    With --gains FILE (repeatable) and none of --reference, --reference-file, --disturbance,
+    --disturbance-file, --sensors, --seed, --duration, every file runs on the union of the
+    scenarios the files record (their duration and n_sub); --plot overlays all files.  With
+    those flags, the one scenario they describe.
 
     Exit status: 0 the run stayed bounded, 1 it diverged (text, JSON and plot title say
     when), 2 bad input or an unwritable --plot/--trace (checked before simulating).
@@ -104,8 +119,18 @@ def simulate(
     from ..safe_io import TEXT_MARKERS, OutputError, guard_figure, guard_output, own_text
     from ..sim.simulate import simulate as run_simulation
 
+    scenario_flags = {
+        "--reference": reference,
+        "--reference-file": reference_file,
+        "--disturbance": disturbance,
+        "--disturbance-file": disturbance_file,
+        "--sensors": sensors,
+        "--seed": seed,
+        "--duration": duration,
+    }
+    gains_file = gains_files[0] if gains_files else None
     inputs = [
-        ("the --gains file", gains_file),
+        *(("the --gains file", g) for g in gains_files),
         ("the --plant file", plant_file),
         ("the --reference-file", reference_file),
         ("the --disturbance-file", disturbance_file),
@@ -126,6 +151,34 @@ def simulate(
     except OutputError as exc:
         raise UserError(str(exc)) from None
     preamble = f"{TEXT_MARKERS['trace'][0]} (ehfls-tune simulate --trace; a rig log: docs/calibration.md)\n"
+    if gains_files:
+        from .simulate_files import load_files, simulate_files
+
+        files, recorded = load_files(gains_files, scenario_flags)
+        if recorded is not None or len(files) > 1:  # the files' scenarios, or several files
+            simulate_files(
+                files,
+                recorded,
+                scenario_flags,
+                controller=controller,
+                preset=preset,
+                gain_items=gain_items,
+                option_items=option_items,
+                delay_samples=delay_samples,
+                extra_gain_db=extra_gain_db,
+                n_sub=n_sub,
+                as_json=as_json,
+                plot=plot,
+                trace=trace,
+                plant_file=plant_file,
+            )
+            return
+    reference = "sine" if reference is None else reference
+    disturbance = "none" if disturbance is None else disturbance
+    sensors = "ideal" if sensors is None else sensors
+    duration = "2" if duration is None else duration
+    n_sub = "10" if n_sub is None else n_sub
+    seed = "0" if seed is None else seed
     loaded = None
     try:
         options = _parse_assignments(option_items, "option")

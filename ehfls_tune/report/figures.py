@@ -43,10 +43,20 @@ def plot_traces(traces: dict[str, pd.DataFrame], path: str | Path, title: str = 
     fig = new_figure((8, 5.2 + 2.3 * n_err))
     axes = fig.subplots(2 + n_err, 1, sharex=True, gridspec_kw={"height_ratios": [1.3] + [1] * (n_err + 1)})
     colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+    refs: list[np.ndarray] = []  # every distinct reference once (several scenarios overlaid)
     for i, (label, df) in enumerate(traces.items()):
         c = colours[i % len(colours)]
-        if i == 0:
-            axes[0].plot(df.t_s, df.reference_N / 1e3, "k--", lw=1.2, label="reference")
+        ref = df.reference_N.to_numpy(float)
+        if not any(r.shape == ref.shape and np.array_equal(r, ref) for r in refs):
+            styles = ("k--", "k:", "k-.")
+            axes[0].plot(
+                df.t_s,
+                ref / 1e3,
+                styles[len(refs) % 3],
+                lw=1.2,
+                label="reference" if not refs else f"reference ({label})",
+            )
+            refs.append(ref)
         axes[0].plot(df.t_s, df.force_N / 1e3, lw=1, c=c, label=label)
         err_ax = axes[1 + i] if split else axes[1]
         err_ax.plot(df.t_s, df.error_N, lw=0.8, c=c, label=label)
@@ -63,12 +73,13 @@ def plot_traces(traces: dict[str, pd.DataFrame], path: str | Path, title: str = 
     handles, labels = axes[0].get_legend_handles_labels()
     height = fig.get_figheight()
     title_in, row_in = (0.35 if title else 0.05), 0.22  # inches above the axes
-    rows = (len(labels) + 3) // 4
+    ncol = min(len(labels), 4 if max(map(len, labels)) <= 30 else 2)  # long labels: two columns
+    rows = (len(labels) + ncol - 1) // ncol
     fig.legend(
         handles,
         labels,
         loc="upper center",
-        ncol=min(len(labels), 4),
+        ncol=ncol,
         fontsize=8,
         frameon=False,
         bbox_to_anchor=(0.5, 1 - title_in / height),

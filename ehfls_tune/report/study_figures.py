@@ -92,7 +92,7 @@ def tornado_figure(data: dict, path: Path, title: str = "") -> Path:
     panel's unit, gains sorted by effect (largest on top).  Infeasible points are hatched,
     diverged or refused ones drawn as a grey × at 0 (their scores are worst-case bounds), a
     point outside the search box marked † on the gain's label."""
-    from ..tuning.sensitivity import SIDES, ranked
+    from ..tuning.sensitivity import SIDES, ranked, shown_unit
 
     panels = [("delta_objectives", o, v["unit"], o, v["centre"]) for o, v in data["objectives"].items()]
     panels += [
@@ -108,6 +108,7 @@ def tornado_figure(data: dict, path: Path, title: str = "") -> Path:
     colours = {"minus_10": "tab:blue", "plus_10": "tab:orange"}
     labels = {"minus_10": "−10 %", "plus_10": "+10 %"}
     for ax, (key, col, unit, name, centre) in zip(axes, panels):
+        unit = shown_unit(unit)
         order = ranked(data, key, col)[::-1]  # largest effect on top
         y = np.arange(len(order))
         for s, off in zip(SIDES, (-0.18, 0.18)):
@@ -142,7 +143,10 @@ def tornado_figure(data: dict, path: Path, title: str = "") -> Path:
     from matplotlib.patches import Patch
 
     handles = [Patch(color=colours[s], label=labels[s]) for s in SIDES]
-    extra = "hatched: infeasible · grey ×: diverged or refused · †: a side outside the search box"
+    extra = (
+        "g ≤ 0 feasible (a margin's g = requirement − margin) · hatched: the point is infeasible · "
+        "grey ×: diverged or refused · †: a side outside the search box"
+    )
     fig.legend(handles=handles, loc="upper right", fontsize=8, frameon=False, ncol=2)
     fig.suptitle(
         title or f"sensitivity of trial {data['trial']}: ±10 % on each gain", fontsize=10, x=0.02, ha="left"

@@ -17,7 +17,15 @@ from ..tuning.evidence import REPRODUCE_RTOL, EvidenceError, check_folder, has_s
 from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
 from ..tuning.results import best_trial_number
 from ..tuning.spec import ScenarioSpec, StudySpec
-from .gainfile import DEFAULT_DURATION_S, WRITERS, GainFileError, LoadedGains, build_document, load_gain_file
+from .gainfile import (
+    DEFAULT_DURATION_S,
+    DEFAULT_N_SUB,
+    WRITERS,
+    GainFileError,
+    LoadedGains,
+    build_document,
+    load_gain_file,
+)
 
 try:  # the rig code's timing (docs/rig-code.md; model/scenarios.py after issue 20)
     from ..model.scenarios import RIG_DELAY_SAMPLES
@@ -529,3 +537,29 @@ def _recorded_instances(g: LoadedGains):
         return build_instances(out, g.nominal), n_sub  # reads and checks the recorded signal files
     except ScenarioError as exc:
         raise GainFileError(f"{g.path}: provenance.scenarios: {exc}") from None
+
+
+def recorded_scenarios(files: list[LoadedGains]) -> tuple[list, float | None, int | None]:
+    """The union of the scenarios the gain ``files`` record (``provenance.scenarios``; a
+    file's signal files relative to its own folder), in the order of first appearance, each
+    scenario once; the longest recorded ``duration_s`` and the largest ``n_sub`` (None when no
+    file records one).  What ``simulate --gains A.yaml --gains B.yaml`` runs every file on, so
+    that their runs compare on the same inputs.  A recorded scenario that no longer builds (a
+    moved signal file) → one-line :class:`GainFileError` naming the file."""
+    specs, durations, n_subs = [], [], []
+    for g in files:
+        prov = g.doc.provenance
+        if prov.scenarios:
+            durations.append(prov.duration_s or DEFAULT_DURATION_S)
+            n_subs.append(prov.n_sub or DEFAULT_N_SUB)
+        specs += [(g, s) for s in prov.scenarios]
+    duration = max(durations, default=None)
+    out = []
+    for g, s in specs:
+        try:
+            sc = s.build(duration or DEFAULT_DURATION_S, g.path.parent)
+        except (ValueError, ScenarioError) as exc:
+            raise GainFileError(f"{g.path}: provenance.scenarios: {exc}") from None
+        if sc not in out:
+            out.append(sc)
+    return out, duration, max(n_subs, default=None)

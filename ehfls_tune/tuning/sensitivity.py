@@ -141,6 +141,11 @@ def ranked(data: dict, key: str, column: str) -> list[str]:
     return sorted(data["gains"], key=effect, reverse=True)
 
 
+def shown_unit(unit: str) -> str:
+    """A unit as tables and figures print it: the dimensionless ``1`` as nothing."""
+    return "" if unit == "1" else unit
+
+
 def _side_text(side: dict, key: str, column: str) -> str:
     if "refused" in side:
         return "refused"
@@ -187,12 +192,12 @@ def sensitivity_text(data: dict, folder: str | Path, kind: str) -> str:
         for o, v in data["objectives"].items()
     ]
     blocks += [
-        ("delta_constraints", c, v["unit"], f"{c} [{v['unit']}]" if v["unit"] else c, v["centre"])
+        ("delta_constraints", c, v["unit"], f"{c} [{shown_unit(v['unit']) or 'dimensionless'}]", v["centre"])
         for c, v in data["constraints"].items()
         if c != "g_diverged"
     ]
     for key, col, unit, title, c0 in blocks:
-        u = f" {unit}" if unit else ""
+        u = f" {shown_unit(unit)}" if shown_unit(unit) else ""
         lines += ["", f"{title} — centre {c0:.6g}{u}; change for:"]
         lines.append(f"  {'gain':<{width}}  {'value':>12}  {'−10 %':>11}  {'+10 %':>11}")
         for n in ranked(data, key, col):
