@@ -239,3 +239,44 @@ def test_report_renders_in_headless_chromium(reports, tmp_path):
     non_white = np.mean(pixels.min(axis=2) < 0.9)
     assert 0.02 < non_white < 0.9  # text, tables and figures drawn; not blank, not all dark
     assert pixels.std() > 0.05
+
+
+def test_tables_fit_1400_px_wrapping_units_and_scrolling_in_their_box(reports):
+    """Every table sits in its own horizontally scrolling box (never wider than the page);
+    headers wrap, with the unit on a line of its own, so that a best-trials table of every
+    ABC gain (9 gains, 2 objectives) is narrower than the 1100 px body of a 1400 px window
+    (estimate: 8 px per character of the widest line of a column + 16 px padding)."""
+    import re
+
+    from ehfls_tune.app.html_report import _CSS, _fmt, _table
+    from ehfls_tune.control import get_controller
+
+    css = _CSS.replace("\n", "")
+    assert "div.scroll{overflow-x:auto;max-width:100%}" in css
+    assert re.search(r"th\{[^}]*white-space:normal", css) and "max-width:1100px" in css
+    for _, html in reports.values():
+        assert html.count("<table") == html.count('<div class="scroll"><table')
+    header = ["trial", "rmse_mean [N]", "chattering_energy_worst [V²]"] + [
+        f"{g.name} [{g.unit}]" for g in get_controller("abc").gains
+    ]
+    row = [
+        1234,
+        10.7211824,
+        3.14159e3,
+        150.123456,
+        2.5e8,
+        2.5e5,
+        2.5123e-11,
+        4e4,
+        5.1234e-12,
+        150.0,
+        350.0,
+        200.0,
+    ]
+    table = _table(header, [row] * 3)
+    assert '<span class="unit">[1/s]</span>' in table
+    widths = []
+    for h, v in zip(header, row):
+        name, _, unit = h.partition(" [")
+        widths.append(8 * max(len(name), len(unit) + 1, len(_fmt(v))) + 16)
+    assert sum(widths) <= 1100, widths

@@ -41,12 +41,13 @@ body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;mar
 color:#1b1b1b;line-height:1.4;padding:0 1em}
 h1{border-bottom:2px solid #345;padding-bottom:.2em}h2{margin-top:1.8em;border-bottom:1px solid #ccd}
 table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
-th,td{border:1px solid #ccd;padding:.25em .6em;text-align:right;white-space:nowrap}th{background:#eef1f6}
+th,td{border:1px solid #ccd;padding:.25em .5em;text-align:right;white-space:nowrap}
+th{background:#eef1f6;white-space:normal;vertical-align:bottom}th span.unit{font-weight:400;color:#555}
 td.text,th.text{text-align:left}tr.chosen{background:#fff6d6;font-weight:600}
 pre{background:#f5f6f8;border:1px solid #dde;padding:.8em;overflow:auto;font-size:.85em}
 img{max-width:100%;height:auto;border:1px solid #eee;margin:.4em 0}
 .ok{color:#176a2c;font-weight:600}.bad{color:#a51d1d;font-weight:600}.muted{color:#666}
-ul.facts li{margin:.15em 0}div.scroll{overflow-x:auto}
+ul.facts li{margin:.15em 0}div.scroll{overflow-x:auto;max-width:100%}
 """
 
 
@@ -75,13 +76,23 @@ def _cell(v, tag: str = "td") -> str:
     return f'<{tag} class="text">{html.escape(_fmt(v))}</{tag}>'
 
 
+def _header(h: str) -> str:
+    """A column header, its unit on a line of its own (``k1_bar [1/s^2]`` → ``k1_bar``, then
+    ``[1/s^2]``): columns are as wide as their numbers, so a table of every gain of a
+    controller fits the page (and scrolls inside its own box when it does not)."""
+    name, sep, unit = h.partition(" [")
+    if not sep or not unit.endswith("]"):
+        return html.escape(h)
+    return f'{html.escape(name)} <br><span class="unit">[{html.escape(unit)}</span>'
+
+
 def _table(
     header: list[str], rows: list[list], table_id: str | None = None, chosen: list[bool] | None = None
 ) -> str:
     tid = f' id="{table_id}"' if table_id else ""
     out = [
         f'<div class="scroll"><table{tid}>',
-        "<thead><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr></thead>",
+        "<thead><tr>" + "".join(f"<th>{_header(h)}</th>" for h in header) + "</tr></thead>",
         "<tbody>",
     ]
     for i, r in enumerate(rows):
