@@ -3,15 +3,37 @@
 # studies/calibration/true_plant.yaml) runs the gains tuned on the nominal model
 # (results/quickstart); two 10 s logs are recorded; the plant is calibrated from one and
 # checked on the other; the quick-start study is re-tuned on the calibrated plant; both gain
-# sets are evaluated on the true plant.  Writes results/calibration/ and
-# studies/calibration/calibrated_plant.yaml.  About 5 minutes on 2 cores.
+# sets are evaluated on the true plant.  About 5 minutes on 2 cores.
+#
+#   studies/calibration/example.sh [OUT]    everything into OUT (default example-output/calibration,
+#                                           git-ignored): nothing tracked changes
+#   studies/calibration/example.sh --committed
+#                                           regenerate the committed results instead:
+#                                           results/calibration/, results/quickstart_calibrated/ and
+#                                           studies/calibration/calibrated_plant.yaml
+#
+# EXAMPLE_TRIALS=N: tune with N trials instead of the study's 3000 (a quick check of the script).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 R=${EHFLS_TUNE:-ehfls-tune}
 T=studies/calibration/true_plant.yaml
-OUT=results/calibration
+if [ "${1:-}" = "--committed" ]; then
+  OUT=results/calibration
+  PLANT=studies/calibration/calibrated_plant.yaml
+  STUDY=studies/calibration/quickstart_calibrated.yaml
+  RESULTS=results
+else
+  OUT=${1:-example-output/calibration}
+  mkdir -p "$OUT"
+  PLANT=$OUT/calibrated_plant.yaml
+  STUDY=$OUT/quickstart_calibrated.yaml   # names its plant file relative to itself: $PLANT
+  cp studies/calibration/quickstart_calibrated.yaml "$STUDY"
+  RESULTS=$OUT/results
+fi
+TRIALS=()
+if [ -n "${EXAMPLE_TRIALS:-}" ]; then TRIALS=(--n-trials "$EXAMPLE_TRIALS"); fi
 LOGS=${CALIBRATION_LOGS:-$OUT/logs}
-mkdir -p "$OUT" "$LOGS"
+mkdir -p "$OUT" "$LOGS" "$RESULTS"
 
 # 1. two rig logs (rig sensors: noise, 16-bit force ADC, one sample of computation delay)
 $R export results/quickstart --best -o "$OUT/gains_nominal.yaml"
@@ -24,12 +46,12 @@ $R simulate --gains "$OUT/gains_nominal.yaml" --plant $T --reference multisine -
 # outputs; the committed figure predates the figures' ehfls_tune mark, so it is removed first)
 rm -f "$OUT/calibration_fit.png"
 $R calibrate "$LOGS/log_fit.csv" --validate "$LOGS/log_heldout.csv" --force \
-    --plant-out studies/calibration/calibrated_plant.yaml --plot "$OUT/calibration_fit.png" --json \
+    --plant-out "$PLANT" --plot "$OUT/calibration_fit.png" --json \
     > "$OUT/calibration.json"
 
 # 3. tune on the calibrated plant (same study as results/quickstart otherwise)
-$R run studies/calibration/quickstart_calibrated.yaml --results-dir results --quiet --overwrite   # its plant file is new
-$R export results/quickstart_calibrated --best -o "$OUT/gains_calibrated.yaml"
+$R run "$STUDY" --results-dir "$RESULTS" --quiet --overwrite "${TRIALS[@]}"   # its plant file is new
+$R export "$RESULTS/quickstart_calibrated" --best -o "$OUT/gains_calibrated.yaml"
 
 # 4. both gain sets on the true plant (their own nominal models in the controller)
 for g in nominal calibrated; do
