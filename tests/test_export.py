@@ -216,3 +216,88 @@ def test_violating_trial_refused_unless_forced(results, tmp_path):
 
 def test_committed_json_schema_is_current():
     assert json.loads(SCHEMA_FILE.read_text()) == json.loads(json.dumps(json_schema()))
+
+
+# ------------------------------------------------------------ derived files of an approved YAML
+
+
+@pytest.mark.parametrize("ext", ["h", "m"])
+def test_export_from_an_approved_yaml_equals_the_results_export_and_checks(results, tmp_path, ext):
+    """Approve g.yaml, deploy exactly g.yaml: ``export --from`` writes the .h / .m of that
+    file (its checksum and name), the same bytes as the results-folder export beside it and
+    every time; ``check g.h`` / ``check g.m`` confirm it, and name the first edited value."""
+    rig = tmp_path / "rig"
+    rig.mkdir()
+    approved = export(results.results_dir, rig / "g.yaml")
+    from_results = rig / f"g.{ext}"
+    export(results.results_dir, from_results)
+    runner = CliRunner()
+    a, b = tmp_path / f"a.{ext}", tmp_path / f"b.{ext}"
+    for out in (a, b):
+        r = runner.invoke(main, ["export", "--from", str(rig / "g.yaml"), "-o", str(out), "--json"])
+        assert r.exit_code == 0, r.output
+        assert json.loads(r.output)["checksum"] == approved["checksum"]
+    assert a.read_bytes() == b.read_bytes()
+    text = a.read_text()
+    assert approved["checksum"] in text and "gain file: rig/g.yaml" in text.splitlines()[1]
+    # the same bytes as exporting the results folder next to the YAML (it names g.yaml)
+    c = rig / f"c.{ext}"
+    assert runner.invoke(main, ["export", "--from", str(rig / "g.yaml"), "-o", str(c)]).exit_code == 0
+    assert c.read_bytes() == from_results.read_bytes()
+    for path in (a, from_results):
+        r = runner.invoke(main, ["check", str(path), "--json"])
+        assert r.exit_code == 0, r.output
+        rep = json.loads(r.output)
+        assert rep["ok"] and rep["identical"] and rep["values_compared"] > 20
+        assert rep["checksum"] == approved["checksum"]
+    # an edited value: exit 1, the key and both values
+    key = "EHFLS_GAINS.c1" if ext == "h" else "ehfls.gains.c1"
+    c1 = approved["gains"]["c1"]["value"]
+    edited = text.replace(f".c1 = {c1!r}", f".c1 = {c1 * 1.001!r}")
+    assert edited != text
+    a.write_text(edited)
+    r = runner.invoke(main, ["check", str(a)])
+    assert r.exit_code == 1 and key in r.output and repr(c1) in r.output, r.output
+    rep = json.loads(runner.invoke(main, ["check", str(a), "--json"]).output)
+    assert rep["first_difference"] == {"key": key, "in_file": repr(c1 * 1.001), "in_yaml": repr(c1)}
+    # values intact, another line edited: exit 1 with the line
+    a.write_text(text.replace("study exp trial", "study other trial"))
+    rep = json.loads(runner.invoke(main, ["check", str(a), "--json"]).output)
+    assert not rep["ok"] and rep["values_equal"] and rep["first_difference"]["line"] == 3
+    # --against names the YAML explicitly; a YAML of other gains differs from the file
+    n = next(t for t in range(6) if t != approved["provenance"]["trial"])
+    export(results.results_dir, tmp_path / "other.yaml", trial=n, force=True)
+    r = runner.invoke(main, ["check", str(b), "--against", str(tmp_path / "other.yaml"), "--json"])
+    first = json.loads(r.output)["first_difference"]
+    assert r.exit_code == 1 and first["key"] == {"h": "EHFLS_CHECKSUM", "m": "ehfls.checksum"}[ext]
+
+
+def test_export_from_and_check_of_derived_files_refuse_bad_input(results, tmp_path):
+    runner = CliRunner()
+    y = tmp_path / "g.yaml"
+    export(results.results_dir, y)
+    h = tmp_path / "g.h"
+    assert runner.invoke(main, ["export", "--from", str(y), "-o", str(h)]).exit_code == 0
+    cases = [
+        (["export", "--from", str(y), "-o", str(tmp_path / "x.yaml")], "the YAML is the approved file"),
+        (["export", "--from", str(y), "--trial", "1", "-o", str(tmp_path / "x.h")], "--from"),
+        (["export", str(results.results_dir), "--from", str(y), "-o", str(tmp_path / "x.h")], "not both"),
+        (["export", "--from", str(tmp_path / "none.yaml"), "-o", str(tmp_path / "x.h")], "none.yaml"),
+        (["check", str(h), "--code", str(tmp_path)], "--against"),
+        (["check", str(y), "--against", str(y)], "FILE.h or FILE.m"),
+    ]
+    for args, needle in cases:
+        r = runner.invoke(main, args)
+        assert r.exit_code == 2 and needle in r.output and len(r.output.strip().splitlines()) == 1, (
+            args,
+            r.output,
+        )
+    assert not (tmp_path / "x.h").exists()
+    # the approved YAML edited after approval: neither derived nor accepted as reference
+    _edit(y, lambda d: d["gains"]["h"].__setitem__("value", d["gains"]["h"]["value"] * 1.01))
+    for args in (["export", "--from", str(y), "-o", str(tmp_path / "x.h")], ["check", str(h)]):
+        r = runner.invoke(main, args)
+        assert r.exit_code == 2 and "checksum mismatch" in r.output, r.output
+    y.unlink()  # the named YAML missing
+    r = runner.invoke(main, ["check", str(h)])
+    assert r.exit_code == 2 and "g.yaml" in r.output and "--against" in r.output

@@ -15,7 +15,15 @@ from .cli_support import CONTROLLER_NAMES, UserError, _parse_assignments, _parse
 
 
 @click.command()
-@click.argument("results_folder", metavar="results/<study>")
+@click.argument("results_folder", required=False, metavar="[results/<study>]")
+@click.option(
+    "--from",
+    "from_file",
+    default=None,
+    metavar="APPROVED.yaml",
+    help="derive the .h / .m of an approved YAML gain file (verified: schema and checksum) "
+    "instead of exporting a trial of a results folder",
+)
 @click.option("--trial", type=int, default=None, help="trial number to export")
 @click.option("--best", "pick_best", is_flag=True, help="the best feasible trial (default)")
 @click.option("--knee", is_flag=True, help="the knee of the Pareto front (multi-objective)")
@@ -36,21 +44,39 @@ from .cli_support import CONTROLLER_NAMES, UserError, _parse_assignments, _parse
 )
 @click.option("--force", is_flag=True, help="export despite violations (written into the file)")
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object (file, format, trial, checksum)")
-def export(results_folder, trial, pick_best, knee, output, fmt, force, as_json):
-    """Export a trial's gains for the rig controller (YAML, MATLAB script or C header).
+def export(results_folder, from_file, trial, pick_best, knee, output, fmt, force, as_json):
+    """Export a trial's gains for the rig controller (YAML, MATLAB script or C header), or
+    derive the C header / MATLAB script of an approved gain file (--from APPROVED.yaml).
 
     The extension of -o decides the format (.yaml or .yml: YAML, .m: MATLAB script, .h:
-    C header); --format, if given, must agree with it.
+    C header); --format, if given, must agree with it.  A .h / .m names the YAML gain file
+    it comes from and carries its checksum (check FILE.h compares them).
     """
     from ..rig.export import ExportError, export_format
     from ..rig.export import export as do_export
+    from ..rig.gainfile import GainFileError
 
+    if (results_folder is None) == (from_file is None):
+        raise UserError(
+            "give either a results folder (export a trial) or --from APPROVED.yaml (derive its .h / .m), "
+            f"not {'both' if from_file else 'neither'}"
+        )
+    if from_file is not None and (trial is not None or pick_best or knee or force):
+        raise UserError(
+            "--trial, --best, --knee and --force choose a trial of a results folder; --from "
+            f"{from_file} exports the gains of that file as they are"
+        )
     if sum([trial is not None, pick_best, knee]) > 1:
         raise UserError("give at most one of --trial N, --best, --knee")
     check_writable_target(output, "export")  # before the certificates are computed
     try:
-        doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
-    except (ExportError, GainError, ScenarioError) as exc:
+        if from_file is not None:
+            from ..rig.derived import export_from
+
+            doc = export_from(from_file, output, fmt)
+        else:
+            doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
+    except (ExportError, GainError, GainFileError, ScenarioError) as exc:
         raise UserError(str(exc)) from None
     viol = doc["certificates"]["violations"]
     if as_json:
@@ -60,6 +86,7 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force, as_json):
             {
                 "file": str(output),
                 "format": export_format(output, fmt),
+                "from": str(from_file) if from_file is not None else None,
                 "controller": doc["controller"],
                 "study": doc["provenance"]["study"],
                 "trial": doc["provenance"]["trial"],
@@ -68,15 +95,22 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force, as_json):
             }
         )
         return
+    source = f"{from_file}, " if from_file is not None else ""
     click.echo(
-        f"wrote {output} ({export_format(output, fmt)}): {doc['controller']} trial {doc['provenance']['trial']} of "
-        f"{doc['provenance']['study']}, {doc['checksum'][:19]}…"
+        f"wrote {output} ({export_format(output, fmt)}): {source}{doc['controller']} trial "
+        f"{doc['provenance']['trial']} of {doc['provenance']['study']}, {doc['checksum'][:19]}…"
         + (f"; FORCED with {len(viol)} violation(s)" if viol else "")
     )
 
 
 @click.command()
-@click.argument("gain_file", required=False, metavar="[FILE.yaml]")
+@click.argument("gain_file", required=False, metavar="[FILE.yaml | FILE.h | FILE.m]")
+@click.option(
+    "--against",
+    default=None,
+    metavar="FILE.yaml",
+    help="with FILE.h / FILE.m: the YAML gain file to compare it with (default: the one it names)",
+)
 @click.option("--controller", default=None, help=f"{CONTROLLER_NAMES} (without FILE)")
 @click.option("--preset", default=None, help="gain preset, e.g. 'paper'")
 @click.option("--gain", "gain_items", multiple=True, metavar="NAME=VALUE")
@@ -99,16 +133,25 @@ def export(results_folder, trial, pick_best, knee, output, fmt, force, as_json):
     help="check the loop with K samples of computation delay (default: the gain file's timing; "
     "without FILE 0)",
 )
-def check(gain_file, controller, preset, gain_items, option_items, as_json, code_dir, delay_samples):
+def check(gain_file, against, controller, preset, gain_items, option_items, as_json, code_dir, delay_samples):
     """Stability certificates and margins of a gain set, or validate + re-check an exported
-    FILE.yaml.
+    FILE.yaml, or compare an exported FILE.h / FILE.m with the YAML gain file it names.
 
     Exit status: 0 all checks pass, 1 a check fails (drift, Q not positive definite,
     sampled-data loop not certified, stability margins below the file's requirements or
     the defaults of docs/model.md §5, --code DIR generated from another law or options or
-    not byte for byte the code generated from the law), 2 bad input (also: a plant file
-    named by the file's provenance changed or moved).
+    not byte for byte the code generated from the law, FILE.h / FILE.m differs from its
+    YAML), 2 bad input (also: a plant file named by the file's provenance changed or moved).
     """
+    if gain_file is not None and gain_file.lower().endswith((".h", ".m")):
+        _check_derived(
+            gain_file,
+            against,
+            as_json,
+            (controller, preset, gain_items, option_items, code_dir, delay_samples),
+        )
+    if against is not None:
+        raise UserError("--against FILE.yaml compares a .h / .m export with it; give FILE.h or FILE.m")
     if gain_file is not None:
         from ..codegen.verify import CodeStampError
         from ..rig.export import check_file
@@ -217,6 +260,46 @@ def check(gain_file, controller, preset, gain_items, option_items, as_json, code
         )
     _echo_margins(rep, rep["requirements"])
     sys.exit(0 if ok else 1)
+
+
+def _check_derived(path: str, against: str | None, as_json: bool, others: tuple) -> None:
+    """``check FILE.h`` / ``check FILE.m``: its values and bytes against its YAML (exits)."""
+    from ..rig.derived import check_derived
+    from ..rig.gainfile import GainFileError
+
+    if any(v not in (None, ()) for v in others):
+        raise UserError(
+            f"{path}: a .h / .m is checked against its YAML gain file only (--against FILE.yaml); "
+            "--controller, --preset, --gain, --option, --code and --delay-samples apply to gain "
+            "sets and YAML files"
+        )
+    try:
+        rep = check_derived(path, against)
+    except GainFileError as exc:
+        raise UserError(str(exc)) from None
+    if as_json:
+        click.echo(json.dumps(rep))
+        sys.exit(0 if rep["ok"] else 1)
+    if rep["ok"]:
+        click.echo(
+            f"{path}: equal to {rep['gain_file']} ({rep['controller']}, {rep['checksum'][:19]}…): "
+            f"{rep['values_compared']} values, every byte as export --from writes it"
+        )
+        sys.exit(0)
+    d = rep["first_difference"]
+    n = len(rep["differences"])
+    more = f" ({n} differences)" if n > 1 else ""
+    if d["key"] is not None:
+        click.echo(
+            f"{path}: DIFFERS from {rep['gain_file']}{more}: first {d['key']} = {d['in_file']} in the "
+            f"file, {d['in_yaml']} from the YAML"
+        )
+    else:
+        click.echo(
+            f"{path}: DIFFERS from {rep['gain_file']}: values equal, but line {d['line']} is "
+            f"{d['in_file']!r} (export --from writes {d['in_yaml']!r})"
+        )
+    sys.exit(1)
 
 
 def _fmt(v, unit: str) -> str:

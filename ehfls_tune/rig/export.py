@@ -341,13 +341,14 @@ def export_format(out: str | Path, fmt: str | None = None) -> str:
     return next((f for f, exts in FORMAT_EXTENSIONS.items() if ext in exts), "yaml")
 
 
-def check_export_target(out: str | Path, fmt: str | None = None) -> str:
+def check_export_target(out: str | Path, fmt: str | None = None, inputs=()) -> str:
     """Export writes only new files or its own previous exports — never a study's own files
     (trials.csv, best.yaml, … of a results folder) nor any other existing file, even with --force
     (the toolkit's one output rule, :func:`~ehfls_tune.safe_io.guard_output`; a previous
     export is replaced without --force, whose meaning here is "despite violations") — and
     only under an extension of its format (:data:`FORMAT_EXTENSIONS`: ``.yaml``/``.yml``,
-    ``.m``, ``.h``; with ``fmt`` None the extension decides).  Returns the format."""
+    ``.m``, ``.h``; with ``fmt`` None the extension decides); never one of ``inputs``
+    (``(label, path)`` pairs, as :func:`~ehfls_tune.safe_io.guard_output`).  Returns the format."""
     from ..safe_io import OutputError, guard_output
 
     check_format(fmt)
@@ -369,6 +370,7 @@ def check_export_target(out: str | Path, fmt: str | None = None) -> str:
             force=True,
             extensions=allowed,
             note=note,
+            inputs=inputs,
         )
     except OutputError as exc:
         raise ExportError(str(exc)) from None

@@ -1,5 +1,7 @@
 """The MATLAB script and the C header generated from a gain-file document
-(``export --format matlab / c-header``); ``check`` reads only the YAML file they come from."""
+(``export --format matlab / c-header``, ``export --from APPROVED.yaml``).  Each names the
+YAML gain file it comes from (relative to its own folder) and carries that file's checksum;
+``check gains.h`` / ``check gains.m`` (:mod:`.derived`) compare it with that YAML."""
 
 from __future__ import annotations
 
@@ -8,20 +10,30 @@ from pathlib import Path
 from ..control import get_controller
 from ..safe_io import atomic_write_text
 
+#: the comment line naming the YAML gain file (``gain file: NAME``), after ``%`` or ``/*``
+GAIN_FILE_LINE = "gain file: "
 
-def _header_lines(doc: dict) -> list[str]:
-    """The two provenance lines every exported format starts with (as comments)."""
+
+def yaml_name_for(path: str | Path) -> str:
+    """The YAML gain file a ``.h`` / ``.m`` export at ``path`` names by default: the one of
+    the same stem beside it (what ``export … -o STEM.yaml`` writes into the same folder)."""
+    return Path(path).with_suffix(".yaml").name
+
+
+def _header_lines(doc: dict, yaml_name: str) -> list[str]:
+    """The three provenance lines every exported format starts with (as comments)."""
     prov = doc["provenance"]
     return [
         f"generated from the ehfls_tune YAML gain file (schema {doc['schema_version']}, {doc['checksum']});"
-        " ehfls-tune check reads that YAML file",
+        " ehfls-tune check compares this file with it",
+        f"{GAIN_FILE_LINE}{yaml_name}",
         f"study {prov.get('study')} trial {prov.get('trial')}, created {prov['created_utc']}",
     ]
 
 
-def write_matlab(doc: dict, path: str | Path) -> Path:
-    """A MATLAB script defining struct ``ehfls`` (for Simulink / xPC target)."""
-    lines = [f"% {line}" for line in _header_lines(doc)] + [
+def matlab_text(doc: dict, yaml_name: str) -> str:
+    """The MATLAB script of a document naming the YAML file ``yaml_name``."""
+    lines = [f"% {line}" for line in _header_lines(doc, yaml_name)] + [
         "ehfls = struct();",
         f"ehfls.controller = '{doc['controller']}';",
         f"ehfls.sample_rate_hz = {doc['sample_rate_hz']!r};",
@@ -36,10 +48,22 @@ def write_matlab(doc: dict, path: str | Path) -> Path:
     for group in ("gains", "nominal_model", "valve"):
         for k, q in doc[group].items():
             lines.append(f"ehfls.{group}.{k} = {q['value']!r};  % [{q['unit']}]")
-    return atomic_write_text(path, "\n".join(lines) + "\n", "MATLAB gain script")
+    return "\n".join(lines) + "\n"
 
 
-def write_c_header(doc: dict, path: str | Path) -> Path:
+def write_matlab(doc: dict, path: str | Path, yaml_name: str | None = None) -> Path:
+    """A MATLAB script defining struct ``ehfls`` (for Simulink / xPC target); ``yaml_name``:
+    the YAML gain file it names (default :func:`yaml_name_for`)."""
+    text = matlab_text(doc, yaml_name or yaml_name_for(path))
+    return atomic_write_text(path, text, "MATLAB gain script")
+
+
+def write_c_header(doc: dict, path: str | Path, yaml_name: str | None = None) -> Path:
+    """The C header of :func:`c_header_text` (``yaml_name`` default :func:`yaml_name_for`)."""
+    return atomic_write_text(path, c_header_text(doc, yaml_name or yaml_name_for(path)), "C gain header")
+
+
+def c_header_text(doc: dict, yaml_name: str) -> str:
     """A C header with one ``static const`` struct per group (gains, model, valve).
 
     ``EHFLS_GAINS`` and ``EHFLS_MODEL`` initialise the gain and model structs of the
@@ -53,7 +77,7 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
     ctrl = doc["controller"]
     C = ctrl.upper()
     guard = f"EHFLS_GAINS_{C}_H"
-    out = [f"/* {line} */" for line in _header_lines(doc)] + [
+    out = [f"/* {line} */" for line in _header_lines(doc, yaml_name)] + [
         f"#ifndef {guard}",
         f"#define {guard}",
         "",
@@ -103,4 +127,4 @@ def write_c_header(doc: dict, path: str | Path) -> Path:
         out += [f"    .{k} = {q['value']!r}," for k, q in doc[group].items()]
         out += ["};"]
     out += ["", f"#endif /* {guard} */", ""]
-    return atomic_write_text(path, "\n".join(out), "C gain header")
+    return "\n".join(out)
