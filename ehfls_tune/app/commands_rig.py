@@ -533,5 +533,109 @@ def _print_frequency(rep: dict) -> None:
         )
 
 
+@click.command()
+@click.argument("log_file", metavar="LOG.csv")
+@click.option("--gains", "gain_file", required=True, metavar="FILE.yaml", help="the gain file the rig runs")
+@click.option(
+    "--code",
+    "code_dir",
+    required=True,
+    metavar="DIR",
+    help="folder of the generated C (ehfls-tune codegen -o DIR); missing or empty: generated "
+    "there from the gain file's controller and options",
+)
+@click.option(
+    "--tol",
+    default="1e-9",
+    metavar="V",
+    help="largest |difference of command| [V] that counts as equal (default 1e-9)",
+)
+@click.option(
+    "--delay-samples",
+    "delay_samples",
+    type=click.IntRange(0, 4),
+    default=None,
+    metavar="K",
+    help="samples from measurement to valve write (default: the gain file's timing)",
+)
+@click.option("--json", "as_json", is_flag=True, help="print one JSON object")
+@click.option("--plot", default=None, metavar="FILE.png", help="draw the commands and their differences")
+@click.option("--force", is_flag=True, help="replace an earlier --plot of ehfls_tune")
+def replay(log_file, gain_file, code_dir, tol, delay_samples, as_json, plot, force):
+    """Software in the loop: the generated C driven by a rig log's sensor columns.
+
+    Builds DIR's ehfls_NAME.c with gcc (-O2 -ffp-contract=off), steps it over the log in the
+    rig loop's order with the gain file's gains, nominal model and timing, and compares its
+    command with the toolkit's law on the same inputs, with the log's valve_command_V (when
+    logged) and its valve input with the log's valve_input_V (docs/rig-code.md, "Replay").
+    Exit status: 0 every comparison within --tol, no fault, and DIR holds the law's code for
+    the gain file; 1 otherwise; 2 bad input.
+    """
+    from ..calibration.log import LogError
+    from ..codegen.verify import CodeStampError
+    from ..rig.gainfile import GainFileError, load_gain_file
+    from ..rig.replay import ReplayError
+    from ..rig.replay import replay as do_replay
+    from ..safe_io import OutputError, guard_figure
+    from .cli_support import _number
+
+    tolerance = _number("--tol", tol, 0.0, 10.0)
+    try:
+        if plot:
+            guard_figure(plot, force=force, inputs=[("the log", log_file), ("the gain file", gain_file)])
+        loaded = load_gain_file(gain_file)
+        result = do_replay(log_file, loaded, code_dir, tolerance, delay_samples)
+    except (OutputError, GainFileError, LogError, ReplayError, CodeStampError, GainError) as exc:
+        raise UserError(str(exc)) from None
+    rep = result.to_dict()
+    if plot:
+        from ..report.figures import plot_replay
+
+        try:
+            plot_replay(result, plot, title=f"{log_file} through {code_dir} ({rep['controller']})")
+        except OutputError as exc:
+            raise UserError(str(exc)) from None
+    if as_json:
+        click.echo(json.dumps(rep, allow_nan=False))
+        sys.exit(0 if rep["ok"] else 1)
+    _print_replay(rep)
+    sys.exit(0 if rep["ok"] else 1)
+
+
+def _print_replay(rep: dict) -> None:
+    """The human summary of ``replay``."""
+    from ..rig.replay import COMPARISONS
+
+    code = rep["code"]
+    click.echo(
+        f"{rep['log']}: {rep['samples']} samples ({rep['duration_s']:g} s) through "
+        f"{code['dir']}/ehfls_{rep['controller']}.c"
+        + (" (generated now)" if code["generated"] else "")
+        + f", gains {rep['gain_file']}; {rep['timing']['description']}"
+    )
+    for key, what in COMPARISONS.items():
+        c = rep[key]
+        if c is None:
+            click.echo(f"  vs {what}: not logged")
+            continue
+        peak = "not finite" if c["max_abs_diff_V"] is None else f"{c['max_abs_diff_V']:.3g} V"
+        d = c["first_difference"]
+        click.echo(
+            f"  vs {what}: max |Δ| {peak} — "
+            + (
+                f"within {rep['tolerance_V']:g} V"
+                if d is None
+                else f"DIFFERS from sample {d['sample']} (t = {d['time_s']:.6g} s: C {d['c_V']}, "
+                f"other {d['other_V']}); {c['samples_over_tolerance']} sample(s) over {rep['tolerance_V']:g} V"
+            )
+        )
+    click.echo(
+        f"  saturated (|u_cmd| >= u_max): {rep['saturated_samples']} sample(s) "
+        f"({rep['saturation_fraction']:.1%}); faults: {rep['faults']}"
+    )
+    if not code["matches"]:
+        click.echo("  code: MISMATCH — " + "; ".join(code["problems"]))
+
+
 #: the commands of this module, registered on ``ehfls-tune`` by cli.py
-COMMANDS = (export, check, frequency, codegen)
+COMMANDS = (export, check, frequency, codegen, replay)

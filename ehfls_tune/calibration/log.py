@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -32,6 +33,8 @@ MAGNITUDE_LIMITS = {
     "piston_velocity_m_s": 10.0,
     "disturbance_position_m": 1.0,
     "disturbance_velocity_m_s": 10.0,
+    "reference_N": 1e7,  # replay columns (rig/replay.py)
+    "disturbance_accel_m_s2": 1e4,
 }
 #: the force must vary by at least this much [N] (a log in kN would not)
 MIN_FORCE_SPAN_N = 100.0
@@ -100,8 +103,10 @@ class RigLog:
         return None, None, "none (not logged; zero disturbance velocity assumed)"
 
 
-def load_log(path: str | Path) -> RigLog:
-    """Read and validate a rig log CSV; refusals are one-line :class:`LogError`."""
+def load_log(path: str | Path, extra: tuple[str, ...] = ()) -> RigLog:
+    """Read and validate a rig log CSV; refusals are one-line :class:`LogError`.  ``extra``:
+    further columns to read when present (validated as the optional ones: finite numbers,
+    once each, within :data:`MAGNITUDE_LIMITS` where it names them)."""
     import pandas as pd
 
     p = str(path)
@@ -115,7 +120,7 @@ def load_log(path: str | Path) -> RigLog:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise LogError(f"{p}: not a CSV table ({first})") from None
     df.columns = [str(c).strip() for c in df.columns]
-    _check_header(p, text)
+    _check_header(p, text, extra)
     missing = [c for c in REQUIRED if c not in df.columns]
     if missing:
         raise LogError(
@@ -123,7 +128,7 @@ def load_log(path: str | Path) -> RigLog:
             f"(optional: {', '.join(OPTIONAL)}); found: {', '.join(map(_name, df.columns)) or 'none'}"
         )
     columns: dict[str, np.ndarray] = {}
-    for name in REQUIRED + OPTIONAL:
+    for name in REQUIRED + OPTIONAL + tuple(c for c in extra if c not in REQUIRED + OPTIONAL):
         if name not in df.columns:
             continue
         raw = df[name]
@@ -174,7 +179,7 @@ def load_log(path: str | Path) -> RigLog:
         raise LogError(f"{p}: covers {duration:.6g} s; allowed: at least {MIN_DURATION_S:g} s")
     for name, values in columns.items():
         peak = float(np.max(np.abs(values)))
-        if peak > MAGNITUDE_LIMITS[name]:
+        if peak > MAGNITUDE_LIMITS.get(name, math.inf):
             r = int(np.argmax(np.abs(values)))
             raise LogError(
                 f"{p}: {name} row {r + 2}: |{values[r]:.6g}| exceeds {MAGNITUDE_LIMITS[name]:g}; "
@@ -222,7 +227,7 @@ def _comment_lines(text: str) -> int:
     return n
 
 
-def _check_header(p: str, text: str) -> None:
+def _check_header(p: str, text: str, extra: tuple[str, ...] = ()) -> None:
     """A known column named twice is refused (pandas would rename the second 'force_N.1'
     and the first would be used silently)."""
     import csv
@@ -231,7 +236,7 @@ def _check_header(p: str, text: str) -> None:
     for _ in range(_comment_lines(text)):  # the marker line(s) of a simulated trace
         next(rows, None)
     header = [c.strip() for c in next(rows, [])]
-    for name in REQUIRED + OPTIONAL:
+    for name in REQUIRED + OPTIONAL + tuple(extra):
         if header.count(name) > 1:
             cols = [i + 1 for i, c in enumerate(header) if c == name]
             raise LogError(
@@ -271,8 +276,12 @@ def log_table(tr, inst, instance: int = 0, k0: int = 0):
     rig's sensors read: with ``rig`` sensors force, pressure and velocities carry the
     scenario's noise and the force its 16-bit quantisation; ``valve_input_V`` is the
     applied input), then the simulator's own trace columns (``force_N`` of the trace,
-    the true force, becomes ``true_force_N``)."""
+    the true force, becomes ``true_force_N``), then the rest of what the controller saw
+    (:data:`REPLAY_TRACE_COLUMNS`: the measured ẍ_d with its noise, the reference's first
+    three derivatives), so that ``replay`` feeds the rig code exactly the simulator's inputs."""
     import pandas as pd
+
+    from ..model.parameters import OMEGA_D
 
     noise = inst.noise[instance][:, k0 : k0 + len(tr)]
     q = float(inst.quant_step[instance])
@@ -292,4 +301,27 @@ def log_table(tr, inst, instance: int = 0, k0: int = 0):
         index=tr.index,
     )
     own = tr.rename(columns={"force_N": "true_force_N"})
-    return pd.concat([log, own], axis=1)
+    omega = float(inst.true_params[instance, OMEGA_D])
+    xc = inst.disturbance[instance, k0 : k0 + len(tr)]
+    ref = inst.reference[instance][:, k0 : k0 + len(tr)]
+    # the engine's measured ẍ_d: disturbance_accel(x_d, ẋ_d, x_c, ω) + noise, operation for operation
+    accel = omega * omega * (xc - tr.xd_m.to_numpy()) - 2.0 * omega * tr.vd_m_s.to_numpy() + noise[4]
+    seen = pd.DataFrame(
+        {
+            "disturbance_accel_m_s2": accel,
+            **{name: ref[j + 1] for j, name in enumerate(REPLAY_TRACE_COLUMNS[1:])},
+        },
+        index=tr.index,
+    )
+    return pd.concat([log, own, seen], axis=1)
+
+
+#: the columns a simulated trace adds after its own for ``replay``: the measured ẍ_d
+#: [m/s²] and the reference's derivatives dF_r/dt [N/s], d²F_r/dt² [N/s²], d³F_r/dt³ [N/s³]
+#: (optional in a rig log: rig/replay.py)
+REPLAY_TRACE_COLUMNS = (
+    "disturbance_accel_m_s2",
+    "reference_d1_N_s",
+    "reference_d2_N_s2",
+    "reference_d3_N_s3",
+)

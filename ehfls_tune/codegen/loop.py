@@ -53,10 +53,11 @@ class StepResult:
 
 
 class CController:
-    """The compiled step of one controller, called through ctypes."""
+    """The compiled step of one controller, called through ctypes (``code``: what it was
+    generated from, None for code compiled from a folder: :func:`compile_library`)."""
 
-    def __init__(self, lib: ctypes.CDLL, code: GeneratedCode, path: Path):
-        c = code.controller
+    def __init__(self, lib: ctypes.CDLL, controller: str, path: Path, code: GeneratedCode | None = None):
+        c = self.controller = controller
         self.code, self.path, self._lib = code, path, lib
         self.Gains = _struct("Gains", itf.gain_fields(c))
         self.Model = _struct("Model", itf.MODEL_FIELDS)
@@ -75,7 +76,7 @@ class CController:
         self._mem_names = [f.name for f in itf.memory_fields(c)]
 
     def gains(self, values: Mapping[str, float]):
-        return self.Gains(**{f.name: float(values[f.name]) for f in itf.gain_fields(self.code.controller)})
+        return self.Gains(**{f.name: float(values[f.name]) for f in itf.gain_fields(self.controller)})
 
     def model(self, nominal: PlantParameters):
         return self.Model(**itf.model_values(nominal))
@@ -115,23 +116,36 @@ def build_library(
     extra_flags: tuple[str, ...] = (),
 ) -> CController:
     """Generate, compile (``CFLAGS``) and load the step of ``controller``."""
-    cc = compiler()
-    if cc is None:
+    if compiler() is None:
         raise BuildError("no C compiler (gcc or cc) on PATH")
     code = generate_code(controller, options)
     d = Path(out_dir) if out_dir is not None else Path(tempfile.mkdtemp(prefix="ehfls_codegen_"))
     d.mkdir(parents=True, exist_ok=True)
     atomic_write_text(d / code.header_name, code.header)
     atomic_write_text(d / code.source_name, code.source)
-    lib = d / f"libehfls_{code.controller}.so"
+    ctrl = compile_library(d / code.source_name, code.controller, d, extra_flags)
+    ctrl.code = code
+    return ctrl
+
+
+def compile_library(
+    source: str | Path, controller: str, lib_dir: str | Path, extra_flags: tuple[str, ...] = ()
+) -> CController:
+    """Compile the generated ``source`` (``ehfls_<controller>.c``, its header beside it) as it
+    is, with ``CFLAGS``, into a shared library in ``lib_dir`` and load it."""
+    cc = compiler()
+    if cc is None:
+        raise BuildError("no C compiler (gcc or cc) on PATH")
+    src = Path(source)
+    lib = Path(lib_dir) / f"libehfls_{controller}.so"
     proc = subprocess.run(
-        [cc, *CFLAGS, *extra_flags, str(d / code.source_name), "-o", str(lib), "-lm"],
+        [cc, *CFLAGS, *extra_flags, "-I", str(src.parent), str(src), "-o", str(lib), "-lm"],
         capture_output=True,
         text=True,
     )
     if proc.returncode != 0:
-        raise BuildError(f"{cc} failed on {d / code.source_name}: {proc.stderr.strip().splitlines()[:3]}")
-    return CController(ctypes.CDLL(str(lib)), code, lib)
+        raise BuildError(f"{cc} failed on {src}: {proc.stderr.strip().splitlines()[:3]}")
+    return CController(ctypes.CDLL(str(lib)), controller, lib)
 
 
 # ------------------------------------------------------------ engine measurement model
@@ -269,7 +283,7 @@ def replay_measurements(
     N = trace.shape[1]
     measured = trace_measurements(inst, trace, i)
     g, m = ctrl.gains(gains), ctrl.model(nominal)
-    n_mem = len(itf.memory_fields(ctrl.code.controller))
+    n_mem = len(itf.memory_fields(ctrl.controller))
     out = LoopTraces.empty(N, n_mem)
     pending = (0.0,) * MAX_DELAY_SAMPLES
     for k in range(N):

@@ -310,15 +310,21 @@ def read_signal_csv(path: str | Path, column: str) -> tuple[np.ndarray, np.ndarr
 def _file_signal(path: str | None, column: str, t: np.ndarray) -> np.ndarray:
     """A recorded signal resampled at t, with derivatives by a Savitzky–Golay
     differentiator (cubic, 21-sample window) — array (4, len(t))."""
-    from scipy.signal import savgol_filter
-
     p = Path(str(path))
     tt, yy = read_signal_csv(p, column)
     if len(t) and (t[-1] > tt[-1] + 1e-12 or t[0] < tt[0] - 1e-12):
         raise ScenarioError(f"{p}: covers t = {tt[0]:g}..{tt[-1]:g} s; the scenario needs 0..{t[-1]:g} s")
     y = np.interp(t, tt, yy)
-    dt = t[1] - t[0] if len(t) > 1 else 1.0
-    win = min(21, len(t) - (1 - len(t) % 2))
+    return smoothed_derivatives(y, t[1] - t[0] if len(t) > 1 else 1.0)
+
+
+def smoothed_derivatives(y: np.ndarray, dt: float) -> np.ndarray:
+    """(4, len(y)): a signal sampled every ``dt`` [s] and its first three derivatives by the
+    Savitzky–Golay differentiator of recorded references (cubic, 21-sample window; zero
+    derivatives for fewer than 5 samples) — what the rig code must use too (docs/rig-code.md)."""
+    from scipy.signal import savgol_filter
+
+    win = min(21, len(y) - (1 - len(y) % 2))
     if win < 5:
         return np.stack([y, 0 * y, 0 * y, 0 * y])
     return np.stack([y] + [savgol_filter(y, win, 3, deriv=d, delta=dt) for d in (1, 2, 3)])

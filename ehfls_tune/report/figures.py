@@ -151,3 +151,35 @@ def plot_bode(report: dict, path: str | Path, title: str = "") -> Path:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def plot_replay(result, path: str | Path, title: str = "") -> Path:
+    """``replay`` (:class:`~ehfls_tune.rig.replay.Replay`): the valve commands u_cmd [V] of the
+    generated C, the toolkit's law and the log against time, and |Δ| [V] of the C command to
+    each on a log scale with the tolerance."""
+    t = result.time_s
+    fig = new_figure((9, 6))
+    ax = fig.subplots(2, 1, sharex=True)
+    ax[0].plot(t, result.c_command, lw=1.0, label="generated C")
+    ax[0].plot(t, result.python_command, lw=0.8, ls="--", label="toolkit law")
+    series = [("toolkit law", result.python_command)]
+    if result.logged_command is not None:
+        ax[0].plot(t, result.logged_command, lw=0.8, ls=":", label="logged valve_command_V")
+        series.append(("logged command", result.logged_command))
+    floor = result.tolerance_V * 1e-6 if result.tolerance_V > 0 else 1e-18
+    for label, other in series:
+        d = np.abs(result.c_command - other)
+        ax[1].semilogy(
+            t, np.maximum(np.where(np.isfinite(d), d, np.nan), floor), lw=0.8, label=f"C − {label}"
+        )
+    ax[1].axhline(max(result.tolerance_V, floor), c="C3", ls="--", lw=0.8, label="tolerance")
+    ax[0].set_ylabel("u_cmd [V]")
+    ax[1].set_ylabel("|Δ u_cmd| [V]\n(0 drawn at the floor)")
+    ax[1].set_xlabel("time [s]")
+    for a in ax:
+        a.legend(fontsize=7, loc="upper right")
+        a.grid(True, which="both", alpha=0.3)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
