@@ -198,3 +198,14 @@ def test_bad_logs_and_outputs_are_one_line_errors(rasmc_case, tmp_path):
     file_as_code.write_text("x")
     assert_one_line_error(run_replay(log, g, file_as_code), "not a folder")
     assert runner.invoke(main, ["replay", str(log), "--gains", str(log), "--code", str(code)]).exit_code == 2
+
+
+def test_a_fifo_log_is_refused_before_it_is_opened(rasmc_case, tmp_path):
+    import os
+
+    g, _ = rasmc_case
+    fifo = tmp_path / "log.fifo"
+    os.mkfifo(fifo)
+    r = run_replay(fifo, g, tmp_path / "rig")
+    assert_one_line_error(r, str(fifo), "FIFO")
+    assert not (tmp_path / "rig").exists()  # refused before any code is written

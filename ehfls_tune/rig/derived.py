@@ -148,8 +148,10 @@ def check_derived(path: str | Path, against: str | Path | None = None) -> dict:
     except InputError as exc:
         raise GainFileError(str(exc)) from None
     if not text.startswith(("% generated from the ehfls_tune", "/* generated from the ehfls_tune")):
+        kind = "a C header" if fmt == "c-header" else "a MATLAB script"
         raise GainFileError(
-            f"{p}: not a file written by ehfls-tune export (its first line says where it comes from)"
+            f"{p}: not {kind} written by ehfls-tune export (such a file names its YAML gain "
+            "file and is generated from it by export --from; check compares the two)"
         )
     name = named_gain_file(text)
     if against is not None:

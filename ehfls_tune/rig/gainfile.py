@@ -363,8 +363,9 @@ def load_gain_file(path: str | Path) -> LoadedGains:
     kind = _GENERATED.get(p.suffix.lower())
     if kind is not None:
         raise GainFileError(
-            f"{p}: is {kind} ({p.suffix}); check and simulate --gains read the YAML gain "
-            "file — .m and .h files are generated from it by export --format matlab/c-header"
+            f"{p}: is {kind} ({p.suffix}); simulate --gains reads the YAML gain file — .m and "
+            ".h files are generated from it by export --format matlab/c-header (check FILE.h / "
+            "FILE.m compares one with its YAML)"
         )
     try:
         text = read_text_file(p, "gain file", max_bytes=MAX_GAIN_FILE_BYTES)
@@ -372,8 +373,8 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         raise GainFileError(str(exc)) from None
     if text.lstrip().startswith(("% generated from the ehfls_tune", "/* generated from the ehfls_tune")):
         raise GainFileError(
-            f"{p}: is a MATLAB/C file generated from a gain file; check and simulate "
-            "--gains read the YAML gain file it was generated from"
+            f"{p}: is a MATLAB/C file generated from a gain file; simulate --gains reads the "
+            "YAML gain file it was generated from (check FILE.h / FILE.m compares them)"
         )
     try:
         data = load_yaml_text(text, str(p))
