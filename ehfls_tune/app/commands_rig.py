@@ -626,7 +626,8 @@ def _print_replay(rep: dict) -> None:
                 f"within {rep['tolerance_V']:g} V"
                 if d is None
                 else f"DIFFERS from sample {d['sample']} (t = {d['time_s']:.6g} s: C {d['c_V']}, "
-                f"other {d['other_V']}); {c['samples_over_tolerance']} sample(s) over {rep['tolerance_V']:g} V"
+                f"{'law' if key == 'vs_python_law' else 'log'} {d['other_V']}); "
+                f"{c['samples_over_tolerance']} sample(s) over {rep['tolerance_V']:g} V"
             )
         )
     click.echo(
