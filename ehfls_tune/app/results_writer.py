@@ -128,6 +128,9 @@ def _summary(
             f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, Nelder–Mead polish), "
             f"seed {spec.optimizer.seed}"
             if spec.optimizer.sampler == "ipop-cmaes"
+            else f"* optimiser: nsga2 (NSGA-II, constrained domination, population {spec.optimizer.batch_size}), "
+            f"seed {spec.optimizer.seed}"
+            if spec.optimizer.sampler == "nsga2"
             else f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}"
         )
         + (

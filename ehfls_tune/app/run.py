@@ -29,11 +29,12 @@ from ..tuning.quiet import quiet_optuna
 from ..tuning.runner import (
     WorkerError,
     check_concurrent_storage,
+    one_process_message,
     run_local_workers,
     stored_trials,
     up_to_date,
 )
-from ..tuning.spec import ComparisonSpec, StudyError, StudySpec, load_study_file
+from ..tuning.spec import ONE_PROCESS_SAMPLERS, ComparisonSpec, StudyError, StudySpec, load_study_file
 from ..tuning.spec_checks import check_run_size
 from ..tuning.storage import check_storage_url, default_storage
 from ..tuning.study import open_study
@@ -122,11 +123,8 @@ def run_study(
     check_concurrent_storage(storage or spec.storage or default_storage(out), workers)
     if workers > 1 and spec.optimizer.type == "scipy-de":
         raise WorkerError("--workers needs an Optuna optimizer; scipy-de runs in one process")
-    if workers > 1 and spec.optimizer.sampler == "ipop-cmaes":
-        raise WorkerError(
-            f"{path}: --workers needs an Optuna sampler (e.g. optimizer.sampler: tpe); "
-            "ipop-cmaes runs in one process"
-        )
+    if workers > 1 and spec.optimizer.sampler in ONE_PROCESS_SAMPLERS:
+        raise WorkerError(f"{path}: --workers: {one_process_message(spec.optimizer.sampler)}")
     return _run_single(
         spec,
         base,
@@ -227,10 +225,12 @@ def _search_and_write(
         run_scipy_de(problem, study, total, out)
     elif workers > 1:
         run_local_workers(study_file, url, name, total, workers, quiet=not progress, study=study)
-    elif spec.optimizer.sampler == "ipop-cmaes":
+    elif spec.optimizer.sampler in ONE_PROCESS_SAMPLERS:
         from ..tuning.cmaes_search import run_cma_search
+        from ..tuning.nsga2_search import run_nsga2_search
 
-        if run_cma_search(problem, study, total, progress=progress)["interrupted"]:
+        search = run_nsga2_search if spec.optimizer.sampler == "nsga2" else run_cma_search
+        if search(problem, study, total, progress=progress)["interrupted"]:
             info = _write_folder(study, problem, out, name, url)
             return StudyRun(
                 spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0, interrupted=True

@@ -29,7 +29,6 @@ objects' values, ranked by their violation (:func:`~.constraints.violation`).
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import optuna
@@ -41,7 +40,7 @@ from .problem import TuningProblem
 from .progress import SearchProgress
 from .search_space import SearchSpace
 from .storage import with_retries
-from .trial_store import RECORD_ATTR, constraints_of, tell_external
+from .trial_store import evaluate_unit_batch, stored_search_records
 
 ORIGIN = "ipop-cmaes"
 SEARCH_ATTR = "ehfls_ipop_cmaes"
@@ -103,13 +102,10 @@ class _Evaluations:
         self.by_point: dict[tuple, tuple[float, list[float]]] = {}
         self.n_search = self.n_polish = 0
         self.best: tuple | None = None  # (key tuple, u) of the best feasible point
-        trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
+        trials, found = stored_search_records(study)
         self.n_total = sum(t.state == optuna.trial.TrialState.COMPLETE for t in trials)
-        for t in trials:
-            rec = t.user_attrs.get(RECORD_ATTR) or {}
-            if t.state != optuna.trial.TrialState.COMPLETE or "u" not in rec:
-                continue
-            self._remember(rec, rec["objectives"][0], constraints_of(t))
+        for rec, F, G in found:
+            self._remember(rec, F[0], G)
         self.bar = SearchProgress.compiled_for(problem, max(n_trials - self.n_total, 0), enabled=progress)
 
     def _remember(self, rec: dict, f: float, g: list[float]) -> None:
@@ -125,18 +121,7 @@ class _Evaluations:
 
     def evaluate(self, U: np.ndarray, origin: str, positions: list[tuple] | None = None) -> None:
         """Evaluate unit-box points in one simulator call and store them as trials."""
-        t0 = time.perf_counter()
-        ev = self.problem.evaluate(self.space.from_unit(U))
-        dt = (time.perf_counter() - t0) / len(U)
-        extra = []
-        for i, u in enumerate(U):
-            e = {"u": [float(x) for x in u], "eval_s": dt}
-            if positions is not None:
-                e["search"] = list(positions[i])
-            extra.append(e)
-        tell_external(
-            self.study, self.problem, self.space.from_unit(U), origin=origin, extra=extra, evaluation=ev
-        )
+        ev, extra, _ = evaluate_unit_batch(self.study, self.problem, U, origin, positions)
         for i in range(len(U)):
             self._remember({**extra[i], "origin": origin}, float(ev.F[i, 0]), [float(v) for v in ev.G[i]])
         self.n_total += len(U)

@@ -16,7 +16,7 @@ from .folder import check_study_name, folder_state
 from .integrity import check_storage_counts, record_budget
 from .problem import TuningProblem
 from .quiet import quiet_optuna
-from .spec import ComparisonSpec, load_study_file
+from .spec import ONE_PROCESS_SAMPLERS, ComparisonSpec, load_study_file
 from .spec_checks import check_run_size
 from .storage import check_storage_url
 from .study import open_study
@@ -53,6 +53,15 @@ def up_to_date(out: Path, name: str, problem_hash: str, study) -> bool:
         and state.problem_hash == problem_hash
         and state.n_trials == len(study.get_trials(deepcopy=False))
         and all((out / f).is_file() for f in ("summary.md", "convergence.png"))
+    )
+
+
+def one_process_message(sampler: str) -> str:
+    """Why a toolkit search (``ipop-cmaes``, ``nsga2``) takes no workers, and what does."""
+    kind, alt = ("multi", "optuna-nsga2 or motpe") if sampler == "nsga2" else ("single", "tpe")
+    return (
+        f"optimizer.sampler {sampler} runs in one process (`ehfls-tune run`; the {kind}-objective "
+        f"default); for workers name an Optuna sampler, e.g. sampler: {alt}"
     )
 
 
@@ -148,11 +157,8 @@ def run_worker(
         )
     check_study_name(study_name or spec.name, "--study-name")
     check_storage_url(storage)
-    if spec.optimizer.sampler == "ipop-cmaes":
-        raise WorkerError(
-            f"{path}: optimizer.sampler ipop-cmaes (the single-objective default) runs in one "
-            "process (`ehfls-tune run`); for workers name an Optuna sampler, e.g. sampler: tpe"
-        )
+    if spec.optimizer.sampler in ONE_PROCESS_SAMPLERS:
+        raise WorkerError(f"{path}: {one_process_message(spec.optimizer.sampler)}")
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
     # a study corrupted earlier (duplicate numbers, over its budget): refused before any write
     check_storage_counts(storage, study_name or spec.name, total, command="worker")

@@ -27,7 +27,7 @@ def make_sampler(spec: StudySpec, rank: int = 0, n_existing: int = 0) -> optuna.
         return optuna.samplers.TPESampler(
             seed=seed, n_startup_trials=startup, multivariate=True, constant_liar=True
         )
-    if o.sampler == "nsga2":
+    if o.sampler == "optuna-nsga2":  # `nsga2` is the toolkit's own (tuning/nsga2_search.py)
         return optuna.samplers.NSGAIISampler(seed=seed, population_size=max(o.batch_size, 4))
     if o.sampler == "cmaes":
         return optuna.samplers.CmaEsSampler(

@@ -23,7 +23,9 @@ from .spec_checks import StrictModel as _Strict
 
 METRICS = tuple(METRIC_TABLE)
 AGGREGATES = ("mean", "worst", "cvar")
-SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "random")
+SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "optuna-nsga2", "random")
+#: the toolkit's own searches: one process drives them (no distributed workers)
+ONE_PROCESS_SAMPLERS = ("ipop-cmaes", "nsga2")
 #: what a study file that names no sampler gets: single objective, several objectives
 DEFAULT_SAMPLERS = ("ipop-cmaes", "nsga2")
 CONSTRAINTS = (

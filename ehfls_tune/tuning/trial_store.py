@@ -16,6 +16,7 @@ public API, trial by trial.
 from __future__ import annotations
 
 import json
+import time
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -111,32 +112,49 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
             .filter(models.TrialModel.study_id == sid)
             .scalar()
         )
-        rows = [
-            models.TrialModel(
-                number=n0 + i,
-                study_id=sid,
-                state=t.state,
-                datetime_start=t.datetime_start,
-                datetime_complete=t.datetime_complete,
-            )
-            for i, t in enumerate(trials)
+        # Core inserts (no ORM unit of work); the new trial ids: those above the largest
+        # before, in number order (the transaction holds the study's write lock)
+        trial_table = models.TrialModel.__table__
+        last = session.query(func.max(models.TrialModel.trial_id)).scalar() or 0
+        session.execute(
+            insert(trial_table),
+            [
+                {
+                    "number": n0 + i,
+                    "study_id": sid,
+                    "state": t.state,
+                    "datetime_start": t.datetime_start,
+                    "datetime_complete": t.datetime_complete,
+                }
+                for i, t in enumerate(trials)
+            ],
+        )
+        ids = [
+            tid
+            for (tid,) in session.query(models.TrialModel.trial_id)
+            .filter(models.TrialModel.study_id == sid, models.TrialModel.trial_id > last)
+            .order_by(models.TrialModel.number, models.TrialModel.trial_id)
+            .all()
         ]
-        session.add_all(rows)
-        session.flush()
+        if len(ids) != len(trials):
+            raise RuntimeError(f"stored {len(ids)} trial rows for {len(trials)} trials: another writer")
+        dist_json: dict[tuple, str] = {}  # a distribution's JSON, once per batch
         values, params, user, system = [], [], [], []
-        for row, t in zip(rows, trials):
-            tid = row.trial_id
+        for tid, t in zip(ids, trials):
             for k, v in enumerate(t.values or []):
                 stored, vtype = models.TrialValueModel.value_to_stored_repr(v)
                 values.append({"trial_id": tid, "objective": k, "value": stored, "value_type": vtype})
             for name, v in t.params.items():
                 dist = t.distributions[name]
+                key = (name, id(dist))
+                if key not in dist_json:
+                    dist_json[key] = distribution_to_json(dist)
                 params.append(
                     {
                         "trial_id": tid,
                         "param_name": name,
                         "param_value": dist.to_internal_repr(v),
-                        "distribution_json": distribution_to_json(dist),
+                        "distribution_json": dist_json[key],
                     }
                 )
             user += [
@@ -152,7 +170,7 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
             (models.TrialSystemAttributeModel, system),
         ):
             if batch:
-                session.execute(insert(model), batch)
+                session.execute(insert(model.__table__), batch)
     if all(t.distributions == dists for t in trials):
         _CHECKED.add(checked)
     return [n0 + i for i in range(len(trials))]
@@ -211,3 +229,37 @@ def tell_external(
         )
     check_claim(study)  # this process still holds the study (tuning/writer_lock.py)
     return with_retries(lambda: add_finished_trials(study, new), "store the trials")
+
+
+def evaluate_unit_batch(
+    study: optuna.Study, problem: TuningProblem, U: np.ndarray, origin: str, positions: list | None = None
+):
+    """Evaluate unit-box points ``U`` (n, d) of a toolkit search in one simulator call and
+    store them as COMPLETE trials in one transaction; each record also holds its unit-box
+    point ``u``, the evaluation seconds per candidate ``eval_s`` and, given ``positions``,
+    its place in the search (``search``).  Returns (Evaluation, extra records, seconds
+    spent in the evaluation)."""
+    t0 = time.perf_counter()
+    X = problem.space.from_unit(U)
+    ev = problem.evaluate(X)
+    eval_s = time.perf_counter() - t0
+    extra = []
+    for i, u in enumerate(U):
+        e = {"u": [float(x) for x in u], "eval_s": eval_s / len(U)}
+        if positions is not None:
+            e["search"] = list(positions[i])
+        extra.append(e)
+    tell_external(study, problem, X, origin=origin, extra=extra, evaluation=ev)
+    return ev, extra, eval_s
+
+
+def stored_search_records(study: optuna.Study):
+    """(all trials, [(record, objectives, constraints)] of the COMPLETE trials a toolkit
+    search stored with their unit-box point ``u``), read once."""
+    trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
+    found = []
+    for t in trials:
+        rec = t.user_attrs.get(RECORD_ATTR) or {}
+        if t.state == optuna.trial.TrialState.COMPLETE and "u" in rec:
+            found.append((rec, list(rec["objectives"]), constraints_of(t)))
+    return trials, found
