@@ -72,6 +72,17 @@ def run_search(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> dict:
 
     problem = TuningProblem(spec, base)
     problem.compile_ahead()  # compiling is not the search's time
+    spent = [0.0]  # seconds inside TuningProblem.evaluate, timed alike for every search
+    evaluate = problem.evaluate
+
+    def timed(X, traces=False):
+        t = time.perf_counter()
+        try:
+            return evaluate(X, traces=traces)
+        finally:
+            spent[0] += time.perf_counter() - t
+
+    problem.evaluate = timed
     url = f"sqlite:///{tmp / f'{spec.name}_{time.monotonic_ns()}.db'}"
     study = open_study(spec, url, spec.name)
     search = {"nsga2": run_nsga2_search, "ipop-cmaes": run_cma_search}.get(spec.optimizer.sampler)
@@ -83,8 +94,7 @@ def run_search(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> dict:
     wall = time.perf_counter() - t0
     trials = [t for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE"]
     recs = [trial_record(t) for t in trials if all(g <= 0 for g in constraints_of(t))]
-    evaluate_s = float(sum(trial_record(t).get("eval_s", 0.0) for t in trials))
-    return {"feasible": recs, "trials": len(trials), "wall_s": wall, "evaluate_s": evaluate_s}
+    return {"feasible": recs, "trials": len(trials), "wall_s": wall, "evaluate_s": spent[0]}
 
 
 def points(spec: StudySpec, records: list[dict]) -> np.ndarray:

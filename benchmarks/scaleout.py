@@ -1,7 +1,7 @@
 """Scale-out figures: trials/s with 1 and 2 workers on PostgreSQL, and the storage
 overhead per trial on SQLite and PostgreSQL (same study, same seed budget).
 
-    python benchmarks/scaleout.py [--study studies/rasmc_pareto.yaml] [--trials 300]
+    python benchmarks/scaleout.py [--study studies/rasmc_hybrid.yaml] [--trials 300]
     [--pg postgresql://postgres@127.0.0.1:5432/test] [--json]
 """
 
@@ -71,7 +71,7 @@ def storage_overhead(url: str, n: int = 200) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--study", default=str(ROOT / "studies" / "rasmc_pareto.yaml"))
+    ap.add_argument("--study", default=str(ROOT / "studies" / "rasmc_hybrid.yaml"))
     ap.add_argument("--trials", type=int, default=300)
     ap.add_argument("--pg", default="postgresql://postgres@127.0.0.1:5432/test")
     ap.add_argument("--json", action="store_true")

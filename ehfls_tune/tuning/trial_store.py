@@ -15,6 +15,7 @@ public API, trial by trial.
 
 from __future__ import annotations
 
+import datetime
 import json
 import time
 from typing import TYPE_CHECKING, Any
@@ -218,13 +219,21 @@ def tell_external(
             "origin": origin,
             **(extra[i] if extra else {}),
         }
-        new.append(
-            optuna.trial.create_trial(
+        now = datetime.datetime.now()
+        new.append(  # as optuna.trial.create_trial builds it (validated in add_finished_trials)
+            FrozenTrial(
+                number=-1,
+                trial_id=-1,
+                state=optuna.trial.TrialState.COMPLETE,
+                value=None,
+                values=[float(v) for v in ev.F[i]],
+                datetime_start=now,
+                datetime_complete=now,
                 params=params,
                 distributions=dists,
-                values=[float(v) for v in ev.F[i]],
                 user_attrs={RECORD_ATTR: json.loads(json.dumps(attrs, default=float))},
                 system_attrs={CONSTRAINTS_KEY: [float(v) for v in ev.G[i]]},
+                intermediate_values={},
             )
         )
     check_claim(study)  # this process still holds the study (tuning/writer_lock.py)
