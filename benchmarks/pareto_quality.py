@@ -72,7 +72,7 @@ def run_search(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> dict:
 
     problem = TuningProblem(spec, base)
     problem.compile_ahead()  # compiling is not the search's time
-    spent = [0.0]  # seconds inside TuningProblem.evaluate, timed alike for every search
+    calls = []  # (start, end, rows) of every TuningProblem.evaluate call, timed alike for every search
     evaluate = problem.evaluate
 
     def timed(X, traces=False):
@@ -80,7 +80,7 @@ def run_search(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> dict:
         try:
             return evaluate(X, traces=traces)
         finally:
-            spent[0] += time.perf_counter() - t
+            calls.append((t, time.perf_counter(), len(X)))
 
     problem.evaluate = timed
     url = f"sqlite:///{tmp / f'{spec.name}_{time.monotonic_ns()}.db'}"
@@ -94,7 +94,32 @@ def run_search(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> dict:
     wall = time.perf_counter() - t0
     trials = [t for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE"]
     recs = [trial_record(t) for t in trials if all(g <= 0 for g in constraints_of(t))]
-    return {"feasible": recs, "trials": len(trials), "wall_s": wall, "evaluate_s": spent[0]}
+    return {
+        "feasible": recs,
+        "trials": len(trials),
+        "wall_s": wall,
+        "evaluate_s": sum(b - a for a, b, _ in calls),
+        "overhead_by_quarter": overhead_by_quarter(calls, t0, t0 + wall),
+    }
+
+
+def overhead_by_quarter(calls: list[tuple], start: float, end: float) -> list[float]:
+    """ms per trial outside the evaluation (ask, tell, storage), for each quarter of the
+    trials in evaluation order: the time from the end of one simulator call to the start of
+    the next over the rows it evaluates (flat when the search's cost does not grow)."""
+    if not calls:
+        return []
+    prev_end = [start] + [b for _, b, _ in calls[:-1]]
+    gaps = np.array([a - p for (a, _, _), p in zip(calls, prev_end)])  # before each call
+    gaps[-1] += end - calls[-1][1]  # and after the last one
+    rows = np.array([n for _, _, n in calls], float)
+    first_row = np.cumsum(rows) - rows
+    quarter = np.minimum((4 * first_row / rows.sum()).astype(int), 3)
+    out = []
+    for q in range(4):
+        sel = quarter == q
+        out.append(round(1e3 * float(gaps[sel].sum()) / max(float(rows[sel].sum()), 1.0), 3))
+    return out
 
 
 def points(spec: StudySpec, records: list[dict]) -> np.ndarray:
@@ -238,6 +263,7 @@ def main() -> None:
         "wall_s": round(res["wall_s"], 2),
         "evaluate_ms_per_trial": round(1e3 * res["evaluate_s"] / max(res["trials"], 1), 3),
         "ms_per_trial_overhead": round(1e3 * (res["wall_s"] - res["evaluate_s"]) / max(res["trials"], 1), 3),
+        "ms_per_trial_overhead_by_quarter": res["overhead_by_quarter"],
         "hypervolume": round(hv, 5),
         "hypervolume_reference": round(hv_ref, 5),
         "hypervolume_ratio": round(hv / hv_ref, 4) if hv_ref else None,
