@@ -174,6 +174,33 @@ def test_resume_replays_the_search_and_matches_one_run(tmp_path, monkeypatch):
     assert pd.read_csv(other.results_dir / "trials.csv")[COLS[2:]].equals(a[COLS[2:]])  # same seed
 
 
+def test_ctrl_c_stops_after_the_generation_and_the_rerun_continues(tmp_path, monkeypatch):
+    import os
+    import signal
+
+    import ehfls_tune.tuning.nsga2_search as search
+
+    p = write(tmp_path, TINY2)
+    one = run_study(p, results_root=tmp_path / "one", progress=False)
+    real, calls = search.evaluate_unit_batch, []
+
+    def interrupted(study, problem, U, origin, positions=None):
+        calls.append(len(U))
+        if len(calls) == 2:  # Ctrl-C while generation 1 is simulated
+            os.kill(os.getpid(), signal.SIGINT)
+        return real(study, problem, U, origin, positions)
+
+    monkeypatch.setattr(search, "evaluate_unit_batch", interrupted)
+    r = run_study(p, results_root=tmp_path / "two", progress=False)
+    assert r.interrupted and calls == [8, 8]  # generation 1 finished and stored, nothing more
+    assert len(pd.read_csv(r.results_dir / "trials.csv")) == 16
+    monkeypatch.setattr(search, "evaluate_unit_batch", real)
+    two = run_study(p, results_root=tmp_path / "two", progress=False)
+    assert not two.interrupted and two.n_new == 24
+    a = pd.read_csv(one.results_dir / "trials.csv")
+    pd.testing.assert_frame_equal(a[COLS], pd.read_csv(two.results_dir / "trials.csv")[COLS])
+
+
 def test_every_evaluation_is_a_stored_trial(tmp_path, monkeypatch):
     import optuna
 
@@ -233,6 +260,9 @@ def test_small_pareto_study_end_to_end(tmp_path):
     )
     show = CliRunner().invoke(main, ["show", str(folder)])
     assert show.exit_code == 0 and "knee" in show.output, show.output
+    html = tmp_path / "report.html"
+    rep = CliRunner().invoke(main, ["report", str(folder), "-o", str(html)])
+    assert rep.exit_code == 0 and "Pareto front</h2>" in html.read_text(), rep.output
     out = tmp_path / "knee.yaml"
     exp = CliRunner().invoke(main, ["export", str(folder), "--knee", "-o", str(out)])
     assert exp.exit_code == 0, exp.output
