@@ -180,3 +180,40 @@ def test_bulk_written_trials_equal_optuna_add_trial(tmp_path):
             w.user_attrs,
             w.system_attrs,
         )
+
+
+def test_the_polish_fills_the_simulator_calls_and_resumes_after_an_interrupt(tmp_path, monkeypatch):
+    from ehfls_tune.tuning import cmaes_search
+
+    p = write(tmp_path, dict(TINY, optimizer=dict(TINY["optimizer"], n_trials=90)))
+    calls: list[tuple[str, int]] = []
+    evaluate = cmaes_search._Evaluations.evaluate
+
+    def counted(self, U, origin, positions=None):
+        calls.append((origin, len(U)))
+        evaluate(self, U, origin, positions)
+
+    monkeypatch.setattr(cmaes_search._Evaluations, "evaluate", counted)
+    one = run_study(p, results_root=tmp_path / "one", progress=False)
+    polish = [n for o, n in calls if o == "nelder-mead"]
+    assert sum(polish) == 27  # the last 30 % of 90
+    # four simplices of d = 3 in lockstep: 4 points each per step (3 on a shrink), the faces
+    # of the box around a new incumbent on top; only the budget's last call may be smaller
+    assert min(polish[:-1]) >= 12 and max(polish) >= 16
+    assert len(polish) <= 27 / 12 + 1
+
+    class StopInPolish(cmaes_search.StopFlag):  # Ctrl-C once 70 trials are stored
+        requested = property(lambda self: sum(n for _, n in calls) >= 70, lambda self, v: None)
+
+    calls.clear()
+    monkeypatch.setattr(cmaes_search, "StopFlag", StopInPolish)
+    first = run_study(p, results_root=tmp_path / "two", progress=False)
+    assert first.interrupted and 70 <= first.n_new < 90
+    monkeypatch.undo()
+    calls.clear()
+    rest = run_study(p, results_root=tmp_path / "two", progress=False)
+    assert first.n_new + rest.n_new == 90  # nothing evaluated twice
+    a = pd.read_csv(one.results_dir / "trials.csv")
+    b = pd.read_csv(rest.results_dir / "trials.csv")
+    cols = ["number", "origin", "h", "c1", "k1_bar", "rmse_mean", "g_saturation_fraction", "feasible"]
+    pd.testing.assert_frame_equal(a[cols], b[cols])

@@ -1,25 +1,27 @@
 """The default single-objective search (``sampler: ipop-cmaes``): CMA-ES ranked
-feasible-before-infeasible, IPOP restarts, then a Nelder–Mead polish of the best feasible trial.
+feasible-before-infeasible, IPOP restarts, and local CMA-ES runs around the incumbent.
 
 * **Ranking.**  A generation is ordered by the key ``(violation > 0, violation, objective)``
   with ``violation = Σ max(g, 0)`` (g ≤ 0 feasible), :func:`feasibility_order`: every
   feasible candidate precedes every infeasible one, whatever the sizes.  CMA-ES only uses
   the order within a generation, so it is told the ranks.
-* **Restarts (IPOP).**  A run that stalls — its best key unchanged for ``patience``
-  generations, its step size below 1e-6 of the box, or ``cmaes``' own stopping tests —
-  restarts from a random mean with twice the population and its own seed.
-* **Polish.**  The last :data:`POLISH_SHARE` of the budget runs Nelder–Mead in the unit box
-  from the best feasible trial, on the same key (an infeasible point scores
-  ``BIG·(1 + violation)``, above every feasible one), its four trial points per iteration in
-  one simulator call (:func:`batched_nelder_mead`); rounds restart the simplex at the best
-  point, smaller each time a round does not improve.
+* **Restarts (IPOP).**  A run that stalls — its best key improved by less than
+  :data:`STALL_RTOL` over ``patience`` generations, its step size below 1e-6 of the box, or
+  ``cmaes``' own stopping tests — restarts from a random mean with twice the population
+  and its own seed.
+* **Local phase.**  After each global run that improved the incumbent (the best feasible
+  point met so far, in the order the search visits its points), and over the last
+  :data:`POLISH_SHARE` of the budget, small-step CMA-ES runs start at the incumbent
+  (step :data:`SIGMA_LOCAL`, divided by :data:`SIGMA_LOCAL_DIVISOR` after a run that does not
+  improve it, down to :data:`SIGMA_LOCAL_MIN`), :func:`local_population` candidates per
+  generation: whole SIMD blocks of the engine, at least 16 points per simulator call.
 * **Storage and resume.**  Every evaluation is a COMPLETE trial of the study, written one
-  transaction per batch, with ``origin`` ``ipop-cmaes`` / ``nelder-mead`` and its place in
-  the search (``search``: restart, generation, member; ``u``: unit-box coordinates).  The
-  search state is a function of the seed and the stored trials only: a rerun replays
-  stored generations (same seeds, stored values told) and re-evaluates nothing, then
-  carries on up to the new ``n_trials``.  One process drives the search, so distributed
-  workers are refused (``runner``).
+  transaction per batch, with ``origin`` ``ipop-cmaes`` / ``local-cmaes`` and its place in
+  the search (``search``: restart, generation, member, or ``local``, round, generation,
+  member; ``u``: unit-box coordinates).  The search state is a function of the seed and the
+  stored trials only: a rerun replays stored generations (same seeds, stored values told)
+  and re-evaluates nothing, then carries on up to the new ``n_trials``.  One process drives
+  the search, so distributed workers are refused (``runner``).
 
 Search coordinates: the unit box, affine in log10 of log-scaled gains
 (:meth:`~.search_space.SearchSpace.from_unit`); constraints: the study's constraint
@@ -45,16 +47,26 @@ from .trial_store import RECORD_ATTR, constraints_of, tell_external
 
 ORIGIN = "ipop-cmaes"
 SEARCH_ATTR = "ehfls_ipop_cmaes"
-POLISH_ORIGIN = "nelder-mead"
-#: share of the trial budget spent polishing the best feasible trial
+LOCAL_ORIGIN = "nelder-mead"
+#: share of the trial budget at the end that only runs the local phase
 POLISH_SHARE = 0.3
-#: score of an infeasible point in the polish: above every feasible objective
+SIGMA0 = 0.25  # initial step size of a global run, share of the unit box
+#: score of an infeasible point in :func:`scalar_key`: above every feasible objective
 BIG = 1e30
-SIGMA0 = 0.25  # initial step size, share of the unit box
+#: first simplex step of the local phase [share of the unit box], its divisor after a
+#: simplex that did not improve the incumbent, and the smallest step the phase tries
+LOCAL_STEP = 0.05
+STEP_DIVISOR = 5.0
+LOCAL_STEP_MIN = 1e-4
+#: the local phase's simplices, their first steps as multiples of LOCAL_STEP (alternately
+#: oriented towards and away from the box's centre): at least 4 × 4 points per simulator call
+SIMPLEX_STEPS = (1.0, 1.0, 2.0, 0.5)
 MAX_RESTARTS = 12
-#: a restart stalls when its best key improved by less than STALL_RTOL (relative) over
-#: PATIENCE + PATIENCE_PER_DIM·d/λ generations
+#: a run stalls when its best key improved by less than STALL_RTOL (relative) over
+#: PATIENCE + PATIENCE_PER_DIM·d/λ generations; a local run improved the incumbent when it
+#: lowered it by more than LOCAL_RTOL (relative)
 STALL_RTOL = 1e-3
+LOCAL_RTOL = 1e-4
 PATIENCE = 8
 PATIENCE_PER_DIM = 10
 #: the first population fills this many of the simulator's 16-run SIMD blocks per
@@ -77,13 +89,6 @@ def ranks(f: np.ndarray, G: np.ndarray) -> np.ndarray:
     return r
 
 
-def scalar_key(f: float, g) -> float:
-    """One number ordering points like :func:`feasibility_order` (for Nelder–Mead) as long
-    as feasible objectives stay below :data:`BIG`."""
-    v = float(violation(np.asarray(g, float)[None, :])[0])
-    return float(f) if v == 0 else BIG * (1.0 + min(v, 1e12))
-
-
 def default_population(d: int, n_instances: int = 1, lanes: int = 16, blocks: int = 1) -> int:
     """CMA-ES' default 4 + ⌊3 ln d⌋ raised to fill at least ``blocks`` of the engine's SIMD
     blocks of ``lanes`` runs (``n_instances`` runs per candidate) and whole blocks."""
@@ -101,50 +106,244 @@ class _Evaluations:
         self.problem, self.study, self.space = problem, study, space
         self.by_position: dict[tuple, tuple[float, list[float], list[float]]] = {}
         self.by_point: dict[tuple, tuple[float, list[float]]] = {}
-        self.n_search = self.n_polish = 0
-        self.best: tuple | None = None  # (key tuple, u) of the best feasible point
+        self.n_search = self.n_local = 0
+        self.best: float | None = None  # best feasible objective stored (the progress bar's)
         trials = with_retries(lambda: study.get_trials(deepcopy=False), "read the trials")
         self.n_total = sum(t.state == optuna.trial.TrialState.COMPLETE for t in trials)
+        self.n_feasible = 0
         for t in trials:
             rec = t.user_attrs.get(RECORD_ATTR) or {}
-            if t.state != optuna.trial.TrialState.COMPLETE or "u" not in rec:
+            if t.state != optuna.trial.TrialState.COMPLETE or "objectives" not in rec:
                 continue
             self._remember(rec, rec["objectives"][0], constraints_of(t))
         self.bar = SearchProgress.compiled_for(problem, max(n_trials - self.n_total, 0), enabled=progress)
 
     def _remember(self, rec: dict, f: float, g: list[float]) -> None:
-        u = tuple(rec["u"])
-        self.by_point[u] = (f, g)
-        if rec.get("origin") == POLISH_ORIGIN:
-            self.n_polish += 1
+        if rec.get("origin") == LOCAL_ORIGIN:
+            self.n_local += 1
         elif "search" in rec:
-            self.by_position[tuple(rec["search"])] = (f, g, list(u))
             self.n_search += 1
-        if violation(np.array([g]))[0] == 0 and (self.best is None or f < self.best[0]):
-            self.best = (f, np.array(u))
+        if "u" in rec:
+            self.by_point[tuple(rec["u"])] = (f, g)
+            if "search" in rec:
+                self.by_position[tuple(rec["search"])] = (f, g, list(rec["u"]))
+        if violation(np.array([g]))[0] == 0:
+            self.n_feasible += 1
+            if self.best is None or f < self.best:
+                self.best = f
 
     def evaluate(self, U: np.ndarray, origin: str, positions: list[tuple] | None = None) -> None:
         """Evaluate unit-box points in one simulator call and store them as trials."""
         t0 = time.perf_counter()
         ev = self.problem.evaluate(self.space.from_unit(U))
         dt = (time.perf_counter() - t0) / len(U)
-        extra = []
-        for i, u in enumerate(U):
-            e = {"u": [float(x) for x in u], "eval_s": dt}
-            if positions is not None:
-                e["search"] = list(positions[i])
-            extra.append(e)
+        extra = [{"u": [float(x) for x in u], "eval_s": dt} for u in U]
+        for e, pos in zip(extra, positions or []):
+            e["search"] = list(pos)
         tell_external(
             self.study, self.problem, self.space.from_unit(U), origin=origin, extra=extra, evaluation=ev
         )
         for i in range(len(U)):
             self._remember({**extra[i], "origin": origin}, float(ev.F[i, 0]), [float(v) for v in ev.G[i]])
         self.n_total += len(U)
-        best = None if self.best is None else f"best {self.problem.objective_names[0]}={self.best[0]:.4g}"
-        self.bar.update(len(U), best)
+        if self.best is not None:
+            note = f"best {self.problem.objective_names[0]}={self.best:.4g}"
+        else:
+            note = f"no feasible trial yet ({self.n_total} evaluated)"
+        self.bar.update(len(U), note)
 
     def close(self):
         self.bar.close()
+
+
+class _Budget(Exception):
+    """The budget (or a Ctrl-C) ends the search inside a generation."""
+
+
+class _Limit(Exception):
+    """A phase's share of the budget ends inside a generation."""
+
+
+class _Search:
+    """The search's path: global and local CMA-ES runs, replayed from the stored trials
+    where they exist.  ``visited`` counts the points of the path so far (stored or new) and
+    ``incumbent`` is the best feasible (objective, u) among them, so every decision is a
+    function of the seed and the stored trials."""
+
+    def __init__(self, memo: _Evaluations, seed: int, d: int, n_trials: int, stop, summary: dict):
+        self.memo, self.seed, self.d, self.n, self.stop, self.summary = memo, seed, d, n_trials, stop, summary
+        self.lam0 = first_population(memo.study, memo.problem, d)
+        self.seen: set[tuple] = set()  # unit-box points of the path so far
+        self.incumbent: tuple[float, np.ndarray] | None = None
+        self.local_rounds = 0
+
+    @property
+    def visited(self) -> int:
+        return len(self.seen)
+
+    def generation(self, cma: CMA, lam: int, prefix: tuple, gen: int, origin: str, limit: int):
+        """Ask, evaluate what is not stored (up to ``limit`` visited points), tell; returns
+        the generation's f, G.  Raises :class:`_Budget` when the budget or a Ctrl-C ends it,
+        :class:`_Limit` when ``limit`` does."""
+        memo = self.memo
+        U = np.array([cma.ask() for _ in range(lam)])
+        pos = [(*prefix, gen, i) for i in range(lam)]
+        missing = [i for i in range(lam) if pos[i] not in memo.by_position]
+        room = len(missing)
+        if missing:
+            if self.stop.requested:
+                self.summary["interrupted"] = True
+                raise _Budget
+            stored_new = {tuple(memo.by_position[p][2]) for p in pos if p in memo.by_position} - self.seen
+            by_limit = limit - self.visited - len(stored_new)
+            by_total = self.n - memo.n_total
+            room = min(by_limit, by_total)
+            if room > 0:
+                memo.evaluate(U[missing[:room]], origin, [pos[i] for i in missing[:room]])
+        have = [p for p in pos if p in memo.by_position]
+        stored = [memo.by_position[p] for p in have]
+        f = np.array([s[0] for s in stored])
+        G = np.array([s[1] for s in stored])
+        Us = np.array([s[2] for s in stored])
+        self.seen.update(tuple(s[2]) for s in stored)
+        self._better(f, G, Us)
+        if room < len(missing):  # the budget ends inside this generation
+            raise _Limit if by_limit < by_total else _Budget
+        r = ranks(f, G)
+        cma.tell([(Us[i], float(r[i])) for i in range(lam)])
+        return f, G
+
+    def _better(self, f: np.ndarray, G: np.ndarray, U: np.ndarray) -> None:
+        """Take the best feasible of these points as the incumbent if it improves it."""
+        feas = violation(G) == 0
+        if feas.any():
+            k = int(np.argmin(np.where(feas, f, np.inf)))
+            if self.incumbent is None or f[k] < self.incumbent[0]:
+                self.incumbent = (float(f[k]), U[k].copy())
+
+    def run(self, mean, sigma: float, lam: int, prefix: tuple, rng, origin: str, limit: int) -> None:
+        """One CMA-ES run (its seed drawn from ``rng``) until it stalls."""
+        cma = CMA(
+            mean=np.asarray(mean, float),
+            sigma=sigma,
+            bounds=np.array([[0.0, 1.0]] * self.d),
+            seed=int(rng.integers(2**31)),
+            population_size=lam,
+        )
+        patience = PATIENCE + int(math.ceil(PATIENCE_PER_DIM * self.d / lam))
+        best_key, since, gen = None, 0, 0
+        while True:
+            f, G = self.generation(cma, lam, prefix, gen, origin, limit)
+            gen += 1
+            k = feasibility_order(f, G)[0]
+            v = float(violation(G[k : k + 1])[0])
+            key = (v > 0, v, float(f[k]))
+            if best_key is None or (key < best_key and not _same(key, best_key, STALL_RTOL)):
+                best_key, since = key, 0
+            else:
+                since += 1
+            spread = cma._sigma * math.sqrt(float(np.max(np.diag(cma._C))))
+            if since >= patience or spread < 1e-6 or cma.should_stop():
+                return
+
+    def global_run(self, restart: int, limit: int) -> None:
+        lam = self.lam0 * 2**restart
+        rng = np.random.default_rng([self.seed, restart])
+        mean = np.full(self.d, 0.5) if restart == 0 else rng.uniform(0.15, 0.85, self.d)
+        self.summary["restarts"], self.summary["populations"] = restart, self.summary["populations"] + [lam]
+        self.run(mean, SIGMA0, lam, (restart,), rng, ORIGIN, limit)
+
+    def local_phase(self, limit: int) -> None:
+        """Nelder–Mead simplices in lockstep around the incumbent, one per entry of
+        :data:`SIMPLEX_STEPS`: every step's trial points of all of them (4 each, a shrink d)
+        in one simulator call, with the incumbent moved onto each face of the box the first
+        time it is met (:func:`_faces`: a flat objective hides an optimum at a bound from
+        CMA-ES).  A simplex that converges restarts at the incumbent, its step divided by
+        :data:`STEP_DIVISOR` unless the incumbent improved meanwhile; the phase ends when
+        every step is below :data:`LOCAL_STEP_MIN`.  Simplices after the first ones are
+        turned at random (seeded by the study's seed and their count)."""
+        steps = [LOCAL_STEP * s for s in SIMPLEX_STEPS]
+        walkers: list = [None] * len(steps)  # (generator, incumbent objective at its start)
+        requests: list = [None] * len(steps)
+        probed: set[tuple] = set()
+        while self.incumbent is not None:
+            f_now, u_now = self.incumbent
+            for j, step in enumerate(steps):
+                if walkers[j] is None and step >= LOCAL_STEP_MIN:
+                    axes = None  # the first simplices along the axes, later ones turned at random
+                    if self.local_rounds >= len(steps):
+                        rng = np.random.default_rng([self.seed, 2000, self.local_rounds])
+                        axes = np.linalg.qr(rng.normal(size=(self.d, self.d)))[0]
+                    walkers[j] = (nelder_mead(_simplex(u_now, step, j % 2 == 1, axes)), f_now)
+                    requests[j] = next(walkers[j][0])
+                    self.local_rounds += 1
+            live = [j for j, w in enumerate(walkers) if w is not None]
+            if not live:
+                return
+            batch = [requests[j] for j in live]
+            if tuple(u_now) not in probed:
+                probed.add(tuple(u_now))
+                batch.append(_faces(u_now))
+            values = self.evaluate_points(batch, limit)
+            for j, v in zip(live, values):
+                try:
+                    requests[j] = walkers[j][0].send(v)
+                except StopIteration:
+                    f0 = walkers[j][1]
+                    if self.incumbent[0] >= f0 - LOCAL_RTOL * abs(f0):
+                        steps[j] /= STEP_DIVISOR
+                    walkers[j] = None
+
+    def evaluate_points(self, batch: list[np.ndarray], limit: int) -> list[np.ndarray]:
+        """The :func:`scalar_key` of every point of every array of ``batch``: stored points
+        read back, the others evaluated in one simulator call (up to ``limit`` visited)."""
+        memo = self.memo
+        keys = [[tuple(float(x) for x in u) for u in R] for R in batch]
+        flat = list(dict.fromkeys(k for ks in keys for k in ks))
+        new = [k for k in flat if k not in memo.by_point]
+        room = len(new)
+        if new:
+            if self.stop.requested:
+                self.summary["interrupted"] = True
+                raise _Budget
+            by_limit = limit - self.visited - sum(k in memo.by_point and k not in self.seen for k in flat)
+            by_total = self.n - memo.n_total
+            room = min(by_limit, by_total)
+            if room > 0:
+                memo.evaluate(np.array(new[:room]), LOCAL_ORIGIN)
+        have = [k for k in flat if k in memo.by_point]
+        self.seen.update(have)
+        if have:
+            self._better(
+                np.array([memo.by_point[k][0] for k in have]),
+                np.array([memo.by_point[k][1] for k in have]),
+                np.array(have),
+            )
+        if room < len(new):
+            raise _Limit if by_limit < by_total else _Budget
+        return [np.array([scalar_key(*memo.by_point[k]) for k in ks]) for ks in keys]
+
+    def search(self) -> None:
+        tail = int(round(POLISH_SHARE * self.n)) if self.n >= 40 else 0
+        global_end = self.n - tail
+        restart = 0
+        try:
+            try:
+                while self.visited < global_end and restart < MAX_RESTARTS:
+                    self.global_run(restart, global_end)
+                    restart += 1
+            except _Limit:
+                pass
+            while self.visited < self.n:  # the tail: local phases from the incumbent
+                if self.incumbent is None:  # nothing feasible to start from: more restarts
+                    if restart >= MAX_RESTARTS:
+                        return
+                    self.global_run(restart, self.n)
+                    restart += 1
+                    continue
+                self.local_phase(self.n)
+        except _Budget:
+            return
 
 
 def run_cma_search(
@@ -152,30 +351,17 @@ def run_cma_search(
 ) -> dict:
     """Run (or resume) the search until the study holds ``n_trials`` complete trials.
     Returns a summary (restarts, populations, trials per phase, interrupted)."""
-    space = problem.space
-    memo = _Evaluations(problem, study, space, progress, n_trials)
-    n_polish_budget = int(round(POLISH_SHARE * n_trials)) if n_trials >= 40 else 0
-    n_search_budget = n_trials - n_polish_budget
+    memo = _Evaluations(problem, study, problem.space, progress, n_trials)
     summary = {"restarts": 0, "populations": [], "interrupted": False}
     try:
         with StopFlag() as stop:
-            _cma_phase(memo, problem.spec.optimizer.seed, space.d, n_search_budget, n_trials, stop, summary)
-            if not summary["interrupted"]:
-                _polish_phase(memo, n_trials, stop, summary)
-            if not (summary["interrupted"] or stop.requested) and memo.n_total < n_trials:
-                # no feasible point to polish, or the polish converged: back to the restarts
-                _cma_phase(
-                    memo,
-                    problem.spec.optimizer.seed,
-                    space.d,
-                    n_trials - memo.n_polish,
-                    n_trials,
-                    stop,
-                    summary,
-                )
+            path = _Search(memo, problem.spec.optimizer.seed, problem.space.d, n_trials, stop, summary)
+            path.search()
+            summary["interrupted"] = summary["interrupted"] or stop.requested
+            summary["local_rounds"] = path.local_rounds
     finally:
         memo.close()
-    summary.update({"trials_search": memo.n_search, "trials_polish": memo.n_polish})
+    summary.update({"trials_search": memo.n_search, "trials_polish": memo.n_local})
     return summary
 
 
@@ -193,117 +379,34 @@ def first_population(study: optuna.Study, problem: TuningProblem, d: int) -> int
     return int(state["first_population"])
 
 
-def _cma_phase(memo: _Evaluations, seed: int, d: int, budget: int, total: int, stop, summary) -> None:
-    lam0 = first_population(memo.study, memo.problem, d)
-    for restart in range(MAX_RESTARTS):
-        lam = lam0 * 2**restart
-        rng = np.random.default_rng([seed, restart])
-        mean = np.full(d, 0.5) if restart == 0 else rng.uniform(0.15, 0.85, d)
-        cma = CMA(
-            mean=mean,
-            sigma=SIGMA0,
-            bounds=np.array([[0.0, 1.0]] * d),
-            seed=int(rng.integers(2**31)),
-            population_size=lam,
-        )
-        summary["restarts"], summary["populations"] = restart, summary["populations"] + [lam]
-        patience = PATIENCE + int(math.ceil(PATIENCE_PER_DIM * d / lam))
-        best_key, since = None, 0
-        gen = 0
-        while True:
-            U = np.array([cma.ask() for _ in range(lam)])
-            pos = [(restart, gen, i) for i in range(lam)]
-            missing = [i for i in range(lam) if pos[i] not in memo.by_position]
-            room = min(budget - memo.n_search, total - memo.n_total)
-            if missing:
-                if stop.requested:
-                    summary["interrupted"] = True
-                    return
-                if room <= 0:
-                    return
-                todo = missing[:room]
-                memo.evaluate(U[todo], ORIGIN, [pos[i] for i in todo])
-                if len(todo) < len(missing):
-                    return  # the budget ends inside this generation
-            stored = [memo.by_position[p] for p in pos]
-            f = np.array([s[0] for s in stored])
-            G = np.array([s[1] for s in stored])
-            Us = np.array([s[2] for s in stored])
-            r = ranks(f, G)
-            cma.tell([(Us[i], float(r[i])) for i in range(lam)])
-            gen += 1
-            k = feasibility_order(f, G)[0]
-            key = (bool(violation(G[k : k + 1])[0] > 0), float(violation(G[k : k + 1])[0]), float(f[k]))
-            if best_key is None or (key < best_key and not _same(key, best_key, STALL_RTOL)):
-                best_key, since = key, 0
-            else:
-                since += 1
-            spread = cma._sigma * math.sqrt(float(np.max(np.diag(cma._C))))
-            if since >= patience or spread < 1e-6 or cma.should_stop():
-                break
-
-
 def _same(a: tuple, b: tuple, rtol: float = 1e-4) -> bool:
     """Two keys equal up to a relative improvement of rtol (a stall, not progress)."""
     return a[0] == b[0] and abs(a[1] - b[1]) <= rtol * abs(b[1]) and abs(a[2] - b[2]) <= rtol * abs(b[2])
 
 
-class _BudgetSpent(Exception):
-    pass
+def scalar_key(f: float, g) -> float:
+    """One number ordering points like :func:`feasibility_order` (for Nelder–Mead) as long
+    as feasible objectives stay below :data:`BIG`."""
+    v = float(violation(np.asarray(g, float)[None, :])[0])
+    return float(f) if v == 0 else BIG * (1.0 + min(v, 1e12))
 
 
-def _polish_phase(memo: _Evaluations, total: int, stop, summary) -> None:
-    """Nelder–Mead rounds from the best feasible point until the budget is spent."""
-    if memo.best is None:
-        return
-    step, rounds = 0.05, 0
-    while step >= 1e-4 and memo.n_total < total and rounds < 50:
-        f_start, u0 = memo.best
-        rounds += 1
-
-        def fun(U: np.ndarray) -> np.ndarray:
-            keys = [tuple(float(x) for x in u) for u in np.clip(U, 0.0, 1.0)]
-            new = list(dict.fromkeys(k for k in keys if k not in memo.by_point))
-            if new:
-                room = total - memo.n_total
-                if stop.requested or room <= 0:
-                    raise _BudgetSpent
-                memo.evaluate(np.array(new[:room]), POLISH_ORIGIN)
-                if len(new) > room:  # the budget ends inside this iteration
-                    raise _BudgetSpent
-            return np.array([scalar_key(*memo.by_point[k]) for k in keys])
-
-        simplex = [u0] + [
-            np.clip(u0 + step * e * (1 if u0 @ e <= 0.5 else -1), 0, 1) for e in np.eye(len(u0))
-        ]
-        try:
-            batched_nelder_mead(fun, np.array(simplex))
-        except _BudgetSpent:
-            break
-        if memo.best[0] >= f_start * (1 - 1e-4):
-            step /= 5
-    summary["polish_rounds"] = rounds
-    summary["interrupted"] = summary["interrupted"] or stop.requested
-
-
-def batched_nelder_mead(
-    fun, simplex: np.ndarray, *, xatol: float = 1e-5, fatol: float = 1e-6, max_iter: int = 100_000
-) -> tuple[np.ndarray, float]:
-    """Nelder–Mead (coefficients 1, 2, ½, ½) in the unit box, its four trial points of an
-    iteration (reflection, expansion, outside and inside contraction) evaluated in one
-    call of ``fun(U) -> values``: the same path as the sequential method, one simulator
-    call per iteration.  Returns the best point and value."""
-    X = np.clip(simplex, 0.0, 1.0)
-    F = fun(X)
+def nelder_mead(simplex: np.ndarray, *, xatol: float = 1e-5, fatol: float = 1e-6, max_iter: int = 10_000):
+    """Nelder–Mead (coefficients 1, 2, ½, ½) in the unit box as a generator: it yields the
+    points it needs (the start simplex; then an iteration's four trial points — reflection,
+    expansion, outside and inside contraction — or a shrink's d points), clipped to the
+    box, and is sent their values; the same path as the sequential method."""
+    X = np.clip(np.asarray(simplex, float), 0.0, 1.0)
+    F = np.asarray((yield X), float)
     for _ in range(max_iter):
         o = np.argsort(F, kind="stable")
         X, F = X[o], F[o]
         if np.max(np.abs(X[1:] - X[0])) <= xatol and np.max(np.abs(F[1:] - F[0])) <= fatol:
-            break
+            return
         c = X[:-1].mean(axis=0)
         d = c - X[-1]
         P = np.clip(np.array([c + d, c + 2 * d, c + 0.5 * d, c - 0.5 * d]), 0.0, 1.0)
-        fr, fe, foc, fic = fun(P)
+        fr, fe, foc, fic = yield P
         if fr < F[0]:
             X[-1], F[-1] = (P[1], fe) if fe < fr else (P[0], fr)
         elif fr < F[-2]:
@@ -314,6 +417,20 @@ def batched_nelder_mead(
             X[-1], F[-1] = P[3], fic
         else:  # shrink towards the best point
             X[1:] = X[0] + 0.5 * (X[1:] - X[0])
-            F[1:] = fun(X[1:])
-    i = int(np.argmin(F))
-    return X[i], float(F[i])
+            F[1:] = yield X[1:]
+
+
+def _faces(u: np.ndarray) -> np.ndarray:
+    """``u`` with one coordinate at 0 or at 1: the 2d projections onto the box's faces."""
+    P = np.repeat(u[None, :], 2 * len(u), axis=0)
+    for i in range(len(u)):
+        P[2 * i, i], P[2 * i + 1, i] = 0.0, 1.0
+    return P
+
+
+def _simplex(u: np.ndarray, step: float, flip: bool = False, axes: np.ndarray | None = None) -> np.ndarray:
+    """The start simplex at ``u``: one step along each coordinate axis towards the box's
+    centre (``flip``: away from it), or along the rows of ``axes``; clipped to the box."""
+    if axes is None:
+        axes = np.diag(np.where(u <= 0.5, 1.0, -1.0))
+    return np.vstack([u, np.clip(u + step * (-1.0 if flip else 1.0) * axes, 0.0, 1.0)])
