@@ -7,14 +7,17 @@ feasible-before-infeasible, IPOP restarts, and local CMA-ES runs around the incu
   the order within a generation, so it is told the ranks.
 * **Restarts (IPOP).**  A run that stalls — its best key improved by less than
   :data:`STALL_RTOL` over ``patience`` generations, its step size below 1e-6 of the box, or
-  ``cmaes``' own stopping tests — restarts from a random mean with twice the population
-  and its own seed.
-* **Local phase.**  After each global run that improved the incumbent (the best feasible
-  point met so far, in the order the search visits its points), and over the last
-  :data:`POLISH_SHARE` of the budget, small-step CMA-ES runs start at the incumbent
-  (step :data:`SIGMA_LOCAL`, divided by :data:`SIGMA_LOCAL_DIVISOR` after a run that does not
-  improve it, down to :data:`SIGMA_LOCAL_MIN`), :func:`local_population` candidates per
-  generation: whole SIMD blocks of the engine, at least 16 points per simulator call.
+  ``cmaes``' own stopping tests — or that has spent :data:`RUN_SHARE` of the budget (but at
+  least :data:`RUN_GENERATIONS` generations) ends; the next restarts from a random mean
+  with twice the population and its own seed.
+* **Polish (local phase).**  After each global run that improved the incumbent (the best
+  feasible point met so far, in the order the search visits its points), and over the
+  last :data:`POLISH_SHARE` of the budget: Nelder–Mead simplices in lockstep from the
+  incumbent (:meth:`_Search.local_phase`), all their trial points and the incumbent's
+  projections onto the box's faces in one simulator call (≥ 16 points: whole SIMD blocks).
+  Measured on quickstart (3000 trials, reference 72.30 N from 10 000): 1.05 × the
+  reference at trial 506 (before: 733), final 72.42 N (72.32); rasmc_step (2000, reference
+  49.42 N): 1.05 × at 1417 (never), final 50.39 N (53.63).
 * **Storage and resume.**  Every evaluation is a COMPLETE trial of the study, written one
   transaction per batch, with ``origin`` ``ipop-cmaes`` / ``local-cmaes`` and its place in
   the search (``search``: restart, generation, member, or ``local``, round, generation,
@@ -62,10 +65,14 @@ LOCAL_STEP_MIN = 1e-4
 #: oriented towards and away from the box's centre): at least 4 × 4 points per simulator call
 SIMPLEX_STEPS = (1.0, 1.0, 2.0, 0.5)
 MAX_RESTARTS = 12
+#: a global run ends after RUN_SHARE of the budget at the latest (then the local phase), but
+#: runs at least RUN_GENERATIONS generations
+RUN_SHARE = 0.15
+RUN_GENERATIONS = 4
 #: a run stalls when its best key improved by less than STALL_RTOL (relative) over
 #: PATIENCE + PATIENCE_PER_DIM·d/λ generations; a local run improved the incumbent when it
 #: lowered it by more than LOCAL_RTOL (relative)
-STALL_RTOL = 1e-3
+STALL_RTOL = 1e-2
 LOCAL_RTOL = 1e-4
 PATIENCE = 8
 PATIENCE_PER_DIM = 10
@@ -330,8 +337,17 @@ class _Search:
         try:
             try:
                 while self.visited < global_end and restart < MAX_RESTARTS:
-                    self.global_run(restart, global_end)
+                    before = self.incumbent
+                    share = max(int(RUN_SHARE * self.n), RUN_GENERATIONS * self.lam0 * 2**restart)
+                    run_end = min(global_end, self.visited + share)
+                    try:
+                        self.global_run(restart, run_end)
+                    except _Limit:
+                        if self.visited >= global_end:
+                            raise
                     restart += 1
+                    if self.incumbent is not None and (before is None or self.incumbent[0] < before[0]):
+                        self.local_phase(global_end)  # the run found a better basin: polish it now
             except _Limit:
                 pass
             while self.visited < self.n:  # the tail: local phases from the incumbent
