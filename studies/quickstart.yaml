@@ -26,4 +26,6 @@ constraints:
   # met both); the certificate and margins below are the evidence for the rig's loop
   - {type: sampled_data, max_radius: 0.999}   # linearised 1 kHz loop (its delay) stable over the box
   # margins: default -> gain margin >= 6 dB, phase margin >= 30 deg, delay margin >= 1 sample (docs/model.md §5)
-optimizer: {n_trials: 3000, seed: 0}       # no sampler named: the default ipop-cmaes
+# no sampler named: the default ipop-cmaes; its first generation starts from the committed
+# best gains, so that even `run --n-trials 16` ends with a feasible trial
+optimizer: {n_trials: 3000, seed: 0, warm_start: ../results/quickstart}

@@ -217,3 +217,55 @@ def test_the_polish_fills_the_simulator_calls_and_resumes_after_an_interrupt(tmp
     b = pd.read_csv(rest.results_dir / "trials.csv")
     cols = ["number", "origin", "h", "c1", "k1_bar", "rmse_mean", "g_saturation_fraction", "feasible"]
     pd.testing.assert_frame_equal(a[cols], b[cols])
+
+
+def test_a_warm_start_is_the_first_candidate_and_bad_ones_name_the_file_and_key(tmp_path):
+    import shutil
+
+    from ehfls_tune.tuning.spec import StudyError
+
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    shutil.copy(root / "results" / "quickstart" / "best.yaml", tmp_path / "gains.yaml")
+    warm = dict(TINY["optimizer"], warm_start="gains.yaml")
+    r = run_study(write(tmp_path, dict(TINY, optimizer=warm)), results_root=tmp_path / "w", progress=False)
+    df = pd.read_csv(r.results_dir / "trials.csv").sort_values("number")
+    # trial 0 holds the file's gains, clipped to the study's box (c1 28.86 < low 30)
+    assert df.h.iloc[0] == pytest.approx(267.29493276452484, rel=1e-9)
+    assert df.c1.iloc[0] == pytest.approx(30.0, rel=1e-12) and df.k1_bar.iloc[0] == pytest.approx(
+        92575.687, rel=1e-6
+    )
+    cold = run_study(write(tmp_path, TINY, "cold.yaml"), results_root=tmp_path / "c", progress=False)
+    assert pd.read_csv(cold.results_dir / "trials.csv").h.iloc[0] != df.h.iloc[0]
+    # a results folder stands for its best.yaml
+    (tmp_path / "prev").mkdir()
+    shutil.copy(tmp_path / "gains.yaml", tmp_path / "prev" / "best.yaml")
+    again = dict(TINY, name="again", optimizer=dict(warm, warm_start="prev"))
+    r2 = run_study(write(tmp_path, again, "again.yaml"), results_root=tmp_path / "w2", progress=False)
+    assert pd.read_csv(r2.results_dir / "trials.csv").h.iloc[0] == pytest.approx(df.h.iloc[0], rel=1e-12)
+
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "bad.yaml").write_text("controller: rasmc\n")
+    for target, match in [
+        ("nothing.yaml", r"optimizer\.warm_start: .*nothing\.yaml does not exist"),
+        ("empty", r"optimizer\.warm_start: .*empty is a folder without best\.yaml"),
+        ("bad.yaml", r"optimizer\.warm_start: .*bad\.yaml"),
+    ]:
+        p = write(tmp_path, dict(TINY, optimizer=dict(warm, warm_start=target)), "x.yaml")
+        with pytest.raises(StudyError, match=match):
+            run_study(p, results_root=tmp_path / "x", progress=False)
+    from ehfls_tune.control import get_controller
+
+    doc = dict(TINY, controller="abc", tune={g.name: None for g in get_controller("abc").gains}, fixed={})
+    doc["optimizer"] = dict(warm)
+    with pytest.raises(StudyError, match=r"optimizer\.warm_start: .*holds rasmc gains; the study tunes abc"):
+        run_study(write(tmp_path, doc, "abc.yaml"), results_root=tmp_path / "x", progress=False)
+    with pytest.raises(ValueError, match=r"optimizer\.warm_start: only the default search"):
+        StudySpec.model_validate(dict(TINY, optimizer=dict(warm, sampler="tpe")))
+
+
+def test_the_main_command_with_16_trials_ends_with_a_feasible_trial(tmp_path):
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    r = run_study(root / "studies" / "quickstart.yaml", n_trials=16, results_root=tmp_path, progress=False)
+    df = pd.read_csv(r.results_dir / "trials.csv")
+    assert len(df) == 16 and df.feasible.any()
+    assert bool(df[df.number == r.info["best_trial"]].feasible.iloc[0])

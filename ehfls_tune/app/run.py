@@ -39,6 +39,7 @@ from ..tuning.storage import check_storage_url, default_storage
 from ..tuning.study import open_study
 from ..tuning.writer_lock import lock_mode, release_study
 from .results_writer import write_results
+from .warm_start import load_warm_start
 
 
 @dataclass
@@ -158,6 +159,7 @@ def _run_single(
     check_study_name(name, "--study-name")
     if storage is not None or spec.storage:
         check_storage_url(storage if storage is not None else spec.storage)  # before creating anything
+    warm_start = load_warm_start(spec, base, study_file)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -201,13 +203,27 @@ def _run_single(
             workers,
             study_file,
             overwrite,
+            warm_start,
         )
     finally:
         release_study(study)
 
 
 def _search_and_write(
-    spec, base, problem, study, n_trials, url, name, state, out, progress, workers, study_file, overwrite
+    spec,
+    base,
+    problem,
+    study,
+    n_trials,
+    url,
+    name,
+    state,
+    out,
+    progress,
+    workers,
+    study_file,
+    overwrite,
+    warm_start,
 ) -> StudyRun:
     if not overwrite and state.n_trials > 0 and not study.get_trials(deepcopy=False):
         n = seed_storage_from_folder(study, out, problem)
@@ -230,7 +246,7 @@ def _search_and_write(
     elif spec.optimizer.sampler == "ipop-cmaes":
         from ..tuning.cmaes_search import run_cma_search
 
-        if run_cma_search(problem, study, total, progress=progress)["interrupted"]:
+        if run_cma_search(problem, study, total, progress=progress, warm_start=warm_start)["interrupted"]:
             info = _write_folder(study, problem, out, name, url)
             return StudyRun(
                 spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0, interrupted=True

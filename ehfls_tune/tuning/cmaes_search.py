@@ -153,10 +153,7 @@ class _Evaluations:
         for i in range(len(U)):
             self._remember({**extra[i], "origin": origin}, float(ev.F[i, 0]), [float(v) for v in ev.G[i]])
         self.n_total += len(U)
-        if self.best is not None:
-            note = f"best {self.problem.objective_names[0]}={self.best:.4g}"
-        else:
-            note = f"no feasible trial yet ({self.n_total} evaluated)"
+        note = self.bar.best_note(self.problem.objective_names[0], self.best, self.n_total)
         self.bar.update(len(U), note)
 
     def close(self):
@@ -182,6 +179,7 @@ class _Search:
         self.lam0 = first_population(memo.study, memo.problem, d)
         self.seen: set[tuple] = set()  # unit-box points of the path so far
         self.incumbent: tuple[float, np.ndarray] | None = None
+        self.warm: np.ndarray | None = None  # the first run's mean and first candidate
         self.local_rounds = 0
 
     @property
@@ -194,6 +192,8 @@ class _Search:
         :class:`_Limit` when ``limit`` does."""
         memo = self.memo
         U = np.array([cma.ask() for _ in range(lam)])
+        if self.warm is not None and prefix == (0,) and gen == 0:
+            U[0] = self.warm
         pos = [(*prefix, gen, i) for i in range(lam)]
         missing = [i for i in range(lam) if pos[i] not in memo.by_position]
         room = len(missing)
@@ -213,7 +213,8 @@ class _Search:
         G = np.array([s[1] for s in stored])
         Us = np.array([s[2] for s in stored])
         self.seen.update(tuple(s[2]) for s in stored)
-        self._better(f, G, Us)
+        if stored:
+            self._better(f, G, Us)
         if room < len(missing):  # the budget ends inside this generation
             raise _Limit if by_limit < by_total else _Budget
         r = ranks(f, G)
@@ -257,6 +258,8 @@ class _Search:
         lam = self.lam0 * 2**restart
         rng = np.random.default_rng([self.seed, restart])
         mean = np.full(self.d, 0.5) if restart == 0 else rng.uniform(0.15, 0.85, self.d)
+        if restart == 0 and self.warm is not None:
+            mean = self.warm
         self.summary["restarts"], self.summary["populations"] = restart, self.summary["populations"] + [lam]
         self.run(mean, SIGMA0, lam, (restart,), rng, ORIGIN, limit)
 
@@ -363,16 +366,24 @@ class _Search:
 
 
 def run_cma_search(
-    problem: TuningProblem, study: optuna.Study, n_trials: int, *, progress: bool = True
+    problem: TuningProblem,
+    study: optuna.Study,
+    n_trials: int,
+    *,
+    progress: bool = True,
+    warm_start: dict[str, float] | None = None,
 ) -> dict:
-    """Run (or resume) the search until the study holds ``n_trials`` complete trials.
-    Returns a summary (restarts, populations, trials per phase, interrupted)."""
+    """Run (or resume) the search until the study holds ``n_trials`` complete trials;
+    ``warm_start``: tuned gains (clipped to the box) that are the first run's mean and its
+    first candidate.  Returns a summary (restarts, populations, trials per phase, interrupted)."""
     memo = _Evaluations(problem, study, problem.space, progress, n_trials)
     summary = {"restarts": 0, "populations": [], "interrupted": False}
     try:
         with StopFlag() as stop:
             path = _Search(memo, problem.spec.optimizer.seed, problem.space.d, n_trials, stop, summary)
-            path.search()
+            path.warm = warm_point(study, problem, warm_start)
+            if memo.n_total < n_trials:
+                path.search()
             summary["interrupted"] = summary["interrupted"] or stop.requested
             summary["local_rounds"] = path.local_rounds
     finally:
@@ -393,6 +404,23 @@ def first_population(study: optuna.Study, problem: TuningProblem, d: int) -> int
         }
         with_retries(lambda: study.set_user_attr(SEARCH_ATTR, state), "store the search settings")
     return int(state["first_population"])
+
+
+def warm_point(
+    study: optuna.Study, problem: TuningProblem, gains: dict[str, float] | None
+) -> np.ndarray | None:
+    """The warm start in the unit box (clipped), chosen by the study's first run and kept in
+    the study (:data:`SEARCH_ATTR`): a resumed run replays the same first generation."""
+    state = dict(study.user_attrs.get(SEARCH_ATTR) or {})
+    if "warm_start_u" not in state:
+        u = None
+        if gains is not None and study.get_trials(deepcopy=False) == []:
+            x = np.array([[gains[n] for n in problem.space.names]])
+            u = [float(v) for v in np.clip(problem.space.to_unit(x)[0], 0.0, 1.0)]
+        state["warm_start_u"] = u
+        with_retries(lambda: study.set_user_attr(SEARCH_ATTR, state), "store the search settings")
+    u = state["warm_start_u"]
+    return None if u is None else np.array(u, float)
 
 
 def _same(a: tuple, b: tuple, rtol: float = 1e-4) -> bool:

@@ -64,6 +64,13 @@ class SearchProgress:
             self._thread.join()
             self._thread = None
 
+    @staticmethod
+    def best_note(objective: str, best: float | None, n_evaluated: int) -> str:
+        """The postfix of a search: the best feasible value so far, or that none is feasible."""
+        if best is None:
+            return f"no feasible trial yet ({n_evaluated} evaluated)"
+        return f"best {objective}={best:.4g}"
+
     def update(self, n: int, best: str | None = None) -> None:
         """``n`` more trials finished; ``best``: the postfix (e.g. ``best rmse_mean=10.7``)."""
         if self.bar is None:

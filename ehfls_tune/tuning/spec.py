@@ -141,6 +141,13 @@ class OptimizerSpec(_Strict):
     seed: int = Field(0, ge=0, le=2**32 - 1)
     penalty: float = Field(1e3, ge=0, description="CMA-ES: objective += penalty × Σ max(g, 0)")
     n_startup_trials: int | None = Field(None, ge=0)
+    warm_start: str | None = Field(
+        None,
+        min_length=1,
+        max_length=1000,
+        description="ipop-cmaes: a gain file, or a results folder (its best.yaml), relative to the "
+        "study file; its gains are the first run's mean and first candidate",
+    )
 
     @model_validator(mode="after")
     def _global(self):
@@ -226,6 +233,13 @@ class StudySpec(_Strict):
             )
         if self.optimizer.sampler is None:
             object.__setattr__(self.optimizer, "sampler", DEFAULT_SAMPLERS[len(self.objectives) > 1])
+        if self.optimizer.warm_start is not None and (
+            self.optimizer.sampler != "ipop-cmaes" or self.optimizer.type != "optuna"
+        ):
+            raise ValueError(
+                "optimizer.warm_start: only the default search (sampler ipop-cmaes, type optuna) "
+                f"takes a warm start; this study runs {self.optimizer.type} {self.optimizer.sampler}"
+            )
         if self.optimizer.sampler in ("cmaes", "ipop-cmaes") and len(self.objectives) > 1:
             raise ValueError(
                 f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe"
