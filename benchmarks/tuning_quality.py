@@ -12,6 +12,13 @@ of two panels per study) and ``curves.csv``.
 
     python benchmarks/tuning_quality.py [--studies quickstart rasmc_step] [--searches ...]
         [--trials N] [--reference [--reference-trials 5000]] [--out benchmarks/out/tuning_quality]
+        [--time-to-target]
+
+``--time-to-target`` (each study file's budget unless ``--trials`` is given) also writes
+``time_to_target.csv`` / ``.md``: per study and search, the trials (and their share of the
+budget) and wall seconds until the best feasible objective first reaches 1.05 × and
+1.01 × the reference run's best.  Every run starts cold: a study's ``warm_start`` is
+dropped.
 
 The default (quickstart and rasmc_step, 600 trials per run, six searches) takes tens of
 minutes on 2 shared cores (the ask/tell samplers pay Optuna's per-trial storage);
@@ -69,7 +76,7 @@ def single_objective_specs(names: list[str]) -> list[tuple[str, StudySpec, Path]
 
 def with_search(spec: StudySpec, search: str) -> StudySpec:
     d = spec.model_dump(mode="python")
-    opt = {k: v for k, v in d["optimizer"].items() if k not in ("global_sampler",)}
+    opt = {k: v for k, v in d["optimizer"].items() if k not in ("global_sampler", "warm_start")}
     opt.update({"local": None, **SEARCHES[search]})
     d["optimizer"] = opt
     return StudySpec.model_validate(d)
@@ -106,11 +113,20 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--studies", nargs="+", default=DEFAULT_STUDIES, help="study names, or 'all'")
     ap.add_argument("--searches", nargs="+", default=list(SEARCHES), choices=list(SEARCHES))
-    ap.add_argument("--trials", type=int, default=600, help="trial budget per run (0: each study file's)")
+    ap.add_argument(
+        "--trials", type=int, default=None, help="trial budget per run (0: each study file's; default 600)"
+    )
+    ap.add_argument(
+        "--time-to-target",
+        action="store_true",
+        help="trials and seconds to 1.05x and 1.01x the reference (default budget: each study file's)",
+    )
     ap.add_argument("--reference", action="store_true", help="(re)compute the long reference runs")
     ap.add_argument("--reference-trials", type=int, default=5000)
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "out" / "tuning_quality"))
     a = ap.parse_args()
+    if a.trials is None:
+        a.trials = 0 if a.time_to_target else 600
     names = ALL_STUDIES if a.studies == ["all"] else a.studies
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -149,7 +165,8 @@ def main() -> None:
                 if ref and ref.get("best"):
                     row["reference"] = ref["best"]
                     row["ratio_to_reference"] = best / ref["best"]
-                    row["trials_to_1.05ref"], row["seconds_to_1.05ref"] = reach(df, 1.05 * ref["best"])
+                    for k in (1.05, 1.01):
+                        row[f"trials_to_{k}ref"], row[f"seconds_to_{k}ref"] = reach(df, k * ref["best"])
                 rows.append(row)
                 curves.append(df[["number", "seconds", "best_feasible"]].assign(study=name, search=search))
                 print(
@@ -162,9 +179,31 @@ def main() -> None:
         table.to_markdown(index=False, floatfmt=".4g") if _has_tabulate() else table.to_string(index=False)
     )
     pd.concat(curves).to_csv(out / "curves.csv", index=False)
+    if a.time_to_target:
+        _time_to_target(table, out)
     _figure(pd.concat(curves), out, names)
     print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     print(f"written: {out}/tuning_quality.csv, .md, .png, curves.csv")
+
+
+def _time_to_target(table: pd.DataFrame, out: Path) -> None:
+    """time_to_target.csv / .md: trials (share of the budget) and seconds to 1.05x / 1.01x."""
+    from ehfls_tune.safe_io import guard_output
+
+    if "reference" not in table:
+        print("--time-to-target: no reference run in the output folder (run --reference first)")
+        return
+    t = table[["study", "search", "trials", "reference", "best_feasible", "ratio_to_reference"]].copy()
+    for k in (1.05, 1.01):
+        t[f"trials_to_{k}"] = table[f"trials_to_{k}ref"]
+        t[f"share_{k}"] = table[f"trials_to_{k}ref"] / table.trials
+        t[f"seconds_to_{k}"] = table[f"seconds_to_{k}ref"]
+    own = lambda q: q.name.startswith("time_to_target.")  # noqa: E731 - this script's own outputs
+    csv = guard_output(out / "time_to_target.csv", "--out", own=own, force=True, writer="tuning_quality.py")
+    md = guard_output(out / "time_to_target.md", "--out", own=own, force=True, writer="tuning_quality.py")
+    t.to_csv(csv, index=False)
+    md.write_text(t.to_markdown(index=False, floatfmt=".4g") if _has_tabulate() else t.to_string(index=False))
+    print(t.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
 
 
 def _has_tabulate() -> bool:
