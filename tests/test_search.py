@@ -229,11 +229,11 @@ def test_a_warm_start_is_the_first_candidate_and_bad_ones_name_the_file_and_key(
     warm = dict(TINY["optimizer"], warm_start="gains.yaml")
     r = run_study(write(tmp_path, dict(TINY, optimizer=warm)), results_root=tmp_path / "w", progress=False)
     df = pd.read_csv(r.results_dir / "trials.csv").sort_values("number")
-    # trial 0 holds the file's gains, clipped to the study's box (c1 28.86 < low 30)
-    assert df.h.iloc[0] == pytest.approx(267.29493276452484, rel=1e-9)
-    assert df.c1.iloc[0] == pytest.approx(30.0, rel=1e-12) and df.k1_bar.iloc[0] == pytest.approx(
-        92575.687, rel=1e-6
-    )
+    # trial 0 holds the file's gains, clipped to the study's box
+    g = yaml.safe_load((tmp_path / "gains.yaml").read_text())["gains"]
+    for name, spec in TINY["tune"].items():
+        want = min(max(g[name]["value"], spec["low"]), spec["high"])
+        assert df[name].iloc[0] == pytest.approx(want, rel=1e-9), name
     cold = run_study(write(tmp_path, TINY, "cold.yaml"), results_root=tmp_path / "c", progress=False)
     assert pd.read_csv(cold.results_dir / "trials.csv").h.iloc[0] != df.h.iloc[0]
     # a results folder stands for its best.yaml
