@@ -11,12 +11,12 @@ feasible-before-infeasible, IPOP restarts, and local CMA-ES runs around the incu
   least :data:`RUN_GENERATIONS` generations) ends; the next restarts from a random mean
   with twice the population and its own seed.
 * **Polish (local phase).**  After each global run that improved the incumbent (the best
-  feasible point met so far, in the order the search visits its points), and over the
-  last :data:`POLISH_SHARE` of the budget: Nelder–Mead simplices in lockstep from the
+  feasible point met so far, in the order the search visits its points; on at most
+  :data:`LOCAL_SHARE` of the budget), and over the last :data:`POLISH_SHARE` of the budget: Nelder–Mead simplices in lockstep from the
   incumbent (:meth:`_Search.local_phase`), all their trial points and the incumbent's
   projections onto the box's faces in one simulator call (≥ 16 points: whole SIMD blocks).
   Measured on quickstart (3000 trials, reference 72.30 N from 10 000): 1.05 × the
-  reference at trial 506 (before: 733), final 72.42 N (72.32); rasmc_step (2000, reference
+  reference at trial 506 (before: 733), final 72.55 N (72.32); rasmc_step (2000, reference
   49.42 N): 1.05 × at 1417 (never), final 50.39 N (53.63).
 * **Storage and resume.**  Every evaluation is a COMPLETE trial of the study, written one
   transaction per batch, with ``origin`` ``ipop-cmaes`` / ``local-cmaes`` and its place in
@@ -61,6 +61,10 @@ BIG = 1e30
 LOCAL_STEP = 0.05
 STEP_DIVISOR = 5.0
 LOCAL_STEP_MIN = 1e-4
+#: a simplex has converged when it spans less than WALKER_END of its start step, or when
+#: its best point has not improved for WALKER_PATIENCE·(d + 1) iterations
+WALKER_END = 0.01
+WALKER_PATIENCE = 3
 #: the local phase's simplices, their first steps as multiples of LOCAL_STEP (alternately
 #: oriented towards and away from the box's centre): at least 4 × 4 points per simulator call
 SIMPLEX_STEPS = (1.0, 1.0, 2.0, 0.5)
@@ -69,6 +73,8 @@ MAX_RESTARTS = 12
 #: runs at least RUN_GENERATIONS generations
 RUN_SHARE = 0.15
 RUN_GENERATIONS = 4
+#: the polish after a global run (before the last POLISH_SHARE) ends after this share at the latest
+LOCAL_SHARE = 0.1
 #: a run stalls when its best key improved by less than STALL_RTOL (relative) over
 #: PATIENCE + PATIENCE_PER_DIM·d/λ generations; a local run improved the incumbent when it
 #: lowered it by more than LOCAL_RTOL (relative)
@@ -284,7 +290,10 @@ class _Search:
                     if self.local_rounds >= len(steps):
                         rng = np.random.default_rng([self.seed, 2000, self.local_rounds])
                         axes = np.linalg.qr(rng.normal(size=(self.d, self.d)))[0]
-                    walkers[j] = (nelder_mead(_simplex(u_now, step, j % 2 == 1, axes)), f_now)
+                    walkers[j] = (
+                        nelder_mead(_simplex(u_now, step, j % 2 == 1, axes), xatol=WALKER_END * step),
+                        f_now,
+                    )
                     requests[j] = next(walkers[j][0])
                     self.local_rounds += 1
             live = [j for j, w in enumerate(walkers) if w is not None]
@@ -350,7 +359,13 @@ class _Search:
                             raise
                     restart += 1
                     if self.incumbent is not None and (before is None or self.incumbent[0] < before[0]):
-                        self.local_phase(global_end)  # the run found a better basin: polish it now
+                        # the run found a better basin: polish it now, on at most LOCAL_SHARE
+                        local_end = min(global_end, self.visited + max(int(LOCAL_SHARE * self.n), 1))
+                        try:
+                            self.local_phase(local_end)
+                        except _Limit:
+                            if self.visited >= global_end:
+                                raise
             except _Limit:
                 pass
             while self.visited < self.n:  # the tail: local phases from the incumbent
@@ -361,7 +376,7 @@ class _Search:
                     restart += 1
                     continue
                 self.local_phase(self.n)
-        except _Budget:
+        except (_Budget, _Limit):
             return
 
 
@@ -435,17 +450,21 @@ def scalar_key(f: float, g) -> float:
     return float(f) if v == 0 else BIG * (1.0 + min(v, 1e12))
 
 
-def nelder_mead(simplex: np.ndarray, *, xatol: float = 1e-5, fatol: float = 1e-6, max_iter: int = 10_000):
+def nelder_mead(simplex: np.ndarray, *, xatol: float = 1e-5, max_iter: int = 10_000):
     """Nelder–Mead (coefficients 1, 2, ½, ½) in the unit box as a generator: it yields the
     points it needs (the start simplex; then an iteration's four trial points — reflection,
     expansion, outside and inside contraction — or a shrink's d points), clipped to the
-    box, and is sent their values; the same path as the sequential method."""
+    box, and is sent their values; the same path as the sequential method.  Ends when the
+    simplex spans at most ``xatol`` (unit-box coordinates) or its best point stalls
+    (:data:`WALKER_PATIENCE`)."""
     X = np.clip(np.asarray(simplex, float), 0.0, 1.0)
     F = np.asarray((yield X), float)
+    best, since = np.inf, 0
     for _ in range(max_iter):
         o = np.argsort(F, kind="stable")
         X, F = X[o], F[o]
-        if np.max(np.abs(X[1:] - X[0])) <= xatol and np.max(np.abs(F[1:] - F[0])) <= fatol:
+        best, since = (F[0], 0) if F[0] < best - 1e-9 * abs(best) else (best, since + 1)
+        if np.max(np.abs(X[1:] - X[0])) <= xatol or since > WALKER_PATIENCE * len(X):
             return
         c = X[:-1].mean(axis=0)
         d = c - X[-1]
