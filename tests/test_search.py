@@ -180,3 +180,92 @@ def test_bulk_written_trials_equal_optuna_add_trial(tmp_path):
             w.user_attrs,
             w.system_attrs,
         )
+
+
+def test_the_polish_fills_the_simulator_calls_and_resumes_after_an_interrupt(tmp_path, monkeypatch):
+    from ehfls_tune.tuning import cmaes_search
+
+    p = write(tmp_path, dict(TINY, optimizer=dict(TINY["optimizer"], n_trials=90)))
+    calls: list[tuple[str, int]] = []
+    evaluate = cmaes_search._Evaluations.evaluate
+
+    def counted(self, U, origin, positions=None):
+        calls.append((origin, len(U)))
+        evaluate(self, U, origin, positions)
+
+    monkeypatch.setattr(cmaes_search._Evaluations, "evaluate", counted)
+    one = run_study(p, results_root=tmp_path / "one", progress=False)
+    polish = [n for o, n in calls if o == "nelder-mead"]
+    assert sum(polish) == 27  # the last 30 % of 90
+    # four simplices of d = 3 in lockstep: 4 points each per step (3 on a shrink), the faces
+    # of the box around a new incumbent on top; only the budget's last call may be smaller
+    assert min(polish[:-1]) >= 12 and max(polish) >= 16
+    assert len(polish) <= 27 / 12 + 1
+
+    class StopInPolish(cmaes_search.StopFlag):  # Ctrl-C once 70 trials are stored
+        requested = property(lambda self: sum(n for _, n in calls) >= 70, lambda self, v: None)
+
+    calls.clear()
+    monkeypatch.setattr(cmaes_search, "StopFlag", StopInPolish)
+    first = run_study(p, results_root=tmp_path / "two", progress=False)
+    assert first.interrupted and 70 <= first.n_new < 90
+    monkeypatch.undo()
+    calls.clear()
+    rest = run_study(p, results_root=tmp_path / "two", progress=False)
+    assert first.n_new + rest.n_new == 90  # nothing evaluated twice
+    a = pd.read_csv(one.results_dir / "trials.csv")
+    b = pd.read_csv(rest.results_dir / "trials.csv")
+    cols = ["number", "origin", "h", "c1", "k1_bar", "rmse_mean", "g_saturation_fraction", "feasible"]
+    pd.testing.assert_frame_equal(a[cols], b[cols])
+
+
+def test_a_warm_start_is_the_first_candidate_and_bad_ones_name_the_file_and_key(tmp_path):
+    import shutil
+
+    from ehfls_tune.tuning.spec import StudyError
+
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    shutil.copy(root / "results" / "quickstart" / "best.yaml", tmp_path / "gains.yaml")
+    warm = dict(TINY["optimizer"], warm_start="gains.yaml")
+    r = run_study(write(tmp_path, dict(TINY, optimizer=warm)), results_root=tmp_path / "w", progress=False)
+    df = pd.read_csv(r.results_dir / "trials.csv").sort_values("number")
+    # trial 0 holds the file's gains, clipped to the study's box
+    g = yaml.safe_load((tmp_path / "gains.yaml").read_text())["gains"]
+    for name, spec in TINY["tune"].items():
+        want = min(max(g[name]["value"], spec["low"]), spec["high"])
+        assert df[name].iloc[0] == pytest.approx(want, rel=1e-9), name
+    cold = run_study(write(tmp_path, TINY, "cold.yaml"), results_root=tmp_path / "c", progress=False)
+    assert pd.read_csv(cold.results_dir / "trials.csv").h.iloc[0] != df.h.iloc[0]
+    # a results folder stands for its best.yaml
+    (tmp_path / "prev").mkdir()
+    shutil.copy(tmp_path / "gains.yaml", tmp_path / "prev" / "best.yaml")
+    again = dict(TINY, name="again", optimizer=dict(warm, warm_start="prev"))
+    r2 = run_study(write(tmp_path, again, "again.yaml"), results_root=tmp_path / "w2", progress=False)
+    assert pd.read_csv(r2.results_dir / "trials.csv").h.iloc[0] == pytest.approx(df.h.iloc[0], rel=1e-12)
+
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "bad.yaml").write_text("controller: rasmc\n")
+    for target, match in [
+        ("nothing.yaml", r"optimizer\.warm_start: .*nothing\.yaml does not exist"),
+        ("empty", r"optimizer\.warm_start: .*empty is a folder without best\.yaml"),
+        ("bad.yaml", r"optimizer\.warm_start: .*bad\.yaml"),
+    ]:
+        p = write(tmp_path, dict(TINY, optimizer=dict(warm, warm_start=target)), "x.yaml")
+        with pytest.raises(StudyError, match=match):
+            run_study(p, results_root=tmp_path / "x", progress=False)
+    from ehfls_tune.control import get_controller
+
+    doc = dict(TINY, controller="abc", tune={g.name: None for g in get_controller("abc").gains}, fixed={})
+    doc["optimizer"] = dict(warm)
+    with pytest.raises(StudyError, match=r"optimizer\.warm_start: .*holds rasmc gains; the study tunes abc"):
+        run_study(write(tmp_path, doc, "abc.yaml"), results_root=tmp_path / "x", progress=False)
+    with pytest.raises(ValueError, match=r"optimizer\.warm_start: only the default search"):
+        StudySpec.model_validate(dict(TINY, optimizer=dict(warm, sampler="tpe")))
+
+
+def test_the_main_command_with_16_trials_ends_with_a_feasible_trial(tmp_path):
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    r = run_study(root / "studies" / "quickstart.yaml", n_trials=16, results_root=tmp_path, progress=False)
+    df = pd.read_csv(r.results_dir / "trials.csv")
+    assert len(df) == 16 and df.feasible.any()
+    assert bool(df[df.number == r.info["best_trial"]].feasible.iloc[0])
