@@ -26,6 +26,8 @@ constraints:
   # met both); the certificate and margins below are the evidence for the rig's loop
   - {type: sampled_data, max_radius: 0.999}   # linearised 1 kHz loop (its delay) stable over the box
   # margins: default -> gain margin >= 6 dB, phase margin >= 30 deg, delay margin >= 1 sample (docs/model.md §5)
-# no sampler named: the default ipop-cmaes; its first generation starts from the committed
-# best gains, so that even `run --n-trials 16` ends with a feasible trial
-optimizer: {n_trials: 3000, seed: 0, warm_start: ../results/quickstart}
+# no sampler named: the default ipop-cmaes; its first generation starts from certified gains
+# (warm_starts/quickstart.yaml: the best of a cold 3000-trial run of this study, 72.32 N,
+# kept as a fixed input so that the committed results reproduce), so that even
+# `run --n-trials 16` ends with a feasible trial
+optimizer: {n_trials: 3000, seed: 0, warm_start: warm_starts/quickstart.yaml}

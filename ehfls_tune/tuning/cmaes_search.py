@@ -8,16 +8,16 @@ feasible-before-infeasible, IPOP restarts, and local CMA-ES runs around the incu
 * **Restarts (IPOP).**  A run that stalls — its best key improved by less than
   :data:`STALL_RTOL` over ``patience`` generations, its step size below 1e-6 of the box, or
   ``cmaes``' own stopping tests — or that has spent :data:`RUN_SHARE` of the budget (but at
-  least :data:`RUN_GENERATIONS` generations) ends; the next restarts from a random mean
+  least :data:`RUN_GENERATIONS` generations; not while no feasible point is known) ends; the next restarts from a random mean
   with twice the population and its own seed.
 * **Polish (local phase).**  After each global run that improved the incumbent (the best
   feasible point met so far, in the order the search visits its points; on at most
   :data:`LOCAL_SHARE` of the budget), and over the last :data:`POLISH_SHARE` of the budget: Nelder–Mead simplices in lockstep from the
   incumbent (:meth:`_Search.local_phase`), all their trial points and the incumbent's
   projections onto the box's faces in one simulator call (≥ 16 points: whole SIMD blocks).
-  Measured on quickstart (3000 trials, reference 72.30 N from 10 000): 1.05 × the
-  reference at trial 506 (before: 733), final 72.55 N (72.32); rasmc_step (2000, reference
-  49.42 N): 1.05 × at 1417 (never), final 50.39 N (53.63).
+  Measured against 10 000-trial reference runs of the previous search (benchmarks/
+  tuning_quality.py, committed budgets): rasmc_step 49.71 N (49.42; was 53.63), rasmc_robust 163.7 N (162.3), compare_controllers'
+  rasmc 82.14 N (74.06; was 83.53), rasmc_random 55.21 N (48.70; was 52.83: worse).
 * **Storage and resume.**  Every evaluation is a COMPLETE trial of the study, written one
   transaction per batch, with ``origin`` ``ipop-cmaes`` / ``local-cmaes`` and its place in
   the search (``search``: restart, generation, member, or ``local``, round, generation,
@@ -342,7 +342,12 @@ class _Search:
                 while self.visited < global_end and restart < MAX_RESTARTS:
                     before = self.incumbent
                     share = max(int(RUN_SHARE * self.n), RUN_GENERATIONS * self.lam0 * 2**restart)
-                    run_end = min(global_end, self.visited + share)
+                    # a run that starts with nothing feasible found yet is not cut short: it
+                    # ends when it stalls (capped, a search with rare feasible points never
+                    # reached them: compare_controllers' rasmc, 5 of 1000 feasible)
+                    run_end = (
+                        min(global_end, self.visited + share) if self.incumbent is not None else global_end
+                    )
                     try:
                         self.global_run(restart, run_end)
                     except _Limit:
