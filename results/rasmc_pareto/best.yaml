@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 7.6056386505654405
+    value: 139.98015753278844
     unit: 1/s
   beta:
-    value: 34832.27134040809
+    value: 0.9750549506285427
     unit: N/s^2
   c1:
-    value: 20.869328090169663
+    value: 12.298557956338113
     unit: 1/s
   c2:
-    value: 87.45995841288557
+    value: 33.103697127578
     unit: 1/s
   k1_bar:
-    value: 81763.4747692365
+    value: 75800.24142297725
     unit: 1/s^2
   k2_bar:
-    value: 41.840741153302865
+    value: 14.12829260953277
     unit: 1/s
   eps1:
     value: 0.0
@@ -30,10 +30,10 @@ gains:
     value: 0.0
     unit: m^2/N^2
   eps3:
-    value: 2.1905412156637346e-10
+    value: 2.225875085718303e-09
     unit: s^2/m^4
   phi:
-    value: 2554.8758121320398
+    value: 33.27175813963946
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
-  created_utc: '2026-12-17T09:42:19Z'
+  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4
+  created_utc: '2026-12-17T12:55:13Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,20 +112,20 @@ provenance:
     pandas: 3.1.2
   study: rasmc_pareto
   study_hash: 430ab926d5b7fc04
-  trial: 583
-  origin: optuna
+  trial: 5313
+  origin: nsga2
   optimizer: nsga2
   seed: 4
   objectives:
-    rmse_mean: 240.27228631957828
-    chattering_energy_worst: 3.139526563990378
+    rmse_mean: 138.16900701690975
+    chattering_energy_worst: 3.72031027140802
   per_scenario:
-    rmse_N@multisine/step/rig: 200.81808962786806
-    rmse_N@multisine/random/rig: 279.7264830112885
-    peak_error_N@multisine/step/rig: 951.0903874374965
-    peak_error_N@multisine/random/rig: 699.1169333574906
-    chattering_energy_V2@multisine/step/rig: 3.139526563990378
-    chattering_energy_V2@multisine/random/rig: 2.4675005032535307
+    rmse_N@multisine/step/rig: 168.22490345960122
+    rmse_N@multisine/random/rig: 108.11311057421825
+    peak_error_N@multisine/step/rig: 784.7854487919294
+    peak_error_N@multisine/random/rig: 298.5950546991362
+    chattering_energy_V2@multisine/step/rig: 3.72031027140802
+    chattering_energy_V2@multisine/random/rig: 2.5632402281017823
     saturation_fraction@multisine/step/rig: 0.0
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/step/rig: 0.0
@@ -147,16 +147,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9360218876229185
+    spectral_radius_max: 0.9747518064592342
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 9.52400657420364
+    gain_margin_dB: 6.519595449368617
     gain_margin_low_dB: null
-    phase_margin_deg: 50.36825769058674
-    delay_margin_samples: 1.649856640955747
-    crossover_Hz: 84.8024146129732
+    phase_margin_deg: 46.428688220889846
+    delay_margin_samples: 2.6969188970914972
+    crossover_Hz: 39.7710594126956
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -164,10 +164,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.002858266087792867
-    margin_eig: -0.002858266087793475
+    margin: -0.007550059672921907
+    margin_eig: -0.007550059673029674
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:6642ffbcf5babd1b7012d02a69820900b6f2ae42c8f71484b08bfc2cf79cd710
+checksum: sha256:edc8b9bb11d8221c5fdcd9b7c3f4820186f81da96521058fd919fe9b407343ac

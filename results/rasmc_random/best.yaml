@@ -6,31 +6,31 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 316.80828345223273
+    value: 245.00331344015697
     unit: 1/s
   beta:
-    value: 229.64843576806228
+    value: 1000000.0
     unit: N/s^2
   c1:
-    value: 18.598976251867803
+    value: 48.259759908080746
     unit: 1/s
   c2:
-    value: 15.480366628570625
+    value: 24.15932654708156
     unit: 1/s
   k1_bar:
-    value: 98097.74120219982
+    value: 100000.0
     unit: 1/s^2
   k2_bar:
-    value: 33.1060683334279
+    value: 18.445007096242723
     unit: 1/s
   eps1:
-    value: 3.917126722214029e-14
+    value: 1.0e-24
     unit: s^2
   eps2:
-    value: 1.0409960265712095e-24
+    value: 1.0e-30
     unit: m^2/N^2
   eps3:
-    value: 2.4883826278008254e-08
+    value: 1.0e-10
     unit: s^2/m^4
   phi:
     value: 0.0
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
-  created_utc: '2026-12-17T09:47:27Z'
+  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
+  created_utc: '2026-12-17T13:06:06Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,16 +112,16 @@ provenance:
     pandas: 3.1.2
   study: rasmc_random
   study_hash: 28d3588adf1910fd
-  trial: 1979
+  trial: 1965
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 2
   objectives:
-    rmse_mean: 52.830817779022226
+    rmse_mean: 55.212096946612625
   per_scenario:
-    rmse_N@multisine/random/rig: 52.830817779022226
-    peak_error_N@multisine/random/rig: 182.23841116037875
-    chattering_energy_V2@multisine/random/rig: 6.67152780194322
+    rmse_N@multisine/random/rig: 55.212096946612625
+    peak_error_N@multisine/random/rig: 173.94411663955725
+    chattering_energy_V2@multisine/random/rig: 7.611403839829559
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/random/rig: 0.0
   scenarios:
@@ -137,16 +137,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9925083584697894
+    spectral_radius_max: 0.9822871104714077
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: infeasible
     delay_samples: 1
-    gain_margin_dB: 6.001530424138567
+    gain_margin_dB: 7.0406051925688455
     gain_margin_low_dB: null
-    phase_margin_deg: 30.62971296737353
-    delay_margin_samples: 1.0911394664552316
-    crossover_Hz: 51.9556509855579
+    phase_margin_deg: 35.6569995661963
+    delay_margin_samples: 1.1551198538015817
+    crossover_Hz: 54.53894931654309
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -154,10 +154,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.01613198805768032
-    margin_eig: -0.016131988058112126
+    margin: -0.010343247204141563
+    margin_eig: -0.010343247204246741
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:73192f9fa87bd67fce98f428b86127e2aa46ae3959c66a66b1953159ef2fc7e4
+checksum: sha256:acbe7159e71005f6edcb4de127853a4b0cb13b4dcd84943a4192d5ff2101e99f

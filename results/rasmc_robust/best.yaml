@@ -6,34 +6,34 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 223.98444702327762
+    value: 221.21015034333428
     unit: 1/s
   beta:
-    value: 381.2713850129636
+    value: 624.6682938082023
     unit: N/s^2
   c1:
-    value: 52.34413792570986
+    value: 53.52933044280843
     unit: 1/s
   c2:
-    value: 56.09338852822033
+    value: 63.836105013693604
     unit: 1/s
   k1_bar:
-    value: 83166.81953521434
+    value: 82625.04915759909
     unit: 1/s^2
   k2_bar:
-    value: 33.05938350304603
+    value: 25.304399875042307
     unit: 1/s
   eps1:
-    value: 2.1693826336373606e-17
+    value: 1.0e-12
     unit: s^2
   eps2:
-    value: 1.6902119106437913e-28
+    value: 1.0e-18
     unit: m^2/N^2
   eps3:
     value: 1.0
     unit: s^2/m^4
   phi:
-    value: 233466.43611714093
+    value: 985462.3102566849
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 10c532d1a5c02962f757cef8b88a5f995937413e
-  created_utc: '2026-12-17T10:40:35Z'
+  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
+  created_utc: '2026-12-17T13:06:36Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,37 +112,37 @@ provenance:
     pandas: 3.1.2
   study: rasmc_robust
   study_hash: 36f2427aba8cd008
-  trial: 1995
+  trial: 1737
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 3
   objectives:
-    rmse_cvar0.9: 163.26822479541957
+    rmse_cvar0.9: 163.7268079261936
   per_scenario:
-    rmse_N@multisine/step/rig#0: 103.68887808253605
-    rmse_N@multisine/step/rig#1: 104.64608497825898
-    rmse_N@multisine/step/rig#2: 163.26822479541957
-    rmse_N@multisine/step/rig#3: 110.56813619317452
-    rmse_N@multisine/random/rig#0: 71.8134501324223
-    rmse_N@multisine/random/rig#1: 108.50107597142922
-    rmse_N@multisine/random/rig#2: 72.1348261224119
-    rmse_N@multisine/random/rig#3: 87.43387839261035
-    peak_error_N@multisine/step/rig#0: 564.9734181180665
-    peak_error_N@multisine/step/rig#1: 613.3899565201373
-    peak_error_N@multisine/step/rig#2: 1198.0280065025763
-    peak_error_N@multisine/step/rig#3: 580.9860206353283
-    peak_error_N@multisine/random/rig#0: 267.02131369733524
-    peak_error_N@multisine/random/rig#1: 735.407660963152
-    peak_error_N@multisine/random/rig#2: 261.4927658159145
-    peak_error_N@multisine/random/rig#3: 651.0412403385999
-    chattering_energy_V2@multisine/step/rig#0: 11.226759395251504
-    chattering_energy_V2@multisine/step/rig#1: 12.037605058771769
-    chattering_energy_V2@multisine/step/rig#2: 11.152108103405912
-    chattering_energy_V2@multisine/step/rig#3: 11.573130060976409
-    chattering_energy_V2@multisine/random/rig#0: 6.445293861430647
-    chattering_energy_V2@multisine/random/rig#1: 6.780902344621027
-    chattering_energy_V2@multisine/random/rig#2: 6.876905377497861
-    chattering_energy_V2@multisine/random/rig#3: 6.776762182145143
+    rmse_N@multisine/step/rig#0: 104.17686361188419
+    rmse_N@multisine/step/rig#1: 105.08974949046771
+    rmse_N@multisine/step/rig#2: 163.7268079261936
+    rmse_N@multisine/step/rig#3: 110.8537178254328
+    rmse_N@multisine/random/rig#0: 72.73830511777786
+    rmse_N@multisine/random/rig#1: 109.82037656244098
+    rmse_N@multisine/random/rig#2: 72.96899153305233
+    rmse_N@multisine/random/rig#3: 88.36765617735523
+    peak_error_N@multisine/step/rig#0: 566.6990829345696
+    peak_error_N@multisine/step/rig#1: 615.0488573984258
+    peak_error_N@multisine/step/rig#2: 1202.8130905248054
+    peak_error_N@multisine/step/rig#3: 583.0460180482187
+    peak_error_N@multisine/random/rig#0: 270.36085971068405
+    peak_error_N@multisine/random/rig#1: 739.9251395956289
+    peak_error_N@multisine/random/rig#2: 264.22648316480854
+    peak_error_N@multisine/random/rig#3: 654.3723326245454
+    chattering_energy_V2@multisine/step/rig#0: 11.088566121110459
+    chattering_energy_V2@multisine/step/rig#1: 11.885830975416626
+    chattering_energy_V2@multisine/step/rig#2: 11.019714280755794
+    chattering_energy_V2@multisine/step/rig#3: 11.433754374632272
+    chattering_energy_V2@multisine/random/rig#0: 6.353749048472926
+    chattering_energy_V2@multisine/random/rig#1: 6.684432476700026
+    chattering_energy_V2@multisine/random/rig#2: 6.7750065126636985
+    chattering_energy_V2@multisine/random/rig#3: 6.683580050313798
     saturation_fraction@multisine/step/rig#0: 0.0
     saturation_fraction@multisine/step/rig#1: 0.0
     saturation_fraction@multisine/step/rig#2: 0.0
@@ -184,16 +184,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9791847030054759
+    spectral_radius_max: 0.9788473722303022
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 6.189063007691206
+    gain_margin_dB: 6.2397406583517405
     gain_margin_low_dB: null
-    phase_margin_deg: 34.70667004782971
-    delay_margin_samples: 1.000773820249505
-    crossover_Hz: 96.33287247211506
+    phase_margin_deg: 34.987085135565174
+    delay_margin_samples: 1.0105546466537967
+    crossover_Hz: 96.17129357684996
     margins_valid: true
     requirements:
       spectral_radius_max: 0.9999
@@ -201,10 +201,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.004456347752870918
-    margin_eig: -0.004456347752759489
+    margin: -0.0039159139832589205
+    margin_eig: -0.00391591398327292
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:c222339b7147781f946429c6ce785cf51a1084138a009c237e658de472b96ccd
+checksum: sha256:118dc120e89887114b37dea4420da69de2c95a6fd61471045b3248d371e184d0

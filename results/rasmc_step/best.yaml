@@ -6,31 +6,31 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 240.2298581690073
+    value: 242.97787316938326
     unit: 1/s
   beta:
-    value: 23729.944022827407
+    value: 1000000.0
     unit: N/s^2
   c1:
-    value: 196.03503221462952
+    value: 206.2216779725058
     unit: 1/s
   c2:
-    value: 93.8981926529675
+    value: 91.63256280788013
     unit: 1/s
   k1_bar:
-    value: 40.33373107854667
+    value: 20.10457557079231
     unit: 1/s^2
   k2_bar:
-    value: 149.3936921687827
+    value: 138.45627617191823
     unit: 1/s
   eps1:
-    value: 3.3807886329694217e-21
+    value: 1.0e-24
     unit: s^2
   eps2:
-    value: 5.770386185832075e-21
+    value: 1.0e-30
     unit: m^2/N^2
   eps3:
-    value: 4.294667643956913e-06
+    value: 1.0e-10
     unit: s^2/m^4
   phi:
     value: 0.0
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: cfb56374a5a8aaab832fb5297d0882a667772dea
-  created_utc: '2026-12-17T09:39:00Z'
+  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
+  created_utc: '2026-12-17T13:05:39Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,16 +112,16 @@ provenance:
     pandas: 3.1.2
   study: rasmc_step
   study_hash: 86c7623264114e6c
-  trial: 1998
+  trial: 1780
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 1
   objectives:
-    rmse_mean: 53.62854788585712
+    rmse_mean: 49.71372196274381
   per_scenario:
-    rmse_N@multisine/step/ideal: 53.62854788585712
-    peak_error_N@multisine/step/ideal: 217.5241165765674
-    chattering_energy_V2@multisine/step/ideal: 20.893091501468504
+    rmse_N@multisine/step/ideal: 49.71372196274381
+    peak_error_N@multisine/step/ideal: 206.3435159921537
+    chattering_energy_V2@multisine/step/ideal: 21.381721168376366
     saturation_fraction@multisine/step/ideal: 0.0
     diverged@multisine/step/ideal: 0.0
   scenarios:
@@ -138,16 +138,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.999998482133939
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
-    neutral_modes: 2
+    spectral_radius_max: 0.91300871402915
+    worst_vertex: B_p*2,C_ip*0.5,beta_e*0.7,m_p*0.9 at F0=10000 N
+    neutral_modes: 3
     lmi_status: optimal
     delay_samples: 0
-    gain_margin_dB: 7.271571950833775
+    gain_margin_dB: 7.275172779034088
     gain_margin_low_dB: null
-    phase_margin_deg: 57.92311333053877
-    delay_margin_samples: 1.0000543059974931
-    crossover_Hz: 160.8887998025156
+    phase_margin_deg: 57.912614568138174
+    delay_margin_samples: 1.000284095111494
+    crossover_Hz: 160.82268486179723
     margins_valid: true
     requirements:
       spectral_radius_max: 1.0
@@ -155,9 +155,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: 0.010433203051162252
-    margin_eig: 0.010433203051167869
+    margin: 0.011859025330452718
+    margin_eig: 0.011859025330356777
     positive_definite: true
     solver: CLARABEL
     status: optimal
-checksum: sha256:cc1b9fd4a44f08fd202d404efb51b2ca9660606bd8566e2de0d0614021b66e16
+    required: true
+checksum: sha256:102bfa44e7b5e04d4e650fc13d7f3b1996817d4ea29a4d31ac081651e233e2ac

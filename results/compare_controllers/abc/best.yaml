@@ -7,22 +7,22 @@ options:
 sample_rate_hz: 1000.0
 gains:
   k1:
-    value: 127.10955848210594
+    value: 127.10857017607678
     unit: 1/s
   k2:
-    value: 131.31695946851104
+    value: 131.31736809209465
     unit: 1/s
   k3:
-    value: 153.00407064878587
+    value: 153.0025000611955
     unit: 1/s
   gamma2:
-    value: 1.3117976106010346e-24
+    value: 1.0e-16
     unit: 1/N^2
   gamma4:
-    value: 2.548208336877548e-10
+    value: 2.3778228658916515e-10
     unit: s^4/m^6
   gamma5:
-    value: 1.0504548094526631e-29
+    value: 9.706843056651993e-30
     unit: s^2/N^2
   F1:
     value: 0.0
@@ -31,7 +31,7 @@ gains:
     value: 0.0
     unit: N/s^4
   F3:
-    value: 132823.4436453144
+    value: 100000000.0
     unit: N/s^3
 nominal_model:
   bulk_modulus:
@@ -94,8 +94,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
-  created_utc: '2026-12-17T09:49:24Z'
+  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
+  created_utc: '2026-12-17T13:07:06Z'
   law_hash: sha256:9143cd6c2259add1ccbb106125c9c8bb90e82f8a2b37ab585fdb0d56ee5d742a
   versions:
     python: 3.11.7
@@ -110,19 +110,19 @@ provenance:
     pandas: 3.1.2
   study: compare_controllers-abc
   study_hash: 00d626f200848c75
-  trial: 977
+  trial: 765
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 258.99185042445686
+    rmse_mean: 246.8511407017614
   per_scenario:
-    rmse_N@multisine/step/rig: 173.11261021718434
-    rmse_N@multisine/random/rig: 344.87109063172943
-    peak_error_N@multisine/step/rig: 635.8312772860629
-    peak_error_N@multisine/random/rig: 791.3469598476345
-    chattering_energy_V2@multisine/step/rig: 11.260397159649047
-    chattering_energy_V2@multisine/random/rig: 3.9761654838376126
+    rmse_N@multisine/step/rig: 164.76884115520602
+    rmse_N@multisine/random/rig: 328.9334402483168
+    peak_error_N@multisine/step/rig: 619.0838554874101
+    peak_error_N@multisine/random/rig: 760.7499189585869
+    chattering_energy_V2@multisine/step/rig: 11.292107487816564
+    chattering_energy_V2@multisine/random/rig: 3.963188911859208
     saturation_fraction@multisine/step/rig: 0.0
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/step/rig: 0.0
@@ -144,20 +144,20 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9625213630202
+    spectral_radius_max: 0.9625217089348808
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 3
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 5.006126012354351
+    gain_margin_dB: 5.0060388548846895
     gain_margin_low_dB: null
-    phase_margin_deg: 41.11499042164168
-    delay_margin_samples: 1.000090064985309
-    crossover_Hz: 114.19802148365518
+    phase_margin_deg: 41.11537627305222
+    delay_margin_samples: 1.0001021697371084
+    crossover_Hz: 114.19771098614633
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
       gain_margin_dB: 4.0
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
-checksum: sha256:75d4e34d1ca71eeb06caaedae59c5ac6a10ac56bdd254850fbc451a7167ec2c6
+checksum: sha256:9be328b68bc635c8e83cef3d82d30eca5328ec32bc9bf0ef9e1eacad3e93f81f

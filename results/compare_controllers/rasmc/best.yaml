@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 190.4481026305348
+    value: 191.34881050552983
     unit: 1/s
   beta:
-    value: 6.711334586581759
+    value: 1000000.0
     unit: N/s^2
   c1:
-    value: 127.25081051140447
+    value: 125.30961642754761
     unit: 1/s
   c2:
-    value: 21.739935670980206
+    value: 30.660987086156833
     unit: 1/s
   k1_bar:
-    value: 85820.53597242606
+    value: 78773.94990164801
     unit: 1/s^2
   k2_bar:
-    value: 15.944292441305063
+    value: 13.685350910591014
     unit: 1/s
   eps1:
     value: 0.0
@@ -30,7 +30,7 @@ gains:
     value: 0.0
     unit: m^2/N^2
   eps3:
-    value: 1.0792987820393113e-08
+    value: 1.0e-10
     unit: s^2/m^4
   phi:
     value: 0.0
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
-  created_utc: '2026-12-17T09:49:58Z'
+  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
+  created_utc: '2026-12-17T13:07:20Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,19 +112,19 @@ provenance:
     pandas: 3.1.2
   study: compare_controllers-rasmc
   study_hash: 1ad74b8fa9bbd205
-  trial: 996
+  trial: 915
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 83.52907840951531
+    rmse_mean: 82.1410160922696
   per_scenario:
-    rmse_N@multisine/step/rig: 95.36863912470885
-    rmse_N@multisine/random/rig: 71.68951769432176
-    peak_error_N@multisine/step/rig: 534.6382843138508
-    peak_error_N@multisine/random/rig: 194.98847342385125
-    chattering_energy_V2@multisine/step/rig: 11.264828798375753
-    chattering_energy_V2@multisine/random/rig: 6.544734001223917
+    rmse_N@multisine/step/rig: 94.34043252763934
+    rmse_N@multisine/random/rig: 69.94159965689985
+    peak_error_N@multisine/step/rig: 532.4344945594275
+    peak_error_N@multisine/random/rig: 194.84760894038936
+    chattering_energy_V2@multisine/step/rig: 11.63250199269767
+    chattering_energy_V2@multisine/random/rig: 6.49126673737553
     saturation_fraction@multisine/step/rig: 0.0
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/step/rig: 0.0
@@ -146,16 +146,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9337675489905548
-    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
+    spectral_radius_max: 0.9269584823179792
+    worst_vertex: B_p*0.5,C_ip*5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 6.349659464881454
+    gain_margin_dB: 6.280808644929862
     gain_margin_low_dB: null
-    phase_margin_deg: 34.74737045536422
-    delay_margin_samples: 1.001489546966668
-    crossover_Hz: 96.37691554491609
+    phase_margin_deg: 35.943759530693974
+    delay_margin_samples: 1.02023472425475
+    crossover_Hz: 97.86353483222474
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -163,10 +163,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.011493099578407918
-    margin_eig: -0.011493099578515074
+    margin: -0.00815123357794738
+    margin_eig: -0.008151233578025894
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:ee6a9d19f9da6b4ca90d5be149350157af3c8b3266b7b692140ea1c1ec50b5d9
+checksum: sha256:c56e5c83ca8aa83f16aadb00df4b8642fe0b4af3e0425b1eba839caf84381cc4
