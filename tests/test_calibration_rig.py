@@ -9,7 +9,7 @@ from rig_logs import NOISE, rig_run, true_plant, write_log
 
 from ehfls_tune.calibration.fit import DEFAULT_PARAMETERS, calibrate
 from ehfls_tune.calibration.intervals import hac_covariance, ljung_box
-from ehfls_tune.calibration.log import load_log
+from ehfls_tune.calibration.log import load_log, position_noise_std
 from ehfls_tune.calibration.replay import replay
 from ehfls_tune.cli import main
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
@@ -143,3 +143,27 @@ def test_replay_refines_its_substeps_where_the_valve_flow_has_a_kink(tmp_path):
     for name in DEFAULT_PARAMETERS:
         lo, hi = r.ci95[name]
         assert lo <= getattr(plant, name) <= hi, (name, r.estimates[name], r.ci95[name])
+
+
+def test_position_noise_std_is_robust_to_the_disturbance_motion():
+    """The σ of white noise on a logged position is recovered under a smooth 2 Hz motion and
+    under a step of the disturbance cylinder (its corner samples do not move the median)."""
+    rng = np.random.default_rng(4)
+    t = np.arange(5000) * 1e-3
+    step = np.where(t > 2.0, 1e-3 * (1 - np.exp(-100 * (t - 2.0)) * (1 + 100 * (t - 2.0))), 0.0)
+    for motion in (1e-3 * np.sin(2 * np.pi * 2 * t), step):
+        s = position_noise_std(motion + 2e-7 * rng.standard_normal(t.size))
+        assert abs(s / 2e-7 - 1) < 0.1, s
+    assert position_noise_std(np.zeros(100)) == 0.0
+
+
+def test_a_position_of_sensor_noise_only_is_no_disturbance_input(tmp_path):
+    """A rig run without disturbance logs the position sensor's noise (0.1 µm): replayed as an
+    input it feeds k_f·noise (1.9 N RMS) into the force — errors in variables, which biased
+    damping by ~+1 σ and bulk modulus by ~+0.5 σ on such logs.  It is recognised as noise
+    only and not replayed; a step disturbance is still followed."""
+    _, still = _log(tmp_path, "still", controller="pi", disturbance="none", duration_s=2.0)
+    vd, xd, source = still.disturbance_input()
+    assert vd is None and xd is None and "sensor noise only" in source, source
+    _, step = _log(tmp_path, "step", controller="pi", disturbance="step", duration_s=2.0)
+    assert step.disturbance_input()[1] is not None

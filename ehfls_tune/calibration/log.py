@@ -33,6 +33,10 @@ MAGNITUDE_LIMITS = {
     "disturbance_position_m": 1.0,
     "disturbance_velocity_m_s": 10.0,
 }
+#: a disturbance position whose spread is at most this many times its sensor noise σ
+#: carries no motion the log can tell from the noise: no disturbance input (replaying the
+#: noise feeds k_f·noise into the force — errors in variables, docs/calibration.md)
+NOISE_ONLY_SPREAD = 3.0
 #: the force must vary by at least this much [N] (a log in kN would not)
 MIN_FORCE_SPAN_N = 100.0
 #: a pressure log must reach this much somewhere [Pa] (a log in bar or MPa would not)
@@ -83,21 +87,51 @@ class RigLog:
         positions, with slopes from a Savitzky–Golay derivative (cubic, 11 samples), so the
         force sees exactly the logged displacement between samples; else the logged velocity
         (linear between samples); without either ẋ_d = 0.  A position that is zero
-        throughout means no disturbance."""
+        throughout, or only sensor noise (spread ≤ :data:`NOISE_ONLY_SPREAD` × its noise σ,
+        :func:`position_noise_std`), means no disturbance."""
         if "disturbance_position_m" in self.columns:
             x = self.columns["disturbance_position_m"]
             if not np.any(x):
                 return None, None, "none (disturbance_position_m is zero)"
-            from scipy.signal import savgol_filter
-
+            noise = position_noise_std(x)
+            if float(np.std(x)) <= NOISE_ONLY_SPREAD * noise:
+                return (
+                    None,
+                    None,
+                    f"none (disturbance_position_m is sensor noise only: spread {float(np.std(x)):.3g} m, "
+                    f"noise {noise:.3g} m)",
+                )
             return (
-                savgol_filter(x, 11, 3, deriv=1, delta=self.sample_period_s),
+                position_slopes(x, self.sample_period_s),
                 x,
                 "disturbance_position_m (cubic Hermite through the positions)",
             )
         if "disturbance_velocity_m_s" in self.columns:
             return self.columns["disturbance_velocity_m_s"], None, "disturbance_velocity_m_s"
         return None, None, "none (not logged; zero disturbance velocity assumed)"
+
+
+def position_slopes(x: np.ndarray, sample_period_s: float) -> np.ndarray:
+    """Slopes [m/s] of a logged position x [m] for the replay's Hermite curve: the
+    Savitzky–Golay derivative (cubic, 11 samples)."""
+    from scipy.signal import savgol_filter
+
+    return savgol_filter(x, 11, 3, deriv=1, delta=sample_period_s)
+
+
+def position_noise_std(x: np.ndarray, window: int = 11, order: int = 3) -> float:
+    """σ [m] of white noise on a logged position ``x`` [m]: the robust (MAD) spread of x minus
+    its Savitzky–Golay smooth (cubic, 11 samples), over √(1 − h₀) — h₀ the smoother's
+    central weight, so that white noise of σ gives σ.  The disturbance cylinder's own motion
+    (100 rad/s against 1 kHz sampling) is smooth on that window, and the few samples of a
+    step's corner do not move the median."""
+    from scipy.signal import savgol_coeffs, savgol_filter
+
+    if x.size < window:
+        return 0.0
+    r = x - savgol_filter(x, window, order)
+    h0 = float(savgol_coeffs(window, order)[window // 2])
+    return float(1.4826 * np.median(np.abs(r - np.median(r))) / np.sqrt(1.0 - h0))
 
 
 def load_log(path: str | Path) -> RigLog:
