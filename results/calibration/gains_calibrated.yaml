@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 263.0245525823794
+    value: 246.32303453872942
     unit: 1/s
   beta:
-    value: 5.639365871299316
+    value: 1000000.0
     unit: N/s^2
   c1:
-    value: 60.36793864255749
+    value: 58.16005337933486
     unit: 1/s
   c2:
-    value: 35.86434749471594
+    value: 12.552646614171119
     unit: 1/s
   k1_bar:
-    value: 78621.94617712882
+    value: 76086.2233780715
     unit: 1/s^2
   k2_bar:
-    value: 40.6722147592779
+    value: 78.42380703512197
     unit: 1/s
   eps1:
     value: 0.0
@@ -37,7 +37,7 @@ gains:
     unit: N/s^2
 nominal_model:
   bulk_modulus:
-    value: 700411931.5277807
+    value: 700424496.4266374
     unit: Pa
   total_volume:
     value: 0.00038
@@ -46,37 +46,37 @@ nominal_model:
     value: 0.00188
     unit: m^2
   moving_mass:
-    value: 584.7494947527912
+    value: 584.7915812466767
     unit: kg
   viscous_damping:
-    value: 14245.738195711245
+    value: 14245.98055389752
     unit: N*s/m
   sensor_stiffness:
     value: 19000000.0
     unit: N/m
   leakage:
-    value: 3.44994883161244e-12
+    value: 3.4499463632021307e-12
     unit: m^3/(s*Pa)
   disturbance_bandwidth:
     value: 100.0
     unit: rad/s
   theta1:
-    value: 3.2150519442428745e-06
+    value: 3.2148205622115113e-06
     unit: m^2/kg
   theta2:
-    value: 24.36212142728533
+    value: 24.360782560391
     unit: 1/s
   theta3:
-    value: 0.0017101340128951462
+    value: 0.0017100109373465486
     unit: 1/kg
   theta4:
-    value: 13860783487.076078
+    value: 13861032139.81135
     unit: N/(m^3)
   theta5:
-    value: 25.435634998122936
+    value: 25.436073096260646
     unit: 1/s
   theta6:
-    value: 7372757173976.638
+    value: 7372889436069.867
     unit: Pa/m^3
 valve:
   u_max:
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
-  created_utc: '2026-12-17T09:51:20Z'
+  source_revision: fc56e6f7393a3972fe7a43c6fab5848814c26ebc
+  created_utc: '2026-12-17T13:27:36Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -111,20 +111,20 @@ provenance:
     cmaes: 0.13.1
     pandas: 3.1.2
   study: quickstart_calibrated
-  study_hash: 6d38641ac704310a
-  trial: 2899
+  study_hash: a19121fa6a188fc5
+  trial: 2591
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 0
   objectives:
-    rmse_mean: 78.8001264848497
+    rmse_mean: 77.09198240908978
   per_scenario:
-    rmse_N@sine/step/rig: 99.50642275626183
-    rmse_N@sine/random/rig: 58.093830213437556
-    peak_error_N@sine/step/rig: 507.2151373273091
-    peak_error_N@sine/random/rig: 167.20682335191532
-    chattering_energy_V2@sine/step/rig: 36.90128828120223
-    chattering_energy_V2@sine/random/rig: 21.056340222217226
+    rmse_N@sine/step/rig: 96.7623910006004
+    rmse_N@sine/random/rig: 57.42157381757917
+    peak_error_N@sine/step/rig: 505.90179187692866
+    peak_error_N@sine/random/rig: 167.38336428726575
+    chattering_energy_V2@sine/step/rig: 39.964428650141656
+    chattering_energy_V2@sine/random/rig: 23.64071214079756
     saturation_fraction@sine/step/rig: 0.0
     saturation_fraction@sine/random/rig: 0.0
     diverged@sine/step/rig: 0.0
@@ -142,24 +142,24 @@ provenance:
   n_sub: 10
   nominal_model_origin:
     plant_file: ../../studies/calibration/calibrated_plant.yaml
-    plant_sha256: ecc29f974fcff40a041c105ffd4873420487293c599d22b152de9251c024be8d
-    log_sha256: a188ff2d05aa193c483ffd0d448d58d390cd015e2bc1fabcb13e2a1831875e42
+    plant_sha256: 2daa73ff117e74332190c0b59b1fd757436993cf05a60a05726b61a390754701
+    log_sha256: 5b3e836165d3acb415c90c7710c7ce826e4a28bec436d3fb09573e27dbfb3a64
     method: simulation-error least squares (scipy trf), log-scaled, finite-difference
       Jacobian
 certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.96674572397801
-    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*0.9 at F0=10000 N
+    spectral_radius_max: 0.9590966157219151
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: infeasible
     delay_samples: 1
-    gain_margin_dB: 6.000081682322485
+    gain_margin_dB: 6.0884438307158035
     gain_margin_low_dB: null
-    phase_margin_deg: 30.06784424992736
-    delay_margin_samples: 1.0017595861419903
-    crossover_Hz: 54.285154197218695
+    phase_margin_deg: 32.135503721252135
+    delay_margin_samples: 1.011093776577663
+    crossover_Hz: 88.28586445931182
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -167,10 +167,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.006969054920107804
-    margin_eig: -0.006969054920081752
+    margin: -0.019882300028401544
+    margin_eig: -0.019882300024592233
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:4c024cc1206c97fb4870d3d910bb85000f02d081c6b9e9856519474c3ef1fecc
+checksum: sha256:07edb86a2a27e33a9233abb5b66124c0b63c667e59e81625bd1306f6f25ba24f

@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 267.29493276452484
+    value: 267.6663612543756
     unit: 1/s
   beta:
     value: 1000000.0
     unit: N/s^2
   c1:
-    value: 28.860645222418658
+    value: 28.982200783899025
     unit: 1/s
   c2:
-    value: 41.97591405618955
+    value: 41.89073181056628
     unit: 1/s
   k1_bar:
-    value: 92575.68747922513
+    value: 92008.84855784818
     unit: 1/s^2
   k2_bar:
-    value: 37.285580786963855
+    value: 37.25057652474766
     unit: 1/s
   eps1:
     value: 0.0
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
-  created_utc: '2026-12-17T09:46:54Z'
+  source_revision: fc56e6f7393a3972fe7a43c6fab5848814c26ebc
+  created_utc: '2026-12-17T13:05:15Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,19 +112,19 @@ provenance:
     pandas: 3.1.2
   study: quickstart
   study_hash: 3d7b711044ada111
-  trial: 2993
+  trial: 2952
   origin: nelder-mead
   optimizer: ipop-cmaes
   seed: 0
   objectives:
-    rmse_mean: 72.32407672656046
+    rmse_mean: 72.32280322407786
   per_scenario:
-    rmse_N@sine/step/rig: 92.82087976083477
-    rmse_N@sine/random/rig: 51.82727369228614
-    peak_error_N@sine/step/rig: 511.66665064706376
-    peak_error_N@sine/random/rig: 159.4748487080103
-    chattering_energy_V2@sine/step/rig: 13.3952529505557
-    chattering_energy_V2@sine/random/rig: 8.230634518914796
+    rmse_N@sine/step/rig: 92.78132182105351
+    rmse_N@sine/random/rig: 51.86428462710222
+    peak_error_N@sine/step/rig: 512.001996751459
+    peak_error_N@sine/random/rig: 159.07879882827092
+    chattering_energy_V2@sine/step/rig: 13.32651485506562
+    chattering_energy_V2@sine/random/rig: 8.15177200436593
     saturation_fraction@sine/step/rig: 0.0
     saturation_fraction@sine/random/rig: 0.0
     diverged@sine/step/rig: 0.0
@@ -146,16 +146,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9691694423523975
+    spectral_radius_max: 0.968792982839608
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: infeasible
     delay_samples: 1
-    gain_margin_dB: 6.003469753996504
+    gain_margin_dB: 6.00151720757955
     gain_margin_low_dB: null
-    phase_margin_deg: 34.45344091458507
-    delay_margin_samples: 1.000806523487884
-    crossover_Hz: 95.62687721796479
+    phase_margin_deg: 34.5994578859442
+    delay_margin_samples: 1.0037435514040012
+    crossover_Hz: 95.75115586476161
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -163,10 +163,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.005954758873269528
-    margin_eig: -0.005954758873215392
+    margin: -0.005966862750070315
+    margin_eig: -0.005966862750317445
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:d7a9c548d42ac4a6270928c9c31c2d426fa81e671ebb212b261a68067ae923f0
+checksum: sha256:687fe4441bbcdf4b06e5fe51581791049feb44983d692df2cb71a094f04ef029

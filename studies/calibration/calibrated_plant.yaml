@@ -5,7 +5,7 @@ schema_version: 1
 kind: ehfls_plant
 parameters:
   bulk_modulus_Pa:
-    value: 700411931.5277807
+    value: 700424496.4266374
     unit: Pa
   total_volume_m3:
     value: 0.00038
@@ -14,10 +14,10 @@ parameters:
     value: 0.00188
     unit: m^2
   moving_mass_kg:
-    value: 584.7494947527912
+    value: 584.7915812466767
     unit: kg
   viscous_damping_Ns_per_m:
-    value: 14245.738195711245
+    value: 14245.98055389752
     unit: N*s/m
   sensor_stiffness_N_per_m:
     value: 19000000.0
@@ -32,7 +32,7 @@ parameters:
     value: 7000000.0
     unit: Pa
   leakage_m3_per_s_Pa:
-    value: 3.44994883161244e-12
+    value: 3.4499463632021307e-12
     unit: m^3/(s*Pa)
   supply_pressure_Pa:
     value: 9000000.0
@@ -45,79 +45,79 @@ parameters:
     unit: rad/s
 estimates:
   viscous_damping_Ns_per_m:
-    value: 14245.738195711245
+    value: 14245.98055389752
     unit: N*s/m
     ci95:
-    - 13909.306266978996
-    - 14590.30758583071
+    - 13904.161919418157
+    - 14596.202426166725
     identifiable: true
   leakage_m3_per_s_Pa:
-    value: 3.44994883161244e-12
+    value: 3.4499463632021307e-12
     unit: m^3/(s*Pa)
     ci95:
-    - 3.449681139158319e-12
-    - 3.450216544839278e-12
+    - 3.4496792079649555e-12
+    - 3.4502135391287426e-12
     identifiable: true
   bulk_modulus_Pa:
-    value: 700411931.5277807
+    value: 700424496.4266374
     unit: Pa
     ci95:
-    - 699703331.0380555
-    - 701121249.6282871
+    - 699712246.9954754
+    - 701137470.8690513
     identifiable: true
   moving_mass_kg:
-    value: 584.7494947527912
+    value: 584.7915812466767
     unit: kg
     ci95:
-    - 583.3462863253094
-    - 586.1560785234218
+    - 583.3793388945206
+    - 586.2072423494266
     identifiable: true
 unidentifiable: []
 fit:
   fit_percent:
-    force_N: 98.96323414037869
-    piston_velocity_m_s: 25.50533798919563
-    load_pressure_Pa: 98.04982408668756
+    force_N: 98.96316512141924
+    piston_velocity_m_s: 25.41575304235344
+    load_pressure_Pa: 98.04946160127429
   residual_std:
-    force_N: 20.006843134576826
-    piston_velocity_m_s: 0.0010053187465656952
-    load_pressure_Pa: 19995.339977489213
+    force_N: 20.004581036532255
+    piston_velocity_m_s: 0.0010053180312966836
+    load_pressure_Pa: 19995.24530571371
   correlation:
     viscous_damping_Ns_per_m:
       viscous_damping_Ns_per_m: 1.0
-      leakage_m3_per_s_Pa: -0.23032310127786793
-      bulk_modulus_Pa: 0.40516157894996474
-      moving_mass_kg: -0.2111476573077932
+      leakage_m3_per_s_Pa: -0.22962445845872315
+      bulk_modulus_Pa: 0.40768030162868374
+      moving_mass_kg: -0.21737291981756546
     leakage_m3_per_s_Pa:
-      viscous_damping_Ns_per_m: -0.23032310127786793
+      viscous_damping_Ns_per_m: -0.22962445845872315
       leakage_m3_per_s_Pa: 1.0
-      bulk_modulus_Pa: -0.08784038471750179
-      moving_mass_kg: -0.059231852187477355
+      bulk_modulus_Pa: -0.09203841870386097
+      moving_mass_kg: -0.057055583818341526
     bulk_modulus_Pa:
-      viscous_damping_Ns_per_m: 0.40516157894996474
-      leakage_m3_per_s_Pa: -0.08784038471750179
+      viscous_damping_Ns_per_m: 0.40768030162868374
+      leakage_m3_per_s_Pa: -0.09203841870386097
       bulk_modulus_Pa: 1.0
-      moving_mass_kg: 0.09774843734746332
+      moving_mass_kg: 0.09554582667942002
     moving_mass_kg:
-      viscous_damping_Ns_per_m: -0.2111476573077932
-      leakage_m3_per_s_Pa: -0.059231852187477355
-      bulk_modulus_Pa: 0.09774843734746332
+      viscous_damping_Ns_per_m: -0.21737291981756546
+      leakage_m3_per_s_Pa: -0.057055583818341526
+      bulk_modulus_Pa: 0.09554582667942002
       moving_mass_kg: 1.0
   force_offset_N: 0.0
   ci95_method: sandwich covariance A^-1 B A^-1 (Huber-White) with a Newey-West HAC
     estimate of B (Bartlett kernel, bandwidth 2x the scores' decorrelation lag, Politis-White
     2004), L = 134 samples
   residual_whiteness:
-    force_N: 0.8710689326220757
-    piston_velocity_m_s: 0.2681852814872884
-    load_pressure_Pa: 0.35490337788707327
+    force_N: 0.8479064723971905
+    piston_velocity_m_s: 0.2681993172539193
+    load_pressure_Pa: 0.35480019821665226
   validation_fit_percent:
-    force_N: 99.0466663640997
-    piston_velocity_m_s: 90.99613607310101
-    load_pressure_Pa: 98.23303597734007
+    force_N: 99.04649896482425
+    piston_velocity_m_s: 90.99651327386445
+    load_pressure_Pa: 98.2326722295373
 provenance:
   log: results/calibration/logs/log_fit.csv
-  log_sha256: a188ff2d05aa193c483ffd0d448d58d390cd015e2bc1fabcb13e2a1831875e42
+  log_sha256: 5b3e836165d3acb415c90c7710c7ce826e4a28bec436d3fb09573e27dbfb3a64
   time_range_s:
   - 0.0
   - 9.999
@@ -133,6 +133,6 @@ provenance:
   n_starts: 3
   n_sub: 10
   validation_log: results/calibration/logs/log_heldout.csv
-  validation_log_sha256: a67f709cc414b6d526de59c2e3fa5601f28cdacc717250eb977a8c01b7c79cf8
+  validation_log_sha256: 7202c5d866f6bd2f83f45bcc3b6b782c1a53d7a6fa8e2aa93ada9f5e51bb605b
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
+  source_revision: fc56e6f7393a3972fe7a43c6fab5848814c26ebc
