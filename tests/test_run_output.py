@@ -74,9 +74,10 @@ def test_progress_bar_has_a_total_and_shows_the_compile_notice_until_the_first_t
 
 
 def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table(tmp_path):
-    """The default search (CMA-ES in the unit box) pushes k1_bar to its high bound 1e6: the
-    chosen trial has it within 1 % of the search box of that bound (and not c1)."""
-    doc = {**TINY, "optimizer": {"n_trials": 40, "batch_size": 8, "seed": 3}}
+    """The default search (CMA-ES in the unit box, then its box-face probes) pushes k1_bar to
+    its high bound 1e6 (seed 1, 64 trials): the chosen trial has it within 1 % of the search
+    box of that bound (and not c1)."""
+    doc = {**TINY, "optimizer": {"n_trials": 64, "batch_size": 8, "seed": 1}}
     p = tmp_path / "study.yaml"
     p.write_text(yaml.safe_dump(doc))
     ran = CliRunner().invoke(main, ["run", str(p), "--results-dir", str(tmp_path / "res"), "--quiet"])
