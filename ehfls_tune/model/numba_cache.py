@@ -11,7 +11,8 @@ below claims those files only; other packages' numba functions keep numba's own 
 Inside that folder an entry is named by the module's path *within the package* and
 stamped with the hash of its source, not with its absolute path and modification time as
 numba does: a second clone (or a reinstall) of the same version at another path reuses
-the machine code instead of compiling again for minutes.
+the machine code of module-level functions instead of compiling them again (the engine's
+per-controller closure kernels still compile again: their index key differs between clones).
 """
 
 from __future__ import annotations
