@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
+from test_tuning import TINY
 
 from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
@@ -20,15 +21,8 @@ from ehfls_tune.tuning.nsga2_search import (
 from ehfls_tune.tuning.runner import WorkerError, run_worker
 
 TINY2 = {
+    **TINY,  # the tiny rasmc study of test_tuning, on one short scenario and two objectives
     "name": "tiny2",
-    "margins": "none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
-    "controller": "rasmc",
-    "tune": {
-        "h": {"low": 1, "high": 300},
-        "c1": {"low": 30, "high": 1000},
-        "k1_bar": {"low": 1e3, "high": 1e6},
-    },
-    "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
     "scenarios": [{"disturbance": "step"}],
     "duration_s": 0.3,
     "objectives": [
