@@ -65,9 +65,16 @@ def _locator_figures(root) -> dict:
         "import json\n"
         "from ehfls_tune.model.numba_cache import cache_dir\n"
         "from ehfls_tune.model import ops\n"
+        "from ehfls_tune.control import get_controller\n"
+        "from ehfls_tune.sim.engine import kernel_for\n"
+        "from ehfls_tune.stability.batch_map import map_kernel_for\n"
         "loc = ops.clip._cache._impl.locator\n"
+        "keys = {}\n"
+        "for name in ('pi', 'rasmc'):\n"
+        "    for k in (kernel_for(get_controller(name)).run_kernel, map_kernel_for(get_controller(name))):\n"
+        "        keys[k.py_func.__qualname__] = repr(k._cache._index_key(None, k.targetctx.codegen()))\n"
         "print(json.dumps(dict(file=ops.__file__, dir=cache_dir(), path=loc.get_cache_path(),"
-        " stamp=loc.get_source_stamp())))\n"
+        " stamp=loc.get_source_stamp(), closure_keys=keys)))\n"
     )
     env = {**os.environ, "PYTHONPATH": str(root)}
     out = subprocess.run([sys.executable, "-c", code], env=env, cwd=root, capture_output=True, text=True)
@@ -88,6 +95,10 @@ def test_a_second_copy_of_the_same_version_at_another_path_reuses_the_cache(tmp_
     assert Path(there["file"]).resolve().is_relative_to(copy)  # really the copy was imported
     assert there["dir"] == here["dir"] and there["path"] == here["path"]
     assert there["stamp"] == here["stamp"]
+    # the per-controller closure kernels too: their index key hashes the pickled closure
+    # variables, which name the package's absolute folder
+    assert len(here["closure_keys"]) == 4
+    assert there["closure_keys"] == here["closure_keys"]
     # an edited model source is another cache folder: never stale machine code
     ops_py = copy / "ehfls_tune" / "model" / "ops.py"
     ops_py.write_text(ops_py.read_text() + "\n# edited\n")

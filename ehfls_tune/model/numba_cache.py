@@ -11,8 +11,10 @@ below claims those files only; other packages' numba functions keep numba's own 
 Inside that folder an entry is named by the module's path *within the package* and
 stamped with the hash of its source, not with its absolute path and modification time as
 numba does: a second clone (or a reinstall) of the same version at another path reuses
-the machine code of module-level functions instead of compiling them again (the engine's
-per-controller closure kernels still compile again: their index key differs between clones).
+the machine code instead of compiling it again.  For closures (the engine's and the
+certificate's per-controller kernels) numba keys an entry by the pickled closure
+variables, which hold the absolute paths of the package and of numba itself;
+:class:`ToolkitFunctionCache` hashes them with those paths replaced by placeholders.
 """
 
 from __future__ import annotations
@@ -20,9 +22,12 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import pickletools
 from pathlib import Path
 
+import numba
 from numba.core import caching
+from numba.core.serialize import dumps
 
 #: the ehfls_tune package folder
 PACKAGE_ROOT = Path(__file__).resolve().parents[1]
@@ -76,6 +81,57 @@ class ToolkitCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
         if not _in_package(py_file):
             return None  # not ours: numba's next locator decides
         return super().from_function(py_func, py_file)
+
+
+def _path_prefixes() -> list[tuple[str, str]]:
+    """(absolute folder, placeholder) pairs a pickled closure variable may name: the
+    package's parent and numba's site-packages, as given and resolved; longest first."""
+    folders = {"<package parent>": PACKAGE_ROOT.parent, "<numba parent>": Path(numba.__file__).parents[1]}
+    pairs = {(str(f), label) for label, f in folders.items()}
+    pairs |= {(str(f.resolve()), label) for label, f in folders.items()}
+    return sorted(pairs, key=lambda pair: len(pair[0]), reverse=True)
+
+
+def _path_free_hash(pickled: bytes) -> str:
+    """sha256 over a pickle's opcodes with the folders of :func:`_path_prefixes` in its
+    strings replaced by placeholders (op by op: a string's length prefix and the frame
+    sizes change with the path, so the bytes cannot simply be substituted)."""
+    prefixes = _path_prefixes()
+    digest = hashlib.sha256()
+    for op, arg, _pos in pickletools.genops(pickled):
+        if op.name == "FRAME":
+            continue
+        if isinstance(arg, str):
+            for prefix, label in prefixes:
+                arg = arg.replace(prefix, label)
+            digest.update(b"str:")  # SHORT_BINUNICODE or BINUNICODE by length: the same string
+        else:
+            digest.update(op.name.encode() + b":")
+        digest.update(repr(arg).encode() + b"\n")
+    return digest.hexdigest()
+
+
+class ToolkitFunctionCache(caching.FunctionCache):
+    """numba's function cache with a path-independent index key for closures: the hash of
+    the pickled closure variables is taken with the absolute folders of
+    :func:`_path_prefixes` replaced by placeholders (numba hashes them as they are, so a
+    second clone at another path would compile every closure kernel again)."""
+
+    def _index_key(self, sig, codegen):
+        key = super()._index_key(sig, codegen)
+        if self._py_func.__closure__ is None:
+            return key
+        cvarbytes = dumps(tuple(c.cell_contents for c in self._py_func.__closure__))
+        return (key[0], key[1], (key[2][0], _path_free_hash(cvarbytes)))
+
+
+def use_toolkit_cache(dispatcher):
+    """Give a ``cache=True`` dispatcher of a toolkit function :class:`ToolkitFunctionCache`
+    (returns it; a dispatcher without caching or outside the package is left alone)."""
+    cache = getattr(dispatcher, "_cache", None)
+    if isinstance(cache, caching.FunctionCache) and _in_package(dispatcher.py_func.__code__.co_filename):
+        dispatcher._cache = ToolkitFunctionCache(dispatcher.py_func)
+    return dispatcher
 
 
 def register() -> None:

@@ -14,7 +14,7 @@ import uuid
 
 from numba import njit
 
-from . import numba_cache  # noqa: F401  (registers the toolkit's cache locator before any njit)
+from . import numba_cache  # registers the toolkit's cache locator before any njit
 
 #: Registry of every equation function, by qualified name, as plain Python.
 MODEL_FUNCTIONS: dict[str, object] = {}
@@ -30,7 +30,7 @@ def stable_dispatcher(dispatcher, name: str):
     factory closes over).
     """
     dispatcher._set_uuid(str(uuid.uuid5(uuid.NAMESPACE_URL, "ehfls_tune:" + name)))
-    return dispatcher
+    return numba_cache.use_toolkit_cache(dispatcher)
 
 
 def stable_njit(name: str, **options):
