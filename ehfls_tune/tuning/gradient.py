@@ -60,11 +60,20 @@ class LocalResult:
     wall_s: float
     worse_than_start: bool
     feasible_end: bool = True
+    feasible_start: bool = True
+    #: t of the returned point start + t·(IPOPT's end − start) (1: IPOPT's end; 0: the
+    #: start); None: an earlier IPOPT iterate that met the NLP's constraints
+    backoff_share: float | None = 1.0
+    exact_ipopt_end: float | None = None  # exact objective at IPOPT's own end
+    feasible_ipopt_end: bool | None = None  # IPOPT's own end feasible (exact simulator and certificate)
+    certificate_in_nlp: bool = False
+    certificate_passes: int = 0  # batched certificate + margin passes (values and Jacobians)
+    ipopt_gains: dict | None = None  # IPOPT's own end (before the back-off)
 
     def as_row(self) -> dict:
         d = {"method": "ipopt", **asdict(self)}
-        for k in ("start_gains", "end_gains"):
-            d.update({f"{k[:-6]}_{n}": v for n, v in d.pop(k).items()})
+        for k in ("start_gains", "end_gains", "ipopt_gains"):
+            d.update({f"{k[:-6]}_{n}": v for n, v in (d.pop(k) or {}).items()})
         return d
 
 
@@ -188,6 +197,60 @@ def _q_pd_constraints(controller, gains: dict) -> list:
     return [m2 / (c1 * (c2 + k2)), (h * m2 - c1 / 4) / (h * c1 * (c2 + k2))]
 
 
+#: points of the exact back-off: shares t of the step start → IPOPT's end (t = 0 is the
+#: start itself, so the best feasible candidate is never worse than a feasible start)
+BACKOFF_SHARES = (1.0, 0.8, 0.6, 0.4, 0.3, 0.2, 0.1, 0.05, 0.0)
+#: IPOPT's iterates that meet the NLP's constraints, lowest smoothed objective first, also
+#: re-checked (with the back-off shares: 32 candidates, two SIMD blocks of the engine)
+N_ITERATE_CANDIDATES = 23
+
+
+#: IPOPT started as a warm start from a feasible incumbent: a small initial barrier
+#: parameter and no push of the start away from its bounds (IPOPT's defaults, μ = 0.1 and a
+#: push of 1 %, move an incumbent whose requirement binds deep into the interior first)
+IPOPT_WARM = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-8, "ipopt.bound_frac": 1e-8}
+
+
+class _Iterates(ca.Callback):
+    """IPOPT's iteration callback: keeps (z, scaled f, g) of every accepted iterate."""
+
+    def __init__(self, nx: int, ng: int):
+        ca.Callback.__init__(self)
+        self.nx, self.ng = nx, ng
+        self.seen: list[tuple[np.ndarray, float, np.ndarray]] = []
+        self.construct("iterates", {})
+
+    def get_n_in(self):
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self):
+        return 1
+
+    def get_name_in(self, i):
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i):
+        return "ret"
+
+    def get_sparsity_in(self, i):
+        n = {"x": self.nx, "f": 1, "g": self.ng, "lam_x": self.nx, "lam_g": self.ng, "lam_p": 0}
+        return ca.Sparsity.dense(n[ca.nlpsol_out(i)], 1)
+
+    def eval(self, arg):
+        self.seen.append((np.array(arg[0]).ravel(), float(arg[1]), np.array(arg[2]).ravel()))
+        return [0]
+
+    def candidates(self, ubg: np.ndarray, n: int) -> list[np.ndarray]:
+        """Up to ``n`` distinct iterates with g ≤ ``ubg``, lowest f first."""
+        ok = [(f, z.tobytes(), z) for z, f, g in self.seen if np.all(g <= ubg + 1e-12)]
+        out, keys = [], set()
+        for _, k, z in sorted(ok, key=lambda t: t[0]):
+            if k not in keys:
+                keys.add(k)
+                out.append(z)
+        return out[:n]
+
+
 def refine_ipopt(
     problem: TuningProblem,
     start: dict,
@@ -197,12 +260,26 @@ def refine_ipopt(
     start_trial: int | None = None,
     tol: float = 1e-6,
     trust_decades: float = 0.5,
+    certificate: bool = True,
+    certificate_margin: float = 1e-3,
 ) -> LocalResult:
     """IPOPT on the smoothed rollout from ``start`` (tuned gains), over log-parametrised
     gains within the study bounds and a trust box of ±``trust_decades`` around the start
     (a local method: far steps leave the region where the smoothed loop is stable and
-    the rollout overflows); objective = the study's first objective (smoothed);
-    constraints: Q ≻ 0 when the study asks for q_margin.  Re-scored on the exact simulator."""
+    the rollout overflows); objective = the study's first objective (smoothed).
+
+    Constraints: ``certificate`` True — the study's simulation-free constraints (Q ≻ 0
+    margin, the spectral radius and the margins per certificate point, with the study's
+    delay; :class:`~.stability_nlp.StabilityBlock`) at ``certificate_margin`` (scaled
+    units) inside their bounds; False — only Q ≻ 0 (Sylvester form) when the study asks
+    for q_margin.  IPOPT starts warm (:data:`IPOPT_WARM`).  The end is re-checked on the
+    exact simulator and certificate (never the smoothed model): the candidates — the points
+    start + t·(end − start), t in :data:`BACKOFF_SHARES`, and with the certificate a point
+    restored onto the NLP's constraints near IPOPT's end
+    (:meth:`~.stability_nlp.StabilityBlock.restore`) and IPOPT's iterates that met them —
+    are scored in one batched call and the feasible one with the lowest exact objective is
+    returned: the start itself (t = 0) when none is better, so a feasible start always gives
+    a feasible end no worse than it."""
     t0 = time.perf_counter()
     roll = SmoothedRollout(problem, widths)
     spec = problem.spec
@@ -219,40 +296,71 @@ def refine_ipopt(
     if obj.metric not in per:
         raise ValueError(f"local refinement supports objectives rmse and chattering_energy, not {obj.metric}")
     f = _aggregate(per[obj.metric], obj.aggregate, obj.alpha)
-    cons = (
-        _q_pd_constraints(problem.controller, gsym)
-        if any(c.type == "q_margin" for c in spec.constraints)
-        else []
-    )
-    f_start = float(ca.Function("f", [z], [f])(z0))
+    block = None
+    if certificate:
+        from .stability_nlp import StabilityBlock
+
+        block = StabilityBlock(problem)
+        cons = [block.casadi()(z)] if block.m else []
+        ubg = [-certificate_margin] * block.m
+    else:
+        cons = (
+            _q_pd_constraints(problem.controller, gsym)
+            if any(c.type == "q_margin" for c in spec.constraints)
+            else []
+        )
+        ubg = [ca.inf] * len(cons)
+    lbg = [-ca.inf] * len(ubg) if certificate else [1e-9] * len(cons)
+    f_fn = ca.Function("f", [z], [f])
+    f_start = float(f_fn(z0))
     nlp = {"x": z, "f": f / max(abs(f_start), 1e-12), "g": ca.vertcat(*cons) if cons else ca.MX(0, 1)}
+    log = _Iterates(len(names), int(nlp["g"].shape[0]))
     solver = ca.nlpsol(
         "local",
         "ipopt",
         nlp,
         {
+            "iteration_callback": log,
             "ipopt.max_iter": max_iter,
             "ipopt.tol": tol,
             "ipopt.print_level": 0,
             "print_time": False,
             "ipopt.sb": "yes",
             "ipopt.hessian_approximation": "limited-memory",
+            **(IPOPT_WARM if certificate else {}),
         },
     )
-    sol = solver(x0=z0, lbx=lo, ubx=hi, lbg=[1e-9] * len(cons), ubg=[ca.inf] * len(cons))
+    sol = solver(x0=z0, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
     stats = solver.stats()
-    z_end = np.array(sol["x"]).ravel()
-    end = problem.space.gains_of_point(z_end)
-    exact = problem.evaluate(np.array([[start[n] for n in names], [end[n] for n in names]]))
+    z_ipopt = np.array(sol["x"]).ravel()
+    z_start = np.asarray(z0, float)
+    shares = np.array(BACKOFF_SHARES)
+    Z = z_start + shares[:, None] * (z_ipopt - z_start)
+    extra = []
+    if block is not None and block.m:
+        # IPOPT's end may miss its own constraints (iteration limit): a restored point near it
+        restored = block.restore(z_ipopt, certificate_margin, lo, hi)
+        extra = ([] if restored is None else [restored]) + log.candidates(
+            np.array(ubg, float), N_ITERATE_CANDIDATES - 1
+        )
+    Z = np.vstack([Z, *extra]) if extra else Z
+    X = np.array([[problem.space.gains_of_point(zz)[n] for n in names] for zz in Z])
+    i_start = len(shares) - 1
+    X[i_start] = [float(start[n]) for n in names]  # t = 0: the start exactly
+    exact = problem.evaluate(X)
+    F = exact.F[:, 0]
+    ok = exact.feasible
+    pick = int(np.flatnonzero(ok)[np.argmin(F[ok])]) if ok.any() else i_start
+    end = dict(zip(names, map(float, X[pick])))
     iters = stats.get("iterations", {})
     inf_du = iters.get("inf_du", [None])[-1] if isinstance(iters, dict) and iters.get("inf_du") else None
-    e0, e1 = float(exact.F[0, 0]), float(exact.F[1, 0])
+    e0, e1 = float(F[i_start]), float(F[pick])
     return LocalResult(
         start_trial,
         {n: float(start[n]) for n in names},
         end,
         f_start,
-        float(sol["f"]) * max(abs(f_start), 1e-12),
+        float(f_fn(Z[pick])),
         e0,
         e1,
         int(stats.get("iter_count", 0)),
@@ -260,5 +368,12 @@ def refine_ipopt(
         str(stats.get("return_status")),
         time.perf_counter() - t0,
         worse_than_start=e1 > e0,
-        feasible_end=bool(exact.feasible[1]),
+        feasible_end=bool(ok[pick]),
+        feasible_start=bool(ok[i_start]),
+        backoff_share=float(shares[pick]) if pick < len(shares) else None,
+        exact_ipopt_end=float(F[0]),
+        feasible_ipopt_end=bool(ok[0]),
+        certificate_in_nlp=certificate,
+        certificate_passes=0 if block is None else block.n_calls,
+        ipopt_gains=dict(zip(names, map(float, X[0]))),
     )
