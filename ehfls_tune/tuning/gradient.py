@@ -205,10 +205,11 @@ BACKOFF_SHARES = (1.0, 0.8, 0.6, 0.4, 0.3, 0.2, 0.1, 0.05, 0.0)
 N_ITERATE_CANDIDATES = 23
 
 
-#: IPOPT started as a warm start from a feasible incumbent: a small initial barrier
-#: parameter and no push of the start away from its bounds (IPOPT's defaults, μ = 0.1 and a
-#: push of 1 %, move an incumbent whose requirement binds deep into the interior first)
-IPOPT_WARM = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-8, "ipopt.bound_frac": 1e-8}
+#: IPOPT started as a warm start from a feasible incumbent: the monotone barrier strategy
+#: from a small barrier parameter (with the limited-memory Hessian IPOPT's default is the
+#: adaptive strategy, which raised μ to ≈ 0.25 and walked rasmc_step's incumbent, whose
+#: delay margin binds, uphill into the interior: 49.7 → 72 N in 60 iterations)
+IPOPT_WARM = {"ipopt.mu_strategy": "monotone", "ipopt.mu_init": 1e-4}
 
 
 class _Iterates(ca.Callback):
