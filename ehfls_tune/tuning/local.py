@@ -38,11 +38,11 @@ def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> l
     o = problem.spec.optimizer
     runs = list(study.user_attrs.get(LOCAL_RUNS_ATTR, []))
     done = {r["start_trial"] for r in runs}
+    results = {r["trial"] for r in runs if "trial" in r}  # this phase's own trials
     df = trials_frame(study, problem)
     obj = problem.objective_names[0]
-    starts = (
-        df[df.feasible & ~df.origin.isin(["ipopt", "nelder-mead", "powell"])].sort_values(obj).head(o.n_local)
-    )
+    # every search trial may be a start, the default search's polish (origin nelder-mead) too
+    starts = df[df.feasible & ~df.number.isin(results)].sort_values(obj).head(o.n_local)
     for row in starts.itertuples():
         n = int(row.number)
         if n in done:
