@@ -29,9 +29,12 @@ from ehfls_tune.tuning.scipy_search import refine_derivative_free, run_different
 from ehfls_tune.tuning.stability_nlp import StabilityBlock, jacobian_check  # noqa: E402
 
 
-def ipopt_row(r) -> dict:
-    """The figures of one IPOPT refinement (:class:`~ehfls_tune.tuning.gradient.LocalResult`)."""
+def ipopt_row(r, problem) -> dict:
+    """The figures of one IPOPT refinement (:class:`~ehfls_tune.tuning.gradient.LocalResult`),
+    with the constraints IPOPT's own end violates on the exact simulator and certificate."""
+    ev = problem.evaluate(np.array([[r.ipopt_gains[n] for n in problem.names]]))
     return {
+        "violated_at_ipopt_end": [n for n, g in zip(problem.constraint_names, ev.G[0]) if not g <= 0],
         "exact_start": r.exact_start,
         "exact_end": r.exact_end,
         "feasible_end": r.feasible_end,
@@ -75,9 +78,9 @@ def study_figures(path: str, iterations: int, ipopt_only: bool) -> dict:
         for k, c in jacobian_check(block, np.array(z0)).items()
     }
     r = refine_ipopt(problem, start, max_iter=iterations, start_trial=int(best["number"]))
-    out["ipopt_certificate"] = ipopt_row(r)
+    out["ipopt_certificate"] = ipopt_row(r, problem)
     r = refine_ipopt(problem, start, max_iter=iterations, start_trial=int(best["number"]), certificate=False)
-    out["ipopt"] = ipopt_row(r)
+    out["ipopt"] = ipopt_row(r, problem)
     out["ipopt"]["exact_ipopt_end"] = r.exact_ipopt_end
     if not r.feasible_ipopt_end:  # what the hybrid pipeline recorded before: walked back to feasibility
         t0 = time.perf_counter()
@@ -162,6 +165,8 @@ def report(out: dict) -> None:
             f"{i['backoff_share']}), {i['iterations']} it, status {i['status']}, "
             f"{i['certificate_passes']} certificate passes, {i['wall_s']:.1f} s"
         )
+        if i["violated_at_ipopt_end"]:
+            print(f"      IPOPT's own end violates: {', '.join(i['violated_at_ipopt_end'])}")
         if "walked_back_to" in i:
             print(
                 f"      walked back to t = {i['walked_back_to']:.3f} of the step: {i['exact_end_feasible']:.6g} feasible"

@@ -14,6 +14,10 @@ Sensors and timing: noise and each instance's computation delay (``Instances.del
 samples; the engine's own :func:`~ehfls_tune.sim.sample.delay_line`, one step function per
 delay in the study) are reproduced; the 16-bit quantisation is not (it has zero derivative almost everywhere) — the exact re-scoring
 includes it.
+
+:func:`refine_ipopt` minimises the smoothed objective from an incumbent with the study's
+stability requirements in the NLP (:mod:`.stability_nlp`) and keeps only what the exact
+simulator and certificate confirm.
 """
 
 from __future__ import annotations
