@@ -109,3 +109,13 @@ def test_refinement_with_the_certificate_ends_feasible_and_no_worse(problem):
     assert bool(ev.feasible[0])  # the returned gains, re-scored from scratch
     assert float(ev.F[0, 0]) == pytest.approx(r.exact_end, rel=1e-12)
     assert r.smoothed_end == pytest.approx(r.exact_end, rel=1e-2)
+
+
+def test_a_start_that_is_not_certifiable_is_returned_as_it_is(problem):
+    start = {"h": 1000.0, "c1": 3000.0, "c2": 3000.0}  # a box corner the certificate gives no verdict for
+    block = StabilityBlock(problem)
+    assert np.isnan(block.values(_z(problem, start)[None, :])).all()
+    r = refine_ipopt(problem, start, max_iter=5)
+    assert r.status == "start_not_certifiable" and r.iterations == 0
+    assert r.end_gains == pytest.approx(start) and not r.feasible_end
+    assert r.exact_end == r.exact_start

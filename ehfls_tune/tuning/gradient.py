@@ -335,10 +335,15 @@ def refine_ipopt(
             **(IPOPT_WARM if certificate else {}),
         },
     )
-    sol = solver(x0=z0, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
-    stats = solver.stats()
-    z_ipopt = np.array(sol["x"]).ravel()
     z_start = np.asarray(z0, float)
+    if block is not None and block.m and np.isnan(block.values(z_start[None, :])).any():
+        # the start's loop is not certifiable (saturated, unstable): no constraint values to
+        # start from; the start is returned as it is
+        stats, z_ipopt = {"return_status": "start_not_certifiable", "iter_count": 0}, z_start
+    else:
+        sol = solver(x0=z0, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
+        stats = solver.stats()
+        z_ipopt = np.array(sol["x"]).ravel()
     shares = np.array(BACKOFF_SHARES)
     Z = z_start + shares[:, None] * (z_ipopt - z_start)
     extra = []
