@@ -1,16 +1,21 @@
 """What `run` prints: the one-line summary with units, `--json` (one strict JSON object on
 stdout, matching trials.csv), `-v`, and the progress bar's total and compile notice."""
 
+import hashlib
 import json
 import math
+import os
+import signal
+import threading
 
 import pandas as pd
+import pytest
 import yaml
 from click.testing import CliRunner
 from test_tuning import TINY
 
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.progress import SearchProgress
+from ehfls_tune.tuning.progress import SearchProgress, run_interruptibly
 
 
 def _run(tmp_path, *extra):
@@ -71,6 +76,30 @@ def test_progress_bar_has_a_total_and_shows_the_compile_notice_until_the_first_t
     quiet.update(3)
     quiet.close()
     assert quiet.bar is None
+
+
+def test_ctrl_c_while_compiling_reaches_the_caller_while_the_work_still_runs():
+    """The compile runs in a daemon thread; the caller's thread waits in slices, so a
+    SIGINT is raised in the caller although the work has not returned: here one long C call
+    that never looks at signals (as an LLVM pass), which in the caller's own thread would
+    delay the KeyboardInterrupt until it returned.  The work's own errors are re-raised."""
+    finished = threading.Event()
+
+    def work():
+        hashlib.pbkdf2_hmac("sha256", b"pass", b"salt", 2_000_000)  # about a second, uninterruptible
+        finished.set()
+
+    threading.Timer(0.1, os.kill, (os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):
+        run_interruptibly(work)
+    assert not finished.is_set()
+    assert finished.wait(120)
+
+    def broken():
+        raise ValueError("bad kernel")
+
+    with pytest.raises(ValueError, match="bad kernel"):
+        run_interruptibly(broken)
 
 
 def test_show_flags_a_gain_at_a_bound_and_json_matches_the_table(tmp_path):

@@ -38,14 +38,15 @@ class SearchProgress:
     ) -> SearchProgress:
         """The bar of a search of ``todo`` trials of ``problem`` (a :class:`~.problem.TuningProblem`),
         after compiling its kernels when this is the first run (notice shown meanwhile).
-        Ctrl-C while compiling raises KeyboardInterrupt at once (no search handler yet)."""
+        Ctrl-C while compiling raises KeyboardInterrupt within a tenth of a second (no
+        search handler yet; :func:`run_interruptibly`)."""
         from ..sim.engine import needs_compiling
 
         compiling = todo > 0 and needs_compiling(problem.controller)
         bar = cls(todo, desc or problem.spec.name, compiling=compiling, enabled=enabled and todo > 0)
         if compiling:
             try:
-                problem.compile_ahead()
+                run_interruptibly(problem.compile_ahead)
             except BaseException:
                 bar.close()
                 raise
@@ -89,3 +90,24 @@ class SearchProgress:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def run_interruptibly(work) -> None:
+    """Run ``work()`` in a daemon thread while the main thread waits in 0.1 s slices, so a
+    Ctrl-C raises KeyboardInterrupt here at once even while LLVM compiles (a signal is only
+    handled between bytecodes of the main thread, and one LLVM pass can take seconds);
+    the abandoned thread ends with the process.  ``work``'s own exception is re-raised."""
+    failure: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            work()
+        except BaseException as exc:  # re-raised in the caller's thread
+            failure.append(exc)
+
+    thread = threading.Thread(target=target, name="ehfls-tune-compile", daemon=True)
+    thread.start()
+    while thread.is_alive():
+        thread.join(0.1)
+    if failure:
+        raise failure[0]
