@@ -27,7 +27,7 @@ import numpy as np
 from ..control import get_controller
 from ..model.parameters import TH1, TH3, TH5, TH6
 from .batch_map import A_LIMIT, N_PLANT, STEP, jacobian_in_range, map_and_jacobian
-from .batch_minimal import _newton_subspaces, minimal_radii, rank_of  # noqa: F401
+from .batch_minimal import minimal_radii, newton_subspaces, rank_of  # noqa: F401
 
 __all__ = [
     "A_LIMIT",
@@ -118,7 +118,7 @@ def linearise_points(
         cols = np.broadcast_to(eye, at.shape).copy()
         pn, pc = np.empty((len(at), m, m)), np.empty((len(at), m, m))
         fro = np.empty(len(at))
-        _newton_subspaces(np.ascontiguousarray(at), tol, pn, pc, fro)
+        newton_subspaces(np.ascontiguousarray(at), tol, pn, pc, fro)
         pn_last[go], pc_last[go], have[go] = pn, pc, True
         if m:
             r[:, N_PLANT:] -= np.einsum("pij,pj->pi", pn, r[:, N_PLANT:])

@@ -1,6 +1,6 @@
 """Batched one-sample map and its complex-step Jacobian (numba, every point in one pass).
 
-One numba kernel (``prange`` over points) runs the engine's
+One numba kernel (a serial ``nogil`` loop, spread over threads by points) runs the engine's
 sample (law → flow-to-voltage → non-finite → 0 → clip → ``n_sub`` RK4 substeps).  Φ(ξ)
 comes from the engine's own compiled functions (bit-identical to the per-gain map); A
 from the same orchestration bound to the
@@ -19,7 +19,6 @@ from __future__ import annotations
 import re
 
 import numpy as np
-from numba import prange
 
 from ..control import get_controller
 from ..model.complex_step import complex_version
@@ -27,6 +26,7 @@ from ..model.ops import clip, stable_njit
 from ..model.parameters import DPR, PS, QR, TS, UMAX
 from ..model.plant import flow_to_voltage
 from ..model.symbolic import registered_name
+from ..sim.point_threads import over_points
 from ..sim.sample import finite_command, plant_substeps
 
 __all__ = ["A_LIMIT", "STEP", "map_and_jacobian", "jacobian_in_range"]
@@ -109,7 +109,7 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
         also keep that u column B_u = ∂x⁺/∂u (``bu``) and K = ∂u/∂ξ (``du_out``)."""
         n_pts, n = xi.shape
         dt = nom[TS] / n_sub
-        for p in prange(n_pts):
+        for p in range(n_pts):
             x = np.zeros(6)
             x[:n] = xi[p]
             # Φ(ξ) with the engine's own (real) functions: bit-identical to the real map
@@ -155,7 +155,7 @@ def _build_kernel(control, control_cx, flow_output: bool, tag: str):
                 if split:
                     bu[p, 0], bu[p, 1], bu[p, 2] = x1.imag / hu, x2.imag / hu, x3.imag / hu
 
-    return stable_njit(name + ".kernel", parallel=True)(_own_file(_map_jacobian_kernel, own))
+    return stable_njit(name + ".kernel", nogil=True)(_own_file(_map_jacobian_kernel, own))
 
 
 def map_and_jacobian(
@@ -188,21 +188,28 @@ def map_and_jacobian(
     ucmd = np.empty(n_pts)
     bu = np.full((n_pts, N_PLANT), np.nan)
     du = np.full((n_pts, n), np.nan)
-    map_kernel_for(get_controller(controller))(
-        xi,
-        np.ascontiguousarray(fr, dtype=float),
-        np.ascontiguousarray(gains, dtype=float),
-        np.ascontiguousarray(nominal, dtype=float),
-        np.ascontiguousarray(true, dtype=float),
-        int(n_sub),
-        np.ascontiguousarray(STEP * scale, dtype=float),
-        want,
-        nxt,
-        A,
-        ucmd,
-        bool(split),
-        bu,
-        du,
+    kernel = map_kernel_for(get_controller(controller))
+    fr, gains, true = (np.ascontiguousarray(v, dtype=float) for v in (fr, gains, true))
+    nominal = np.ascontiguousarray(nominal, dtype=float)
+    h = np.ascontiguousarray(STEP * scale, dtype=float)
+    over_points(
+        lambda s: kernel(
+            xi[s],
+            fr[s],
+            gains[s],
+            nominal,
+            true[s],
+            int(n_sub),
+            h[s],
+            want[s],
+            nxt[s],
+            A[s],
+            ucmd[s],
+            bool(split),
+            bu[s],
+            du[s],
+        ),
+        n_pts,
     )
     return (nxt, A, ucmd, bu, du) if split else (nxt, A, ucmd)
 

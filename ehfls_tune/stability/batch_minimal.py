@@ -9,7 +9,9 @@ in reduced coordinates [[A_PP, A_PM Q], [Qᵀ A_MP, Qᵀ A_MM Q]], zero-padded t
 when A_MP is huge (~1e26 in scaled units at gains far beyond their bounds), round-off
 of Π in the removed directions times A_MP adds spurious ranks and moves ρ by ~50 %.
 
-Spectral radii: stacked ``numpy.linalg.eigvals``.
+Spectral radii: stacked ``numpy.linalg.eigvals``.  The per-point kernels are serial
+``nogil`` loops spread over threads by :func:`~ehfls_tune.sim.point_threads.over_points`
+(as ``prange`` loops they cost twice the first run's compile time).
 """
 
 from __future__ import annotations
@@ -17,11 +19,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
+from ..sim.point_threads import over_points
 from .batch_map import N_PLANT
 
-__all__ = ["minimal_radii", "rank_of"]
+__all__ = ["minimal_radii", "newton_subspaces", "rank_of"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -190,10 +193,10 @@ def _reduce_one(at, q):
     return out
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
-def _newton_subspaces(at, tol, pn, pc, fro):
+@njit(nogil=True, cache=True, error_model="numpy")
+def _newton_kernel(at, tol, pn, pc, fro):
     """Per point: unobservable and controllable memory projectors, ‖A‖_F (≥ ‖A‖₂)."""
-    for q in prange(at.shape[0]):
+    for q in range(at.shape[0]):
         a = np.ascontiguousarray(at[q])
         fro[q] = math.sqrt(np.sum(a * a))
         if pn.shape[1]:
@@ -202,7 +205,7 @@ def _newton_subspaces(at, tol, pn, pc, fro):
             pc[q] = _controllable_one(a, tol, nmm)
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(nogil=True, cache=True, error_model="numpy")
 def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, reduced):
     """Per point: kept memory projector Π = Q Qᵀ and the minimal part in the reference's
     reduced coordinates (plant, Qᵀ·memory), zero-padded to n × n (the padding only adds
@@ -211,7 +214,7 @@ def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, reduced):
     in the removed directions times a huge A_MP would add spurious ranks and spoil ρ.
     ``have``: ``pn_in``/``pc_in`` are this A's projectors already (Newton's last step)."""
     m = pq.shape[1]
-    for q in prange(at.shape[0]):
+    for q in range(at.shape[0]):
         a = np.ascontiguousarray(at[q])
         if m == 0:
             reduced[q] = a
@@ -238,6 +241,12 @@ def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, reduced):
         reduced[q, : red.shape[0], : red.shape[0]] = red
 
 
+def newton_subspaces(at, tol, pn, pc, fro) -> None:
+    """Per point of ``at`` (P × n × n, C-contiguous): the unobservable and controllable
+    memory projectors into ``pn``, ``pc`` (P × m × m) and ‖A‖_F into ``fro`` (P,)."""
+    over_points(lambda s: _newton_kernel(at[s], tol, pn[s], pc[s], fro[s]), at.shape[0])
+
+
 def rank_of(proj: np.ndarray) -> np.ndarray:
     return np.rint(np.trace(proj, axis1=1, axis2=2)).astype(int)
 
@@ -257,14 +266,9 @@ def minimal_radii(
     reduced = np.empty_like(at)
     if known is None:
         known = dict(unobservable=pq, controllable=pq, have=np.zeros(n_pts, dtype=bool))
-    _minimal_kernel(
-        at,
-        tol,
-        np.ascontiguousarray(known["unobservable"]),
-        np.ascontiguousarray(known["controllable"]),
-        np.ascontiguousarray(known["have"]),
-        pq,
-        reduced,
-    )
+    pn_in = np.ascontiguousarray(known["unobservable"])
+    pc_in = np.ascontiguousarray(known["controllable"])
+    have = np.ascontiguousarray(known["have"])
+    over_points(lambda s: _minimal_kernel(at[s], tol, pn_in[s], pc_in[s], have[s], pq[s], reduced[s]), n_pts)
     rho = np.max(np.abs(np.linalg.eigvals(reduced)), axis=1) if n_pts else np.zeros(0)
     return dict(rho=rho, rho_full=rho_full, neutral=m - rank_of(pq), projector=pq)

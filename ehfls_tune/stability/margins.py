@@ -33,7 +33,7 @@ that is not stable (ρ ≥ 1) gets no margins (None; ``valid`` False).
 Method: per point A_open is diagonalised once (stacked ``numpy.linalg.eig``), L on a
 dense grid of θ (log-spaced 1e-6…π, refined around every open- and closed-loop
 eigenvalue near the unit circle) is a sum of partial fractions, and each crossover is
-refined by bisection (numba, ``prange`` over points).  Every crossover is re-evaluated by
+refined by bisection (numba, serial ``nogil`` loop spread over threads by points).  Every crossover is re-evaluated by
 a direct solve of (zI − A_open) x = B; where the two disagree (a nearly defective A_open)
 the point is redone with direct solves on the whole grid.
 """
@@ -44,10 +44,11 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from ..sim.point_threads import over_points
 from .batch_certificate import certificate_points, memory_basis
 from .batch_map import jacobian_in_range
 from .certificate import gains_beyond_numeric_range
@@ -278,10 +279,10 @@ def _one_point(base, lam, res, a, b, c, mu, k, out):
     out[5] = direct
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(nogil=True, cache=True, error_model="numpy")
 def _margin_kernel(base, lam, res, a, b, c, mu, k, out):
     """Per point: ``out[p]`` = (g_up, g_low, pm [rad], dm [samples], θ_pm, direct)."""
-    for p in prange(lam.shape[0]):
+    for p in range(lam.shape[0]):
         _one_point(base, lam[p], res[p], a[p], b[p], c[p], mu[p], k, out[p])
 
 
@@ -310,16 +311,10 @@ def point_margins(
         res[~fine] = 0.0  # forces the direct evaluation (partial fractions disagree)
         mu = np.linalg.eigvals(closed_loop(a, b, c, k))
         rho = np.max(np.abs(mu), axis=1)
-        _margin_kernel(
-            _BASE,
-            np.ascontiguousarray(lam),
-            np.ascontiguousarray(res),
-            np.ascontiguousarray(a, dtype=float),
-            np.ascontiguousarray(b, dtype=float),
-            np.ascontiguousarray(c, dtype=float),
-            np.ascontiguousarray(mu),
-            k,
-            out,
+        lam, res, mu = np.ascontiguousarray(lam), np.ascontiguousarray(res), np.ascontiguousarray(mu)
+        a, b, c = (np.ascontiguousarray(v, dtype=float) for v in (a, b, c))
+        over_points(
+            lambda s: _margin_kernel(_BASE, lam[s], res[s], a[s], b[s], c[s], mu[s], k, out[s]), n_pts
         )
     return dict(
         gain_margin=out[:, 0],
