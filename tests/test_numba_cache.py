@@ -14,10 +14,12 @@ import time
 from pathlib import Path
 
 import numba
+import numpy as np
 from numba.core.caching import NullCache
 from numba.core.dispatcher import Dispatcher
 
 import ehfls_tune
+from ehfls_tune.model import numba_cache
 from ehfls_tune.model.numba_cache import ToolkitCacheLocator, cache_dir
 
 
@@ -103,3 +105,36 @@ def test_a_second_copy_of_the_same_version_at_another_path_reuses_the_cache(tmp_
     ops_py = copy / "ehfls_tune" / "model" / "ops.py"
     ops_py.write_text(ops_py.read_text() + "\n# edited\n")
     assert _locator_figures(copy)["dir"] != here["dir"]
+
+
+def test_background_compile_runs_its_target_in_a_child_and_waits_for_it(tmp_path, monkeypatch):
+    (tmp_path / "marker_target.py").write_text(
+        "import os, time\n\n\ndef main():\n    time.sleep(0.5)\n"
+        "    open(os.environ['MARKER'], 'w').write(str(os.getpid()))\n"
+    )
+    marker = tmp_path / "marker.txt"
+    monkeypatch.setenv("PYTHONPATH", str(tmp_path))
+    monkeypatch.setenv("MARKER", str(marker))
+    numba_cache.compile_in_background("marker_target:main")
+    numba_cache.wait_for_background_compile()
+    assert int(marker.read_text()) != os.getpid()  # written by another process, before the wait ended
+    numba_cache.wait_for_background_compile()  # nothing pending: returns at once
+
+
+def test_the_background_compile_warms_exactly_the_signatures_the_certificate_calls():
+    """A real evaluation (the quickstart study: certificate with the one-sample delay and
+    margins) and the first run's child process compile the same kernel signatures, so the
+    machine code the child leaves in the cache is the code the certificate loads."""
+    from ehfls_tune.stability import batch_minimal, margins
+    from ehfls_tune.stability.first_compile import compile_certificate_kernels
+    from ehfls_tune.tuning.problem import TuningProblem
+    from ehfls_tune.tuning.spec import load_study
+
+    kernels = (batch_minimal._newton_kernel, batch_minimal._minimal_kernel, margins._margin_kernel)
+    spec, base = load_study(Path(__file__).resolve().parents[1] / "studies" / "quickstart.yaml")
+    problem = TuningProblem(spec, base)
+    problem.evaluate(problem.space.from_unit(np.full((3, problem.space.d), 0.5)))
+    real = [set(k.signatures) for k in kernels]
+    assert all(real)
+    compile_certificate_kernels()
+    assert [set(k.signatures) for k in kernels] == real

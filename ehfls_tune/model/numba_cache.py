@@ -19,10 +19,13 @@ variables, which hold the absolute paths of the package and of numba itself;
 
 from __future__ import annotations
 
+import atexit
 import functools
 import hashlib
 import os
 import pickletools
+import subprocess
+import sys
 from pathlib import Path
 
 import numba
@@ -144,3 +147,50 @@ def register() -> None:
 
 
 register()
+
+
+# -- the first run's compile on two cores -------------------------------------------------
+# numba compiles one function at a time per process.  On the first run the toolkit starts a
+# second Python process that compiles a given set of kernels into the shared cache folder
+# while this one compiles the others; code that calls one of the background kernels first
+# calls :func:`wait_for_background_compile`, then loads it from the cache.
+
+_BACKGROUND: subprocess.Popen | None = None
+
+
+def compile_in_background(target: str) -> None:
+    """Start ``python -c "from MODULE import FUNC; FUNC()"`` (``target`` = ``MODULE:FUNC``)
+    in a child process with this process's cache folder and package path; it compiles
+    into the cache.  Its failure costs nothing: the kernels then compile here."""
+    global _BACKGROUND
+    if _BACKGROUND is not None:
+        return
+    module, func = target.split(":")
+    env = {**os.environ, "EHFLS_TUNE_CACHE_DIR": str(Path(cache_dir()).parents[1])}
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(PACKAGE_ROOT.parent), env.get("PYTHONPATH")) if p)
+    _BACKGROUND = subprocess.Popen(
+        [sys.executable, "-c", f"from {module} import {func}; {func}()"],
+        env=env,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    atexit.register(_stop_background)
+
+
+def wait_for_background_compile() -> None:
+    """Wait until the background compile (if any) has ended; a no-op otherwise."""
+    global _BACKGROUND
+    if _BACKGROUND is not None:
+        while _BACKGROUND.poll() is None:  # slices: Ctrl-C stays responsive
+            try:
+                _BACKGROUND.wait(0.1)
+            except subprocess.TimeoutExpired:
+                pass
+        _BACKGROUND = None
+
+
+def _stop_background() -> None:
+    """At exit (e.g. Ctrl-C while compiling): end a background compile still running."""
+    if _BACKGROUND is not None and _BACKGROUND.poll() is None:
+        _BACKGROUND.kill()

@@ -21,6 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..model.numba_cache import wait_for_background_compile
 from ..sim.point_threads import over_points
 from .batch_map import N_PLANT
 
@@ -244,6 +245,7 @@ def _minimal_kernel(at, tol, pn_in, pc_in, have, pq, reduced):
 def newton_subspaces(at, tol, pn, pc, fro) -> None:
     """Per point of ``at`` (P × n × n, C-contiguous): the unobservable and controllable
     memory projectors into ``pn``, ``pc`` (P × m × m) and ‖A‖_F into ``fro`` (P,)."""
+    wait_for_background_compile()  # first run: the kernel may be compiling in a child process
     over_points(lambda s: _newton_kernel(at[s], tol, pn[s], pc[s], fro[s]), at.shape[0])
 
 
@@ -258,6 +260,7 @@ def minimal_radii(
     all in range), the number of removed neutral modes and the kept memory projector.
     ``known``: ``unobservable``, ``controllable`` projectors and ``have`` flags of these
     A from :func:`linearise_points` (reused where ``have``)."""
+    wait_for_background_compile()
     n_pts, n, _ = at.shape
     m = n - N_PLANT
     at = np.ascontiguousarray(at)

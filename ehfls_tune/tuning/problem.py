@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..control import get_controller
+from ..model.numba_cache import compile_in_background
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import build_instances
 from ..sim.simulate import SimulationResult, simulate
@@ -126,7 +127,10 @@ class TuningProblem:
     def compile_ahead(self) -> None:
         """Build the compiled engine and certificate kernels (first run: about a minute) by
         evaluating the centre of the search box once, before a search installs its Ctrl-C
-        handler: an interrupt during compilation then ends the command at once."""
+        handler: an interrupt during compilation then ends the command at once.  The
+        controller-independent certificate kernels compile meanwhile in a second process
+        (:func:`~ehfls_tune.stability.first_compile.compile_certificate_kernels`)."""
+        compile_in_background("ehfls_tune.stability.first_compile:compile_certificate_kernels")
         self.evaluate(self.space.from_unit(np.full((1, self.space.d), 0.5)))
 
     def evaluate(self, X: np.ndarray | list[dict], traces: bool = False) -> Evaluation:
