@@ -103,6 +103,7 @@ def _results_interrupted(exc) -> None:
 def _study_errors() -> tuple[type[Exception], ...]:
     """Errors of run / worker that are the user's to fix: one line, exit 2."""
     from ..safe_io import InputError, OutputError
+    from ..tuning.cluster import ClusterError
     from ..tuning.folder import FolderError
     from ..tuning.runner import WorkerError
     from ..tuning.spec import StudyError
@@ -120,6 +121,7 @@ def _study_errors() -> tuple[type[Exception], ...]:
         FolderError,
         InputError,
         OutputError,
+        ClusterError,
     )
 
 

@@ -39,13 +39,32 @@ from .cli_support import (
     help="local worker processes on the same storage (needs PostgreSQL for > 1)",
 )
 @click.option(
+    "--cluster",
+    default=None,
+    metavar="ADDRESS",
+    help="evaluate every batch on a Dask distributed cluster: its scheduler tcp://HOST:PORT, or local:N "
+    "(N local worker processes); the search stays here, same trials (docs/distributed.md)",
+)
+@click.option(
     "--overwrite", is_flag=True, help="replace a results folder that holds results this run does not continue"
 )
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object (the run summary) on stdout")
 @click.option(
     "-v", "--verbose", is_flag=True, help="also print the storage, the optimiser and the files written"
 )
-def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, overwrite, as_json, verbose):
+def run(
+    study_file,
+    n_trials,
+    storage,
+    study_name,
+    results_dir,
+    quiet,
+    workers,
+    cluster,
+    overwrite,
+    as_json,
+    verbose,
+):
     """Run or resume a tuning study and write results/<study>/."""
     from ..tuning.interrupt import Abandoned
     from .run import ResultsInterrupted, run_study
@@ -60,6 +79,7 @@ def run(study_file, n_trials, storage, study_name, results_dir, quiet, workers, 
             progress=not quiet,
             workers=workers,
             overwrite=overwrite,
+            cluster=cluster,
         )
     except _study_errors() as exc:
         raise UserError(str(exc)) from None

@@ -93,20 +93,59 @@ def run_study(
     progress: bool = True,
     workers: int = 1,
     overwrite: bool = False,
+    cluster: str | None = None,
 ) -> StudyRun:
     """Run (or resume) the study in ``path`` up to its total trial count and write results.
 
     A comparison study runs one sub-study per controller (results/<name>/<controller>/)
     and writes ``comparison.csv`` / ``comparison.md`` beside them; the returned
     :class:`StudyRun` then carries the sub-runs in ``info["runs"]``.
+
+    ``cluster``: a Dask scheduler address (``tcp://host:8786``) or ``local:N`` (a
+    LocalCluster of N worker processes): every batch is evaluated there, the search stays
+    in this process (``tuning/cluster.py``, docs/distributed.md); same trials as without it.
     """
     if study_name is not None:
         check_study_name(study_name, "--study-name")
+    if cluster is not None:
+        from ..tuning.cluster import check_cluster_address
+
+        check_cluster_address(cluster)
+        if workers > 1:
+            raise WorkerError(
+                "--cluster and --workers exclude each other: --cluster spreads this process's batches "
+                "over Dask workers, --workers starts Optuna workers on a shared storage (docs/distributed.md)"
+            )
     spec, base = load_study_file(path)
     try:
         check_run_size(spec, path, workers)  # before any scenario array is allocated
     except ValueError as exc:
         raise StudyError(str(exc)) from None
+    if cluster is None:
+        return _run_study_file(
+            path, spec, base, n_trials, storage, study_name, results_root, progress, workers, overwrite, None
+        )
+    from ..tuning.cluster import Cluster
+
+    with Cluster(cluster, quiet=not progress) as session:
+        return _run_study_file(
+            path,
+            spec,
+            base,
+            n_trials,
+            storage,
+            study_name,
+            results_root,
+            progress,
+            workers,
+            overwrite,
+            session,
+        )
+
+
+def _run_study_file(
+    path, spec, base, n_trials, storage, study_name, results_root, progress, workers, overwrite, session
+) -> StudyRun:
     if isinstance(spec, ComparisonSpec):
         if workers > 1:
             raise WorkerError("--workers applies to single-controller studies")
@@ -119,6 +158,7 @@ def run_study(
             results_root=results_root,
             progress=progress,
             overwrite=overwrite,
+            session=session,
         )
     out = results_path(results_root, study_name or spec.name)
     check_concurrent_storage(storage or spec.storage or default_storage(out), workers)
@@ -137,6 +177,7 @@ def run_study(
         workers=workers,
         study_file=path,
         overwrite=overwrite,
+        session=session,
     )
 
 
@@ -152,6 +193,7 @@ def _run_single(
     workers: int = 1,
     study_file: str | Path | None = None,
     overwrite: bool = False,
+    session=None,
 ) -> StudyRun:
     name = study_name or spec.name
     check_study_name(name, "--study-name")
@@ -176,6 +218,32 @@ def _run_single(
     problem = TuningProblem(spec, base)
     if not overwrite and state.n_trials > 0 and not stored:
         check_before_seeding(out, problem)  # an edited trials.csv is not imported as evidence
+    if session is not None:  # workers checked and warmed up before the study is opened
+        session.attach(problem)
+    try:
+        return _open_and_search(
+            spec,
+            base,
+            problem,
+            url,
+            name,
+            state,
+            out,
+            n_trials,
+            progress,
+            workers,
+            study_file,
+            overwrite,
+            warm_start,
+        )
+    finally:
+        if session is not None:
+            session.detach(problem)
+
+
+def _open_and_search(
+    spec, base, problem, url, name, state, out, n_trials, progress, workers, study_file, overwrite, warm_start
+) -> StudyRun:
     # one writer per study: a plain run holds it alone, local workers share it (tuning/writer_lock.py)
     # … and with a local phase a second `run --workers` parent is refused: it runs once per study
     study = open_study(
@@ -284,6 +352,7 @@ def _run_comparison(
     results_root,
     progress: bool,
     overwrite: bool = False,
+    session=None,
 ) -> StudyRun:
     from .comparison import check_comparison_root, write_comparison
 
@@ -303,6 +372,7 @@ def _run_comparison(
                 out=root / ctrl,
                 progress=progress,
                 overwrite=overwrite,
+                session=session,
             )
         )
         if runs[-1].interrupted:

@@ -97,6 +97,15 @@ class TuningProblem:
         #: the study's loop timing: the largest computation delay of its scenarios
         self.delay_samples = int(self.instances.delay.max())
         self.constraints: list[Constraint] = study_constraints(spec)  # diverged first
+        #: where :meth:`evaluate` runs its batches: a ``tuning/cluster.py`` Cluster, None = here
+        self.spread = None
+
+    def __getstate__(self) -> dict:
+        """Pickled (to cluster workers) without the driver's cluster session."""
+        state = dict(self.__dict__)
+        state["spread"] = None
+        state.pop("_cluster_token", None)
+        return state
 
     @staticmethod
     def worst_case_bounds(instances, nominal: PlantParameters) -> dict[str, np.ndarray]:
@@ -130,7 +139,10 @@ class TuningProblem:
         self.evaluate(self.space.from_unit(np.full((1, self.space.d), 0.5)))
 
     def evaluate(self, X: np.ndarray | list[dict], traces: bool = False) -> Evaluation:
-        """Evaluate candidates (rows of tuned-gain values, or dicts) in one simulator call."""
+        """Evaluate candidates (rows of tuned-gain values, or dicts) in one simulator call —
+        on the attached cluster's workers if there is one (no traces there)."""
+        if self.spread is not None and not traces and len(X) > 0:
+            return self.spread.evaluate(self, X)
         return self.evaluate_gains([self.gains_of(x) for x in X], traces=traces)
 
     def evaluate_gains(
