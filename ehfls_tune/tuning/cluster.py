@@ -229,6 +229,7 @@ class Cluster:
         _import_distributed()
         self.address, self.quiet = address, quiet
         self.client = self._local = None
+        self._log_levels: dict[str, int] = {}
         self.calls: list[CallStats] = []
         self._attached: list[TuningProblem] = []
         self._threads: tuple[float, dict[str, int]] = (-math.inf, {})
@@ -237,9 +238,19 @@ class Cluster:
         """Reach the scheduler (or start ``local:N``); done by the first :meth:`attach`."""
         if self.client is not None:
             return
+        import logging
+
         import distributed
 
         timeout = _connect_timeout()
+        # errors reach the user as one ClusterError line: Dask's own log lines (reconnect attempts,
+        # restarted workers) are held back for the session (restored by close)
+        names = ["distributed", "tornado"] + [
+            n for n in logging.Logger.manager.loggerDict if n.startswith(("distributed.", "tornado."))
+        ]
+        self._log_levels = {n: logging.getLogger(n).level for n in names}
+        for n in names:
+            logging.getLogger(n).setLevel(logging.CRITICAL)
         try:
             if self._n_local is not None:
                 self._local = distributed.LocalCluster(
@@ -283,6 +294,11 @@ class Cluster:
                 except Exception:  # noqa: BLE001 - a scheduler already gone
                     pass
         self.client = self._local = None
+        import logging
+
+        for n, level in self._log_levels.items():
+            logging.getLogger(n).setLevel(level)
+        self._log_levels = {}
 
     def __enter__(self) -> Cluster:
         return self
@@ -305,9 +321,13 @@ class Cluster:
                 "the stored trials are intact"
             ) from None
         except (OSError, TimeoutError, DaskTimeout, CommClosedError, FutureCancelledError) as exc:
+            cause = (
+                "its tasks were cancelled"
+                if isinstance(exc, FutureCancelledError)
+                else f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'connection closed'}"
+            )
             raise ClusterError(
-                f"--cluster {self.address}: lost the Dask scheduler while trying to {what} "
-                f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'connection closed'}); "
+                f"--cluster {self.address}: lost the Dask scheduler while trying to {what} ({cause}); "
                 "the stored trials are intact — rerun to continue"
             ) from None
 
