@@ -277,10 +277,7 @@ class Cluster:
         """Worker address → its threads (chunks it runs at once); asked again after ``max_age_s``."""
         t, known = self._threads
         if time.monotonic() - t > max_age_s or not known:
-            workers = self._call(
-                lambda: self.client.scheduler_info(n_workers=-1)["workers"], "ask the scheduler"
-            )
-            known = {a: int(w.get("nthreads", 1)) for a, w in workers.items()}
+            known = {a: int(n) for a, n in self._call(self.client.nthreads, "ask the scheduler").items()}
             self._threads = (time.monotonic(), known)
         return known
 
