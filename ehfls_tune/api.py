@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from functools import cached_property
 from pathlib import Path
 
@@ -31,7 +33,7 @@ from .tuning.problem import Evaluation, TuningProblem
 from .tuning.results import pareto_mask
 from .tuning.spec import StudySpec
 
-__all__ = ["StudyResults", "ComparisonResults", "open_results", "open_comparison", "trace_frames"]
+__all__ = ["StudyResults", "ComparisonResults", "open_results", "open_comparison", "trace_frames", "cluster"]
 
 #: the toolkit's messages name CLI flags; raised from the API they name its own arguments
 _API_WORDS = (
@@ -244,6 +246,23 @@ class StudyResults:
 def open_results(path: str | Path) -> StudyResults:
     """Open a results folder (``results/<study>/`` or a comparison's ``<controller>/`` folder)."""
     return StudyResults(path)
+
+
+@contextmanager
+def cluster(address: str, *problems: TuningProblem | StudyResults, quiet: bool = True) -> Iterator:
+    """Evaluate the batches of ``problems`` (TuningProblems, or opened results: their
+    problem) on a Dask distributed cluster inside the ``with`` block: ``address`` is a
+    scheduler ``tcp://host:8786`` or ``local:N`` (N local worker processes).  Results equal
+    those of this process bit for bit (docs/distributed.md).  Yields the session
+    (``tuning.cluster.Cluster``: ``.calls`` holds the wall and compute seconds per call);
+    a bad address, an unreachable scheduler or mismatched workers raise ``ClusterError``.
+    To run a whole study on a cluster: ``ehfls_tune.app.run.run_study(path, cluster=address)``."""
+    from .tuning.cluster import Cluster
+
+    with Cluster(address, quiet=quiet) as session:
+        for p in problems:
+            session.attach(p.problem() if isinstance(p, StudyResults) else p)
+        yield session
 
 
 def trace_frames(result: SimulationResult, candidate: int = 0) -> dict[str, pd.DataFrame]:

@@ -91,7 +91,7 @@ def reference(study_file, tmp_path_factory):
 @pytest.fixture(scope="module")
 def dask_cluster():
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, env=ENV
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0", env=ENV
     ) as cluster:
         yield cluster
 
@@ -136,6 +136,26 @@ def test_local_cluster_gives_the_same_trials(study_file, reference, tmp_path):
     assert "cluster local:2: 2 workers, 2 threads" in r.output
     assert "kernels from the numba cache" in r.output or "compiled the kernels" in r.output
     pd.testing.assert_frame_equal(trials(tmp_path), reference)
+
+
+@pytest.mark.slow
+def test_api_cluster_evaluates_every_batch_size_bit_identically(study_file, dask_cluster):
+    from ehfls_tune.api import cluster
+    from ehfls_tune.tuning.problem import TuningProblem
+    from ehfls_tune.tuning.spec import load_study_file
+
+    problem = TuningProblem(*load_study_file(study_file))
+    X = problem.space.from_unit(np.random.default_rng(5).random((9, problem.space.d)))
+    here = [problem.evaluate(X[:n]) for n in (1, 3, 9)]
+    with cluster(dask_cluster.scheduler_address, problem) as session:
+        there = [problem.evaluate(X[:n]) for n in (1, 3, 9)]
+    assert problem.spread is None  # detached at the end of the block
+    assert [len(c.compute_s) for c in session.calls] == [1, 2, 2]  # 2 candidates fill a lane block
+    for a, b in zip(here, there):
+        for x, y in [(a.F, b.F), (a.G, b.G)] + [(a.scored[k], b.scored[k]) for k in a.scored]:
+            assert np.array_equal(x, y, equal_nan=True)
+        assert np.array_equal(a.result.diverged, b.result.diverged)
+        assert a.per_scenario(0) == b.per_scenario(0)
 
 
 @pytest.mark.slow

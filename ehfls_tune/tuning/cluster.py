@@ -257,7 +257,7 @@ class Cluster:
                     n_workers=self._n_local,
                     threads_per_worker=1,
                     processes=True,
-                    dashboard_address=None,
+                    dashboard_address=":0",  # a free port: no clash with another cluster
                     scheduler_port=0,
                     silence_logs=40,  # logging.ERROR
                 )
