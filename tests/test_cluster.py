@@ -267,7 +267,9 @@ def test_scheduler_killed_mid_run_is_one_line_exit_2_and_a_rerun_continues(study
             p.kill()
             p.wait()
     assert run.returncode == 2, err
-    assert err.count("\n") == 1 and "lost the Dask scheduler" in err and "stored trials are intact" in err
+    said, error = err.splitlines()  # what the workers did (also with --quiet), then the error
+    assert said.startswith(f"cluster tcp://127.0.0.1:{port}: 1 worker, 1 thread,") and "kernels" in said
+    assert "lost the Dask scheduler" in error and "stored trials are intact" in error
     kept = n_stored(tmp_path)
     assert 7 <= kept < STUDY["optimizer"]["n_trials"]
     r = CliRunner().invoke(main, ["run", str(study_file), "--results-dir", str(tmp_path), "--quiet"])

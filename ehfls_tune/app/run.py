@@ -127,7 +127,7 @@ def run_study(
         )
     from ..tuning.cluster import Cluster
 
-    with Cluster(cluster, quiet=not progress) as session:
+    with Cluster(cluster) as session:  # says what the workers did, also with --quiet
         return _run_study_file(
             path,
             spec,

@@ -140,6 +140,10 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" + ("" if n == 1 else "s")
+
+
 def _problem(token: str) -> TuningProblem:
     try:
         return _PROBLEMS[token]
@@ -368,10 +372,11 @@ class Cluster:
                 f"compiled the kernels on {compiled} (first run) and loaded them from the numba cache on "
                 f"{len(reports) - compiled}"
                 if compiled
-                else f"loaded the kernels from the numba cache on all {len(reports)}"
+                else f"loaded the kernels from the numba cache on {'all ' * (len(reports) > 1)}{len(reports)}"
             )
             print(
-                f"cluster {self.address}: {len(threads)} workers, {sum(threads.values())} threads, "
+                f"cluster {self.address}: {_count(len(threads), 'worker')}, "
+                f"{_count(sum(threads.values()), 'thread')}, "
                 f"ehfls_tune {mine['version']} (law {mine['law_hash'][:19]}…); {what} "
                 f"in {time.perf_counter() - t0:.1f} s",
                 file=sys.stderr,
