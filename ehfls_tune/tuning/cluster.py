@@ -48,6 +48,8 @@ _ADDRESS = re.compile(r"^(tcp|tls|ws|wss)://[^\s/:]+:\d{1,5}$")
 
 #: problems installed in this worker process: token → TuningProblem (ProblemPlugin)
 _PROBLEMS: dict[str, TuningProblem] = {}
+#: the driver's toolkit identity per token (ProblemPlugin): a worker joining later is checked too
+_DRIVER: dict[str, dict[str, str]] = {}
 #: tokens whose kernels this worker process compiled or loaded already
 _WARM: set[str] = set()
 
@@ -111,16 +113,18 @@ class _ProblemPluginBody:
     """Dask worker plugin: installs the pickled problem in every worker, also in one that
     joins later (set up by Dask on each worker; removed with the session)."""
 
-    def __init__(self, token: str, problem_bytes: bytes):
-        self.token, self.problem_bytes = token, problem_bytes
+    def __init__(self, token: str, problem_bytes: bytes, identity: dict[str, str]):
+        self.token, self.problem_bytes, self.identity = token, problem_bytes, identity
 
     def setup(self, worker=None):
         import pickle
 
         _PROBLEMS[self.token] = pickle.loads(self.problem_bytes)
+        _DRIVER[self.token] = self.identity
 
     def teardown(self, worker=None):
         _PROBLEMS.pop(self.token, None)
+        _DRIVER.pop(self.token, None)
         _WARM.discard(self.token)
 
 
@@ -180,8 +184,13 @@ def evaluate_chunk(token: str, X: np.ndarray) -> dict:
     problem = _problem(token)
     numba.set_num_threads(1)
     t0 = time.perf_counter()
-    if token not in _WARM:  # a worker that joined after the warm-up: says so in its log
+    if token not in _WARM:  # a worker that joined after the warm-up: checked, says so in its log
         from ..sim.engine import needs_compiling
+
+        mine, driver = toolkit_identity(problem.controller.name), _DRIVER.get(token)
+        if mine != driver:
+            diff = ", ".join(f"{k} {mine[k]} (driver: {driver[k]})" for k in mine if mine[k] != driver[k])
+            raise ClusterError(f"a worker that joined the cluster runs another ehfls_tune — {diff}; refused")
 
         what = (
             "compiled (first run)" if needs_compiling(problem.controller) else "loaded from the numba cache"
@@ -265,7 +274,8 @@ class Cluster:
                     scheduler_port=0,
                     silence_logs=40,  # logging.ERROR
                 )
-                self.client = distributed.Client(self._local, timeout=timeout)
+                # results fetched from the workers directly (same host): no relay by the scheduler
+                self.client = distributed.Client(self._local, timeout=timeout, direct_to_workers=True)
             else:
                 self.client = distributed.Client(self.address, timeout=timeout)
         except (OSError, TimeoutError) as exc:
@@ -344,7 +354,7 @@ class Cluster:
             raise ClusterError(f"--cluster {self.address}: the scheduler has no workers; start `dask worker`")
         mine = toolkit_identity(problem.controller.name)
         token = f"{problem.spec.name}-{uuid.uuid4().hex[:12]}"
-        plugin = _plugin_class()(token, pickle.dumps(problem))
+        plugin = _plugin_class()(token, pickle.dumps(problem), mine)
         self._call(
             lambda: self.client.register_plugin(plugin, name=f"ehfls-problem-{token}"), "ship the problem"
         )
