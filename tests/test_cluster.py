@@ -63,8 +63,12 @@ def trials(folder) -> pd.DataFrame:
 
 
 def n_stored(folder) -> int:
-    with sqlite3.connect(folder / "clu" / "study.db") as db:
-        return db.execute("select count(*) from trials where state = 'COMPLETE'").fetchone()[0]
+    """COMPLETE trials in the study's SQLite storage (0 while its tables are being created)."""
+    try:
+        with sqlite3.connect(folder / "clu" / "study.db") as db:
+            return db.execute("select count(*) from trials where state = 'COMPLETE'").fetchone()[0]
+    except sqlite3.OperationalError:
+        return 0
 
 
 def free_port() -> int:
