@@ -8,7 +8,7 @@ from click.testing import CliRunner
 from rig_logs import NOISE, rig_run, true_plant, write_log
 
 from ehfls_tune.calibration.fit import DEFAULT_PARAMETERS, calibrate
-from ehfls_tune.calibration.intervals import hac_covariance, ljung_box
+from ehfls_tune.calibration.intervals import bandwidth, hac_covariance, ljung_box
 from ehfls_tune.calibration.log import load_log, position_noise_std
 from ehfls_tune.calibration.replay import replay
 from ehfls_tune.cli import main
@@ -118,6 +118,28 @@ def test_hac_covariance_matches_monte_carlo():
     mc = np.var(est, axis=0)
     assert np.all(np.abs(np.mean(hac, axis=0) / mc - 1) < 0.25), (np.mean(hac, axis=0), mc)
     assert np.all(np.mean(classical, axis=0) < mc / 3)
+
+
+def test_bandwidth_ignores_bursty_scores_of_white_residuals():
+    """White residuals times a sensitivity that comes in a burst (the initial state's, a
+    step's: most of it in the first few hundred samples) have no autocorrelation, so the HAC
+    bandwidth is 1 and the interval the white-noise one; the iid noise band ±2·√(log10 N / N)
+    read the burst's noisier sample autocorrelations as correlation (L = 48–132 on four of
+    these five draws: a noisy B, which narrowed intervals of the coverage benchmark to ×0.81
+    on white residuals).  Coloured residuals still get a long bandwidth."""
+    rng = np.random.default_rng(0)
+    n = 10_000
+    t = np.arange(n)
+    burst = np.exp(-t / 300.0) * np.sin(t / 40.0)
+    smooth = np.sin(2 * np.pi * t / 2000.0)
+    for _ in range(5):
+        g = np.stack([burst * rng.standard_normal(n), smooth * rng.standard_normal(n)], axis=1)
+        assert bandwidth(g) == 1
+    w = rng.standard_normal(n)
+    e = np.zeros(n)
+    for k in range(1, n):
+        e[k] = 0.9 * e[k - 1] + w[k]
+    assert bandwidth(np.stack([burst * w, smooth * e], axis=1)) > 30
 
 
 def test_ljung_box_size_and_power():
