@@ -333,6 +333,23 @@ def integration_substeps(prob: _Problem, x: np.ndarray) -> int:
     return n
 
 
+def _rivals_refined(prob: _Problem, best, ends: list[np.ndarray], std: np.ndarray, max_nfev: int) -> set[str]:
+    """The parameters that another start's end point, polished with the refined replay
+    (``prob``: its substeps and channel weights), fits as well as ``best`` (likelihood ratio
+    within the 95 % χ² bound) at a value outside their interval (``std``: the refined fit's
+    σ in the scaled coordinates).  On the coarse replay the integration error of a valve-flow
+    kink makes the cost rough, and the starts end apart by more than the interval of the
+    refined fit although they share one optimum."""
+    dof = max(best.fun.size - best.x.size, 1)
+    as_good = best.cost * (1.0 + chi2.ppf(0.95, best.x.size) / dof)
+    out = set()
+    for x in ends:
+        sol = _solve(prob, x, max_nfev)
+        if sol.cost <= as_good:
+            out |= {n for i, n in enumerate(prob.free) if abs(sol.x[i] - best.x[i]) > Z95 * std[i]}
+    return out
+
+
 def _too_uncertain(name: str, std_scaled: float) -> bool:
     p = PARAMETERS[name]
     if not math.isfinite(std_scaled):
@@ -419,14 +436,17 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
     std0 = np.sqrt(np.maximum(np.diag(cov0), 0.0))
     dof = max(best.fun.size - best.x.size, 1)
     as_good = best.cost * (1.0 + chi2.ppf(0.95, best.x.size) / dof)
-    rival = set()
+    rival, rival_ends = set(), []
     for x in ends:
         if 0.5 * float(np.sum(prob.fun(x) ** 2)) <= as_good:
-            rival |= {n for i, n in enumerate(prob.free) if abs(x[i] - best.x[i]) > Z95 * std0[i]}
+            flagged = {n for i, n in enumerate(prob.free) if abs(x[i] - best.x[i]) > Z95 * std0[i]}
+            rival |= flagged
+            if flagged:
+                rival_ends.append(x)
     # the replay's integration error at the optimum: finer substeps until it is negligible
     # against the residuals (a load pressure that reaches the supply pressure puts a kink in
     # the valve flow that 10 substeps integrate to first order only)
-    n_fine = integration_substeps(prob, best.x)
+    n_fine, n_coarse = integration_substeps(prob, best.x), n_sub
     # re-weight by the residual RMS per channel and polish
     if len(prob.channels) > 1 or n_fine != n_sub:
         r = prob.simulate(best.x)[0] - prob.y
@@ -443,6 +463,8 @@ def _calibrate(log, names, nominal, n_starts, seed, n_sub, max_nfev, bar) -> Cal
     # identifiability from the marginal intervals of the joint fit (correlations included)
     cov, bandwidth, classical = hac_covariance(best.jac, best.fun, len(prob.channels))
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    if rival_ends and n_sub != n_coarse:
+        rival = _rivals_refined(prob, best, rival_ends, std, max_nfev)
     widening = std / np.sqrt(np.maximum(np.diag(classical), 1e-300))
     lo, hi = prob.bounds()
     at_bound = (np.abs(best.x - lo) < 1e-3) | (np.abs(best.x - hi) < 1e-3)
