@@ -28,6 +28,7 @@ from ..control import get_controller
 from ..model.parameters import TH1, TH3, TH5, TH6
 from .batch_map import A_LIMIT, N_PLANT, STEP, jacobian_in_range, map_and_jacobian
 from .batch_minimal import _newton_subspaces, minimal_radii, rank_of  # noqa: F401
+from .stacked import stacked
 
 __all__ = [
     "A_LIMIT",
@@ -64,6 +65,11 @@ def initial_guess(
     return np.column_stack([f0, zero, x3] + list(mem))
 
 
+def _pinv_of_product(jm: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """Stacked pinv(J·C) of Newton's projected step (rcond 1e-12, the reference's)."""
+    return np.linalg.pinv(jm @ cols, rcond=1e-12)
+
+
 def _norm2(m: np.ndarray) -> np.ndarray:
     """‖·‖₂ of stacked matrices (LAPACK; only for the few points that need it)."""
     return np.linalg.svd(m, compute_uv=False)[:, 0]
@@ -79,12 +85,16 @@ def linearise_points(
     n_sub: int,
     tol: float = 1e-9,
     max_iter: int = 30,
+    split: bool = False,
 ) -> dict[str, np.ndarray]:
     """Operating points and Jacobians of P points (the per-gain ``linearise``, stacked).
 
     ``gains`` (P, n_engine) with the relays dropped.  Returns arrays ``state`` (P, n),
     ``A`` (P, n, n, SI units), ``residual``, ``converged``, ``in_range`` (scaled A finite
     and ≤ A_LIMIT), ``iterations``.  At most ``max_iter`` Newton steps per point.
+    ``split``: also ``B_u`` (P, 3) and ``K`` (P, n) at the returned state
+    (:func:`~.batch_map.map_and_jacobian`'s split, kept from the pass that gave A: the
+    u-direction column it needs is computed anyway; NaN where A is out of range).
     """
     n_pts, n = scale.shape
     m = n - N_PLANT
@@ -98,14 +108,17 @@ def linearise_points(
     eye = np.eye(n)
     pn_last, pc_last = np.full((n_pts, m, m), np.nan), np.full((n_pts, m, m), np.nan)
     have = np.zeros(n_pts, dtype=bool)  # projectors of the returned A known
+    bu, du = np.full((n_pts, N_PLANT), np.nan), np.full((n_pts, n), np.nan)
     for _ in range(max_iter):
         if active.size == 0:
             break
         sc = scale[active]
-        nxt, a, _ = map_and_jacobian(
-            controller, xi[active], f0[active], gains[active], nominal, true[active], n_sub, sc
+        nxt, a, _, *bu_du = map_and_jacobian(
+            controller, xi[active], f0[active], gains[active], nominal, true[active], n_sub, sc, split=split
         )
         A[active] = a
+        if split:
+            bu[active], du[active] = bu_du
         iterations[active] += 1
         with np.errstate(all="ignore"):
             at = a / sc[:, :, None] * sc[:, None, :]
@@ -136,15 +149,17 @@ def linearise_points(
         step_rows = ~done & np.isfinite(res)
         if np.any(step_rows):
             j = np.flatnonzero(step_rows)
-            step = -np.einsum("pij,pj->pi", np.linalg.pinv(jm[j] @ cols[j], rcond=1e-12), r[j])
+            step = -np.einsum("pij,pj->pi", stacked(_pinv_of_product, jm[j], cols[j]), r[j])
             xi[go[j]] += sc[j] * step
         active = go[step_rows]
     if active.size:  # iteration cap reached: A at the last iterate
         sc = scale[active]
-        _, a, _ = map_and_jacobian(
-            controller, xi[active], f0[active], gains[active], nominal, true[active], n_sub, sc
+        _, a, _, *bu_du = map_and_jacobian(
+            controller, xi[active], f0[active], gains[active], nominal, true[active], n_sub, sc, split=split
         )
         A[active] = a
+        if split:
+            bu[active], du[active] = bu_du
         have[active] = False
         with np.errstate(all="ignore"):
             in_range[active] = jacobian_in_range(a / sc[:, :, None] * sc[:, None, :])
@@ -158,4 +173,6 @@ def linearise_points(
         unobservable=pn_last,
         controllable=pc_last,
         have=have,
+        B_u=bu,
+        K=du,
     )

@@ -30,6 +30,7 @@ from .certificate import (
 from .delay import check_delay, closed_loop, delayed_minimal, reduce_memory, scaled_open_loop
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, state_scales
 from .sample_map import N_PLANT, PLANT_NAMES
+from .stacked import stacked
 
 __all__ = ["certificate_points", "sampled_data_certificates", "certificate_constraint"]
 
@@ -63,7 +64,10 @@ def certificate_points(
     ``rho`` (minimal part), ``rho_full`` (whole A; NaN unless ``full_radius``), ``neutral`` (removed modes), ``u_cmd`` [V] (real
     gains), ``saturated``, ``converged``, ``in_range`` (Jacobian finite and ≤ A_LIMIT),
     ``residual``, ``iterations``; (S, V, F, n): ``state``, ``scale``; (S, V, F, n, n):
-    ``A`` (SI units).
+    ``A`` (SI units).  With a delay also ``loop``: the minimal open loop of each point
+    (``A``, ``B``, ``K`` scaled, memory in the kept subspace) and ``poles``, the
+    eigenvalues of its closed loop with the delay (NaN where not linearisable), which the
+    margins reuse.
     """
     from .batch import linearise_points
     from .batch_map import map_and_jacobian
@@ -94,7 +98,7 @@ def certificate_points(
     f0 = np.tile(np.asarray(forces, dtype=float), S * V)
     nom = nominal.vector()
     with np.errstate(all="ignore"):
-        pts = linearise_points(spec, g_lin, nom, t, f0, scale, int(n_sub), tol, MAX_NEWTON)
+        pts = linearise_points(spec, g_lin, nom, t, f0, scale, int(n_sub), tol, MAX_NEWTON, bool(k or split))
         _, _, ucmd = map_and_jacobian(
             spec, pts["state"], f0, g_full, nom, t, int(n_sub), scale, np.zeros(f0.size, dtype=bool)
         )
@@ -105,20 +109,23 @@ def certificate_points(
     neutral = np.zeros(f0.size, dtype=int)
     proj = np.full((f0.size, m, m), np.nan)
     mr = minimal_radii(
-        at[ok], tol, full_radius, {k: pts[k][ok] for k in ("unobservable", "controllable", "have")}
+        at[ok],
+        tol,
+        full_radius and not k,
+        {key: pts[key][ok] for key in ("unobservable", "controllable", "have")},
+        radius=not k,  # with a delay: the delayed loop's radii below
     )
     rho[ok], rho_full[ok], neutral[ok], proj[ok] = mr["rho"], mr["rho_full"], mr["neutral"], mr["projector"]
     bu, kk = np.full((f0.size, N_PLANT), np.nan), np.full((f0.size, n), np.nan)
-    if k or split:
-        with np.errstate(all="ignore"):
-            _, _, _, bu_ok, k_ok = map_and_jacobian(
-                spec, pts["state"][ok], f0[ok], g_lin[ok], nom, t[ok], int(n_sub), scale[ok], split=True
-            )
+    if k or split:  # from Newton's last pass (the returned state, gains with the relays dropped)
+        bu_ok, k_ok = pts["B_u"][ok], pts["K"][ok]
         bu[ok], kk[ok] = bu_ok, k_ok
+    loop = None
     if k:
-        rho[ok], rho_full[ok] = _delayed_radii(
+        rho[ok], rho_full[ok], loop_ok = _delayed_radii(
             pts["A"][ok], bu_ok, k_ok, scale[ok], nominal.valve_max_input_V, proj[ok], k, full_radius
         )
+        loop = _scatter(ok, loop_ok)
     shape = (S, V, F)
     out = dict(
         vertices=[v for v, _ in vertices],
@@ -140,6 +147,18 @@ def certificate_points(
         K=kk.reshape(shape + (n,)),
         delay_samples=k,
     )
+    if loop is not None:
+        out["loop"] = {key: v.reshape(shape + v.shape[1:]) for key, v in loop.items()}
+    return out
+
+
+def _scatter(ok: np.ndarray, parts: dict) -> dict:
+    """Arrays over the points in ``ok`` spread to all points (NaN elsewhere)."""
+    out = {}
+    for key, v in parts.items():
+        full = np.full((ok.size,) + v.shape[1:], np.nan, dtype=v.dtype)
+        full[ok] = v
+        out[key] = full
     return out
 
 
@@ -153,14 +172,21 @@ def memory_basis(projector: np.ndarray) -> np.ndarray:
 
 
 def _delayed_radii(A, bu, kk, scale, u_scale, proj, k, full_radius):
-    """(ρ of the minimal part, ρ of the whole loop or NaN) with k samples of delay."""
+    """(ρ of the minimal part, ρ of the whole loop or NaN, the minimal open loop) with k
+    samples of delay.  The open loop: ``A``, ``B``, ``K`` (scaled, memory reduced to the
+    kept subspace: :func:`~.delay.reduce_memory`) and ``poles``, the eigenvalues of its
+    closed loop with the delay (NaN where that matrix is out of range), which the margins
+    reuse (:func:`~.margins.loop_margins`)."""
     a, b, c = scaled_open_loop(A, bu, kk, scale, u_scale)
     with np.errstate(all="ignore"):
-        red = closed_loop(*reduce_memory(a, b, c, memory_basis(proj)), k)
+        ar, br, cr = reduce_memory(a, b, c, memory_basis(proj))
+        red = closed_loop(ar, br, cr, k)
         fine = jacobian_in_range(red)
         rho = np.full(len(A), np.inf)
+        poles = np.full(red.shape[:2], np.nan, dtype=complex)
         if fine.any():
-            rho[fine] = np.max(np.abs(np.linalg.eigvals(red[fine])), axis=1)
+            poles[fine] = stacked(np.linalg.eigvals, red[fine])
+            rho[fine] = np.max(np.abs(poles[fine]), axis=1)
         rho_full = np.full(len(A), np.nan)
         if full_radius:
             full = closed_loop(a, b, c, k)
@@ -168,7 +194,7 @@ def _delayed_radii(A, bu, kk, scale, u_scale, proj, k, full_radius):
             rho_full[:] = np.inf
             if fine.any():
                 rho_full[fine] = np.max(np.abs(np.linalg.eigvals(full[fine])), axis=1)
-    return rho, rho_full
+    return rho, rho_full, dict(A=ar, B=br, K=cr, poles=poles)
 
 
 def sampled_data_certificates(

@@ -243,12 +243,13 @@ def rank_of(proj: np.ndarray) -> np.ndarray:
 
 
 def minimal_radii(
-    at: np.ndarray, tol: float = 1e-9, full: bool = True, known: dict | None = None
+    at: np.ndarray, tol: float = 1e-9, full: bool = True, known: dict | None = None, radius: bool = True
 ) -> dict[str, np.ndarray]:
     """Spectral radii of the minimal part and (``full``) of the whole scaled A (P points,
     all in range), the number of removed neutral modes and the kept memory projector.
     ``known``: ``unobservable``, ``controllable`` projectors and ``have`` flags of these
-    A from :func:`linearise_points` (reused where ``have``)."""
+    A from :func:`linearise_points` (reused where ``have``).  ``radius`` False: the
+    minimal part's ρ is not computed (NaN; a caller that needs the delayed loop's)."""
     n_pts, n, _ = at.shape
     m = n - N_PLANT
     at = np.ascontiguousarray(at)
@@ -266,5 +267,8 @@ def minimal_radii(
         pq,
         reduced,
     )
-    rho = np.max(np.abs(np.linalg.eigvals(reduced)), axis=1) if n_pts else np.zeros(0)
+    if not radius:
+        rho = np.full(n_pts, np.nan)
+    else:
+        rho = np.max(np.abs(np.linalg.eigvals(reduced)), axis=1) if n_pts else np.zeros(0)
     return dict(rho=rho, rho_full=rho_full, neutral=m - rank_of(pq), projector=pq)

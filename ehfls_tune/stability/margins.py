@@ -33,7 +33,9 @@ that is not stable (ρ ≥ 1) gets no margins (None; ``valid`` False).
 Method: per point A_open is diagonalised once (stacked ``numpy.linalg.eig``), L on a
 dense grid of θ (log-spaced 1e-6…π, refined around every open- and closed-loop
 eigenvalue near the unit circle) is a sum of partial fractions, and each crossover is
-refined by bisection (numba, ``prange`` over points).  Every crossover is re-evaluated by
+refined by bisection (numba, ``prange`` over points; cos θ, sin θ of the base grid once
+per call).  With a delay the open loop and the closed-loop eigenvalues are the
+certificate's own (``certificate_points(...)["loop"]``), not formed again.  Every crossover is re-evaluated by
 a direct solve of (zI − A_open) x = B; where the two disagree (a nearly defective A_open)
 the point is redone with direct solves on the whole grid.
 """
@@ -52,6 +54,7 @@ from .batch_certificate import certificate_points, memory_basis
 from .batch_map import jacobian_in_range
 from .certificate import gains_beyond_numeric_range
 from .delay import check_delay, closed_loop, reduce_memory, scaled_open_loop
+from .stacked import stacked
 
 __all__ = [
     "loop_margins",
@@ -157,9 +160,10 @@ def _l_at(theta, lam, res, a, b, c, k, direct):
 
 
 @njit(cache=True, error_model="numpy")
-def _grid(base, lam, mu):
+def _grid(base, base_cs, lam, mu, start_zero):
     """The base grid plus points around the open-loop (``lam``) and closed-loop (``mu``)
-    eigenvalues near the unit circle, sorted."""
+    eigenvalues near the unit circle, sorted, with θ = 0 first if ``start_zero``; and
+    (cos θ, sin θ) of every point (``base_cs``: those of ``base``, computed once)."""
     extra = np.empty((lam.size + mu.size) * _OFFSETS.size)
     n = 0
     for src in (lam, mu):
@@ -174,16 +178,37 @@ def _grid(base, lam, mu):
                 if t > _THETA_MIN and t < math.pi:
                     extra[n] = t
                     n += 1
-    out = np.concatenate((base, extra[:n]))
-    out.sort()
+    extra = np.sort(extra[:n])
+    z = 1 if start_zero else 0
+    out = np.empty(z + base.size + n)
+    cs = np.empty((out.size, 2))
+    if start_zero:
+        out[0], cs[0, 0], cs[0, 1] = 0.0, math.cos(0.0), math.sin(0.0)
+    i, j = 0, 0
+    for q in range(z, out.size):  # merge (equal θ: equal cos, sin; order immaterial)
+        if j >= n or (i < base.size and base[i] <= extra[j]):
+            out[q], cs[q, 0], cs[q, 1] = base[i], base_cs[i, 0], base_cs[i, 1]
+            i += 1
+        else:
+            out[q], cs[q, 0], cs[q, 1] = extra[j], math.cos(extra[j]), math.sin(extra[j])
+            j += 1
+    return out, cs
+
+
+@njit(cache=True, error_model="numpy")
+def _cos_sin(theta):
+    """(cos θ, sin θ) per point (the same libm calls as :func:`_l_pf`)."""
+    out = np.empty((theta.size, 2))
+    for i in range(theta.size):
+        out[i, 0], out[i, 1] = math.cos(theta[i]), math.sin(theta[i])
     return out
 
 
 @njit(cache=True, error_model="numpy")
-def _scan(grid, lam, res, a, b, c, k, direct, start_zero, out):
-    """Margins of one point on ``grid``; ``out`` = (g_up, g_low, pm [rad], dm [samples],
-    θ at the smallest pm, largest relative difference partial fractions vs direct at the
-    crossovers)."""
+def _scan(grid, cs, lam, res, a, b, c, k, direct, start_zero, out):
+    """Margins of one point on ``grid`` (``cs``: cos θ, sin θ of its points); ``out`` =
+    (g_up, g_low, pm [rad], dm [samples], θ at the smallest pm, largest relative
+    difference partial fractions vs direct at the crossovers)."""
     g_up, g_low = np.inf, 0.0
     pm, dm, th_pm = np.inf, np.inf, np.nan
     mismatch = 0.0
@@ -193,7 +218,7 @@ def _scan(grid, lam, res, a, b, c, k, direct, start_zero, out):
         if direct:
             vals[i] = _l_direct(grid[i], a, b, c, k)
         else:
-            vals[i] = _l_z(math.cos(grid[i]), math.sin(grid[i]), lam, res, k)
+            vals[i] = _l_z(cs[i, 0], cs[i, 1], lam, res, k)
     # the real endpoints θ = 0 (when L is finite there) and θ = π
     for i in (0, n - 1):
         if i == 0 and not start_zero:
@@ -213,13 +238,12 @@ def _scan(grid, lam, res, a, b, c, k, direct, start_zero, out):
             continue
         # gain crossover: log|L| changes sign
         if (m0 > 1.0) != (m1 > 1.0):
-            f0 = math.log(math.sqrt(m0) + 1e-300)
-            lo, hi, flo = grid[i], grid[i + 1], f0
+            # the side of |L| = 1, as the sign of log(|L| + 1e-300) (log y > 0 ⇔ y > 1)
+            lo, hi, above = grid[i], grid[i + 1], math.sqrt(m0) + 1e-300 > 1.0
             for _ in range(_BISECT):
                 mid = 0.5 * (lo + hi)
-                fm = math.log(abs(_l_at(mid, lam, res, a, b, c, k, direct)) + 1e-300)
-                if (fm > 0.0) == (flo > 0.0):
-                    lo, flo = mid, fm
+                if (abs(_l_at(mid, lam, res, a, b, c, k, direct)) + 1e-300 > 1.0) == above:
+                    lo = mid
                 else:
                     hi = mid
             th = 0.5 * (lo + hi)
@@ -256,23 +280,18 @@ def _scan(grid, lam, res, a, b, c, k, direct, start_zero, out):
 
 
 @njit(cache=True, error_model="numpy")
-def _one_point(base, lam, res, a, b, c, mu, k, out):
+def _one_point(base, base_cs, lam, res, a, b, c, mu, k, out):
     """``out`` = (g_up, g_low, pm [rad], dm [samples], θ_pm, direct) of one point."""
     start_zero = True
     for i in range(lam.size):
         if abs(1.0 - lam[i]) < 1e-9:
             start_zero = False  # a pole at z = 1 (an integrator): L(1) infinite
-    grid = _grid(base, lam, mu)
-    if start_zero:
-        full = np.empty(grid.size + 1)
-        full[0] = 0.0
-        full[1:] = grid
-        grid = full
+    grid, cs = _grid(base, base_cs, lam, mu, start_zero)
     r = np.empty(6)
-    _scan(grid, lam, res, a, b, c, k, False, start_zero, r)
+    _scan(grid, cs, lam, res, a, b, c, k, False, start_zero, r)
     direct = 0.0
     if not r[5] <= 1e-6:  # nearly defective A_open: partial fractions unreliable
-        _scan(grid, lam, res, a, b, c, k, True, start_zero, r)
+        _scan(grid, cs, lam, res, a, b, c, k, True, start_zero, r)
         direct = 1.0
     out[:5] = r[:5]
     out[5] = direct
@@ -281,34 +300,43 @@ def _one_point(base, lam, res, a, b, c, mu, k, out):
 @njit(parallel=True, cache=True, error_model="numpy")
 def _margin_kernel(base, lam, res, a, b, c, mu, k, out):
     """Per point: ``out[p]`` = (g_up, g_low, pm [rad], dm [samples], θ_pm, direct)."""
+    base_cs = _cos_sin(base)
     for p in prange(lam.shape[0]):
-        _one_point(base, lam[p], res[p], a[p], b[p], c[p], mu[p], k, out[p])
+        _one_point(base, base_cs, lam[p], res[p], a[p], b[p], c[p], mu[p], k, out[p])
 
 
 _BASE = np.geomspace(_THETA_MIN, math.pi, N_GRID)
 
 
+def _modes(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eigenvalues λ, eigenvectors V of A_open and V⁻¹ B (stacked)."""
+    lam, vec = np.linalg.eig(a)
+    with np.errstate(all="ignore"):
+        return lam, vec, np.linalg.solve(vec, b.astype(complex)[..., None])[..., 0]
+
+
 def point_margins(
-    a: np.ndarray, b: np.ndarray, c: np.ndarray, delay_samples: int = 0
+    a: np.ndarray, b: np.ndarray, c: np.ndarray, delay_samples: int = 0, poles: np.ndarray | None = None
 ) -> dict[str, np.ndarray]:
     """Margins of P open loops (A_open (P, n, n), B (P, n), K (P, n), any consistent
     scaling): arrays ``gain_margin`` / ``gain_margin_low`` (factors; inf / 0 when none),
     ``phase_margin_deg`` (inf: no gain crossover), ``delay_margin_samples`` (inf: none),
     ``crossover_theta`` (θ = ωT_s [rad] of the smallest phase margin), ``rho`` (closed
-    loop), ``direct`` (grid evaluated by direct solves).  Finite inputs only."""
+    loop), ``direct`` (grid evaluated by direct solves).  Finite inputs only.  ``poles``
+    (P, n + k): the eigenvalues of the closed loop with the delay when the caller has them
+    (the certificate's), else computed here."""
     k = check_delay(delay_samples)
     n_pts = a.shape[0]
     out = np.full((n_pts, 6), np.nan)
     rho = np.zeros(n_pts)
     if n_pts:
-        lam, vec = np.linalg.eig(a)
+        lam, vec, right = stacked(_modes, a, b)
         with np.errstate(all="ignore"):
             left = -np.einsum("pi,pij->pj", c.astype(complex), vec)
-            right = np.linalg.solve(vec, b.astype(complex)[..., None])[..., 0]
         res = left * right
         fine = np.all(np.isfinite(res), axis=1)
         res[~fine] = 0.0  # forces the direct evaluation (partial fractions disagree)
-        mu = np.linalg.eigvals(closed_loop(a, b, c, k))
+        mu = stacked(np.linalg.eigvals, closed_loop(a, b, c, k)) if poles is None else poles
         rho = np.max(np.abs(mu), axis=1)
         _margin_kernel(
             _BASE,
@@ -376,14 +404,18 @@ def loop_margins(
     ok &= np.all(np.isfinite(bu), axis=1) & np.all(np.isfinite(kk), axis=1) & (rho < 1.0 - tol)
     huge = np.array([bool(gains_beyond_numeric_range(spec, g)) for g in gains])
     ok &= np.repeat(np.all(ok.reshape(S, -1), axis=1) & ~huge, ok.size // S)  # only whole valid sets
-    a, b, c = scaled_open_loop(A[ok], bu[ok], kk[ok], scale[ok], nominal.valve_max_input_V)
-    a, b, c = reduce_memory(a, b, c, memory_basis(proj[ok]))
+    poles = None
+    if "loop" in pts:  # the certificate's minimal open loop and its closed-loop poles (k > 0)
+        a, b, c, poles = (flat(pts["loop"][x])[ok] for x in ("A", "B", "K", "poles"))
+    else:
+        a, b, c = scaled_open_loop(A[ok], bu[ok], kk[ok], scale[ok], nominal.valve_max_input_V)
+        a, b, c = reduce_memory(a, b, c, memory_basis(proj[ok]))
     fine = jacobian_in_range(a) & np.all(np.isfinite(b) & np.isfinite(c), axis=1)
     idx = np.flatnonzero(ok)[fine]
     per = {x: np.full(ok.size, np.nan) for x in ("gm", "gl", "pm", "dm", "th")}
     direct = np.zeros(ok.size, dtype=bool)
     with np.errstate(all="ignore"):
-        pm_ = point_margins(a[fine], b[fine], c[fine], k)
+        pm_ = point_margins(a[fine], b[fine], c[fine], k, None if poles is None else poles[fine])
     per["gm"][idx], per["gl"][idx] = pm_["gain_margin"], pm_["gain_margin_low"]
     per["pm"][idx], per["dm"][idx] = pm_["phase_margin_deg"], pm_["delay_margin_samples"]
     per["th"][idx], direct[idx] = pm_["crossover_theta"], pm_["direct"]
