@@ -26,9 +26,9 @@ import numpy as np
 
 from ..control import get_controller
 from ..model.parameters import TH1, TH3, TH5, TH6
+from ..sim.point_threads import stacked
 from .batch_map import A_LIMIT, N_PLANT, STEP, jacobian_in_range, map_and_jacobian
 from .batch_minimal import minimal_radii, newton_subspaces, rank_of  # noqa: F401
-from .stacked import stacked
 
 __all__ = [
     "A_LIMIT",

@@ -18,6 +18,7 @@ import numpy as np
 from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario
+from ..sim.point_threads import stacked
 from .batch_map import jacobian_in_range
 from .certificate import (
     SampledDataCertificate,
@@ -30,7 +31,6 @@ from .certificate import (
 from .delay import check_delay, closed_loop, delayed_minimal, reduce_memory, scaled_open_loop
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, state_scales
 from .sample_map import N_PLANT, PLANT_NAMES
-from .stacked import stacked
 
 __all__ = ["certificate_points", "sampled_data_certificates", "certificate_constraint"]
 

@@ -52,12 +52,11 @@ from numba import njit
 from ..control import ControllerSpec, get_controller
 from ..model.numba_cache import wait_for_background_compile
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
-from ..sim.point_threads import over_points
+from ..sim.point_threads import over_points, stacked
 from .batch_certificate import certificate_points, memory_basis
 from .batch_map import jacobian_in_range
 from .certificate import gains_beyond_numeric_range
 from .delay import check_delay, closed_loop, reduce_memory, scaled_open_loop
-from .stacked import stacked
 
 __all__ = [
     "loop_margins",
