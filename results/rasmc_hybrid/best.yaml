@@ -6,31 +6,31 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 89.43341969081595
+    value: 204.5153524168266
     unit: 1/s
   beta:
-    value: 26220.138252980814
+    value: 110354.19507382555
     unit: N/s^2
   c1:
-    value: 121.97290373288853
+    value: 53.61206015873781
     unit: 1/s
   c2:
-    value: 23.979411891883707
+    value: 34.54270504330117
     unit: 1/s
   k1_bar:
-    value: 85627.5889516924
+    value: 78969.97625673523
     unit: 1/s^2
   k2_bar:
-    value: 95.68028460212525
+    value: 73.78661154782291
     unit: 1/s
   eps1:
-    value: 6.617382006806082e-13
+    value: 9.381432722163383e-13
     unit: s^2
   eps2:
-    value: 6.740373673170618e-20
+    value: 2.206417556969537e-19
     unit: m^2/N^2
   eps3:
-    value: 0.03624937668970595
+    value: 0.0484067079816017
     unit: s^2/m^4
   phi:
     value: 0.0
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 715eedb1d251ddf07955e99330836b1b133f589f
-  created_utc: '2026-12-17T09:44:22Z'
+  source_revision: f7b2bb5a733873200a18b517667188ac70daf4f0
+  created_utc: '2026-12-25T10:31:07Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,16 +112,16 @@ provenance:
     pandas: 3.1.2
   study: rasmc_hybrid
   study_hash: 05260a0d117dfe44
-  trial: 600
+  trial: 602
   origin: ipopt
   optimizer: tpe
   seed: 1
   objectives:
-    rmse_mean: 100.37591421353054
+    rmse_mean: 95.27251441745045
   per_scenario:
-    rmse_N@multisine/step/rig: 100.37591421353054
-    peak_error_N@multisine/step/rig: 558.9868295952556
-    chattering_energy_V2@multisine/step/rig: 10.526894354083428
+    rmse_N@multisine/step/rig: 95.27251441745045
+    peak_error_N@multisine/step/rig: 527.8547255770463
+    chattering_energy_V2@multisine/step/rig: 11.191924432596418
     saturation_fraction@multisine/step/rig: 0.0
     diverged@multisine/step/rig: 0.0
   scenarios:
@@ -137,16 +137,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9983122598590097
+    spectral_radius_max: 0.9989733449322501
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 6.788793682173802
+    gain_margin_dB: 6.148364618529839
     gain_margin_low_dB: null
-    phase_margin_deg: 34.71983689836623
-    delay_margin_samples: 1.000385975895057
-    crossover_Hz: 96.40678069088392
+    phase_margin_deg: 35.36622282679441
+    delay_margin_samples: 1.0002571598628371
+    crossover_Hz: 98.21425108886804
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -154,10 +154,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.010420203786934985
-    margin_eig: -0.010420203786717151
+    margin: -0.007235486774619172
+    margin_eig: -0.0072354867747452326
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:e668b53ea5710a293e5bb36c96dd265c197d35e92e8603a724305c4925f503a8
+checksum: sha256:4024d67d785a636e669571d85bf4e62157b6d300255ad9e6c45f154425ba3e3b
