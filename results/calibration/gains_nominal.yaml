@@ -96,7 +96,7 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fc56e6f7393a3972fe7a43c6fab5848814c26ebc
+  source_revision: 5f34fb8ec6531b7f0c93aa27c3b2f933ca774be2
   created_utc: '2026-12-17T13:05:15Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
@@ -169,4 +169,4 @@ certificates:
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:687fe4441bbcdf4b06e5fe51581791049feb44983d692df2cb71a094f04ef029
+checksum: sha256:43cc0d013ca744964bb558913afd20cdfa13625f57144139d6b7f0eebe2bcd5f

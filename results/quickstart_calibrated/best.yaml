@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fc56e6f7393a3972fe7a43c6fab5848814c26ebc
-  created_utc: '2026-12-17T13:27:36Z'
+  source_revision: 5f34fb8ec6531b7f0c93aa27c3b2f933ca774be2
+  created_utc: '2026-12-25T10:35:19Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -111,7 +111,7 @@ provenance:
     cmaes: 0.13.1
     pandas: 3.1.2
   study: quickstart_calibrated
-  study_hash: a19121fa6a188fc5
+  study_hash: 2101750db0bb8696
   trial: 2591
   origin: nelder-mead
   optimizer: ipop-cmaes
@@ -142,7 +142,7 @@ provenance:
   n_sub: 10
   nominal_model_origin:
     plant_file: ../../studies/calibration/calibrated_plant.yaml
-    plant_sha256: 2daa73ff117e74332190c0b59b1fd757436993cf05a60a05726b61a390754701
+    plant_sha256: 43d13b353be8b5fd246f7b1df3c4da57c2d14e612c311ae29174b0c3303297d8
     log_sha256: 5b3e836165d3acb415c90c7710c7ce826e4a28bec436d3fb09573e27dbfb3a64
     method: simulation-error least squares (scipy trf), log-scaled, finite-difference
       Jacobian
@@ -173,4 +173,4 @@ certificates:
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:07edb86a2a27e33a9233abb5b66124c0b63c667e59e81625bd1306f6f25ba24f
+checksum: sha256:dd40477778dd3ae1457ddfa1f606423630e6fb26fe6c2679dc6d5cd5205dce11

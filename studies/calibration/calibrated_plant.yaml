@@ -48,29 +48,29 @@ estimates:
     value: 14245.98055389752
     unit: N*s/m
     ci95:
-    - 13904.161919418157
-    - 14596.202426166725
+    - 13877.360322213277
+    - 14624.392336139792
     identifiable: true
   leakage_m3_per_s_Pa:
     value: 3.4499463632021307e-12
     unit: m^3/(s*Pa)
     ci95:
-    - 3.4496792079649555e-12
-    - 3.4502135391287426e-12
+    - 3.449644628889943e-12
+    - 3.4502481239064853e-12
     identifiable: true
   bulk_modulus_Pa:
     value: 700424496.4266374
     unit: Pa
     ci95:
-    - 699712246.9954754
-    - 701137470.8690513
+    - 699696400.4447391
+    - 701153350.0567937
     identifiable: true
   moving_mass_kg:
     value: 584.7915812466767
     unit: kg
     ci95:
-    - 583.3793388945206
-    - 586.2072423494266
+    - 583.2873441882145
+    - 586.2996975751943
     identifiable: true
 unidentifiable: []
 fit:
@@ -84,29 +84,29 @@ fit:
     load_pressure_Pa: 19995.24530571371
   correlation:
     viscous_damping_Ns_per_m:
-      viscous_damping_Ns_per_m: 1.0
-      leakage_m3_per_s_Pa: -0.22962445845872315
-      bulk_modulus_Pa: 0.40768030162868374
-      moving_mass_kg: -0.21737291981756546
+      viscous_damping_Ns_per_m: 0.9999999999999999
+      leakage_m3_per_s_Pa: -0.01166217968581198
+      bulk_modulus_Pa: 0.4705983455345569
+      moving_mass_kg: 0.12766908792452303
     leakage_m3_per_s_Pa:
-      viscous_damping_Ns_per_m: -0.22962445845872315
-      leakage_m3_per_s_Pa: 1.0
-      bulk_modulus_Pa: -0.09203841870386097
-      moving_mass_kg: -0.057055583818341526
+      viscous_damping_Ns_per_m: -0.01166217968581198
+      leakage_m3_per_s_Pa: 0.9999999999999998
+      bulk_modulus_Pa: -0.10554560824629886
+      moving_mass_kg: -0.025176099473553124
     bulk_modulus_Pa:
-      viscous_damping_Ns_per_m: 0.40768030162868374
-      leakage_m3_per_s_Pa: -0.09203841870386097
-      bulk_modulus_Pa: 1.0
-      moving_mass_kg: 0.09554582667942002
+      viscous_damping_Ns_per_m: 0.4705983455345569
+      leakage_m3_per_s_Pa: -0.10554560824629886
+      bulk_modulus_Pa: 0.9999999999999998
+      moving_mass_kg: 0.24217302435009022
     moving_mass_kg:
-      viscous_damping_Ns_per_m: -0.21737291981756546
-      leakage_m3_per_s_Pa: -0.057055583818341526
-      bulk_modulus_Pa: 0.09554582667942002
+      viscous_damping_Ns_per_m: 0.12766908792452303
+      leakage_m3_per_s_Pa: -0.025176099473553124
+      bulk_modulus_Pa: 0.24217302435009022
       moving_mass_kg: 1.0
   force_offset_N: 0.0
   ci95_method: sandwich covariance A^-1 B A^-1 (Huber-White) with a Newey-West HAC
-    estimate of B (Bartlett kernel, bandwidth 2x the scores' decorrelation lag, Politis-White
-    2004), L = 134 samples
+    estimate of B (Bartlett kernel, Politis-White 2004 automatic bandwidth, pilot
+    lag from a heteroskedasticity-robust autocorrelation band), L = 1 samples
   residual_whiteness:
     force_N: 0.8479064723971905
     piston_velocity_m_s: 0.2681993172539193
@@ -135,4 +135,4 @@ provenance:
   validation_log: results/calibration/logs/log_heldout.csv
   validation_log_sha256: 7202c5d866f6bd2f83f45bcc3b6b782c1a53d7a6fa8e2aa93ada9f5e51bb605b
   toolkit_version: 0.1.0
-  source_revision: fc56e6f7393a3972fe7a43c6fab5848814c26ebc
+  source_revision: 5f34fb8ec6531b7f0c93aa27c3b2f933ca774be2
