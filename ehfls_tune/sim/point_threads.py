@@ -12,14 +12,18 @@ values bit for bit as one call:
 
 Parts: ``numba.get_num_threads()`` (``NUMBA_NUM_THREADS=1`` keeps everything serial),
 each at least a minimum size.  The pool starts on first use (never at import) and again
-in a forked child (a parent's pool has no threads there).
+in a forked child (a parent's pool has no threads there).  Its threads are daemons: a
+``ThreadPoolExecutor``'s are joined at exit, so a Ctrl-C during the first run's
+compilation (which a pool thread may be doing) waited for the compile to end (7 s).
 """
 
 from __future__ import annotations
 
 import os
+import queue
+import threading
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future
 from itertools import pairwise
 
 import numpy as np
@@ -31,17 +35,40 @@ MIN_CHUNK = 8
 #: smallest stack part worth a thread (a 6 × 6 eig costs ≈ 10 µs; a hand-over ≈ 50 µs)
 MIN_PER_PART = 64
 
-_POOL: dict[tuple[int, int], ThreadPoolExecutor] = {}  # (pid, threads) → pool
+
+class _DaemonPool:
+    """``n`` daemon threads running submitted calls (never joined at exit)."""
+
+    def __init__(self, n: int):
+        self._tasks: queue.SimpleQueue = queue.SimpleQueue()
+        for i in range(n):
+            threading.Thread(target=self._work, name=f"ehfls_tune-points-{i}", daemon=True).start()
+
+    def _work(self) -> None:
+        while True:
+            fn, args, future = self._tasks.get()
+            if future.set_running_or_notify_cancel():
+                try:
+                    future.set_result(fn(*args))
+                except BaseException as exc:  # re-raised by future.result() in the caller
+                    future.set_exception(exc)
+
+    def submit(self, fn: Callable, *args) -> Future:
+        future: Future = Future()
+        self._tasks.put((fn, args, future))
+        return future
 
 
-def _pool(n: int) -> ThreadPoolExecutor:
+_POOL: dict[tuple[int, int], _DaemonPool] = {}  # (pid, threads) → pool
+
+
+def _pool(n: int) -> _DaemonPool:
     """The pool of ``n`` threads of this process (made on first use; after a fork, anew)."""
     key = (os.getpid(), n)
     if key not in _POOL:
-        for old in _POOL.values():
-            old.shutdown(wait=False)
-        _POOL.clear()
-        _POOL[key] = ThreadPoolExecutor(n, thread_name_prefix="ehfls_tune-points")
+        for old in [k for k in _POOL if k[0] != key[0]]:  # a parent's, after fork: no threads here
+            del _POOL[old]
+        _POOL[key] = _DaemonPool(n)
     return _POOL[key]
 
 
