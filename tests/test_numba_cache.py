@@ -124,9 +124,10 @@ def test_background_compile_runs_its_target_in_a_child_and_waits_for_it(tmp_path
 def test_the_background_compile_warms_exactly_the_signatures_the_certificate_calls():
     """A real evaluation (the quickstart study: certificate with the one-sample delay and
     margins) and the first run's child process compile the same kernel signatures, so the
-    machine code the child leaves in the cache is the code the certificate loads."""
+    machine code the child leaves in the cache is the code the certificate loads (and the
+    margins kernel compiled ahead is the one it calls)."""
     from ehfls_tune.stability import batch_minimal, margins
-    from ehfls_tune.stability.first_compile import compile_certificate_kernels
+    from ehfls_tune.stability.first_compile import compile_margins_kernel, compile_minimal_part_kernels
     from ehfls_tune.tuning.problem import TuningProblem
     from ehfls_tune.tuning.spec import load_study
 
@@ -136,5 +137,6 @@ def test_the_background_compile_warms_exactly_the_signatures_the_certificate_cal
     problem.evaluate(problem.space.from_unit(np.full((3, problem.space.d), 0.5)))
     real = [set(k.signatures) for k in kernels]
     assert all(real)
-    compile_certificate_kernels()
+    compile_minimal_part_kernels()  # the child's part
+    compile_margins_kernel()  # the main process's part
     assert [set(k.signatures) for k in kernels] == real

@@ -1,11 +1,13 @@
-"""The first run's second process: compile the controller-independent certificate kernels.
+"""The first run's compile on two cores: the certificate's controller-independent kernels.
 
-:meth:`~ehfls_tune.tuning.problem.TuningProblem.compile_ahead` starts this in a child
-process (:func:`~ehfls_tune.model.numba_cache.compile_in_background`) while it compiles the
-engine and the one-sample map of its controller: the minimal part's and the margins'
-kernels (about 60 % of the first run's compile time) then cost no wall time of their own on
-2 cores.  The calls below use the argument types of the real calls, so the machine code
-they leave in the cache is the code the certificate loads.
+:meth:`~ehfls_tune.tuning.problem.TuningProblem.compile_ahead` starts
+:func:`compile_minimal_part_kernels` in a child process
+(:func:`~ehfls_tune.model.numba_cache.compile_in_background`), then compiles
+:func:`compile_margins_kernel` and the engine and one-sample map of its controller itself:
+about 37 s of CPU on each side instead of 75 s in a row (the minimal part waits for the
+child, :func:`~ehfls_tune.model.numba_cache.wait_for_background_compile`).  The calls
+below use the argument types of the real calls, so the machine code they leave in the
+cache is the code the certificate loads.
 """
 
 from __future__ import annotations
@@ -16,18 +18,28 @@ from .batch_map import N_PLANT
 from .batch_minimal import minimal_radii, newton_subspaces
 from .margins import point_margins
 
+#: a small stable loop: 2 points, 3 plant + 2 memory states
+_N_PTS, _N = 2, N_PLANT + 2
 
-def compile_certificate_kernels() -> None:
-    """Run the minimal-part and margins kernels once on a small stable loop (2 points,
-    3 plant + 2 memory states), compiling them into the cache."""
-    n_pts, n = 2, N_PLANT + 2
+
+def _loop() -> np.ndarray:
     rng = np.random.default_rng(0)
-    a = 0.5 * np.eye(n) + 0.05 * rng.standard_normal((n_pts, n, n))
-    m = n - N_PLANT
-    pn, pc, fro = np.empty((n_pts, m, m)), np.empty((n_pts, m, m)), np.empty(n_pts)
+    return 0.5 * np.eye(_N) + 0.05 * rng.standard_normal((_N_PTS, _N, _N))
+
+
+def compile_minimal_part_kernels() -> None:
+    """Run the minimal part's kernels (Newton subspaces, minimal radii) once."""
+    a, m = _loop(), _N - N_PLANT
+    pn, pc, fro = np.empty((_N_PTS, m, m)), np.empty((_N_PTS, m, m)), np.empty(_N_PTS)
     newton_subspaces(a, 1e-9, pn, pc, fro)
-    minimal_radii(a, 1e-9, known=dict(unobservable=pn, controllable=pc, have=np.ones(n_pts, dtype=bool)))
+    minimal_radii(a, 1e-9, known=dict(unobservable=pn, controllable=pc, have=np.ones(_N_PTS, dtype=bool)))
     minimal_radii(a)
-    b, c = rng.standard_normal((n_pts, n)), rng.standard_normal((n_pts, n))
+
+
+def compile_margins_kernel() -> None:
+    """Run the margins' kernel once (no delay and one sample)."""
+    a = _loop()
+    rng = np.random.default_rng(1)
+    b, c = rng.standard_normal((_N_PTS, _N)), rng.standard_normal((_N_PTS, _N))
     for delay in (0, 1):
         point_margins(a, b, c, delay_samples=delay)

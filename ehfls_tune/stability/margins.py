@@ -50,7 +50,6 @@ import numpy as np
 from numba import njit
 
 from ..control import ControllerSpec, get_controller
-from ..model.numba_cache import wait_for_background_compile
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..sim.point_threads import over_points, stacked
 from .batch_certificate import certificate_points, memory_basis
@@ -331,7 +330,6 @@ def point_margins(
     n_pts = a.shape[0]
     out = np.full((n_pts, 6), np.nan)
     rho = np.zeros(n_pts)
-    wait_for_background_compile()  # first run: the kernel may be compiling in a child process
     if n_pts:
         lam, vec, right = stacked(_modes, a, b)
         with np.errstate(all="ignore"):

@@ -20,6 +20,7 @@ from ..model.numba_cache import compile_in_background
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import build_instances
 from ..sim.simulate import SimulationResult, simulate
+from ..stability.first_compile import compile_margins_kernel
 from .constraints import Batch, Constraint, study_constraints
 from .labels import FREQUENCY_METRICS, METRIC_FIELDS
 from .search_space import SearchSpace
@@ -137,9 +138,10 @@ class TuningProblem:
         """Build the compiled engine and certificate kernels (first run: about a minute) by
         evaluating the centre of the search box once, before a search installs its Ctrl-C
         handler: an interrupt during compilation then ends the command at once.  The
-        controller-independent certificate kernels compile meanwhile in a second process
-        (:func:`~ehfls_tune.stability.first_compile.compile_certificate_kernels`)."""
-        compile_in_background("ehfls_tune.stability.first_compile:compile_certificate_kernels")
+        minimal part's kernels compile meanwhile in a second process, the margins' kernel
+        here first (:mod:`~ehfls_tune.stability.first_compile`)."""
+        compile_in_background("ehfls_tune.stability.first_compile:compile_minimal_part_kernels")
+        compile_margins_kernel()
         self.evaluate(self.space.from_unit(np.full((1, self.space.d), 0.5)))
 
     def evaluate(self, X: np.ndarray | list[dict], traces: bool = False) -> Evaluation:
