@@ -497,6 +497,16 @@ def _strict_loader():
                     pass
             return super().construct_mapping(node, deep=deep)
 
+        def construct_yaml_int(self, node):  # noqa: D102
+            try:
+                return super().construct_yaml_int(node)
+            except ValueError:  # Python's int-string limit (4300 digits): no file needs such an integer
+                digits = sum(ch.isdigit() for ch in str(node.value))
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"an integer of {digits} digits (at most 4300 allowed)", node.start_mark
+                ) from None
+
+    StrictLoader.add_constructor("tag:yaml.org,2002:int", StrictLoader.construct_yaml_int)
     return StrictLoader
 
 

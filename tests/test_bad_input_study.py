@@ -89,6 +89,13 @@ STUDY_CASES = [
     ("not-utf8-study-file", b"name: \xff\xfe\n", [], "UTF-8"),
     ("empty-study-file", "", [], "mapping"),
     ("alias-bomb", "a: &a [x, x]\nb: *a\n", [], "anchors"),
+    (  # Python's int-string limit: was PyYAML's bare ValueError
+        "integer-of-5000-digits",
+        "name: hb\ncontroller: pi\ntune: [kp, ki]\nscenarios: [{reference: sine}]\n"
+        "objectives: [{metric: rmse}]\noptimizer: {seed: " + "9" * 5000 + "}\n",
+        [],
+        "integer of 5000 digits (at most 4300 allowed)",
+    ),
     (
         "reference-file-escapes",
         doc(scenarios=[{"reference": "file", "reference_file": "../../../etc/hostname"}]),
