@@ -503,7 +503,10 @@ def _strict_loader():
             except ValueError:  # Python's int-string limit (4300 digits): no file needs such an integer
                 digits = sum(ch.isdigit() for ch in str(node.value))
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"an integer of {digits} digits (at most 4300 allowed)", node.start_mark
+                    None,
+                    None,
+                    f"an integer of {digits} digits is out of range (at most 4300 digits allowed)",
+                    node.start_mark,
                 ) from None
 
     StrictLoader.add_constructor("tag:yaml.org,2002:int", StrictLoader.construct_yaml_int)

@@ -94,7 +94,7 @@ STUDY_CASES = [
         "name: hb\ncontroller: pi\ntune: [kp, ki]\nscenarios: [{reference: sine}]\n"
         "objectives: [{metric: rmse}]\noptimizer: {seed: " + "9" * 5000 + "}\n",
         [],
-        "integer of 5000 digits (at most 4300 allowed)",
+        "integer of 5000 digits is out of range (at most 4300 digits allowed)",
     ),
     (
         "reference-file-escapes",
