@@ -26,6 +26,7 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
+from test_tuning import TINY
 
 import ehfls_tune
 from ehfls_tune.app.run import run_study
@@ -33,16 +34,9 @@ from ehfls_tune.cli import main
 from ehfls_tune.sim.lanes import LANES
 from ehfls_tune.tuning.cluster import ClusterError, check_cluster_address, chunk_bounds
 
-STUDY = {
+STUDY = {  # test_tuning's tiny study on 2 × 4 sampled plants, with the default search
+    **TINY,
     "name": "clu",
-    "margins": "none",
-    "controller": "rasmc",
-    "tune": {
-        "h": {"low": 1, "high": 300},
-        "c1": {"low": 30, "high": 1000},
-        "k1_bar": {"low": 1e3, "high": 1e6},
-    },
-    "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
     "scenarios": [
         {"disturbance": "step", "uncertainty": {"n_plants": 4, "seed": 1}},
         {"disturbance": "random", "reference": "multisine", "uncertainty": {"n_plants": 4, "seed": 2}},
@@ -50,7 +44,6 @@ STUDY = {
     "duration_s": 2.0,
     "n_sub": 50,  # chunks of ~0.5 s: a worker killed while it computes one
     "objectives": [{"metric": "rmse", "aggregate": "cvar", "alpha": 0.9}],
-    "constraints": [{"type": "saturation_fraction", "max": 0.2}],
     "optimizer": {"n_trials": 16, "seed": 3},  # the default search, ipop-cmaes
 }
 WALL_COLUMNS = ["duration_s", "datetime_complete"]
