@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import sys
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -146,6 +147,7 @@ def run_study(
 def _run_study_file(
     path, spec, base, n_trials, storage, study_name, results_root, progress, workers, overwrite, session
 ) -> StudyRun:
+    """:func:`run_study` after its checks, with the cluster ``session`` (or None) open."""
     if isinstance(spec, ComparisonSpec):
         if workers > 1:
             raise WorkerError("--workers applies to single-controller studies")
@@ -218,9 +220,7 @@ def _run_single(
     problem = TuningProblem(spec, base)
     if not overwrite and state.n_trials > 0 and not stored:
         check_before_seeding(out, problem)  # an edited trials.csv is not imported as evidence
-    if session is not None:  # workers checked and warmed up before the study is opened
-        session.attach(problem)
-    try:
+    with _attached(session, problem):  # workers checked and warmed up before the study is opened
         return _open_and_search(
             spec,
             base,
@@ -236,9 +236,19 @@ def _run_single(
             overwrite,
             warm_start,
         )
+
+
+@contextmanager
+def _attached(session, problem: TuningProblem):
+    """``problem``'s batches on the cluster ``session`` while the block runs (None: here)."""
+    if session is None:
+        yield
+        return
+    session.attach(problem)
+    try:
+        yield
     finally:
-        if session is not None:
-            session.detach(problem)
+        session.detach(problem)
 
 
 def _open_and_search(
