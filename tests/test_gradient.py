@@ -190,7 +190,7 @@ def test_infeasible_local_end_is_walked_back_to_a_feasible_point():
 
 def test_ipopt_is_the_final_phase_of_the_default_search_and_starts_from_its_best(tmp_path):
     """``optimizer: {local: ipopt}`` without a sampler: ipop-cmaes (with its polish, origin
-    nelder-mead), then IPOPT from the best feasible trial of the whole search."""
+    polish), then IPOPT from the best feasible trial of the whole search."""
     doc = {**BASE, "optimizer": {"local": "ipopt", "local_iterations": 8, "n_trials": 64, "seed": 0}}
     p = tmp_path / "final.yaml"
     p.write_text(yaml.safe_dump(doc))
@@ -199,10 +199,10 @@ def test_ipopt_is_the_final_phase_of_the_default_search_and_starts_from_its_best
     runs = pd.read_csv(r.results_dir / "local_runs.csv")
     search = trials[trials.origin != "ipopt"]
     assert len(runs) == 1 and (trials.origin == "ipopt").sum() == 1
-    assert "nelder-mead" in set(search.origin)  # the default search's polish ran
+    assert "polish" in set(search.origin)  # the default search's polish ran
     best = search[search.feasible].sort_values("rmse_mean").iloc[0]
     run = runs.iloc[0]
-    assert best.origin == "nelder-mead"  # (seed 0) the incumbent comes from the search's polish
+    assert best.origin == "polish"  # (seed 0) the incumbent comes from the search's polish
     assert run.start_trial == best.number  # ... and is the start (measured: 10.55 -> 9.54 N)
     local = trials[trials.number == run.trial].iloc[0]
     assert bool(local.feasible) and local.rmse_mean <= best.rmse_mean

@@ -92,8 +92,8 @@ def test_resume_replays_the_search_and_matches_one_run(tmp_path):
     b = pd.read_csv(two.results_dir / "trials.csv")
     cols = ["number", "origin", "h", "c1", "k1_bar", "rmse_mean", "g_saturation_fraction", "feasible"]
     pd.testing.assert_frame_equal(a[cols], b[cols])
-    assert set(a.origin) == {"ipop-cmaes", "nelder-mead"}  # the polish ran on the last 30 %
-    assert (a.origin == "nelder-mead").sum() == 18
+    assert set(a.origin) == {"ipop-cmaes", "polish"}  # the polish ran on the last 30 %
+    assert (a.origin == "polish").sum() == 18
     assert run_study(p, results_root=tmp_path / "two", progress=False).n_new == 0
 
 
@@ -195,12 +195,14 @@ def test_the_polish_fills_the_simulator_calls_and_resumes_after_an_interrupt(tmp
 
     monkeypatch.setattr(cmaes_search._Evaluations, "evaluate", counted)
     one = run_study(p, results_root=tmp_path / "one", progress=False)
-    polish = [n for o, n in calls if o == "nelder-mead"]
+    polish = [n for o, n in calls if o == "polish"]
     assert sum(polish) == 27  # the last 30 % of 90
-    # four simplices of d = 3 in lockstep: 4 points each per step (3 on a shrink), the faces
-    # of the box around a new incumbent on top; only the budget's last call may be smaller
-    assert min(polish[:-1]) >= 12 and max(polish) >= 16
-    assert len(polish) <= 27 / 12 + 1
+    # the walk first (tuning/feasible_direction.py): its central-difference stencil (2d = 6
+    # points) and the incumbent on each face of the box (6) in one call, then its steps
+    # (≤ 8 lengths of the feasible direction + 5 linearised steps) in the next; only the
+    # budget's last call may be smaller
+    assert polish[0] == 12 and 6 <= polish[1] <= 13
+    assert len(polish) == 3
 
     class StopInPolish(cmaes_search.StopFlag):  # Ctrl-C once 70 trials are stored
         requested = property(lambda self: sum(n for _, n in calls) >= 70, lambda self, v: None)

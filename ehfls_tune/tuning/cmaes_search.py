@@ -1,5 +1,5 @@
 """The default single-objective search (``sampler: ipop-cmaes``): CMA-ES ranked
-feasible-before-infeasible, IPOP restarts, and local CMA-ES runs around the incumbent.
+feasible-before-infeasible, IPOP restarts, and a polish around the incumbent.
 
 * **Ranking.**  A generation is ordered by the key ``(violation > 0, violation, objective)``
   with ``violation = Σ max(g, 0)`` (g ≤ 0 feasible), :func:`feasibility_order`: every
@@ -8,18 +8,24 @@ feasible-before-infeasible, IPOP restarts, and local CMA-ES runs around the incu
 * **Restarts (IPOP).**  A run that stalls — its best key improved by less than
   :data:`STALL_RTOL` over ``patience`` generations, its step size below 1e-6 of the box, or
   ``cmaes``' own stopping tests — or that has spent :data:`RUN_SHARE` of the budget (but at
-  least :data:`RUN_GENERATIONS` generations; not while no feasible point is known) ends; the next restarts from a random mean
-  with twice the population and its own seed.
+  least :data:`RUN_GENERATIONS` generations; a run that starts with nothing feasible known
+  runs until it finds a feasible point, then that share more) ends; the next restarts from
+  a random mean with twice the population and its own seed.
 * **Polish (local phase).**  After each global run that improved the incumbent (the best
-  feasible point met so far, in the order the search visits its points; on at most
-  :data:`LOCAL_SHARE` of the budget), and over the last :data:`POLISH_SHARE` of the budget: Nelder–Mead simplices in lockstep from the
-  incumbent (:meth:`_Search.local_phase`), all their trial points and the incumbent's
-  projections onto the box's faces in one simulator call (≥ 16 points: whole SIMD blocks).
-  Measured against 10 000-trial reference runs of the previous search (benchmarks/
-  tuning_quality.py, committed budgets): rasmc_step 49.71 N (49.42; was 53.63), rasmc_robust 163.7 N (162.3), compare_controllers'
-  rasmc 82.14 N (74.06; was 83.53), rasmc_random 55.21 N (48.70; was 52.83: worse).
+  feasible point met so far, in the order the search visits its points), and over the
+  last :data:`POLISH_SHARE` of the budget (:meth:`_Search.local_phase`): first the
+  feasible-direction walk (:mod:`.feasible_direction`: finite-difference gradients of f
+  and of every g, Zoutendijk's direction and linearised steps; it follows an active
+  margin's boundary, where simplices stall), not cut short by :data:`LOCAL_SHARE` while it
+  descends; then Nelder–Mead simplices in lockstep from the incumbent (on at most
+  :data:`LOCAL_SHARE` of the budget after a global run), all their trial points and the
+  incumbent's projections onto the box's faces in one simulator call (≥ 16 points: whole
+  SIMD blocks).  Measured against the 10 000-trial reference runs (benchmarks/
+  tuning_quality.py, committed budgets), before → after the walk: rasmc_random 55.21 →
+  48.86 N (reference 48.70), compare_controllers' rasmc 82.14 → 74.08 N (74.06), rasmc_step
+  49.71 → 49.55 N (49.42), rasmc_robust 163.7 → 162.2 N (162.3).
 * **Storage and resume.**  Every evaluation is a COMPLETE trial of the study, written one
-  transaction per batch, with ``origin`` ``ipop-cmaes`` / ``local-cmaes`` and its place in
+  transaction per batch, with ``origin`` ``ipop-cmaes`` / ``polish`` (walk and simplices) and its place in
   the search (``search``: restart, generation, member, or ``local``, round, generation,
   member; ``u``: unit-box coordinates).  The search state is a function of the seed and the
   stored trials only: a rerun replays stored generations (same seeds, stored values told)
@@ -39,6 +45,7 @@ import numpy as np
 import optuna
 from cmaes import CMA
 
+from . import feasible_direction
 from .constraints import violation
 from .interrupt import StopFlag
 from .problem import TuningProblem
@@ -49,7 +56,7 @@ from .trial_store import RECORD_ATTR, constraints_of, evaluate_unit_batch
 
 ORIGIN = "ipop-cmaes"
 SEARCH_ATTR = "ehfls_ipop_cmaes"
-LOCAL_ORIGIN = "nelder-mead"
+LOCAL_ORIGIN = "polish"
 #: share of the trial budget at the end that only runs the local phase
 POLISH_SHARE = 0.3
 SIGMA0 = 0.25  # initial step size of a global run, share of the unit box
@@ -226,8 +233,19 @@ class _Search:
             if self.incumbent is None or f[k] < self.incumbent[0]:
                 self.incumbent = (float(f[k]), U[k].copy())
 
-    def run(self, mean, sigma: float, lam: int, prefix: tuple, rng, origin: str, limit: int) -> None:
-        """One CMA-ES run (its seed drawn from ``rng``) until it stalls."""
+    def run(
+        self,
+        mean,
+        sigma: float,
+        lam: int,
+        prefix: tuple,
+        rng,
+        origin: str,
+        limit: int,
+        share: int | None = None,
+    ) -> None:
+        """One CMA-ES run (its seed drawn from ``rng``) until it stalls; a run that starts
+        with no feasible point known ends ``share`` visited points after it finds one."""
         cma = CMA(
             mean=np.asarray(mean, float),
             sigma=sigma,
@@ -237,9 +255,12 @@ class _Search:
         )
         patience = PATIENCE + int(math.ceil(PATIENCE_PER_DIM * self.d / lam))
         best_key, since, gen = None, 0, 0
+        uncapped = share is not None and self.incumbent is None
         while True:
             f, G = self.generation(cma, lam, prefix, gen, origin, limit)
             gen += 1
+            if uncapped and self.incumbent is not None:
+                limit, uncapped = min(limit, self.visited + share), False
             k = feasibility_order(f, G)[0]
             v = float(violation(G[k : k + 1])[0])
             key = (v > 0, v, float(f[k]))
@@ -251,32 +272,46 @@ class _Search:
             if since >= patience or spread < 1e-6 or cma.should_stop():
                 return
 
-    def global_run(self, restart: int, limit: int) -> None:
+    def global_run(self, restart: int, limit: int, share: int | None = None) -> None:
         lam = self.lam0 * 2**restart
         rng = np.random.default_rng([self.seed, restart])
         mean = np.full(self.d, 0.5) if restart == 0 else rng.uniform(0.15, 0.85, self.d)
         if restart == 0 and self.warm is not None:
             mean = self.warm
         self.summary["restarts"], self.summary["populations"] = restart, self.summary["populations"] + [lam]
-        self.run(mean, SIGMA0, lam, (restart,), rng, ORIGIN, limit)
+        self.run(mean, SIGMA0, lam, (restart,), rng, ORIGIN, limit, share)
 
-    def local_phase(self, limit: int) -> None:
-        """Nelder–Mead simplices in lockstep around the incumbent, one per entry of
+    def local_phase(self, limit: int, walk_limit: int | None = None) -> None:
+        """The feasible-direction walk from the incumbent (:mod:`.feasible_direction`), then
+        Nelder–Mead simplices in lockstep around the incumbent, one per entry of
         :data:`SIMPLEX_STEPS`: every step's trial points of all of them (4 each, a shrink d)
         in one simulator call, with the incumbent moved onto each face of the box the first
         time it is met (:func:`_faces`: a flat objective hides an optimum at a bound from
         CMA-ES).  A simplex that converges restarts at the incumbent, its step divided by
-        :data:`STEP_DIVISOR` unless the incumbent improved meanwhile; the phase ends when
-        every step is below :data:`LOCAL_STEP_MIN`.  Simplices after the first ones are
-        turned at random (seeded by the study's seed and their count)."""
+        :data:`STEP_DIVISOR` unless the incumbent improved meanwhile; simplices after the
+        first ones are turned at random (seeded by the study's seed and their count).  The
+        walk starts again (beside the simplices) whenever the incumbent is better than where
+        it last started.  The simplices stop at ``limit`` visited points, the walk at
+        ``walk_limit`` (default ``limit``: a walk that is still descending is not cut short
+        by the share of a polish); the phase ends when both have stopped or every simplex
+        step is below :data:`LOCAL_STEP_MIN` and the walk has ended."""
+        walk_limit = limit if walk_limit is None else max(limit, walk_limit)
         steps = [LOCAL_STEP * s for s in SIMPLEX_STEPS]
         walkers: list = [None] * len(steps)  # (generator, incumbent objective at its start)
         requests: list = [None] * len(steps)
         probed: set[tuple] = set()
+        walk, walk_request, walk_from = None, None, None
         while self.incumbent is not None:
             f_now, u_now = self.incumbent
+            if walk is None and (walk_from is None or f_now < walk_from) and self.visited < walk_limit:
+                walk_from = f_now
+                walk = feasible_direction.walk(u_now, f_now, self.memo.by_point[tuple(u_now)][1])
+                walk_request = next(walk)
+            simplices = walk is None and self.visited < limit  # they start once the walk has ended
             for j, step in enumerate(steps):
-                if walkers[j] is None and step >= LOCAL_STEP_MIN:
+                if not simplices and walkers[j] is not None and self.visited >= limit:
+                    walkers[j] = None  # the simplices' share is spent: the walk goes on alone
+                if simplices and walkers[j] is None and step >= LOCAL_STEP_MIN:
                     axes = None  # the first simplices along the axes, later ones turned at random
                     if self.local_rounds >= len(steps):
                         rng = np.random.default_rng([self.seed, 2000, self.local_rounds])
@@ -288,13 +323,15 @@ class _Search:
                     requests[j] = next(walkers[j][0])
                     self.local_rounds += 1
             live = [j for j, w in enumerate(walkers) if w is not None]
-            if not live:
+            if not live and walk is None:
                 return
             batch = [requests[j] for j in live]
+            if walk is not None:
+                batch.append(walk_request)
             if tuple(u_now) not in probed:
                 probed.add(tuple(u_now))
                 batch.append(_faces(u_now))
-            values = self.evaluate_points(batch, limit)
+            values = self.evaluate_points(batch, walk_limit if walk is not None else limit)
             for j, v in zip(live, values):
                 try:
                     requests[j] = walkers[j][0].send(v)
@@ -303,6 +340,14 @@ class _Search:
                     if self.incumbent[0] >= f0 - LOCAL_RTOL * abs(f0):
                         steps[j] /= STEP_DIVISOR
                     walkers[j] = None
+            if walk is not None:
+                stored = [self.memo.by_point[tuple(float(x) for x in u)] for u in walk_request]
+                try:
+                    walk_request = walk.send(
+                        (np.array([s[0] for s in stored]), np.array([s[1] for s in stored], float))
+                    )
+                except StopIteration:
+                    walk = None
 
     def evaluate_points(self, batch: list[np.ndarray], limit: int) -> list[np.ndarray]:
         """The :func:`scalar_key` of every point of every array of ``batch``: stored points
@@ -342,14 +387,15 @@ class _Search:
                 while self.visited < global_end and restart < MAX_RESTARTS:
                     before = self.incumbent
                     share = max(int(RUN_SHARE * self.n), RUN_GENERATIONS * self.lam0 * 2**restart)
-                    # a run that starts with nothing feasible found yet is not cut short: it
-                    # ends when it stalls (capped, a search with rare feasible points never
-                    # reached them: compare_controllers' rasmc, 5 of 1000 feasible)
+                    # a run that starts with nothing feasible found yet is not cut short before
+                    # it finds a feasible point (capped, a search with rare feasible points never
+                    # reached them: compare_controllers' rasmc, 5 of 1000 feasible); it then ends
+                    # `share` points later at the latest, so that the walk starts early
                     run_end = (
                         min(global_end, self.visited + share) if self.incumbent is not None else global_end
                     )
                     try:
-                        self.global_run(restart, run_end)
+                        self.global_run(restart, run_end, share)
                     except _Limit:
                         if self.visited >= global_end:
                             raise
@@ -358,7 +404,7 @@ class _Search:
                         # the run found a better basin: polish it now, on at most LOCAL_SHARE
                         local_end = min(global_end, self.visited + max(int(LOCAL_SHARE * self.n), 1))
                         try:
-                            self.local_phase(local_end)
+                            self.local_phase(local_end, global_end)
                         except _Limit:
                             if self.visited >= global_end:
                                 raise

@@ -41,7 +41,7 @@ def run_local_phase(problem: TuningProblem, study: optuna.Study, out: Path) -> l
     results = {r["trial"] for r in runs if "trial" in r}  # this phase's own trials
     df = trials_frame(study, problem)
     obj = problem.objective_names[0]
-    # every search trial may be a start, the default search's polish (origin nelder-mead) too
+    # every search trial may be a start, the default search's polish (origin polish) too
     starts = df[df.feasible & ~df.number.isin(results)].sort_values(obj).head(o.n_local)
     for row in starts.itertuples():
         n = int(row.number)
