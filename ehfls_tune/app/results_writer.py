@@ -128,7 +128,7 @@ def _summary(
         f"* objectives: {'; '.join(f'`{n}` = {objective_title(n)}' for n in names)}; "
         f"constraints: {', '.join(problem.constraint_names)}",
         (
-            f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, Nelder–Mead polish), "
+            f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, polish: feasible-direction walk and Nelder–Mead), "
             f"seed {spec.optimizer.seed}"
             if spec.optimizer.sampler == "ipop-cmaes"
             else f"* optimiser: nsga2 (NSGA-II, constrained domination, population {spec.optimizer.batch_size}), "
