@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
-  created_utc: '2026-12-17T13:05:15Z'
+  source_revision: 66147f0a9fa68700dceda960d4c9049761743ca9
+  created_utc: '2026-12-25T12:31:31Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -113,7 +113,7 @@ provenance:
   study: quickstart
   study_hash: 3d7b711044ada111
   trial: 2952
-  origin: nelder-mead
+  origin: polish
   optimizer: ipop-cmaes
   seed: 0
   objectives:
@@ -169,4 +169,4 @@ certificates:
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:a536d04a6024442422b7a7d2d03fffa29269f0d112e9ec00305e4b01a7327ca7
+checksum: sha256:9a313c57133fd0b1aeb2ac813166de6d76f01f2f8186c2871e91c5a2155d4fed

@@ -6,28 +6,28 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 245.00331344015697
+    value: 316.49831554581726
     unit: 1/s
   beta:
     value: 1000000.0
     unit: N/s^2
   c1:
-    value: 48.259759908080746
+    value: 46.644039209951245
     unit: 1/s
   c2:
-    value: 24.15932654708156
+    value: 11.74002536657263
     unit: 1/s
   k1_bar:
-    value: 100000.0
+    value: 92576.53307067388
     unit: 1/s^2
   k2_bar:
-    value: 18.445007096242723
+    value: 10.617194494036449
     unit: 1/s
   eps1:
-    value: 1.0e-24
+    value: 7.252117448730692e-24
     unit: s^2
   eps2:
-    value: 1.0e-30
+    value: 2.218200612764719e-28
     unit: m^2/N^2
   eps3:
     value: 1.0e-10
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
-  created_utc: '2026-12-17T13:06:06Z'
+  source_revision: 66147f0a9fa68700dceda960d4c9049761743ca9
+  created_utc: '2026-12-25T12:32:09Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,16 +112,16 @@ provenance:
     pandas: 3.1.2
   study: rasmc_random
   study_hash: 28d3588adf1910fd
-  trial: 1965
-  origin: nelder-mead
+  trial: 1988
+  origin: polish
   optimizer: ipop-cmaes
   seed: 2
   objectives:
-    rmse_mean: 55.212096946612625
+    rmse_mean: 48.86051836099626
   per_scenario:
-    rmse_N@multisine/random/rig: 55.212096946612625
-    peak_error_N@multisine/random/rig: 173.94411663955725
-    chattering_energy_V2@multisine/random/rig: 7.611403839829559
+    rmse_N@multisine/random/rig: 48.86051836099626
+    peak_error_N@multisine/random/rig: 165.1995214737658
+    chattering_energy_V2@multisine/random/rig: 7.042584508520721
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/random/rig: 0.0
   scenarios:
@@ -137,16 +137,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9822871104714077
+    spectral_radius_max: 0.988323132373545
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: infeasible
     delay_samples: 1
-    gain_margin_dB: 7.0406051925688455
+    gain_margin_dB: 6.006944231086601
     gain_margin_low_dB: null
-    phase_margin_deg: 35.6569995661963
-    delay_margin_samples: 1.1551198538015817
-    crossover_Hz: 54.53894931654309
+    phase_margin_deg: 37.974888051973004
+    delay_margin_samples: 1.112838678269631
+    crossover_Hz: 94.78983989700184
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -154,10 +154,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.010343247204141563
-    margin_eig: -0.010343247204246741
+    margin: -0.021255510272561496
+    margin_eig: -0.021255510272103057
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:acbe7159e71005f6edcb4de127853a4b0cb13b4dcd84943a4192d5ff2101e99f
+checksum: sha256:3144b24c8eb62ac6c2aefd3bf2820c5e93b1dff794f04e283087c731117758df

@@ -6,34 +6,34 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 221.21015034333428
+    value: 190.18999264284747
     unit: 1/s
   beta:
-    value: 624.6682938082023
+    value: 90.7684749531306
     unit: N/s^2
   c1:
-    value: 53.52933044280843
+    value: 71.401240665171
     unit: 1/s
   c2:
-    value: 63.836105013693604
+    value: 58.34705628740798
     unit: 1/s
   k1_bar:
-    value: 82625.04915759909
+    value: 84682.70857826837
     unit: 1/s^2
   k2_bar:
-    value: 25.304399875042307
+    value: 32.304659681753975
     unit: 1/s
   eps1:
     value: 1.0e-12
     unit: s^2
   eps2:
-    value: 1.0e-18
+    value: 9.172759353897765e-19
     unit: m^2/N^2
   eps3:
     value: 1.0
     unit: s^2/m^4
   phi:
-    value: 985462.3102566849
+    value: 7290138.970349251
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
-  created_utc: '2026-12-17T13:06:36Z'
+  source_revision: 66147f0a9fa68700dceda960d4c9049761743ca9
+  created_utc: '2026-12-25T12:32:38Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,37 +112,37 @@ provenance:
     pandas: 3.1.2
   study: rasmc_robust
   study_hash: 36f2427aba8cd008
-  trial: 1737
-  origin: nelder-mead
+  trial: 1982
+  origin: polish
   optimizer: ipop-cmaes
   seed: 3
   objectives:
-    rmse_cvar0.9: 163.7268079261936
+    rmse_cvar0.9: 162.23273023110488
   per_scenario:
-    rmse_N@multisine/step/rig#0: 104.17686361188419
-    rmse_N@multisine/step/rig#1: 105.08974949046771
-    rmse_N@multisine/step/rig#2: 163.7268079261936
-    rmse_N@multisine/step/rig#3: 110.8537178254328
-    rmse_N@multisine/random/rig#0: 72.73830511777786
-    rmse_N@multisine/random/rig#1: 109.82037656244098
-    rmse_N@multisine/random/rig#2: 72.96899153305233
-    rmse_N@multisine/random/rig#3: 88.36765617735523
-    peak_error_N@multisine/step/rig#0: 566.6990829345696
-    peak_error_N@multisine/step/rig#1: 615.0488573984258
-    peak_error_N@multisine/step/rig#2: 1202.8130905248054
-    peak_error_N@multisine/step/rig#3: 583.0460180482187
-    peak_error_N@multisine/random/rig#0: 270.36085971068405
-    peak_error_N@multisine/random/rig#1: 739.9251395956289
-    peak_error_N@multisine/random/rig#2: 264.22648316480854
-    peak_error_N@multisine/random/rig#3: 654.3723326245454
-    chattering_energy_V2@multisine/step/rig#0: 11.088566121110459
-    chattering_energy_V2@multisine/step/rig#1: 11.885830975416626
-    chattering_energy_V2@multisine/step/rig#2: 11.019714280755794
-    chattering_energy_V2@multisine/step/rig#3: 11.433754374632272
-    chattering_energy_V2@multisine/random/rig#0: 6.353749048472926
-    chattering_energy_V2@multisine/random/rig#1: 6.684432476700026
-    chattering_energy_V2@multisine/random/rig#2: 6.7750065126636985
-    chattering_energy_V2@multisine/random/rig#3: 6.683580050313798
+    rmse_N@multisine/step/rig#0: 104.69442433312446
+    rmse_N@multisine/step/rig#1: 104.99589667684195
+    rmse_N@multisine/step/rig#2: 162.23273023110488
+    rmse_N@multisine/step/rig#3: 110.73777667778067
+    rmse_N@multisine/random/rig#0: 79.01251088363755
+    rmse_N@multisine/random/rig#1: 117.00602467267494
+    rmse_N@multisine/random/rig#2: 78.88949842627409
+    rmse_N@multisine/random/rig#3: 94.12293800043359
+    peak_error_N@multisine/step/rig#0: 577.1813155813506
+    peak_error_N@multisine/step/rig#1: 608.3228354390722
+    peak_error_N@multisine/step/rig#2: 1204.4733319055267
+    peak_error_N@multisine/step/rig#3: 597.5867025774323
+    peak_error_N@multisine/random/rig#0: 292.7098222513541
+    peak_error_N@multisine/random/rig#1: 745.3775149210878
+    peak_error_N@multisine/random/rig#2: 280.95511286534884
+    peak_error_N@multisine/random/rig#3: 659.2854844522753
+    chattering_energy_V2@multisine/step/rig#0: 11.124574855398826
+    chattering_energy_V2@multisine/step/rig#1: 11.92680922021871
+    chattering_energy_V2@multisine/step/rig#2: 11.134501932807852
+    chattering_energy_V2@multisine/step/rig#3: 11.465721845685227
+    chattering_energy_V2@multisine/random/rig#0: 6.698876763107287
+    chattering_energy_V2@multisine/random/rig#1: 7.081519647838561
+    chattering_energy_V2@multisine/random/rig#2: 7.108354208279256
+    chattering_energy_V2@multisine/random/rig#3: 7.0528126357145515
     saturation_fraction@multisine/step/rig#0: 0.0
     saturation_fraction@multisine/step/rig#1: 0.0
     saturation_fraction@multisine/step/rig#2: 0.0
@@ -184,16 +184,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9788473722303022
+    spectral_radius_max: 0.9747202173805675
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 2
-    lmi_status: optimal
+    lmi_status: infeasible
     delay_samples: 1
-    gain_margin_dB: 6.2397406583517405
+    gain_margin_dB: 6.434479797511262
     gain_margin_low_dB: null
-    phase_margin_deg: 34.987085135565174
-    delay_margin_samples: 1.0105546466537967
-    crossover_Hz: 96.17129357684996
+    phase_margin_deg: 34.27474952613334
+    delay_margin_samples: 1.0003199555505033
+    crossover_Hz: 95.1771851039373
     margins_valid: true
     requirements:
       spectral_radius_max: 0.9999
@@ -201,10 +201,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.0039159139832589205
-    margin_eig: -0.00391591398327292
+    margin: -0.004284246288026205
+    margin_eig: -0.004284246288053186
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:118dc120e89887114b37dea4420da69de2c95a6fd61471045b3248d371e184d0
+checksum: sha256:fc1f2db67dfcb4e0431553c47d27ddc1e86b58165bb5e3e444fc5f10fb7ffd1b

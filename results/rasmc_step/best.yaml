@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 242.97787316938326
+    value: 257.5548825738077
     unit: 1/s
   beta:
     value: 1000000.0
     unit: N/s^2
   c1:
-    value: 206.2216779725058
+    value: 210.4039777513336
     unit: 1/s
   c2:
-    value: 91.63256280788013
+    value: 118.20092957284149
     unit: 1/s
   k1_bar:
-    value: 20.10457557079231
+    value: 32.5061235411342
     unit: 1/s^2
   k2_bar:
-    value: 138.45627617191823
+    value: 93.44645926539752
     unit: 1/s
   eps1:
     value: 1.0e-24
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
-  created_utc: '2026-12-17T13:05:39Z'
+  source_revision: 66147f0a9fa68700dceda960d4c9049761743ca9
+  created_utc: '2026-12-25T12:31:46Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,16 +112,16 @@ provenance:
     pandas: 3.1.2
   study: rasmc_step
   study_hash: 86c7623264114e6c
-  trial: 1780
-  origin: nelder-mead
+  trial: 1413
+  origin: polish
   optimizer: ipop-cmaes
   seed: 1
   objectives:
-    rmse_mean: 49.71372196274381
+    rmse_mean: 49.55298422081715
   per_scenario:
-    rmse_N@multisine/step/ideal: 49.71372196274381
-    peak_error_N@multisine/step/ideal: 206.3435159921537
-    chattering_energy_V2@multisine/step/ideal: 21.381721168376366
+    rmse_N@multisine/step/ideal: 49.55298422081715
+    peak_error_N@multisine/step/ideal: 205.93969553796887
+    chattering_energy_V2@multisine/step/ideal: 21.74738486845171
     saturation_fraction@multisine/step/ideal: 0.0
     diverged@multisine/step/ideal: 0.0
   scenarios:
@@ -138,16 +138,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.91300871402915
+    spectral_radius_max: 0.9133895536640554
     worst_vertex: B_p*2,C_ip*0.5,beta_e*0.7,m_p*0.9 at F0=10000 N
     neutral_modes: 3
     lmi_status: optimal
     delay_samples: 0
-    gain_margin_dB: 7.275172779034088
+    gain_margin_dB: 7.270930307186315
     gain_margin_low_dB: null
-    phase_margin_deg: 57.912614568138174
-    delay_margin_samples: 1.000284095111494
-    crossover_Hz: 160.82268486179723
+    phase_margin_deg: 57.9228744365166
+    delay_margin_samples: 1.0000007732284077
+    crossover_Hz: 160.89674902483128
     margins_valid: true
     requirements:
       spectral_radius_max: 1.0
@@ -155,10 +155,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: 0.011859025330452718
-    margin_eig: 0.011859025330356777
+    margin: 0.02252984000034072
+    margin_eig: 0.022529840000407076
     positive_definite: true
     solver: CLARABEL
     status: optimal
     required: true
-checksum: sha256:102bfa44e7b5e04d4e650fc13d7f3b1996817d4ea29a4d31ac081651e233e2ac
+checksum: sha256:9084b00102e851dfcdc26ae6286c75f8b1d3889c3cc363aa9d5ab13ba88596da

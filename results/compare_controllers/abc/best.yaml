@@ -7,22 +7,22 @@ options:
 sample_rate_hz: 1000.0
 gains:
   k1:
-    value: 127.10857017607678
+    value: 137.57906069930144
     unit: 1/s
   k2:
-    value: 131.31736809209465
+    value: 138.60751595385298
     unit: 1/s
   k3:
-    value: 153.0025000611955
+    value: 135.10395354416113
     unit: 1/s
   gamma2:
     value: 1.0e-16
     unit: 1/N^2
   gamma4:
-    value: 2.3778228658916515e-10
+    value: 9.022153403980223e-10
     unit: s^4/m^6
   gamma5:
-    value: 9.706843056651993e-30
+    value: 1.0e-36
     unit: s^2/N^2
   F1:
     value: 0.0
@@ -94,8 +94,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
-  created_utc: '2026-12-17T13:07:06Z'
+  source_revision: 66147f0a9fa68700dceda960d4c9049761743ca9
+  created_utc: '2026-12-25T12:33:06Z'
   law_hash: sha256:9143cd6c2259add1ccbb106125c9c8bb90e82f8a2b37ab585fdb0d56ee5d742a
   versions:
     python: 3.11.7
@@ -110,19 +110,19 @@ provenance:
     pandas: 3.1.2
   study: compare_controllers-abc
   study_hash: 00d626f200848c75
-  trial: 765
-  origin: nelder-mead
+  trial: 995
+  origin: polish
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 246.8511407017614
+    rmse_mean: 245.31299089199845
   per_scenario:
-    rmse_N@multisine/step/rig: 164.76884115520602
-    rmse_N@multisine/random/rig: 328.9334402483168
-    peak_error_N@multisine/step/rig: 619.0838554874101
-    peak_error_N@multisine/random/rig: 760.7499189585869
-    chattering_energy_V2@multisine/step/rig: 11.292107487816564
-    chattering_energy_V2@multisine/random/rig: 3.963188911859208
+    rmse_N@multisine/step/rig: 163.7559035606567
+    rmse_N@multisine/random/rig: 326.8700782233402
+    peak_error_N@multisine/step/rig: 617.2334286442237
+    peak_error_N@multisine/random/rig: 757.7993670413207
+    chattering_energy_V2@multisine/step/rig: 11.27467382060344
+    chattering_energy_V2@multisine/random/rig: 3.951522003729554
     saturation_fraction@multisine/step/rig: 0.0
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/step/rig: 0.0
@@ -144,20 +144,20 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9625217089348808
+    spectral_radius_max: 0.9623926919042687
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=0 N
     neutral_modes: 3
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 5.0060388548846895
+    gain_margin_dB: 5.027194371132228
     gain_margin_low_dB: null
-    phase_margin_deg: 41.11537627305222
-    delay_margin_samples: 1.0001021697371084
-    crossover_Hz: 114.19771098614633
+    phase_margin_deg: 41.113470224148365
+    delay_margin_samples: 1.0003864630275152
+    crossover_Hz: 114.15996535013743
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
       gain_margin_dB: 4.0
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
-checksum: sha256:9be328b68bc635c8e83cef3d82d30eca5328ec32bc9bf0ef9e1eacad3e93f81f
+checksum: sha256:6d50fc84da5dc85801fe7ac7ef10a1ad8083750186be081023ebf6012da013c7

@@ -6,10 +6,10 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   kp:
-    value: 1.2105473205135082e-05
+    value: 1.2226507500859836e-05
     unit: V/N
   ki:
-    value: 7.836401692981544e-08
+    value: 7.8022400563614e-08
     unit: V/N per sample
 nominal_model:
   bulk_modulus:
@@ -72,8 +72,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
-  created_utc: '2026-12-17T13:06:56Z'
+  source_revision: 66147f0a9fa68700dceda960d4c9049761743ca9
+  created_utc: '2026-12-25T12:32:52Z'
   law_hash: sha256:2988c7839d07f83901ed30d87233ac4a65b7db6fa80c862668601782602bce93
   versions:
     python: 3.11.7
@@ -88,19 +88,19 @@ provenance:
     pandas: 3.1.2
   study: compare_controllers-pi
   study_hash: 5777c58a0e77bae6
-  trial: 967
-  origin: nelder-mead
+  trial: 286
+  origin: polish
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 3437.6353015068817
+    rmse_mean: 3428.6157253152114
   per_scenario:
-    rmse_N@multisine/step/rig: 3061.5292533396473
-    rmse_N@multisine/random/rig: 3813.741349674116
-    peak_error_N@multisine/step/rig: 7092.655682322265
-    peak_error_N@multisine/random/rig: 11665.098907876018
-    chattering_energy_V2@multisine/step/rig: 0.0016279234318646607
-    chattering_energy_V2@multisine/random/rig: 0.005484535461072833
+    rmse_N@multisine/step/rig: 3049.502315321628
+    rmse_N@multisine/random/rig: 3807.7291353087944
+    peak_error_N@multisine/step/rig: 7074.0853269787285
+    peak_error_N@multisine/random/rig: 11649.114341502684
+    chattering_energy_V2@multisine/step/rig: 0.0016537061337137634
+    chattering_energy_V2@multisine/random/rig: 0.005583606464308808
     saturation_fraction@multisine/step/rig: 0.0
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/step/rig: 0.0
@@ -122,20 +122,20 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9989938174246705
+    spectral_radius_max: 0.9989999999891735
     worst_vertex: B_p*0.5,C_ip*5,beta_e*1.3,m_p*1.1 at F0=10000 N
     neutral_modes: 0
     lmi_status: infeasible
     delay_samples: 1
-    gain_margin_dB: 4.087169029816798
+    gain_margin_dB: 4.000000000430703
     gain_margin_low_dB: null
-    phase_margin_deg: 54.73208199419624
-    delay_margin_samples: 130.21538511437785
-    crossover_Hz: 0.9697920520769119
+    phase_margin_deg: 55.167056502375395
+    delay_margin_samples: 130.78963122855194
+    crossover_Hz: 0.9713755512468973
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
       gain_margin_dB: 4.0
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
-checksum: sha256:1a936ff4abe06fd500e90b19c9a5dd0dfee424a8f9fee92f8d0b66b848d05a7c
+checksum: sha256:394275968bbbe890d113bff153e31bdc4471d1b35f4be81f6df14d86df3a3fe2

@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 191.34881050552983
+    value: 286.8965442694066
     unit: 1/s
   beta:
     value: 1000000.0
     unit: N/s^2
   c1:
-    value: 125.30961642754761
+    value: 71.011715106012
     unit: 1/s
   c2:
-    value: 30.660987086156833
+    value: 10.91452046729217
     unit: 1/s
   k1_bar:
-    value: 78773.94990164801
+    value: 84112.59359513919
     unit: 1/s^2
   k2_bar:
-    value: 13.685350910591014
+    value: 22.42659097831804
     unit: 1/s
   eps1:
     value: 0.0
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4+dirty
-  created_utc: '2026-12-17T13:07:20Z'
+  source_revision: 66147f0a9fa68700dceda960d4c9049761743ca9
+  created_utc: '2026-12-25T12:33:20Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,19 +112,19 @@ provenance:
     pandas: 3.1.2
   study: compare_controllers-rasmc
   study_hash: 1ad74b8fa9bbd205
-  trial: 915
-  origin: nelder-mead
+  trial: 990
+  origin: polish
   optimizer: ipop-cmaes
   seed: 5
   objectives:
-    rmse_mean: 82.1410160922696
+    rmse_mean: 74.07498993435647
   per_scenario:
-    rmse_N@multisine/step/rig: 94.34043252763934
-    rmse_N@multisine/random/rig: 69.94159965689985
-    peak_error_N@multisine/step/rig: 532.4344945594275
-    peak_error_N@multisine/random/rig: 194.84760894038936
-    chattering_energy_V2@multisine/step/rig: 11.63250199269767
-    chattering_energy_V2@multisine/random/rig: 6.49126673737553
+    rmse_N@multisine/step/rig: 95.83220677025662
+    rmse_N@multisine/random/rig: 52.31777309845631
+    peak_error_N@multisine/step/rig: 506.4994974925248
+    peak_error_N@multisine/random/rig: 159.10794102608634
+    chattering_energy_V2@multisine/step/rig: 13.177128163726653
+    chattering_energy_V2@multisine/random/rig: 7.119552976677286
     saturation_fraction@multisine/step/rig: 0.0
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/step/rig: 0.0
@@ -146,16 +146,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9269584823179792
-    worst_vertex: B_p*0.5,C_ip*5,beta_e*0.7,m_p*1.1 at F0=10000 N
+    spectral_radius_max: 0.9659226937228255
+    worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 6.280808644929862
+    gain_margin_dB: 5.733098740950785
     gain_margin_low_dB: null
-    phase_margin_deg: 35.943759530693974
-    delay_margin_samples: 1.02023472425475
-    crossover_Hz: 97.86353483222474
+    phase_margin_deg: 35.63262467814254
+    delay_margin_samples: 1.000835196662388
+    crossover_Hz: 98.89691462182778
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -163,10 +163,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.00815123357794738
-    margin_eig: -0.008151233578025894
+    margin: -0.02285625862699822
+    margin_eig: -0.022856258626935706
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:c56e5c83ca8aa83f16aadb00df4b8642fe0b4af3e0425b1eba839caf84381cc4
+checksum: sha256:13f8acdddd2211e786336cc1cc7e485f05a3ef6ce4bfc4b047a4b401694c5854
