@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 246.32303453872942
+    value: 264.832128495052
     unit: 1/s
   beta:
     value: 1000000.0
     unit: N/s^2
   c1:
-    value: 58.16005337933486
+    value: 62.453216507898915
     unit: 1/s
   c2:
-    value: 12.552646614171119
+    value: 25.742978752016647
     unit: 1/s
   k1_bar:
-    value: 76086.2233780715
+    value: 75886.72038015607
     unit: 1/s^2
   k2_bar:
-    value: 78.42380703512197
+    value: 48.77632998756366
     unit: 1/s
   eps1:
     value: 0.0
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 5f34fb8ec6531b7f0c93aa27c3b2f933ca774be2
-  created_utc: '2026-12-25T10:35:19Z'
+  source_revision: 9c246ab35cc3a15e3820d498511085b7a9ae1662
+  created_utc: '2026-12-25T12:37:26Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -111,20 +111,20 @@ provenance:
     cmaes: 0.13.1
     pandas: 3.1.2
   study: quickstart_calibrated
-  study_hash: 2101750db0bb8696
-  trial: 2591
-  origin: nelder-mead
+  study_hash: 2399138aeb7cc69f
+  trial: 2992
+  origin: polish
   optimizer: ipop-cmaes
   seed: 0
   objectives:
-    rmse_mean: 77.09198240908978
+    rmse_mean: 76.3806356309731
   per_scenario:
-    rmse_N@sine/step/rig: 96.7623910006004
-    rmse_N@sine/random/rig: 57.42157381757917
-    peak_error_N@sine/step/rig: 505.90179187692866
-    peak_error_N@sine/random/rig: 167.38336428726575
-    chattering_energy_V2@sine/step/rig: 39.964428650141656
-    chattering_energy_V2@sine/random/rig: 23.64071214079756
+    rmse_N@sine/step/rig: 97.40074210763892
+    rmse_N@sine/random/rig: 55.36052915430729
+    peak_error_N@sine/step/rig: 500.6822687861031
+    peak_error_N@sine/random/rig: 168.08584974484006
+    chattering_energy_V2@sine/step/rig: 40.13833853639462
+    chattering_energy_V2@sine/random/rig: 23.38292449180711
     saturation_fraction@sine/step/rig: 0.0
     saturation_fraction@sine/random/rig: 0.0
     diverged@sine/step/rig: 0.0
@@ -142,7 +142,7 @@ provenance:
   n_sub: 10
   nominal_model_origin:
     plant_file: ../../studies/calibration/calibrated_plant.yaml
-    plant_sha256: 43d13b353be8b5fd246f7b1df3c4da57c2d14e612c311ae29174b0c3303297d8
+    plant_sha256: 85f3dd70bfbdb1dd8b82c5d41a711aafa5b40018e7de7d6c3811555217cefcaf
     log_sha256: 5b3e836165d3acb415c90c7710c7ce826e4a28bec436d3fb09573e27dbfb3a64
     method: simulation-error least squares (scipy trf), log-scaled, finite-difference
       Jacobian
@@ -150,16 +150,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9590966157219151
+    spectral_radius_max: 0.9643171749169973
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: infeasible
     delay_samples: 1
-    gain_margin_dB: 6.0884438307158035
+    gain_margin_dB: 6.000704154159774
     gain_margin_low_dB: null
-    phase_margin_deg: 32.135503721252135
-    delay_margin_samples: 1.011093776577663
-    crossover_Hz: 88.28586445931182
+    phase_margin_deg: 32.65819270885033
+    delay_margin_samples: 1.0249731466329595
+    crossover_Hz: 88.50690602679204
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -167,10 +167,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.019882300028401544
-    margin_eig: -0.019882300024592233
+    margin: -0.009707186026616571
+    margin_eig: -0.009707186026241137
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:dd40477778dd3ae1457ddfa1f606423630e6fb26fe6c2679dc6d5cd5205dce11
+checksum: sha256:84ba8ad5ffc16014c45955ff686f6678f9b61bff099601a3ef1f21a90f08cfb6

@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: 5f34fb8ec6531b7f0c93aa27c3b2f933ca774be2
-  created_utc: '2026-12-17T13:05:15Z'
+  source_revision: 9c246ab35cc3a15e3820d498511085b7a9ae1662
+  created_utc: '2026-12-25T12:31:31Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -113,7 +113,7 @@ provenance:
   study: quickstart
   study_hash: 3d7b711044ada111
   trial: 2952
-  origin: nelder-mead
+  origin: polish
   optimizer: ipop-cmaes
   seed: 0
   objectives:
@@ -169,4 +169,4 @@ certificates:
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:43cc0d013ca744964bb558913afd20cdfa13625f57144139d6b7f0eebe2bcd5f
+checksum: sha256:8cfca632e88a05e4bfe93166d09bb776752a0918a25bed00b02cf3bca0782f76

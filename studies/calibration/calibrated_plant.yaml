@@ -135,4 +135,4 @@ provenance:
   validation_log: results/calibration/logs/log_heldout.csv
   validation_log_sha256: 7202c5d866f6bd2f83f45bcc3b6b782c1a53d7a6fa8e2aa93ada9f5e51bb605b
   toolkit_version: 0.1.0
-  source_revision: 5f34fb8ec6531b7f0c93aa27c3b2f933ca774be2
+  source_revision: 9c246ab35cc3a15e3820d498511085b7a9ae1662
