@@ -1,6 +1,8 @@
 """Command line interface: thin commands that parse, call the package, set the exit status.
 
-Every user error ends in one line on stderr and exit status 2 (no traceback).  The commands
+Every user error ends in one line on stderr and exit status 2 (no traceback): Click's usage
+errors, :class:`~ehfls_tune.app.cli_support.UserError` and the root of the package's errors,
+:class:`~ehfls_tune.errors.EhflsError`, caught here once.  The commands
 live by group in ``app/commands_simulate.py`` (simulate, gains, calibrate),
 ``app/commands_study.py`` (run, worker, show, report, paper-comparison) and
 ``app/commands_rig.py`` (export, check, codegen); this module is the ``ehfls-tune`` entry point.
@@ -15,7 +17,7 @@ import click
 
 from .app import commands_rig, commands_simulate, commands_study
 from .app.cli_support import UserError
-from .safe_io import InputError, OutputError
+from .errors import EhflsError
 
 
 def _sigterm(signum, frame):
@@ -50,12 +52,12 @@ class _OneLineErrors(click.Group):
         except click.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
-        except (OutputError, InputError) as exc:  # safe_io: unwritable output, unreadable input
-            UserError(str(exc)).show()
-            sys.exit(UserError.exit_code)
-        except click.Abort:
+        except click.Abort:  # Click turns every KeyboardInterrupt (errors.Interrupted too) into Abort
             click.echo("ehfls-tune: interrupted", err=True)
             sys.exit(130)
+        except EhflsError as exc:  # every error of the package (ehfls_tune.errors): one line, exit 2
+            UserError(str(exc)).show()
+            sys.exit(UserError.exit_code)
         finally:
             if old_term is not None:
                 signal.signal(signal.SIGTERM, old_term)

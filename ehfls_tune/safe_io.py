@@ -15,8 +15,10 @@ import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+from .errors import BadInput
 
-class OutputError(ValueError):
+
+class OutputError(BadInput):
     """A file could not be written; the message is one line naming the path and the cause."""
 
 
@@ -383,7 +385,7 @@ MAX_INPUT_BYTES = 16 * 1024 * 1024  # study, gain and plant files are small; ref
 MAX_TABLE_BYTES = 512 * 1024 * 1024
 
 
-class InputError(ValueError):
+class InputError(BadInput):
     """An input file could not be read; the message is one line naming the file and the cause."""
 
 
@@ -509,12 +511,22 @@ def _strict_loader():
                     node.start_mark,
                 ) from None
 
+        def construct_yaml_timestamp(self, node):  # noqa: D102
+            try:
+                return super().construct_yaml_timestamp(node)
+            except (ValueError, OverflowError) as exc:  # 2020-13-45, year 0: datetime refuses it
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"a date or time out of range ({exc})", node.start_mark
+                ) from None
+
     StrictLoader.add_constructor("tag:yaml.org,2002:int", StrictLoader.construct_yaml_int)
+    StrictLoader.add_constructor("tag:yaml.org,2002:timestamp", StrictLoader.construct_yaml_timestamp)
     return StrictLoader
 
 
 def load_yaml_text(text: str, where: str):
-    """Parse YAML strictly (no aliases, no duplicate keys); errors → one-line :class:`InputError`."""
+    """Parse YAML strictly (no aliases, no duplicate keys); every error (syntax, an integer of
+    more than 4300 digits, a date out of range) → one-line :class:`InputError`."""
     import yaml
 
     try:
@@ -526,6 +538,8 @@ def load_yaml_text(text: str, where: str):
         raise InputError(f"{where}: not valid YAML{at}: {problem}") from None
     except RecursionError:
         raise InputError(f"{where}: YAML nested too deeply") from None
+    except (ValueError, OverflowError) as exc:  # any other value a constructor refuses
+        raise InputError(f"{where}: not valid YAML: {exc}") from None
 
 
 def load_yaml_file(path: str | Path, what: str = "file"):

@@ -96,6 +96,13 @@ STUDY_CASES = [
         [],
         "integer of 5000 digits is out of range (at most 4300 digits allowed)",
     ),
+    (  # a date out of range (month 13): was datetime's bare ValueError, a traceback
+        "date-out-of-range",
+        "name: hb\ncontroller: pi\ntune: [kp, ki]\nscenarios: [{reference: sine}]\n"
+        "objectives: [{metric: rmse}]\noptimizer: {seed: 2020-13-45}\n",
+        [],
+        "(line 6, column 19): a date or time out of range (month must be in 1..12)",
+    ),
     (
         "reference-file-escapes",
         doc(scenarios=[{"reference": "file", "reference_file": "../../../etc/hostname"}]),

@@ -8,12 +8,13 @@ import sys
 
 import click
 
-from ..control import CONTROLLERS, GainError, get_controller
-from ..model.scenarios import ScenarioError
+from ..control import CONTROLLERS, get_controller
+from ..errors import BadInput
 
 
-class UserError(click.ClickException):
-    """One-line error, exit status 2."""
+class UserError(click.ClickException, BadInput):
+    """A bad command-line value or combination of flags: one line, exit status 2 (Click shows it;
+    it is also a :class:`~ehfls_tune.errors.BadInput`, so ``except EhflsError`` sees it)."""
 
     exit_code = 2
 
@@ -98,31 +99,6 @@ def _results_interrupted(exc) -> None:
         err=True,
     )
     sys.exit(130)
-
-
-def _study_errors() -> tuple[type[Exception], ...]:
-    """Errors of run / worker that are the user's to fix: one line, exit 2."""
-    from ..safe_io import InputError, OutputError
-    from ..tuning.cluster import ClusterError
-    from ..tuning.folder import FolderError
-    from ..tuning.runner import WorkerError
-    from ..tuning.spec import StudyError
-    from ..tuning.storage import StorageError
-    from ..tuning.study import StorageLost, StudyMismatch
-
-    return (
-        StudyError,
-        StudyMismatch,
-        GainError,
-        ScenarioError,
-        WorkerError,
-        StorageLost,
-        StorageError,
-        FolderError,
-        InputError,
-        OutputError,
-        ClusterError,
-    )
 
 
 def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:

@@ -9,7 +9,6 @@ import sys
 import click
 
 from ..control import GainError, get_controller
-from ..model.scenarios import ScenarioError
 from ..safe_io import check_writable_target
 from .cli_support import CONTROLLER_NAMES, UserError, _parse_assignments, _parse_gains
 
@@ -52,9 +51,8 @@ def export(results_folder, from_file, trial, pick_best, knee, output, fmt, force
     C header); --format, if given, must agree with it.  A .h / .m names the YAML gain file
     it comes from and carries its checksum (check FILE.h compares them).
     """
-    from ..rig.export import ExportError, export_format
     from ..rig.export import export as do_export
-    from ..rig.gainfile import GainFileError
+    from ..rig.export import export_format
 
     if (results_folder is None) == (from_file is None):
         raise UserError(
@@ -69,15 +67,12 @@ def export(results_folder, from_file, trial, pick_best, knee, output, fmt, force
     if sum([trial is not None, pick_best, knee]) > 1:
         raise UserError("give at most one of --trial N, --best, --knee")
     check_writable_target(output, "export")  # before the certificates are computed
-    try:
-        if from_file is not None:
-            from ..rig.derived import export_from
+    if from_file is not None:
+        from ..rig.derived import export_from
 
-            doc = export_from(from_file, output, fmt)
-        else:
-            doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
-    except (ExportError, GainError, GainFileError, ScenarioError) as exc:
-        raise UserError(str(exc)) from None
+        doc = export_from(from_file, output, fmt)
+    else:
+        doc = do_export(results_folder, output, trial=trial, knee=knee, fmt=fmt, force=force)
     viol = doc["certificates"]["violations"]
     if as_json:
         from .cli_support import echo_json
@@ -153,9 +148,7 @@ def check(gain_file, against, controller, preset, gain_items, option_items, as_j
     if against is not None:
         raise UserError("--against FILE.yaml compares a .h / .m export with it; give FILE.h or FILE.m")
     if gain_file is not None:
-        from ..codegen.verify import CodeStampError
         from ..rig.export import check_file
-        from ..rig.gainfile import GainFileError
 
         if controller or preset or gain_items or option_items:
             given = [
@@ -172,10 +165,7 @@ def check(gain_file, against, controller, preset, gain_items, option_items, as_j
                 f"{gain_file}: give either FILE.yaml or --controller/--preset/--gain/--option, "
                 f"not both (got {', '.join(given)}); the file holds its own gains and options"
             )
-        try:
-            rep = check_file(gain_file, code_dir, delay_samples)
-        except (GainFileError, CodeStampError) as exc:
-            raise UserError(str(exc)) from None
+        rep = check_file(gain_file, code_dir, delay_samples)
         if as_json:
             click.echo(json.dumps({k: v for k, v in rep.items() if k != "simulated"}, default=str))
         else:
@@ -217,12 +207,9 @@ def check(gain_file, against, controller, preset, gain_items, option_items, as_j
         raise UserError("--code DIR needs a gain FILE.yaml to compare the code with")
     from ..stability.check import check_gains
 
-    try:
-        spec = get_controller(controller)
-        gains = spec.resolve(preset, _parse_gains(controller, gain_items))
-        opts = spec.resolve_options(preset, _parse_assignments(option_items, "option"))
-    except GainError as exc:
-        raise UserError(str(exc)) from None
+    spec = get_controller(controller)
+    gains = spec.resolve(preset, _parse_gains(controller, gain_items))
+    opts = spec.resolve_options(preset, _parse_assignments(option_items, "option"))
     from ..stability.margins import DEFAULT_REQUIREMENTS, margin_problems
 
     rep = check_gains(controller, gains, opts, delay_samples=delay_samples or 0)
@@ -265,7 +252,6 @@ def check(gain_file, against, controller, preset, gain_items, option_items, as_j
 def _check_derived(path: str, against: str | None, as_json: bool, others: tuple) -> None:
     """``check FILE.h`` / ``check FILE.m``: its values and bytes against its YAML (exits)."""
     from ..rig.derived import check_derived
-    from ..rig.gainfile import GainFileError
 
     if any(v not in (None, ()) for v in others):
         raise UserError(
@@ -273,10 +259,7 @@ def _check_derived(path: str, against: str | None, as_json: bool, others: tuple)
             "--controller, --preset, --gain, --option, --code and --delay-samples apply to gain "
             "sets and YAML files"
         )
-    try:
-        rep = check_derived(path, against)
-    except GainFileError as exc:
-        raise UserError(str(exc)) from None
+    rep = check_derived(path, against)
     if as_json:
         click.echo(json.dumps(rep))
         sys.exit(0 if rep["ok"] else 1)
@@ -353,13 +336,9 @@ def _echo_margins(rep: dict, requirements: dict) -> None:
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object (files, law hash, options)")
 def codegen(controller, option_items, out_dir, force, as_json):
     """Write the controller law as C99 (ehfls_NAME.h, ehfls_NAME.c) for the rig's real-time loop."""
-    from ..codegen import CodegenError, write_code
-    from ..safe_io import OutputError
+    from ..codegen import write_code
 
-    try:
-        code, paths = write_code(controller, _parse_assignments(option_items, "option"), out_dir, force=force)
-    except (GainError, CodegenError, OutputError) as exc:
-        raise UserError(str(exc)) from None
+    code, paths = write_code(controller, _parse_assignments(option_items, "option"), out_dir, force=force)
     if as_json:
         from .cli_support import echo_json
 
@@ -410,23 +389,17 @@ def frequency(gain_file, plant_file, delay, force_n, do_verify, amplitude, as_js
     linearised loop is stable (and --verify agrees), 1 it is unstable, saturated at the
     operating point, or a linear sine dwell disagrees with the curve by > 1 dB / 5°, 2 bad input.
     """
-    from ..calibration.plantfile import PlantFileError, load_plant_file
-    from ..rig.gainfile import GainFileError, load_gain_file
-    from ..safe_io import OutputError, guard_figure
+    from ..calibration.plantfile import load_plant_file
+    from ..rig.gainfile import load_gain_file
+    from ..safe_io import guard_figure
     from ..stability.frequency import MAX_DELAY_SAMPLES, frequency_response, verify
     from .cli_support import _number
 
     inputs = [("the gain file", gain_file), ("the --plant file", plant_file)]
-    try:
-        if plot:
-            guard_figure(plot, force=force, inputs=inputs)
-    except OutputError as exc:
-        raise UserError(str(exc)) from None
-    try:
-        loaded = load_gain_file(gain_file)
-        plant = load_plant_file(plant_file).plant if plant_file is not None else None
-    except (GainFileError, PlantFileError) as exc:
-        raise UserError(str(exc)) from None
+    if plot:
+        guard_figure(plot, force=force, inputs=inputs)
+    loaded = load_gain_file(gain_file)
+    plant = load_plant_file(plant_file).plant if plant_file is not None else None
     k = (
         loaded.delay_samples
         if delay is None
@@ -571,30 +544,21 @@ def replay(log_file, gain_file, code_dir, tol, delay_samples, as_json, plot, for
     Exit status: 0 every comparison within --tol, no fault, and DIR holds the law's code for
     the gain file; 1 otherwise; 2 bad input.
     """
-    from ..calibration.log import LogError
-    from ..codegen.verify import CodeStampError
-    from ..rig.gainfile import GainFileError, load_gain_file
-    from ..rig.replay import ReplayError
+    from ..rig.gainfile import load_gain_file
     from ..rig.replay import replay as do_replay
-    from ..safe_io import OutputError, guard_figure
+    from ..safe_io import guard_figure
     from .cli_support import _number
 
     tolerance = _number("--tol", tol, 0.0, 10.0)
-    try:
-        if plot:
-            guard_figure(plot, force=force, inputs=[("the log", log_file), ("the gain file", gain_file)])
-        loaded = load_gain_file(gain_file)
-        result = do_replay(log_file, loaded, code_dir, tolerance, delay_samples)
-    except (OutputError, GainFileError, LogError, ReplayError, CodeStampError, GainError) as exc:
-        raise UserError(str(exc)) from None
+    if plot:
+        guard_figure(plot, force=force, inputs=[("the log", log_file), ("the gain file", gain_file)])
+    loaded = load_gain_file(gain_file)
+    result = do_replay(log_file, loaded, code_dir, tolerance, delay_samples)
     rep = result.to_dict()
     if plot:
         from ..report.figures import plot_replay
 
-        try:
-            plot_replay(result, plot, title=f"{log_file} through {code_dir} ({rep['controller']})")
-        except OutputError as exc:
-            raise UserError(str(exc)) from None
+        plot_replay(result, plot, title=f"{log_file} through {code_dir} ({rep['controller']})")
     if as_json:
         click.echo(json.dumps(rep, allow_nan=False))
         sys.exit(0 if rep["ok"] else 1)

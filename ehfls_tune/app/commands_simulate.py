@@ -8,17 +8,16 @@ import sys
 
 import click
 
-from ..control import GainError, get_controller
+from ..control import get_controller
 from ..model.scenarios import (
     DISTURBANCES,
     MAX_DELAY_SAMPLES,
     SENSORS,
     Scenario,
-    ScenarioError,
     default_delay_samples,
     timing_dict,
 )
-from ..rig.gainfile import GainFileError, load_gain_file
+from ..rig.gainfile import load_gain_file
 from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse_assignments, _parse_gains
 
 
@@ -113,10 +112,10 @@ def simulate(
     when), 2 bad input or an unwritable --plot/--trace (checked before simulating).
     """
     from ..calibration.log import log_table
-    from ..calibration.plantfile import PlantFileError, load_plant_file
+    from ..calibration.plantfile import load_plant_file
     from ..model.parameters import PAPER_PARAMETERS
     from ..model.scenarios import build_instances
-    from ..safe_io import TEXT_MARKERS, OutputError, guard_figure, guard_output, own_text
+    from ..safe_io import TEXT_MARKERS, guard_figure, guard_output, own_text
     from ..sim.simulate import simulate as run_simulation
 
     scenario_flags = {
@@ -135,21 +134,19 @@ def simulate(
         ("the --reference-file", reference_file),
         ("the --disturbance-file", disturbance_file),
     ]
-    try:  # the output rule (safe_io.guard_output), checked before simulating
-        if trace:
-            guard_output(
-                trace,
-                "--trace",
-                own=own_text("trace"),
-                what="trace",
-                force=force,
-                inputs=inputs,
-                extensions=("csv",),
-            )
-        if plot:
-            guard_figure(plot, force=force, inputs=inputs)
-    except OutputError as exc:
-        raise UserError(str(exc)) from None
+    # the output rule (safe_io.guard_output), checked before simulating
+    if trace:
+        guard_output(
+            trace,
+            "--trace",
+            own=own_text("trace"),
+            what="trace",
+            force=force,
+            inputs=inputs,
+            extensions=("csv",),
+        )
+    if plot:
+        guard_figure(plot, force=force, inputs=inputs)
     preamble = f"{TEXT_MARKERS['trace'][0]} (ehfls-tune simulate --trace; a rig log: docs/calibration.md)\n"
     if gains_files:
         from .simulate_files import load_files, simulate_files
@@ -180,62 +177,59 @@ def simulate(
     n_sub = "10" if n_sub is None else n_sub
     seed = "0" if seed is None else seed
     loaded = None
-    try:
-        options = _parse_assignments(option_items, "option")
-        if gains_file is not None:
-            loaded = load_gain_file(gains_file)
-            if controller is not None and controller != loaded.controller:
-                raise UserError(
-                    f"{gains_file}: holds gains for {loaded.controller!r}, not --controller {controller!r}"
-                )
-            controller = loaded.controller
-            base = dict(loaded.gains)
-            options = {**loaded.options, **options}
-        elif controller is None:
-            raise UserError("--controller is required; allowed: pi, abc, rasmc")
-        else:
-            base = {}
-        spec = get_controller(controller)
-        gains = spec.resolve(preset, spec.merge(base, _parse_gains(controller, gain_items)))
-        opts = spec.resolve_options(preset, options)
-        duration_s = _number("--duration", duration, 0.01, 3600.0)
-        n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
-        seed_i = int(_number("--seed", seed, 0, 2**31 - 1, integer=True))
-        delay_i, timing_from = simulate_timing(sensors, delay_samples, loaded)
-        gain_db = 0.0 if extra_gain_db is None else _number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
-        scenario = Scenario(
-            reference=reference,
-            disturbance=disturbance,
-            sensors=sensors,
-            delay_samples=delay_i,
-            duration_s=duration_s,
-            seed=seed_i,
-            reference_file=reference_file,
-            disturbance_file=disturbance_file,
-        )
-        # the controller's model: the gain file's nominal model, else the plant file's, else
-        # the paper's (docs/model.md §1); the simulated plant: the plant file's, else that model
-        plant = load_plant_file(plant_file).plant if plant_file is not None else None
-        nominal = loaded.nominal if loaded is not None else plant if plant is not None else PAPER_PARAMETERS
-        instances = build_instances([scenario], plant if plant is not None else nominal)
-        kwargs = dict(options=opts, n_sub=n_sub_i, nominal=nominal, extra_gain=10.0 ** (gain_db / 20.0))
-        if trace and not plot:  # streamed in time chunks: memory independent of the duration
-            from ..sim.simulate import simulate_to_csv
-
-            result = simulate_to_csv(
-                trace,
-                spec,
-                gains,
-                instances,
-                on_size=_announce(trace),
-                table=log_table,
-                preamble=preamble,
-                **kwargs,
+    options = _parse_assignments(option_items, "option")
+    if gains_file is not None:
+        loaded = load_gain_file(gains_file)
+        if controller is not None and controller != loaded.controller:
+            raise UserError(
+                f"{gains_file}: holds gains for {loaded.controller!r}, not --controller {controller!r}"
             )
-        else:
-            result = run_simulation(spec, gains, instances, traces=bool(plot or trace), **kwargs)
-    except (GainError, ScenarioError, GainFileError, PlantFileError) as exc:
-        raise UserError(str(exc)) from None
+        controller = loaded.controller
+        base = dict(loaded.gains)
+        options = {**loaded.options, **options}
+    elif controller is None:
+        raise UserError("--controller is required; allowed: pi, abc, rasmc")
+    else:
+        base = {}
+    spec = get_controller(controller)
+    gains = spec.resolve(preset, spec.merge(base, _parse_gains(controller, gain_items)))
+    opts = spec.resolve_options(preset, options)
+    duration_s = _number("--duration", duration, 0.01, 3600.0)
+    n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
+    seed_i = int(_number("--seed", seed, 0, 2**31 - 1, integer=True))
+    delay_i, timing_from = simulate_timing(sensors, delay_samples, loaded)
+    gain_db = 0.0 if extra_gain_db is None else _number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
+    scenario = Scenario(
+        reference=reference,
+        disturbance=disturbance,
+        sensors=sensors,
+        delay_samples=delay_i,
+        duration_s=duration_s,
+        seed=seed_i,
+        reference_file=reference_file,
+        disturbance_file=disturbance_file,
+    )
+    # the controller's model: the gain file's nominal model, else the plant file's, else
+    # the paper's (docs/model.md §1); the simulated plant: the plant file's, else that model
+    plant = load_plant_file(plant_file).plant if plant_file is not None else None
+    nominal = loaded.nominal if loaded is not None else plant if plant is not None else PAPER_PARAMETERS
+    instances = build_instances([scenario], plant if plant is not None else nominal)
+    kwargs = dict(options=opts, n_sub=n_sub_i, nominal=nominal, extra_gain=10.0 ** (gain_db / 20.0))
+    if trace and not plot:  # streamed in time chunks: memory independent of the duration
+        from ..sim.simulate import simulate_to_csv
+
+        result = simulate_to_csv(
+            trace,
+            spec,
+            gains,
+            instances,
+            on_size=_announce(trace),
+            table=log_table,
+            preamble=preamble,
+            **kwargs,
+        )
+    else:
+        result = run_simulation(spec, gains, instances, traces=bool(plot or trace), **kwargs)
     summary = result.run_summary()
     label = result.instances.labels[0]
     diverged = f"DIVERGED at t = {summary['diverged_at_s']:.3f} s" if summary["diverged"] else ""
@@ -317,10 +311,7 @@ def gains_cmd(controller, as_json):
     """List every gain: unit, meaning, search bounds, scale, paper value, what 0 means."""
     from ..control.listing import format_gain_table, gain_records
 
-    try:
-        records = gain_records(controller)
-    except GainError as exc:
-        raise UserError(str(exc)) from None
+    records = gain_records(controller)
     click.echo(json.dumps(records) if as_json else format_gain_table(records))
 
 
@@ -341,15 +332,9 @@ def gains_cmd(controller, as_json):
 @click.option("--force", is_flag=True, help="replace an earlier --plant-out / --plot of ehfls_tune")
 def calibrate(log_file, params, validate_file, plant_out, plot, as_json, force):
     """Estimate plant parameters from a rig log (replay of the logged valve input)."""
-    from ..calibration.fit import CalibrationError
-    from ..calibration.log import LogError
     from ..calibration.workflow import format_text, run_calibration
-    from ..safe_io import OutputError
 
-    try:
-        result, log = run_calibration(log_file, params, validate_file, plant_out, plot, force=force)
-    except (LogError, CalibrationError, OutputError) as exc:
-        raise UserError(str(exc)) from None
+    result, log = run_calibration(log_file, params, validate_file, plant_out, plot, force=force)
     if as_json:
         click.echo(
             json.dumps(

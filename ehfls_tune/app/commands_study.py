@@ -8,15 +8,12 @@ from pathlib import Path
 
 import click
 
-from ..control import GainError
-from ..model.scenarios import ScenarioError
 from ..safe_io import check_regular_file
 from .cli_support import (
     UserError,
     _abandoned,
     _interrupted_outside_batch,
     _results_interrupted,
-    _study_errors,
 )
 
 
@@ -81,8 +78,6 @@ def run(
             overwrite=overwrite,
             cluster=cluster,
         )
-    except _study_errors() as exc:
-        raise UserError(str(exc)) from None
     except ResultsInterrupted as exc:  # a signal while the results folder was written
         _results_interrupted(exc)
     except Abandoned:  # the second signal of a search: its batch abandoned
@@ -151,8 +146,6 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
             rank=rank if rank is not None else os.getpid() % 100_000 + 1,
             progress=not quiet,
         )
-    except _study_errors() as exc:
-        raise UserError(str(exc)) from None
     except Abandoned:
         _abandoned()
     except KeyboardInterrupt:
@@ -170,13 +163,10 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
 @click.option("--json", "as_json", is_flag=True, help="print one JSON object instead of the table")
 def show(results_folder, top, as_json):
     """Print the best trials of a results folder as a table (units, chosen trial marked)."""
-    from ..rig.export import ExportError, load_results
+    from ..rig.export import load_results
     from ..tuning.show import show_data, show_text
 
-    try:
-        spec, _, df = load_results(results_folder)
-    except ExportError as exc:
-        raise UserError(str(exc)) from None
+    spec, _, df = load_results(results_folder)
     if as_json:
         from .cli_support import echo_json
 
@@ -203,21 +193,17 @@ def sensitivity(results_folder, trial, as_json, plot, force):
     Points that leave the search box, are infeasible or diverge are named (never an error).
     Exit status: 0, 2 bad input or a results folder whose evidence does not hold.
     """
-    from ..rig.export import ExportError, load_results, pick_trial, study_problem
-    from ..safe_io import OutputError, guard_figure
-    from ..tuning.evidence import EvidenceError
+    from ..rig.export import load_results, pick_trial, study_problem
+    from ..safe_io import guard_figure
     from ..tuning.sensitivity import sensitivity as compute
     from ..tuning.sensitivity import sensitivity_text
 
-    try:
-        if plot:
-            guard_figure(plot, force=force)
-        spec, base, df = load_results(results_folder)
-        problem = study_problem(spec, base, results_folder)
-        row = pick_trial(df, spec, trial, False)
-        data = compute(problem, row, results_folder)
-    except (ExportError, EvidenceError, OutputError, GainError, ScenarioError) as exc:
-        raise UserError(str(exc)) from None
+    if plot:
+        guard_figure(plot, force=force)
+    spec, base, df = load_results(results_folder)
+    problem = study_problem(spec, base, results_folder)
+    row = pick_trial(df, spec, trial, False)
+    data = compute(problem, row, results_folder)
     kind = (
         "given with --trial"
         if trial is not None
@@ -229,14 +215,11 @@ def sensitivity(results_folder, trial, as_json, plot, force):
     if plot:
         from ..report.study_figures import tornado_figure
 
-        try:
-            tornado_figure(
-                data,
-                plot,
-                title=f"{Path(results_folder).name}: trial {data['trial']} ({kind}), ±10 % per gain",
-            )
-        except OutputError as exc:
-            raise UserError(str(exc)) from None
+        tornado_figure(
+            data,
+            plot,
+            title=f"{Path(results_folder).name}: trial {data['trial']} ({kind}), ±10 % per gain",
+        )
         data["plot"] = str(plot)
     if as_json:
         from .cli_support import echo_json
@@ -266,7 +249,6 @@ def sensitivity(results_folder, trial, as_json, plot, force):
 )
 def report(results_folder, output, gain_files, force, as_json):
     """One self-contained HTML report of a study (for a rig change request)."""
-    from ..rig.export import ExportError
     from .html_report import write_report
 
     if (
@@ -276,10 +258,7 @@ def report(results_folder, output, gain_files, force, as_json):
         raise UserError(f"{results_folder}: not a results folder (no trials.csv); run the study first")
     for g in gain_files:  # a regular file (a FIFO would block, a device never end)
         check_regular_file(g, "--gain-file")
-    try:
-        written = write_report(results_folder, output, gain_files=gain_files, force=force)
-    except (ExportError, GainError, ScenarioError) as exc:
-        raise UserError(str(exc)) from None
+    written = write_report(results_folder, output, gain_files=gain_files, force=force)
     if as_json:
         import hashlib
 

@@ -10,6 +10,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import Interrupted
 from ..safe_io import written_together
 from ..tuning.ask_tell import run_batches
 from ..tuning.budget import n_complete
@@ -57,7 +58,7 @@ class StudyRun:
     up_to_date: bool = False  # nothing new: the folder already held exactly these results
 
 
-class ResultsInterrupted(KeyboardInterrupt):
+class ResultsInterrupted(Interrupted):
     """SIGINT/SIGTERM while ``run`` wrote its results folder: the search's trials are in the
     storage; the folder is either complete (``committed``) or exactly as it was."""
 

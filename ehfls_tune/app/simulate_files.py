@@ -15,9 +15,9 @@ from pathlib import Path
 
 import click
 
-from ..control import GainError, get_controller
-from ..model.scenarios import ScenarioError, timing_dict
-from ..rig.gainfile import GainFileError, load_gain_file
+from ..control import get_controller
+from ..model.scenarios import timing_dict
+from ..rig.gainfile import load_gain_file
 from .cli_support import UserError, _number, _parse_assignments, _parse_gains
 
 #: traces per file drawn by --plot (the first instances; a sampled plant box has many)
@@ -30,13 +30,10 @@ def load_files(paths, scenario_flags: dict) -> tuple[list, tuple | None]:
     scenarios, duration, n_sub) — None when a flag is given or no file records any."""
     from ..rig.export import recorded_scenarios
 
-    try:
-        files = [load_gain_file(p) for p in paths]
-        if any(v is not None for v in scenario_flags.values()):
-            return files, None
-        rec = recorded_scenarios(files)
-    except GainFileError as exc:
-        raise UserError(str(exc)) from None
+    files = [load_gain_file(p) for p in paths]
+    if any(v is not None for v in scenario_flags.values()):
+        return files, None
+    rec = recorded_scenarios(files)
     return files, rec if rec[0] else None
 
 
@@ -80,7 +77,7 @@ def simulate_files(
     """Run every gain file of ``files`` (:class:`~ehfls_tune.rig.gainfile.LoadedGains`) on
     ``recorded`` (scenarios, duration, n_sub of :func:`load_files`) or on the one scenario
     of ``flags``; print one entry per file and exit (1 when a run diverged)."""
-    from ..calibration.plantfile import PlantFileError, load_plant_file
+    from ..calibration.plantfile import load_plant_file
     from ..model.scenarios import MAX_DELAY_SAMPLES, build_instances
     from ..sim.simulate import simulate as run_simulation
     from .commands_simulate import simulate_timing
@@ -91,77 +88,70 @@ def simulate_files(
             "scenario flags (e.g. --reference sine --disturbance step)"
         )
     entries, frames = [], {}
-    try:
-        plant = load_plant_file(plant_file).plant if plant_file is not None else None
-        options_flag = _parse_assignments(option_items, "option")
-        if recorded is not None:
-            scenarios, _, rec_n_sub = recorded
-            n_sub_i = int(
-                _number("--n-sub", str(rec_n_sub) if n_sub is None else n_sub, 1, 1000, integer=True)
-            )
+    plant = load_plant_file(plant_file).plant if plant_file is not None else None
+    options_flag = _parse_assignments(option_items, "option")
+    if recorded is not None:
+        scenarios, _, rec_n_sub = recorded
+        n_sub_i = int(_number("--n-sub", str(rec_n_sub) if n_sub is None else n_sub, 1, 1000, integer=True))
+    else:
+        n_sub_i = int(_number("--n-sub", "10" if n_sub is None else n_sub, 1, 1000, integer=True))
+    override = (
+        None
+        if delay_samples is None
+        else int(_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True))
+    )
+    gain_db = 0.0 if extra_gain_db is None else _number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
+    for g in files:
+        if controller is not None and controller != g.controller:
+            raise UserError(f"{g.path}: holds gains for {g.controller!r}, not --controller {controller!r}")
+        spec = get_controller(g.controller)
+        gains = spec.resolve(preset, spec.merge(dict(g.gains), _parse_gains(g.controller, gain_items)))
+        opts = spec.resolve_options(preset, {**g.options, **options_flag})
+        if recorded is None:
+            sensors = "ideal" if flags["--sensors"] is None else flags["--sensors"]
+            delay_i, timing_from = simulate_timing(sensors, delay_samples, g)
+            scen = [_flag_scenario(flags, delay_i)]
+            timing = timing_dict(delay_i)
         else:
-            n_sub_i = int(_number("--n-sub", "10" if n_sub is None else n_sub, 1, 1000, integer=True))
-        override = (
-            None
-            if delay_samples is None
-            else int(_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True))
+            scen, timing_from = (
+                scenarios,
+                "--delay-samples" if override is not None else "each scenario's own",
+            )
+            timing = None if override is None else timing_dict(override)
+        nominal = g.nominal
+        instances = build_instances(scen, plant if plant is not None else nominal)
+        res = run_simulation(
+            spec,
+            gains,
+            instances,
+            options=opts,
+            nominal=nominal,
+            n_sub=n_sub_i,
+            traces=bool(plot),
+            delay_samples=override if recorded is not None else None,
+            extra_gain=10.0 ** (gain_db / 20.0),
         )
-        gain_db = 0.0 if extra_gain_db is None else _number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
-        for g in files:
-            if controller is not None and controller != g.controller:
-                raise UserError(
-                    f"{g.path}: holds gains for {g.controller!r}, not --controller {controller!r}"
-                )
-            spec = get_controller(g.controller)
-            gains = spec.resolve(preset, spec.merge(dict(g.gains), _parse_gains(g.controller, gain_items)))
-            opts = spec.resolve_options(preset, {**g.options, **options_flag})
-            if recorded is None:
-                sensors = "ideal" if flags["--sensors"] is None else flags["--sensors"]
-                delay_i, timing_from = simulate_timing(sensors, delay_samples, g)
-                scen = [_flag_scenario(flags, delay_i)]
-                timing = timing_dict(delay_i)
-            else:
-                scen, timing_from = (
-                    scenarios,
-                    "--delay-samples" if override is not None else "each scenario's own",
-                )
-                timing = None if override is None else timing_dict(override)
-            nominal = g.nominal
-            instances = build_instances(scen, plant if plant is not None else nominal)
-            res = run_simulation(
-                spec,
-                gains,
-                instances,
-                options=opts,
-                nominal=nominal,
-                n_sub=n_sub_i,
-                traces=bool(plot),
-                delay_samples=override if recorded is not None else None,
-                extra_gain=10.0 ** (gain_db / 20.0),
-            )
-            labels = res.instances.labels
-            per = {lab: res.run_summary(0, j) for j, lab in enumerate(labels)}
-            entries.append(
-                {
-                    "gains_file": str(g.path),
-                    "controller": g.controller,
-                    "gains": gains,
-                    "options": opts,
-                    "timing": {
-                        lab: timing if timing is not None else timing_dict(int(d))
-                        for lab, d in zip(labels, res.instances.delay)
-                    },
-                    "timing_from": timing_from,
-                    "diverged": any(v["diverged"] for v in per.values()),
-                    "scenarios": per,
-                }
-            )
-            if plot:
-                for j, lab in enumerate(labels[:MAX_PLOTTED_INSTANCES]):
-                    name = str(g.path) if len(labels) == 1 else f"{g.path}: {lab}"
-                    frames[name] = res.trace_frame(0, j)
-    except (GainError, ScenarioError, GainFileError, PlantFileError) as exc:
-        raise UserError(str(exc)) from None
+        labels = res.instances.labels
+        per = {lab: res.run_summary(0, j) for j, lab in enumerate(labels)}
+        entries.append(
+            {
+                "gains_file": str(g.path),
+                "controller": g.controller,
+                "gains": gains,
+                "options": opts,
+                "timing": {
+                    lab: timing if timing is not None else timing_dict(int(d))
+                    for lab, d in zip(labels, res.instances.delay)
+                },
+                "timing_from": timing_from,
+                "diverged": any(v["diverged"] for v in per.values()),
+                "scenarios": per,
+            }
+        )
+        if plot:
+            for j, lab in enumerate(labels[:MAX_PLOTTED_INSTANCES]):
+                name = str(g.path) if len(labels) == 1 else f"{g.path}: {lab}"
+                frames[name] = res.trace_frame(0, j)
     diverged = any(e["diverged"] for e in entries)
     scen_labels = list(entries[0]["scenarios"]) if entries else []
     if plot:

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import BadInput
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 
@@ -45,7 +46,7 @@ FORCE_OFFSET = "force_offset_N"
 DEFAULT_PARAMETERS = tuple(DEFAULT_UNCERTAINTY)
 
 
-class CalibrationError(ValueError):
+class CalibrationError(BadInput):
     """A calibration request that cannot be served (one line)."""
 
 

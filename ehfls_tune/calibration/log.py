@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import BadInput
 from ..safe_io import InputError, read_text_file
 
 REQUIRED = ("time_s", "valve_input_V", "force_N")
@@ -52,7 +53,7 @@ SAMPLING_JITTER = 0.01
 MAX_LOG_BYTES = 512 * 1024 * 1024
 
 
-class LogError(ValueError):
+class LogError(BadInput):
     """A log that cannot be used (one line: file, column, row, allowed)."""
 
 

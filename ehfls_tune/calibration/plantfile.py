@@ -21,6 +21,7 @@ import yaml
 from pydantic import Field, ValidationError
 
 from .. import __version__
+from ..errors import BadInput
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
@@ -54,7 +55,7 @@ PLANT_UNITS = {
 LOOP_SAMPLE_PERIOD_S = PAPER_PARAMETERS.sample_period_s
 
 
-class PlantFileError(ValueError):
+class PlantFileError(BadInput):
     """A plant file that must not be used (one line: file, key, reason)."""
 
 

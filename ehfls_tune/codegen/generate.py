@@ -28,6 +28,7 @@ import casadi
 
 from .. import __version__
 from ..control import command, get_controller
+from ..errors import BadInput
 from ..model import ops
 from ..model.parameters import N_PARAMS, TS
 from ..model.symbolic import symbolic
@@ -36,7 +37,7 @@ from . import interface as itf
 from .source import law_hash, law_hash32
 
 
-class CodegenError(ValueError):
+class CodegenError(BadInput):
     """A controller law that cannot be written as C (one line)."""
 
 

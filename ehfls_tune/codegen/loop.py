@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ComputeFailure
 from ..model.ops import clip
 from ..model.parameters import TH1, TH3, PlantParameters
 from ..model.scenarios import MAX_DELAY_SAMPLES, Instances
@@ -36,7 +37,7 @@ from .generate import GeneratedCode, generate_code
 CFLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared")
 
 
-class BuildError(RuntimeError):
+class BuildError(ComputeFailure):
     """No C compiler, or the generated code did not compile."""
 
 

@@ -15,11 +15,12 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import CertificateFailure
 from ..safe_io import InputError, read_text_file
 from .source import law_hash
 
 
-class CodeStampError(ValueError):
+class CodeStampError(CertificateFailure):
     """Generated code that cannot be read or is incomplete (one line)."""
 
 

@@ -16,11 +16,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import BadInput
+
 #: the unit earlier toolkit versions wrote for every adaptation rate (still accepted)
 ADAPTATION_LEGACY_UNITS = ("adaptation gain",)
 
 
-class GainError(ValueError):
+class GainError(BadInput):
     """A gain set that cannot be simulated (unknown, missing, non-finite, negative)."""
 
 

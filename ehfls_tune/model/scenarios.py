@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import BadInput
 from .parameters import PAPER_PARAMETERS, PlantParameters
 
 REFERENCES = ("sine", "multisine", "file")
@@ -41,7 +42,7 @@ DEFAULT_UNCERTAINTY = {
 }
 
 
-class ScenarioError(ValueError):
+class ScenarioError(BadInput):
     """A scenario that cannot be built (unknown name, unreadable file, bad range)."""
 
 

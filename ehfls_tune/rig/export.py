@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..errors import BadInput
 from ..model.parameters import PAPER_PARAMETERS
 from ..model.scenarios import ScenarioError, build_instances
 from ..sim.simulate import simulate
@@ -33,7 +34,7 @@ except ImportError:  # pragma: no cover - until the timing branch is merged
     RIG_DELAY_SAMPLES = 1
 
 
-class ExportError(ValueError):
+class ExportError(BadInput):
     """An export that is refused (one line)."""
 
 

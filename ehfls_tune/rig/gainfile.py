@@ -31,6 +31,7 @@ from pydantic import ConfigDict, Field, ValidationError, field_validator, model_
 from .. import __version__
 from ..calibration.plantfile import LOOP_SAMPLE_PERIOD_S
 from ..control import GainError, get_controller
+from ..errors import BadInput
 from ..model.parameters import PlantParameters
 from ..model.scenarios import MAX_DELAY_SAMPLES, ScenarioError, check_delay_samples, timing_dict
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
@@ -81,7 +82,7 @@ THETA_UNITS = {
 }
 
 
-class GainFileError(ValueError):
+class GainFileError(BadInput):
     """A gain file that must not be used (one line: file, key, reason)."""
 
 
@@ -378,10 +379,8 @@ def load_gain_file(path: str | Path) -> LoadedGains:
         )
     try:
         data = load_yaml_text(text, str(p))
-    except InputError as exc:
+    except InputError as exc:  # also an integer of > 4300 digits, a date out of range
         raise GainFileError(str(exc)) from None
-    except (ValueError, OverflowError):  # e.g. an integer of > 4300 digits, a date out of range
-        raise GainFileError(f"{p}: not valid YAML (a number or date out of range)") from None
     if not isinstance(data, dict):
         raise GainFileError(f"{p}: expected a gain-file mapping")
     if data.get("kind") == "ehfls_plant" or ("parameters" in data and "controller" not in data):

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..calibration.log import LogError, RigLog, load_log
 from ..codegen import interface as itf
+from ..errors import BadInput
 from ..model.scenarios import smoothed_derivatives, timing_dict
 from .gainfile import LOOP_SAMPLE_RATE_HZ, LoadedGains
 
@@ -51,7 +52,7 @@ COMPARISONS = {
 }
 
 
-class ReplayError(ValueError):
+class ReplayError(BadInput):
     """A replay that cannot run (one line: file, column or folder, and what is allowed)."""
 
 

@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import ComputeFailure
 from ..sim.lanes import LANES
 from ..sim.simulate import METRIC_NAMES, SimulationResult
 from .problem import Evaluation, TuningProblem
@@ -54,7 +55,7 @@ _DRIVER: dict[str, dict[str, str]] = {}
 _WARM: set[str] = set()
 
 
-class ClusterError(RuntimeError):
+class ClusterError(ComputeFailure):
     """The cluster cannot be used: bad address, unreachable or lost scheduler, mismatched workers."""
 
 

@@ -27,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import CertificateFailure
+
 #: relative tolerance for "the recorded values still reproduce" (also ``check``'s)
 REPRODUCE_RTOL = 1e-6
 _ABS_TOL = 1e-12
@@ -36,7 +38,7 @@ _COPY_RTOL = 1e-12
 _NOT_TRUSTED = "the folder's evidence is not trusted — restore the files or re-run the study"
 
 
-class EvidenceError(ValueError):
+class EvidenceError(CertificateFailure):
     """A results folder whose files disagree with each other or with the study's inputs (one line)."""
 
 

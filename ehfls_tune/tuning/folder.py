@@ -19,12 +19,13 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import BadInput
 from ..safe_io import RESULT_FILES, is_result_file  # noqa: F401 - the one list, in the base layer
 
 _NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}$")
 
 
-class FolderError(ValueError):
+class FolderError(BadInput):
     """A results folder that this run may not write (one line with the way out)."""
 
 

@@ -15,13 +15,14 @@ import threading
 
 import numpy as np
 
+from ..errors import Interrupted
 from .problem import TuningProblem
 
 #: the signals a search treats as Ctrl-C
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
-class Abandoned(KeyboardInterrupt):
+class Abandoned(Interrupted):
     """The second SIGINT/SIGTERM of a search: the batch in progress was abandoned (its trials
     are told FAIL).  A plain KeyboardInterrupt is a signal outside the search loop."""
 

@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..errors import ComputeFailure
 from .ask_tell import run_batches
 from .budget import n_complete
 from .folder import check_study_name, folder_state
@@ -23,7 +24,7 @@ from .study import open_study
 from .writer_lock import lock_mode, release_study
 
 
-class WorkerError(RuntimeError):
+class WorkerError(ComputeFailure):
     """Workers could not be started or did not finish."""
 
 

@@ -15,6 +15,7 @@ from typing import Literal
 from pydantic import ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from ..control import CONTROLLERS, get_controller
+from ..errors import BadInput
 from ..model.scenarios import Scenario, default_delay_samples
 from .labels import FREQUENCY_METRICS
 from .labels import METRICS as METRIC_TABLE
@@ -48,7 +49,7 @@ FREQUENCY = tuple(FREQUENCY_METRICS)
 CONSTRAINTS += FREQUENCY
 
 
-class StudyError(ValueError):
+class StudyError(BadInput):
     """A study file that cannot be used (one line: file, key, allowed)."""
 
 

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import optuna
 
+from ..errors import StorageFailure
 from .folder import safe_url
 from .quiet import quiet_optuna
 
@@ -54,11 +55,11 @@ PERMANENT = (
 )
 
 
-class StorageError(RuntimeError):
+class StorageError(StorageFailure):
     """A storage URL that cannot be used, or a database that failed for good (one line)."""
 
 
-class StorageLost(RuntimeError):
+class StorageLost(StorageFailure):
     """The storage stayed unreachable through every retry."""
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import optuna
 
+from ..errors import StorageFailure
 from .ask_tell import RunReport, best_feasible_value, run_batches, suggest
 from .budget import n_complete
 from .constraints import constraint_names
@@ -56,7 +57,7 @@ FILES_ATTR = "ehfls_file_sha256"  # sha256 of each recorded signal file, when th
 CONSTRAINT_NAMES_ATTR = "ehfls_constraint_names"
 
 
-class StudyMismatch(RuntimeError):
+class StudyMismatch(StorageFailure):
     """The stored study was made for another problem definition."""
 
 
