@@ -19,6 +19,7 @@ from ..schema import numeric_stack
 from ..tuning.labels import objective_title
 from ..tuning.problem import TuningProblem
 from ..tuning.results import best_trial_number, pareto_mask, trials_frame
+from ..tuning.searches import search_of
 
 
 def write_results(
@@ -127,21 +128,7 @@ def _summary(
         f"* scenarios: {_scenario_count(spec, problem)}, {spec.duration_s:g} s, n_sub={spec.n_sub}",
         f"* objectives: {'; '.join(f'`{n}` = {objective_title(n)}' for n in names)}; "
         f"constraints: {', '.join(problem.constraint_names)}",
-        (
-            f"* optimiser: ipop-cmaes (CMA-ES ranked feasible first, IPOP restarts, polish: feasible-direction walk and Nelder–Mead), "
-            f"seed {spec.optimizer.seed}"
-            if spec.optimizer.sampler == "ipop-cmaes"
-            else f"* optimiser: nsga2 (NSGA-II, constrained domination, population {spec.optimizer.batch_size}), "
-            f"seed {spec.optimizer.seed}"
-            if spec.optimizer.sampler == "nsga2"
-            else f"* optimiser: {spec.optimizer.sampler}, batch {spec.optimizer.batch_size}, seed {spec.optimizer.seed}"
-        )
-        + (
-            f" — CMA-ES cannot take constraints: it minimised f + {spec.optimizer.penalty:g}·Σmax(g, 0)·(1 + |f|); "
-            "the values below are unpenalised"
-            if spec.optimizer.sampler == "cmaes"
-            else ""
-        ),
+        f"* optimiser: {search_of(spec).describe(spec.optimizer)}",
         f"* storage: `{masked_storage(storage)}`; problem hash `{spec.problem_hash()}`",
         f"* trials: {info['n_trials']} ({info['n_complete']} complete, {info['n_feasible']} feasible)",
         "",

@@ -12,7 +12,6 @@ from pathlib import Path
 
 from ..errors import Interrupted
 from ..safe_io import written_together
-from ..tuning.ask_tell import run_batches
 from ..tuning.budget import n_complete
 from ..tuning.evidence import check_before_seeding
 from ..tuning.folder import (
@@ -31,12 +30,14 @@ from ..tuning.quiet import quiet_optuna
 from ..tuning.runner import (
     WorkerError,
     check_concurrent_storage,
-    one_process_message,
+    refuse_one_process,
     run_local_workers,
     stored_trials,
     up_to_date,
 )
-from ..tuning.spec import ONE_PROCESS_SAMPLERS, ComparisonSpec, StudyError, StudySpec, load_study_file
+from ..tuning.search_registry import SearchOutcome
+from ..tuning.searches import search_of
+from ..tuning.spec import ComparisonSpec, StudyError, StudySpec, load_study_file
 from ..tuning.spec_checks import check_run_size
 from ..tuning.storage import check_storage_url, default_storage
 from ..tuning.study import open_study
@@ -165,10 +166,8 @@ def _run_study_file(
         )
     out = results_path(results_root, study_name or spec.name)
     check_concurrent_storage(storage or spec.storage or default_storage(out), workers)
-    if workers > 1 and spec.optimizer.type == "scipy-de":
-        raise WorkerError("--workers needs an Optuna optimizer; scipy-de runs in one process")
-    if workers > 1 and spec.optimizer.sampler in ONE_PROCESS_SAMPLERS:
-        raise WorkerError(f"{path}: --workers: {one_process_message(spec.optimizer.sampler)}")
+    if workers > 1:
+        refuse_one_process(search_of(spec), f"{path}: --workers")
     return _run_single(
         spec,
         base,
@@ -211,7 +210,7 @@ def _run_single(
     check_storage_url(url)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
     try:  # a study corrupted by two runs at once before the writer claim (tuning/integrity.py)
-        check_storage_counts(url, name, total, check_budget=spec.optimizer.type != "scipy-de")
+        check_storage_counts(url, name, total, check_budget=search_of(spec).keeps_budget)
     except StudyCorrupted:
         if not overwrite:
             raise
@@ -313,38 +312,24 @@ def _search_and_write(
     record_budget(study, total)
     t0 = time.perf_counter()
     n0 = n_complete(study)
-    rep = None
-    if spec.optimizer.type == "scipy-de":
-        from ..tuning.local import run_scipy_de
-
-        run_scipy_de(problem, study, total, out)
-    elif workers > 1:
+    if workers > 1:  # the study's Optuna sampler in worker processes (checked: multi_process)
         run_local_workers(study_file, url, name, total, workers, quiet=not progress, study=study)
-    elif spec.optimizer.sampler in ONE_PROCESS_SAMPLERS:
-        from ..tuning.cmaes_search import run_cma_search
-        from ..tuning.nsga2_search import run_nsga2_search
-
-        if spec.optimizer.sampler == "nsga2":
-            outcome = run_nsga2_search(problem, study, total, progress=progress)
-        else:
-            outcome = run_cma_search(problem, study, total, progress=progress, warm_start=warm_start)
-        if outcome["interrupted"]:
-            info = _write_folder(study, problem, out, name, url)
-            return StudyRun(
-                spec, name, out, url, info, n_complete(study) - n0, time.perf_counter() - t0, interrupted=True
-            )
+        outcome = SearchOutcome()
     else:
-        rep = run_batches(problem, study, total, progress=progress)
-        if rep.interrupted:  # SIGINT: keep what is done, skip the local phase
-            info = _write_folder(study, problem, out, name, url)
-            return StudyRun(spec, name, out, url, info, rep.n_new, rep.wall_s, interrupted=True)
+        outcome = search_of(spec).run(
+            problem, study, total, progress=progress, warm_start=warm_start, out=out
+        )
+    if outcome.interrupted:  # SIGINT: keep what is done, skip the local phase
+        info = _write_folder(study, problem, out, name, url)
+        n_new = outcome.n_new if outcome.n_new is not None else n_complete(study) - n0
+        return StudyRun(spec, name, out, url, info, n_new, time.perf_counter() - t0, interrupted=True)
     n1 = n_complete(study)
     if spec.optimizer.local is not None:
         from ..tuning.local import run_local_phase
 
         run_local_phase(problem, study, out)
     # trials THIS process made (another run on the same storage may have added its own)
-    n_new = (rep.n_new if rep is not None else n1 - n0) + n_complete(study) - n1
+    n_new = (outcome.n_new if outcome.n_new is not None else n1 - n0) + n_complete(study) - n1
     wall = time.perf_counter() - t0
     if not overwrite and n_new == 0 and up_to_date(out, name, spec.problem_hash(base), study):
         info = folder_summary(out, problem.objective_names)

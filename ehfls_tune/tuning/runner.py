@@ -17,7 +17,9 @@ from .folder import check_study_name, folder_state
 from .integrity import check_storage_counts, record_budget
 from .problem import TuningProblem
 from .quiet import quiet_optuna
-from .spec import ONE_PROCESS_SAMPLERS, ComparisonSpec, load_study_file
+from .search_registry import Search
+from .searches import search_of
+from .spec import ComparisonSpec, load_study_file
 from .spec_checks import check_run_size
 from .storage import check_storage_url
 from .study import open_study
@@ -57,13 +59,11 @@ def up_to_date(out: Path, name: str, problem_hash: str, study) -> bool:
     )
 
 
-def one_process_message(sampler: str) -> str:
-    """Why a toolkit search (``ipop-cmaes``, ``nsga2``) takes no workers, and what does."""
-    kind, alt = ("multi", "optuna-nsga2 or motpe") if sampler == "nsga2" else ("single", "tpe")
-    return (
-        f"optimizer.sampler {sampler} runs in one process (`ehfls-tune run`; the {kind}-objective "
-        f"default); for workers name an Optuna sampler, e.g. sampler: {alt}"
-    )
+def refuse_one_process(search: Search, where: str) -> None:
+    """``where: why`` as a :class:`WorkerError` when ``search`` runs in one process only
+    (``Search.multi_process``): ``run --workers`` and ``worker`` share a study between processes."""
+    if not search.multi_process:
+        raise WorkerError(f"{where}: {search.one_process}")
 
 
 def check_concurrent_storage(url: str, workers: int) -> None:
@@ -151,15 +151,9 @@ def run_worker(
         raise WorkerError(str(exc)) from None
     if isinstance(spec, ComparisonSpec):
         raise WorkerError(f"{path}: comparison studies run with `ehfls-tune run`, not workers")
-    if spec.optimizer.type == "scipy-de":
-        raise WorkerError(
-            f"{path}: optimizer.type scipy-de runs in one process (`ehfls-tune run`); "
-            "workers drive Optuna samplers"
-        )
+    refuse_one_process(search_of(spec), str(path))
     check_study_name(study_name or spec.name, "--study-name")
     check_storage_url(storage)
-    if spec.optimizer.sampler in ONE_PROCESS_SAMPLERS:
-        raise WorkerError(f"{path}: {one_process_message(spec.optimizer.sampler)}")
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
     # a study corrupted earlier (duplicate numbers, over its budget): refused before any write
     check_storage_counts(storage, study_name or spec.name, total, command="worker")

@@ -20,13 +20,16 @@ from ..model.scenarios import Scenario, default_delay_samples
 from .labels import FREQUENCY_METRICS
 from .labels import METRICS as METRIC_TABLE
 from .scenario_spec import UNCERTAIN_PARAMETERS, ScenarioSpec, UncertaintySpec  # noqa: F401  (their former home)
+from .search_registry import SEARCHES
 from .spec_checks import StrictModel as _Strict
 
 METRICS = tuple(METRIC_TABLE)
 AGGREGATES = ("mean", "worst", "cvar")
+#: the built-in searches a study file names with ``optimizer.sampler`` (tuning/searches.py; what
+#: each can do is its registered ``Search``); a search registered at runtime adds its name
 SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "optuna-nsga2", "random")
-#: the toolkit's own searches: one process drives them (no distributed workers)
-ONE_PROCESS_SAMPLERS = ("ipop-cmaes", "nsga2")
+#: ``optimizer.type`` values; ``scipy-de`` names a search of its own (the sampler is not used)
+OPTIMIZER_TYPES = ("optuna", "hybrid", "scipy-de")
 #: what a study file that names no sampler gets: single objective, several objectives
 DEFAULT_SAMPLERS = ("ipop-cmaes", "nsga2")
 CONSTRAINTS = (
@@ -122,6 +125,13 @@ class ConstraintSpec(_Strict):
 LOCAL_METHODS = ("ipopt", "nelder-mead", "powell")
 
 
+def sampler_names() -> tuple[str, ...]:
+    """What ``optimizer.sampler`` may name: the built-in searches, then every search
+    registered at runtime (tuning/search_registry.py) but those named by ``optimizer.type``."""
+    extra = tuple(n for n in SEARCHES if n not in SAMPLERS and n not in OPTIMIZER_TYPES)
+    return SAMPLERS + extra
+
+
 class OptimizerSpec(_Strict):
     """How to search: Optuna batches (``type: optuna``), Optuna then local refinement of
     the best trials (``type: hybrid``, ``global`` = the sampler, ``local`` = ipopt |
@@ -130,9 +140,9 @@ class OptimizerSpec(_Strict):
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
-    type: Literal["optuna", "hybrid", "scipy-de"] = "optuna"
-    sampler: Literal[SAMPLERS] | None = None  # type: ignore[valid-type]  # None: DEFAULT_SAMPLERS
-    global_sampler: Literal[SAMPLERS] | None = Field(None, alias="global")  # type: ignore[valid-type]
+    type: Literal[OPTIMIZER_TYPES] = "optuna"  # type: ignore[valid-type]
+    sampler: str | None = None  # sampler_names(); None: DEFAULT_SAMPLERS
+    global_sampler: str | None = Field(None, alias="global")
     local: Literal[LOCAL_METHODS] | None = None  # type: ignore[valid-type]
     n_local: int = Field(1, ge=1, le=100, description="best feasible trials refined locally")
     local_iterations: int = Field(60, ge=1, le=10_000)
@@ -151,6 +161,15 @@ class OptimizerSpec(_Strict):
         description="ipop-cmaes: a gain file, or a results folder (its best.yaml), relative to the "
         "study file; its gains are the first run's mean and first candidate",
     )
+
+    @field_validator("sampler", "global_sampler", mode="before")
+    @classmethod
+    def _registered_sampler(cls, value):
+        names = sampler_names()
+        if value is not None and not any(value == n and type(value) is str for n in names):
+            allowed = ", ".join(map(repr, names[:-1])) + f" or {names[-1]!r}"
+            raise ValueError(f"got {value!r}; allowed: {allowed}")
+        return value
 
     @model_validator(mode="after")
     def _global(self):
@@ -244,6 +263,11 @@ class StudySpec(_Strict):
                 f"takes a warm start; this study runs {self.optimizer.type} {self.optimizer.sampler}"
             )
         if self.optimizer.sampler in ("cmaes", "ipop-cmaes") and len(self.objectives) > 1:
+            raise ValueError(
+                f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe"
+            )
+        extra = SEARCHES.get(self.optimizer.sampler) if self.optimizer.sampler not in SAMPLERS else None
+        if extra is not None and not extra.multi_objective and len(self.objectives) > 1:
             raise ValueError(
                 f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe"
             )
