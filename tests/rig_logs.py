@@ -105,9 +105,12 @@ def rig_run(
     seed: int = 0,
     substeps: int = SUBSTEPS,
     noise: dict | None = None,
+    noise_seed: int | None = None,
 ) -> RigRun:
     """A closed-loop multisine run of ``controller`` (a key of :data:`CONTROLLERS`) on the
-    true ``plant``, the controller on the nominal model; ``disturbance`` none/step/random."""
+    true ``plant``, the controller on the nominal model; ``disturbance`` none/step/random.
+    ``seed`` draws the reference and the disturbance, and the sensor noise unless
+    ``noise_seed`` is given (then the same run with other noise)."""
     name = "rasmc" if controller.startswith("rasmc") else controller
     ctrl = get_controller(name)
     g = ctrl.vector(ctrl.resolve(None, CONTROLLERS[controller]))
@@ -136,7 +139,7 @@ def rig_run(
             plant.disturbance_bandwidth_rad_s,
         ]
     )
-    rng = np.random.default_rng(10_000 + seed)
+    rng = np.random.default_rng(10_000 + seed if noise_seed is None else noise_seed)
     s = np.array([fr[0, 0], 0.0, fr[0, 0] / plant.piston_area_m2, 0.0, 0.0])
     m0, m1, m2 = ctrl.initial_memory(nom)
     q = 2 * FORCE_ADC_RANGE_N / 2**FORCE_ADC_BITS

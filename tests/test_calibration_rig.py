@@ -189,3 +189,72 @@ def test_a_position_of_sensor_noise_only_is_no_disturbance_input(tmp_path):
     assert vd is None and xd is None and "sensor noise only" in source, source
     _, step = _log(tmp_path, "step", controller="pi", disturbance="step", duration_s=2.0)
     assert step.disturbance_input()[1] is not None
+
+
+def _coverage_benchmark():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "calibration_coverage.py"
+    spec = importlib.util.spec_from_file_location("bench_calibration_coverage", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_coverage_benchmark_tells_a_bias_from_the_scatter():
+    """The benchmark's interval statistics (issue 22): z = log error / σ has mean 0 and
+    spread 1 for correct intervals whatever their widths, while the plain mean error is
+    dominated by the widest; a bias of one σ shows in z_mean and in the weighted bias; the
+    coverage's binomial tail is the chance of covering that few at a true 95 %."""
+    from scipy.stats import binom
+
+    bench = _coverage_benchmark()
+    rng = np.random.default_rng(3)
+    sig = np.exp(rng.uniform(np.log(1e-4), np.log(0.08), 400))  # σ from 0.01 % to 8 %
+
+    def rows(shift):
+        err = sig * (rng.standard_normal(sig.size) + shift)
+        return [
+            {
+                "true": 1.0,
+                "estimate": float(np.exp(e)),
+                "ci95": [float(np.exp(e - 1.96 * s)), float(np.exp(e + 1.96 * s))],
+                "covered": bool(abs(e) <= 1.96 * s),
+            }
+            for e, s in zip(err, sig)
+        ]
+
+    fair, biased = bench.interval_statistics(rows(0.0)), bench.interval_statistics(rows(1.0))
+    assert abs(fair["z_mean"]) < 3 * fair["z_mean_se"] and 0.9 < fair["z_std"] < 1.1, fair
+    assert abs(fair["bias_weighted"]) < 3 * fair["bias_weighted_se"] < 1e-4, (
+        fair
+    )  # as precise as the best logs
+    assert biased["z_mean"] > 0.8 and biased["bias_weighted"] > 5 * biased["bias_weighted_se"], biased
+    lo, hi = fair["coverage_interval"]
+    assert lo < 0.95 < hi and hi - lo < 0.06, fair
+    few = [dict(r, covered=i >= 5) for i, r in enumerate(rows(0.0)[:40])]  # 35 of 40 covered
+    st = bench.interval_statistics(few)
+    assert st["coverage_p"] == pytest.approx(binom.cdf(35, 40, 0.95)) and 0.03 < st["coverage_p"] < 0.07
+
+
+def test_estimate_errors_are_the_noise_draw_not_a_bias(tmp_path):
+    """On a closed-loop rig log without a disturbance (damping least informed: the benchmark's
+    largest errors, issue 22) the first-order noise term at the truth (the benchmark's
+    ``oracle``) has mean 0 and spread 1 over noise seeds — the replay, the noise model and
+    the interval agree; no bias of the method — and the calibrator's error on a log is
+    that log's noise term."""
+    bench = _coverage_benchmark()
+    z = []
+    for k in range(16):
+        run = rig_run(TRUE, "abc", "none", 3.0, seed=4, noise_seed=500 + k)
+        write_log(run, tmp_path / f"n{k}.csv")
+        z.append(list(bench.oracle(run, load_log(tmp_path / f"n{k}.csv"), 10).values()))
+    z = np.array(z)
+    assert np.all(np.abs(z.mean(axis=0)) < 3.0 / np.sqrt(len(z)) * 1.3), z.mean(axis=0)
+    assert np.all((0.5 < z.std(axis=0, ddof=1)) & (z.std(axis=0, ddof=1) < 1.6)), z.std(axis=0, ddof=1)
+    r = calibrate(load_log(tmp_path / "n0.csv"), progress=False)
+    for i, name in enumerate(DEFAULT_PARAMETERS):
+        sigma = np.log(r.ci95[name][1] / r.ci95[name][0]) / (2 * 1.959963984540054)
+        fitted = np.log(r.estimates[name] / getattr(TRUE, name)) / sigma
+        assert abs(fitted - z[0, i]) < 0.3, (name, fitted, z[0, i])
