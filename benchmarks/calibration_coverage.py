@@ -252,6 +252,7 @@ def main() -> None:
     print(
         f"{'parameter':<28} {'coverage':>9} {'P(<=|95%)':>9} {'bias % ± se':>16} {'weighted bias %':>17} "
         f"{'z mean ± se':>14} {'z sd':>5} {'med |e|/hw':>11} {'med hw %':>9} {'max|e| %':>9}"
+        + (f" {'oracle cov':>10}" if "oracle_coverage" in out else "")
     )
     for n in DEFAULT_PARAMETERS:
         cov, hw, eh = out["coverage"][n], out["median_half_width"][n], out["median_error_over_halfwidth"][n]
@@ -268,6 +269,7 @@ def main() -> None:
             f"{n:<28} {'-' if cov is None else f'{100 * cov:.1f} %':>9} {stats} "
             f"{'-' if eh is None else f'{eh:.2f}':>11} {'-' if hw is None else f'{100 * hw:.3f}':>9} "
             f"{100 * out['max_abs_error'][n]:>9.3f}"
+            + (f" {100 * out['oracle_coverage'][n]:>8.1f} %" if n in out.get("oracle_coverage", {}) else "")
         )
 
 
