@@ -28,6 +28,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+import pickle
 import re
 import sys
 import time
@@ -44,6 +45,11 @@ from .problem import Evaluation, TuningProblem
 CONNECT_TIMEOUT_S = 10.0
 #: most worker processes ``--cluster local:N`` starts
 MAX_LOCAL_WORKERS = 256
+#: Dask settings of the ``local:N`` workers (docs/distributed.md: the same for ``dask worker``):
+#: no statistical profiler — it samples every thread's stack every 10 ms under the GIL: about 6 ms
+#: of CPU per second per idle worker (measured: 18–20 ms/s with it, 11–14 without), taken
+#: from the cores the chunks run on
+LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 _ADDRESS = re.compile(r"^(tcp|tls|ws|wss)://[^\s/:]+:\d{1,5}$")
 
 #: problems installed in this worker process: token → TuningProblem (ProblemPlugin)
@@ -117,8 +123,6 @@ class _ProblemPluginBody:
         self.token, self.problem_bytes, self.identity = token, problem_bytes, identity
 
     def setup(self, worker=None):
-        import pickle
-
         _PROBLEMS[self.token] = pickle.loads(self.problem_bytes)
         _DRIVER[self.token] = self.identity
 
@@ -174,9 +178,10 @@ def warm_up(token: str, identity: dict[str, str]) -> dict:
     return {"identity": mine, "compiled": compiling, "seconds": time.perf_counter() - t0, "pid": os.getpid()}
 
 
-def evaluate_chunk(token: str, X: np.ndarray) -> dict:
+def evaluate_chunk(token: str, X: np.ndarray) -> bytes:
     """On a worker: ``problem.evaluate(X)`` with numba on one thread; the arrays the driver
-    assembles (F, G, the scored metrics, the raw metrics) and the compute seconds."""
+    assembles (F, G, the scored metrics, the raw metrics) and the compute seconds (the pure
+    ``problem.evaluate`` time), pickled as one dict (:func:`assemble` reads it)."""
     import logging
 
     import numba
@@ -198,15 +203,19 @@ def evaluate_chunk(token: str, X: np.ndarray) -> dict:
         _WARM.add(token)
         logging.getLogger("distributed.worker").warning("ehfls_tune: kernels %s for this study", what)
     ev = problem.evaluate(X)
+    compute_s = time.perf_counter() - t0
     res = ev.result
-    return {
+    part = {
         "F": ev.F,
         "G": ev.G,
         "scored": ev.scored,
         "metrics": {m: res.metric(m) for m in (*METRIC_NAMES, "diverged", "diverged_at_s")},
         "sample_period_s": res.sample_period_s,
-        "compute_s": time.perf_counter() - t0,
+        "compute_s": compute_s,
     }
+    # one bytes object: Dask sends it as one frame (a dict of ~16 arrays is ~16 frames, each
+    # with its own header, serialised and read back field by field: 0.5 ms per chunk)
+    return pickle.dumps(part, protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def chunk_bounds(n_candidates: int, n_instances: int, n_slots: int) -> list[tuple[int, int]]:
@@ -246,6 +255,7 @@ class Cluster:
         self.calls: list[CallStats] = []
         self._attached: list[TuningProblem] = []
         self._threads: tuple[float, dict[str, int]] = (-math.inf, {})
+        self._held: list = []  # the last batch's futures (see evaluate)
 
     def connect(self) -> None:
         """Reach the scheduler (or start ``local:N``); done by the first :meth:`attach`."""
@@ -266,14 +276,17 @@ class Cluster:
             logging.getLogger(n).setLevel(logging.CRITICAL)
         try:
             if self._n_local is not None:
-                self._local = distributed.LocalCluster(
-                    n_workers=self._n_local,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=":0",  # a free port: no clash with another cluster
-                    scheduler_port=0,
-                    silence_logs=40,  # logging.ERROR
-                )
+                import dask
+
+                with dask.config.set(LOCAL_WORKER_CONFIG):  # each nanny keeps it, also for a restart
+                    self._local = distributed.LocalCluster(
+                        n_workers=self._n_local,
+                        threads_per_worker=1,
+                        processes=True,
+                        dashboard_address=":0",  # a free port: no clash with another cluster
+                        scheduler_port=0,
+                        silence_logs=40,  # logging.ERROR
+                    )
                 # results fetched from the workers directly (same host): no relay by the scheduler
                 self.client = distributed.Client(self._local, timeout=timeout, direct_to_workers=True)
             else:
@@ -346,8 +359,6 @@ class Cluster:
     def attach(self, problem: TuningProblem) -> None:
         """Check the workers, ship ``problem`` to them, warm them up (compile or load the
         kernels once) and route its evaluate calls here.  Raises ClusterError before any trial."""
-        import pickle
-
         self.connect()
         threads = self.threads(max_age_s=0)
         if not threads:
@@ -395,6 +406,7 @@ class Cluster:
     def detach(self, problem: TuningProblem) -> None:
         """Evaluate ``problem`` in this process again and remove it from the workers."""
         problem.spread = None
+        self._held = []
         if problem in self._attached:
             self._attached.remove(problem)
         token = getattr(problem, "_cluster_token", None)
@@ -413,16 +425,24 @@ class Cluster:
         slots = sum(self.threads().values()) or 1
         bounds = chunk_bounds(len(X), len(problem.instances.labels), slots)
         token = problem._cluster_token
+        # one update-graph message for the whole batch: the client's batched stream to the
+        # scheduler sends at most one message per 10 ms, so N submits started the last chunk
+        # up to 10 ms after the first
         futures = self._call(
-            lambda: [
-                self.client.submit(
-                    evaluate_chunk, token, X[a:b], pure=False, key=f"ehfls-chunk-{uuid.uuid4().hex}"
-                )
-                for a, b in bounds
-            ],
+            lambda: self.client.map(
+                evaluate_chunk,
+                [token] * len(bounds),
+                [X[a:b] for a, b in bounds],
+                key=[f"ehfls-chunk-{uuid.uuid4().hex}" for _ in bounds],
+                pure=False,
+            ),
             "submit a batch",
         )
-        parts = self._call(lambda: self.client.gather(futures), "gather a batch")
+        # the previous batch's futures are let go only now, after this batch is on its way:
+        # releasing them when the last call returned sent a message that held this call's
+        # update-graph back for the rest of those 10 ms
+        self._held = futures
+        parts = [pickle.loads(p) for p in self._call(lambda: self.client.gather(futures), "gather a batch")]
         self.calls.append(CallStats(len(X), time.perf_counter() - t0, [p["compute_s"] for p in parts]))
         return assemble(problem, X, parts)
 
