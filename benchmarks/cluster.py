@@ -13,7 +13,9 @@ are checked to be bit-identical to the one-process evaluation.
 
 Per cluster call: ``compute_s`` of each chunk is timed inside the worker; the generation's
 compute is its longest chunk (the critical path), ``overhead_s`` = wall − that (submit,
-transfer, scheduling, gather, assembling).  The projection uses the per-candidate cost
+transfer, scheduling, gather, assembling), split into its lead-in (submit to the last
+chunk's compute done, less the longest compute), tail (that chunk's result reaching the
+driver) and the assembling (``CallStats``; wall clocks of one host).  The projection uses the per-candidate cost
 of one thread and the overhead per chunk measured here (see the closing note).
 """
 
@@ -89,6 +91,11 @@ def on_cluster(problem: TuningProblem, batches, repeats: int, workers: int, refe
                     "compute_total_s": med(lambda c: sum(c.compute_s)),
                     "overhead_s": med(lambda c: c.overhead_s),
                     "overhead_share": med(lambda c: c.overhead_s / max(c.compute_s)),
+                    # where the overhead goes (medians; CallStats): submit → the last chunk's
+                    # compute done, less the longest compute; → its result here; assembling
+                    "lead_in_s": med(lambda c: c.lead_in_s),
+                    "tail_s": med(lambda c: c.tail_s),
+                    "assemble_s": med(lambda c: c.assemble_s),
                     "identical": bool(identical),
                 }
             )
@@ -175,6 +182,14 @@ def main() -> None:
             f"{r['n']:>4} {r['wall_s']:>15.3f} {a['wall_s']:>11.3f} {b['wall_s']:>12.3f} "
             f"{b['compute_s']:>10.3f} {b['overhead_s']:>11.4f} {100 * b['overhead_share']:>10.1f}% "
             f"{a['identical'] and b['identical']!s:>9}"
+        )
+    print(
+        "overhead on 2 workers, ms: lead-in (submit, scheduling, pick-up) + tail (result back) + assembling"
+    )
+    for b in two["batches"]:
+        print(
+            f"  n={b['n']}: {1e3 * b['lead_in_s']:.1f} + {1e3 * b['tail_s']:.1f} + {1e3 * b['assemble_s']:.1f}"
+            " (medians: their sum is near, not equal to, the median overhead)"
         )
     print(
         f"cluster start-up (LocalCluster, attach, warm-up): {one['startup_s']:.1f} s, {two['startup_s']:.1f} s"

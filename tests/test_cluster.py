@@ -105,6 +105,21 @@ def test_chunks_are_whole_lane_blocks_in_order():
     assert chunk_bounds(7, 8, 2) == [(0, 4), (4, 7)]
 
 
+def test_a_result_pushed_twice_or_late_is_taken_once():
+    """A chunk run again after its worker died pushes its result a second time; a chunk of
+    a call already assembled pushes late: neither replaces nor adds a result."""
+    from ehfls_tune.tuning.cluster import Cluster
+
+    c = Cluster("local:1", quiet=True)  # not connected
+    c._pushed["a"], c._complete["a"], c._n_chunks["a"] = {}, threading.Event(), 2
+    c._on_result((0.0, [["a", 1], b"first"]))
+    c._on_result((0.0, [["a", 1], b"again"]))
+    c._on_result((0.0, [["done", 0], b"late"]))
+    assert c._pushed == {"a": {1: b"first"}} and not c._complete["a"].is_set()
+    c._on_result((0.0, [["a", 0], b"zero"]))
+    assert c._complete["a"].is_set() and c._pushed["a"] == {0: b"zero", 1: b"first"}
+
+
 def test_cluster_addresses_accepted_and_refused():
     assert check_cluster_address("local:2") == 2
     assert check_cluster_address("tcp://10.0.0.5:8786") is None
@@ -146,8 +161,13 @@ def test_api_cluster_evaluates_every_batch_size_bit_identically(study_file, dask
     here = [problem.evaluate(X[:n]) for n in (1, 3, 9)]
     with cluster(dask_cluster.scheduler_address, problem) as session:
         there = [problem.evaluate(X[:n]) for n in (1, 3, 9)]
+        # results no longer pushed to the driver (not subscribed): fetched by Dask's gather
+        session.client.unsubscribe_topic(session._topic)
+        there.append(problem.evaluate(X))
+    here.append(here[-1])
     assert problem.spread is None  # detached at the end of the block
-    assert [len(c.compute_s) for c in session.calls] == [1, 2, 2]  # 2 candidates fill a lane block
+    assert [len(c.compute_s) for c in session.calls] == [1, 2, 2, 2]  # 2 candidates fill a lane block
+    assert [c.pushed for c in session.calls] == [True, True, True, False]
     for a, b in zip(here, there):
         for x, y in [(a.F, b.F), (a.G, b.G)] + [(a.scored[k], b.scored[k]) for k in a.scored]:
             assert np.array_equal(x, y, equal_nan=True)

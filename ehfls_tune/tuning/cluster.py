@@ -31,6 +31,7 @@ import os
 import pickle
 import re
 import sys
+import threading
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -178,17 +179,18 @@ def warm_up(token: str, identity: dict[str, str]) -> dict:
     return {"identity": mine, "compiled": compiling, "seconds": time.perf_counter() - t0, "pid": os.getpid()}
 
 
-def evaluate_chunk(token: str, X: np.ndarray) -> bytes:
+def evaluate_chunk(token: str, X: np.ndarray, topic: str | None = None, tag: tuple | None = None) -> bytes:
     """On a worker: ``problem.evaluate(X)`` with numba on one thread; the arrays the driver
     assembles (F, G, the scored metrics, the raw metrics) and the compute seconds (the pure
-    ``problem.evaluate`` time), pickled as one dict (:func:`assemble` reads it)."""
+    ``problem.evaluate`` time), pickled as one dict (:func:`assemble` reads it).  With a
+    ``topic`` the same bytes are also pushed to the driver at once, as the Dask event
+    ``[tag, bytes]`` (:meth:`Cluster.evaluate`); they remain the task's result too."""
     import logging
 
     import numba
 
     problem = _problem(token)
     numba.set_num_threads(1)
-    t0 = time.perf_counter()
     if token not in _WARM:  # a worker that joined after the warm-up: checked, says so in its log
         from ..sim.engine import needs_compiling
 
@@ -202,6 +204,8 @@ def evaluate_chunk(token: str, X: np.ndarray) -> bytes:
         )
         _WARM.add(token)
         logging.getLogger("distributed.worker").warning("ehfls_tune: kernels %s for this study", what)
+    started = time.time()  # wall clock: the driver's breakdown of its overhead (CallStats, one host)
+    t0 = time.perf_counter()
     ev = problem.evaluate(X)
     compute_s = time.perf_counter() - t0
     res = ev.result
@@ -212,10 +216,16 @@ def evaluate_chunk(token: str, X: np.ndarray) -> bytes:
         "metrics": {m: res.metric(m) for m in (*METRIC_NAMES, "diverged", "diverged_at_s")},
         "sample_period_s": res.sample_period_s,
         "compute_s": compute_s,
+        "span": (started, started + compute_s),
     }
     # one bytes object: Dask sends it as one frame (a dict of ~16 arrays is ~16 frames, each
     # with its own header, serialised and read back field by field: 0.5 ms per chunk)
-    return pickle.dumps(part, protocol=pickle.HIGHEST_PROTOCOL)
+    blob = pickle.dumps(part, protocol=pickle.HIGHEST_PROTOCOL)
+    if topic is not None:
+        from distributed import get_worker
+
+        get_worker().log_event(topic, [list(tag), blob])
+    return blob
 
 
 def chunk_bounds(n_candidates: int, n_instances: int, n_slots: int) -> list[tuple[int, int]]:
@@ -230,15 +240,25 @@ def chunk_bounds(n_candidates: int, n_instances: int, n_slots: int) -> list[tupl
 
 @dataclass
 class CallStats:
-    """One spread evaluate call: candidates, chunks, wall and per-chunk compute seconds."""
+    """One spread evaluate call: candidates, wall seconds (submit to assembled F and G) and
+    each chunk's compute seconds (its ``problem.evaluate`` timed in the worker)."""
 
     n_candidates: int
     wall_s: float
     compute_s: list[float] = field(default_factory=list)
+    #: the overhead in three parts (wall clocks of driver and workers: meaningful on one host):
+    #: before the last chunk to end had done its compute, less the longest compute (submit,
+    #: scheduling, a worker picking its chunk up); from that chunk's end to its result in
+    #: the driver (task-finished, notification, transfer); putting the chunks together
+    lead_in_s: float = math.nan
+    tail_s: float = math.nan
+    assemble_s: float = math.nan
+    #: every chunk's result came pushed by its worker (else: fetched by Dask's gather)
+    pushed: bool = False
 
     @property
     def overhead_s(self) -> float:
-        """Wall time not spent computing on the critical path: submit, transfer, gather."""
+        """Wall time not spent computing on the critical path: submit, transfer, gather, assemble."""
         return self.wall_s - max(self.compute_s)
 
 
@@ -256,6 +276,11 @@ class Cluster:
         self._attached: list[TuningProblem] = []
         self._threads: tuple[float, dict[str, int]] = (-math.inf, {})
         self._held: list = []  # the last batch's futures (see evaluate)
+        #: results pushed by the workers (evaluate_chunk's events): call tag → chunk → bytes
+        self._topic = f"ehfls-results-{uuid.uuid4().hex}"
+        self._pushed: dict[str, dict[int, bytes]] = {}
+        self._complete: dict[str, threading.Event] = {}
+        self._n_chunks: dict[str, int] = {}
 
     def connect(self) -> None:
         """Reach the scheduler (or start ``local:N``); done by the first :meth:`attach`."""
@@ -291,6 +316,7 @@ class Cluster:
                 self.client = distributed.Client(self._local, timeout=timeout, direct_to_workers=True)
             else:
                 self.client = distributed.Client(self.address, timeout=timeout)
+            self.client.subscribe_topic(self._topic, self._on_result)
         except (OSError, TimeoutError) as exc:
             self.close()
             raise ClusterError(
@@ -298,6 +324,17 @@ class Cluster:
                 f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'no answer'}); "
                 "start one with `dask scheduler` and workers with `dask worker ADDRESS` (docs/distributed.md)"
             ) from None
+
+    def _on_result(self, event) -> None:
+        """A chunk's result pushed by its worker (on the client's event loop): kept if its
+        call is still waiting; a second copy (a chunk run again after its worker died) or a
+        late one (a call already done) is dropped."""
+        (call, index), blob = event[1]
+        got = self._pushed.get(call)
+        if got is not None and index not in got:
+            got[index] = blob
+            if len(got) == self._n_chunks.get(call, -1):
+                self._complete[call].set()
 
     # -- session --------------------------------------------------------------------------
     def threads(self, max_age_s: float = 5.0) -> dict[str, int]:
@@ -416,6 +453,22 @@ class Cluster:
             except Exception:  # noqa: BLE001 - scheduler gone: the workers go with it
                 pass
 
+    def _collect(self, call: str, futures: list) -> tuple[list[bytes], bool]:
+        """The chunks' results in order: as the workers push them (one hop: worker →
+        scheduler → here, with the task-finished message), else — a chunk that failed,
+        was cancelled (lost scheduler) or finished without its push — Dask's own gather,
+        which also raises its errors (one line by :meth:`_call`).  A chunk whose worker
+        died is neither: Dask runs it again and it pushes from there.  Also says whether
+        every result came pushed."""
+        done = self._complete[call]
+        while not done.wait(0.05):
+            if all(f.done() for f in futures):  # events come before task-finished: none is due
+                break
+        if done.is_set():
+            got = self._pushed[call]
+            return [got[i] for i in range(len(futures))], True
+        return self._call(lambda: self.client.gather(futures), "gather a batch"), False
+
     def evaluate(self, problem: TuningProblem, X: np.ndarray | list) -> Evaluation:
         """``problem.evaluate(X)`` on the workers: chunks of whole lane blocks, gathered in order."""
         if isinstance(X, list) and isinstance(X[0], dict):  # single re-evaluations: here
@@ -424,27 +477,50 @@ class Cluster:
         X = np.asarray(X, dtype=float).reshape(len(X), -1)
         slots = sum(self.threads().values()) or 1
         bounds = chunk_bounds(len(X), len(problem.instances.labels), slots)
-        token = problem._cluster_token
-        # one update-graph message for the whole batch: the client's batched stream to the
-        # scheduler sends at most one message per 10 ms, so N submits started the last chunk
-        # up to 10 ms after the first
-        futures = self._call(
-            lambda: self.client.map(
-                evaluate_chunk,
-                [token] * len(bounds),
-                [X[a:b] for a, b in bounds],
-                key=[f"ehfls-chunk-{uuid.uuid4().hex}" for _ in bounds],
-                pure=False,
-            ),
-            "submit a batch",
+        token, call, k = problem._cluster_token, uuid.uuid4().hex, len(bounds)
+        self._pushed[call], self._complete[call], self._n_chunks[call] = {}, threading.Event(), k
+        try:
+            # one update-graph message for the whole batch: the client's batched stream to the
+            # scheduler sends at most one message per 10 ms, so N submits started the last
+            # chunk up to 10 ms after the first
+            futures = self._call(
+                lambda: self.client.map(
+                    evaluate_chunk,
+                    [token] * k,
+                    [X[a:b] for a, b in bounds],
+                    [self._topic] * k,
+                    [(call, i) for i in range(k)],
+                    key=[f"ehfls-chunk-{call}-{i}" for i in range(k)],
+                    pure=False,
+                ),
+                "submit a batch",
+            )
+            # the previous batch's futures are let go only now, after this batch is on its
+            # way: releasing them when the last call returned sent a message that held this
+            # call's update-graph back for the rest of those 10 ms
+            self._held = futures
+            blobs, pushed = self._collect(call, futures)
+        finally:
+            for d in (self._pushed, self._complete, self._n_chunks):
+                d.pop(call, None)
+        parts = [pickle.loads(b) for b in blobs]
+        gathered = time.time()
+        ev = assemble(problem, X, parts)
+        wall_s, assembled = time.perf_counter() - t0, time.time()
+        compute = [p["compute_s"] for p in parts]
+        last_end = max(p["span"][1] for p in parts)
+        self.calls.append(
+            CallStats(
+                len(X),
+                wall_s,
+                compute,
+                lead_in_s=last_end - (assembled - wall_s) - max(compute),
+                tail_s=gathered - last_end,
+                assemble_s=assembled - gathered,
+                pushed=pushed,
+            )
         )
-        # the previous batch's futures are let go only now, after this batch is on its way:
-        # releasing them when the last call returned sent a message that held this call's
-        # update-graph back for the rest of those 10 ms
-        self._held = futures
-        parts = [pickle.loads(p) for p in self._call(lambda: self.client.gather(futures), "gather a batch")]
-        self.calls.append(CallStats(len(X), time.perf_counter() - t0, [p["compute_s"] for p in parts]))
-        return assemble(problem, X, parts)
+        return ev
 
 
 def assemble(problem: TuningProblem, X: np.ndarray, parts: list[dict]) -> Evaluation:
