@@ -3,8 +3,9 @@
 The search stays in the driver process; only :meth:`TuningProblem.evaluate` is spread.
 Each call's candidates are cut into contiguous chunks whose runs fill the engine's lane
 blocks (``sim/lanes.py`` ``LANES`` runs: e.g. 2 candidates × 8 instances), at most one
-chunk per worker thread; the chunks are submitted, gathered in order and F, G and the
-metrics concatenated.  Runs are independent lanes and every constraint is computed per
+chunk per worker thread; the chunks are submitted in one message, each worker pushes its
+chunk's result back as a Dask event (Dask's gather when a chunk fails or is unpushed),
+and F, G and the metrics are concatenated in order.  Runs are independent lanes and every constraint is computed per
 gain set, so the result is bit-identical to one ``evaluate(X)`` in this process (checked
 by ``tests/test_cluster.py``).  Scenario instances are never split across workers: a
 candidate's CVaR and its certificate need all of them together.
@@ -275,7 +276,6 @@ class Cluster:
         self.calls: list[CallStats] = []
         self._attached: list[TuningProblem] = []
         self._threads: tuple[float, dict[str, int]] = (-math.inf, {})
-        self._held: list = []  # the last batch's futures (see evaluate)
         #: results pushed by the workers (evaluate_chunk's events): call tag → chunk → bytes
         self._topic = f"ehfls-results-{uuid.uuid4().hex}"
         self._pushed: dict[str, dict[int, bytes]] = {}
@@ -443,7 +443,6 @@ class Cluster:
     def detach(self, problem: TuningProblem) -> None:
         """Evaluate ``problem`` in this process again and remove it from the workers."""
         problem.spread = None
-        self._held = []
         if problem in self._attached:
             self._attached.remove(problem)
         token = getattr(problem, "_cluster_token", None)
@@ -495,10 +494,6 @@ class Cluster:
                 ),
                 "submit a batch",
             )
-            # the previous batch's futures are let go only now, after this batch is on its
-            # way: releasing them when the last call returned sent a message that held this
-            # call's update-graph back for the rest of those 10 ms
-            self._held = futures
             blobs, pushed = self._collect(call, futures)
         finally:
             for d in (self._pushed, self._complete, self._n_chunks):
