@@ -5,9 +5,9 @@ Each call's candidates are cut into contiguous chunks whose runs fill the engine
 blocks (``sim/lanes.py`` ``LANES`` runs: e.g. 2 candidates × 8 instances), at most one
 chunk per worker thread; the chunks are submitted in one message, each worker pushes its
 chunk's result back as a Dask event (Dask's gather when a chunk fails or is unpushed),
-and F, G and the metrics are concatenated in order.  Runs are independent lanes and every constraint is computed per
-gain set, so the result is bit-identical to one ``evaluate(X)`` in this process (checked
-by ``tests/test_cluster.py``).  Scenario instances are never split across workers: a
+and F, G and the metrics are concatenated in order.  Runs are independent lanes and every
+constraint is computed per gain set, so the result is bit-identical to one
+``evaluate(X)`` in this process (checked by ``tests/test_cluster.py``).  Scenario instances are never split across workers: a
 candidate's CVaR and its certificate need all of them together.
 
 * The problem is shipped once per worker (a worker plugin: a worker that joins or is
@@ -312,7 +312,8 @@ class Cluster:
                         scheduler_port=0,
                         silence_logs=40,  # logging.ERROR
                     )
-                # results fetched from the workers directly (same host): no relay by the scheduler
+                # a gathered result (Cluster._collect's fallback) comes from its worker directly
+                # (same host): no relay by the scheduler
                 self.client = distributed.Client(self._local, timeout=timeout, direct_to_workers=True)
             else:
                 self.client = distributed.Client(self.address, timeout=timeout)
@@ -469,7 +470,7 @@ class Cluster:
         return self._call(lambda: self.client.gather(futures), "gather a batch"), False
 
     def evaluate(self, problem: TuningProblem, X: np.ndarray | list) -> Evaluation:
-        """``problem.evaluate(X)`` on the workers: chunks of whole lane blocks, gathered in order."""
+        """``problem.evaluate(X)`` on the workers: chunks of whole lane blocks, put together in order."""
         if isinstance(X, list) and isinstance(X[0], dict):  # single re-evaluations: here
             return problem.evaluate_gains([problem.gains_of(x) for x in X])
         t0 = time.perf_counter()
