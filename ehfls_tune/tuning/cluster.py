@@ -3,10 +3,11 @@
 The search stays in the driver process; only :meth:`TuningProblem.evaluate` is spread.
 Each call's candidates are cut into contiguous chunks whose runs fill the engine's lane
 blocks (``sim/lanes.py`` ``LANES`` runs: e.g. 2 candidates × 8 instances), at most one
-chunk per worker thread; the chunks are submitted, gathered in order and F, G and the
-metrics concatenated.  Runs are independent lanes and every constraint is computed per
-gain set, so the result is bit-identical to one ``evaluate(X)`` in this process (checked
-by ``tests/test_cluster.py``).  Scenario instances are never split across workers: a
+chunk per worker thread; the chunks are submitted in one message, each worker pushes its
+chunk's result back as a Dask event (Dask's gather when a chunk fails or is unpushed),
+and F, G and the metrics are concatenated in order.  Runs are independent lanes and every
+constraint is computed per gain set, so the result is bit-identical to one
+``evaluate(X)`` in this process (checked by ``tests/test_cluster.py``).  Scenario instances are never split across workers: a
 candidate's CVaR and its certificate need all of them together.
 
 * The problem is shipped once per worker (a worker plugin: a worker that joins or is
@@ -28,8 +29,10 @@ from __future__ import annotations
 import functools
 import math
 import os
+import pickle
 import re
 import sys
+import threading
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -45,6 +48,11 @@ from .problem import Evaluation, TuningProblem
 CONNECT_TIMEOUT_S = 10.0
 #: most worker processes ``--cluster local:N`` starts
 MAX_LOCAL_WORKERS = 256
+#: Dask settings of the ``local:N`` workers (docs/distributed.md: the same for ``dask worker``):
+#: no statistical profiler — it samples every thread's stack every 10 ms under the GIL: about 6 ms
+#: of CPU per second per idle worker (measured: 18–20 ms/s with it, 11–14 without), taken
+#: from the cores the chunks run on
+LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 _ADDRESS = re.compile(r"^(tcp|tls|ws|wss)://[^\s/:]+:\d{1,5}$")
 
 #: problems installed in this worker process: token → TuningProblem (ProblemPlugin)
@@ -118,8 +126,6 @@ class _ProblemPluginBody:
         self.token, self.problem_bytes, self.identity = token, problem_bytes, identity
 
     def setup(self, worker=None):
-        import pickle
-
         _PROBLEMS[self.token] = pickle.loads(self.problem_bytes)
         _DRIVER[self.token] = self.identity
 
@@ -175,16 +181,18 @@ def warm_up(token: str, identity: dict[str, str]) -> dict:
     return {"identity": mine, "compiled": compiling, "seconds": time.perf_counter() - t0, "pid": os.getpid()}
 
 
-def evaluate_chunk(token: str, X: np.ndarray) -> dict:
+def evaluate_chunk(token: str, X: np.ndarray, topic: str | None = None, tag: tuple | None = None) -> bytes:
     """On a worker: ``problem.evaluate(X)`` with numba on one thread; the arrays the driver
-    assembles (F, G, the scored metrics, the raw metrics) and the compute seconds."""
+    assembles (F, G, the scored metrics, the raw metrics) and the compute seconds (the pure
+    ``problem.evaluate`` time), pickled as one dict (:func:`assemble` reads it).  With a
+    ``topic`` the same bytes are also pushed to the driver at once, as the Dask event
+    ``[tag, bytes]`` (:meth:`Cluster.evaluate`); they remain the task's result too."""
     import logging
 
     import numba
 
     problem = _problem(token)
     numba.set_num_threads(1)
-    t0 = time.perf_counter()
     if token not in _WARM:  # a worker that joined after the warm-up: checked, says so in its log
         from ..sim.engine import needs_compiling
 
@@ -198,16 +206,28 @@ def evaluate_chunk(token: str, X: np.ndarray) -> dict:
         )
         _WARM.add(token)
         logging.getLogger("distributed.worker").warning("ehfls_tune: kernels %s for this study", what)
+    started = time.time()  # wall clock: the driver's breakdown of its overhead (CallStats, one host)
+    t0 = time.perf_counter()
     ev = problem.evaluate(X)
+    compute_s = time.perf_counter() - t0
     res = ev.result
-    return {
+    part = {
         "F": ev.F,
         "G": ev.G,
         "scored": ev.scored,
         "metrics": {m: res.metric(m) for m in (*METRIC_NAMES, "diverged", "diverged_at_s")},
         "sample_period_s": res.sample_period_s,
-        "compute_s": time.perf_counter() - t0,
+        "compute_s": compute_s,
+        "span": (started, started + compute_s),
     }
+    # one bytes object: Dask sends it as one frame (a dict of ~16 arrays is ~16 frames, each
+    # with its own header, serialised and read back field by field: 0.5 ms per chunk)
+    blob = pickle.dumps(part, protocol=pickle.HIGHEST_PROTOCOL)
+    if topic is not None:
+        from distributed import get_worker
+
+        get_worker().log_event(topic, [list(tag), blob])
+    return blob
 
 
 def chunk_bounds(n_candidates: int, n_instances: int, n_slots: int) -> list[tuple[int, int]]:
@@ -222,15 +242,25 @@ def chunk_bounds(n_candidates: int, n_instances: int, n_slots: int) -> list[tupl
 
 @dataclass
 class CallStats:
-    """One spread evaluate call: candidates, chunks, wall and per-chunk compute seconds."""
+    """One spread evaluate call: candidates, wall seconds (submit to assembled F and G) and
+    each chunk's compute seconds (its ``problem.evaluate`` timed in the worker)."""
 
     n_candidates: int
     wall_s: float
     compute_s: list[float] = field(default_factory=list)
+    #: the overhead in three parts (wall clocks of driver and workers: meaningful on one host):
+    #: before the last chunk to end had done its compute, less the longest compute (submit,
+    #: scheduling, a worker picking its chunk up); from that chunk's end to its result in
+    #: the driver (task-finished, notification, transfer); putting the chunks together
+    lead_in_s: float = math.nan
+    tail_s: float = math.nan
+    assemble_s: float = math.nan
+    #: every chunk's result came pushed by its worker (else: fetched by Dask's gather)
+    pushed: bool = False
 
     @property
     def overhead_s(self) -> float:
-        """Wall time not spent computing on the critical path: submit, transfer, gather."""
+        """Wall time not spent computing on the critical path: submit, transfer, gather, assemble."""
         return self.wall_s - max(self.compute_s)
 
 
@@ -247,6 +277,11 @@ class Cluster:
         self.calls: list[CallStats] = []
         self._attached: list[TuningProblem] = []
         self._threads: tuple[float, dict[str, int]] = (-math.inf, {})
+        #: results pushed by the workers (evaluate_chunk's events): call tag → chunk → bytes
+        self._topic = f"ehfls-results-{uuid.uuid4().hex}"
+        self._pushed: dict[str, dict[int, bytes]] = {}
+        self._complete: dict[str, threading.Event] = {}
+        self._n_chunks: dict[str, int] = {}
 
     def connect(self) -> None:
         """Reach the scheduler (or start ``local:N``); done by the first :meth:`attach`."""
@@ -267,18 +302,23 @@ class Cluster:
             logging.getLogger(n).setLevel(logging.CRITICAL)
         try:
             if self._n_local is not None:
-                self._local = distributed.LocalCluster(
-                    n_workers=self._n_local,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=":0",  # a free port: no clash with another cluster
-                    scheduler_port=0,
-                    silence_logs=40,  # logging.ERROR
-                )
-                # results fetched from the workers directly (same host): no relay by the scheduler
+                import dask
+
+                with dask.config.set(LOCAL_WORKER_CONFIG):  # each nanny keeps it, also for a restart
+                    self._local = distributed.LocalCluster(
+                        n_workers=self._n_local,
+                        threads_per_worker=1,
+                        processes=True,
+                        dashboard_address=":0",  # a free port: no clash with another cluster
+                        scheduler_port=0,
+                        silence_logs=40,  # logging.ERROR
+                    )
+                # a gathered result (Cluster._collect's fallback) comes from its worker directly
+                # (same host): no relay by the scheduler
                 self.client = distributed.Client(self._local, timeout=timeout, direct_to_workers=True)
             else:
                 self.client = distributed.Client(self.address, timeout=timeout)
+            self.client.subscribe_topic(self._topic, self._on_result)
         except (OSError, TimeoutError) as exc:
             self.close()
             raise ClusterError(
@@ -286,6 +326,17 @@ class Cluster:
                 f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'no answer'}); "
                 "start one with `dask scheduler` and workers with `dask worker ADDRESS` (docs/distributed.md)"
             ) from None
+
+    def _on_result(self, event) -> None:
+        """A chunk's result pushed by its worker (on the client's event loop): kept if its
+        call is still waiting; a second copy (a chunk run again after its worker died) or a
+        late one (a call already done) is dropped."""
+        (call, index), blob = event[1]
+        got = self._pushed.get(call)
+        if got is not None and index not in got:
+            got[index] = blob
+            if len(got) == self._n_chunks.get(call, -1):
+                self._complete[call].set()
 
     # -- session --------------------------------------------------------------------------
     def threads(self, max_age_s: float = 5.0) -> dict[str, int]:
@@ -347,8 +398,6 @@ class Cluster:
     def attach(self, problem: TuningProblem) -> None:
         """Check the workers, ship ``problem`` to them, warm them up (compile or load the
         kernels once) and route its evaluate calls here.  Raises ClusterError before any trial."""
-        import pickle
-
         self.connect()
         threads = self.threads(max_age_s=0)
         if not threads:
@@ -405,27 +454,70 @@ class Cluster:
             except Exception:  # noqa: BLE001 - scheduler gone: the workers go with it
                 pass
 
+    def _collect(self, call: str, futures: list) -> tuple[list[bytes], bool]:
+        """The chunks' results in order: as the workers push them (one hop: worker →
+        scheduler → here, with the task-finished message), else — a chunk that failed,
+        was cancelled (lost scheduler) or finished without its push — Dask's own gather,
+        which also raises its errors (one line by :meth:`_call`).  A chunk whose worker
+        died is neither: Dask runs it again and it pushes from there.  Also says whether
+        every result came pushed."""
+        done = self._complete[call]
+        while not done.wait(0.05):
+            if all(f.done() for f in futures):  # events come before task-finished: none is due
+                break
+        if done.is_set():
+            got = self._pushed[call]
+            return [got[i] for i in range(len(futures))], True
+        return self._call(lambda: self.client.gather(futures), "gather a batch"), False
+
     def evaluate(self, problem: TuningProblem, X: np.ndarray | list) -> Evaluation:
-        """``problem.evaluate(X)`` on the workers: chunks of whole lane blocks, gathered in order."""
+        """``problem.evaluate(X)`` on the workers: chunks of whole lane blocks, put together in order."""
         if isinstance(X, list) and isinstance(X[0], dict):  # single re-evaluations: here
             return problem.evaluate_gains([problem.gains_of(x) for x in X])
         t0 = time.perf_counter()
         X = np.asarray(X, dtype=float).reshape(len(X), -1)
         slots = sum(self.threads().values()) or 1
         bounds = chunk_bounds(len(X), len(problem.instances.labels), slots)
-        token = problem._cluster_token
-        futures = self._call(
-            lambda: [
-                self.client.submit(
-                    evaluate_chunk, token, X[a:b], pure=False, key=f"ehfls-chunk-{uuid.uuid4().hex}"
-                )
-                for a, b in bounds
-            ],
-            "submit a batch",
+        token, call, k = problem._cluster_token, uuid.uuid4().hex, len(bounds)
+        self._pushed[call], self._complete[call], self._n_chunks[call] = {}, threading.Event(), k
+        try:
+            # one update-graph message for the whole batch: the client's batched stream to the
+            # scheduler sends at most one message per 10 ms, so N submits started the last
+            # chunk up to 10 ms after the first
+            futures = self._call(
+                lambda: self.client.map(
+                    evaluate_chunk,
+                    [token] * k,
+                    [X[a:b] for a, b in bounds],
+                    [self._topic] * k,
+                    [(call, i) for i in range(k)],
+                    key=[f"ehfls-chunk-{call}-{i}" for i in range(k)],
+                    pure=False,
+                ),
+                "submit a batch",
+            )
+            blobs, pushed = self._collect(call, futures)
+        finally:
+            for d in (self._pushed, self._complete, self._n_chunks):
+                d.pop(call, None)
+        parts = [pickle.loads(b) for b in blobs]
+        gathered = time.time()
+        ev = assemble(problem, X, parts)
+        wall_s, assembled = time.perf_counter() - t0, time.time()
+        compute = [p["compute_s"] for p in parts]
+        last_end = max(p["span"][1] for p in parts)
+        self.calls.append(
+            CallStats(
+                len(X),
+                wall_s,
+                compute,
+                lead_in_s=last_end - (assembled - wall_s) - max(compute),
+                tail_s=gathered - last_end,
+                assemble_s=assembled - gathered,
+                pushed=pushed,
+            )
         )
-        parts = self._call(lambda: self.client.gather(futures), "gather a batch")
-        self.calls.append(CallStats(len(X), time.perf_counter() - t0, [p["compute_s"] for p in parts]))
-        return assemble(problem, X, parts)
+        return ev
 
 
 def assemble(problem: TuningProblem, X: np.ndarray, parts: list[dict]) -> Evaluation:
