@@ -299,6 +299,7 @@ def _read_comparison(csv: Path) -> pd.DataFrame:
     out = {}
     for col, kind in COMPARISON_COLUMNS.items():
         values = []
+        value: str | bool | float
         for i, text in enumerate(table[col]):
             text = str(text).strip()
             where = f"{csv}: row {i + 2}, column {col}: {text!r}"
@@ -312,8 +313,9 @@ def _read_comparison(csv: Path) -> pd.DataFrame:
                 value = text == "True"
             else:
                 try:
-                    value = float(text)
-                    ok = value == value and value >= 0 and value != float("inf")
+                    number = float(text)
+                    ok = number == number and number >= 0 and number != float("inf")
+                    value = number
                 except ValueError:
                     ok = False
             if not ok:

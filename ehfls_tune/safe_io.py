@@ -167,7 +167,7 @@ def atomic_write_bytes(path: str | Path, data: bytes, what: str = "output") -> P
     return Path(path)
 
 
-def atomic_write_with(path: str | Path, writer: Callable[[Path], None], what: str = "output") -> Path:
+def atomic_write_with(path: str | Path, writer: Callable[[Path], object], what: str = "output") -> Path:
     """Call ``writer(tmp_path)`` (e.g. ``df.to_csv`` or ``fig.savefig``) and rename atomically."""
     with atomic_path(path, what) as tmp:
         writer(tmp)

@@ -11,7 +11,7 @@ certificates and the gain file always see the raw gains.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -204,7 +204,7 @@ class ControllerSpec:
         return np.asarray(g, dtype=float)
 
     def matrix(
-        self, gain_sets: list[Mapping[str, float]] | np.ndarray, options: Mapping[str, str] | None = None
+        self, gain_sets: Sequence[Mapping[str, float]] | np.ndarray, options: Mapping[str, str] | None = None
     ) -> np.ndarray:
         """(n, n_engine) gain matrix from dicts or from an (n, n_gains) array."""
         if isinstance(gain_sets, np.ndarray):

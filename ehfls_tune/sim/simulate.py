@@ -354,7 +354,7 @@ def simulate(
         raise GainError(f"options: {type(options).__name__}; expected a mapping of option names to values")
     gains = _gain_sets(spec, gains)
     _check_setup(nominal, n_sub, chunk_samples, scenarios)
-    gmat = np.ascontiguousarray(spec.matrix(gains, options), dtype=float)
+    gmat: np.ndarray = np.ascontiguousarray(spec.matrix(gains, options), dtype=float)
     if not np.all(np.isfinite(gmat)) or np.any(gmat < 0):
         bad = np.argwhere(~np.isfinite(gmat) | (gmat < 0))[0]
         raise GainError(
@@ -405,7 +405,7 @@ def simulate(
         )
         if trace_sink is not None:
             trace_sink(k0, trace.reshape(n_c, n_i, engine.N_TRACE, k1 - k0))
-            trace = None
+            del trace  # the chunk is freed before the next one is allocated
     traces = traces and trace_sink is None
     m = metrics.reshape(n_c, n_i, engine.N_METRICS)
     ts = nominal.sample_period_s

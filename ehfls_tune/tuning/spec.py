@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import typing
 from pathlib import Path
 from typing import Literal
 
@@ -32,7 +33,7 @@ SAMPLERS = ("ipop-cmaes", "tpe", "motpe", "cmaes", "nsga2", "optuna-nsga2", "ran
 OPTIMIZER_TYPES = ("optuna", "hybrid", "scipy-de")
 #: what a study file that names no sampler gets: single objective, several objectives
 DEFAULT_SAMPLERS = ("ipop-cmaes", "nsga2")
-CONSTRAINTS = (
+CONSTRAINTS: tuple[str, ...] = (
     "q_margin",
     "sampled_data",
     "gain_margin",
@@ -460,17 +461,15 @@ _BOUND_ERRORS = ("greater_than", "greater_than_equal", "less_than", "less_than_e
 _INT_ERRORS = ("int_from_float", "int_parsing", "int_type")
 
 
-def _allowed_range(model: type, loc: tuple) -> str | None:
+def _allowed_range(model: typing.Any, loc: tuple) -> str | None:
     """The bounds of the field at ``loc`` of ``model`` as text (``0.01 .. 3600``, ``> 0``), for
     a message naming both ends of the allowed range; None when the field is not found."""
-    import typing
-
     from pydantic import BaseModel
 
     def is_model(t) -> bool:
         return isinstance(t, type) and issubclass(t, BaseModel)
 
-    field = None
+    field: typing.Any = None  # pydantic's FieldInfo of the key last stepped into
     for key in loc:
         if isinstance(key, int):
             continue  # a list index: ``model`` is already the item's model
@@ -483,7 +482,8 @@ def _allowed_range(model: type, loc: tuple) -> str | None:
         model = next((t for t in nested if is_model(t)), None)
     if field is None:
         return None
-    low = high = None
+    low: tuple[str, typing.Any] | None = None
+    high: tuple[str, typing.Any] | None = None
     for m in field.metadata:
         for attr, op in (("ge", ">="), ("gt", ">")):
             if getattr(m, attr, None) is not None:
@@ -495,8 +495,9 @@ def _allowed_range(model: type, loc: tuple) -> str | None:
         if low[0] == ">=" and high[0] == "<=":
             return f"{low[1]:g} .. {high[1]:g}"
         return f"{low[0]} {low[1]:g} and {high[0]} {high[1]:g}"
-    if low or high:
-        op, v = low or high
+    bound = low or high
+    if bound:
+        op, v = bound
         return f"{op} {v:g}"
     return None
 
