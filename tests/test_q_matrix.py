@@ -246,8 +246,11 @@ def test_random_eig_vs_lmi_agreement():
     np.testing.assert_array_equal(np.sign(raw), np.sign(m_eig))  # even unpolished
     np.testing.assert_array_equal(pd_lmi, m_eig > 0)
     rel = np.abs(m_lmi - m_eig) / np.abs(m_eig)
-    assert rel[well].max() <= 1e-6, rel[well].max()  # observed ~3e-11
-    assert rel.max() <= 1e-4, rel.max()  # observed ~3e-6
+    # 10× the observed errors (3.7e-11 and 2.5e-6 on this seeded sample with the locked
+    # Clarabel): room for BLAS / platform rounding, yet an order-of-magnitude loss of accuracy
+    # of the LMI path (its polish, its scaling) fails here
+    assert rel[well].max() <= 4e-10, rel[well].max()
+    assert rel.max() <= 3e-5, rel.max()
     print(
         f"\n{N_RANDOM} LMI solves: {elapsed:.2f} s; max rel err cond<1e6 "
         f"(n={well.sum()}): {rel[well].max():.2e}, all: {rel.max():.2e}"

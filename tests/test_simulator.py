@@ -139,7 +139,10 @@ def test_abc_lyapunov_derivative_obeys_eq31(stable_gains):
             z[2] ** 2 + delta**2
         )
         expected = -(g["k1"] * z[0] ** 2 + g["k2"] * z[1] ** 2 + g["k3"] * z[2] ** 2) - robust
-        assert expected <= 0
+        # eq. 31: V decreases along the simulated loop at least as fast as −min(kᵢ)·|z|² (the
+        # robust terms only add to the decrease); measured, not the formula above
+        k_min = min(g["k1"], g["k2"], g["k3"])
+        assert vdot <= -k_min * (z @ z) * (1 - 1e-6), (k, vdot, -k_min * (z @ z))
         assert vdot == pytest.approx(expected, rel=1e-4, abs=1e-6 * (z @ z) * 300 + 1e-3), k
         checked += 1
     assert checked >= 10
