@@ -305,21 +305,23 @@ def test_an_exception_while_asking_leaves_no_running_trial(tmp_path, monkeypatch
 # ----------------------------------------------------------------- interrupts
 
 
-def _wait_running(url, name, timeout=120):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
+def _wait_running(url, name, n=1, timeout=120):
+    """Poll the storage until ``n`` trials are RUNNING (a batch asked, its evaluation next);
+    ``timeout`` is only the hang guard."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
         try:
-            if any(t.state == TrialState.RUNNING for t in trials_of(url, name)):
+            if sum(t.state == TrialState.RUNNING for t in trials_of(url, name)) >= n:
                 return
         except Exception:  # noqa: BLE001 - not created yet
             pass
         time.sleep(0.1)
-    raise AssertionError("no batch started")
+    raise AssertionError(f"no batch of {n} trials started within {timeout} s")
 
 
 def test_second_ctrl_c_abandons_the_batch_at_once(tmp_path):
     # one batch of 128 × 2 × 600 s (several seconds of engine time even on an idle machine,
-    # so both signals arrive inside it)
+    # so both signals arrive inside it): finished, its trials would be COMPLETE
     d = study_doc(
         name="dlc",
         n_trials=128,
@@ -335,18 +337,18 @@ def test_second_ctrl_c_abandons_the_batch_at_once(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )
-    _wait_running(url, "dlc")
-    time.sleep(1.0)  # inside the compiled batch call
+    _wait_running(url, "dlc", n=128)  # the whole batch asked: its evaluation is under way
     proc.send_signal(signal.SIGINT)
+    # two signals, not one: Python runs a handler once for signals that arrive before it ran
+    # (the waiting main thread looks every 50 ms), so the second one comes a little later
     time.sleep(0.3)
-    t0 = time.perf_counter()
     proc.send_signal(signal.SIGINT)
-    rc = proc.wait(timeout=60)
-    dt = time.perf_counter() - t0
+    rc = proc.wait(timeout=300)  # hang guard only
     err = proc.stderr.read()
     assert rc == 130 and "interrupted" in err and "Traceback" not in err, err
-    assert dt < 15, dt  # the batch itself takes far longer
-    assert all(t.state != TrialState.RUNNING for t in trials_of(url, "dlc"))
+    # abandoned, not finished: every trial of the batch told FAIL, none COMPLETE
+    states = [t.state for t in trials_of(url, "dlc")]
+    assert len(states) == 128 and all(s == TrialState.FAIL for s in states), sorted(map(str, set(states)))
 
 
 # ----------------------------------------------------------------- storage errors
