@@ -22,6 +22,7 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
+import studies
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.budget import claim_trials
 from ehfls_tune.tuning.study import make_storage
@@ -33,24 +34,13 @@ def study_doc(name, n_trials, batch, plants=1, duration=0.3):
     sc = {"disturbance": "step"}
     if plants > 1:
         sc["uncertainty"] = {"n_plants": plants, "seed": 1}
-    return {
-        "name": name,
-        "controller": "rasmc",
-        "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}},
-        "fixed": {
-            "beta": 1.0,
-            "c2": 300.0,
-            "k1_bar": 9e4,
-            "k2_bar": 300.0,
-            "eps1": 0.0,
-            "eps2": 0.0,
-            "eps3": 0.0,
-        },
-        "scenarios": [sc],
-        "duration_s": duration,
-        "objectives": [{"metric": "rmse"}],
-        "optimizer": {"sampler": "random", "n_trials": n_trials, "batch_size": batch, "seed": 0},
-    }
+    return studies.study_doc(
+        name,
+        k1_bar=9e4,
+        scenarios=[sc],
+        duration_s=duration,
+        optimizer={"sampler": "random", "n_trials": n_trials, "batch_size": batch, "seed": 0},
+    )
 
 
 def write(tmp_path, doc):

@@ -24,6 +24,7 @@ from optuna.trial import TrialState
 from ehfls_tune.tuning import writer_lock
 from ehfls_tune.tuning.storage import make_storage
 from ehfls_tune.tuning.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
+from studies import study_doc
 
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
 
@@ -55,25 +56,12 @@ WRAPPER = textwrap.dedent(
 
 
 def study_file(tmp_path, name, n_trials, sampler=None):
-    doc = {
-        "name": name,
-        "margins": "none",  # tiny budgets: no default margin requirements
-        "controller": "rasmc",
-        "tune": {"h": {"low": 1, "high": 300}, "c1": {"low": 30, "high": 1000}},
-        "fixed": {
-            "beta": 1.0,
-            "c2": 300.0,
-            "k1_bar": 9e4,
-            "k2_bar": 300.0,
-            "eps1": 0.0,
-            "eps2": 0.0,
-            "eps3": 0.0,
-        },
-        "scenarios": [{"disturbance": "step"}],
-        "duration_s": 0.3,
-        "objectives": [{"metric": "rmse"}],
-        "optimizer": {"n_trials": n_trials, "seed": 0, **({"sampler": sampler} if sampler else {})},
-    }
+    doc = study_doc(
+        name,
+        k1_bar=9e4,
+        margins="none",  # tiny budgets: no default margin requirements
+        optimizer={"n_trials": n_trials, "seed": 0, **({"sampler": sampler} if sampler else {})},
+    )
     p = tmp_path / f"{name}.yaml"
     p.write_text(yaml.safe_dump(doc))
     return p

@@ -14,23 +14,15 @@ from ehfls_tune.tuning.cmaes_search import BIG, feasibility_order, ranks, scalar
 from ehfls_tune.tuning.runner import WorkerError, run_worker
 from ehfls_tune.tuning.spec import StudySpec
 from ehfls_tune.tuning.trial_store import add_finished_trials
+from studies import study_doc
 
-TINY = {
-    "name": "tiny",
-    "margins": "none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
-    "controller": "rasmc",
-    "tune": {
-        "h": {"low": 1, "high": 300},
-        "c1": {"low": 30, "high": 1000},
-        "k1_bar": {"low": 1e3, "high": 1e6},
-    },
-    "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
-    "scenarios": [{"disturbance": "step"}],
-    "duration_s": 0.3,
-    "objectives": [{"metric": "rmse", "aggregate": "mean"}],
-    "constraints": [{"type": "saturation_fraction", "max": 0.05}, {"type": "peak_error", "max": 400}],
-    "optimizer": {"n_trials": 30, "batch_size": 4, "seed": 3},
-}
+TINY = study_doc(
+    "tiny",
+    margins="none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
+    objectives=[{"metric": "rmse", "aggregate": "mean"}],
+    constraints=[{"type": "saturation_fraction", "max": 0.05}, {"type": "peak_error", "max": 400}],
+    optimizer={"n_trials": 30, "batch_size": 4, "seed": 3},
+)
 
 
 def write(tmp_path, doc, name="study.yaml"):

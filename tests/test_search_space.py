@@ -21,25 +21,19 @@ from ehfls_tune.tuning.labels import FIELDS, METRIC_FIELDS
 from ehfls_tune.tuning.problem import TuningProblem
 from ehfls_tune.tuning.search_space import SearchSpace
 from ehfls_tune.tuning.spec import CONSTRAINTS, FREQUENCY, METRICS, StudySpec
+from studies import TUNE, study_doc
 
-SPEC = {
-    "name": "space",
-    "controller": "rasmc",
-    "tune": {
-        "h": {"low": 1, "high": 300},
-        "c1": {"low": 30, "high": 1000, "log": False},
-        "k1_bar": {"low": 1e3, "high": 1e6},
-    },
-    "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
-    "scenarios": [{"disturbance": "step"}],
-    "duration_s": 0.05,
-    "objectives": [{"metric": "rmse", "aggregate": "mean"}],
-    "constraints": [
+SPEC = study_doc(
+    "space",
+    tune=dict(TUNE, c1={"low": 30, "high": 1000, "log": False}),  # one linear axis
+    duration_s=0.05,
+    objectives=[{"metric": "rmse", "aggregate": "mean"}],
+    constraints=[
         {"type": "saturation_fraction", "max": 0.05},
         {"type": "q_margin"},
         {"type": "peak_error", "max": 400},
     ],
-}
+)
 
 
 def space() -> SearchSpace:

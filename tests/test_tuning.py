@@ -12,23 +12,17 @@ from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.problem import TuningProblem, aggregate
 from ehfls_tune.tuning.spec import StudyError, load_study, load_study_file
+from studies import study_doc
 
-TINY = {
-    "name": "tiny",
-    "margins": "none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
-    "controller": "rasmc",
-    "tune": {
-        "h": {"low": 1, "high": 300},
-        "c1": {"low": 30, "high": 1000},
-        "k1_bar": {"low": 1e3, "high": 1e6},
-    },
-    "fixed": {"beta": 1.0, "c2": 300.0, "k2_bar": 300.0, "eps1": 0.0, "eps2": 0.0, "eps3": 0.0},
-    "scenarios": [{"disturbance": "step"}, {"disturbance": "random", "reference": "multisine"}],
-    "duration_s": 0.5,
-    "objectives": [{"metric": "rmse", "aggregate": "mean"}],
-    "constraints": [{"type": "saturation_fraction", "max": 0.2}],
-    "optimizer": {"sampler": "tpe", "n_trials": 8, "batch_size": 4, "seed": 3},
-}
+TINY = study_doc(
+    "tiny",
+    margins="none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
+    scenarios=[{"disturbance": "step"}, {"disturbance": "random", "reference": "multisine"}],
+    duration_s=0.5,
+    objectives=[{"metric": "rmse", "aggregate": "mean"}],
+    constraints=[{"type": "saturation_fraction", "max": 0.2}],
+    optimizer={"sampler": "tpe", "n_trials": 8, "batch_size": 4, "seed": 3},
+)
 
 
 def write(tmp_path, doc, name="study.yaml"):
