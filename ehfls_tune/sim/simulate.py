@@ -354,7 +354,7 @@ def simulate(
         raise GainError(f"options: {type(options).__name__}; expected a mapping of option names to values")
     gains = _gain_sets(spec, gains)
     _check_setup(nominal, n_sub, chunk_samples, scenarios)
-    gmat: np.ndarray = np.ascontiguousarray(spec.matrix(gains, options), dtype=float)
+    gmat = np.ascontiguousarray(spec.matrix(gains, options), dtype=float)
     if not np.all(np.isfinite(gmat)) or np.any(gmat < 0):
         bad = np.argwhere(~np.isfinite(gmat) | (gmat < 0))[0]
         raise GainError(
