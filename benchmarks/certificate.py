@@ -47,7 +47,13 @@ if str(ROOT) not in sys.path:  # `python benchmarks/certificate.py` from anywher
 import numba  # noqa: E402
 
 from ehfls_tune.control import get_controller  # noqa: E402
-from ehfls_tune.stability import sampled_data as sd  # noqa: E402
+from ehfls_tune.model.parameters import PAPER_PARAMETERS  # noqa: E402
+from ehfls_tune.stability import batch_certificate as bc  # noqa: E402
+from ehfls_tune.stability.certificate import (  # noqa: E402
+    gains_beyond_numeric_range,
+    operating_forces_of,
+    uncertainty_vertices,
+)
 
 #: gains switched off in the "zeroed" group (memories that the loop may not drive)
 SWITCHABLE = {
@@ -131,8 +137,8 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     g_b, rho_b, conv_b = [], [], []
     for i in range(0, len(gain_sets), chunk):
         part = gain_sets[i : i + chunk]
-        g_b.append(sd.certificate_constraint(controller, part))
-        pts = sd.certificate_points(controller, part, full_radius=False)
+        g_b.append(bc.certificate_constraint(controller, part))
+        pts = bc.certificate_points(controller, part, full_radius=False)
         rho_b.append(pts["rho"].reshape(len(part), -1))
         conv_b.append((pts["converged"] & pts["in_range"]).reshape(len(part), -1))
     batched_s = time.perf_counter() - t0
@@ -142,14 +148,14 @@ def compare(controller: str, gain_sets: list[dict[str, float]], chunk: int = 256
     rho_r = np.full(rho_b.shape, np.nan)
     conv_r = np.zeros(conv_b.shape, dtype=bool)
     for i, g in enumerate(gain_sets):  # what certificate_constraint(reference=True) does
-        cert = sd._reference_or_none(controller, g, None, sd.PAPER_PARAMETERS, False, {})
-        g_r[i] = sd._constraint_value(cert, 1e-9, False, bool(sd.gains_beyond_numeric_range(controller, g)))
+        cert = bc._reference_or_none(controller, g, None, PAPER_PARAMETERS, False, {})
+        g_r[i] = bc._constraint_value(cert, 1e-9, False, bool(gains_beyond_numeric_range(controller, g)))
         if cert is None:
             continue
         rho_r[i] = [p.spectral_radius for p in cert.points]
         conv_r[i] = [p.converged and p.jacobian_in_range for p in cert.points]
     reference_s = time.perf_counter() - t0
-    meaningful = np.array([not sd.gains_beyond_numeric_range(controller, g) for g in gain_sets])
+    meaningful = np.array([not gains_beyond_numeric_range(controller, g) for g in gain_sets])
     both = conv_b & conv_r & np.isfinite(rho_b) & np.isfinite(rho_r) & meaningful[:, None]
     with np.errstate(all="ignore"):
         rel = np.abs(rho_b - rho_r) / np.maximum(np.abs(rho_r), 1e-300)
@@ -191,7 +197,7 @@ def timing(
     delay_samples: int = 0,
 ) -> dict:
     sets = random_gain_sets(controller, batch, np.random.default_rng(seed))
-    best = _best_of(repeats, lambda: sd.certificate_constraint(controller, sets, delay_samples=delay_samples))
+    best = _best_of(repeats, lambda: bc.certificate_constraint(controller, sets, delay_samples=delay_samples))
     extra = {}
     if margins:  # the full margin set (radius included), side by side with the radius alone
         from ehfls_tune.stability.margins import loop_margins
@@ -203,12 +209,12 @@ def timing(
             t_c = _best_of(repeats, lambda: loop_margins(controller, certified, delay_samples=delay_samples))
             extra.update(ms_per_gain_set_margins_certified=1e3 * t_c / len(certified))
     ref_sets = sets[: max(1, min(n_reference, batch))]
-    sd.certificate_constraint(controller, ref_sets[:1], reference=True)  # CasADi build
+    bc.certificate_constraint(controller, ref_sets[:1], reference=True)  # CasADi build
     t0 = time.perf_counter()
-    sd.certificate_constraint(controller, ref_sets, reference=True)
+    bc.certificate_constraint(controller, ref_sets, reference=True)
     ref = (time.perf_counter() - t0) / len(ref_sets)
     agree = compare(controller, ref_sets)
-    n_points = len(sd.uncertainty_vertices()) * len(sd.operating_forces_of())
+    n_points = len(uncertainty_vertices()) * len(operating_forces_of())
     return dict(
         batch=batch,
         ms_per_gain_set=1e3 * best / batch,

@@ -283,7 +283,7 @@ COMPARISON_COLUMNS = {
 }
 
 
-def _read_comparison(csv: Path) -> pd.DataFrame:
+def read_comparison(csv: Path) -> pd.DataFrame:
     """comparison.csv, checked: every column, every cell (a truncated or edited table →
     one-line :class:`~ehfls_tune.rig.export.ExportError` naming the row and column)."""
     try:
@@ -337,7 +337,7 @@ class ComparisonResults:
                 "run a study file with 'controllers:' first)"
             )
         #: one row per controller × gains (tuned | paper) × scenario instance
-        self.table: pd.DataFrame = _read_comparison(csv)
+        self.table: pd.DataFrame = read_comparison(csv)
         names = list(dict.fromkeys(self.table.controller))
         folders = sorted(p.name for p in self.path.iterdir() if (p / "study.json").is_file())
         if sorted(names) != folders:

@@ -12,7 +12,7 @@ from typing import Annotated
 from pydantic import BaseModel, ConfigDict, StringConstraints, field_validator
 
 
-class _Strict(BaseModel):
+class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
@@ -20,7 +20,7 @@ class _Strict(BaseModel):
 Text = Annotated[str, StringConstraints(max_length=200, pattern=r"^[^\x00-\x1f\x7f]*$")]
 
 
-class Quantity(_Strict):
+class Quantity(Strict):
     # a finite value and its unit ({"value": 1.7e9, "unit": "Pa"}); no docstring: it would
     # enter the committed JSON Schemas as a description
     value: float

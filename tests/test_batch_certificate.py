@@ -17,7 +17,14 @@ from conftest import STABLE_GAINS as CERTIFIED
 from ehfls_tune.control import get_controller
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.stability import batch
-from ehfls_tune.stability import sampled_data as sd
+from ehfls_tune.stability.batch_certificate import (
+    certificate_constraint,
+    certificate_points,
+    sampled_data_certificates,
+)
+from ehfls_tune.stability.certificate import sampled_data_certificate
+from ehfls_tune.stability.linearise import linearisation_gains, linearise
+from ehfls_tune.stability.sample_map import jacobian_fn, one_sample_map
 
 ROOT = Path(__file__).resolve().parents[1]
 _spec = importlib.util.spec_from_file_location("bench_certificate", ROOT / "benchmarks" / "certificate.py")
@@ -35,10 +42,10 @@ def test_compiled_map_is_the_real_map_and_jacobian_matches_casadi(controller):
     """Φ(ξ) of the kernel is bit-identical to the per-gain (engine) map; the complex-step
     Jacobian agrees with CasADi's AD of the same equations to round-off."""
     spec = get_controller(controller)
-    g = sd.linearisation_gains(controller, ACTIVE[controller])
-    m = sd.one_sample_map(controller, g, None, CORNER, PAPER_PARAMETERS)
+    g = linearisation_gains(controller, ACTIVE[controller])
+    m = one_sample_map(controller, g, None, CORNER, PAPER_PARAMETERS)
     for f0 in (0.0, 5e3, 1e4):
-        lin = sd.linearise(m, f0)
+        lin = linearise(m, f0)
         xi = lin.state + 1e-3 * lin.scale * np.linspace(-1, 1, lin.state.size)  # off-equilibrium
         nxt, A, ucmd = batch.map_and_jacobian(
             spec,
@@ -53,7 +60,7 @@ def test_compiled_map_is_the_real_map_and_jacobian_matches_casadi(controller):
         ref_next, ref_u = m.step(xi, f0)
         np.testing.assert_array_equal(nxt[0], ref_next)
         assert ucmd[0] == ref_u
-        _, ref_A = sd._jacobian_fn(m)(xi, f0)
+        _, ref_A = jacobian_fn(m)(xi, f0)
         scaled = lambda a: a / lin.scale[:, None] * lin.scale[None, :]  # noqa: E731
         err = np.abs(scaled(A[0]) - scaled(ref_A)).max() / np.abs(scaled(ref_A)).max()
         assert err < 1e-12, f"{controller} F0={f0}: {err:.3g}"
@@ -75,7 +82,7 @@ def test_batched_verdicts_and_radii_agree_with_reference(controller):
     assert r["max_rel_radius_diff"] <= 1e-6
     assert r["convergence_mismatches"] == 0
     assert r["certified"] >= 1 and r["certified"] < len(sets)
-    pts = sd.certificate_points(controller, sets, full_radius=False)
+    pts = certificate_points(controller, sets, full_radius=False)
     assert (~pts["in_range"]).any() and pts["in_range"].any()  # extreme sets are in there
     assert r["points_compared"] > 0.5 * len(sets) * 51
 
@@ -86,8 +93,8 @@ def test_batched_certificate_objects_match_reference():
         ("abc", ACTIVE["abc"], False),
         ("pi", get_controller("pi").resolve("paper"), False),
     ):
-        ref = sd.sampled_data_certificate(controller, gains, lmi=lmi)
-        (got,) = sd.sampled_data_certificates(controller, [gains], lmi=lmi)
+        ref = sampled_data_certificate(controller, gains, lmi=lmi)
+        (got,) = sampled_data_certificates(controller, [gains], lmi=lmi)
         assert got.certified == ref.certified and got.lmi_certified == ref.lmi_certified
         assert got.neutral_modes == ref.neutral_modes and got.worst == ref.worst
         np.testing.assert_allclose(
@@ -100,9 +107,9 @@ def test_newton_iterates_when_the_adaptation_cannot_cancel_a_mismatch():
     """ε = 0 with a leakage mismatch: the batched Newton finds the reference's equilibrium
     with a steady-state force error (several iterations), not F = F0."""
     plants = [("leaky", PAPER_PARAMETERS.scaled(leakage_m3_per_s_Pa=5.0))]
-    pts = sd.certificate_points("rasmc", [CERTIFIED["rasmc"]], plants=plants, operating_forces=[1e4])
-    ref = sd.linearise(
-        sd.one_sample_map("rasmc", sd.linearisation_gains("rasmc", CERTIFIED["rasmc"]), None, plants[0][1]),
+    pts = certificate_points("rasmc", [CERTIFIED["rasmc"]], plants=plants, operating_forces=[1e4])
+    ref = linearise(
+        one_sample_map("rasmc", linearisation_gains("rasmc", CERTIFIED["rasmc"]), None, plants[0][1]),
         1e4,
         pts["scale"][0, 0, 0],
     )
@@ -143,15 +150,15 @@ def test_gains_beyond_the_numeric_range_are_not_certified():
     g = dict(
         k1=1.26e3, k2=8.15, k3=185.0, gamma2=5e-19, gamma4=1.65e75, gamma5=4.8e-17, F1=4.2e4, F2=1e7, F3=23.3
     )
-    assert sd.certificate_constraint("abc", [g])[0] == 1.0
-    assert sd.certificate_constraint("abc", [g], reference=True)[0] >= 1.0
-    cert = sd.sampled_data_certificate("abc", g, lmi=False)
+    assert certificate_constraint("abc", [g])[0] == 1.0
+    assert certificate_constraint("abc", [g], reference=True)[0] >= 1.0
+    cert = sampled_data_certificate("abc", g, lmi=False)
     assert not cert.certified and cert.reason.startswith("gain gamma4=")
 
 
 def test_constraint_of_extreme_and_empty_batches():
-    g = sd.certificate_constraint(
+    g = certificate_constraint(
         "rasmc", [dict(get_controller("rasmc").resolve("paper"), c1=1e150), CERTIFIED["rasmc"]]
     )
     assert g[0] == 1.0 and g[1] < 0
-    assert sd.certificate_constraint("pi", []).shape == (0,)
+    assert certificate_constraint("pi", []).shape == (0,)

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ehfls_tune.stability import sampled_data as sd
+from ehfls_tune.stability.batch_certificate import certificate_points
+from ehfls_tune.stability.minimal import minimal_part
 
 #: a 'wide' gain set of benchmarks/certificate.py (seed 0): scaled A[Υ̂3, ·] ≈ 8e26, ρ ≈ 4.5e5
 HUGE_A_MP = {
@@ -27,7 +28,7 @@ HUGE_A_MP = {
 
 
 def test_batched_radius_matches_reference_minimal_part_on_same_jacobians():
-    pts = sd.certificate_points("rasmc", [HUGE_A_MP], full_radius=True)
+    pts = certificate_points("rasmc", [HUGE_A_MP], full_radius=True)
     n = pts["A"].shape[-1]
     A = pts["A"].reshape(-1, n, n)
     scale = pts["scale"].reshape(-1, n)
@@ -39,7 +40,7 @@ def test_batched_radius_matches_reference_minimal_part_on_same_jacobians():
     for i in range(A.shape[0]):
         at = A[i] / scale[i][:, None] * scale[i][None, :]
         big += np.abs(at).max() > 1e20
-        mp = sd.minimal_part(at)
+        mp = minimal_part(at)
         rho_r = np.max(np.abs(np.linalg.eigvals(mp.A_min)))
         assert abs(rho_b[i] - rho_r) <= 1e-9 * rho_r, (i, rho_b[i], rho_r)
         assert neutral[i] == mp.neutral.size

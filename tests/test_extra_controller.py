@@ -136,20 +136,22 @@ def test_q_margin_is_refused_for_a_controller_without_one(pid, tmp_path):
 
 
 def test_registered_controller_certificate_batched_matches_reference(pid):
-    from ehfls_tune.stability import sampled_data as sd
+    from ehfls_tune.stability.batch_certificate import certificate_constraint, sampled_data_certificates
+    from ehfls_tune.stability.certificate import sampled_data_certificate
+    from ehfls_tune.stability.sample_map import one_sample_map
 
     sets = [pid.resolve("paper"), {"kp": 2e-4, "kd": 0.0, "ki": 1e-3}, {"kp": 1e-2, "kd": 1e-6, "ki": 1e-2}]
-    ref = [sd.sampled_data_certificate("pid_test", g, lmi=False) for g in sets]
-    got = sd.sampled_data_certificates("pid_test", sets, lmi=False)
+    ref = [sampled_data_certificate("pid_test", g, lmi=False) for g in sets]
+    got = sampled_data_certificates("pid_test", sets, lmi=False)
     for r, b in zip(ref, got):
         assert r.certified == b.certified and r.neutral_modes == b.neutral_modes and r.worst == b.worst
         np.testing.assert_allclose(
             [x for _, _, x in b.spectral_radii], [x for _, _, x in r.spectral_radii], rtol=1e-9
         )
-    g_batch = sd.certificate_constraint("pid_test", sets)
-    g_ref = sd.certificate_constraint("pid_test", sets, reference=True)
+    g_batch = certificate_constraint("pid_test", sets)
+    g_ref = certificate_constraint("pid_test", sets, reference=True)
     np.testing.assert_allclose(g_batch, g_ref, rtol=1e-6, atol=1e-9)
-    assert sd.one_sample_map("pid_test", sets[0]).state_names[-1] == "sum_e_N"
+    assert one_sample_map("pid_test", sets[0]).state_names[-1] == "sum_e_N"
 
 
 def test_registered_controller_generates_c(pid):

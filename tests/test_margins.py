@@ -15,10 +15,17 @@ from conftest import ACTIVE_GAINS, STABLE_GAINS
 from ehfls_tune.control import get_controller
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.sim.sample import plant_substeps
-from ehfls_tune.stability import sampled_data as sd
+from ehfls_tune.stability.batch_certificate import (
+    certificate_constraint,
+    certificate_points,
+    sampled_data_certificates,
+)
+from ehfls_tune.stability.certificate import sampled_data_certificate
 from ehfls_tune.stability.delay import closed_loop, reduce_memory, scaled_open_loop
+from ehfls_tune.stability.linearise import linearisation_gains, linearise
 from ehfls_tune.stability.margins import loop_margins, margins_of
-from ehfls_tune.stability.sample_map import _split_fn
+from ehfls_tune.stability.minimal import minimal_part
+from ehfls_tune.stability.sample_map import one_sample_map, split_fn
 
 CORNER = PAPER_PARAMETERS.scaled(
     viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0, bulk_modulus_Pa=0.7, moving_mass_kg=1.1
@@ -38,8 +45,8 @@ class DelayedLoop:
 
     def __init__(self, controller, gains, plant, f0, delay, gain=1.0):
         spec = get_controller(controller)
-        self.m = sd.one_sample_map(spec, sd.linearisation_gains(spec, gains), None, plant, PAPER_PARAMETERS)
-        self.lin = sd.linearise(self.m, f0)
+        self.m = one_sample_map(spec, linearisation_gains(spec, gains), None, plant, PAPER_PARAMETERS)
+        self.lin = linearise(self.m, f0)
         self.f0, self.k, self.g = f0, int(delay), float(gain)
         self.umax = PAPER_PARAMETERS.valve_max_input_V
         self.u_star = float(np.clip(self.m.command(self.lin.state, f0), -self.umax, self.umax))
@@ -83,7 +90,7 @@ class DelayedLoop:
 
 def _linear_loop(loop: DelayedLoop, gain: float = 1.0) -> np.ndarray:
     """The delayed closed loop in SI units from the per-gain path (CasADi A, B_u, K)."""
-    bu, kk = _split_fn(loop.m)(loop.lin.state, loop.f0)
+    bu, kk = split_fn(loop.m)(loop.lin.state, loop.f0)
     n = loop.m.n_states
     a, b, c = scaled_open_loop(loop.lin.A, bu, kk, np.ones(n), 1.0)
     return closed_loop(a, b, c, loop.k, gain)
@@ -111,34 +118,34 @@ def test_delayed_jacobian_is_the_derivative_of_the_nonlinear_delayed_loop(contro
 @pytest.mark.parametrize("controller", ["pi", "abc", "rasmc"])
 def test_batched_delayed_radii_agree_with_the_per_gain_path(controller, delay):
     sets = [STABLE_GAINS[controller], ACTIVE_GAINS[controller]]
-    pts = sd.certificate_points(controller, sets, full_radius=True, delay_samples=delay)
+    pts = certificate_points(controller, sets, full_radius=True, delay_samples=delay)
     for i, g in enumerate(sets):
-        ref = sd.sampled_data_certificate(controller, g, lmi=False, delay_samples=delay)
+        ref = sampled_data_certificate(controller, g, lmi=False, delay_samples=delay)
         rr = np.array([p.spectral_radius for p in ref.points])
         rf = np.array([p.spectral_radius_full for p in ref.points])
         np.testing.assert_allclose(pts["rho"][i].ravel(), rr, rtol=1e-6)
         np.testing.assert_allclose(pts["rho_full"][i].ravel(), rf, rtol=1e-6)
         assert ref.delay_samples == delay
-    objs = sd.sampled_data_certificates(controller, sets, lmi=False, delay_samples=delay)
+    objs = sampled_data_certificates(controller, sets, lmi=False, delay_samples=delay)
     assert [o.certified for o in objs] == [bool(np.max(pts["rho"][i]) < 1 - 1e-9) for i in range(2)]
 
 
 def test_delay_zero_is_the_certificate_of_before():
     """k = 0 goes through the old code: identical radii and constraint values."""
     sets = [STABLE_GAINS["rasmc"], ACTIVE_GAINS["rasmc"]]
-    a = sd.certificate_points("rasmc", sets)
-    b = sd.certificate_points("rasmc", sets, delay_samples=0, split=True)
+    a = certificate_points("rasmc", sets)
+    b = certificate_points("rasmc", sets, delay_samples=0, split=True)
     np.testing.assert_array_equal(a["rho"], b["rho"])
     np.testing.assert_array_equal(a["A"], b["A"])
     np.testing.assert_array_equal(
-        sd.certificate_constraint("rasmc", sets), sd.certificate_constraint("rasmc", sets, delay_samples=0)
+        certificate_constraint("rasmc", sets), certificate_constraint("rasmc", sets, delay_samples=0)
     )
     with pytest.raises(ValueError, match=r"delay_samples=5; allowed: integers 0\.\.4"):
-        sd.certificate_points("rasmc", sets, delay_samples=5)
+        certificate_points("rasmc", sets, delay_samples=5)
 
 
 def test_more_delay_never_helps_these_loops():
-    rho = [sd.certificate_constraint("abc", [ABC_SLOW], delay_samples=k)[0] for k in range(4)]
+    rho = [certificate_constraint("abc", [ABC_SLOW], delay_samples=k)[0] for k in range(4)]
     assert rho == sorted(rho) and rho[0] < 0 < rho[3]
 
 
@@ -148,8 +155,8 @@ def test_gain_margin_is_where_a_closed_loop_eigenvalue_leaves_the_unit_circle(co
     assert r["valid"][0]
     gm = 10 ** (r["gain_margin_dB"][0] / 20)
     loop = DelayedLoop(controller, gains, PAPER_PARAMETERS, 5e3, delay)
-    bu, kk = _split_fn(loop.m)(loop.lin.state, loop.f0)
-    mp = sd.minimal_part(loop.lin.scaled_A)
+    bu, kk = split_fn(loop.m)(loop.lin.state, loop.f0)
+    mp = minimal_part(loop.lin.scaled_A)
     red = reduce_memory(*scaled_open_loop(loop.lin.A, bu, kk, loop.lin.scale, loop.umax), mp.Q)
     rho = lambda g: np.max(np.abs(np.linalg.eigvals(closed_loop(*red, delay, g))))  # noqa: E731
     lo, hi = 1.0, 1.0
@@ -293,7 +300,7 @@ def test_margin_constraints_are_feasible_exactly_when_the_margins_meet_them():
     assert radius[0] == pytest.approx(r["spectral_radius_max"][0] - 0.99, abs=1e-8)
     np.testing.assert_array_equal(
         SampledData(None, LoopCheck(1)).evaluate(batch),
-        sd.certificate_constraint("abc", sets, delay_samples=1),
+        certificate_constraint("abc", sets, delay_samples=1),
     )
 
 

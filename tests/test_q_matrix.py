@@ -9,12 +9,11 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
+from ehfls_tune.stability.q_lmi import QCertificate, q_margin_lmi
 from ehfls_tune.stability.q_matrix import (
-    QCertificate,
     positive_definite,
     positive_definite_sylvester,
     q_margin,
-    q_margin_lmi,
     q_matrix,
 )
 

@@ -17,9 +17,13 @@ from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.model.scenarios import Scenario, Uncertainty, build_instances
 from ehfls_tune.model.symbolic import symbolic
 from ehfls_tune.sim.simulate import memory_columns, simulate
-from ehfls_tune.stability import sampled_data as sd
+from ehfls_tune.stability.batch_certificate import certificate_constraint
+from ehfls_tune.stability.certificate import sampled_data_certificate
 from ehfls_tune.stability.check import check_gains
+from ehfls_tune.stability.linearise import linearisation_gains, linearise, state_scales
+from ehfls_tune.stability.minimal import minimal_part
 from ehfls_tune.stability.q_matrix import positive_definite_sylvester, q_margin
+from ehfls_tune.stability.sample_map import OneSampleMap, one_sample_map
 
 CORNER = PAPER_PARAMETERS.scaled(
     viscous_damping_Ns_per_m=2.0, leakage_m3_per_s_Pa=5.0, bulk_modulus_Pa=0.7, moving_mass_kg=1.1
@@ -30,7 +34,7 @@ SCENARIOS = [Scenario(disturbance=d) for d in ("none", "step", "random")] + [
 
 
 def _central_differences(
-    m: sd.OneSampleMap, x0: np.ndarray, f0: float, scale: np.ndarray, rel_step: float = 1e-5
+    m: OneSampleMap, x0: np.ndarray, f0: float, scale: np.ndarray, rel_step: float = 1e-5
 ) -> np.ndarray:
     n = x0.size
     out = np.empty((n, n))
@@ -54,9 +58,9 @@ def test_one_sample_map_reproduces_engine_trace():
         xi = np.column_stack(
             [tr.force_N, tr.velocity_m_s, tr.pressure_Pa] + [tr[c] for c in memory_columns(controller)]
         )
-        m = sd.one_sample_map(controller, ACTIVE[controller])
+        m = one_sample_map(controller, ACTIVE[controller])
         ref, xc = inst.reference[0], inst.disturbance[0]
-        scale = sd.state_scales(controller, ACTIVE[controller])
+        scale = state_scales(controller, ACTIVE[controller])
         for k in range(len(tr) - 1):
             nxt = m(xi[k], *ref[:, k], xd=tr.xd_m[k], vd=tr.vd_m_s[k], xc=xc[k])
             np.testing.assert_allclose(
@@ -110,11 +114,9 @@ def test_symbolic_functions_evaluate_like_numba():
 def test_linearisation_matches_finite_differences(controller):
     """CasADi Jacobian of the re-bound equations ≡ central differences of the numba map."""
     gains = ACTIVE[controller]
-    m = sd.one_sample_map(
-        controller, sd.linearisation_gains(controller, gains), None, CORNER, PAPER_PARAMETERS
-    )
+    m = one_sample_map(controller, linearisation_gains(controller, gains), None, CORNER, PAPER_PARAMETERS)
     for f0, tol in ((5e3, 1e-6), (1e4, 1e-6), (0.0, 1e-4)):  # F0 = 0: sgn kinks at zero flow
-        lin = sd.linearise(m, f0)
+        lin = linearise(m, f0)
         assert lin.converged and not lin.saturated
         fd = _central_differences(m, lin.state, f0, lin.scale)
         fd_scaled = fd / lin.scale[:, None] * lin.scale[None, :]
@@ -129,8 +131,8 @@ def test_operating_point_keeps_uncontrollable_memory():
     steady-state force error instead (what the engine reaches from Υ̂(0) = 0)."""
     true = PAPER_PARAMETERS.scaled(leakage_m3_per_s_Pa=5.0)
     g = CERTIFIED["rasmc"]
-    m = sd.one_sample_map("rasmc", sd.linearisation_gains("rasmc", g), None, true, PAPER_PARAMETERS)
-    lin = sd.linearise(m, 1e4)
+    m = one_sample_map("rasmc", linearisation_gains("rasmc", g), None, true, PAPER_PARAMETERS)
+    lin = linearise(m, 1e4)
     assert lin.converged
     assert np.all(lin.state[3:] == 0.0)
     assert 1e3 < 1e4 - lin.state[0] < 5e3
@@ -148,10 +150,10 @@ def test_operating_point_keeps_uncontrollable_memory():
 )
 def test_rasmc_neutral_modes(eps, expected):
     g = dict(CERTIFIED["rasmc"], eps1=eps[0], eps2=eps[1], eps3=eps[2])
-    m = sd.one_sample_map("rasmc", sd.linearisation_gains("rasmc", g), None, CORNER, PAPER_PARAMETERS)
+    m = one_sample_map("rasmc", linearisation_gains("rasmc", g), None, CORNER, PAPER_PARAMETERS)
     for f0 in (0.0, 5e3):
-        at = sd.linearise(m, f0).scaled_A
-        mp = sd.minimal_part(at)
+        at = linearise(m, f0).scaled_A
+        mp = minimal_part(at)
         assert len(mp.neutral) == expected
         np.testing.assert_allclose(mp.neutral, 1.0, atol=1e-12)
         assert mp.A_min.shape == (6 - expected,) * 2
@@ -162,11 +164,11 @@ def test_rasmc_neutral_modes(eps, expected):
 
 
 def test_pi_integrator_is_in_the_loop():
-    m = sd.one_sample_map("pi", CERTIFIED["pi"])
-    mp = sd.minimal_part(sd.linearise(m, 5e3).scaled_A)
+    m = one_sample_map("pi", CERTIFIED["pi"])
+    mp = minimal_part(linearise(m, 5e3).scaled_A)
     assert mp.neutral.size == 0 and mp.A_min.shape == (4, 4)
-    m0 = sd.one_sample_map("pi", dict(kp=1e-5, ki=0.0))  # K_I = 0: Σe never acts
-    mp0 = sd.minimal_part(sd.linearise(m0, 5e3).scaled_A)
+    m0 = one_sample_map("pi", dict(kp=1e-5, ki=0.0))  # K_I = 0: Σe never acts
+    mp0 = minimal_part(linearise(m0, 5e3).scaled_A)
     assert mp0.neutral.size == 1 and mp0.A_min.shape == (3, 3)
 
 
@@ -175,7 +177,7 @@ def test_pi_integrator_is_in_the_loop():
 
 @pytest.mark.parametrize("controller", ["pi", "abc", "rasmc"])
 def test_certified_examples_stay_bounded(controller):
-    cert = sd.sampled_data_certificate(controller, CERTIFIED[controller], lmi=controller != "pi")
+    cert = sampled_data_certificate(controller, CERTIFIED[controller], lmi=controller != "pi")
     assert cert.certified, cert.notes
     assert cert.spectral_radius_max < 1.0
     assert len(cert.spectral_radii) == 17 * 3
@@ -192,7 +194,7 @@ def test_certified_examples_stay_bounded(controller):
 def test_paper_gains_rejected_and_saturate(controller):
     spec = get_controller(controller)
     gains, opts = spec.resolve("paper"), spec.resolve_options("paper")
-    cert = sd.sampled_data_certificate(controller, gains, opts, lmi=False)
+    cert = sampled_data_certificate(controller, gains, opts, lmi=False)
     assert not cert.certified
     assert cert.spectral_radius_max > 1.5
     assert "spectral radius" in cert.notes and cert.worst[0] in cert.notes
@@ -205,9 +207,9 @@ def test_issue_pi_example_is_a_50hz_limit_cycle():
     certificate rejects it; in simulation the instability saturates into a 50 Hz limit
     cycle (bounded, unsaturated valve — so the simulator alone does not flag it)."""
     g = dict(kp=1e-4, ki=1e-5)
-    cert = sd.sampled_data_certificate("pi", g, lmi=False)
+    cert = sampled_data_certificate("pi", g, lmi=False)
     assert not cert.certified and cert.spectral_radius_max > 1.01
-    lin = sd.linearise(sd.one_sample_map("pi", g), 5e3)
+    lin = linearise(one_sample_map("pi", g), 5e3)
     ev = np.linalg.eigvals(lin.A)
     unstable = ev[np.abs(ev) > 1]
     freq = np.abs(np.angle(unstable)) / (2 * math.pi * PAPER_PARAMETERS.sample_period_s)
@@ -225,15 +227,15 @@ def test_issue_pi_example_is_a_50hz_limit_cycle():
 
 def test_certificate_constraint_signs():
     gains = [CERTIFIED["pi"], get_controller("pi").resolve("paper")]
-    g = sd.certificate_constraint("pi", gains, None, PAPER_PARAMETERS)
+    g = certificate_constraint("pi", gains, None, PAPER_PARAMETERS)
     assert g.shape == (2,)
     assert g[0] < 0 < g[1]
     np.testing.assert_allclose(
-        g[1], sd.sampled_data_certificate("pi", gains[1], lmi=False).spectral_radius_max - 1 + 1e-9
+        g[1], sampled_data_certificate("pi", gains[1], lmi=False).spectral_radius_max - 1 + 1e-9
     )
     # the PI leaves the resonance to the plant's own damping: stable at every vertex but
     # no common quadratic Lyapunov function over the box → infeasible with lmi=True
-    assert sd.certificate_constraint("pi", gains[:1], lmi=True)[0] == 1.0
+    assert certificate_constraint("pi", gains[:1], lmi=True)[0] == 1.0
 
 
 def test_check_gains_report():

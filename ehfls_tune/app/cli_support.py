@@ -26,7 +26,7 @@ class UserError(click.ClickException, BadInput):
         click.echo(f"ehfls-tune: error: {line}", err=True)
 
 
-def _parse_assignments(items: tuple[str, ...], what: str) -> dict[str, str]:
+def parse_assignments(items: tuple[str, ...], what: str) -> dict[str, str]:
     out: dict[str, str] = {}
     for item in items:
         if "=" not in item:
@@ -36,10 +36,10 @@ def _parse_assignments(items: tuple[str, ...], what: str) -> dict[str, str]:
     return out
 
 
-def _parse_gains(controller: str, items: tuple[str, ...]) -> dict[str, float]:
+def parse_gains(controller: str, items: tuple[str, ...]) -> dict[str, float]:
     spec = get_controller(controller)
     gains: dict[str, float] = {}
-    for name, text in _parse_assignments(items, "gain").items():
+    for name, text in parse_assignments(items, "gain").items():
         spec.gain(name)
         try:
             value = float(text)
@@ -55,7 +55,7 @@ def _parse_gains(controller: str, items: tuple[str, ...]) -> dict[str, float]:
 LARGE_OUTPUT_BYTES = 50_000_000
 
 
-def _announce(path):
+def announce(path):
     """Callback printing an output's estimated size on stderr when it is large."""
 
     def say(size: int) -> None:
@@ -65,7 +65,7 @@ def _announce(path):
     return say
 
 
-def _abandoned() -> None:
+def abandoned() -> None:
     click.echo(
         "ehfls-tune: interrupted twice: abandoned the batch in progress (its trials are marked FAIL); "
         "finished trials are kept in the storage — rerun to continue",
@@ -74,7 +74,7 @@ def _abandoned() -> None:
     sys.exit(130)
 
 
-def _interrupted_outside_batch() -> None:
+def interrupted_outside_batch() -> None:
     """A first SIGINT/SIGTERM outside the search loop (opening the study, the local phase):
     a plain KeyboardInterrupt — no batch was abandoned."""
     click.echo(
@@ -85,7 +85,7 @@ def _interrupted_outside_batch() -> None:
     sys.exit(130)
 
 
-def _results_interrupted(exc) -> None:
+def results_interrupted(exc) -> None:
     """SIGINT/SIGTERM while ``run`` wrote its results folder (app/run.py ResultsInterrupted)."""
     kept = f"its {exc.n_complete} complete trials" if exc.n_complete >= 0 else "its finished trials"
     folder = (
@@ -101,7 +101,7 @@ def _results_interrupted(exc) -> None:
     sys.exit(130)
 
 
-def _number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
+def parse_number(flag: str, text: str, lo: float, hi: float, integer: bool = False) -> float:
     try:
         value = float(text)
     except ValueError:

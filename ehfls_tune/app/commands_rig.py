@@ -10,7 +10,7 @@ import click
 
 from ..control import GainError, get_controller
 from ..safe_io import check_writable_target
-from .cli_support import CONTROLLER_NAMES, UserError, _parse_assignments, _parse_gains
+from .cli_support import CONTROLLER_NAMES, UserError, parse_assignments, parse_gains
 
 
 @click.command()
@@ -208,8 +208,8 @@ def check(gain_file, against, controller, preset, gain_items, option_items, as_j
     from ..stability.check import check_gains
 
     spec = get_controller(controller)
-    gains = spec.resolve(preset, _parse_gains(controller, gain_items))
-    opts = spec.resolve_options(preset, _parse_assignments(option_items, "option"))
+    gains = spec.resolve(preset, parse_gains(controller, gain_items))
+    opts = spec.resolve_options(preset, parse_assignments(option_items, "option"))
     from ..stability.margins import DEFAULT_REQUIREMENTS, margin_problems
 
     rep = check_gains(controller, gains, opts, delay_samples=delay_samples or 0)
@@ -338,7 +338,7 @@ def codegen(controller, option_items, out_dir, force, as_json):
     """Write the controller law as C99 (ehfls_NAME.h, ehfls_NAME.c) for the rig's real-time loop."""
     from ..codegen import write_code
 
-    code, paths = write_code(controller, _parse_assignments(option_items, "option"), out_dir, force=force)
+    code, paths = write_code(controller, parse_assignments(option_items, "option"), out_dir, force=force)
     if as_json:
         from .cli_support import echo_json
 
@@ -393,7 +393,7 @@ def frequency(gain_file, plant_file, delay, force_n, do_verify, amplitude, as_js
     from ..rig.gainfile import load_gain_file
     from ..safe_io import guard_figure
     from ..stability.frequency import MAX_DELAY_SAMPLES, frequency_response, verify
-    from .cli_support import _number
+    from .cli_support import parse_number
 
     inputs = [("the gain file", gain_file), ("the --plant file", plant_file)]
     if plot:
@@ -403,10 +403,10 @@ def frequency(gain_file, plant_file, delay, force_n, do_verify, amplitude, as_js
     k = (
         loaded.delay_samples
         if delay is None
-        else int(_number("--delay-samples", delay, 0, MAX_DELAY_SAMPLES, integer=True))
+        else int(parse_number("--delay-samples", delay, 0, MAX_DELAY_SAMPLES, integer=True))
     )
-    f0 = _number("--operating-force", force_n, -1e6, 1e6)
-    amp = _number("--amplitude", amplitude, 1e-3, 1e5)
+    f0 = parse_number("--operating-force", force_n, -1e6, 1e6)
+    amp = parse_number("--amplitude", amplitude, 1e-3, 1e5)
     try:
         fr = frequency_response(
             loaded.controller,
@@ -547,9 +547,9 @@ def replay(log_file, gain_file, code_dir, tol, delay_samples, as_json, plot, for
     from ..rig.gainfile import load_gain_file
     from ..rig.replay import replay as do_replay
     from ..safe_io import guard_figure
-    from .cli_support import _number
+    from .cli_support import parse_number
 
-    tolerance = _number("--tol", tol, 0.0, 10.0)
+    tolerance = parse_number("--tol", tol, 0.0, 10.0)
     if plot:
         guard_figure(plot, force=force, inputs=[("the log", log_file), ("the gain file", gain_file)])
     loaded = load_gain_file(gain_file)

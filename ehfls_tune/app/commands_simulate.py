@@ -18,7 +18,7 @@ from ..model.scenarios import (
     timing_dict,
 )
 from ..rig.gainfile import load_gain_file
-from .cli_support import CONTROLLER_NAMES, UserError, _announce, _number, _parse_assignments, _parse_gains
+from .cli_support import CONTROLLER_NAMES, UserError, announce, parse_assignments, parse_gains, parse_number
 
 
 @click.command()
@@ -177,7 +177,7 @@ def simulate(
     n_sub = "10" if n_sub is None else n_sub
     seed = "0" if seed is None else seed
     loaded = None
-    options = _parse_assignments(option_items, "option")
+    options = parse_assignments(option_items, "option")
     if gains_file is not None:
         loaded = load_gain_file(gains_file)
         if controller is not None and controller != loaded.controller:
@@ -192,13 +192,13 @@ def simulate(
     else:
         base = {}
     spec = get_controller(controller)
-    gains = spec.resolve(preset, spec.merge(base, _parse_gains(controller, gain_items)))
+    gains = spec.resolve(preset, spec.merge(base, parse_gains(controller, gain_items)))
     opts = spec.resolve_options(preset, options)
-    duration_s = _number("--duration", duration, 0.01, 3600.0)
-    n_sub_i = int(_number("--n-sub", n_sub, 1, 1000, integer=True))
-    seed_i = int(_number("--seed", seed, 0, 2**31 - 1, integer=True))
+    duration_s = parse_number("--duration", duration, 0.01, 3600.0)
+    n_sub_i = int(parse_number("--n-sub", n_sub, 1, 1000, integer=True))
+    seed_i = int(parse_number("--seed", seed, 0, 2**31 - 1, integer=True))
     delay_i, timing_from = simulate_timing(sensors, delay_samples, loaded)
-    gain_db = 0.0 if extra_gain_db is None else _number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
+    gain_db = 0.0 if extra_gain_db is None else parse_number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
     scenario = Scenario(
         reference=reference,
         disturbance=disturbance,
@@ -223,7 +223,7 @@ def simulate(
             spec,
             gains,
             instances,
-            on_size=_announce(trace),
+            on_size=announce(trace),
             table=log_table,
             preamble=preamble,
             **kwargs,
@@ -234,7 +234,7 @@ def simulate(
     label = result.instances.labels[0]
     diverged = f"DIVERGED at t = {summary['diverged_at_s']:.3f} s" if summary["diverged"] else ""
     if trace and plot:
-        _announce(trace)(result.trace_csv_size(table=log_table))
+        announce(trace)(result.trace_csv_size(table=log_table))
         result.write_trace_csv(trace, table=log_table, preamble=preamble)
     if plot:
         from ..report.figures import plot_traces
@@ -295,7 +295,7 @@ def simulate_timing(sensors: str, delay_samples: str | None, loaded) -> tuple[in
     were certified for; 0 for files without one) and the sensors' own (rig: the rig code's
     one sample) — never a faster loop than either declares."""
     if delay_samples is not None:
-        return int(_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True)), (
+        return int(parse_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True)), (
             "--delay-samples"
         )
     own = default_delay_samples(sensors) if sensors in SENSORS else 0

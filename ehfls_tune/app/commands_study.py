@@ -11,9 +11,9 @@ import click
 from ..safe_io import check_regular_file
 from .cli_support import (
     UserError,
-    _abandoned,
-    _interrupted_outside_batch,
-    _results_interrupted,
+    abandoned,
+    interrupted_outside_batch,
+    results_interrupted,
 )
 
 
@@ -79,11 +79,11 @@ def run(
             cluster=cluster,
         )
     except ResultsInterrupted as exc:  # a signal while the results folder was written
-        _results_interrupted(exc)
+        results_interrupted(exc)
     except Abandoned:  # the second signal of a search: its batch abandoned
-        _abandoned()
+        abandoned()
     except KeyboardInterrupt:  # a first signal outside the search loop
-        _interrupted_outside_batch()
+        interrupted_outside_batch()
     from .run import run_summary
 
     summary = run_summary(r)
@@ -147,9 +147,9 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
             progress=not quiet,
         )
     except Abandoned:
-        _abandoned()
+        abandoned()
     except KeyboardInterrupt:
-        _interrupted_outside_batch()
+        interrupted_outside_batch()
     if rep.interrupted:
         click.echo(f"interrupted after finishing the current batch: {rep.n_new} trials told", err=True)
         sys.exit(130)

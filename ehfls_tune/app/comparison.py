@@ -51,7 +51,7 @@ def check_comparison_root(spec: ComparisonSpec, root: Path, overwrite: bool = Fa
     Anything else → one-line :class:`FolderError` with the way out; ``--overwrite`` replaces
     them.  Files that are not regular files (FIFOs, devices, folders) are refused always.
     """
-    from ..api import COMPARISON_COLUMNS, _read_comparison
+    from ..api import COMPARISON_COLUMNS, read_comparison
     from ..rig.export import ExportError
 
     if not root.is_dir():
@@ -95,7 +95,7 @@ def check_comparison_root(spec: ComparisonSpec, root: Path, overwrite: bool = Fa
     tuned = set(spec.controllers)
     others = sorted(p.name for p in root.iterdir() if (p / "study.json").is_file() and p.name not in tuned)
     try:
-        listed = set(_read_comparison(csv).controller)
+        listed = set(read_comparison(csv).controller)
     except ExportError:
         listed = tuned  # a damaged table of its own: written anew from the sub-studies
     others = sorted(set(others) | (listed - tuned))

@@ -386,11 +386,11 @@ def _run_comparison(
         )
     table = None
     if all(r.up_to_date for r in runs) and (root / "comparison.csv").is_file():
-        from ..api import _read_comparison
+        from ..api import read_comparison
         from ..rig.export import ExportError
 
         try:
-            table = _read_comparison(root / "comparison.csv")  # nothing new: the committed table stands
+            table = read_comparison(root / "comparison.csv")  # nothing new: the committed table stands
         except ExportError:
             table = None  # damaged: written anew from the sub-studies
     if table is None:

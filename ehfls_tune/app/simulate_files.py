@@ -18,7 +18,7 @@ import click
 from ..control import get_controller
 from ..model.scenarios import timing_dict
 from ..rig.gainfile import load_gain_file
-from .cli_support import UserError, _number, _parse_assignments, _parse_gains
+from .cli_support import UserError, parse_assignments, parse_gains, parse_number
 
 #: traces per file drawn by --plot (the first instances; a sampled plant box has many)
 MAX_PLOTTED_INSTANCES = 4
@@ -46,11 +46,13 @@ def _flag_scenario(flags: dict, delay: int):
         disturbance="none" if flags["--disturbance"] is None else flags["--disturbance"],
         sensors="ideal" if flags["--sensors"] is None else flags["--sensors"],
         delay_samples=delay,
-        duration_s=_number(
+        duration_s=parse_number(
             "--duration", "2" if flags["--duration"] is None else flags["--duration"], 0.01, 3600.0
         ),
         seed=int(
-            _number("--seed", "0" if flags["--seed"] is None else flags["--seed"], 0, 2**31 - 1, integer=True)
+            parse_number(
+                "--seed", "0" if flags["--seed"] is None else flags["--seed"], 0, 2**31 - 1, integer=True
+            )
         ),
         reference_file=flags["--reference-file"],
         disturbance_file=flags["--disturbance-file"],
@@ -89,23 +91,25 @@ def simulate_files(
         )
     entries, frames = [], {}
     plant = load_plant_file(plant_file).plant if plant_file is not None else None
-    options_flag = _parse_assignments(option_items, "option")
+    options_flag = parse_assignments(option_items, "option")
     if recorded is not None:
         scenarios, _, rec_n_sub = recorded
-        n_sub_i = int(_number("--n-sub", str(rec_n_sub) if n_sub is None else n_sub, 1, 1000, integer=True))
+        n_sub_i = int(
+            parse_number("--n-sub", str(rec_n_sub) if n_sub is None else n_sub, 1, 1000, integer=True)
+        )
     else:
-        n_sub_i = int(_number("--n-sub", "10" if n_sub is None else n_sub, 1, 1000, integer=True))
+        n_sub_i = int(parse_number("--n-sub", "10" if n_sub is None else n_sub, 1, 1000, integer=True))
     override = (
         None
         if delay_samples is None
-        else int(_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True))
+        else int(parse_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True))
     )
-    gain_db = 0.0 if extra_gain_db is None else _number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
+    gain_db = 0.0 if extra_gain_db is None else parse_number("--extra-gain-dB", extra_gain_db, -60.0, 60.0)
     for g in files:
         if controller is not None and controller != g.controller:
             raise UserError(f"{g.path}: holds gains for {g.controller!r}, not --controller {controller!r}")
         spec = get_controller(g.controller)
-        gains = spec.resolve(preset, spec.merge(dict(g.gains), _parse_gains(g.controller, gain_items)))
+        gains = spec.resolve(preset, spec.merge(dict(g.gains), parse_gains(g.controller, gain_items)))
         opts = spec.resolve_options(preset, {**g.options, **options_flag})
         if recorded is None:
             sensors = "ideal" if flags["--sensors"] is None else flags["--sensors"]

@@ -25,7 +25,7 @@ from ..errors import BadInput
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
-from ..schema import Quantity, _Strict, source_revision
+from ..schema import Quantity, Strict, source_revision
 from .fit import FORCE_OFFSET, PARAMETERS, CalibrationError, CalibrationResult
 
 SCHEMA_VERSION = 1
@@ -59,7 +59,7 @@ class PlantFileError(BadInput):
     """A plant file that must not be used (one line: file, key, reason)."""
 
 
-class Estimate(_Strict):
+class Estimate(Strict):
     """One estimated parameter: value, unit, 95 % interval (null: unidentifiable)."""
 
     value: float
@@ -68,7 +68,7 @@ class Estimate(_Strict):
     identifiable: bool
 
 
-class PlantProvenance(_Strict):
+class PlantProvenance(Strict):
     """Where the model came from.  A calibration fills every field; a hand-written plant
     file (e.g. a hypothetical true plant for a study) needs only ``method``."""
 
@@ -90,7 +90,7 @@ class PlantProvenance(_Strict):
     note: str | None = None
 
 
-class PlantFile(_Strict):
+class PlantFile(Strict):
     """The plant-file document (schema version 1)."""
 
     schema_version: int = Field(ge=1)

@@ -172,7 +172,7 @@ def _measure(W: np.ndarray, state, xc: float, noise) -> tuple[float, ...]:
     W[engine.R_XC * L] = xc
     for j in range(5):
         W[(engine.R_NOISE + j) * L] = noise[j]
-    f_m, p_m, v_m, vd_m, adm = engine._measure(W, 0)
+    f_m, p_m, v_m, vd_m, adm = engine.measure_lane(W, 0)
     return f_m, v_m, p_m, vd_m, adm
 
 

@@ -26,7 +26,7 @@ from numba import njit
 
 from . import ops
 from .ops import stable_dispatcher
-from .symbolic import _names, _py_func, registered_name
+from .symbolic import code_names, py_func, registered_name
 
 __all__ = ["complex_version"]
 
@@ -97,7 +97,7 @@ _PRIMITIVES = {
     "switch": _switch,
     "absval": _absval,
 }
-_PRIMITIVE_IDS = {id(_py_func(getattr(ops, n))): n for n in _PRIMITIVES}
+_PRIMITIVE_IDS = {id(py_func(getattr(ops, n))): n for n in _PRIMITIVES}
 #: builtins that would silently take the modulus or fail on complex numbers
 _UNSAFE = {"min", "max", "abs", "math"}
 _CACHE: dict[str, object] = {}
@@ -110,7 +110,7 @@ def complex_version(func: object):
     ``min``/``max``/``abs``/``math`` (outside the primitives) is refused, because it
     would not carry the imaginary part correctly.
     """
-    f = _py_func(func)
+    f = py_func(func)
     qualname = registered_name(f)
     if qualname is None:
         raise ValueError(f"{f.__module__}.{f.__name__} is not a registered model function")
@@ -121,7 +121,7 @@ def complex_version(func: object):
         _CACHE[qualname] = out
         return out
     new_globals = dict(f.__globals__)
-    for name in _names(f.__code__):
+    for name in code_names(f.__code__):
         if (name in _UNSAFE and name not in f.__globals__) or (
             name == "math" and isinstance(f.__globals__.get(name), types.ModuleType)
         ):
@@ -133,7 +133,7 @@ def complex_version(func: object):
         if value is None:
             continue
         try:
-            inner = _py_func(value)
+            inner = py_func(value)
         except TypeError:
             continue
         if id(inner) in _PRIMITIVE_IDS:

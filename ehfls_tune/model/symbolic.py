@@ -73,7 +73,7 @@ def _is_number(x: object) -> bool:
     return isinstance(x, (int, float))
 
 
-def _py_func(func: object) -> types.FunctionType:
+def py_func(func: object) -> types.FunctionType:
     """The plain Python function behind a numba dispatcher (or the function itself)."""
     f = getattr(func, "py_func", func)
     if not isinstance(f, types.FunctionType):
@@ -84,7 +84,7 @@ def _py_func(func: object) -> types.FunctionType:
 def registered_name(func: object) -> str | None:
     """Qualified registry name of a model function (``ops.MODEL_FUNCTIONS`` key), or None."""
     try:
-        f = _py_func(func)
+        f = py_func(func)
     except TypeError:
         return None
     for name, g in ops.MODEL_FUNCTIONS.items():
@@ -196,14 +196,14 @@ _BUILTINS = {"min": _min, "max": _max, "abs": casadi.fabs, "math": _MATH}
 # --------------------------------------------------------------- re-binding
 
 _CACHE: dict[tuple, types.FunctionType] = {}
-_PRIMITIVE_FUNCS = {id(_py_func(getattr(ops, n))): n for n in _PRIMITIVES}
+_PRIMITIVE_FUNCS = {id(py_func(getattr(ops, n))): n for n in _PRIMITIVES}
 
 
-def _names(code: types.CodeType) -> set[str]:
+def code_names(code: types.CodeType) -> set[str]:
     out = set(code.co_names)
     for c in code.co_consts:
         if isinstance(c, types.CodeType):
-            out |= _names(c)
+            out |= code_names(c)
     return out
 
 
@@ -240,7 +240,7 @@ def symbolic(func: object, smooth_width: SmoothWidth = None) -> types.FunctionTy
                 f"{func!r} is not a registered model function; known: "
                 f"{', '.join(sorted(ops.MODEL_FUNCTIONS))}"
             ) from None
-    f = _py_func(func)
+    f = py_func(func)
     qualname = registered_name(f)
     if qualname is None:
         raise ValueError(
@@ -257,7 +257,7 @@ def symbolic(func: object, smooth_width: SmoothWidth = None) -> types.FunctionTy
         return out
     prims = _primitive_table(_width_for(qualname, smooth_width))
     new_globals = dict(f.__globals__)
-    for name in _names(f.__code__):
+    for name in code_names(f.__code__):
         value = f.__globals__.get(name, getattr(builtins, name, None))
         if value is None:
             continue
@@ -267,7 +267,7 @@ def symbolic(func: object, smooth_width: SmoothWidth = None) -> types.FunctionTy
             new_globals[name] = _BUILTINS[name]
             continue
         try:
-            inner = _py_func(value)
+            inner = py_func(value)
         except TypeError:
             continue
         if id(inner) in _PRIMITIVE_FUNCS:

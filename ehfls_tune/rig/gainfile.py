@@ -36,7 +36,7 @@ from ..model.parameters import PlantParameters
 from ..model.scenarios import MAX_DELAY_SAMPLES, ScenarioError, check_delay_samples, timing_dict
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
 from ..schema import Quantity as _FiniteQuantity
-from ..schema import Text, _Strict, numeric_stack, source_revision
+from ..schema import Strict, Text, numeric_stack, source_revision
 from ..tuning.spec import ScenarioSpec
 from .formats import write_c_header, write_matlab
 
@@ -108,7 +108,7 @@ class Quantity(_FiniteQuantity):
     unit: Text  # printable, one line: a gain file's units are written into C and MATLAB comments
 
 
-class Provenance(_Strict):
+class Provenance(Strict):
     """Where the gains come from; ``scenarios``, ``duration_s`` and ``n_sub`` drive the
     re-simulation of ``check`` and are validated like a study file's (docs/study-files.md)."""
 
@@ -152,13 +152,13 @@ class Provenance(_Strict):
         return n_inst, n_samples, n_sub
 
 
-class Certificates(_Strict):
+class Certificates(Strict):
     q_margin_lmi: dict[str, Any] | None = None
     sampled_data: dict[str, Any] | None = None
     violations: list[str] = []
 
 
-class Timing(_Strict):
+class Timing(Strict):
     """The loop timing the gains were tuned and certified for (docs/model.md §2.5)."""
 
     delay_samples: int = Field(ge=0, le=MAX_DELAY_SAMPLES)
@@ -182,7 +182,7 @@ class Timing(_Strict):
         return v
 
 
-class GainFile(_Strict):
+class GainFile(Strict):
     """The gain-file document (schema versions 1 to 3)."""
 
     schema_version: int = Field(ge=1, le=SCHEMA_VERSION)

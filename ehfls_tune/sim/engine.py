@@ -85,10 +85,10 @@ from .lanes import (  # noqa: F401  (the layout is re-exported: simulate, codege
     T_VD,
     T_VEL,
     T_XD,
-    _integrate_lanes,
-    _lane_gains,
-    _measure,
-    _parameter_tuple,
+    integrate_lanes,
+    lane_gains,
+    measure_lane,
+    parameter_tuple,
 )
 from .sample import delay_line, finite_command, initial_plant_state
 
@@ -152,7 +152,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
         C0, C1, C2 = R_CS * L, (R_CS + 1) * L, (R_CS + 2) * L
         umax = nom[UMAX]
         for l in range(L):
-            f_m, p_m, v_m, vd_m, adm = _measure(W, l)
+            f_m, p_m, v_m, vd_m, adm = measure_lane(W, l)
             out, W[C0 + l], W[C1 + l], W[C2 + l], W[R_AUX * L + l] = law(
                 f_m,
                 v_m,
@@ -166,7 +166,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                 W[C0 + l],
                 W[C1 + l],
                 W[C2 + l],
-                _lane_gains(W, l),
+                lane_gains(W, l),
                 nom,
             )
             if flow_output:
@@ -255,7 +255,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
         n_runs = run_cand.size
         inst = np.empty(L, np.int64)
         ng = gains.shape[1]
-        nom = _parameter_tuple(nominal)
+        nom = parameter_tuple(nominal)
         W = np.zeros(N_WORK * L)  # the lane block, rows R_* above
         for l in range(L):
             r = min(b * L + l, n_runs - 1)  # a partial block repeats its last run
@@ -331,7 +331,7 @@ def _build_kernel(law, initial_memory, flow_output: bool, tag: str):
                         trace[r, T_UCMD, kt] = W[R_UCMD * L + l]
                         trace[r, T_AUX, kt] = W[R_AUX * L + l]
             # --- plant: n_sub RK4 substeps with u and x_c held (zero-order hold)
-            _integrate_lanes(W, n_sub, dt)
+            integrate_lanes(W, n_sub, dt)
         for j in range(N_WORK * L):
             state[b, j] = W[j]
         for l in range(L):

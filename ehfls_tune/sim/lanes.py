@@ -57,8 +57,8 @@ R_UPEND = R_NOISE + 19  # MAX_DELAY_SAMPLES rows: commands computed 1, 2, … sa
 N_WORK = R_UPEND + MAX_DELAY_SAMPLES
 
 
-@_compiled("ehfls_tune.sim.lanes._integrate_lanes")
-def _integrate_lanes(W, n_sub, dt):
+@_compiled("ehfls_tune.sim.lanes.integrate_lanes")
+def integrate_lanes(W, n_sub, dt):
     """Advance every lane of the block by n_sub RK4 substeps of dt [s]."""
     L = LANES
     for _ in range(n_sub):
@@ -92,8 +92,8 @@ def _integrate_lanes(W, n_sub, dt):
             W[R_VD * L + l] = vd
 
 
-@_compiled("ehfls_tune.sim.lanes._measure", inline="always")
-def _measure(W, l):
+@_compiled("ehfls_tune.sim.lanes.measure_lane", inline="always")
+def measure_lane(W, l):
     """Measured signals of lane l (docs/model.md §2.3): F (quantised if the ADC step is > 0), P_L,
     ẋ_p, ẋ_d and ẍ_d, each plus its noise sample."""
     L = LANES
@@ -117,8 +117,8 @@ def _measure(W, l):
     return f_m, p_m, v_m, vd_m, adm
 
 
-@_compiled("ehfls_tune.sim.lanes._lane_gains", inline="always")
-def _lane_gains(W, l):
+@_compiled("ehfls_tune.sim.lanes.lane_gains", inline="always")
+def lane_gains(W, l):
     """The engine gain vector of lane l (N_GAINS_MAX entries; a law reads its own)."""
     L = LANES
     return (
@@ -137,8 +137,8 @@ def _lane_gains(W, l):
     )
 
 
-@_compiled("ehfls_tune.sim.lanes._parameter_tuple", inline="always")
-def _parameter_tuple(p):
+@_compiled("ehfls_tune.sim.lanes.parameter_tuple", inline="always")
+def parameter_tuple(p):
     """The nominal parameter vector as a tuple (passed by value: no aliasing with W)."""
     return (
         p[KF],

@@ -22,10 +22,10 @@ from ..sim.point_threads import stacked
 from .batch_map import jacobian_in_range
 from .certificate import (
     SampledDataCertificate,
-    _assemble,
-    _certificate_setup,
-    _minimal,
+    assemble,
+    certificate_setup,
     gains_beyond_numeric_range,
+    minimal_and_radius,
     sampled_data_certificate,
 )
 from .delay import check_delay, closed_loop, delayed_minimal, reduce_memory, scaled_open_loop
@@ -81,7 +81,7 @@ def certificate_points(
         raise ValueError(f"n_sub={n_sub}; allowed: integers >= 1")
     if not gains:
         raise ValueError("no gain sets")
-    _, _, forces, vertices, _ = _certificate_setup(
+    _, _, forces, vertices, _ = certificate_setup(
         spec, gains[0], nominal, scenario, operating_forces, uncertainty, include_nominal, plants
     )
     resolved = [spec.resolve(None, g) for g in gains]
@@ -244,11 +244,9 @@ def sampled_data_certificates(
                         delayed = delayed_minimal(lin.A, *split, lin.scale, umax, k, tol)
                         results.append((label, float(f0), lin) + delayed)
                     else:
-                        results.append((label, float(f0), lin) + _minimal(lin.scaled_A, tol))
+                        results.append((label, float(f0), lin) + minimal_and_radius(lin.scaled_A, tol))
         out.append(
-            _assemble(
-                spec, full, vertices, pts["forces"], results, lmi=lmi, rho=rho, tol=tol, delay_samples=k
-            )
+            assemble(spec, full, vertices, pts["forces"], results, lmi=lmi, rho=rho, tol=tol, delay_samples=k)
         )
     return out
 

@@ -37,9 +37,9 @@ from ..model.scenarios import DEFAULT_UNCERTAINTY, Scenario, reference_signal, s
 from .batch_map import A_LIMIT, jacobian_in_range
 from .delay import check_delay, delayed_minimal
 from .linearise import MAX_NEWTON, Linearisation, linearisation_gains, linearise, state_scales
-from .lyapunov import _balance, _solve_common_lyapunov
+from .lyapunov import balance, solve_common_lyapunov
 from .minimal import MinimalPart, minimal_part
-from .sample_map import N_PLANT, _split_fn, one_sample_map
+from .sample_map import N_PLANT, one_sample_map, split_fn
 
 __all__ = [
     "operating_forces_of",
@@ -185,7 +185,7 @@ def sampled_data_certificate(
     controller/option builds the CasADi map, ≈ 0.5–1 s, and numba compiles the Python
     entry points once per machine); the LMI ≈ 0.1–0.5 s more.
     """
-    spec, full, forces, vertices, scale = _certificate_setup(
+    spec, full, forces, vertices, scale = certificate_setup(
         controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants
     )
     k = check_delay(delay_samples)
@@ -195,7 +195,7 @@ def sampled_data_certificate(
         for label, true_plant in vertices:
             m_lin = one_sample_map(spec, lin_gains, options, true_plant, nominal, n_sub)
             m_real = one_sample_map(spec, full, options, true_plant, nominal, n_sub)
-            split = _split_fn(m_lin) if k else None
+            split = split_fn(m_lin) if k else None
             for f0 in forces:
                 lin = linearise(m_lin, f0, scale, tol=tol)
                 ucmd = m_real.command(lin.state, f0)
@@ -215,8 +215,8 @@ def sampled_data_certificate(
                     umax = nominal.valve_max_input_V
                     results.append((label, f0, lin) + delayed_minimal(lin.A, bu, kk, scale, umax, k, tol))
                 else:
-                    results.append((label, f0, lin) + _minimal(lin.scaled_A, tol))
-    return _assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol, delay_samples=k)
+                    results.append((label, f0, lin) + minimal_and_radius(lin.scaled_A, tol))
+    return assemble(spec, full, vertices, forces, results, lmi=lmi, rho=rho, tol=tol, delay_samples=k)
 
 
 #: gains above this multiple of their default search bound are outside the numerically
@@ -239,7 +239,7 @@ def gains_beyond_numeric_range(controller: str | ControllerSpec, gains: Mapping[
     return ""
 
 
-def _certificate_setup(
+def certificate_setup(
     controller, gains, nominal, scenario, operating_forces, uncertainty, include_nominal, plants
 ):
     """(spec, resolved gains, operating forces, (label, plant) list, state scales)."""
@@ -259,7 +259,7 @@ def _certificate_setup(
     return spec, full, forces, vertices, scale
 
 
-def _minimal(at: np.ndarray, tol: float) -> tuple[MinimalPart, float]:
+def minimal_and_radius(at: np.ndarray, tol: float) -> tuple[MinimalPart, float]:
     """Minimal part and full spectral radius of one scaled A; a Jacobian that is
     non-finite or beyond ``A_LIMIT`` never reaches LAPACK (ρ = inf)."""
     if not jacobian_in_range(at):
@@ -267,7 +267,7 @@ def _minimal(at: np.ndarray, tol: float) -> tuple[MinimalPart, float]:
     return minimal_part(at, tol), float(np.max(np.abs(np.linalg.eigvals(at))))
 
 
-def _assemble(
+def assemble(
     spec: ControllerSpec,
     full: Mapping[str, float],
     vertices,
@@ -383,9 +383,9 @@ def _assemble(
     if lmi and rho_max < 1.0 - tol and np.isfinite(rho_max):
         verified, statuses = [], []
         for _, members in groups:
-            mats = _balance([results[i][3].A_min for i in members])
+            mats = balance([results[i][3].A_min for i in members])
             lo = max(points[i].spectral_radius for i in members)
-            r, st, dt, _ = _solve_common_lyapunov(mats, lo, rho)
+            r, st, dt, _ = solve_common_lyapunov(mats, lo, rho)
             solve_time += dt
             statuses.append(st)
             verified.append(r)

@@ -27,7 +27,7 @@ from .q_matrix import q_margin
 __all__ = ["check_gains"]
 
 
-def _num(x: float | None) -> float | None:
+def finite_or_none(x: float | None) -> float | None:
     """Plain float, or None when absent or non-finite (strict JSON)."""
     if x is None:
         return None
@@ -96,8 +96,8 @@ def check_gains(
             qc = q_margin_lmi(*qg)
             margin = q_margin(*qg)
         rep.update(
-            q_margin=_num(margin),
-            q_margin_lmi=_num(qc.margin),
+            q_margin=finite_or_none(margin),
+            q_margin_lmi=finite_or_none(qc.margin),
             q_positive_definite=bool(qc.positive_definite),
             q_solver=qc.solver,
             q_status=qc.status,
@@ -111,24 +111,24 @@ def check_gains(
         sampled_data_certified=bool(cert.certified),
         spectral_radius_max=float(cert.spectral_radius_max),
         spectral_radii=[
-            {"vertex": v, "force_N": float(f), "rho": _num(r)} for v, f, r in cert.spectral_radii
+            {"vertex": v, "force_N": float(f), "rho": finite_or_none(r)} for v, f, r in cert.spectral_radii
         ],
         worst_vertex=f"{cert.worst[0]} at F0={cert.worst[1]:g} N",
         worst_force_N=float(cert.worst[1]),
         neutral_modes=int(cert.neutral_modes),
         lmi_certified=None if cert.lmi_certified is None else bool(cert.lmi_certified),
-        rho_lmi=_num(cert.rho_lmi),
+        rho_lmi=finite_or_none(cert.rho_lmi),
         lmi_status=cert.lmi_status,
         lmi_solve_time_s=float(cert.solve_time_s),
         notes=cert.notes,
         reason=cert.reason or None,
         timing=timing_dict(k),
         delay_samples=k,
-        gain_margin_dB=_num(mg["gain_margin_dB"]),
-        gain_margin_low_dB=_num(mg["gain_margin_low_dB"]),
-        phase_margin_deg=_num(mg["phase_margin_deg"]),
-        delay_margin_samples=_num(mg["delay_margin_samples"]),
-        crossover_Hz=_num(mg["crossover_Hz"]),
+        gain_margin_dB=finite_or_none(mg["gain_margin_dB"]),
+        gain_margin_low_dB=finite_or_none(mg["gain_margin_low_dB"]),
+        phase_margin_deg=finite_or_none(mg["phase_margin_deg"]),
+        delay_margin_samples=finite_or_none(mg["delay_margin_samples"]),
+        crossover_Hz=finite_or_none(mg["crossover_Hz"]),
         margins_valid=bool(mg["valid"]),
         margin_worst=mg["worst"],
     )

@@ -34,7 +34,7 @@ import numpy as np
 from ..control import get_controller
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import MAX_DELAY_SAMPLES, timing_dict
-from .check import _num  # plain float, None when absent or non-finite (strict JSON)
+from .check import finite_or_none  # plain float, None when absent or non-finite (strict JSON)
 from .delay import check_delay
 from .linearise import linearisation_gains, linearise
 from .sample_map import N_PLANT, one_sample_map, symbolic_sample_inputs
@@ -301,17 +301,17 @@ class FrequencyResponse:
             "phase_deg": _list(self.phase_deg),
             "surplus_magnitude_dB_N_per_mm": _list(self.surplus_magnitude_dB),
             "surplus_phase_deg": _list(self.surplus_phase_deg),
-            "bandwidth_Hz": _num(self.bandwidth_Hz),
-            "double_ten_Hz": _num(self.double_ten_Hz),
+            "bandwidth_Hz": finite_or_none(self.bandwidth_Hz),
+            "double_ten_Hz": finite_or_none(self.double_ten_Hz),
         }
         mg = self.margins()
-        out.update({k: _num(v) for k, v in mg.items()})
+        out.update({k: finite_or_none(v) for k, v in mg.items()})
         p = self.pieces
         out.update(
             stable=self.stable,
-            spectral_radius=_num(self.spectral_radius),
+            spectral_radius=finite_or_none(self.spectral_radius),
             operating_force_N=p.force_N,
-            operating_u_cmd_V=_num(p.u_cmd_V),
+            operating_u_cmd_V=finite_or_none(p.u_cmd_V),
             saturated=p.saturated,
             equilibrium_converged=p.converged,
             timing=timing_of(self.delay_samples, p.sample_period_s),
@@ -331,7 +331,7 @@ def _unwrapped_deg(h: np.ndarray) -> np.ndarray:
 
 
 def _list(a: np.ndarray) -> list:
-    return [_num(v) for v in np.asarray(a, dtype=float)]
+    return [finite_or_none(v) for v in np.asarray(a, dtype=float)]
 
 
 def _first_crossing(f: np.ndarray, y: np.ndarray) -> float:
@@ -589,11 +589,11 @@ def sine_dwells(
         rows.append(
             {
                 "frequency_Hz": float(fj),
-                "magnitude_dB": _num(20 * math.log10(abs(ratio))) if abs(ratio) > 0 else None,
-                "phase_deg": _num(math.degrees(np.angle(ratio))),
-                "distortion": _num(max(dist, dist2)),
-                "superposition_dB": _num(sup_db),
-                "superposition_deg": _num(sup_deg),
+                "magnitude_dB": finite_or_none(20 * math.log10(abs(ratio))) if abs(ratio) > 0 else None,
+                "phase_deg": finite_or_none(math.degrees(np.angle(ratio))),
+                "distortion": finite_or_none(max(dist, dist2)),
+                "superposition_dB": finite_or_none(sup_db),
+                "superposition_deg": finite_or_none(sup_deg),
                 "saturation_fraction": float(max(sat[j], sat[j + f.size])),
                 "diverged": bool(diverged or diverged2),
                 "linear": bool(linear),
@@ -641,10 +641,10 @@ def verify(fr: FrequencyResponse, controller, gains, options=None, nominal=PAPER
         rows.append(
             {
                 **d,
-                "linear_magnitude_dB": _num(mdb),
-                "linear_phase_deg": _num(ph),
-                "delta_dB": _num(ddb),
-                "delta_deg": _num(dph),
+                "linear_magnitude_dB": finite_or_none(mdb),
+                "linear_phase_deg": finite_or_none(ph),
+                "delta_dB": finite_or_none(ddb),
+                "delta_deg": finite_or_none(dph),
                 "ok": ok,
             }
         )

@@ -39,8 +39,8 @@ from ..control import ControllerSpec, get_controller
 from ..model.parameters import PAPER_PARAMETERS, UMAX, PlantParameters
 from .batch import initial_guess
 from .batch_map import jacobian_in_range
-from .minimal import _controllable_memory, _unobservable_memory
-from .sample_map import N_PLANT, OneSampleMap, _jacobian_fn, _resolved
+from .minimal import controllable_memory, unobservable_memory
+from .sample_map import N_PLANT, OneSampleMap, jacobian_fn, resolved_gains
 
 __all__ = ["Linearisation", "linearise", "linearisation_gains", "state_scales", "MAX_NEWTON"]
 
@@ -54,7 +54,7 @@ def linearisation_gains(controller: str | ControllerSpec, gains: Mapping[str, fl
     docstring): e.g. RASMC β = 0 when φ = 0, ABC F3 = 0.  They change neither A nor (away
     from the switching surface) the map."""
     spec = get_controller(controller)
-    return spec.without_relays(_resolved(spec, gains))
+    return spec.without_relays(resolved_gains(spec, gains))
 
 
 def state_scales(
@@ -70,7 +70,7 @@ def state_scales(
     values; RASMC Υ̂i: κ0·Q_r/|κi|, a full-scale valve flow in σ' units).
     """
     spec = get_controller(controller)
-    g = _resolved(spec, gains)
+    g = resolved_gains(spec, gains)
     ap = nominal.piston_area_m2
     s = [force_scale_N, nominal.rated_flow_m3_per_s / ap, force_scale_N / ap]
     s += spec.scales(g, nominal, force_scale_N)
@@ -135,7 +135,7 @@ def linearise(
             spec, dict(zip(spec.gain_names, m.gains[:ng])), m.nominal_params, max(abs(force_N), 1e3)
         )
     scale = np.asarray(scale, dtype=float)
-    jac = _jacobian_fn(m)
+    jac = jacobian_fn(m)
     xi = _initial_guess(m, spec, force_N)
     n = xi.size
     converged = False
@@ -152,13 +152,13 @@ def linearise(
         cols = np.eye(n)
         if m_mem:
             # rows: drop the unobservable memory drift (never reaches the plant)
-            unobs = _unobservable_memory(at, tol)
+            unobs = unobservable_memory(at, tol)
             proj = np.eye(n)
             proj[N_PLANT:, N_PLANT:] -= unobs @ unobs.T
             r, jm = proj @ r, proj @ jm
             # columns: memory moves only within its controllable subspace (the rest keeps
             # the value it has — the engine's initial value or the reachable one)
-            ctrb = _controllable_memory(at, tol)
+            ctrb = controllable_memory(at, tol)
             cols = np.zeros((n, N_PLANT + ctrb.shape[1]))
             cols[:N_PLANT, :N_PLANT] = np.eye(N_PLANT)
             cols[N_PLANT:, N_PLANT:] = ctrb

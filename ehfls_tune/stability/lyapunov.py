@@ -22,7 +22,7 @@ import warnings
 import numpy as np
 
 
-def _solve_common_lyapunov(
+def solve_common_lyapunov(
     mats: list[np.ndarray], rho_lo: float, rho: float | None, cond_max: float = 1e9, max_solves: int = 10
 ) -> tuple[float | None, str, float, int]:
     """Common P for ``mats`` (already balanced).  Returns (verified ρ or None, status,
@@ -103,7 +103,7 @@ def _verified_rho(P: np.ndarray, mats: list[np.ndarray]) -> float | None:
     return math.sqrt(max(worst, 0.0))
 
 
-def _balance(mats: list[np.ndarray]) -> list[np.ndarray]:
+def balance(mats: list[np.ndarray]) -> list[np.ndarray]:
     from scipy.linalg import matrix_balance
 
     _, (s, _) = matrix_balance(sum(np.abs(a) for a in mats), permute=False, separate=True)

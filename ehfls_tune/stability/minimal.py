@@ -39,7 +39,7 @@ def _orth(mat: np.ndarray, thr: float) -> tuple[np.ndarray, np.ndarray]:
     return u[:, :rank], u[:, rank:]
 
 
-def _unobservable_memory(at: np.ndarray, tol: float) -> np.ndarray:
+def unobservable_memory(at: np.ndarray, tol: float) -> np.ndarray:
     """Orthonormal basis (scaled memory coordinates) of the unobservable memory subspace.
 
     The largest A_MM-invariant subspace inside ker A_PM: N0 = ker A_PM (singular values
@@ -62,7 +62,7 @@ def _unobservable_memory(at: np.ndarray, tol: float) -> np.ndarray:
     return n
 
 
-def _controllable_memory(at: np.ndarray, tol: float) -> np.ndarray:
+def controllable_memory(at: np.ndarray, tol: float) -> np.ndarray:
     """Orthonormal basis of the controllable memory subspace: the smallest A_MM-invariant
     subspace containing range A_MP (tolerances as in :func:`_unobservable_memory`)."""
     amp, amm = at[N_PLANT:, :N_PLANT], at[N_PLANT:, N_PLANT:]
@@ -118,7 +118,7 @@ def minimal_part(at: np.ndarray, tol: float = 1e-9) -> MinimalPart:
     if m == 0:
         return MinimalPart(at.copy(), np.zeros((0, 0)), np.zeros(0, dtype=complex))
     neutral: list[complex] = []
-    n1 = _unobservable_memory(at, tol)
+    n1 = unobservable_memory(at, tol)
     if n1.shape[1]:
         neutral += list(np.linalg.eigvals(n1.T @ at[p:, p:] @ n1))
         q1 = _orth(np.eye(m) - n1 @ n1.T, 0.5)[0]
@@ -127,7 +127,7 @@ def minimal_part(at: np.ndarray, tol: float = 1e-9) -> MinimalPart:
     a1 = _reduce(at, q1)
     q = q1
     if q1.shape[1]:
-        r = _controllable_memory(a1, tol)
+        r = controllable_memory(a1, tol)
         if r.shape[1] < q1.shape[1]:
             n2 = _orth(np.eye(q1.shape[1]) - r @ r.T, 0.5)[0]
             neutral += list(np.linalg.eigvals(n2.T @ a1[p:, p:] @ n2))

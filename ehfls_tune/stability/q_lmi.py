@@ -17,6 +17,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from .q_matrix import GAIN_NAMES, q_matrix, validated_gains
+
 __all__ = ["QCertificate", "q_margin_lmi"]
 
 #: cvxpy status of a converged solve (QCertificate.status keeps cvxpy's strings verbatim)
@@ -217,12 +219,10 @@ def q_margin_lmi(
     """
     import cvxpy as cp
 
-    from .q_matrix import _GAIN_NAMES, _validated, q_matrix
-
     if formulation not in ("congruent", "direct"):
         raise ValueError(f"formulation must be 'congruent' or 'direct'; got {formulation!r}")
-    vals = _validated((h, c1, c2, k1_bar, k2_bar))
-    for name, arr in zip(_GAIN_NAMES, vals):
+    vals = validated_gains((h, c1, c2, k1_bar, k2_bar))
+    for name, arr in zip(GAIN_NAMES, vals):
         if arr.size != 1:
             raise ValueError(
                 f"gain {name} must be a scalar for q_margin_lmi; "

@@ -22,8 +22,8 @@ Two ways to get the margin
 --------------------------
 * :func:`q_margin` — vectorised ``np.linalg.eigvalsh`` over a whole batch (the
   tuning hot path).
-* :func:`q_margin_lmi` — one gain set, the LMI ``max t s.t. Q − t I ⪰ 0`` solved
-  with cvxpy + Clarabel, returning a :class:`QCertificate`. By default the LMI
+* :func:`~ehfls_tune.stability.q_lmi.q_margin_lmi` — one gain set, the LMI ``max t s.t. Q − t I ⪰ 0`` solved
+  with cvxpy + Clarabel, returning a :class:`~ehfls_tune.stability.q_lmi.QCertificate`. By default the LMI
   is solved in the exactly equivalent congruent form Q' − t TᵀT ⪰ 0 (see
   there), because the direct form cannot resolve λ_min ≪ tol·max|Q_ij|.
 
@@ -39,24 +39,20 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .q_lmi import QCertificate, q_margin_lmi
-
 __all__ = [
     "q_matrix",
     "q_margin",
     "positive_definite",
     "positive_definite_sylvester",
-    "QCertificate",
-    "q_margin_lmi",
 ]
 
-_GAIN_NAMES = ("h", "c1", "c2", "k1_bar", "k2_bar")
+GAIN_NAMES = ("h", "c1", "c2", "k1_bar", "k2_bar")
 
 
-def _validated(values: tuple[ArrayLike, ...]) -> list[NDArray[np.float64]]:
+def validated_gains(values: tuple[ArrayLike, ...]) -> list[NDArray[np.float64]]:
     """Gains as float arrays; ValueError naming the first non-finite or negative gain."""
     out = []
-    for name, value in zip(_GAIN_NAMES, values):
+    for name, value in zip(GAIN_NAMES, values):
         try:
             arr = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError) as exc:
@@ -94,7 +90,7 @@ def q_matrix(
         If a gain is non-finite or negative (the message names the gain), or
         the shapes do not broadcast.
     """
-    h, c1, c2, k1, k2 = np.broadcast_arrays(*_validated((h, c1, c2, k1_bar, k2_bar)))
+    h, c1, c2, k1, k2 = np.broadcast_arrays(*validated_gains((h, c1, c2, k1_bar, k2_bar)))
     q = np.empty(h.shape + (3, 3), dtype=np.float64)
     hk1 = h * k1
     hk2 = h * k2
@@ -178,6 +174,6 @@ def positive_definite_sylvester(
     reliable even where λ_min(Q)/‖Q‖ is near machine precision.  Gains and result as
     for :func:`positive_definite` (without ``delta``).
     """
-    h, c1, c2, k1, k2 = np.broadcast_arrays(*_validated((h, c1, c2, k1_bar, k2_bar)))
+    h, c1, c2, k1, k2 = np.broadcast_arrays(*validated_gains((h, c1, c2, k1_bar, k2_bar)))
     m2 = c1 * (c2 + k2) - 0.25 * (k1 - 1.0) ** 2
     return (c1 > 0.0) & (m2 > 0.0) & (h * m2 - 0.25 * c1 > 0.0)

@@ -61,7 +61,7 @@ def _numba(func):
     return func
 
 
-def _resolved(spec: ControllerSpec, gains: Mapping[str, float]) -> Mapping[str, float]:
+def resolved_gains(spec: ControllerSpec, gains: Mapping[str, float]) -> Mapping[str, float]:
     """``gains`` if already a resolved dict of this spec (its names in order, finite floats
     ≥ 0), else ``spec.resolve`` (validation) — batches resolve each gain set once."""
     if (
@@ -241,7 +241,7 @@ def _casadi_map(controller: str, n_gains: int, tail: tuple[float, ...], n_sub: i
     )
 
 
-def _jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
+def jacobian_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
     spec = get_controller(m.controller)
     ng = len(spec.gains)
     fn = _casadi_map(m.controller, ng, tuple(m.gains[ng:]), m.n_sub)
@@ -289,7 +289,7 @@ def _casadi_split(controller: str, n_gains: int, tail: tuple[float, ...], n_sub:
     )
 
 
-def _split_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
+def split_fn(m: OneSampleMap) -> Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray]]:
     """(ξ, F0) ↦ (B_u (3,), K (n,)) of ``m`` at ξ (CasADi; the per-gain reference of the
     batched kernel's ``split``)."""
     spec = get_controller(m.controller)
