@@ -3,4 +3,6 @@
 The public API is small; see ``docs/api.md``.
 """
 
+__all__ = []
+
 __version__ = "0.1.0"

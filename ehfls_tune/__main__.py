@@ -2,5 +2,7 @@
 
 from .cli import main
 
+__all__ = []
+
 if __name__ == "__main__":  # pragma: no cover
     main(prog_name="ehfls-tune")

@@ -19,6 +19,8 @@ from .app import commands_rig, commands_simulate, commands_study
 from .app.cli_support import UserError
 from .errors import EhflsError
 
+__all__ = ["main"]
+
 
 def _sigterm(signum, frame):
     raise KeyboardInterrupt  # unwinds like Ctrl-C: atomic writes remove their temp files

@@ -17,6 +17,38 @@ from pathlib import Path
 
 from .errors import BadInput
 
+__all__ = [
+    "OutputError",
+    "check_writable_target",
+    "atomic_path",
+    "written_together",
+    "atomic_write_text",
+    "atomic_write_bytes",
+    "atomic_write_with",
+    "RESULT_FILES",
+    "is_result_file",
+    "TEXT_MARKERS",
+    "FIGURE_MARK",
+    "FIGURE_FORMATS",
+    "has_text_marker",
+    "check_extension",
+    "figure_format",
+    "figure_metadata",
+    "is_own_figure",
+    "own_text",
+    "guard_output",
+    "guard_figure",
+    "MAX_INPUT_BYTES",
+    "MAX_TABLE_BYTES",
+    "InputError",
+    "check_regular_file",
+    "read_bytes_file",
+    "read_text_file",
+    "read_csv_file",
+    "load_yaml_text",
+    "load_yaml_file",
+]
+
 
 class OutputError(BadInput):
     """A file could not be written; the message is one line naming the path and the cause."""

@@ -11,6 +11,8 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, StringConstraints, field_validator
 
+__all__ = ["Strict", "Text", "Quantity", "source_revision", "NUMERIC_STACK", "numeric_stack"]
+
 
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")

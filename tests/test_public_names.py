@@ -100,3 +100,79 @@ def test_the_check_sees_both_kinds(tmp_path, monkeypatch):
         "ehfls_tune/sub/probe.py:5: other._peek",
         "ehfls_tune/sub/probe.py:5: shown._y",
     ]
+
+
+def bound_names(tree: ast.Module) -> set[str]:
+    """Names bound at module level: definitions, assignments, imports (also inside a
+    top-level ``if``/``try``)."""
+    out: set[str] = set()
+
+    def visit(statements: list[ast.stmt]) -> None:
+        for s in statements:
+            if isinstance(s, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                out.add(s.name)
+            elif isinstance(s, ast.Assign):
+                out.update(n.id for t in s.targets for n in ast.walk(t) if isinstance(n, ast.Name))
+            elif isinstance(s, (ast.AnnAssign, ast.AugAssign)) and isinstance(s.target, ast.Name):
+                out.add(s.target.id)
+            elif isinstance(s, (ast.Import, ast.ImportFrom)):
+                out.update((a.asname or a.name).split(".")[0] for a in s.names)
+            elif isinstance(s, (ast.If, ast.Try, ast.With)):
+                visit(s.body)
+                visit(getattr(s, "orelse", []))
+                for handler in getattr(s, "handlers", []):
+                    visit(handler.body)
+                visit(getattr(s, "finalbody", []))
+
+    visit(tree.body)
+    return out
+
+
+def declared_all(tree: ast.Module) -> list[str] | None:
+    """The literal ``__all__`` list of a module (None if it has none)."""
+    for s in tree.body:
+        targets = (
+            s.targets if isinstance(s, ast.Assign) else [s.target] if isinstance(s, ast.AnnAssign) else []
+        )
+        if any(isinstance(t, ast.Name) and t.id == "__all__" for t in targets):
+            return list(ast.literal_eval(s.value))
+    return None
+
+
+def all_problems(path: Path) -> list[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    where = path.relative_to(ROOT.parent)
+    names = declared_all(tree)
+    if names is None:
+        return [f"{where}: no __all__"]
+    bound = bound_names(tree)
+    problems = [
+        f"{where}: __all__ lists {n!r}, which the module does not define" for n in names if n not in bound
+    ]
+    problems += [
+        f"{where}: __all__ lists {n!r} twice" for n in sorted({n for n in names if names.count(n) > 1})
+    ]
+    problems += [f"{where}: __all__ lists the private {n!r}" for n in names if is_private(n)]
+    return problems
+
+
+def test_every_module_lists_its_public_names():
+    problems = [p for path in sorted(ROOT.rglob("*.py")) for p in all_problems(path)]
+    assert not problems, "\n".join(problems)
+
+
+def test_the_all_check_sees_missing_and_wrong_names(tmp_path, monkeypatch):
+    monkeypatch.setitem(globals(), "ROOT", tmp_path / PACKAGE)
+    (tmp_path / PACKAGE).mkdir()
+    bare = tmp_path / PACKAGE / "bare.py"
+    bare.write_text("def f():\n    pass\n")
+    wrong = tmp_path / PACKAGE / "wrong.py"
+    wrong.write_text(
+        "from math import pi\n__all__ = ['pi', 'f', 'gone', 'f', '_g']\ndef f(): pass\ndef _g(): pass\n"
+    )
+    assert all_problems(bare) == ["ehfls_tune/bare.py: no __all__"]
+    assert all_problems(wrong) == [
+        "ehfls_tune/wrong.py: __all__ lists 'gone', which the module does not define",
+        "ehfls_tune/wrong.py: __all__ lists 'f' twice",
+        "ehfls_tune/wrong.py: __all__ lists the private '_g'",
+    ]

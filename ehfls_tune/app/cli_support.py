@@ -11,6 +11,20 @@ import click
 from ..control import CONTROLLERS, get_controller
 from ..errors import BadInput
 
+__all__ = [
+    "UserError",
+    "parse_assignments",
+    "parse_gains",
+    "LARGE_OUTPUT_BYTES",
+    "announce",
+    "abandoned",
+    "interrupted_outside_batch",
+    "results_interrupted",
+    "parse_number",
+    "CONTROLLER_NAMES",
+    "echo_json",
+]
+
 
 class UserError(click.ClickException, BadInput):
     """A bad command-line value or combination of flags: one line, exit status 2 (Click shows it;

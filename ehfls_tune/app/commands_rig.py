@@ -12,6 +12,8 @@ from ..control import GainError, get_controller
 from ..safe_io import check_writable_target
 from .cli_support import CONTROLLER_NAMES, UserError, parse_assignments, parse_gains
 
+__all__ = ["export", "check", "codegen", "frequency", "replay", "COMMANDS"]
+
 
 @click.command()
 @click.argument("results_folder", required=False, metavar="[results/<study>]")

@@ -20,6 +20,8 @@ from ..model.scenarios import (
 from ..rig.gainfile import load_gain_file
 from .cli_support import CONTROLLER_NAMES, UserError, announce, parse_assignments, parse_gains, parse_number
 
+__all__ = ["simulate", "simulate_timing", "gains_cmd", "calibrate", "COMMANDS"]
+
 
 @click.command()
 @click.option("--controller", required=False, help=CONTROLLER_NAMES)

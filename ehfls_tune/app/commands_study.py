@@ -16,6 +16,8 @@ from .cli_support import (
     results_interrupted,
 )
 
+__all__ = ["run", "worker", "show", "sensitivity", "report", "paper_comparison_cmd", "COMMANDS"]
+
 
 @click.command()
 @click.argument("study_file", metavar="STUDY.yaml")

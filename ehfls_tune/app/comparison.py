@@ -13,6 +13,8 @@ from ..tuning.folder import FolderError
 from ..tuning.problem import TuningProblem
 from ..tuning.spec import ComparisonSpec
 
+__all__ = ["MD_MARK", "ROOT_TABLES", "check_comparison_root", "write_comparison"]
+
 #: the first line of every comparison.md the toolkit writes (after "# <name>"): its marker
 MD_MARK = ": controllers tuned on the same scenarios"
 #: what a comparison run writes at the root of its results folder (beside <controller>/)

@@ -33,6 +33,8 @@ from ..safe_io import TEXT_MARKERS, atomic_write_text, guard_output, own_text
 from ..sim.simulate import METRIC_NAMES
 from ..tuning.labels import objective_title, with_unit
 
+__all__ = ["TOP_N", "write_report"]
+
 #: rows of the best-trials table
 TOP_N = 10
 

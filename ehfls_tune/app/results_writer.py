@@ -21,6 +21,8 @@ from ..tuning.problem import TuningProblem
 from ..tuning.results import best_trial_number, pareto_mask, trials_frame
 from ..tuning.searches import search_of
 
+__all__ = ["write_results", "write_best_yaml", "masked_storage", "portable_base_dir"]
+
 
 def write_results(
     study: optuna.Study, problem: TuningProblem, out: Path, study_name: str, storage: str

@@ -45,6 +45,8 @@ from ..tuning.writer_lock import lock_mode, release_study
 from .results_writer import write_results
 from .warm_start import load_warm_start
 
+__all__ = ["StudyRun", "ResultsInterrupted", "run_study", "best_line", "run_summary"]
+
 
 @dataclass
 class StudyRun:

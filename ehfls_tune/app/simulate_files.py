@@ -20,6 +20,8 @@ from ..model.scenarios import timing_dict
 from ..rig.gainfile import load_gain_file
 from .cli_support import UserError, parse_assignments, parse_gains, parse_number
 
+__all__ = ["MAX_PLOTTED_INSTANCES", "load_files", "simulate_files"]
+
 #: traces per file drawn by --plot (the first instances; a sampled plant box has many)
 MAX_PLOTTED_INSTANCES = 4
 

@@ -16,6 +16,8 @@ from pathlib import Path
 from ..rig.gainfile import GainFileError, load_gain_file
 from ..tuning.spec import StudyError, StudySpec
 
+__all__ = ["load_warm_start"]
+
 
 def load_warm_start(
     spec: StudySpec, base: Path, study_file: str | Path | None = None

@@ -1,1 +1,3 @@
 """Model calibration from rig logs: log format, parameter fit, plant files (docs/calibration.md)."""
+
+__all__ = []

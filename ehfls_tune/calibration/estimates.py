@@ -13,6 +13,18 @@ from ..errors import BadInput
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 
+__all__ = [
+    "CalibrationParameter",
+    "PARAMETERS",
+    "FORCE_OFFSET",
+    "DEFAULT_PARAMETERS",
+    "CalibrationError",
+    "parse_parameter_names",
+    "nominal_value",
+    "apply_estimates",
+    "CalibrationResult",
+]
+
 
 @dataclass(frozen=True)
 class CalibrationParameter:

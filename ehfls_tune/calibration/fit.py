@@ -45,6 +45,27 @@ from .intervals import hac_covariance, ljung_box
 from .log import OUTPUT_CHANNELS, RigLog
 from .replay import CHUNK_SAMPLES, replay
 
+__all__ = [
+    "Z95",
+    "MAX_LOG_HALF_WIDTH",
+    "MAX_OFFSET_HALF_WIDTH_N",
+    "STATE_SCALE",
+    "FD_STEP",
+    "INTEGRATION_TOL",
+    "MAX_N_SUB",
+    "MIN_FIT_PERCENT",
+    "FIT_JUDGED_CHANNEL",
+    "MAX_RESIDUAL_MEAN",
+    "SCALE_RANGE",
+    "PoorFitError",
+    "offset_advice",
+    "fit_problem",
+    "fit_percent",
+    "integration_substeps",
+    "calibrate",
+    "validate",
+]
+
 Z95 = 1.959963984540054
 #: unidentifiable when the 95 % interval is wider than a factor 2 either way (log) …
 MAX_LOG_HALF_WIDTH = math.log(2.0)

@@ -20,6 +20,19 @@ import math
 
 import numpy as np
 
+__all__ = [
+    "LB_LAGS",
+    "WHITENESS_ALPHA",
+    "MAX_BANDWIDTH_SHARE",
+    "METHOD",
+    "floored_inverse",
+    "decorrelation_lag",
+    "bartlett_bandwidth",
+    "bandwidth",
+    "hac_covariance",
+    "ljung_box",
+]
+
 #: Ljung–Box lags and the p-value below which a channel's residuals are called coloured
 LB_LAGS = 20
 WHITENESS_ALPHA = 0.01

@@ -21,6 +21,29 @@ import numpy as np
 from ..errors import BadInput
 from ..safe_io import InputError, read_text_file
 
+__all__ = [
+    "REQUIRED",
+    "OPTIONAL",
+    "OUTPUT_CHANNELS",
+    "MAGNITUDE_LIMITS",
+    "NOISE_ONLY_SPREAD",
+    "MIN_FORCE_SPAN_N",
+    "MIN_PRESSURE_PEAK_PA",
+    "MIN_DURATION_S",
+    "MIN_SAMPLES",
+    "SAMPLE_RATE_RANGE_HZ",
+    "SAMPLING_JITTER",
+    "MAX_LOG_BYTES",
+    "LogError",
+    "RigLog",
+    "position_slopes",
+    "position_noise_std",
+    "load_log",
+    "log_frame",
+    "log_table",
+    "REPLAY_TRACE_COLUMNS",
+]
+
 REQUIRED = ("time_s", "valve_input_V", "force_N")
 OPTIONAL = ("load_pressure_Pa", "piston_velocity_m_s", "disturbance_position_m", "disturbance_velocity_m_s")
 #: measured plant outputs a fit can use, in the replay's channel order

@@ -28,6 +28,22 @@ from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_f
 from ..schema import Quantity, Strict, source_revision
 from .fit import FORCE_OFFSET, PARAMETERS, CalibrationError, CalibrationResult
 
+__all__ = [
+    "SCHEMA_VERSION",
+    "SCHEMA_FILE",
+    "PLANT_UNITS",
+    "LOOP_SAMPLE_PERIOD_S",
+    "PlantFileError",
+    "Estimate",
+    "PlantProvenance",
+    "PlantFile",
+    "LoadedPlant",
+    "plant_document",
+    "write_plant_file",
+    "load_plant_file",
+    "json_schema",
+]
+
 SCHEMA_VERSION = 1
 SCHEMA_FILE = Path(__file__).resolve().parents[1] / "schemas" / f"plantfile-v{SCHEMA_VERSION}.json"
 

@@ -27,6 +27,8 @@ from numba import njit, prange
 from ..model.parameters import DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX
 from ..model.plant import plant_rhs, rk4_substep
 
+__all__ = ["CHANNELS", "CHUNK_SAMPLES", "rk4_plant_substep", "hermite_velocity", "replay"]
+
 #: channels of a replay, in this order
 CHANNELS = ("force_N", "piston_velocity_m_s", "load_pressure_Pa")
 #: samples per compiled call of a long replay (one progress step); shorter logs: one call

@@ -36,6 +36,8 @@ from ..safe_io import OutputError, atomic_write_text, guard_output, own_text
 from . import interface as itf
 from .source import law_hash, law_hash32
 
+__all__ = ["CodegenError", "GeneratedCode", "step_function", "emit_algorithm", "generate_code", "write_code"]
+
 
 class CodegenError(BadInput):
     """A controller law that cannot be written as C (one line)."""

@@ -14,6 +14,24 @@ from dataclasses import dataclass
 from ..control import get_controller
 from ..model.parameters import DPR, KF, N_PARAMS, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, UMAX, PlantParameters
 
+__all__ = [
+    "Field",
+    "MODEL",
+    "MODEL_FIELDS",
+    "INPUT_FIELDS",
+    "OUTPUT_FIELDS",
+    "memory_layout",
+    "ascii_text",
+    "gain_fields",
+    "memory_fields",
+    "initial_memory",
+    "model_values",
+    "model_values_from_document",
+    "type_name",
+    "struct_typedef",
+    "interface_description",
+]
+
 
 @dataclass(frozen=True)
 class Field:

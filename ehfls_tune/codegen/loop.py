@@ -33,6 +33,20 @@ from ..sim.sample import delay_line, initial_plant_state, plant_substeps
 from . import interface as itf
 from .generate import GeneratedCode, generate_code
 
+__all__ = [
+    "CFLAGS",
+    "BuildError",
+    "StepResult",
+    "CController",
+    "compiler",
+    "build_library",
+    "compile_library",
+    "LoopTraces",
+    "run_closed_loop",
+    "trace_measurements",
+    "replay_measurements",
+]
+
 #: flags of the in-the-loop build: no FMA contraction, so the C arithmetic is the simulator's
 CFLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared")
 

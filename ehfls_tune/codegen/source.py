@@ -19,6 +19,8 @@ from collections.abc import Mapping
 from ..control import get_controller
 from .interface import interface_description
 
+__all__ = ["law_algorithm", "law_source", "law_hash", "law_hash32"]
+
 
 def law_algorithm(controller: str, options: Mapping[str, str] | None = None) -> str:
     """The sample's algorithm as C statements on neutral names: one line per SX

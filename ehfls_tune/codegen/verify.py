@@ -19,6 +19,8 @@ from ..errors import CertificateFailure
 from ..safe_io import InputError, read_text_file
 from .source import law_hash
 
+__all__ = ["CodeStampError", "CodeStamp", "read_stamp", "compare_code", "regenerated_differences"]
+
 
 class CodeStampError(CertificateFailure):
     """Generated code that cannot be read or is incomplete (one line)."""

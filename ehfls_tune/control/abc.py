@@ -16,6 +16,16 @@ from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD
 from .gains import GainSpec, OptionSpec
 from .jets import jet_lin, jet_mul, jet_shift
 
+__all__ = [
+    "abc_virtual_controls",
+    "abc_law",
+    "abc_control",
+    "abc_initial_memory",
+    "abc_rest_memory",
+    "abc_memory_scales",
+    "ABC",
+]
+
 
 @model_function
 def abc_virtual_controls(

@@ -13,6 +13,8 @@ from ..model.parameters import DPR, PS, QR, UMAX
 from ..model.plant import flow_to_voltage
 from .controller import N_MEMORY
 
+__all__ = ["valve_command"]
+
 
 def valve_command(
     controller,

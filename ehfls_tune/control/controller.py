@@ -33,6 +33,8 @@ import numpy as np
 
 from .gains import ControllerSpec, GainError
 
+__all__ = ["N_MEMORY", "OUTPUTS", "MemoryState", "Relay", "Controller"]
+
 #: memory slots of the uniform law (the engine's controller rows)
 N_MEMORY = 3
 #: what a law's ``out`` is

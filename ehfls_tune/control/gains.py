@@ -18,6 +18,15 @@ import numpy as np
 
 from ..errors import BadInput
 
+__all__ = [
+    "ADAPTATION_LEGACY_UNITS",
+    "GainError",
+    "GainSpec",
+    "OptionSpec",
+    "ControllerSpec",
+    "check_gain_value",
+]
+
 #: the unit earlier toolkit versions wrote for every adaptation rate (still accepted)
 ADAPTATION_LEGACY_UNITS = ("adaptation gain",)
 

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from ..model.ops import model_function
 
+__all__ = ["jet_lin", "jet_mul", "jet_shift"]
+
 
 @model_function
 def jet_lin(a, ca, b, cb):

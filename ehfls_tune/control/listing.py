@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from . import CONTROLLERS, get_controller
 
+__all__ = ["gain_records", "format_gain_table"]
+
 
 def gain_records(controller: str | None = None) -> list[dict]:
     """One record per gain (raw gains in engine order, then normalised forms)."""

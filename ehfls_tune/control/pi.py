@@ -9,6 +9,8 @@ from ..model.parameters import DPR, PS, QR, UMAX
 from .controller import Controller, MemoryState
 from .gains import GainSpec
 
+__all__ = ["pi_law", "pi_control", "pi_initial_memory", "pi_rest_memory", "pi_memory_scales", "PI"]
+
 
 @model_function
 def pi_law(x1, fr, integral, kp, ki):

@@ -12,6 +12,17 @@ from .controller import Controller, MemoryState, Relay
 from .gains import ADAPTATION_LEGACY_UNITS as _ADAPT_OLD
 from .gains import GainSpec
 
+__all__ = [
+    "rasmc_surface",
+    "rasmc_law",
+    "rasmc_control",
+    "rasmc_initial_memory",
+    "rasmc_kappa_squared",
+    "rasmc_rest_memory",
+    "rasmc_memory_scales",
+    "RASMC",
+]
+
 
 @model_function
 def rasmc_surface(

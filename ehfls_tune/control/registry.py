@@ -10,6 +10,8 @@ from __future__ import annotations
 from .controller import Controller
 from .gains import GainError
 
+__all__ = ["CONTROLLERS", "register", "unregister", "get_controller", "controller_names"]
+
 #: every registered controller by name
 CONTROLLERS: dict[str, Controller] = {}
 

@@ -32,6 +32,18 @@ import numba
 from numba.core import caching
 from numba.core.serialize import dumps
 
+__all__ = [
+    "PACKAGE_ROOT",
+    "COMPILED_SUBPACKAGES",
+    "cache_dir",
+    "ToolkitCacheLocator",
+    "ToolkitFunctionCache",
+    "use_toolkit_cache",
+    "register",
+    "compile_in_background",
+    "wait_for_background_compile",
+]
+
 #: the ehfls_tune package folder
 PACKAGE_ROOT = Path(__file__).resolve().parents[1]
 

@@ -16,6 +16,19 @@ from numba import njit
 
 from . import numba_cache  # registers the toolkit's cache locator before any njit
 
+__all__ = [
+    "MODEL_FUNCTIONS",
+    "stable_dispatcher",
+    "stable_njit",
+    "model_function",
+    "sgn",
+    "clip",
+    "sqrt_pos",
+    "sqrt_floor",
+    "switch",
+    "absval",
+]
+
 #: Registry of every equation function, by qualified name, as plain Python.
 MODEL_FUNCTIONS: dict[str, object] = {}
 

@@ -1,6 +1,8 @@
 """The paper's published experimental results (Tables 2–3), beside its parameters (Table 1,
 ``parameters.py``): what the paper comparison and comparison studies print next to the model."""
 
+__all__ = ["PAPER_TABLES"]
+
 #: paper Tables 2–3 (experimental): (peak, RMSE) in N per controller and disturbance
 PAPER_TABLES = {
     ("pi", "step"): (2372.5, 852.83),

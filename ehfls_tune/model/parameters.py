@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = ["N_PARAMS", "PlantParameters", "PAPER_PARAMETERS"]
+
 # Layout of the flat parameter vector used by the compiled engine and the CasADi path.
 KF, TH1, TH2, TH3, TH4, TH5, TH6, QR, UMAX, PS, DPR, OMEGA_D, TS = range(13)
 N_PARAMS = 13

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from .ops import model_function, sgn, sqrt_floor, sqrt_pos
 
+__all__ = ["valve_flow", "flow_to_voltage", "plant_rhs", "disturbance_accel", "rk4_substep"]
+
 
 @model_function
 def valve_flow(u, x3, qr, umax, ps, dpr):

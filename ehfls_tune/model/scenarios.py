@@ -16,6 +16,37 @@ import numpy as np
 from ..errors import BadInput
 from .parameters import PAPER_PARAMETERS, PlantParameters
 
+__all__ = [
+    "REFERENCES",
+    "DISTURBANCES",
+    "SENSORS",
+    "MAX_DELAY_SAMPLES",
+    "RIG_DELAY_SAMPLES",
+    "NOISE_FORCE_N",
+    "NOISE_PRESSURE_PA",
+    "NOISE_VELOCITY_M_S",
+    "NOISE_ACCEL_M_S2",
+    "FORCE_ADC_RANGE_N",
+    "FORCE_ADC_BITS",
+    "DEFAULT_UNCERTAINTY",
+    "ScenarioError",
+    "check_delay_samples",
+    "default_delay_samples",
+    "timing_dict",
+    "Uncertainty",
+    "Scenario",
+    "sample_times",
+    "reference_signal",
+    "sine_reference",
+    "disturbance_command",
+    "FILE_RANGES",
+    "MAX_FILE_ROWS",
+    "read_signal_csv",
+    "smoothed_derivatives",
+    "Instances",
+    "build_instances",
+]
+
 REFERENCES = ("sine", "multisine", "file")
 DISTURBANCES = ("none", "step", "random", "file")
 SENSORS = ("ideal", "rig")

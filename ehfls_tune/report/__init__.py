@@ -1,1 +1,3 @@
 """Figures and reports."""
+
+__all__ = []

@@ -11,6 +11,16 @@ import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+__all__ = [
+    "SPLIT_RATIO",
+    "new_figure",
+    "plot_traces",
+    "figure_format",
+    "save_figure",
+    "plot_bode",
+    "plot_replay",
+]
+
 #: traces whose error peaks differ by more than this factor get one error axis each
 SPLIT_RATIO = 10.0
 

@@ -17,6 +17,15 @@ from ..safe_io import OutputError, atomic_write_text, atomic_write_with
 from ..sim.simulate import simulate
 from .figures import plot_traces
 
+__all__ = [
+    "PAPER_SCENARIOS",
+    "PAPER_FILES",
+    "PAPER_MARKER",
+    "check_paper_outputs",
+    "paper_comparison",
+    "output_folder",
+]
+
 #: the paper's scenarios: random (multisine) force reference, step / random disturbance
 PAPER_SCENARIOS = {
     d: Scenario(reference="multisine", disturbance=d, name=f"multisine/{d}") for d in ("step", "random")

@@ -9,6 +9,8 @@ import pandas as pd
 
 from .figures import new_figure, plot_traces, save_figure
 
+__all__ = ["pareto_figure", "convergence_figure", "trace_figure", "tornado_figure"]
+
 
 def pareto_figure(
     df: pd.DataFrame, names: list[str], path: Path, paper=None, chosen: int | None = None

@@ -1,1 +1,3 @@
 """Rig export: the versioned gain file (YAML, MATLAB, C header) and its check."""
+
+__all__ = []

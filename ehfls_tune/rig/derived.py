@@ -25,6 +25,17 @@ from .export import ExportError, check_export_target
 from .formats import GAIN_FILE_LINE, c_header_text, matlab_text
 from .gainfile import GainFileError, LoadedGains, load_gain_file
 
+__all__ = [
+    "DERIVED",
+    "MAX_DERIVED_BYTES",
+    "gain_document",
+    "yaml_reference",
+    "export_from",
+    "file_values",
+    "named_gain_file",
+    "check_derived",
+]
+
 #: the derived formats: extension → (format, text of a document naming a YAML file)
 DERIVED = {".h": ("c-header", c_header_text), ".m": ("matlab", matlab_text)}
 #: a derived file is a few kB; refuse anything larger

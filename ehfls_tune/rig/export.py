@@ -28,6 +28,31 @@ from .gainfile import (
     load_gain_file,
 )
 
+__all__ = [
+    "ExportError",
+    "MARGIN_RECORD",
+    "certificates_for",
+    "load_results",
+    "verify_row",
+    "study_problem",
+    "pick_trial",
+    "trial_document",
+    "trial_time_utc",
+    "relative_path",
+    "export_trial_file",
+    "export",
+    "EXPORT_MARKERS",
+    "is_previous_export",
+    "FORMAT_EXTENSIONS",
+    "check_format",
+    "export_format",
+    "check_export_target",
+    "recorded_requirements",
+    "check_file",
+    "check_recorded_plant",
+    "recorded_scenarios",
+]
+
 try:  # the rig code's timing (docs/rig-code.md; model/scenarios.py after issue 20)
     from ..model.scenarios import RIG_DELAY_SAMPLES
 except ImportError:  # pragma: no cover - until the timing branch is merged

@@ -10,6 +10,15 @@ from pathlib import Path
 from ..control import get_controller
 from ..safe_io import atomic_write_text
 
+__all__ = [
+    "GAIN_FILE_LINE",
+    "yaml_name_for",
+    "matlab_text",
+    "write_matlab",
+    "write_c_header",
+    "c_header_text",
+]
+
 #: the comment line naming the YAML gain file (``gain file: NAME``), after ``%`` or ``/*``
 GAIN_FILE_LINE = "gain file: "
 

@@ -40,6 +40,38 @@ from ..schema import Strict, Text, numeric_stack, source_revision
 from ..tuning.spec import ScenarioSpec
 from .formats import write_c_header, write_matlab
 
+__all__ = [
+    "SCHEMA_VERSION",
+    "READABLE_VERSIONS",
+    "MAX_GAIN_FILE_BYTES",
+    "MAX_SCENARIOS",
+    "MAX_CHECK_SAMPLES",
+    "MAX_CHECK_SUBSTEPS",
+    "DEFAULT_DURATION_S",
+    "DEFAULT_N_SUB",
+    "SCHEMA_FILE",
+    "MODEL_FIELDS",
+    "VALVE_FIELDS",
+    "THETA_UNITS",
+    "GainFileError",
+    "LOOP_SAMPLE_RATE_HZ",
+    "Quantity",
+    "Provenance",
+    "Certificates",
+    "Timing",
+    "GainFile",
+    "LoadedGains",
+    "compute_checksum",
+    "YAML_HEADER",
+    "file_checksum",
+    "render_yaml",
+    "build_document",
+    "write_yaml",
+    "WRITERS",
+    "load_gain_file",
+    "json_schema",
+]
+
 SCHEMA_VERSION = 3
 #: schema versions this toolkit reads (1: checksum over the executed part only; 1 and 2: no
 #: ``timing``, i.e. tuned for the ideal loop, delay 0)

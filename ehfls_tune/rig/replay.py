@@ -28,6 +28,24 @@ from ..errors import BadInput
 from ..model.scenarios import smoothed_derivatives, timing_dict
 from .gainfile import LOOP_SAMPLE_RATE_HZ, LoadedGains
 
+__all__ = [
+    "TOLERANCE_V",
+    "INPUT_COLUMNS",
+    "COMMAND_COLUMN",
+    "COMPARISONS",
+    "ReplayError",
+    "law_inputs",
+    "replay_inputs",
+    "python_commands",
+    "CRun",
+    "c_commands",
+    "applied_valve",
+    "compare",
+    "prepare_code",
+    "Replay",
+    "replay",
+]
+
 #: default tolerance on |Δ command| [V]
 TOLERANCE_V = 1e-9
 #: the log column each input of the generated step (``ehfls_NAME_input_t``) is read from

@@ -1,1 +1,3 @@
 """Batched simulation: the compiled engine, the public :func:`simulate`, metrics."""
+
+__all__ = []

@@ -92,6 +92,8 @@ from .lanes import (  # noqa: F401  (the layout is re-exported: simulate, codege
 )
 from .sample import delay_line, finite_command, initial_plant_state
 
+__all__ = ["EngineKernel", "kernel_for", "needs_compiling"]
+
 
 class EngineKernel:
     """The compiled kernel of one controller: ``kernel(gains, run_cand, …)`` is

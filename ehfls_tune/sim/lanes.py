@@ -14,6 +14,25 @@ from ..model.parameters import DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3
 from ..model.plant import disturbance_accel, rk4_substep
 from ..model.scenarios import MAX_DELAY_SAMPLES
 
+__all__ = [
+    "LANES",
+    "N_GAINS_MAX",
+    "N_CSTATE",
+    "N_METRICS",
+    "N_TRACE",
+    "R_P",
+    "R_CS",
+    "R_G",
+    "R_FR",
+    "R_NOISE",
+    "R_UPEND",
+    "N_WORK",
+    "integrate_lanes",
+    "measure_lane",
+    "lane_gains",
+    "parameter_tuple",
+]
+
 LANES = 16
 N_GAINS_MAX = 12
 N_CSTATE = 3

@@ -19,6 +19,8 @@ from ..model.ops import clip, model_function
 from ..model.parameters import DPR, KF, OMEGA_D, PS, QR, TH1, TH2, TH3, TH4, TH5, TH6, TS, UMAX
 from ..model.plant import disturbance_accel, rk4_substep
 
+__all__ = ["initial_plant_state", "finite_command", "delay_line", "plant_substeps", "closed_loop_sample"]
+
 
 @model_function
 def initial_plant_state(f0, th1, th3):

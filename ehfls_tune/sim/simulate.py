@@ -18,6 +18,18 @@ from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import Instances, Scenario, ScenarioError, build_instances, check_delay_samples
 from . import engine
 
+__all__ = [
+    "METRIC_NAMES",
+    "MAX_N_SUB",
+    "CONTROLLER_TRACE_COLUMNS",
+    "memory_columns",
+    "SimulationResult",
+    "trace_table",
+    "simulate_to_csv",
+    "with_timing",
+    "simulate",
+]
+
 METRIC_NAMES = ("rmse_N", "peak_error_N", "chattering_energy_V2", "saturation_fraction")
 #: most RK4 substeps per sample :func:`simulate` takes (as study files and gain files)
 MAX_N_SUB = 1000

@@ -18,6 +18,8 @@ from .batch_map import N_PLANT
 from .batch_minimal import minimal_radii, newton_subspaces
 from .margins import point_margins
 
+__all__ = ["compile_minimal_part_kernels", "compile_margins_kernel"]
+
 #: a small stable loop: 2 points, 3 plant + 2 memory states
 _N_PTS, _N = 2, N_PLANT + 2
 

@@ -21,6 +21,8 @@ import warnings
 
 import numpy as np
 
+__all__ = ["solve_common_lyapunov", "balance"]
+
 
 def solve_common_lyapunov(
     mats: list[np.ndarray], rho_lo: float, rho: float | None, cond_max: float = 1e9, max_solves: int = 10

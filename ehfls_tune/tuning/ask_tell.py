@@ -28,6 +28,8 @@ from .storage import Heartbeat, with_retries
 from .trial_store import CONSTRAINTS_KEY, RECORD_ATTR, constraints_of, set_trial_attrs, trial_record
 from .writer_lock import check_claim
 
+__all__ = ["RunReport", "suggest", "run_batches", "best_feasible_value"]
+
 
 @dataclass
 class RunReport:

@@ -35,6 +35,8 @@ from optuna.trial import TrialState
 
 from .storage import rdb_backend, with_retries
 
+__all__ = ["LOCK_CLASS", "n_complete", "budget_mutex", "claim_trials", "fail_orphans"]
+
 #: first key of the advisory lock (``'EHFS'``); the second is the study's id
 LOCK_CLASS = 0x45484653
 #: wait between two tries of the advisory lock [s]

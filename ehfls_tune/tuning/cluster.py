@@ -44,6 +44,21 @@ from ..sim.lanes import LANES
 from ..sim.simulate import METRIC_NAMES, SimulationResult
 from .problem import Evaluation, TuningProblem
 
+__all__ = [
+    "CONNECT_TIMEOUT_S",
+    "MAX_LOCAL_WORKERS",
+    "LOCAL_WORKER_CONFIG",
+    "ClusterError",
+    "check_cluster_address",
+    "toolkit_identity",
+    "warm_up",
+    "evaluate_chunk",
+    "chunk_bounds",
+    "CallStats",
+    "Cluster",
+    "assemble",
+]
+
 #: seconds to reach the scheduler before giving up (``EHFLS_CLUSTER_CONNECT_TIMEOUT_S``)
 CONNECT_TIMEOUT_S = 10.0
 #: most worker processes ``--cluster local:N`` starts

@@ -54,6 +54,38 @@ from .search_space import SearchSpace
 from .storage import with_retries
 from .trial_store import RECORD_ATTR, constraints_of, evaluate_unit_batch
 
+__all__ = [
+    "ORIGIN",
+    "SEARCH_ATTR",
+    "LOCAL_ORIGIN",
+    "POLISH_SHARE",
+    "SIGMA0",
+    "BIG",
+    "LOCAL_STEP",
+    "STEP_DIVISOR",
+    "LOCAL_STEP_MIN",
+    "WALKER_END",
+    "WALKER_PATIENCE",
+    "SIMPLEX_STEPS",
+    "MAX_RESTARTS",
+    "RUN_SHARE",
+    "RUN_GENERATIONS",
+    "LOCAL_SHARE",
+    "STALL_RTOL",
+    "LOCAL_RTOL",
+    "PATIENCE",
+    "PATIENCE_PER_DIM",
+    "FIRST_BLOCKS",
+    "feasibility_order",
+    "ranks",
+    "default_population",
+    "run_cma_search",
+    "first_population",
+    "warm_point",
+    "scalar_key",
+    "nelder_mead",
+]
+
 ORIGIN = "ipop-cmaes"
 SEARCH_ATTR = "ehfls_ipop_cmaes"
 LOCAL_ORIGIN = "polish"

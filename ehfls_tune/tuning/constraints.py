@@ -15,6 +15,29 @@ import numpy as np
 
 from .labels import FREQUENCY_METRICS, METRIC_FIELDS
 
+__all__ = [
+    "Batch",
+    "Constraint",
+    "Diverged",
+    "QMargin",
+    "DEFAULT_MARGINS",
+    "MARGIN_UNITS",
+    "MARGIN_UNDEFINED",
+    "study_delay_samples",
+    "LoopCheck",
+    "SampledData",
+    "Margin",
+    "FrequencyBound",
+    "MetricBound",
+    "constraint_of",
+    "study_constraints",
+    "study_requirements",
+    "constraint_unit",
+    "constraint_names",
+    "violation",
+    "penalised",
+]
+
 
 @dataclass(frozen=True)
 class Batch:

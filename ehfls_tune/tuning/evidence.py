@@ -29,6 +29,22 @@ import numpy as np
 
 from ..errors import CertificateFailure
 
+__all__ = [
+    "REPRODUCE_RTOL",
+    "EvidenceError",
+    "check_inputs",
+    "check_summary",
+    "check_best_yaml",
+    "check_pareto",
+    "check_storage_sound",
+    "check_storage",
+    "check_folder",
+    "has_storage",
+    "compare_evaluation",
+    "verify_trial",
+    "check_before_seeding",
+]
+
 #: relative tolerance for "the recorded values still reproduce" (also ``check``'s)
 REPRODUCE_RTOL = 1e-6
 _ABS_TOL = 1e-12

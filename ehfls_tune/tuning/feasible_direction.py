@@ -36,6 +36,21 @@ from scipy.optimize import linprog
 
 from .constraints import violation
 
+__all__ = [
+    "STEP0",
+    "STEP_MIN",
+    "FD_MAX",
+    "FD_MIN",
+    "DIRECTION_POWERS",
+    "LP_RADII",
+    "RTOL",
+    "STALL_ITERATIONS",
+    "STALL_RTOL",
+    "gradients",
+    "steps",
+    "walk",
+]
+
 #: first trust radius [share of the unit box], smallest before the walk ends
 STEP0 = 0.05
 STEP_MIN = 1e-4

@@ -22,6 +22,21 @@ from pathlib import Path
 from ..errors import BadInput
 from ..safe_io import RESULT_FILES, is_result_file  # noqa: F401 - the one list, in the base layer
 
+__all__ = [
+    "FolderError",
+    "check_study_name",
+    "results_path",
+    "FolderState",
+    "folder_state",
+    "read_trials_csv",
+    "load_folder",
+    "pd_numeric",
+    "check_folder_owner",
+    "safe_url",
+    "seed_storage_from_folder",
+    "folder_summary",
+]
+
 _NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}$")
 
 

@@ -36,6 +36,17 @@ from ..model.symbolic import symbolic
 from ..sim.sample import delay_line, initial_plant_state, plant_substeps
 from .problem import TuningProblem
 
+__all__ = [
+    "DEFAULT_WIDTHS",
+    "N_STATE",
+    "LocalResult",
+    "SmoothedRollout",
+    "BACKOFF_SHARES",
+    "N_ITERATE_CANDIDATES",
+    "IPOPT_WARM",
+    "refine_ipopt",
+]
+
 #: default smoothing widths of the plant, per calling function (units of the primitive's
 #: argument); each controller adds its own (``Controller.smoothing``, e.g. σ [N/s²] in rasmc_law)
 DEFAULT_WIDTHS = {

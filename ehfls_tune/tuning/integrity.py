@@ -28,6 +28,18 @@ from dataclasses import dataclass
 
 from .storage import StorageError
 
+__all__ = [
+    "BUDGET_KEY",
+    "Fetch",
+    "StudyCorrupted",
+    "TrialCounts",
+    "trial_counts",
+    "corruption",
+    "check_storage_counts",
+    "record_budget",
+    "delete_corrupted_study",
+]
+
 #: study system attribute: the largest trial total any run or worker of the study asked for
 BUDGET_KEY = "ehfls_budget"
 #: study user attribute of the local phase's runs (:data:`.local.LOCAL_RUNS_ATTR`)

@@ -18,6 +18,8 @@ import numpy as np
 from ..errors import Interrupted
 from .problem import TuningProblem
 
+__all__ = ["STOP_SIGNALS", "Abandoned", "StopFlag", "evaluate_abandonable"]
+
 #: the signals a search treats as Ctrl-C
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 

@@ -10,6 +10,18 @@ from __future__ import annotations
 import re
 from typing import NamedTuple
 
+__all__ = [
+    "Metric",
+    "METRICS",
+    "FREQUENCY_METRICS",
+    "METRIC_FIELDS",
+    "FIELDS",
+    "unit_of",
+    "objective_title",
+    "metric_title",
+    "with_unit",
+]
+
 
 class Metric(NamedTuple):
     """A metric a study can name: its simulator field, name and unit."""

@@ -22,6 +22,8 @@ from .budget import n_complete
 from .problem import TuningProblem
 from .trial_store import tell_external
 
+__all__ = ["LOCAL_RUNS_ATTR", "run_local_phase", "feasible_along_segment", "run_scipy_de"]
+
 LOCAL_RUNS_ATTR = "ehfls_local_runs"
 
 

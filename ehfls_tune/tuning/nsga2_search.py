@@ -40,6 +40,27 @@ from .progress import SearchProgress
 from .storage import with_retries
 from .trial_store import evaluate_unit_batch, stored_search_records
 
+__all__ = [
+    "ORIGIN",
+    "SEARCH_ATTR",
+    "P_CROSSOVER",
+    "P_CROSSOVER_VAR",
+    "ETA_CROSSOVER",
+    "ETA_MUTATION",
+    "MIN_POPULATION",
+    "pareto_fronts",
+    "constrained_fronts",
+    "crowding_distance",
+    "rank_and_crowding",
+    "select_survivors",
+    "latin_hypercube",
+    "sbx",
+    "polynomial_mutation",
+    "offspring",
+    "population_size",
+    "run_nsga2_search",
+]
+
 ORIGIN = "nsga2"
 SEARCH_ATTR = "ehfls_nsga2"
 #: simulated binary crossover: probability per pair, per variable, distribution index

@@ -26,6 +26,8 @@ from .labels import FREQUENCY_METRICS, METRIC_FIELDS
 from .search_space import SearchSpace
 from .spec import ObjectiveSpec, StudySpec
 
+__all__ = ["aggregate", "score_diverged", "per_scenario_values", "Evaluation", "TuningProblem"]
+
 
 def aggregate(values: np.ndarray, how: str, alpha: float = 0.9) -> np.ndarray:
     """Aggregate (n_cand, n_inst) values over instances: mean, worst (max) or CVaR_alpha

@@ -12,6 +12,8 @@ from __future__ import annotations
 import threading
 import time
 
+__all__ = ["SearchProgress", "run_interruptibly"]
+
 
 class SearchProgress:
     """tqdm bar over ``total`` trials named ``desc``; ``compiling``: show the compile notice

@@ -11,6 +11,8 @@ import warnings
 
 import optuna
 
+__all__ = ["HANDLED_WARNINGS", "quiet_optuna"]
+
 #: warnings about things the toolkit does on purpose (message regex, category)
 HANDLED_WARNINGS = (
     # heartbeats are recorded around each ask/tell batch (study._Heartbeat), not by Study.optimize

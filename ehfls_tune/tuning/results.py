@@ -12,6 +12,8 @@ import pandas as pd
 from .problem import TuningProblem
 from .study import CONSTRAINT_NAMES_ATTR, constraints_of, trial_record
 
+__all__ = ["STATE_NAMES", "trials_frame", "pareto_mask", "knee_index", "best_trial_number"]
+
 STATE_NAMES = {s: s.name for s in optuna.trial.TrialState}
 
 

@@ -25,6 +25,16 @@ from .storage import check_storage_url
 from .study import open_study
 from .writer_lock import lock_mode, release_study
 
+__all__ = [
+    "WorkerError",
+    "stored_trials",
+    "up_to_date",
+    "refuse_one_process",
+    "check_concurrent_storage",
+    "run_local_workers",
+    "run_worker",
+]
+
 
 class WorkerError(ComputeFailure):
     """Workers could not be started or did not finish."""

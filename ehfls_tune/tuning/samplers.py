@@ -7,6 +7,8 @@ import optuna
 
 from .spec import StudySpec
 
+__all__ = ["sampler_seed", "make_sampler"]
+
 
 def sampler_seed(seed: int, rank: int = 0, n_existing: int = 0) -> int:
     """The study seed itself for a fresh single run; otherwise a 32-bit seed derived from

@@ -20,6 +20,8 @@ from ..model.scenarios import (
 )
 from .spec_checks import StrictModel as _Strict
 
+__all__ = ["UNCERTAIN_PARAMETERS", "UncertaintySpec", "ScenarioSpec"]
+
 #: parameters a range may name: the four uncertain ones and the valve's rated flow
 UNCERTAIN_PARAMETERS = tuple(DEFAULT_UNCERTAINTY) + ("rated_flow_m3_per_s",)
 

@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+__all__ = ["SearchSpace"]
+
 
 class SearchSpace:
     """Map between gain values, search coordinates (log10 for log gains) and the unit box.

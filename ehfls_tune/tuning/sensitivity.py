@@ -19,6 +19,8 @@ import numpy as np
 from .constraints import constraint_unit
 from .labels import objective_title, unit_of
 
+__all__ = ["STEP", "SIDES", "sensitivity", "ranked", "shown_unit", "sensitivity_text"]
+
 #: the relative step of each side [fraction of the gain's value]
 STEP = 0.10
 #: the JSON keys of the two sides, in the order they are evaluated

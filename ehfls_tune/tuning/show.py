@@ -12,6 +12,8 @@ import pandas as pd
 from .labels import objective_title, unit_of, with_unit
 from .results import best_trial_number
 
+__all__ = ["AT_BOUND_RTOL", "gains_at_bound", "gain_units", "show_data", "show_text"]
+
 #: a tuned gain within this fraction of its search box (the unit box of
 #: :class:`~.search_space.SearchSpace`: log10 of a log-scaled gain) of a bound is flagged
 AT_BOUND_RTOL = 0.01

@@ -23,6 +23,32 @@ from .scenario_spec import UNCERTAIN_PARAMETERS, ScenarioSpec, UncertaintySpec  
 from .search_registry import SEARCHES
 from .spec_checks import StrictModel as _Strict
 
+__all__ = [
+    "METRICS",
+    "AGGREGATES",
+    "SAMPLERS",
+    "OPTIMIZER_TYPES",
+    "DEFAULT_SAMPLERS",
+    "CONSTRAINTS",
+    "MARGIN_CONSTRAINTS",
+    "MARGIN_MODES",
+    "FREQUENCY",
+    "StudyError",
+    "GainRange",
+    "ObjectiveSpec",
+    "ConstraintSpec",
+    "LOCAL_METHODS",
+    "sampler_names",
+    "OptimizerSpec",
+    "StudySpec",
+    "ControllerEntry",
+    "ComparisonSpec",
+    "check_from_plant_ranges",
+    "load_study_plant",
+    "load_study",
+    "load_study_file",
+]
+
 METRICS = tuple(METRIC_TABLE)
 AGGREGATES = ("mean", "worst", "cvar")
 #: the built-in searches a study file names with ``optimizer.sampler`` (tuning/searches.py; what

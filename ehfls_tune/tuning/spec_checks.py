@@ -18,6 +18,24 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, model_validator
 
+__all__ = [
+    "FILE_KEYS",
+    "bool_where_number",
+    "StrictModel",
+    "check_finite",
+    "MARGIN_BOUNDS",
+    "check_constraint_bounds",
+    "check_names",
+    "check_file_paths",
+    "file_digests",
+    "changed_files",
+    "BYTES_PER_INSTANCE_SAMPLE",
+    "BYTES_PER_BATCH_RUN",
+    "MAX_RUN_BYTES",
+    "run_memory",
+    "check_run_size",
+]
+
 FILE_KEYS = ("reference_file", "disturbance_file")
 
 

@@ -23,6 +23,8 @@ import numpy as np
 from .constraints import Batch, FrequencyBound, Margin, QMargin, SampledData
 from .problem import TuningProblem
 
+__all__ = ["SCALES", "FLOOR", "FD_STEP", "StabilityBlock", "jacobian_check"]
+
 #: divisor per constraint kind, so that one unit of scaled g means about the same to IPOPT:
 #: 0.01 of spectral radius, 1 dB, 10 deg, 0.1 sample, λ_min(Q) itself, 1 Hz
 SCALES = {

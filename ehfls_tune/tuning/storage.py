@@ -28,6 +28,26 @@ from ..errors import StorageFailure
 from .folder import safe_url
 from .quiet import quiet_optuna
 
+__all__ = [
+    "ALLOWED",
+    "HEARTBEAT_S",
+    "GRACE_S",
+    "PERMANENT",
+    "StorageError",
+    "StorageLost",
+    "connect_timeout_s",
+    "statement_timeout_s",
+    "check_storage_url",
+    "engine_kwargs",
+    "cause_of",
+    "is_permanent",
+    "default_storage",
+    "rdb_backend",
+    "make_storage",
+    "with_retries",
+    "Heartbeat",
+]
+
 ALLOWED = "sqlite:///FILE.db or postgresql://USER@HOST/DB"
 
 #: heartbeat of running trials and the silence after which they count as dead [s]

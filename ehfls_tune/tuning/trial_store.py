@@ -27,6 +27,18 @@ from optuna.trial import FrozenTrial
 from .storage import rdb_backend, with_retries
 from .writer_lock import check_claim
 
+__all__ = [
+    "CONSTRAINTS_KEY",
+    "RECORD_ATTR",
+    "trial_record",
+    "constraints_of",
+    "add_finished_trials",
+    "set_trial_attrs",
+    "tell_external",
+    "evaluate_unit_batch",
+    "stored_search_records",
+]
+
 if TYPE_CHECKING:
     from .problem import TuningProblem
 

@@ -38,6 +38,17 @@ import optuna
 
 from .storage import StorageError, rdb_backend, with_retries
 
+__all__ = [
+    "LOCK_KEY",
+    "StudyBusy",
+    "expiry_s",
+    "lock_mode",
+    "StudyLock",
+    "claim_study",
+    "check_claim",
+    "release_study",
+]
+
 #: key of the claim in the study's system attributes
 LOCK_KEY = "ehfls_writer"
 EXCLUSIVE, SHARED = "exclusive", "shared"
