@@ -345,7 +345,7 @@ def log_table(tr, inst, instance: int = 0, k0: int = 0):
     q = float(inst.quant_step[instance])
     force = tr.force_N.to_numpy() + noise[0]
     if q > 0:
-        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)  # as engine._measure
+        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)  # as lanes.measure_lane
     log = pd.DataFrame(
         {
             "time_s": tr.t_s.to_numpy(),

@@ -179,7 +179,7 @@ def _work_block(inst: Instances, i: int) -> np.ndarray:
 
 
 def _measure(W: np.ndarray, state, xc: float, noise) -> tuple[float, ...]:
-    """The engine's measurement of lane 0 (its own ``_measure``) for a plant state."""
+    """The engine's measurement of lane 0 (``sim.lanes.measure_lane``) for a plant state."""
     L = engine.LANES
     for row, v in zip((engine.R_X1, engine.R_X2, engine.R_X3, engine.R_XD, engine.R_VD), state):
         W[row * L] = v

@@ -46,7 +46,7 @@ N_TRACE = 12
 
 # Rows of the flat work block W[row * LANES + lane].  One flat array with compile-time
 # row offsets lets LLVM prove the lanes independent and vectorise the lane loops.
-# Plant rows (read and written by _integrate_lanes): state, held u and x_c, true parameters.
+# Plant rows (read and written by integrate_lanes): state, held u and x_c, true parameters.
 R_X1, R_X2, R_X3, R_XD, R_VD, R_U, R_XC = range(7)
 R_P = 7  # N_PARAMS rows
 # Controller rows: memory, gains, this sample's reference and sensor noise.

@@ -64,7 +64,7 @@ def unobservable_memory(at: np.ndarray, tol: float) -> np.ndarray:
 
 def controllable_memory(at: np.ndarray, tol: float) -> np.ndarray:
     """Orthonormal basis of the controllable memory subspace: the smallest A_MM-invariant
-    subspace containing range A_MP (tolerances as in :func:`_unobservable_memory`)."""
+    subspace containing range A_MP (tolerances as in :func:`unobservable_memory`)."""
     amp, amm = at[N_PLANT:, :N_PLANT], at[N_PLANT:, N_PLANT:]
     m = amm.shape[0]
     r = _orth(amp, tol)[0]
@@ -107,9 +107,9 @@ def minimal_part(at: np.ndarray, tol: float = 1e-9) -> MinimalPart:
     """Remove the memory modes that are unobservable from, or uncontrollable by, the plant.
 
     ``at`` is A in scaled coordinates (plant states first).  Step 1: the unobservable
-    memory subspace N1 (:func:`_unobservable_memory`) is A-invariant with A_PM N1 = 0, so
+    memory subspace N1 (:func:`unobservable_memory`) is A-invariant with A_PM N1 = 0, so
     in coordinates (plant, N1⊥, N1) A is block lower triangular; keep N1⊥.  Step 2: on
-    the remainder, the controllable memory subspace R (:func:`_controllable_memory`) is
+    the remainder, the controllable memory subspace R (:func:`controllable_memory`) is
     invariant and contains the range of A_MP, so in (plant, R, R⊥) A is block upper
     triangular; keep R.  The removed blocks' eigenvalues are the neutral modes.
     """
