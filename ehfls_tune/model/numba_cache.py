@@ -137,6 +137,38 @@ def use_toolkit_cache(dispatcher):
     return dispatcher
 
 
+def set_stable_uuid(dispatcher, name: str) -> None:
+    """Give ``dispatcher`` the uuid derived from ``name`` (numba's private ``_set_uuid``:
+    a dispatcher pickles with its uuid, which is random per process otherwise)."""
+    import uuid
+
+    dispatcher._set_uuid(str(uuid.uuid5(uuid.NAMESPACE_URL, "ehfls_tune:" + name)))
+
+
+def cached_for_this_closure(kernel) -> bool | None:
+    """Whether the on-disk index of ``kernel`` (a dispatcher with the toolkit's cache) holds an
+    entry for its present closure variables; None when numba's cache internals
+    (``_cache``, ``_index_key``, ``_cache_file._load_index``) are not what this expects."""
+    try:
+        cache = kernel._cache
+        mine = cache._index_key(None, kernel.targetctx.codegen())[1:]
+        return any(key[1:] == mine for key in cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 - numba internals changed
+        return None
+
+
+#: numba's private names this module relies on, for the contract test: (object, attribute)
+PRIVATE_API = (
+    ("numba.core.caching", "_CacheLocator"),
+    ("numba.core.caching", "_SourceFileBackedLocatorMixin"),
+    ("numba.core.caching.FunctionCache", "_index_key"),
+    ("numba.core.caching.Cache", "_cache_file"),
+    ("numba.core.caching.IndexDataCacheFile", "_load_index"),
+    ("numba.core.dispatcher.Dispatcher", "_set_uuid"),
+    ("numba.core.dispatcher.Dispatcher", "_cache"),
+)
+
+
 def register() -> None:
     """Put :class:`ToolkitCacheLocator` first in numba's locator list (once); must run
     before the first ``cache=True`` function of the package is decorated."""

@@ -10,7 +10,6 @@ smooth surrogates of these primitives.  One model definition serves every backen
 from __future__ import annotations
 
 import math
-import uuid
 
 from numba import njit
 
@@ -29,7 +28,7 @@ def stable_dispatcher(dispatcher, name: str):
     recompile.  ``name`` must be unique per function (qualified name, plus what a
     factory closes over).
     """
-    dispatcher._set_uuid(str(uuid.uuid5(uuid.NAMESPACE_URL, "ehfls_tune:" + name)))
+    numba_cache.set_stable_uuid(dispatcher, name)
     return numba_cache.use_toolkit_cache(dispatcher)
 
 

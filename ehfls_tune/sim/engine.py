@@ -406,7 +406,7 @@ def needs_compiling(controller=None) -> bool:
     first run after an install or a model edit: about a minute."""
     from pathlib import Path
 
-    from ..model.numba_cache import cache_dir
+    from ..model.numba_cache import cache_dir, cached_for_this_closure
 
     index = list(Path(cache_dir()).rglob(f"engine.{_build_kernel.__name__}.locals.run_kernel__*.nbi"))
     if controller is None:
@@ -416,9 +416,6 @@ def needs_compiling(controller=None) -> bool:
     kernel = kernel_for(get_controller(controller)).run_kernel
     if kernel.signatures:
         return False
-    try:  # entries of the on-disk index are keyed by the hash of the closure variables
-        cache = kernel._cache
-        mine = cache._index_key(None, kernel.targetctx.codegen())[1:]
-        return not any(key[1:] == mine for key in cache._cache_file._load_index())
-    except Exception:  # numba internals changed: fall back to "some kernel is cached"
-        return not index
+    # entries of the on-disk index are keyed by the hash of the closure variables
+    cached = cached_for_this_closure(kernel)
+    return not index if cached is None else not cached  # None: numba changed, "some kernel is cached"

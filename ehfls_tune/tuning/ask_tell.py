@@ -18,6 +18,7 @@ import numpy as np
 import optuna
 from optuna.trial import TrialState
 
+from . import optuna_backend
 from .budget import claim_trials, n_complete
 from .constraints import penalised
 from .interrupt import StopFlag, evaluate_abandonable
@@ -109,12 +110,12 @@ def run_batches(
 def _fail_unfinished(study: optuna.Study, trials: list, exc: BaseException) -> None:
     """Tell FAIL every trial of ``trials`` still RUNNING (best effort: the original error wins)."""
     reason = f"{type(exc).__name__}: {exc}".strip().splitlines()[0][:500] if str(exc) else type(exc).__name__
-    storage = study._storage
+    storage = optuna_backend.storage(study)
     for t in trials:
         try:  # a trial already told raises and is skipped; the reason first (a finished
             # trial takes no attribute)
-            storage.set_trial_system_attr(t._trial_id, "ehfls_error", reason)
-            storage.set_trial_state_values(t._trial_id, TrialState.FAIL)
+            storage.set_trial_system_attr(optuna_backend.trial_id(t), "ehfls_error", reason)
+            storage.set_trial_state_values(optuna_backend.trial_id(t), TrialState.FAIL)
         except Exception:  # noqa: BLE001 - finished already, or storage gone (heartbeat fails them)
             pass
 
@@ -124,13 +125,13 @@ def _evaluate_and_tell(
 ) -> int:
     spec = problem.spec
     t0 = time.perf_counter()
-    with Heartbeat(study, [t._trial_id for t in trials]):
+    with Heartbeat(study, [optuna_backend.trial_id(t) for t in trials]):
         X = np.vstack([suggest(t, problem) for t in trials])
         ev = evaluate_abandonable(problem, X, stop)
     dt = (time.perf_counter() - t0) / len(trials)
     items = [
         (
-            t._trial_id,
+            optuna_backend.trial_id(t),
             {
                 RECORD_ATTR: {
                     "objectives": [float(v) for v in ev.F[i]],

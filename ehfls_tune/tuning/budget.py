@@ -33,7 +33,8 @@ from contextlib import contextmanager
 import optuna
 from optuna.trial import TrialState
 
-from .storage import rdb_backend, with_retries
+from . import optuna_backend
+from .storage import with_retries
 
 #: first key of the advisory lock (``'EHFS'``); the second is the study's id
 LOCK_CLASS = 0x45484653
@@ -47,7 +48,7 @@ def n_complete(study: optuna.Study) -> int:
 
 
 def _postgres_engine(study: optuna.Study):
-    backend = rdb_backend(study)
+    backend = optuna_backend.rdb_backend(study)
     return backend.engine if backend is not None and backend.engine.dialect.name == "postgresql" else None
 
 
@@ -64,7 +65,8 @@ def budget_mutex(study: optuna.Study) -> Iterator[None]:
         conn = engine.connect().execution_options(isolation_level="AUTOCOMMIT")
         try:
             while not conn.execute(
-                text("SELECT pg_try_advisory_lock(:c, :s)"), {"c": LOCK_CLASS, "s": study._study_id}
+                text("SELECT pg_try_advisory_lock(:c, :s)"),
+                {"c": LOCK_CLASS, "s": optuna_backend.study_id(study)},
             ).scalar():
                 time.sleep(_TRY_S)
         except BaseException:
@@ -78,7 +80,10 @@ def budget_mutex(study: optuna.Study) -> Iterator[None]:
         yield
     finally:
         try:
-            conn.execute(text("SELECT pg_advisory_unlock(:c, :s)"), {"c": LOCK_CLASS, "s": study._study_id})
+            conn.execute(
+                text("SELECT pg_advisory_unlock(:c, :s)"),
+                {"c": LOCK_CLASS, "s": optuna_backend.study_id(study)},
+            )
         except Exception:  # noqa: BLE001 - closing the connection below releases it as well
             conn.invalidate()
         conn.close()
@@ -98,7 +103,7 @@ def claim_trials(
     Returns the number of COMPLETE trials.  Nothing is asked when the budget is complete,
     when the other workers' RUNNING trials hold the remaining slots, or once ``stopping()``.
     """
-    backend = rdb_backend(study)
+    backend = optuna_backend.rdb_backend(study)
     beats = backend is not None and backend.get_heartbeat_interval() is not None
     with budget_mutex(study):
         if beats:
@@ -113,7 +118,10 @@ def claim_trials(
             asked.append(trial)
             if beats:  # the first beat inside the section: never an orphan once it ends
                 with_retries(
-                    lambda t=trial: study._storage.record_heartbeat(t._trial_id), "record a heartbeat"
+                    lambda t=trial: optuna_backend.storage(study).record_heartbeat(
+                        optuna_backend.trial_id(t)
+                    ),
+                    "record a heartbeat",
                 )
     return complete
 
@@ -121,14 +129,14 @@ def claim_trials(
 def fail_orphans(study: optuna.Study) -> list[int]:
     """Fail the study's RUNNING trials that have no heartbeat (their worker died between
     the ask and its first beat; call inside :func:`budget_mutex`).  Returns their numbers."""
-    from optuna.storages._rdb import models
+    models = optuna_backend.rdb_models()
 
-    session = rdb_backend(study).scoped_session()
+    session = optuna_backend.rdb_backend(study).scoped_session()
     try:
         rows = (
             session.query(models.TrialModel.trial_id, models.TrialModel.number)
             .outerjoin(models.TrialHeartbeatModel)
-            .filter(models.TrialModel.study_id == study._study_id)
+            .filter(models.TrialModel.study_id == optuna_backend.study_id(study))
             .filter(models.TrialModel.state == TrialState.RUNNING)
             .filter(models.TrialHeartbeatModel.trial_heartbeat_id.is_(None))
             .all()
@@ -136,8 +144,8 @@ def fail_orphans(study: optuna.Study) -> list[int]:
     finally:
         session.close()
     for trial_id, _ in rows:  # the reason first: a finished trial takes no attribute
-        study._storage.set_trial_system_attr(
+        optuna_backend.storage(study).set_trial_system_attr(
             trial_id, "ehfls_error", "its worker stopped between asking the trial and its first heartbeat"
         )
-        study._storage.set_trial_state_values(trial_id, TrialState.FAIL)
+        optuna_backend.storage(study).set_trial_state_values(trial_id, TrialState.FAIL)
     return [number for _, number in rows]

@@ -45,7 +45,7 @@ import numpy as np
 import optuna
 from cmaes import CMA
 
-from . import feasible_direction
+from . import cmaes_state, feasible_direction
 from .constraints import violation
 from .interrupt import StopFlag
 from .problem import TuningProblem
@@ -268,7 +268,7 @@ class _Search:
                 best_key, since = key, 0
             else:
                 since += 1
-            spread = cma._sigma * math.sqrt(float(np.max(np.diag(cma._C))))
+            spread = cmaes_state.spread(cma)
             if since >= patience or spread < 1e-6 or cma.should_stop():
                 return
 

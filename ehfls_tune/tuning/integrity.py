@@ -26,6 +26,7 @@ import json
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from . import optuna_backend
 from .storage import StorageError
 
 #: study system attribute: the largest trial total any run or worker of the study asked for
@@ -197,12 +198,15 @@ def record_budget(study, total: int) -> None:
     )
     searched = len(trials) - max(len(runs) if isinstance(runs, list) else 0, marked)
     want = max(int(total), searched)
-    old = with_retries(lambda: study._storage.get_study_system_attrs(study._study_id), "read the budget").get(
-        BUDGET_KEY
-    )
+    old = with_retries(
+        lambda: optuna_backend.storage(study).get_study_system_attrs(optuna_backend.study_id(study)),
+        "read the budget",
+    ).get(BUDGET_KEY)
     if not isinstance(old, int) or isinstance(old, bool) or want > old:
         with_retries(
-            lambda: study._storage.set_study_system_attr(study._study_id, BUDGET_KEY, want),
+            lambda: optuna_backend.storage(study).set_study_system_attr(
+                optuna_backend.study_id(study), BUDGET_KEY, want
+            ),
             "record the budget",
         )
 

@@ -25,8 +25,8 @@ from pathlib import Path
 import optuna
 
 from ..errors import StorageFailure
+from . import optuna_backend
 from .folder import safe_url
-from .quiet import quiet_optuna
 
 ALLOWED = "sqlite:///FILE.db or postgresql://USER@HOST/DB"
 
@@ -148,14 +148,6 @@ def default_storage(results_dir: Path) -> str:
     return f"sqlite:///{results_dir / 'study.db'}"
 
 
-@quiet_optuna()
-def rdb_backend(study: optuna.Study) -> optuna.storages.RDBStorage | None:
-    """The SQLAlchemy storage under ``study`` (through Optuna's cached/heartbeat wrappers), or
-    None for an in-memory or other storage."""
-    backend = getattr(study._storage, "_backend", study._storage)
-    return backend if isinstance(backend, optuna.storages.RDBStorage) else None
-
-
 def make_storage(url: str) -> optuna.storages.BaseStorage:
     """Optuna RDB storage for ``url``.  SQLite files run in WAL mode with
     ``synchronous=NORMAL``: durable across a killed process (not across power loss) and
@@ -233,7 +225,7 @@ class Heartbeat:
     """Record heartbeats for a batch of running trials from a background thread."""
 
     def __init__(self, study: optuna.Study, trial_ids: list[int]):
-        self.storage = study._storage
+        self.storage = optuna_backend.storage(study)
         self.ids = trial_ids
         interval = getattr(self.storage, "get_heartbeat_interval", lambda: None)()
         self.interval = interval

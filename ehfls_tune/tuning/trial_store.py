@@ -24,7 +24,8 @@ import numpy as np
 import optuna
 from optuna.trial import FrozenTrial
 
-from .storage import rdb_backend, with_retries
+from . import optuna_backend
+from .storage import with_retries
 from .writer_lock import check_claim
 
 if TYPE_CHECKING:
@@ -51,16 +52,6 @@ def constraints_of(trial: optuna.trial.FrozenTrial) -> list[float]:
     return list(g) if g is not None else list(trial_record(trial).get("constraints", [1.0]))
 
 
-def _rdb_backend(study: optuna.Study):
-    backend = rdb_backend(study)
-    ok = (
-        backend is not None
-        and hasattr(backend, "_get_prepared_new_trial")
-        and hasattr(backend, "_set_trial_attr_without_commit")
-    )
-    return backend if ok else None
-
-
 #: (storage url, study id, parameter names) whose distributions were checked in this process
 _CHECKED: set[tuple] = set()
 
@@ -72,7 +63,7 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
     Returns the trial numbers."""
     for t in trials:
         t._validate()
-    backend = _rdb_backend(study)
+    backend = optuna_backend.bulk_backend(study)
     if backend is None or not trials:
         numbers = []
         for t in trials:
@@ -84,12 +75,11 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
         distribution_to_json,
         json_to_distribution,
     )
-    from optuna.storages._rdb import models
-    from optuna.storages._rdb.storage import _create_scoped_session
     from sqlalchemy import func, insert
 
-    sid = study._study_id
-    with _create_scoped_session(backend.scoped_session) as session:
+    models = optuna_backend.rdb_models()
+    sid = optuna_backend.study_id(study)
+    with optuna_backend.scoped_session(backend) as session:
         models.StudyModel.find_or_raise_by_id(sid, session, for_update=True)
         dists = trials[0].distributions
         checked = (
@@ -179,23 +169,26 @@ def add_finished_trials(study: optuna.Study, trials: list[FrozenTrial]) -> list[
 
 def set_trial_attrs(study: optuna.Study, items: list[tuple[int, dict[str, Any], dict[str, Any]]]) -> None:
     """Set (trial_id, user_attrs, system_attrs) of running trials in one transaction."""
-    backend = _rdb_backend(study)
+    backend = optuna_backend.bulk_backend(study)
     if backend is None:
+        storage = optuna_backend.storage(study)
         for tid, user, system in items:
             for k, v in user.items():
-                study._storage.set_trial_user_attr(tid, k, v)
+                storage.set_trial_user_attr(tid, k, v)
             for k, v in system.items():
-                study._storage.set_trial_system_attr(tid, k, v)
+                storage.set_trial_system_attr(tid, k, v)
         return
-    from optuna.storages._rdb import models
-    from optuna.storages._rdb.storage import _create_scoped_session
-
-    with _create_scoped_session(backend.scoped_session, True) as session:
+    models = optuna_backend.rdb_models()
+    with optuna_backend.scoped_session(backend, True) as session:
         for tid, user, system in items:
             for k, v in user.items():
-                backend._set_trial_attr_without_commit(session, models.TrialUserAttributeModel, tid, k, v)
+                optuna_backend.set_trial_attr_in_session(
+                    backend, session, models.TrialUserAttributeModel, tid, k, v
+                )
             for k, v in system.items():
-                backend._set_trial_attr_without_commit(session, models.TrialSystemAttributeModel, tid, k, v)
+                optuna_backend.set_trial_attr_in_session(
+                    backend, session, models.TrialSystemAttributeModel, tid, k, v
+                )
 
 
 def tell_external(

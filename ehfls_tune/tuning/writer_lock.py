@@ -36,7 +36,8 @@ import uuid
 
 import optuna
 
-from .storage import StorageError, rdb_backend, with_retries
+from . import optuna_backend
+from .storage import StorageError, with_retries
 
 #: key of the claim in the study's system attributes
 LOCK_KEY = "ehfls_writer"
@@ -85,7 +86,7 @@ class StudyLock:
         self.unique = unique  # no other live holder may run the same command (one local phase)
         self.name = study.study_name
         self.url = url
-        self.backend = rdb_backend(study)
+        self.backend = optuna_backend.rdb_backend(study)
         self.me = uuid.uuid4().hex
         self.expiry = expiry_s()
         self._value: str | None = None  # the row as this process last wrote it
@@ -97,7 +98,7 @@ class StudyLock:
 
     # ---------------------------------------------------------------- the row
     def _table(self):
-        from optuna.storages._rdb import models
+        models = optuna_backend.rdb_models()
 
         return models.StudySystemAttributeModel.__table__
 
@@ -109,7 +110,9 @@ class StudyLock:
         t = self._table()
         with self.backend.engine.begin() as c:
             row = c.execute(
-                select(t.c.value_json).where(t.c.study_id == self.study._study_id, t.c.key == LOCK_KEY)
+                select(t.c.value_json).where(
+                    t.c.study_id == optuna_backend.study_id(self.study), t.c.key == LOCK_KEY
+                )
             ).first()
             if c.dialect.name == "postgresql":
                 now = float(c.execute(text("SELECT EXTRACT(EPOCH FROM clock_timestamp())")).scalar())
@@ -123,7 +126,7 @@ class StudyLock:
         from sqlalchemy.exc import IntegrityError
 
         t = self._table()
-        sid = self.study._study_id
+        sid = optuna_backend.study_id(self.study)
         where = (t.c.study_id == sid, t.c.key == LOCK_KEY, t.c.value_json == old)
         try:
             with self.backend.engine.begin() as c:
