@@ -11,6 +11,8 @@ import math
 import numpy as np
 from cmaes import CMA
 
+__all__ = ["PRIVATE_API", "spread"]
+
 #: (object, attribute) of cmaes this module reads
 PRIVATE_API = (("cmaes.CMA", "_sigma"), ("cmaes.CMA", "_C"))
 

@@ -14,6 +14,18 @@ import optuna
 
 from .quiet import quiet_optuna
 
+__all__ = [
+    "PRIVATE_API",
+    "storage",
+    "study_id",
+    "trial_id",
+    "rdb_backend",
+    "bulk_backend",
+    "rdb_models",
+    "scoped_session",
+    "set_trial_attr_in_session",
+]
+
 #: what this module uses, for the contract check: (object path, attribute)
 PRIVATE_API = (
     ("optuna.Study", "_storage"),

@@ -42,7 +42,6 @@ __all__ = [
     "cause_of",
     "is_permanent",
     "default_storage",
-    "rdb_backend",
     "make_storage",
     "with_retries",
     "Heartbeat",
