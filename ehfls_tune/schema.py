@@ -11,8 +11,10 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, StringConstraints, field_validator
 
+__all__ = ["Strict", "Text", "Quantity", "source_revision", "NUMERIC_STACK", "numeric_stack"]
 
-class _Strict(BaseModel):
+
+class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
@@ -20,7 +22,7 @@ class _Strict(BaseModel):
 Text = Annotated[str, StringConstraints(max_length=200, pattern=r"^[^\x00-\x1f\x7f]*$")]
 
 
-class Quantity(_Strict):
+class Quantity(Strict):
     # a finite value and its unit ({"value": 1.7e9, "unit": "Pa"}); no docstring: it would
     # enter the committed JSON Schemas as a description
     value: float

@@ -45,6 +45,8 @@ from ..tuning.writer_lock import lock_mode, release_study
 from .results_writer import write_results
 from .warm_start import load_warm_start
 
+__all__ = ["StudyRun", "ResultsInterrupted", "run_study", "best_line", "run_summary"]
+
 
 @dataclass
 class StudyRun:
@@ -386,11 +388,11 @@ def _run_comparison(
         )
     table = None
     if all(r.up_to_date for r in runs) and (root / "comparison.csv").is_file():
-        from ..api import _read_comparison
+        from ..api import read_comparison
         from ..rig.export import ExportError
 
         try:
-            table = _read_comparison(root / "comparison.csv")  # nothing new: the committed table stands
+            table = read_comparison(root / "comparison.csv")  # nothing new: the committed table stands
         except ExportError:
             table = None  # damaged: written anew from the sub-studies
     if table is None:

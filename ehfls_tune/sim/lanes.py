@@ -14,6 +14,25 @@ from ..model.parameters import DPR, KF, N_PARAMS, OMEGA_D, PS, QR, TH1, TH2, TH3
 from ..model.plant import disturbance_accel, rk4_substep
 from ..model.scenarios import MAX_DELAY_SAMPLES
 
+__all__ = [
+    "LANES",
+    "N_GAINS_MAX",
+    "N_CSTATE",
+    "N_METRICS",
+    "N_TRACE",
+    "R_P",
+    "R_CS",
+    "R_G",
+    "R_FR",
+    "R_NOISE",
+    "R_UPEND",
+    "N_WORK",
+    "integrate_lanes",
+    "measure_lane",
+    "lane_gains",
+    "parameter_tuple",
+]
+
 LANES = 16
 N_GAINS_MAX = 12
 N_CSTATE = 3
@@ -27,7 +46,7 @@ N_TRACE = 12
 
 # Rows of the flat work block W[row * LANES + lane].  One flat array with compile-time
 # row offsets lets LLVM prove the lanes independent and vectorise the lane loops.
-# Plant rows (read and written by _integrate_lanes): state, held u and x_c, true parameters.
+# Plant rows (read and written by integrate_lanes): state, held u and x_c, true parameters.
 R_X1, R_X2, R_X3, R_XD, R_VD, R_U, R_XC = range(7)
 R_P = 7  # N_PARAMS rows
 # Controller rows: memory, gains, this sample's reference and sensor noise.
@@ -57,8 +76,8 @@ R_UPEND = R_NOISE + 19  # MAX_DELAY_SAMPLES rows: commands computed 1, 2, … sa
 N_WORK = R_UPEND + MAX_DELAY_SAMPLES
 
 
-@_compiled("ehfls_tune.sim.lanes._integrate_lanes")
-def _integrate_lanes(W, n_sub, dt):
+@_compiled("ehfls_tune.sim.lanes.integrate_lanes")
+def integrate_lanes(W, n_sub, dt):
     """Advance every lane of the block by n_sub RK4 substeps of dt [s]."""
     L = LANES
     for _ in range(n_sub):
@@ -92,8 +111,8 @@ def _integrate_lanes(W, n_sub, dt):
             W[R_VD * L + l] = vd
 
 
-@_compiled("ehfls_tune.sim.lanes._measure", inline="always")
-def _measure(W, l):
+@_compiled("ehfls_tune.sim.lanes.measure_lane", inline="always")
+def measure_lane(W, l):
     """Measured signals of lane l (docs/model.md §2.3): F (quantised if the ADC step is > 0), P_L,
     ẋ_p, ẋ_d and ẍ_d, each plus its noise sample."""
     L = LANES
@@ -117,8 +136,8 @@ def _measure(W, l):
     return f_m, p_m, v_m, vd_m, adm
 
 
-@_compiled("ehfls_tune.sim.lanes._lane_gains", inline="always")
-def _lane_gains(W, l):
+@_compiled("ehfls_tune.sim.lanes.lane_gains", inline="always")
+def lane_gains(W, l):
     """The engine gain vector of lane l (N_GAINS_MAX entries; a law reads its own)."""
     L = LANES
     return (
@@ -137,8 +156,8 @@ def _lane_gains(W, l):
     )
 
 
-@_compiled("ehfls_tune.sim.lanes._parameter_tuple", inline="always")
-def _parameter_tuple(p):
+@_compiled("ehfls_tune.sim.lanes.parameter_tuple", inline="always")
+def parameter_tuple(p):
     """The nominal parameter vector as a tuple (passed by value: no aliasing with W)."""
     return (
         p[KF],

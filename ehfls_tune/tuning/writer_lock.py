@@ -39,6 +39,17 @@ import optuna
 from . import optuna_backend
 from .storage import StorageError, with_retries
 
+__all__ = [
+    "LOCK_KEY",
+    "StudyBusy",
+    "expiry_s",
+    "lock_mode",
+    "StudyLock",
+    "claim_study",
+    "check_claim",
+    "release_study",
+]
+
 #: key of the claim in the study's system attributes
 LOCK_KEY = "ehfls_writer"
 EXCLUSIVE, SHARED = "exclusive", "shared"
