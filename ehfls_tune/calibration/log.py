@@ -21,6 +21,29 @@ import numpy as np
 from ..errors import BadInput
 from ..safe_io import InputError, read_text_file
 
+__all__ = [
+    "REQUIRED",
+    "OPTIONAL",
+    "OUTPUT_CHANNELS",
+    "MAGNITUDE_LIMITS",
+    "NOISE_ONLY_SPREAD",
+    "MIN_FORCE_SPAN_N",
+    "MIN_PRESSURE_PEAK_PA",
+    "MIN_DURATION_S",
+    "MIN_SAMPLES",
+    "SAMPLE_RATE_RANGE_HZ",
+    "SAMPLING_JITTER",
+    "MAX_LOG_BYTES",
+    "LogError",
+    "RigLog",
+    "position_slopes",
+    "position_noise_std",
+    "load_log",
+    "log_frame",
+    "log_table",
+    "REPLAY_TRACE_COLUMNS",
+]
+
 REQUIRED = ("time_s", "valve_input_V", "force_N")
 OPTIONAL = ("load_pressure_Pa", "piston_velocity_m_s", "disturbance_position_m", "disturbance_velocity_m_s")
 #: measured plant outputs a fit can use, in the replay's channel order
@@ -322,7 +345,7 @@ def log_table(tr, inst, instance: int = 0, k0: int = 0):
     q = float(inst.quant_step[instance])
     force = tr.force_N.to_numpy() + noise[0]
     if q > 0:
-        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)  # as engine._measure
+        force = np.clip(np.floor(force / q + 0.5) * q, -q * 32768.0, q * 32767.0)  # as lanes.measure_lane
     log = pd.DataFrame(
         {
             "time_s": tr.t_s.to_numpy(),

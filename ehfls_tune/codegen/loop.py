@@ -33,6 +33,20 @@ from ..sim.sample import delay_line, initial_plant_state, plant_substeps
 from . import interface as itf
 from .generate import GeneratedCode, generate_code
 
+__all__ = [
+    "CFLAGS",
+    "BuildError",
+    "StepResult",
+    "CController",
+    "compiler",
+    "build_library",
+    "compile_library",
+    "LoopTraces",
+    "run_closed_loop",
+    "trace_measurements",
+    "replay_measurements",
+]
+
 #: flags of the in-the-loop build: no FMA contraction, so the C arithmetic is the simulator's
 CFLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared")
 
@@ -165,14 +179,14 @@ def _work_block(inst: Instances, i: int) -> np.ndarray:
 
 
 def _measure(W: np.ndarray, state, xc: float, noise) -> tuple[float, ...]:
-    """The engine's measurement of lane 0 (its own ``_measure``) for a plant state."""
+    """The engine's measurement of lane 0 (``sim.lanes.measure_lane``) for a plant state."""
     L = engine.LANES
     for row, v in zip((engine.R_X1, engine.R_X2, engine.R_X3, engine.R_XD, engine.R_VD), state):
         W[row * L] = v
     W[engine.R_XC * L] = xc
     for j in range(5):
         W[(engine.R_NOISE + j) * L] = noise[j]
-    f_m, p_m, v_m, vd_m, adm = engine._measure(W, 0)
+    f_m, p_m, v_m, vd_m, adm = engine.measure_lane(W, 0)
     return f_m, v_m, p_m, vd_m, adm
 
 

@@ -10,11 +10,23 @@ smooth surrogates of these primitives.  One model definition serves every backen
 from __future__ import annotations
 
 import math
-import uuid
 
 from numba import njit
 
 from . import numba_cache  # registers the toolkit's cache locator before any njit
+
+__all__ = [
+    "MODEL_FUNCTIONS",
+    "stable_dispatcher",
+    "stable_njit",
+    "model_function",
+    "sgn",
+    "clip",
+    "sqrt_pos",
+    "sqrt_floor",
+    "switch",
+    "absval",
+]
 
 #: Registry of every equation function, by qualified name, as plain Python.
 MODEL_FUNCTIONS: dict[str, object] = {}
@@ -29,7 +41,7 @@ def stable_dispatcher(dispatcher, name: str):
     recompile.  ``name`` must be unique per function (qualified name, plus what a
     factory closes over).
     """
-    dispatcher._set_uuid(str(uuid.uuid5(uuid.NAMESPACE_URL, "ehfls_tune:" + name)))
+    numba_cache.set_stable_uuid(dispatcher, name)
     return numba_cache.use_toolkit_cache(dispatcher)
 
 

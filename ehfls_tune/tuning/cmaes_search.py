@@ -45,7 +45,7 @@ import numpy as np
 import optuna
 from cmaes import CMA
 
-from . import feasible_direction
+from . import cmaes_state, feasible_direction
 from .constraints import violation
 from .interrupt import StopFlag
 from .problem import TuningProblem
@@ -53,6 +53,38 @@ from .progress import SearchProgress
 from .search_space import SearchSpace
 from .storage import with_retries
 from .trial_store import RECORD_ATTR, constraints_of, evaluate_unit_batch
+
+__all__ = [
+    "ORIGIN",
+    "SEARCH_ATTR",
+    "LOCAL_ORIGIN",
+    "POLISH_SHARE",
+    "SIGMA0",
+    "BIG",
+    "LOCAL_STEP",
+    "STEP_DIVISOR",
+    "LOCAL_STEP_MIN",
+    "WALKER_END",
+    "WALKER_PATIENCE",
+    "SIMPLEX_STEPS",
+    "MAX_RESTARTS",
+    "RUN_SHARE",
+    "RUN_GENERATIONS",
+    "LOCAL_SHARE",
+    "STALL_RTOL",
+    "LOCAL_RTOL",
+    "PATIENCE",
+    "PATIENCE_PER_DIM",
+    "FIRST_BLOCKS",
+    "feasibility_order",
+    "ranks",
+    "default_population",
+    "run_cma_search",
+    "first_population",
+    "warm_point",
+    "scalar_key",
+    "nelder_mead",
+]
 
 ORIGIN = "ipop-cmaes"
 SEARCH_ATTR = "ehfls_ipop_cmaes"
@@ -268,7 +300,7 @@ class _Search:
                 best_key, since = key, 0
             else:
                 since += 1
-            spread = cma._sigma * math.sqrt(float(np.max(np.diag(cma._C))))
+            spread = cmaes_state.spread(cma)
             if since >= patience or spread < 1e-6 or cma.should_stop():
                 return
 
