@@ -417,7 +417,7 @@ def simulate(
         )
         if trace_sink is not None:
             trace_sink(k0, trace.reshape(n_c, n_i, engine.N_TRACE, k1 - k0))
-            trace = None
+            del trace  # the chunk is freed before the next one is allocated
     traces = traces and trace_sink is None
     m = metrics.reshape(n_c, n_i, engine.N_METRICS)
     ts = nominal.sample_period_s
