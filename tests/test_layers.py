@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 #: low → high; the units of one layer are peers.  A unit is a top-level module or
 #: subpackage of ehfls_tune ("__init__": the package itself, i.e. ``__version__``)
 LAYERS: list[tuple[str, ...]] = [
-    ("__init__", "errors", "safe_io", "schema"),  # base utilities usable by everyone
+    ("__init__", "errors", "registry", "safe_io", "schema"),  # base utilities usable by everyone
     ("model",),  # parameters, plant equations, scenarios, paper data
     ("control",),  # gain spaces and controller laws
     ("sim",),  # the batched engine, simulate()

@@ -7,6 +7,7 @@ rollout, export, check, study files) once registered (docs/adding-a-controller.m
 
 from __future__ import annotations
 
+from ..registry import add_named
 from .controller import Controller
 from .gains import GainError
 
@@ -23,10 +24,7 @@ def register(controller: Controller, *, replace: bool = False) -> Controller:
         raise GainError(f"register: expected a Controller, got {type(controller).__name__}")
     if controller.law is None or controller.initial_memory is None:
         raise GainError(f"controller {controller.name!r}: law and initial_memory are required")
-    if controller.name in CONTROLLERS and not replace and CONTROLLERS[controller.name] is not controller:
-        raise GainError(f"controller {controller.name!r} is already registered; pass replace=True")
-    CONTROLLERS[controller.name] = controller
-    return controller
+    return add_named(CONTROLLERS, controller.name, controller, "controller", GainError, replace)
 
 
 def unregister(name: str) -> None:

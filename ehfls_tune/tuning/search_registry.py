@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import BadInput
+from ..registry import add_named
 
 __all__ = [
     "SEARCHES",
@@ -96,10 +97,7 @@ def register_search(search: Search, *, replace: bool = False) -> Search:
     ``replace``."""
     if not isinstance(search, Search):
         raise BadInput(f"register_search: expected a Search, got {type(search).__name__}")
-    if search.name in SEARCHES and not replace and SEARCHES[search.name] is not search:
-        raise BadInput(f"search {search.name!r} is already registered; pass replace=True")
-    SEARCHES[search.name] = search
-    return search
+    return add_named(SEARCHES, search.name, search, "search", BadInput, replace)
 
 
 def unregister_search(name: str) -> None:
