@@ -341,7 +341,7 @@ class _Search:
                 walk_request = next(walk)
             simplices = walk is None and self.visited < limit  # they start once the walk has ended
             for j, step in enumerate(steps):
-                if not simplices and walkers[j] is not None and self.visited >= limit:
+                if walkers[j] is not None and self.visited >= limit:
                     walkers[j] = None  # the simplices' share is spent: the walk goes on alone
                 if simplices and walkers[j] is None and step >= LOCAL_STEP_MIN:
                     axes = None  # the first simplices along the axes, later ones turned at random

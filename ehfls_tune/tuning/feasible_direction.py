@@ -5,10 +5,10 @@ from them, all judged on the exact simulator and certificate.
 Why: near the best gains of the rig-loop studies a stability margin or the certificate is
 active, and the objective keeps falling along the constraint's boundary.  Nelder–Mead and
 CMA-ES crawl along such a boundary (a simplex that steps across it sees only infeasible
-points); a step that knows the constraints' gradients walks along it.  Measured on
-rasmc_random from the committed run's trial 459 (102.3 N): this walk reaches 51.8 N in
-528 evaluations and 48.8 N (the 10 000-evaluation reference: 48.70 N) in 977, where the
-Nelder–Mead polish of the committed run ended at 55.2 N after 1 040.
+points); a step that knows the constraints' gradients walks along it.  Measured with
+`ehfls-tune run studies/rasmc_random.yaml` (2000 trials; its 10 000-evaluation reference,
+benchmarks/out/tuning_quality: 48.70 N): the default search ends at 48.86 N with this walk
+in its polish, at 55.21 N with Nelder–Mead alone.
 
 One iteration (two simulator calls, every point of a call in one batch):
 
