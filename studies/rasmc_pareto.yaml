@@ -26,4 +26,4 @@ constraints:
   # met both); the certificate and margins below are the evidence for the rig's loop
   - {type: sampled_data, max_radius: 0.999}   # linearised 1 kHz loop (its delay) stable over the box
   # margins: default -> gain margin >= 6 dB, phase margin >= 30 deg, delay margin >= 1 sample (docs/model.md §5)
-optimizer: {sampler: nsga2, n_trials: 6000, batch_size: 80, seed: 4}   # 6000: within 1.01x of the epsilon-constraint reference at every bound (benchmarks/pareto_quality.py)
+optimizer: {sampler: nsga2, n_trials: 4000, batch_size: 80, seed: 4}   # 4000: within 1.015x of the epsilon-constraint reference at every bound, hypervolume 1.004x (benchmarks/pareto_quality.py); 6000 reach 1.009x but trials.csv passes 2 MB

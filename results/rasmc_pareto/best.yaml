@@ -6,22 +6,22 @@ options: {}
 sample_rate_hz: 1000.0
 gains:
   h:
-    value: 139.98015753278844
+    value: 134.30755258453797
     unit: 1/s
   beta:
-    value: 0.9750549506285427
+    value: 0.8269731770399382
     unit: N/s^2
   c1:
-    value: 12.298557956338113
+    value: 14.698778199544973
     unit: 1/s
   c2:
-    value: 33.103697127578
+    value: 20.87351363978976
     unit: 1/s
   k1_bar:
-    value: 75800.24142297725
+    value: 76567.69817184555
     unit: 1/s^2
   k2_bar:
-    value: 14.12829260953277
+    value: 24.766456035471872
     unit: 1/s
   eps1:
     value: 0.0
@@ -30,10 +30,10 @@ gains:
     value: 0.0
     unit: m^2/N^2
   eps3:
-    value: 2.225875085718303e-09
+    value: 6.111214392146068e-09
     unit: s^2/m^4
   phi:
-    value: 33.27175813963946
+    value: 43.685145117318044
     unit: N/s^2
 nominal_model:
   bulk_modulus:
@@ -96,8 +96,8 @@ timing:
   sample_period_s: 0.001
 provenance:
   toolkit_version: 0.1.0
-  source_revision: fb57cb82b1c6a557132f8de8a2810363822253c4
-  created_utc: '2026-12-17T12:55:13Z'
+  source_revision: 5a9ec841c9131dafbf7e0de5212d99f94098baab
+  created_utc: '2026-12-25T14:07:00Z'
   law_hash: sha256:ca104403dda6c4fd2802ac66bc434535d0fbd630317f7b4528e67a7b1b509894
   versions:
     python: 3.11.7
@@ -112,20 +112,20 @@ provenance:
     pandas: 3.1.2
   study: rasmc_pareto
   study_hash: 430ab926d5b7fc04
-  trial: 5313
+  trial: 3977
   origin: nsga2
   optimizer: nsga2
   seed: 4
   objectives:
-    rmse_mean: 138.16900701690975
-    chattering_energy_worst: 3.72031027140802
+    rmse_mean: 139.50441287613677
+    chattering_energy_worst: 3.6669247865989183
   per_scenario:
-    rmse_N@multisine/step/rig: 168.22490345960122
-    rmse_N@multisine/random/rig: 108.11311057421825
-    peak_error_N@multisine/step/rig: 784.7854487919294
-    peak_error_N@multisine/random/rig: 298.5950546991362
-    chattering_energy_V2@multisine/step/rig: 3.72031027140802
-    chattering_energy_V2@multisine/random/rig: 2.5632402281017823
+    rmse_N@multisine/step/rig: 168.48692874626036
+    rmse_N@multisine/random/rig: 110.52189700601315
+    peak_error_N@multisine/step/rig: 793.2890718927492
+    peak_error_N@multisine/random/rig: 298.36273813114167
+    chattering_energy_V2@multisine/step/rig: 3.6669247865989183
+    chattering_energy_V2@multisine/random/rig: 2.5721584096910597
     saturation_fraction@multisine/step/rig: 0.0
     saturation_fraction@multisine/random/rig: 0.0
     diverged@multisine/step/rig: 0.0
@@ -147,16 +147,16 @@ certificates:
   violations: []
   sampled_data:
     sampled_data_certified: true
-    spectral_radius_max: 0.9747518064592342
+    spectral_radius_max: 0.9744556458209604
     worst_vertex: B_p*0.5,C_ip*0.5,beta_e*0.7,m_p*1.1 at F0=10000 N
     neutral_modes: 3
     lmi_status: optimal
     delay_samples: 1
-    gain_margin_dB: 6.519595449368617
+    gain_margin_dB: 6.823055231182323
     gain_margin_low_dB: null
-    phase_margin_deg: 46.428688220889846
-    delay_margin_samples: 2.6969188970914972
-    crossover_Hz: 39.7710594126956
+    phase_margin_deg: 47.576761631250015
+    delay_margin_samples: 2.7555146377174613
+    crossover_Hz: 39.87016028763736
     margins_valid: true
     requirements:
       spectral_radius_max: 0.999
@@ -164,10 +164,10 @@ certificates:
       phase_margin_deg: 30.0
       delay_margin_samples: 1.0
   q_margin_lmi:
-    margin: -0.007550059672921907
-    margin_eig: -0.007550059673029674
+    margin: -0.01196953229164787
+    margin_eig: -0.011969532291525139
     positive_definite: false
     solver: CLARABEL
     status: optimal
     required: false
-checksum: sha256:edc8b9bb11d8221c5fdcd9b7c3f4820186f81da96521058fd919fe9b407343ac
+checksum: sha256:6a751e87557d2fd8cdcc7c7eb6a9bdebc355ec654efdf6960836a841abc26078
