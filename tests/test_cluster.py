@@ -175,27 +175,50 @@ def test_api_cluster_evaluates_every_batch_size_bit_identically(study_file, dask
         assert a.per_scenario(0) == b.per_scenario(0)
 
 
+def chunk_runs(watcher) -> list[str]:
+    """The chunk keys of every transition to 'processing' the scheduler has logged."""
+    story = watcher.run_on_scheduler(
+        lambda dask_scheduler: [e[0] for e in dask_scheduler.transition_log if e[2] == "processing"]
+    )
+    return [str(k) for k in story if "ehfls-chunk" in str(k)]
+
+
 @pytest.mark.slow
 def test_a_worker_killed_mid_batch_loses_nothing(study_file, reference, dask_cluster, tmp_path):
     """SIGKILL to a worker process while it computes a chunk: Dask runs the chunk again (the
-    nanny restarts the worker); the trials are those of one process, none lost or doubled."""
+    nanny restarts the worker); the trials are those of one process, none lost or doubled.
+
+    A kill can land after the chunk pushed its result (the driver then releases the task and
+    nothing runs again), so the killer tries again on a later chunk, up to 5 kills, until the
+    scheduler has sent some chunk to a worker twice."""
     watcher = distributed.Client(dask_cluster)
-    pids = watcher.run(os.getpid)
     killed: list[int] = []
     stop = threading.Event()
 
-    def kill_one_busy_worker():
-        while not stop.is_set() and not killed:
+    def rerun_seen() -> bool:
+        runs = chunk_runs(watcher)
+        return len(runs) > len(set(runs))
+
+    def kill_busy_workers():
+        while not stop.is_set() and len(killed) < 5 and not (killed and rerun_seen()):
+            pids = watcher.run(os.getpid)
             busy = [
                 w for w, keys in watcher.processing().items() if any("ehfls-chunk" in str(k) for k in keys)
             ]
             if busy and busy[0] in pids:
-                time.sleep(0.1)  # inside the chunk
                 os.kill(pids[busy[0]], signal.SIGKILL)
                 killed.append(pids[busy[0]])
+                deadline = time.monotonic() + 10  # wait for the nanny's new worker
+                while not stop.is_set() and time.monotonic() < deadline:
+                    if (
+                        len(watcher.scheduler_info()["workers"]) == 2
+                        and pids[busy[0]] not in watcher.run(os.getpid).values()
+                    ):
+                        break
+                    time.sleep(0.05)
             time.sleep(0.005)
 
-    killer = threading.Thread(target=kill_one_busy_worker)
+    killer = threading.Thread(target=kill_busy_workers)
     killer.start()
     try:
         run_study(study_file, results_root=tmp_path, progress=False, cluster=dask_cluster.scheduler_address)
@@ -203,11 +226,7 @@ def test_a_worker_killed_mid_batch_loses_nothing(study_file, reference, dask_clu
         stop.set()
         killer.join()
     assert killed, "no chunk was seen running"
-    story = watcher.run_on_scheduler(
-        lambda dask_scheduler: [e[0] for e in dask_scheduler.transition_log if e[2] == "processing"]
-    )
-    chunks = [k for k in story if "ehfls-chunk" in str(k)]
-    assert len(chunks) > len(set(chunks)), "no chunk ran twice: the kill missed the chunk"
+    assert rerun_seen(), f"no chunk ran twice in {len(killed)} kills: every kill missed its chunk"
     watcher.close()
     pd.testing.assert_frame_equal(trials(tmp_path), reference)
     assert len(trials(tmp_path)) == STUDY["optimizer"]["n_trials"]
