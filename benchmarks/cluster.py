@@ -34,9 +34,9 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from ehfls_tune.tuning.cluster import Cluster, chunk_bounds  # noqa: E402
-from ehfls_tune.tuning.problem import TuningProblem  # noqa: E402
-from ehfls_tune.tuning.spec import load_study_file  # noqa: E402
+from ehfls_tune.tuning.problem.cluster import Cluster, chunk_bounds  # noqa: E402
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem  # noqa: E402
+from ehfls_tune.tuning.spec.study_file import load_study_file  # noqa: E402
 
 PROJECT_WORKERS = (8, 32, 128)
 

@@ -23,14 +23,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from ehfls_tune.api import open_results  # noqa: E402
-from ehfls_tune.tuning.gradient import SmoothedRollout, refine_ipopt  # noqa: E402
-from ehfls_tune.tuning.local import feasible_along_segment  # noqa: E402
-from ehfls_tune.tuning.scipy_search import refine_derivative_free, run_differential_evolution  # noqa: E402
-from ehfls_tune.tuning.stability_nlp import StabilityBlock, jacobian_check  # noqa: E402
+from ehfls_tune.tuning.search.gradient import SmoothedRollout, refine_ipopt  # noqa: E402
+from ehfls_tune.tuning.search.local import feasible_along_segment  # noqa: E402
+from ehfls_tune.tuning.search.scipy_search import refine_derivative_free, run_differential_evolution  # noqa: E402
+from ehfls_tune.tuning.search.stability_nlp import StabilityBlock, jacobian_check  # noqa: E402
 
 
 def ipopt_row(r, problem) -> dict:
-    """The figures of one IPOPT refinement (:class:`~ehfls_tune.tuning.gradient.LocalResult`),
+    """The figures of one IPOPT refinement (:class:`~ehfls_tune.tuning.search.gradient.LocalResult`),
     with the constraints IPOPT's own end violates on the exact simulator and certificate."""
     ev = problem.evaluate(np.array([[r.ipopt_gains[n] for n in problem.names]]))
     return {

@@ -41,8 +41,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from ehfls_tune.safe_io import guard_output  # noqa: E402
-from ehfls_tune.tuning.problem import TuningProblem  # noqa: E402
-from ehfls_tune.tuning.spec import StudySpec, load_study_file  # noqa: E402
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem  # noqa: E402
+from ehfls_tune.tuning.spec.study_file import StudySpec, load_study_file  # noqa: E402
 
 BOUNDS = (200.0, 100.0, 60.0, 35.0, 20.0, 10.0, 5.0, 2.5)
 OUT = ROOT / "benchmarks" / "out" / "pareto_quality"
@@ -64,11 +64,11 @@ def _own_reference(path: Path) -> bool:
 def run_search(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> dict:
     """Run the study's search from scratch on a new SQLite storage; returns its feasible
     (objective 1, objective 2) points and timings."""
-    from ehfls_tune.tuning.ask_tell import run_batches
-    from ehfls_tune.tuning.cmaes_search import run_cma_search
-    from ehfls_tune.tuning.nsga2_search import run_nsga2_search
-    from ehfls_tune.tuning.study import open_study
-    from ehfls_tune.tuning.trial_store import constraints_of, trial_record
+    from ehfls_tune.tuning.search.ask_tell import run_batches
+    from ehfls_tune.tuning.search.cmaes_search import run_cma_search
+    from ehfls_tune.tuning.search.nsga2_search import run_nsga2_search
+    from ehfls_tune.tuning.search.study import open_study
+    from ehfls_tune.tuning.store.trial_store import constraints_of, trial_record
 
     problem = TuningProblem(spec, base)
     problem.compile_ahead()  # compiling is not the search's time
@@ -125,7 +125,7 @@ def overhead_by_quarter(calls: list[tuple], start: float, end: float) -> list[fl
 def points(spec: StudySpec, records: list[dict]) -> np.ndarray:
     """(objective 1, objective 2) of ``spec`` for trial records of its problem (objective 2
     a worst-case metric, read from the per-scenario values: also for single-objective runs)."""
-    from ehfls_tune.tuning.labels import METRIC_FIELDS
+    from ehfls_tune.tuning.spec.labels import METRIC_FIELDS
 
     o2 = spec.objectives[1]
     field = METRIC_FIELDS[o2.metric] + "@"

@@ -22,9 +22,10 @@ import optuna
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from ehfls_tune.tuning.problem import TuningProblem  # noqa: E402
-from ehfls_tune.tuning.spec import load_study  # noqa: E402
-from ehfls_tune.tuning.study import make_storage, n_complete  # noqa: E402
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem  # noqa: E402
+from ehfls_tune.tuning.spec.study_file import load_study  # noqa: E402
+from ehfls_tune.tuning.store.budget import n_complete  # noqa: E402
+from ehfls_tune.tuning.store.storage import make_storage  # noqa: E402
 
 
 def workers_run(study: Path, url: str, n_trials: int, workers: int) -> float:

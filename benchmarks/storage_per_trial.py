@@ -28,10 +28,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from ehfls_tune.tuning import ask_tell  # noqa: E402
-from ehfls_tune.tuning import study as st  # noqa: E402
-from ehfls_tune.tuning.problem import TuningProblem  # noqa: E402
-from ehfls_tune.tuning.spec import load_study  # noqa: E402
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem  # noqa: E402
+from ehfls_tune.tuning.search import ask_tell  # noqa: E402
+from ehfls_tune.tuning.search.study import open_study  # noqa: E402
+from ehfls_tune.tuning.spec.study_file import load_study  # noqa: E402
+from ehfls_tune.tuning.store.trial_store import RECORD_ATTR, tell_external  # noqa: E402
 
 
 class _StubProblem:
@@ -56,7 +57,7 @@ def _legacy_tell(stub, study, trials) -> None:
     for i, t in enumerate(trials):
         g = [float(v) for v in ev.G[i]]
         t.set_user_attr(
-            st.RECORD_ATTR,
+            RECORD_ATTR,
             {
                 "constraints": g,
                 "objectives": [float(v) for v in ev.F[i]],
@@ -87,7 +88,7 @@ def _legacy_add(stub, study, X) -> None:
                 distributions=dists,
                 values=[float(ev.F[i, 0])],
                 user_attrs={
-                    st.RECORD_ATTR: {
+                    RECORD_ATTR: {
                         "constraints": [float(v) for v in ev.G[i]],
                         "objectives": [float(ev.F[i, 0])],
                         "per_scenario": ev.per_scenario(i),
@@ -101,7 +102,7 @@ def _legacy_add(stub, study, X) -> None:
 
 def measure(url: str, spec, problem, n_trials: int, batch: int, legacy: bool = False) -> dict:
     stub = _StubProblem(problem, batch)
-    study = st.open_study(
+    study = open_study(
         spec.model_copy(update={"optimizer": spec.optimizer.model_copy(update={"sampler": "random"})}),
         url,
         f"bench_{uuid.uuid4().hex[:8]}",
@@ -113,11 +114,11 @@ def measure(url: str, spec, problem, n_trials: int, batch: int, legacy: bool = F
         trials = [study.ask() for _ in range(batch)]
         t1 = time.perf_counter()
         for t in trials:
-            st.suggest(t, problem)
+            ask_tell.suggest(t, problem)
         t2 = time.perf_counter()
         if legacy:
             for t in trials:
-                st.suggest(t, problem)
+                ask_tell.suggest(t, problem)
             _legacy_tell(stub, study, trials)
         else:
             ask_tell._evaluate_and_tell(stub, study, trials, "optuna", False)
@@ -130,7 +131,7 @@ def measure(url: str, spec, problem, n_trials: int, batch: int, legacy: bool = F
         if legacy:
             _legacy_add(stub, study, X)
         else:
-            st.tell_external(study, stub, X, origin="bench", evaluation=stub._ev)
+            tell_external(study, stub, X, origin="bench", evaluation=stub._ev)
         n_add += len(X)
     t_add = time.perf_counter() - t0
     ms = 1e3

@@ -43,8 +43,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from ehfls_tune.app.run import _run_single  # noqa: E402
-from ehfls_tune.tuning.results import trials_frame  # noqa: E402
-from ehfls_tune.tuning.spec import ComparisonSpec, StudySpec, load_study_file  # noqa: E402
+from ehfls_tune.tuning.results.trials import trials_frame  # noqa: E402
+from ehfls_tune.tuning.spec.study_file import ComparisonSpec, StudySpec, load_study_file  # noqa: E402
 
 SEARCHES = {
     "tpe": {"type": "optuna", "sampler": "tpe"},
@@ -92,8 +92,8 @@ def run_one(spec: StudySpec, base: Path, n_trials: int, tmp: Path) -> tuple[pd.D
     wall = time.perf_counter() - wall0
     import optuna
 
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.study import make_storage
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.store.storage import make_storage
 
     study = optuna.load_study(study_name=spec.name, storage=make_storage(run.storage))
     df = trials_frame(study, TuningProblem(spec, base))

@@ -29,9 +29,9 @@ from .model.paper_tables import PAPER_TABLES
 from .rig import export as _export
 from .safe_io import MAX_TABLE_BYTES, InputError, load_yaml_file, read_csv_file, read_text_file
 from .sim.simulate import SimulationResult, simulate
-from .tuning.problem import Evaluation, TuningProblem
-from .tuning.results import pareto_mask
-from .tuning.spec import StudySpec
+from .tuning.problem.tuning_problem import Evaluation, TuningProblem
+from .tuning.results.trials import pareto_mask
+from .tuning.spec.study_file import StudySpec
 
 __all__ = ["StudyResults", "ComparisonResults", "open_results", "open_comparison", "trace_frames", "cluster"]
 
@@ -205,7 +205,7 @@ class StudyResults:
     def delay_samples(self) -> int:
         """The timing the study tunes for: the largest computation delay [samples] of its
         scenarios (what its gain files record)."""
-        from .tuning.constraints import study_delay_samples
+        from .tuning.problem.constraints import study_delay_samples
 
         return study_delay_samples(self.problem().spec)
 
@@ -257,7 +257,7 @@ def cluster(address: str, *problems: TuningProblem | StudyResults, quiet: bool =
     (``tuning.cluster.Cluster``: ``.calls`` holds the wall and compute seconds per call);
     a bad address, an unreachable scheduler or mismatched workers raise ``ClusterError``.
     To run a whole study on a cluster: ``ehfls_tune.app.run.run_study(path, cluster=address)``."""
-    from .tuning.cluster import Cluster
+    from .tuning.problem.cluster import Cluster
 
     with Cluster(address, quiet=quiet) as session:
         for p in problems:

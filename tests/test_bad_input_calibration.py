@@ -427,8 +427,8 @@ def test_bad_study_plant_is_one_line_exit_2(tmp_path, case, command):
 def test_from_plant_with_intervals_samples_distinct_plants(tmp_path):
     """The committed calibrated plant has intervals: from_plant draws distinct plants, each
     inside them (the refusal above is only for a plant file without any)."""
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.spec import load_study
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.spec.study_file import load_study
 
     (tmp_path / "plant.yaml").write_text(CALIBRATED_PLANT.read_text())
     (tmp_path / "study.yaml").write_text(yaml.safe_dump(STUDY))

@@ -33,8 +33,8 @@ from ehfls_tune.model.parameters import PAPER_PARAMETERS
 from ehfls_tune.model.scenarios import Scenario, ScenarioError, build_instances
 from ehfls_tune.safe_io import InputError, read_text_file
 from ehfls_tune.sim.simulate import simulate
-from ehfls_tune.tuning.spec_checks import MAX_RUN_BYTES, run_memory
-from ehfls_tune.tuning.study import make_storage
+from ehfls_tune.tuning.spec.checks import MAX_RUN_BYTES, run_memory
+from ehfls_tune.tuning.store.storage import make_storage
 
 REPO = Path(__file__).resolve().parents[1]
 CASE_TIMEOUT_S = 30
@@ -190,13 +190,13 @@ def test_run_refuses_a_study_too_large_for_memory_before_allocating(tmp_path):
 
 
 def _spec(d):
-    from ehfls_tune.tuning.spec import StudySpec
+    from ehfls_tune.tuning.spec.study_file import StudySpec
 
     return StudySpec.model_validate(d)
 
 
 def test_committed_studies_fit_the_run_limit():
-    from ehfls_tune.tuning.spec import load_study_file
+    from ehfls_tune.tuning.spec.study_file import load_study_file
 
     for p in sorted((REPO / "studies").glob("*.yaml")):
         spec, _ = load_study_file(p)

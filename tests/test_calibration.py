@@ -279,8 +279,8 @@ def test_study_plant_file_hash_sampling_and_export(calibrated, tmp_path):
     from ehfls_tune.app.run import run_study
     from ehfls_tune.rig.export import check_file, export
     from ehfls_tune.rig.gainfile import load_gain_file
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.spec import load_study
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.spec.study_file import load_study
 
     d, out, _true = calibrated
     text = (d / "plant.yaml").read_text()

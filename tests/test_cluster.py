@@ -1,4 +1,4 @@
-"""``run --cluster``: a study's batches evaluated on Dask distributed workers (tuning/cluster.py).
+"""``run --cluster``: a study's batches evaluated on Dask distributed workers (tuning/problem/cluster.py).
 
 The study here has 2 scenarios × 4 plants (8 instances: 2 candidates fill a lane block of
 16), so an ipop-cmaes generation of 7 candidates is cut into chunks [0, 4) and [4, 7) on
@@ -32,7 +32,7 @@ import ehfls_tune
 from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
 from ehfls_tune.sim.lanes import LANES
-from ehfls_tune.tuning.cluster import ClusterError, check_cluster_address, chunk_bounds
+from ehfls_tune.tuning.problem.cluster import ClusterError, check_cluster_address, chunk_bounds
 
 STUDY = {  # test_tuning's tiny study on 2 × 4 sampled plants, with the default search
     **TINY,
@@ -108,7 +108,7 @@ def test_chunks_are_whole_lane_blocks_in_order():
 def test_a_result_pushed_twice_or_late_is_taken_once():
     """A chunk run again after its worker died pushes its result a second time; a chunk of
     a call already assembled pushes late: neither replaces nor adds a result."""
-    from ehfls_tune.tuning.cluster import Cluster
+    from ehfls_tune.tuning.problem.cluster import Cluster
 
     c = Cluster("local:1", quiet=True)  # not connected
     c._pushed["a"], c._complete["a"], c._n_chunks["a"] = {}, threading.Event(), 2
@@ -153,8 +153,8 @@ def test_local_cluster_gives_the_same_trials(study_file, reference, tmp_path):
 @pytest.mark.slow
 def test_api_cluster_evaluates_every_batch_size_bit_identically(study_file, dask_cluster):
     from ehfls_tune.api import cluster
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.spec import load_study_file
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.spec.study_file import load_study_file
 
     problem = TuningProblem(*load_study_file(study_file))
     X = problem.space.from_unit(np.random.default_rng(5).random((9, problem.space.d)))

@@ -18,7 +18,7 @@ from sqlalchemy import text
 from test_one_writer import stored_numbers, study_file
 
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.storage import make_storage
+from ehfls_tune.tuning.store.storage import make_storage
 
 #: tables holding one row per trial (copied along with the trial row)
 _PER_TRIAL = (
@@ -158,7 +158,7 @@ def test_a_larger_n_trials_of_an_earlier_run_is_the_budget(study):
 
 
 def test_counts_are_sql_aggregates_of_the_trials_table(study):
-    from ehfls_tune.tuning.integrity import BUDGET_KEY, corruption, trial_counts
+    from ehfls_tune.tuning.store.integrity import BUDGET_KEY, corruption, trial_counts
 
     _, _, url = study
     copy_trials(url, "crs", renumber=False)
@@ -180,7 +180,7 @@ def test_a_postgres_study_over_its_budget_is_refused_and_local_trials_do_not_cou
     import optuna
     from test_one_writer import PG_URL
 
-    from ehfls_tune.tuning.integrity import StudyCorrupted, check_storage_counts
+    from ehfls_tune.tuning.store.integrity import StudyCorrupted, check_storage_counts
 
     name = f"crpg_{uuid.uuid4().hex[:8]}"
     st = optuna.create_study(storage=make_storage(PG_URL), study_name=name)

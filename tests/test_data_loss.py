@@ -23,9 +23,10 @@ from click.testing import CliRunner
 from optuna.trial import TrialState
 
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.folder import FolderError, check_study_name, results_path
-from ehfls_tune.tuning.spec import load_study
-from ehfls_tune.tuning.study import StorageLost, make_sampler, make_storage, sampler_seed, with_retries
+from ehfls_tune.tuning.search.samplers import make_sampler, sampler_seed
+from ehfls_tune.tuning.spec.names import FolderError, check_study_name, results_path
+from ehfls_tune.tuning.spec.study_file import load_study
+from ehfls_tune.tuning.store.storage import StorageLost, make_storage, with_retries
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -240,7 +241,7 @@ def test_sampler_seeds_always_fit(seed, rank, n):
     d = study_doc()
     for sampler in ("tpe", "random", "nsga2"):
         d["optimizer"] = {"sampler": sampler, "seed": seed}
-        from ehfls_tune.tuning.spec import StudySpec
+        from ehfls_tune.tuning.spec.study_file import StudySpec
 
         make_sampler(StudySpec.model_validate(d), rank, n)  # numpy would raise for >= 2**32
     assert sampler_seed(seed, rank, n) == s  # reproducible
@@ -265,7 +266,7 @@ def test_resume_with_the_largest_seed_and_a_huge_rank(tmp_path):
 
 
 def test_an_exception_in_the_batch_leaves_no_running_trial(tmp_path, monkeypatch):
-    from ehfls_tune.tuning import problem as problem_mod
+    from ehfls_tune.tuning.problem.tuning_problem import tuning_problem as problem_mod
 
     def boom(self, X):
         raise RuntimeError("simulated crash")
@@ -273,7 +274,7 @@ def test_an_exception_in_the_batch_leaves_no_running_trial(tmp_path, monkeypatch
     monkeypatch.setattr(problem_mod.TuningProblem, "evaluate", boom)
     p = write(tmp_path, study_doc(name="dlr"))
     url = f"sqlite:///{tmp_path / 'r.db'}"
-    from ehfls_tune.tuning.runner import run_worker
+    from ehfls_tune.tuning.search.runner import run_worker
 
     with pytest.raises(RuntimeError):
         run_worker(p, storage=url, progress=False)
@@ -294,7 +295,7 @@ def test_an_exception_while_asking_leaves_no_running_trial(tmp_path, monkeypatch
         return real_ask(self, *a, **k)
 
     monkeypatch.setattr(optuna.Study, "ask", flaky)
-    from ehfls_tune.tuning.runner import run_worker
+    from ehfls_tune.tuning.search.runner import run_worker
 
     with pytest.raises(KeyboardInterrupt):
         run_worker(p, storage=url, progress=False)
@@ -432,7 +433,7 @@ def test_a_postgres_server_that_never_answers_ends_in_a_storage_error(
 
 
 def test_postgres_engine_gets_both_timeouts(monkeypatch):
-    from ehfls_tune.tuning.storage import engine_kwargs
+    from ehfls_tune.tuning.store.storage import engine_kwargs
 
     monkeypatch.setenv("EHFLS_DB_STATEMENT_TIMEOUT_S", "7")
     kw = engine_kwargs("postgresql://u@h/db")

@@ -1,6 +1,6 @@
 """Scale-out on the real local PostgreSQL server: workers, kill -9, SIGINT.
 
-The budget is exact: workers claim slots before they ask trials (tuning/budget.py), so two
+The budget is exact: workers claim slots before they ask trials (tuning/store/budget.py), so two
 workers started together leave exactly ``n_trials`` trial records, all COMPLETE; only a
 killed worker's RUNNING trials end FAIL, and the others re-run their slots.  Every
 PostgreSQL study a test creates is deleted at its end (fixture ``pg_name``).
@@ -24,8 +24,8 @@ from click.testing import CliRunner
 
 import studies
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.budget import claim_trials
-from ehfls_tune.tuning.study import make_storage
+from ehfls_tune.tuning.store.budget import claim_trials
+from ehfls_tune.tuning.store.storage import make_storage
 
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
 

@@ -59,19 +59,19 @@ def test_every_exception_class_of_the_package_has_the_one_root():
     [
         ("ehfls_tune.control.GainError", ValueError, BadInput),
         ("ehfls_tune.model.scenarios.ScenarioError", ValueError, BadInput),
-        ("ehfls_tune.tuning.spec.StudyError", ValueError, BadInput),
+        ("ehfls_tune.tuning.spec.study_file.StudyError", ValueError, BadInput),
         ("ehfls_tune.safe_io.InputError", ValueError, BadInput),
         ("ehfls_tune.rig.gainfile.GainFileError", ValueError, BadInput),
         ("ehfls_tune.calibration.fit.PoorFitError", ValueError, BadInput),
         ("ehfls_tune.app.cli_support.UserError", ValueError, BadInput),
-        ("ehfls_tune.tuning.storage.StorageError", RuntimeError, StorageFailure),
-        ("ehfls_tune.tuning.writer_lock.StudyBusy", RuntimeError, StorageFailure),
-        ("ehfls_tune.tuning.study.StudyMismatch", RuntimeError, StorageFailure),
-        ("ehfls_tune.tuning.evidence.EvidenceError", ValueError, CertificateFailure),
+        ("ehfls_tune.tuning.store.storage.StorageError", RuntimeError, StorageFailure),
+        ("ehfls_tune.tuning.store.writer_lock.StudyBusy", RuntimeError, StorageFailure),
+        ("ehfls_tune.tuning.search.study.StudyMismatch", RuntimeError, StorageFailure),
+        ("ehfls_tune.tuning.results.evidence.EvidenceError", ValueError, CertificateFailure),
         ("ehfls_tune.codegen.verify.CodeStampError", ValueError, CertificateFailure),
-        ("ehfls_tune.tuning.cluster.ClusterError", RuntimeError, ComputeFailure),
+        ("ehfls_tune.tuning.problem.cluster.ClusterError", RuntimeError, ComputeFailure),
         ("ehfls_tune.codegen.loop.BuildError", RuntimeError, ComputeFailure),
-        ("ehfls_tune.tuning.interrupt.Abandoned", KeyboardInterrupt, Interrupted),
+        ("ehfls_tune.tuning.search.interrupt.Abandoned", KeyboardInterrupt, Interrupted),
         ("ehfls_tune.app.run.ResultsInterrupted", KeyboardInterrupt, Interrupted),
     ],
 )
@@ -82,7 +82,7 @@ def test_each_class_keeps_its_builtin_base_and_its_kind(dotted, builtin, kind):
 
 
 def test_interrupts_are_not_caught_by_except_exception():
-    from ehfls_tune.tuning.interrupt import Abandoned
+    from ehfls_tune.tuning.search.interrupt import Abandoned
 
     with pytest.raises(Abandoned):
         try:
@@ -139,7 +139,7 @@ def test_the_cli_maps_every_kind_to_one_line_and_exit_2(monkeypatch, kind):
 
 def test_the_cli_maps_an_interrupt_to_exit_130(monkeypatch):
     import ehfls_tune.control.listing as listing
-    from ehfls_tune.tuning.interrupt import Abandoned
+    from ehfls_tune.tuning.search.interrupt import Abandoned
 
     def interrupted(controller):
         raise Abandoned

@@ -118,7 +118,7 @@ def test_registered_controller_runs_a_study_exports_and_checks(pid, tmp_path):
 
 
 def test_q_margin_is_refused_for_a_controller_without_one(pid, tmp_path):
-    from ehfls_tune.tuning.spec import StudyError, load_study
+    from ehfls_tune.tuning.spec.study_file import StudyError, load_study
 
     doc = {
         "name": "pid_q",

@@ -15,7 +15,6 @@ import yaml
 from click.testing import CliRunner
 
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.budget import n_complete
 from ehfls_tune.tuning.search_registry import (
     SEARCHES,
     Search,
@@ -23,7 +22,8 @@ from ehfls_tune.tuning.search_registry import (
     register_search,
     unregister_search,
 )
-from ehfls_tune.tuning.trial_store import evaluate_unit_batch
+from ehfls_tune.tuning.store.budget import n_complete
+from ehfls_tune.tuning.store.trial_store import evaluate_unit_batch
 
 # ------------------------------------------------------------------ the search (a few lines)
 
@@ -143,13 +143,13 @@ def test_a_single_objective_search_is_refused_for_several_objectives(tmp_path):
 
 
 def test_the_built_in_searches_are_registered_with_what_they_can_do():
-    from ehfls_tune.tuning.searches import BUILT_IN
-    from ehfls_tune.tuning.spec import SAMPLERS
+    from ehfls_tune.tuning.search.searches import BUILT_IN
+    from ehfls_tune.tuning.spec.study_file import SAMPLERS
 
     assert [s.name for s in BUILT_IN] == [*SAMPLERS, "scipy-de"]
     one_process = {s.name for s in BUILT_IN if not s.multi_process}
     assert one_process == {"ipop-cmaes", "nsga2", "scipy-de"}
-    # the study file's single-objective rule (tuning/spec.py) agrees with the declarations
+    # the study file's single-objective rule (tuning/spec/study_file.py) agrees with the declarations
     assert {s.name for s in BUILT_IN if not s.multi_objective} == {"ipop-cmaes", "cmaes", "scipy-de"}
     assert {s.name for s in BUILT_IN if not s.keeps_budget} == {"scipy-de"}
     with pytest.raises(ValueError, match="already registered"):

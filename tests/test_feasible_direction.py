@@ -1,4 +1,4 @@
-"""The feasible-direction walk of the default search's polish (tuning/feasible_direction.py):
+"""The feasible-direction walk of the default search's polish (tuning/search/feasible_direction.py):
 it walks along a curved active constraint to the constrained optimum (KKT point), where the
 search's Nelder–Mead stalls on the same budget; it survives diverged (NaN) points; it stops
 at a constrained optimum without moving."""
@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ehfls_tune.tuning import feasible_direction
-from ehfls_tune.tuning.cmaes_search import nelder_mead, scalar_key
-from ehfls_tune.tuning.constraints import violation
+from ehfls_tune.tuning.problem.constraints import violation
+from ehfls_tune.tuning.search import feasible_direction
+from ehfls_tune.tuning.search.cmaes_search import nelder_mead, scalar_key
 
 # minimise f = −x0 − ½ x1 in the unit box inside the circle of radius 0.4 about (½, ½):
 # the optimum is on the circle, in the direction of −∇f = (1, ½)

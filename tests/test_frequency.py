@@ -242,8 +242,8 @@ def test_bad_input_one_line_exit_2(args, needle):
 
 def test_bandwidth_and_double_ten_as_study_objective_and_constraint():
     from ehfls_tune.stability.frequency import frequency_metrics
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.spec import StudySpec
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.spec.study_file import StudySpec
 
     doc = {
         "name": "bw",

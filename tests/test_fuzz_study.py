@@ -16,7 +16,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.spec import ComparisonSpec, StudyError, StudySpec, load_study_file
+from ehfls_tune.tuning.spec.study_file import (
+    ComparisonSpec,
+    StudyError,
+    StudySpec,
+    load_study_file,
+)
 
 BASE = {
     "name": "fz",

@@ -78,8 +78,8 @@ def test_simulate_cli_accepts_normalised_rates():
 
 
 def test_study_file_tunes_normalised_rates(tmp_path):
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.spec import StudyError, load_study
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.spec.study_file import StudyError, load_study
 
     doc = {
         "name": "n",

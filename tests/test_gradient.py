@@ -7,10 +7,10 @@ import pytest
 import yaml
 
 from ehfls_tune.app.run import run_study
-from ehfls_tune.tuning.gradient import SmoothedRollout, refine_ipopt
-from ehfls_tune.tuning.problem import TuningProblem
-from ehfls_tune.tuning.scipy_search import run_differential_evolution
-from ehfls_tune.tuning.spec import StudySpec
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+from ehfls_tune.tuning.search.gradient import SmoothedRollout, refine_ipopt
+from ehfls_tune.tuning.search.scipy_search import run_differential_evolution
+from ehfls_tune.tuning.spec.study_file import StudySpec
 
 BASE = {
     "name": "grad",
@@ -176,7 +176,7 @@ def test_differential_evolution_evaluates_whole_generations_in_one_call():
 
 
 def test_infeasible_local_end_is_walked_back_to_a_feasible_point():
-    from ehfls_tune.tuning.local import feasible_along_segment
+    from ehfls_tune.tuning.search.local import feasible_along_segment
 
     pr = problem()
     end = {"h": 1000.0, "c1": 3000.0, "k1_bar": 300.0}  # saturates the valve

@@ -68,7 +68,7 @@ def test_importing_every_module_changes_no_global_state():
     assert {
         "ehfls_tune.api",
         "ehfls_tune.cli",
-        "ehfls_tune.tuning.study",
+        "ehfls_tune.tuning.search.study",
         "ehfls_tune.report.figures",
         "ehfls_tune.model.ops",
     } <= set(out["modules"])

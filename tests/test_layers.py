@@ -3,7 +3,9 @@ own layer or lower ones, never upward; peers of one layer never import each othe
 
 Every module is read with ``ast`` (nothing is imported): module-level and function-level
 imports, relative and absolute.  A new top-level module or subpackage must be placed in
-:data:`LAYERS` first.
+:data:`LAYERS` first, a new module or subpackage of tuning in :data:`ROOMS`.  No package or
+subpackage holds an import cycle: its modules and subpackages never import each other in a
+circle (:func:`package_cycles`).
 """
 
 from __future__ import annotations
@@ -28,6 +30,25 @@ LAYERS: list[tuple[str, ...]] = [
     ("api", "app", "cli", "__main__"),  # public API; writing results, HTML report, commands
 ]
 RANK = {unit: i for i, layer in enumerate(LAYERS) for unit in layer}
+
+#: the rooms of a package, low → high (docs/design.md, "Rooms of tuning"): a room — a module
+#: or subpackage of the package — imports only from its own room or lower ones
+ROOMS: dict[str, list[tuple[str, ...]]] = {
+    "ehfls_tune.tuning": [
+        ("__init__", "search_registry"),  # the registered searches (names the study file may use)
+        ("spec",),  # the study file: models, checks, labels, names
+        ("problem",),  # search space, constraints, the batched problem, the Dask cluster
+        ("store",),  # the Optuna storage, trial records, writer lock, the folder as evidence
+        ("results",),  # reading, choosing, showing; the evidence checked
+        ("search",),  # the searches, the study opened with its sampler, the runner
+    ],
+}
+
+
+@cache
+def module_names() -> frozenset[str]:
+    """Dotted names of every module and package of ehfls_tune."""
+    return frozenset(module_name(p) for p in ROOT.rglob("*.py"))
 
 
 def module_name(path: Path) -> str:
@@ -59,8 +80,13 @@ def imported_modules(path: Path, module: str | None = None) -> list[tuple[int, s
                 base_name = ".".join(base + ([node.module] if node.module else []))
             else:
                 base_name = node.module or ""
-            # ``from . import x`` / ``from .. import api``: x may itself be a module
-            targets = [base_name] if node.module else [f"{base_name}.{a.name}" for a in node.names]
+            # ``from . import x`` / ``from ..store import x``: x may itself be a module
+            targets = [
+                f"{base_name}.{a.name}"
+                if not node.module or f"{base_name}.{a.name}" in module_names()
+                else base_name
+                for a in node.names
+            ]
         else:
             continue
         text = ast.get_source_segment(source, node) or ast.dump(node)
@@ -138,6 +164,124 @@ def test_no_circle_between_peers():
     assert not circles, "peers importing each other in a circle: " + "; ".join(circles)
 
 
+def packages() -> list[str]:
+    """ehfls_tune and every subpackage (a folder with ``__init__.py``), dotted."""
+    return sorted(module_name(p) for p in ROOT.rglob("__init__.py"))
+
+
+def children(package: str) -> frozenset[str]:
+    """The modules and subpackages directly in ``package`` (not ``__init__``)."""
+    folder = ROOT.parent.joinpath(*package.split("."))
+    out = {p.stem for p in folder.glob("*.py") if p.stem != "__init__"}
+    return frozenset(out | {p.name for p in folder.iterdir() if (p / "__init__.py").is_file()})
+
+
+def child_of(package: str, module: str) -> str | None:
+    """The child of ``package`` that ``module`` is or lies in (``__init__``: the package
+    itself, or a name it defines); None for a module outside the package."""
+    if module != package and not module.startswith(package + "."):
+        return None
+    head = module[len(package) + 1 :].split(".")[0]
+    return head if head in children(package) else "__init__"
+
+
+def child_imports(package: str) -> list[tuple[str, str, str]]:
+    """(importing child, imported child, ``file:line: statement``) of every import between two
+    children of ``package``, module- and function-level."""
+    rows = []
+    for path in sorted(ROOT.parent.joinpath(*package.split(".")).rglob("*.py")):
+        src = child_of(package, module_name(path))
+        for line, target, text in imported_modules(path):
+            dst = child_of(package, target)
+            if src is not None and dst is not None and dst != src:
+                rows.append((src, dst, f"{path.relative_to(ROOT.parent)}:{line}: `{text}`"))
+    return rows
+
+
+def cycles(edges: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one node (Tarjan), each sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    out: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(edges.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                out.append(sorted(component))
+
+    for v in sorted(set(edges) | {w for ws in edges.values() for w in ws}):
+        if v not in index:
+            visit(v)
+    return sorted(out)
+
+
+def package_cycles(package: str) -> list[str]:
+    """One line per import cycle between the children of ``package``, with the imports that
+    close it."""
+    rows = child_imports(package)
+    edges: dict[str, set[str]] = {}
+    for src, dst, _ in rows:
+        edges.setdefault(src, set()).add(dst)
+    out = []
+    for component in cycles(edges):
+        inside = [where for src, dst, where in rows if src in component and dst in component]
+        out.append(
+            f"{package}: {', '.join(component)} import each other in a circle:\n  " + "\n  ".join(inside)
+        )
+    return out
+
+
+def test_no_import_cycle_inside_any_package():
+    """Every package and subpackage: its modules and subpackages never import each other in a
+    circle (directly or through others; function-level imports count)."""
+    bad = [line for package in packages() for line in package_cycles(package)]
+    assert not bad, f"{len(bad)} import cycle(s):\n" + "\n".join(bad)
+
+
+def test_every_room_is_placed():
+    for package, rooms in ROOMS.items():
+        placed = {unit for room in rooms for unit in room}
+        unknown = sorted(children(package) - placed)
+        assert not unknown, (
+            f"{package}: {', '.join(unknown)} not in its rooms; place it in ROOMS of "
+            "tests/test_layers.py and in docs/design.md"
+        )
+        stale = sorted(placed - children(package) - {"__init__"})
+        assert not stale, f"ROOMS of {package} names {', '.join(stale)}, which it no longer has"
+
+
+def test_no_import_into_a_higher_room():
+    bad = []
+    for package, rooms in ROOMS.items():
+        rank = {unit: i for i, room in enumerate(rooms) for unit in room}
+        for src, dst, where in child_imports(package):
+            if rank.get(dst, -1) > rank.get(src, len(rooms)):
+                bad.append(f"{where} — {src} (room {rank[src]}) imports {dst} (room {rank[dst]})")
+    assert not bad, f"{len(bad)} import(s) into a higher room:\n" + "\n".join(bad)
+
+
+def test_the_cycle_finder_finds_cycles():
+    """The finder itself: a circle of three and a two-way import are found, a chain is not."""
+    edges = {"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": set(), "e": {"f"}, "f": {"e"}, "g": {"a"}}
+    assert cycles(edges) == [["a", "b", "c"], ["e", "f"]]
+    assert cycles({"a": {"b"}, "b": {"c"}}) == []
+
+
 def test_the_walk_sees_every_kind_of_import(tmp_path):
     """The scanner itself: module- and function-level, relative and absolute imports resolve."""
     probe = tmp_path / "probe.py"
@@ -147,7 +291,8 @@ def test_the_walk_sees_every_kind_of_import(tmp_path):
         "def f():\n"
         "    from .gradient import refine_ipopt\n"
         "    from .. import api, __version__\n"
-        "    from ehfls_tune.rig.export import export\n",
+        "    from ehfls_tune.rig.export import export\n"
+        "    from .store import writer_lock\n",
         encoding="utf-8",
     )
     found = {(line, target) for line, target, _ in imported_modules(probe, "ehfls_tune.tuning.probe")}
@@ -158,5 +303,6 @@ def test_the_walk_sees_every_kind_of_import(tmp_path):
         (5, "ehfls_tune.api"),
         (5, "ehfls_tune.__version__"),
         (6, "ehfls_tune.rig.export"),
+        (7, "ehfls_tune.tuning.store.writer_lock"),
     }
     assert [resolve_unit(t) for t in ("ehfls_tune.api", "ehfls_tune.__version__")] == ["api", "__init__"]

@@ -215,7 +215,7 @@ STUDY = {
 
 
 def _spec(**kw):
-    from ehfls_tune.tuning.spec import StudySpec
+    from ehfls_tune.tuning.spec.study_file import StudySpec
 
     return StudySpec.model_validate({**STUDY, **kw})
 
@@ -239,7 +239,7 @@ def test_margin_constraint_errors_name_the_key_and_range(constraint, needle):
 
 
 def test_default_margins_fill_in_and_margins_none_opts_out():
-    from ehfls_tune.tuning.constraints import (
+    from ehfls_tune.tuning.problem.constraints import (
         DEFAULT_MARGINS,
         Margin,
         SampledData,
@@ -282,7 +282,7 @@ def test_default_margins_fill_in_and_margins_none_opts_out():
 
 
 def test_margin_constraints_are_feasible_exactly_when_the_margins_meet_them():
-    from ehfls_tune.tuning.constraints import Batch, LoopCheck, Margin, SampledData
+    from ehfls_tune.tuning.problem.constraints import Batch, LoopCheck, Margin, SampledData
 
     sets = [ABC_SLOW, STABLE_GAINS["abc"], get_controller("abc").resolve(None, {**ABC_SLOW, "k1": 1e5})]
     batch = Batch(sets, np.zeros((3, 1), bool), {}, "abc", {}, PAPER_PARAMETERS)

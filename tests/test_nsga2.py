@@ -11,14 +11,14 @@ from test_tuning import TINY
 
 from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.nsga2_search import (
+from ehfls_tune.tuning.search.nsga2_search import (
     constrained_fronts,
     crowding_distance,
     offspring,
     rank_and_crowding,
     select_survivors,
 )
-from ehfls_tune.tuning.runner import WorkerError, run_worker
+from ehfls_tune.tuning.search.runner import WorkerError, run_worker
 
 TINY2 = {
     **TINY,  # the tiny rasmc study of test_tuning, on one short scenario and two objectives
@@ -122,7 +122,7 @@ def test_offspring_stay_in_the_unit_box_and_never_copy_a_parent():
 # ----------------------------------------------------------------- the search in a study
 def _count_evaluations(monkeypatch):
     """Rows of every simulator call the search makes."""
-    import ehfls_tune.tuning.nsga2_search as search
+    import ehfls_tune.tuning.search.nsga2_search as search
 
     rows = []
     real = search.evaluate_unit_batch
@@ -172,7 +172,7 @@ def test_ctrl_c_stops_after_the_generation_and_the_rerun_continues(tmp_path, mon
     import os
     import signal
 
-    import ehfls_tune.tuning.nsga2_search as search
+    import ehfls_tune.tuning.search.nsga2_search as search
 
     p = write(tmp_path, TINY2)
     one = run_study(p, results_root=tmp_path / "one", progress=False)
@@ -210,8 +210,8 @@ def test_every_evaluation_is_a_stored_trial(tmp_path, monkeypatch):
     recs = [t.user_attrs["ehfls"] for t in trials]
     positions = [tuple(rec["search"]) for rec in recs]
     assert sorted(positions) == [(g, i) for g in range(4) for i in range(8) if (g, i) < (3, 4)]
-    from ehfls_tune.tuning.search_space import SearchSpace
-    from ehfls_tune.tuning.spec import load_study_file
+    from ehfls_tune.tuning.problem.search_space import SearchSpace
+    from ehfls_tune.tuning.spec.study_file import load_study_file
 
     spec, _ = load_study_file(tmp_path / "study.yaml")
     space = SearchSpace.from_spec(spec)

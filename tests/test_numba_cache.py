@@ -128,8 +128,8 @@ def test_the_background_compile_warms_exactly_the_signatures_the_certificate_cal
     margins kernel compiled ahead is the one it calls)."""
     from ehfls_tune.stability import batch_minimal, margins
     from ehfls_tune.stability.first_compile import compile_margins_kernel, compile_minimal_part_kernels
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.spec import load_study
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.spec.study_file import load_study
 
     kernels = (batch_minimal._newton_kernel, batch_minimal._minimal_kernel, margins._margin_kernel)
     spec, base = load_study(Path(__file__).resolve().parents[1] / "studies" / "quickstart.yaml")

@@ -21,9 +21,9 @@ import pytest
 import yaml
 from optuna.trial import TrialState
 
-from ehfls_tune.tuning import writer_lock
-from ehfls_tune.tuning.storage import make_storage
-from ehfls_tune.tuning.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
+from ehfls_tune.tuning.store import writer_lock
+from ehfls_tune.tuning.store.storage import make_storage
+from ehfls_tune.tuning.store.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
 from studies import study_doc
 
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
@@ -249,7 +249,7 @@ def test_two_claims_racing_for_a_fresh_study_one_wins(study):
 
 @pytest.mark.parametrize("value", ["0", "x", "1e9"])
 def test_a_bad_expiry_is_one_line(monkeypatch, value):
-    from ehfls_tune.tuning.storage import StorageError
+    from ehfls_tune.tuning.store.storage import StorageError
 
     monkeypatch.setenv("EHFLS_LOCK_EXPIRY_S", value)
     with pytest.raises(StorageError, match=r"EHFLS_LOCK_EXPIRY_S.*allowed: 1\.\.86400 seconds"):

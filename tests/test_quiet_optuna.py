@@ -11,7 +11,7 @@ from pathlib import Path
 import optuna
 
 from ehfls_tune.app.run import run_study
-from ehfls_tune.tuning.quiet import quiet_optuna
+from ehfls_tune.tuning.store.quiet import quiet_optuna
 
 DATA = Path(__file__).parent / "data" / "studies"
 

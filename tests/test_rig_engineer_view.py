@@ -20,8 +20,8 @@ from ehfls_tune.cli import main
 from ehfls_tune.model.scenarios import Scenario
 from ehfls_tune.schema import source_revision
 from ehfls_tune.sim.simulate import CONTROLLER_TRACE_COLUMNS, simulate
-from ehfls_tune.tuning.labels import objective_title
-from ehfls_tune.tuning.spec import load_study
+from ehfls_tune.tuning.spec.labels import objective_title
+from ehfls_tune.tuning.spec.study_file import load_study
 
 DATA = Path(__file__).parent / "data"
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")

@@ -15,7 +15,7 @@ from click.testing import CliRunner
 from test_tuning import TINY
 
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.progress import SearchProgress, run_interruptibly
+from ehfls_tune.tuning.search.progress import SearchProgress, run_interruptibly
 
 
 def _run(tmp_path, *extra):
@@ -174,8 +174,8 @@ def test_export_and_codegen_json(tmp_path):
 def test_at_bound_is_measured_in_the_search_box():
     """1 % of the range (of its decades for a log gain), not 1 % of the bound's value: a wide
     linear range, a narrow one and a log range."""
-    from ehfls_tune.tuning.show import gains_at_bound
-    from ehfls_tune.tuning.spec import StudySpec
+    from ehfls_tune.tuning.results.show import gains_at_bound
+    from ehfls_tune.tuning.spec.study_file import StudySpec
 
     doc = {
         **TINY,

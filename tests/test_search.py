@@ -10,10 +10,10 @@ from click.testing import CliRunner
 
 from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.cmaes_search import BIG, feasibility_order, ranks, scalar_key, violation
-from ehfls_tune.tuning.runner import WorkerError, run_worker
-from ehfls_tune.tuning.spec import StudySpec
-from ehfls_tune.tuning.trial_store import add_finished_trials
+from ehfls_tune.tuning.search.cmaes_search import BIG, feasibility_order, ranks, scalar_key, violation
+from ehfls_tune.tuning.search.runner import WorkerError, run_worker
+from ehfls_tune.tuning.spec.study_file import StudySpec
+from ehfls_tune.tuning.store.trial_store import add_finished_trials
 from studies import study_doc
 
 TINY = study_doc(
@@ -175,7 +175,7 @@ def test_bulk_written_trials_equal_optuna_add_trial(tmp_path):
 
 
 def test_the_polish_fills_the_simulator_calls_and_resumes_after_an_interrupt(tmp_path, monkeypatch):
-    from ehfls_tune.tuning import cmaes_search
+    from ehfls_tune.tuning.search import cmaes_search
 
     p = write(tmp_path, dict(TINY, optimizer=dict(TINY["optimizer"], n_trials=90)))
     calls: list[tuple[str, int]] = []
@@ -189,7 +189,7 @@ def test_the_polish_fills_the_simulator_calls_and_resumes_after_an_interrupt(tmp
     one = run_study(p, results_root=tmp_path / "one", progress=False)
     polish = [n for o, n in calls if o == "polish"]
     assert sum(polish) == 27  # the last 30 % of 90
-    # the walk first (tuning/feasible_direction.py): its central-difference stencil (2d = 6
+    # the walk first (tuning/search/feasible_direction.py): its central-difference stencil (2d = 6
     # points) and the incumbent on each face of the box (6) in one call, then its steps
     # (≤ 8 lengths of the feasible direction + 5 linearised steps) in the next; only the
     # budget's last call may be smaller
@@ -216,7 +216,7 @@ def test_the_polish_fills_the_simulator_calls_and_resumes_after_an_interrupt(tmp
 def test_a_warm_start_is_the_first_candidate_and_bad_ones_name_the_file_and_key(tmp_path):
     import shutil
 
-    from ehfls_tune.tuning.spec import StudyError
+    from ehfls_tune.tuning.spec.study_file import StudyError
 
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     shutil.copy(root / "results" / "quickstart" / "best.yaml", tmp_path / "gains.yaml")

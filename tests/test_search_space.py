@@ -7,7 +7,7 @@ import numpy as np
 import optuna
 
 from ehfls_tune.sim.simulate import METRIC_NAMES
-from ehfls_tune.tuning.constraints import (
+from ehfls_tune.tuning.problem.constraints import (
     Diverged,
     MetricBound,
     QMargin,
@@ -17,10 +17,10 @@ from ehfls_tune.tuning.constraints import (
     study_constraints,
     violation,
 )
-from ehfls_tune.tuning.labels import FIELDS, METRIC_FIELDS
-from ehfls_tune.tuning.problem import TuningProblem
-from ehfls_tune.tuning.search_space import SearchSpace
-from ehfls_tune.tuning.spec import CONSTRAINTS, FREQUENCY, METRICS, StudySpec
+from ehfls_tune.tuning.problem.search_space import SearchSpace
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+from ehfls_tune.tuning.spec.labels import FIELDS, METRIC_FIELDS
+from ehfls_tune.tuning.spec.study_file import CONSTRAINTS, FREQUENCY, METRICS, StudySpec
 from studies import TUNE, study_doc
 
 SPEC = study_doc(

@@ -109,7 +109,7 @@ def test_points_outside_the_box_and_diverged_points_are_reported(folder):
     """A centre at the high bound of h: +10 % leaves the box; a centre with k1_bar far beyond
     its range diverges on one side (or both) — reported in the data and the text, not raised."""
     from ehfls_tune.rig.export import load_results, study_problem
-    from ehfls_tune.tuning.sensitivity import sensitivity, sensitivity_text
+    from ehfls_tune.tuning.results.sensitivity import sensitivity, sensitivity_text
 
     spec, base, df = load_results(folder)
     problem = study_problem(spec, base, folder)
@@ -123,9 +123,9 @@ def test_points_outside_the_box_and_diverged_points_are_reported(folder):
 def test_diverged_points_are_reported_never_raised(tmp_path):
     """ABC with the paper's gains and scaling diverges (tests/test_bad_input_gain.py): every
     point is reported diverged, with finite worst-case scores."""
-    from ehfls_tune.tuning.problem import TuningProblem
-    from ehfls_tune.tuning.sensitivity import sensitivity, sensitivity_text
-    from ehfls_tune.tuning.spec import load_study
+    from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+    from ehfls_tune.tuning.results.sensitivity import sensitivity, sensitivity_text
+    from ehfls_tune.tuning.spec.study_file import load_study
 
     paper = {"k1": 150.0, "k2": 2.5e8, "k3": 2.5e5, "gamma2": 2.5e-11, "gamma4": 4e4, "gamma5": 5e-12}
     doc = {
@@ -161,8 +161,8 @@ def test_an_edited_trial_is_refused(folder, tmp_path):
     shutil.copytree(folder, copy)
     (copy / "study.db").unlink()  # without the storage the chosen trial is re-simulated
     from ehfls_tune.rig.export import load_results, study_problem
-    from ehfls_tune.tuning.evidence import EvidenceError
-    from ehfls_tune.tuning.sensitivity import sensitivity
+    from ehfls_tune.tuning.results.evidence import EvidenceError
+    from ehfls_tune.tuning.results.sensitivity import sensitivity
 
     spec, base, df = load_results(copy)
     problem = study_problem(spec, base, copy)

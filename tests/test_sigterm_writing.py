@@ -175,7 +175,7 @@ def test_each_interrupt_says_where_it_stopped(monkeypatch, tmp_path, raised, lin
 
     from ehfls_tune.app import run as run_mod
     from ehfls_tune.cli import main
-    from ehfls_tune.tuning.interrupt import Abandoned
+    from ehfls_tune.tuning.search.interrupt import Abandoned
 
     exc = {
         "abandoned": Abandoned(),

@@ -8,11 +8,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ehfls_tune.tuning.constraints import Margin, QMargin, SampledData
-from ehfls_tune.tuning.gradient import refine_ipopt
-from ehfls_tune.tuning.problem import TuningProblem
-from ehfls_tune.tuning.spec import StudySpec
-from ehfls_tune.tuning.stability_nlp import FLOOR, SCALES, StabilityBlock, jacobian_check
+from ehfls_tune.tuning.problem.constraints import Margin, QMargin, SampledData
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+from ehfls_tune.tuning.search.gradient import refine_ipopt
+from ehfls_tune.tuning.search.stability_nlp import FLOOR, SCALES, StabilityBlock, jacobian_check
+from ehfls_tune.tuning.spec.study_file import StudySpec
 
 #: the committed rasmc_step best (results/rasmc_step/best.yaml, trial 1780): its delay
 #: margin 1.0003 samples is within 0.03 % of the requirement (the constraint is active)

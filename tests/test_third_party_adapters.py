@@ -13,13 +13,14 @@ from pathlib import Path
 import pytest
 
 from ehfls_tune.model import numba_cache
-from ehfls_tune.tuning import cmaes_state, optuna_backend
+from ehfls_tune.tuning.search import cmaes_state
+from ehfls_tune.tuning.store import optuna_backend
 
 PACKAGE = Path(__file__).resolve().parents[1] / "ehfls_tune"
 ADAPTERS = {
-    "tuning/optuna_backend.py": optuna_backend,
+    "tuning/store/optuna_backend.py": optuna_backend,
     "model/numba_cache.py": numba_cache,
-    "tuning/cmaes_state.py": cmaes_state,
+    "tuning/search/cmaes_state.py": cmaes_state,
 }
 #: private third-party names (attribute or module) that only the adapters may use
 PRIVATE = re.compile(

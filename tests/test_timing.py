@@ -29,10 +29,10 @@ from ehfls_tune.model.scenarios import (
 from ehfls_tune.rig.gainfile import GainFileError, build_document, load_gain_file, write_yaml
 from ehfls_tune.sim import engine
 from ehfls_tune.sim.simulate import simulate, with_timing
-from ehfls_tune.tuning.constraints import study_delay_samples
-from ehfls_tune.tuning.gradient import SmoothedRollout
-from ehfls_tune.tuning.problem import TuningProblem
-from ehfls_tune.tuning.spec import StudyError, StudySpec, load_study
+from ehfls_tune.tuning.problem.constraints import study_delay_samples
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem
+from ehfls_tune.tuning.search.gradient import SmoothedRollout
+from ehfls_tune.tuning.spec.study_file import StudyError, StudySpec, load_study
 
 UMAX = PAPER_PARAMETERS.valve_max_input_V
 

@@ -10,8 +10,8 @@ from click.testing import CliRunner
 
 from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
-from ehfls_tune.tuning.problem import TuningProblem, aggregate
-from ehfls_tune.tuning.spec import StudyError, load_study, load_study_file
+from ehfls_tune.tuning.problem.tuning_problem import TuningProblem, aggregate
+from ehfls_tune.tuning.spec.study_file import StudyError, load_study, load_study_file
 from studies import study_doc
 
 TINY = study_doc(

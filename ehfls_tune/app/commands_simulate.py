@@ -14,13 +14,13 @@ from ..model.scenarios import (
     MAX_DELAY_SAMPLES,
     SENSORS,
     Scenario,
-    default_delay_samples,
     timing_dict,
 )
 from ..rig.gainfile import load_gain_file
 from .cli_support import CONTROLLER_NAMES, UserError, announce, parse_assignments, parse_gains, parse_number
+from .simulate_files import simulate_timing
 
-__all__ = ["simulate", "simulate_timing", "gains_cmd", "calibrate", "COMMANDS"]
+__all__ = ["simulate", "gains_cmd", "calibrate", "COMMANDS"]
 
 
 @click.command()
@@ -289,21 +289,6 @@ def simulate(
     for k, v in rows:
         click.echo(f"  {k:<20} {v}")
     sys.exit(1 if summary["diverged"] else 0)
-
-
-def simulate_timing(sensors: str, delay_samples: str | None, loaded) -> tuple[int, str]:
-    """The computation delay [samples] ``simulate`` runs with and where it comes from:
-    ``--delay-samples``, else the slower of the gain file's recorded timing (the loop the gains
-    were certified for; 0 for files without one) and the sensors' own (rig: the rig code's
-    one sample) — never a faster loop than either declares."""
-    if delay_samples is not None:
-        return int(parse_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True)), (
-            "--delay-samples"
-        )
-    own = default_delay_samples(sensors) if sensors in SENSORS else 0
-    if loaded is not None and loaded.delay_samples > own:
-        return loaded.delay_samples, f"the gain file's timing, {loaded.path.name}"
-    return own, f"sensors {sensors}" if own else "no delay: ideal loop"
 
 
 @click.command("gains")

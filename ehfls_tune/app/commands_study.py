@@ -65,7 +65,7 @@ def run(
     verbose,
 ):
     """Run or resume a tuning study and write results/<study>/."""
-    from ..tuning.interrupt import Abandoned
+    from ..tuning.search.interrupt import Abandoned
     from .run import ResultsInterrupted, run_study
 
     try:
@@ -136,8 +136,8 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
     """Join a study on a shared storage and evaluate batches until its total is reached."""
     import os
 
-    from ..tuning.interrupt import Abandoned
-    from ..tuning.runner import run_worker
+    from ..tuning.search.interrupt import Abandoned
+    from ..tuning.search.runner import run_worker
 
     try:
         rep = run_worker(
@@ -166,7 +166,7 @@ def worker(study_file, storage, study_name, n_trials, rank, quiet):
 def show(results_folder, top, as_json):
     """Print the best trials of a results folder as a table (units, chosen trial marked)."""
     from ..rig.export import load_results
-    from ..tuning.show import show_data, show_text
+    from ..tuning.results.show import show_data, show_text
 
     spec, _, df = load_results(results_folder)
     if as_json:
@@ -197,8 +197,8 @@ def sensitivity(results_folder, trial, as_json, plot, force):
     """
     from ..rig.export import load_results, pick_trial, study_problem
     from ..safe_io import guard_figure
-    from ..tuning.sensitivity import sensitivity as compute
-    from ..tuning.sensitivity import sensitivity_text
+    from ..tuning.results.sensitivity import sensitivity as compute
+    from ..tuning.results.sensitivity import sensitivity_text
 
     if plot:
         guard_figure(plot, force=force)

@@ -9,9 +9,9 @@ import pandas as pd
 from ..model.paper_tables import PAPER_TABLES
 from ..report.figures import plot_traces
 from ..safe_io import atomic_write_text, atomic_write_with, has_text_marker
-from ..tuning.folder import FolderError
-from ..tuning.problem import TuningProblem
-from ..tuning.spec import ComparisonSpec
+from ..tuning.problem.tuning_problem import TuningProblem
+from ..tuning.spec.names import FolderError
+from ..tuning.spec.study_file import ComparisonSpec
 
 __all__ = ["MD_MARK", "ROOT_TABLES", "check_comparison_root", "write_comparison"]
 
@@ -46,7 +46,7 @@ def check_comparison_root(spec: ComparisonSpec, root: Path, overwrite: bool = Fa
 
     ``run`` writes ``comparison.csv``, ``comparison.md`` and ``traces_<scenario>.png`` at
     the root (beside one ``<controller>/`` results folder per controller).  As for a single
-    study's folder (:func:`~ehfls_tune.tuning.folder.check_folder_owner`) it replaces them
+    study's folder (:func:`~ehfls_tune.tuning.store.ownership.check_folder_owner`) it replaces them
     only when they are its own: the root holds a ``comparison.csv`` that ``run`` wrote (its
     header line), a ``comparison.md`` with its first-line marker, PNG trace figures, and no
     results of a single-controller study nor of controllers this comparison does not tune.

@@ -31,7 +31,7 @@ from ..report.study_figures import convergence_figure, pareto_figure, trace_figu
 from ..rig.export import ExportError, verify_row
 from ..safe_io import TEXT_MARKERS, atomic_write_text, guard_output, own_text
 from ..sim.simulate import METRIC_NAMES
-from ..tuning.labels import objective_title, with_unit
+from ..tuning.spec.labels import objective_title, with_unit
 
 __all__ = ["TOP_N", "write_report"]
 

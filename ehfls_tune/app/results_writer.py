@@ -3,7 +3,7 @@ summary.md, figures.
 
 Everything is regenerated from the study storage, so an interrupted or resumed study
 always writes complete, consistent files.  Reading the trials and choosing one
-(feasibility, Pareto front, knee, best) is ``tuning/results.py``.
+(feasibility, Pareto front, knee, best) is ``tuning/results/trials.py``.
 """
 
 from __future__ import annotations
@@ -16,10 +16,10 @@ import pandas as pd
 
 from ..safe_io import atomic_write_text, atomic_write_with
 from ..schema import numeric_stack
-from ..tuning.labels import objective_title
-from ..tuning.problem import TuningProblem
-from ..tuning.results import best_trial_number, pareto_mask, trials_frame
-from ..tuning.searches import search_of
+from ..tuning.problem.tuning_problem import TuningProblem
+from ..tuning.results.trials import best_trial_number, pareto_mask, trials_frame
+from ..tuning.search.searches import search_of
+from ..tuning.spec.labels import objective_title
 
 __all__ = ["write_results", "write_best_yaml", "masked_storage", "portable_base_dir"]
 
@@ -78,10 +78,10 @@ def write_results(
         )
         write_best_yaml(out / "best.yaml", problem, study_name, int(best), gains, row)
         info["best"] = {n: float(row[n]) for n in names}
-        from ..tuning.show import gains_at_bound
+        from ..tuning.results.show import gains_at_bound
 
         info["at_bound"] = gains_at_bound(problem.spec, {g: float(row[g]) for g in problem.names})
-    from ..tuning.local import LOCAL_RUNS_ATTR
+    from ..tuning.store.trial_store import LOCAL_RUNS_ATTR
 
     local_runs = study.user_attrs.get(LOCAL_RUNS_ATTR, [])
     atomic_write_text(
@@ -94,8 +94,8 @@ def write_results(
 
 def _file_record(problem: TuningProblem) -> dict:
     """sha256 of the study's recorded signal files and of its plant file (none: no key,
-    study.json unchanged); what ``export``/``report``/``show`` re-check (tuning/evidence.py)."""
-    from ..tuning.spec_checks import file_digests
+    study.json unchanged); what ``export``/``report``/``show`` re-check (tuning/results/evidence.py)."""
+    from ..tuning.spec.checks import file_digests
 
     d = file_digests(problem.spec, Path(problem.base_dir))
     rec: dict = {"file_sha256": d} if d else {}

@@ -12,22 +12,11 @@ from pathlib import Path
 
 from ..errors import Interrupted
 from ..safe_io import written_together
-from ..tuning.budget import n_complete
-from ..tuning.evidence import check_before_seeding
-from ..tuning.folder import (
-    FolderError,
-    check_folder_owner,
-    check_study_name,
-    folder_summary,
-    results_path,
-    safe_url,
-    seed_storage_from_folder,
-)
-from ..tuning.integrity import StudyCorrupted, check_storage_counts, delete_corrupted_study, record_budget
-from ..tuning.interrupt import Abandoned
-from ..tuning.problem import TuningProblem
-from ..tuning.quiet import quiet_optuna
-from ..tuning.runner import (
+from ..tuning.problem.tuning_problem import TuningProblem
+from ..tuning.results.evidence import check_before_seeding
+from ..tuning.results.folder import folder_summary
+from ..tuning.search.interrupt import Abandoned
+from ..tuning.search.runner import (
     WorkerError,
     check_concurrent_storage,
     refuse_one_process,
@@ -35,13 +24,24 @@ from ..tuning.runner import (
     stored_trials,
     up_to_date,
 )
+from ..tuning.search.searches import search_of
+from ..tuning.search.study import open_study
 from ..tuning.search_registry import SearchOutcome
-from ..tuning.searches import search_of
-from ..tuning.spec import ComparisonSpec, StudyError, StudySpec, load_study_file
-from ..tuning.spec_checks import check_run_size
-from ..tuning.storage import check_storage_url, default_storage
-from ..tuning.study import open_study
-from ..tuning.writer_lock import lock_mode, release_study
+from ..tuning.spec.checks import check_run_size
+from ..tuning.spec.names import FolderError, check_study_name, results_path
+from ..tuning.spec.study_file import ComparisonSpec, StudyError, StudySpec, load_study_file
+from ..tuning.store.budget import n_complete
+from ..tuning.store.integrity import (
+    StudyCorrupted,
+    check_storage_counts,
+    delete_corrupted_study,
+    record_budget,
+)
+from ..tuning.store.ownership import check_folder_owner
+from ..tuning.store.quiet import quiet_optuna
+from ..tuning.store.seed import seed_storage_from_folder
+from ..tuning.store.storage import check_storage_url, default_storage, safe_url
+from ..tuning.store.writer_lock import lock_mode, release_study
 from .results_writer import write_results
 from .warm_start import load_warm_start
 
@@ -108,12 +108,12 @@ def run_study(
 
     ``cluster``: a Dask scheduler address (``tcp://host:8786``) or ``local:N`` (a
     LocalCluster of N worker processes): every batch is evaluated there, the search stays
-    in this process (``tuning/cluster.py``, docs/distributed.md); same trials as without it.
+    in this process (``tuning/problem/cluster.py``, docs/distributed.md); same trials as without it.
     """
     if study_name is not None:
         check_study_name(study_name, "--study-name")
     if cluster is not None:
-        from ..tuning.cluster import check_cluster_address
+        from ..tuning.problem.cluster import check_cluster_address
 
         check_cluster_address(cluster)
         if workers > 1:
@@ -130,7 +130,7 @@ def run_study(
         return _run_study_file(
             path, spec, base, n_trials, storage, study_name, results_root, progress, workers, overwrite, None
         )
-    from ..tuning.cluster import Cluster
+    from ..tuning.problem.cluster import Cluster
 
     with Cluster(cluster) as session:  # says what the workers did, also with --quiet
         return _run_study_file(
@@ -211,7 +211,7 @@ def _run_single(
     url = storage if storage is not None else spec.storage or default_storage(out)
     check_storage_url(url)
     total = n_trials if n_trials is not None else spec.optimizer.n_trials
-    try:  # a study corrupted by two runs at once before the writer claim (tuning/integrity.py)
+    try:  # a study corrupted by two runs at once before the writer claim (tuning/store/integrity.py)
         check_storage_counts(url, name, total, check_budget=search_of(spec).keeps_budget)
     except StudyCorrupted:
         if not overwrite:
@@ -256,7 +256,7 @@ def _attached(session, problem: TuningProblem):
 def _open_and_search(
     spec, base, problem, url, name, state, out, n_trials, progress, workers, study_file, overwrite, warm_start
 ) -> StudyRun:
-    # one writer per study: a plain run holds it alone, local workers share it (tuning/writer_lock.py)
+    # one writer per study: a plain run holds it alone, local workers share it (tuning/store/writer_lock.py)
     # … and with a local phase a second `run --workers` parent is refused: it runs once per study
     study = open_study(
         spec,
@@ -327,7 +327,7 @@ def _search_and_write(
         return StudyRun(spec, name, out, url, info, n_new, time.perf_counter() - t0, interrupted=True)
     n1 = n_complete(study)
     if spec.optimizer.local is not None:
-        from ..tuning.local import run_local_phase
+        from ..tuning.search.local import run_local_phase
 
         run_local_phase(problem, study, out)
     # trials THIS process made (another run on the same storage may have added its own)
@@ -411,7 +411,7 @@ def _run_comparison(
 
 def best_line(info: dict, objective_names: list[str]) -> str:
     """``best trial 2973: rmse_mean 10.72 N (feasible, 1758 of 3000 feasible)``."""
-    from ..tuning.labels import unit_of
+    from ..tuning.spec.labels import unit_of
 
     counts = f"{info['n_feasible']} of {info['n_complete']} feasible"
     if info.get("best_trial") is None or not info.get("best"):
@@ -445,7 +445,7 @@ def run_summary(r: StudyRun) -> dict:
         out["runs"] = [{"controller": sub.spec.controller, **run_summary(sub)} for sub in info["runs"]]
         out["best_line"] = "; ".join(f"{s['controller']}: {s['best_line']}" for s in out["runs"])
         return out
-    from ..tuning.labels import unit_of
+    from ..tuning.spec.labels import unit_of
 
     out["objectives"] = {n: unit_of(n) for n in names}
     out["best_trial"] = info.get("best_trial")

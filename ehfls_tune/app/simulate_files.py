@@ -16,11 +16,11 @@ from pathlib import Path
 import click
 
 from ..control import get_controller
-from ..model.scenarios import timing_dict
+from ..model.scenarios import MAX_DELAY_SAMPLES, SENSORS, default_delay_samples, timing_dict
 from ..rig.gainfile import load_gain_file
 from .cli_support import UserError, parse_assignments, parse_gains, parse_number
 
-__all__ = ["MAX_PLOTTED_INSTANCES", "load_files", "simulate_files"]
+__all__ = ["MAX_PLOTTED_INSTANCES", "load_files", "simulate_files", "simulate_timing"]
 
 #: traces per file drawn by --plot (the first instances; a sampled plant box has many)
 MAX_PLOTTED_INSTANCES = 4
@@ -82,9 +82,8 @@ def simulate_files(
     ``recorded`` (scenarios, duration, n_sub of :func:`load_files`) or on the one scenario
     of ``flags``; print one entry per file and exit (1 when a run diverged)."""
     from ..calibration.plantfile import load_plant_file
-    from ..model.scenarios import MAX_DELAY_SAMPLES, build_instances
+    from ..model.scenarios import build_instances
     from ..sim.simulate import simulate as run_simulation
-    from .commands_simulate import simulate_timing
 
     if trace:
         raise UserError(
@@ -230,3 +229,18 @@ def _text(p: dict) -> str:
     if "plot" in p:
         lines.append(f"wrote {p['plot']}")
     return "\n".join(lines)
+
+
+def simulate_timing(sensors: str, delay_samples: str | None, loaded) -> tuple[int, str]:
+    """The computation delay [samples] ``simulate`` runs with and where it comes from:
+    ``--delay-samples``, else the slower of the gain file's recorded timing (the loop the gains
+    were certified for; 0 for files without one) and the sensors' own (rig: the rig code's
+    one sample) — never a faster loop than either declares."""
+    if delay_samples is not None:
+        return int(parse_number("--delay-samples", delay_samples, 0, MAX_DELAY_SAMPLES, integer=True)), (
+            "--delay-samples"
+        )
+    own = default_delay_samples(sensors) if sensors in SENSORS else 0
+    if loaded is not None and loaded.delay_samples > own:
+        return loaded.delay_samples, f"the gain file's timing, {loaded.path.name}"
+    return own, f"sensors {sensors}" if own else "no delay: ideal loop"

@@ -1,10 +1,10 @@
 """A study's warm start (``optimizer: {warm_start: FILE.yaml | RESULTS_DIR}``): the tuned
 gains of a gain file, or of a results folder's ``best.yaml``, for the default search's
-first generation (:func:`~ehfls_tune.tuning.cmaes_search.run_cma_search`).
+first generation (:func:`~ehfls_tune.tuning.search.cmaes_search.run_cma_search`).
 
 The path is relative to the study file's folder.  The file must be a valid gain file
 (:func:`~ehfls_tune.rig.gainfile.load_gain_file`: checksum, units) of the study's
-controller; every refusal is a one-line :class:`~ehfls_tune.tuning.spec.StudyError`
+controller; every refusal is a one-line :class:`~ehfls_tune.tuning.spec.study_file.StudyError`
 naming the study file and the key.  Values outside the study's ranges are clipped to them
 by the search.
 """
@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..rig.gainfile import GainFileError, load_gain_file
-from ..tuning.spec import StudyError, StudySpec
+from ..tuning.spec.study_file import StudyError, StudySpec
 
 __all__ = ["load_warm_start"]
 

@@ -2,7 +2,7 @@
 
 The hash covers exactly what the rig controller executes: the floating-point algorithm of
 one sample — the controller's law, the valve inversion of eq. 67 for flow laws and the
-saturation, traced through CasADi SX with the exact primitives (:func:`.generate.step_function`)
+saturation, traced through CasADi SX with the exact primitives (:func:`.law.step_function`)
 for every combination of the controller's options — plus the engine gain-vector layout
 (gain names, option codes, numeric options) and the C interface
 (:func:`.interface.interface_description`).  A change of the arithmetic, the layout or the
@@ -18,6 +18,7 @@ from collections.abc import Mapping
 
 from ..control import get_controller
 from .interface import interface_description
+from .law import emit_algorithm, step_function
 
 __all__ = ["law_algorithm", "law_source", "law_hash", "law_hash32"]
 
@@ -25,8 +26,6 @@ __all__ = ["law_algorithm", "law_source", "law_hash", "law_hash32"]
 def law_algorithm(controller: str, options: Mapping[str, str] | None = None) -> str:
     """The sample's algorithm as C statements on neutral names: one line per SX
     instruction (inputs ``in<i>[<k>]``, results ``out<i>[<k>]``, constants as exact reprs)."""
-    from .generate import emit_algorithm, step_function
-
     f = step_function(controller, options)
     inputs = [[f"in{i}[{k}]" for k in range(f.nnz_in(i))] for i in range(f.n_in())]
     outputs = [[f"out{i}[{k}]" for k in range(f.nnz_out(i))] for i in range(f.n_out())]

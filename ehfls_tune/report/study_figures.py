@@ -17,8 +17,8 @@ def pareto_figure(
 ) -> Path:
     """First two objectives of every complete trial; feasible / infeasible / front marked,
     and the chosen trial (default: the knee of the feasible front, what best.yaml holds)."""
-    from ..tuning.labels import objective_title
-    from ..tuning.results import best_trial_number, pareto_mask
+    from ..tuning.results.trials import best_trial_number, pareto_mask
+    from ..tuning.spec.labels import objective_title
 
     fig = new_figure((6.5, 5))
     ax = fig.subplots()
@@ -58,7 +58,7 @@ def pareto_figure(
 def convergence_figure(df: pd.DataFrame, name: str, path: Path) -> Path:
     """Every trial's value (feasible / infeasible) and the best feasible value so far,
     drawn on top, against the trial number."""
-    from ..tuning.labels import objective_title
+    from ..tuning.spec.labels import objective_title
 
     fig = new_figure((6.5, 4))
     ax = fig.subplots()
@@ -88,13 +88,13 @@ def trace_figure(result, path: Path, title: str = "", max_instances: int = 4) ->
 
 
 def tornado_figure(data: dict, path: Path, title: str = "") -> Path:
-    """Tornado plot of :func:`~ehfls_tune.tuning.sensitivity.sensitivity`: one panel per
+    """Tornado plot of :func:`~ehfls_tune.tuning.results.sensitivity.sensitivity`: one panel per
     objective and constraint value g (``g_diverged`` left out: the text marks diverged points),
     a bar per tuned gain and side (−10 %, +10 %) of its change from the centre in the
     panel's unit, gains sorted by effect (largest on top).  Infeasible points are hatched,
     diverged or refused ones drawn as a grey × at 0 (their scores are worst-case bounds), a
     point outside the search box marked † on the gain's label."""
-    from ..tuning.sensitivity import SIDES, ranked, shown_unit
+    from ..tuning.results.sensitivity import SIDES, ranked, shown_unit
 
     panels = [("delta_objectives", o, v["unit"], o, v["centre"]) for o, v in data["objectives"].items()]
     panels += [

@@ -14,10 +14,11 @@ from ..errors import BadInput
 from ..model.parameters import PAPER_PARAMETERS
 from ..model.scenarios import ScenarioError, build_instances
 from ..sim.simulate import simulate
-from ..tuning.evidence import REPRODUCE_RTOL, EvidenceError, check_folder, has_storage, verify_trial
-from ..tuning.problem import TuningProblem, per_scenario_values, score_diverged
-from ..tuning.results import best_trial_number
-from ..tuning.spec import ScenarioSpec, StudySpec
+from ..tuning.problem.tuning_problem import TuningProblem, per_scenario_values, score_diverged
+from ..tuning.results.evidence import REPRODUCE_RTOL, EvidenceError, check_folder, has_storage, verify_trial
+from ..tuning.results.trials import best_trial_number
+from ..tuning.spec.scenario import ScenarioSpec
+from ..tuning.spec.study_file import StudySpec
 from .gainfile import (
     DEFAULT_DURATION_S,
     DEFAULT_N_SUB,
@@ -144,8 +145,8 @@ def load_results(results_dir: str | Path) -> tuple[StudySpec, Path, pd.DataFrame
     """study.json and trials.csv of a results folder; a damaged file, a trials.csv that its
     folder's other files (summary.md, best.yaml, pareto.csv, study.db) contradict, or a plant
     or signal file changed since the study ran → one-line ExportError
-    (:func:`ehfls_tune.tuning.evidence.check_folder`)."""
-    from ..tuning.folder import load_folder
+    (:func:`ehfls_tune.tuning.results.evidence.check_folder`)."""
+    from ..tuning.results.folder import load_folder
 
     d = Path(results_dir)
     if not (d / "study.json").is_file() or not (d / "trials.csv").is_file():
@@ -213,7 +214,7 @@ def trial_document(
         for c in problem.constraint_names
         if f"g_{c}" in row and not row[f"g_{c}"] <= 0
     ]
-    from ..tuning.constraints import study_delay_samples, study_requirements
+    from ..tuning.problem.constraints import study_delay_samples, study_requirements
 
     certs, problems = certificates_for(
         problem.controller.name,

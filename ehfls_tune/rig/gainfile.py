@@ -37,7 +37,7 @@ from ..model.scenarios import MAX_DELAY_SAMPLES, ScenarioError, check_delay_samp
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
 from ..schema import Quantity as _FiniteQuantity
 from ..schema import Strict, Text, numeric_stack, source_revision
-from ..tuning.spec import ScenarioSpec
+from ..tuning.spec.scenario import ScenarioSpec
 from .formats import write_c_header, write_matlab
 
 __all__ = [

@@ -1,6 +1,6 @@
 """The first run's compile on two cores: the certificate's controller-independent kernels.
 
-:meth:`~ehfls_tune.tuning.problem.TuningProblem.compile_ahead` starts
+:meth:`~ehfls_tune.tuning.problem.tuning_problem.TuningProblem.compile_ahead` starts
 :func:`compile_minimal_part_kernels` in a child process
 (:func:`~ehfls_tune.model.numba_cache.compile_in_background`), then compiles
 :func:`compile_margins_kernel` and the engine and one-sample map of its controller itself:

@@ -6,7 +6,7 @@ SciPy's differential evolution); ``run`` picks the registered search of that nam
 only what it declares — whether several processes may share it (``multi_process``: ``run
 --workers``, ``worker``), whether it handles several objectives — never which one it is.
 The built-in searches (ipop-cmaes, nsga2, the Optuna samplers, scipy-de) register in
-:mod:`ehfls_tune.tuning.searches`; a search defined elsewhere is usable by study files once
+:mod:`ehfls_tune.tuning.search.searches`; a search defined elsewhere is usable by study files once
 registered (docs/design.md, "Searches").
 
 This module imports nothing of the package but :mod:`ehfls_tune.errors`, so the study-file
@@ -51,7 +51,7 @@ class Search:
 
     ``run(problem, study, n_trials, *, progress, warm_start, out) -> SearchOutcome`` runs (or
     resumes) it until ``study`` holds ``n_trials`` complete trials, storing every candidate
-    it evaluates as a trial (``tuning/trial_store.py``); ``warm_start`` is the study's
+    it evaluates as a trial (``tuning/store/trial_store.py``); ``warm_start`` is the study's
     ``optimizer.warm_start`` gains (or None), ``out`` the results folder.
 
     * ``multi_process``: several worker processes may share one study (each asks Optuna for
