@@ -74,6 +74,23 @@ def test_no_sampler_named_gets_the_default():
         StudySpec.model_validate(dict(multi.model_dump(), optimizer={"sampler": "ipop-cmaes"}))
 
 
+@pytest.mark.parametrize(
+    "optimizer, what",
+    [
+        ({"type": "scipy-de", "n_trials": 5}, "type scipy-de"),
+        ({"type": "hybrid", "global": "tpe", "local": "nelder-mead", "n_trials": 5}, "local nelder-mead"),
+        ({"sampler": "nsga2", "local": "ipopt", "n_trials": 5}, "local ipopt"),
+    ],
+)
+def test_searches_of_one_objective_refuse_several(optimizer, what):
+    """SciPy's DE and the local phases minimise the first objective only: a study of two is
+    refused, not run on the first one silently."""
+    two = TINY["objectives"] + [{"metric": "chattering_energy", "aggregate": "worst"}]
+    with pytest.raises(ValueError, match=f"optimizer.{what} minimises one objective; this study has 2"):
+        StudySpec.model_validate(dict(TINY, objectives=two, optimizer=optimizer))
+    StudySpec.model_validate(dict(TINY, optimizer=optimizer))  # one objective: accepted
+
+
 def test_resume_replays_the_search_and_matches_one_run(tmp_path):
     p = write(tmp_path, dict(TINY, optimizer=dict(TINY["optimizer"], n_trials=60)))
     one = run_study(p, results_root=tmp_path / "one", progress=False)

@@ -298,6 +298,13 @@ class StudySpec(_Strict):
             raise ValueError(
                 f"optimizer.sampler {self.optimizer.sampler} is single-objective; use nsga2 or motpe"
             )
+        if len(self.objectives) > 1 and (self.optimizer.type == "scipy-de" or self.optimizer.local):
+            what = "type scipy-de" if self.optimizer.type == "scipy-de" else f"local {self.optimizer.local}"
+            raise ValueError(
+                f"optimizer.{what} minimises one objective; this study has {len(self.objectives)} "
+                f"({', '.join(o.label for o in self.objectives)}): keep one and bound the others with "
+                "constraints, or search the front with nsga2 or motpe"
+            )
         if self.optimizer.sampler in ("motpe",) and len(self.objectives) < 2:
             raise ValueError("optimizer.sampler motpe needs at least two objectives")
         if any(c.type in ("q_margin",) for c in self.constraints) and not spec.has_q_margin:
