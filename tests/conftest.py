@@ -2,7 +2,7 @@
 
 All three gain sets stay unsaturated and bounded on the canonical scenarios and their
 sampled 1 kHz loops are certified (spectral radius < 1 over the uncertainty box, see
-tests/test_sampled_data.py).  The RASMC set does not satisfy the paper's Q ≻ 0.
+tests/stability/test_sampled_data.py).  The RASMC set does not satisfy the paper's Q ≻ 0.
 
 A `postgres` test skips with a reason when no server answers at EHFLS_TEST_PG, and fails
 instead under CI (CI=true or EHFLS_REQUIRE_POSTGRES=1).

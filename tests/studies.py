@@ -8,6 +8,9 @@ tuning it (the two-gain study: h and c1).  Keep a test's specific values as over
 from __future__ import annotations
 
 import copy
+import os
+
+import yaml
 
 #: the tuned gains of the small study (log scale: the study file's default)
 TUNE = {
@@ -36,3 +39,47 @@ def study_doc(name: str = "tiny", *, k1_bar: float | None = None, **overrides) -
         doc["fixed"]["k1_bar"] = k1_bar
     doc.update(copy.deepcopy(overrides))
     return doc
+
+
+#: the tuning tests' two-scenario study (TPE, 8 trials in batches of 4)
+TINY = study_doc(
+    "tiny",
+    margins="none",  # tiny budgets: no default margin requirements (tests/stability/test_margins.py)
+    scenarios=[{"disturbance": "step"}, {"disturbance": "random", "reference": "multisine"}],
+    duration_s=0.5,
+    objectives=[{"metric": "rmse", "aggregate": "mean"}],
+    constraints=[{"type": "saturation_fraction", "max": 0.2}],
+    optimizer={"sampler": "tpe", "n_trials": 8, "batch_size": 4, "seed": 3},
+)
+
+#: the PostgreSQL server of the `postgres` tests
+PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
+
+
+def study_file(tmp_path, name, n_trials, sampler=None):
+    doc = study_doc(
+        name,
+        k1_bar=9e4,
+        margins="none",  # tiny budgets: no default margin requirements
+        optimizer={"n_trials": n_trials, "seed": 0, **({"sampler": sampler} if sampler else {})},
+    )
+    p = tmp_path / f"{name}.yaml"
+    p.write_text(yaml.safe_dump(doc))
+    return p
+
+
+def stored_numbers(url, name):
+    """Every trial row's number, read with SQL (Optuna's reader folds rows sharing a number)."""
+    from sqlalchemy import text
+
+    from ehfls_tune.tuning.storage import make_storage
+
+    with make_storage(url).engine.connect() as c:
+        rows = c.execute(
+            text(
+                "SELECT t.number FROM trials t JOIN studies s ON s.study_id = t.study_id "
+                "WHERE s.study_name = :n"
+            ),
+            {"n": name},
+        )
+        return sorted(r[0] for r in rows)

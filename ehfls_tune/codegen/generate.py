@@ -14,7 +14,7 @@ is not law: struct access, the finiteness guard (a fault holds the memory and co
 
 Compiled without FMA contraction (``-ffp-contract=off``; the default of
 ``gcc -std=c99`` and of every x86-64 target without ``-mfma``) the step reproduces the
-simulator's commands bit for bit (tests/test_codegen_loop.py).
+simulator's commands bit for bit (tests/codegen/test_codegen_loop.py).
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ closes the loop of one scenario instance with it: the engine's own measurement m
 saturation and the instance's computation delay (k = 0…4 samples) apply it, and ``n_sub`` RK4
 substeps advance plant and disturbance actuator — the initial state, delay and substeps are
 the engine's own pieces (:mod:`ehfls_tune.sim.sample`), sample for sample what the engine does, so its traces can be compared with
-the simulator's (tests/test_codegen_loop.py).  :func:`replay_measurements` is the open-loop
+the simulator's (tests/codegen/test_codegen_loop.py).  :func:`replay_measurements` is the open-loop
 variant: the C step fed with the measurements of a simulator run.
 """
 

@@ -178,7 +178,7 @@ def q_margin_lmi(
     the raw LMI optimum by more than ``polish_rtol`` relative (plus 10·tol·scale)
     the status becomes ``"polish_mismatch"`` and the design is not certified.
 
-    Achieved accuracy (congruent, tol = 1e-10; tests/test_q_matrix.py: 1000
+    Achieved accuracy (congruent, tol = 1e-10; tests/stability/test_q_matrix.py: 1000
     seeded log-uniform gain sets h ∈ [1e-2, 1e3], c1, c2 ∈ [1, 1e5],
     k̄1, k̄2 ∈ [1e-1, 1e4]; 3 seeds tried): the sign of the margin agrees with
     ``eigvalsh`` and with an exact-rational Sylvester test on every set, both

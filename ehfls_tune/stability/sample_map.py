@@ -3,7 +3,7 @@
 The Q-matrix argument of the paper (eq. 49–51) is continuous-time.  Here the loop is
 checked as it is actually run by the engine (:mod:`ehfls_tune.sim.engine`): per sample,
 measure (ideal sensors, no delay) → control law → flow-to-voltage → (non-finite → 0) →
-clip → ``n_sub`` RK4 substeps with u and x_c held.  ``tests/test_sampled_data.py``
+clip → ``n_sub`` RK4 substeps with u and x_c held.  ``tests/stability/test_sampled_data.py``
 checks that the map reproduces the engine's traces sample by sample.
 
 The closed-loop state is ξ = (F [N], ẋ_p [m/s], P_L [Pa], controller memory) with

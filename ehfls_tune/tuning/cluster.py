@@ -7,7 +7,7 @@ chunk per worker thread; the chunks are submitted in one message, each worker pu
 chunk's result back as a Dask event (Dask's gather when a chunk fails or is unpushed),
 and F, G and the metrics are concatenated in order.  Runs are independent lanes and every
 constraint is computed per gain set, so the result is bit-identical to one
-``evaluate(X)`` in this process (checked by ``tests/test_cluster.py``).  Scenario instances are never split across workers: a
+``evaluate(X)`` in this process (checked by ``tests/tuning/test_cluster.py``).  Scenario instances are never split across workers: a
 candidate's CVaR and its certificate need all of them together.
 
 * The problem is shipped once per worker (a worker plugin: a worker that joins or is

@@ -1,7 +1,7 @@
 """The one private use of the ``cmaes`` package's state (issue 25: third-party internals
 behind adapters): the search's stall test needs the step size and the covariance, which
 ``cmaes.CMA`` keeps as ``_sigma`` and ``_C`` with no public accessor.
-``tests/test_third_party_adapters.py`` checks :data:`PRIVATE_API` against the installed
+``tests/project/test_third_party_adapters.py`` checks :data:`PRIVATE_API` against the installed
 cmaes."""
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Every use of Optuna's private API, in one place (issue 25: third-party internals behind
 adapters).  The rest of the toolkit calls these functions, never ``study._storage``,
-``trial._trial_id`` or ``optuna.storages._rdb``; ``tests/test_third_party_adapters.py`` checks every name of
+``trial._trial_id`` or ``optuna.storages._rdb``; ``tests/project/test_third_party_adapters.py`` checks every name of
 :data:`PRIVATE_API` against the installed Optuna and names what changed upstream.
 
 Why private at all: Optuna has no public API for a study's storage and id under a

@@ -23,7 +23,7 @@ from ehfls_tune.cli import main
 
 BASE = {
     "name": "hb",
-    "margins": "none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
+    "margins": "none",  # tiny budgets: no default margin requirements (tests/stability/test_margins.py)
     "controller": "pi",
     "tune": ["kp", "ki"],
     "scenarios": [{"reference": "sine"}],
@@ -295,7 +295,7 @@ def test_export_replaces_only_a_previous_export(world, tmp_path):
 
 # ----------------------------------------------------------------- report / export on unusable folders (issue 21)
 
-TINY_COMPARE = Path(__file__).resolve().parent / "data" / "results" / "tiny_compare"
+TINY_COMPARE = Path(__file__).resolve().parents[1] / "data" / "results" / "tiny_compare"
 
 
 def _damage_comparison(csv: Path, how: str) -> None:
@@ -356,7 +356,7 @@ def test_report_on_a_header_only_trials_csv_is_one_line_exit_2(world, tmp_path):
 
 
 def test_export_and_report_after_the_plant_file_moved_are_one_line(tmp_path):
-    plant = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
+    plant = Path(__file__).resolve().parents[2] / "studies" / "calibration" / "true_plant.yaml"
     shutil.copy(plant, tmp_path / "plant.yaml")
     study = tmp_path / "pl.yaml"
     study.write_text(yaml.safe_dump(doc(name="pl", plant="plant.yaml")))
@@ -378,7 +378,7 @@ def test_export_and_report_after_the_plant_file_moved_are_one_line(tmp_path):
 # storage (study.db), and — without the storage — by re-simulating the chosen trial; the
 # study's plant and signal files must still hold what it was scored on.
 
-PLANT = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "calibrated_plant.yaml"
+PLANT = Path(__file__).resolve().parents[2] / "studies" / "calibration" / "calibrated_plant.yaml"
 
 
 @pytest.fixture(scope="module")
@@ -584,7 +584,7 @@ def test_check_of_a_gain_file_refuses_a_changed_or_moved_plant_file(evidence_wor
     assert snapshot(tmp_path) == before
 
 
-RESULTS = Path(__file__).resolve().parents[1] / "results"
+RESULTS = Path(__file__).resolve().parents[2] / "results"
 
 
 def test_committed_results_still_export_and_check(tmp_path):

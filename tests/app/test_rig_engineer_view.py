@@ -23,7 +23,7 @@ from ehfls_tune.sim.simulate import CONTROLLER_TRACE_COLUMNS, simulate
 from ehfls_tune.tuning.labels import objective_title
 from ehfls_tune.tuning.spec import load_study
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
 
 
@@ -72,7 +72,7 @@ def test_trace_columns_are_named_per_controller():
         df = simulate(name, g, Scenario(duration_s=0.05), traces=True).trace_frame()
         assert set(cols.values()) <= set(df.columns)
         assert not {"aux", "memory0", "memory1", "memory2"} & set(df.columns)
-    docs = (Path(__file__).parents[1] / "docs" / "model.md").read_text()
+    docs = (Path(__file__).resolve().parents[2] / "docs" / "model.md").read_text()
     for cols in CONTROLLER_TRACE_COLUMNS.values():
         for c in cols.values():
             assert f"`{c}`" in docs, c

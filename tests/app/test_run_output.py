@@ -12,10 +12,10 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
-from test_tuning import TINY
 
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.progress import SearchProgress, run_interruptibly
+from studies import TINY
 
 
 def _run(tmp_path, *extra):

@@ -35,7 +35,7 @@ from ehfls_tune.calibration.replay import replay
 from ehfls_tune.cli import main
 from ehfls_tune.model.parameters import PAPER_PARAMETERS
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TRUE_PLANT = ROOT / "studies" / "calibration" / "true_plant.yaml"  # hand-written: no intervals
 CALIBRATED_PLANT = ROOT / "studies" / "calibration" / "calibrated_plant.yaml"  # with intervals
 GAIN_FILE = ROOT / "results" / "calibration" / "gains_nominal.yaml"

@@ -128,7 +128,7 @@ def calibrated(tmp_path_factory):
     gains = [f"--gain={k}={v}" for k, v in SMOOTH.items()]
     from pathlib import Path
 
-    true_file = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
+    true_file = Path(__file__).resolve().parents[2] / "studies" / "calibration" / "true_plant.yaml"
     for name, seed, dist in (("fit.csv", 1, "none"), ("held.csv", 2, "random")):
         r = run(
             "simulate",
@@ -235,7 +235,7 @@ def test_simulate_gain_file_keeps_its_nominal_model_on_another_plant(tmp_path):
 
     doc = build_document("rasmc", SMOOTH, {}, PAPER_PARAMETERS, {}, {})
     write_yaml(doc, tmp_path / "g.yaml")
-    true_file = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
+    true_file = Path(__file__).resolve().parents[2] / "studies" / "calibration" / "true_plant.yaml"
     r = run(
         "simulate",
         "--gains",
@@ -415,7 +415,7 @@ def test_bad_plant_file_for_simulate(tmp_path):
     p = tmp_path / "p.yaml"
     doc = yaml.safe_load(
         open(
-            __import__("pathlib").Path(__file__).resolve().parents[1]
+            __import__("pathlib").Path(__file__).resolve().parents[2]
             / "studies"
             / "calibration"
             / "true_plant.yaml"

@@ -195,7 +195,7 @@ def _coverage_benchmark():
     import importlib.util
     from pathlib import Path
 
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "calibration_coverage.py"
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "calibration_coverage.py"
     spec = importlib.util.spec_from_file_location("bench_calibration_coverage", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)

@@ -1,7 +1,7 @@
 """Generated rig controller code: strict C99 / C++ builds, self-containedness, law hash,
 gain-file and c-header integration, ``check FILE --code DIR``, CLI contract.
 
-The in-the-loop agreement with the simulator is tests/test_codegen_loop.py.
+The in-the-loop agreement with the simulator is tests/codegen/test_codegen_loop.py.
 """
 
 import json

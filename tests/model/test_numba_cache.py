@@ -132,7 +132,7 @@ def test_the_background_compile_warms_exactly_the_signatures_the_certificate_cal
     from ehfls_tune.tuning.spec import load_study
 
     kernels = (batch_minimal._newton_kernel, batch_minimal._minimal_kernel, margins._margin_kernel)
-    spec, base = load_study(Path(__file__).resolve().parents[1] / "studies" / "quickstart.yaml")
+    spec, base = load_study(Path(__file__).resolve().parents[2] / "studies" / "quickstart.yaml")
     problem = TuningProblem(spec, base)
     problem.evaluate(problem.space.from_unit(np.full((3, problem.space.d), 0.5)))
     real = [set(k.signatures) for k in kernels]

@@ -36,7 +36,7 @@ from ehfls_tune.sim.simulate import simulate
 from ehfls_tune.tuning.spec_checks import MAX_RUN_BYTES, run_memory
 from ehfls_tune.tuning.study import make_storage
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CASE_TIMEOUT_S = 30
 PI = ["--controller", "pi", "--gain", "kp=1e-5", "--gain", "ki=1e-5", "--duration", "0.05"]
 

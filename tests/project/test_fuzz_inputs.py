@@ -27,7 +27,7 @@ from ehfls_tune.model.scenarios import Scenario, ScenarioError
 from ehfls_tune.sim.simulate import simulate
 
 CASE_TIMEOUT_S = 60
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 FUZZ = settings(
     max_examples=40,
     deadline=None,

@@ -21,7 +21,7 @@ from ehfls_tune.calibration.fit import PARAMETERS
 from ehfls_tune.calibration.plantfile import LOOP_SAMPLE_PERIOD_S, PlantFileError, load_plant_file
 from ehfls_tune.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 BASE = yaml.safe_load((ROOT / "studies" / "calibration" / "calibrated_plant.yaml").read_text())
 
 #: key paths worth hitting (plus random new keys)

@@ -13,7 +13,7 @@ from functools import cache
 from pathlib import Path
 
 PACKAGE = "ehfls_tune"
-ROOT = Path(__file__).resolve().parents[1] / PACKAGE
+ROOT = Path(__file__).resolve().parents[2] / PACKAGE
 
 #: low → high; the units of one layer are peers.  A unit is a top-level module or
 #: subpackage of ehfls_tune ("__init__": the package itself, i.e. ``__version__``)
@@ -112,7 +112,7 @@ def test_every_top_level_unit_has_a_layer():
     unknown = sorted(top_level_units() - set(RANK))
     assert not unknown, (
         f"ehfls_tune/{', ehfls_tune/'.join(unknown)}: not in the layer table; place it in "
-        "LAYERS of tests/test_layers.py and in docs/design.md (Layers)"
+        "LAYERS of tests/project/test_layers.py and in docs/design.md (Layers)"
     )
     stale = sorted(set(RANK) - top_level_units() - {"__init__"})
     assert not stale, f"LAYERS names {', '.join(stale)}, which ehfls_tune no longer has"

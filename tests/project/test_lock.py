@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from packaging.requirements import Requirement
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 NUMERIC_STACK = ("numpy", "scipy", "numba", "casadi", "cvxpy", "clarabel", "optuna", "cmaes")
 
 

@@ -33,7 +33,7 @@ from ehfls_tune.safe_io import (
     own_text,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TRUE_PLANT = ROOT / "studies" / "calibration" / "true_plant.yaml"  # hand-written: not the toolkit's
 SMOOTH = [
     f"--gain={k}={v}"

@@ -15,9 +15,9 @@ from nbclient import NotebookClient
 
 from ehfls_tune.rig.gainfile import load_gain_file
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = ROOT / "notebooks"
-DATA = Path(__file__).parent / "data" / "results"
+DATA = Path(__file__).resolve().parents[1] / "data" / "results"
 NAMES = ("pareto_explorer", "controller_comparison")
 
 

@@ -4,7 +4,7 @@ results, studies and the gain files under them hold relative paths only."""
 import re
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 #: an absolute POSIX path or a Windows drive path inside a text value
 ABSOLUTE = re.compile(r"""(?:^|[\s"':=\[,(])(/(?:work|tmp|root|home|Users|private|var|mnt)/|[A-Za-z]:\\)""")
 

@@ -13,7 +13,7 @@ import ast
 from pathlib import Path
 
 PACKAGE = "ehfls_tune"
-ROOT = Path(__file__).resolve().parents[1] / PACKAGE
+ROOT = Path(__file__).resolve().parents[2] / PACKAGE
 
 
 def module_name(path: Path) -> str:

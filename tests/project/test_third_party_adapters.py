@@ -15,7 +15,7 @@ import pytest
 from ehfls_tune.model import numba_cache
 from ehfls_tune.tuning import cmaes_state, optuna_backend
 
-PACKAGE = Path(__file__).resolve().parents[1] / "ehfls_tune"
+PACKAGE = Path(__file__).resolve().parents[2] / "ehfls_tune"
 ADAPTERS = {
     "tuning/optuna_backend.py": optuna_backend,
     "model/numba_cache.py": numba_cache,

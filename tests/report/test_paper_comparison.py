@@ -7,7 +7,7 @@ import pandas as pd
 
 from ehfls_tune.report.paper import paper_comparison
 
-COMMITTED = Path(__file__).resolve().parents[1] / "results" / "paper_gains" / "table.csv"
+COMMITTED = Path(__file__).resolve().parents[2] / "results" / "paper_gains" / "table.csv"
 
 
 def test_paper_table_reproduces(tmp_path):

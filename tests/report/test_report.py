@@ -21,7 +21,7 @@ import yaml
 
 from ehfls_tune.app.html_report import TOP_N, write_report
 
-DATA = Path(__file__).parent / "data" / "results"
+DATA = Path(__file__).resolve().parents[1] / "data" / "results"
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 

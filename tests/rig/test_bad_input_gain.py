@@ -204,7 +204,7 @@ def test_hostile_gain_file_text_refused(work, name):
         p.unlink()
 
 
-PLANT_FILE = Path(__file__).resolve().parents[1] / "studies" / "calibration" / "true_plant.yaml"
+PLANT_FILE = Path(__file__).resolve().parents[2] / "studies" / "calibration" / "true_plant.yaml"
 
 
 @pytest.mark.parametrize("command", [["check"], ["simulate", "--duration", "0.05", "--gains"]])

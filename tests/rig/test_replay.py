@@ -19,7 +19,7 @@ from ehfls_tune.rig.gainfile import build_document, write_yaml
 
 pytestmark = pytest.mark.skipif(compiler() is None, reason="no C compiler (gcc/cc): replay builds C")
 
-RESULTS = Path(__file__).resolve().parents[1] / "results"
+RESULTS = Path(__file__).resolve().parents[2] / "results"
 OPTIONS = {"pi": {}, "abc": {"scaling": "scaled"}, "rasmc": {}}
 
 

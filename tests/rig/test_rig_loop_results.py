@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 _spec = importlib.util.spec_from_file_location("bench_rig_loop", ROOT / "benchmarks" / "rig_loop.py")
 rig_loop = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(rig_loop)

@@ -26,7 +26,7 @@ from ehfls_tune.stability.certificate import sampled_data_certificate
 from ehfls_tune.stability.linearise import linearisation_gains, linearise
 from ehfls_tune.stability.sample_map import jacobian_fn, one_sample_map
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 _spec = importlib.util.spec_from_file_location("bench_certificate", ROOT / "benchmarks" / "certificate.py")
 bench = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(bench)

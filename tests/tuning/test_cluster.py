@@ -26,13 +26,13 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
-from test_tuning import TINY
 
 import ehfls_tune
 from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
 from ehfls_tune.sim.lanes import LANES
 from ehfls_tune.tuning.cluster import ClusterError, check_cluster_address, chunk_bounds
+from studies import TINY
 
 STUDY = {  # test_tuning's tiny study on 2 × 4 sampled plants, with the default search
     **TINY,
@@ -47,7 +47,7 @@ STUDY = {  # test_tuning's tiny study on 2 × 4 sampled plants, with the default
     "optimizer": {"n_trials": 16, "seed": 3},  # the default search, ipop-cmaes
 }
 WALL_COLUMNS = ["duration_s", "datetime_complete"]
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ENV = {**os.environ, "PYTHONPATH": REPO + os.pathsep + os.environ.get("PYTHONPATH", "")}
 
 

@@ -15,10 +15,10 @@ import hashlib
 import pytest
 from click.testing import CliRunner
 from sqlalchemy import text
-from test_one_writer import stored_numbers, study_file
 
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.storage import make_storage
+from studies import stored_numbers, study_file
 
 #: tables holding one row per trial (copied along with the trial row)
 _PER_TRIAL = (
@@ -178,9 +178,9 @@ def test_a_postgres_study_over_its_budget_is_refused_and_local_trials_do_not_cou
     import uuid
 
     import optuna
-    from test_one_writer import PG_URL
 
     from ehfls_tune.tuning.integrity import StudyCorrupted, check_storage_counts
+    from studies import PG_URL
 
     name = f"crpg_{uuid.uuid4().hex[:8]}"
     st = optuna.create_study(storage=make_storage(PG_URL), study_name=name)

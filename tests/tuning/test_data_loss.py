@@ -27,7 +27,7 @@ from ehfls_tune.tuning.folder import FolderError, check_study_name, results_path
 from ehfls_tune.tuning.spec import load_study
 from ehfls_tune.tuning.study import StorageLost, make_sampler, make_storage, sampler_seed, with_retries
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def study_doc(name="dl", n_trials=4, batch=2, **over):

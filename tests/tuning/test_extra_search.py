@@ -59,7 +59,7 @@ def toy():
 def _study(tmp_path, sampler: str = "toy-random", n_trials: int = 6):
     doc = {
         "name": "toy_tiny",
-        "margins": "none",  # tiny budget: no default margin requirements (tests/test_margins.py)
+        "margins": "none",  # tiny budget: no default margin requirements (tests/stability/test_margins.py)
         "controller": "pi",
         "tune": {"kp": {"low": 2e-6, "high": 2e-5}, "ki": {"low": 2e-6, "high": 2e-5}},  # stable PI
         "scenarios": [{"disturbance": "step"}],

@@ -14,7 +14,7 @@ from ehfls_tune.tuning.spec import StudySpec
 
 BASE = {
     "name": "grad",
-    "margins": "none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
+    "margins": "none",  # tiny budgets: no default margin requirements (tests/stability/test_margins.py)
     "controller": "rasmc",
     "tune": {
         "h": {"low": 0.1, "high": 1000},

@@ -7,7 +7,6 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
-from test_tuning import TINY
 
 from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
@@ -19,6 +18,7 @@ from ehfls_tune.tuning.nsga2_search import (
     select_survivors,
 )
 from ehfls_tune.tuning.runner import WorkerError, run_worker
+from studies import TINY
 
 TINY2 = {
     **TINY,  # the tiny rasmc study of test_tuning, on one short scenario and two objectives

@@ -24,9 +24,7 @@ from optuna.trial import TrialState
 from ehfls_tune.tuning import writer_lock
 from ehfls_tune.tuning.storage import make_storage
 from ehfls_tune.tuning.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
-from studies import study_doc
-
-PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
+from studies import PG_URL, stored_numbers, study_file
 
 #: runs the CLI; after winning the claim it writes DIR/held and waits for DIR/go
 #: (or, with "kill", kill -9s itself while holding the claim); every copy first waits for DIR/start
@@ -55,18 +53,6 @@ WRAPPER = textwrap.dedent(
 )
 
 
-def study_file(tmp_path, name, n_trials, sampler=None):
-    doc = study_doc(
-        name,
-        k1_bar=9e4,
-        margins="none",  # tiny budgets: no default margin requirements
-        optimizer={"n_trials": n_trials, "seed": 0, **({"sampler": sampler} if sampler else {})},
-    )
-    p = tmp_path / f"{name}.yaml"
-    p.write_text(yaml.safe_dump(doc))
-    return p
-
-
 def wrapped(sync, mode, args, env=None):
     return subprocess.Popen(
         [sys.executable, "-c", WRAPPER, str(sync), mode, *args],
@@ -86,21 +72,6 @@ def wait_for(cond, what, timeout=120):
 
 def trials_of(url, name):
     return optuna.load_study(study_name=name, storage=make_storage(url)).get_trials(deepcopy=False)
-
-
-def stored_numbers(url, name):
-    """Every trial row's number, read with SQL (Optuna's reader folds rows sharing a number)."""
-    from sqlalchemy import text
-
-    with make_storage(url).engine.connect() as c:
-        rows = c.execute(
-            text(
-                "SELECT t.number FROM trials t JOIN studies s ON s.study_id = t.study_id "
-                "WHERE s.study_name = :n"
-            ),
-            {"n": name},
-        )
-        return sorted(r[0] for r in rows)
 
 
 def claim_row(url, name):

@@ -13,7 +13,7 @@ import optuna
 from ehfls_tune.app.run import run_study
 from ehfls_tune.tuning.quiet import quiet_optuna
 
-DATA = Path(__file__).parent / "data" / "studies"
+DATA = Path(__file__).resolve().parents[1] / "data" / "studies"
 
 
 class _Records(logging.Handler):

@@ -18,7 +18,7 @@ from studies import study_doc
 
 TINY = study_doc(
     "tiny",
-    margins="none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
+    margins="none",  # tiny budgets: no default margin requirements (tests/stability/test_margins.py)
     objectives=[{"metric": "rmse", "aggregate": "mean"}],
     constraints=[{"type": "saturation_fraction", "max": 0.05}, {"type": "peak_error", "max": 400}],
     optimizer={"n_trials": 30, "batch_size": 4, "seed": 3},
@@ -218,7 +218,7 @@ def test_a_warm_start_is_the_first_candidate_and_bad_ones_name_the_file_and_key(
 
     from ehfls_tune.tuning.spec import StudyError
 
-    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    root = __import__("pathlib").Path(__file__).resolve().parents[2]
     shutil.copy(root / "results" / "quickstart" / "best.yaml", tmp_path / "gains.yaml")
     warm = dict(TINY["optimizer"], warm_start="gains.yaml")
     r = run_study(write(tmp_path, dict(TINY, optimizer=warm)), results_root=tmp_path / "w", progress=False)
@@ -258,7 +258,7 @@ def test_a_warm_start_is_the_first_candidate_and_bad_ones_name_the_file_and_key(
 
 
 def test_the_main_command_with_16_trials_ends_with_a_feasible_trial(tmp_path):
-    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    root = __import__("pathlib").Path(__file__).resolve().parents[2]
     r = run_study(root / "studies" / "quickstart.yaml", n_trials=16, results_root=tmp_path, progress=False)
     df = pd.read_csv(r.results_dir / "trials.csv")
     assert len(df) == 16 and df.feasible.any()

@@ -10,10 +10,10 @@ import pandas as pd
 import pytest
 import yaml
 from click.testing import CliRunner
-from test_tuning import TINY
 
 from ehfls_tune.cli import main
 from ehfls_tune.safe_io import is_own_figure
+from studies import TINY
 
 #: beta = 0 switches the reaching law off, so the boundary layer phi enters nothing
 STUDY = {
@@ -121,7 +121,7 @@ def test_points_outside_the_box_and_diverged_points_are_reported(folder):
 
 
 def test_diverged_points_are_reported_never_raised(tmp_path):
-    """ABC with the paper's gains and scaling diverges (tests/test_bad_input_gain.py): every
+    """ABC with the paper's gains and scaling diverges (tests/rig/test_bad_input_gain.py): every
     point is reported diverged, with finite worst-case scores."""
     from ehfls_tune.tuning.problem import TuningProblem
     from ehfls_tune.tuning.sensitivity import sensitivity, sensitivity_text

@@ -16,7 +16,8 @@ import sys
 import textwrap
 
 import pytest
-from test_one_writer import stored_numbers, study_file
+
+from studies import stored_numbers, study_file
 
 #: runs the CLI with SIGTERM sent from inside write_results: "stage" while a figure is
 #: written (files staged, none renamed), "commit" at the first rename of the staged files

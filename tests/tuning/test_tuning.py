@@ -12,17 +12,7 @@ from ehfls_tune.app.run import run_study
 from ehfls_tune.cli import main
 from ehfls_tune.tuning.problem import TuningProblem, aggregate
 from ehfls_tune.tuning.spec import StudyError, load_study, load_study_file
-from studies import study_doc
-
-TINY = study_doc(
-    "tiny",
-    margins="none",  # tiny budgets: no default margin requirements (tests/test_margins.py)
-    scenarios=[{"disturbance": "step"}, {"disturbance": "random", "reference": "multisine"}],
-    duration_s=0.5,
-    objectives=[{"metric": "rmse", "aggregate": "mean"}],
-    constraints=[{"type": "saturation_fraction", "max": 0.2}],
-    optimizer={"sampler": "tpe", "n_trials": 8, "batch_size": 4, "seed": 3},
-)
+from studies import TINY
 
 
 def write(tmp_path, doc, name="study.yaml"):
@@ -180,7 +170,7 @@ def test_bad_study_files_name_file_and_key(tmp_path, patch, needle):
 
 
 def test_committed_studies_load():
-    for f in sorted(Path(__file__).resolve().parents[1].joinpath("studies").glob("*.yaml")):
+    for f in sorted(Path(__file__).resolve().parents[2].joinpath("studies").glob("*.yaml")):
         spec, _ = load_study_file(f)
         assert spec.name == f.stem
 
