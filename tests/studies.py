@@ -8,7 +8,6 @@ tuning it (the two-gain study: h and c1).  Keep a test's specific values as over
 from __future__ import annotations
 
 import copy
-import os
 
 import yaml
 
@@ -51,9 +50,6 @@ TINY = study_doc(
     constraints=[{"type": "saturation_fraction", "max": 0.2}],
     optimizer={"sampler": "tpe", "n_trials": 8, "batch_size": 4, "seed": 3},
 )
-
-#: the PostgreSQL server of the `postgres` tests
-PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
 
 
 def study_file(tmp_path, name, n_trials, sampler=None):

@@ -9,7 +9,8 @@
 * Errors that cannot go away by waiting (unwritable or missing folder, a file that is
   not a database, authentication, unknown database) are reported at once with their
   cause; only transient ones (locked database, lost connection, timeout) are retried
-  (:func:`with_retries`).
+  (:func:`with_retries`).  The driver's code decides (PostgreSQL's SQLSTATE, SQLite's
+  result code: :func:`classify`); message substrings only where the driver gives no code.
 * Running trials get a heartbeat from a background thread (:class:`Heartbeat`); trials
   whose worker is silent for ``EHFLS_GRACE_S`` count as dead.
 """
@@ -33,6 +34,8 @@ __all__ = [
     "HEARTBEAT_S",
     "GRACE_S",
     "PERMANENT",
+    "PG_PERMANENT_CLASSES",
+    "SQLITE_PERMANENT",
     "StorageError",
     "StorageLost",
     "connect_timeout_s",
@@ -40,6 +43,14 @@ __all__ = [
     "check_storage_url",
     "engine_kwargs",
     "cause_of",
+    "driver_error",
+    "driver_codes",
+    "error_code",
+    "classify",
+    "PG_CREATION_RACE",
+    "SQLITE_CREATION_RACE",
+    "CREATION_RACE",
+    "is_creation_race",
     "is_permanent",
     "default_storage",
     "make_storage",
@@ -53,7 +64,25 @@ ALLOWED = "sqlite:///FILE.db or postgresql://USER@HOST/DB"
 HEARTBEAT_S = int(os.environ.get("EHFLS_HEARTBEAT_S", "5"))
 GRACE_S = int(os.environ.get("EHFLS_GRACE_S", "20"))
 
-#: causes that waiting does not cure (lower-case substrings of the driver's message)
+#: PostgreSQL SQLSTATE classes (the code's first two characters) waiting does not cure:
+#: 22 data exception, 28 invalid authorisation, 3D unknown database, 3F unknown schema,
+#: 42 syntax error or access rule (undefined table, insufficient privilege), 0A feature not
+#: supported, 58 system error (I/O), XX internal error (corrupted data or index).  Every other
+#: class is retried: 08 connection, 40 serialisation failure or deadlock, 53 insufficient
+#: resources, 55 lock not available, 57 operator intervention (statement timeout, shutdown),
+#: 23 integrity (two writers racing for the same new row).
+PG_PERMANENT_CLASSES = frozenset({"22", "28", "3D", "3F", "42", "0A", "58", "XX"})
+
+#: SQLite primary result codes (``sqlite3.Error.sqlite_errorcode & 0xff``) waiting does not
+#: cure: SQLITE_ERROR (no such table, SQL error), SQLITE_PERM, SQLITE_READONLY, SQLITE_IOERR,
+#: SQLITE_CORRUPT, SQLITE_CANTOPEN, SQLITE_MISUSE, SQLITE_AUTH, SQLITE_NOTADB.  Retried:
+#: SQLITE_BUSY and SQLITE_LOCKED (another writer), SQLITE_FULL, SQLITE_PROTOCOL,
+#: SQLITE_SCHEMA, SQLITE_CONSTRAINT and every other code.
+SQLITE_PERMANENT = frozenset({1, 3, 8, 10, 11, 14, 21, 23, 26})
+
+#: the fallback for an error without a code (PostgreSQL refusing a connection: libpq has no
+#: SQLSTATE before the session exists; another driver): lower-case substrings of the driver's
+#: message that waiting does not cure
 PERMANENT = (
     "unable to open database file",
     "readonly database",
@@ -68,10 +97,54 @@ PERMANENT = (
     "permission denied",
     "no password supplied",
     "could not translate host name",
+    "failed to resolve host",
     "invalid dsn",
     "invalid connection option",
     "disk i/o error",
 )
+
+
+def driver_error(exc: BaseException) -> BaseException:
+    """The DB-API driver's exception under ``exc`` (SQLAlchemy's ``.orig``, the cause of
+    Optuna's ``StorageInternalError``), else ``exc`` itself."""
+    if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__ is not None:
+        exc = exc.__cause__
+    return getattr(exc, "orig", None) or exc
+
+
+def driver_codes(exc: BaseException) -> tuple[str | None, int | None]:
+    """(PostgreSQL SQLSTATE, SQLite result code) of ``exc``'s driver error, None where the
+    driver gives none: psycopg 3 ``sqlstate`` or psycopg2 ``pgcode``; ``sqlite_errorcode``
+    (Python >= 3.11)."""
+    orig = driver_error(exc)
+    state = getattr(orig, "sqlstate", None) or getattr(orig, "pgcode", None)
+    code = getattr(orig, "sqlite_errorcode", None)
+    return (state if isinstance(state, str) and state else None), (code if isinstance(code, int) else None)
+
+
+def error_code(exc: BaseException) -> str | None:
+    """The driver's code of ``exc`` as text (``SQLSTATE 57014``, ``SQLITE_BUSY (5)``), None
+    without one."""
+    state, code = driver_codes(exc)
+    if state is not None:
+        return f"SQLSTATE {state}"
+    if code is not None:
+        return f"{getattr(driver_error(exc), 'sqlite_errorname', 'SQLITE')} ({code})"
+    return None
+
+
+def classify(exc: BaseException) -> tuple[bool, str]:
+    """(permanent, on what grounds) for a storage error: the driver's SQLSTATE or SQLite
+    result code where it gives one (:data:`PG_PERMANENT_CLASSES`, :data:`SQLITE_PERMANENT`),
+    else the documented message fallback (:data:`PERMANENT`)."""
+    state, code = driver_codes(exc)
+    if state is not None:
+        return state[:2] in PG_PERMANENT_CLASSES, f"SQLSTATE {state}"
+    if code is not None:
+        return code & 0xFF in SQLITE_PERMANENT, error_code(exc) or str(code)
+    msg = str(driver_error(exc)).lower()
+    hit = next((p for p in PERMANENT if p in msg), None)
+    return hit is not None, f"message {hit!r}" if hit else "message (no code, no known cause)"
 
 
 class StorageError(StorageFailure):
@@ -159,8 +232,29 @@ def cause_of(exc: BaseException) -> str:
 
 
 def is_permanent(exc: BaseException) -> bool:
-    msg = str(getattr(exc, "orig", None) or exc).lower()
-    return any(p in msg for p in PERMANENT)
+    """True for a storage error that waiting does not cure (:func:`classify`)."""
+    return classify(exc)[0]
+
+
+#: SQLSTATEs of two processes creating the same new database's tables: duplicate table,
+#: unique violation (PostgreSQL's catalogue), duplicate object
+PG_CREATION_RACE = frozenset({"42P07", "23505", "42710"})
+#: SQLite codes of the same race: SQLITE_BUSY, SQLITE_LOCKED, SQLITE_CONSTRAINT
+SQLITE_CREATION_RACE = frozenset({5, 6, 19})
+#: the message fallback: without a code, and for SQLITE_ERROR "table … already exists"
+#: (SQLite has no code of its own for it)
+CREATION_RACE = ("already exists", "database is locked", "unique constraint")
+
+
+def is_creation_race(exc: BaseException) -> bool:
+    """True for an error of two processes creating the same new database at once (retried
+    by :func:`make_storage`)."""
+    state, code = driver_codes(exc)
+    if state is not None:
+        return state in PG_CREATION_RACE
+    if code is not None and code & 0xFF != 1:
+        return code & 0xFF in SQLITE_CREATION_RACE
+    return any(m in str(driver_error(exc)).lower() for m in CREATION_RACE)
 
 
 def default_storage(results_dir: Path) -> str:
@@ -186,9 +280,7 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
                 if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__
                 else exc
             )
-            text = str(cause).lower()
-            racing = ("already exists", "database is locked", "unique constraint")
-            if attempt < 3 and any(m in text for m in racing):
+            if attempt < 3 and is_creation_race(cause):
                 time.sleep(0.2 * (attempt + 1))  # two processes creating the same new database
                 continue
             raise StorageError(f"cannot open the study storage {safe_url(url)}: {cause_of(cause)}") from None

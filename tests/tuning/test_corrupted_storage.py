@@ -178,9 +178,9 @@ def test_a_postgres_study_over_its_budget_is_refused_and_local_trials_do_not_cou
     import uuid
 
     import optuna
+    from conftest import PG_URL
 
     from ehfls_tune.tuning.integrity import StudyCorrupted, check_storage_counts
-    from studies import PG_URL
 
     name = f"crpg_{uuid.uuid4().hex[:8]}"
     st = optuna.create_study(storage=make_storage(PG_URL), study_name=name)

@@ -19,12 +19,13 @@ import uuid
 import optuna
 import pytest
 import yaml
+from conftest import PG_URL
 from optuna.trial import TrialState
 
 from ehfls_tune.tuning import writer_lock
 from ehfls_tune.tuning.storage import make_storage
 from ehfls_tune.tuning.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
-from studies import PG_URL, stored_numbers, study_file
+from studies import stored_numbers, study_file
 
 #: runs the CLI; after winning the claim it writes DIR/held and waits for DIR/go
 #: (or, with "kill", kill -9s itself while holding the claim); every copy first waits for DIR/start
