@@ -254,7 +254,7 @@ def cluster(address: str, *problems: TuningProblem | StudyResults, quiet: bool =
     problem) on a Dask distributed cluster inside the ``with`` block: ``address`` is a
     scheduler ``tcp://host:8786`` or ``local:N`` (N local worker processes).  Results equal
     those of this process bit for bit (docs/distributed.md).  Yields the session
-    (``tuning.cluster.Cluster``: ``.calls`` holds the wall and compute seconds per call);
+    (``tuning.problem.cluster.Cluster``: ``.calls`` holds the wall and compute seconds per call);
     a bad address, an unreachable scheduler or mismatched workers raise ``ClusterError``.
     To run a whole study on a cluster: ``ehfls_tune.app.run.run_study(path, cluster=address)``."""
     from .tuning.problem.cluster import Cluster

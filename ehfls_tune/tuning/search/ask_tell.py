@@ -154,7 +154,8 @@ def _evaluate_and_tell(
         f = [float(v) for v in ev.F[i]]
         if penalise:
             f = [float(penalised_f[i])]
-        with_retries(lambda t=t, f=f: study.tell(t, f if len(f) > 1 else f[0]), "tell")
+        # a retry after a tell that was committed but whose answer was lost is not an error
+        with_retries(lambda t=t, f=f: study.tell(t, f if len(f) > 1 else f[0], skip_if_finished=True), "tell")
     return len(trials)
 
 
