@@ -11,7 +11,15 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, StringConstraints, field_validator
 
-__all__ = ["Strict", "Text", "Quantity", "source_revision", "NUMERIC_STACK", "numeric_stack"]
+__all__ = [
+    "Strict",
+    "Text",
+    "Quantity",
+    "first_non_finite",
+    "source_revision",
+    "NUMERIC_STACK",
+    "numeric_stack",
+]
 
 
 class Strict(BaseModel):
@@ -34,6 +42,21 @@ class Quantity(Strict):
         if not math.isfinite(v):
             raise ValueError("value must be finite")
         return v
+
+
+def first_non_finite(data, path: tuple = ()) -> tuple[tuple, float] | None:
+    """(key path, value) of the first non-finite float in a loaded document (nested
+    mappings, lists, tuples), else None: the one finite check of every file loader."""
+    if isinstance(data, float) and not math.isfinite(data):
+        return path, data
+    items = (
+        data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, (list, tuple)) else ()
+    )
+    for k, v in items:
+        hit = first_non_finite(v, (*path, k))
+        if hit is not None:
+            return hit
+    return None
 
 
 def source_revision() -> str:

@@ -29,6 +29,7 @@ from scipy.optimize import least_squares
 from scipy.stats import chi2
 
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
+from ..schema import first_non_finite
 from .estimates import (  # noqa: F401  (re-exported: the calibration API)
     DEFAULT_PARAMETERS,
     FORCE_OFFSET,
@@ -159,25 +160,18 @@ def fit_problem(
 
 
 def _non_finite(result: CalibrationResult) -> str | None:
-    """The first non-finite number a calibration result would report, else None."""
-    groups = {
-        "estimates": result.estimates,
-        "fit_percent": result.fit_percent,
-        "residual_std": result.residual_std,
-        "initial_state": result.initial_state,
-    }
-    for g, d in groups.items():
-        for k, v in d.items():
-            if not math.isfinite(v):
-                return f"{g}.{k}"
-    for k, ci in result.ci95.items():
-        if ci is not None and not all(math.isfinite(v) for v in ci):
-            return f"ci95.{k}"
-    for a, row in result.correlation.items():
-        for b, v in row.items():
-            if not math.isfinite(v):
-                return f"correlation.{a}.{b}"
-    return None
+    """The key of the first non-finite number a calibration result would report, else None."""
+    hit = first_non_finite(
+        {
+            "estimates": result.estimates,
+            "fit_percent": result.fit_percent,
+            "residual_std": result.residual_std,
+            "initial_state": result.initial_state,
+            "ci95": result.ci95,
+            "correlation": result.correlation,
+        }
+    )
+    return None if hit is None else ".".join(map(str, hit[0]))
 
 
 class _Problem:

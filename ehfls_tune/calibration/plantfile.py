@@ -25,7 +25,7 @@ from ..errors import BadInput
 from ..model.parameters import PAPER_PARAMETERS, PlantParameters
 from ..model.scenarios import DEFAULT_UNCERTAINTY
 from ..safe_io import InputError, atomic_write_text, load_yaml_text, read_text_file
-from ..schema import Quantity, Strict, source_revision
+from ..schema import Quantity, Strict, first_non_finite, source_revision
 from .fit import FORCE_OFFSET, PARAMETERS, CalibrationError, CalibrationResult
 
 __all__ = [
@@ -334,16 +334,10 @@ def _key(k) -> str:
     return str(k) if str(k).isprintable() else repr(k)
 
 
-def _non_finite(data, path: str = ""):
-    """(key path, value) of the first non-finite number in a loaded document, else None."""
-    if isinstance(data, float) and not math.isfinite(data):
-        return path or "(top level)", data
-    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else ()
-    for k, v in items:
-        hit = _non_finite(v, f"{path}.{_key(k)}" if path else _key(k))
-        if hit is not None:
-            return hit
-    return None
+def _non_finite(data) -> tuple[str, float] | None:
+    """(key path as a message shows it, value) of the first non-finite number, else None."""
+    hit = first_non_finite(data)
+    return None if hit is None else (".".join(map(_key, hit[0])) or "(top level)", hit[1])
 
 
 def json_schema() -> dict:

@@ -18,6 +18,8 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, model_validator
 
+from ...schema import first_non_finite
+
 __all__ = [
     "FILE_KEYS",
     "bool_where_number",
@@ -119,13 +121,16 @@ def _model_of(ann):
     return None
 
 
-def _range_of(model, key: str) -> str:
-    """'> 0, <= 3600' from the field's pydantic constraints (empty when unknown)."""
-    if model is None:
-        return ""
-    field = model.model_fields.get(key) or next(
+def _field(model: type[BaseModel], key: str):
+    """The field of ``model`` named or aliased ``key`` (None: none)."""
+    return model.model_fields.get(key) or next(
         (f for f in model.model_fields.values() if f.alias == key), None
     )
+
+
+def _range_of(model, key: str) -> str:
+    """'> 0, <= 3600' from the field's pydantic constraints (empty when unknown)."""
+    field = _field(model, key) if model is not None else None
     if field is None:
         return ""
     parts = []
@@ -137,28 +142,21 @@ def _range_of(model, key: str) -> str:
     return ", ".join(parts)
 
 
-def check_finite(model: type[BaseModel], data, path: str = "") -> str | None:
-    """First non-finite number in ``data`` as 'key=value; allowed: …' (None: all finite)."""
-    if isinstance(data, dict):
-        for k, v in data.items():
-            field = model.model_fields.get(k) if model is not None else None
-            if field is None and model is not None:
-                field = next((f for f in model.model_fields.values() if f.alias == k), None)
-            if isinstance(v, float) and not math.isfinite(v):
-                rng = _range_of(model, str(k))
-                return f"{path}{k}={v}; allowed: finite numbers" + (f" {rng}" if rng else "")
-            inner = _model_of(field.annotation) if field is not None else model
-            hit = check_finite(inner, v, f"{path}{k}.")
-            if hit:
-                return hit
-    elif isinstance(data, (list, tuple)):
-        for i, v in enumerate(data):
-            if isinstance(v, float) and not math.isfinite(v):
-                return f"{path}{i}={v}; allowed: finite numbers"
-            hit = check_finite(model, v, f"{path}{i}.")
-            if hit:
-                return hit
-    return None
+def check_finite(model: type[BaseModel], data) -> str | None:
+    """First non-finite number in ``data`` as 'key=value; allowed: …' with the field's range
+    where the model declares one (None: all finite)."""
+    hit = first_non_finite(data)
+    if hit is None:
+        return None
+    keys, value = hit
+    owner: type[BaseModel] | None = model  # the model that declares the last key
+    for k in keys[:-1]:
+        if isinstance(k, str) and owner is not None:
+            field = _field(owner, k)
+            owner = _model_of(field.annotation) if field is not None else None
+    rng = _range_of(owner, str(keys[-1])) if keys and isinstance(keys[-1], str) else ""
+    where = ".".join(map(str, keys))
+    return f"{where}={value}; allowed: finite numbers" + (f" {rng}" if rng else "")
 
 
 # ---------------------------------------------------------------- constraints, names
