@@ -20,8 +20,9 @@ from ..tuning.problem.tuning_problem import TuningProblem
 from ..tuning.results.trials import best_trial_number, pareto_mask, trials_frame
 from ..tuning.search.searches import search_of
 from ..tuning.spec.labels import objective_title
+from ..tuning.store.storage import safe_url
 
-__all__ = ["write_results", "write_best_yaml", "masked_storage", "portable_base_dir"]
+__all__ = ["write_results", "write_best_yaml", "portable_base_dir"]
 
 
 def write_results(
@@ -131,7 +132,7 @@ def _summary(
         f"* objectives: {'; '.join(f'`{n}` = {objective_title(n)}' for n in names)}; "
         f"constraints: {', '.join(problem.constraint_names)}",
         f"* optimiser: {search_of(spec).describe(spec.optimizer)}",
-        f"* storage: `{masked_storage(storage)}`; problem hash `{spec.problem_hash()}`",
+        f"* storage: `{safe_url(storage)}`; problem hash `{spec.problem_hash()}`",
         f"* trials: {info['n_trials']} ({info['n_complete']} complete, {info['n_feasible']} feasible)",
         "",
     ]
@@ -178,18 +179,6 @@ def _scenario_count(spec, problem: TuningProblem) -> str:
     if n_inst == len(spec.scenarios):
         return str(len(spec.scenarios))
     return f"{len(spec.scenarios)} ({n_inst} instances: scenario × sampled plant)"
-
-
-def masked_storage(url: str) -> str:
-    """A storage URL fit for a report: any password replaced by ***."""
-    try:
-        from sqlalchemy.engine import make_url
-
-        return make_url(url).render_as_string(hide_password=True)
-    except Exception:  # not an SQLAlchemy URL: mask what looks like user:password@
-        import re
-
-        return re.sub(r"(//[^/:@]*:)[^@/]*@", r"\1***@", url)
 
 
 def portable_base_dir(base: Path, out: Path) -> str:

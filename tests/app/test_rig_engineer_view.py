@@ -15,13 +15,13 @@ import yaml
 from click.testing import CliRunner
 
 from ehfls_tune import __version__
-from ehfls_tune.app.results_writer import masked_storage
 from ehfls_tune.cli import main
 from ehfls_tune.model.scenarios import Scenario
 from ehfls_tune.schema import source_revision
 from ehfls_tune.sim.simulate import CONTROLLER_TRACE_COLUMNS, simulate
 from ehfls_tune.tuning.spec.labels import objective_title
 from ehfls_tune.tuning.spec.study_file import load_study
+from ehfls_tune.tuning.store.storage import safe_url
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 PG_URL = os.environ.get("EHFLS_TEST_PG", "postgresql://postgres@127.0.0.1:5432/test")
@@ -79,8 +79,8 @@ def test_trace_columns_are_named_per_controller():
 
 
 def test_storage_password_is_masked():
-    assert masked_storage("postgresql://u:s3cret@host/db") == "postgresql://u:***@host/db"
-    assert masked_storage("sqlite:///results/x/study.db") == "sqlite:///results/x/study.db"
+    assert safe_url("postgresql://u:s3cret@host/db") == "postgresql://u:***@host/db"
+    assert safe_url("sqlite:///results/x/study.db") == "sqlite:///results/x/study.db"
 
 
 @pytest.mark.postgres
