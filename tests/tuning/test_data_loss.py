@@ -266,7 +266,7 @@ def test_resume_with_the_largest_seed_and_a_huge_rank(tmp_path):
 
 
 def test_an_exception_in_the_batch_leaves_no_running_trial(tmp_path, monkeypatch):
-    from ehfls_tune.tuning.problem.tuning_problem import tuning_problem as problem_mod
+    from ehfls_tune.tuning.problem import tuning_problem as problem_mod
 
     def boom(self, X):
         raise RuntimeError("simulated crash")
