@@ -68,7 +68,7 @@ def stored_numbers(url, name):
     """Every trial row's number, read with SQL (Optuna's reader folds rows sharing a number)."""
     from sqlalchemy import text
 
-    from ehfls_tune.tuning.storage import make_storage
+    from ehfls_tune.tuning.store.storage import make_storage
 
     with make_storage(url).engine.connect() as c:
         rows = c.execute(

@@ -22,9 +22,9 @@ import yaml
 from conftest import PG_URL
 from optuna.trial import TrialState
 
-from ehfls_tune.tuning import writer_lock
-from ehfls_tune.tuning.storage import make_storage
-from ehfls_tune.tuning.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
+from ehfls_tune.tuning.store import writer_lock
+from ehfls_tune.tuning.store.storage import make_storage
+from ehfls_tune.tuning.store.writer_lock import EXCLUSIVE, LOCK_KEY, SHARED, StudyBusy, StudyLock
 from studies import stored_numbers, study_file
 
 #: runs the CLI; after winning the claim it writes DIR/held and waits for DIR/go
@@ -34,7 +34,7 @@ WRAPPER = textwrap.dedent(
     import os, pathlib, signal, sys, time
     sync, mode = pathlib.Path(sys.argv[1]), sys.argv[2]
     del sys.argv[1:3]
-    from ehfls_tune.tuning import writer_lock
+    from ehfls_tune.tuning.store import writer_lock
     _acquire = writer_lock.StudyLock.acquire
     def acquire(self):
         out = _acquire(self)
@@ -221,7 +221,7 @@ def test_two_claims_racing_for_a_fresh_study_one_wins(study):
 
 @pytest.mark.parametrize("value", ["0", "x", "1e9"])
 def test_a_bad_expiry_is_one_line(monkeypatch, value):
-    from ehfls_tune.tuning.storage import StorageError
+    from ehfls_tune.tuning.store.storage import StorageError
 
     monkeypatch.setenv("EHFLS_LOCK_EXPIRY_S", value)
     with pytest.raises(StorageError, match=r"EHFLS_LOCK_EXPIRY_S.*allowed: 1\.\.86400 seconds"):

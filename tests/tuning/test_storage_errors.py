@@ -15,8 +15,14 @@ import sqlalchemy as sa
 from conftest import PG_URL
 from sqlalchemy.exc import DBAPIError
 
-from ehfls_tune.tuning import storage
-from ehfls_tune.tuning.storage import StorageError, StorageLost, classify, is_creation_race, with_retries
+from ehfls_tune.tuning.store import storage
+from ehfls_tune.tuning.store.storage import (
+    StorageError,
+    StorageLost,
+    classify,
+    is_creation_race,
+    with_retries,
+)
 
 
 def failure(url: str, sql: str = "SELECT 1", connect_args: dict | None = None, setup=None) -> DBAPIError:
