@@ -151,9 +151,7 @@ def test_valve_command_inverts_the_valve_for_a_flow_law():
     from ehfls_tune.control import get_controller
 
     ctrl = get_controller("rasmc")
-    gains = ctrl.resolve("paper") if "paper" in ctrl.presets else None
-    assert gains is not None
-    g = ctrl.vector(gains)
+    g = ctrl.vector(ctrl.resolve("paper"))
     nom = NOM.vector()
     meas = (2000.0, 1e-4, 1e6, 0.0, 0.0)
     ref = (2050.0, 10.0, 0.0, 0.0)
