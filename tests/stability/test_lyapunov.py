@@ -56,3 +56,22 @@ def test_balance_is_a_diagonal_similarity():
         assert np.allclose(ratio, out[0] / mats[0])
     spread = lambda ms: np.ptp(np.log10(sum(np.abs(m) for m in ms)))  # noqa: E731
     assert spread(out) < spread(mats) - 3  # the 1e7 scale spread is balanced away
+
+
+def test_verified_rate_bounds_every_switched_product():
+    """Non-normal matrices near one stable A: V = ξᵀPξ contracting at ρ under every switching
+    sequence means ρᵏ ≥ ρ(Aᵢ₁···Aᵢₖ) for every product — checked in numpy for k ≤ 4, so the
+    verified ρ is never more optimistic than the switched system allows."""
+    import itertools
+
+    rng = np.random.default_rng(4)
+    base = np.array([[0.5, 1.0, 0.0], [0.0, 0.6, 0.75], [0.0, 0.0, 0.4]])  # far from normal
+    mats = [base + 0.05 * rng.normal(size=(3, 3)) for _ in range(3)]
+    lo = max(spectral_radius(a) for a in mats)
+    rho, status, _, _ = solve_common_lyapunov(balance(mats), lo, None)
+    assert status == "optimal" and rho is not None and rho < 1.0
+    for k in (1, 2, 3, 4):
+        for seq in itertools.product(mats, repeat=k):
+            prod = np.linalg.multi_dot(seq) if k > 1 else seq[0]
+            assert spectral_radius(prod) ** (1.0 / k) <= rho + 1e-6
+    assert rho < 1.01 * lo  # and close to the bound: a common P exists near the lower limit
