@@ -63,9 +63,12 @@ def unit_of(module: str) -> str:
     return parts[1] if len(parts) > 1 else "__init__"
 
 
-def imported_modules(path: Path, module: str | None = None) -> list[tuple[int, str, str]]:
-    """(line, imported ehfls_tune module, import statement) of every import in ``path``
-    (``module``: its dotted name, by default from its place in the package)."""
+def imported_modules(
+    path: Path, module: str | None = None, within: str | None = PACKAGE
+) -> list[tuple[int, str, str]]:
+    """(line, imported module, import statement) of every import in ``path`` of a module of
+    ``within`` (None: of any package) (``module``: the file's dotted name, by default from its
+    place in the package)."""
     source = path.read_text(encoding="utf-8")
     tree = ast.parse(source, str(path))
     here = (module or module_name(path)).split(".")
@@ -93,7 +96,7 @@ def imported_modules(path: Path, module: str | None = None) -> list[tuple[int, s
         out += [
             (node.lineno, t, " ".join(text.split()))
             for t in targets
-            if t == PACKAGE or t.startswith(PACKAGE + ".")
+            if within is None or t == within or t.startswith(within + ".")
         ]
     return out
 
@@ -273,6 +276,31 @@ def test_no_import_into_a_higher_room():
             if rank.get(dst, -1) > rank.get(src, len(rooms)):
                 bad.append(f"{where} — {src} (room {rank[src]}) imports {dst} (room {rank[dst]})")
     assert not bad, f"{len(bad)} import(s) into a higher room:\n" + "\n".join(bad)
+
+
+#: the libraries of the trial storage: only the store room imports them (docs/design.md)
+STORAGE_LIBRARIES = ("sqlalchemy", "optuna.storages")
+
+
+def storage_imports_outside_the_store() -> list[str]:
+    """``file:line: statement`` of every import of a storage library outside tuning/store."""
+    store = ROOT / "tuning" / "store"
+    return [
+        f"{path.relative_to(ROOT.parent)}:{line}: `{text}`"
+        for path in sorted(ROOT.rglob("*.py"))
+        if store not in path.parents
+        for line, target, text in imported_modules(path, within=None)
+        if any(target == lib or target.startswith(lib + ".") for lib in STORAGE_LIBRARIES)
+    ]
+
+
+def test_only_the_store_imports_the_storage_libraries():
+    store = ROOT / "tuning" / "store" / "storage.py"
+    assert any(
+        t.startswith("sqlalchemy") for _, t, _ in imported_modules(store, within=None)
+    )  # the walk sees them
+    bad = storage_imports_outside_the_store()
+    assert not bad, "storage libraries imported outside tuning/store:\n" + "\n".join(bad)
 
 
 def test_the_cycle_finder_finds_cycles():

@@ -43,13 +43,10 @@ class WorkerError(ComputeFailure):
 
 def stored_trials(url: str, study_name: str) -> list | None:
     """The trials of ``study_name`` in ``url`` without creating anything (None: no such study)."""
-    from sqlalchemy.engine import make_url
+    from ..store.storage import make_storage, missing_sqlite_file, with_retries
 
-    if url.startswith("sqlite"):
-        db = make_url(url).database
-        if not db or not Path(db).is_file():
-            return None
-    from ..store.storage import make_storage, with_retries
+    if missing_sqlite_file(url):
+        return None
 
     st = make_storage(url)
     try:

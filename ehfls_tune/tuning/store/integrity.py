@@ -153,16 +153,10 @@ def check_storage_counts(
 ) -> None:
     """``run`` / ``worker``: refuse a study of ``url`` that :func:`corruption` finds corrupted
     (:class:`StudyCorrupted`, nothing written); a missing storage or study passes."""
-    from pathlib import Path
+    from .storage import make_storage, missing_sqlite_file, safe_url, with_retries
 
-    from sqlalchemy.engine import make_url
-
-    from .storage import make_storage, safe_url, with_retries
-
-    if url.startswith("sqlite"):
-        db = make_url(url).database
-        if not db or not Path(db).is_file():
-            return
+    if missing_sqlite_file(url):
+        return
     storage = make_storage(url)
 
     def read():

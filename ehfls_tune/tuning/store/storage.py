@@ -52,6 +52,7 @@ __all__ = [
     "CREATION_RACE",
     "is_creation_race",
     "is_permanent",
+    "missing_sqlite_file",
     "default_storage",
     "make_storage",
     "with_retries",
@@ -261,6 +262,16 @@ def is_creation_race(exc: BaseException) -> bool:
     if code is not None and code & 0xFF != 1:
         return code & 0xFF in SQLITE_CREATION_RACE
     return any(m in str(driver_error(exc)).lower() for m in CREATION_RACE)
+
+
+def missing_sqlite_file(url: str) -> bool:
+    """True for an SQLite URL whose database file does not exist (opening it would create it)."""
+    if not url.startswith("sqlite"):
+        return False
+    from sqlalchemy.engine import make_url
+
+    db = make_url(url).database
+    return not db or not Path(db).is_file()
 
 
 def default_storage(results_dir: Path) -> str:
