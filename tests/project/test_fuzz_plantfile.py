@@ -14,6 +14,7 @@ from pathlib import Path
 
 import yaml
 from click.testing import CliRunner
+from fuzz_documents import nested, set_at
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -63,31 +64,7 @@ scalars = st.one_of(
     st.text(max_size=12),
     st.sampled_from(["ehfls_plant", "ehfls_gains", "s", "kg", "Pa", "moving_mass_kg", ""]),
 )
-values = st.recursive(
-    scalars,
-    lambda inner: st.one_of(
-        st.lists(inner, max_size=3), st.dictionaries(st.text(max_size=6), inner, max_size=3)
-    ),
-    max_leaves=6,
-)
-
-
-def _set(d, path, value):
-    node = d
-    for k in path[:-1]:
-        if isinstance(node, dict):
-            node = node.setdefault(k, {})
-        elif isinstance(node, list) and isinstance(k, int) and k < len(node):
-            node = node[k]
-        else:
-            return
-        if not isinstance(node, (dict, list)):
-            return
-    last = path[-1]
-    if isinstance(node, dict):
-        node[last] = value
-    elif isinstance(node, list) and isinstance(last, int) and last < len(node):
-        node[last] = value
+values = nested(scalars)
 
 
 @st.composite
@@ -98,7 +75,7 @@ def documents(draw):
         if len(path) == 1 and path[0] in d and draw(st.booleans()):
             d.pop(path[0])
         else:
-            _set(d, path, draw(values))
+            set_at(d, path, draw(values))
     return d
 
 
