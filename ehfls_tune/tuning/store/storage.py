@@ -292,11 +292,7 @@ def make_storage(url: str) -> optuna.storages.BaseStorage:
             )
             break
         except (SQLAlchemyError, optuna.exceptions.StorageInternalError) as exc:
-            cause = (
-                exc.__cause__
-                if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__
-                else exc
-            )
+            cause = driver_error(exc)
             if attempt < 3 and is_creation_race(cause):
                 time.sleep(0.2 * (attempt + 1))  # two processes creating the same new database
                 continue
@@ -327,12 +323,7 @@ def with_retries(fn, what: str, retries: int | None = None, first_wait_s: float 
         try:
             return fn()
         except (OperationalError, DBAPIError, optuna.exceptions.StorageInternalError) as exc:
-            exc = (
-                exc.__cause__
-                if isinstance(exc, optuna.exceptions.StorageInternalError) and exc.__cause__
-                else exc
-            )
-
+            exc = driver_error(exc)
             if is_permanent(exc):
                 raise StorageLost(
                     f"study storage failed while trying to {what}: {cause_of(exc)} — not retried "
