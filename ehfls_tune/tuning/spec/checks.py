@@ -153,7 +153,7 @@ def check_finite(model: type[BaseModel], data) -> str | None:
     for k in keys[:-1]:
         if isinstance(k, str) and owner is not None:
             field = _field(owner, k)
-            owner = _model_of(field.annotation) if field is not None else None
+            owner = _model_of(field.annotation) if field is not None else owner
     rng = _range_of(owner, str(keys[-1])) if keys and isinstance(keys[-1], str) else ""
     where = ".".join(map(str, keys))
     return f"{where}={value}; allowed: finite numbers" + (f" {rng}" if rng else "")
